@@ -1,0 +1,180 @@
+//! Whole slices of points through the pipeline at memory speed.
+//!
+//! Both pipelines end in an affine pixel map after the perspective division, so the whole
+//! chain object → pixel folds into one 4×4 matrix whose output, divided by its w, is
+//! (pixel x, pixel y, depth). [`PixelProjection`] holds that matrix and runs it over slices in
+//! chunks of 8 points, laid out so the compiler vectorises the arithmetic.
+
+use glam::{Mat4, Vec3, Vec4};
+
+use super::gpu::GpuPipeline;
+use super::lecture::LecturePipeline;
+use crate::error::{MathError, Result};
+
+/// What a batch projection found.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct BatchReport {
+    /// Points written.
+    pub projected: usize,
+    /// Points at or behind the eye (w ≤ 0). Their output is `Vec3::NAN`, so they cannot be
+    /// mistaken for pixels; this count says how many there are.
+    pub behind_camera: usize,
+}
+
+/// The folded matrix object → (pixel·w, depth·w, w).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PixelProjection {
+    /// Homogeneous pixel coordinates from object coordinates.
+    pub pixel_from_object: Mat4,
+}
+
+impl PixelProjection {
+    /// The GPU pipeline: top-left pixels and WebGPU depth 0..1.
+    pub fn gpu(pipeline: &GpuPipeline, world_from_object: Mat4) -> Self {
+        let (w2, h2) = (pipeline.width as f32 * 0.5, pipeline.height as f32 * 0.5);
+        let viewport = Mat4::from_cols(
+            Vec4::new(w2, 0.0, 0.0, 0.0),
+            Vec4::new(0.0, -h2, 0.0, 0.0),
+            Vec4::new(0.0, 0.0, 1.0, 0.0),
+            Vec4::new(w2, h2, 0.0, 1.0),
+        );
+        Self {
+            pixel_from_object: viewport * pipeline.clip_from_world() * world_from_object,
+        }
+    }
+
+    /// The lecture pipeline: K · P(z₀) · V · M folded, lower-left pixels; the depth output is
+    /// z₀, as P leaves it (the lecture's projection discards depth).
+    pub fn lecture(pipeline: &LecturePipeline, world_from_object: Mat4) -> Self {
+        let k = &pipeline.intrinsics;
+        let (f, w2, h2) = (k.focal, k.width as f32 * 0.5, k.height as f32 * 0.5);
+        let pixel_from_camera = Mat4::from_cols(
+            Vec4::new(f, 0.0, 0.0, 0.0),
+            Vec4::new(0.0, f, 0.0, 0.0),
+            Vec4::new(w2, h2, pipeline.z0, 1.0),
+            Vec4::ZERO,
+        );
+        Self {
+            pixel_from_object: pixel_from_camera
+                * pipeline.camera.camera_from_world()
+                * world_from_object,
+        }
+    }
+
+    /// Projects one point; `None` when it is at or behind the eye.
+    pub fn project(&self, p: Vec3) -> Option<Vec3> {
+        let h = self.pixel_from_object * p.extend(1.0);
+        (h.w > 0.0).then(|| h.truncate() / h.w)
+    }
+
+    /// Projects `points` into `out` (same length): pixel x, pixel y, depth.
+    ///
+    /// Fails with [`MathError::DimensionMismatch`] when the slices differ in length and with
+    /// [`MathError::NonFinite`] when the matrix is not finite.
+    pub fn project_slice(&self, points: &[Vec3], out: &mut [Vec3]) -> Result<BatchReport> {
+        if points.len() != out.len() {
+            return Err(MathError::DimensionMismatch {
+                operation: "PixelProjection::project_slice",
+                expected: format!("an output slice of {} points", points.len()),
+                found: format!("{} points", out.len()),
+            });
+        }
+        if !self.pixel_from_object.is_finite() {
+            return Err(MathError::NonFinite {
+                what: "projection matrix",
+            });
+        }
+        let m = self.pixel_from_object.to_cols_array();
+        let mut behind = 0usize;
+        const N: usize = 8;
+        let mut chunks_in = points.chunks_exact(N);
+        let mut chunks_out = out.chunks_exact_mut(N);
+        for (src, dst) in (&mut chunks_in).zip(&mut chunks_out) {
+            let (mut x, mut y, mut z) = ([0f32; N], [0f32; N], [0f32; N]);
+            for i in 0..N {
+                x[i] = src[i].x;
+                y[i] = src[i].y;
+                z[i] = src[i].z;
+            }
+            let (mut ox, mut oy, mut oz) = ([0f32; N], [0f32; N], [0f32; N]);
+            let mut n_behind = 0u32;
+            for i in 0..N {
+                let hx = m[0] * x[i] + m[4] * y[i] + m[8] * z[i] + m[12];
+                let hy = m[1] * x[i] + m[5] * y[i] + m[9] * z[i] + m[13];
+                let hz = m[2] * x[i] + m[6] * y[i] + m[10] * z[i] + m[14];
+                let hw = m[3] * x[i] + m[7] * y[i] + m[11] * z[i] + m[15];
+                let ok = hw > 0.0;
+                let inv = if ok { 1.0 / hw } else { f32::NAN };
+                n_behind += u32::from(!ok);
+                ox[i] = hx * inv;
+                oy[i] = hy * inv;
+                oz[i] = hz * inv;
+            }
+            behind += n_behind as usize;
+            for i in 0..N {
+                dst[i] = Vec3::new(ox[i], oy[i], oz[i]);
+            }
+        }
+        for (p, o) in chunks_in
+            .remainder()
+            .iter()
+            .zip(chunks_out.into_remainder())
+        {
+            match self.project(*p) {
+                Some(v) => *o = v,
+                None => {
+                    *o = Vec3::NAN;
+                    behind += 1;
+                }
+            }
+        }
+        Ok(BatchReport {
+            projected: points.len(),
+            behind_camera: behind,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::camera::{GpuCamera, Intrinsics, LectureCamera};
+
+    #[test]
+    fn batch_agrees_with_point_by_point() {
+        let cam = GpuCamera {
+            eye: Vec3::new(0.5, 1.0, 4.0),
+            ..Default::default()
+        };
+        let gpu = GpuPipeline::new(&cam, 640, 480).unwrap();
+        let model = crate::transform::rotation_y(0.3);
+        let proj = PixelProjection::gpu(&gpu, model);
+        let lcam = LectureCamera::look_at(cam.eye, cam.target, cam.up).unwrap();
+        let lecture = LecturePipeline::new(lcam, 1.0, Intrinsics::from_fovy(640, 480, cam.fovy).unwrap()).unwrap();
+        let lproj = PixelProjection::lecture(&lecture, model);
+        // 37 points: chunks and a remainder; one behind the camera
+        let mut pts: Vec<Vec3> = (0..37)
+            .map(|i| Vec3::new((i as f32 * 0.37).sin(), (i as f32 * 0.11).cos(), (i % 5) as f32 * 0.2 - 0.4))
+            .collect();
+        pts[9] = Vec3::new(0.0, 0.0, 10.0);
+        let mut out = vec![Vec3::ZERO; pts.len()];
+        let rep = proj.project_slice(&pts, &mut out).unwrap();
+        assert_eq!(rep, BatchReport { projected: 37, behind_camera: 1 });
+        let mut lout = vec![Vec3::ZERO; pts.len()];
+        lproj.project_slice(&pts, &mut lout).unwrap();
+        for (i, p) in pts.iter().enumerate() {
+            let world = (model * p.extend(1.0)).truncate();
+            match gpu.project(world) {
+                Ok(g) => {
+                    assert!((out[i].truncate() - g.pixel).length() < 1e-2);
+                    assert!((out[i].z - g.ndc.z).abs() < 1e-5);
+                    let l = lecture.trace(model, *p).unwrap();
+                    assert!((lout[i].truncate() - l.pixel).length() < 1e-2);
+                    assert!((lout[i].z - 1.0).abs() < 1e-6);
+                }
+                Err(_) => assert!(out[i].is_nan() && i == 9),
+            }
+        }
+        assert!(proj.project_slice(&pts, &mut out[1..]).is_err());
+    }
+}

@@ -1,0 +1,116 @@
+//! Intrinsics (Skript 3.2.4): resolution, focal length in pixels and the matrix K.
+
+use crate::error::{MathError, Result};
+
+/// Image resolution and focal length in pixels.
+///
+/// K = ((f, 0, 0, w/2), (0, f, 0, h/2)) maps an image-plane point (x', y', z₀ = 1, 1) to
+/// pixels with the origin at the lower left (Skript 3.2.4). Square pixels: f = f_x = f_y.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Intrinsics {
+    /// Width w in pixels.
+    pub width: u32,
+    /// Height h in pixels.
+    pub height: u32,
+    /// Focal length f in pixels.
+    pub focal: f32,
+}
+
+fn check_resolution(width: u32, height: u32) -> Result<()> {
+    if width == 0 || height == 0 {
+        return Err(MathError::DegenerateCamera("image resolution has a zero side"));
+    }
+    Ok(())
+}
+
+fn check_fov(name: &'static str, fov: f32) -> Result<f32> {
+    if !fov.is_finite() || fov <= 0.0 || fov >= core::f32::consts::PI {
+        return Err(MathError::InvalidParameter {
+            name,
+            value: fov as f64,
+            reason: "field of view must lie strictly between 0 and π radians",
+        });
+    }
+    Ok((fov * 0.5).tan())
+}
+
+impl Intrinsics {
+    /// From the horizontal field of view: f_x = w / (2 tan(fovx / 2)) (radians).
+    pub fn from_fovx(width: u32, height: u32, fovx: f32) -> Result<Self> {
+        check_resolution(width, height)?;
+        let t = check_fov("fovx", fovx)?;
+        Ok(Self {
+            width,
+            height,
+            focal: width as f32 / (2.0 * t),
+        })
+    }
+
+    /// From the vertical field of view: f_y = h / (2 tan(fovy / 2)) (radians).
+    pub fn from_fovy(width: u32, height: u32, fovy: f32) -> Result<Self> {
+        check_resolution(width, height)?;
+        let t = check_fov("fovy", fovy)?;
+        Ok(Self {
+            width,
+            height,
+            focal: height as f32 / (2.0 * t),
+        })
+    }
+
+    /// From a focal length in pixels.
+    pub fn from_focal(width: u32, height: u32, focal: f32) -> Result<Self> {
+        check_resolution(width, height)?;
+        if !focal.is_finite() || focal <= 0.0 {
+            return Err(MathError::InvalidParameter {
+                name: "focal",
+                value: focal as f64,
+                reason: "focal length must be positive and finite",
+            });
+        }
+        Ok(Self {
+            width,
+            height,
+            focal,
+        })
+    }
+
+    /// Aspect ratio w / h.
+    pub fn aspect(&self) -> f32 {
+        self.width as f32 / self.height as f32
+    }
+
+    /// The vertical field of view 2 atan(h / (2f)) in radians.
+    pub fn fovy(&self) -> f32 {
+        2.0 * (self.height as f32 / (2.0 * self.focal)).atan()
+    }
+
+    /// The horizontal field of view 2 atan(w / (2f)) in radians.
+    pub fn fovx(&self) -> f32 {
+        2.0 * (self.width as f32 / (2.0 * self.focal)).atan()
+    }
+
+    /// The lecture's 2×4 matrix K, as rows.
+    pub fn k_matrix(&self) -> [[f32; 4]; 2] {
+        let (w2, h2) = (self.width as f32 * 0.5, self.height as f32 * 0.5);
+        [[self.focal, 0.0, 0.0, w2], [0.0, self.focal, 0.0, h2]]
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn focal_from_fov() {
+        let k = Intrinsics::from_fovx(1024, 768, 60f32.to_radians()).unwrap();
+        assert!((k.focal - 512.0 / 30f32.to_radians().tan()).abs() < 1e-3);
+        assert!((k.fovx() - 60f32.to_radians()).abs() < 1e-6);
+        let k = Intrinsics::from_fovy(640, 480, 1.0).unwrap();
+        assert!((k.fovy() - 1.0).abs() < 1e-6);
+        assert!(Intrinsics::from_fovx(0, 10, 1.0).is_err());
+        assert!(Intrinsics::from_fovx(10, 10, 0.0).is_err());
+        assert!(Intrinsics::from_fovx(10, 10, f32::NAN).is_err());
+        assert!(Intrinsics::from_fovy(10, 10, 4.0).is_err());
+        assert!(Intrinsics::from_focal(10, 10, -1.0).is_err());
+    }
+}

@@ -1,0 +1,331 @@
+//! The lecture's camera pipeline (Skript 3.2), stage by stage.
+//!
+//! ```
+//! use glam::Vec3;
+//! use cgar_math::camera::{Intrinsics, LectureCamera, LecturePipeline};
+//! let cam = LectureCamera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y)?;
+//! let k = Intrinsics::from_fovx(640, 480, 90f32.to_radians())?;
+//! let pipe = LecturePipeline::new(cam, 1.0, k)?;
+//! let t = pipe.trace(glam::Mat4::IDENTITY, Vec3::new(0.0, 0.0, 5.0))?;
+//! assert_eq!(t.pixel, glam::Vec2::new(320.0, 240.0)); // on the axis: the image centre
+//! # Ok::<(), cgar_math::MathError>(())
+//! ```
+
+use glam::{Mat4, Vec2, Vec3, Vec4};
+
+use super::camera_axes;
+use super::intrinsics::Intrinsics;
+use crate::error::{MathError, Result};
+use crate::matrix::CheckedInverse;
+
+/// The lecture's view frame (Skript 3.2.2): z = normalize(ref − eye), x = normalize(up × z),
+/// y = z × x, origin at the eye. The camera looks along +z; for a y-up scene its x axis points
+/// to the viewer's left (NOTES.md item 1). x is normalised, which the printed text omits
+/// (NOTES.md item 2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LectureCamera {
+    /// The eye point in world coordinates.
+    pub eye: Vec3,
+    /// The camera's x axis in world coordinates.
+    pub x: Vec3,
+    /// The camera's y axis in world coordinates.
+    pub y: Vec3,
+    /// The camera's z axis (viewing direction) in world coordinates.
+    pub z: Vec3,
+}
+
+impl LectureCamera {
+    /// The frame from eye, reference point and up vector. Fails with
+    /// [`MathError::DegenerateCamera`] when eye = ref or up ∥ (ref − eye).
+    pub fn look_at(eye: Vec3, reference: Vec3, up: Vec3) -> Result<Self> {
+        let (z, x) = camera_axes(eye, reference, up)?;
+        let y = z.cross(x);
+        Ok(Self { eye, x, y, z })
+    }
+
+    /// (x y z eye; 0 0 0 1): camera coordinates → world.
+    pub fn world_from_camera(&self) -> Mat4 {
+        Mat4::from_cols(
+            self.x.extend(0.0),
+            self.y.extend(0.0),
+            self.z.extend(0.0),
+            self.eye.extend(1.0),
+        )
+    }
+
+    /// The view matrix V = (x y z eye; 0 0 0 1)⁻¹: world → camera coordinates. The frame is
+    /// orthonormal, so the inverse is (Rᵀ, −Rᵀ·eye), exact to rounding.
+    pub fn camera_from_world(&self) -> Mat4 {
+        let (x, y, z) = (self.x, self.y, self.z);
+        Mat4::from_cols(
+            Vec4::new(x.x, y.x, z.x, 0.0),
+            Vec4::new(x.y, y.y, z.y, 0.0),
+            Vec4::new(x.z, y.z, z.z, 0.0),
+            Vec4::new(-x.dot(self.eye), -y.dot(self.eye), -z.dot(self.eye), 1.0),
+        )
+    }
+}
+
+/// The central projection matrix P(z₀) = ((z₀,0,0,0), (0,z₀,0,0), (0,0,z₀,0), (0,0,1,0))
+/// (Skript 3.2.3): after the division by w = z a camera point (x, y, z) lands on the image
+/// plane z = z₀ at (x z₀/z, y z₀/z, z₀).
+pub fn central_projection(z0: f32) -> Result<Mat4> {
+    check_positive("z0", z0)?;
+    Ok(Mat4::from_cols(
+        Vec4::new(z0, 0.0, 0.0, 0.0),
+        Vec4::new(0.0, z0, 0.0, 0.0),
+        Vec4::new(0.0, 0.0, z0, 1.0),
+        Vec4::ZERO,
+    ))
+}
+
+fn check_positive(name: &'static str, v: f32) -> Result<()> {
+    if v.is_finite() && v > 0.0 {
+        Ok(())
+    } else {
+        Err(MathError::InvalidParameter {
+            name,
+            value: v as f64,
+            reason: "must be positive and finite",
+        })
+    }
+}
+
+/// The perspective division (x/w, y/w, z/w) after P. For P the w is the camera depth z, so
+/// w ≤ 0 means the point is at or behind the eye: [`MathError::BehindCamera`].
+pub fn perspective_divide(p: Vec4) -> Result<Vec3> {
+    if !p.is_finite() {
+        return Err(MathError::NonFinite {
+            what: "homogeneous image point",
+        });
+    }
+    if p.w <= f32::EPSILON * 64.0 * p.truncate().abs().max_element().max(1.0) {
+        return Err(MathError::BehindCamera { depth: p.w as f64 });
+    }
+    Ok(p.truncate() / p.w)
+}
+
+/// The lecture's linear depth map into the unit cube (Skript 3.2.3, Übung 3.6):
+/// z'' = 2 (z − near) / (far − near) − 1, so near ↦ −1 and far ↦ +1. A real perspective
+/// matrix maps depth hyperbolically; see [`super::gpu`] for that (NOTES.md item 4).
+pub fn unit_cube_depth(z: f32, near: f32, far: f32) -> Result<f32> {
+    if !(z.is_finite() && near.is_finite() && far.is_finite()) {
+        return Err(MathError::NonFinite { what: "depth" });
+    }
+    if far <= near {
+        return Err(MathError::InvalidParameter {
+            name: "far",
+            value: far as f64,
+            reason: "far must be greater than near",
+        });
+    }
+    Ok(2.0 * (z - near) / (far - near) - 1.0)
+}
+
+/// The lecture's mapping of an image coordinate to the unit cube −1..1, given the half extent
+/// of the view volume on the image plane (Übung 3.6: the view volume bounded at y = ±5 at the
+/// far plane z = 5 is ±1 on the image plane z₀ = 1).
+pub fn unit_cube_coordinate(projected: f32, half_extent_on_image_plane: f32) -> Result<f32> {
+    check_positive("half_extent_on_image_plane", half_extent_on_image_plane)?;
+    if !projected.is_finite() {
+        return Err(MathError::NonFinite {
+            what: "projected coordinate",
+        });
+    }
+    Ok(projected / half_extent_on_image_plane)
+}
+
+/// One point followed through every stage of the lecture's pipeline.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trace {
+    /// The point in object coordinates.
+    pub object: Vec3,
+    /// M · p: world coordinates.
+    pub world: Vec3,
+    /// V · M · p: camera coordinates.
+    pub camera: Vec3,
+    /// P · V · M · p before the division (homogeneous, w = camera depth).
+    pub image_homogeneous: Vec4,
+    /// After the perspective division: (x', y', z₀).
+    pub image: Vec3,
+    /// Pixel coordinates, origin at the lower left, y up (the lecture's convention).
+    pub pixel: Vec2,
+    /// Pixel coordinates, origin at the top left, y down (images in memory).
+    pub pixel_top_left: Vec2,
+}
+
+/// The whole lecture pipeline: a camera, the image plane z₀ and the intrinsics.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LecturePipeline {
+    /// The view frame.
+    pub camera: LectureCamera,
+    /// The image plane distance z₀ (= z_near).
+    pub z0: f32,
+    /// Resolution and focal length.
+    pub intrinsics: Intrinsics,
+}
+
+impl LecturePipeline {
+    /// A pipeline; fails for a non-positive z₀.
+    pub fn new(camera: LectureCamera, z0: f32, intrinsics: Intrinsics) -> Result<Self> {
+        check_positive("z0", z0)?;
+        Ok(Self {
+            camera,
+            z0,
+            intrinsics,
+        })
+    }
+
+    /// P(z₀).
+    pub fn projection(&self) -> Result<Mat4> {
+        central_projection(self.z0)
+    }
+
+    /// The pixel stage: K applied to the image point. The lecture applies K to (x', y', z₀, 1)
+    /// with z₀ = 1; here (x', y') are first divided by z₀ so that the pixel does not depend on
+    /// where the image plane is put (identical for z₀ = 1). Origin lower left.
+    pub fn pixel_from_image(&self, image: Vec3) -> Vec2 {
+        let k = self.intrinsics.k_matrix();
+        let v = Vec4::new(image.x / self.z0, image.y / self.z0, 1.0, 1.0);
+        Vec2::new(
+            Vec4::from(k[0]).dot(v),
+            Vec4::from(k[1]).dot(v),
+        )
+    }
+
+    /// The pixel stage applied directly to a camera-space point (projection, division, K).
+    pub fn pixel_from_camera(&self, p_in_camera: Vec3) -> Result<Vec2> {
+        let h = self.projection()? * p_in_camera.extend(1.0);
+        Ok(self.pixel_from_image(perspective_divide(h)?))
+    }
+
+    /// Follows `p_in_object` through every stage: M, V, P, division, K. Fails when the point
+    /// is behind the camera or an input is not finite.
+    pub fn trace(&self, world_from_object: Mat4, p_in_object: Vec3) -> Result<Trace> {
+        if !p_in_object.is_finite() || !world_from_object.is_finite() {
+            return Err(MathError::NonFinite {
+                what: "traced point or model matrix",
+            });
+        }
+        let world = (world_from_object * p_in_object.extend(1.0)).truncate();
+        let camera = (self.camera.camera_from_world() * world.extend(1.0)).truncate();
+        let image_homogeneous = self.projection()? * camera.extend(1.0);
+        let image = perspective_divide(image_homogeneous)?;
+        let pixel = self.pixel_from_image(image);
+        Ok(Trace {
+            object: p_in_object,
+            world,
+            camera,
+            image_homogeneous,
+            image,
+            pixel,
+            pixel_top_left: Vec2::new(pixel.x, self.intrinsics.height as f32 - pixel.y),
+        })
+    }
+
+    /// The inverse of [`Self::trace`]: the object point that lands on `pixel` (lower-left
+    /// origin) at camera depth `depth`. Fails for a non-positive depth or a singular model
+    /// matrix.
+    pub fn untrace(&self, world_from_object: Mat4, pixel: Vec2, depth: f32) -> Result<Vec3> {
+        check_positive("depth", depth)?;
+        if !pixel.is_finite() {
+            return Err(MathError::NonFinite { what: "pixel" });
+        }
+        let k = &self.intrinsics;
+        let xn = (pixel.x - k.width as f32 * 0.5) / k.focal;
+        let yn = (pixel.y - k.height as f32 * 0.5) / k.focal;
+        let camera = Vec3::new(xn * depth, yn * depth, depth);
+        let world = (self.camera.world_from_camera() * camera.extend(1.0)).truncate();
+        let object_from_world = world_from_object.checked_inverse()?;
+        Ok((object_from_world * world.extend(1.0)).truncate())
+    }
+}
+
+/// Converts a pixel between the lower-left origin (y up) and the top-left origin (y down) of
+/// an image of `height` pixels; the map is its own inverse.
+pub fn flip_pixel_origin(pixel: Vec2, height: u32) -> Vec2 {
+    Vec2::new(pixel.x, height as f32 - pixel.y)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::matrix::CheckedInverse;
+    use proptest::prelude::*;
+
+    #[test]
+    fn view_matrix_is_the_inverse_of_the_frame() {
+        let cam = LectureCamera::look_at(
+            Vec3::new(2.0, 3.0, 0.0),
+            Vec3::new(5.0, 2.0, 0.0),
+            Vec3::Z,
+        )
+        .unwrap();
+        let v = cam.camera_from_world();
+        assert!(v.abs_diff_eq(cam.world_from_camera().checked_inverse().unwrap(), 1e-6));
+        // right-handed: x × y = z
+        assert!((cam.x.cross(cam.y) - cam.z).length() < 1e-6);
+    }
+
+    #[test]
+    fn degenerate_cameras_are_errors() {
+        assert!(matches!(
+            LectureCamera::look_at(Vec3::ONE, Vec3::ONE, Vec3::Y),
+            Err(MathError::DegenerateCamera(_))
+        ));
+        assert!(matches!(
+            LectureCamera::look_at(Vec3::ZERO, Vec3::Y * 3.0, Vec3::Y * 2.0),
+            Err(MathError::DegenerateCamera(_))
+        ));
+        assert!(LectureCamera::look_at(Vec3::ZERO, Vec3::Z, Vec3::ZERO).is_err());
+        assert!(LectureCamera::look_at(Vec3::NAN, Vec3::Z, Vec3::Y).is_err());
+        assert!(central_projection(0.0).is_err());
+        assert!(unit_cube_depth(1.0, 5.0, 1.0).is_err());
+    }
+
+    #[test]
+    fn behind_the_camera_is_an_error() {
+        let cam = LectureCamera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y).unwrap();
+        let k = Intrinsics::from_fovy(100, 100, 1.0).unwrap();
+        let p = LecturePipeline::new(cam, 1.0, k).unwrap();
+        assert!(matches!(
+            p.trace(Mat4::IDENTITY, Vec3::new(0.0, 0.0, -2.0)),
+            Err(MathError::BehindCamera { .. })
+        ));
+        assert!(p.trace(Mat4::IDENTITY, Vec3::ZERO).is_err());
+    }
+
+    #[test]
+    fn unit_cube_maps_near_and_far() {
+        assert_eq!(unit_cube_depth(1.0, 1.0, 5.0).unwrap(), -1.0);
+        assert_eq!(unit_cube_depth(5.0, 1.0, 5.0).unwrap(), 1.0);
+        assert_eq!(unit_cube_depth(3.0, 1.0, 5.0).unwrap(), 0.0);
+    }
+
+    proptest! {
+        #[test]
+        fn view_frames_are_orthonormal(e in prop::array::uniform3(-10f32..10.0),
+                                       r in prop::array::uniform3(-10f32..10.0),
+                                       u in prop::array::uniform3(-1f32..1.0)) {
+            let Ok(cam) = LectureCamera::look_at(e.into(), r.into(), u.into()) else {
+                return Ok(());
+            };
+            let m = glam::Mat3::from_cols(cam.x, cam.y, cam.z);
+            prop_assert!((m.transpose() * m).abs_diff_eq(glam::Mat3::IDENTITY, 1e-5));
+            prop_assert!((m.determinant() - 1.0).abs() < 1e-5);
+        }
+
+        #[test]
+        fn trace_untrace_round_trip(p in prop::array::uniform3(-3f32..3.0),
+                                    angle in -3f32..3.0) {
+            let cam = LectureCamera::look_at(Vec3::new(0.0, 1.0, -10.0), Vec3::ZERO, Vec3::Y).unwrap();
+            let k = Intrinsics::from_fovx(800, 600, 1.2).unwrap();
+            let pipe = LecturePipeline::new(cam, 0.5, k).unwrap();
+            let m = crate::transform::translation(Vec3::new(0.5, 0.0, 1.0))
+                * crate::transform::rotation_y(angle);
+            let t = pipe.trace(m, p.into()).unwrap();
+            let back = pipe.untrace(m, t.pixel, t.camera.z).unwrap();
+            prop_assert!((back - Vec3::from(p)).length() < 1e-3);
+        }
+    }
+}

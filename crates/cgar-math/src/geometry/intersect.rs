@@ -1,0 +1,215 @@
+use glam::{Vec2, Vec3};
+
+use super::line::{Line, Ray};
+use super::plane::Plane;
+use crate::error::{MathError, Result};
+use crate::real::{Real, Vector};
+
+/// The intersection of two 2D lines p₁ + s v⃗₁ = p₂ + t v⃗₂.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LineIntersection {
+    /// The intersection point.
+    pub point: Vec2,
+    /// Parameter on the first line.
+    pub s: f32,
+    /// Parameter on the second line.
+    pub t: f32,
+}
+
+/// Intersects two lines in 2D (Übung 7.1) by solving s v⃗₁ − t v⃗₂ = p₂ − p₁ with Cramer's
+/// rule. Parallel lines give [`MathError::Parallel`], identical ones [`MathError::Coincident`].
+pub fn intersect_lines_2d(g1: &Line<Vec2>, g2: &Line<Vec2>) -> Result<LineIntersection> {
+    let (v1, v2) = (g1.direction, g2.direction);
+    let d = g2.point - g1.point;
+    let den = v1.perp_dot(v2);
+    if den.abs() <= 1e-6 * v1.length() * v2.length() {
+        let off = d.perp_dot(v1).abs();
+        return if off <= 1e-6 * v1.length() * d.length().max(1.0) {
+            Err(MathError::Coincident("the two lines"))
+        } else {
+            Err(MathError::Parallel("the two lines"))
+        };
+    }
+    let s = d.perp_dot(v2) / den;
+    let t = d.perp_dot(v1) / den;
+    Ok(LineIntersection {
+        point: g1.at(s),
+        s,
+        t,
+    })
+}
+
+/// Intersects a line p + λ v⃗ with a plane x·n⃗ − d = 0: λ = (d − p·n⃗) / (v⃗·n⃗) (Übung 7.2).
+/// Returns λ and the point; a parallel line is [`MathError::Parallel`], one lying in the plane
+/// [`MathError::Coincident`].
+pub fn intersect_line_plane<V: Vector>(
+    line: &Line<V>,
+    plane: &Plane<V>,
+) -> Result<(V::Scalar, V)> {
+    let den = line.direction.dot(plane.normal);
+    let vl = line.direction.dot(line.direction).sqrt();
+    let tol = V::Scalar::from_f64(1e-6);
+    let dist = plane.signed_distance(line.point);
+    if den.abs() <= tol * vl {
+        return if dist.abs() <= tol * plane.d.abs().max(V::Scalar::ONE) {
+            Err(MathError::Coincident("the line and the plane"))
+        } else {
+            Err(MathError::Parallel("the line and the plane"))
+        };
+    }
+    let lambda = -dist / den;
+    Ok((lambda, line.at(lambda)))
+}
+
+/// Intersects a ray with a plane: `Ok(Some((t, point)))` for t ≥ 0, `Ok(None)` when the ray
+/// is parallel or points away, [`MathError::Coincident`] when it lies in the plane.
+pub fn intersect_ray_plane<V: Vector>(
+    ray: &Ray<V>,
+    plane: &Plane<V>,
+) -> Result<Option<(V::Scalar, V)>> {
+    let line = Line {
+        point: ray.origin,
+        direction: ray.direction,
+    };
+    match intersect_line_plane(&line, plane) {
+        Ok((t, p)) if t >= V::Scalar::ZERO => Ok(Some((t, p))),
+        Ok(_) | Err(MathError::Parallel(_)) => Ok(None),
+        Err(e) => Err(e),
+    }
+}
+
+/// A ray hitting a triangle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TriangleHit {
+    /// Distance along the (unit) ray direction.
+    pub t: f32,
+    /// Barycentric weight of corner b (a has 1 − u − v).
+    pub u: f32,
+    /// Barycentric weight of corner c.
+    pub v: f32,
+    /// The hit point.
+    pub point: Vec3,
+}
+
+/// Ray–triangle intersection (Möller–Trumbore 1997), two-sided: `None` for a miss, a hit
+/// behind the origin or a degenerate (zero-area) triangle.
+pub fn intersect_ray_triangle(ray: &Ray<Vec3>, a: Vec3, b: Vec3, c: Vec3) -> Option<TriangleHit> {
+    let e1 = b - a;
+    let e2 = c - a;
+    let pvec = ray.direction.cross(e2);
+    let det = e1.dot(pvec);
+    if det.abs() <= 1e-9 * e1.length() * e2.length() || !det.is_finite() {
+        return None;
+    }
+    let inv = 1.0 / det;
+    let tvec = ray.origin - a;
+    let u = tvec.dot(pvec) * inv;
+    if !(0.0..=1.0).contains(&u) {
+        return None;
+    }
+    let qvec = tvec.cross(e1);
+    let v = ray.direction.dot(qvec) * inv;
+    if v < 0.0 || u + v > 1.0 {
+        return None;
+    }
+    let t = e2.dot(qvec) * inv;
+    (t >= 0.0).then(|| TriangleHit {
+        t,
+        u,
+        v,
+        point: ray.at(t),
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    #[test]
+    fn lecture_exercise_7_1() {
+        let g1 = Line::new(Vec2::new(1.0, 2.0), Vec2::new(1.0, 0.0)).unwrap();
+        let g2 = Line::new(Vec2::new(-1.0, -1.0), Vec2::new(1.0, 1.0)).unwrap();
+        let i = intersect_lines_2d(&g1, &g2).unwrap();
+        assert!((i.point - Vec2::new(2.0, 2.0)).length() < 1e-6);
+        assert!((i.s - 1.0).abs() < 1e-6 && (i.t - 3.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn parallel_and_coincident_lines() {
+        let g1 = Line::new(Vec2::ZERO, Vec2::X).unwrap();
+        let g2 = Line::new(Vec2::Y, Vec2::X * 3.0).unwrap();
+        let g3 = Line::new(Vec2::X * 5.0, -Vec2::X).unwrap();
+        assert!(matches!(intersect_lines_2d(&g1, &g2), Err(MathError::Parallel(_))));
+        assert!(matches!(intersect_lines_2d(&g1, &g3), Err(MathError::Coincident(_))));
+    }
+
+    #[test]
+    fn lecture_exercise_7_2() {
+        let e = Plane::new(Vec2::new(1.0, 1.0), 1.0).unwrap();
+        let g = Line::new(Vec2::new(1.0, 2.0), Vec2::X).unwrap();
+        let (s, p) = intersect_line_plane(&g, &e).unwrap();
+        assert!((s + 2.0).abs() < 1e-6);
+        assert!((p - Vec2::new(-1.0, 2.0)).length() < 1e-6);
+        let parallel = Line::new(Vec2::new(0.0, 5.0), Vec2::new(1.0, -1.0)).unwrap();
+        assert!(matches!(intersect_line_plane(&parallel, &e), Err(MathError::Parallel(_))));
+        let inside = Line::new(Vec2::new(0.0, 1.0), Vec2::new(1.0, -1.0)).unwrap();
+        assert!(matches!(intersect_line_plane(&inside, &e), Err(MathError::Coincident(_))));
+    }
+
+    #[test]
+    fn ray_plane_only_forward() {
+        let e = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
+        let down = Ray::new(Vec3::Y * 2.0, Vec3::NEG_Y).unwrap();
+        assert_eq!(intersect_ray_plane(&down, &e).unwrap().map(|h| h.0), Some(2.0));
+        let up = Ray::new(Vec3::Y * 2.0, Vec3::Y).unwrap();
+        assert_eq!(intersect_ray_plane(&up, &e).unwrap(), None);
+    }
+
+    fn brute_force(ray: &Ray<Vec3>, a: Vec3, b: Vec3, c: Vec3) -> Option<(f32, f32, f32)> {
+        // Hit the triangle's plane, then test barycentric coordinates by sub-areas.
+        let e = Plane::from_points(a, b, c).ok()?;
+        let (t, p) = intersect_ray_plane(ray, &e).ok()??;
+        let n = (b - a).cross(c - a);
+        let area = n.length();
+        let wa = (b - p).cross(c - p).dot(n) / (area * area);
+        let wb = (c - p).cross(a - p).dot(n) / (area * area);
+        let wc = (a - p).cross(b - p).dot(n) / (area * area);
+        (wa >= 0.0 && wb >= 0.0 && wc >= 0.0).then_some((t, wb, wc))
+    }
+
+    proptest! {
+        #[test]
+        fn ray_triangle_agrees_with_barycentric_brute_force(
+            a in prop::array::uniform3(-1f32..1.0),
+            b in prop::array::uniform3(-1f32..1.0),
+            c in prop::array::uniform3(-1f32..1.0),
+            o in prop::array::uniform3(-3f32..3.0),
+            target in prop::array::uniform2(-0.2f32..1.2),
+        ) {
+            let (a, b, c) = (Vec3::from(a), Vec3::from(b), Vec3::from(c));
+            prop_assume!((b - a).cross(c - a).length() > 0.05);
+            // aim at a point given by barycentric-ish coordinates, sometimes outside
+            let aim = a + (b - a) * target[0] * 0.7 + (c - a) * target[1] * 0.7;
+            let origin = Vec3::from(o);
+            prop_assume!((aim - origin).length() > 0.1);
+            let ray = Ray::through(origin, aim).unwrap();
+            let mt = intersect_ray_triangle(&ray, a, b, c);
+            let bf = brute_force(&ray, a, b, c);
+            match (mt, bf) {
+                (Some(h), Some((t, u, v))) => {
+                    prop_assert!((h.t - t).abs() < 1e-3 * t.max(1.0));
+                    prop_assert!((h.u - u).abs() < 1e-3 && (h.v - v).abs() < 1e-3);
+                }
+                (None, None) => {}
+                (Some(h), None) => {
+                    // only allowed right on an edge
+                    prop_assert!(h.u.min(h.v).min(1.0 - h.u - h.v) < 1e-3, "{:?}", h);
+                }
+                (None, Some((_, u, v))) => {
+                    prop_assert!(u.min(v).min(1.0 - u - v) < 1e-3, "{} {}", u, v);
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,132 @@
+use glam::{DVec3, Vec3};
+
+use crate::error::{MathError, Result};
+use crate::real::{Real, Vector};
+use crate::vector::{checked_length, cross, cross_f64};
+
+/// A plane (a line in 2D) in Hesse normal form E: x·n⃗ − d = 0 with ‖n⃗‖ = 1 (Skript 7.1.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Plane<V: Vector> {
+    /// The unit normal n⃗.
+    pub normal: V,
+    /// The distance d = n⃗·p of the plane from the origin along n⃗.
+    pub d: V::Scalar,
+}
+
+impl<V: Vector> Plane<V> {
+    /// The plane x·n − d = 0 for any non-zero `n`: n and d are both divided by ‖n‖, which
+    /// describes the same set (Übung 7.2 gives n = (1, 1), d = 1).
+    pub fn new(n: V, d: V::Scalar) -> Result<Self> {
+        let l = checked_length(n, "plane normal")?;
+        if !d.is_finite() {
+            return Err(MathError::NonFinite { what: "plane offset" });
+        }
+        Ok(Self {
+            normal: n * (V::Scalar::ONE / l),
+            d: d / l,
+        })
+    }
+
+    /// The plane through `p` with normal `n`: d = n̂·p.
+    pub fn from_point_normal(p: V, n: V) -> Result<Self> {
+        if !p.is_finite() {
+            return Err(MathError::NonFinite { what: "plane point" });
+        }
+        let l = checked_length(n, "plane normal")?;
+        let n = n * (V::Scalar::ONE / l);
+        Ok(Self {
+            normal: n,
+            d: n.dot(p),
+        })
+    }
+
+    /// dist(E, p) = p·n⃗ − d: positive on the side the normal points to (Skript 7.1.2).
+    pub fn signed_distance(&self, p: V) -> V::Scalar {
+        p.dot(self.normal) - self.d
+    }
+
+    /// The foot of the perpendicular from `p` onto the plane.
+    pub fn project(&self, p: V) -> V {
+        p - self.normal * self.signed_distance(p)
+    }
+}
+
+impl Plane<Vec3> {
+    /// The plane through three points, n⃗ = normalize((b − a) × (c − a)) (Skript 7.1.2);
+    /// fails for collinear points.
+    pub fn from_points(a: Vec3, b: Vec3, c: Vec3) -> Result<Self> {
+        let n = cross(b - a, c - a);
+        let scale = (b - a).length() * (c - a).length();
+        if !n.is_finite() || n.length() <= 1e-6 * scale || scale == 0.0 {
+            return Err(MathError::Degenerate("three collinear points span no plane"));
+        }
+        Self::from_point_normal(a, n)
+    }
+}
+
+impl Plane<DVec3> {
+    /// [`Plane::<Vec3>::from_points`] in `f64`.
+    pub fn from_points_f64(a: DVec3, b: DVec3, c: DVec3) -> Result<Self> {
+        let n = cross_f64(b - a, c - a);
+        let scale = (b - a).length() * (c - a).length();
+        if !n.is_finite() || n.length() <= 1e-12 * scale || scale == 0.0 {
+            return Err(MathError::Degenerate("three collinear points span no plane"));
+        }
+        Self::from_point_normal(a, n)
+    }
+}
+
+/// A plane in parametric form E: x = a + s u⃗ + t v⃗ with u⃗ = b − a, v⃗ = c − a (Skript 7.1.2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ParametricPlane {
+    /// The support point a.
+    pub a: Vec3,
+    /// The first spanning vector u⃗.
+    pub u: Vec3,
+    /// The second spanning vector v⃗.
+    pub v: Vec3,
+}
+
+impl ParametricPlane {
+    /// The plane through three non-collinear points.
+    pub fn from_points(a: Vec3, b: Vec3, c: Vec3) -> Result<Self> {
+        Plane::from_points(a, b, c)?;
+        Ok(Self {
+            a,
+            u: b - a,
+            v: c - a,
+        })
+    }
+
+    /// The point a + s u⃗ + t v⃗.
+    pub fn at(&self, s: f32, t: f32) -> Vec3 {
+        self.a + self.u * s + self.v * t
+    }
+
+    /// The same plane in Hesse normal form.
+    pub fn to_hesse(&self) -> Result<Plane<Vec3>> {
+        Plane::from_points(self.a, self.a + self.u, self.a + self.v)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::Vec2;
+
+    #[test]
+    fn hesse_and_parametric_agree() {
+        let (a, b, c) = (Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 0.0, 1.0));
+        let e = Plane::from_points(a, b, c).unwrap();
+        let p = ParametricPlane::from_points(a, b, c).unwrap();
+        for (s, t) in [(0.0, 0.0), (0.3, -2.0), (5.0, 1.5)] {
+            assert!(e.signed_distance(p.at(s, t)).abs() < 1e-5);
+        }
+        assert!((e.signed_distance(Vec3::ZERO) + 1.0 / 3f32.sqrt()).abs() < 1e-6);
+        assert!(e.signed_distance(Vec3::ONE) > 0.0);
+        assert!(Plane::from_points(a, a * 2.0, a * 3.0).is_err());
+        assert!(Plane::new(Vec2::ZERO, 1.0).is_err());
+        let h = p.to_hesse().unwrap();
+        assert!((h.normal - e.normal).length() < 1e-6);
+    }
+}

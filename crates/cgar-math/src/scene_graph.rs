@@ -1,0 +1,164 @@
+//! A minimal scene graph (Skript 3.2.1, 7): nodes with a transform relative to their parent.
+//! The model matrix of a node is the product of the transforms on the path from the root,
+//! multiplied up exactly like the lecture's traversal (`modelMatrix.multiply(translation)`):
+//! `world_from_node = parent_from_node(root) · … · parent_from_node(node)`.
+
+use glam::Mat4;
+
+use crate::error::{MathError, Result};
+
+/// Index of a node in a [`SceneGraph`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub struct NodeId(pub usize);
+
+/// One node: a name, its parent and its transform relative to the parent.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneNode {
+    /// A name, for display.
+    pub name: String,
+    /// The parent, `None` for a root.
+    pub parent: Option<NodeId>,
+    /// The node's transform in its parent's frame.
+    pub parent_from_node: Mat4,
+}
+
+/// A forest of transform nodes. Parents are always added before their children, so the graph
+/// cannot contain cycles.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct SceneGraph {
+    nodes: Vec<SceneNode>,
+}
+
+impl SceneGraph {
+    /// An empty graph.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// Adds a root node.
+    pub fn add_root(&mut self, name: impl Into<String>, world_from_node: Mat4) -> NodeId {
+        self.nodes.push(SceneNode {
+            name: name.into(),
+            parent: None,
+            parent_from_node: world_from_node,
+        });
+        NodeId(self.nodes.len() - 1)
+    }
+
+    /// Adds a child of `parent`; fails when `parent` does not exist or the matrix is not finite.
+    pub fn add_child(
+        &mut self,
+        parent: NodeId,
+        name: impl Into<String>,
+        parent_from_node: Mat4,
+    ) -> Result<NodeId> {
+        self.node(parent)?;
+        if !parent_from_node.is_finite() {
+            return Err(MathError::NonFinite {
+                what: "scene node transform",
+            });
+        }
+        self.nodes.push(SceneNode {
+            name: name.into(),
+            parent: Some(parent),
+            parent_from_node,
+        });
+        Ok(NodeId(self.nodes.len() - 1))
+    }
+
+    /// The node `id`.
+    pub fn node(&self, id: NodeId) -> Result<&SceneNode> {
+        self.nodes.get(id.0).ok_or(MathError::InvalidParameter {
+            name: "node id",
+            value: id.0 as f64,
+            reason: "no such node in the scene graph",
+        })
+    }
+
+    /// Replaces the transform of node `id`.
+    pub fn set_transform(&mut self, id: NodeId, parent_from_node: Mat4) -> Result<()> {
+        self.node(id)?;
+        self.nodes[id.0].parent_from_node = parent_from_node;
+        Ok(())
+    }
+
+    /// Number of nodes.
+    pub fn len(&self) -> usize {
+        self.nodes.len()
+    }
+
+    /// True when there are no nodes.
+    pub fn is_empty(&self) -> bool {
+        self.nodes.is_empty()
+    }
+
+    /// The nodes from the root down to `id`.
+    pub fn path(&self, id: NodeId) -> Result<Vec<NodeId>> {
+        let mut path = vec![id];
+        let mut cur = self.node(id)?.parent;
+        while let Some(p) = cur {
+            path.push(p);
+            cur = self.node(p)?.parent;
+        }
+        path.reverse();
+        Ok(path)
+    }
+
+    /// The model matrix of `id`: the transforms along its path, root first.
+    pub fn world_from_node(&self, id: NodeId) -> Result<Mat4> {
+        let mut m = Mat4::IDENTITY;
+        for n in self.path(id)? {
+            m *= self.nodes[n.0].parent_from_node;
+        }
+        Ok(m)
+    }
+
+    /// Visits every node depth-first from each root, with its model matrix, the way a renderer
+    /// traverses the graph starting from the identity.
+    pub fn traverse(&self, mut visit: impl FnMut(NodeId, &SceneNode, Mat4)) {
+        let mut children = vec![Vec::new(); self.nodes.len()];
+        let mut stack = Vec::new();
+        for (i, n) in self.nodes.iter().enumerate() {
+            match n.parent {
+                Some(p) => children[p.0].push(i),
+                None => stack.push((i, Mat4::IDENTITY)),
+            }
+        }
+        stack.reverse();
+        while let Some((i, parent)) = stack.pop() {
+            let m = parent * self.nodes[i].parent_from_node;
+            visit(NodeId(i), &self.nodes[i], m);
+            for &c in children[i].iter().rev() {
+                stack.push((c, m));
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::transform::{rotation_z, translation};
+    use glam::Vec3;
+
+    #[test]
+    fn model_matrix_is_path_product() {
+        let mut g = SceneGraph::new();
+        let root = g.add_root("root", Mat4::IDENTITY);
+        let t = g
+            .add_child(root, "move", translation(Vec3::new(5.0, 3.0, 0.0)))
+            .unwrap();
+        let r = g
+            .add_child(t, "turn", rotation_z(-core::f32::consts::FRAC_PI_4))
+            .unwrap();
+        let m = g.world_from_node(r).unwrap();
+        let want = translation(Vec3::new(5.0, 3.0, 0.0)) * rotation_z(-core::f32::consts::FRAC_PI_4);
+        assert!(m.abs_diff_eq(want, 1e-6));
+        let mut seen = Vec::new();
+        g.traverse(|id, _, w| seen.push((id, w)));
+        assert_eq!(seen.len(), 3);
+        assert!(seen[2].1.abs_diff_eq(want, 1e-6));
+        assert!(g.add_child(NodeId(99), "x", Mat4::IDENTITY).is_err());
+        assert!(g.world_from_node(NodeId(7)).is_err());
+    }
+}

@@ -1,0 +1,142 @@
+//! Homogeneous transforms (Skript 3.1.1, 3.1.3): 3×3 matrices for 2D and 4×4 for 3D that
+//! combine a linear map with a translation. A 2×2/3×3 matrix gives a *linear* map; the
+//! homogeneous matrix gives an *affine* one (translations are affine but not linear; NOTES.md
+//! item 8).
+//!
+//! Names follow `a_from_b`: `world_from_object * p_in_object = p_in_world`.
+
+use glam::{Mat2, Mat3, Mat4, Vec2, Vec3, Vec4};
+
+use crate::error::{MathError, Result};
+use crate::matrix;
+use crate::vector::{from_homogeneous, from_homogeneous_2d};
+
+/// Embeds a 2×2 linear map into a homogeneous 3×3 matrix: zeros in the new row and column, 1
+/// on the diagonal (Skript 3.1.1).
+pub fn homogeneous_2d(m: Mat2) -> Mat3 {
+    Mat3::from_mat2(m)
+}
+
+/// Embeds a 3×3 linear map into a homogeneous 4×4 matrix.
+pub fn homogeneous_3d(m: Mat3) -> Mat4 {
+    Mat4::from_mat3(m)
+}
+
+/// The 2D translation ((1, 0, t_x), (0, 1, t_y), (0, 0, 1)) (Skript 3.1.1).
+pub fn translation_2d(t: Vec2) -> Mat3 {
+    matrix::mat3_from_rows([[1.0, 0.0, t.x], [0.0, 1.0, t.y], [0.0, 0.0, 1.0]])
+}
+
+/// The homogeneous 2D rotation by φ radians counter-clockwise.
+pub fn rotation_2d(phi: f32) -> Mat3 {
+    homogeneous_2d(matrix::rotation_2d(phi))
+}
+
+/// The homogeneous 2D scaling diag(a, b, 1).
+pub fn scaling_2d(a: f32, b: f32) -> Mat3 {
+    homogeneous_2d(matrix::scaling_2d(a, b))
+}
+
+/// The 3D translation by `t`: identity with `t` in the last column.
+pub fn translation(t: Vec3) -> Mat4 {
+    matrix::mat4_from_rows([
+        [1.0, 0.0, 0.0, t.x],
+        [0.0, 1.0, 0.0, t.y],
+        [0.0, 0.0, 1.0, t.z],
+        [0.0, 0.0, 0.0, 1.0],
+    ])
+}
+
+/// Homogeneous R_x(φ).
+pub fn rotation_x(phi: f32) -> Mat4 {
+    homogeneous_3d(matrix::rotation_x(phi))
+}
+
+/// Homogeneous R_y(φ).
+pub fn rotation_y(phi: f32) -> Mat4 {
+    homogeneous_3d(matrix::rotation_y(phi))
+}
+
+/// Homogeneous R_z(φ).
+pub fn rotation_z(phi: f32) -> Mat4 {
+    homogeneous_3d(matrix::rotation_z(phi))
+}
+
+/// Homogeneous scaling diag(s_x, s_y, s_z, 1).
+pub fn scaling(s: Vec3) -> Mat4 {
+    homogeneous_3d(matrix::scaling_3d(s))
+}
+
+/// The composition M₀·M₁·…·Mₙ₋₁ (applied right to left: the last matrix acts first), as a
+/// scene-graph traversal multiplies it up (Skript 3.2.1). The empty product is the identity.
+pub fn compose(ms: &[Mat4]) -> Mat4 {
+    ms.iter().fold(Mat4::IDENTITY, |acc, m| acc * *m)
+}
+
+/// [`compose`] for 2D homogeneous matrices.
+pub fn compose_2d(ms: &[Mat3]) -> Mat3 {
+    ms.iter().fold(Mat3::IDENTITY, |acc, m| acc * *m)
+}
+
+/// Applies a homogeneous 4×4 transform to a point (w = 1) and divides by the resulting w.
+/// Fails when the result lies at infinity (w = 0) or the input is not finite.
+pub fn transform_point(b_from_a: Mat4, p_in_a: Vec3) -> Result<Vec3> {
+    if !p_in_a.is_finite() {
+        return Err(MathError::NonFinite { what: "point" });
+    }
+    from_homogeneous(b_from_a * p_in_a.extend(1.0))
+}
+
+/// Applies a homogeneous 4×4 transform to a direction (w = 0): translations do not act.
+pub fn transform_direction(b_from_a: Mat4, d_in_a: Vec3) -> Vec3 {
+    (b_from_a * Vec4::from((d_in_a, 0.0))).truncate()
+}
+
+/// Applies a homogeneous 3×3 transform to a 2D point and divides by w.
+pub fn transform_point_2d(b_from_a: Mat3, p_in_a: Vec2) -> Result<Vec2> {
+    if !p_in_a.is_finite() {
+        return Err(MathError::NonFinite { what: "point" });
+    }
+    from_homogeneous_2d(b_from_a * p_in_a.extend(1.0))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn translation_moves_points_not_directions() {
+        let t = translation(Vec3::new(1.0, 2.0, 3.0));
+        assert_eq!(t, Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0)));
+        assert_eq!(
+            transform_point(t, Vec3::ONE).unwrap(),
+            Vec3::new(2.0, 3.0, 4.0)
+        );
+        assert_eq!(transform_direction(t, Vec3::ONE), Vec3::ONE);
+        let t2 = translation_2d(Vec2::new(3.0, -1.0));
+        assert_eq!(
+            transform_point_2d(t2, Vec2::new(1.0, 1.0)).unwrap(),
+            Vec2::new(4.0, 0.0)
+        );
+    }
+
+    #[test]
+    fn composition_order_is_right_to_left() {
+        // rotate first, then translate
+        let m = compose_2d(&[
+            translation_2d(Vec2::new(1.0, 2.0)),
+            rotation_2d(core::f32::consts::FRAC_PI_2),
+        ]);
+        let p = transform_point_2d(m, Vec2::X).unwrap();
+        assert!((p - Vec2::new(1.0, 3.0)).length() < 1e-6);
+        assert_eq!(compose(&[]), Mat4::IDENTITY);
+    }
+
+    #[test]
+    fn projective_point_at_infinity_is_an_error() {
+        let mut m = Mat4::IDENTITY;
+        m.w_axis.w = 0.0; // w' = 0 for every point at the origin side
+        assert!(transform_point(m, Vec3::ZERO).is_err());
+        assert!(transform_point(Mat4::IDENTITY, Vec3::NAN).is_err());
+    }
+}

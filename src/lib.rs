@@ -1,0 +1,2 @@
+//! facade
+pub use cgar_math as math;
