@@ -1,11 +1,12 @@
 //! Coordinate systems (Skript 3.1.2, 3.1.5): bases from basis vectors, conversion to and from
 //! Cartesian coordinates, the change of basis K₁ → K₂ = T₂⁻¹·T₁, and the 2D camera frame of
-//! Übung 3.5.
+//! Übung 3.5. In `f64`: these are the lecture's exact exercises.
 
-use glam::{Mat2, Mat3, Vec2, Vec3};
+use glam::{DMat2, DMat3, DVec2, DVec3};
 
 use crate::error::{MathError, Result};
-use crate::matrix::{CheckedInverse, mat2_from_rows};
+use crate::matrix::CheckedInverse;
+use crate::matrix::f64::mat2_from_rows;
 use crate::vector::normalize;
 
 /// A 2D basis (b₀, b₁). Its matrix T has the basis vectors as columns ("the images of the
@@ -13,25 +14,25 @@ use crate::vector::normalize;
 /// Cartesian ones: p = Σ vᵢ bᵢ = T v.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Basis2 {
-    cartesian_from_basis: Mat2,
-    basis_from_cartesian: Mat2,
+    cartesian_from_basis: DMat2,
+    basis_from_cartesian: DMat2,
 }
 
 impl Basis2 {
     /// The Cartesian basis e₀ = (1, 0), e₁ = (0, 1).
     pub const CARTESIAN: Self = Self {
-        cartesian_from_basis: Mat2::IDENTITY,
-        basis_from_cartesian: Mat2::IDENTITY,
+        cartesian_from_basis: DMat2::IDENTITY,
+        basis_from_cartesian: DMat2::IDENTITY,
     };
 
     /// A basis from two vectors; fails when they are linearly dependent (no basis) or not
     /// finite.
-    pub fn new(b0: Vec2, b1: Vec2) -> Result<Self> {
-        Self::from_matrix(Mat2::from_cols(b0, b1))
+    pub fn new(b0: DVec2, b1: DVec2) -> Result<Self> {
+        Self::from_matrix(DMat2::from_cols(b0, b1))
     }
 
     /// A basis whose vectors are the columns of `cartesian_from_basis`.
-    pub fn from_matrix(cartesian_from_basis: Mat2) -> Result<Self> {
+    pub fn from_matrix(cartesian_from_basis: DMat2) -> Result<Self> {
         let basis_from_cartesian = cartesian_from_basis.checked_inverse()?;
         Ok(Self {
             cartesian_from_basis,
@@ -41,12 +42,12 @@ impl Basis2 {
 
     /// The basis of the coordinate system that `basis_from_cartesian` maps into (Übung 3.3:
     /// given A, the basis vectors are the columns of A⁻¹).
-    pub fn from_inverse_matrix(basis_from_cartesian: Mat2) -> Result<Self> {
+    pub fn from_inverse_matrix(basis_from_cartesian: DMat2) -> Result<Self> {
         Self::from_matrix(basis_from_cartesian.checked_inverse()?)
     }
 
     /// The basis vectors.
-    pub fn vectors(&self) -> [Vec2; 2] {
+    pub fn vectors(&self) -> [DVec2; 2] {
         [
             self.cartesian_from_basis.x_axis,
             self.cartesian_from_basis.y_axis,
@@ -54,22 +55,22 @@ impl Basis2 {
     }
 
     /// T: coordinates in this basis → Cartesian.
-    pub fn cartesian_from_basis(&self) -> Mat2 {
+    pub fn cartesian_from_basis(&self) -> DMat2 {
         self.cartesian_from_basis
     }
 
     /// T⁻¹: Cartesian → coordinates in this basis.
-    pub fn basis_from_cartesian(&self) -> Mat2 {
+    pub fn basis_from_cartesian(&self) -> DMat2 {
         self.basis_from_cartesian
     }
 
     /// The Cartesian vector Σ vᵢ bᵢ for coordinates `v` in this basis.
-    pub fn to_cartesian(&self, v_in_basis: Vec2) -> Vec2 {
+    pub fn to_cartesian(&self, v_in_basis: DVec2) -> DVec2 {
         self.cartesian_from_basis * v_in_basis
     }
 
     /// The coordinates in this basis of a Cartesian vector.
-    pub fn from_cartesian(&self, v: Vec2) -> Vec2 {
+    pub fn from_cartesian(&self, v: DVec2) -> DVec2 {
         self.basis_from_cartesian * v
     }
 }
@@ -77,29 +78,29 @@ impl Basis2 {
 /// The change of basis from K₁ to K₂: M = T₂⁻¹ · T₁ (Skript 3.1.5), so v^{K₂} = M v^{K₁}.
 ///
 /// ```
-/// use glam::Vec2;
+/// use glam::DVec2;
 /// use cgar_math::coords::{Basis2, change_of_basis_2d};
-/// let t1 = Basis2::new(Vec2::new(1.0, 1.0), Vec2::new(-1.0, 1.0))?;
-/// let t2 = Basis2::new(Vec2::new(1.0, -1.0), Vec2::new(1.0, 1.0))?;
-/// let v2 = change_of_basis_2d(&t1, &t2) * Vec2::new(1.0, 1.0);
-/// assert!((t2.to_cartesian(v2) - t1.to_cartesian(Vec2::new(1.0, 1.0))).length() < 1e-6);
+/// let t1 = Basis2::new(DVec2::new(1.0, 1.0), DVec2::new(-1.0, 1.0))?;
+/// let t2 = Basis2::new(DVec2::new(1.0, -1.0), DVec2::new(1.0, 1.0))?;
+/// let v2 = change_of_basis_2d(&t1, &t2) * DVec2::new(1.0, 1.0);
+/// assert!((t2.to_cartesian(v2) - t1.to_cartesian(DVec2::new(1.0, 1.0))).length() < 1e-6);
 /// # Ok::<(), cgar_math::MathError>(())
 /// ```
-pub fn change_of_basis_2d(k1: &Basis2, k2: &Basis2) -> Mat2 {
+pub fn change_of_basis_2d(k1: &Basis2, k2: &Basis2) -> DMat2 {
     k2.basis_from_cartesian * k1.cartesian_from_basis
 }
 
 /// A 3D basis (b₀, b₁, b₂), the columns of its matrix T.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Basis3 {
-    cartesian_from_basis: Mat3,
-    basis_from_cartesian: Mat3,
+    cartesian_from_basis: DMat3,
+    basis_from_cartesian: DMat3,
 }
 
 impl Basis3 {
     /// A basis from three vectors; fails when they are linearly dependent.
-    pub fn new(b0: Vec3, b1: Vec3, b2: Vec3) -> Result<Self> {
-        let cartesian_from_basis = Mat3::from_cols(b0, b1, b2);
+    pub fn new(b0: DVec3, b1: DVec3, b2: DVec3) -> Result<Self> {
+        let cartesian_from_basis = DMat3::from_cols(b0, b1, b2);
         let basis_from_cartesian = cartesian_from_basis.checked_inverse()?;
         Ok(Self {
             cartesian_from_basis,
@@ -108,28 +109,28 @@ impl Basis3 {
     }
 
     /// T: coordinates in this basis → Cartesian.
-    pub fn cartesian_from_basis(&self) -> Mat3 {
+    pub fn cartesian_from_basis(&self) -> DMat3 {
         self.cartesian_from_basis
     }
 
     /// T⁻¹: Cartesian → coordinates in this basis.
-    pub fn basis_from_cartesian(&self) -> Mat3 {
+    pub fn basis_from_cartesian(&self) -> DMat3 {
         self.basis_from_cartesian
     }
 
     /// Σ vᵢ bᵢ.
-    pub fn to_cartesian(&self, v_in_basis: Vec3) -> Vec3 {
+    pub fn to_cartesian(&self, v_in_basis: DVec3) -> DVec3 {
         self.cartesian_from_basis * v_in_basis
     }
 
     /// Coordinates in this basis.
-    pub fn from_cartesian(&self, v: Vec3) -> Vec3 {
+    pub fn from_cartesian(&self, v: DVec3) -> DVec3 {
         self.basis_from_cartesian * v
     }
 }
 
 /// The change of basis K₁ → K₂ in 3D: T₂⁻¹ · T₁.
-pub fn change_of_basis_3d(k1: &Basis3, k2: &Basis3) -> Mat3 {
+pub fn change_of_basis_3d(k1: &Basis3, k2: &Basis3) -> DMat3 {
     k2.basis_from_cartesian * k1.cartesian_from_basis
 }
 
@@ -139,16 +140,16 @@ pub fn change_of_basis_3d(k1: &Basis3, k2: &Basis3) -> Mat3 {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera2d {
     /// The eye point in world coordinates.
-    pub eye: Vec2,
+    pub eye: DVec2,
     /// The camera's x axis (unit), to the right of the viewing direction.
-    pub x_c: Vec2,
+    pub x_c: DVec2,
     /// The camera's y axis (unit), the viewing direction.
-    pub y_c: Vec2,
+    pub y_c: DVec2,
 }
 
 impl Camera2d {
     /// The camera at `eye` looking at `reference`; fails when they coincide.
-    pub fn look_at(eye: Vec2, reference: Vec2) -> Result<Self> {
+    pub fn look_at(eye: DVec2, reference: DVec2) -> Result<Self> {
         if !eye.is_finite() || !reference.is_finite() {
             return Err(MathError::NonFinite {
                 what: "2D camera eye/reference",
@@ -159,42 +160,42 @@ impl Camera2d {
         Ok(Self::from_axes(eye, y_c))
     }
 
-    fn from_axes(eye: Vec2, y_c: Vec2) -> Self {
+    fn from_axes(eye: DVec2, y_c: DVec2) -> Self {
         Self {
             eye,
-            x_c: Vec2::new(y_c.y, -y_c.x),
+            x_c: DVec2::new(y_c.y, -y_c.x),
             y_c,
         }
     }
 
     /// The camera at `eye` looking along `view_dir` (normalised here).
-    pub fn with_direction(eye: Vec2, view_dir: Vec2) -> Result<Self> {
+    pub fn with_direction(eye: DVec2, view_dir: DVec2) -> Result<Self> {
         let y_c = normalize(view_dir)
             .map_err(|_| MathError::DegenerateCamera("zero viewing direction"))?;
         Ok(Self::from_axes(eye, y_c))
     }
 
     /// The homogeneous 3×3 matrix (x_c y_c eye; 0 0 1): camera coordinates → world.
-    pub fn world_from_camera(&self) -> Mat3 {
-        Mat3::from_cols(self.x_c.extend(0.0), self.y_c.extend(0.0), self.eye.extend(1.0))
+    pub fn world_from_camera(&self) -> DMat3 {
+        DMat3::from_cols(self.x_c.extend(0.0), self.y_c.extend(0.0), self.eye.extend(1.0))
     }
 
     /// Its inverse, world → camera coordinates (an orthonormal frame: Rᵀ and −Rᵀ·eye).
-    pub fn camera_from_world(&self) -> Mat3 {
+    pub fn camera_from_world(&self) -> DMat3 {
         let rt = mat2_from_rows([self.x_c.to_array(), self.y_c.to_array()]);
         let t = -(rt * self.eye);
-        Mat3::from_cols(rt.x_axis.extend(0.0), rt.y_axis.extend(0.0), t.extend(1.0))
+        DMat3::from_cols(rt.x_axis.extend(0.0), rt.y_axis.extend(0.0), t.extend(1.0))
     }
 
     /// A point given in camera coordinates, in world coordinates: eye + x·x_c + y·y_c.
-    pub fn to_world(&self, p_in_camera: Vec2) -> Vec2 {
+    pub fn to_world(&self, p_in_camera: DVec2) -> DVec2 {
         self.eye + self.x_c * p_in_camera.x + self.y_c * p_in_camera.y
     }
 
     /// A world point in camera coordinates: ((p − eye)·x_c, (p − eye)·y_c).
-    pub fn to_camera(&self, p_in_world: Vec2) -> Vec2 {
+    pub fn to_camera(&self, p_in_world: DVec2) -> DVec2 {
         let d = p_in_world - self.eye;
-        Vec2::new(d.dot(self.x_c), d.dot(self.y_c))
+        DVec2::new(d.dot(self.x_c), d.dot(self.y_c))
     }
 }
 
@@ -205,50 +206,50 @@ mod tests {
 
     #[test]
     fn lecture_example_3_1_5() {
-        let t1 = Basis2::new(Vec2::new(1.0, 1.0), Vec2::new(-1.0, 1.0)).unwrap();
-        let t2 = Basis2::new(Vec2::new(1.0, -1.0), Vec2::new(1.0, 1.0)).unwrap();
+        let t1 = Basis2::new(DVec2::new(1.0, 1.0), DVec2::new(-1.0, 1.0)).unwrap();
+        let t2 = Basis2::new(DVec2::new(1.0, -1.0), DVec2::new(1.0, 1.0)).unwrap();
         // The lecture's T₂⁻¹ = ½((1, −1), (1, 1)).
         let want = mat2_from_rows([[0.5, -0.5], [0.5, 0.5]]);
         assert!(t2.basis_from_cartesian().abs_diff_eq(want, 1e-6));
-        let v = Vec2::new(1.0, 1.0);
-        assert_eq!(t1.to_cartesian(v), Vec2::new(0.0, 2.0));
+        let v = DVec2::new(1.0, 1.0);
+        assert_eq!(t1.to_cartesian(v), DVec2::new(0.0, 2.0));
         let v2 = change_of_basis_2d(&t1, &t2) * v;
-        assert!((v2 - Vec2::new(-1.0, 1.0)).length() < 1e-6);
+        assert!((v2 - DVec2::new(-1.0, 1.0)).length() < 1e-6);
     }
 
     #[test]
     fn dependent_vectors_are_no_basis() {
-        assert!(Basis2::new(Vec2::new(1.0, 2.0), Vec2::new(2.0, 4.0)).is_err());
-        assert!(Basis3::new(Vec3::X, Vec3::Y, Vec3::X + Vec3::Y).is_err());
-        assert!(Camera2d::look_at(Vec2::ONE, Vec2::ONE).is_err());
-        assert!(Camera2d::look_at(Vec2::NAN, Vec2::ONE).is_err());
+        assert!(Basis2::new(DVec2::new(1.0, 2.0), DVec2::new(2.0, 4.0)).is_err());
+        assert!(Basis3::new(DVec3::X, DVec3::Y, DVec3::X + DVec3::Y).is_err());
+        assert!(Camera2d::look_at(DVec2::ONE, DVec2::ONE).is_err());
+        assert!(Camera2d::look_at(DVec2::NAN, DVec2::ONE).is_err());
     }
 
     #[test]
     fn camera_2d_frame_is_consistent() {
-        let cam = Camera2d::look_at(Vec2::new(3.0, 3.0), Vec2::new(4.0, 4.0)).unwrap();
+        let cam = Camera2d::look_at(DVec2::new(3.0, 3.0), DVec2::new(4.0, 4.0)).unwrap();
         // x_c is y_c turned clockwise: a right-handed (x, y) frame.
         assert!((cam.x_c.perp_dot(cam.y_c) - 1.0).abs() < 1e-6);
-        let p = Vec2::new(0.25, 1.0);
+        let p = DVec2::new(0.25, 1.0);
         let w = cam.to_world(p);
         let m = cam.world_from_camera() * p.extend(1.0);
         assert!((m.truncate() - w).length() < 1e-6);
         assert!((cam.to_camera(w) - p).length() < 1e-5);
         let back = cam.camera_from_world() * cam.world_from_camera();
-        assert!(back.abs_diff_eq(Mat3::IDENTITY, 1e-6));
+        assert!(back.abs_diff_eq(DMat3::IDENTITY, 1e-6));
     }
 
     proptest! {
         #[test]
-        fn change_of_basis_round_trip(a in prop::array::uniform4(-5.0f32..5.0),
-                                      b in prop::array::uniform4(-5.0f32..5.0),
-                                      v in prop::array::uniform2(-10.0f32..10.0)) {
-            let m1 = Mat2::from_cols_array(&a);
-            let m2 = Mat2::from_cols_array(&b);
+        fn change_of_basis_round_trip(a in prop::array::uniform4(-5.0f64..5.0),
+                                      b in prop::array::uniform4(-5.0f64..5.0),
+                                      v in prop::array::uniform2(-10.0f64..10.0)) {
+            let m1 = DMat2::from_cols_array(&a);
+            let m2 = DMat2::from_cols_array(&b);
             prop_assume!(m1.determinant().abs() > 0.5 && m2.determinant().abs() > 0.5);
             let k1 = Basis2::from_matrix(m1).unwrap();
             let k2 = Basis2::from_matrix(m2).unwrap();
-            let v = Vec2::from(v);
+            let v = DVec2::from(v);
             let there = change_of_basis_2d(&k1, &k2) * v;
             let back = change_of_basis_2d(&k2, &k1) * there;
             prop_assert!((back - v).length() <= 1e-3 * v.length().max(1.0));

@@ -55,7 +55,7 @@ pub mod vector;
 
 pub use error::{MathError, Result};
 pub use glam;
-pub use real::{Real, Vector};
+pub use real::{Real, Vector, Vector2};
 
 #[cfg(test)]
 mod conventions {

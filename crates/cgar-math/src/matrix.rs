@@ -6,7 +6,7 @@
 //! row-major because the lecture writes matrices as rows, and [`Matrix::to_rows`] gives that
 //! form back.
 
-use glam::{DMat2, DMat3, DMat4, Mat2, Mat3, Mat4, Vec2, Vec3};
+use glam::{DMat2, DMat3, DMat4, Mat2, Mat3, Mat4};
 
 use crate::error::{MathError, Result};
 
@@ -352,74 +352,94 @@ impl_checked_inverse!(DMat2, f64, 2);
 impl_checked_inverse!(DMat3, f64, 3);
 impl_checked_inverse!(DMat4, f64, 4);
 
-/// The rows of a glam 2×2 matrix (glam stores columns).
-pub fn rows_2(m: Mat2) -> [[f32; 2]; 2] {
-    m.transpose().to_cols_array_2d()
+macro_rules! square_matrices {
+    ($s:ident, $v2:ident, $v3:ident, $m2:ident, $m3:ident, $m4:ident) => {
+        use glam::{$m2, $m3, $m4, $v2, $v3};
+
+        /// The rows of a glam 2×2 matrix (glam stores columns).
+        pub fn rows_2(m: $m2) -> [[$s; 2]; 2] {
+            m.transpose().to_cols_array_2d()
+        }
+
+        /// The rows of a glam 3×3 matrix.
+        pub fn rows_3(m: $m3) -> [[$s; 3]; 3] {
+            m.transpose().to_cols_array_2d()
+        }
+
+        /// The rows of a glam 4×4 matrix.
+        pub fn rows_4(m: $m4) -> [[$s; 4]; 4] {
+            m.transpose().to_cols_array_2d()
+        }
+
+        /// A 2×2 matrix from its rows, as the lecture writes it.
+        pub fn mat2_from_rows(r: [[$s; 2]; 2]) -> $m2 {
+            $m2::from_cols_array_2d(&r).transpose()
+        }
+
+        /// A 3×3 matrix from its rows.
+        pub fn mat3_from_rows(r: [[$s; 3]; 3]) -> $m3 {
+            $m3::from_cols_array_2d(&r).transpose()
+        }
+
+        /// A 4×4 matrix from its rows.
+        pub fn mat4_from_rows(r: [[$s; 4]; 4]) -> $m4 {
+            $m4::from_cols_array_2d(&r).transpose()
+        }
+
+        /// The 2D scaling matrix ((a, 0), (0, b)) (Skript 2.1.4).
+        pub fn scaling_2d(a: $s, b: $s) -> $m2 {
+            $m2::from_diagonal($v2::new(a, b))
+        }
+
+        /// The 3D scaling matrix diag(a, b, c).
+        pub fn scaling_3d(s: $v3) -> $m3 {
+            $m3::from_diagonal(s)
+        }
+
+        /// The 2D rotation by φ radians counter-clockwise, ((cos φ, −sin φ), (sin φ, cos φ))
+        /// (Skript 2.1.5).
+        pub fn rotation_2d(phi: $s) -> $m2 {
+            let (s, c) = phi.sin_cos();
+            mat2_from_rows([[c, -s], [s, c]])
+        }
+
+        /// R_x(φ) = ((1, 0, 0), (0, cos φ, −sin φ), (0, sin φ, cos φ)) (Skript 2.1.5).
+        pub fn rotation_x(phi: $s) -> $m3 {
+            let (s, c) = phi.sin_cos();
+            mat3_from_rows([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+        }
+
+        /// R_y(φ) = ((cos φ, 0, sin φ), (0, 1, 0), (−sin φ, 0, cos φ)) (Skript 2.1.5).
+        pub fn rotation_y(phi: $s) -> $m3 {
+            let (s, c) = phi.sin_cos();
+            mat3_from_rows([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+        }
+
+        /// R_z(φ) = ((cos φ, −sin φ, 0), (sin φ, cos φ, 0), (0, 0, 1)) (Skript 2.1.5).
+        pub fn rotation_z(phi: $s) -> $m3 {
+            let (s, c) = phi.sin_cos();
+            mat3_from_rows([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+        }
+    };
 }
 
-/// The rows of a glam 3×3 matrix.
-pub fn rows_3(m: Mat3) -> [[f32; 3]; 3] {
-    m.transpose().to_cols_array_2d()
+/// Row conversions, scaling and rotation matrices in `f32` (also re-exported at
+/// [`crate::matrix`]'s top level).
+pub mod f32 {
+    square_matrices!(f32, Vec2, Vec3, Mat2, Mat3, Mat4);
 }
 
-/// The rows of a glam 4×4 matrix.
-pub fn rows_4(m: Mat4) -> [[f32; 4]; 4] {
-    m.transpose().to_cols_array_2d()
+/// Row conversions, scaling and rotation matrices in `f64`.
+pub mod f64 {
+    square_matrices!(f64, DVec2, DVec3, DMat2, DMat3, DMat4);
 }
 
-/// A 2×2 matrix from its rows, as the lecture writes it.
-pub fn mat2_from_rows(r: [[f32; 2]; 2]) -> Mat2 {
-    Mat2::from_cols_array_2d(&r).transpose()
-}
-
-/// A 3×3 matrix from its rows.
-pub fn mat3_from_rows(r: [[f32; 3]; 3]) -> Mat3 {
-    Mat3::from_cols_array_2d(&r).transpose()
-}
-
-/// A 4×4 matrix from its rows.
-pub fn mat4_from_rows(r: [[f32; 4]; 4]) -> Mat4 {
-    Mat4::from_cols_array_2d(&r).transpose()
-}
-
-/// The 2D scaling matrix ((a, 0), (0, b)) (Skript 2.1.4).
-pub fn scaling_2d(a: f32, b: f32) -> Mat2 {
-    Mat2::from_diagonal(Vec2::new(a, b))
-}
-
-/// The 3D scaling matrix diag(a, b, c).
-pub fn scaling_3d(s: Vec3) -> Mat3 {
-    Mat3::from_diagonal(s)
-}
-
-/// The 2D rotation by φ radians counter-clockwise, ((cos φ, −sin φ), (sin φ, cos φ))
-/// (Skript 2.1.5).
-pub fn rotation_2d(phi: f32) -> Mat2 {
-    let (s, c) = phi.sin_cos();
-    mat2_from_rows([[c, -s], [s, c]])
-}
-
-/// R_x(φ) = ((1, 0, 0), (0, cos φ, −sin φ), (0, sin φ, cos φ)) (Skript 2.1.5).
-pub fn rotation_x(phi: f32) -> Mat3 {
-    let (s, c) = phi.sin_cos();
-    mat3_from_rows([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
-}
-
-/// R_y(φ) = ((cos φ, 0, sin φ), (0, 1, 0), (−sin φ, 0, cos φ)) (Skript 2.1.5).
-pub fn rotation_y(phi: f32) -> Mat3 {
-    let (s, c) = phi.sin_cos();
-    mat3_from_rows([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
-}
-
-/// R_z(φ) = ((cos φ, −sin φ, 0), (sin φ, cos φ, 0), (0, 0, 1)) (Skript 2.1.5).
-pub fn rotation_z(phi: f32) -> Mat3 {
-    let (s, c) = phi.sin_cos();
-    mat3_from_rows([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-}
+pub use self::f32::*;
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::{Vec2, Vec3};
     use proptest::prelude::*;
 
     fn close(a: &Matrix, b: &Matrix, tol: f64) -> bool {

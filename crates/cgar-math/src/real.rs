@@ -147,3 +147,21 @@ impl_vector!(Vec4, f32, 4);
 impl_vector!(DVec2, f64, 2);
 impl_vector!(DVec3, f64, 3);
 impl_vector!(DVec4, f64, 4);
+
+/// A 2D glam vector (`Vec2`, `DVec2`), for the operations that only exist in the plane.
+pub trait Vector2: Vector {
+    /// The 2D cross product v_x w_y − v_y w_x (the z of the 3D cross product).
+    fn perp_dot(self, other: Self) -> Self::Scalar;
+}
+
+impl Vector2 for Vec2 {
+    fn perp_dot(self, other: Self) -> f32 {
+        Vec2::perp_dot(self, other)
+    }
+}
+
+impl Vector2 for DVec2 {
+    fn perp_dot(self, other: Self) -> f64 {
+        DVec2::perp_dot(self, other)
+    }
+}

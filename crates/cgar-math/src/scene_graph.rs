@@ -3,9 +3,33 @@
 //! multiplied up exactly like the lecture's traversal (`modelMatrix.multiply(translation)`):
 //! `world_from_node = parent_from_node(root) · … · parent_from_node(node)`.
 
-use glam::Mat4;
+use core::fmt::Debug;
+use core::ops::Mul;
+
+use glam::{DMat3, DMat4, Mat3, Mat4};
 
 use crate::error::{MathError, Result};
+
+/// A homogeneous transform matrix a scene graph can hold: `Mat4`/`DMat4` for 3D scenes,
+/// `Mat3`/`DMat3` for 2D ones.
+pub trait NodeTransform: Copy + Debug + PartialEq + Mul<Output = Self> {
+    /// The identity.
+    const IDENTITY: Self;
+    /// All entries finite.
+    fn is_finite(&self) -> bool;
+}
+
+macro_rules! impl_node_transform {
+    ($($m:ty),*) => {$(
+        impl NodeTransform for $m {
+            const IDENTITY: Self = <$m>::IDENTITY;
+            fn is_finite(&self) -> bool {
+                <$m>::is_finite(self)
+            }
+        }
+    )*};
+}
+impl_node_transform!(Mat3, Mat4, DMat3, DMat4);
 
 /// Index of a node in a [`SceneGraph`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -13,30 +37,36 @@ pub struct NodeId(pub usize);
 
 /// One node: a name, its parent and its transform relative to the parent.
 #[derive(Debug, Clone, PartialEq)]
-pub struct SceneNode {
+pub struct SceneNode<M = Mat4> {
     /// A name, for display.
     pub name: String,
     /// The parent, `None` for a root.
     pub parent: Option<NodeId>,
     /// The node's transform in its parent's frame.
-    pub parent_from_node: Mat4,
+    pub parent_from_node: M,
 }
 
 /// A forest of transform nodes. Parents are always added before their children, so the graph
 /// cannot contain cycles.
-#[derive(Debug, Clone, Default, PartialEq)]
-pub struct SceneGraph {
-    nodes: Vec<SceneNode>,
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneGraph<M = Mat4> {
+    nodes: Vec<SceneNode<M>>,
 }
 
-impl SceneGraph {
+impl<M> Default for SceneGraph<M> {
+    fn default() -> Self {
+        Self { nodes: Vec::new() }
+    }
+}
+
+impl<M: NodeTransform> SceneGraph<M> {
     /// An empty graph.
     pub fn new() -> Self {
         Self::default()
     }
 
     /// Adds a root node.
-    pub fn add_root(&mut self, name: impl Into<String>, world_from_node: Mat4) -> NodeId {
+    pub fn add_root(&mut self, name: impl Into<String>, world_from_node: M) -> NodeId {
         self.nodes.push(SceneNode {
             name: name.into(),
             parent: None,
@@ -50,7 +80,7 @@ impl SceneGraph {
         &mut self,
         parent: NodeId,
         name: impl Into<String>,
-        parent_from_node: Mat4,
+        parent_from_node: M,
     ) -> Result<NodeId> {
         self.node(parent)?;
         if !parent_from_node.is_finite() {
@@ -67,7 +97,7 @@ impl SceneGraph {
     }
 
     /// The node `id`.
-    pub fn node(&self, id: NodeId) -> Result<&SceneNode> {
+    pub fn node(&self, id: NodeId) -> Result<&SceneNode<M>> {
         self.nodes.get(id.0).ok_or(MathError::InvalidParameter {
             name: "node id",
             value: id.0 as f64,
@@ -76,8 +106,13 @@ impl SceneGraph {
     }
 
     /// Replaces the transform of node `id`.
-    pub fn set_transform(&mut self, id: NodeId, parent_from_node: Mat4) -> Result<()> {
+    pub fn set_transform(&mut self, id: NodeId, parent_from_node: M) -> Result<()> {
         self.node(id)?;
+        if !parent_from_node.is_finite() {
+            return Err(MathError::NonFinite {
+                what: "scene node transform",
+            });
+        }
         self.nodes[id.0].parent_from_node = parent_from_node;
         Ok(())
     }
@@ -105,23 +140,23 @@ impl SceneGraph {
     }
 
     /// The model matrix of `id`: the transforms along its path, root first.
-    pub fn world_from_node(&self, id: NodeId) -> Result<Mat4> {
-        let mut m = Mat4::IDENTITY;
+    pub fn world_from_node(&self, id: NodeId) -> Result<M> {
+        let mut m = M::IDENTITY;
         for n in self.path(id)? {
-            m *= self.nodes[n.0].parent_from_node;
+            m = m * self.nodes[n.0].parent_from_node;
         }
         Ok(m)
     }
 
     /// Visits every node depth-first from each root, with its model matrix, the way a renderer
     /// traverses the graph starting from the identity.
-    pub fn traverse(&self, mut visit: impl FnMut(NodeId, &SceneNode, Mat4)) {
-        let mut children = vec![Vec::new(); self.nodes.len()];
+    pub fn traverse(&self, mut visit: impl FnMut(NodeId, &SceneNode<M>, M)) {
+        let mut children: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
         let mut stack = Vec::new();
         for (i, n) in self.nodes.iter().enumerate() {
             match n.parent {
                 Some(p) => children[p.0].push(i),
-                None => stack.push((i, Mat4::IDENTITY)),
+                None => stack.push((i, M::IDENTITY)),
             }
         }
         stack.reverse();
@@ -143,7 +178,7 @@ mod tests {
 
     #[test]
     fn model_matrix_is_path_product() {
-        let mut g = SceneGraph::new();
+        let mut g = SceneGraph::<Mat4>::new();
         let root = g.add_root("root", Mat4::IDENTITY);
         let t = g
             .add_child(root, "move", translation(Vec3::new(5.0, 3.0, 0.0)))

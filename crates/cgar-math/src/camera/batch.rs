@@ -5,7 +5,7 @@
 //! (pixel x, pixel y, depth). [`PixelProjection`] holds that matrix and runs it over slices in
 //! chunks of 8 points, laid out so the compiler vectorises the arithmetic.
 
-use glam::{Mat4, Vec3, Vec4};
+use glam::{DMat4, DVec4, Mat4, Vec3, Vec4};
 
 use super::gpu::GpuPipeline;
 use super::lecture::LecturePipeline;
@@ -45,19 +45,23 @@ impl PixelProjection {
 
     /// The lecture pipeline: K · P(z₀) · V · M folded, lower-left pixels; the depth output is
     /// z₀, as P leaves it (the lecture's projection discards depth).
-    pub fn lecture(pipeline: &LecturePipeline, world_from_object: Mat4) -> Self {
+    ///
+    /// The lecture pipeline is `f64`; the folded matrix is computed in `f64` and then rounded
+    /// to `f32` once.
+    pub fn lecture(pipeline: &LecturePipeline, world_from_object: DMat4) -> Self {
         let k = &pipeline.intrinsics;
-        let (f, w2, h2) = (k.focal, k.width as f32 * 0.5, k.height as f32 * 0.5);
-        let pixel_from_camera = Mat4::from_cols(
-            Vec4::new(f, 0.0, 0.0, 0.0),
-            Vec4::new(0.0, f, 0.0, 0.0),
-            Vec4::new(w2, h2, pipeline.z0, 1.0),
-            Vec4::ZERO,
+        let (f, w2, h2) = (k.focal, k.width as f64 * 0.5, k.height as f64 * 0.5);
+        let pixel_from_camera = DMat4::from_cols(
+            DVec4::new(f, 0.0, 0.0, 0.0),
+            DVec4::new(0.0, f, 0.0, 0.0),
+            DVec4::new(w2, h2, pipeline.z0, 1.0),
+            DVec4::ZERO,
         );
         Self {
-            pixel_from_object: pixel_from_camera
+            pixel_from_object: (pixel_from_camera
                 * pipeline.camera.camera_from_world()
-                * world_from_object,
+                * world_from_object)
+                .as_mat4(),
         }
     }
 
@@ -149,9 +153,9 @@ mod tests {
         let gpu = GpuPipeline::new(&cam, 640, 480).unwrap();
         let model = crate::transform::rotation_y(0.3);
         let proj = PixelProjection::gpu(&gpu, model);
-        let lcam = LectureCamera::look_at(cam.eye, cam.target, cam.up).unwrap();
-        let lecture = LecturePipeline::new(lcam, 1.0, Intrinsics::from_fovy(640, 480, cam.fovy).unwrap()).unwrap();
-        let lproj = PixelProjection::lecture(&lecture, model);
+        let lcam = LectureCamera::look_at(cam.eye.as_dvec3(), cam.target.as_dvec3(), cam.up.as_dvec3()).unwrap();
+        let lecture = LecturePipeline::new(lcam, 1.0, Intrinsics::from_fovy(640, 480, cam.fovy as f64).unwrap()).unwrap();
+        let lproj = PixelProjection::lecture(&lecture, model.as_dmat4());
         // 37 points: chunks and a remainder; one behind the camera
         let mut pts: Vec<Vec3> = (0..37)
             .map(|i| Vec3::new((i as f32 * 0.37).sin(), (i as f32 * 0.11).cos(), (i % 5) as f32 * 0.2 - 0.4))
@@ -168,8 +172,8 @@ mod tests {
                 Ok(g) => {
                     assert!((out[i].truncate() - g.pixel).length() < 1e-2);
                     assert!((out[i].z - g.ndc.z).abs() < 1e-5);
-                    let l = lecture.trace(model, *p).unwrap();
-                    assert!((lout[i].truncate() - l.pixel).length() < 1e-2);
+                    let l = lecture.trace(model.as_dmat4(), p.as_dvec3()).unwrap();
+                    assert!((lout[i].truncate().as_dvec2() - l.pixel).length() < 1e-2);
                     assert!((lout[i].z - 1.0).abs() < 1e-6);
                 }
                 Err(_) => assert!(out[i].is_nan() && i == 9),

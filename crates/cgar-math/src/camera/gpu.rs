@@ -54,7 +54,12 @@ impl GpuCamera {
     /// eye), translated by −eye (the same as glam's `camera::rh::view::look_at_mat4`). Fails for degenerate
     /// cameras.
     pub fn camera_from_world(&self) -> Result<Mat4> {
-        let (f, side) = camera_axes(self.eye, self.target, self.up)?;
+        let (f, side) = camera_axes(
+            self.eye.as_dvec3(),
+            self.target.as_dvec3(),
+            self.up.as_dvec3(),
+        )?;
+        let (f, side) = (f.as_vec3(), side.as_vec3());
         // camera_axes returns normalize(up × f); the GPU's right vector is f × up.
         let s = -side;
         let u = s.cross(f);
@@ -265,13 +270,13 @@ mod tests {
         let fovy = 0.8;
         let gcam = GpuCamera { eye, target, up, fovy, near: 0.1, far: 100.0 };
         let gpu = GpuPipeline::new(&gcam, w, h).unwrap();
-        let lcam = LectureCamera::look_at(eye, target, up).unwrap();
-        let lecture = LecturePipeline::new(lcam, 1.0, Intrinsics::from_fovy(w, h, fovy).unwrap()).unwrap();
+        let lcam = LectureCamera::look_at(eye.as_dvec3(), target.as_dvec3(), up.as_dvec3()).unwrap();
+        let lecture = LecturePipeline::new(lcam, 1.0, Intrinsics::from_fovy(w, h, fovy as f64).unwrap()).unwrap();
         let mirror = Mat4::from_diagonal(glam::Vec4::new(-1.0, 1.0, -1.0, 1.0));
-        assert!((mirror * gpu.camera_from_world).abs_diff_eq(lcam.camera_from_world(), 1e-5));
+        assert!((mirror * gpu.camera_from_world).abs_diff_eq(lcam.camera_from_world().as_mat4(), 1e-5));
         for p in [Vec3::new(5.0, 2.0, 0.0), Vec3::new(4.0, 3.5, 1.0), Vec3::new(6.0, 0.0, -1.0)] {
             let g = gpu.project(p).unwrap().pixel;
-            let l = lecture.trace(Mat4::IDENTITY, p).unwrap().pixel;
+            let l = lecture.trace(glam::DMat4::IDENTITY, p.as_dvec3()).unwrap().pixel.as_vec2();
             assert!((l - Vec2::new(w as f32 - g.x, h as f32 - g.y)).length() < 1e-2, "{l} vs {g}");
         }
     }

@@ -13,7 +13,7 @@ pub struct Intrinsics {
     /// Height h in pixels.
     pub height: u32,
     /// Focal length f in pixels.
-    pub focal: f32,
+    pub focal: f64,
 }
 
 fn check_resolution(width: u32, height: u32) -> Result<()> {
@@ -23,11 +23,11 @@ fn check_resolution(width: u32, height: u32) -> Result<()> {
     Ok(())
 }
 
-fn check_fov(name: &'static str, fov: f32) -> Result<f32> {
-    if !fov.is_finite() || fov <= 0.0 || fov >= core::f32::consts::PI {
+fn check_fov(name: &'static str, fov: f64) -> Result<f64> {
+    if !fov.is_finite() || fov <= 0.0 || fov >= core::f64::consts::PI {
         return Err(MathError::InvalidParameter {
             name,
-            value: fov as f64,
+            value: fov,
             reason: "field of view must lie strictly between 0 and π radians",
         });
     }
@@ -36,34 +36,34 @@ fn check_fov(name: &'static str, fov: f32) -> Result<f32> {
 
 impl Intrinsics {
     /// From the horizontal field of view: f_x = w / (2 tan(fovx / 2)) (radians).
-    pub fn from_fovx(width: u32, height: u32, fovx: f32) -> Result<Self> {
+    pub fn from_fovx(width: u32, height: u32, fovx: f64) -> Result<Self> {
         check_resolution(width, height)?;
         let t = check_fov("fovx", fovx)?;
         Ok(Self {
             width,
             height,
-            focal: width as f32 / (2.0 * t),
+            focal: width as f64 / (2.0 * t),
         })
     }
 
     /// From the vertical field of view: f_y = h / (2 tan(fovy / 2)) (radians).
-    pub fn from_fovy(width: u32, height: u32, fovy: f32) -> Result<Self> {
+    pub fn from_fovy(width: u32, height: u32, fovy: f64) -> Result<Self> {
         check_resolution(width, height)?;
         let t = check_fov("fovy", fovy)?;
         Ok(Self {
             width,
             height,
-            focal: height as f32 / (2.0 * t),
+            focal: height as f64 / (2.0 * t),
         })
     }
 
     /// From a focal length in pixels.
-    pub fn from_focal(width: u32, height: u32, focal: f32) -> Result<Self> {
+    pub fn from_focal(width: u32, height: u32, focal: f64) -> Result<Self> {
         check_resolution(width, height)?;
         if !focal.is_finite() || focal <= 0.0 {
             return Err(MathError::InvalidParameter {
                 name: "focal",
-                value: focal as f64,
+                value: focal,
                 reason: "focal length must be positive and finite",
             });
         }
@@ -75,23 +75,23 @@ impl Intrinsics {
     }
 
     /// Aspect ratio w / h.
-    pub fn aspect(&self) -> f32 {
-        self.width as f32 / self.height as f32
+    pub fn aspect(&self) -> f64 {
+        self.width as f64 / self.height as f64
     }
 
     /// The vertical field of view 2 atan(h / (2f)) in radians.
-    pub fn fovy(&self) -> f32 {
-        2.0 * (self.height as f32 / (2.0 * self.focal)).atan()
+    pub fn fovy(&self) -> f64 {
+        2.0 * (self.height as f64 / (2.0 * self.focal)).atan()
     }
 
     /// The horizontal field of view 2 atan(w / (2f)) in radians.
-    pub fn fovx(&self) -> f32 {
-        2.0 * (self.width as f32 / (2.0 * self.focal)).atan()
+    pub fn fovx(&self) -> f64 {
+        2.0 * (self.width as f64 / (2.0 * self.focal)).atan()
     }
 
     /// The lecture's 2×4 matrix K, as rows.
-    pub fn k_matrix(&self) -> [[f32; 4]; 2] {
-        let (w2, h2) = (self.width as f32 * 0.5, self.height as f32 * 0.5);
+    pub fn k_matrix(&self) -> [[f64; 4]; 2] {
+        let (w2, h2) = (self.width as f64 * 0.5, self.height as f64 * 0.5);
         [[self.focal, 0.0, 0.0, w2], [0.0, self.focal, 0.0, h2]]
     }
 }
@@ -102,14 +102,14 @@ mod tests {
 
     #[test]
     fn focal_from_fov() {
-        let k = Intrinsics::from_fovx(1024, 768, 60f32.to_radians()).unwrap();
-        assert!((k.focal - 512.0 / 30f32.to_radians().tan()).abs() < 1e-3);
-        assert!((k.fovx() - 60f32.to_radians()).abs() < 1e-6);
+        let k = Intrinsics::from_fovx(1024, 768, 60f64.to_radians()).unwrap();
+        assert!((k.focal - 512.0 / 30f64.to_radians().tan()).abs() < 1e-3);
+        assert!((k.fovx() - 60f64.to_radians()).abs() < 1e-6);
         let k = Intrinsics::from_fovy(640, 480, 1.0).unwrap();
         assert!((k.fovy() - 1.0).abs() < 1e-6);
         assert!(Intrinsics::from_fovx(0, 10, 1.0).is_err());
         assert!(Intrinsics::from_fovx(10, 10, 0.0).is_err());
-        assert!(Intrinsics::from_fovx(10, 10, f32::NAN).is_err());
+        assert!(Intrinsics::from_fovx(10, 10, f64::NAN).is_err());
         assert!(Intrinsics::from_fovy(10, 10, 4.0).is_err());
         assert!(Intrinsics::from_focal(10, 10, -1.0).is_err());
     }

@@ -1,17 +1,17 @@
 //! The lecture's camera pipeline (Skript 3.2), stage by stage.
 //!
 //! ```
-//! use glam::Vec3;
+//! use glam::DVec3;
 //! use cgar_math::camera::{Intrinsics, LectureCamera, LecturePipeline};
-//! let cam = LectureCamera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y)?;
-//! let k = Intrinsics::from_fovx(640, 480, 90f32.to_radians())?;
+//! let cam = LectureCamera::look_at(DVec3::ZERO, DVec3::Z, DVec3::Y)?;
+//! let k = Intrinsics::from_fovx(640, 480, 90f64.to_radians())?;
 //! let pipe = LecturePipeline::new(cam, 1.0, k)?;
-//! let t = pipe.trace(glam::Mat4::IDENTITY, Vec3::new(0.0, 0.0, 5.0))?;
-//! assert_eq!(t.pixel, glam::Vec2::new(320.0, 240.0)); // on the axis: the image centre
+//! let t = pipe.trace(glam::DMat4::IDENTITY, DVec3::new(0.0, 0.0, 5.0))?;
+//! assert_eq!(t.pixel, glam::DVec2::new(320.0, 240.0)); // on the axis: the image centre
 //! # Ok::<(), cgar_math::MathError>(())
 //! ```
 
-use glam::{Mat4, Vec2, Vec3, Vec4};
+use glam::{DMat4, DVec2, DVec3, DVec4};
 
 use super::camera_axes;
 use super::intrinsics::Intrinsics;
@@ -25,27 +25,27 @@ use crate::matrix::CheckedInverse;
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LectureCamera {
     /// The eye point in world coordinates.
-    pub eye: Vec3,
+    pub eye: DVec3,
     /// The camera's x axis in world coordinates.
-    pub x: Vec3,
+    pub x: DVec3,
     /// The camera's y axis in world coordinates.
-    pub y: Vec3,
+    pub y: DVec3,
     /// The camera's z axis (viewing direction) in world coordinates.
-    pub z: Vec3,
+    pub z: DVec3,
 }
 
 impl LectureCamera {
     /// The frame from eye, reference point and up vector. Fails with
     /// [`MathError::DegenerateCamera`] when eye = ref or up ∥ (ref − eye).
-    pub fn look_at(eye: Vec3, reference: Vec3, up: Vec3) -> Result<Self> {
+    pub fn look_at(eye: DVec3, reference: DVec3, up: DVec3) -> Result<Self> {
         let (z, x) = camera_axes(eye, reference, up)?;
         let y = z.cross(x);
         Ok(Self { eye, x, y, z })
     }
 
     /// (x y z eye; 0 0 0 1): camera coordinates → world.
-    pub fn world_from_camera(&self) -> Mat4 {
-        Mat4::from_cols(
+    pub fn world_from_camera(&self) -> DMat4 {
+        DMat4::from_cols(
             self.x.extend(0.0),
             self.y.extend(0.0),
             self.z.extend(0.0),
@@ -55,13 +55,13 @@ impl LectureCamera {
 
     /// The view matrix V = (x y z eye; 0 0 0 1)⁻¹: world → camera coordinates. The frame is
     /// orthonormal, so the inverse is (Rᵀ, −Rᵀ·eye), exact to rounding.
-    pub fn camera_from_world(&self) -> Mat4 {
+    pub fn camera_from_world(&self) -> DMat4 {
         let (x, y, z) = (self.x, self.y, self.z);
-        Mat4::from_cols(
-            Vec4::new(x.x, y.x, z.x, 0.0),
-            Vec4::new(x.y, y.y, z.y, 0.0),
-            Vec4::new(x.z, y.z, z.z, 0.0),
-            Vec4::new(-x.dot(self.eye), -y.dot(self.eye), -z.dot(self.eye), 1.0),
+        DMat4::from_cols(
+            DVec4::new(x.x, y.x, z.x, 0.0),
+            DVec4::new(x.y, y.y, z.y, 0.0),
+            DVec4::new(x.z, y.z, z.z, 0.0),
+            DVec4::new(-x.dot(self.eye), -y.dot(self.eye), -z.dot(self.eye), 1.0),
         )
     }
 }
@@ -69,23 +69,23 @@ impl LectureCamera {
 /// The central projection matrix P(z₀) = ((z₀,0,0,0), (0,z₀,0,0), (0,0,z₀,0), (0,0,1,0))
 /// (Skript 3.2.3): after the division by w = z a camera point (x, y, z) lands on the image
 /// plane z = z₀ at (x z₀/z, y z₀/z, z₀).
-pub fn central_projection(z0: f32) -> Result<Mat4> {
+pub fn central_projection(z0: f64) -> Result<DMat4> {
     check_positive("z0", z0)?;
-    Ok(Mat4::from_cols(
-        Vec4::new(z0, 0.0, 0.0, 0.0),
-        Vec4::new(0.0, z0, 0.0, 0.0),
-        Vec4::new(0.0, 0.0, z0, 1.0),
-        Vec4::ZERO,
+    Ok(DMat4::from_cols(
+        DVec4::new(z0, 0.0, 0.0, 0.0),
+        DVec4::new(0.0, z0, 0.0, 0.0),
+        DVec4::new(0.0, 0.0, z0, 1.0),
+        DVec4::ZERO,
     ))
 }
 
-fn check_positive(name: &'static str, v: f32) -> Result<()> {
+fn check_positive(name: &'static str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())
     } else {
         Err(MathError::InvalidParameter {
             name,
-            value: v as f64,
+            value: v,
             reason: "must be positive and finite",
         })
     }
@@ -93,14 +93,14 @@ fn check_positive(name: &'static str, v: f32) -> Result<()> {
 
 /// The perspective division (x/w, y/w, z/w) after P. For P the w is the camera depth z, so
 /// w ≤ 0 means the point is at or behind the eye: [`MathError::BehindCamera`].
-pub fn perspective_divide(p: Vec4) -> Result<Vec3> {
+pub fn perspective_divide(p: DVec4) -> Result<DVec3> {
     if !p.is_finite() {
         return Err(MathError::NonFinite {
             what: "homogeneous image point",
         });
     }
-    if p.w <= f32::EPSILON * 64.0 * p.truncate().abs().max_element().max(1.0) {
-        return Err(MathError::BehindCamera { depth: p.w as f64 });
+    if p.w <= f64::EPSILON * 64.0 * p.truncate().abs().max_element().max(1.0) {
+        return Err(MathError::BehindCamera { depth: p.w });
     }
     Ok(p.truncate() / p.w)
 }
@@ -108,14 +108,14 @@ pub fn perspective_divide(p: Vec4) -> Result<Vec3> {
 /// The lecture's linear depth map into the unit cube (Skript 3.2.3, Übung 3.6):
 /// z'' = 2 (z − near) / (far − near) − 1, so near ↦ −1 and far ↦ +1. A real perspective
 /// matrix maps depth hyperbolically; see [`super::gpu`] for that (NOTES.md item 4).
-pub fn unit_cube_depth(z: f32, near: f32, far: f32) -> Result<f32> {
+pub fn unit_cube_depth(z: f64, near: f64, far: f64) -> Result<f64> {
     if !(z.is_finite() && near.is_finite() && far.is_finite()) {
         return Err(MathError::NonFinite { what: "depth" });
     }
     if far <= near {
         return Err(MathError::InvalidParameter {
             name: "far",
-            value: far as f64,
+            value: far,
             reason: "far must be greater than near",
         });
     }
@@ -125,7 +125,7 @@ pub fn unit_cube_depth(z: f32, near: f32, far: f32) -> Result<f32> {
 /// The lecture's mapping of an image coordinate to the unit cube −1..1, given the half extent
 /// of the view volume on the image plane (Übung 3.6: the view volume bounded at y = ±5 at the
 /// far plane z = 5 is ±1 on the image plane z₀ = 1).
-pub fn unit_cube_coordinate(projected: f32, half_extent_on_image_plane: f32) -> Result<f32> {
+pub fn unit_cube_coordinate(projected: f64, half_extent_on_image_plane: f64) -> Result<f64> {
     check_positive("half_extent_on_image_plane", half_extent_on_image_plane)?;
     if !projected.is_finite() {
         return Err(MathError::NonFinite {
@@ -139,19 +139,19 @@ pub fn unit_cube_coordinate(projected: f32, half_extent_on_image_plane: f32) -> 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Trace {
     /// The point in object coordinates.
-    pub object: Vec3,
+    pub object: DVec3,
     /// M · p: world coordinates.
-    pub world: Vec3,
+    pub world: DVec3,
     /// V · M · p: camera coordinates.
-    pub camera: Vec3,
+    pub camera: DVec3,
     /// P · V · M · p before the division (homogeneous, w = camera depth).
-    pub image_homogeneous: Vec4,
+    pub image_homogeneous: DVec4,
     /// After the perspective division: (x', y', z₀).
-    pub image: Vec3,
+    pub image: DVec3,
     /// Pixel coordinates, origin at the lower left, y up (the lecture's convention).
-    pub pixel: Vec2,
+    pub pixel: DVec2,
     /// Pixel coordinates, origin at the top left, y down (images in memory).
-    pub pixel_top_left: Vec2,
+    pub pixel_top_left: DVec2,
 }
 
 /// The whole lecture pipeline: a camera, the image plane z₀ and the intrinsics.
@@ -160,14 +160,14 @@ pub struct LecturePipeline {
     /// The view frame.
     pub camera: LectureCamera,
     /// The image plane distance z₀ (= z_near).
-    pub z0: f32,
+    pub z0: f64,
     /// Resolution and focal length.
     pub intrinsics: Intrinsics,
 }
 
 impl LecturePipeline {
     /// A pipeline; fails for a non-positive z₀.
-    pub fn new(camera: LectureCamera, z0: f32, intrinsics: Intrinsics) -> Result<Self> {
+    pub fn new(camera: LectureCamera, z0: f64, intrinsics: Intrinsics) -> Result<Self> {
         check_positive("z0", z0)?;
         Ok(Self {
             camera,
@@ -177,31 +177,31 @@ impl LecturePipeline {
     }
 
     /// P(z₀).
-    pub fn projection(&self) -> Result<Mat4> {
+    pub fn projection(&self) -> Result<DMat4> {
         central_projection(self.z0)
     }
 
     /// The pixel stage: K applied to the image point. The lecture applies K to (x', y', z₀, 1)
     /// with z₀ = 1; here (x', y') are first divided by z₀ so that the pixel does not depend on
     /// where the image plane is put (identical for z₀ = 1). Origin lower left.
-    pub fn pixel_from_image(&self, image: Vec3) -> Vec2 {
+    pub fn pixel_from_image(&self, image: DVec3) -> DVec2 {
         let k = self.intrinsics.k_matrix();
-        let v = Vec4::new(image.x / self.z0, image.y / self.z0, 1.0, 1.0);
-        Vec2::new(
-            Vec4::from(k[0]).dot(v),
-            Vec4::from(k[1]).dot(v),
+        let v = DVec4::new(image.x / self.z0, image.y / self.z0, 1.0, 1.0);
+        DVec2::new(
+            DVec4::from(k[0]).dot(v),
+            DVec4::from(k[1]).dot(v),
         )
     }
 
     /// The pixel stage applied directly to a camera-space point (projection, division, K).
-    pub fn pixel_from_camera(&self, p_in_camera: Vec3) -> Result<Vec2> {
+    pub fn pixel_from_camera(&self, p_in_camera: DVec3) -> Result<DVec2> {
         let h = self.projection()? * p_in_camera.extend(1.0);
         Ok(self.pixel_from_image(perspective_divide(h)?))
     }
 
     /// Follows `p_in_object` through every stage: M, V, P, division, K. Fails when the point
     /// is behind the camera or an input is not finite.
-    pub fn trace(&self, world_from_object: Mat4, p_in_object: Vec3) -> Result<Trace> {
+    pub fn trace(&self, world_from_object: DMat4, p_in_object: DVec3) -> Result<Trace> {
         if !p_in_object.is_finite() || !world_from_object.is_finite() {
             return Err(MathError::NonFinite {
                 what: "traced point or model matrix",
@@ -219,22 +219,22 @@ impl LecturePipeline {
             image_homogeneous,
             image,
             pixel,
-            pixel_top_left: Vec2::new(pixel.x, self.intrinsics.height as f32 - pixel.y),
+            pixel_top_left: DVec2::new(pixel.x, self.intrinsics.height as f64 - pixel.y),
         })
     }
 
     /// The inverse of [`Self::trace`]: the object point that lands on `pixel` (lower-left
     /// origin) at camera depth `depth`. Fails for a non-positive depth or a singular model
     /// matrix.
-    pub fn untrace(&self, world_from_object: Mat4, pixel: Vec2, depth: f32) -> Result<Vec3> {
+    pub fn untrace(&self, world_from_object: DMat4, pixel: DVec2, depth: f64) -> Result<DVec3> {
         check_positive("depth", depth)?;
         if !pixel.is_finite() {
             return Err(MathError::NonFinite { what: "pixel" });
         }
         let k = &self.intrinsics;
-        let xn = (pixel.x - k.width as f32 * 0.5) / k.focal;
-        let yn = (pixel.y - k.height as f32 * 0.5) / k.focal;
-        let camera = Vec3::new(xn * depth, yn * depth, depth);
+        let xn = (pixel.x - k.width as f64 * 0.5) / k.focal;
+        let yn = (pixel.y - k.height as f64 * 0.5) / k.focal;
+        let camera = DVec3::new(xn * depth, yn * depth, depth);
         let world = (self.camera.world_from_camera() * camera.extend(1.0)).truncate();
         let object_from_world = world_from_object.checked_inverse()?;
         Ok((object_from_world * world.extend(1.0)).truncate())
@@ -243,8 +243,8 @@ impl LecturePipeline {
 
 /// Converts a pixel between the lower-left origin (y up) and the top-left origin (y down) of
 /// an image of `height` pixels; the map is its own inverse.
-pub fn flip_pixel_origin(pixel: Vec2, height: u32) -> Vec2 {
-    Vec2::new(pixel.x, height as f32 - pixel.y)
+pub fn flip_pixel_origin(pixel: DVec2, height: u32) -> DVec2 {
+    DVec2::new(pixel.x, height as f64 - pixel.y)
 }
 
 #[cfg(test)]
@@ -256,9 +256,9 @@ mod tests {
     #[test]
     fn view_matrix_is_the_inverse_of_the_frame() {
         let cam = LectureCamera::look_at(
-            Vec3::new(2.0, 3.0, 0.0),
-            Vec3::new(5.0, 2.0, 0.0),
-            Vec3::Z,
+            DVec3::new(2.0, 3.0, 0.0),
+            DVec3::new(5.0, 2.0, 0.0),
+            DVec3::Z,
         )
         .unwrap();
         let v = cam.camera_from_world();
@@ -270,29 +270,29 @@ mod tests {
     #[test]
     fn degenerate_cameras_are_errors() {
         assert!(matches!(
-            LectureCamera::look_at(Vec3::ONE, Vec3::ONE, Vec3::Y),
+            LectureCamera::look_at(DVec3::ONE, DVec3::ONE, DVec3::Y),
             Err(MathError::DegenerateCamera(_))
         ));
         assert!(matches!(
-            LectureCamera::look_at(Vec3::ZERO, Vec3::Y * 3.0, Vec3::Y * 2.0),
+            LectureCamera::look_at(DVec3::ZERO, DVec3::Y * 3.0, DVec3::Y * 2.0),
             Err(MathError::DegenerateCamera(_))
         ));
-        assert!(LectureCamera::look_at(Vec3::ZERO, Vec3::Z, Vec3::ZERO).is_err());
-        assert!(LectureCamera::look_at(Vec3::NAN, Vec3::Z, Vec3::Y).is_err());
+        assert!(LectureCamera::look_at(DVec3::ZERO, DVec3::Z, DVec3::ZERO).is_err());
+        assert!(LectureCamera::look_at(DVec3::NAN, DVec3::Z, DVec3::Y).is_err());
         assert!(central_projection(0.0).is_err());
         assert!(unit_cube_depth(1.0, 5.0, 1.0).is_err());
     }
 
     #[test]
     fn behind_the_camera_is_an_error() {
-        let cam = LectureCamera::look_at(Vec3::ZERO, Vec3::Z, Vec3::Y).unwrap();
+        let cam = LectureCamera::look_at(DVec3::ZERO, DVec3::Z, DVec3::Y).unwrap();
         let k = Intrinsics::from_fovy(100, 100, 1.0).unwrap();
         let p = LecturePipeline::new(cam, 1.0, k).unwrap();
         assert!(matches!(
-            p.trace(Mat4::IDENTITY, Vec3::new(0.0, 0.0, -2.0)),
+            p.trace(DMat4::IDENTITY, DVec3::new(0.0, 0.0, -2.0)),
             Err(MathError::BehindCamera { .. })
         ));
-        assert!(p.trace(Mat4::IDENTITY, Vec3::ZERO).is_err());
+        assert!(p.trace(DMat4::IDENTITY, DVec3::ZERO).is_err());
     }
 
     #[test]
@@ -304,28 +304,28 @@ mod tests {
 
     proptest! {
         #[test]
-        fn view_frames_are_orthonormal(e in prop::array::uniform3(-10f32..10.0),
-                                       r in prop::array::uniform3(-10f32..10.0),
-                                       u in prop::array::uniform3(-1f32..1.0)) {
+        fn view_frames_are_orthonormal(e in prop::array::uniform3(-10f64..10.0),
+                                       r in prop::array::uniform3(-10f64..10.0),
+                                       u in prop::array::uniform3(-1f64..1.0)) {
             let Ok(cam) = LectureCamera::look_at(e.into(), r.into(), u.into()) else {
                 return Ok(());
             };
-            let m = glam::Mat3::from_cols(cam.x, cam.y, cam.z);
-            prop_assert!((m.transpose() * m).abs_diff_eq(glam::Mat3::IDENTITY, 1e-5));
+            let m = glam::DMat3::from_cols(cam.x, cam.y, cam.z);
+            prop_assert!((m.transpose() * m).abs_diff_eq(glam::DMat3::IDENTITY, 1e-5));
             prop_assert!((m.determinant() - 1.0).abs() < 1e-5);
         }
 
         #[test]
-        fn trace_untrace_round_trip(p in prop::array::uniform3(-3f32..3.0),
-                                    angle in -3f32..3.0) {
-            let cam = LectureCamera::look_at(Vec3::new(0.0, 1.0, -10.0), Vec3::ZERO, Vec3::Y).unwrap();
+        fn trace_untrace_round_trip(p in prop::array::uniform3(-3f64..3.0),
+                                    angle in -3f64..3.0) {
+            let cam = LectureCamera::look_at(DVec3::new(0.0, 1.0, -10.0), DVec3::ZERO, DVec3::Y).unwrap();
             let k = Intrinsics::from_fovx(800, 600, 1.2).unwrap();
             let pipe = LecturePipeline::new(cam, 0.5, k).unwrap();
-            let m = crate::transform::translation(Vec3::new(0.5, 0.0, 1.0))
-                * crate::transform::rotation_y(angle);
+            let m = crate::transform::f64::translation(DVec3::new(0.5, 0.0, 1.0))
+                * crate::transform::f64::rotation_y(angle);
             let t = pipe.trace(m, p.into()).unwrap();
             let back = pipe.untrace(m, t.pixel, t.camera.z).unwrap();
-            prop_assert!((back - Vec3::from(p)).length() < 1e-3);
+            prop_assert!((back - DVec3::from(p)).length() < 1e-3);
         }
     }
 }

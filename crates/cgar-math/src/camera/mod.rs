@@ -14,6 +14,9 @@
 //! pixel. Equivalently the lecture's camera frame is the GPU's with x and z negated; the test
 //! `lecture_and_gpu_pixels_are_mirrored` pins this down.
 //!
+//! The lecture pipeline computes in `f64` (it is the one students inspect stage by stage); the
+//! GPU pipeline in `f32`, as the GPU does.
+//!
 //! [`batch`] pushes whole slices of points through either pipeline.
 
 pub mod batch;
@@ -26,13 +29,13 @@ pub use gpu::{GpuCamera, GpuPipeline};
 pub use intrinsics::Intrinsics;
 pub use lecture::{LectureCamera, LecturePipeline, Trace};
 
-use glam::Vec3;
+use glam::DVec3;
 
 use crate::error::{MathError, Result};
 
 /// Validates eye, reference point and up vector shared by both camera conventions and returns
 /// the unit viewing direction and the unit side vector normalize(up × view).
-pub(crate) fn camera_axes(eye: Vec3, reference: Vec3, up: Vec3) -> Result<(Vec3, Vec3)> {
+pub(crate) fn camera_axes(eye: DVec3, reference: DVec3, up: DVec3) -> Result<(DVec3, DVec3)> {
     if !(eye.is_finite() && reference.is_finite() && up.is_finite()) {
         return Err(MathError::NonFinite {
             what: "camera eye/reference/up",
@@ -40,12 +43,12 @@ pub(crate) fn camera_axes(eye: Vec3, reference: Vec3, up: Vec3) -> Result<(Vec3,
     }
     let d = reference - eye;
     let dl = d.length();
-    if dl <= f32::EPSILON * 64.0 * eye.abs().max_element().max(1.0) {
+    if dl <= f64::EPSILON * 64.0 * eye.abs().max_element().max(1.0) {
         return Err(MathError::DegenerateCamera("eye and reference point coincide"));
     }
     let view = d / dl;
     let ul = up.length();
-    if ul <= f32::EPSILON * 64.0 {
+    if ul <= f64::EPSILON * 64.0 {
         return Err(MathError::DegenerateCamera("up vector has zero length"));
     }
     let side = up.cross(view);

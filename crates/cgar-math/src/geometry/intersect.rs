@@ -1,30 +1,35 @@
-use glam::{Vec2, Vec3};
+use glam::Vec3;
 
 use super::line::{Line, Ray};
 use super::plane::Plane;
 use crate::error::{MathError, Result};
-use crate::real::{Real, Vector};
+use crate::real::{Real, Vector, Vector2};
 
 /// The intersection of two 2D lines p₁ + s v⃗₁ = p₂ + t v⃗₂.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LineIntersection {
+pub struct LineIntersection<V: Vector2> {
     /// The intersection point.
-    pub point: Vec2,
+    pub point: V,
     /// Parameter on the first line.
-    pub s: f32,
+    pub s: V::Scalar,
     /// Parameter on the second line.
-    pub t: f32,
+    pub t: V::Scalar,
 }
 
 /// Intersects two lines in 2D (Übung 7.1) by solving s v⃗₁ − t v⃗₂ = p₂ − p₁ with Cramer's
 /// rule. Parallel lines give [`MathError::Parallel`], identical ones [`MathError::Coincident`].
-pub fn intersect_lines_2d(g1: &Line<Vec2>, g2: &Line<Vec2>) -> Result<LineIntersection> {
+pub fn intersect_lines_2d<V: Vector2>(
+    g1: &Line<V>,
+    g2: &Line<V>,
+) -> Result<LineIntersection<V>> {
     let (v1, v2) = (g1.direction, g2.direction);
     let d = g2.point - g1.point;
     let den = v1.perp_dot(v2);
-    if den.abs() <= 1e-6 * v1.length() * v2.length() {
+    let len = |v: V| v.dot(v).sqrt();
+    let tol = V::Scalar::from_f64(1e-6);
+    if den.abs() <= tol * len(v1) * len(v2) {
         let off = d.perp_dot(v1).abs();
-        return if off <= 1e-6 * v1.length() * d.length().max(1.0) {
+        return if off <= tol * len(v1) * len(d).max(V::Scalar::ONE) {
             Err(MathError::Coincident("the two lines"))
         } else {
             Err(MathError::Parallel("the two lines"))
@@ -124,6 +129,7 @@ pub fn intersect_ray_triangle(ray: &Ray<Vec3>, a: Vec3, b: Vec3, c: Vec3) -> Opt
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Vec2;
     use proptest::prelude::*;
 
     #[test]

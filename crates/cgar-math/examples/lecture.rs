@@ -1,0 +1,236 @@
+//! The lecture's exercises and worked examples, computed through cgar-math's public API.
+//!
+//! ```text
+//! cargo run -q -p cgar-math --example lecture -- <id>|all
+//! ```
+//!
+//! prints one JSON object per line, `{"exercise": "<id>", ...}`. Matrices are arrays of rows,
+//! vectors arrays. Inputs are the lecture's, with the corrections of `NOTES.md`. Nothing here is
+//! a literal answer: every number comes out of the library.
+
+use std::error::Error;
+
+use cgar_math::camera::lecture::{
+    LectureCamera, LecturePipeline, central_projection, perspective_divide, unit_cube_depth,
+};
+use cgar_math::camera::{Intrinsics, PixelProjection};
+use cgar_math::coords::{Basis2, Camera2d, change_of_basis_2d};
+use cgar_math::curves::{FnBasis, weights};
+use cgar_math::geometry::{Line, Plane, intersect_line_plane, intersect_lines_2d};
+use cgar_math::matrix::f64::{rotation_2d, rows_2, rows_3, scaling_2d};
+use cgar_math::matrix::{Matrix, inverse_2x2};
+use cgar_math::scene_graph::SceneGraph;
+use cgar_math::tracking::{Intrinsics1d, MarkerCamera2d};
+use cgar_math::vector::{angle, cross_f64, dot, length, normalize, project, scale};
+use cgar_math::MathError;
+use cgar_math::transform::f64 as transform;
+use glam::{DMat2, DMat4, DVec2, DVec3};
+use serde_json::{Value, json};
+
+type Res = Result<Value, Box<dyn Error>>;
+
+const IDS: &[&str] = &[
+    "1.1", "1.3", "1.4", "1.5", "1.6", "1.8", "2.0", "2.1", "2.2", "2.3", "2.4", "3.1", "B3.1",
+    "3.3", "3.4", "3.5", "B3.2", "3.6", "T3.3", "4.1", "7.1", "7.2",
+];
+
+fn v2(v: DVec2) -> Value {
+    json!(v.to_array())
+}
+fn v3(v: DVec3) -> Value {
+    json!(v.to_array())
+}
+
+fn exercise(id: &str) -> Res {
+    let fields = match id {
+        // Übung 1.1: normalise (1, 1).
+        "1.1" => json!({ "v": v2(normalize(DVec2::new(1.0, 1.0))?) }),
+        // Übung 1.3: scale (−1, 2) by 1.5.
+        "1.3" => json!({ "v": v2(scale(DVec2::new(-1.0, 2.0), 1.5)) }),
+        // Übung 1.4: (−1, 2) · (2, 1).
+        "1.4" => json!({ "dot": dot(DVec2::new(-1.0, 2.0), DVec2::new(2.0, 1.0)) }),
+        // Übung 1.5: angle between (2, 0) and (0, 1), in degrees.
+        "1.5" => {
+            let phi = angle(DVec2::new(2.0, 0.0), DVec2::new(0.0, 1.0))?;
+            json!({ "angle_deg": phi.to_degrees() })
+        }
+        // Übung 1.6: distance of Q from the line through P along v, via the projection.
+        "1.6" => {
+            let (p, q, v) = (DVec2::new(1.0, 1.0), DVec2::new(2.0, 4.0), DVec2::new(4.0, 1.0));
+            let proj = project(q - p, v)?;
+            let foot = p + proj.vector;
+            json!({ "s": proj.length, "foot": foot.to_array(), "distance": length(q - foot) })
+        }
+        // Übung 1.8 with two parallel vectors.
+        "1.8" => {
+            let c = cross_f64(DVec3::new(1.0, 2.0, 3.0), DVec3::new(2.0, 4.0, 6.0));
+            json!({ "cross_norm": length(c) })
+        }
+        // 2.1.3: the fish/apple system ((1, 1), (1, −2)) x = (18, 0), by the 2×2 formula.
+        "2.0" => {
+            let a = DMat2::from_cols_array_2d(&[[1.0, 1.0], [1.0, -2.0]]); // columns
+            let inv = inverse_2x2(a)?;
+            let x = inv * DVec2::new(18.0, 0.0);
+            json!({ "inverse": inv.transpose().to_cols_array_2d(), "x": x.to_array() })
+        }
+        // Übung 2.1: A·B and A·v.
+        "2.1" => {
+            let a = Matrix::from_rows(&[&[2.0, 1.0], &[5.0, 3.0]])?;
+            let b = Matrix::from_rows(&[&[-1.0, 1.0], &[-2.0, 2.0]])?;
+            json!({ "ab": a.mul(&b)?.to_rows(), "av": a.mul_vec(&[2.0, 3.0])? })
+        }
+        // Übung 2.2: inverse of ((2, 1), (5, 3)).
+        "2.2" => {
+            let m = DMat2::from_cols_array_2d(&[[2.0, 5.0], [1.0, 3.0]]); // columns
+            json!({ "inverse": inverse_2x2(m)?.transpose().to_cols_array_2d() })
+        }
+        // Übung 2.3: scale x by 0.5 and y by 3, applied to (2, 2).
+        "2.3" => json!({ "v": v2(scaling_2d(0.5, 3.0) * DVec2::new(2.0, 2.0)) }),
+        // Übung 2.4: rotate the unit axes by 45° counter-clockwise.
+        "2.4" => {
+            let r = rotation_2d(45f64.to_radians());
+            json!({ "e0": v2(r * DVec2::X), "e1": v2(r * DVec2::Y) })
+        }
+        // Übung 3.1: rotate by 45° counter-clockwise, then translate by (1, 2).
+        "3.1" => {
+            let m = transform::compose_2d(&[
+                transform::translation_2d(DVec2::new(1.0, 2.0)),
+                transform::rotation_2d(45f64.to_radians()),
+            ]);
+            json!({ "m": rows_3(m) })
+        }
+        // Beispiel 1 of 3.1.5: v₁ = (1, 1) in T₁, to Cartesian and to T₂.
+        "B3.1" => {
+            let t1 = Basis2::new(DVec2::new(1.0, 1.0), DVec2::new(-1.0, 1.0))?;
+            let t2 = Basis2::new(DVec2::new(1.0, -1.0), DVec2::new(1.0, 1.0))?;
+            let v1 = DVec2::new(1.0, 1.0);
+            json!({
+                "v_cartesian": v2(t1.to_cartesian(v1)),
+                "v_in_t2": v2(change_of_basis_2d(&t1, &t2) * v1),
+            })
+        }
+        // Übung 3.3: A maps Cartesian → T; the basis vectors are the columns of A⁻¹.
+        "3.3" => {
+            let a = cgar_math::matrix::f64::mat2_from_rows([
+                [3.0 / 14.0, -2.0 / 14.0],
+                [1.0 / 14.0, 4.0 / 14.0],
+            ]);
+            let [x1, y1] = Basis2::from_inverse_matrix(a)?.vectors();
+            json!({ "x1": v2(x1), "y1": v2(y1) })
+        }
+        // Übung 3.4: K₁ → K₂.
+        "3.4" => {
+            let k1 = Basis2::new(DVec2::new(1.0, 1.0), DVec2::new(2.0, 3.0))?;
+            let k2 = Basis2::new(DVec2::new(1.0, 0.5), DVec2::new(0.5, 1.0))?;
+            json!({ "m": rows_2(change_of_basis_2d(&k1, &k2)) })
+        }
+        // Übung 3.5: the 2D camera at (3, 3) looking at (4, 4) sees p_c = (0.25, 1).
+        "3.5" => {
+            let cam = Camera2d::look_at(DVec2::new(3.0, 3.0), DVec2::new(4.0, 4.0))?;
+            json!({ "p": v2(cam.to_world(DVec2::new(0.25, 1.0))) })
+        }
+        "B3.2" => running_camera_example()?,
+        // Übung 3.6: camera at the origin looking along z, near 1, far 5, p = (y, z) = (3, 3).
+        "3.6" => {
+            let cam = LectureCamera::look_at(DVec3::ZERO, DVec3::Z, DVec3::Y)?;
+            let p_cam = transform::transform_point(cam.camera_from_world(), DVec3::new(0.0, 3.0, 3.0))?;
+            let image = perspective_divide(central_projection(1.0)? * p_cam.extend(1.0))?;
+            json!({
+                "y_projected": image.y,
+                "z_unit_cube": unit_cube_depth(p_cam.z, 1.0, 5.0)?,
+            })
+        }
+        // Tracking exercise 3.3 (NOTES.md item 5): evaluated at eye = (1, 4); at (4, 1) the
+        // marker is behind the camera.
+        "T3.3" => {
+            let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]])?;
+            let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+            let observed = [150.0, 100.0];
+            let y_c = DVec2::new(1.0, -1.0);
+            let cam = MarkerCamera2d::new(DVec2::new(1.0, 4.0), y_c)?;
+            let pixels = cam.project(&k, &corners)?;
+            let error = cam.reprojection_error(&k, &corners, &observed)?;
+            let guess = MarkerCamera2d::new(DVec2::new(4.0, 1.0), y_c)?;
+            let behind = matches!(
+                guess.reprojection_error(&k, &corners, &observed),
+                Err(MathError::BehindCamera { .. })
+            );
+            json!({
+                "eye_1_4": { "pixels": pixels, "error": error },
+                "eye_4_1_behind_camera": behind,
+            })
+        }
+        // Übung 4.1: b₀ = 1 − λ², b₁ = λ² at λ = 0.5.
+        "4.1" => {
+            let basis = FnBasis::<f64>::new(vec![Box::new(|l| 1.0 - l * l), Box::new(|l| l * l)]);
+            json!({ "weights": weights(&basis, 0.5)? })
+        }
+        // Übung 7.1: g₁ = (1, 2) + s (1, 0), g₂ = (−1, −1) + t (1, 1).
+        "7.1" => {
+            let g1 = Line::new(DVec2::new(1.0, 2.0), DVec2::new(1.0, 0.0))?;
+            let g2 = Line::new(DVec2::new(-1.0, -1.0), DVec2::new(1.0, 1.0))?;
+            let i = intersect_lines_2d(&g1, &g2)?;
+            json!({ "point": v2(i.point), "s": i.s, "t": i.t })
+        }
+        // Übung 7.2: E: x·(1, 1) − 1 = 0 and g = (1, 2) + s (1, 0).
+        "7.2" => {
+            let e = Plane::new(DVec2::new(1.0, 1.0), 1.0)?;
+            let g = Line::new(DVec2::new(1.0, 2.0), DVec2::new(1.0, 0.0))?;
+            let (s, point) = intersect_line_plane(&g, &e)?;
+            json!({ "point": v2(point), "s": s })
+        }
+        other => return Err(format!("unknown exercise id {other:?}; known: {}", IDS.join(", ")).into()),
+    };
+    let mut obj = serde_json::Map::new();
+    obj.insert("exercise".into(), json!(id));
+    if let Value::Object(m) = fields {
+        obj.extend(m);
+    }
+    Ok(Value::Object(obj))
+}
+
+/// The running example of Skript 3.2: p = (−1, 1, 0) under M = T(5, 3, 0) · R_z(−45°), the
+/// camera eye = (2, 3, 0), ref = (5, 2, 0), up = (0, 0, 1), z₀ = 1, 1024×768, fovx = 60°.
+fn running_camera_example() -> Res {
+    // The model matrix from a scene-graph path, as the lecture's traversal builds it.
+    let mut graph = SceneGraph::<DMat4>::new();
+    let root = graph.add_root("root", DMat4::IDENTITY);
+    let moved = graph.add_child(root, "translate", transform::translation(DVec3::new(5.0, 3.0, 0.0)))?;
+    let object = graph.add_child(moved, "rotate", transform::rotation_z((-45f64).to_radians()))?;
+    let world_from_object = graph.world_from_node(object)?;
+
+    let camera = LectureCamera::look_at(DVec3::new(2.0, 3.0, 0.0), DVec3::new(5.0, 2.0, 0.0), DVec3::Z)?;
+    let intrinsics = Intrinsics::from_fovx(1024, 768, 60f64.to_radians())?;
+    let pipeline = LecturePipeline::new(camera, 1.0, intrinsics)?;
+    let trace = pipeline.trace(world_from_object, DVec3::new(-1.0, 1.0, 0.0))?;
+
+    // The same pixel through the folded batch matrix: a consistency check of the library.
+    let folded = PixelProjection::lecture(&pipeline, world_from_object)
+        .project(trace.object.as_vec3())
+        .ok_or("folded projection disagrees: point behind the camera")?;
+    if (folded.truncate().as_dvec2() - trace.pixel).length() > 1e-2 {
+        return Err("folded projection disagrees with the stage-by-stage trace".into());
+    }
+
+    let printed_p_cam = DVec3::new(1.242, 0.0, 7.901);
+    Ok(json!({
+        "p_world": v3(trace.world),
+        "z": v3(camera.z),
+        "x": v3(camera.x),
+        "y": v3(camera.y),
+        "p_cam": v3(trace.camera),
+        "p_image": v3(trace.image),
+        "focal": intrinsics.focal,
+        "pixel": v2(trace.pixel),
+        "pixel_from_lecture_p_cam": v2(pipeline.pixel_from_camera(printed_p_cam)?),
+    }))
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let arg = std::env::args().nth(1).unwrap_or_else(|| "all".into());
+    let ids: Vec<&str> = if arg == "all" { IDS.to_vec() } else { vec![arg.as_str()] };
+    for id in ids {
+        println!("{}", serde_json::to_string(&exercise(id)?)?);
+    }
+    Ok(())
+}
