@@ -10,6 +10,7 @@
 
 use std::error::Error;
 
+use cgar_math::MathError;
 use cgar_math::camera::lecture::{
     LectureCamera, LecturePipeline, central_projection, perspective_divide, unit_cube_depth,
 };
@@ -21,9 +22,8 @@ use cgar_math::matrix::f64::{rotation_2d, rows_2, rows_3, scaling_2d};
 use cgar_math::matrix::{Matrix, inverse_2x2};
 use cgar_math::scene_graph::SceneGraph;
 use cgar_math::tracking::{Intrinsics1d, MarkerCamera2d};
-use cgar_math::vector::{angle, cross_f64, dot, length, normalize, project, scale};
-use cgar_math::MathError;
 use cgar_math::transform::f64 as transform;
+use cgar_math::vector::{angle, cross_f64, dot, length, normalize, project, scale};
 use glam::{DMat2, DMat4, DVec2, DVec3};
 use serde_json::{Value, json};
 
@@ -56,7 +56,11 @@ fn exercise(id: &str) -> Res {
         }
         // Übung 1.6: distance of Q from the line through P along v, via the projection.
         "1.6" => {
-            let (p, q, v) = (DVec2::new(1.0, 1.0), DVec2::new(2.0, 4.0), DVec2::new(4.0, 1.0));
+            let (p, q, v) = (
+                DVec2::new(1.0, 1.0),
+                DVec2::new(2.0, 4.0),
+                DVec2::new(4.0, 1.0),
+            );
             let proj = project(q - p, v)?;
             let foot = p + proj.vector;
             json!({ "s": proj.length, "foot": foot.to_array(), "distance": length(q - foot) })
@@ -133,7 +137,8 @@ fn exercise(id: &str) -> Res {
         // Übung 3.6: camera at the origin looking along z, near 1, far 5, p = (y, z) = (3, 3).
         "3.6" => {
             let cam = LectureCamera::look_at(DVec3::ZERO, DVec3::Z, DVec3::Y)?;
-            let p_cam = transform::transform_point(cam.camera_from_world(), DVec3::new(0.0, 3.0, 3.0))?;
+            let p_cam =
+                transform::transform_point(cam.camera_from_world(), DVec3::new(0.0, 3.0, 3.0))?;
             let image = perspective_divide(central_projection(1.0)? * p_cam.extend(1.0))?;
             json!({
                 "y_projected": image.y,
@@ -179,7 +184,9 @@ fn exercise(id: &str) -> Res {
             let (s, point) = intersect_line_plane(&g, &e)?;
             json!({ "point": v2(point), "s": s })
         }
-        other => return Err(format!("unknown exercise id {other:?}; known: {}", IDS.join(", ")).into()),
+        other => {
+            return Err(format!("unknown exercise id {other:?}; known: {}", IDS.join(", ")).into());
+        }
     };
     let mut obj = serde_json::Map::new();
     obj.insert("exercise".into(), json!(id));
@@ -195,11 +202,23 @@ fn running_camera_example() -> Res {
     // The model matrix from a scene-graph path, as the lecture's traversal builds it.
     let mut graph = SceneGraph::<DMat4>::new();
     let root = graph.add_root("root", DMat4::IDENTITY);
-    let moved = graph.add_child(root, "translate", transform::translation(DVec3::new(5.0, 3.0, 0.0)))?;
-    let object = graph.add_child(moved, "rotate", transform::rotation_z((-45f64).to_radians()))?;
+    let moved = graph.add_child(
+        root,
+        "translate",
+        transform::translation(DVec3::new(5.0, 3.0, 0.0)),
+    )?;
+    let object = graph.add_child(
+        moved,
+        "rotate",
+        transform::rotation_z((-45f64).to_radians()),
+    )?;
     let world_from_object = graph.world_from_node(object)?;
 
-    let camera = LectureCamera::look_at(DVec3::new(2.0, 3.0, 0.0), DVec3::new(5.0, 2.0, 0.0), DVec3::Z)?;
+    let camera = LectureCamera::look_at(
+        DVec3::new(2.0, 3.0, 0.0),
+        DVec3::new(5.0, 2.0, 0.0),
+        DVec3::Z,
+    )?;
     let intrinsics = Intrinsics::from_fovx(1024, 768, 60f64.to_radians())?;
     let pipeline = LecturePipeline::new(camera, 1.0, intrinsics)?;
     let trace = pipeline.trace(world_from_object, DVec3::new(-1.0, 1.0, 0.0))?;
@@ -228,9 +247,164 @@ fn running_camera_example() -> Res {
 
 fn main() -> Result<(), Box<dyn Error>> {
     let arg = std::env::args().nth(1).unwrap_or_else(|| "all".into());
-    let ids: Vec<&str> = if arg == "all" { IDS.to_vec() } else { vec![arg.as_str()] };
+    let ids: Vec<&str> = if arg == "all" {
+        IDS.to_vec()
+    } else {
+        vec![arg.as_str()]
+    };
     for id in ids {
         println!("{}", serde_json::to_string(&exercise(id)?)?);
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    //! Every exercise against a closed form derived by hand from the lecture's inputs
+    //! (independent of the library's code paths).
+    use super::*;
+
+    fn get(id: &str) -> Value {
+        exercise(id).unwrap_or_else(|e| panic!("exercise {id}: {e}"))
+    }
+
+    fn num(v: &Value, key: &str) -> f64 {
+        v[key]
+            .as_f64()
+            .unwrap_or_else(|| panic!("{key} missing in {v}"))
+    }
+
+    fn vec_of(v: &Value) -> Vec<f64> {
+        v.as_array()
+            .unwrap_or_else(|| panic!("not an array: {v}"))
+            .iter()
+            .map(|x| x.as_f64().unwrap())
+            .collect()
+    }
+
+    fn close(got: &Value, want: &[f64]) {
+        let g = vec_of(got);
+        assert_eq!(g.len(), want.len(), "{got} vs {want:?}");
+        for (a, b) in g.iter().zip(want) {
+            assert!(
+                (a - b).abs() <= 1e-9 * b.abs().max(1.0),
+                "{got} vs {want:?}"
+            );
+        }
+    }
+
+    fn close_rows(got: &Value, want: &[&[f64]]) {
+        let rows = got.as_array().unwrap();
+        assert_eq!(rows.len(), want.len());
+        for (r, w) in rows.iter().zip(want) {
+            close(r, w);
+        }
+    }
+
+    #[test]
+    fn every_id_prints_its_id() {
+        for id in IDS {
+            assert_eq!(get(id)["exercise"], json!(id));
+        }
+        assert!(exercise("9.9").is_err());
+    }
+
+    #[test]
+    fn chapter_1() {
+        let h = 0.5f64.sqrt();
+        close(&get("1.1")["v"], &[h, h]);
+        close(&get("1.3")["v"], &[-1.5, 3.0]);
+        assert_eq!(num(&get("1.4"), "dot"), 0.0);
+        assert!((num(&get("1.5"), "angle_deg") - 90.0).abs() < 1e-12);
+        let e = get("1.6");
+        let r17 = 17f64.sqrt();
+        assert!((num(&e, "s") - 7.0 / r17).abs() < 1e-12);
+        close(&e["foot"], &[45.0 / 17.0, 24.0 / 17.0]);
+        assert!((num(&e, "distance") - 11.0 / r17).abs() < 1e-12);
+        assert_eq!(num(&get("1.8"), "cross_norm"), 0.0);
+    }
+
+    #[test]
+    fn chapter_2() {
+        let e = get("2.0");
+        close_rows(
+            &e["inverse"],
+            &[&[2.0 / 3.0, 1.0 / 3.0], &[1.0 / 3.0, -1.0 / 3.0]],
+        );
+        close(&e["x"], &[12.0, 6.0]);
+        let e = get("2.1");
+        close_rows(&e["ab"], &[&[-4.0, 4.0], &[-11.0, 11.0]]);
+        close(&e["av"], &[7.0, 19.0]);
+        close_rows(&get("2.2")["inverse"], &[&[3.0, -1.0], &[-5.0, 2.0]]);
+        close(&get("2.3")["v"], &[1.0, 6.0]);
+        let h = 0.5f64.sqrt();
+        let e = get("2.4");
+        close(&e["e0"], &[h, h]);
+        close(&e["e1"], &[-h, h]);
+    }
+
+    #[test]
+    fn chapter_3_coordinates() {
+        let h = 0.5f64.sqrt();
+        close_rows(
+            &get("3.1")["m"],
+            &[&[h, -h, 1.0], &[h, h, 2.0], &[0.0, 0.0, 1.0]],
+        );
+        let e = get("B3.1");
+        close(&e["v_cartesian"], &[0.0, 2.0]);
+        close(&e["v_in_t2"], &[-1.0, 1.0]);
+        let e = get("3.3");
+        close(&e["x1"], &[4.0, -1.0]);
+        close(&e["y1"], &[2.0, 3.0]);
+        // T2⁻¹ = 1/0.75 ((1, −0.5), (−0.5, 1)), times T1 = ((1, 2), (1, 3))
+        close_rows(
+            &get("3.4")["m"],
+            &[&[2.0 / 3.0, 2.0 / 3.0], &[2.0 / 3.0, 8.0 / 3.0]],
+        );
+        close(&get("3.5")["p"], &[3.0 + 1.25 * h, 3.0 + 0.75 * h]);
+    }
+
+    #[test]
+    fn running_camera_example_b3_2() {
+        let e = get("B3.2");
+        let (r2, r10) = (2f64.sqrt(), 10f64.sqrt());
+        close(&e["p_world"], &[5.0, 3.0 + r2, 0.0]);
+        close(&e["z"], &[3.0 / r10, -1.0 / r10, 0.0]);
+        close(&e["x"], &[1.0 / r10, 3.0 / r10, 0.0]);
+        close(&e["y"], &[0.0, 0.0, 1.0]);
+        // p − eye = (3, √2, 0)
+        let (xc, zc) = ((3.0 + 3.0 * r2) / r10, (9.0 - r2) / r10);
+        close(&e["p_cam"], &[xc, 0.0, zc]);
+        close(&e["p_image"], &[xc / zc, 0.0, 1.0]);
+        let f = 512.0 * 3f64.sqrt(); // 512 / tan 30°
+        assert!((num(&e, "focal") - f).abs() < 1e-9);
+        close(&e["pixel"], &[f * xc / zc + 512.0, 384.0]);
+        close(
+            &e["pixel_from_lecture_p_cam"],
+            &[f * 1.242 / 7.901 + 512.0, 384.0],
+        );
+        // a rigid view keeps the distance to the eye (NOTES.md item 11)
+        let p = vec_of(&e["p_cam"]);
+        assert!((p.iter().map(|v| v * v).sum::<f64>().sqrt() - 11f64.sqrt()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn projection_tracking_curves_geometry() {
+        let e = get("3.6");
+        assert_eq!((num(&e, "y_projected"), num(&e, "z_unit_cube")), (1.0, 0.0));
+        let e = get("T3.3");
+        // eye (1, 4), y_c = (1, −1)/√2: depths 5/√2, sideways ±1/√2 → u = 128 ± 128/5
+        close(&e["eye_1_4"]["pixels"], &[153.6, 102.4]);
+        assert!(
+            (e["eye_1_4"]["error"].as_f64().unwrap() - (3.6f64 * 3.6 + 2.4 * 2.4)).abs() < 1e-9
+        );
+        assert_eq!(e["eye_4_1_behind_camera"], json!(true));
+        close(&get("4.1")["weights"], &[0.75, 0.25]);
+        let e = get("7.1");
+        close(&e["point"], &[2.0, 2.0]);
+        assert_eq!((num(&e, "s"), num(&e, "t")), (1.0, 3.0));
+        let e = get("7.2");
+        close(&e["point"], &[-1.0, 2.0]);
+        assert!((num(&e, "s") + 2.0).abs() < 1e-12);
+    }
 }

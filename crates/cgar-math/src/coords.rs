@@ -177,7 +177,11 @@ impl Camera2d {
 
     /// The homogeneous 3×3 matrix (x_c y_c eye; 0 0 1): camera coordinates → world.
     pub fn world_from_camera(&self) -> DMat3 {
-        DMat3::from_cols(self.x_c.extend(0.0), self.y_c.extend(0.0), self.eye.extend(1.0))
+        DMat3::from_cols(
+            self.x_c.extend(0.0),
+            self.y_c.extend(0.0),
+            self.eye.extend(1.0),
+        )
     }
 
     /// Its inverse, world → camera coordinates (an orthonormal frame: Rᵀ and −Rᵀ·eye).

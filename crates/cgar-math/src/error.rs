@@ -23,7 +23,9 @@ pub enum MathError {
         what: &'static str,
     },
     /// A matrix that is singular or too close to singular to invert.
-    #[error("singular matrix: determinant {determinant:e} is zero relative to its entries (scale {scale:e})")]
+    #[error(
+        "singular matrix: determinant {determinant:e} is zero relative to its entries (scale {scale:e})"
+    )]
     Singular {
         /// The determinant (or the pivot that vanished).
         determinant: f64,

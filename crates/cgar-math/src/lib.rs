@@ -71,7 +71,10 @@ mod conventions {
         // column vectors: A * B * v applies B first
         let a = crate::transform::translation(Vec3::X);
         let b = crate::transform::scaling(Vec3::splat(2.0));
-        assert_eq!((a * b).transform_point3(Vec3::ONE), Vec3::new(3.0, 2.0, 2.0));
+        assert_eq!(
+            (a * b).transform_point3(Vec3::ONE),
+            Vec3::new(3.0, 2.0, 2.0)
+        );
         // radians: a quarter turn is π/2
         let r = crate::transform::rotation_z(core::f32::consts::FRAC_PI_2);
         assert!((r.transform_point3(Vec3::X) - Vec3::Y).length() < 1e-6);

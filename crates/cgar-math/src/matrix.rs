@@ -445,7 +445,10 @@ mod tests {
     fn close(a: &Matrix, b: &Matrix, tol: f64) -> bool {
         a.rows == b.rows
             && a.cols == b.cols
-            && a.data.iter().zip(&b.data).all(|(x, y)| (x - y).abs() <= tol)
+            && a.data
+                .iter()
+                .zip(&b.data)
+                .all(|(x, y)| (x - y).abs() <= tol)
     }
 
     #[test]
@@ -470,7 +473,10 @@ mod tests {
     fn singular_and_mismatched_are_errors() {
         let s = Matrix::from_rows(&[&[1.0, 2.0], &[2.0, 4.0]]).unwrap();
         assert!(matches!(s.inverse(), Err(MathError::Singular { .. })));
-        assert!(matches!(s.solve(&[1.0, 1.0]), Err(MathError::Singular { .. })));
+        assert!(matches!(
+            s.solve(&[1.0, 1.0]),
+            Err(MathError::Singular { .. })
+        ));
         let near = Matrix::from_rows(&[&[1.0, 2.0], &[1.0, 2.0 + 1e-15]]).unwrap();
         assert!(near.inverse().is_err());
         let r = Matrix::from_rows(&[&[1.0, 2.0, 3.0]]).unwrap();
@@ -484,7 +490,11 @@ mod tests {
         assert!(inverse_2x2(DMat2::from_cols_array(&[1.0, 2.0, 2.0, 4.0])).is_err());
         assert!(inverse_2x2(DMat2::ZERO).is_err());
         assert!(Mat4::ZERO.checked_inverse().is_err());
-        assert!(Mat3::from_cols(Vec3::X, Vec3::X, Vec3::Z).checked_inverse().is_err());
+        assert!(
+            Mat3::from_cols(Vec3::X, Vec3::X, Vec3::Z)
+                .checked_inverse()
+                .is_err()
+        );
         assert!(Mat4::IDENTITY.checked_inverse().is_ok());
     }
 
@@ -496,7 +506,10 @@ mod tests {
             assert!(rotation_z(phi).abs_diff_eq(Mat3::from_rotation_z(phi), 1e-6));
             assert!(rotation_2d(phi).abs_diff_eq(Mat2::from_angle(phi), 1e-6));
         }
-        assert_eq!(scaling_2d(0.5, 3.0) * Vec2::new(2.0, 2.0), Vec2::new(1.0, 6.0));
+        assert_eq!(
+            scaling_2d(0.5, 3.0) * Vec2::new(2.0, 2.0),
+            Vec2::new(1.0, 6.0)
+        );
     }
 
     proptest! {
@@ -519,10 +532,12 @@ mod tests {
             let lecture = inverse_2x2(DMat2::from_cols_array(&[a, c, b, d])).unwrap();
             let general = Matrix::from_rows(&[&[a, b], &[c, d]]).unwrap().inverse().unwrap();
             let rows = lecture.transpose().to_cols_array_2d();
-            for i in 0..2 { for j in 0..2 {
-                let g = general.get(i, j).unwrap();
-                prop_assert!((rows[i][j] - g).abs() <= 1e-9 * g.abs().max(1.0));
-            }}
+            for (i, row) in rows.iter().enumerate() {
+                for (j, r) in row.iter().enumerate() {
+                    let g = general.get(i, j).unwrap();
+                    prop_assert!((r - g).abs() <= 1e-9 * g.abs().max(1.0));
+                }
+            }
         }
 
         #[test]

@@ -187,7 +187,8 @@ mod tests {
             .add_child(t, "turn", rotation_z(-core::f32::consts::FRAC_PI_4))
             .unwrap();
         let m = g.world_from_node(r).unwrap();
-        let want = translation(Vec3::new(5.0, 3.0, 0.0)) * rotation_z(-core::f32::consts::FRAC_PI_4);
+        let want =
+            translation(Vec3::new(5.0, 3.0, 0.0)) * rotation_z(-core::f32::consts::FRAC_PI_4);
         assert!(m.abs_diff_eq(want, 1e-6));
         let mut seen = Vec::new();
         g.traverse(|id, _, w| seen.push((id, w)));

@@ -98,7 +98,10 @@ impl MarkerCamera2d {
 
     /// The pixels of `points`; fails with [`MathError::BehindCamera`] when any is behind.
     pub fn project(&self, k: &Intrinsics1d, points: &[DVec2]) -> Result<Vec<f64>> {
-        points.iter().map(|p| k.project(self.to_camera(*p))).collect()
+        points
+            .iter()
+            .map(|p| k.project(self.to_camera(*p)))
+            .collect()
     }
 
     /// The reprojection error ε = Σ (u(cᵢ) − xᵢ)² of marker corners observed at `observed`.

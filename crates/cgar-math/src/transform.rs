@@ -5,8 +5,6 @@
 //!
 //! Names follow `a_from_b`: `world_from_object * p_in_object = p_in_world`.
 
-
-
 macro_rules! homogeneous_transforms {
     ($s:ident, $v2:ident, $v3:ident, $v4:ident, $m2:ident, $m3:ident, $m4:ident) => {
         use glam::{$m2, $m3, $m4, $v2, $v3, $v4};
@@ -87,7 +85,9 @@ macro_rules! homogeneous_transforms {
         /// w. Fails when the result lies at infinity (w ≈ 0) or the input is not finite.
         pub fn transform_point(b_from_a: $m4, p_in_a: $v3) -> Result<$v3> {
             if !p_in_a.is_finite() || !b_from_a.is_finite() {
-                return Err(MathError::NonFinite { what: "point or transform" });
+                return Err(MathError::NonFinite {
+                    what: "point or transform",
+                });
             }
             let h = b_from_a * p_in_a.extend(1.0);
             let scale = h.truncate().abs().max_element().max(1.0);
@@ -105,7 +105,9 @@ macro_rules! homogeneous_transforms {
         /// Applies a homogeneous 3×3 transform to a 2D point and divides by w.
         pub fn transform_point_2d(b_from_a: $m3, p_in_a: $v2) -> Result<$v2> {
             if !p_in_a.is_finite() || !b_from_a.is_finite() {
-                return Err(MathError::NonFinite { what: "point or transform" });
+                return Err(MathError::NonFinite {
+                    what: "point or transform",
+                });
             }
             let h = b_from_a * p_in_a.extend(1.0);
             let scale = h.truncate().abs().max_element().max(1.0);
@@ -128,7 +130,6 @@ pub mod f64 {
 }
 
 pub use self::f32::*;
-
 
 #[cfg(test)]
 mod tests {

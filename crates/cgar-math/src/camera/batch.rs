@@ -2,8 +2,8 @@
 //!
 //! Both pipelines end in an affine pixel map after the perspective division, so the whole
 //! chain object → pixel folds into one 4×4 matrix whose output, divided by its w, is
-//! (pixel x, pixel y, depth). [`PixelProjection`] holds that matrix and runs it over slices in
-//! chunks of 8 points, laid out so the compiler vectorises the arithmetic.
+//! (pixel x, pixel y, depth). [`PixelProjection`] holds that matrix and runs it over slices
+//! with glam's SIMD matrix–vector product.
 
 use glam::{DMat4, DVec4, Mat4, Vec3, Vec4};
 
@@ -71,11 +71,50 @@ impl PixelProjection {
         (h.w > 0.0).then(|| h.truncate() / h.w)
     }
 
-    /// Projects `points` into `out` (same length): pixel x, pixel y, depth.
+    /// Projects `points` into `out` (same length): pixel x, pixel y, depth. With the default
+    /// `parallel` feature, slices of more than 64 Ki points are split across rayon's threads;
+    /// the result is identical to [`Self::project_slice_sequential`] bit for bit.
     ///
     /// Fails with [`MathError::DimensionMismatch`] when the slices differ in length and with
     /// [`MathError::NonFinite`] when the matrix is not finite.
     pub fn project_slice(&self, points: &[Vec3], out: &mut [Vec3]) -> Result<BatchReport> {
+        self.check(points, out)?;
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            const CHUNK: usize = 1 << 16;
+            if points.len() > CHUNK {
+                let behind = points
+                    .par_chunks(CHUNK)
+                    .zip(out.par_chunks_mut(CHUNK))
+                    .map(|(p, o)| self.kernel(p, o))
+                    .sum();
+                return Ok(BatchReport {
+                    projected: points.len(),
+                    behind_camera: behind,
+                });
+            }
+        }
+        Ok(BatchReport {
+            projected: points.len(),
+            behind_camera: self.kernel(points, out),
+        })
+    }
+
+    /// [`Self::project_slice`] on the calling thread only.
+    pub fn project_slice_sequential(
+        &self,
+        points: &[Vec3],
+        out: &mut [Vec3],
+    ) -> Result<BatchReport> {
+        self.check(points, out)?;
+        Ok(BatchReport {
+            projected: points.len(),
+            behind_camera: self.kernel(points, out),
+        })
+    }
+
+    fn check(&self, points: &[Vec3], out: &[Vec3]) -> Result<()> {
         if points.len() != out.len() {
             return Err(MathError::DimensionMismatch {
                 operation: "PixelProjection::project_slice",
@@ -88,54 +127,26 @@ impl PixelProjection {
                 what: "projection matrix",
             });
         }
-        let m = self.pixel_from_object.to_cols_array();
+        Ok(())
+    }
+
+    /// Returns the number of points behind the camera.
+    fn kernel(&self, points: &[Vec3], out: &mut [Vec3]) -> usize {
+        // glam's Mat4 × Vec4 is four SIMD multiply-adds (SSE2/NEON/wasm) and one division by
+        // the splatted w finishes the point. Measured faster than 4- and 8-wide
+        // structure-of-arrays loops, which pay for (de)interleaving the 12-byte points.
+        let m = self.pixel_from_object;
         let mut behind = 0usize;
-        const N: usize = 8;
-        let mut chunks_in = points.chunks_exact(N);
-        let mut chunks_out = out.chunks_exact_mut(N);
-        for (src, dst) in (&mut chunks_in).zip(&mut chunks_out) {
-            let (mut x, mut y, mut z) = ([0f32; N], [0f32; N], [0f32; N]);
-            for i in 0..N {
-                x[i] = src[i].x;
-                y[i] = src[i].y;
-                z[i] = src[i].z;
-            }
-            let (mut ox, mut oy, mut oz) = ([0f32; N], [0f32; N], [0f32; N]);
-            let mut n_behind = 0u32;
-            for i in 0..N {
-                let hx = m[0] * x[i] + m[4] * y[i] + m[8] * z[i] + m[12];
-                let hy = m[1] * x[i] + m[5] * y[i] + m[9] * z[i] + m[13];
-                let hz = m[2] * x[i] + m[6] * y[i] + m[10] * z[i] + m[14];
-                let hw = m[3] * x[i] + m[7] * y[i] + m[11] * z[i] + m[15];
-                let ok = hw > 0.0;
-                let inv = if ok { 1.0 / hw } else { f32::NAN };
-                n_behind += u32::from(!ok);
-                ox[i] = hx * inv;
-                oy[i] = hy * inv;
-                oz[i] = hz * inv;
-            }
-            behind += n_behind as usize;
-            for i in 0..N {
-                dst[i] = Vec3::new(ox[i], oy[i], oz[i]);
+        for (p, o) in points.iter().zip(out.iter_mut()) {
+            let h = m * Vec4::new(p.x, p.y, p.z, 1.0);
+            if h.w > 0.0 {
+                *o = (h / h.w).truncate();
+            } else {
+                *o = Vec3::NAN;
+                behind += 1;
             }
         }
-        for (p, o) in chunks_in
-            .remainder()
-            .iter()
-            .zip(chunks_out.into_remainder())
-        {
-            match self.project(*p) {
-                Some(v) => *o = v,
-                None => {
-                    *o = Vec3::NAN;
-                    behind += 1;
-                }
-            }
-        }
-        Ok(BatchReport {
-            projected: points.len(),
-            behind_camera: behind,
-        })
+        behind
     }
 }
 
@@ -153,17 +164,36 @@ mod tests {
         let gpu = GpuPipeline::new(&cam, 640, 480).unwrap();
         let model = crate::transform::rotation_y(0.3);
         let proj = PixelProjection::gpu(&gpu, model);
-        let lcam = LectureCamera::look_at(cam.eye.as_dvec3(), cam.target.as_dvec3(), cam.up.as_dvec3()).unwrap();
-        let lecture = LecturePipeline::new(lcam, 1.0, Intrinsics::from_fovy(640, 480, cam.fovy as f64).unwrap()).unwrap();
+        let lcam =
+            LectureCamera::look_at(cam.eye.as_dvec3(), cam.target.as_dvec3(), cam.up.as_dvec3())
+                .unwrap();
+        let lecture = LecturePipeline::new(
+            lcam,
+            1.0,
+            Intrinsics::from_fovy(640, 480, cam.fovy as f64).unwrap(),
+        )
+        .unwrap();
         let lproj = PixelProjection::lecture(&lecture, model.as_dmat4());
         // 37 points: chunks and a remainder; one behind the camera
         let mut pts: Vec<Vec3> = (0..37)
-            .map(|i| Vec3::new((i as f32 * 0.37).sin(), (i as f32 * 0.11).cos(), (i % 5) as f32 * 0.2 - 0.4))
+            .map(|i| {
+                Vec3::new(
+                    (i as f32 * 0.37).sin(),
+                    (i as f32 * 0.11).cos(),
+                    (i % 5) as f32 * 0.2 - 0.4,
+                )
+            })
             .collect();
         pts[9] = Vec3::new(0.0, 0.0, 10.0);
         let mut out = vec![Vec3::ZERO; pts.len()];
         let rep = proj.project_slice(&pts, &mut out).unwrap();
-        assert_eq!(rep, BatchReport { projected: 37, behind_camera: 1 });
+        assert_eq!(
+            rep,
+            BatchReport {
+                projected: 37,
+                behind_camera: 1
+            }
+        );
         let mut lout = vec![Vec3::ZERO; pts.len()];
         lproj.project_slice(&pts, &mut lout).unwrap();
         for (i, p) in pts.iter().enumerate() {
@@ -180,5 +210,24 @@ mod tests {
             }
         }
         assert!(proj.project_slice(&pts, &mut out[1..]).is_err());
+        // the parallel split gives the same bits as the sequential loop
+        let big: Vec<Vec3> = (0..200_003)
+            .map(|i| {
+                Vec3::new(
+                    (i as f32).sin(),
+                    (i as f32 * 0.7).cos(),
+                    (i % 13) as f32 * 0.1,
+                )
+            })
+            .collect();
+        let (mut a, mut b) = (vec![Vec3::ZERO; big.len()], vec![Vec3::ZERO; big.len()]);
+        let ra = proj.project_slice(&big, &mut a).unwrap();
+        let rb = proj.project_slice_sequential(&big, &mut b).unwrap();
+        assert_eq!(ra, rb);
+        assert!(
+            a.iter()
+                .zip(&b)
+                .all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits))
+        );
     }
 }

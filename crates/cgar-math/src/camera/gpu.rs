@@ -226,9 +226,15 @@ mod tests {
             far: 50.0,
         };
         let v = cam.camera_from_world().unwrap();
-        assert!(v.abs_diff_eq(glam::camera::rh::view::look_at_mat4(cam.eye, cam.target, cam.up), 1e-6));
+        assert!(v.abs_diff_eq(
+            glam::camera::rh::view::look_at_mat4(cam.eye, cam.target, cam.up),
+            1e-6
+        ));
         let p = cam.clip_from_camera(1.5).unwrap();
-        assert!(p.abs_diff_eq(glam::camera::rh::proj::directx::perspective(0.9, 1.5, 0.2, 50.0), 1e-6));
+        assert!(p.abs_diff_eq(
+            glam::camera::rh::proj::directx::perspective(0.9, 1.5, 0.2, 50.0),
+            1e-6
+        ));
     }
 
     #[test]
@@ -245,12 +251,30 @@ mod tests {
     #[test]
     fn bad_parameters_are_errors() {
         let bad = [
-            GpuCamera { fovy: 0.0, ..Default::default() },
-            GpuCamera { near: 0.0, ..Default::default() },
-            GpuCamera { far: 0.05, ..Default::default() },
-            GpuCamera { target: Vec3::new(0.0, 0.0, 3.0), ..Default::default() },
-            GpuCamera { up: Vec3::Z, ..Default::default() },
-            GpuCamera { eye: Vec3::splat(f32::INFINITY), ..Default::default() },
+            GpuCamera {
+                fovy: 0.0,
+                ..Default::default()
+            },
+            GpuCamera {
+                near: 0.0,
+                ..Default::default()
+            },
+            GpuCamera {
+                far: 0.05,
+                ..Default::default()
+            },
+            GpuCamera {
+                target: Vec3::new(0.0, 0.0, 3.0),
+                ..Default::default()
+            },
+            GpuCamera {
+                up: Vec3::Z,
+                ..Default::default()
+            },
+            GpuCamera {
+                eye: Vec3::splat(f32::INFINITY),
+                ..Default::default()
+            },
         ];
         for c in bad {
             assert!(GpuPipeline::new(&c, 10, 10).is_err(), "{c:?}");
@@ -268,16 +292,39 @@ mod tests {
         let up = Vec3::Z;
         let (w, h) = (1024, 768);
         let fovy = 0.8;
-        let gcam = GpuCamera { eye, target, up, fovy, near: 0.1, far: 100.0 };
+        let gcam = GpuCamera {
+            eye,
+            target,
+            up,
+            fovy,
+            near: 0.1,
+            far: 100.0,
+        };
         let gpu = GpuPipeline::new(&gcam, w, h).unwrap();
-        let lcam = LectureCamera::look_at(eye.as_dvec3(), target.as_dvec3(), up.as_dvec3()).unwrap();
-        let lecture = LecturePipeline::new(lcam, 1.0, Intrinsics::from_fovy(w, h, fovy as f64).unwrap()).unwrap();
+        let lcam =
+            LectureCamera::look_at(eye.as_dvec3(), target.as_dvec3(), up.as_dvec3()).unwrap();
+        let lecture =
+            LecturePipeline::new(lcam, 1.0, Intrinsics::from_fovy(w, h, fovy as f64).unwrap())
+                .unwrap();
         let mirror = Mat4::from_diagonal(glam::Vec4::new(-1.0, 1.0, -1.0, 1.0));
-        assert!((mirror * gpu.camera_from_world).abs_diff_eq(lcam.camera_from_world().as_mat4(), 1e-5));
-        for p in [Vec3::new(5.0, 2.0, 0.0), Vec3::new(4.0, 3.5, 1.0), Vec3::new(6.0, 0.0, -1.0)] {
+        assert!(
+            (mirror * gpu.camera_from_world).abs_diff_eq(lcam.camera_from_world().as_mat4(), 1e-5)
+        );
+        for p in [
+            Vec3::new(5.0, 2.0, 0.0),
+            Vec3::new(4.0, 3.5, 1.0),
+            Vec3::new(6.0, 0.0, -1.0),
+        ] {
             let g = gpu.project(p).unwrap().pixel;
-            let l = lecture.trace(glam::DMat4::IDENTITY, p.as_dvec3()).unwrap().pixel.as_vec2();
-            assert!((l - Vec2::new(w as f32 - g.x, h as f32 - g.y)).length() < 1e-2, "{l} vs {g}");
+            let l = lecture
+                .trace(glam::DMat4::IDENTITY, p.as_dvec3())
+                .unwrap()
+                .pixel
+                .as_vec2();
+            assert!(
+                (l - Vec2::new(w as f32 - g.x, h as f32 - g.y)).length() < 1e-2,
+                "{l} vs {g}"
+            );
         }
     }
 

@@ -18,7 +18,9 @@ pub struct Intrinsics {
 
 fn check_resolution(width: u32, height: u32) -> Result<()> {
     if width == 0 || height == 0 {
-        return Err(MathError::DegenerateCamera("image resolution has a zero side"));
+        return Err(MathError::DegenerateCamera(
+            "image resolution has a zero side",
+        ));
     }
     Ok(())
 }

@@ -187,10 +187,7 @@ impl LecturePipeline {
     pub fn pixel_from_image(&self, image: DVec3) -> DVec2 {
         let k = self.intrinsics.k_matrix();
         let v = DVec4::new(image.x / self.z0, image.y / self.z0, 1.0, 1.0);
-        DVec2::new(
-            DVec4::from(k[0]).dot(v),
-            DVec4::from(k[1]).dot(v),
-        )
+        DVec2::new(DVec4::from(k[0]).dot(v), DVec4::from(k[1]).dot(v))
     }
 
     /// The pixel stage applied directly to a camera-space point (projection, division, K).

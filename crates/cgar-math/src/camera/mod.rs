@@ -44,7 +44,9 @@ pub(crate) fn camera_axes(eye: DVec3, reference: DVec3, up: DVec3) -> Result<(DV
     let d = reference - eye;
     let dl = d.length();
     if dl <= f64::EPSILON * 64.0 * eye.abs().max_element().max(1.0) {
-        return Err(MathError::DegenerateCamera("eye and reference point coincide"));
+        return Err(MathError::DegenerateCamera(
+            "eye and reference point coincide",
+        ));
     }
     let view = d / dl;
     let ul = up.length();

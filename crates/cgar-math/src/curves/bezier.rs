@@ -84,7 +84,13 @@ impl<V: Vector> Bezier<V> {
 
     /// The point at λ as Σ Pᵢ B_{i,n}(λ) (the basis-function form of Skript 4.1).
     pub fn eval_bernstein(&self, lambda: V::Scalar) -> Result<V> {
-        super::interpolate(&self.control, &BernsteinBasis { degree: self.degree() }, lambda)
+        super::interpolate(
+            &self.control,
+            &BernsteinBasis {
+                degree: self.degree(),
+            },
+            lambda,
+        )
     }
 
     /// The derivative dP/dλ = n Σ (P_{i+1} − Pᵢ) B_{i,n−1}(λ).
@@ -107,7 +113,13 @@ mod tests {
 
     #[test]
     fn endpoints_and_partition_of_unity() {
-        let b = Bezier::new(vec![DVec2::ZERO, DVec2::new(1.0, 2.0), DVec2::new(3.0, 2.0), DVec2::new(4.0, 0.0)]).unwrap();
+        let b = Bezier::new(vec![
+            DVec2::ZERO,
+            DVec2::new(1.0, 2.0),
+            DVec2::new(3.0, 2.0),
+            DVec2::new(4.0, 0.0),
+        ])
+        .unwrap();
         assert_eq!(b.eval(0.0).unwrap(), DVec2::ZERO);
         assert_eq!(b.eval(1.0).unwrap(), DVec2::new(4.0, 0.0));
         // tangent at the ends points to the neighbouring control point: n (P1 − P0)

@@ -95,7 +95,9 @@ mod tests {
             let s: f64 = UniformBSpline::<DVec2>::basis(t).iter().sum();
             assert!((s - 1.0).abs() < 1e-12);
         }
-        let pts: Vec<DVec2> = (0..6).map(|i| DVec2::new(i as f64, ((i * 7) % 4) as f64)).collect();
+        let pts: Vec<DVec2> = (0..6)
+            .map(|i| DVec2::new(i as f64, ((i * 7) % 4) as f64))
+            .collect();
         let s = UniformBSpline::new(pts).unwrap();
         // C0/C1 at the joint u = 1
         let (a, b) = (s.eval(1.0 - 1e-9).unwrap(), s.eval(1.0).unwrap());

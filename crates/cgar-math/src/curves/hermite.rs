@@ -89,7 +89,9 @@ impl<V: Vector> CatmullRom<V> {
             });
         }
         if points.iter().any(|p| !p.is_finite()) {
-            return Err(MathError::NonFinite { what: "spline point" });
+            return Err(MathError::NonFinite {
+                what: "spline point",
+            });
         }
         Ok(Self { points })
     }
@@ -153,19 +155,32 @@ mod tests {
 
     #[test]
     fn hermite_matches_end_conditions() {
-        let h = CubicHermite { p0: Vec2::ZERO, m0: Vec2::X, p1: Vec2::ONE, m1: Vec2::Y };
+        let h = CubicHermite {
+            p0: Vec2::ZERO,
+            m0: Vec2::X,
+            p1: Vec2::ONE,
+            m1: Vec2::Y,
+        };
         assert_eq!(h.eval(0.0).unwrap(), Vec2::ZERO);
         assert_eq!(h.eval(1.0).unwrap(), Vec2::ONE);
         assert_eq!(h.derivative(0.0).unwrap(), Vec2::X);
         assert_eq!(h.derivative(1.0).unwrap(), Vec2::Y);
-        let w: f32 = (0..4).map(|i| HermiteBasis.eval(i, 0.3f32).unwrap()).take(1).sum::<f32>()
+        let w: f32 = (0..4)
+            .map(|i| HermiteBasis.eval(i, 0.3f32).unwrap())
+            .take(1)
+            .sum::<f32>()
             + HermiteBasis.eval(2, 0.3f32).unwrap();
         assert!((w - 1.0).abs() < 1e-6); // h00 + h01 = 1
     }
 
     #[test]
     fn catmull_rom_interpolates_and_is_c1() {
-        let pts = vec![Vec2::ZERO, Vec2::new(1.0, 2.0), Vec2::new(3.0, 3.0), Vec2::new(4.0, 0.0)];
+        let pts = vec![
+            Vec2::ZERO,
+            Vec2::new(1.0, 2.0),
+            Vec2::new(3.0, 3.0),
+            Vec2::new(4.0, 0.0),
+        ];
         let c = CatmullRom::new(pts.clone()).unwrap();
         for (i, p) in pts.iter().enumerate() {
             assert!((c.eval(i as f32).unwrap() - *p).length() < 1e-6);

@@ -10,7 +10,7 @@ mod bezier;
 mod bspline;
 mod hermite;
 
-pub use bezier::{Bezier, BernsteinBasis, bernstein};
+pub use bezier::{BernsteinBasis, Bezier, bernstein};
 pub use bspline::UniformBSpline;
 pub use hermite::{CatmullRom, CubicHermite, HermiteBasis};
 
@@ -128,7 +128,10 @@ mod tests {
         let v = [Vec2::new(1.0, 1.0), Vec2::new(3.0, 5.0)];
         assert_eq!(interpolate(&v, &LinearBasis, 0.0).unwrap(), v[0]);
         assert_eq!(interpolate(&v, &LinearBasis, 1.0).unwrap(), v[1]);
-        assert_eq!(interpolate(&v, &LinearBasis, 0.5).unwrap(), (v[0] + v[1]) * 0.5);
+        assert_eq!(
+            interpolate(&v, &LinearBasis, 0.5).unwrap(),
+            (v[0] + v[1]) * 0.5
+        );
         assert!(interpolate(&v[..1], &LinearBasis, 0.5).is_err());
         assert!(interpolate(&v, &LinearBasis, f32::NAN).is_err());
     }
@@ -138,6 +141,9 @@ mod tests {
         let b = FnBasis::<f64>::new(vec![Box::new(|l| 1.0 - l * l), Box::new(|l| l * l)]);
         assert_eq!(weights(&b, 0.5).unwrap(), vec![0.75, 0.25]);
         let v = [DVec3::ZERO, DVec3::new(4.0, 8.0, -4.0)];
-        assert_eq!(interpolate(&v, &b, 0.5).unwrap(), DVec3::new(1.0, 2.0, -1.0));
+        assert_eq!(
+            interpolate(&v, &b, 0.5).unwrap(),
+            DVec3::new(1.0, 2.0, -1.0)
+        );
     }
 }

@@ -29,9 +29,9 @@ impl<V: Vector> Aabb<V> {
     /// The smallest box around `points`; fails for an empty set or a non-finite point.
     pub fn from_points(points: impl IntoIterator<Item = V>) -> Result<Self> {
         let mut it = points.into_iter();
-        let first = it
-            .next()
-            .ok_or(MathError::Degenerate("a bounding box needs at least one point"))?;
+        let first = it.next().ok_or(MathError::Degenerate(
+            "a bounding box needs at least one point",
+        ))?;
         if !first.is_finite() {
             return Err(MathError::NonFinite { what: "point" });
         }
@@ -112,7 +112,12 @@ mod tests {
 
     #[test]
     fn boxes() {
-        let b = Aabb::from_points([Vec2::new(1.0, 2.0), Vec2::new(-1.0, 0.5), Vec2::new(0.0, 3.0)]).unwrap();
+        let b = Aabb::from_points([
+            Vec2::new(1.0, 2.0),
+            Vec2::new(-1.0, 0.5),
+            Vec2::new(0.0, 3.0),
+        ])
+        .unwrap();
         assert_eq!((b.min, b.max), (Vec2::new(-1.0, 0.5), Vec2::new(1.0, 3.0)));
         assert!(b.contains(Vec2::new(0.0, 1.0)) && !b.contains(Vec2::new(2.0, 1.0)));
         assert!(Aabb::<Vec2>::from_points([]).is_err());

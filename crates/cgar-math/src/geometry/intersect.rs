@@ -18,10 +18,7 @@ pub struct LineIntersection<V: Vector2> {
 
 /// Intersects two lines in 2D (Übung 7.1) by solving s v⃗₁ − t v⃗₂ = p₂ − p₁ with Cramer's
 /// rule. Parallel lines give [`MathError::Parallel`], identical ones [`MathError::Coincident`].
-pub fn intersect_lines_2d<V: Vector2>(
-    g1: &Line<V>,
-    g2: &Line<V>,
-) -> Result<LineIntersection<V>> {
+pub fn intersect_lines_2d<V: Vector2>(g1: &Line<V>, g2: &Line<V>) -> Result<LineIntersection<V>> {
     let (v1, v2) = (g1.direction, g2.direction);
     let d = g2.point - g1.point;
     let den = v1.perp_dot(v2);
@@ -47,10 +44,7 @@ pub fn intersect_lines_2d<V: Vector2>(
 /// Intersects a line p + λ v⃗ with a plane x·n⃗ − d = 0: λ = (d − p·n⃗) / (v⃗·n⃗) (Übung 7.2).
 /// Returns λ and the point; a parallel line is [`MathError::Parallel`], one lying in the plane
 /// [`MathError::Coincident`].
-pub fn intersect_line_plane<V: Vector>(
-    line: &Line<V>,
-    plane: &Plane<V>,
-) -> Result<(V::Scalar, V)> {
+pub fn intersect_line_plane<V: Vector>(line: &Line<V>, plane: &Plane<V>) -> Result<(V::Scalar, V)> {
     let den = line.direction.dot(plane.normal);
     let vl = line.direction.dot(line.direction).sqrt();
     let tol = V::Scalar::from_f64(1e-6);
@@ -146,8 +140,14 @@ mod tests {
         let g1 = Line::new(Vec2::ZERO, Vec2::X).unwrap();
         let g2 = Line::new(Vec2::Y, Vec2::X * 3.0).unwrap();
         let g3 = Line::new(Vec2::X * 5.0, -Vec2::X).unwrap();
-        assert!(matches!(intersect_lines_2d(&g1, &g2), Err(MathError::Parallel(_))));
-        assert!(matches!(intersect_lines_2d(&g1, &g3), Err(MathError::Coincident(_))));
+        assert!(matches!(
+            intersect_lines_2d(&g1, &g2),
+            Err(MathError::Parallel(_))
+        ));
+        assert!(matches!(
+            intersect_lines_2d(&g1, &g3),
+            Err(MathError::Coincident(_))
+        ));
     }
 
     #[test]
@@ -158,16 +158,25 @@ mod tests {
         assert!((s + 2.0).abs() < 1e-6);
         assert!((p - Vec2::new(-1.0, 2.0)).length() < 1e-6);
         let parallel = Line::new(Vec2::new(0.0, 5.0), Vec2::new(1.0, -1.0)).unwrap();
-        assert!(matches!(intersect_line_plane(&parallel, &e), Err(MathError::Parallel(_))));
+        assert!(matches!(
+            intersect_line_plane(&parallel, &e),
+            Err(MathError::Parallel(_))
+        ));
         let inside = Line::new(Vec2::new(0.0, 1.0), Vec2::new(1.0, -1.0)).unwrap();
-        assert!(matches!(intersect_line_plane(&inside, &e), Err(MathError::Coincident(_))));
+        assert!(matches!(
+            intersect_line_plane(&inside, &e),
+            Err(MathError::Coincident(_))
+        ));
     }
 
     #[test]
     fn ray_plane_only_forward() {
         let e = Plane::from_point_normal(Vec3::ZERO, Vec3::Y).unwrap();
         let down = Ray::new(Vec3::Y * 2.0, Vec3::NEG_Y).unwrap();
-        assert_eq!(intersect_ray_plane(&down, &e).unwrap().map(|h| h.0), Some(2.0));
+        assert_eq!(
+            intersect_ray_plane(&down, &e).unwrap().map(|h| h.0),
+            Some(2.0)
+        );
         let up = Ray::new(Vec3::Y * 2.0, Vec3::Y).unwrap();
         assert_eq!(intersect_ray_plane(&up, &e).unwrap(), None);
     }

@@ -174,7 +174,11 @@ mod tests {
 
     #[test]
     fn lecture_exercise_1_6() {
-        let (p, q, v) = (DVec2::new(1.0, 1.0), DVec2::new(2.0, 4.0), DVec2::new(4.0, 1.0));
+        let (p, q, v) = (
+            DVec2::new(1.0, 1.0),
+            DVec2::new(2.0, 4.0),
+            DVec2::new(4.0, 1.0),
+        );
         let g = Line::new(p, v).unwrap();
         let foot = g.closest_point(q);
         assert!((foot - DVec2::new(45.0 / 17.0, 24.0 / 17.0)).length() < 1e-12);
@@ -194,7 +198,10 @@ mod tests {
         let c = s.closest(Vec3::new(0.5, 2.0, 0.0));
         assert_eq!((c.lambda, c.arc_length, c.distance), (0.25, 0.5, 2.0));
         // a degenerate segment is a point
-        assert_eq!(Segment::new(Vec3::ONE, Vec3::ONE).distance(Vec3::ZERO), 3f32.sqrt());
+        assert_eq!(
+            Segment::new(Vec3::ONE, Vec3::ONE).distance(Vec3::ZERO),
+            3f32.sqrt()
+        );
     }
 
     #[test]

@@ -11,8 +11,8 @@ mod plane;
 
 pub use aabb::Aabb;
 pub use intersect::{
-    LineIntersection, TriangleHit, intersect_line_plane, intersect_lines_2d,
-    intersect_ray_plane, intersect_ray_triangle,
+    LineIntersection, TriangleHit, intersect_line_plane, intersect_lines_2d, intersect_ray_plane,
+    intersect_ray_triangle,
 };
 pub use line::{Line, Ray, Segment, SegmentClosest, distance_point_line, distance_point_segment};
 pub use plane::{ParametricPlane, Plane};

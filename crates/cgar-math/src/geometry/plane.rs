@@ -19,7 +19,9 @@ impl<V: Vector> Plane<V> {
     pub fn new(n: V, d: V::Scalar) -> Result<Self> {
         let l = checked_length(n, "plane normal")?;
         if !d.is_finite() {
-            return Err(MathError::NonFinite { what: "plane offset" });
+            return Err(MathError::NonFinite {
+                what: "plane offset",
+            });
         }
         Ok(Self {
             normal: n * (V::Scalar::ONE / l),
@@ -30,7 +32,9 @@ impl<V: Vector> Plane<V> {
     /// The plane through `p` with normal `n`: d = n̂·p.
     pub fn from_point_normal(p: V, n: V) -> Result<Self> {
         if !p.is_finite() {
-            return Err(MathError::NonFinite { what: "plane point" });
+            return Err(MathError::NonFinite {
+                what: "plane point",
+            });
         }
         let l = checked_length(n, "plane normal")?;
         let n = n * (V::Scalar::ONE / l);
@@ -58,7 +62,9 @@ impl Plane<Vec3> {
         let n = cross(b - a, c - a);
         let scale = (b - a).length() * (c - a).length();
         if !n.is_finite() || n.length() <= 1e-6 * scale || scale == 0.0 {
-            return Err(MathError::Degenerate("three collinear points span no plane"));
+            return Err(MathError::Degenerate(
+                "three collinear points span no plane",
+            ));
         }
         Self::from_point_normal(a, n)
     }
@@ -70,7 +76,9 @@ impl Plane<DVec3> {
         let n = cross_f64(b - a, c - a);
         let scale = (b - a).length() * (c - a).length();
         if !n.is_finite() || n.length() <= 1e-12 * scale || scale == 0.0 {
-            return Err(MathError::Degenerate("three collinear points span no plane"));
+            return Err(MathError::Degenerate(
+                "three collinear points span no plane",
+            ));
         }
         Self::from_point_normal(a, n)
     }
@@ -116,7 +124,11 @@ mod tests {
 
     #[test]
     fn hesse_and_parametric_agree() {
-        let (a, b, c) = (Vec3::new(1.0, 0.0, 0.0), Vec3::new(0.0, 1.0, 0.0), Vec3::new(0.0, 0.0, 1.0));
+        let (a, b, c) = (
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(0.0, 1.0, 0.0),
+            Vec3::new(0.0, 0.0, 1.0),
+        );
         let e = Plane::from_points(a, b, c).unwrap();
         let p = ParametricPlane::from_points(a, b, c).unwrap();
         for (s, t) in [(0.0, 0.0), (0.3, -2.0), (5.0, 1.5)] {
