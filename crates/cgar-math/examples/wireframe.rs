@@ -22,7 +22,12 @@ const H: u32 = 450;
 
 /// Splats points sampled densely along a 3D polyline (sampling in 3D keeps the perspective
 /// correct and needs no clipping: samples behind the camera are skipped).
-fn draw_polyline(img: &mut RgbImage, proj: &PixelProjection, pts: &[Vec3], colour: [u8; 3]) -> Result<(), Box<dyn Error>> {
+fn draw_polyline(
+    img: &mut RgbImage,
+    proj: &PixelProjection,
+    pts: &[Vec3],
+    colour: [u8; 3],
+) -> Result<(), Box<dyn Error>> {
     let mut samples = Vec::new();
     for seg in pts.windows(2) {
         let n = 400;
@@ -45,7 +50,13 @@ fn draw_polyline(img: &mut RgbImage, proj: &PixelProjection, pts: &[Vec3], colou
 }
 
 fn cube_edges() -> Vec<[Vec3; 2]> {
-    let c = |i: u32| Vec3::new((i & 1) as f32 - 0.5, ((i >> 1) & 1) as f32 - 0.5, ((i >> 2) & 1) as f32 - 0.5);
+    let c = |i: u32| {
+        Vec3::new(
+            (i & 1) as f32 - 0.5,
+            ((i >> 1) & 1) as f32 - 0.5,
+            ((i >> 2) & 1) as f32 - 0.5,
+        )
+    };
     let mut edges = Vec::new();
     for i in 0..8u32 {
         for bit in [1, 2, 4] {
@@ -58,7 +69,9 @@ fn cube_edges() -> Vec<[Vec3; 2]> {
 }
 
 fn main() -> Result<(), Box<dyn Error>> {
-    let out_path = std::env::args().nth(1).unwrap_or_else(|| "wireframe.png".into());
+    let out_path = std::env::args()
+        .nth(1)
+        .unwrap_or_else(|| "wireframe.png".into());
     let mut img = RgbImage::from_pixel(W, H, Rgb([24, 26, 32]));
     let camera = GpuCamera {
         eye: Vec3::new(3.2, 2.4, 4.2),
@@ -72,11 +85,25 @@ fn main() -> Result<(), Box<dyn Error>> {
     // ground grid
     for i in -4..=4 {
         let t = i as f32 * 0.5;
-        draw_polyline(&mut img, &world, &[Vec3::new(t, 0.0, -2.0), Vec3::new(t, 0.0, 2.0)], [58, 62, 74])?;
-        draw_polyline(&mut img, &world, &[Vec3::new(-2.0, 0.0, t), Vec3::new(2.0, 0.0, t)], [58, 62, 74])?;
+        draw_polyline(
+            &mut img,
+            &world,
+            &[Vec3::new(t, 0.0, -2.0), Vec3::new(t, 0.0, 2.0)],
+            [58, 62, 74],
+        )?;
+        draw_polyline(
+            &mut img,
+            &world,
+            &[Vec3::new(-2.0, 0.0, t), Vec3::new(2.0, 0.0, t)],
+            [58, 62, 74],
+        )?;
     }
     // world axes: x red, y green, z blue
-    for (axis, colour) in [(Vec3::X, [230, 80, 70]), (Vec3::Y, [90, 210, 100]), (Vec3::Z, [80, 140, 240])] {
+    for (axis, colour) in [
+        (Vec3::X, [230, 80, 70]),
+        (Vec3::Y, [90, 210, 100]),
+        (Vec3::Z, [80, 140, 240]),
+    ] {
         draw_polyline(&mut img, &world, &[Vec3::ZERO, axis * 1.5], colour)?;
     }
 
@@ -84,7 +111,8 @@ fn main() -> Result<(), Box<dyn Error>> {
     let mut graph = SceneGraph::<Mat4>::new();
     let root = graph.add_root(
         "cube",
-        transform::translation(Vec3::new(0.0, 0.5, 0.0)) * transform::rotation_y(35f32.to_radians()),
+        transform::translation(Vec3::new(0.0, 0.5, 0.0))
+            * transform::rotation_y(35f32.to_radians()),
     );
     let child = graph.add_child(
         root,
@@ -114,7 +142,12 @@ fn main() -> Result<(), Box<dyn Error>> {
         .collect::<Result<_, _>>()?;
     draw_polyline(&mut img, &world, &samples, [100, 220, 230])?;
     for p in &through {
-        draw_polyline(&mut img, &world, &[*p - Vec3::X * 0.05, *p + Vec3::X * 0.05], [255, 255, 255])?;
+        draw_polyline(
+            &mut img,
+            &world,
+            &[*p - Vec3::X * 0.05, *p + Vec3::X * 0.05],
+            [255, 255, 255],
+        )?;
     }
     let control = vec![
         Vec3::new(0.8, 0.02, 1.8),
@@ -124,7 +157,9 @@ fn main() -> Result<(), Box<dyn Error>> {
     ];
     draw_polyline(&mut img, &world, &control, [110, 110, 130])?;
     let bez = Bezier::new(control)?;
-    let samples: Vec<Vec3> = (0..=200).map(|i| bez.eval(i as f32 / 200.0)).collect::<Result<_, _>>()?;
+    let samples: Vec<Vec3> = (0..=200)
+        .map(|i| bez.eval(i as f32 / 200.0))
+        .collect::<Result<_, _>>()?;
     draw_polyline(&mut img, &world, &samples, [250, 150, 60])?;
 
     img.save(&out_path)?;
