@@ -46,6 +46,14 @@ pub trait Real:
     fn max(self, other: Self) -> Self;
     /// The smaller of two values.
     fn min(self, other: Self) -> Self;
+    /// Sine (radians).
+    fn sin(self) -> Self;
+    /// Cosine (radians).
+    fn cos(self) -> Self;
+    /// Largest integer not above `self`.
+    fn floor(self) -> Self;
+    /// eˣ.
+    fn exp(self) -> Self;
 }
 
 macro_rules! impl_real {
@@ -78,6 +86,18 @@ macro_rules! impl_real {
             }
             fn min(self, other: Self) -> Self {
                 <$t>::min(self, other)
+            }
+            fn sin(self) -> Self {
+                <$t>::sin(self)
+            }
+            fn cos(self) -> Self {
+                <$t>::cos(self)
+            }
+            fn floor(self) -> Self {
+                <$t>::floor(self)
+            }
+            fn exp(self) -> Self {
+                <$t>::exp(self)
             }
         }
     };

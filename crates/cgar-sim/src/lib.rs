@@ -1,13 +1,18 @@
-//! # cgar-sim — simulation and animation for cgar
+//! # cgar-sim — simulation and animation for cgar (Skript ch. 8)
 //!
-//! This crate will hold the lecture's chapters 6 and 8: particles and integrators, cloth
-//! springs, 2D rigid bodies, deformable bodies, skeletons, skinning and inverse kinematics.
+//! - [`integrator`]: explicit Euler exactly in the lecture's order, symplectic Euler, velocity
+//!   Verlet and RK4 over one [`integrator::SecondOrderSystem`] trait;
+//! - [`particles`]: structure-of-arrays particle systems with emitters, forces, a life cycle
+//!   and the fire preset (8.1, 8.1.1).
+//!
 //! State is plain data (slices of positions and velocities) that the renderer reads; the crate
-//! knows nothing of GPUs.
-//!
-//! It is not implemented yet: today it only re-exports the mathematics it builds on, so the
-//! workspace and the facade crate have their final shape.
+//! knows nothing of GPUs. Every simulation is deterministic for equal inputs.
 
 #![warn(missing_docs)]
 
+pub mod error;
+pub mod integrator;
+pub mod particles;
+
 pub use cgar_math as math;
+pub use error::{Result, SimError};

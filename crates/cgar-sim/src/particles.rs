@@ -1,0 +1,729 @@
+//! Particle systems (Skript 8.1, 8.1.1): structure-of-arrays state, emitters, forces and the
+//! life cycle spawn → move → die, with the fire preset of the lecture.
+//!
+//! Alive particles occupy the first [`Particles::len`] slots of every array; a dying particle
+//! is replaced by the last alive one (its slot is reused), so the arrays the renderer reads
+//! hold no holes. Stepping is deterministic: the emitter draws from a seeded generator and the
+//! parallel path (feature `parallel`) computes exactly what the sequential one does.
+
+use glam::Vec3;
+
+use crate::error::{Result, SimError, non_negative, positive};
+use crate::integrator::{self, Integrator, Scratch, SecondOrderSystem};
+
+/// A small deterministic random generator (SplitMix64): equal seeds give equal runs on every
+/// platform.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Rng(u64);
+
+impl Rng {
+    /// A generator from a seed.
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+
+    /// The next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn next_f32(&mut self) -> f32 {
+        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// Uniform in [−1, 1).
+    pub fn symmetric(&mut self) -> f32 {
+        self.next_f32() * 2.0 - 1.0
+    }
+}
+
+/// External forces on every particle (Skript 8.1.1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Forces {
+    /// Gravitational acceleration g in m/s²; the force is m·g. Default (0, −9.81, 0).
+    pub gravity: Vec3,
+    /// Wind force F_wind in N, the same on every particle. Default zero.
+    pub wind: Vec3,
+    /// Linear drag coefficient c in N·s/m (force −c·v). Default 0.
+    pub drag: f32,
+    /// Buoyancy acceleration b in m/s² (hot gas rising; beyond the lecture's gravity and
+    /// wind). Default zero.
+    pub buoyancy: Vec3,
+}
+
+impl Default for Forces {
+    fn default() -> Self {
+        Self {
+            gravity: Vec3::new(0.0, -9.81, 0.0),
+            wind: Vec3::ZERO,
+            drag: 0.0,
+            buoyancy: Vec3::ZERO,
+        }
+    }
+}
+
+impl Forces {
+    fn validate(&self) -> Result<()> {
+        if !(self.gravity.is_finite() && self.wind.is_finite() && self.buoyancy.is_finite()) {
+            return Err(SimError::InvalidParameter {
+                name: "gravity/wind",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
+        non_negative("drag", self.drag as f64)
+    }
+
+    /// The acceleration F/m = g + b + (F_wind − c·v)/m.
+    #[inline]
+    pub fn acceleration(&self, velocity: Vec3, mass: f32) -> Vec3 {
+        self.gravity + self.buoyancy + (self.wind - velocity * self.drag) / mass
+    }
+}
+
+/// Where and how particles are born.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Emitter {
+    /// Particles per second. Default 100.
+    pub rate: f32,
+    /// Centre of the emitting disc in m. Default the origin.
+    pub position: Vec3,
+    /// Radius of the emitting disc (in the plane ⟂ `direction`) in m. Default 0 (a point).
+    pub radius: f32,
+    /// Mean launch direction (normalised on use). Default +y.
+    pub direction: Vec3,
+    /// Half angle of the launch cone in radians. Default 0.3.
+    pub cone_angle: f32,
+    /// Mean launch speed in m/s. Default 1.
+    pub speed: f32,
+    /// Launch speeds are uniform in speed ± speed_spread (m/s). Default 0.2.
+    pub speed_spread: f32,
+    /// Mean lifetime in s. Default 2.
+    pub lifetime: f32,
+    /// Lifetimes are uniform in lifetime ± lifetime_spread (s). Default 0.
+    pub lifetime_spread: f32,
+    /// Mass of each particle in kg. Default 0.001.
+    pub mass: f32,
+    /// Seed of the emitter's random generator. Default 1.
+    pub seed: u64,
+}
+
+impl Default for Emitter {
+    fn default() -> Self {
+        Self {
+            rate: 100.0,
+            position: Vec3::ZERO,
+            radius: 0.0,
+            direction: Vec3::Y,
+            cone_angle: 0.3,
+            speed: 1.0,
+            speed_spread: 0.2,
+            lifetime: 2.0,
+            lifetime_spread: 0.0,
+            mass: 0.001,
+            seed: 1,
+        }
+    }
+}
+
+impl Emitter {
+    fn validate(&self) -> Result<()> {
+        non_negative("rate", self.rate as f64)?;
+        non_negative("radius", self.radius as f64)?;
+        non_negative("cone_angle", self.cone_angle as f64)?;
+        non_negative("speed", self.speed as f64)?;
+        non_negative("speed_spread", self.speed_spread as f64)?;
+        positive("lifetime", self.lifetime as f64)?;
+        non_negative("lifetime_spread", self.lifetime_spread as f64)?;
+        if self.lifetime_spread >= self.lifetime {
+            return Err(SimError::InvalidParameter {
+                name: "lifetime_spread",
+                value: self.lifetime_spread as f64,
+                reason: "must be smaller than the lifetime",
+            });
+        }
+        positive("mass", self.mass as f64)?;
+        if !self.position.is_finite() {
+            return Err(SimError::InvalidParameter {
+                name: "position",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
+        cgar_math::vector::normalize(self.direction)?;
+        Ok(())
+    }
+}
+
+/// Parameters of a particle system.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ParticleParams {
+    /// Forces. Default [`Forces::default`].
+    pub forces: Forces,
+    /// Integration scheme. Default the lecture's [`Integrator::ExplicitEuler`].
+    pub integrator: Integrator,
+    /// Most particles alive at once; emission stops at the limit. Default 100 000.
+    pub max_particles: usize,
+}
+
+impl Default for ParticleParams {
+    fn default() -> Self {
+        Self {
+            forces: Forces::default(),
+            integrator: Integrator::ExplicitEuler,
+            max_particles: 100_000,
+        }
+    }
+}
+
+/// Structure-of-arrays particle state; index i of every array is particle i.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Particles {
+    /// Positions p in m.
+    pub positions: Vec<Vec3>,
+    /// Velocities v in m/s.
+    pub velocities: Vec<Vec3>,
+    /// Masses in kg.
+    pub masses: Vec<f32>,
+    /// Ages in s.
+    pub ages: Vec<f32>,
+    /// Lifetimes in s.
+    pub lifetimes: Vec<f32>,
+}
+
+impl Particles {
+    /// Number of alive particles.
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// True when none is alive.
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+
+    /// Adds one particle; fails for a non-positive mass or lifetime or a non-finite state.
+    pub fn push(&mut self, position: Vec3, velocity: Vec3, mass: f32, lifetime: f32) -> Result<()> {
+        positive("mass", mass as f64)?;
+        positive("lifetime", lifetime as f64)?;
+        if !(position.is_finite() && velocity.is_finite()) {
+            return Err(SimError::InvalidParameter {
+                name: "position/velocity",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
+        self.positions.push(position);
+        self.velocities.push(velocity);
+        self.masses.push(mass);
+        self.ages.push(0.0);
+        self.lifetimes.push(lifetime);
+        Ok(())
+    }
+
+    fn swap_remove(&mut self, i: usize) {
+        self.positions.swap_remove(i);
+        self.velocities.swap_remove(i);
+        self.masses.swap_remove(i);
+        self.ages.swap_remove(i);
+        self.lifetimes.swap_remove(i);
+    }
+
+    /// Normalised ages age / lifetime in [0, 1], for colour and size over life.
+    pub fn life_fractions(&self) -> impl Iterator<Item = f32> + '_ {
+        self.ages
+            .iter()
+            .zip(&self.lifetimes)
+            .map(|(a, l)| (a / l).clamp(0.0, 1.0))
+    }
+}
+
+/// What one step did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct StepReport {
+    /// Particles born.
+    pub spawned: usize,
+    /// Particles that died.
+    pub died: usize,
+    /// Particles alive after the step.
+    pub alive: usize,
+}
+
+/// A particle system: state, emitters and parameters.
+#[derive(Debug, Clone)]
+pub struct ParticleSystem {
+    /// The particles.
+    pub particles: Particles,
+    /// Parameters.
+    pub params: ParticleParams,
+    emitters: Vec<(Emitter, Rng)>,
+    time: f64,
+    steps: u64,
+    scratch: Scratch<f32>,
+}
+
+struct Dynamics<'a> {
+    forces: Forces,
+    masses: &'a [f32],
+}
+
+impl SecondOrderSystem<f32> for Dynamics<'_> {
+    fn dof(&self) -> usize {
+        self.masses.len() * 3
+    }
+    fn acceleration(&self, _t: f32, _q: &[f32], v: &[f32], a: &mut [f32]) {
+        for (i, m) in self.masses.iter().enumerate() {
+            let vi = Vec3::new(v[3 * i], v[3 * i + 1], v[3 * i + 2]);
+            let ai = self.forces.acceleration(vi, *m);
+            a[3 * i..3 * i + 3].copy_from_slice(&ai.to_array());
+        }
+    }
+}
+
+/// Relative tolerance on age ≥ lifetime and on emission counts, so a lifetime or rate that is a
+/// whole number of steps ends on that step instead of depending on rounding.
+const TIME_TOLERANCE: f64 = 1e-6;
+
+impl ParticleSystem {
+    /// An empty system.
+    pub fn new(params: ParticleParams) -> Result<Self> {
+        params.forces.validate()?;
+        Ok(Self {
+            particles: Particles::default(),
+            params,
+            emitters: Vec::new(),
+            time: 0.0,
+            steps: 0,
+            scratch: Scratch::default(),
+        })
+    }
+
+    /// Adds an emitter; fails for invalid emitter parameters.
+    pub fn add_emitter(&mut self, emitter: Emitter) -> Result<()> {
+        emitter.validate()?;
+        let rng = Rng::new(emitter.seed);
+        self.emitters.push((emitter, rng));
+        Ok(())
+    }
+
+    /// The emitters.
+    pub fn emitters(&self) -> impl Iterator<Item = &Emitter> {
+        self.emitters.iter().map(|(e, _)| e)
+    }
+
+    /// Mutable access to emitter `i` (rate, position … may change between steps).
+    pub fn emitter_mut(&mut self, i: usize) -> Option<&mut Emitter> {
+        self.emitters.get_mut(i).map(|(e, _)| e)
+    }
+
+    /// Simulated time in s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// One step of `dt` seconds: age and remove expired particles, integrate the rest, then
+    /// emit new ones. Fails for an invalid `dt` or when the state blows up (left unchanged).
+    pub fn step(&mut self, dt: f32) -> Result<StepReport> {
+        integrator::check_dt(dt as f64)?;
+        self.params.forces.validate()?;
+        for (e, _) in &self.emitters {
+            e.validate()?;
+        }
+        // 1. age and die
+        let mut died = 0;
+        let mut i = 0;
+        while i < self.particles.len() {
+            self.particles.ages[i] += dt;
+            let (age, life) = (
+                self.particles.ages[i] as f64,
+                self.particles.lifetimes[i] as f64,
+            );
+            if age >= life * (1.0 - TIME_TOLERANCE) {
+                self.particles.swap_remove(i);
+                died += 1;
+            } else {
+                i += 1;
+            }
+        }
+        // 2. move
+        self.integrate(dt)?;
+        // 3. emit: the number born up to time t is floor(rate · t), so fractional rates
+        //    accumulate exactly over steps.
+        let t0 = self.steps as f64 * dt as f64;
+        let t1 = (self.steps + 1) as f64 * dt as f64;
+        let mut spawned = 0;
+        for (e, rng) in &mut self.emitters {
+            let born = |t: f64| (e.rate as f64 * t * (1.0 + TIME_TOLERANCE)).floor() as u64;
+            let n = born(t1).saturating_sub(born(t0));
+            for _ in 0..n {
+                if self.particles.len() >= self.params.max_particles {
+                    break;
+                }
+                let (p, v, life) = sample(e, rng);
+                self.particles.push(p, v, e.mass, life)?;
+                spawned += 1;
+            }
+        }
+        self.steps += 1;
+        self.time = t1;
+        Ok(StepReport {
+            spawned,
+            died,
+            alive: self.particles.len(),
+        })
+    }
+
+    /// Moves every particle by one step of `dt` under the forces, without aging or emitting.
+    /// Explicit and symplectic Euler run a fused loop (in parallel with the `parallel`
+    /// feature); Verlet and RK4 go through [`integrator::step`].
+    pub fn integrate(&mut self, dt: f32) -> Result<()> {
+        integrator::check_dt(dt as f64)?;
+        let forces = self.params.forces;
+        let p = &mut self.particles;
+        match self.params.integrator {
+            Integrator::ExplicitEuler => euler(p, forces, dt, false),
+            Integrator::SymplecticEuler => euler(p, forces, dt, true),
+            other => {
+                let dynamics = Dynamics {
+                    forces,
+                    masses: &p.masses,
+                };
+                integrator::step(
+                    other,
+                    &dynamics,
+                    self.time as f32,
+                    dt,
+                    bytemuck::cast_slice_mut(&mut p.positions),
+                    bytemuck::cast_slice_mut(&mut p.velocities),
+                    &mut self.scratch,
+                )?;
+            }
+        }
+        if !p
+            .positions
+            .iter()
+            .chain(&p.velocities)
+            .all(|v| v.is_finite())
+        {
+            return Err(SimError::Unstable {
+                time: self.time,
+                reason: "a particle position or velocity became NaN or infinite".into(),
+            });
+        }
+        Ok(())
+    }
+}
+
+fn euler_chunk(
+    pos: &mut [Vec3],
+    vel: &mut [Vec3],
+    mass: &[f32],
+    f: Forces,
+    dt: f32,
+    symplectic: bool,
+) {
+    for ((p, v), m) in pos.iter_mut().zip(vel.iter_mut()).zip(mass) {
+        let a = f.acceleration(*v, *m);
+        if symplectic {
+            *v += a * dt;
+            *p += *v * dt;
+        } else {
+            // the lecture's order: p.pos += d * p.vel; p.vel += d * F / p.m
+            *p += *v * dt;
+            *v += a * dt;
+        }
+    }
+}
+
+fn euler(p: &mut Particles, f: Forces, dt: f32, symplectic: bool) {
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        const CHUNK: usize = 1 << 14;
+        if p.len() > 4 * CHUNK {
+            p.positions
+                .par_chunks_mut(CHUNK)
+                .zip(p.velocities.par_chunks_mut(CHUNK))
+                .zip(p.masses.par_chunks(CHUNK))
+                .for_each(|((pos, vel), m)| euler_chunk(pos, vel, m, f, dt, symplectic));
+            return;
+        }
+    }
+    euler_chunk(
+        &mut p.positions,
+        &mut p.velocities,
+        &p.masses,
+        f,
+        dt,
+        symplectic,
+    );
+}
+
+/// Draws one particle: a point of the emitter disc, a direction in the cone, a speed and a
+/// lifetime.
+fn sample(e: &Emitter, rng: &mut Rng) -> (Vec3, Vec3, f32) {
+    let axis = e.direction.normalize_or(Vec3::Y);
+    let (t1, t2) = axis.any_orthonormal_pair();
+    // uniform on the disc
+    let r = e.radius * rng.next_f32().sqrt();
+    let a = rng.next_f32() * core::f32::consts::TAU;
+    let pos = e.position + (t1 * a.cos() + t2 * a.sin()) * r;
+    // uniform on the spherical cap of half angle cone_angle
+    let cos_max = e.cone_angle.cos();
+    let cos_t = 1.0 - rng.next_f32() * (1.0 - cos_max);
+    let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
+    let phi = rng.next_f32() * core::f32::consts::TAU;
+    let dir = axis * cos_t + (t1 * phi.cos() + t2 * phi.sin()) * sin_t;
+    let speed = (e.speed + e.speed_spread * rng.symmetric()).max(0.0);
+    let life = e.lifetime + e.lifetime_spread * rng.symmetric();
+    (pos, dir * speed, life)
+}
+
+/// The fire preset (Skript 8.1.1): particles launched upwards in a narrow cone, pushed
+/// sideways by wind, with colour and size over their life for the renderer.
+pub mod fire {
+    use super::{Emitter, Forces};
+    use glam::{Vec3, Vec4};
+
+    /// An emitter for a small flame at `position`: 1000 particles/s living 2 s (±0.3 s),
+    /// launched at 1.5 ± 0.5 m/s in a 0.35 rad cone from a 5 cm disc.
+    pub fn emitter(position: Vec3) -> Emitter {
+        Emitter {
+            rate: 1000.0,
+            position,
+            radius: 0.05,
+            direction: Vec3::Y,
+            cone_angle: 0.35,
+            speed: 1.5,
+            speed_spread: 0.5,
+            lifetime: 2.0,
+            lifetime_spread: 0.3,
+            mass: 0.001,
+            seed: 7,
+        }
+    }
+
+    /// The lecture's gravity F_G and a light breeze F_WIND along +x, plus buoyancy slightly
+    /// stronger than gravity and air drag, so the hot particles rise and slow down.
+    pub fn forces() -> Forces {
+        Forces {
+            gravity: Vec3::new(0.0, -9.81, 0.0),
+            wind: Vec3::new(0.002, 0.0, 0.0),
+            drag: 0.002,
+            buoyancy: Vec3::new(0.0, 10.6, 0.0),
+        }
+    }
+
+    /// Premultiplied-alpha colour over life t ∈ [0, 1]: white-yellow core, orange, red, then
+    /// fading dark smoke.
+    pub fn colour(t: f32) -> Vec4 {
+        const KEYS: [(f32, [f32; 4]); 5] = [
+            (0.0, [1.0, 0.95, 0.7, 1.0]),
+            (0.2, [1.0, 0.7, 0.2, 0.9]),
+            (0.5, [0.9, 0.3, 0.05, 0.6]),
+            (0.8, [0.3, 0.1, 0.05, 0.25]),
+            (1.0, [0.1, 0.1, 0.1, 0.0]),
+        ];
+        let t = t.clamp(0.0, 1.0);
+        for w in KEYS.windows(2) {
+            let ((t0, c0), (t1, c1)) = (w[0], w[1]);
+            if t <= t1 {
+                let s = (t - t0) / (t1 - t0);
+                let c = Vec4::from(c0).lerp(Vec4::from(c1), s);
+                return Vec4::new(c.x * c.w, c.y * c.w, c.z * c.w, c.w);
+            }
+        }
+        Vec4::ZERO
+    }
+
+    /// Billboard size in m over life t ∈ [0, 1]: grows from 4 cm, then shrinks as it burns out.
+    pub fn size(t: f32) -> f32 {
+        let t = t.clamp(0.0, 1.0);
+        0.04 + 0.08 * t * (1.0 - t) * 4.0 * (1.0 - 0.5 * t)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn fire_system() -> ParticleSystem {
+        let mut s = ParticleSystem::new(ParticleParams {
+            forces: fire::forces(),
+            ..Default::default()
+        })
+        .unwrap();
+        s.add_emitter(fire::emitter(Vec3::ZERO)).unwrap();
+        s
+    }
+
+    #[test]
+    fn emission_and_life_cycle_reach_steady_state() {
+        let mut s = ParticleSystem::new(ParticleParams::default()).unwrap();
+        s.add_emitter(Emitter {
+            rate: 1000.0,
+            lifetime: 2.0,
+            ..Default::default()
+        })
+        .unwrap();
+        let mut born = 0;
+        let mut died = 0;
+        for _ in 0..600 {
+            let r = s.step(1.0 / 60.0).unwrap();
+            born += r.spawned;
+            died += r.died;
+        }
+        assert_eq!(born, 10_000); // floor(1000 · 10 s)
+        assert_eq!(born - died, s.particles.len());
+        // a 2 s lifetime at 1000/s keeps ~2000 alive
+        assert!(
+            (s.particles.len() as i64 - 2000).abs() <= 17,
+            "{}",
+            s.particles.len()
+        );
+        assert!(s.particles.ages.iter().all(|&a| a < 2.0));
+    }
+
+    #[test]
+    fn particles_follow_the_lecture_euler() {
+        let mut s = ParticleSystem::new(ParticleParams {
+            forces: Forces {
+                wind: Vec3::new(0.5, 0.0, 0.0),
+                ..Default::default()
+            },
+            ..Default::default()
+        })
+        .unwrap();
+        s.particles
+            .push(
+                Vec3::new(0.0, 10.0, 0.0),
+                Vec3::new(2.0, 5.0, 0.0),
+                1.5,
+                100.0,
+            )
+            .unwrap();
+        let dt = 0.01;
+        for _ in 0..10 {
+            s.integrate(dt).unwrap();
+        }
+        let a = Vec3::new(0.5 / 1.5, -9.81, 0.0);
+        let n = 10.0;
+        let want = Vec3::new(0.0, 10.0, 0.0)
+            + Vec3::new(2.0, 5.0, 0.0) * n * dt
+            + a * dt * dt * n * (n - 1.0) / 2.0;
+        assert!((s.particles.positions[0] - want).length() < 1e-4);
+    }
+
+    #[test]
+    fn deterministic_and_parallel_equals_sequential() {
+        let run = || {
+            let mut s = fire_system();
+            for _ in 0..120 {
+                s.step(1.0 / 60.0).unwrap();
+            }
+            s.particles
+        };
+        let (a, b) = (run(), run());
+        let bits = |p: &Particles| {
+            p.positions
+                .iter()
+                .flat_map(|v| v.to_array().map(f32::to_bits))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(bits(&a), bits(&b));
+        // a large system takes the parallel path; compare with the chunk kernel on one thread
+        let mut big = Particles::default();
+        for i in 0..100_000 {
+            let f = i as f32;
+            big.push(
+                Vec3::new(f.sin(), f.cos(), 0.0),
+                Vec3::new(0.1 * f.cos(), 1.0, 0.0),
+                1.0 + (i % 3) as f32,
+                5.0,
+            )
+            .unwrap();
+        }
+        let mut seq = big.clone();
+        euler(&mut big, fire::forces(), 0.01, false);
+        euler_chunk(
+            &mut seq.positions,
+            &mut seq.velocities,
+            &seq.masses,
+            fire::forces(),
+            0.01,
+            false,
+        );
+        assert_eq!(bits(&big), bits(&seq));
+    }
+
+    #[test]
+    fn all_integrators_step_particles() {
+        for integrator in Integrator::ALL {
+            let mut s = ParticleSystem::new(ParticleParams {
+                integrator,
+                ..Default::default()
+            })
+            .unwrap();
+            s.particles.push(Vec3::ZERO, Vec3::X, 1.0, 10.0).unwrap();
+            for _ in 0..100 {
+                s.integrate(0.01).unwrap();
+            }
+            // constant acceleration: y = −g t²/2 up to the first-order schemes' O(dt) error
+            let y = s.particles.positions[0].y;
+            assert!((y + 0.5 * 9.81).abs() < 0.06, "{integrator:?}: {y}");
+        }
+    }
+
+    #[test]
+    fn bad_input_is_rejected() {
+        assert!(
+            ParticleSystem::new(ParticleParams {
+                forces: Forces {
+                    drag: -1.0,
+                    ..Default::default()
+                },
+                ..Default::default()
+            })
+            .is_err()
+        );
+        let mut s = fire_system();
+        assert!(s.step(0.0).is_err());
+        assert!(s.step(f32::NAN).is_err());
+        assert!(
+            s.add_emitter(Emitter {
+                lifetime: 0.0,
+                ..Default::default()
+            })
+            .is_err()
+        );
+        assert!(
+            s.add_emitter(Emitter {
+                direction: Vec3::ZERO,
+                ..Default::default()
+            })
+            .is_err()
+        );
+        assert!(s.particles.push(Vec3::NAN, Vec3::ZERO, 1.0, 1.0).is_err());
+        assert!(s.particles.push(Vec3::ZERO, Vec3::ZERO, 0.0, 1.0).is_err());
+    }
+
+    #[test]
+    fn fire_colour_fades_out() {
+        assert!(fire::colour(0.0).w > 0.9);
+        assert_eq!(fire::colour(1.0).w, 0.0);
+        assert!(fire::size(0.5) > fire::size(0.0));
+        let mut s = fire_system();
+        for _ in 0..60 {
+            s.step(1.0 / 60.0).unwrap();
+        }
+        // launched upwards: the flame rises
+        let mean_y: f32 =
+            s.particles.positions.iter().map(|p| p.y).sum::<f32>() / s.particles.len() as f32;
+        assert!(mean_y > 0.0);
+    }
+}
