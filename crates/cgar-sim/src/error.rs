@@ -67,3 +67,15 @@ pub(crate) fn non_negative(name: &'static str, v: f64) -> Result<()> {
         })
     }
 }
+
+pub(crate) fn finite(name: &'static str, v: f64) -> Result<()> {
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(SimError::InvalidParameter {
+            name,
+            value: v,
+            reason: "must be finite",
+        })
+    }
+}

@@ -10,6 +10,7 @@
 
 #![warn(missing_docs)]
 
+pub mod cloth;
 pub mod error;
 pub mod integrator;
 pub mod particles;

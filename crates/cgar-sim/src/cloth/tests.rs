@@ -1,0 +1,213 @@
+use super::*;
+
+fn bits(c: &Cloth<f32>) -> Vec<u32> {
+    c.x.iter()
+        .chain(c.v.iter())
+        .flatten()
+        .map(|v| v.to_bits())
+        .collect()
+}
+
+fn peers_cloth(n: usize) -> Cloth<f32> {
+    Cloth::grid(n, n)
+        .spacing(0.1)
+        .particle_mass(0.1)
+        .pin_top_corners()
+        .build()
+        .unwrap()
+}
+
+#[test]
+fn spring_counts_match_the_peers_model() {
+    // 128²: 97 026 springs (../shared/peers/README.md)
+    assert_eq!(peers_cloth(128).spring_count(), 97_026);
+    assert_eq!(peers_cloth(4).spring_count(), 2 * 12 + 2 * 9 + 2 * 8);
+}
+
+#[test]
+fn forces_balance_and_match_hooke() {
+    let mut c = Cloth::<f64>::grid(3, 2).spacing(1.0).build().unwrap();
+    c.params.spring_damping = 0.0;
+    // stretch particle (2, 0) by 0.5 along x
+    c.x[0][2] += 0.5;
+    c.spring_forces();
+    let total: f64 = c.work.f[0].iter().sum();
+    assert!(total.abs() < 1e-12, "internal forces cancel");
+    // particle 2: structural to 1 (l 1.5) and to 5 (d = (−0.5, 0, 1)), shear to 4 (the
+    // (1, −1) diagonal, d = (−1.5, 0, 1)), bend to 0 (l 2.5); all k = 1000
+    let l_down = 1.25f64.sqrt();
+    let l_shear = 3.25f64.sqrt();
+    let want = -1000.0 * 0.5
+        - 1000.0 * (l_down - 1.0) * 0.5 / l_down
+        - 1000.0 * (l_shear - 2f64.sqrt()) * 1.5 / l_shear
+        - 1000.0 * 0.5;
+    assert!(
+        (c.work.f[0][2] - want).abs() < 1e-9,
+        "{} vs {want}",
+        c.work.f[0][2]
+    );
+}
+
+#[test]
+fn pinned_particles_stay_and_the_cloth_hangs() {
+    let mut c = peers_cloth(8);
+    let p0 = c.position(0, 0);
+    for _ in 0..500 {
+        c.step(1e-3).unwrap();
+    }
+    assert_eq!(c.position(0, 0), p0);
+    assert_eq!(c.position(7, 0), [0.7, 0.0, 0.0]);
+    assert!(c.position(4, 7)[1] < -0.05);
+}
+
+#[test]
+fn symplectic_conserves_energy_without_damping() {
+    let mut c = Cloth::<f64>::grid(6, 6)
+        .spacing(0.1)
+        .particle_mass(0.1)
+        .stiffness(100.0, 50.0, 20.0)
+        .pin_top_corners()
+        .build()
+        .unwrap();
+    c.params.spring_damping = 0.0;
+    let e0 = c.energy();
+    let (mut max_dev, mut turnover): (f64, f64) = (0.0, 0.0);
+    for _ in 0..3000 {
+        c.step(1e-3).unwrap();
+        let e = c.energy();
+        max_dev = max_dev.max((e.total() - e0.total()).abs());
+        turnover = turnover.max((e.gravity - e0.gravity).abs());
+    }
+    // energy sloshes between gravity, springs and motion; the total stays within 2 %
+    assert!(turnover > 1.0);
+    assert!(
+        max_dev < 0.02 * turnover,
+        "energy drift {max_dev} of {turnover}"
+    );
+}
+
+fn survives(integrator: ClothIntegrator, dt: f32, seconds: f32) -> bool {
+    let mut c = peers_cloth(16);
+    c.params.integrator = integrator;
+    c.params.spring_damping = 0.0;
+    c.params.max_speed = 50.0;
+    let steps = (seconds / dt).ceil() as usize;
+    (0..steps).all(|_| c.step(dt).is_ok())
+}
+
+/// Baraff & Witkin's point: implicit Euler stays stable at steps far beyond the explicit
+/// limit. The largest stable symplectic step is found by bisection; implicit runs at 20×.
+#[test]
+fn implicit_is_stable_at_twenty_times_the_explicit_limit() {
+    let (mut lo, mut hi) = (1e-4f32, 1e-1f32);
+    assert!(survives(ClothIntegrator::SymplecticEuler, lo, 1.0));
+    assert!(!survives(ClothIntegrator::SymplecticEuler, hi, 1.0));
+    for _ in 0..12 {
+        let mid = (lo * hi).sqrt();
+        if survives(ClothIntegrator::SymplecticEuler, mid, 1.0) {
+            lo = mid
+        } else {
+            hi = mid
+        }
+    }
+    let dt_explicit = lo;
+    let dt_implicit = 20.0 * dt_explicit;
+    let mut c = peers_cloth(16);
+    c.params.integrator = ClothIntegrator::Implicit;
+    c.params.spring_damping = 0.0;
+    c.params.max_speed = 50.0;
+    let steps = (2.0 / dt_implicit).ceil() as usize;
+    for _ in 0..steps {
+        c.step(dt_implicit).unwrap_or_else(|e| {
+            panic!("implicit at {dt_implicit} s (explicit limit {dt_explicit} s): {e}")
+        });
+    }
+    // it hangs below its pins and the energy has not run away
+    assert!(c.position(8, 15)[1] < -0.5);
+    let e = c.energy();
+    assert!(e.kinetic < 50.0, "{e:?}");
+}
+
+#[test]
+fn blow_up_is_reported_and_the_state_kept() {
+    let mut c = peers_cloth(8);
+    c.params.integrator = ClothIntegrator::ExplicitEuler;
+    c.params.spring_damping = 0.0;
+    c.params.max_speed = 20.0;
+    let mut err = None;
+    for _ in 0..2000 {
+        let before = bits(&c);
+        if let Err(e) = c.step(0.02) {
+            assert_eq!(bits(&c), before, "failed step must not change the state");
+            err = Some(e);
+            break;
+        }
+    }
+    assert!(matches!(err, Some(SimError::Unstable { .. })), "{err:?}");
+    assert!(c.step(0.0).is_err() && c.step(f32::NAN).is_err());
+    c.params.k_shear = -1.0;
+    assert!(c.step(1e-3).is_err());
+}
+
+#[test]
+fn deterministic_and_parallel_matches_sequential() {
+    let run = |sequential: bool, integrator| {
+        let mut c = peers_cloth(64);
+        c.params.integrator = integrator;
+        c.work.sequential = sequential;
+        for _ in 0..20 {
+            c.step(1e-3).unwrap();
+        }
+        bits(&c)
+    };
+    for integrator in [ClothIntegrator::SymplecticEuler, ClothIntegrator::Implicit] {
+        let a = run(false, integrator);
+        assert_eq!(a, run(false, integrator));
+        assert_eq!(a, run(true, integrator), "{integrator:?}");
+    }
+}
+
+#[test]
+fn collisions_keep_the_cloth_outside() {
+    let mut c = Cloth::<f32>::grid(12, 12)
+        .spacing(0.1)
+        .origin([-0.55, 0.5, -0.55])
+        .build()
+        .unwrap();
+    c.params.sphere = Some(Sphere {
+        center: [0.0, 0.0, 0.0],
+        radius: 0.3,
+    });
+    c.params.ground = Some(-0.4);
+    c.params.strain_limit = Some(0.1);
+    for _ in 0..3000 {
+        c.step(1e-3).unwrap();
+    }
+    let [x, y, z] = c.positions();
+    for p in 0..c.len() {
+        assert!((x[p] * x[p] + y[p] * y[p] + z[p] * z[p]).sqrt() >= 0.3 - 1e-4);
+        assert!(y[p] >= -0.4 - 1e-6);
+    }
+    // draped over the sphere: the particles nearest the top rest on it
+    let top = (0..c.len()).map(|p| y[p]).fold(f32::MIN, f32::max);
+    assert!((top - 0.3).abs() < 0.02, "highest particle at {top}");
+}
+
+#[test]
+fn bad_builds_are_errors() {
+    assert!(Cloth::<f32>::grid(1, 5).build().is_err());
+    assert!(Cloth::<f32>::grid(5, 5).spacing(0.0).build().is_err());
+    assert!(
+        Cloth::<f32>::grid(5, 5)
+            .particle_mass(-1.0)
+            .build()
+            .is_err()
+    );
+    assert!(Cloth::<f32>::grid(5, 5).pin(5, 0).build().is_err());
+    assert!(
+        Cloth::<f32>::grid(5, 5)
+            .stiffness(f32::NAN, 1.0, 1.0)
+            .build()
+            .is_err()
+    );
+}
