@@ -14,6 +14,7 @@ pub mod cloth;
 pub mod error;
 pub mod integrator;
 pub mod particles;
+pub mod rigid;
 
 pub use cgar_math as math;
 pub use error::{Result, SimError};

@@ -1,0 +1,444 @@
+//! A 2D world of rigid bodies with contacts, solved by sequential impulses (Catto, "Iterative
+//! Dynamics with Temporal Coherence", GDC 2005 — the scheme of Box2D).
+//!
+//! Each step: forces and gravity change the velocities (symplectic Euler); contacts are
+//! found; accumulated normal and friction impulses from the previous step are applied again
+//! (warm starting); a fixed number of iterations projects the relative velocity at every
+//! contact (normal impulses ≥ 0 with restitution and a Baumgarte bias against penetration,
+//! friction |j_t| ≤ μ j_n); finally positions move with the new velocities.
+
+use std::collections::BTreeMap;
+
+use glam::DVec2;
+
+use super::RigidBody2d;
+use super::collision::{Manifold, collide};
+use crate::error::{Result, SimError, non_negative, positive};
+
+/// Solver parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct WorldParams {
+    /// Gravitational acceleration in m/s². Default (0, −9.81).
+    pub gravity: DVec2,
+    /// Impulse iterations per step. Default 10.
+    pub velocity_iterations: usize,
+    /// Fraction of the penetration removed per step (Baumgarte). Default 0.2.
+    pub baumgarte: f64,
+    /// Penetration allowed without correction, in m. Default 0.005.
+    pub slop: f64,
+    /// Approach speeds below this (m/s) do not bounce. Default 1.
+    pub restitution_threshold: f64,
+    /// Reuse last step's impulses as the starting guess. Default true.
+    pub warm_starting: bool,
+}
+
+impl Default for WorldParams {
+    fn default() -> Self {
+        Self {
+            gravity: DVec2::new(0.0, -9.81),
+            velocity_iterations: 10,
+            baumgarte: 0.2,
+            slop: 0.005,
+            restitution_threshold: 1.0,
+            warm_starting: true,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct ContactState {
+    pn: f64,
+    pt: f64,
+}
+
+#[derive(Debug, Clone)]
+struct SolverContact {
+    ra: DVec2,
+    rb: DVec2,
+    mass_n: f64,
+    mass_t: f64,
+    bias: f64,
+    state: ContactState,
+    feature: u32,
+}
+
+#[derive(Debug, Clone)]
+struct Arbiter {
+    normal: DVec2,
+    friction: f64,
+    contacts: Vec<SolverContact>,
+}
+
+/// Bodies, their contacts and the solver.
+#[derive(Debug, Clone, Default)]
+pub struct World2d {
+    /// The bodies; indices are stable.
+    pub bodies: Vec<RigidBody2d>,
+    /// Parameters.
+    pub params: WorldParams,
+    arbiters: BTreeMap<(usize, usize), Arbiter>,
+    time: f64,
+}
+
+fn cross_sv(s: f64, v: DVec2) -> DVec2 {
+    DVec2::new(-s * v.y, s * v.x)
+}
+
+impl World2d {
+    /// An empty world.
+    pub fn new(params: WorldParams) -> Self {
+        Self {
+            params,
+            ..Default::default()
+        }
+    }
+
+    /// Adds a body and returns its index.
+    pub fn add(&mut self, body: RigidBody2d) -> usize {
+        self.bodies.push(body);
+        self.bodies.len() - 1
+    }
+
+    /// Simulated time in s.
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Number of contact points in the last step.
+    pub fn contact_count(&self) -> usize {
+        self.arbiters.values().map(|a| a.contacts.len()).sum()
+    }
+
+    /// The current contacts, for drawing: (body a, body b, manifold).
+    pub fn manifolds(&self) -> Vec<(usize, usize, Manifold)> {
+        let mut out = Vec::new();
+        for i in 0..self.bodies.len() {
+            for j in i + 1..self.bodies.len() {
+                if let Some(m) = collide(&self.bodies[i], &self.bodies[j]) {
+                    out.push((i, j, m));
+                }
+            }
+        }
+        out
+    }
+
+    fn validate(&self, dt: f64) -> Result<()> {
+        crate::integrator::check_dt(dt)?;
+        positive("baumgarte", self.params.baumgarte)?;
+        non_negative("slop", self.params.slop)?;
+        if !self.params.gravity.is_finite() {
+            return Err(SimError::InvalidParameter {
+                name: "gravity",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
+        for b in &self.bodies {
+            non_negative("friction", b.friction)?;
+            if !(0.0..=1.0).contains(&b.restitution) {
+                return Err(SimError::InvalidParameter {
+                    name: "restitution",
+                    value: b.restitution,
+                    reason: "must lie in [0, 1]",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Advances the world by `dt` seconds. On failure nothing moves.
+    pub fn step(&mut self, dt: f64) -> Result<()> {
+        self.validate(dt)?;
+        let backup = self.bodies.clone();
+        self.step_inner(dt);
+        let finite = self.bodies.iter().all(|b| {
+            b.position.is_finite()
+                && b.velocity.is_finite()
+                && b.angle.is_finite()
+                && b.angular_velocity.is_finite()
+        });
+        if !finite {
+            self.bodies = backup;
+            return Err(SimError::Unstable {
+                time: self.time,
+                reason: "a rigid body state became NaN or infinite".into(),
+            });
+        }
+        self.time += dt;
+        Ok(())
+    }
+
+    fn step_inner(&mut self, dt: f64) {
+        let p = self.params;
+        // 1. forces → velocities
+        for b in &mut self.bodies {
+            if !b.is_static() {
+                let (f, t) = b.accumulated();
+                b.velocity += (p.gravity + f * b.inv_mass()) * dt;
+                b.angular_velocity += t * b.inv_inertia() * dt;
+            }
+            b.clear_forces();
+        }
+        // 2. contacts, keeping accumulated impulses of persisting features
+        let mut arbiters = BTreeMap::new();
+        let n = self.bodies.len();
+        for i in 0..n {
+            for j in i + 1..n {
+                let (a, b) = (&self.bodies[i], &self.bodies[j]);
+                if a.is_static() && b.is_static() {
+                    continue;
+                }
+                let Some(m) = collide(a, b) else { continue };
+                let old = self.arbiters.get(&(i, j));
+                let inv_dt = 1.0 / dt;
+                let contacts = m
+                    .contacts
+                    .iter()
+                    .map(|c| {
+                        let ra = c.point - a.position;
+                        let rb = c.point - b.position;
+                        let k = |d: DVec2| {
+                            let (rna, rnb) = (ra.perp_dot(d), rb.perp_dot(d));
+                            a.inv_mass()
+                                + b.inv_mass()
+                                + a.inv_inertia() * rna * rna
+                                + b.inv_inertia() * rnb * rnb
+                        };
+                        let tangent = DVec2::new(m.normal.y, -m.normal.x);
+                        let rel = b.velocity_at(c.point) - a.velocity_at(c.point);
+                        let vn = rel.dot(m.normal);
+                        let e = a.restitution.max(b.restitution);
+                        let bounce = if vn < -p.restitution_threshold {
+                            -e * vn
+                        } else {
+                            0.0
+                        };
+                        let bias =
+                            (p.baumgarte * inv_dt * (-c.separation - p.slop).max(0.0)).max(bounce);
+                        let state = old
+                            .filter(|_| p.warm_starting)
+                            .and_then(|o| o.contacts.iter().find(|oc| oc.feature == c.feature))
+                            .map(|oc| oc.state)
+                            .unwrap_or_default();
+                        SolverContact {
+                            ra,
+                            rb,
+                            mass_n: 1.0 / k(m.normal),
+                            mass_t: 1.0 / k(tangent),
+                            bias,
+                            state,
+                            feature: c.feature,
+                        }
+                    })
+                    .collect();
+                let friction = (a.friction * b.friction).sqrt();
+                arbiters.insert(
+                    (i, j),
+                    Arbiter {
+                        normal: m.normal,
+                        friction,
+                        contacts,
+                    },
+                );
+            }
+        }
+        self.arbiters = arbiters;
+        // 3. warm start
+        let bodies = &mut self.bodies;
+        for (&(i, j), arb) in &self.arbiters {
+            let tangent = DVec2::new(arb.normal.y, -arb.normal.x);
+            for c in &arb.contacts {
+                let impulse = arb.normal * c.state.pn + tangent * c.state.pt;
+                apply_impulse(bodies, i, j, c.ra, c.rb, impulse);
+            }
+        }
+        // 4. sequential impulses
+        for _ in 0..p.velocity_iterations {
+            for (&(i, j), arb) in self.arbiters.iter_mut() {
+                let n = arb.normal;
+                let tangent = DVec2::new(n.y, -n.x);
+                for c in &mut arb.contacts {
+                    // normal
+                    let dv = relative_velocity(bodies, i, j, c.ra, c.rb);
+                    let dpn = c.mass_n * (-dv.dot(n) + c.bias);
+                    let pn0 = c.state.pn;
+                    c.state.pn = (pn0 + dpn).max(0.0);
+                    apply_impulse(bodies, i, j, c.ra, c.rb, n * (c.state.pn - pn0));
+                    // friction
+                    let dv = relative_velocity(bodies, i, j, c.ra, c.rb);
+                    let dpt = c.mass_t * (-dv.dot(tangent));
+                    let max_t = arb.friction * c.state.pn;
+                    let pt0 = c.state.pt;
+                    c.state.pt = (pt0 + dpt).clamp(-max_t, max_t);
+                    apply_impulse(bodies, i, j, c.ra, c.rb, tangent * (c.state.pt - pt0));
+                }
+            }
+        }
+        // 5. positions
+        for b in bodies.iter_mut() {
+            if !b.is_static() {
+                b.position += b.velocity * dt;
+                b.angle += b.angular_velocity * dt;
+            }
+        }
+    }
+}
+
+fn relative_velocity(bodies: &[RigidBody2d], i: usize, j: usize, ra: DVec2, rb: DVec2) -> DVec2 {
+    let (a, b) = (&bodies[i], &bodies[j]);
+    b.velocity + cross_sv(b.angular_velocity, rb) - a.velocity - cross_sv(a.angular_velocity, ra)
+}
+
+fn apply_impulse(
+    bodies: &mut [RigidBody2d],
+    i: usize,
+    j: usize,
+    ra: DVec2,
+    rb: DVec2,
+    impulse: DVec2,
+) {
+    let a = &mut bodies[i];
+    a.velocity -= impulse * a.inv_mass();
+    a.angular_velocity -= a.inv_inertia() * ra.perp_dot(impulse);
+    let b = &mut bodies[j];
+    b.velocity += impulse * b.inv_mass();
+    b.angular_velocity += b.inv_inertia() * rb.perp_dot(impulse);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::rigid::Shape;
+
+    fn ground() -> RigidBody2d {
+        RigidBody2d::fixed(
+            Shape::Rectangle {
+                width: 40.0,
+                height: 1.0,
+            },
+            DVec2::new(0.0, -0.5),
+        )
+        .unwrap()
+    }
+
+    fn boxy(x: f64, y: f64) -> RigidBody2d {
+        RigidBody2d::new(
+            Shape::Rectangle {
+                width: 1.0,
+                height: 1.0,
+            },
+            1.0,
+        )
+        .unwrap()
+        .at(DVec2::new(x, y), 0.0)
+    }
+
+    #[test]
+    fn a_stack_of_boxes_comes_to_rest_and_stays() {
+        let mut w = World2d::new(WorldParams::default());
+        w.add(ground());
+        for k in 0..5 {
+            w.add(boxy(0.0, 0.5 + k as f64 * 1.0));
+        }
+        let dt = 1.0 / 60.0;
+        for _ in 0..(5.0 / dt) as usize {
+            w.step(dt).unwrap();
+        }
+        let settled: Vec<_> = w.bodies.iter().map(|b| (b.position, b.angle)).collect();
+        for _ in 0..(5.0 / dt) as usize {
+            w.step(dt).unwrap();
+        }
+        for (k, b) in w.bodies.iter().enumerate().skip(1) {
+            assert!(
+                b.velocity.length() < 1e-2 && b.angular_velocity.abs() < 1e-2,
+                "box {k} still moves: {b:?}"
+            );
+            // resting on top of each other (up to the allowed slop) and not drifting
+            assert!(
+                (b.position.y - (k as f64 - 0.5)).abs() < 0.05,
+                "box {k} at {}",
+                b.position.y
+            );
+            assert!(b.position.x.abs() < 0.01 && b.angle.abs() < 0.01);
+            assert!((b.position - settled[k].0).length() < 0.005);
+        }
+    }
+
+    #[test]
+    fn a_dropped_box_bounces_with_restitution() {
+        let mut w = World2d::new(WorldParams::default());
+        w.add(ground());
+        let mut b = boxy(0.0, 3.0);
+        b.restitution = 0.5;
+        let i = w.add(b);
+        let mut max_up: f64 = 0.0;
+        for _ in 0..200 {
+            w.step(1.0 / 120.0).unwrap();
+            max_up = max_up.max(w.bodies[i].velocity.y);
+        }
+        // impact at ~sqrt(2 g 2.5) ≈ 7 m/s, rebound ≈ 3.5 m/s
+        assert!((max_up - 3.5).abs() < 0.6, "rebound speed {max_up}");
+    }
+
+    #[test]
+    fn friction_holds_a_box_on_a_gentle_slope_and_not_on_ice() {
+        for (mu, should_slide) in [(0.6, false), (0.0, true)] {
+            let mut w = World2d::new(WorldParams::default());
+            let slope = 0.2f64; // rad, tan 0.2 ≈ 0.2 < 0.6
+            let mut g = RigidBody2d::fixed(
+                Shape::Rectangle {
+                    width: 40.0,
+                    height: 1.0,
+                },
+                DVec2::ZERO,
+            )
+            .unwrap();
+            g.angle = slope;
+            g.friction = mu;
+            w.add(g);
+            let up = DVec2::from_angle(slope).rotate(DVec2::Y);
+            let mut b = boxy(0.0, 0.0);
+            b.position = up * 1.0;
+            b.angle = slope;
+            b.friction = mu;
+            let i = w.add(b);
+            for _ in 0..120 {
+                w.step(1.0 / 60.0).unwrap();
+            }
+            let moved = (w.bodies[i].position - up).length();
+            assert_eq!(moved > 0.5, should_slide, "mu {mu}: moved {moved}");
+        }
+    }
+
+    #[test]
+    fn deterministic_and_rejects_bad_steps() {
+        let run = || {
+            let mut w = World2d::new(WorldParams::default());
+            w.add(ground());
+            for k in 0..4 {
+                let mut b = boxy(0.3 * k as f64, 1.0 + 1.2 * k as f64);
+                b.angle = 0.2 * k as f64;
+                w.add(b);
+            }
+            for _ in 0..120 {
+                w.step(1.0 / 60.0).unwrap();
+            }
+            w.bodies
+                .iter()
+                .map(|b| {
+                    (
+                        b.position.x.to_bits(),
+                        b.position.y.to_bits(),
+                        b.angle.to_bits(),
+                    )
+                })
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(run(), run());
+        let mut w = World2d::new(WorldParams::default());
+        assert!(w.step(0.0).is_err());
+        w.add(boxy(0.0, 0.0));
+        w.bodies[0].restitution = 2.0;
+        assert!(w.step(0.01).is_err());
+    }
+}
