@@ -11,6 +11,7 @@
 #![warn(missing_docs)]
 
 pub mod cloth;
+pub mod deformable;
 pub mod error;
 pub mod integrator;
 pub mod particles;

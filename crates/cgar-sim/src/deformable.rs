@@ -1,0 +1,441 @@
+//! Deformable bodies by meshless shape matching (Müller, Heidelberger, Teschner & Gross 2005),
+//! the practical successor of the point-based approach the lecture cites for 8.3 ([MKN⁺04]).
+//!
+//! The body is a cloud of particles with a rest shape. Each step the particles move under the
+//! external forces; then the best rigid transform of the rest shape onto the moved particles is
+//! found — the centre of mass c and the rotation R of the polar decomposition of
+//! A_pq = Σ mᵢ pᵢ qᵢᵀ (pᵢ = xᵢ − c, qᵢ = x⁰ᵢ − c⁰) — and every particle is pulled towards its
+//! goal gᵢ = R qᵢ + c with stiffness α: vᵢ += α (gᵢ − xᵢ)/h, xᵢ += α (gᵢ − xᵢ). With
+//! `linear_blend` β > 0 the goal mixes in the best linear map A = A_pq A_qq⁻¹ (volume-normalised)
+//! for softer, shearing motion.
+//!
+//! The rotation is extracted with the robust iterative method of Müller et al. 2016, warm
+//! started from the previous step.
+
+use glam::{Mat3, Quat, Vec3};
+
+use crate::error::{Result, SimError, non_negative, positive};
+
+/// Shape-matching parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ShapeMatchingParams {
+    /// Stiffness α ∈ [0, 1]: the fraction of the way to the goal per step. Default 0.5.
+    pub stiffness: f32,
+    /// β ∈ [0, 1]: blend of the linear fit into the rigid one. Default 0 (rigid).
+    pub linear_blend: f32,
+    /// Gravitational acceleration in m/s². Default (0, −9.81, 0).
+    pub gravity: Vec3,
+    /// Optional ground plane y = ground. Default none.
+    pub ground: Option<f32>,
+    /// Iterations of the rotation extraction per step. Default 10.
+    pub rotation_iterations: usize,
+    /// Fraction k ∈ [0, 1] of the non-rigid part of the velocities removed per step (the
+    /// damping of position-based dynamics, which keeps linear and angular momentum).
+    /// Default 0.05.
+    pub damping: f32,
+}
+
+impl Default for ShapeMatchingParams {
+    fn default() -> Self {
+        Self {
+            stiffness: 0.5,
+            linear_blend: 0.0,
+            gravity: Vec3::new(0.0, -9.81, 0.0),
+            ground: None,
+            rotation_iterations: 10,
+            damping: 0.05,
+        }
+    }
+}
+
+impl ShapeMatchingParams {
+    fn validate(&self) -> Result<()> {
+        for (name, v) in [
+            ("stiffness", self.stiffness),
+            ("linear_blend", self.linear_blend),
+            ("damping", self.damping),
+        ] {
+            non_negative(name, v as f64)?;
+            if v > 1.0 {
+                return Err(SimError::InvalidParameter {
+                    name,
+                    value: v as f64,
+                    reason: "must lie in [0, 1]",
+                });
+            }
+        }
+        if !self.gravity.is_finite() {
+            return Err(SimError::InvalidParameter {
+                name: "gravity",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
+        if let Some(g) = self.ground {
+            crate::error::finite("ground", g as f64)?;
+        }
+        Ok(())
+    }
+}
+
+/// A shape-matching deformable body.
+#[derive(Debug, Clone)]
+pub struct DeformableBody {
+    /// Current positions in m.
+    pub positions: Vec<Vec3>,
+    /// Current velocities in m/s.
+    pub velocities: Vec<Vec3>,
+    masses: Vec<f32>,
+    /// Rest positions relative to the rest centre of mass, qᵢ.
+    rest_offsets: Vec<Vec3>,
+    aqq_inv: Mat3,
+    rotation: Quat,
+    /// Parameters.
+    pub params: ShapeMatchingParams,
+    time: f64,
+}
+
+/// Rotational part of `a` by the iterative method of Müller et al. 2016, starting from `q`.
+pub fn extract_rotation(a: &Mat3, mut q: Quat, iterations: usize) -> Quat {
+    for _ in 0..iterations {
+        let r = Mat3::from_quat(q);
+        let num = r.x_axis.cross(a.x_axis) + r.y_axis.cross(a.y_axis) + r.z_axis.cross(a.z_axis);
+        let den =
+            (r.x_axis.dot(a.x_axis) + r.y_axis.dot(a.y_axis) + r.z_axis.dot(a.z_axis)).abs() + 1e-9;
+        let omega = num / den;
+        let w = omega.length();
+        if w < 1e-9 {
+            break;
+        }
+        q = (Quat::from_axis_angle(omega / w, w) * q).normalize();
+    }
+    q
+}
+
+impl DeformableBody {
+    /// A body whose rest shape is `rest` with per-particle `masses`. Fails for fewer than 4
+    /// particles, non-positive masses, non-finite points or a flat (coplanar) rest shape, whose
+    /// A_qq is singular.
+    pub fn new(rest: Vec<Vec3>, masses: Vec<f32>, params: ShapeMatchingParams) -> Result<Self> {
+        params.validate()?;
+        if rest.len() < 4 {
+            return Err(SimError::InvalidParameter {
+                name: "particles",
+                value: rest.len() as f64,
+                reason: "shape matching in 3D needs at least 4 particles",
+            });
+        }
+        if masses.len() != rest.len() {
+            return Err(SimError::DimensionMismatch {
+                what: "deformable masses",
+                expected: rest.len(),
+                found: masses.len(),
+            });
+        }
+        for m in &masses {
+            positive("mass", *m as f64)?;
+        }
+        if rest.iter().any(|p| !p.is_finite()) {
+            return Err(SimError::InvalidParameter {
+                name: "rest positions",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
+        let total: f32 = masses.iter().sum();
+        let cm = rest.iter().zip(&masses).map(|(p, m)| *p * *m).sum::<Vec3>() / total;
+        let rest_offsets: Vec<Vec3> = rest.iter().map(|p| *p - cm).collect();
+        let mut aqq = Mat3::ZERO;
+        for (q, m) in rest_offsets.iter().zip(&masses) {
+            aqq += outer(*q, *q) * *m;
+        }
+        let aqq_inv = cgar_math::matrix::CheckedInverse::checked_inverse(&aqq).map_err(|_| {
+            SimError::InvalidParameter {
+                name: "rest shape",
+                value: aqq.determinant() as f64,
+                reason: "the rest shape is flat or degenerate (A_qq is singular)",
+            }
+        })?;
+        Ok(Self {
+            velocities: vec![Vec3::ZERO; rest.len()],
+            positions: rest,
+            masses,
+            rest_offsets,
+            aqq_inv,
+            rotation: Quat::IDENTITY,
+            params,
+            time: 0.0,
+        })
+    }
+
+    /// A box-shaped blob of n×n×n particles of total mass `mass`, centred at `center`.
+    pub fn cube(
+        n: usize,
+        size: f32,
+        mass: f32,
+        center: Vec3,
+        params: ShapeMatchingParams,
+    ) -> Result<Self> {
+        if n < 2 {
+            return Err(SimError::InvalidParameter {
+                name: "n",
+                value: n as f64,
+                reason: "a cube needs at least 2 particles per side",
+            });
+        }
+        positive("size", size as f64)?;
+        positive("mass", mass as f64)?;
+        let step = size / (n - 1) as f32;
+        let mut pts = Vec::with_capacity(n * n * n);
+        for i in 0..n {
+            for j in 0..n {
+                for k in 0..n {
+                    pts.push(
+                        center
+                            + (Vec3::new(i as f32, j as f32, k as f32) * step
+                                - Vec3::splat(size * 0.5)),
+                    );
+                }
+            }
+        }
+        let m = mass / pts.len() as f32;
+        let count = pts.len();
+        Self::new(pts, vec![m; count], params)
+    }
+
+    /// The centre of mass.
+    pub fn center_of_mass(&self) -> Vec3 {
+        let total: f32 = self.masses.iter().sum();
+        self.positions
+            .iter()
+            .zip(&self.masses)
+            .map(|(p, m)| *p * *m)
+            .sum::<Vec3>()
+            / total
+    }
+
+    /// The rotation of the last rigid fit.
+    pub fn rotation(&self) -> Quat {
+        self.rotation
+    }
+
+    /// The goal positions gᵢ for the current positions.
+    pub fn goals(&mut self) -> Vec<Vec3> {
+        let c = self.center_of_mass();
+        let mut apq = Mat3::ZERO;
+        for ((x, q), m) in self
+            .positions
+            .iter()
+            .zip(&self.rest_offsets)
+            .zip(&self.masses)
+        {
+            apq += outer(*x - c, *q) * *m;
+        }
+        self.rotation = extract_rotation(&apq, self.rotation, self.params.rotation_iterations);
+        let r = Mat3::from_quat(self.rotation);
+        let beta = self.params.linear_blend;
+        let t = if beta > 0.0 {
+            let mut a = apq * self.aqq_inv;
+            let det = a.determinant();
+            if det > 1e-12 {
+                a *= 1.0 / det.cbrt(); // keep the volume
+                a * beta + r * (1.0 - beta)
+            } else {
+                r
+            }
+        } else {
+            r
+        };
+        self.rest_offsets.iter().map(|q| t * *q + c).collect()
+    }
+
+    /// One step of `dt` seconds. On failure the state is unchanged.
+    pub fn step(&mut self, dt: f32) -> Result<()> {
+        crate::integrator::check_dt(dt as f64)?;
+        self.params.validate()?;
+        let backup = (
+            self.positions.clone(),
+            self.velocities.clone(),
+            self.rotation,
+        );
+        // external forces, then the shape-matching pull (Müller et al. 2005, eq. 2)
+        let alpha = self.params.stiffness;
+        let g = self.params.gravity;
+        let goals = self.goals();
+        for ((x, v), goal) in self
+            .positions
+            .iter_mut()
+            .zip(&mut self.velocities)
+            .zip(&goals)
+        {
+            *v += (*goal - *x) * (alpha / dt) + g * dt;
+            *x += *v * dt;
+        }
+        self.damp_velocities();
+        if let Some(ground) = self.params.ground {
+            for (x, v) in self.positions.iter_mut().zip(&mut self.velocities) {
+                if x.y < ground {
+                    x.y = ground;
+                    if v.y < 0.0 {
+                        v.y = 0.0;
+                    }
+                    v.x *= 0.9; // ground friction
+                    v.z *= 0.9;
+                }
+            }
+        }
+        if !self
+            .positions
+            .iter()
+            .chain(&self.velocities)
+            .all(|p| p.is_finite())
+        {
+            (self.positions, self.velocities, self.rotation) = backup;
+            return Err(SimError::Unstable {
+                time: self.time,
+                reason: "a particle became NaN or infinite".into(),
+            });
+        }
+        self.time += dt as f64;
+        Ok(())
+    }
+
+    /// v_i += k (v_cm + ω × r_i − v_i): removes a fraction of the velocity that is not rigid
+    /// motion, keeping momentum and angular momentum.
+    fn damp_velocities(&mut self) {
+        let k = self.params.damping;
+        if k <= 0.0 {
+            return;
+        }
+        let total: f32 = self.masses.iter().sum();
+        let c = self.center_of_mass();
+        let v_cm = self
+            .velocities
+            .iter()
+            .zip(&self.masses)
+            .map(|(v, m)| *v * *m)
+            .sum::<Vec3>()
+            / total;
+        let mut l = Vec3::ZERO;
+        let mut inertia = Mat3::ZERO;
+        for ((x, v), m) in self
+            .positions
+            .iter()
+            .zip(&self.velocities)
+            .zip(&self.masses)
+        {
+            let r = *x - c;
+            l += r.cross(*v * *m);
+            inertia += (Mat3::from_diagonal(Vec3::splat(r.length_squared())) - outer(r, r)) * *m;
+        }
+        let omega = cgar_math::matrix::CheckedInverse::checked_inverse(&inertia)
+            .map(|inv| inv * l)
+            .unwrap_or(Vec3::ZERO);
+        for (x, v) in self.positions.iter().zip(&mut self.velocities) {
+            let rigid = v_cm + omega.cross(*x - c);
+            *v += (rigid - *v) * k;
+        }
+    }
+
+    /// Root-mean-square distance of the particles from their goals (0 for an undeformed body).
+    pub fn deformation(&mut self) -> f32 {
+        let goals = self.goals();
+        let s: f32 = self
+            .positions
+            .iter()
+            .zip(&goals)
+            .map(|(x, g)| (*x - *g).length_squared())
+            .sum();
+        (s / self.positions.len() as f32).sqrt()
+    }
+}
+
+fn outer(a: Vec3, b: Vec3) -> Mat3 {
+    Mat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn zero_g() -> ShapeMatchingParams {
+        ShapeMatchingParams {
+            gravity: Vec3::ZERO,
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn rotation_extraction_recovers_rotations() {
+        let q = Quat::from_euler(glam::EulerRot::XYZ, 0.4, -1.1, 2.0);
+        let a = Mat3::from_quat(q) * Mat3::from_diagonal(Vec3::new(1.5, 0.7, 1.1)); // R S
+        let r = extract_rotation(&a, Quat::IDENTITY, 50);
+        assert!(r.dot(q).abs() > 1.0 - 1e-5, "{r} vs {q}");
+    }
+
+    #[test]
+    fn a_rigidly_moved_body_has_no_deformation() {
+        let mut b = DeformableBody::cube(3, 1.0, 1.0, Vec3::ZERO, zero_g()).unwrap();
+        let rot = Quat::from_rotation_y(0.7) * Quat::from_rotation_x(0.3);
+        for p in &mut b.positions {
+            *p = rot * *p + Vec3::new(1.0, 2.0, 3.0);
+        }
+        assert!(b.deformation() < 1e-5);
+        assert!(b.rotation().dot(rot).abs() > 1.0 - 1e-5);
+    }
+
+    #[test]
+    fn a_poked_blob_recovers_its_shape() {
+        let mut b = DeformableBody::cube(4, 1.0, 1.0, Vec3::ZERO, zero_g()).unwrap();
+        b.positions[0] += Vec3::new(-0.4, -0.3, 0.2);
+        b.positions[63] += Vec3::new(0.3, 0.5, 0.0);
+        let d0 = b.deformation();
+        let c0 = b.center_of_mass();
+        for _ in 0..200 {
+            b.step(1.0 / 60.0).unwrap();
+        }
+        let d1 = b.deformation();
+        assert!(d1 < 0.01 * d0, "deformation {d0} → {d1}");
+        // no external force: momentum is kept, the centre of mass stays put
+        assert!((b.center_of_mass() - c0).length() < 1e-4);
+    }
+
+    #[test]
+    fn dropped_on_the_ground_it_lands_and_settles() {
+        let params = ShapeMatchingParams {
+            ground: Some(0.0),
+            stiffness: 0.8,
+            linear_blend: 0.3,
+            ..Default::default()
+        };
+        let mut b = DeformableBody::cube(3, 0.5, 1.0, Vec3::new(0.0, 1.0, 0.0), params).unwrap();
+        for _ in 0..600 {
+            b.step(1.0 / 120.0).unwrap();
+        }
+        let c = b.center_of_mass();
+        assert!((c.y - 0.25).abs() < 0.05, "resting centre at {c}");
+        assert!(b.positions.iter().all(|p| p.y >= -1e-6));
+        assert!(b.velocities.iter().all(|v| v.length() < 0.1));
+    }
+
+    #[test]
+    fn bad_input() {
+        let flat = vec![Vec3::ZERO, Vec3::X, Vec3::Z, Vec3::X + Vec3::Z];
+        assert!(DeformableBody::new(flat, vec![1.0; 4], zero_g()).is_err());
+        assert!(
+            DeformableBody::cube(
+                3,
+                1.0,
+                1.0,
+                Vec3::ZERO,
+                ShapeMatchingParams {
+                    stiffness: 1.5,
+                    ..zero_g()
+                }
+            )
+            .is_err()
+        );
+        let mut b = DeformableBody::cube(2, 1.0, 1.0, Vec3::ZERO, zero_g()).unwrap();
+        assert!(b.step(0.0).is_err());
+    }
+}
