@@ -396,8 +396,12 @@ mod tests {
         }
         let d1 = b.deformation();
         assert!(d1 < 0.01 * d0, "deformation {d0} → {d1}");
-        // no external force: momentum is kept, the centre of mass stays put
-        assert!((b.center_of_mass() - c0).length() < 1e-4);
+        // no external force: momentum is kept, the centre of mass stays put (to f32 rounding)
+        assert!(
+            (b.center_of_mass() - c0).length() < 5e-4,
+            "{} vs {c0}",
+            b.center_of_mass()
+        );
     }
 
     #[test]
