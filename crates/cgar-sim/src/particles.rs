@@ -6,7 +6,7 @@
 //! hold no holes. Stepping is deterministic: the emitter draws from a seeded generator and the
 //! parallel path (feature `parallel`) computes exactly what the sequential one does.
 
-use glam::Vec3;
+use glam::{Vec3, Vec4};
 
 use crate::error::{Result, SimError, non_negative, positive};
 use crate::integrator::{self, Integrator, Scratch, SecondOrderSystem};
@@ -234,6 +234,21 @@ impl Particles {
         self.lifetimes.swap_remove(i);
     }
 
+    /// Removes particles whose position or velocity is not finite; returns how many.
+    pub fn remove_non_finite(&mut self) -> usize {
+        let mut removed = 0;
+        let mut i = 0;
+        while i < self.len() {
+            if self.positions[i].is_finite() && self.velocities[i].is_finite() {
+                i += 1;
+            } else {
+                self.swap_remove(i);
+                removed += 1;
+            }
+        }
+        removed
+    }
+
     /// Normalised ages age / lifetime in [0, 1], for colour and size over life.
     pub fn life_fractions(&self) -> impl Iterator<Item = f32> + '_ {
         self.ages
@@ -381,18 +396,26 @@ impl ParticleSystem {
     /// Moves every particle by one step of `dt` under the forces, without aging or emitting.
     /// Explicit and symplectic Euler run a fused loop (in parallel with the `parallel`
     /// feature); Verlet and RK4 go through [`integrator::step`].
+    ///
+    /// A blow-up (a non-finite position or velocity, which with validated forces only arises
+    /// from overflow) is reported as [`SimError::Unstable`]. Particles are independent, so the
+    /// fused loops update in place and leave the offending particles non-finite;
+    /// [`Particles::remove_non_finite`] drops them.
     pub fn integrate(&mut self, dt: f32) -> Result<()> {
         integrator::check_dt(dt as f64)?;
         let forces = self.params.forces;
         let p = &mut self.particles;
-        match self.params.integrator {
-            Integrator::ExplicitEuler => euler(p, forces, dt, false),
-            Integrator::SymplecticEuler => euler(p, forces, dt, true),
+        let integrator = self.params.integrator;
+        let finite = match integrator {
+            Integrator::ExplicitEuler | Integrator::SymplecticEuler => {
+                euler(p, forces, dt, integrator == Integrator::SymplecticEuler)
+            }
             other => {
                 let dynamics = Dynamics {
                     forces,
                     masses: &p.masses,
                 };
+                // integrator::step checks finiteness and leaves the state unchanged on failure
                 integrator::step(
                     other,
                     &dynamics,
@@ -402,23 +425,24 @@ impl ParticleSystem {
                     bytemuck::cast_slice_mut(&mut p.velocities),
                     &mut self.scratch,
                 )?;
+                true
             }
-        }
-        if !p
-            .positions
-            .iter()
-            .chain(&p.velocities)
-            .all(|v| v.is_finite())
-        {
-            return Err(SimError::Unstable {
+        };
+        if finite {
+            Ok(())
+        } else {
+            Err(SimError::Unstable {
                 time: self.time,
                 reason: "a particle position or velocity became NaN or infinite".into(),
-            });
+            })
         }
-        Ok(())
     }
 }
 
+/// One explicit or symplectic Euler step of a slice of particles. Works on the flat `f32`
+/// view of the `Vec3` arrays, four particles (twelve floats) at a time, so the compiler can
+/// vectorise it; returns 0 when every new value is finite and NaN otherwise (x·0 is NaN
+/// exactly for non-finite x, and the sum propagates it without a branch).
 fn euler_chunk(
     pos: &mut [Vec3],
     vel: &mut [Vec3],
@@ -426,32 +450,78 @@ fn euler_chunk(
     f: Forces,
     dt: f32,
     symplectic: bool,
-) {
-    for ((p, v), m) in pos.iter_mut().zip(vel.iter_mut()).zip(mass) {
-        let a = f.acceleration(*v, *m);
-        if symplectic {
-            *v += a * dt;
-            *p += *v * dt;
-        } else {
-            // the lecture's order: p.pos += d * p.vel; p.vel += d * F / p.m
-            *p += *v * dt;
-            *v += a * dt;
+) -> f32 {
+    let g = (f.gravity + f.buoyancy).to_array();
+    let w = f.wind.to_array();
+    let c = f.drag;
+    let p: &mut [f32] = bytemuck::cast_slice_mut(pos);
+    let v: &mut [f32] = bytemuck::cast_slice_mut(vel);
+    // Four particles are twelve floats, three SIMD vectors whose lanes cycle x y z x | y z x y
+    // | z x y z; the per-axis constants are laid out the same way.
+    let pat = |a: [f32; 3], k: usize| Vec4::new(a[k % 3], a[(k + 1) % 3], a[(k + 2) % 3], a[k % 3]);
+    let (g4, w4) = (
+        [pat(g, 0), pat(g, 1), pat(g, 2)],
+        [pat(w, 0), pat(w, 1), pat(w, 2)],
+    );
+    let mut lanes = [Vec4::ZERO; 3];
+    let mut pc = p.chunks_exact_mut(12);
+    let mut vc = v.chunks_exact_mut(12);
+    let mut mc = mass.chunks_exact(4);
+    for ((p12, v12), m4) in (&mut pc).zip(&mut vc).zip(&mut mc) {
+        let inv = Vec4::ONE / Vec4::from_slice(m4);
+        let invs = [
+            Vec4::new(inv.x, inv.x, inv.x, inv.y),
+            Vec4::new(inv.y, inv.y, inv.z, inv.z),
+            Vec4::new(inv.z, inv.w, inv.w, inv.w),
+        ];
+        for k in 0..3 {
+            let vs = &mut v12[4 * k..4 * k + 4];
+            let ps = &mut p12[4 * k..4 * k + 4];
+            let v_old = Vec4::from_slice(vs);
+            let a = g4[k] + (w4[k] - v_old * c) * invs[k];
+            let v_new = v_old + a * dt;
+            let p_new = Vec4::from_slice(ps) + if symplectic { v_new } else { v_old } * dt;
+            v_new.write_to_slice(vs);
+            p_new.write_to_slice(ps);
+            lanes[k] += (v_new + p_new) * 0.0;
         }
     }
+    let mut poison = (lanes[0] + lanes[1] + lanes[2]).element_sum();
+    for ((p3, v3), m) in pc
+        .into_remainder()
+        .chunks_exact_mut(3)
+        .zip(vc.into_remainder().chunks_exact_mut(3))
+        .zip(mc.remainder())
+    {
+        let inv = 1.0 / m;
+        for k in 0..3 {
+            let a = g[k] + (w[k] - c * v3[k]) * inv;
+            let v_old = v3[k];
+            let v_new = v_old + dt * a;
+            let p_new = p3[k] + dt * if symplectic { v_new } else { v_old };
+            v3[k] = v_new;
+            p3[k] = p_new;
+            poison += (v_new + p_new) * 0.0;
+        }
+    }
+    poison
 }
 
-fn euler(p: &mut Particles, f: Forces, dt: f32, symplectic: bool) {
+/// Returns true when every new value is finite.
+fn euler(p: &mut Particles, f: Forces, dt: f32, symplectic: bool) -> bool {
     #[cfg(feature = "parallel")]
     {
         use rayon::prelude::*;
         const CHUNK: usize = 1 << 14;
         if p.len() > 4 * CHUNK {
-            p.positions
+            let poison: f32 = p
+                .positions
                 .par_chunks_mut(CHUNK)
                 .zip(p.velocities.par_chunks_mut(CHUNK))
                 .zip(p.masses.par_chunks(CHUNK))
-                .for_each(|((pos, vel), m)| euler_chunk(pos, vel, m, f, dt, symplectic));
-            return;
+                .map(|((pos, vel), m)| euler_chunk(pos, vel, m, f, dt, symplectic))
+                .sum();
+            return poison == 0.0;
         }
     }
     euler_chunk(
@@ -461,7 +531,7 @@ fn euler(p: &mut Particles, f: Forces, dt: f32, symplectic: bool) {
         f,
         dt,
         symplectic,
-    );
+    ) == 0.0
 }
 
 /// Draws one particle: a point of the emitter disc, a direction in the cone, a speed and a
@@ -710,6 +780,54 @@ mod tests {
         );
         assert!(s.particles.push(Vec3::NAN, Vec3::ZERO, 1.0, 1.0).is_err());
         assert!(s.particles.push(Vec3::ZERO, Vec3::ZERO, 0.0, 1.0).is_err());
+    }
+
+    #[test]
+    fn vectorised_kernel_matches_the_formula() {
+        let f = Forces {
+            wind: Vec3::new(0.3, -0.1, 0.2),
+            drag: 0.05,
+            ..fire::forces()
+        };
+        for symplectic in [false, true] {
+            let mut p = Particles::default();
+            for i in 0..1003 {
+                let x = i as f32 * 0.37;
+                p.push(
+                    Vec3::new(x.sin(), x.cos(), x),
+                    Vec3::new(x.cos(), 1.0 - x.sin(), 0.5),
+                    0.5 + (i % 7) as f32,
+                    1.0,
+                )
+                .unwrap();
+            }
+            let before = p.clone();
+            let dt = 0.01;
+            assert!(euler(&mut p, f, dt, symplectic));
+            for i in 0..p.len() {
+                let (x, v, m) = (before.positions[i], before.velocities[i], before.masses[i]);
+                let a = f.gravity + f.buoyancy + (f.wind - v * f.drag) / m;
+                let v1 = v + a * dt;
+                let x1 = x + if symplectic { v1 } else { v } * dt;
+                assert!(
+                    (p.velocities[i] - v1).length() < 1e-5 && (p.positions[i] - x1).length() < 1e-5,
+                    "particle {i}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn overflow_is_reported_and_cleaned_up() {
+        let mut s = ParticleSystem::new(ParticleParams::default()).unwrap();
+        s.particles.push(Vec3::ZERO, Vec3::X, 1.0, 10.0).unwrap();
+        s.particles
+            .push(Vec3::ZERO, Vec3::new(3e38, 0.0, 0.0), 1.0, 10.0)
+            .unwrap();
+        assert!(matches!(s.integrate(10.0), Err(SimError::Unstable { .. })));
+        assert_eq!(s.particles.remove_non_finite(), 1);
+        assert_eq!(s.particles.len(), 1);
+        assert!(s.integrate(0.01).is_ok());
     }
 
     #[test]

@@ -20,6 +20,12 @@ pub(crate) struct Work<S> {
     pub sequential: bool,
     /// Implicit-solver buffers, sized on first use.
     pub implicit: super::implicit::ImplicitWork<S>,
+    /// The next (or, after the swap, the previous) positions and velocities.
+    pub x_next: [Vec<S>; 3],
+    /// See `x_next`.
+    pub v_next: [Vec<S>; 3],
+    /// 1/m, zero for pinned particles (refreshed every step: pins and masses may change).
+    pub inv_m: Vec<S>,
 }
 
 impl<S: Real> Work<S> {
@@ -31,6 +37,9 @@ impl<S: Real> Work<S> {
             f: three(),
             sequential: false,
             implicit: Default::default(),
+            x_next: three(),
+            v_next: three(),
+            inv_m: z(),
         }
     }
 
@@ -97,16 +106,21 @@ fn spring_row<S: Real>(
 ) {
     let [o0, o1, o2] = out;
     let n = rest.len();
+    // Re-slice everything to exactly n so the loop has no bounds checks and vectorises.
+    let (xa0, xa1, xa2) = (&xa[0][..n], &xa[1][..n], &xa[2][..n]);
+    let (xb0, xb1, xb2) = (&xb[0][..n], &xb[1][..n], &xb[2][..n]);
+    let (va0, va1, va2) = (&va[0][..n], &va[1][..n], &va[2][..n]);
+    let (vb0, vb1, vb2) = (&vb[0][..n], &vb[1][..n], &vb[2][..n]);
+    let (o0, o1, o2) = (&mut o0[..n], &mut o1[..n], &mut o2[..n]);
     for t in 0..n {
-        let d0 = xb[0][t] - xa[0][t];
-        let d1 = xb[1][t] - xa[1][t];
-        let d2 = xb[2][t] - xa[2][t];
+        let d0 = xb0[t] - xa0[t];
+        let d1 = xb1[t] - xa1[t];
+        let d2 = xb2[t] - xa2[t];
         let l = (d0 * d0 + d1 * d1 + d2 * d2).sqrt();
         // coincident particles exert no force (no direction), rather than NaN
         let inv = if l > S::ZERO { S::ONE / l } else { S::ZERO };
         let (n0, n1, n2) = (d0 * inv, d1 * inv, d2 * inv);
-        let dv =
-            (vb[0][t] - va[0][t]) * n0 + (vb[1][t] - va[1][t]) * n1 + (vb[2][t] - va[2][t]) * n2;
+        let dv = (vb0[t] - va0[t]) * n0 + (vb1[t] - va1[t]) * n1 + (vb2[t] - va2[t]) * n2;
         let mag = k * (l - rest[t]) + kd * dv;
         o0[t] = n0 * mag;
         o1[t] = n1 * mag;
@@ -166,20 +180,27 @@ fn offset_forces<S: Real>(
 /// Pass 2 for one row r: out[c] = Σ_o fs[o][r·nx + c] − Σ_o fs[o][(r − dr)·nx + c − dc].
 pub(crate) fn gather_row<S: Real>(fs: &[[Vec<S>; 3]; 6], nx: usize, r: usize, out: [&mut [S]; 3]) {
     let [g0, g1, g2] = out;
+    let (g0, g1, g2) = (&mut g0[..nx], &mut g1[..nx], &mut g2[..nx]);
     let row = r * nx;
-    for c in 0..nx {
-        g0[c] = S::ZERO;
-        g1[c] = S::ZERO;
-        g2[c] = S::ZERO;
+    g0.fill(S::ZERO);
+    g1.fill(S::ZERO);
+    g2.fill(S::ZERO);
+    fn add<S: Real>(dst: &mut [S], src: &[S]) {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = *d + *s;
+        }
+    }
+    fn sub<S: Real>(dst: &mut [S], src: &[S]) {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = *d - *s;
+        }
     }
     for (o, &(dr, dc, _)) in OFFSETS.iter().enumerate() {
         // springs starting here (invalid entries are zero)
         let s = &fs[o];
-        for c in 0..nx {
-            g0[c] = g0[c] + s[0][row + c];
-            g1[c] = g1[c] + s[1][row + c];
-            g2[c] = g2[c] + s[2][row + c];
-        }
+        add(g0, &s[0][row..row + nx]);
+        add(g1, &s[1][row..row + nx]);
+        add(g2, &s[2][row..row + nx]);
         // springs ending here: a = p − dr·nx − dc, needs column c − dc inside the grid
         if r >= dr {
             let (c0, c1) = if dc >= 0 {
@@ -187,13 +208,11 @@ pub(crate) fn gather_row<S: Real>(fs: &[[Vec<S>; 3]; 6], nx: usize, r: usize, ou
             } else {
                 (0, (nx as isize + dc) as usize)
             };
-            let base = (r - dr) * nx;
-            for c in c0..c1 {
-                let a = base + (c as isize - dc) as usize;
-                g0[c] = g0[c] - s[0][a];
-                g1[c] = g1[c] - s[1][a];
-                g2[c] = g2[c] - s[2][a];
-            }
+            let a0 = (r - dr) * nx + (c0 as isize - dc) as usize;
+            let len = c1 - c0;
+            sub(&mut g0[c0..c1], &s[0][a0..a0 + len]);
+            sub(&mut g1[c0..c1], &s[1][a0..a0 + len]);
+            sub(&mut g2[c0..c1], &s[2][a0..a0 + len]);
         }
     }
 }
@@ -254,32 +273,27 @@ impl<S: Real> Cloth<S> {
         gather(&self.work.fs, &mut self.work.f, nx, ny, parallel);
     }
 
-    /// One explicit (the lecture's order) or symplectic Euler step.
+    /// One explicit (the lecture's order) or symplectic Euler step into the work buffers.
+    /// Per component and branch-free (pinned particles have 1/m = 0 and no gravity), so it
+    /// vectorises.
     pub(crate) fn explicit_step(&mut self, dt: S, symplectic: bool) {
         self.spring_forces();
-        let g = self.params.gravity;
-        let wind = self.params.wind;
-        let drag = self.params.drag;
-        let f = &self.work.f;
-        for p in 0..self.len() {
-            if self.pinned[p] {
-                for c in 0..3 {
-                    self.v[c][p] = S::ZERO;
-                }
-                continue;
-            }
-            let inv_m = S::ONE / self.mass[p];
-            for c in 0..3 {
-                let vc = self.v[c][p];
-                let a = (f[c][p] + wind[c] - drag * vc) * inv_m + g[c];
-                if symplectic {
-                    let vn = vc + dt * a;
-                    self.v[c][p] = vn;
-                    self.x[c][p] = self.x[c][p] + dt * vn;
-                } else {
-                    self.x[c][p] = self.x[c][p] + dt * vc;
-                    self.v[c][p] = vc + dt * a;
-                }
+        self.update_inverse_masses();
+        let (g, wind, drag) = (self.params.gravity, self.params.wind, self.params.drag);
+        let w = &mut self.work;
+        let inv_m = &w.inv_m;
+        for c in 0..3 {
+            let n = inv_m.len();
+            let (x, v) = (&self.x[c][..n], &self.v[c][..n]);
+            let (xn, vn) = (&mut w.x_next[c][..n], &mut w.v_next[c][..n]);
+            let f = &w.f[c][..n];
+            for p in 0..n {
+                let im = inv_m[p];
+                let free = if im > S::ZERO { S::ONE } else { S::ZERO };
+                let a = (f[p] + wind[c] - drag * v[p]) * im + g[c] * free;
+                let v_new = (v[p] + dt * a) * free;
+                vn[p] = v_new;
+                xn[p] = x[p] + dt * if symplectic { v_new } else { v[p] * free };
             }
         }
     }

@@ -193,13 +193,16 @@ impl<S: Real> Cloth<S> {
         }
         // preconditioned conjugate gradients from Δv = 0: r = b
         let iterations = self.conjugate_gradients(h)?;
+        let w = &mut self.work;
         for c in 0..3 {
             for q in 0..n {
                 if self.pinned[q] {
-                    self.v[c][q] = zero;
+                    w.v_next[c][q] = zero;
+                    w.x_next[c][q] = self.x[c][q];
                 } else {
-                    self.v[c][q] = self.v[c][q] + self.work.implicit.dv[c][q];
-                    self.x[c][q] = self.x[c][q] + h * self.v[c][q];
+                    let v_new = self.v[c][q] + w.implicit.dv[c][q];
+                    w.v_next[c][q] = v_new;
+                    w.x_next[c][q] = self.x[c][q] + h * v_new;
                 }
             }
         }

@@ -549,57 +549,76 @@ impl<S: Real> Cloth<S> {
     pub fn step(&mut self, dt: S) -> Result<ClothStepReport> {
         crate::integrator::check_dt(dt.to_f64())?;
         self.params.validate()?;
-        let backup = (self.x.clone(), self.v.clone());
-        let result = self
-            .step_unchecked(dt)
-            .and_then(|r| self.check_state().map(|_| r));
-        match result {
-            Ok(r) => {
-                self.time += dt.to_f64();
-                Ok(r)
-            }
-            Err(e) => {
-                (self.x, self.v) = backup;
-                Err(e)
-            }
-        }
-    }
-
-    fn step_unchecked(&mut self, dt: S) -> Result<ClothStepReport> {
         let mut report = ClothStepReport::default();
+        // The integrators write the new state into the work buffers; swapping makes it
+        // current and keeps the old one there, so a failed check can swap it back.
         match self.params.integrator {
             ClothIntegrator::ExplicitEuler => self.explicit_step(dt, false),
             ClothIntegrator::SymplecticEuler => self.explicit_step(dt, true),
-            ClothIntegrator::Implicit => {
-                report.cg_iterations = self.implicit_step(dt)?;
-            }
+            ClothIntegrator::Implicit => report.cg_iterations = self.implicit_step(dt)?,
         }
+        self.swap_state();
         self.apply_constraints(dt);
+        if let Err(e) = self.check_state() {
+            self.swap_state();
+            return Err(e);
+        }
+        self.time += dt.to_f64();
         Ok(report)
     }
 
+    fn swap_state(&mut self) {
+        std::mem::swap(&mut self.x, &mut self.work.x_next);
+        std::mem::swap(&mut self.v, &mut self.work.v_next);
+    }
+
     fn check_state(&self) -> Result<()> {
-        let max2 = self.params.max_speed.to_f64().powi(2);
-        for p in 0..self.len() {
-            let v2: f64 = (0..3).map(|c| self.v[c][p].to_f64().powi(2)).sum();
-            let finite = (0..3).all(|c| self.x[c][p].is_finite());
-            if !finite || !v2.is_finite() {
-                return Err(SimError::Unstable {
-                    time: self.time,
-                    reason: format!("particle {p} became NaN or infinite"),
-                });
-            }
-            if v2 > max2 {
-                return Err(SimError::Unstable {
-                    time: self.time,
-                    reason: format!(
-                        "particle {p} moves at {:.3e} m/s, above max_speed",
-                        v2.sqrt()
-                    ),
-                });
-            }
+        let n = self.len();
+        // Eight independent accumulators: a single running sum or max would be a serial
+        // dependency chain the compiler may not reorder (no fast-math), so it would not
+        // vectorise.
+        const L: usize = 8;
+        let mut poison_l = [S::ZERO; L];
+        let mut max_l = [S::ZERO; L];
+        let [x0, x1, x2] = &self.x;
+        let [v0, v1, v2] = &self.v;
+        let (x0, x1, x2, v0, v1, v2) = (&x0[..n], &x1[..n], &x2[..n], &v0[..n], &v1[..n], &v2[..n]);
+        for p in 0..n {
+            let s = v0[p] * v0[p] + v1[p] * v1[p] + v2[p] * v2[p];
+            let l = p % L;
+            max_l[l] = if s > max_l[l] { s } else { max_l[l] };
+            // x·0 is NaN exactly when x is not finite
+            poison_l[l] = poison_l[l] + (x0[p] + x1[p] + x2[p] + s) * S::ZERO;
+        }
+        let poison = poison_l.iter().fold(S::ZERO, |a, b| a + *b);
+        let max_v2 = max_l.iter().fold(S::ZERO, |a, b| a.max(*b));
+        if poison != S::ZERO {
+            return Err(SimError::Unstable {
+                time: self.time,
+                reason: "a particle position or velocity became NaN or infinite".into(),
+            });
+        }
+        let limit = self.params.max_speed;
+        if max_v2 > limit * limit {
+            return Err(SimError::Unstable {
+                time: self.time,
+                reason: format!(
+                    "a particle moves at {:.3e} m/s, above max_speed = {:.3e} m/s",
+                    max_v2.to_f64().sqrt(),
+                    limit.to_f64()
+                ),
+            });
         }
         Ok(())
+    }
+
+    /// Refreshes `work.inv_m`: 1/m for free particles, 0 for pinned ones.
+    pub(crate) fn update_inverse_masses(&mut self) {
+        let inv = &mut self.work.inv_m;
+        inv.resize(self.mass.len(), S::ZERO);
+        for ((i, m), pin) in inv.iter_mut().zip(&self.mass).zip(&self.pinned) {
+            *i = if *pin { S::ZERO } else { S::ONE / *m };
+        }
     }
 }
 
