@@ -116,7 +116,8 @@ pub fn check_dt(dt: f64) -> Result<()> {
 /// }
 /// let (mut q, mut v) = (vec![10.0], vec![0.0]);
 /// step(Integrator::ExplicitEuler, &Fall, 0.0, 0.1, &mut q, &mut v, &mut Scratch::default())?;
-/// assert_eq!((q[0], v[0]), (10.0, -0.981)); // the position moved with the old velocity
+/// assert_eq!(q[0], 10.0); // the position moved with the old velocity (zero)
+/// assert!((v[0] + 0.981).abs() < 1e-12);
 /// # Ok::<(), cgar_sim::SimError>(())
 /// ```
 pub fn step<S: Real, Sys: SecondOrderSystem<S> + ?Sized>(

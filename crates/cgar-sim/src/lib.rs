@@ -9,6 +9,8 @@
 //! knows nothing of GPUs. Every simulation is deterministic for equal inputs.
 
 #![warn(missing_docs)]
+// Index loops over parallel component arrays read more clearly than zips of six iterators.
+#![allow(clippy::needless_range_loop)]
 
 pub mod cloth;
 pub mod deformable;

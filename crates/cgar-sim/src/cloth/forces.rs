@@ -26,6 +26,14 @@ pub(crate) struct Work<S> {
     pub v_next: [Vec<S>; 3],
     /// 1/m, zero for pinned particles (refreshed every step: pins and masses may change).
     pub inv_m: Vec<S>,
+    /// 1 for free particles, 0 for pinned ones.
+    pub free: Vec<S>,
+    /// Second band's force sums (banded grids only).
+    pub f2: [Vec<S>; 3],
+    /// Row scratch of the two bands.
+    pub tmp: [Vec<S>; 3],
+    /// See `tmp`.
+    pub tmp2: [Vec<S>; 3],
 }
 
 impl<S: Real> Work<S> {
@@ -40,6 +48,10 @@ impl<S: Real> Work<S> {
             x_next: three(),
             v_next: three(),
             inv_m: z(),
+            free: z(),
+            f2: [Vec::new(), Vec::new(), Vec::new()],
+            tmp: [Vec::new(), Vec::new(), Vec::new()],
+            tmp2: [Vec::new(), Vec::new(), Vec::new()],
         }
     }
 
@@ -93,7 +105,7 @@ pub(crate) fn for_each_spring_row(
 
 /// The Hooke + damping force of each spring of one row: out = d̂ (k (l − l₀) + k_d d̂·(v_b − v_a)).
 #[allow(clippy::too_many_arguments)]
-#[inline]
+#[inline(never)] // a real call keeps the slices' no-alias guarantee, so the loop vectorises
 fn spring_row<S: Real>(
     xa: [&[S]; 3],
     xb: [&[S]; 3],
@@ -126,55 +138,6 @@ fn spring_row<S: Real>(
         o1[t] = n1 * mag;
         o2[t] = n2 * mag;
     }
-}
-
-fn offset_forces<S: Real>(
-    cloth_x: &[Vec<S>; 3],
-    cloth_v: &[Vec<S>; 3],
-    rest: &[S],
-    nx: usize,
-    ny: usize,
-    o: usize,
-    k: S,
-    kd: S,
-    fs: &mut [Vec<S>; 3],
-) {
-    let [f0, f1, f2] = fs;
-    for_each_spring_row(nx, ny, o, |a0, b0, len| {
-        fn sl<S>(v: &[S], s: usize, len: usize) -> &[S] {
-            &v[s..s + len]
-        }
-        spring_row(
-            [
-                sl(&cloth_x[0], a0, len),
-                sl(&cloth_x[1], a0, len),
-                sl(&cloth_x[2], a0, len),
-            ],
-            [
-                sl(&cloth_x[0], b0, len),
-                sl(&cloth_x[1], b0, len),
-                sl(&cloth_x[2], b0, len),
-            ],
-            [
-                sl(&cloth_v[0], a0, len),
-                sl(&cloth_v[1], a0, len),
-                sl(&cloth_v[2], a0, len),
-            ],
-            [
-                sl(&cloth_v[0], b0, len),
-                sl(&cloth_v[1], b0, len),
-                sl(&cloth_v[2], b0, len),
-            ],
-            &rest[a0..a0 + len],
-            k,
-            kd,
-            [
-                &mut f0[a0..a0 + len],
-                &mut f1[a0..a0 + len],
-                &mut f2[a0..a0 + len],
-            ],
-        );
-    });
 }
 
 /// Pass 2 for one row r: out[c] = Σ_o fs[o][r·nx + c] − Σ_o fs[o][(r − dr)·nx + c − dc].
@@ -248,29 +211,106 @@ pub(crate) fn gather<S: Real>(
     }
 }
 
+/// Spring forces of the springs starting in `rows`, accumulated into `f` (zeroed first):
+/// row by row, each offset's springs are evaluated into the short `tmp` row (in L1) and added
+/// to their first particles and subtracted from their second.
+#[allow(clippy::too_many_arguments)]
+fn accumulate_band<S: Real>(
+    x: &[Vec<S>; 3],
+    v: &[Vec<S>; 3],
+    rest: &[Vec<S>; 6],
+    ks: &[S; 6],
+    kd: S,
+    nx: usize,
+    ny: usize,
+    rows: core::ops::Range<usize>,
+    f: &mut [Vec<S>; 3],
+    tmp: &mut [Vec<S>; 3],
+) {
+    fn add<S: Real>(dst: &mut [S], src: &[S]) {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = *d + *s;
+        }
+    }
+    fn sub<S: Real>(dst: &mut [S], src: &[S]) {
+        for (d, s) in dst.iter_mut().zip(src) {
+            *d = *d - *s;
+        }
+    }
+    for fc in f.iter_mut() {
+        fc.fill(S::ZERO);
+    }
+    for (o, &(dr, dc, _)) in OFFSETS.iter().enumerate() {
+        let (c0, c1) = column_range(nx, dc);
+        let len = c1 - c0;
+        for r in rows.start..rows.end.min(ny.saturating_sub(dr)) {
+            let a0 = r * nx + c0;
+            let b0 = (r + dr) * nx + (c0 as isize + dc) as usize;
+            let [t0, t1, t2] = tmp;
+            spring_row(
+                [&x[0][a0..], &x[1][a0..], &x[2][a0..]],
+                [&x[0][b0..], &x[1][b0..], &x[2][b0..]],
+                [&v[0][a0..], &v[1][a0..], &v[2][a0..]],
+                [&v[0][b0..], &v[1][b0..], &v[2][b0..]],
+                &rest[o][a0..a0 + len],
+                ks[o],
+                kd,
+                [&mut t0[..len], &mut t1[..len], &mut t2[..len]],
+            );
+            for c in 0..3 {
+                add(&mut f[c][a0..a0 + len], &tmp[c][..len]);
+                sub(&mut f[c][b0..b0 + len], &tmp[c][..len]);
+            }
+        }
+    }
+}
+
 impl<S: Real> Cloth<S> {
     /// Spring forces (Hooke + damping) of the current state into `work.f`.
+    ///
+    /// Large grids are split into two bands of rows, each accumulated into its own buffer
+    /// (on two threads with the `parallel` feature) and then added in a fixed order, so the
+    /// result is the same bits whether or not the bands ran in parallel.
     pub(crate) fn spring_forces(&mut self) {
-        let (nx, ny) = (self.nx, self.ny);
-        let parallel = self.work.parallel(self.len());
+        let (nx, ny, n) = (self.nx, self.ny, self.len());
         let kd = self.params.spring_damping;
         let ks: [S; 6] = core::array::from_fn(|o| self.params.stiffness(OFFSETS[o].2));
+        let banded = n >= PARALLEL_MIN_PARTICLES;
+        let parallel = self.work.parallel(n);
         let (x, v, rest) = (&self.x, &self.v, &self.rest);
-        #[cfg(feature = "parallel")]
-        if parallel {
-            use rayon::prelude::*;
-            self.work
-                .fs
-                .par_iter_mut()
-                .enumerate()
-                .for_each(|(o, fs)| offset_forces(x, v, &rest[o], nx, ny, o, ks[o], kd, fs));
-            gather(&self.work.fs, &mut self.work.f, nx, ny, true);
+        let w = &mut self.work;
+        for t in w.tmp.iter_mut().chain(w.tmp2.iter_mut()) {
+            t.resize(nx, S::ZERO);
+        }
+        if !banded {
+            accumulate_band(x, v, rest, &ks, kd, nx, ny, 0..ny, &mut w.f, &mut w.tmp);
             return;
         }
-        for (o, fs) in self.work.fs.iter_mut().enumerate() {
-            offset_forces(x, v, &rest[o], nx, ny, o, ks[o], kd, fs);
+        for b in w.f2.iter_mut() {
+            b.resize(n, S::ZERO);
         }
-        gather(&self.work.fs, &mut self.work.f, nx, ny, parallel);
+        let mid = ny / 2;
+        let (f, f2, tmp, tmp2) = (&mut w.f, &mut w.f2, &mut w.tmp, &mut w.tmp2);
+        let mut top = move || accumulate_band(x, v, rest, &ks, kd, nx, ny, 0..mid, f, tmp);
+        let mut bottom = move || accumulate_band(x, v, rest, &ks, kd, nx, ny, mid..ny, f2, tmp2);
+        #[cfg(feature = "parallel")]
+        if parallel {
+            rayon::join(top, bottom);
+        } else {
+            top();
+            bottom();
+        }
+        #[cfg(not(feature = "parallel"))]
+        {
+            let _ = parallel;
+            top();
+            bottom();
+        }
+        for c in 0..3 {
+            for (a, b) in w.f[c].iter_mut().zip(&w.f2[c]) {
+                *a = *a + *b;
+            }
+        }
     }
 
     /// One explicit (the lecture's order) or symplectic Euler step into the work buffers.
@@ -281,20 +321,60 @@ impl<S: Real> Cloth<S> {
         self.update_inverse_masses();
         let (g, wind, drag) = (self.params.gravity, self.params.wind, self.params.drag);
         let w = &mut self.work;
-        let inv_m = &w.inv_m;
+        let (inv_m, free) = (&w.inv_m, &w.free);
         for c in 0..3 {
             let n = inv_m.len();
             let (x, v) = (&self.x[c][..n], &self.v[c][..n]);
             let (xn, vn) = (&mut w.x_next[c][..n], &mut w.v_next[c][..n]);
-            let f = &w.f[c][..n];
-            for p in 0..n {
-                let im = inv_m[p];
-                let free = if im > S::ZERO { S::ONE } else { S::ZERO };
-                let a = (f[p] + wind[c] - drag * v[p]) * im + g[c] * free;
-                let v_new = (v[p] + dt * a) * free;
-                vn[p] = v_new;
-                xn[p] = x[p] + dt * if symplectic { v_new } else { v[p] * free };
-            }
+            let (f, free) = (&w.f[c][..n], &free[..n]);
+            integrate_component(
+                x, v, f, inv_m, free, xn, vn, wind[c], g[c], drag, dt, symplectic,
+            );
+        }
+    }
+}
+
+/// One component of the Euler update. A separate function so its slice arguments are known
+/// not to alias, which lets the loops vectorise.
+#[allow(clippy::too_many_arguments)]
+#[inline(never)]
+fn integrate_component<S: Real>(
+    x: &[S],
+    v: &[S],
+    f: &[S],
+    inv_m: &[S],
+    free: &[S],
+    xn: &mut [S],
+    vn: &mut [S],
+    wc: S,
+    gc: S,
+    drag: S,
+    dt: S,
+    symplectic: bool,
+) {
+    let n = x.len();
+    let (v, f, inv_m, free, xn, vn) = (
+        &v[..n],
+        &f[..n],
+        &inv_m[..n],
+        &free[..n],
+        &mut xn[..n],
+        &mut vn[..n],
+    );
+    // two loops instead of a branch inside one, so each vectorises
+    if symplectic {
+        for p in 0..n {
+            let a = (f[p] + wc - drag * v[p]) * inv_m[p] + gc * free[p];
+            let v_new = (v[p] + dt * a) * free[p];
+            vn[p] = v_new;
+            xn[p] = x[p] + dt * v_new;
+        }
+    } else {
+        for p in 0..n {
+            let a = (f[p] + wc - drag * v[p]) * inv_m[p] + gc * free[p];
+            let v_old = v[p] * free[p];
+            vn[p] = (v[p] + dt * a) * free[p];
+            xn[p] = x[p] + dt * v_old;
         }
     }
 }

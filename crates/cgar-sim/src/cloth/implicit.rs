@@ -238,7 +238,7 @@ impl<S: Real> Cloth<S> {
             self.apply_system(h);
             let iw = &mut self.work.implicit;
             let pap = dot(&iw.p, &iw.ap);
-            if !(pap > 0.0) {
+            if pap.is_nan() || pap <= 0.0 {
                 return Err(SimError::Unstable {
                     time: self.time,
                     reason: "implicit system lost positive definiteness".into(),

@@ -583,12 +583,21 @@ impl<S: Real> Cloth<S> {
         let [x0, x1, x2] = &self.x;
         let [v0, v1, v2] = &self.v;
         let (x0, x1, x2, v0, v1, v2) = (&x0[..n], &x1[..n], &x2[..n], &v0[..n], &v1[..n], &v2[..n]);
-        for p in 0..n {
-            let s = v0[p] * v0[p] + v1[p] * v1[p] + v2[p] * v2[p];
-            let l = p % L;
-            max_l[l] = if s > max_l[l] { s } else { max_l[l] };
-            // x·0 is NaN exactly when x is not finite
-            poison_l[l] = poison_l[l] + (x0[p] + x1[p] + x2[p] + s) * S::ZERO;
+        let mut p = 0;
+        while p + L <= n {
+            for l in 0..L {
+                let q = p + l;
+                let s = v0[q] * v0[q] + v1[q] * v1[q] + v2[q] * v2[q];
+                max_l[l] = if s > max_l[l] { s } else { max_l[l] };
+                // x·0 is NaN exactly when x is not finite
+                poison_l[l] = poison_l[l] + (x0[q] + x1[q] + x2[q] + s) * S::ZERO;
+            }
+            p += L;
+        }
+        for q in p..n {
+            let s = v0[q] * v0[q] + v1[q] * v1[q] + v2[q] * v2[q];
+            max_l[0] = if s > max_l[0] { s } else { max_l[0] };
+            poison_l[0] = poison_l[0] + (x0[q] + x1[q] + x2[q] + s) * S::ZERO;
         }
         let poison = poison_l.iter().fold(S::ZERO, |a, b| a + *b);
         let max_v2 = max_l.iter().fold(S::ZERO, |a, b| a.max(*b));
@@ -614,10 +623,22 @@ impl<S: Real> Cloth<S> {
 
     /// Refreshes `work.inv_m`: 1/m for free particles, 0 for pinned ones.
     pub(crate) fn update_inverse_masses(&mut self) {
-        let inv = &mut self.work.inv_m;
-        inv.resize(self.mass.len(), S::ZERO);
-        for ((i, m), pin) in inv.iter_mut().zip(&self.mass).zip(&self.pinned) {
-            *i = if *pin { S::ZERO } else { S::ONE / *m };
+        let n = self.mass.len();
+        let w = &mut self.work;
+        w.inv_m.resize(n, S::ZERO);
+        w.free.resize(n, S::ZERO);
+        for (((i, f), m), pin) in w
+            .inv_m
+            .iter_mut()
+            .zip(&mut w.free)
+            .zip(&self.mass)
+            .zip(&self.pinned)
+        {
+            (*i, *f) = if *pin {
+                (S::ZERO, S::ZERO)
+            } else {
+                (S::ONE / *m, S::ONE)
+            };
         }
     }
 }
