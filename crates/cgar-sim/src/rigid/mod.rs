@@ -31,8 +31,7 @@ pub struct ConvexPolygon {
 impl ConvexPolygon {
     /// A polygon from its corners (either orientation). Fails for fewer than three points,
     /// non-finite points, zero area or a non-convex outline. The vertices are shifted so the
-    /// centroid is the origin; [`ConvexPolygon::centroid_offset`] of the input is returned
-    /// alongside.
+    /// centroid is the origin; the centroid of the input is returned alongside.
     pub fn new(points: &[DVec2]) -> Result<(Self, DVec2)> {
         if points.len() < 3 {
             return Err(SimError::InvalidParameter {
