@@ -18,6 +18,7 @@
 // Index loops over parallel component arrays read more clearly than zips of six iterators.
 #![allow(clippy::needless_range_loop)]
 
+pub mod anim;
 pub mod cloth;
 pub mod deformable;
 pub mod error;

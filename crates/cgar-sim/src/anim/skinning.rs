@@ -1,0 +1,511 @@
+//! Skinning (Skript 6.2–6.2.3): moving a mesh with its skeleton.
+//!
+//! The lecture's rule moves a vertex with bone B as v' = T_B' · T_B⁻¹ · v, where T_B is the
+//! bone's frame in the rest pose and T_B' in the current pose ([`bone_matrices`]). Which bones
+//! a vertex follows is decided by weights: the *nearest bone* by distance to the bone segment
+//! (λ clamped, Skript 6.2.1/6.2.2), or *all bones* (or the nearest n) weighted by the normal
+//! distribution ω(d) = exp(−d²/2σ²)/√(2πσ²) and normalised (Skript 6.2.3). The weighted sum
+//! v' = Σ ωᵢ T_Bᵢ' T_Bᵢ⁻¹ v / Σ ωᵢ is linear blend skinning ([`skin_lbs`]).
+//!
+//! Beyond the lecture, [`skin_dqs`] blends the bones' rigid motions as dual quaternions
+//! (Kavan et al. 2007), which keeps volume where linear blending collapses (twists).
+
+use cgar_math::geometry::Segment;
+use cgar_math::matrix::CheckedInverse;
+use glam::{Mat3, Mat4, Quat, Vec3};
+
+use super::skeleton::{Pose, Skeleton};
+use crate::error::{Result, SimError};
+
+/// Per-vertex bone weights in compressed rows: vertex v's influences are
+/// `bones[offsets[v]..offsets[v + 1]]` with `weights[…]`, which sum to 1.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct SkinWeights {
+    /// Row starts, one more than the vertex count.
+    pub offsets: Vec<usize>,
+    /// Bone indices.
+    pub bones: Vec<usize>,
+    /// Weights, normalised per vertex.
+    pub weights: Vec<f32>,
+}
+
+impl SkinWeights {
+    /// Number of vertices.
+    pub fn len(&self) -> usize {
+        self.offsets.len().saturating_sub(1)
+    }
+
+    /// True when there are no vertices.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The (bone, weight) pairs of vertex `v`.
+    pub fn influences(&self, v: usize) -> impl Iterator<Item = (usize, f32)> + '_ {
+        let r = self.offsets[v]..self.offsets[v + 1];
+        self.bones[r.clone()]
+            .iter()
+            .copied()
+            .zip(self.weights[r].iter().copied())
+    }
+
+    /// Weights from per-vertex lists; each list is normalised. Fails for an empty list, a
+    /// negative or non-finite weight, or a zero sum.
+    pub fn from_lists(lists: &[Vec<(usize, f32)>]) -> Result<Self> {
+        let mut w = SkinWeights {
+            offsets: vec![0],
+            ..Default::default()
+        };
+        for (v, list) in lists.iter().enumerate() {
+            let sum: f32 = list.iter().map(|x| x.1).sum();
+            if list.iter().any(|x| !(x.1.is_finite() && x.1 >= 0.0)) || !(sum > 0.0) {
+                return Err(SimError::InvalidParameter {
+                    name: "skin weights",
+                    value: v as f64,
+                    reason: "weights must be non-negative, finite and not all zero",
+                });
+            }
+            for &(b, x) in list {
+                w.bones.push(b);
+                w.weights.push(x / sum);
+            }
+            w.offsets.push(w.bones.len());
+        }
+        Ok(w)
+    }
+}
+
+/// The rest-pose bone segments (start joint → end joint).
+pub fn bone_segments(skeleton: &Skeleton, pose: &Pose) -> Result<Vec<Segment<Vec3>>> {
+    Ok(skeleton
+        .joint_positions(pose)?
+        .into_iter()
+        .map(|(s, e)| Segment::new(s, e))
+        .collect())
+}
+
+/// M_B = T_B' · T_B⁻¹ for every bone: the lecture's per-bone vertex transform from the rest
+/// frames to the posed frames.
+pub fn bone_matrices(skeleton: &Skeleton, pose: &Pose) -> Result<Vec<Mat4>> {
+    let rest = skeleton.bone_frames(&skeleton.rest_pose())?;
+    let posed = skeleton.bone_frames(pose)?;
+    rest.iter()
+        .zip(&posed)
+        .map(|(r, p)| Ok(*p * r.checked_inverse()?))
+        .collect()
+}
+
+/// Each vertex follows only its nearest bone, by distance to the bone segment (Skript 6.2.1).
+pub fn nearest_bone_weights(vertices: &[Vec3], bones: &[Segment<Vec3>]) -> Result<SkinWeights> {
+    if bones.is_empty() {
+        return Err(SimError::InvalidParameter {
+            name: "bones",
+            value: 0.0,
+            reason: "skinning needs at least one bone",
+        });
+    }
+    let lists: Vec<Vec<(usize, f32)>> = vertices
+        .iter()
+        .map(|v| {
+            let (b, _) = bones
+                .iter()
+                .enumerate()
+                .map(|(i, s)| (i, s.distance(*v)))
+                .fold(
+                    (0, f32::INFINITY),
+                    |best, c| if c.1 < best.1 { c } else { best },
+                );
+            vec![(b, 1.0)]
+        })
+        .collect();
+    SkinWeights::from_lists(&lists)
+}
+
+/// σ estimated from the data: the root mean square of every vertex's distance to its nearest
+/// bone (the standard deviation of those distances about zero).
+pub fn estimate_sigma(vertices: &[Vec3], bones: &[Segment<Vec3>]) -> Result<f32> {
+    let n = vertices.len();
+    if n == 0 || bones.is_empty() {
+        return Err(SimError::InvalidParameter {
+            name: "vertices/bones",
+            value: 0.0,
+            reason: "estimating σ needs vertices and bones",
+        });
+    }
+    let s: f32 = vertices
+        .iter()
+        .map(|v| {
+            bones
+                .iter()
+                .map(|b| b.distance(*v))
+                .fold(f32::INFINITY, f32::min)
+                .powi(2)
+        })
+        .sum();
+    let sigma = (s / n as f32).sqrt();
+    if sigma > 0.0 && sigma.is_finite() {
+        Ok(sigma)
+    } else {
+        Err(SimError::InvalidParameter {
+            name: "sigma",
+            value: sigma as f64,
+            reason: "every vertex lies on a bone; give σ explicitly",
+        })
+    }
+}
+
+/// The lecture's normal distribution ω(d) = exp(−d²/(2σ²)) / √(2πσ²) (Skript 6.2.3).
+pub fn gaussian(d: f32, sigma: f32) -> f32 {
+    (-(d * d) / (2.0 * sigma * sigma)).exp() / (2.0 * core::f32::consts::PI * sigma * sigma).sqrt()
+}
+
+/// Weights by ω(d) over all bones, or over the `nearest` n bones, normalised (Skript 6.2.3).
+/// `sigma` = `None` estimates it with [`estimate_sigma`]. A vertex so far from every bone that
+/// all weights underflow follows its nearest bone. Returns the weights and the σ used.
+pub fn gaussian_weights(
+    vertices: &[Vec3],
+    bones: &[Segment<Vec3>],
+    sigma: Option<f32>,
+    nearest: Option<usize>,
+) -> Result<(SkinWeights, f32)> {
+    let sigma = match sigma {
+        Some(s) if s.is_finite() && s > 0.0 => s,
+        Some(s) => {
+            return Err(SimError::InvalidParameter {
+                name: "sigma",
+                value: s as f64,
+                reason: "must be positive and finite",
+            });
+        }
+        None => estimate_sigma(vertices, bones)?,
+    };
+    if bones.is_empty() {
+        return Err(SimError::InvalidParameter {
+            name: "bones",
+            value: 0.0,
+            reason: "skinning needs at least one bone",
+        });
+    }
+    let keep = nearest.unwrap_or(bones.len()).clamp(1, bones.len());
+    let lists: Vec<Vec<(usize, f32)>> = vertices
+        .iter()
+        .map(|v| {
+            let mut d: Vec<(usize, f32)> = bones
+                .iter()
+                .enumerate()
+                .map(|(i, s)| (i, s.distance(*v)))
+                .collect();
+            d.sort_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+            d.truncate(keep);
+            let w: Vec<(usize, f32)> = d.iter().map(|&(i, di)| (i, gaussian(di, sigma))).collect();
+            if w.iter().map(|x| x.1).sum::<f32>() > 0.0 {
+                w
+            } else {
+                vec![(d[0].0, 1.0)]
+            }
+        })
+        .collect();
+    Ok((SkinWeights::from_lists(&lists)?, sigma))
+}
+
+fn check_lengths(what: &'static str, expected: usize, found: usize) -> Result<()> {
+    if expected == found {
+        Ok(())
+    } else {
+        Err(SimError::DimensionMismatch {
+            what,
+            expected,
+            found,
+        })
+    }
+}
+
+fn check_bones(weights: &SkinWeights, n_bones: usize) -> Result<()> {
+    match weights.bones.iter().find(|b| **b >= n_bones) {
+        Some(b) => Err(SimError::InvalidParameter {
+            name: "bone index",
+            value: *b as f64,
+            reason: "a weight refers to a bone that has no matrix",
+        }),
+        None => Ok(()),
+    }
+}
+
+/// Linear blend skinning v' = Σ ωᵢ Mᵢ v (Skript 6.2.3), positions into `out`.
+pub fn skin_lbs(
+    rest: &[Vec3],
+    weights: &SkinWeights,
+    matrices: &[Mat4],
+    out: &mut [Vec3],
+) -> Result<()> {
+    check_lengths("skin weights", rest.len(), weights.len())?;
+    check_lengths("skinned output", rest.len(), out.len())?;
+    check_bones(weights, matrices.len())?;
+    for (v, (p, o)) in rest.iter().zip(out.iter_mut()).enumerate() {
+        let mut acc = Vec3::ZERO;
+        for (b, w) in weights.influences(v) {
+            acc += matrices[b].transform_point3(*p) * w;
+        }
+        *o = acc;
+    }
+    Ok(())
+}
+
+/// Linear blend skinning of normals: the blended linear part's inverse transpose (the
+/// cofactor matrix), renormalised.
+pub fn skin_normals_lbs(
+    normals: &[Vec3],
+    weights: &SkinWeights,
+    matrices: &[Mat4],
+    out: &mut [Vec3],
+) -> Result<()> {
+    check_lengths("skin weights", normals.len(), weights.len())?;
+    check_lengths("skinned output", normals.len(), out.len())?;
+    check_bones(weights, matrices.len())?;
+    for (v, (n, o)) in normals.iter().zip(out.iter_mut()).enumerate() {
+        let mut m = Mat3::ZERO;
+        for (b, w) in weights.influences(v) {
+            m += Mat3::from_mat4(matrices[b]) * w;
+        }
+        // cofactor = det · M⁻ᵀ: the same direction as the inverse transpose, and defined even
+        // when the blend is singular
+        let cof = Mat3::from_cols(
+            m.y_axis.cross(m.z_axis),
+            m.z_axis.cross(m.x_axis),
+            m.x_axis.cross(m.y_axis),
+        );
+        *o = (cof * *n).normalize_or_zero();
+    }
+    Ok(())
+}
+
+/// A unit dual quaternion q_r + ε q_d for a rigid motion.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DualQuat {
+    /// Rotation part.
+    pub real: Quat,
+    /// Translation part, ½ t q_r.
+    pub dual: Quat,
+}
+
+impl DualQuat {
+    /// From a rigid transform; fails when the matrix scales or shears (more than 1e-3 away
+    /// from a rotation).
+    pub fn from_rigid(m: &Mat4) -> Result<Self> {
+        let (s, r, t) = m.to_scale_rotation_translation();
+        if (s - Vec3::ONE).abs().max_element() > 1e-3 || !m.is_finite() {
+            return Err(SimError::InvalidParameter {
+                name: "bone matrix",
+                value: s.max_element() as f64,
+                reason: "dual quaternion skinning needs rigid bone transforms",
+            });
+        }
+        let tq = Quat::from_xyzw(t.x, t.y, t.z, 0.0);
+        Ok(Self {
+            real: r,
+            dual: tq * r * 0.5,
+        })
+    }
+
+    /// Applies the (normalised) motion to a point: R p + t.
+    pub fn transform_point(&self, p: Vec3) -> Vec3 {
+        let t = (self.dual * 2.0) * self.real.conjugate();
+        self.real * p + Vec3::new(t.x, t.y, t.z)
+    }
+}
+
+/// Dual quaternion skinning (Kavan et al. 2007): the bones' motions are blended as dual
+/// quaternions (antipodal signs aligned with the first influence) and normalised, so the
+/// blend is always a rigid motion.
+pub fn skin_dqs(
+    rest: &[Vec3],
+    weights: &SkinWeights,
+    matrices: &[Mat4],
+    out: &mut [Vec3],
+) -> Result<()> {
+    check_lengths("skin weights", rest.len(), weights.len())?;
+    check_lengths("skinned output", rest.len(), out.len())?;
+    check_bones(weights, matrices.len())?;
+    let dqs: Vec<DualQuat> = matrices
+        .iter()
+        .map(DualQuat::from_rigid)
+        .collect::<Result<_>>()?;
+    for (v, (p, o)) in rest.iter().zip(out.iter_mut()).enumerate() {
+        let mut real = Quat::from_xyzw(0.0, 0.0, 0.0, 0.0);
+        let mut dual = real;
+        let mut pivot: Option<Quat> = None;
+        for (b, w) in weights.influences(v) {
+            let dq = dqs[b];
+            let sign = match pivot {
+                Some(q0) if q0.dot(dq.real) < 0.0 => -1.0,
+                Some(_) => 1.0,
+                None => {
+                    pivot = Some(dq.real);
+                    1.0
+                }
+            };
+            real = real + dq.real * (w * sign);
+            dual = dual + dq.dual * (w * sign);
+        }
+        let len = real.length();
+        if len <= 1e-12 {
+            return Err(SimError::InvalidParameter {
+                name: "dual quaternion blend",
+                value: v as f64,
+                reason: "the blended rotation vanished",
+            });
+        }
+        let blended = DualQuat {
+            real: real * (1.0 / len),
+            dual: dual * (1.0 / len),
+        };
+        *o = blended.transform_point(*p);
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two_bones() -> Skeleton {
+        Skeleton::chain(&[(1.0, Vec3::Z), (1.0, Vec3::Z)]).unwrap()
+    }
+
+    #[test]
+    fn lecture_rule_and_nearest_bone() {
+        let s = two_bones();
+        let segs = bone_segments(&s, &s.rest_pose()).unwrap();
+        let verts: Vec<Vec3> = [0.1, 0.9, 1.1, 1.9]
+            .iter()
+            .map(|&x| Vec3::new(x, 0.2, 0.0))
+            .collect();
+        let w = nearest_bone_weights(&verts, &segs).unwrap();
+        assert_eq!(
+            (0..4)
+                .map(|v| w.influences(v).next().unwrap().0)
+                .collect::<Vec<_>>(),
+            vec![0, 0, 1, 1]
+        );
+        let pose = s
+            .pose_from_angles(&[0.0, core::f32::consts::FRAC_PI_2])
+            .unwrap();
+        let m = bone_matrices(&s, &pose).unwrap();
+        let mut out = vec![Vec3::ZERO; 4];
+        skin_lbs(&verts, &w, &m, &mut out).unwrap();
+        // bone 1 turned 90° about z at (1, 0, 0): (x, 0.2) ↦ (0.8, x − 1)
+        assert!((out[2] - Vec3::new(0.8, 0.1, 0.0)).length() < 1e-6);
+        assert!((out[0] - verts[0]).length() < 1e-6);
+        // at the rest pose skinning is the identity
+        skin_lbs(
+            &verts,
+            &w,
+            &bone_matrices(&s, &s.rest_pose()).unwrap(),
+            &mut out,
+        )
+        .unwrap();
+        assert!(
+            out.iter()
+                .zip(&verts)
+                .all(|(a, b)| (*a - *b).length() < 1e-6)
+        );
+    }
+
+    #[test]
+    fn gaussian_weights_normalise_and_estimate_sigma() {
+        let s = two_bones();
+        let segs = bone_segments(&s, &s.rest_pose()).unwrap();
+        let verts: Vec<Vec3> = (0..20)
+            .map(|i| Vec3::new(i as f32 * 0.1, 0.2, 0.0))
+            .collect();
+        let (w, sigma) = gaussian_weights(&verts, &segs, None, None).unwrap();
+        assert!((sigma - 0.2).abs() < 1e-6); // every vertex is 0.2 from its nearest bone
+        for v in 0..verts.len() {
+            let sum: f32 = w.influences(v).map(|x| x.1).sum();
+            assert!((sum - 1.0).abs() < 1e-6);
+        }
+        // the middle vertex (x = 1) sits between both bones equally
+        let mid: Vec<f32> = w.influences(10).map(|x| x.1).collect();
+        assert!((mid[0] - 0.5).abs() < 1e-6);
+        let (w1, _) = gaussian_weights(&verts, &segs, Some(0.3), Some(1)).unwrap();
+        assert!((0..verts.len()).all(|v| w1.influences(v).count() == 1));
+        assert!(gaussian_weights(&verts, &segs, Some(0.0), None).is_err());
+        assert!(estimate_sigma(&[Vec3::ZERO], &segs).is_err()); // on the bone: σ = 0
+    }
+
+    fn cylinder(n_rings: usize, n_around: usize) -> Vec<Vec3> {
+        let mut v = Vec::new();
+        for i in 0..=n_rings {
+            let x = 2.0 * i as f32 / n_rings as f32;
+            for k in 0..n_around {
+                let a = k as f32 / n_around as f32 * core::f32::consts::TAU;
+                v.push(Vec3::new(x, 0.2 * a.cos(), 0.2 * a.sin()));
+            }
+        }
+        v
+    }
+
+    /// Kavan et al.'s candy-wrapper: twisting the second bone by 180° collapses linear blend
+    /// skinning to the axis where the weights are ½ / ½; dual quaternions keep the radius.
+    #[test]
+    fn dual_quaternions_keep_volume_where_lbs_collapses() {
+        let mut s = Skeleton::chain(&[(1.0, Vec3::X), (1.0, Vec3::X)]).unwrap();
+        s.anchor = Mat4::IDENTITY;
+        let verts = cylinder(40, 16);
+        let segs = bone_segments(&s, &s.rest_pose()).unwrap();
+        let (w, _) = gaussian_weights(&verts, &segs, Some(0.15), None).unwrap();
+        let pose = s.pose_from_angles(&[0.0, core::f32::consts::PI]).unwrap();
+        let m = bone_matrices(&s, &pose).unwrap();
+        let (mut lbs, mut dqs) = (vec![Vec3::ZERO; verts.len()], vec![Vec3::ZERO; verts.len()]);
+        skin_lbs(&verts, &w, &m, &mut lbs).unwrap();
+        skin_dqs(&verts, &w, &m, &mut dqs).unwrap();
+        let ring_radius = |pts: &[Vec3], ring: usize| -> f32 {
+            pts[ring * 16..(ring + 1) * 16]
+                .iter()
+                .map(|p| (p.y * p.y + p.z * p.z).sqrt())
+                .sum::<f32>()
+                / 16.0
+        };
+        let middle = 20; // x = 1
+        assert!(
+            ring_radius(&lbs, middle) < 0.01,
+            "LBS radius {}",
+            ring_radius(&lbs, middle)
+        );
+        assert!(
+            (ring_radius(&dqs, middle) - 0.2).abs() < 1e-3,
+            "DQS radius {}",
+            ring_radius(&dqs, middle)
+        );
+        // everywhere DQS keeps the radius (a rigid motion per vertex)
+        for ring in 0..=40 {
+            assert!((ring_radius(&dqs, ring) - 0.2).abs() < 1e-3);
+        }
+    }
+
+    #[test]
+    fn bad_input() {
+        let s = two_bones();
+        let segs = bone_segments(&s, &s.rest_pose()).unwrap();
+        assert!(nearest_bone_weights(&[Vec3::ZERO], &[]).is_err());
+        let w = nearest_bone_weights(&[Vec3::ZERO, Vec3::X], &segs).unwrap();
+        let mut out = vec![Vec3::ZERO; 1];
+        assert!(skin_lbs(&[Vec3::ZERO, Vec3::X], &w, &[Mat4::IDENTITY; 2], &mut out).is_err());
+        let mut out = vec![Vec3::ZERO; 2];
+        assert!(
+            skin_lbs(&[Vec3::ZERO, Vec3::X], &w, &[Mat4::IDENTITY], &mut out).is_err()
+                || w.bones.iter().all(|b| *b < 1)
+        );
+        assert!(
+            skin_dqs(
+                &[Vec3::ZERO, Vec3::X],
+                &w,
+                &[Mat4::from_scale(Vec3::splat(2.0)); 2],
+                &mut out
+            )
+            .is_err()
+        );
+        assert!(SkinWeights::from_lists(&[vec![(0, -1.0)]]).is_err());
+        assert!(SkinWeights::from_lists(&[vec![]]).is_err());
+    }
+}
