@@ -36,6 +36,14 @@ pub enum SimError {
         /// What was detected.
         reason: String,
     },
+    /// A glTF file that could not be read or uses what cgar does not support.
+    #[error("glTF file {file}: {problem}")]
+    Gltf {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// A mathematical error from `cgar-math`.
     #[error(transparent)]
     Math(#[from] cgar_math::MathError),

@@ -1,0 +1,703 @@
+//! glTF 2.0 skins and animations: the joint hierarchy, inverse bind matrices, JOINTS_0 /
+//! WEIGHTS_0 (u8/u16 joints, float or normalised-integer weights), and animation clips with
+//! translation/rotation/scale channels and step, linear or cubic-spline interpolation, sampled
+//! at any time, then skinned by linear blending (or dual quaternions).
+//!
+//! glTF's rules are followed: a joint's matrix is `global(joint) · inverse_bind`, a skinned
+//! vertex is Σ wᵢ · jointMatrixᵢ · v, and the skinned mesh node's own transform is ignored, so
+//! skinned positions are in world (scene) space. Weights whose sum is off by more than
+//! [`WEIGHT_SUM_TOLERANCE`] are reported in [`WeightReport`] and renormalised, not hidden.
+
+use std::path::Path;
+
+use glam::{Mat4, Quat, Vec3, Vec4};
+
+use super::skinning::{SkinWeights, skin_dqs, skin_lbs, skin_normals_lbs};
+use crate::error::{Result, SimError};
+
+/// A weight sum farther than this from 1 is reported.
+pub const WEIGHT_SUM_TOLERANCE: f32 = 1e-3;
+
+fn err(file: &Path, problem: impl Into<String>) -> SimError {
+    SimError::Gltf {
+        file: file.display().to_string(),
+        problem: problem.into(),
+    }
+}
+
+/// A node of the scene hierarchy with its rest transform.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Node {
+    /// Name (may be empty).
+    pub name: String,
+    /// Parent node.
+    pub parent: Option<usize>,
+    /// Rest translation.
+    pub translation: Vec3,
+    /// Rest rotation.
+    pub rotation: Quat,
+    /// Rest scale.
+    pub scale: Vec3,
+}
+
+/// How weights compared with the glTF rule that they sum to 1.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct WeightReport {
+    /// Vertices whose weight sum was off by more than [`WEIGHT_SUM_TOLERANCE`] (renormalised).
+    pub off_vertices: usize,
+    /// Smallest sum seen.
+    pub min_sum: f32,
+    /// Largest sum seen.
+    pub max_sum: f32,
+}
+
+/// One skinned primitive.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SkinnedMesh {
+    /// The node the mesh hangs from (its transform is ignored for skinning).
+    pub node: usize,
+    /// Bind-pose positions.
+    pub positions: Vec<Vec3>,
+    /// Bind-pose normals (empty when the file has none).
+    pub normals: Vec<Vec3>,
+    /// Triangle indices.
+    pub indices: Vec<u32>,
+    /// Weights over the skin's joints (indices into `joints`), normalised.
+    pub weights: SkinWeights,
+    /// Node index of each joint.
+    pub joints: Vec<usize>,
+    /// Inverse bind matrix of each joint.
+    pub inverse_bind: Vec<Mat4>,
+    /// The weight check.
+    pub report: WeightReport,
+}
+
+/// Interpolation of an animation sampler.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interpolation {
+    /// Hold the previous key.
+    Step,
+    /// Linear (slerp for rotations).
+    Linear,
+    /// Cubic Hermite with in/out tangents.
+    CubicSpline,
+}
+
+/// The animated property.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Property {
+    /// Translation.
+    Translation,
+    /// Rotation (quaternion xyzw).
+    Rotation,
+    /// Scale.
+    Scale,
+}
+
+/// One animation channel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Channel {
+    /// Target node.
+    pub node: usize,
+    /// Target property.
+    pub property: Property,
+    /// Interpolation.
+    pub interpolation: Interpolation,
+    /// Key times in s, increasing.
+    pub times: Vec<f32>,
+    /// Key values (xyz or xyzw); for cubic splines triples (in-tangent, value, out-tangent).
+    pub values: Vec<Vec4>,
+}
+
+impl Channel {
+    /// The value at time `t` (clamped to the keys' range).
+    pub fn sample(&self, t: f32) -> Vec4 {
+        let n = self.times.len();
+        let cubic = self.interpolation == Interpolation::CubicSpline;
+        let value = |k: usize| {
+            if cubic {
+                self.values[3 * k + 1]
+            } else {
+                self.values[k]
+            }
+        };
+        if n == 0 {
+            return Vec4::ZERO;
+        }
+        if t <= self.times[0] || n == 1 {
+            return self.normalise(value(0));
+        }
+        if t >= self.times[n - 1] {
+            return self.normalise(value(n - 1));
+        }
+        let k = self.times.partition_point(|&x| x <= t) - 1;
+        let (t0, t1) = (self.times[k], self.times[k + 1]);
+        let dt = t1 - t0;
+        let s = if dt > 0.0 { (t - t0) / dt } else { 0.0 };
+        let v = match self.interpolation {
+            Interpolation::Step => value(k),
+            Interpolation::Linear => {
+                if self.property == Property::Rotation {
+                    let a = Quat::from_vec4(value(k)).normalize();
+                    let b = Quat::from_vec4(value(k + 1)).normalize();
+                    Vec4::from(a.slerp(b, s))
+                } else {
+                    value(k).lerp(value(k + 1), s)
+                }
+            }
+            Interpolation::CubicSpline => {
+                let (s2, s3) = (s * s, s * s * s);
+                let out_tangent = self.values[3 * k + 2];
+                let in_tangent = self.values[3 * (k + 1)];
+                value(k) * (2.0 * s3 - 3.0 * s2 + 1.0)
+                    + out_tangent * (dt * (s3 - 2.0 * s2 + s))
+                    + value(k + 1) * (-2.0 * s3 + 3.0 * s2)
+                    + in_tangent * (dt * (s3 - s2))
+            }
+        };
+        self.normalise(v)
+    }
+
+    fn normalise(&self, v: Vec4) -> Vec4 {
+        if self.property == Property::Rotation {
+            v.normalize_or(Vec4::W)
+        } else {
+            v
+        }
+    }
+}
+
+/// An animation clip.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Animation {
+    /// Name (may be empty).
+    pub name: String,
+    /// Channels.
+    pub channels: Vec<Channel>,
+    /// The last key time in s.
+    pub duration: f32,
+}
+
+/// Nodes, skinned meshes and animations of a glTF file.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GltfSkins {
+    /// Every node.
+    pub nodes: Vec<Node>,
+    /// Every skinned primitive.
+    pub meshes: Vec<SkinnedMesh>,
+    /// Every animation.
+    pub animations: Vec<Animation>,
+}
+
+impl GltfSkins {
+    /// Loads a `.gltf` (embedded or external buffers) or `.glb` file. Errors name the file and
+    /// the problem; nothing panics on malformed input.
+    pub fn load(path: impl AsRef<Path>) -> Result<Self> {
+        let path = path.as_ref();
+        let gltf = gltf::Gltf::open(path).map_err(|e| err(path, e.to_string()))?;
+        let base = path.parent();
+        let buffers = gltf::import_buffers(&gltf.document, base, gltf.blob.clone())
+            .map_err(|e| err(path, e.to_string()))?;
+        let doc = &gltf.document;
+        let get = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(|d| &d.0[..]);
+
+        let mut nodes: Vec<Node> = doc
+            .nodes()
+            .map(|n| {
+                let (t, r, s) = n.transform().decomposed();
+                Node {
+                    name: n.name().unwrap_or_default().to_string(),
+                    parent: None,
+                    translation: Vec3::from(t),
+                    rotation: Quat::from_array(r).normalize(),
+                    scale: Vec3::from(s),
+                }
+            })
+            .collect();
+        for n in doc.nodes() {
+            for c in n.children() {
+                if nodes[c.index()].parent.is_some() {
+                    return Err(err(path, format!("node {} has two parents", c.index())));
+                }
+                nodes[c.index()].parent = Some(n.index());
+            }
+        }
+        // reject cycles: every chain of parents must end
+        for start in 0..nodes.len() {
+            let (mut cur, mut steps) = (nodes[start].parent, 0);
+            while let Some(p) = cur {
+                steps += 1;
+                if steps > nodes.len() {
+                    return Err(err(path, "the node hierarchy has a cycle"));
+                }
+                cur = nodes[p].parent;
+            }
+        }
+
+        let mut meshes = Vec::new();
+        for node in doc.nodes() {
+            let (Some(mesh), Some(skin)) = (node.mesh(), node.skin()) else {
+                continue;
+            };
+            let joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
+            let ibm: Vec<Mat4> = match skin.reader(get).read_inverse_bind_matrices() {
+                Some(it) => it.map(|m| Mat4::from_cols_array_2d(&m)).collect(),
+                None => vec![Mat4::IDENTITY; joints.len()],
+            };
+            if ibm.len() != joints.len() {
+                return Err(err(
+                    path,
+                    "inverse bind matrices and joints differ in count",
+                ));
+            }
+            for prim in mesh.primitives() {
+                let reader = prim.reader(get);
+                let positions: Vec<Vec3> = reader
+                    .read_positions()
+                    .ok_or_else(|| err(path, "a skinned primitive has no POSITION"))?
+                    .map(Vec3::from)
+                    .collect();
+                let normals: Vec<Vec3> = reader
+                    .read_normals()
+                    .map(|n| n.map(Vec3::from).collect())
+                    .unwrap_or_default();
+                let indices: Vec<u32> = match reader.read_indices() {
+                    Some(i) => i.into_u32().collect(),
+                    None => (0..positions.len() as u32).collect(),
+                };
+                let js: Vec<[u16; 4]> = reader
+                    .read_joints(0)
+                    .ok_or_else(|| err(path, "a skinned primitive has no JOINTS_0"))?
+                    .into_u16()
+                    .collect();
+                let ws: Vec<[f32; 4]> = reader
+                    .read_weights(0)
+                    .ok_or_else(|| err(path, "a skinned primitive has no WEIGHTS_0"))?
+                    .into_f32()
+                    .collect();
+                if js.len() != positions.len() || ws.len() != positions.len() {
+                    return Err(err(path, "JOINTS_0/WEIGHTS_0 and POSITION differ in count"));
+                }
+                if indices.iter().any(|&i| i as usize >= positions.len()) {
+                    return Err(err(path, "an index points past the vertices"));
+                }
+                let mut report = WeightReport {
+                    off_vertices: 0,
+                    min_sum: f32::INFINITY,
+                    max_sum: 0.0,
+                };
+                let mut lists = Vec::with_capacity(positions.len());
+                for (v, (j4, w4)) in js.iter().zip(&ws).enumerate() {
+                    let sum: f32 = w4.iter().sum();
+                    report.min_sum = report.min_sum.min(sum);
+                    report.max_sum = report.max_sum.max(sum);
+                    if (sum - 1.0).abs() > WEIGHT_SUM_TOLERANCE {
+                        report.off_vertices += 1;
+                    }
+                    let mut list = Vec::with_capacity(4);
+                    for (j, w) in j4.iter().zip(w4) {
+                        if *w > 0.0 {
+                            if *j as usize >= joints.len() {
+                                return Err(err(
+                                    path,
+                                    format!(
+                                        "vertex {v} uses joint {j}, the skin has {}",
+                                        joints.len()
+                                    ),
+                                ));
+                            }
+                            list.push((*j as usize, *w));
+                        }
+                    }
+                    lists.push(list);
+                }
+                let weights =
+                    SkinWeights::from_lists(&lists).map_err(|e| err(path, e.to_string()))?;
+                meshes.push(SkinnedMesh {
+                    node: node.index(),
+                    positions,
+                    normals,
+                    indices,
+                    weights,
+                    joints: joints.clone(),
+                    inverse_bind: ibm.clone(),
+                    report,
+                });
+            }
+        }
+
+        let mut animations = Vec::new();
+        for a in doc.animations() {
+            let mut channels = Vec::new();
+            let mut duration: f32 = 0.0;
+            for ch in a.channels() {
+                let property = match ch.target().property() {
+                    gltf::animation::Property::Translation => Property::Translation,
+                    gltf::animation::Property::Rotation => Property::Rotation,
+                    gltf::animation::Property::Scale => Property::Scale,
+                    gltf::animation::Property::MorphTargetWeights => continue, // morphs: not skinning
+                };
+                let interpolation = match ch.sampler().interpolation() {
+                    gltf::animation::Interpolation::Step => Interpolation::Step,
+                    gltf::animation::Interpolation::Linear => Interpolation::Linear,
+                    gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
+                };
+                let reader = ch.reader(get);
+                let times: Vec<f32> = reader
+                    .read_inputs()
+                    .ok_or_else(|| err(path, "an animation sampler has no input"))?
+                    .collect();
+                let values: Vec<Vec4> = match reader
+                    .read_outputs()
+                    .ok_or_else(|| err(path, "an animation sampler has no output"))?
+                {
+                    gltf::animation::util::ReadOutputs::Translations(t) => {
+                        t.map(|v| Vec3::from(v).extend(0.0)).collect()
+                    }
+                    gltf::animation::util::ReadOutputs::Scales(t) => {
+                        t.map(|v| Vec3::from(v).extend(0.0)).collect()
+                    }
+                    gltf::animation::util::ReadOutputs::Rotations(r) => {
+                        r.into_f32().map(Vec4::from).collect()
+                    }
+                    gltf::animation::util::ReadOutputs::MorphTargetWeights(_) => continue,
+                };
+                let per_key = if interpolation == Interpolation::CubicSpline {
+                    3
+                } else {
+                    1
+                };
+                if values.len() != times.len() * per_key
+                    || times.windows(2).any(|w| w[1] < w[0])
+                    || times.iter().any(|t| !t.is_finite())
+                {
+                    return Err(err(path, "an animation sampler's keys are inconsistent"));
+                }
+                duration = duration.max(times.last().copied().unwrap_or(0.0));
+                channels.push(Channel {
+                    node: ch.target().node().index(),
+                    property,
+                    interpolation,
+                    times,
+                    values,
+                });
+            }
+            animations.push(Animation {
+                name: a.name().unwrap_or_default().to_string(),
+                channels,
+                duration,
+            });
+        }
+        Ok(Self {
+            nodes,
+            meshes,
+            animations,
+        })
+    }
+
+    /// Local transforms of every node at time `t` of `animation` (`None`: the rest pose).
+    pub fn local_transforms(&self, animation: Option<usize>, t: f32) -> Result<Vec<Mat4>> {
+        let mut trs: Vec<(Vec3, Quat, Vec3)> = self
+            .nodes
+            .iter()
+            .map(|n| (n.translation, n.rotation, n.scale))
+            .collect();
+        if let Some(a) = animation {
+            let anim = self.animations.get(a).ok_or(SimError::InvalidParameter {
+                name: "animation",
+                value: a as f64,
+                reason: "no such animation",
+            })?;
+            if !t.is_finite() {
+                return Err(SimError::InvalidParameter {
+                    name: "time",
+                    value: t as f64,
+                    reason: "must be finite",
+                });
+            }
+            for ch in &anim.channels {
+                let v = ch.sample(t);
+                let Some(x) = trs.get_mut(ch.node) else {
+                    continue;
+                };
+                match ch.property {
+                    Property::Translation => x.0 = v.truncate(),
+                    Property::Rotation => x.1 = Quat::from_vec4(v),
+                    Property::Scale => x.2 = v.truncate(),
+                }
+            }
+        }
+        Ok(trs
+            .into_iter()
+            .map(|(t, r, s)| Mat4::from_scale_rotation_translation(s, r, t))
+            .collect())
+    }
+
+    /// Global (world) transforms from local ones: parent · child down the hierarchy.
+    pub fn global_transforms(&self, locals: &[Mat4]) -> Vec<Mat4> {
+        let mut out: Vec<Option<Mat4>> = vec![None; self.nodes.len()];
+        fn resolve(i: usize, nodes: &[Node], locals: &[Mat4], out: &mut [Option<Mat4>]) -> Mat4 {
+            if let Some(m) = out[i] {
+                return m;
+            }
+            let m = match nodes[i].parent {
+                Some(p) => resolve(p, nodes, locals, out) * locals[i],
+                None => locals[i],
+            };
+            out[i] = Some(m);
+            m
+        }
+        (0..self.nodes.len())
+            .map(|i| resolve(i, &self.nodes, locals, &mut out))
+            .collect()
+    }
+
+    /// jointMatrixᵢ = global(jointᵢ) · inverse_bindᵢ for mesh `m`.
+    pub fn joint_matrices(&self, m: usize, globals: &[Mat4]) -> Result<Vec<Mat4>> {
+        let mesh = self.mesh(m)?;
+        Ok(mesh
+            .joints
+            .iter()
+            .zip(&mesh.inverse_bind)
+            .map(|(j, ibm)| globals[*j] * *ibm)
+            .collect())
+    }
+
+    fn mesh(&self, m: usize) -> Result<&SkinnedMesh> {
+        self.meshes.get(m).ok_or(SimError::InvalidParameter {
+            name: "mesh",
+            value: m as f64,
+            reason: "no such skinned mesh",
+        })
+    }
+
+    /// Skinned positions (and normals, if the mesh has them) of mesh `m` at time `t` of
+    /// `animation`, by linear blend skinning, in world space.
+    pub fn skin(
+        &self,
+        m: usize,
+        animation: Option<usize>,
+        t: f32,
+    ) -> Result<(Vec<Vec3>, Vec<Vec3>)> {
+        let globals = self.global_transforms(&self.local_transforms(animation, t)?);
+        let jm = self.joint_matrices(m, &globals)?;
+        let mesh = self.mesh(m)?;
+        let mut pos = vec![Vec3::ZERO; mesh.positions.len()];
+        skin_lbs(&mesh.positions, &mesh.weights, &jm, &mut pos)?;
+        let mut nrm = vec![Vec3::ZERO; mesh.normals.len()];
+        if !mesh.normals.is_empty() {
+            skin_normals_lbs(&mesh.normals, &mesh.weights, &jm, &mut nrm)?;
+        }
+        Ok((pos, nrm))
+    }
+
+    /// As [`Self::skin`] with dual quaternion skinning (positions only).
+    pub fn skin_dual_quaternion(
+        &self,
+        m: usize,
+        animation: Option<usize>,
+        t: f32,
+    ) -> Result<Vec<Vec3>> {
+        let globals = self.global_transforms(&self.local_transforms(animation, t)?);
+        let jm = self.joint_matrices(m, &globals)?;
+        let mesh = self.mesh(m)?;
+        let mut pos = vec![Vec3::ZERO; mesh.positions.len()];
+        skin_dqs(&mesh.positions, &mesh.weights, &jm, &mut pos)?;
+        Ok(pos)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    fn asset(rel: &str) -> Option<PathBuf> {
+        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../../shared/assets")
+            .join(rel);
+        if p.exists() {
+            Some(p)
+        } else {
+            eprintln!(
+                "SKIPPED: ../shared/assets/{rel} is absent; the glTF skin test needs the shared assets"
+            );
+            None
+        }
+    }
+
+    const MODELS: [&str; 4] = [
+        "SimpleSkin/SimpleSkin.gltf",
+        "RiggedSimple/RiggedSimple.gltf",
+        "RiggedFigure/RiggedFigure.gltf",
+        "CesiumMan/CesiumMan.gltf",
+    ];
+
+    #[test]
+    fn bind_pose_skinning_is_the_identity_for_every_model() {
+        for rel in MODELS {
+            let Some(path) = asset(rel) else { continue };
+            let s = GltfSkins::load(&path).unwrap();
+            assert!(!s.meshes.is_empty(), "{rel}: no skinned mesh");
+            for (m, mesh) in s.meshes.iter().enumerate() {
+                // globals at the bind pose: every joint's global is its inverse bind matrix's inverse
+                let mut globals = s.global_transforms(&s.local_transforms(None, 0.0).unwrap());
+                for (j, ibm) in mesh.joints.iter().zip(&mesh.inverse_bind) {
+                    globals[*j] = ibm.inverse();
+                }
+                let jm = s.joint_matrices(m, &globals).unwrap();
+                let mut out = vec![Vec3::ZERO; mesh.positions.len()];
+                skin_lbs(&mesh.positions, &mesh.weights, &jm, &mut out).unwrap();
+                let scale = mesh
+                    .positions
+                    .iter()
+                    .map(|p| p.abs().max_element())
+                    .fold(1.0f32, f32::max);
+                for (a, b) in out.iter().zip(&mesh.positions) {
+                    assert!((*a - *b).length() <= 1e-5 * scale, "{rel}: {a} vs {b}");
+                }
+                assert_eq!(mesh.report.off_vertices, 0, "{rel}: {:?}", mesh.report);
+            }
+        }
+    }
+
+    #[test]
+    fn mid_animation_poses_are_sane_for_every_model() {
+        for rel in MODELS {
+            let Some(path) = asset(rel) else { continue };
+            let s = GltfSkins::load(&path).unwrap();
+            assert!(!s.animations.is_empty(), "{rel}: no animation");
+            let t = s.animations[0].duration * 0.3; // SimpleSkin is back at rest half-way
+            for m in 0..s.meshes.len() {
+                let (rest, _) = s.skin(m, None, 0.0).unwrap();
+                let (posed, normals) = s.skin(m, Some(0), t).unwrap();
+                assert!(
+                    posed.iter().all(|p| p.is_finite()) && normals.iter().all(|n| n.is_finite())
+                );
+                // the animation moves the mesh, but keeps it about its size
+                let moved = posed
+                    .iter()
+                    .zip(&rest)
+                    .map(|(a, b)| (*a - *b).length())
+                    .fold(0.0f32, f32::max);
+                let extent = |v: &[Vec3]| {
+                    let (lo, hi) = v.iter().fold((Vec3::MAX, Vec3::MIN), |(lo, hi), p| {
+                        (lo.min(*p), hi.max(*p))
+                    });
+                    (hi - lo).length()
+                };
+                assert!(
+                    moved > 1e-4 * extent(&rest),
+                    "{rel}: nothing moved at t = {t}"
+                );
+                assert!(
+                    extent(&posed) < 2.0 * extent(&rest) + 1e-6,
+                    "{rel}: the mesh exploded"
+                );
+                for n in &normals {
+                    assert!(n.length() == 0.0 || (n.length() - 1.0).abs() < 1e-4);
+                }
+                // dual quaternions and linear blending agree exactly where a vertex follows a
+                // single joint (both apply that joint's rigid motion)
+                let dq = s.skin_dual_quaternion(m, Some(0), t).unwrap();
+                let mesh = &s.meshes[m];
+                let mut single = 0;
+                for v in 0..posed.len() {
+                    assert!(dq[v].is_finite());
+                    if mesh
+                        .weights
+                        .influences(v)
+                        .filter(|x| x.1 > 0.999_99)
+                        .count()
+                        == 1
+                    {
+                        single += 1;
+                        assert!(
+                            (dq[v] - posed[v]).length() <= 1e-4 * extent(&rest).max(1.0),
+                            "{rel}: vertex {v}"
+                        );
+                    }
+                }
+                assert!(single > 0, "{rel}: no single-joint vertex to compare");
+            }
+        }
+    }
+
+    /// SimpleSkin: joint 1 rotates about z; a vertex weighted only to it turns with it.
+    #[test]
+    fn simple_skin_follows_its_joint() {
+        let Some(path) = asset("SimpleSkin/SimpleSkin.gltf") else {
+            return;
+        };
+        let s = GltfSkins::load(&path).unwrap();
+        let mesh = &s.meshes[0];
+        let t = 1.5;
+        let globals = s.global_transforms(&s.local_transforms(Some(0), t).unwrap());
+        let (posed, _) = s.skin(0, Some(0), t).unwrap();
+        for v in 0..mesh.positions.len() {
+            let inf: Vec<(usize, f32)> = mesh.weights.influences(v).collect();
+            if inf.len() == 1 && inf[0].0 == 1 {
+                let want = (globals[mesh.joints[1]] * mesh.inverse_bind[1])
+                    .transform_point3(mesh.positions[v]);
+                assert!((posed[v] - want).length() < 1e-6);
+            }
+        }
+        // and the top of the skin has moved sideways from the rest pose
+        let (rest, _) = s.skin(0, None, 0.0).unwrap();
+        let top = mesh.positions.len() - 1;
+        assert!((posed[top].x - rest[top].x).abs() > 0.1);
+    }
+
+    /// The 2017 revisions of CesiumMan and RiggedFigure carry weights that do not sum to 1:
+    /// the loader reports them and renormalises.
+    #[test]
+    fn bad_weight_sums_are_reported() {
+        for rel in [
+            "CesiumMan/khronos-2017-d9c5cbf/CesiumMan.gltf",
+            "RiggedFigure/khronos-2017-d9c5cbf/RiggedFigure.gltf",
+        ] {
+            let Some(path) = asset(rel) else { continue };
+            let s = GltfSkins::load(&path).unwrap();
+            let off: usize = s.meshes.iter().map(|m| m.report.off_vertices).sum();
+            assert!(
+                off > 0,
+                "{rel}: expected non-normalised weights to be reported"
+            );
+            let min = s
+                .meshes
+                .iter()
+                .map(|m| m.report.min_sum)
+                .fold(f32::INFINITY, f32::min);
+            assert!(min < 0.9, "{rel}: min sum {min}");
+            for m in &s.meshes {
+                for v in 0..m.weights.len() {
+                    let sum: f32 = m.weights.influences(v).map(|x| x.1).sum();
+                    assert!((sum - 1.0).abs() < 1e-5);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn malformed_files_name_the_file() {
+        let dir = std::env::temp_dir().join(format!("cgar-gltf-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let bad = dir.join("broken.gltf");
+        std::fs::write(&bad, b"{ this is not json").unwrap();
+        let e = GltfSkins::load(&bad).unwrap_err().to_string();
+        assert!(e.contains("broken.gltf"), "{e}");
+        let missing = dir.join("missing-buffer.gltf");
+        std::fs::write(
+            &missing,
+            br#"{"asset":{"version":"2.0"},"buffers":[{"uri":"nope.bin","byteLength":12}]}"#,
+        )
+        .unwrap();
+        assert!(
+            GltfSkins::load(&missing)
+                .unwrap_err()
+                .to_string()
+                .contains("missing-buffer.gltf")
+        );
+        assert!(GltfSkins::load(dir.join("does-not-exist.gltf")).is_err());
+    }
+}
