@@ -9,7 +9,9 @@
 //!   (8.1.4);
 //! - [`rigid`]: 2D rigid bodies — inertia, torque, the state derivative (v, F/m, ω, τ/I) — and
 //!   beyond the lecture a contact world with friction and restitution (8.2);
-//! - [`deformable`]: meshless shape matching (Müller et al. 2005) for deformable bodies (8.3).
+//! - [`deformable`]: meshless shape matching (Müller et al. 2005) for deformable bodies (8.3);
+//! - [`anim`]: skeletons and forward kinematics, skinning by the lecture's rules, linear blend
+//!   and dual quaternion skinning, glTF skins and clips, and inverse kinematics (ch. 6).
 //!
 //! State is plain data (slices of positions and velocities) that the renderer reads; the crate
 //! knows nothing of GPUs. Every simulation is deterministic for equal inputs.

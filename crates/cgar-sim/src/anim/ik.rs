@@ -153,6 +153,24 @@ impl Chain {
         }
     }
 
+    /// The (joint position, world axis) of every degree of freedom into `axes` (cleared
+    /// first); returns the end point. Allocation-free once `axes` has capacity.
+    fn axes_into(&self, angles: &[f64], axes: &mut Vec<(DVec3, DVec3)>) -> DVec3 {
+        axes.clear();
+        let mut q = DQuat::IDENTITY;
+        let mut p = self.base;
+        let mut k = 0;
+        for l in &self.links {
+            for a in &l.axes {
+                axes.push((p, q * *a));
+                q *= DQuat::from_axis_angle(*a, angles[k]);
+                k += 1;
+            }
+            p += q * l.offset;
+        }
+        p
+    }
+
     fn end_unchecked(&self, angles: &[f64]) -> DVec3 {
         let mut q = DQuat::IDENTITY;
         let mut p = self.base;
@@ -326,22 +344,28 @@ pub fn ccd(chain: &Chain, target: DVec3, start: &[f64], params: &IkParams) -> Re
     chain.clamp(&mut delta);
     let mut prev = f64::INFINITY;
     let mut it = 0;
+    let mut axes = Vec::with_capacity(delta.len());
     while it < params.max_iterations {
+        // Going from the last joint to the first, turning joint k moves nothing before it, so
+        // one forward pass per sweep gives every (pₖ, aₖ); the end point is rotated along.
+        let mut end = chain.axes_into(&delta, &mut axes);
         for k in (0..delta.len()).rev() {
-            let s = chain.forward_unchecked(&delta);
-            let (p, a) = s.axes[k];
-            let u = s.end() - p;
+            let (p, a) = axes[k];
+            let u = end - p;
             let w = target - p;
             let (u, w) = (u - a * a.dot(u), w - a * a.dot(w));
             if u.length_squared() < 1e-24 || w.length_squared() < 1e-24 {
                 continue;
             }
             let angle = a.dot(u.cross(w)).atan2(u.dot(w));
+            let old = delta[k];
             delta[k] += angle;
             chain.clamp(&mut delta);
+            let turned = delta[k] - old;
+            end = p + DQuat::from_axis_angle(a, turned) * (end - p);
         }
         it += 1;
-        let e = (chain.end_unchecked(&delta) - target).length_squared();
+        let e = (end - target).length_squared();
         if e.sqrt() <= params.tolerance || (prev - e).abs() < params.stall {
             break;
         }
@@ -368,25 +392,23 @@ pub fn damped_least_squares(
     chain.clamp(&mut delta);
     let mut lambda = damping;
     let mut trial = delta.clone();
-    let mut state = chain.forward_unchecked(&delta);
-    let mut e = (target - state.end()).length_squared();
+    let mut axes = Vec::with_capacity(n);
+    let mut cols = vec![DVec3::ZERO; n];
+    let mut end = chain.axes_into(&delta, &mut axes);
+    let mut e = (target - end).length_squared();
     let mut it = 0;
     while it < params.max_iterations && e.sqrt() > params.tolerance {
         it += 1;
-        let r = target - state.end();
+        let r = target - end;
         // J Jᵀ (3×3, symmetric) from the columns aₖ × (f − pₖ)
-        let cols: Vec<DVec3> = state
-            .axes
-            .iter()
-            .map(|(p, a)| a.cross(state.end() - *p))
-            .collect();
         let mut jjt = glam::DMat3::ZERO;
-        for c in &cols {
+        for (c, (p, a)) in cols.iter_mut().zip(&axes) {
+            *c = a.cross(end - *p);
             jjt += glam::DMat3::from_cols(*c * c.x, *c * c.y, *c * c.z);
         }
         let m = jjt + glam::DMat3::from_diagonal(DVec3::splat(lambda * lambda));
         let det = m.determinant();
-        if !(det.abs() > 1e-300) {
+        if det.is_nan() || det.abs() <= 1e-300 {
             lambda *= 4.0;
             continue;
         }
@@ -395,12 +417,12 @@ pub fn damped_least_squares(
             trial[k] = delta[k] + cols[k].dot(y);
         }
         chain.clamp(&mut trial);
-        let s_new = chain.forward_unchecked(&trial);
-        let e_new = (target - s_new.end()).length_squared();
+        let end_new = chain.end_unchecked(&trial);
+        let e_new = (target - end_new).length_squared();
         if e_new < e {
             let improvement = e - e_new;
             delta.copy_from_slice(&trial);
-            state = s_new;
+            end = chain.axes_into(&delta, &mut axes);
             e = e_new;
             lambda = (lambda * 0.5).max(1e-9);
             if improvement < params.stall {

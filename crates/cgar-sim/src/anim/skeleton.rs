@@ -79,14 +79,12 @@ impl Skeleton {
     /// Adds a bone; fails when its parent does not exist yet, an axis is zero, it has more
     /// than three axes or a value is not finite.
     pub fn add_bone(&mut self, mut bone: Bone) -> Result<usize> {
-        if let Some(p) = bone.parent {
-            if p >= self.bones.len() {
-                return Err(SimError::InvalidParameter {
-                    name: "parent",
-                    value: p as f64,
-                    reason: "a bone's parent must be added before it",
-                });
-            }
+        if let Some(p) = bone.parent.filter(|p| *p >= self.bones.len()) {
+            return Err(SimError::InvalidParameter {
+                name: "parent",
+                value: p as f64,
+                reason: "a bone's parent must be added before it",
+            });
         }
         if bone.axes.len() > 3 {
             return Err(SimError::InvalidParameter {

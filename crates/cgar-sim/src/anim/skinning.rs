@@ -58,7 +58,7 @@ impl SkinWeights {
         };
         for (v, list) in lists.iter().enumerate() {
             let sum: f32 = list.iter().map(|x| x.1).sum();
-            if list.iter().any(|x| !(x.1.is_finite() && x.1 >= 0.0)) || !(sum > 0.0) {
+            if list.iter().any(|x| !x.1.is_finite() || x.1 < 0.0) || sum.is_nan() || sum <= 0.0 {
                 return Err(SimError::InvalidParameter {
                     name: "skin weights",
                     value: v as f64,
@@ -73,6 +73,92 @@ impl SkinWeights {
         }
         Ok(w)
     }
+}
+
+/// Exactly four influences per vertex, glTF's JOINTS_0/WEIGHTS_0 layout: the fast path of
+/// [`skin_lbs4`].
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Influences4 {
+    /// Four bone indices per vertex.
+    pub joints: Vec<[u16; 4]>,
+    /// Four weights per vertex, summing to 1.
+    pub weights: Vec<[f32; 4]>,
+}
+
+impl Influences4 {
+    /// The four strongest influences of each vertex of `w`, renormalised (vertices with fewer
+    /// are padded with zero weights). Fails for bone indices beyond u16.
+    pub fn from_weights(w: &SkinWeights) -> Result<Self> {
+        let mut out = Influences4::default();
+        for v in 0..w.len() {
+            let mut inf: Vec<(usize, f32)> = w.influences(v).collect();
+            inf.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
+            inf.truncate(4);
+            let sum: f32 = inf.iter().map(|x| x.1).sum();
+            let (mut j, mut wt) = ([0u16; 4], [0f32; 4]);
+            for (k, (b, x)) in inf.into_iter().enumerate() {
+                j[k] = u16::try_from(b).map_err(|_| SimError::InvalidParameter {
+                    name: "bone index",
+                    value: b as f64,
+                    reason: "four-influence skinning indexes bones with u16",
+                })?;
+                wt[k] = x / sum;
+            }
+            out.joints.push(j);
+            out.weights.push(wt);
+        }
+        Ok(out)
+    }
+}
+
+/// Linear blend skinning with four influences per vertex: the four bone matrices are blended
+/// first (glam's SIMD Mat4 arithmetic) and the vertex transformed once; large meshes are split
+/// across rayon's threads with the `parallel` feature (same bits either way).
+pub fn skin_lbs4(
+    rest: &[Vec3],
+    inf: &Influences4,
+    matrices: &[Mat4],
+    out: &mut [Vec3],
+) -> Result<()> {
+    check_lengths("skin joints", rest.len(), inf.joints.len())?;
+    check_lengths("skin weights", rest.len(), inf.weights.len())?;
+    check_lengths("skinned output", rest.len(), out.len())?;
+    if let Some(j) = inf
+        .joints
+        .iter()
+        .flatten()
+        .find(|j| **j as usize >= matrices.len())
+    {
+        return Err(SimError::InvalidParameter {
+            name: "bone index",
+            value: *j as f64,
+            reason: "a weight refers to a bone that has no matrix",
+        });
+    }
+    let kernel = |rest: &[Vec3], joints: &[[u16; 4]], weights: &[[f32; 4]], out: &mut [Vec3]| {
+        for (((p, j), w), o) in rest.iter().zip(joints).zip(weights).zip(out.iter_mut()) {
+            let m = matrices[j[0] as usize] * w[0]
+                + matrices[j[1] as usize] * w[1]
+                + matrices[j[2] as usize] * w[2]
+                + matrices[j[3] as usize] * w[3];
+            *o = m.transform_point3(*p);
+        }
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        const CHUNK: usize = 8192;
+        if rest.len() > 2 * CHUNK {
+            rest.par_chunks(CHUNK)
+                .zip(inf.joints.par_chunks(CHUNK))
+                .zip(inf.weights.par_chunks(CHUNK))
+                .zip(out.par_chunks_mut(CHUNK))
+                .for_each(|(((r, j), w), o)| kernel(r, j, w, o));
+            return Ok(());
+        }
+    }
+    kernel(rest, &inf.joints, &inf.weights, out);
+    Ok(())
 }
 
 /// The rest-pose bone segments (start joint → end joint).
@@ -344,8 +430,8 @@ pub fn skin_dqs(
                     1.0
                 }
             };
-            real = real + dq.real * (w * sign);
-            dual = dual + dq.dual * (w * sign);
+            real += dq.real * (w * sign);
+            dual += dq.dual * (w * sign);
         }
         let len = real.length();
         if len <= 1e-12 {
@@ -481,6 +567,32 @@ mod tests {
         for ring in 0..=40 {
             assert!((ring_radius(&dqs, ring) - 0.2).abs() < 1e-3);
         }
+    }
+
+    #[test]
+    fn four_influence_path_matches_the_general_one() {
+        let s = Skeleton::chain(&[
+            (0.5, Vec3::Z),
+            (0.5, Vec3::Y),
+            (0.5, Vec3::Z),
+            (0.5, Vec3::X),
+            (0.5, Vec3::Z),
+        ])
+        .unwrap();
+        let segs = bone_segments(&s, &s.rest_pose()).unwrap();
+        let verts = cylinder(2000, 16);
+        let (w, _) = gaussian_weights(&verts, &segs, Some(0.2), Some(4)).unwrap();
+        let inf = Influences4::from_weights(&w).unwrap();
+        let m = bone_matrices(
+            &s,
+            &s.pose_from_angles(&[0.3, -0.5, 0.8, 1.0, -0.2]).unwrap(),
+        )
+        .unwrap();
+        let (mut a, mut b) = (vec![Vec3::ZERO; verts.len()], vec![Vec3::ZERO; verts.len()]);
+        skin_lbs(&verts, &w, &m, &mut a).unwrap();
+        skin_lbs4(&verts, &inf, &m, &mut b).unwrap();
+        assert!(a.iter().zip(&b).all(|(x, y)| (*x - *y).length() < 1e-5));
+        assert!(skin_lbs4(&verts, &inf, &m[..2], &mut b).is_err());
     }
 
     #[test]
