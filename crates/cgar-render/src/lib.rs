@@ -1,12 +1,22 @@
 //! # cgar-render — the wgpu renderer of cgar
 //!
-//! This crate will hold the wgpu 30 renderer (headless and windowed, on real GPUs and on Mesa
-//! lavapipe), its WGSL shaders validated by naga, OBJ/glTF loading, textures and BVH picking.
+//! wgpu 30 on a real GPU or, headless, on Mesa's lavapipe. Today: adapter selection with a
+//! typed error when there is none ([`gpu`]), indexed meshes and procedural shapes ([`mesh`]),
+//! and offscreen rendering of lit triangles with per-pixel Blinn-Phong read back into an
+//! image ([`renderer`]), using cgar-math's GPU camera pipeline (right-handed, WebGPU depth
+//! 0..1). Every WGSL file is validated by naga on the CPU ([`shaders`]).
 //!
-//! It is not implemented yet: today it only re-exports the mathematics it builds on (the GPU
-//! camera pipeline it will use is [`cgar_math::camera::gpu`]), so the workspace and the facade
-//! crate have their final shape.
+//! Still to come (see the project's issues): loaders, textures, lines and points, picking,
+//! windowed output.
 
 #![warn(missing_docs)]
 
+pub mod error;
+pub mod golden;
+pub mod gpu;
+pub mod mesh;
+pub mod renderer;
+pub mod shaders;
+
 pub use cgar_math as math;
+pub use error::{RenderError, Result};

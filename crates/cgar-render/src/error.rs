@@ -1,0 +1,52 @@
+//! The error type of `cgar-render`.
+
+use thiserror::Error;
+
+/// Everything that can go wrong in `cgar-render`.
+#[derive(Debug, Error)]
+pub enum RenderError {
+    /// No GPU adapter at all, not even a software one.
+    #[error(
+        "no GPU adapter found ({0}); on Debian/Ubuntu install the Vulkan software renderer: \
+         apt-get install mesa-vulkan-drivers libvulkan1"
+    )]
+    NoAdapter(String),
+    /// The adapter refused to create a device.
+    #[error("could not create a GPU device on {adapter}: {message}")]
+    RequestDevice {
+        /// Adapter name.
+        adapter: String,
+        /// wgpu's message.
+        message: String,
+    },
+    /// A render target with a zero side or beyond the device's limit.
+    #[error("invalid render target size {width}×{height} (limit {limit})")]
+    TargetSize {
+        /// Width in pixels.
+        width: u32,
+        /// Height in pixels.
+        height: u32,
+        /// The device's maximum texture side.
+        limit: u32,
+    },
+    /// Reading the image back from the GPU failed.
+    #[error("reading the frame back failed: {0}")]
+    Readback(String),
+    /// A WGSL shader failed to parse or validate.
+    #[error("shader {name}: {message}")]
+    Shader {
+        /// Shader file.
+        name: &'static str,
+        /// naga's report.
+        message: String,
+    },
+    /// A mesh that cannot be drawn (indices out of range, non-finite positions …).
+    #[error("invalid mesh: {0}")]
+    Mesh(String),
+    /// A mathematical error from `cgar-math` (degenerate camera …).
+    #[error(transparent)]
+    Math(#[from] cgar_math::MathError),
+}
+
+/// Shorthand for `Result<T, RenderError>`.
+pub type Result<T, E = RenderError> = std::result::Result<T, E>;

@@ -1,0 +1,570 @@
+//! Offscreen rendering of lit meshes, read back into an image.
+
+use bytemuck::{Pod, Zeroable};
+use cgar_math::camera::GpuPipeline;
+use cgar_math::matrix::CheckedInverse;
+use glam::{Mat4, Vec3, Vec4};
+use image::RgbaImage;
+use wgpu::util::DeviceExt;
+
+use crate::error::{RenderError, Result};
+use crate::gpu::Gpu;
+use crate::mesh::Mesh;
+
+/// The colour format of offscreen targets (sRGB-encoded 8-bit, like a PNG).
+pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
+/// The depth format.
+pub const DEPTH_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Depth32Float;
+
+/// One vertex as the lit pipeline reads it.
+#[repr(C)]
+#[derive(Debug, Clone, Copy, PartialEq, Pod, Zeroable)]
+pub struct Vertex {
+    /// Position in object coordinates.
+    pub position: [f32; 3],
+    /// Unit normal in object coordinates.
+    pub normal: [f32; 3],
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct FrameUniform {
+    clip_from_world: [[f32; 4]; 4],
+    eye_in_world: [f32; 4],
+    light_direction: [f32; 4],
+    light_color: [f32; 4],
+}
+
+#[repr(C)]
+#[derive(Debug, Clone, Copy, Pod, Zeroable)]
+struct ObjectUniform {
+    world_from_object: [[f32; 4]; 4],
+    normal_from_object: [[f32; 4]; 4],
+    base_color: [f32; 4],
+    specular: [f32; 4],
+}
+
+// The WGSL structs in shaders/lit.wgsl have exactly these sizes.
+const _: () = assert!(core::mem::size_of::<Vertex>() == 24);
+const _: () = assert!(core::mem::size_of::<FrameUniform>() == 112);
+const _: () = assert!(core::mem::size_of::<ObjectUniform>() == 160);
+
+/// A directional light.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DirectionalLight {
+    /// The direction the light travels, world space. Default (−0.4, −1, −0.6).
+    pub direction: Vec3,
+    /// Linear RGB colour. Default white.
+    pub color: Vec3,
+    /// Ambient fraction in [0, 1]. Default 0.15.
+    pub ambient: f32,
+}
+
+impl Default for DirectionalLight {
+    fn default() -> Self {
+        Self {
+            direction: Vec3::new(-0.4, -1.0, -0.6),
+            color: Vec3::ONE,
+            ambient: 0.15,
+        }
+    }
+}
+
+/// Blinn-Phong material parameters.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Material {
+    /// Linear RGBA base colour. Default light grey.
+    pub base_color: Vec4,
+    /// Specular strength. Default 0.3.
+    pub specular: f32,
+    /// Blinn-Phong exponent. Default 32.
+    pub shininess: f32,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Self {
+            base_color: Vec4::new(0.8, 0.8, 0.8, 1.0),
+            specular: 0.3,
+            shininess: 32.0,
+        }
+    }
+}
+
+/// A mesh uploaded to the GPU.
+#[derive(Debug)]
+pub struct GpuMesh {
+    vertices: wgpu::Buffer,
+    indices: wgpu::Buffer,
+    index_count: u32,
+}
+
+impl GpuMesh {
+    /// Uploads `mesh`; fails for an empty mesh.
+    pub fn upload(gpu: &Gpu, mesh: &Mesh) -> Result<Self> {
+        if mesh.indices.is_empty() {
+            return Err(RenderError::Mesh("nothing to draw: no triangles".into()));
+        }
+        let verts: Vec<Vertex> = mesh
+            .positions
+            .iter()
+            .zip(&mesh.normals)
+            .map(|(p, n)| Vertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+            })
+            .collect();
+        let vertices = gpu
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("cgar vertices"),
+                contents: bytemuck::cast_slice(&verts),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            });
+        let indices = gpu
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("cgar indices"),
+                contents: bytemuck::cast_slice(&mesh.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            });
+        Ok(Self {
+            vertices,
+            indices,
+            index_count: mesh.indices.len() as u32,
+        })
+    }
+}
+
+/// One mesh to draw, where, and how it looks.
+#[derive(Debug, Clone, Copy)]
+pub struct DrawItem<'a> {
+    /// The uploaded mesh.
+    pub mesh: &'a GpuMesh,
+    /// Its model matrix.
+    pub world_from_object: Mat4,
+    /// Its material.
+    pub material: Material,
+}
+
+/// The lit-triangle pipeline and its layouts.
+#[derive(Debug)]
+pub struct Renderer {
+    pipeline: wgpu::RenderPipeline,
+    frame_layout: wgpu::BindGroupLayout,
+    object_layout: wgpu::BindGroupLayout,
+}
+
+fn uniform_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
+    device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+        label: Some(label),
+        entries: &[wgpu::BindGroupLayoutEntry {
+            binding: 0,
+            visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+            ty: wgpu::BindingType::Buffer {
+                ty: wgpu::BufferBindingType::Uniform,
+                has_dynamic_offset: false,
+                min_binding_size: None,
+            },
+            count: None,
+        }],
+    })
+}
+
+impl Renderer {
+    /// Builds the pipeline for offscreen targets of [`COLOR_FORMAT`].
+    pub fn new(gpu: &Gpu) -> Result<Self> {
+        crate::shaders::validate("lit.wgsl", crate::shaders::LIT)?;
+        let device = &gpu.device;
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("lit.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::LIT.into()),
+        });
+        let frame_layout = uniform_layout(device, "cgar frame");
+        let object_layout = uniform_layout(device, "cgar object");
+        let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("cgar lit"),
+            bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
+            immediate_size: 0,
+        });
+        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+            label: Some("cgar lit"),
+            layout: Some(&layout),
+            vertex: wgpu::VertexState {
+                module: &module,
+                entry_point: Some("vs_main"),
+                compilation_options: Default::default(),
+                buffers: &[Some(wgpu::VertexBufferLayout {
+                    array_stride: core::mem::size_of::<Vertex>() as u64,
+                    step_mode: wgpu::VertexStepMode::Vertex,
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                })],
+            },
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            depth_stencil: Some(wgpu::DepthStencilState {
+                format: DEPTH_FORMAT,
+                depth_write_enabled: Some(true),
+                depth_compare: Some(wgpu::CompareFunction::Less),
+                stencil: Default::default(),
+                bias: Default::default(),
+            }),
+            multisample: Default::default(),
+            fragment: Some(wgpu::FragmentState {
+                module: &module,
+                entry_point: Some("fs_main"),
+                compilation_options: Default::default(),
+                targets: &[Some(wgpu::ColorTargetState {
+                    format: COLOR_FORMAT,
+                    blend: None,
+                    write_mask: wgpu::ColorWrites::ALL,
+                })],
+            }),
+            multiview_mask: None,
+            cache: None,
+        });
+        Ok(Self {
+            pipeline,
+            frame_layout,
+            object_layout,
+        })
+    }
+
+    /// Renders `items` seen by `camera` (its viewport is the image size) into an image.
+    /// `background` is linear RGBA.
+    pub fn render(
+        &self,
+        gpu: &Gpu,
+        camera: &GpuPipeline,
+        eye: Vec3,
+        light: &DirectionalLight,
+        background: Vec4,
+        items: &[DrawItem<'_>],
+    ) -> Result<RgbaImage> {
+        let (width, height) = (camera.width, camera.height);
+        let limit = gpu.device.limits().max_texture_dimension_2d;
+        if width == 0 || height == 0 || width > limit || height > limit {
+            return Err(RenderError::TargetSize {
+                width,
+                height,
+                limit,
+            });
+        }
+        let device = &gpu.device;
+        let extent = wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        };
+        let color = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("cgar color"),
+            size: extent,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: COLOR_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+            view_formats: &[],
+        });
+        let depth = device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("cgar depth"),
+            size: extent,
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: DEPTH_FORMAT,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+            view_formats: &[],
+        });
+        let color_view = color.create_view(&Default::default());
+        let depth_view = depth.create_view(&Default::default());
+
+        let frame = FrameUniform {
+            clip_from_world: camera.clip_from_world().to_cols_array_2d(),
+            eye_in_world: eye.extend(1.0).to_array(),
+            light_direction: light
+                .direction
+                .normalize_or(Vec3::NEG_Y)
+                .extend(0.0)
+                .to_array(),
+            light_color: light.color.extend(light.ambient.clamp(0.0, 1.0)).to_array(),
+        };
+        let frame_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("cgar frame"),
+            contents: bytemuck::bytes_of(&frame),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("cgar frame"),
+            layout: &self.frame_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: frame_buffer.as_entire_binding(),
+            }],
+        });
+        let mut object_groups = Vec::with_capacity(items.len());
+        for item in items {
+            let linear = glam::Mat3::from_mat4(item.world_from_object);
+            let normal = linear.checked_inverse()?.transpose();
+            let u = ObjectUniform {
+                world_from_object: item.world_from_object.to_cols_array_2d(),
+                normal_from_object: Mat4::from_mat3(normal).to_cols_array_2d(),
+                base_color: item.material.base_color.to_array(),
+                specular: [item.material.specular, item.material.shininess, 0.0, 0.0],
+            };
+            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("cgar object"),
+                contents: bytemuck::bytes_of(&u),
+                usage: wgpu::BufferUsages::UNIFORM,
+            });
+            object_groups.push(device.create_bind_group(&wgpu::BindGroupDescriptor {
+                label: Some("cgar object"),
+                layout: &self.object_layout,
+                entries: &[wgpu::BindGroupEntry {
+                    binding: 0,
+                    resource: buffer.as_entire_binding(),
+                }],
+            }));
+        }
+
+        let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
+            label: Some("cgar frame"),
+        });
+        {
+            let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
+                label: Some("cgar lit"),
+                color_attachments: &[Some(wgpu::RenderPassColorAttachment {
+                    view: &color_view,
+                    depth_slice: None,
+                    resolve_target: None,
+                    ops: wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(wgpu::Color {
+                            r: background.x as f64,
+                            g: background.y as f64,
+                            b: background.z as f64,
+                            a: background.w as f64,
+                        }),
+                        store: wgpu::StoreOp::Store,
+                    },
+                })],
+                depth_stencil_attachment: Some(wgpu::RenderPassDepthStencilAttachment {
+                    view: &depth_view,
+                    depth_ops: Some(wgpu::Operations {
+                        load: wgpu::LoadOp::Clear(1.0),
+                        store: wgpu::StoreOp::Store,
+                    }),
+                    stencil_ops: None,
+                }),
+                timestamp_writes: None,
+                occlusion_query_set: None,
+                multiview_mask: None,
+            });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &frame_group, &[]);
+            for (item, group) in items.iter().zip(&object_groups) {
+                pass.set_bind_group(1, group, &[]);
+                pass.set_vertex_buffer(0, item.mesh.vertices.slice(..));
+                pass.set_index_buffer(item.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
+                pass.draw_indexed(0..item.mesh.index_count, 0, 0..1);
+            }
+        }
+        read_back(gpu, encoder, &color, width, height)
+    }
+}
+
+/// Copies `texture` (RGBA8) into a buffer whose rows are padded to wgpu's 256-byte alignment
+/// and unpads them into an image.
+fn read_back(
+    gpu: &Gpu,
+    mut encoder: wgpu::CommandEncoder,
+    texture: &wgpu::Texture,
+    width: u32,
+    height: u32,
+) -> Result<RgbaImage> {
+    let unpadded = width * 4;
+    let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
+    let padded = unpadded.div_ceil(align) * align;
+    let buffer = gpu.device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some("cgar readback"),
+        size: padded as u64 * height as u64,
+        usage: wgpu::BufferUsages::COPY_DST | wgpu::BufferUsages::MAP_READ,
+        mapped_at_creation: false,
+    });
+    encoder.copy_texture_to_buffer(
+        wgpu::TexelCopyTextureInfo {
+            texture,
+            mip_level: 0,
+            origin: wgpu::Origin3d::ZERO,
+            aspect: wgpu::TextureAspect::All,
+        },
+        wgpu::TexelCopyBufferInfo {
+            buffer: &buffer,
+            layout: wgpu::TexelCopyBufferLayout {
+                offset: 0,
+                bytes_per_row: Some(padded),
+                rows_per_image: Some(height),
+            },
+        },
+        wgpu::Extent3d {
+            width,
+            height,
+            depth_or_array_layers: 1,
+        },
+    );
+    gpu.queue.submit([encoder.finish()]);
+    let slice = buffer.slice(..);
+    let (tx, rx) = std::sync::mpsc::channel();
+    slice.map_async(wgpu::MapMode::Read, move |r| {
+        let _ = tx.send(r);
+    });
+    gpu.device
+        .poll(wgpu::PollType::Wait {
+            submission_index: None,
+            timeout: None,
+        })
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    rx.recv()
+        .map_err(|e| RenderError::Readback(e.to_string()))?
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    let data = slice
+        .get_mapped_range()
+        .map_err(|e| RenderError::Readback(e.to_string()))?;
+    let mut pixels = Vec::with_capacity((unpadded * height) as usize);
+    for row in data.chunks_exact(padded as usize) {
+        pixels.extend_from_slice(&row[..unpadded as usize]);
+    }
+    drop(data);
+    buffer.unmap();
+    RgbaImage::from_raw(width, height, pixels)
+        .ok_or_else(|| RenderError::Readback("image size mismatch".into()))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::golden::{Tolerance, check};
+    use crate::gpu::gpu_or_skip;
+    use cgar_math::camera::GpuCamera;
+
+    fn cube_scene(gpu: &Gpu, width: u32, height: u32) -> (RgbaImage, GpuPipeline, Mat4) {
+        let renderer = Renderer::new(gpu).unwrap();
+        let cube = GpuMesh::upload(gpu, &Mesh::cube(0.5)).unwrap();
+        let camera = GpuCamera {
+            eye: Vec3::new(1.6, 1.2, 2.2),
+            target: Vec3::ZERO,
+            fovy: 45f32.to_radians(),
+            ..Default::default()
+        };
+        let pipe = GpuPipeline::new(&camera, width, height).unwrap();
+        let model = Mat4::from_rotation_y(0.3);
+        let item = DrawItem {
+            mesh: &cube,
+            world_from_object: model,
+            material: Material {
+                base_color: Vec4::new(0.9, 0.45, 0.2, 1.0),
+                ..Default::default()
+            },
+        };
+        let img = renderer
+            .render(
+                gpu,
+                &pipe,
+                camera.eye,
+                &DirectionalLight::default(),
+                Vec4::new(0.02, 0.02, 0.03, 1.0),
+                &[item],
+            )
+            .unwrap();
+        (img, pipe, model)
+    }
+
+    /// The lit cube against its golden image. Tolerance: lavapipe and hardware rasterisers
+    /// agree on interior pixels to a few 8-bit steps (float precision of pow/normalize) but
+    /// may differ on edge pixels by coverage rules, which the 99th percentile absorbs.
+    #[test]
+    fn lit_cube_matches_its_golden_image() {
+        let Some(gpu) = gpu_or_skip("lit_cube_matches_its_golden_image") else {
+            return;
+        };
+        eprintln!("rendering on {}", gpu.describe());
+        let (img, _, _) = cube_scene(&gpu, 256, 256);
+        let c = check("lit-cube", &img, Tolerance { mean: 1.0, p99: 12 })
+            .unwrap_or_else(|e| panic!("{e}"));
+        eprintln!("lit-cube: {c:?}");
+    }
+
+    /// The renderer and cgar-math agree on where things land: the silhouette's bounding box
+    /// is the bounding box of the projected corners, within a pixel.
+    #[test]
+    fn silhouette_matches_the_math_pipeline() {
+        let Some(gpu) = gpu_or_skip("silhouette_matches_the_math_pipeline") else {
+            return;
+        };
+        let (w, h) = (200, 150);
+        let (img, pipe, model) = cube_scene(&gpu, w, h);
+        let (mut lo, mut hi) = (glam::Vec2::splat(f32::MAX), glam::Vec2::splat(f32::MIN));
+        for p in &Mesh::cube(0.5).positions {
+            let px = pipe.project(model.transform_point3(*p)).unwrap().pixel;
+            lo = lo.min(px);
+            hi = hi.max(px);
+        }
+        let (mut rlo, mut rhi) = ((u32::MAX, u32::MAX), (0u32, 0u32));
+        for (x, y, p) in img.enumerate_pixels() {
+            if p.0[0] > 40 {
+                rlo = (rlo.0.min(x), rlo.1.min(y));
+                rhi = (rhi.0.max(x), rhi.1.max(y));
+            }
+        }
+        // pixel (i, j) covers [i, i+1) × [j, j+1): covered pixels span floor(lo) .. ceil(hi) − 1
+        assert!(
+            (rlo.0 as f32 - lo.x.floor()).abs() <= 1.0
+                && (rlo.1 as f32 - lo.y.floor()).abs() <= 1.0,
+            "{rlo:?} vs {lo}"
+        );
+        assert!(
+            (rhi.0 as f32 - (hi.x.ceil() - 1.0)).abs() <= 1.0
+                && (rhi.1 as f32 - (hi.y.ceil() - 1.0)).abs() <= 1.0,
+            "{rhi:?} vs {hi}"
+        );
+    }
+
+    #[test]
+    fn odd_sizes_zero_sizes_and_empty_scenes() {
+        let Some(gpu) = gpu_or_skip("odd_sizes_zero_sizes_and_empty_scenes") else {
+            return;
+        };
+        // 67 × 33: rows of 268 bytes are padded to 512 in the readback buffer
+        let (img, _, _) = cube_scene(&gpu, 67, 33);
+        assert_eq!(img.dimensions(), (67, 33));
+        assert!(img.pixels().any(|p| p.0[0] > 100), "the cube is visible");
+        let renderer = Renderer::new(&gpu).unwrap();
+        let pipe = GpuPipeline::new(&GpuCamera::default(), 16, 8).unwrap();
+        let empty = renderer
+            .render(
+                &gpu,
+                &pipe,
+                Vec3::Z,
+                &DirectionalLight::default(),
+                Vec4::new(1.0, 0.0, 0.0, 1.0),
+                &[],
+            )
+            .unwrap();
+        assert!(empty.pixels().all(|p| p.0 == [255, 0, 0, 255]));
+        let mut zero = pipe;
+        zero.width = 0;
+        assert!(matches!(
+            renderer.render(
+                &gpu,
+                &zero,
+                Vec3::Z,
+                &DirectionalLight::default(),
+                Vec4::ONE,
+                &[]
+            ),
+            Err(RenderError::TargetSize { .. })
+        ));
+        assert!(GpuMesh::upload(&gpu, &Mesh::default()).is_err());
+    }
+}

@@ -1,0 +1,45 @@
+//! The WGSL sources, embedded with `include_str!` and validated by naga on the CPU.
+
+use crate::error::{RenderError, Result};
+
+/// Lit triangles: per-pixel Blinn-Phong, one directional light.
+pub const LIT: &str = include_str!("shaders/lit.wgsl");
+
+/// Every shader of the crate, by file name.
+pub const ALL: &[(&str, &str)] = &[("lit.wgsl", LIT)];
+
+/// Parses and validates a WGSL source with naga (no GPU needed).
+pub fn validate(name: &'static str, source: &str) -> Result<()> {
+    let module = naga::front::wgsl::parse_str(source).map_err(|e| RenderError::Shader {
+        name,
+        message: e.emit_to_string(source),
+    })?;
+    naga::valid::Validator::new(
+        naga::valid::ValidationFlags::all(),
+        naga::valid::Capabilities::all(),
+    )
+    .validate(&module)
+    .map_err(|e| RenderError::Shader {
+        name,
+        message: e.emit_to_string(source),
+    })?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn every_shader_validates_with_naga() {
+        for (name, src) in super::ALL {
+            super::validate(name, src).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+
+    #[test]
+    fn broken_wgsl_is_reported() {
+        let e = super::validate("broken.wgsl", "fn main( {")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("broken.wgsl"));
+    }
+}
