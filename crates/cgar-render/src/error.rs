@@ -43,6 +43,14 @@ pub enum RenderError {
     /// A mesh that cannot be drawn (indices out of range, non-finite positions …).
     #[error("invalid mesh: {0}")]
     Mesh(String),
+    /// A model file that could not be read or is malformed.
+    #[error("model file {file}: {problem}")]
+    Load {
+        /// The file.
+        file: String,
+        /// What is wrong.
+        problem: String,
+    },
     /// A mathematical error from `cgar-math` (degenerate camera …).
     #[error(transparent)]
     Math(#[from] cgar_math::MathError),

@@ -14,6 +14,7 @@
 pub mod error;
 pub mod golden;
 pub mod gpu;
+pub mod loaders;
 pub mod mesh;
 pub mod renderer;
 pub mod shaders;

@@ -91,6 +91,26 @@ impl Default for Material {
     }
 }
 
+/// A camera that frames a bounding box: looking at its centre from the front-right-above
+/// direction (0.55, 0.45, 1) at a distance where the bounding sphere fits the vertical field
+/// of view with 10 % margin; near and far planes hug the sphere.
+pub fn framing_camera(
+    bounds: &cgar_math::geometry::Aabb<Vec3>,
+    fovy: f32,
+) -> cgar_math::camera::GpuCamera {
+    let (center, radius) = (bounds.center(), (bounds.extent().length() * 0.5).max(1e-6));
+    let distance = radius / (0.5 * fovy).sin() * 1.1;
+    let eye = center + Vec3::new(0.55, 0.45, 1.0).normalize() * distance;
+    cgar_math::camera::GpuCamera {
+        eye,
+        target: center,
+        up: Vec3::Y,
+        fovy,
+        near: ((distance - radius) * 0.5).max(radius * 1e-3),
+        far: distance + 2.0 * radius,
+    }
+}
+
 /// A mesh uploaded to the GPU.
 #[derive(Debug)]
 pub struct GpuMesh {

@@ -1,0 +1,303 @@
+//! Loading models: OBJ (+MTL) through tobj, glTF 2.0 (.gltf with embedded or external
+//! buffers, .glb) through gltf. Errors name the file and the problem; nothing panics on
+//! malformed input.
+
+use std::path::Path;
+
+use cgar_math::geometry::Aabb;
+use glam::{Mat4, Quat, Vec3, Vec4};
+
+use crate::error::{RenderError, Result};
+use crate::mesh::Mesh;
+use crate::renderer::Material;
+
+/// A mesh with its place in the scene and its material.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LoadedMesh {
+    /// Object or node name.
+    pub name: String,
+    /// The geometry in object coordinates.
+    pub mesh: Mesh,
+    /// Its model matrix (the node hierarchy's product for glTF; identity for OBJ).
+    pub world_from_object: Mat4,
+    /// Its material.
+    pub material: Material,
+}
+
+fn load_err(file: &Path, problem: impl Into<String>) -> RenderError {
+    RenderError::Load {
+        file: file.display().to_string(),
+        problem: problem.into(),
+    }
+}
+
+/// Loads `.obj`, `.gltf` or `.glb` by extension.
+pub fn load_model(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
+    let path = path.as_ref();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("obj") => load_obj(path),
+        Some("gltf") | Some("glb") => load_gltf(path),
+        _ => Err(load_err(
+            path,
+            "unknown model format (expected .obj, .gltf or .glb)",
+        )),
+    }
+}
+
+/// Loads an OBJ file (triangulated, one index per vertex); MTL diffuse colours become base
+/// colours, missing normals are computed.
+pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
+    let path = path.as_ref();
+    let (models, materials) =
+        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| load_err(path, e.to_string()))?;
+    // A missing or broken MTL file is not fatal: the meshes keep the default material.
+    let materials = materials.unwrap_or_default();
+    let mut out = Vec::new();
+    for m in models {
+        let p = &m.mesh.positions;
+        if p.len() % 3 != 0 {
+            return Err(load_err(
+                path,
+                format!("object {}: position data is not xyz triples", m.name),
+            ));
+        }
+        let positions: Vec<Vec3> = p
+            .chunks_exact(3)
+            .map(|c| Vec3::new(c[0], c[1], c[2]))
+            .collect();
+        let normals: Vec<Vec3> = if m.mesh.normals.len() == p.len() {
+            m.mesh
+                .normals
+                .chunks_exact(3)
+                .map(|c| Vec3::new(c[0], c[1], c[2]).normalize_or(Vec3::Y))
+                .collect()
+        } else {
+            Vec::new()
+        };
+        if m.mesh.indices.is_empty() {
+            continue; // points or lines only
+        }
+        let mesh = Mesh::new(positions, normals, m.mesh.indices.clone())
+            .map_err(|e| load_err(path, format!("object {}: {e}", m.name)))?;
+        let mut material = Material::default();
+        if let Some(d) = m
+            .mesh
+            .material_id
+            .and_then(|i| materials.get(i))
+            .and_then(|mat| mat.diffuse)
+        {
+            material.base_color = Vec4::new(d[0], d[1], d[2], 1.0);
+        }
+        out.push(LoadedMesh {
+            name: m.name,
+            mesh,
+            world_from_object: Mat4::IDENTITY,
+            material,
+        });
+    }
+    if out.is_empty() {
+        return Err(load_err(path, "no triangles in the file"));
+    }
+    Ok(out)
+}
+
+/// Loads the default scene of a glTF file: every triangle primitive under every node, with
+/// the node hierarchy's model matrix and the base colour factor.
+pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
+    let path = path.as_ref();
+    let gltf = gltf::Gltf::open(path).map_err(|e| load_err(path, e.to_string()))?;
+    let buffers = gltf::import_buffers(&gltf.document, path.parent(), gltf.blob.clone())
+        .map_err(|e| load_err(path, e.to_string()))?;
+    let doc = &gltf.document;
+    let scene = doc
+        .default_scene()
+        .or_else(|| doc.scenes().next())
+        .ok_or_else(|| load_err(path, "the file has no scene"))?;
+    let mut out = Vec::new();
+    let mut stack: Vec<(gltf::Node<'_>, Mat4, usize)> =
+        scene.nodes().map(|n| (n, Mat4::IDENTITY, 0)).collect();
+    while let Some((node, parent, depth)) = stack.pop() {
+        if depth > 256 {
+            return Err(load_err(
+                path,
+                "the node hierarchy is deeper than 256 (a cycle?)",
+            ));
+        }
+        let (t, r, s) = node.transform().decomposed();
+        let world = parent
+            * Mat4::from_scale_rotation_translation(
+                Vec3::from(s),
+                Quat::from_array(r).normalize(),
+                Vec3::from(t),
+            );
+        if let Some(mesh) = node.mesh() {
+            for prim in mesh.primitives() {
+                if prim.mode() != gltf::mesh::Mode::Triangles {
+                    continue;
+                }
+                let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
+                let positions: Vec<Vec3> = reader
+                    .read_positions()
+                    .ok_or_else(|| load_err(path, "a primitive has no POSITION"))?
+                    .map(Vec3::from)
+                    .collect();
+                let normals: Vec<Vec3> = reader
+                    .read_normals()
+                    .map(|n| n.map(Vec3::from).collect())
+                    .unwrap_or_default();
+                let indices: Vec<u32> = match reader.read_indices() {
+                    Some(i) => i.into_u32().collect(),
+                    None => (0..positions.len() as u32).collect(),
+                };
+                let m = Mesh::new(positions, normals, indices)
+                    .map_err(|e| load_err(path, e.to_string()))?;
+                let c = prim.material().pbr_metallic_roughness().base_color_factor();
+                let material = Material {
+                    base_color: Vec4::from(c),
+                    ..Material::default()
+                };
+                out.push(LoadedMesh {
+                    name: node.name().or(mesh.name()).unwrap_or_default().to_string(),
+                    mesh: m,
+                    world_from_object: world,
+                    material,
+                });
+            }
+        }
+        for child in node.children() {
+            stack.push((child, world, depth + 1));
+        }
+    }
+    if out.is_empty() {
+        return Err(load_err(path, "no triangle meshes in the default scene"));
+    }
+    Ok(out)
+}
+
+/// The world-space bounding box of loaded meshes.
+pub fn bounds(meshes: &[LoadedMesh]) -> Option<Aabb<Vec3>> {
+    Aabb::from_points(meshes.iter().flat_map(|m| {
+        m.mesh
+            .positions
+            .iter()
+            .map(move |p| m.world_from_object.transform_point3(*p))
+    }))
+    .ok()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::path::PathBuf;
+
+    fn asset(rel: &str) -> Option<PathBuf> {
+        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+            .join("../../../shared/assets")
+            .join(rel);
+        if p.exists() {
+            Some(p)
+        } else {
+            eprintln!("SKIPPED: ../shared/assets/{rel} is absent");
+            None
+        }
+    }
+
+    #[test]
+    fn shared_models_load() {
+        for (rel, min_tris) in [
+            ("cube-mtl/cube.obj", 12),
+            ("spot/spot_triangulated.obj", 5000),
+            ("Box/Box.gltf", 12),
+            ("BoxTextured/BoxTextured.gltf", 12),
+            ("CesiumMan/CesiumMan.gltf", 4000),
+        ] {
+            let Some(p) = asset(rel) else { continue };
+            let meshes = load_model(&p).unwrap_or_else(|e| panic!("{e}"));
+            let tris: usize = meshes.iter().map(|m| m.mesh.triangle_count()).sum();
+            assert!(tris >= min_tris, "{rel}: {tris} triangles");
+            let b = bounds(&meshes).unwrap();
+            assert!(b.extent().max_element() > 0.0);
+        }
+        // the cube's MTL gives its faces colours
+        if let Some(p) = asset("cube-mtl/cube.obj") {
+            let meshes = load_obj(p).unwrap();
+            assert!(
+                meshes
+                    .iter()
+                    .any(|m| m.material.base_color != Material::default().base_color)
+            );
+        }
+    }
+
+    /// Real models against golden images (tolerance as for the lit cube: interior shading
+    /// within a few 8-bit steps across drivers, edges absorbed by the 99th percentile).
+    #[test]
+    fn shared_models_match_their_golden_images() {
+        use crate::golden::{Tolerance, check};
+        use crate::renderer::{DirectionalLight, DrawItem, GpuMesh, Renderer, framing_camera};
+        let Some(gpu) = crate::gpu::gpu_or_skip("shared_models_match_their_golden_images") else {
+            return;
+        };
+        let renderer = Renderer::new(&gpu).unwrap();
+        for (rel, golden) in [
+            ("spot/spot_triangulated.obj", "spot-obj"),
+            ("Box/Box.gltf", "box-gltf"),
+        ] {
+            let Some(p) = asset(rel) else { continue };
+            let meshes = load_model(&p).unwrap();
+            let cam = framing_camera(&bounds(&meshes).unwrap(), 45f32.to_radians());
+            let pipe = cgar_math::camera::GpuPipeline::new(&cam, 160, 120).unwrap();
+            let up: Vec<GpuMesh> = meshes
+                .iter()
+                .map(|m| GpuMesh::upload(&gpu, &m.mesh).unwrap())
+                .collect();
+            let items: Vec<DrawItem<'_>> = meshes
+                .iter()
+                .zip(&up)
+                .map(|(m, g)| DrawItem {
+                    mesh: g,
+                    world_from_object: m.world_from_object,
+                    material: m.material,
+                })
+                .collect();
+            let img = renderer
+                .render(
+                    &gpu,
+                    &pipe,
+                    cam.eye,
+                    &DirectionalLight::default(),
+                    Vec4::new(0.02, 0.02, 0.03, 1.0),
+                    &items,
+                )
+                .unwrap();
+            check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+
+    #[test]
+    fn malformed_files_are_errors_naming_the_file() {
+        let dir = std::env::temp_dir().join(format!("cgar-load-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let cases: [(&str, &[u8]); 5] = [
+            ("bad.obj", b"v 0 0 0\nv 1 0 0\nf 1 2 9\n"),
+            ("empty.obj", b"# nothing\n"),
+            ("bad.gltf", b"{ not json"),
+            (
+                "nobuf.gltf",
+                br#"{"asset":{"version":"2.0"},"buffers":[{"uri":"missing.bin","byteLength":4}]}"#,
+            ),
+            ("model.xyz", b"hello"),
+        ];
+        for (name, data) in cases {
+            let p = dir.join(name);
+            std::fs::write(&p, data).unwrap();
+            let e = load_model(&p).expect_err(name).to_string();
+            assert!(e.contains(name), "{e}");
+        }
+        assert!(load_model(dir.join("absent.obj")).is_err());
+    }
+}
