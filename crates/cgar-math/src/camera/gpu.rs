@@ -193,8 +193,10 @@ impl GpuPipeline {
         })
     }
 
-    /// The world-space ray from the eye through a (top-left origin) pixel position, for
-    /// picking: the inverse of the whole pipeline applied to the pixel at depth 0 and 1.
+    /// The world-space ray through a (top-left origin) pixel position, for picking: the inverse
+    /// of the whole pipeline applied to the pixel at depth 0 and 1. It lies on the line from
+    /// the eye through the pixel and starts on the near plane, so, like the rendered view, it
+    /// sees nothing closer than `near`.
     pub fn pixel_ray(&self, pixel: Vec2) -> Result<Ray<Vec3>> {
         if !pixel.is_finite() {
             return Err(MathError::NonFinite { what: "pixel" });

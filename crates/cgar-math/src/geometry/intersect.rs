@@ -97,7 +97,8 @@ pub fn intersect_ray_triangle(ray: &Ray<Vec3>, a: Vec3, b: Vec3, c: Vec3) -> Opt
     let e2 = c - a;
     let pvec = ray.direction.cross(e2);
     let det = e1.dot(pvec);
-    if det.abs() <= 1e-9 * e1.length() * e2.length() || !det.is_finite() {
+    // |det| ≤ 1e-9 |e1| |e2|, squared to avoid two square roots per test
+    if det * det <= 1e-18 * e1.length_squared() * e2.length_squared() || !det.is_finite() {
         return None;
     }
     let inv = 1.0 / det;
