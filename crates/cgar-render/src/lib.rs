@@ -16,6 +16,7 @@ pub mod golden;
 pub mod gpu;
 pub mod loaders;
 pub mod mesh;
+pub mod overlay;
 pub mod picking;
 pub mod renderer;
 pub mod shaders;

@@ -10,6 +10,7 @@ use wgpu::util::DeviceExt;
 use crate::error::{RenderError, Result};
 use crate::gpu::Gpu;
 use crate::mesh::Mesh;
+use crate::overlay::{Billboard, DynamicBuffer, LineVertex, PointBlend};
 
 /// The colour format of offscreen targets (sRGB-encoded 8-bit, like a PNG).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -167,12 +168,74 @@ pub struct DrawItem<'a> {
     pub material: Material,
 }
 
-/// The lit-triangle pipeline and its layouts.
+/// The pipelines (lit triangles, lines, billboards) and their layouts.
 #[derive(Debug)]
 pub struct Renderer {
     pipeline: wgpu::RenderPipeline,
     frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
+    lines_pipeline: wgpu::RenderPipeline,
+    points_alpha: wgpu::RenderPipeline,
+    points_additive: wgpu::RenderPipeline,
+    buffers: std::sync::Mutex<(DynamicBuffer, DynamicBuffer)>,
+}
+
+/// Lines and billboards for [`Renderer::render_with`].
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Overlay<'a> {
+    /// Line vertices, two per line.
+    pub lines: &'a [LineVertex],
+    /// Billboards.
+    pub points: &'a [Billboard],
+    /// How billboards blend.
+    pub blend: PointBlend,
+}
+
+#[allow(clippy::too_many_arguments)] // a private helper; a struct of eight fields would only rename them
+fn overlay_pipeline(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    module: &wgpu::ShaderModule,
+    buffer: wgpu::VertexBufferLayout<'_>,
+    topology: wgpu::PrimitiveTopology,
+    blend: Option<wgpu::BlendState>,
+    depth_write: bool,
+    label: &str,
+) -> wgpu::RenderPipeline {
+    device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
+        label: Some(label),
+        layout: Some(layout),
+        vertex: wgpu::VertexState {
+            module,
+            entry_point: Some("vs_main"),
+            compilation_options: Default::default(),
+            buffers: &[Some(buffer)],
+        },
+        primitive: wgpu::PrimitiveState {
+            topology,
+            ..Default::default()
+        },
+        depth_stencil: Some(wgpu::DepthStencilState {
+            format: DEPTH_FORMAT,
+            depth_write_enabled: Some(depth_write),
+            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            stencil: Default::default(),
+            bias: Default::default(),
+        }),
+        multisample: Default::default(),
+        fragment: Some(wgpu::FragmentState {
+            module,
+            entry_point: Some("fs_main"),
+            compilation_options: Default::default(),
+            targets: &[Some(wgpu::ColorTargetState {
+                format: COLOR_FORMAT,
+                blend,
+                write_mask: wgpu::ColorWrites::ALL,
+            })],
+        }),
+        multiview_mask: None,
+        cache: None,
+    })
 }
 
 fn uniform_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
@@ -245,11 +308,105 @@ impl Renderer {
             multiview_mask: None,
             cache: None,
         });
+        for (name, src) in [
+            ("lines.wgsl", crate::shaders::LINES),
+            ("points.wgsl", crate::shaders::POINTS),
+        ] {
+            crate::shaders::validate(name, src)?;
+        }
+        let lines_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("lines.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::LINES.into()),
+        });
+        let points_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("points.wgsl"),
+            source: wgpu::ShaderSource::Wgsl(crate::shaders::POINTS.into()),
+        });
+        let lines_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("cgar lines"),
+            bind_group_layouts: &[Some(&frame_layout)],
+            immediate_size: 0,
+        });
+        let points_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("cgar points"),
+            bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
+            immediate_size: 0,
+        });
+        let line_buffer = wgpu::VertexBufferLayout {
+            array_stride: core::mem::size_of::<LineVertex>() as u64,
+            step_mode: wgpu::VertexStepMode::Vertex,
+            attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x4],
+        };
+        const POINT_ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+            wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32, 2 => Float32x4];
+        let point_buffer = || wgpu::VertexBufferLayout {
+            array_stride: core::mem::size_of::<Billboard>() as u64,
+            step_mode: wgpu::VertexStepMode::Instance,
+            attributes: &POINT_ATTRIBUTES,
+        };
+        let lines_pipeline = overlay_pipeline(
+            device,
+            &lines_layout,
+            &lines_module,
+            line_buffer,
+            wgpu::PrimitiveTopology::LineList,
+            None,
+            true,
+            "cgar lines",
+        );
+        let additive = wgpu::BlendState {
+            color: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::SrcAlpha,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
+            alpha: wgpu::BlendComponent {
+                src_factor: wgpu::BlendFactor::One,
+                dst_factor: wgpu::BlendFactor::One,
+                operation: wgpu::BlendOperation::Add,
+            },
+        };
+        // billboards test depth but do not write it, so overlapping sprites all show
+        let points_alpha = overlay_pipeline(
+            device,
+            &points_layout,
+            &points_module,
+            point_buffer(),
+            wgpu::PrimitiveTopology::TriangleList,
+            Some(wgpu::BlendState::ALPHA_BLENDING),
+            false,
+            "cgar points alpha",
+        );
+        let points_additive = overlay_pipeline(
+            device,
+            &points_layout,
+            &points_module,
+            point_buffer(),
+            wgpu::PrimitiveTopology::TriangleList,
+            Some(additive),
+            false,
+            "cgar points additive",
+        );
         Ok(Self {
             pipeline,
             frame_layout,
             object_layout,
+            lines_pipeline,
+            points_alpha,
+            points_additive,
+            buffers: std::sync::Mutex::new((
+                DynamicBuffer::new(wgpu::BufferUsages::VERTEX),
+                DynamicBuffer::new(wgpu::BufferUsages::VERTEX),
+            )),
         })
+    }
+
+    /// How often the line and billboard buffers were (re)allocated so far.
+    pub fn overlay_reallocations(&self) -> (usize, usize) {
+        match self.buffers.lock() {
+            Ok(b) => (b.0.reallocations(), b.1.reallocations()),
+            Err(_) => (0, 0),
+        }
     }
 
     /// Renders `items` seen by `camera` (its viewport is the image size) into an image.
@@ -262,6 +419,30 @@ impl Renderer {
         light: &DirectionalLight,
         background: Vec4,
         items: &[DrawItem<'_>],
+    ) -> Result<RgbaImage> {
+        self.render_with(
+            gpu,
+            camera,
+            eye,
+            light,
+            background,
+            items,
+            Overlay::default(),
+        )
+    }
+
+    /// [`Self::render`] plus lines and billboards drawn after the meshes, depth-tested
+    /// against them.
+    #[allow(clippy::too_many_arguments)]
+    pub fn render_with(
+        &self,
+        gpu: &Gpu,
+        camera: &GpuPipeline,
+        eye: Vec3,
+        light: &DirectionalLight,
+        background: Vec4,
+        items: &[DrawItem<'_>],
+        overlay: Overlay<'_>,
     ) -> Result<RgbaImage> {
         let (width, height) = (camera.width, camera.height);
         let limit = gpu.device.limits().max_texture_dimension_2d;
@@ -349,6 +530,32 @@ impl Renderer {
             }));
         }
 
+        // the billboards' uniform: the projection's x and y scale
+        let p = camera.clip_from_camera;
+        let mut points_uniform = [0f32; 40];
+        points_uniform[0] = p.x_axis.x;
+        points_uniform[1] = p.y_axis.y;
+        let points_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+            label: Some("cgar points"),
+            contents: bytemuck::cast_slice(&points_uniform),
+            usage: wgpu::BufferUsages::UNIFORM,
+        });
+        let points_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("cgar points"),
+            layout: &self.object_layout,
+            entries: &[wgpu::BindGroupEntry {
+                binding: 0,
+                resource: points_buffer.as_entire_binding(),
+            }],
+        });
+        let mut buffers = self
+            .buffers
+            .lock()
+            .map_err(|_| RenderError::Readback("overlay buffers poisoned".into()))?;
+        let (line_buf, point_buf) = &mut *buffers;
+        line_buf.write(device, &gpu.queue, bytemuck::cast_slice(overlay.lines));
+        point_buf.write(device, &gpu.queue, bytemuck::cast_slice(overlay.points));
+
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("cgar frame"),
         });
@@ -389,7 +596,24 @@ impl Renderer {
                 pass.set_index_buffer(item.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
                 pass.draw_indexed(0..item.mesh.index_count, 0, 0..1);
             }
+            if let Some(slice) = line_buf.slice() {
+                pass.set_pipeline(&self.lines_pipeline);
+                pass.set_bind_group(0, &frame_group, &[]);
+                pass.set_vertex_buffer(0, slice);
+                pass.draw(0..(overlay.lines.len() as u32 / 2) * 2, 0..1);
+            }
+            if let Some(slice) = point_buf.slice() {
+                pass.set_pipeline(match overlay.blend {
+                    PointBlend::Alpha => &self.points_alpha,
+                    PointBlend::Additive => &self.points_additive,
+                });
+                pass.set_bind_group(0, &frame_group, &[]);
+                pass.set_bind_group(1, &points_group, &[]);
+                pass.set_vertex_buffer(0, slice);
+                pass.draw(0..6, 0..overlay.points.len() as u32);
+            }
         }
+        drop(buffers);
         read_back(gpu, encoder, &color, width, height)
     }
 }
@@ -466,6 +690,7 @@ mod tests {
     use super::*;
     use crate::golden::{Tolerance, check};
     use crate::gpu::gpu_or_skip;
+    use crate::overlay::{Billboard, LineVertex, PointBlend};
     use cgar_math::camera::GpuCamera;
 
     fn cube_scene(gpu: &Gpu, width: u32, height: u32) -> (RgbaImage, GpuPipeline, Mat4) {
@@ -547,6 +772,93 @@ mod tests {
             (rhi.0 as f32 - (hi.x.ceil() - 1.0)).abs() <= 1.0
                 && (rhi.1 as f32 - (hi.y.ceil() - 1.0)).abs() <= 1.0,
             "{rhi:?} vs {hi}"
+        );
+    }
+
+    /// Axes as lines and a ring of billboards, alpha and additive, against golden images
+    /// (same tolerance as the lit cube). Rewriting the overlay every frame does not reallocate.
+    #[test]
+    fn lines_and_points_match_their_golden_images() {
+        let Some(gpu) = gpu_or_skip("lines_and_points_match_their_golden_images") else {
+            return;
+        };
+        let renderer = Renderer::new(&gpu).unwrap();
+        let camera = GpuCamera {
+            eye: Vec3::new(1.5, 1.2, 2.5),
+            target: Vec3::ZERO,
+            fovy: 50f32.to_radians(),
+            ..Default::default()
+        };
+        let pipe = GpuPipeline::new(&camera, 192, 144).unwrap();
+        let mut lines = Vec::new();
+        for (axis, color) in [
+            (Vec3::X, [1.0, 0.1, 0.1, 1.0]),
+            (Vec3::Y, [0.1, 1.0, 0.1, 1.0]),
+            (Vec3::Z, [0.2, 0.4, 1.0, 1.0]),
+        ] {
+            lines.push(LineVertex {
+                position: [0.0; 3],
+                color,
+            });
+            lines.push(LineVertex {
+                position: axis.to_array(),
+                color,
+            });
+        }
+        let points: Vec<Billboard> = (0..24)
+            .map(|i| {
+                let a = i as f32 / 24.0 * core::f32::consts::TAU;
+                Billboard {
+                    center: [0.8 * a.cos(), 0.3, 0.8 * a.sin()],
+                    size: 0.18,
+                    color: [1.0, 0.5 + 0.02 * i as f32, 0.1, 0.7],
+                }
+            })
+            .collect();
+        for (blend, golden) in [
+            (PointBlend::Alpha, "points-alpha"),
+            (PointBlend::Additive, "points-additive"),
+        ] {
+            let img = renderer
+                .render_with(
+                    &gpu,
+                    &pipe,
+                    camera.eye,
+                    &DirectionalLight::default(),
+                    Vec4::new(0.02, 0.02, 0.03, 1.0),
+                    &[],
+                    Overlay {
+                        lines: &lines,
+                        points: &points,
+                        blend,
+                    },
+                )
+                .unwrap();
+            check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+        }
+        // the second frame reused the buffers of the first
+        assert_eq!(renderer.overlay_reallocations(), (1, 1));
+        // the projected origin is where the three axes meet: a line pixel
+        let img = renderer
+            .render_with(
+                &gpu,
+                &pipe,
+                camera.eye,
+                &DirectionalLight::default(),
+                Vec4::ZERO,
+                &[],
+                Overlay {
+                    lines: &lines,
+                    points: &[],
+                    blend: PointBlend::Alpha,
+                },
+            )
+            .unwrap();
+        let o = pipe.project(Vec3::X * 0.5).unwrap().pixel;
+        let px = img.get_pixel(o.x as u32, o.y as u32).0;
+        assert!(
+            px[0] > 150,
+            "the x axis is drawn where cgar-math projects it: {px:?}"
         );
     }
 

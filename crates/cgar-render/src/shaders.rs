@@ -5,8 +5,18 @@ use crate::error::{RenderError, Result};
 /// Lit triangles: per-pixel Blinn-Phong, one directional light.
 pub const LIT: &str = include_str!("shaders/lit.wgsl");
 
+/// Unlit coloured lines.
+pub const LINES: &str = include_str!("shaders/lines.wgsl");
+
+/// Camera-facing billboards with per-particle colour and size.
+pub const POINTS: &str = include_str!("shaders/points.wgsl");
+
 /// Every shader of the crate, by file name.
-pub const ALL: &[(&str, &str)] = &[("lit.wgsl", LIT)];
+pub const ALL: &[(&str, &str)] = &[
+    ("lit.wgsl", LIT),
+    ("lines.wgsl", LINES),
+    ("points.wgsl", POINTS),
+];
 
 /// Parses and validates a WGSL source with naga (no GPU needed).
 pub fn validate(name: &'static str, source: &str) -> Result<()> {
