@@ -68,6 +68,7 @@ fn frame(c: &mut Criterion) {
         mesh: &sphere,
         world_from_object: Mat4::IDENTITY,
         material: Material::default(),
+        texture: None,
     }];
     let mut g = c.benchmark_group("frame");
     g.sample_size(10);

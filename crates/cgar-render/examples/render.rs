@@ -106,6 +106,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             mesh: g,
             world_from_object: m.world_from_object,
             material: m.material,
+            texture: None,
         })
         .collect();
     let bg = background / 255.0;

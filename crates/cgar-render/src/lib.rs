@@ -20,6 +20,7 @@ pub mod overlay;
 pub mod picking;
 pub mod renderer;
 pub mod shaders;
+pub mod texture;
 
 pub use cgar_math as math;
 pub use error::{RenderError, Result};

@@ -262,6 +262,7 @@ mod tests {
                     mesh: g,
                     world_from_object: m.world_from_object,
                     material: m.material,
+                    texture: None,
                 })
                 .collect();
             let img = renderer

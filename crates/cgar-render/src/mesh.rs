@@ -13,6 +13,8 @@ pub struct Mesh {
     pub normals: Vec<Vec3>,
     /// Triangles, three indices each, counter-clockwise seen from outside.
     pub indices: Vec<u32>,
+    /// Texture coordinates, one per position, or empty (then all (0, 0)).
+    pub uvs: Vec<glam::Vec2>,
 }
 
 impl Mesh {
@@ -49,7 +51,54 @@ impl Mesh {
             positions,
             normals,
             indices,
+            uvs: Vec::new(),
         })
+    }
+
+    /// Sets texture coordinates (one per vertex); fails for a wrong count or non-finite value.
+    pub fn with_uvs(mut self, uvs: Vec<glam::Vec2>) -> Result<Self> {
+        if uvs.len() != self.positions.len() || uvs.iter().any(|u| !u.is_finite()) {
+            return Err(RenderError::Mesh(format!(
+                "{} texture coordinates for {} vertices",
+                uvs.len(),
+                self.positions.len()
+            )));
+        }
+        self.uvs = uvs;
+        Ok(self)
+    }
+
+    /// A square of side `size` in the x–z plane facing +y, split into n × n quads, with UVs
+    /// running 0..`uv_scale` across it.
+    pub fn plane(size: f32, n: u32, uv_scale: f32) -> Result<Self> {
+        if n == 0 || !(size > 0.0 && size.is_finite()) || !uv_scale.is_finite() {
+            return Err(RenderError::Mesh(
+                "a plane needs n ≥ 1 and a positive size".into(),
+            ));
+        }
+        let mut m = Mesh::default();
+        for j in 0..=n {
+            for i in 0..=n {
+                let (s, t) = (i as f32 / n as f32, j as f32 / n as f32);
+                m.positions
+                    .push(Vec3::new((s - 0.5) * size, 0.0, (t - 0.5) * size));
+                m.normals.push(Vec3::Y);
+                m.uvs.push(glam::Vec2::new(s, t) * uv_scale);
+            }
+        }
+        let w = n + 1;
+        for j in 0..n {
+            for i in 0..n {
+                let (a, b, c, d) = (
+                    j * w + i,
+                    j * w + i + 1,
+                    (j + 1) * w + i + 1,
+                    (j + 1) * w + i,
+                );
+                m.indices.extend([a, c, b, a, d, c]);
+            }
+        }
+        Ok(m)
     }
 
     /// The axis-aligned cube [−h, h]³ with flat faces (24 vertices, 12 triangles).
@@ -69,6 +118,8 @@ impl Mesh {
             for (s, t) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
                 m.positions.push((n + right * s + up * t) * half);
                 m.normals.push(n);
+                m.uvs
+                    .push(glam::Vec2::new((s + 1.0) * 0.5, (1.0 - t) * 0.5));
             }
             m.indices
                 .extend([base, base + 1, base + 2, base, base + 2, base + 3]);
@@ -95,6 +146,10 @@ impl Mesh {
                 );
                 m.positions.push(n * radius);
                 m.normals.push(n);
+                m.uvs.push(glam::Vec2::new(
+                    s as f32 / segments as f32,
+                    r as f32 / rings as f32,
+                ));
             }
         }
         let w = segments + 1;
@@ -159,5 +214,18 @@ mod tests {
         assert!(Mesh::new(vec![Vec3::ZERO], vec![], vec![0, 0, 1]).is_err());
         assert!(Mesh::new(vec![Vec3::ZERO; 3], vec![], vec![0, 1]).is_err());
         assert!(Mesh::uv_sphere(0.0, 8, 8).is_err());
+        let p = Mesh::plane(2.0, 4, 3.0).unwrap();
+        assert_eq!(
+            (p.positions.len(), p.triangle_count(), p.uvs[24]),
+            (25, 32, glam::Vec2::splat(3.0))
+        );
+        for t in p.indices.chunks_exact(3) {
+            let (a, b, d) = (
+                p.positions[t[0] as usize],
+                p.positions[t[1] as usize],
+                p.positions[t[2] as usize],
+            );
+            assert!((b - a).cross(d - a).y > 0.0, "plane faces +y");
+        }
     }
 }

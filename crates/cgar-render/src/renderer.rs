@@ -11,6 +11,7 @@ use crate::error::{RenderError, Result};
 use crate::gpu::Gpu;
 use crate::mesh::Mesh;
 use crate::overlay::{Billboard, DynamicBuffer, LineVertex, PointBlend};
+use crate::texture::{Filter, GpuTexture};
 
 /// The colour format of offscreen targets (sRGB-encoded 8-bit, like a PNG).
 pub const COLOR_FORMAT: wgpu::TextureFormat = wgpu::TextureFormat::Rgba8UnormSrgb;
@@ -25,6 +26,8 @@ pub struct Vertex {
     pub position: [f32; 3],
     /// Unit normal in object coordinates.
     pub normal: [f32; 3],
+    /// Texture coordinates.
+    pub uv: [f32; 2],
 }
 
 #[repr(C)]
@@ -46,7 +49,7 @@ struct ObjectUniform {
 }
 
 // The WGSL structs in shaders/lit.wgsl have exactly these sizes.
-const _: () = assert!(core::mem::size_of::<Vertex>() == 24);
+const _: () = assert!(core::mem::size_of::<Vertex>() == 32);
 const _: () = assert!(core::mem::size_of::<FrameUniform>() == 112);
 const _: () = assert!(core::mem::size_of::<ObjectUniform>() == 160);
 
@@ -130,9 +133,11 @@ impl GpuMesh {
             .positions
             .iter()
             .zip(&mesh.normals)
-            .map(|(p, n)| Vertex {
+            .enumerate()
+            .map(|(i, (p, n))| Vertex {
                 position: p.to_array(),
                 normal: n.to_array(),
+                uv: mesh.uvs.get(i).map_or([0.0, 0.0], |u| u.to_array()),
             })
             .collect();
         let vertices = gpu
@@ -166,6 +171,8 @@ pub struct DrawItem<'a> {
     pub world_from_object: Mat4,
     /// Its material.
     pub material: Material,
+    /// An optional base-colour texture (multiplied with the material colour) and its filter.
+    pub texture: Option<(&'a GpuTexture, Filter)>,
 }
 
 /// The pipelines (lit triangles, lines, billboards) and their layouts.
@@ -178,6 +185,9 @@ pub struct Renderer {
     points_alpha: wgpu::RenderPipeline,
     points_additive: wgpu::RenderPipeline,
     buffers: std::sync::Mutex<(DynamicBuffer, DynamicBuffer)>,
+    points_uniform_layout: wgpu::BindGroupLayout,
+    white: GpuTexture,
+    samplers: [wgpu::Sampler; 3],
 }
 
 /// Lines and billboards for [`Renderer::render_with`].
@@ -264,7 +274,38 @@ impl Renderer {
             source: wgpu::ShaderSource::Wgsl(crate::shaders::LIT.into()),
         });
         let frame_layout = uniform_layout(device, "cgar frame");
-        let object_layout = uniform_layout(device, "cgar object");
+        let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("cgar object"),
+            entries: &[
+                wgpu::BindGroupLayoutEntry {
+                    binding: 0,
+                    visibility: wgpu::ShaderStages::VERTEX_FRAGMENT,
+                    ty: wgpu::BindingType::Buffer {
+                        ty: wgpu::BufferBindingType::Uniform,
+                        has_dynamic_offset: false,
+                        min_binding_size: None,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 1,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Texture {
+                        sample_type: wgpu::TextureSampleType::Float { filterable: true },
+                        view_dimension: wgpu::TextureViewDimension::D2,
+                        multisampled: false,
+                    },
+                    count: None,
+                },
+                wgpu::BindGroupLayoutEntry {
+                    binding: 2,
+                    visibility: wgpu::ShaderStages::FRAGMENT,
+                    ty: wgpu::BindingType::Sampler(wgpu::SamplerBindingType::Filtering),
+                    count: None,
+                },
+            ],
+        });
+        let points_uniform_layout = uniform_layout(device, "cgar points");
         let layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("cgar lit"),
             bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
@@ -280,7 +321,7 @@ impl Renderer {
                 buffers: &[Some(wgpu::VertexBufferLayout {
                     array_stride: core::mem::size_of::<Vertex>() as u64,
                     step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3],
+                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
                 })],
             },
             primitive: wgpu::PrimitiveState {
@@ -329,7 +370,7 @@ impl Renderer {
         });
         let points_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("cgar points"),
-            bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
+            bind_group_layouts: &[Some(&frame_layout), Some(&points_uniform_layout)],
             immediate_size: 0,
         });
         let line_buffer = wgpu::VertexBufferLayout {
@@ -394,6 +435,12 @@ impl Renderer {
             lines_pipeline,
             points_alpha,
             points_additive,
+            white: GpuTexture::upload(
+                gpu,
+                &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
+            )?,
+            samplers: Filter::ALL.map(|f| f.sampler(device)),
+            points_uniform_layout,
             buffers: std::sync::Mutex::new((
                 DynamicBuffer::new(wgpu::BufferUsages::VERTEX),
                 DynamicBuffer::new(wgpu::BufferUsages::VERTEX),
@@ -520,13 +567,26 @@ impl Renderer {
                 contents: bytemuck::bytes_of(&u),
                 usage: wgpu::BufferUsages::UNIFORM,
             });
+            let (texture, filter) = item.texture.unwrap_or((&self.white, Filter::Nearest));
+            let sampler =
+                &self.samplers[Filter::ALL.iter().position(|f| *f == filter).unwrap_or(0)];
             object_groups.push(device.create_bind_group(&wgpu::BindGroupDescriptor {
                 label: Some("cgar object"),
                 layout: &self.object_layout,
-                entries: &[wgpu::BindGroupEntry {
-                    binding: 0,
-                    resource: buffer.as_entire_binding(),
-                }],
+                entries: &[
+                    wgpu::BindGroupEntry {
+                        binding: 0,
+                        resource: buffer.as_entire_binding(),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 1,
+                        resource: wgpu::BindingResource::TextureView(&texture.view),
+                    },
+                    wgpu::BindGroupEntry {
+                        binding: 2,
+                        resource: wgpu::BindingResource::Sampler(sampler),
+                    },
+                ],
             }));
         }
 
@@ -542,7 +602,7 @@ impl Renderer {
         });
         let points_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("cgar points"),
-            layout: &self.object_layout,
+            layout: &self.points_uniform_layout,
             entries: &[wgpu::BindGroupEntry {
                 binding: 0,
                 resource: points_buffer.as_entire_binding(),
@@ -711,6 +771,7 @@ mod tests {
                 base_color: Vec4::new(0.9, 0.45, 0.2, 1.0),
                 ..Default::default()
             },
+            texture: None,
         };
         let img = renderer
             .render(
@@ -859,6 +920,90 @@ mod tests {
         assert!(
             px[0] > 150,
             "the x axis is drawn where cgar-math projects it: {px:?}"
+        );
+    }
+
+    /// A checkerboard plane receding to the horizon under each filter: nearest and bilinear
+    /// alias in the distance (moiré), trilinear fades to grey. Same tolerance as the lit cube.
+    #[test]
+    fn textured_plane_under_each_filter_matches_its_golden_image() {
+        use crate::texture::{Filter, GpuTexture};
+        let Some(gpu) = gpu_or_skip("textured_plane_under_each_filter_matches_its_golden_image")
+        else {
+            return;
+        };
+        let renderer = Renderer::new(&gpu).unwrap();
+        let checker = image::RgbaImage::from_fn(64, 64, |x, y| {
+            if (x / 8 + y / 8) % 2 == 0 {
+                image::Rgba([240, 240, 240, 255])
+            } else {
+                image::Rgba([20, 20, 20, 255])
+            }
+        });
+        let texture = GpuTexture::upload(&gpu, &checker).unwrap();
+        assert_eq!(texture.mip_levels, 7);
+        let plane = GpuMesh::upload(&gpu, &Mesh::plane(8.0, 1, 12.0).unwrap()).unwrap();
+        let camera = GpuCamera {
+            eye: Vec3::new(0.0, 0.35, 3.9),
+            target: Vec3::new(0.0, 0.0, -2.0),
+            fovy: 50f32.to_radians(),
+            ..Default::default()
+        };
+        let pipe = GpuPipeline::new(&camera, 192, 128).unwrap();
+        let light = DirectionalLight {
+            direction: Vec3::NEG_Y,
+            ambient: 1.0,
+            ..Default::default()
+        };
+        let mut images = Vec::new();
+        for (filter, golden) in [
+            (Filter::Nearest, "plane-nearest"),
+            (Filter::Bilinear, "plane-bilinear"),
+            (Filter::Trilinear, "plane-trilinear"),
+        ] {
+            let item = DrawItem {
+                mesh: &plane,
+                world_from_object: Mat4::IDENTITY,
+                material: Material {
+                    base_color: Vec4::ONE,
+                    specular: 0.0,
+                    ..Default::default()
+                },
+                texture: Some((&texture, filter)),
+            };
+            let img = renderer
+                .render(
+                    &gpu,
+                    &pipe,
+                    camera.eye,
+                    &light,
+                    Vec4::new(0.3, 0.5, 0.8, 1.0),
+                    &[item],
+                )
+                .unwrap();
+            check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+            images.push(img);
+        }
+        // far away (the rows just below the horizon) trilinear is smoother than nearest:
+        // less contrast between neighbouring pixels
+        let roughness = |img: &RgbaImage| -> f64 {
+            let y0 = (0..img.height())
+                .find(|&y| img.get_pixel(96, y).0[2] < 150)
+                .unwrap_or(40);
+            let mut s = 0.0;
+            for y in y0..y0 + 8 {
+                for x in 1..img.width() {
+                    s += (img.get_pixel(x, y).0[0] as f64 - img.get_pixel(x - 1, y).0[0] as f64)
+                        .abs();
+                }
+            }
+            s
+        };
+        assert!(
+            roughness(&images[2]) < 0.5 * roughness(&images[0]),
+            "{} vs {}",
+            roughness(&images[2]),
+            roughness(&images[0])
         );
     }
 

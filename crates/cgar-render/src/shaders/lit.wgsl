@@ -22,16 +22,21 @@ struct Object {
 
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(1) @binding(0) var<uniform> object: Object;
+// base-colour texture (a 1×1 white one when the material has none) and its filter
+@group(1) @binding(1) var base_texture: texture_2d<f32>;
+@group(1) @binding(2) var base_sampler: sampler;
 
 struct VertexIn {
     @location(0) position: vec3<f32>,
     @location(1) normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
 };
 
 struct VertexOut {
     @builtin(position) clip: vec4<f32>,
     @location(0) world_position: vec3<f32>,
     @location(1) world_normal: vec3<f32>,
+    @location(2) uv: vec2<f32>,
 };
 
 @vertex
@@ -41,6 +46,7 @@ fn vs_main(v: VertexIn) -> VertexOut {
     out.clip = frame.clip_from_world * world;
     out.world_position = world.xyz;
     out.world_normal = (object.normal_from_object * vec4<f32>(v.normal, 0.0)).xyz;
+    out.uv = v.uv;
     return out;
 }
 
@@ -52,9 +58,10 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let h = normalize(l + v);
     let diffuse = max(dot(n, l), 0.0);
     let spec = select(0.0, pow(max(dot(n, h), 0.0), object.specular.y), diffuse > 0.0);
-    let base = object.base_color.rgb;
+    let texel = textureSample(base_texture, base_sampler, in.uv);
+    let base = object.base_color.rgb * texel.rgb;
     let ambient = frame.light_color.a;
     let rgb = base * (ambient + (1.0 - ambient) * diffuse) * frame.light_color.rgb
         + object.specular.x * spec * frame.light_color.rgb;
-    return vec4<f32>(rgb, object.base_color.a);
+    return vec4<f32>(rgb, object.base_color.a * texel.a);
 }

@@ -1,0 +1,163 @@
+//! Textures with generated mipmaps and the three classic filters (Skript 5; Heckbert 1986):
+//! nearest, bilinear (one level), trilinear (bilinear within and linear between mip levels).
+//! Sampling a texture that is minified without mipmaps aliases — Shannon's sampling theorem at
+//! work — which the golden images of the three filters show.
+
+use image::RgbaImage;
+use image::imageops::FilterType;
+
+use crate::error::{RenderError, Result};
+use crate::gpu::Gpu;
+
+/// A texture filter mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+pub enum Filter {
+    /// The nearest texel of the base level.
+    Nearest,
+    /// Bilinear interpolation of the base level.
+    Bilinear,
+    /// Bilinear within and linear between mip levels. The default.
+    #[default]
+    Trilinear,
+}
+
+impl Filter {
+    /// Every mode.
+    pub const ALL: [Filter; 3] = [Filter::Nearest, Filter::Bilinear, Filter::Trilinear];
+
+    pub(crate) fn sampler(self, device: &wgpu::Device) -> wgpu::Sampler {
+        let (filter, mip, lod_max) = match self {
+            Filter::Nearest => (
+                wgpu::FilterMode::Nearest,
+                wgpu::MipmapFilterMode::Nearest,
+                0.0,
+            ),
+            Filter::Bilinear => (
+                wgpu::FilterMode::Linear,
+                wgpu::MipmapFilterMode::Nearest,
+                0.0,
+            ),
+            Filter::Trilinear => (
+                wgpu::FilterMode::Linear,
+                wgpu::MipmapFilterMode::Linear,
+                32.0,
+            ),
+        };
+        device.create_sampler(&wgpu::SamplerDescriptor {
+            label: Some("cgar sampler"),
+            address_mode_u: wgpu::AddressMode::Repeat,
+            address_mode_v: wgpu::AddressMode::Repeat,
+            address_mode_w: wgpu::AddressMode::Repeat,
+            mag_filter: filter,
+            min_filter: filter,
+            mipmap_filter: mip,
+            lod_min_clamp: 0.0,
+            lod_max_clamp: lod_max,
+            ..Default::default()
+        })
+    }
+}
+
+/// The mip chain of an image: each level half the previous (rounded down, at least 1),
+/// filtered with a triangle (tent) kernel — a box-like low-pass before subsampling.
+pub fn mip_chain(image: &RgbaImage) -> Vec<RgbaImage> {
+    let mut levels = vec![image.clone()];
+    while let Some(last) = levels.last() {
+        let (w, h) = last.dimensions();
+        if w == 1 && h == 1 {
+            break;
+        }
+        let next =
+            image::imageops::resize(last, (w / 2).max(1), (h / 2).max(1), FilterType::Triangle);
+        levels.push(next);
+    }
+    levels
+}
+
+/// An sRGB texture on the GPU with its mip levels.
+#[derive(Debug)]
+pub struct GpuTexture {
+    pub(crate) view: wgpu::TextureView,
+    /// Number of mip levels.
+    pub mip_levels: u32,
+}
+
+impl GpuTexture {
+    /// Uploads `image` (sRGB RGBA8) with a full mip chain. Fails for an empty image or one
+    /// beyond the device's size limit.
+    pub fn upload(gpu: &Gpu, image: &RgbaImage) -> Result<Self> {
+        let (w, h) = image.dimensions();
+        let limit = gpu.device.limits().max_texture_dimension_2d;
+        if w == 0 || h == 0 || w > limit || h > limit {
+            return Err(RenderError::TargetSize {
+                width: w,
+                height: h,
+                limit,
+            });
+        }
+        let levels = mip_chain(image);
+        let texture = gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("cgar texture"),
+            size: wgpu::Extent3d {
+                width: w,
+                height: h,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: levels.len() as u32,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8UnormSrgb,
+            usage: wgpu::TextureUsages::TEXTURE_BINDING | wgpu::TextureUsages::COPY_DST,
+            view_formats: &[],
+        });
+        for (level, img) in levels.iter().enumerate() {
+            let (lw, lh) = img.dimensions();
+            gpu.queue.write_texture(
+                wgpu::TexelCopyTextureInfo {
+                    texture: &texture,
+                    mip_level: level as u32,
+                    origin: wgpu::Origin3d::ZERO,
+                    aspect: wgpu::TextureAspect::All,
+                },
+                img.as_raw(),
+                wgpu::TexelCopyBufferLayout {
+                    offset: 0,
+                    bytes_per_row: Some(4 * lw),
+                    rows_per_image: Some(lh),
+                },
+                wgpu::Extent3d {
+                    width: lw,
+                    height: lh,
+                    depth_or_array_layers: 1,
+                },
+            );
+        }
+        Ok(Self {
+            view: texture.create_view(&Default::default()),
+            mip_levels: levels.len() as u32,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn mip_chain_halves_to_one_texel_and_averages() {
+        let mut img = RgbaImage::new(8, 4);
+        for (x, y, p) in img.enumerate_pixels_mut() {
+            *p = if (x + y) % 2 == 0 {
+                image::Rgba([255, 255, 255, 255])
+            } else {
+                image::Rgba([0, 0, 0, 255])
+            };
+        }
+        let chain = mip_chain(&img);
+        let sizes: Vec<(u32, u32)> = chain.iter().map(|l| l.dimensions()).collect();
+        assert_eq!(sizes, vec![(8, 4), (4, 2), (2, 1), (1, 1)]);
+        // a checkerboard low-passes to mid grey
+        let last = chain[3].get_pixel(0, 0).0;
+        assert!((100..=155).contains(&last[0]), "{last:?}");
+    }
+}
