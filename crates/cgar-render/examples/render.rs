@@ -17,6 +17,7 @@ use cgar_math::camera::{GpuCamera, GpuPipeline};
 use cgar_render::gpu::Gpu;
 use cgar_render::loaders::{bounds, load_model};
 use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Renderer, framing_camera};
+use cgar_render::texture::{Filter, GpuTexture};
 use glam::{Vec3, Vec4};
 
 fn parse_vec3(s: &str) -> Result<Vec3, Box<dyn Error>> {
@@ -99,14 +100,24 @@ fn main() -> Result<(), Box<dyn Error>> {
         .iter()
         .map(|m| GpuMesh::upload(&gpu, &m.mesh))
         .collect::<Result<_, _>>()?;
+    let textures: Vec<Option<GpuTexture>> = meshes
+        .iter()
+        .map(|m| {
+            m.texture
+                .as_ref()
+                .map(|t| GpuTexture::upload(&gpu, t))
+                .transpose()
+        })
+        .collect::<Result<_, _>>()?;
     let items: Vec<DrawItem<'_>> = meshes
         .iter()
         .zip(&uploaded)
-        .map(|(m, g)| DrawItem {
+        .zip(&textures)
+        .map(|((m, g), t)| DrawItem {
             mesh: g,
             world_from_object: m.world_from_object,
             material: m.material,
-            texture: None,
+            texture: t.as_ref().map(|t| (t, Filter::Trilinear)),
         })
         .collect();
     let bg = background / 255.0;

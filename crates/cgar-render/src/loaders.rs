@@ -22,6 +22,8 @@ pub struct LoadedMesh {
     pub world_from_object: Mat4,
     /// Its material.
     pub material: Material,
+    /// The base-colour texture (sRGB RGBA8), shared between meshes that use the same image.
+    pub texture: Option<std::sync::Arc<image::RgbaImage>>,
 }
 
 fn load_err(file: &Path, problem: impl Into<String>) -> RenderError {
@@ -81,8 +83,21 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
         if m.mesh.indices.is_empty() {
             continue; // points or lines only
         }
-        let mesh = Mesh::new(positions, normals, m.mesh.indices.clone())
+        let n_verts = positions.len();
+        let mut mesh = Mesh::new(positions, normals, m.mesh.indices.clone())
             .map_err(|e| load_err(path, format!("object {}: {e}", m.name)))?;
+        if m.mesh.texcoords.len() == 2 * n_verts {
+            // OBJ's v runs upwards, texture rows downwards
+            let uvs = m
+                .mesh
+                .texcoords
+                .chunks_exact(2)
+                .map(|c| glam::Vec2::new(c[0], 1.0 - c[1]))
+                .collect();
+            mesh = mesh
+                .with_uvs(uvs)
+                .map_err(|e| load_err(path, e.to_string()))?;
+        }
         let mut material = Material::default();
         if let Some(d) = m
             .mesh
@@ -97,6 +112,7 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
             mesh,
             world_from_object: Mat4::IDENTITY,
             material,
+            texture: None,
         });
     }
     if out.is_empty() {
@@ -113,6 +129,12 @@ pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     let buffers = gltf::import_buffers(&gltf.document, path.parent(), gltf.blob.clone())
         .map_err(|e| load_err(path, e.to_string()))?;
     let doc = &gltf.document;
+    let images: Vec<std::sync::Arc<image::RgbaImage>> =
+        gltf::import_images(doc, path.parent(), &buffers)
+            .map_err(|e| load_err(path, e.to_string()))?
+            .into_iter()
+            .map(|d| to_rgba(path, d).map(std::sync::Arc::new))
+            .collect::<Result<_>>()?;
     let scene = doc
         .default_scene()
         .or_else(|| doc.scenes().next())
@@ -153,9 +175,20 @@ pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
                     Some(i) => i.into_u32().collect(),
                     None => (0..positions.len() as u32).collect(),
                 };
-                let m = Mesh::new(positions, normals, indices)
+                let uvs: Vec<glam::Vec2> = reader
+                    .read_tex_coords(0)
+                    .map(|t| t.into_f32().map(glam::Vec2::from).collect())
+                    .unwrap_or_default();
+                let mut m = Mesh::new(positions, normals, indices)
                     .map_err(|e| load_err(path, e.to_string()))?;
-                let c = prim.material().pbr_metallic_roughness().base_color_factor();
+                if !uvs.is_empty() {
+                    m = m.with_uvs(uvs).map_err(|e| load_err(path, e.to_string()))?;
+                }
+                let pbr = prim.material().pbr_metallic_roughness();
+                let texture = pbr
+                    .base_color_texture()
+                    .and_then(|t| images.get(t.texture().source().index()).cloned());
+                let c = pbr.base_color_factor();
                 let material = Material {
                     base_color: Vec4::from(c),
                     ..Material::default()
@@ -165,6 +198,7 @@ pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
                     mesh: m,
                     world_from_object: world,
                     material,
+                    texture,
                 });
             }
         }
@@ -176,6 +210,32 @@ pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
         return Err(load_err(path, "no triangle meshes in the default scene"));
     }
     Ok(out)
+}
+
+fn to_rgba(path: &Path, d: gltf::image::Data) -> Result<image::RgbaImage> {
+    use gltf::image::Format;
+    let n = (d.width * d.height) as usize;
+    let px = &d.pixels;
+    let rgba: Vec<u8> = match d.format {
+        Format::R8G8B8A8 if px.len() == 4 * n => px.clone(),
+        Format::R8G8B8 if px.len() == 3 * n => px
+            .chunks_exact(3)
+            .flat_map(|c| [c[0], c[1], c[2], 255])
+            .collect(),
+        Format::R8G8 if px.len() == 2 * n => px
+            .chunks_exact(2)
+            .flat_map(|c| [c[0], c[0], c[0], c[1]])
+            .collect(),
+        Format::R8 if px.len() == n => px.iter().flat_map(|&c| [c, c, c, 255]).collect(),
+        other => {
+            return Err(load_err(
+                path,
+                format!("unsupported texture format {other:?}"),
+            ));
+        }
+    };
+    image::RgbaImage::from_raw(d.width, d.height, rgba)
+        .ok_or_else(|| load_err(path, "texture size mismatch"))
 }
 
 /// The world-space bounding box of loaded meshes.
@@ -246,6 +306,7 @@ mod tests {
         for (rel, golden) in [
             ("spot/spot_triangulated.obj", "spot-obj"),
             ("Box/Box.gltf", "box-gltf"),
+            ("BoxTextured/BoxTextured.gltf", "box-textured-gltf"),
         ] {
             let Some(p) = asset(rel) else { continue };
             let meshes = load_model(&p).unwrap();
@@ -255,14 +316,23 @@ mod tests {
                 .iter()
                 .map(|m| GpuMesh::upload(&gpu, &m.mesh).unwrap())
                 .collect();
+            let textures: Vec<Option<crate::texture::GpuTexture>> = meshes
+                .iter()
+                .map(|m| {
+                    m.texture
+                        .as_ref()
+                        .map(|t| crate::texture::GpuTexture::upload(&gpu, t).unwrap())
+                })
+                .collect();
             let items: Vec<DrawItem<'_>> = meshes
                 .iter()
                 .zip(&up)
-                .map(|(m, g)| DrawItem {
+                .zip(&textures)
+                .map(|((m, g), t)| DrawItem {
                     mesh: g,
                     world_from_object: m.world_from_object,
                     material: m.material,
-                    texture: None,
+                    texture: t.as_ref().map(|t| (t, crate::texture::Filter::Trilinear)),
                 })
                 .collect();
             let img = renderer
