@@ -122,9 +122,21 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
 }
 
 /// Loads the default scene of a glTF file: every triangle primitive under every node, with
-/// the node hierarchy's model matrix and the base colour factor.
+/// the node hierarchy's model matrix, base colour factor and texture. (The gltf crate itself
+/// can panic on some malformed documents — found by fuzzing — so the parse runs under
+/// `catch_unwind` and such a panic becomes an error.)
 pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     let path = path.as_ref();
+    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| load_gltf_unguarded(path)))
+        .unwrap_or_else(|_| {
+            Err(load_err(
+                path,
+                "the glTF parser panicked on this malformed file",
+            ))
+        })
+}
+
+fn load_gltf_unguarded(path: &Path) -> Result<Vec<LoadedMesh>> {
     let gltf = gltf::Gltf::open(path).map_err(|e| load_err(path, e.to_string()))?;
     let buffers = gltf::import_buffers(&gltf.document, path.parent(), gltf.blob.clone())
         .map_err(|e| load_err(path, e.to_string()))?;
@@ -160,6 +172,37 @@ pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
             for prim in mesh.primitives() {
                 if prim.mode() != gltf::mesh::Mode::Triangles {
                     continue;
+                }
+                {
+                    use gltf::accessor::{DataType as T, Dimensions as D};
+                    check_accessor(
+                        path,
+                        prim.get(&gltf::Semantic::Positions),
+                        D::Vec3,
+                        &[T::F32],
+                        "POSITION",
+                    )?;
+                    check_accessor(
+                        path,
+                        prim.get(&gltf::Semantic::Normals),
+                        D::Vec3,
+                        &[T::F32],
+                        "NORMAL",
+                    )?;
+                    check_accessor(
+                        path,
+                        prim.get(&gltf::Semantic::TexCoords(0)),
+                        D::Vec2,
+                        &[T::F32, T::U8, T::U16],
+                        "TEXCOORD_0",
+                    )?;
+                    check_accessor(
+                        path,
+                        prim.indices(),
+                        D::Scalar,
+                        &[T::U8, T::U16, T::U32],
+                        "index",
+                    )?;
                 }
                 let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
                 let positions: Vec<Vec3> = reader
@@ -236,6 +279,36 @@ fn to_rgba(path: &Path, d: gltf::image::Data) -> Result<image::RgbaImage> {
     };
     image::RgbaImage::from_raw(d.width, d.height, rgba)
         .ok_or_else(|| load_err(path, "texture size mismatch"))
+}
+
+/// Checks an accessor's shape before the gltf crate reads it (its readers assume the types the
+/// specification prescribes and assert on others).
+fn check_accessor(
+    file: &Path,
+    accessor: Option<gltf::Accessor<'_>>,
+    dims: gltf::accessor::Dimensions,
+    types: &[gltf::accessor::DataType],
+    what: &str,
+) -> Result<()> {
+    let Some(a) = accessor else { return Ok(()) };
+    if a.dimensions() != dims || !types.contains(&a.data_type()) {
+        return Err(load_err(
+            file,
+            format!(
+                "{what} accessor {} is {:?} {:?}, expected {dims:?} of {types:?}",
+                a.index(),
+                a.dimensions(),
+                a.data_type()
+            ),
+        ));
+    }
+    if a.view().is_none() && a.sparse().is_none() {
+        return Err(load_err(
+            file,
+            format!("{what} accessor {} has no data", a.index()),
+        ));
+    }
+    Ok(())
 }
 
 /// The world-space bounding box of loaded meshes.

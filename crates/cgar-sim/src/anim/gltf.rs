@@ -25,6 +25,36 @@ fn err(file: &Path, problem: impl Into<String>) -> SimError {
     }
 }
 
+/// Checks an accessor's shape before the gltf crate reads it (its readers assume the types the
+/// specification prescribes and assert on others).
+pub(crate) fn check_accessor(
+    file: &Path,
+    accessor: Option<gltf::Accessor<'_>>,
+    dims: gltf::accessor::Dimensions,
+    types: &[gltf::accessor::DataType],
+    what: &str,
+) -> Result<()> {
+    let Some(a) = accessor else { return Ok(()) };
+    if a.dimensions() != dims || !types.contains(&a.data_type()) {
+        return Err(err(
+            file,
+            format!(
+                "{what} accessor {} is {:?} {:?}, expected {dims:?} of {types:?}",
+                a.index(),
+                a.dimensions(),
+                a.data_type()
+            ),
+        ));
+    }
+    if a.view().is_none() && a.sparse().is_none() {
+        return Err(err(
+            file,
+            format!("{what} accessor {} has no data", a.index()),
+        ));
+    }
+    Ok(())
+}
+
 /// A node of the scene hierarchy with its rest transform.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Node {
@@ -191,9 +221,16 @@ pub struct GltfSkins {
 
 impl GltfSkins {
     /// Loads a `.gltf` (embedded or external buffers) or `.glb` file. Errors name the file and
-    /// the problem; nothing panics on malformed input.
+    /// the problem; nothing panics on malformed input. (The gltf crate itself can panic on
+    /// some malformed documents — found by fuzzing, see `tests/fuzz-regressions/` — so the
+    /// parse runs under `catch_unwind` and such a panic becomes an error.)
     pub fn load(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| Self::load_unguarded(path)))
+            .unwrap_or_else(|_| Err(err(path, "the glTF parser panicked on this malformed file")))
+    }
+
+    fn load_unguarded(path: &Path) -> Result<Self> {
         let gltf = gltf::Gltf::open(path).map_err(|e| err(path, e.to_string()))?;
         let base = path.parent();
         let buffers = gltf::import_buffers(&gltf.document, base, gltf.blob.clone())
@@ -240,6 +277,53 @@ impl GltfSkins {
                 continue;
             };
             let joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
+            {
+                use gltf::accessor::{DataType as T, Dimensions as D};
+                check_accessor(
+                    path,
+                    skin.inverse_bind_matrices(),
+                    D::Mat4,
+                    &[T::F32],
+                    "inverse bind matrix",
+                )?;
+                for prim in mesh.primitives() {
+                    check_accessor(
+                        path,
+                        prim.get(&gltf::Semantic::Positions),
+                        D::Vec3,
+                        &[T::F32],
+                        "POSITION",
+                    )?;
+                    check_accessor(
+                        path,
+                        prim.get(&gltf::Semantic::Normals),
+                        D::Vec3,
+                        &[T::F32],
+                        "NORMAL",
+                    )?;
+                    check_accessor(
+                        path,
+                        prim.get(&gltf::Semantic::Joints(0)),
+                        D::Vec4,
+                        &[T::U8, T::U16],
+                        "JOINTS_0",
+                    )?;
+                    check_accessor(
+                        path,
+                        prim.get(&gltf::Semantic::Weights(0)),
+                        D::Vec4,
+                        &[T::F32, T::U8, T::U16],
+                        "WEIGHTS_0",
+                    )?;
+                    check_accessor(
+                        path,
+                        prim.indices(),
+                        D::Scalar,
+                        &[T::U8, T::U16, T::U32],
+                        "index",
+                    )?;
+                }
+            }
             let ibm: Vec<Mat4> = match skin.reader(get).read_inverse_bind_matrices() {
                 Some(it) => it.map(|m| Mat4::from_cols_array_2d(&m)).collect(),
                 None => vec![Mat4::IDENTITY; joints.len()],
@@ -342,6 +426,27 @@ impl GltfSkins {
                     gltf::animation::Interpolation::Linear => Interpolation::Linear,
                     gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
                 };
+                {
+                    use gltf::accessor::{DataType as T, Dimensions as D};
+                    check_accessor(
+                        path,
+                        Some(ch.sampler().input()),
+                        D::Scalar,
+                        &[T::F32],
+                        "animation input",
+                    )?;
+                    let (dims, types): (D, &[T]) = match property {
+                        Property::Rotation => (D::Vec4, &[T::F32, T::I8, T::U8, T::I16, T::U16]),
+                        _ => (D::Vec3, &[T::F32]),
+                    };
+                    check_accessor(
+                        path,
+                        Some(ch.sampler().output()),
+                        dims,
+                        types,
+                        "animation output",
+                    )?;
+                }
                 let reader = ch.reader(get);
                 let times: Vec<f32> = reader
                     .read_inputs()
