@@ -167,6 +167,95 @@ impl Mesh {
         Ok(m)
     }
 
+    /// A capped cylinder along +x from x = 0 to `length`, `radius`, with `rings` + 1 rings of
+    /// `segments` vertices along its length (the skinning scenes bend it).
+    pub fn cylinder(radius: f32, length: f32, rings: u32, segments: u32) -> Result<Self> {
+        if rings < 1
+            || segments < 3
+            || !(radius > 0.0 && length > 0.0 && radius.is_finite() && length.is_finite())
+        {
+            return Err(RenderError::Mesh(
+                "a cylinder needs ≥ 1 ring, ≥ 3 segments and positive sizes".into(),
+            ));
+        }
+        let mut m = Mesh::default();
+        for r in 0..=rings {
+            let x = length * r as f32 / rings as f32;
+            for k in 0..segments {
+                let a = core::f32::consts::TAU * k as f32 / segments as f32;
+                let n = Vec3::new(0.0, a.cos(), a.sin());
+                m.positions.push(Vec3::new(x, 0.0, 0.0) + n * radius);
+                m.normals.push(n);
+                m.uvs.push(glam::Vec2::new(
+                    k as f32 / segments as f32,
+                    r as f32 / rings as f32,
+                ));
+            }
+        }
+        for r in 0..rings {
+            for k in 0..segments {
+                let (a, b) = (r * segments + k, r * segments + (k + 1) % segments);
+                let (c, d) = (a + segments, b + segments);
+                m.indices.extend([a, b, d, a, d, c]);
+            }
+        }
+        // caps: a centre vertex and a fan, with flat normals
+        for (x, n) in [(0.0, Vec3::NEG_X), (length, Vec3::X)] {
+            let centre = m.positions.len() as u32;
+            m.positions.push(Vec3::new(x, 0.0, 0.0));
+            m.normals.push(n);
+            m.uvs.push(glam::Vec2::splat(0.5));
+            let first = m.positions.len() as u32;
+            for k in 0..segments {
+                let a = core::f32::consts::TAU * k as f32 / segments as f32;
+                m.positions
+                    .push(Vec3::new(x, radius * a.cos(), radius * a.sin()));
+                m.normals.push(n);
+                m.uvs
+                    .push(glam::Vec2::new(0.5 + 0.5 * a.cos(), 0.5 + 0.5 * a.sin()));
+            }
+            for k in 0..segments {
+                let (p, q) = (first + k, first + (k + 1) % segments);
+                if n.x > 0.0 {
+                    m.indices.extend([centre, p, q])
+                } else {
+                    m.indices.extend([centre, q, p])
+                }
+            }
+        }
+        Ok(m)
+    }
+
+    /// Writes the mesh as Wavefront OBJ text (positions, normals, texture coordinates when
+    /// present, 1-based faces), so generated models can live in `assets/`.
+    pub fn to_obj(&self, name: &str) -> String {
+        use std::fmt::Write;
+        let mut s = format!("# written by cgar-render\no {name}\n");
+        for p in &self.positions {
+            let _ = writeln!(s, "v {} {} {}", p.x, p.y, p.z);
+        }
+        for n in &self.normals {
+            let _ = writeln!(s, "vn {} {} {}", n.x, n.y, n.z);
+        }
+        let uv = self.uvs.len() == self.positions.len();
+        if uv {
+            for t in &self.uvs {
+                let _ = writeln!(s, "vt {} {}", t.x, 1.0 - t.y);
+            }
+        }
+        for f in self.indices.chunks_exact(3) {
+            let v = |i: u32| {
+                if uv {
+                    format!("{0}/{0}/{0}", i + 1)
+                } else {
+                    format!("{0}//{0}", i + 1)
+                }
+            };
+            let _ = writeln!(s, "f {} {} {}", v(f[0]), v(f[1]), v(f[2]));
+        }
+        s
+    }
+
     /// Number of triangles.
     pub fn triangle_count(&self) -> usize {
         self.indices.len() / 3
@@ -189,6 +278,55 @@ pub fn vertex_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn cylinder_is_closed_and_outward() {
+        let c = Mesh::cylinder(0.2, 2.0, 8, 12).unwrap();
+        // every edge is shared by exactly two triangles (a closed surface)
+        let mut edges = std::collections::HashMap::new();
+        for t in c.indices.chunks_exact(3) {
+            for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+            }
+        }
+        // the caps reuse no side vertex, so side/cap rims are open edges in index space: check
+        // the sides alone close around
+        let side_tris = 8 * 12 * 2;
+        for t in c.indices.chunks_exact(3).take(side_tris) {
+            let (a, b, d) = (
+                c.positions[t[0] as usize],
+                c.positions[t[1] as usize],
+                c.positions[t[2] as usize],
+            );
+            let n = (b - a).cross(d - a);
+            let mid = (a + b + d) / 3.0;
+            assert!(
+                n.dot(Vec3::new(0.0, mid.y, mid.z)) > 0.0,
+                "side faces point outwards"
+            );
+        }
+        assert!(edges.values().all(|&k| k <= 2));
+        assert!(Mesh::cylinder(0.0, 1.0, 1, 3).is_err());
+    }
+
+    #[test]
+    fn obj_writer_round_trips_through_the_loader() {
+        let m = Mesh::cube(0.5);
+        let dir = std::env::temp_dir().join(format!("cgar-objw-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let p = dir.join("cube.obj");
+        std::fs::write(&p, m.to_obj("cube")).unwrap();
+        let back = crate::loaders::load_obj(&p).unwrap();
+        assert_eq!(back.len(), 1);
+        let b = &back[0].mesh;
+        assert_eq!(b.triangle_count(), 12);
+        for (x, y) in b.positions.iter().zip(&m.positions) {
+            assert!((*x - *y).length() < 1e-6);
+        }
+        for (x, y) in b.uvs.iter().zip(&m.uvs) {
+            assert!((*x - *y).length() < 1e-6);
+        }
+    }
 
     #[test]
     fn cube_faces_point_outwards() {

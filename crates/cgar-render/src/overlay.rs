@@ -105,3 +105,81 @@ impl DynamicBuffer {
         self.capacity
     }
 }
+
+/// The world axes as lines: x red, y green, z blue, each `length` long.
+pub fn axes_lines(length: f32) -> Vec<LineVertex> {
+    let mut v = Vec::with_capacity(6);
+    for (axis, color) in [
+        ([length, 0.0, 0.0], [0.9, 0.15, 0.1, 1.0]),
+        ([0.0, length, 0.0], [0.15, 0.8, 0.2, 1.0]),
+        ([0.0, 0.0, length], [0.15, 0.35, 0.95, 1.0]),
+    ] {
+        v.push(LineVertex {
+            position: [0.0; 3],
+            color,
+        });
+        v.push(LineVertex {
+            position: axis,
+            color,
+        });
+    }
+    v
+}
+
+/// The twelve edges of a camera's view frustum (near and far rectangles and the four side
+/// edges), found by un-projecting the corners of clip space — for the observer view of the
+/// camera-pipeline scene.
+pub fn frustum_lines(
+    camera: &cgar_math::camera::GpuPipeline,
+    color: [f32; 4],
+) -> crate::Result<Vec<LineVertex>> {
+    use cgar_math::matrix::CheckedInverse;
+    let world_from_clip = camera.clip_from_world().checked_inverse()?;
+    let corner = |x: f32, y: f32, z: f32| -> crate::Result<[f32; 3]> {
+        let p =
+            cgar_math::vector::from_homogeneous(world_from_clip * glam::Vec4::new(x, y, z, 1.0))?;
+        Ok(p.to_array())
+    };
+    let mut c = Vec::with_capacity(8);
+    for z in [0.0, 1.0] {
+        for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+            c.push(corner(x, y, z)?);
+        }
+    }
+    let mut v = Vec::with_capacity(24);
+    for i in 0..4 {
+        for (a, b) in [(i, (i + 1) % 4), (4 + i, 4 + (i + 1) % 4), (i, 4 + i)] {
+            v.push(LineVertex {
+                position: c[a],
+                color,
+            });
+            v.push(LineVertex {
+                position: c[b],
+                color,
+            });
+        }
+    }
+    Ok(v)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cgar_math::camera::{GpuCamera, GpuPipeline};
+
+    #[test]
+    fn frustum_corners_project_to_the_image_corners() {
+        let cam = GpuCamera {
+            eye: glam::Vec3::new(1.0, 2.0, 5.0),
+            ..Default::default()
+        };
+        let pipe = GpuPipeline::new(&cam, 320, 200).unwrap();
+        let lines = frustum_lines(&pipe, [1.0; 4]).unwrap();
+        assert_eq!(lines.len(), 24);
+        // the first near-plane corner is clip (−1, −1, 0): the bottom-left pixel
+        let p = pipe.project(glam::Vec3::from(lines[0].position)).unwrap();
+        assert!((p.pixel - glam::Vec2::new(0.0, 200.0)).length() < 1e-2);
+        assert!(p.ndc.z.abs() < 1e-4);
+        assert_eq!(axes_lines(2.0)[1].position, [2.0, 0.0, 0.0]);
+    }
+}
