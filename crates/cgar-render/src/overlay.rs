@@ -162,6 +162,41 @@ pub fn frustum_lines(
     Ok(v)
 }
 
+/// The edges of a mesh as lines (each shared edge once), placed by `world_from_object`: the
+/// wireframe overlay.
+pub fn wireframe_lines(
+    mesh: &crate::mesh::Mesh,
+    world_from_object: glam::Mat4,
+    color: [f32; 4],
+) -> Vec<LineVertex> {
+    let mut edges = std::collections::BTreeSet::new();
+    for t in mesh.indices.chunks_exact(3) {
+        for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+            edges.insert((a.min(b), a.max(b)));
+        }
+    }
+    let at = |i: u32| {
+        world_from_object
+            .transform_point3(mesh.positions[i as usize])
+            .to_array()
+    };
+    edges
+        .into_iter()
+        .flat_map(|(a, b)| {
+            [
+                LineVertex {
+                    position: at(a),
+                    color,
+                },
+                LineVertex {
+                    position: at(b),
+                    color,
+                },
+            ]
+        })
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -181,5 +216,15 @@ mod tests {
         assert!((p.pixel - glam::Vec2::new(0.0, 200.0)).length() < 1e-2);
         assert!(p.ndc.z.abs() < 1e-4);
         assert_eq!(axes_lines(2.0)[1].position, [2.0, 0.0, 0.0]);
+        // a cube has 6 faces × (4 border + 1 diagonal) edges, no vertex shared between faces
+        assert_eq!(
+            wireframe_lines(
+                &crate::mesh::Mesh::cube(1.0),
+                glam::Mat4::IDENTITY,
+                [1.0; 4]
+            )
+            .len(),
+            2 * 30
+        );
     }
 }

@@ -186,6 +186,7 @@ pub struct Renderer {
     points_additive: wgpu::RenderPipeline,
     buffers: std::sync::Mutex<(DynamicBuffer, DynamicBuffer)>,
     points_uniform_layout: wgpu::BindGroupLayout,
+    samples: u32,
     white: GpuTexture,
     samplers: [wgpu::Sampler; 3],
 }
@@ -211,6 +212,7 @@ fn overlay_pipeline(
     blend: Option<wgpu::BlendState>,
     depth_write: bool,
     label: &str,
+    samples: u32,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
         label: Some(label),
@@ -232,7 +234,10 @@ fn overlay_pipeline(
             stencil: Default::default(),
             bias: Default::default(),
         }),
-        multisample: Default::default(),
+        multisample: wgpu::MultisampleState {
+            count: samples,
+            ..Default::default()
+        },
         fragment: Some(wgpu::FragmentState {
             module,
             entry_point: Some("fs_main"),
@@ -267,6 +272,17 @@ fn uniform_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
 impl Renderer {
     /// Builds the pipeline for offscreen targets of [`COLOR_FORMAT`].
     pub fn new(gpu: &Gpu) -> Result<Self> {
+        Self::with_samples(gpu, 1)
+    }
+
+    /// [`Self::new`] with `samples`-fold multisampling (1 = off, 4 = the usual MSAA). MSAA
+    /// is off by default: lavapipe's multisampling is not reliable enough for golden images.
+    pub fn with_samples(gpu: &Gpu, samples: u32) -> Result<Self> {
+        if !matches!(samples, 1 | 4) {
+            return Err(RenderError::Mesh(format!(
+                "{samples}× multisampling is not supported (use 1 or 4)"
+            )));
+        }
         crate::shaders::validate("lit.wgsl", crate::shaders::LIT)?;
         let device = &gpu.device;
         let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
@@ -335,7 +351,7 @@ impl Renderer {
                 stencil: Default::default(),
                 bias: Default::default(),
             }),
-            multisample: Default::default(),
+            multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
             fragment: Some(wgpu::FragmentState {
                 module: &module,
                 entry_point: Some("fs_main"),
@@ -394,6 +410,7 @@ impl Renderer {
             None,
             true,
             "cgar lines",
+            samples,
         );
         let additive = wgpu::BlendState {
             color: wgpu::BlendComponent {
@@ -417,6 +434,7 @@ impl Renderer {
             Some(wgpu::BlendState::ALPHA_BLENDING),
             false,
             "cgar points alpha",
+            samples,
         );
         let points_additive = overlay_pipeline(
             device,
@@ -427,6 +445,7 @@ impl Renderer {
             Some(additive),
             false,
             "cgar points additive",
+            samples,
         );
         Ok(Self {
             pipeline,
@@ -441,6 +460,7 @@ impl Renderer {
             )?,
             samplers: Filter::ALL.map(|f| f.sampler(device)),
             points_uniform_layout,
+            samples,
             buffers: std::sync::Mutex::new((
                 DynamicBuffer::new(wgpu::BufferUsages::VERTEX),
                 DynamicBuffer::new(wgpu::BufferUsages::VERTEX),
@@ -520,7 +540,7 @@ impl Renderer {
             label: Some("cgar depth"),
             size: extent,
             mip_level_count: 1,
-            sample_count: 1,
+            sample_count: self.samples,
             dimension: wgpu::TextureDimension::D2,
             format: DEPTH_FORMAT,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
@@ -528,6 +548,21 @@ impl Renderer {
         });
         let color_view = color.create_view(&Default::default());
         let depth_view = depth.create_view(&Default::default());
+        // with MSAA the pass renders into a multisampled texture resolved into `color`
+        let msaa_view = (self.samples > 1).then(|| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some("cgar msaa"),
+                    size: extent,
+                    mip_level_count: 1,
+                    sample_count: self.samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format: COLOR_FORMAT,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        });
 
         let frame = FrameUniform {
             clip_from_world: camera.clip_from_world().to_cols_array_2d(),
@@ -623,9 +658,9 @@ impl Renderer {
             let mut pass = encoder.begin_render_pass(&wgpu::RenderPassDescriptor {
                 label: Some("cgar lit"),
                 color_attachments: &[Some(wgpu::RenderPassColorAttachment {
-                    view: &color_view,
+                    view: msaa_view.as_ref().unwrap_or(&color_view),
                     depth_slice: None,
-                    resolve_target: None,
+                    resolve_target: msaa_view.as_ref().map(|_| &color_view),
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color {
                             r: background.x as f64,
@@ -1005,6 +1040,57 @@ mod tests {
             roughness(&images[2]),
             roughness(&images[0])
         );
+    }
+
+    /// 4× MSAA smooths edges: more distinct grey levels along the silhouette than without.
+    /// (Not a golden image: lavapipe's multisampling is not reliable enough for one.)
+    #[test]
+    fn msaa_smooths_edges() {
+        let Some(gpu) = gpu_or_skip("msaa_smooths_edges") else {
+            return;
+        };
+        let (plain, _, _) = cube_scene(&gpu, 96, 96);
+        let msaa_renderer = Renderer::with_samples(&gpu, 4).unwrap();
+        let cube = GpuMesh::upload(&gpu, &Mesh::cube(0.5)).unwrap();
+        let camera = GpuCamera {
+            eye: Vec3::new(1.6, 1.2, 2.2),
+            target: Vec3::ZERO,
+            fovy: 45f32.to_radians(),
+            ..Default::default()
+        };
+        let pipe = GpuPipeline::new(&camera, 96, 96).unwrap();
+        let item = DrawItem {
+            mesh: &cube,
+            world_from_object: Mat4::from_rotation_y(0.3),
+            material: Material {
+                base_color: Vec4::new(0.9, 0.45, 0.2, 1.0),
+                ..Default::default()
+            },
+            texture: None,
+        };
+        let msaa = msaa_renderer
+            .render(
+                &gpu,
+                &pipe,
+                camera.eye,
+                &DirectionalLight::default(),
+                Vec4::new(0.02, 0.02, 0.03, 1.0),
+                &[item],
+            )
+            .unwrap();
+        let levels = |img: &RgbaImage| {
+            img.pixels()
+                .map(|p| p.0[0])
+                .collect::<std::collections::BTreeSet<_>>()
+                .len()
+        };
+        assert!(
+            levels(&msaa) > levels(&plain),
+            "{} vs {}",
+            levels(&msaa),
+            levels(&plain)
+        );
+        assert!(Renderer::with_samples(&gpu, 3).is_err());
     }
 
     #[test]
