@@ -574,19 +574,12 @@ impl Renderer {
                 .to_array(),
             light_color: light.color.extend(light.ambient.clamp(0.0, 1.0)).to_array(),
         };
-        let frame_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("cgar frame"),
-            contents: bytemuck::bytes_of(&frame),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let frame_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("cgar frame"),
-            layout: &self.frame_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: frame_buffer.as_entire_binding(),
-            }],
-        });
+        let frame_group = uniform_group(
+            device,
+            &self.frame_layout,
+            "cgar frame",
+            bytemuck::bytes_of(&frame),
+        );
         let mut object_groups = Vec::with_capacity(items.len());
         for item in items {
             let linear = glam::Mat3::from_mat4(item.world_from_object);
@@ -630,19 +623,12 @@ impl Renderer {
         let mut points_uniform = [0f32; 40];
         points_uniform[0] = p.x_axis.x;
         points_uniform[1] = p.y_axis.y;
-        let points_buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-            label: Some("cgar points"),
-            contents: bytemuck::cast_slice(&points_uniform),
-            usage: wgpu::BufferUsages::UNIFORM,
-        });
-        let points_group = device.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("cgar points"),
-            layout: &self.points_uniform_layout,
-            entries: &[wgpu::BindGroupEntry {
-                binding: 0,
-                resource: points_buffer.as_entire_binding(),
-            }],
-        });
+        let points_group = uniform_group(
+            device,
+            &self.points_uniform_layout,
+            "cgar points",
+            bytemuck::cast_slice(&points_uniform),
+        );
         let mut buffers = self
             .buffers
             .lock()
@@ -711,6 +697,28 @@ impl Renderer {
         drop(buffers);
         read_back(gpu, encoder, &color, width, height)
     }
+}
+
+/// A uniform buffer holding `bytes` and its one-entry bind group.
+fn uniform_group(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    label: &str,
+    bytes: &[u8],
+) -> wgpu::BindGroup {
+    let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
+        label: Some(label),
+        contents: bytes,
+        usage: wgpu::BufferUsages::UNIFORM,
+    });
+    device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: buffer.as_entire_binding(),
+        }],
+    })
 }
 
 /// Copies `texture` (RGBA8) into a buffer whose rows are padded to wgpu's 256-byte alignment
