@@ -306,6 +306,14 @@ fn check_lengths(what: &'static str, expected: usize, found: usize) -> Result<()
     }
 }
 
+/// The shared input checks of the skinning functions: one weight row and one output slot per
+/// vertex, and no weight on a bone without a matrix.
+fn check_skin(n: usize, weights: &SkinWeights, matrices: &[Mat4], out: usize) -> Result<()> {
+    check_lengths("skin weights", n, weights.len())?;
+    check_lengths("skinned output", n, out)?;
+    check_bones(weights, matrices.len())
+}
+
 fn check_bones(weights: &SkinWeights, n_bones: usize) -> Result<()> {
     match weights.bones.iter().find(|b| **b >= n_bones) {
         Some(b) => Err(SimError::InvalidParameter {
@@ -324,9 +332,7 @@ pub fn skin_lbs(
     matrices: &[Mat4],
     out: &mut [Vec3],
 ) -> Result<()> {
-    check_lengths("skin weights", rest.len(), weights.len())?;
-    check_lengths("skinned output", rest.len(), out.len())?;
-    check_bones(weights, matrices.len())?;
+    check_skin(rest.len(), weights, matrices, out.len())?;
     for (v, (p, o)) in rest.iter().zip(out.iter_mut()).enumerate() {
         let mut acc = Vec3::ZERO;
         for (b, w) in weights.influences(v) {
@@ -345,9 +351,7 @@ pub fn skin_normals_lbs(
     matrices: &[Mat4],
     out: &mut [Vec3],
 ) -> Result<()> {
-    check_lengths("skin weights", normals.len(), weights.len())?;
-    check_lengths("skinned output", normals.len(), out.len())?;
-    check_bones(weights, matrices.len())?;
+    check_skin(normals.len(), weights, matrices, out.len())?;
     for (v, (n, o)) in normals.iter().zip(out.iter_mut()).enumerate() {
         let mut m = Mat3::ZERO;
         for (b, w) in weights.influences(v) {
@@ -409,9 +413,7 @@ pub fn skin_dqs(
     matrices: &[Mat4],
     out: &mut [Vec3],
 ) -> Result<()> {
-    check_lengths("skin weights", rest.len(), weights.len())?;
-    check_lengths("skinned output", rest.len(), out.len())?;
-    check_bones(weights, matrices.len())?;
+    check_skin(rest.len(), weights, matrices, out.len())?;
     let dqs: Vec<DualQuat> = matrices
         .iter()
         .map(DualQuat::from_rigid)
@@ -604,9 +606,25 @@ mod tests {
         let mut out = vec![Vec3::ZERO; 1];
         assert!(skin_lbs(&[Vec3::ZERO, Vec3::X], &w, &[Mat4::IDENTITY; 2], &mut out).is_err());
         let mut out = vec![Vec3::ZERO; 2];
+        // a weight on bone 1 with only one bone matrix is an error, not an out-of-bounds read
+        let on_bone_1 = SkinWeights::from_lists(&[vec![(1, 1.0)], vec![(0, 1.0)]]).unwrap();
         assert!(
-            skin_lbs(&[Vec3::ZERO, Vec3::X], &w, &[Mat4::IDENTITY], &mut out).is_err()
-                || w.bones.iter().all(|b| *b < 1)
+            skin_lbs(
+                &[Vec3::ZERO, Vec3::X],
+                &on_bone_1,
+                &[Mat4::IDENTITY],
+                &mut out
+            )
+            .is_err()
+        );
+        assert!(
+            skin_dqs(
+                &[Vec3::ZERO, Vec3::X],
+                &on_bone_1,
+                &[Mat4::IDENTITY],
+                &mut out
+            )
+            .is_err()
         );
         assert!(
             skin_dqs(
