@@ -24,7 +24,7 @@ pub(crate) struct Work<S> {
     pub x_next: [Vec<S>; 3],
     /// See `x_next`.
     pub v_next: [Vec<S>; 3],
-    /// 1/m, zero for pinned particles (refreshed every step: pins and masses may change).
+    /// 1/m, zero for pinned particles (kept current by `Cloth::set_pinned`).
     pub inv_m: Vec<S>,
     /// 1 for free particles, 0 for pinned ones.
     pub free: Vec<S>,
@@ -318,7 +318,6 @@ impl<S: Real> Cloth<S> {
     /// vectorises.
     pub(crate) fn explicit_step(&mut self, dt: S, symplectic: bool) {
         self.spring_forces();
-        self.update_inverse_masses();
         let (g, wind, drag) = (self.params.gravity, self.params.wind, self.params.drag);
         let w = &mut self.work;
         let (inv_m, free) = (&w.inv_m, &w.free);

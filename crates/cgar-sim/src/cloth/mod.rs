@@ -394,7 +394,7 @@ impl<S: Real> Cloth<S> {
                 rest[o][a] = l;
             }
         }
-        Ok(Self {
+        let mut cloth = Self {
             nx,
             ny,
             v: [vec![S::ZERO; n], vec![S::ZERO; n], vec![S::ZERO; n]],
@@ -405,7 +405,9 @@ impl<S: Real> Cloth<S> {
             params,
             time: 0.0,
             work: forces::Work::new(n),
-        })
+        };
+        cloth.update_inverse_masses();
+        Ok(cloth)
     }
 
     /// Columns nx.
@@ -479,6 +481,12 @@ impl<S: Real> Cloth<S> {
                 self.v[c][p] = S::ZERO;
             }
         }
+        self.work.inv_m[p] = if pinned {
+            S::ZERO
+        } else {
+            S::ONE / self.mass[p]
+        };
+        self.work.free[p] = if pinned { S::ZERO } else { S::ONE };
         Ok(())
     }
 
@@ -621,7 +629,9 @@ impl<S: Real> Cloth<S> {
         Ok(())
     }
 
-    /// Refreshes `work.inv_m`: 1/m for free particles, 0 for pinned ones.
+    /// Fills `work.inv_m` (1/m, 0 for pinned particles) and `work.free` (1 or 0). Masses are
+    /// fixed at construction and pins change only through [`Self::set_pinned`], which keeps
+    /// both up to date, so this runs once, not every step.
     pub(crate) fn update_inverse_masses(&mut self) {
         let n = self.mass.len();
         let w = &mut self.work;

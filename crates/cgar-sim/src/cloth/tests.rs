@@ -58,6 +58,16 @@ fn pinned_particles_stay_and_the_cloth_hangs() {
     assert_eq!(c.position(0, 0), p0);
     assert_eq!(c.position(7, 0), [0.7, 0.0, 0.0]);
     assert!(c.position(4, 7)[1] < -0.05);
+    // unpinning a corner lets it fall; pinning a moving particle stops it
+    c.set_pinned(7, false).unwrap();
+    c.set_pinned(4 * 8 + 4, true).unwrap();
+    let held = c.position(4, 4);
+    for _ in 0..200 {
+        c.step(1e-3).unwrap();
+    }
+    assert!(c.position(7, 0)[1] < -0.01);
+    assert_eq!(c.position(4, 4), held);
+    assert!(c.set_pinned(64, true).is_err());
 }
 
 #[test]
