@@ -84,52 +84,44 @@ impl IkSettings {
             max_iterations: self.max_iterations.max(1),
             ..IkParams::default()
         };
-        let finish = |r: IkResult, s: &mut Self| -> Result<IkOutcome, String> {
-            s.angles.clone_from(&r.angles);
-            let state = chain.forward(&r.angles).map_err(|e| e.to_string())?;
-            Ok(IkOutcome {
-                joints: state
-                    .joints
-                    .iter()
-                    .map(|p| Vec2::new(p.x as f32, p.y as f32))
-                    .collect(),
-                residual: r.residual,
-                iterations: r.iterations,
-            })
-        };
-        match self.solver {
-            Solver::GradientDescent => {
-                let p = GradientDescentParams {
-                    step: self.step.max(1e-6),
-                    stop,
-                    ..GradientDescentParams::default()
-                };
-                let r = gradient_descent(&chain, target, &self.angles, &p)
-                    .map_err(|e| e.to_string())?;
-                finish(r, self)
-            }
-            Solver::Ccd => {
-                let r = ccd(&chain, target, &self.angles, &stop).map_err(|e| e.to_string())?;
-                finish(r, self)
-            }
-            Solver::Dls => {
-                let r = damped_least_squares(&chain, target, &self.angles, 0.05, &stop)
-                    .map_err(|e| e.to_string())?;
-                finish(r, self)
-            }
+        let err = |e: cgar_sim::SimError| e.to_string();
+        // angle-based solvers keep their angles (the next solve starts there); FABRIK works on
+        // joint positions, which are drawn directly
+        let (joints, residual, iterations) = match self.solver {
             Solver::Fabrik => {
-                let r = fabrik(&chain, target, &self.angles, &stop).map_err(|e| e.to_string())?;
-                Ok(IkOutcome {
-                    joints: r
-                        .joints
-                        .iter()
-                        .map(|p| Vec2::new(p.x as f32, p.y as f32))
-                        .collect(),
-                    residual: r.residual,
-                    iterations: r.iterations,
-                })
+                let r = fabrik(&chain, target, &self.angles, &stop).map_err(err)?;
+                (r.joints, r.residual, r.iterations)
             }
-        }
+            solver => {
+                let r: IkResult = match solver {
+                    Solver::GradientDescent => {
+                        let p = GradientDescentParams {
+                            step: self.step.max(1e-6),
+                            stop,
+                            ..GradientDescentParams::default()
+                        };
+                        gradient_descent(&chain, target, &self.angles, &p).map_err(err)?
+                    }
+                    Solver::Ccd => ccd(&chain, target, &self.angles, &stop).map_err(err)?,
+                    _ => damped_least_squares(&chain, target, &self.angles, 0.05, &stop)
+                        .map_err(err)?,
+                };
+                self.angles.clone_from(&r.angles);
+                (
+                    chain.forward(&r.angles).map_err(err)?.joints,
+                    r.residual,
+                    r.iterations,
+                )
+            }
+        };
+        Ok(IkOutcome {
+            joints: joints
+                .iter()
+                .map(|p| Vec2::new(p.x as f32, p.y as f32))
+                .collect(),
+            residual,
+            iterations,
+        })
     }
 }
 
