@@ -202,35 +202,38 @@ pub struct Overlay<'a> {
     pub blend: PointBlend,
 }
 
-#[allow(clippy::too_many_arguments)] // a private helper; a struct of eight fields would only rename them
-fn overlay_pipeline(
-    device: &wgpu::Device,
-    layout: &wgpu::PipelineLayout,
-    module: &wgpu::ShaderModule,
-    buffer: wgpu::VertexBufferLayout<'_>,
-    topology: wgpu::PrimitiveTopology,
+/// What distinguishes the crate's render pipelines; the rest (entry points, formats, one
+/// colour target, the depth format) is shared.
+struct PipelineSpec<'a> {
+    label: &'a str,
+    layout: &'a wgpu::PipelineLayout,
+    module: &'a wgpu::ShaderModule,
+    buffer: wgpu::VertexBufferLayout<'a>,
+    primitive: wgpu::PrimitiveState,
     blend: Option<wgpu::BlendState>,
     depth_write: bool,
-    label: &str,
+    depth_compare: wgpu::CompareFunction,
+}
+
+fn build_pipeline(
+    device: &wgpu::Device,
+    spec: PipelineSpec<'_>,
     samples: u32,
 ) -> wgpu::RenderPipeline {
     device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-        label: Some(label),
-        layout: Some(layout),
+        label: Some(spec.label),
+        layout: Some(spec.layout),
         vertex: wgpu::VertexState {
-            module,
+            module: spec.module,
             entry_point: Some("vs_main"),
             compilation_options: Default::default(),
-            buffers: &[Some(buffer)],
+            buffers: &[Some(spec.buffer)],
         },
-        primitive: wgpu::PrimitiveState {
-            topology,
-            ..Default::default()
-        },
+        primitive: spec.primitive,
         depth_stencil: Some(wgpu::DepthStencilState {
             format: DEPTH_FORMAT,
-            depth_write_enabled: Some(depth_write),
-            depth_compare: Some(wgpu::CompareFunction::LessEqual),
+            depth_write_enabled: Some(spec.depth_write),
+            depth_compare: Some(spec.depth_compare),
             stencil: Default::default(),
             bias: Default::default(),
         }),
@@ -239,18 +242,31 @@ fn overlay_pipeline(
             ..Default::default()
         },
         fragment: Some(wgpu::FragmentState {
-            module,
+            module: spec.module,
             entry_point: Some("fs_main"),
             compilation_options: Default::default(),
             targets: &[Some(wgpu::ColorTargetState {
                 format: COLOR_FORMAT,
-                blend,
+                blend: spec.blend,
                 write_mask: wgpu::ColorWrites::ALL,
             })],
         }),
         multiview_mask: None,
         cache: None,
     })
+}
+
+/// Validates a WGSL source with naga (clear errors on the CPU) and creates its module.
+fn shader_module(
+    device: &wgpu::Device,
+    name: &'static str,
+    source: &str,
+) -> Result<wgpu::ShaderModule> {
+    crate::shaders::validate(name, source)?;
+    Ok(device.create_shader_module(wgpu::ShaderModuleDescriptor {
+        label: Some(name),
+        source: wgpu::ShaderSource::Wgsl(source.into()),
+    }))
 }
 
 fn uniform_layout(device: &wgpu::Device, label: &str) -> wgpu::BindGroupLayout {
@@ -283,12 +299,8 @@ impl Renderer {
                 "{samples}× multisampling is not supported (use 1 or 4)"
             )));
         }
-        crate::shaders::validate("lit.wgsl", crate::shaders::LIT)?;
         let device = &gpu.device;
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("lit.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::LIT.into()),
-        });
+        let module = shader_module(device, "lit.wgsl", crate::shaders::LIT)?;
         let frame_layout = uniform_layout(device, "cgar frame");
         let object_layout = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
             label: Some("cgar object"),
@@ -327,58 +339,29 @@ impl Renderer {
             bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
             immediate_size: 0,
         });
-        let pipeline = device.create_render_pipeline(&wgpu::RenderPipelineDescriptor {
-            label: Some("cgar lit"),
-            layout: Some(&layout),
-            vertex: wgpu::VertexState {
+        let pipeline = build_pipeline(
+            device,
+            PipelineSpec {
+                label: "cgar lit",
+                layout: &layout,
                 module: &module,
-                entry_point: Some("vs_main"),
-                compilation_options: Default::default(),
-                buffers: &[Some(wgpu::VertexBufferLayout {
+                buffer: wgpu::VertexBufferLayout {
                     array_stride: core::mem::size_of::<Vertex>() as u64,
                     step_mode: wgpu::VertexStepMode::Vertex,
                     attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
-                })],
+                },
+                primitive: wgpu::PrimitiveState {
+                    cull_mode: Some(wgpu::Face::Back),
+                    ..Default::default()
+                },
+                blend: None,
+                depth_write: true,
+                depth_compare: wgpu::CompareFunction::Less,
             },
-            primitive: wgpu::PrimitiveState {
-                cull_mode: Some(wgpu::Face::Back),
-                ..Default::default()
-            },
-            depth_stencil: Some(wgpu::DepthStencilState {
-                format: DEPTH_FORMAT,
-                depth_write_enabled: Some(true),
-                depth_compare: Some(wgpu::CompareFunction::Less),
-                stencil: Default::default(),
-                bias: Default::default(),
-            }),
-            multisample: wgpu::MultisampleState { count: samples, ..Default::default() },
-            fragment: Some(wgpu::FragmentState {
-                module: &module,
-                entry_point: Some("fs_main"),
-                compilation_options: Default::default(),
-                targets: &[Some(wgpu::ColorTargetState {
-                    format: COLOR_FORMAT,
-                    blend: None,
-                    write_mask: wgpu::ColorWrites::ALL,
-                })],
-            }),
-            multiview_mask: None,
-            cache: None,
-        });
-        for (name, src) in [
-            ("lines.wgsl", crate::shaders::LINES),
-            ("points.wgsl", crate::shaders::POINTS),
-        ] {
-            crate::shaders::validate(name, src)?;
-        }
-        let lines_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("lines.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::LINES.into()),
-        });
-        let points_module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("points.wgsl"),
-            source: wgpu::ShaderSource::Wgsl(crate::shaders::POINTS.into()),
-        });
+            samples,
+        );
+        let lines_module = shader_module(device, "lines.wgsl", crate::shaders::LINES)?;
+        let points_module = shader_module(device, "points.wgsl", crate::shaders::POINTS)?;
         let lines_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
             label: Some("cgar lines"),
             bind_group_layouts: &[Some(&frame_layout)],
@@ -401,15 +384,21 @@ impl Renderer {
             step_mode: wgpu::VertexStepMode::Instance,
             attributes: &POINT_ATTRIBUTES,
         };
-        let lines_pipeline = overlay_pipeline(
+        let lines_pipeline = build_pipeline(
             device,
-            &lines_layout,
-            &lines_module,
-            line_buffer,
-            wgpu::PrimitiveTopology::LineList,
-            None,
-            true,
-            "cgar lines",
+            PipelineSpec {
+                label: "cgar lines",
+                layout: &lines_layout,
+                module: &lines_module,
+                buffer: line_buffer,
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::LineList,
+                    ..Default::default()
+                },
+                blend: None,
+                depth_write: true,
+                depth_compare: wgpu::CompareFunction::LessEqual,
+            },
             samples,
         );
         let additive = wgpu::BlendState {
@@ -425,26 +414,38 @@ impl Renderer {
             },
         };
         // billboards test depth but do not write it, so overlapping sprites all show
-        let points_alpha = overlay_pipeline(
+        let points_alpha = build_pipeline(
             device,
-            &points_layout,
-            &points_module,
-            point_buffer(),
-            wgpu::PrimitiveTopology::TriangleList,
-            Some(wgpu::BlendState::ALPHA_BLENDING),
-            false,
-            "cgar points alpha",
+            PipelineSpec {
+                label: "cgar points alpha",
+                layout: &points_layout,
+                module: &points_module,
+                buffer: point_buffer(),
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    ..Default::default()
+                },
+                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
+                depth_write: false,
+                depth_compare: wgpu::CompareFunction::LessEqual,
+            },
             samples,
         );
-        let points_additive = overlay_pipeline(
+        let points_additive = build_pipeline(
             device,
-            &points_layout,
-            &points_module,
-            point_buffer(),
-            wgpu::PrimitiveTopology::TriangleList,
-            Some(additive),
-            false,
-            "cgar points additive",
+            PipelineSpec {
+                label: "cgar points additive",
+                layout: &points_layout,
+                module: &points_module,
+                buffer: point_buffer(),
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    ..Default::default()
+                },
+                blend: Some(additive),
+                depth_write: false,
+                depth_compare: wgpu::CompareFunction::LessEqual,
+            },
             samples,
         );
         Ok(Self {
