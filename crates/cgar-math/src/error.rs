@@ -67,6 +67,26 @@ pub enum MathError {
     /// Points that define nothing: collinear points for a plane, equal points for a line.
     #[error("degenerate geometry: {0}")]
     Degenerate(&'static str),
+    /// Fewer inputs than a method needs (e.g. PnP points).
+    #[error("too few points for {method}: needs at least {needed}, got {found}")]
+    TooFewPoints {
+        /// The method that was asked for.
+        method: &'static str,
+        /// How many it needs.
+        needed: usize,
+        /// How many it was given.
+        found: usize,
+    },
+    /// An iterative method that did not reach its tolerance within its iteration budget.
+    #[error("{method} did not converge in {iterations} iterations (final value {value:e})")]
+    NotConverged {
+        /// The method.
+        method: &'static str,
+        /// The iterations it ran.
+        iterations: usize,
+        /// The last value of its objective.
+        value: f64,
+    },
     /// A parameter outside its valid range.
     #[error("invalid parameter {name} = {value}: {reason}")]
     InvalidParameter {

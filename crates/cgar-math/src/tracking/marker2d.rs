@@ -1,0 +1,396 @@
+//! Tracking (Skript 3.3): the lecture's 2D marker model, in `f64`.
+//!
+//! A 2D camera at `eye` looks along the unit vector y_c; x_c = (y_c.y, −y_c.x) is y_c turned
+//! clockwise (NOTES.md item 5). A world point p has camera coordinates
+//! x = (p − eye)·x_c (sideways) and z = (p − eye)·y_c (depth). The 1D intrinsics
+//! K = ((f, c), (0, 1)) map (x, z) homogeneously to the pixel u = (f x + c z) / z. The
+//! reprojection error of the marker corners cᵢ observed at pixels xᵢ is ε = Σ (u(cᵢ) − xᵢ)²,
+//! the quantity the tracker minimises.
+
+// Index loops mirror the matrix formulas they implement; `!(x > 0.0)` is meant: NaN fails it.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
+use glam::DVec2;
+
+use crate::error::{MathError, Result};
+
+/// The 1D pinhole intrinsics K = ((f, c), (0, 1)) of the 2D marker exercise.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Intrinsics1d {
+    /// Focal length f in pixels.
+    pub focal: f64,
+    /// Principal point c in pixels.
+    pub center: f64,
+}
+
+impl Intrinsics1d {
+    /// From the lecture's 2×2 matrix (rows); the bottom row must be (0, 1) and f > 0.
+    pub fn from_rows(k: [[f64; 2]; 2]) -> Result<Self> {
+        if k.iter().flatten().any(|v| !v.is_finite()) {
+            return Err(MathError::NonFinite {
+                what: "1D intrinsics",
+            });
+        }
+        if k[1] != [0.0, 1.0] {
+            return Err(MathError::DegenerateCamera(
+                "1D intrinsics need the bottom row (0, 1)",
+            ));
+        }
+        if k[0][0] <= 0.0 {
+            return Err(MathError::DegenerateCamera("focal length must be positive"));
+        }
+        Ok(Self {
+            focal: k[0][0],
+            center: k[0][1],
+        })
+    }
+
+    /// The pixel of a camera-space point (x, z): (f x + c z) / z. Fails with
+    /// [`MathError::BehindCamera`] for z ≤ 0.
+    pub fn project(&self, p_in_camera: DVec2) -> Result<f64> {
+        let (x, z) = (p_in_camera.x, p_in_camera.y);
+        if !(x.is_finite() && z.is_finite()) {
+            return Err(MathError::NonFinite {
+                what: "camera point",
+            });
+        }
+        if z <= 1e-12 {
+            return Err(MathError::BehindCamera { depth: z });
+        }
+        Ok((self.focal * x + self.center * z) / z)
+    }
+}
+
+/// The pose of the 2D tracking camera.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MarkerCamera2d {
+    /// Eye position.
+    pub eye: DVec2,
+    /// Unit viewing direction y_c.
+    pub y_c: DVec2,
+    /// Unit x axis x_c = (y_c.y, −y_c.x), to the right.
+    pub x_c: DVec2,
+}
+
+impl MarkerCamera2d {
+    /// A camera at `eye` looking along `view_dir` (normalised here); fails for a zero
+    /// direction.
+    pub fn new(eye: DVec2, view_dir: DVec2) -> Result<Self> {
+        if !(eye.is_finite() && view_dir.is_finite()) {
+            return Err(MathError::NonFinite {
+                what: "camera pose",
+            });
+        }
+        let l = view_dir.length();
+        if l <= 1e-12 {
+            return Err(MathError::DegenerateCamera("zero viewing direction"));
+        }
+        let y_c = view_dir / l;
+        Ok(Self {
+            eye,
+            y_c,
+            x_c: DVec2::new(y_c.y, -y_c.x),
+        })
+    }
+
+    /// Camera coordinates (x, z) = ((p − eye)·x_c, (p − eye)·y_c) of a world point.
+    pub fn to_camera(&self, p_in_world: DVec2) -> DVec2 {
+        let d = p_in_world - self.eye;
+        DVec2::new(d.dot(self.x_c), d.dot(self.y_c))
+    }
+
+    /// The pixels of `points`; fails with [`MathError::BehindCamera`] when any is behind.
+    pub fn project(&self, k: &Intrinsics1d, points: &[DVec2]) -> Result<Vec<f64>> {
+        points
+            .iter()
+            .map(|p| k.project(self.to_camera(*p)))
+            .collect()
+    }
+
+    /// The reprojection error ε = Σ (u(cᵢ) − xᵢ)² of marker corners observed at `observed`.
+    pub fn reprojection_error(
+        &self,
+        k: &Intrinsics1d,
+        corners: &[DVec2],
+        observed: &[f64],
+    ) -> Result<f64> {
+        if corners.len() != observed.len() {
+            return Err(MathError::DimensionMismatch {
+                operation: "reprojection_error",
+                expected: format!("{} observations, one per corner", corners.len()),
+                found: format!("{}", observed.len()),
+            });
+        }
+        let pixels = self.project(k, corners)?;
+        Ok(pixels
+            .iter()
+            .zip(observed)
+            .map(|(u, x)| (u - x) * (u - x))
+            .sum())
+    }
+}
+
+/// Parameters of the 2D marker trackers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tracking2dParameters {
+    /// Gradient descent step size s in δ ← δ − s ∇ε (px⁻² · unit²). Default 1e-5.
+    pub step_size: f64,
+    /// Forward-difference step h of the numerical gradient (world units / radians). Default 1e-7.
+    pub h: f64,
+    /// Most iterations. Default 20 000.
+    pub max_iterations: usize,
+    /// Stop when ε (px²) falls below this. Default 1e-10.
+    pub tolerance: f64,
+    /// Stop when one iteration lowers ε by less than this (px²). Default 1e-14.
+    pub min_change: f64,
+}
+
+impl Default for Tracking2dParameters {
+    fn default() -> Self {
+        Self {
+            step_size: 1e-5,
+            h: 1e-7,
+            max_iterations: 20_000,
+            tolerance: 1e-10,
+            min_change: 1e-14,
+        }
+    }
+}
+
+/// The outcome of a 2D tracker.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tracking2dResult {
+    /// The estimated camera.
+    pub camera: MarkerCamera2d,
+    /// The final reprojection error ε (px²).
+    pub error: f64,
+    /// Iterations run.
+    pub iterations: usize,
+    /// ε after each iteration (index 0 = the start), for plots.
+    pub history: Vec<f64>,
+}
+
+impl MarkerCamera2d {
+    /// The pose parameters (eye.x, eye.y, φ) with y_c = (cos φ, sin φ).
+    pub fn parameters(&self) -> [f64; 3] {
+        [self.eye.x, self.eye.y, self.y_c.y.atan2(self.y_c.x)]
+    }
+
+    /// The camera of the pose parameters (eye.x, eye.y, φ).
+    pub fn from_parameters(p: [f64; 3]) -> Result<Self> {
+        Self::new(DVec2::new(p[0], p[1]), DVec2::new(p[2].cos(), p[2].sin()))
+    }
+
+    fn checked_error(&self, k: &Intrinsics1d, corners: &[DVec2], observed: &[f64]) -> Result<f64> {
+        if observed.iter().any(|x| !x.is_finite()) || corners.iter().any(|c| !c.is_finite()) {
+            return Err(MathError::NonFinite {
+                what: "marker corners or observations",
+            });
+        }
+        self.reprojection_error(k, corners, observed)
+    }
+
+    /// The lecture's tracker (Skript 3.3, the method of 6.3.1 applied to the pose): gradient
+    /// descent on ε over (eye, φ) with forward-difference gradients. As in the IK solver, a
+    /// step that would raise ε is retried with half the step size (a safeguard the lecture
+    /// does not need for its small example). Fails when the start sees a corner behind the
+    /// camera (NOTES.md item 5).
+    pub fn track_gradient_descent(
+        &self,
+        k: &Intrinsics1d,
+        corners: &[DVec2],
+        observed: &[f64],
+        params: &Tracking2dParameters,
+    ) -> Result<Tracking2dResult> {
+        if !(params.step_size > 0.0 && params.h > 0.0) {
+            return Err(MathError::InvalidParameter {
+                name: "step_size/h",
+                value: params.step_size.min(params.h),
+                reason: "step size and difference step must be positive",
+            });
+        }
+        let mut p = self.parameters();
+        let eval = |p: [f64; 3]| -> Result<f64> {
+            Self::from_parameters(p)?.checked_error(k, corners, observed)
+        };
+        let mut e = eval(p)?;
+        let mut history = vec![e];
+        let mut s = params.step_size;
+        let mut iterations = 0;
+        while iterations < params.max_iterations && e > params.tolerance {
+            iterations += 1;
+            let mut g = [0.0; 3];
+            for i in 0..3 {
+                let mut q = p;
+                q[i] += params.h;
+                // a difference point behind the camera gives no gradient: stop there
+                g[i] = (eval(q)? - e) / params.h;
+            }
+            let mut improved = None;
+            for _ in 0..60 {
+                let q = [p[0] - s * g[0], p[1] - s * g[1], p[2] - s * g[2]];
+                match eval(q) {
+                    Ok(eq) if eq < e => {
+                        improved = Some((q, eq));
+                        break;
+                    }
+                    _ => s *= 0.5,
+                }
+            }
+            let Some((q, eq)) = improved else { break };
+            let change = e - eq;
+            p = q;
+            e = eq;
+            history.push(e);
+            if change < params.min_change {
+                break;
+            }
+        }
+        Ok(Tracking2dResult {
+            camera: Self::from_parameters(p)?,
+            error: e,
+            iterations,
+            history,
+        })
+    }
+
+    /// Gauss–Newton on the corner residuals with the analytic Jacobian (beyond the lecture).
+    /// With two corners and three pose parameters the normal equations are rank-deficient, so
+    /// a tiny Levenberg damping picks the minimum-norm step; a step that raises ε is halved.
+    pub fn track_gauss_newton(
+        &self,
+        k: &Intrinsics1d,
+        corners: &[DVec2],
+        observed: &[f64],
+        params: &Tracking2dParameters,
+    ) -> Result<Tracking2dResult> {
+        let mut cam = *self;
+        let mut e = cam.checked_error(k, corners, observed)?;
+        let mut history = vec![e];
+        let mut iterations = 0;
+        while iterations < params.max_iterations.min(200) && e > params.tolerance {
+            iterations += 1;
+            let mut jtj = [[0.0; 3]; 3];
+            let mut jtr = [0.0; 3];
+            for (c, x_obs) in corners.iter().zip(observed) {
+                let d = *c - cam.eye;
+                let (x, z) = (d.dot(cam.x_c), d.dot(cam.y_c));
+                let u = k.project(DVec2::new(x, z))?;
+                let r = u - x_obs;
+                let (du_dx, du_dz) = (k.focal / z, -k.focal * x / (z * z));
+                // ∂x/∂eye = −x_c, ∂z/∂eye = −y_c, ∂x/∂φ = z, ∂z/∂φ = −x
+                let j = [
+                    -du_dx * cam.x_c.x - du_dz * cam.y_c.x,
+                    -du_dx * cam.x_c.y - du_dz * cam.y_c.y,
+                    du_dx * z - du_dz * x,
+                ];
+                for a in 0..3 {
+                    jtr[a] += j[a] * r;
+                    for b in 0..3 {
+                        jtj[a][b] += j[a] * j[b];
+                    }
+                }
+            }
+            let mu = 1e-9 * (jtj[0][0] + jtj[1][1] + jtj[2][2]).max(1e-300);
+            for (a, row) in jtj.iter_mut().enumerate() {
+                row[a] += mu;
+            }
+            let step = super::linalg::solve(jtj, jtr.map(|v| -v))?;
+            let p = cam.parameters();
+            let mut scale = 1.0;
+            let mut next = None;
+            for _ in 0..40 {
+                let q = [
+                    p[0] + scale * step[0],
+                    p[1] + scale * step[1],
+                    p[2] + scale * step[2],
+                ];
+                if let Ok(c2) = Self::from_parameters(q)
+                    && let Ok(e2) = c2.checked_error(k, corners, observed)
+                    && e2 < e
+                {
+                    next = Some((c2, e2));
+                    break;
+                }
+                scale *= 0.5;
+            }
+            let Some((c2, e2)) = next else { break };
+            let change = e - e2;
+            cam = c2;
+            e = e2;
+            history.push(e);
+            if change < params.min_change {
+                break;
+            }
+        }
+        Ok(Tracking2dResult {
+            camera: cam,
+            error: e,
+            iterations,
+            history,
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn true_pose_has_zero_error_and_behind_is_reported() {
+        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
+        let cam = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
+        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+        let px = cam.project(&k, &corners).unwrap();
+        assert!(cam.reprojection_error(&k, &corners, &px).unwrap() < 1e-20);
+        let behind = MarkerCamera2d::new(DVec2::new(4.0, 1.0), DVec2::new(1.0, -1.0)).unwrap();
+        assert!(matches!(
+            behind.reprojection_error(&k, &corners, &px),
+            Err(MathError::BehindCamera { .. })
+        ));
+        assert!(Intrinsics1d::from_rows([[128.0, 128.0], [1.0, 1.0]]).is_err());
+        assert!(MarkerCamera2d::new(DVec2::ZERO, DVec2::ZERO).is_err());
+        assert!(cam.reprojection_error(&k, &corners, &px[..1]).is_err());
+    }
+
+    #[test]
+    fn both_trackers_fit_the_exercise_observations() {
+        // Skript 3.3: corners (3,1), (4,2) seen at 150 and 100, start eye = (1,4), y_c ∥ (1,−1)
+        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
+        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+        let observed = [150.0, 100.0];
+        let start = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
+        let e0 = start.reprojection_error(&k, &corners, &observed).unwrap();
+        let p = Tracking2dParameters::default();
+        let gd = start
+            .track_gradient_descent(&k, &corners, &observed, &p)
+            .unwrap();
+        let gn = start
+            .track_gauss_newton(&k, &corners, &observed, &p)
+            .unwrap();
+        for r in [&gd, &gn] {
+            assert!(r.error < 1e-6 * e0.max(1.0), "{} from {e0}", r.error);
+            assert!(r.history.windows(2).all(|w| w[1] < w[0]));
+            let px = r.camera.project(&k, &corners).unwrap();
+            assert!((px[0] - 150.0).abs() < 1e-3 && (px[1] - 100.0).abs() < 1e-3);
+        }
+        // Gauss–Newton needs far fewer iterations than first-order descent
+        assert!(
+            gn.iterations * 10 < gd.iterations,
+            "{} vs {}",
+            gn.iterations,
+            gd.iterations
+        );
+        // the printed start sees the marker behind it
+        let behind = MarkerCamera2d::new(DVec2::new(4.0, 1.0), DVec2::new(1.0, -1.0)).unwrap();
+        assert!(matches!(
+            behind.track_gradient_descent(&k, &corners, &observed, &p),
+            Err(MathError::BehindCamera { .. })
+        ));
+        assert!(
+            start
+                .track_gauss_newton(&k, &corners, &[f64::NAN, 1.0], &p)
+                .is_err()
+        );
+    }
+}

@@ -1,0 +1,35 @@
+//! Tracking (Skript 3.3): estimating a camera's pose from a marker by minimising the
+//! reprojection error.
+//!
+//! - [`marker2d`]: the lecture's own 2D marker model and exercise, its reprojection error, and
+//!   two minimisers (the lecture's gradient descent and Gauss–Newton);
+//! - [`pinhole`]: the 3D pinhole camera in the vision (OpenCV) frame, with conversions to the
+//!   lecture's and the GPU's frames and a GPU projection matrix for exact synthetic renders;
+//! - [`pnp`] and [`planar`]: perspective-n-point (DLT + Levenberg–Marquardt, homography + IPPE
+//!   for planar targets and square markers), with OpenCV's `solvePnP` conventions;
+//! - [`marker`]: square fiducial markers (an id in a 4×4 bit pattern inside a black border):
+//!   generation and detection in grey images with sub-pixel corners.
+//!
+//! Everything past the 2D model goes beyond the lecture.
+
+mod detect;
+mod linalg;
+pub mod marker;
+pub mod marker2d;
+pub mod pinhole;
+pub mod planar;
+pub mod pnp;
+pub mod pose;
+#[cfg(test)]
+mod tests;
+
+pub use marker::{Detection, DetectorParameters, GrayImage, MarkerDictionary, detect_markers};
+pub use marker2d::{Intrinsics1d, MarkerCamera2d, Tracking2dParameters, Tracking2dResult};
+pub use pinhole::{GPU_FROM_VISION, LECTURE_FROM_VISION, Pinhole};
+pub use planar::{
+    PlanarPoses, homography, solve_planar, solve_square_marker, square_marker_points,
+};
+pub use pnp::{
+    LmParameters, PnpMethod, PnpSolution, refine_lm, reprojection_rms, solve_pnp, solve_pnp_dlt,
+};
+pub use pose::{Pose, rotation_angle, rotation_from_vector, rotation_vector};

@@ -1,0 +1,252 @@
+//! Planar targets: the homography of ≥ 4 coplanar points and both poses of the planar
+//! ambiguity by IPPE (Collins & Bartoli, "Infinitesimal Plane-based Pose Estimation", IJCV
+//! 2014), each refined by Levenberg–Marquardt and ranked by reprojection error.
+//!
+//! A square marker of side s has the corners of OpenCV's `SOLVEPNP_IPPE_SQUARE` order
+//! ([`square_marker_points`]): (−s/2, s/2, 0), (s/2, s/2, 0), (s/2, −s/2, 0), (−s/2, −s/2, 0) —
+//! top-left, top-right, bottom-right, bottom-left with the marker's y axis up and its z axis out
+//! of the marker towards the viewer.
+
+// Index loops mirror the matrix formulas they implement; `!(x > 0.0)` is meant: NaN fails it.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
+use glam::{DMat3, DVec2, DVec3};
+
+use super::linalg::{rotation_z_to, solve};
+use super::pinhole::Pinhole;
+use super::pnp::{
+    LmParameters, PnpSolution, Shape, check_image_spread, check_in_front, check_inputs, refine_lm,
+    shape, spread,
+};
+use super::pose::Pose;
+use crate::error::{MathError, Result};
+
+/// Both poses of a planar target, ranked: `best` has the lower reprojection error.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PlanarPoses {
+    /// The pose with the lower reprojection error.
+    pub best: PnpSolution,
+    /// The other pose of the ambiguity, when it puts every point in front of the camera.
+    pub alternative: Option<PnpSolution>,
+}
+
+/// The four corners of a square marker of side `side`, in the IPPE_SQUARE order.
+pub fn square_marker_points(side: f64) -> [DVec3; 4] {
+    let h = 0.5 * side;
+    [
+        DVec3::new(-h, h, 0.0),
+        DVec3::new(h, h, 0.0),
+        DVec3::new(h, -h, 0.0),
+        DVec3::new(-h, -h, 0.0),
+    ]
+}
+
+/// The pose of a square marker of side `side` from its four corner pixels (in the order of
+/// [`square_marker_points`]).
+pub fn solve_square_marker(k: &Pinhole, side: f64, corners: &[DVec2; 4]) -> Result<PlanarPoses> {
+    if !(side.is_finite() && side > 0.0) {
+        return Err(MathError::InvalidParameter {
+            name: "side",
+            value: side,
+            reason: "a marker side must be positive and finite",
+        });
+    }
+    solve_planar(
+        k,
+        &square_marker_points(side),
+        corners,
+        &LmParameters::default(),
+    )
+}
+
+/// The homography H (3×3, H₃₃ = 1) with `to ~ H · (from, 1)` from ≥ 4 point pairs, by the
+/// normalised DLT (Hartley) with least squares for more than four pairs.
+pub fn homography(from: &[DVec2], to: &[DVec2]) -> Result<DMat3> {
+    let f3: Vec<DVec3> = from.iter().map(|p| p.extend(0.0)).collect();
+    check_inputs("homography", &f3, to, 4)?;
+    check_image_spread(from)?;
+    check_image_spread(to)?;
+    let norm = |pts: &[DVec2]| {
+        let n = pts.len() as f64;
+        let c = pts.iter().copied().sum::<DVec2>() / n;
+        let d = pts.iter().map(|p| (*p - c).length()).sum::<f64>() / n;
+        let s = std::f64::consts::SQRT_2 / d.max(1e-300);
+        (c, s)
+    };
+    let (cf, sf) = norm(from);
+    let (ct, st) = norm(to);
+    let mut ata = [[0.0; 8]; 8];
+    let mut atb = [0.0; 8];
+    for (a, b) in from.iter().zip(to) {
+        let x = (*a - cf) * sf;
+        let u = (*b - ct) * st;
+        let r1 = [x.x, x.y, 1.0, 0.0, 0.0, 0.0, -u.x * x.x, -u.x * x.y];
+        let r2 = [0.0, 0.0, 0.0, x.x, x.y, 1.0, -u.y * x.x, -u.y * x.y];
+        for i in 0..8 {
+            atb[i] += r1[i] * u.x + r2[i] * u.y;
+            for j in 0..8 {
+                ata[i][j] += r1[i] * r1[j] + r2[i] * r2[j];
+            }
+        }
+    }
+    let h = solve(ata, atb).map_err(|_| {
+        MathError::Degenerate("the homography is singular (three points collinear?)")
+    })?;
+    let hn = DMat3::from_cols(
+        DVec3::new(h[0], h[3], h[6]),
+        DVec3::new(h[1], h[4], h[7]),
+        DVec3::new(h[2], h[5], 1.0),
+    );
+    // H = T_to⁻¹ · Hn · T_from with T(p) = s (p − c)
+    let t_from = DMat3::from_cols(
+        DVec3::new(sf, 0.0, 0.0),
+        DVec3::new(0.0, sf, 0.0),
+        DVec3::new(-sf * cf.x, -sf * cf.y, 1.0),
+    );
+    let t_to_inv = DMat3::from_cols(
+        DVec3::new(1.0 / st, 0.0, 0.0),
+        DVec3::new(0.0, 1.0 / st, 0.0),
+        DVec3::new(ct.x, ct.y, 1.0),
+    );
+    let h = t_to_inv * hn * t_from;
+    let w = h.z_axis.z;
+    if !(w.abs() > 1e-300) || !h.is_finite() {
+        return Err(MathError::Degenerate(
+            "the homography maps the plane origin to infinity",
+        ));
+    }
+    Ok(h / w)
+}
+
+/// IPPE: the two rotations (camera_from_plane) of a plane whose homography to normalised image
+/// coordinates is `h`, from its Jacobian at the plane origin.
+fn ippe_rotations(h: &DMat3) -> Result<[DMat3; 2]> {
+    let e = |r: usize, c: usize| h.col(c)[r];
+    let (p, q) = (e(0, 2), e(1, 2)); // image of the origin (H₃₃ = 1)
+    let j00 = e(0, 0) - e(2, 0) * p;
+    let j01 = e(0, 1) - e(2, 1) * p;
+    let j10 = e(1, 0) - e(2, 0) * q;
+    let j11 = e(1, 1) - e(2, 1) * q;
+    let rv = rotation_z_to(DVec3::new(p, q, 1.0).normalize());
+    let g = |r: usize, c: usize| rv.col(c)[r];
+    let b00 = g(0, 0) - p * g(2, 0);
+    let b01 = g(0, 1) - p * g(2, 1);
+    let b10 = g(1, 0) - q * g(2, 0);
+    let b11 = g(1, 1) - q * g(2, 1);
+    let det = b00 * b11 - b01 * b10;
+    if !(det.abs() > 1e-300) {
+        return Err(MathError::Degenerate("IPPE: the plane is seen edge-on"));
+    }
+    let (i00, i01, i10, i11) = (b11 / det, -b01 / det, -b10 / det, b00 / det);
+    let a00 = i00 * j00 + i01 * j10;
+    let a01 = i00 * j01 + i01 * j11;
+    let a10 = i10 * j00 + i11 * j10;
+    let a11 = i10 * j01 + i11 * j11;
+    let s00 = a00 * a00 + a01 * a01;
+    let s01 = a00 * a10 + a01 * a11;
+    let s11 = a10 * a10 + a11 * a11;
+    let gamma = (0.5 * (s00 + s11 + ((s00 - s11) * (s00 - s11) + 4.0 * s01 * s01).sqrt())).sqrt();
+    if !(gamma > 1e-300) || !gamma.is_finite() {
+        return Err(MathError::Degenerate("IPPE: the homography has no scale"));
+    }
+    let (r00, r01, r10, r11) = (a00 / gamma, a01 / gamma, a10 / gamma, a11 / gamma);
+    let b0 = (1.0 - r00 * r00 - r10 * r10).max(0.0).sqrt();
+    let mut b1 = (1.0 - r01 * r01 - r11 * r11).max(0.0).sqrt();
+    if -(r00 * r01 + r10 * r11) < 0.0 {
+        b1 = -b1;
+    }
+    let make = |b0: f64, b1: f64| {
+        let c1 = DVec3::new(r00, r10, b0);
+        let c2 = DVec3::new(r01, r11, b1);
+        rv * DMat3::from_cols(c1, c2, c1.cross(c2))
+    };
+    Ok([make(b0, b1), make(-b0, -b1)])
+}
+
+/// The least-squares translation for a known rotation: x_i (R Xᵢ + t)_z = (R Xᵢ + t)_x, etc.
+fn translation_for(r: &DMat3, plane: &[DVec2], normalized: &[DVec2]) -> Result<DVec3> {
+    let mut a = [[0.0; 3]; 3];
+    let mut b = [0.0; 3];
+    for (x, u) in plane.iter().zip(normalized) {
+        let rp = *r * x.extend(0.0);
+        let rows = [
+            ([1.0, 0.0, -u.x], u.x * rp.z - rp.x),
+            ([0.0, 1.0, -u.y], u.y * rp.z - rp.y),
+        ];
+        for (row, rhs) in rows {
+            for i in 0..3 {
+                b[i] += row[i] * rhs;
+                for j in 0..3 {
+                    a[i][j] += row[i] * row[j];
+                }
+            }
+        }
+    }
+    let t = solve(a, b)?;
+    Ok(DVec3::from_array(t))
+}
+
+/// Both poses of ≥ 4 coplanar `object` points seen at `image`, each refined by
+/// Levenberg–Marquardt, ranked by reprojection error.
+pub fn solve_planar(
+    k: &Pinhole,
+    object: &[DVec3],
+    image: &[DVec2],
+    params: &LmParameters,
+) -> Result<PlanarPoses> {
+    check_inputs("planar PnP", object, image, 4)?;
+    let (c, w, v) = spread(object);
+    match shape(w) {
+        Shape::Collinear => return Err(MathError::Degenerate("the object points are collinear")),
+        Shape::General => {
+            return Err(MathError::Degenerate(
+                "the object points are not coplanar: use the Lm method",
+            ));
+        }
+        Shape::Coplanar => {}
+    }
+    check_image_spread(image)?;
+    // plane frame: origin at the centroid; axes along the spread (or the object's own x, y when
+    // the points already lie in z = 0, which keeps the square marker exact)
+    let in_xy = object
+        .iter()
+        .all(|p| (p.z - c.z).abs() <= 1e-12 * (1.0 + w[2].sqrt()));
+    let object_from_plane = if in_xy {
+        DMat3::IDENTITY
+    } else {
+        let a = DVec3::new(v[0][2], v[1][2], v[2][2]);
+        let b = DVec3::new(v[0][1], v[1][1], v[2][1]);
+        DMat3::from_cols(a, b, a.cross(b))
+    };
+    let plane_from_object = object_from_plane.transpose();
+    let plane: Vec<DVec2> = object
+        .iter()
+        .map(|p| (plane_from_object * (*p - c)).truncate())
+        .collect();
+    let normalized: Vec<DVec2> = image.iter().map(|u| k.normalize(*u)).collect();
+    let h = homography(&plane, &normalized)?;
+    let rotations = ippe_rotations(&h)?;
+    let mut found = Vec::with_capacity(2);
+    for r_plane in rotations {
+        let t_plane = translation_for(&r_plane, &plane, &normalized)?;
+        // p_cam = R_p Pᵀ (X − c) + t_p  ⇒  R = R_p Pᵀ, t = t_p − R c
+        let r = r_plane * plane_from_object;
+        let init = Pose {
+            rotation: r,
+            translation: t_plane - r * c,
+        };
+        if check_in_front(&init, object).is_err() {
+            continue;
+        }
+        if let Ok(sol) = refine_lm(k, object, image, init, params) {
+            found.push(sol);
+        }
+    }
+    found.sort_by(|a, b| a.reprojection_rms.total_cmp(&b.reprojection_rms));
+    let mut it = found.into_iter();
+    let best = it.next().ok_or(MathError::BehindCamera { depth: 0.0 })?;
+    Ok(PlanarPoses {
+        best,
+        alternative: it.next(),
+    })
+}

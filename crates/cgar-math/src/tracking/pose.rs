@@ -1,0 +1,126 @@
+//! A rigid camera pose and its rotation-vector (axis · angle) parametrisation.
+
+use glam::{DMat3, DMat4, DVec3};
+
+use crate::error::{MathError, Result};
+
+/// The pose of an object in front of a camera: `p_in_camera = rotation · p_in_object +
+/// translation` (OpenCV's `solvePnP` convention, vision camera frame).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Pose {
+    /// camera_from_object rotation.
+    pub rotation: DMat3,
+    /// The object origin in camera coordinates.
+    pub translation: DVec3,
+}
+
+impl Pose {
+    /// The identity pose.
+    pub const IDENTITY: Self = Self {
+        rotation: DMat3::IDENTITY,
+        translation: DVec3::ZERO,
+    };
+
+    /// Maps a point from object to camera coordinates.
+    pub fn transform_point(&self, p_in_object: DVec3) -> DVec3 {
+        self.rotation * p_in_object + self.translation
+    }
+
+    /// The 4×4 homogeneous camera_from_object matrix.
+    pub fn camera_from_object(&self) -> DMat4 {
+        DMat4::from_cols(
+            self.rotation.x_axis.extend(0.0),
+            self.rotation.y_axis.extend(0.0),
+            self.rotation.z_axis.extend(0.0),
+            self.translation.extend(1.0),
+        )
+    }
+
+    /// The rotation vector (axis × angle in radians, OpenCV's `rvec`).
+    pub fn rotation_vector(&self) -> DVec3 {
+        rotation_vector(self.rotation)
+    }
+
+    /// The angle in radians of the rotation taking `self.rotation` to `other.rotation`.
+    pub fn rotation_angle_to(&self, other: &Pose) -> f64 {
+        rotation_angle(self.rotation * other.rotation.transpose())
+    }
+}
+
+/// Rodrigues' formula: the rotation of angle |w| about w/|w|.
+pub fn rotation_from_vector(w: DVec3) -> Result<DMat3> {
+    if !w.is_finite() {
+        return Err(MathError::NonFinite {
+            what: "rotation vector",
+        });
+    }
+    Ok(exp_so3(w))
+}
+
+pub(crate) fn exp_so3(w: DVec3) -> DMat3 {
+    let theta = w.length();
+    if theta < 1e-12 {
+        // first order: I + [w]×
+        return DMat3::IDENTITY + skew(w);
+    }
+    DMat3::from_axis_angle(w / theta, theta)
+}
+
+/// The cross-product matrix [w]× with [w]× v = w × v.
+pub(crate) fn skew(w: DVec3) -> DMat3 {
+    DMat3::from_cols(
+        DVec3::new(0.0, w.z, -w.y),
+        DVec3::new(-w.z, 0.0, w.x),
+        DVec3::new(w.y, -w.x, 0.0),
+    )
+}
+
+/// The angle of a rotation matrix, in 0..=π (through the quaternion's atan2, accurate near
+/// 0 where acos((tr − 1)/2) loses half the digits).
+pub fn rotation_angle(r: DMat3) -> f64 {
+    rotation_vector(r).length()
+}
+
+/// The rotation vector of a rotation matrix (inverse of [`rotation_from_vector`]).
+pub fn rotation_vector(r: DMat3) -> DVec3 {
+    let q = glam::DQuat::from_mat3(&r).normalize();
+    let q = if q.w < 0.0 { -q } else { q };
+    let s = DVec3::new(q.x, q.y, q.z);
+    let sn = s.length();
+    if sn < 1e-15 {
+        return 2.0 * s;
+    }
+    let angle = 2.0 * sn.atan2(q.w);
+    s / sn * angle
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rotation_vector_round_trip() {
+        for w in [
+            DVec3::new(0.1, -0.2, 0.3),
+            DVec3::new(0.0, 3.0, 0.0),
+            DVec3::new(1e-9, 0.0, 0.0),
+            DVec3::ZERO,
+        ] {
+            let r = rotation_from_vector(w).unwrap();
+            assert!((r.determinant() - 1.0).abs() < 1e-12);
+            assert!((rotation_vector(r) - w).length() < 1e-9, "{w}");
+            assert!((rotation_angle(r) - w.length()).abs() < 1e-7);
+        }
+        assert!(rotation_from_vector(DVec3::new(f64::NAN, 0.0, 0.0)).is_err());
+        let p = Pose {
+            rotation: rotation_from_vector(DVec3::new(0.0, 0.0, 0.5)).unwrap(),
+            translation: DVec3::new(1.0, 2.0, 3.0),
+        };
+        let x = DVec3::new(0.3, -0.1, 0.2);
+        assert!(
+            (p.camera_from_object().transform_point3(x) - p.transform_point(x)).length() < 1e-14
+        );
+        assert!((p.rotation_angle_to(&Pose::IDENTITY) - 0.5).abs() < 1e-12);
+        assert!((skew(x) * DVec3::Y - x.cross(DVec3::Y)).length() < 1e-15);
+    }
+}

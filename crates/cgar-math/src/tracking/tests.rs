@@ -1,0 +1,381 @@
+//! Cross-module tests of pose estimation and marker detection on synthetic data.
+
+// Index loops mirror the matrix formulas they implement; `!(x > 0.0)` is meant: NaN fails it.
+#![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
+
+use glam::{DMat3, DVec2, DVec3};
+
+use super::*;
+use crate::error::MathError;
+
+/// splitmix64: a tiny deterministic generator for test data.
+pub(crate) struct Rng(u64);
+
+impl Rng {
+    pub(crate) fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+    pub(crate) fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub(crate) fn normal(&mut self) -> f64 {
+        let u1 = self.uniform(1e-300, 1.0);
+        let u2 = self.uniform(0.0, 1.0);
+        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+    }
+}
+
+fn k() -> Pinhole {
+    Pinhole::new(800.0, 800.0, 320.0, 240.0).unwrap()
+}
+
+/// The peers' square-marker case: tilt ≤ 45°, z in 0.3..1 m, in view.
+fn square_case(rng: &mut Rng, noise: f64) -> (Vec<DVec3>, Vec<DVec2>, Pose) {
+    loop {
+        let obj = square_marker_points(0.1).to_vec();
+        let tilt = rng.uniform(0.0, 45f64.to_radians());
+        let ang = rng.uniform(0.0, std::f64::consts::TAU);
+        let axis = DVec3::new(ang.cos(), ang.sin(), 0.0);
+        let rot = DMat3::from_axis_angle(axis, tilt)
+            * DMat3::from_rotation_z(rng.uniform(-std::f64::consts::PI, std::f64::consts::PI));
+        let z = rng.uniform(0.3, 1.0);
+        let t = DVec3::new(rng.uniform(-0.3, 0.3) * z, rng.uniform(-0.2, 0.2) * z, z);
+        let pose = Pose {
+            rotation: rot,
+            translation: t,
+        };
+        if let Some(img) = observe(&obj, &pose, rng, noise) {
+            return (obj, img, pose);
+        }
+    }
+}
+
+fn random_rotation(rng: &mut Rng) -> DMat3 {
+    let q = glam::DQuat::from_xyzw(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+    DMat3::from_quat(q.normalize())
+}
+
+/// The peers' 50-point case: a 0.4 m cube at 1–2 m, uniform rotation.
+fn cloud_case(rng: &mut Rng, noise: f64) -> (Vec<DVec3>, Vec<DVec2>, Pose) {
+    loop {
+        let obj: Vec<DVec3> = (0..50)
+            .map(|_| {
+                DVec3::new(
+                    rng.uniform(-0.2, 0.2),
+                    rng.uniform(-0.2, 0.2),
+                    rng.uniform(-0.2, 0.2),
+                )
+            })
+            .collect();
+        let z = rng.uniform(1.0, 2.0);
+        let pose = Pose {
+            rotation: random_rotation(rng),
+            translation: DVec3::new(rng.uniform(-0.2, 0.2) * z, rng.uniform(-0.15, 0.15) * z, z),
+        };
+        if let Some(img) = observe(&obj, &pose, rng, noise) {
+            return (obj, img, pose);
+        }
+    }
+}
+
+fn observe(obj: &[DVec3], pose: &Pose, rng: &mut Rng, noise: f64) -> Option<Vec<DVec2>> {
+    let mut out = Vec::new();
+    for p in obj {
+        let pc = pose.transform_point(*p);
+        if pc.z <= 0.05 {
+            return None;
+        }
+        let uv = k().project(pc).ok()?;
+        if uv.x < 0.0 || uv.x > 640.0 || uv.y < 0.0 || uv.y > 480.0 {
+            return None;
+        }
+        out.push(uv + DVec2::new(rng.normal(), rng.normal()) * noise);
+    }
+    Some(out)
+}
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    v[v.len() / 2]
+}
+
+#[test]
+fn exact_data_gives_the_exact_pose() {
+    let mut rng = Rng::new(1);
+    for _ in 0..50 {
+        let (obj, img, truth) = cloud_case(&mut rng, 0.0);
+        let dlt = solve_pnp_dlt(&k(), &obj, &img).unwrap();
+        assert!(dlt.rotation_angle_to(&truth) < 1e-8);
+        let sol = solve_pnp(&k(), &obj, &img, PnpMethod::Lm).unwrap();
+        assert!(sol.pose.rotation_angle_to(&truth) < 1e-9);
+        assert!((sol.pose.translation - truth.translation).length() < 1e-9);
+        assert!(sol.reprojection_rms < 1e-6);
+        let (obj, img, truth) = square_case(&mut rng, 0.0);
+        let both = solve_square_marker(&k(), 0.1, &[img[0], img[1], img[2], img[3]]).unwrap();
+        assert!(
+            both.best.pose.rotation_angle_to(&truth) < 1e-8,
+            "{both:?} vs {truth:?}"
+        );
+        assert!((both.best.pose.translation - truth.translation).length() < 1e-9);
+        let lm = solve_pnp(&k(), &obj, &img, PnpMethod::Lm).unwrap();
+        assert!(lm.pose.rotation_angle_to(&truth) < 1e-8);
+    }
+}
+
+#[test]
+fn planar_ambiguity_gives_both_poses_ranked() {
+    // a small, tilted, distant marker: the flip about the line of sight fits almost as well
+    let truth = Pose {
+        rotation: DMat3::from_rotation_x(0.5),
+        translation: DVec3::new(0.02, 0.01, 1.5),
+    };
+    let obj = square_marker_points(0.1);
+    let img: Vec<DVec2> = obj
+        .iter()
+        .map(|p| k().project(truth.transform_point(*p)).unwrap())
+        .collect();
+    let both = solve_square_marker(&k(), 0.1, &[img[0], img[1], img[2], img[3]]).unwrap();
+    let alt = both.alternative.expect("the second pose of the ambiguity");
+    assert!(both.best.reprojection_rms <= alt.reprojection_rms);
+    assert!(both.best.pose.rotation_angle_to(&truth) < 1e-8);
+    // the other pose is a genuinely different rotation (about twice the tilt away)
+    assert!(
+        alt.pose.rotation_angle_to(&truth) > 0.3,
+        "{}",
+        alt.pose.rotation_angle_to(&truth)
+    );
+    // planar points off the z = 0 plane: a plane frame is found
+    let off: Vec<DVec3> = obj
+        .iter()
+        .map(|p| DMat3::from_rotation_y(0.4) * *p + DVec3::new(0.3, -0.1, 0.2))
+        .collect();
+    let img: Vec<DVec2> = off
+        .iter()
+        .map(|p| k().project(truth.transform_point(*p)).unwrap())
+        .collect();
+    let sol = solve_pnp(&k(), &off, &img, PnpMethod::Planar).unwrap();
+    assert!(sol.pose.rotation_angle_to(&truth) < 1e-8);
+    assert!((sol.pose.translation - truth.translation).length() < 1e-8);
+}
+
+#[test]
+fn noisy_accuracy_matches_the_peers_figures() {
+    // bench_pnp.py (0.5 px noise): cv2 IPPE_SQUARE median rotation error ~1.0°, ITERATIVE on
+    // 50 points 0.09°. The thresholds here sit 25 % above those medians.
+    let mut rng = Rng::new(7);
+    let (mut rs, mut rc, mut ts) = (Vec::new(), Vec::new(), Vec::new());
+    for _ in 0..400 {
+        let (_, img, truth) = square_case(&mut rng, 0.5);
+        let s = solve_square_marker(&k(), 0.1, &[img[0], img[1], img[2], img[3]]).unwrap();
+        rs.push(s.best.pose.rotation_angle_to(&truth).to_degrees());
+        ts.push(
+            (s.best.pose.translation - truth.translation).length() / truth.translation.length(),
+        );
+        let (obj, img, truth) = cloud_case(&mut rng, 0.5);
+        let s = solve_pnp(&k(), &obj, &img, PnpMethod::Lm).unwrap();
+        rc.push(s.pose.rotation_angle_to(&truth).to_degrees());
+        assert!(s.reprojection_rms < 0.85 && s.iterations < 50, "{s:?}");
+    }
+    let (ms, mc, mt) = (median(rs), median(rc), median(ts));
+    assert!(ms < 1.25, "square: median rotation error {ms}°");
+    assert!(mc < 0.11, "cloud: median rotation error {mc}°");
+    assert!(mt < 0.01, "square: median relative translation error {mt}");
+}
+
+#[test]
+fn bad_inputs_are_typed_errors() {
+    let k = k();
+    let obj = square_marker_points(0.1);
+    let img = [
+        DVec2::new(300.0, 200.0),
+        DVec2::new(340.0, 200.0),
+        DVec2::new(340.0, 240.0),
+        DVec2::new(300.0, 240.0),
+    ];
+    assert!(matches!(
+        solve_pnp(&k, &obj[..3], &img[..3], PnpMethod::Lm),
+        Err(MathError::TooFewPoints {
+            needed: 4,
+            found: 3,
+            ..
+        })
+    ));
+    assert!(matches!(
+        solve_pnp(&k, &obj, &img[..3], PnpMethod::Lm),
+        Err(MathError::DimensionMismatch { .. })
+    ));
+    let line: Vec<DVec3> = (0..6).map(|i| DVec3::X * i as f64).collect();
+    let limg: Vec<DVec2> = (0..6)
+        .map(|i| DVec2::new(i as f64, 0.5 * i as f64))
+        .collect();
+    assert!(matches!(
+        solve_pnp(&k, &line, &limg, PnpMethod::Lm),
+        Err(MathError::Degenerate(_))
+    ));
+    assert!(matches!(
+        solve_pnp_dlt(&k, &obj, &img),
+        Err(MathError::TooFewPoints { .. })
+    ));
+    let mut nan = img;
+    nan[2].x = f64::NAN;
+    assert!(matches!(
+        solve_pnp(&k, &obj, &nan, PnpMethod::Planar),
+        Err(MathError::NonFinite { .. })
+    ));
+    let collinear_img = [
+        DVec2::new(1.0, 1.0),
+        DVec2::new(2.0, 2.0),
+        DVec2::new(3.0, 3.0),
+        DVec2::new(4.0, 4.0),
+    ];
+    assert!(matches!(
+        solve_pnp(&k, &obj, &collinear_img, PnpMethod::Planar),
+        Err(MathError::Degenerate(_))
+    ));
+    assert!(solve_square_marker(&k, -1.0, &img).is_err());
+    // points that only a camera looking backwards could see
+    let truth = Pose {
+        rotation: DMat3::IDENTITY,
+        translation: DVec3::new(0.0, 0.0, -1.0),
+    };
+    let cube: Vec<DVec3> = (0..8)
+        .map(|i| DVec3::new((i % 2) as f64, ((i / 2) % 2) as f64, (i / 4) as f64) * 0.1)
+        .collect();
+    let seen: Vec<DVec2> = cube
+        .iter()
+        .map(|p| {
+            let q = truth.transform_point(*p);
+            DVec2::new(800.0 * q.x / q.z + 320.0, 800.0 * q.y / q.z + 240.0)
+        })
+        .collect();
+    match solve_pnp(&k, &cube, &seen, PnpMethod::Lm) {
+        Err(MathError::BehindCamera { .. }) => {}
+        Ok(s) => assert!(cube.iter().all(|p| s.pose.transform_point(*p).z > 0.0)),
+        Err(e) => panic!("unexpected {e}"),
+    }
+}
+
+#[test]
+fn solves_are_deterministic() {
+    let mut rng = Rng::new(3);
+    let (obj, img, _) = cloud_case(&mut rng, 0.5);
+    let a = solve_pnp(&k(), &obj, &img, PnpMethod::Lm).unwrap();
+    let b = solve_pnp(&k(), &obj, &img, PnpMethod::Lm).unwrap();
+    assert_eq!(
+        a.pose.translation.x.to_bits(),
+        b.pose.translation.x.to_bits()
+    );
+    assert_eq!(
+        a.pose.rotation.x_axis.y.to_bits(),
+        b.pose.rotation.x_axis.y.to_bits()
+    );
+}
+
+#[test]
+fn dictionary_is_well_separated() {
+    let d = MarkerDictionary::standard();
+    assert_eq!(d.len(), MarkerDictionary::SIZE);
+    for i in 0..d.len() {
+        let a = d.code(i).unwrap();
+        let mut r = a;
+        for turn in 0..4 {
+            if turn > 0 {
+                assert!((r ^ a).count_ones() >= MarkerDictionary::MIN_DISTANCE);
+            }
+            for j in i + 1..d.len() {
+                assert!((r ^ d.code(j).unwrap()).count_ones() >= MarkerDictionary::MIN_DISTANCE);
+            }
+            r = marker::rotate_code(r);
+        }
+        assert_eq!(marker::rotate_code(r), marker::rotate_code(a));
+        assert_eq!(d.identify(a ^ 1, 1), Some((i, 0, 1)));
+    }
+    assert!(d.code(50).is_err());
+    assert!(d.render(0, 0).is_err());
+}
+
+/// Projects a marker image lying in the z = 0 plane (its black square of `side` metres
+/// centred at the origin, printed top-left at (−s/2, s/2)) into a 640×480 grey frame with 4×4
+/// supersampling over a mid-grey background.
+pub(crate) fn warp_marker(id: usize, side: f64, pose: &Pose) -> GrayImage {
+    let marker = MarkerDictionary::standard().render(id, 16).unwrap();
+    let cell = side / 6.0;
+    let (w, h) = (640u32, 480u32);
+    // image → plane: invert the plane homography K [r1 r2 t]
+    let kk = k().matrix();
+    let hm = kk * DMat3::from_cols(pose.rotation.x_axis, pose.rotation.y_axis, pose.translation);
+    let inv = hm.inverse();
+    let mut data = vec![0u8; (w * h) as usize];
+    for y in 0..h {
+        for x in 0..w {
+            let mut acc = 0.0;
+            for sy in 0..4 {
+                for sx in 0..4 {
+                    let u = x as f64 - 0.375 + 0.25 * sx as f64;
+                    let v = y as f64 - 0.375 + 0.25 * sy as f64;
+                    let p = inv * DVec3::new(u, v, 1.0);
+                    let (px, py) = (p.x / p.z, p.y / p.z);
+                    // marker image pixel coordinates: 8 cells of 16 px, black square from cell 1
+                    let mx = (px / cell + 4.0) * 16.0;
+                    let my = (4.0 - py / cell) * 16.0;
+                    acc += if mx >= 0.0 && my >= 0.0 && mx < 128.0 && my < 128.0 {
+                        marker.data[my as usize * 128 + mx as usize] as f64
+                    } else {
+                        140.0
+                    };
+                }
+            }
+            data[(y * w + x) as usize] = (acc / 16.0).round() as u8;
+        }
+    }
+    GrayImage::new(w, h, data).unwrap()
+}
+
+#[test]
+fn detects_warped_markers_with_subpixel_corners_and_rotation() {
+    let mut rng = Rng::new(11);
+    let params = DetectorParameters::default();
+    let mut sq = 0.0;
+    let mut n = 0;
+    for trial in 0..12 {
+        // the peers' poses look at the marker's back (R ≈ I puts its z axis away from the
+        // camera); a printed marker is seen from the front, R ≈ diag(1, −1, −1)
+        let (obj, _, pose) = square_case(&mut rng, 0.0);
+        let truth = Pose {
+            rotation: pose.rotation * DMat3::from_rotation_x(std::f64::consts::PI),
+            translation: pose.translation,
+        };
+        let corners: Vec<DVec2> = obj
+            .iter()
+            .map(|p| k().project(truth.transform_point(*p)).unwrap())
+            .collect();
+        let id = (trial * 7) % MarkerDictionary::SIZE;
+        let img = warp_marker(id, 0.1, &truth);
+        let found = detect_markers(&img, MarkerDictionary::standard(), &params).unwrap();
+        assert_eq!(found.len(), 1, "trial {trial}: {found:?}");
+        assert_eq!(found[0].id, id);
+        for (a, b) in found[0].corners.iter().zip(&corners) {
+            sq += (*a - *b).length_squared();
+            n += 1;
+        }
+        let pose = solve_square_marker(&k(), 0.1, &found[0].corners).unwrap();
+        assert!(pose.best.pose.rotation_angle_to(&truth).to_degrees() < 3.0);
+    }
+    let rms = (sq / n as f64).sqrt();
+    assert!(rms < 0.25, "corner RMS {rms} px");
+    // an empty frame has no markers; a wrongly sized buffer is an error
+    let blank = GrayImage::new(64, 48, vec![200; 64 * 48]).unwrap();
+    assert!(
+        detect_markers(&blank, MarkerDictionary::standard(), &params)
+            .unwrap()
+            .is_empty()
+    );
+    assert!(GrayImage::new(4, 4, vec![0; 3]).is_err());
+}
