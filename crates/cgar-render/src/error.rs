@@ -51,6 +51,9 @@ pub enum RenderError {
         /// What is wrong.
         problem: String,
     },
+    /// The AR loop lost its marker (not detected, or no view fits the frame).
+    #[error("tracking: {0}")]
+    Tracking(String),
     /// A mathematical error from `cgar-math` (degenerate camera …).
     #[error(transparent)]
     Math(#[from] cgar_math::MathError),

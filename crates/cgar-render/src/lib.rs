@@ -11,6 +11,7 @@
 
 #![warn(missing_docs)]
 
+pub mod ar;
 pub mod error;
 pub mod golden;
 pub mod gpu;

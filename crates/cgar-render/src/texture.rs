@@ -4,7 +4,6 @@
 //! work — which the golden images of the three filters show.
 
 use image::RgbaImage;
-use image::imageops::FilterType;
 
 use crate::error::{RenderError, Result};
 use crate::gpu::Gpu;
@@ -58,17 +57,55 @@ impl Filter {
     }
 }
 
-/// The mip chain of an image: each level half the previous (rounded down, at least 1),
-/// filtered with a triangle (tent) kernel — a box-like low-pass before subsampling.
+fn srgb_to_linear(v: u8) -> f32 {
+    let c = v as f32 / 255.0;
+    if c <= 0.04045 {
+        c / 12.92
+    } else {
+        ((c + 0.055) / 1.055).powf(2.4)
+    }
+}
+
+fn linear_to_srgb(l: f32) -> u8 {
+    let c = if l <= 0.003_130_8 {
+        12.92 * l
+    } else {
+        1.055 * l.powf(1.0 / 2.4) - 0.055
+    };
+    (c * 255.0).round().clamp(0.0, 255.0) as u8
+}
+
+/// The mip chain of an sRGB image: each level half the previous (rounded down, at least 1),
+/// each texel the 2×2 box average of the level above *in linear light* (decoded from sRGB,
+/// averaged, re-encoded; alpha averaged as is). Averaging the encoded values instead would
+/// darken every black–white edge and make dark shapes grow at a distance.
 pub fn mip_chain(image: &RgbaImage) -> Vec<RgbaImage> {
+    let lut: [f32; 256] = core::array::from_fn(|v| srgb_to_linear(v as u8));
     let mut levels = vec![image.clone()];
     while let Some(last) = levels.last() {
         let (w, h) = last.dimensions();
         if w == 1 && h == 1 {
             break;
         }
-        let next =
-            image::imageops::resize(last, (w / 2).max(1), (h / 2).max(1), FilterType::Triangle);
+        let (nw, nh) = ((w / 2).max(1), (h / 2).max(1));
+        let next = RgbaImage::from_fn(nw, nh, |x, y| {
+            let mut acc = [0f32; 4];
+            for (dx, dy) in [(0, 0), (1, 0), (0, 1), (1, 1)] {
+                let p = last
+                    .get_pixel((2 * x + dx).min(w - 1), (2 * y + dy).min(h - 1))
+                    .0;
+                for c in 0..3 {
+                    acc[c] += lut[p[c] as usize];
+                }
+                acc[3] += p[3] as f32;
+            }
+            image::Rgba([
+                linear_to_srgb(acc[0] / 4.0),
+                linear_to_srgb(acc[1] / 4.0),
+                linear_to_srgb(acc[2] / 4.0),
+                (acc[3] / 4.0).round() as u8,
+            ])
+        });
         levels.push(next);
     }
     levels
@@ -156,8 +193,13 @@ mod tests {
         let chain = mip_chain(&img);
         let sizes: Vec<(u32, u32)> = chain.iter().map(|l| l.dimensions()).collect();
         assert_eq!(sizes, vec![(8, 4), (4, 2), (2, 1), (1, 1)]);
-        // a checkerboard low-passes to mid grey
-        let last = chain[3].get_pixel(0, 0).0;
-        assert!((100..=155).contains(&last[0]), "{last:?}");
+        // a black–white checkerboard low-passes to half the *light*: linear 0.5 is sRGB 188,
+        // not the 128 of averaging encoded values
+        for level in &chain[1..] {
+            for p in level.pixels() {
+                assert!((187..=189).contains(&p.0[0]) && p.0[3] == 255, "{p:?}");
+            }
+        }
+        assert_eq!(linear_to_srgb(srgb_to_linear(77)), 77);
     }
 }

@@ -26,6 +26,11 @@ pub struct DetectorParameters {
     pub max_bit_errors: u32,
     /// Refine the corners to sub-pixel accuracy from the grey edges. Default true.
     pub refine_edges: bool,
+    /// The image's encoding gamma: edges are located where the *linear* intensity
+    /// (v/255)^gamma crosses the middle between black and white. Cameras and this project's
+    /// renderer write sRGB-like images (≈ 2.2); finding the crossing in encoded values instead
+    /// shifts every edge towards the bright side by a fraction of the blur width. Default 2.2.
+    pub edge_gamma: f64,
 }
 
 impl Default for DetectorParameters {
@@ -36,6 +41,7 @@ impl Default for DetectorParameters {
             min_side_px: 16.0,
             max_bit_errors: 1,
             refine_edges: true,
+            edge_gamma: 2.2,
         }
     }
 }
@@ -59,6 +65,15 @@ pub fn detect_markers(
     dict: &MarkerDictionary,
     params: &DetectorParameters,
 ) -> Result<Vec<Detection>> {
+    if !(params.edge_gamma > 0.0 && params.edge_gamma.is_finite()) {
+        return Err(MathError::InvalidParameter {
+            name: "edge_gamma",
+            value: params.edge_gamma,
+            reason: "must be positive and finite",
+        });
+    }
+    let lut: [f64; 256] =
+        core::array::from_fn(|v| 255.0 * (v as f64 / 255.0).powf(params.edge_gamma));
     if !(params.threshold_offset.is_finite() && params.min_side_px.is_finite())
         || params.min_side_px < 4.0
     {
@@ -146,7 +161,7 @@ pub fn detect_markers(
                 continue;
             };
             let quad = if params.refine_edges {
-                refine(image, quad).unwrap_or(quad)
+                refine(image, &lut, quad).unwrap_or(quad)
             } else {
                 quad
             };
@@ -271,7 +286,16 @@ pub(super) fn quad_of(pixels: &[(u32, u32)], min_side: f64) -> Option<[DVec2; 4]
 
 /// Sub-pixel corners: each side refitted to where the grey profile across it crosses the
 /// middle between the black border and the white quiet zone.
-pub(super) fn refine(image: &GrayImage, quad: [DVec2; 4]) -> Option<[DVec2; 4]> {
+pub(super) fn refine(image: &GrayImage, lut: &[f64; 256], quad: [DVec2; 4]) -> Option<[DVec2; 4]> {
+    let sample = |x: f64, y: f64| {
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (xi, yi) = (x0 as i64, y0 as i64);
+        let at = |x: i64, y: i64| lut[image.at(x, y) as usize];
+        let a = at(xi, yi) * (1.0 - fx) + at(xi + 1, yi) * fx;
+        let b = at(xi, yi + 1) * (1.0 - fx) + at(xi + 1, yi + 1) * fx;
+        a * (1.0 - fy) + b * fy
+    };
     let side = (0..4)
         .map(|i| (quad[(i + 1) % 4] - quad[i]).length())
         .sum::<f64>()
@@ -293,12 +317,12 @@ pub(super) fn refine(image: &GrayImage, quad: [DVec2; 4]) -> Option<[DVec2; 4]> 
                 .map(|k| {
                     let o = -range + k as f64 * 0.1;
                     let q = base + normal * o;
-                    image.bilinear(q.x, q.y)
+                    sample(q.x, q.y)
                 })
                 .collect();
             let lo = prof.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = prof.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-            if hi - lo < 25.0 {
+            if hi - lo < 10.0 {
                 continue;
             }
             let mid = 0.5 * (lo + hi);

@@ -341,7 +341,11 @@ pub(crate) fn warp_marker(id: usize, side: f64, pose: &Pose) -> GrayImage {
 #[test]
 fn detects_warped_markers_with_subpixel_corners_and_rotation() {
     let mut rng = Rng::new(11);
-    let params = DetectorParameters::default();
+    // the warp averages intensities linearly (no sRGB encoding): gamma 1
+    let params = DetectorParameters {
+        edge_gamma: 1.0,
+        ..Default::default()
+    };
     let mut sq = 0.0;
     let mut n = 0;
     for trial in 0..12 {
@@ -369,6 +373,7 @@ fn detects_warped_markers_with_subpixel_corners_and_rotation() {
         assert!(pose.best.pose.rotation_angle_to(&truth).to_degrees() < 3.0);
     }
     let rms = (sq / n as f64).sqrt();
+    eprintln!("corner RMS {rms} px");
     assert!(rms < 0.25, "corner RMS {rms} px");
     // an empty frame has no markers; a wrongly sized buffer is an error
     let blank = GrayImage::new(64, 48, vec![200; 64 * 48]).unwrap();
