@@ -472,35 +472,66 @@ impl ArScene {
     }
 }
 
-/// A separable box blur of radius `r` (colour channels; alpha kept).
+/// A separable box blur of radius `r` in linear light, as optics blur (colour channels;
+/// alpha kept). Blurring the sRGB-encoded values instead would shift every edge.
 fn box_blur(img: &RgbaImage, r: u32) -> RgbaImage {
     let (w, h) = img.dimensions();
-    let pass = |src: &RgbaImage, horizontal: bool| {
-        RgbaImage::from_fn(w, h, |x, y| {
-            let mut acc = [0u32; 3];
-            let mut n = 0;
-            for k in -(r as i64)..=r as i64 {
-                let (sx, sy) = if horizontal {
-                    ((x as i64 + k).clamp(0, w as i64 - 1) as u32, y)
-                } else {
-                    (x, (y as i64 + k).clamp(0, h as i64 - 1) as u32)
-                };
-                let p = src.get_pixel(sx, sy).0;
-                for c in 0..3 {
-                    acc[c] += p[c] as u32;
-                }
-                n += 1;
-            }
-            let a = src.get_pixel(x, y).0[3];
-            Rgba([
-                (acc[0] / n) as u8,
-                (acc[1] / n) as u8,
-                (acc[2] / n) as u8,
-                a,
-            ])
-        })
+    let decode = |v: u8| {
+        let c = v as f32 / 255.0;
+        if c <= 0.04045 {
+            c / 12.92
+        } else {
+            ((c + 0.055) / 1.055).powf(2.4)
+        }
     };
-    pass(&pass(img, true), false)
+    let lut: [f32; 256] = core::array::from_fn(|v| decode(v as u8));
+    let encode = |l: f32| {
+        let c = if l <= 0.003_130_8 {
+            12.92 * l
+        } else {
+            1.055 * l.powf(1.0 / 2.4) - 0.055
+        };
+        (c * 255.0).round().clamp(0.0, 255.0) as u8
+    };
+    let mut linear: Vec<[f32; 4]> = img
+        .pixels()
+        .map(|p| {
+            [
+                lut[p.0[0] as usize],
+                lut[p.0[1] as usize],
+                lut[p.0[2] as usize],
+                p.0[3] as f32,
+            ]
+        })
+        .collect();
+    for horizontal in [true, false] {
+        let src = linear.clone();
+        for y in 0..h as i64 {
+            for x in 0..w as i64 {
+                let mut acc = [0f32; 3];
+                for k in -(r as i64)..=r as i64 {
+                    let (sx, sy) = if horizontal {
+                        ((x + k).clamp(0, w as i64 - 1), y)
+                    } else {
+                        (x, (y + k).clamp(0, h as i64 - 1))
+                    };
+                    let p = src[(sy * w as i64 + sx) as usize];
+                    for c in 0..3 {
+                        acc[c] += p[c];
+                    }
+                }
+                let n = (2 * r + 1) as f32;
+                let o = &mut linear[(y * w as i64 + x) as usize];
+                for c in 0..3 {
+                    o[c] = acc[c] / n;
+                }
+            }
+        }
+    }
+    RgbaImage::from_fn(w, h, |x, y| {
+        let p = linear[(y * w + x) as usize];
+        Rgba([encode(p[0]), encode(p[1]), encode(p[2]), p[3] as u8])
+    })
 }
 
 #[cfg(test)]
@@ -518,41 +549,46 @@ mod tests {
         assert!(look_at(DVec3::ONE, DVec3::ONE, 0.0).is_err());
     }
 
+    /// The detection target: ≥ 19 of 20 random views (0.3–2 m, tilt ≤ 60°) found and
+    /// corners within 0.5 px RMS — clean, and with sensor noise (σ = 3 grey levels) and blur.
     #[test]
     fn detects_and_tracks_twenty_random_views() {
         let Some(gpu) = gpu_or_skip("detects_and_tracks_twenty_random_views") else {
             return;
         };
         let renderer = Renderer::new(&gpu).unwrap();
-        let scene = ArScene::new(&gpu, ArSettings::default()).unwrap();
-        let mut rng = SplitMix::new(2026);
-        let (mut found, mut sq, mut rot) = (0, 0.0, Vec::new());
-        for i in 0..20 {
-            let truth = scene
-                .random_view(&mut rng, (0.3, 2.0), 60f64.to_radians())
-                .unwrap();
-            let frame = scene.render_camera_frame(&gpu, &renderer, &truth).unwrap();
-            match scene.track(&frame) {
-                Ok(t) => {
-                    let r = scene.report(&t, &truth).unwrap();
-                    eprintln!("view {i}: {r:?}");
-                    found += 1;
-                    sq += r.corner_rms_px * r.corner_rms_px;
-                    rot.push(r.rotation_error_deg);
-                }
-                Err(e) => {
-                    eprintln!("view {i}: {e}");
-                    if std::env::var("CGAR_AR_DEBUG").is_ok() {
-                        frame.save(format!("/tmp/ar-miss-{i}.png")).unwrap();
+        for (noise, blur) in [(0.0, 0), (3.0, 1)] {
+            let settings = ArSettings {
+                noise_sigma: noise,
+                blur_radius: blur,
+                ..Default::default()
+            };
+            let scene = ArScene::new(&gpu, settings).unwrap();
+            let mut rng = SplitMix::new(2026);
+            let (mut found, mut sq) = (0, 0.0);
+            for i in 0..20 {
+                let truth = scene.random_view(&mut rng, (0.3, 2.0), 60f64.to_radians()).unwrap();
+                let frame = scene.render_camera_frame(&gpu, &renderer, &truth).unwrap();
+                match scene.track(&frame) {
+                    Ok(t) => {
+                        let r = scene.report(&t, &truth).unwrap();
+                        found += 1;
+                        sq += r.corner_rms_px * r.corner_rms_px;
+                        assert!(r.rotation_error_deg < 3.0, "view {i}: {r:?}");
+                    }
+                    Err(e) => {
+                        eprintln!("view {i}: {e}");
+                        if std::env::var("CGAR_AR_DEBUG").is_ok() {
+                            frame.save(format!("/tmp/ar-miss-{i}.png")).unwrap();
+                        }
                     }
                 }
             }
+            let rms = (sq / found.max(1) as f64).sqrt();
+            eprintln!("AR loop (noise {noise}, blur {blur}): {found}/20, corner RMS {rms:.3} px");
+            assert!(found >= 19, "{found}/20");
+            assert!(rms <= 0.5, "corner RMS {rms}");
         }
-        let rms = (sq / found.max(1) as f64).sqrt();
-        eprintln!("AR loop: {found}/20 detected, corner RMS {rms:.3} px");
-        // the targets: ≥ 19 of 20 views, corners within 0.5 px RMS
-        assert!(found >= 19, "{found}/20");
-        assert!(rms <= 0.5, "corner RMS {rms}");
     }
 
     #[test]
