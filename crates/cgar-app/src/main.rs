@@ -1,123 +1,132 @@
 //! The cgar desktop app: the lecture as live scenes (eframe + egui on wgpu).
 //!
 //! ```text
-//! cargo run --release                      # opens the app
-//! cargo run --release -- --list-scenes     # prints the scene names, one per line
-//! cargo run --release -- --scene ik        # opens the app on one scene
+//! cargo run --release                                   # opens the app
+//! cargo run --release -- --list-scenes                  # prints the scene names, one per line
+//! cargo run --release -- --scene ik                     # opens the app on one scene
+//! cargo run --release -- --scene cloth --frames 30 --screenshot cloth.png   # then exits
+//! cargo run --release -- --scene particles --bench-frames 300   # prints frame-time statistics
 //! ```
 
+mod app;
 mod scenes;
+mod view3d;
 
+use app::{CgarApp, RunMode};
 use scenes::SceneId;
-use scenes::curves::{CurvesSettings, curves_panel_ui, curves_view};
-use scenes::ik::{IkOutcome, IkSettings, ik_panel_ui, ik_view};
-use scenes::rigid::{RigidSettings, rigid_panel_ui, rigid_view};
-use scenes::vectors::{VectorsSettings, vectors_panel_ui, vectors_view};
-
-/// The app's state: the chosen scene and every scene's settings.
-struct CgarApp {
-    scene: SceneId,
-    vectors: VectorsSettings,
-    curves: CurvesSettings,
-    ik: IkSettings,
-    ik_last: Option<Result<IkOutcome, String>>,
-    rigid: RigidSettings,
-}
-
-impl CgarApp {
-    fn new(scene: SceneId) -> Self {
-        Self {
-            scene,
-            vectors: VectorsSettings::default(),
-            curves: CurvesSettings::default(),
-            ik: IkSettings::default(),
-            ik_last: None,
-            rigid: RigidSettings::default(),
-        }
-    }
-}
-
-impl eframe::App for CgarApp {
-    fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
-        egui::Panel::left("scenes")
-            .default_size(190.0)
-            .show(ui, |ui| {
-                ui.heading("cgar");
-                ui.label("Computer graphics for AR");
-                ui.separator();
-                for s in SceneId::ALL {
-                    ui.selectable_value(&mut self.scene, s, s.title());
-                }
-                ui.separator();
-                ui.small("More scenes arrive with the renderer and app issues.");
-            });
-        egui::Panel::right("parameters")
-            .default_size(300.0)
-            .show(ui, |ui| match self.scene {
-                SceneId::Vectors => vectors_panel_ui(ui, &mut self.vectors),
-                SceneId::Curves => curves_panel_ui(ui, &mut self.curves),
-                SceneId::Ik => ik_panel_ui(ui, &mut self.ik, self.ik_last.as_ref()),
-                SceneId::Rigid => rigid_panel_ui(ui, &mut self.rigid),
-            });
-        egui::CentralPanel::default_margins().show(ui, |ui| match self.scene {
-            SceneId::Vectors => vectors_view(ui, &mut self.vectors),
-            SceneId::Curves => curves_view(ui, &mut self.curves),
-            SceneId::Ik => self.ik_last = Some(ik_view(ui, &mut self.ik)),
-            SceneId::Rigid => rigid_view(ui, &mut self.rigid, 1.0 / 60.0),
-        });
-    }
-}
 
 fn usage() -> &'static str {
-    "usage: cgar-app [--list-scenes] [--scene NAME]"
+    "usage: cgar-app [--list-scenes] [--scene NAME] [--frames N] [--screenshot OUT.png] \
+     [--bench-frames N] [--size WxH]"
 }
 
-fn main() -> std::process::ExitCode {
+fn parse_args() -> Result<Option<(SceneId, RunMode, [f32; 2])>, String> {
     let mut scene = SceneId::Vectors;
+    let mut frames: Option<u64> = None;
+    let mut screenshot: Option<String> = None;
+    let mut bench: Option<u64> = None;
+    let mut size = [1280.0, 720.0];
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
+        let mut value = |flag: &str| {
+            args.next()
+                .ok_or_else(|| format!("{flag} needs a value; {}", usage()))
+        };
         match a.as_str() {
             "--list-scenes" => {
                 for s in SceneId::ALL {
                     println!("{}", s.name());
                 }
-                return std::process::ExitCode::SUCCESS;
+                return Ok(None);
             }
             "--scene" => {
-                let Some(name) = args.next() else {
-                    eprintln!("--scene needs a name; {}", usage());
-                    return std::process::ExitCode::from(2);
-                };
-                match SceneId::from_name(&name) {
-                    Some(s) => scene = s,
-                    None => {
-                        eprintln!("unknown scene {name:?}; try --list-scenes");
-                        return std::process::ExitCode::from(2);
-                    }
-                }
+                let name = value("--scene")?;
+                scene = SceneId::from_name(&name)
+                    .ok_or(format!("unknown scene {name:?}; try --list-scenes"))?;
+            }
+            "--frames" => {
+                frames = Some(
+                    value("--frames")?
+                        .parse()
+                        .map_err(|e| format!("--frames: {e}"))?,
+                )
+            }
+            "--screenshot" => screenshot = Some(value("--screenshot")?),
+            "--bench-frames" => {
+                bench = Some(
+                    value("--bench-frames")?
+                        .parse()
+                        .map_err(|e| format!("--bench-frames: {e}"))?,
+                )
+            }
+            "--size" => {
+                let v = value("--size")?;
+                let (w, h) = v.split_once('x').ok_or(format!("--size WxH, got {v:?}"))?;
+                size = [
+                    w.parse().map_err(|e| format!("--size: {e}"))?,
+                    h.parse().map_err(|e| format!("--size: {e}"))?,
+                ];
             }
             "-h" | "--help" => {
                 println!("{}", usage());
-                return std::process::ExitCode::SUCCESS;
+                return Ok(None);
             }
-            other => {
-                eprintln!("unknown argument {other:?}; {}", usage());
-                return std::process::ExitCode::from(2);
-            }
+            other => return Err(format!("unknown argument {other:?}; {}", usage())),
         }
     }
+    let mode = match (bench, screenshot, frames) {
+        (Some(n), _, _) => RunMode::Bench { frames: n.max(2) },
+        (None, Some(out), n) => RunMode::Screenshot {
+            frames: n.unwrap_or(10).max(2),
+            out,
+        },
+        (None, None, Some(n)) => RunMode::Frames { frames: n },
+        (None, None, None) => RunMode::Interactive,
+    };
+    Ok(Some((scene, mode, size)))
+}
+
+fn main() -> std::process::ExitCode {
+    let (scene, mode, size) = match parse_args() {
+        Ok(Some(x)) => x,
+        Ok(None) => return std::process::ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("{e}");
+            return std::process::ExitCode::from(2);
+        }
+    };
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
-            .with_inner_size([1280.0, 720.0])
-            .with_title("cgar"),
+            .with_inner_size(size)
+            .with_title("cgar")
+            .with_drag_and_drop(true),
+        // dithering costs lavapipe a noise function per pixel of every panel
+        dithering: false,
+        // scripted runs measure the app, not the display's refresh
+        wgpu_options: eframe::egui_wgpu::WgpuConfiguration {
+            surface: eframe::egui_wgpu::SurfaceConfig {
+                present_mode: if matches!(mode, RunMode::Interactive) {
+                    eframe::wgpu::PresentMode::AutoVsync
+                } else {
+                    eframe::wgpu::PresentMode::AutoNoVsync
+                },
+                desired_maximum_frame_latency: Some(2),
+            },
+            ..Default::default()
+        },
         ..Default::default()
     };
+    let status = std::sync::Arc::new(std::sync::atomic::AtomicI32::new(0));
+    let app_status = status.clone();
     match eframe::run_native(
         "cgar",
         options,
-        Box::new(move |_cc| Ok(Box::new(CgarApp::new(scene)))),
+        Box::new(move |_cc| Ok(Box::new(CgarApp::new(scene, mode, app_status)))),
     ) {
-        Ok(()) => std::process::ExitCode::SUCCESS,
+        Ok(()) => match status.load(std::sync::atomic::Ordering::SeqCst) {
+            0 => std::process::ExitCode::SUCCESS,
+            _ => std::process::ExitCode::FAILURE,
+        },
         Err(e) => {
             eprintln!("cgar could not open a window: {e}");
             eprintln!("(headless? run it under Xvfb: xvfb-run -a cargo run --release)");

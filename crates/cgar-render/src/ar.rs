@@ -567,7 +567,9 @@ mod tests {
             let mut rng = SplitMix::new(2026);
             let (mut found, mut sq) = (0, 0.0);
             for i in 0..20 {
-                let truth = scene.random_view(&mut rng, (0.3, 2.0), 60f64.to_radians()).unwrap();
+                let truth = scene
+                    .random_view(&mut rng, (0.3, 2.0), 60f64.to_radians())
+                    .unwrap();
                 let frame = scene.render_camera_frame(&gpu, &renderer, &truth).unwrap();
                 match scene.track(&frame) {
                     Ok(t) => {

@@ -121,6 +121,7 @@ pub struct GpuMesh {
     vertices: wgpu::Buffer,
     indices: wgpu::Buffer,
     index_count: u32,
+    vertex_count: usize,
 }
 
 impl GpuMesh {
@@ -129,10 +130,31 @@ impl GpuMesh {
         if mesh.indices.is_empty() {
             return Err(RenderError::Mesh("nothing to draw: no triangles".into()));
         }
+        let n = mesh.positions.len() as u32;
+        if !mesh.indices.len().is_multiple_of(3) || mesh.indices.iter().any(|&i| i >= n) {
+            return Err(RenderError::Mesh(format!(
+                "{} indices (need a multiple of 3, each < {n})",
+                mesh.indices.len()
+            )));
+        }
+        // the fields are public, so a hand-built mesh may lack normals: compute them
+        let computed;
+        let normals = if mesh.normals.len() == mesh.positions.len() {
+            &mesh.normals
+        } else if mesh.normals.is_empty() {
+            computed = crate::mesh::vertex_normals(&mesh.positions, &mesh.indices);
+            &computed
+        } else {
+            return Err(RenderError::Mesh(format!(
+                "{} normals for {} vertices",
+                mesh.normals.len(),
+                mesh.positions.len()
+            )));
+        };
         let verts: Vec<Vertex> = mesh
             .positions
             .iter()
-            .zip(&mesh.normals)
+            .zip(normals)
             .enumerate()
             .map(|(i, (p, n))| Vertex {
                 position: p.to_array(),
@@ -158,7 +180,45 @@ impl GpuMesh {
             vertices,
             indices,
             index_count: mesh.indices.len() as u32,
+            vertex_count: verts.len(),
         })
+    }
+
+    /// Rewrites the vertex data in place (cloth, CPU-skinned meshes): same vertex count, the
+    /// index buffer and the allocation are kept. Normals are recomputed from `indices` when
+    /// `normals` is empty.
+    pub fn update(&self, gpu: &Gpu, mesh: &Mesh) -> Result<()> {
+        if mesh.positions.len() != self.vertex_count {
+            return Err(RenderError::Mesh(format!(
+                "update with {} vertices for a mesh of {}",
+                mesh.positions.len(),
+                self.vertex_count
+            )));
+        }
+        if mesh.positions.iter().any(|p| !p.is_finite()) {
+            return Err(RenderError::Mesh("non-finite vertex position".into()));
+        }
+        let computed;
+        let normals = if mesh.normals.len() == mesh.positions.len() {
+            &mesh.normals
+        } else {
+            computed = crate::mesh::vertex_normals(&mesh.positions, &mesh.indices);
+            &computed
+        };
+        let verts: Vec<Vertex> = mesh
+            .positions
+            .iter()
+            .zip(normals)
+            .enumerate()
+            .map(|(i, (p, n))| Vertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+                uv: mesh.uvs.get(i).map_or([0.0, 0.0], |u| u.to_array()),
+            })
+            .collect();
+        gpu.queue
+            .write_buffer(&self.vertices, 0, bytemuck::cast_slice(&verts));
+        Ok(())
     }
 }
 

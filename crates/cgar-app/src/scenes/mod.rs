@@ -1,9 +1,17 @@
 //! The scenes of the app: each has a settings struct (plain data, testable without a window),
 //! a `*_panel_ui` for its parameters and a `*_view` that draws it.
 
+pub mod camera;
+pub mod cloth;
+pub mod coordinates;
 pub mod curves;
+pub mod deformables;
 pub mod ik;
+pub mod lighting;
+pub mod particles;
 pub mod rigid;
+pub mod skinning;
+pub mod tracking;
 pub mod vectors;
 
 /// Every scene, by its command-line name (single kebab-case words).
@@ -11,30 +19,62 @@ pub mod vectors;
 pub enum SceneId {
     /// Vectors: dot, angle, projection, orthogonal, cross/area (Skript 1.1).
     Vectors,
+    /// Coordinate systems and the change of basis; the 2D camera of Übung 3.5 (Skript 2).
+    Coordinates,
+    /// The camera pipeline, lecture and GPU conventions, with an observer view (Skript 3.2).
+    Camera,
+    /// Marker tracking in 2D and the AR loop (Skript 3.3).
+    Tracking,
     /// Curves and basis functions (Skript 4.1).
     Curves,
+    /// Blinn-Phong lighting and texture filtering (Skript 5).
+    Lighting,
+    /// Skeletons and skinning (Skript 6.2).
+    Skinning,
     /// Inverse kinematics on an N-link planar chain (Skript 6.3).
     Ik,
+    /// Particles and fire (Skript 8.1).
+    Particles,
+    /// Mass–spring cloth (Skript 8.1).
+    Cloth,
     /// 2D rigid bodies with contacts (Skript 8.2).
     Rigid,
+    /// Shape-matching deformables (Skript 8.3).
+    Deformables,
 }
 
 impl SceneId {
     /// All scenes in menu order.
-    pub const ALL: [SceneId; 4] = [
+    pub const ALL: [SceneId; 12] = [
         SceneId::Vectors,
+        SceneId::Coordinates,
+        SceneId::Camera,
+        SceneId::Tracking,
         SceneId::Curves,
+        SceneId::Lighting,
+        SceneId::Skinning,
         SceneId::Ik,
+        SceneId::Particles,
+        SceneId::Cloth,
         SceneId::Rigid,
+        SceneId::Deformables,
     ];
 
     /// The command-line name.
     pub fn name(self) -> &'static str {
         match self {
             SceneId::Vectors => "vectors",
+            SceneId::Coordinates => "coordinates",
+            SceneId::Camera => "camera",
+            SceneId::Tracking => "tracking",
             SceneId::Curves => "curves",
+            SceneId::Lighting => "lighting",
+            SceneId::Skinning => "skinning",
             SceneId::Ik => "ik",
+            SceneId::Particles => "particles",
+            SceneId::Cloth => "cloth",
             SceneId::Rigid => "rigid-bodies",
+            SceneId::Deformables => "deformables",
         }
     }
 
@@ -42,9 +82,17 @@ impl SceneId {
     pub fn title(self) -> &'static str {
         match self {
             SceneId::Vectors => "1 Vectors and matrices",
+            SceneId::Coordinates => "2 Coordinate systems",
+            SceneId::Camera => "3 Camera pipeline",
+            SceneId::Tracking => "4 Tracking and AR",
             SceneId::Curves => "5 Curves",
+            SceneId::Lighting => "6 Lighting and textures",
+            SceneId::Skinning => "7 Skinning",
             SceneId::Ik => "8 Inverse kinematics",
+            SceneId::Particles => "9 Particles and fire",
+            SceneId::Cloth => "10 Cloth",
             SceneId::Rigid => "11 Rigid bodies 2D",
+            SceneId::Deformables => "12 Deformables",
         }
     }
 
@@ -52,6 +100,27 @@ impl SceneId {
     pub fn from_name(name: &str) -> Option<Self> {
         Self::ALL.into_iter().find(|s| s.name() == name)
     }
+}
+
+/// A labelled 3-vector of drag values; true when changed.
+pub fn vec3_row(ui: &mut egui::Ui, label: &str, v: &mut glam::Vec3, speed: f32) -> bool {
+    ui.horizontal(|ui| {
+        ui.label(label);
+        let mut changed = false;
+        for c in [&mut v.x, &mut v.y, &mut v.z] {
+            changed |= ui
+                .add(egui::DragValue::new(c).speed(speed).max_decimals(3))
+                .changed();
+        }
+        changed
+    })
+    .inner
+}
+
+/// Formats a 3-vector for the number tables.
+pub fn fmt3(v: impl Into<glam::DVec3>) -> String {
+    let v = v.into();
+    format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z)
 }
 
 /// Maps a canvas: world units (y up) to screen points (y down), centred in `rect`.
