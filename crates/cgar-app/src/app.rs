@@ -36,6 +36,23 @@ use crate::view3d::Render3d;
 /// The simulation time step per frame: fixed, so runs are reproducible.
 pub const FRAME_DT: f32 = 1.0 / 60.0;
 
+/// Grey-level standard deviation of the central region (the scene's view, without the side
+/// panels): near 0 when the view is blank.
+pub fn view_spread(img: &image::RgbaImage) -> f64 {
+    let (w, h) = img.dimensions();
+    let (x0, x1, y0, y1) = (w / 5, w * 3 / 4, h / 8, h * 7 / 8);
+    let mut lum = Vec::new();
+    for y in y0..y1 {
+        for x in x0..x1 {
+            let p = img.get_pixel(x, y).0;
+            lum.push(p[0] as f64 + p[1] as f64 + p[2] as f64);
+        }
+    }
+    let n = lum.len().max(1) as f64;
+    let mean = lum.iter().sum::<f64>() / n;
+    (lum.iter().map(|l| (l - mean) * (l - mean)).sum::<f64>() / n).sqrt()
+}
+
 /// The receiving end of a model load running on a worker thread.
 type LoadJob = mpsc::Receiver<Result<Vec<LoadedMesh>, String>>;
 
@@ -322,7 +339,15 @@ impl CgarApp {
                     let bytes: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
                     let saved = image::RgbaImage::from_raw(w as u32, h as u32, bytes)
                         .ok_or_else(|| "bad screenshot buffer".to_string())
-                        .and_then(|i| i.save(&out).map_err(|e| e.to_string()));
+                        .and_then(|i| {
+                            i.save(&out).map_err(|e| e.to_string())?;
+                            // a scene that drew nothing (or only its panels) is a failure
+                            let s = view_spread(&i);
+                            if s < 8.0 {
+                                return Err(format!("{out} is blank (grey-level spread {s:.1})"));
+                            }
+                            Ok(())
+                        });
                     match saved {
                         Ok(()) => println!("wrote {out} ({w}×{h})"),
                         Err(e) => {
@@ -571,5 +596,167 @@ impl eframe::App for CgarApp {
         let t = Instant::now();
         self.frame_ui(ui);
         self.ui_times.push(t.elapsed().as_secs_f64() * 1e3);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The whole app under egui_kittest with its wgpu renderer (lavapipe in CI).
+    use super::*;
+    use cgar_render::golden::{Tolerance, check};
+    use cgar_render::gpu::gpu_or_skip;
+    use egui_kittest::Harness;
+    use egui_kittest::kittest::{By, Queryable};
+
+    fn harness(scene: SceneId) -> Harness<'static, CgarApp> {
+        Harness::builder()
+            .with_size(egui::vec2(1280.0, 720.0))
+            .with_pixels_per_point(1.0)
+            .wgpu()
+            .build_eframe(move |_cc| {
+                CgarApp::new(scene, RunMode::Interactive, Arc::new(AtomicI32::new(0)))
+            })
+    }
+
+    #[test]
+    fn every_scene_builds_renders_and_its_main_control_changes_its_state() {
+        if gpu_or_skip("every_scene_builds_renders_and_its_main_control_changes_its_state")
+            .is_none()
+        {
+            return;
+        }
+        // (scene, label of its main control, value to set, check on the app state)
+        type Check = fn(&CgarApp) -> bool;
+        let cases: [(SceneId, &str, Option<f64>, Check); 12] = [
+            (SceneId::Vectors, "projection of v onto w", None, |a| {
+                !a.vectors.show_projection
+            }),
+            (SceneId::Coordinates, "K2 angle °", Some(45.0), |a| {
+                (a.coordinates.k2.angle.to_degrees() - 45.0).abs() < 1e-6
+            }),
+            (SceneId::Camera, "fovy °", Some(60.0), |a| {
+                a.camera.fovy_deg == 60.0
+            }),
+            (SceneId::Tracking, "x₁ observed px", Some(140.0), |a| {
+                a.tracking.observed[0] == 140.0
+            }),
+            (SceneId::Curves, "samples", Some(42.0), |a| {
+                a.curves.samples == 42
+            }),
+            (SceneId::Lighting, "shininess n", Some(100.0), |a| {
+                a.lighting.shininess == 100.0
+            }),
+            (SceneId::Skinning, "joint 2 °", Some(90.0), |a| {
+                a.skinning.angle1_deg == 90.0
+            }),
+            (SceneId::Ik, "links", Some(7.0), |a| a.ik.links == 7),
+            (SceneId::Particles, "lifetime s", Some(1.5), |a| {
+                a.particles.lifetime == 1.5
+            }),
+            (SceneId::Cloth, "k structural N/m", Some(2500.0), |a| {
+                a.cloth.k_structural == 2500.0
+            }),
+            (SceneId::Rigid, "restitution", Some(0.5), |a| {
+                a.rigid.restitution == 0.5
+            }),
+            (SceneId::Deformables, "stiffness α", Some(0.7), |a| {
+                (a.deformables.stiffness - 0.7).abs() < 1e-6
+            }),
+        ];
+        for (scene, label, value, changed) in cases {
+            let mut h = harness(scene);
+            h.run_steps(3);
+            let img = h
+                .render()
+                .unwrap_or_else(|e| panic!("{}: render failed: {e}", scene.name()));
+            assert!(view_spread(&img) > 8.0, "{} renders blank", scene.name());
+            assert!(
+                !changed(h.state()),
+                "{}: the check holds before the change",
+                scene.name()
+            );
+            // a slider and its value box share the label: the slider comes first
+            let node = h
+                .query_all(By::new().label(label))
+                .next()
+                .unwrap_or_else(|| panic!("{}: no control {label:?}", scene.name()));
+            match value {
+                Some(v) => node.set_value_accesskit(v),
+                None => node.click(),
+            }
+            h.run_steps(2);
+            assert!(
+                changed(h.state()),
+                "{}: setting {label:?} did not reach the state",
+                scene.name()
+            );
+        }
+    }
+
+    /// Snapshots of four scenes against `assets/golden/app-*.png` with the renderer's golden
+    /// tolerance (mean ≤ 1.0, p99 ≤ 12 grey levels): egui text and lines rasterise the same
+    /// on lavapipe from run to run; the tolerance absorbs driver-version antialiasing changes.
+    #[test]
+    fn scene_snapshots_match_their_golden_images() {
+        if gpu_or_skip("scene_snapshots_match_their_golden_images").is_none() {
+            return;
+        }
+        for scene in [
+            SceneId::Vectors,
+            SceneId::Coordinates,
+            SceneId::Curves,
+            SceneId::Camera,
+        ] {
+            let mut h = harness(scene);
+            h.run_steps(4);
+            let img = h.render().unwrap_or_else(|e| panic!("{e}"));
+            check(
+                &format!("app-{}", scene.name()),
+                &img,
+                Tolerance { mean: 1.0, p99: 12 },
+            )
+            .unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+
+    #[test]
+    fn a_bad_model_file_shows_an_error_and_changes_nothing() {
+        if gpu_or_skip("a_bad_model_file_shows_an_error_and_changes_nothing").is_none() {
+            return;
+        }
+        let dir = std::env::temp_dir().join("cgar-app-test");
+        std::fs::create_dir_all(&dir).unwrap();
+        let bad = dir.join("broken.obj");
+        std::fs::write(&bad, "v 0 0 0\nf 1 2 3\n").unwrap();
+        let mut h = harness(SceneId::Vectors);
+        h.run_steps(2);
+        h.state_mut().open_model(bad);
+        for _ in 0..200 {
+            h.run_steps(1);
+            if !h.state().is_loading() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        let msg = h.state().load_message.clone().unwrap_or_default();
+        assert!(msg.contains("could not open"), "{msg}");
+        assert_eq!(h.state().scene, SceneId::Vectors);
+        // a good one (generated here) opens and switches to the lighting scene
+        let good = dir.join("cube.obj");
+        std::fs::write(&good, cgar_render::mesh::Mesh::cube(0.5).to_obj("cube")).unwrap();
+        h.state_mut().open_model(good);
+        for _ in 0..200 {
+            h.run_steps(1);
+            if !h.state().is_loading() {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(10));
+        }
+        assert_eq!(
+            h.state().scene,
+            SceneId::Lighting,
+            "{:?}",
+            h.state().load_message
+        );
     }
 }

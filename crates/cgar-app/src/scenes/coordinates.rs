@@ -102,19 +102,21 @@ impl CoordinatesSettings {
 fn frame_ui(ui: &mut egui::Ui, name: &str, f: &mut Frame2) {
     ui.label(egui::RichText::new(name).strong());
     ui.horizontal(|ui| {
-        ui.label("origin");
-        ui.add(egui::DragValue::new(&mut f.origin.x).speed(0.05));
-        ui.add(egui::DragValue::new(&mut f.origin.y).speed(0.05));
+        let l = ui.label(format!("{name} origin")).id;
+        ui.add(egui::DragValue::new(&mut f.origin.x).speed(0.05))
+            .labelled_by(l);
+        ui.add(egui::DragValue::new(&mut f.origin.y).speed(0.05))
+            .labelled_by(l);
     });
     let mut deg = f.angle.to_degrees();
     if ui
-        .add(egui::Slider::new(&mut deg, -180.0..=180.0).text("angle °"))
+        .add(egui::Slider::new(&mut deg, -180.0..=180.0).text(format!("{name} angle °")))
         .changed()
     {
         f.angle = deg.to_radians();
     }
-    ui.add(egui::Slider::new(&mut f.scale.x, -3.0..=3.0).text("|x axis|"));
-    ui.add(egui::Slider::new(&mut f.scale.y, -3.0..=3.0).text("|y axis|"));
+    ui.add(egui::Slider::new(&mut f.scale.x, -3.0..=3.0).text(format!("{name} |x axis|")));
+    ui.add(egui::Slider::new(&mut f.scale.y, -3.0..=3.0).text(format!("{name} |y axis|")));
 }
 
 fn mat_label(ui: &mut egui::Ui, m: &DMat3) {
@@ -131,9 +133,11 @@ pub fn coordinates_panel_ui(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
     frame_ui(ui, "K2", &mut s.k2);
     ui.separator();
     ui.horizontal(|ui| {
-        ui.label("p in K1");
-        ui.add(egui::DragValue::new(&mut s.p_in_k1.x).speed(0.05));
-        ui.add(egui::DragValue::new(&mut s.p_in_k1.y).speed(0.05));
+        let l = ui.label("p in K1").id;
+        ui.add(egui::DragValue::new(&mut s.p_in_k1.x).speed(0.05))
+            .labelled_by(l);
+        ui.add(egui::DragValue::new(&mut s.p_in_k1.y).speed(0.05))
+            .labelled_by(l);
     });
     ui.label("2D camera (Übung 3.5): drag the eye (blue) and reference (yellow) points");
     if ui.button("Reset").clicked() {
@@ -142,7 +146,7 @@ pub fn coordinates_panel_ui(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
     ui.separator();
     match s.compute() {
         Ok(r) => {
-            ui.label("T2⁻¹ · T1 (K1 → K2):");
+            ui.label("T2^-1 · T1 (K1 -> K2):");
             mat_label(ui, &r.k2_from_k1);
             ui.monospace(format!(
                 "p in world = ({:.3}, {:.3})",

@@ -192,7 +192,7 @@ pub fn lighting_panel_ui(
             ui.label(format!("model: {} ({} triangles)", m.name, m.triangles));
         }
     }
-    ui.small("File → Open or drop an OBJ/glTF file on the window to view it here.");
+    ui.small("File -> Open or drop an OBJ/glTF file on the window to view it here.");
     if ui.button("Reset view").clicked() {
         s.camera.reset();
     }

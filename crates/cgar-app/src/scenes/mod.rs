@@ -105,11 +105,12 @@ impl SceneId {
 /// A labelled 3-vector of drag values; true when changed.
 pub fn vec3_row(ui: &mut egui::Ui, label: &str, v: &mut glam::Vec3, speed: f32) -> bool {
     ui.horizontal(|ui| {
-        ui.label(label);
+        let l = ui.label(label).id;
         let mut changed = false;
         for c in [&mut v.x, &mut v.y, &mut v.z] {
             changed |= ui
                 .add(egui::DragValue::new(c).speed(speed).max_decimals(3))
+                .labelled_by(l)
                 .changed();
         }
         changed

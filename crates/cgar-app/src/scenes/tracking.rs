@@ -180,9 +180,11 @@ impl ArState {
 pub fn tracking_panel_ui(ui: &mut egui::Ui, s: &mut TrackingSettings) {
     ui.heading("Marker tracking (2D)");
     ui.horizontal(|ui| {
-        ui.label("eye");
-        ui.add(egui::DragValue::new(&mut s.eye.x).speed(0.02));
-        ui.add(egui::DragValue::new(&mut s.eye.y).speed(0.02));
+        let l = ui.label("eye").id;
+        ui.add(egui::DragValue::new(&mut s.eye.x).speed(0.02))
+            .labelled_by(l);
+        ui.add(egui::DragValue::new(&mut s.eye.y).speed(0.02))
+            .labelled_by(l);
     });
     let mut deg = s.angle.to_degrees();
     if ui
@@ -194,7 +196,7 @@ pub fn tracking_panel_ui(ui: &mut egui::Ui, s: &mut TrackingSettings) {
     ui.add(egui::Slider::new(&mut s.observed[0], 0.0..=256.0).text("x₁ observed px"));
     ui.add(egui::Slider::new(&mut s.observed[1], 0.0..=256.0).text("x₂ observed px"));
     match s.error() {
-        Ok(e) => ui.monospace(format!("ε = Σ (u(cᵢ) − xᵢ)² = {e:.4} px²")),
+        Ok(e) => ui.monospace(format!("ε = Σ (u(c_i) − x_i)² = {e:.4} px²")),
         Err(e) => ui.colored_label(egui::Color32::LIGHT_RED, e),
     };
     ui.horizontal(|ui| {

@@ -68,21 +68,25 @@ pub fn vectors_panel_ui(ui: &mut egui::Ui, s: &mut VectorsSettings) {
     ui.heading("Vectors (Skript 1.1)");
     ui.label("Drag the tips of v (orange) and w (blue).");
     ui.horizontal(|ui| {
-        ui.label("v");
-        ui.add(egui::DragValue::new(&mut s.v.x).speed(0.05));
-        ui.add(egui::DragValue::new(&mut s.v.y).speed(0.05));
+        let l = ui.label("v").id;
+        ui.add(egui::DragValue::new(&mut s.v.x).speed(0.05))
+            .labelled_by(l);
+        ui.add(egui::DragValue::new(&mut s.v.y).speed(0.05))
+            .labelled_by(l);
     });
     ui.horizontal(|ui| {
-        ui.label("w");
-        ui.add(egui::DragValue::new(&mut s.w.x).speed(0.05));
-        ui.add(egui::DragValue::new(&mut s.w.y).speed(0.05));
+        let l = ui.label("w").id;
+        ui.add(egui::DragValue::new(&mut s.w.x).speed(0.05))
+            .labelled_by(l);
+        ui.add(egui::DragValue::new(&mut s.w.y).speed(0.05))
+            .labelled_by(l);
     });
     ui.checkbox(&mut s.show_projection, "projection of v onto w");
     ui.checkbox(&mut s.show_orthogonal, "orthogonal to v");
     ui.separator();
     let f = s.facts();
     ui.monospace(format!(
-        "‖v‖ = {:.3}   ‖w‖ = {:.3}",
+        "|v| = {:.3}   |w| = {:.3}",
         f.lengths.0, f.lengths.1
     ));
     ui.monospace(format!("v·w = {:.3}", f.dot));
@@ -93,7 +97,7 @@ pub fn vectors_panel_ui(ui: &mut egui::Ui, s: &mut VectorsSettings) {
     if let Some(p) = f.projection {
         ui.monospace(format!("proj_w v = ({:.3}, {:.3})", p.x, p.y));
     }
-    ui.monospace(format!("‖v × w‖ = {:.3} (parallelogram)", f.area));
+    ui.monospace(format!("|v × w| = {:.3} (parallelogram)", f.area));
 }
 
 /// The canvas.
