@@ -23,6 +23,7 @@ pub mod mesh;
 pub mod overlay;
 pub mod picking;
 pub mod renderer;
+pub mod scene;
 pub mod shaders;
 pub mod texture;
 

@@ -1,4 +1,5 @@
-// Lit triangles: per-pixel Blinn-Phong with one directional light (cgar-render).
+// Lit triangles: per-pixel Blinn-Phong with one directional light and up to four point
+// lights (cgar-render).
 // Conventions: column vectors, clip_from_world = projection · view (cgar-math's GPU pipeline,
 // WebGPU depth 0..1).
 
@@ -9,6 +10,12 @@ struct Frame {
     light_direction: vec4<f32>,
     // rgb colour, a = ambient factor
     light_color: vec4<f32>,
+    // point lights: xyz position, w range
+    point_position: array<vec4<f32>, 4>,
+    // rgb colour × intensity
+    point_color: array<vec4<f32>, 4>,
+    // x = number of point lights
+    point_count: vec4<u32>,
 };
 
 struct Object {
@@ -61,7 +68,21 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let texel = textureSample(base_texture, base_sampler, in.uv);
     let base = object.base_color.rgb * texel.rgb;
     let ambient = frame.light_color.a;
-    let rgb = base * (ambient + (1.0 - ambient) * diffuse) * frame.light_color.rgb
+    var rgb = base * (ambient + (1.0 - ambient) * diffuse) * frame.light_color.rgb
         + object.specular.x * spec * frame.light_color.rgb;
+    for (var i = 0u; i < min(frame.point_count.x, 4u); i = i + 1u) {
+        let d = frame.point_position[i].xyz - in.world_position;
+        let dist2 = max(dot(d, d), 1e-4);
+        let lp = d * inverseSqrt(dist2);
+        let range = frame.point_position[i].w;
+        // inverse square, windowed smoothly to zero at the range
+        let x = dist2 / (range * range);
+        let window = clamp(1.0 - x * x, 0.0, 1.0);
+        let att = window * window / dist2;
+        let ndl = max(dot(n, lp), 0.0);
+        let hp = normalize(lp + v);
+        let sp = select(0.0, pow(max(dot(n, hp), 0.0), object.specular.y), ndl > 0.0);
+        rgb = rgb + (base * ndl + object.specular.x * sp) * frame.point_color[i].rgb * att;
+    }
     return vec4<f32>(rgb, object.base_color.a * texel.a);
 }

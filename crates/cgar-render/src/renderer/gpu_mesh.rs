@@ -1,0 +1,110 @@
+//! Meshes on the GPU: upload once, rewrite vertices in place.
+
+use super::*;
+
+/// A mesh uploaded to the GPU.
+#[derive(Debug)]
+pub struct GpuMesh {
+    pub(super) vertices: wgpu::Buffer,
+    pub(super) indices: wgpu::Buffer,
+    pub(super) index_count: u32,
+    vertex_count: usize,
+}
+
+impl GpuMesh {
+    /// Uploads `mesh`; fails for an empty mesh.
+    pub fn upload(gpu: &Gpu, mesh: &Mesh) -> Result<Self> {
+        if mesh.indices.is_empty() {
+            return Err(RenderError::Mesh("nothing to draw: no triangles".into()));
+        }
+        let n = mesh.positions.len() as u32;
+        if !mesh.indices.len().is_multiple_of(3) || mesh.indices.iter().any(|&i| i >= n) {
+            return Err(RenderError::Mesh(format!(
+                "{} indices (need a multiple of 3, each < {n})",
+                mesh.indices.len()
+            )));
+        }
+        // the fields are public, so a hand-built mesh may lack normals: compute them
+        let computed;
+        let normals = if mesh.normals.len() == mesh.positions.len() {
+            &mesh.normals
+        } else if mesh.normals.is_empty() {
+            computed = crate::mesh::vertex_normals(&mesh.positions, &mesh.indices);
+            &computed
+        } else {
+            return Err(RenderError::Mesh(format!(
+                "{} normals for {} vertices",
+                mesh.normals.len(),
+                mesh.positions.len()
+            )));
+        };
+        let verts: Vec<Vertex> = mesh
+            .positions
+            .iter()
+            .zip(normals)
+            .enumerate()
+            .map(|(i, (p, n))| Vertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+                uv: mesh.uvs.get(i).map_or([0.0, 0.0], |u| u.to_array()),
+            })
+            .collect();
+        let vertices = gpu
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("cgar vertices"),
+                contents: bytemuck::cast_slice(&verts),
+                usage: wgpu::BufferUsages::VERTEX | wgpu::BufferUsages::COPY_DST,
+            });
+        let indices = gpu
+            .device
+            .create_buffer_init(&wgpu::util::BufferInitDescriptor {
+                label: Some("cgar indices"),
+                contents: bytemuck::cast_slice(&mesh.indices),
+                usage: wgpu::BufferUsages::INDEX,
+            });
+        Ok(Self {
+            vertices,
+            indices,
+            index_count: mesh.indices.len() as u32,
+            vertex_count: verts.len(),
+        })
+    }
+
+    /// Rewrites the vertex data in place (cloth, CPU-skinned meshes): same vertex count, the
+    /// index buffer and the allocation are kept. Normals are recomputed from `indices` when
+    /// `normals` is empty.
+    pub fn update(&self, gpu: &Gpu, mesh: &Mesh) -> Result<()> {
+        if mesh.positions.len() != self.vertex_count {
+            return Err(RenderError::Mesh(format!(
+                "update with {} vertices for a mesh of {}",
+                mesh.positions.len(),
+                self.vertex_count
+            )));
+        }
+        if mesh.positions.iter().any(|p| !p.is_finite()) {
+            return Err(RenderError::Mesh("non-finite vertex position".into()));
+        }
+        let computed;
+        let normals = if mesh.normals.len() == mesh.positions.len() {
+            &mesh.normals
+        } else {
+            computed = crate::mesh::vertex_normals(&mesh.positions, &mesh.indices);
+            &computed
+        };
+        let verts: Vec<Vertex> = mesh
+            .positions
+            .iter()
+            .zip(normals)
+            .enumerate()
+            .map(|(i, (p, n))| Vertex {
+                position: p.to_array(),
+                normal: n.to_array(),
+                uv: mesh.uvs.get(i).map_or([0.0, 0.0], |u| u.to_array()),
+            })
+            .collect();
+        gpu.queue
+            .write_buffer(&self.vertices, 0, bytemuck::cast_slice(&verts));
+        Ok(())
+    }
+}

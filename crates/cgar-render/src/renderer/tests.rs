@@ -1,0 +1,479 @@
+//! Tests of the renderer (lavapipe in CI).
+
+use super::*;
+use crate::golden::{Tolerance, check};
+use crate::gpu::gpu_or_skip;
+use crate::overlay::{Billboard, LineVertex, PointBlend};
+use cgar_math::camera::GpuCamera;
+
+fn cube_scene(gpu: &Gpu, width: u32, height: u32) -> (RgbaImage, GpuPipeline, Mat4) {
+    let renderer = Renderer::new(gpu).unwrap();
+    let cube = GpuMesh::upload(gpu, &Mesh::cube(0.5)).unwrap();
+    let camera = GpuCamera {
+        eye: Vec3::new(1.6, 1.2, 2.2),
+        target: Vec3::ZERO,
+        fovy: 45f32.to_radians(),
+        ..Default::default()
+    };
+    let pipe = GpuPipeline::new(&camera, width, height).unwrap();
+    let model = Mat4::from_rotation_y(0.3);
+    let item = DrawItem {
+        mesh: &cube,
+        world_from_object: model,
+        material: Material {
+            base_color: Vec4::new(0.9, 0.45, 0.2, 1.0),
+            ..Default::default()
+        },
+        texture: None,
+    };
+    let img = renderer
+        .render(
+            gpu,
+            &pipe,
+            camera.eye,
+            &DirectionalLight::default(),
+            Vec4::new(0.02, 0.02, 0.03, 1.0),
+            &[item],
+        )
+        .unwrap();
+    (img, pipe, model)
+}
+
+/// The lit cube against its golden image. Tolerance: lavapipe and hardware rasterisers
+/// agree on interior pixels to a few 8-bit steps (float precision of pow/normalize) but
+/// may differ on edge pixels by coverage rules, which the 99th percentile absorbs.
+#[test]
+fn lit_cube_matches_its_golden_image() {
+    let Some(gpu) = gpu_or_skip("lit_cube_matches_its_golden_image") else {
+        return;
+    };
+    eprintln!("rendering on {}", gpu.describe());
+    let (img, _, _) = cube_scene(&gpu, 256, 256);
+    let c =
+        check("lit-cube", &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+    eprintln!("lit-cube: {c:?}");
+}
+
+/// The renderer and cgar-math agree on where things land: the silhouette's bounding box
+/// is the bounding box of the projected corners, within a pixel.
+#[test]
+fn silhouette_matches_the_math_pipeline() {
+    let Some(gpu) = gpu_or_skip("silhouette_matches_the_math_pipeline") else {
+        return;
+    };
+    let (w, h) = (200, 150);
+    let (img, pipe, model) = cube_scene(&gpu, w, h);
+    let (mut lo, mut hi) = (glam::Vec2::splat(f32::MAX), glam::Vec2::splat(f32::MIN));
+    for p in &Mesh::cube(0.5).positions {
+        let px = pipe.project(model.transform_point3(*p)).unwrap().pixel;
+        lo = lo.min(px);
+        hi = hi.max(px);
+    }
+    let (mut rlo, mut rhi) = ((u32::MAX, u32::MAX), (0u32, 0u32));
+    for (x, y, p) in img.enumerate_pixels() {
+        if p.0[0] > 40 {
+            rlo = (rlo.0.min(x), rlo.1.min(y));
+            rhi = (rhi.0.max(x), rhi.1.max(y));
+        }
+    }
+    // pixel (i, j) covers [i, i+1) × [j, j+1): covered pixels span floor(lo) .. ceil(hi) − 1
+    assert!(
+        (rlo.0 as f32 - lo.x.floor()).abs() <= 1.0 && (rlo.1 as f32 - lo.y.floor()).abs() <= 1.0,
+        "{rlo:?} vs {lo}"
+    );
+    assert!(
+        (rhi.0 as f32 - (hi.x.ceil() - 1.0)).abs() <= 1.0
+            && (rhi.1 as f32 - (hi.y.ceil() - 1.0)).abs() <= 1.0,
+        "{rhi:?} vs {hi}"
+    );
+}
+
+/// Axes as lines and a ring of billboards, alpha and additive, against golden images
+/// (same tolerance as the lit cube). Rewriting the overlay every frame does not reallocate.
+#[test]
+fn lines_and_points_match_their_golden_images() {
+    let Some(gpu) = gpu_or_skip("lines_and_points_match_their_golden_images") else {
+        return;
+    };
+    let renderer = Renderer::new(&gpu).unwrap();
+    let camera = GpuCamera {
+        eye: Vec3::new(1.5, 1.2, 2.5),
+        target: Vec3::ZERO,
+        fovy: 50f32.to_radians(),
+        ..Default::default()
+    };
+    let pipe = GpuPipeline::new(&camera, 192, 144).unwrap();
+    let mut lines = Vec::new();
+    for (axis, color) in [
+        (Vec3::X, [1.0, 0.1, 0.1, 1.0]),
+        (Vec3::Y, [0.1, 1.0, 0.1, 1.0]),
+        (Vec3::Z, [0.2, 0.4, 1.0, 1.0]),
+    ] {
+        lines.push(LineVertex {
+            position: [0.0; 3],
+            color,
+        });
+        lines.push(LineVertex {
+            position: axis.to_array(),
+            color,
+        });
+    }
+    let points: Vec<Billboard> = (0..24)
+        .map(|i| {
+            let a = i as f32 / 24.0 * core::f32::consts::TAU;
+            Billboard {
+                center: [0.8 * a.cos(), 0.3, 0.8 * a.sin()],
+                size: 0.18,
+                color: [1.0, 0.5 + 0.02 * i as f32, 0.1, 0.7],
+            }
+        })
+        .collect();
+    for (blend, golden) in [
+        (PointBlend::Alpha, "points-alpha"),
+        (PointBlend::Additive, "points-additive"),
+    ] {
+        let img = renderer
+            .render_with(
+                &gpu,
+                &pipe,
+                camera.eye,
+                &DirectionalLight::default(),
+                Vec4::new(0.02, 0.02, 0.03, 1.0),
+                &[],
+                Overlay {
+                    lines: &lines,
+                    points: &points,
+                    blend,
+                },
+            )
+            .unwrap();
+        check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+    }
+    // the second frame reused the buffers of the first
+    assert_eq!(renderer.overlay_reallocations(), (1, 1));
+    // the projected origin is where the three axes meet: a line pixel
+    let img = renderer
+        .render_with(
+            &gpu,
+            &pipe,
+            camera.eye,
+            &DirectionalLight::default(),
+            Vec4::ZERO,
+            &[],
+            Overlay {
+                lines: &lines,
+                points: &[],
+                blend: PointBlend::Alpha,
+            },
+        )
+        .unwrap();
+    let o = pipe.project(Vec3::X * 0.5).unwrap().pixel;
+    let px = img.get_pixel(o.x as u32, o.y as u32).0;
+    assert!(
+        px[0] > 150,
+        "the x axis is drawn where cgar-math projects it: {px:?}"
+    );
+}
+
+/// A checkerboard plane receding to the horizon under each filter: nearest and bilinear
+/// alias in the distance (moiré), trilinear fades to grey. Same tolerance as the lit cube.
+#[test]
+fn textured_plane_under_each_filter_matches_its_golden_image() {
+    use crate::texture::{Filter, GpuTexture};
+    let Some(gpu) = gpu_or_skip("textured_plane_under_each_filter_matches_its_golden_image") else {
+        return;
+    };
+    let renderer = Renderer::new(&gpu).unwrap();
+    let checker = image::RgbaImage::from_fn(64, 64, |x, y| {
+        if (x / 8 + y / 8) % 2 == 0 {
+            image::Rgba([240, 240, 240, 255])
+        } else {
+            image::Rgba([20, 20, 20, 255])
+        }
+    });
+    let texture = GpuTexture::upload(&gpu, &checker).unwrap();
+    assert_eq!(texture.mip_levels, 7);
+    let plane = GpuMesh::upload(&gpu, &Mesh::plane(8.0, 1, 12.0).unwrap()).unwrap();
+    let camera = GpuCamera {
+        eye: Vec3::new(0.0, 0.35, 3.9),
+        target: Vec3::new(0.0, 0.0, -2.0),
+        fovy: 50f32.to_radians(),
+        ..Default::default()
+    };
+    let pipe = GpuPipeline::new(&camera, 192, 128).unwrap();
+    let light = DirectionalLight {
+        direction: Vec3::NEG_Y,
+        ambient: 1.0,
+        ..Default::default()
+    };
+    let mut images = Vec::new();
+    for (filter, golden) in [
+        (Filter::Nearest, "plane-nearest"),
+        (Filter::Bilinear, "plane-bilinear"),
+        (Filter::Trilinear, "plane-trilinear"),
+    ] {
+        let item = DrawItem {
+            mesh: &plane,
+            world_from_object: Mat4::IDENTITY,
+            material: Material {
+                base_color: Vec4::ONE,
+                specular: 0.0,
+                ..Default::default()
+            },
+            texture: Some((&texture, filter)),
+        };
+        let img = renderer
+            .render(
+                &gpu,
+                &pipe,
+                camera.eye,
+                &light,
+                Vec4::new(0.3, 0.5, 0.8, 1.0),
+                &[item],
+            )
+            .unwrap();
+        check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+        images.push(img);
+    }
+    // far away (the rows just below the horizon) trilinear is smoother than nearest:
+    // less contrast between neighbouring pixels
+    let roughness = |img: &RgbaImage| -> f64 {
+        let y0 = (0..img.height())
+            .find(|&y| img.get_pixel(96, y).0[2] < 150)
+            .unwrap_or(40);
+        let mut s = 0.0;
+        for y in y0..y0 + 8 {
+            for x in 1..img.width() {
+                s += (img.get_pixel(x, y).0[0] as f64 - img.get_pixel(x - 1, y).0[0] as f64).abs();
+            }
+        }
+        s
+    };
+    assert!(
+        roughness(&images[2]) < 0.5 * roughness(&images[0]),
+        "{} vs {}",
+        roughness(&images[2]),
+        roughness(&images[0])
+    );
+}
+
+/// 4× MSAA smooths edges: more distinct grey levels along the silhouette than without.
+/// (Not a golden image: lavapipe's multisampling is not reliable enough for one.)
+#[test]
+fn msaa_smooths_edges() {
+    let Some(gpu) = gpu_or_skip("msaa_smooths_edges") else {
+        return;
+    };
+    let (plain, _, _) = cube_scene(&gpu, 96, 96);
+    let msaa_renderer = Renderer::with_samples(&gpu, 4).unwrap();
+    let cube = GpuMesh::upload(&gpu, &Mesh::cube(0.5)).unwrap();
+    let camera = GpuCamera {
+        eye: Vec3::new(1.6, 1.2, 2.2),
+        target: Vec3::ZERO,
+        fovy: 45f32.to_radians(),
+        ..Default::default()
+    };
+    let pipe = GpuPipeline::new(&camera, 96, 96).unwrap();
+    let item = DrawItem {
+        mesh: &cube,
+        world_from_object: Mat4::from_rotation_y(0.3),
+        material: Material {
+            base_color: Vec4::new(0.9, 0.45, 0.2, 1.0),
+            ..Default::default()
+        },
+        texture: None,
+    };
+    let msaa = msaa_renderer
+        .render(
+            &gpu,
+            &pipe,
+            camera.eye,
+            &DirectionalLight::default(),
+            Vec4::new(0.02, 0.02, 0.03, 1.0),
+            &[item],
+        )
+        .unwrap();
+    let levels = |img: &RgbaImage| {
+        img.pixels()
+            .map(|p| p.0[0])
+            .collect::<std::collections::BTreeSet<_>>()
+            .len()
+    };
+    assert!(
+        levels(&msaa) > levels(&plain),
+        "{} vs {}",
+        levels(&msaa),
+        levels(&plain)
+    );
+    assert!(Renderer::with_samples(&gpu, 3).is_err());
+}
+
+#[test]
+fn odd_sizes_zero_sizes_and_empty_scenes() {
+    let Some(gpu) = gpu_or_skip("odd_sizes_zero_sizes_and_empty_scenes") else {
+        return;
+    };
+    // 67 × 33: rows of 268 bytes are padded to 512 in the readback buffer
+    let (img, _, _) = cube_scene(&gpu, 67, 33);
+    assert_eq!(img.dimensions(), (67, 33));
+    assert!(img.pixels().any(|p| p.0[0] > 100), "the cube is visible");
+    let renderer = Renderer::new(&gpu).unwrap();
+    let pipe = GpuPipeline::new(&GpuCamera::default(), 16, 8).unwrap();
+    let empty = renderer
+        .render(
+            &gpu,
+            &pipe,
+            Vec3::Z,
+            &DirectionalLight::default(),
+            Vec4::new(1.0, 0.0, 0.0, 1.0),
+            &[],
+        )
+        .unwrap();
+    assert!(empty.pixels().all(|p| p.0 == [255, 0, 0, 255]));
+    let mut zero = pipe;
+    zero.width = 0;
+    assert!(matches!(
+        renderer.render(
+            &gpu,
+            &zero,
+            Vec3::Z,
+            &DirectionalLight::default(),
+            Vec4::ONE,
+            &[]
+        ),
+        Err(RenderError::TargetSize { .. })
+    ));
+    assert!(GpuMesh::upload(&gpu, &Mesh::default()).is_err());
+}
+
+/// One renderer, one set of GPU meshes, many target sizes in a row (a window being resized):
+/// every size renders, and going back to a size gives the same image bit for bit.
+#[test]
+fn resizing_the_target_between_frames() {
+    let Some(gpu) = gpu_or_skip("resizing_the_target_between_frames") else {
+        return;
+    };
+    let renderer = Renderer::new(&gpu).unwrap();
+    let cube = GpuMesh::upload(&gpu, &Mesh::cube(0.5)).unwrap();
+    let camera = GpuCamera {
+        eye: Vec3::new(1.6, 1.2, 2.2),
+        target: Vec3::ZERO,
+        ..Default::default()
+    };
+    let item = DrawItem {
+        mesh: &cube,
+        world_from_object: Mat4::IDENTITY,
+        material: Material::default(),
+        texture: None,
+    };
+    let frame = |w: u32, h: u32| {
+        let pipe = GpuPipeline::new(&camera, w, h).unwrap();
+        renderer
+            .render(
+                &gpu,
+                &pipe,
+                camera.eye,
+                &DirectionalLight::default(),
+                Vec4::ZERO,
+                &[item],
+            )
+            .unwrap()
+    };
+    let first = frame(64, 48);
+    for (w, h) in [(300, 200), (17, 13), (1, 1), (640, 64)] {
+        let img = frame(w, h);
+        assert_eq!(img.dimensions(), (w, h));
+    }
+    assert_eq!(frame(64, 48), first);
+}
+
+/// The surface path: a renderer built for a window's BGRA format draws into a texture view
+/// the caller owns (as a surface texture would be) through the same pass as the offscreen
+/// path; read back, it is the offscreen RGBA image with red and blue swapped.
+#[test]
+fn render_into_a_bgra_view_matches_the_offscreen_image() {
+    let Some(gpu) = gpu_or_skip("render_into_a_bgra_view_matches_the_offscreen_image") else {
+        return;
+    };
+    let rgba = Renderer::new(&gpu).unwrap();
+    let bgra = Renderer::with_format(&gpu, wgpu::TextureFormat::Bgra8UnormSrgb, 1).unwrap();
+    assert_eq!(bgra.format(), wgpu::TextureFormat::Bgra8UnormSrgb);
+    let cube = GpuMesh::upload(&gpu, &Mesh::cube(0.5)).unwrap();
+    let camera = GpuCamera {
+        eye: Vec3::new(1.6, 1.2, 2.2),
+        target: Vec3::ZERO,
+        ..Default::default()
+    };
+    let pipe = GpuPipeline::new(&camera, 96, 72).unwrap();
+    let item = DrawItem {
+        mesh: &cube,
+        world_from_object: Mat4::IDENTITY,
+        material: Material {
+            base_color: Vec4::new(0.9, 0.3, 0.1, 1.0),
+            ..Default::default()
+        },
+        texture: None,
+    };
+    let lights = Lights {
+        directional: DirectionalLight::default(),
+        points: &[],
+    };
+    let bg = Vec4::new(0.1, 0.2, 0.6, 1.0);
+    let expected = rgba
+        .render_lit(
+            &gpu,
+            &pipe,
+            camera.eye,
+            &lights,
+            bg,
+            &[item],
+            Overlay::default(),
+        )
+        .unwrap();
+    let target = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("a window's surface stand-in"),
+        size: wgpu::Extent3d {
+            width: 96,
+            height: 72,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Bgra8UnormSrgb,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    let view = target.create_view(&Default::default());
+    bgra.render_into(
+        &gpu,
+        &view,
+        &pipe,
+        camera.eye,
+        &lights,
+        bg,
+        &[item],
+        Overlay::default(),
+    )
+    .unwrap();
+    let encoder = gpu.device.create_command_encoder(&Default::default());
+    let mut got = read_back(&gpu, encoder, &target, 96, 72).unwrap();
+    for p in got.pixels_mut() {
+        p.0.swap(0, 2);
+    }
+    assert_eq!(got, expected);
+    // the BGRA renderer's own offscreen path swaps back to RGBA
+    let own = bgra
+        .render_lit(
+            &gpu,
+            &pipe,
+            camera.eye,
+            &lights,
+            bg,
+            &[item],
+            Overlay::default(),
+        )
+        .unwrap();
+    assert_eq!(own, expected);
+    assert!(Renderer::with_format(&gpu, wgpu::TextureFormat::Rgba16Float, 1).is_err());
+}
