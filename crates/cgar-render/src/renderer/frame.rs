@@ -186,10 +186,13 @@ impl Renderer {
         let mut point_position = [[0f32; 4]; MAX_POINT_LIGHTS];
         let mut point_color = [[0f32; 4]; MAX_POINT_LIGHTS];
         for (i, p) in lights.points.iter().enumerate() {
-            if !(p.position.is_finite() && p.color.is_finite() && p.intensity.is_finite())
-                || !(p.range > 0.0 && p.range.is_finite())
-                || p.intensity < 0.0
-            {
+            let valid = p.position.is_finite()
+                && p.color.is_finite()
+                && p.intensity.is_finite()
+                && p.intensity >= 0.0
+                && p.range.is_finite()
+                && p.range > 0.0;
+            if !valid {
                 return Err(RenderError::Mesh(format!("invalid point light {i}: {p:?}")));
             }
             point_position[i] = p.position.extend(p.range).to_array();
