@@ -32,6 +32,19 @@ pub struct PickHit {
     pub point: Vec3,
 }
 
+/// How much time the BVH build may take (obvhs' PLOC presets).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum BvhQuality {
+    /// obvhs' `fast_build`: for scenes rebuilt often.
+    Fast,
+    /// obvhs' `medium_build` (about Embree's build time, faster traversal). The default.
+    #[default]
+    Medium,
+    /// obvhs' `slow_build` (triangle pre-splitting, wider PLOC search): for static scenes cast
+    /// against many times.
+    High,
+}
+
 /// World-space triangles of a scene with their BVH.
 #[derive(Debug)]
 pub struct PickScene {
@@ -46,6 +59,12 @@ impl PickScene {
     /// Builds the BVH over `meshes` placed by their model matrices. Fails for a scene without
     /// triangles.
     pub fn build(meshes: &[(&Mesh, Mat4)]) -> Result<Self> {
+        Self::build_with(meshes, BvhQuality::Medium)
+    }
+
+    /// [`Self::build`] with a chosen build quality: higher quality builds slower and casts
+    /// faster.
+    pub fn build_with(meshes: &[(&Mesh, Mat4)], quality: BvhQuality) -> Result<Self> {
         let mut triangles = Vec::new();
         let mut owners = Vec::new();
         for (mi, (mesh, m)) in meshes.iter().enumerate() {
@@ -68,7 +87,11 @@ impl PickScene {
             .collect();
         let bvh = build_cwbvh_from_tris(
             &tris,
-            BvhBuildParams::medium_build(),
+            match quality {
+                BvhQuality::Fast => BvhBuildParams::fast_build(),
+                BvhQuality::Medium => BvhBuildParams::medium_build(),
+                BvhQuality::High => BvhBuildParams::slow_build(),
+            },
             &mut Duration::default(),
         );
         let ordered = bvh
