@@ -66,7 +66,18 @@ pub struct ClothState {
     /// Milliseconds the last frame's steps took.
     pub step_ms: f32,
     dragging: Option<usize>,
+    /// The frame's steps running on a worker thread.
+    job: Option<std::sync::mpsc::Receiver<StepJob>>,
+    /// Frames drawn while the current job runs (the progress shown).
+    pub waiting_frames: u32,
+    /// Edits made while a job runs, re-applied to its result: (particle, position) drags and
+    /// corner pinning.
+    pending_drag: Option<(usize, [f32; 3])>,
+    pending_pins: Option<bool>,
 }
+
+/// What a worker hands back: the stepped cloth, the first error, the time taken.
+type StepJob = (Cloth<f32>, Option<String>, f32);
 
 impl ClothState {
     /// A fresh cloth hanging from its two top corners.
@@ -107,6 +118,10 @@ impl ClothState {
             blew_up: None,
             step_ms: 0.0,
             dragging: None,
+            job: None,
+            waiting_frames: 0,
+            pending_drag: None,
+            pending_pins: None,
         })
     }
 
@@ -138,8 +153,76 @@ impl ClothState {
         }
     }
 
+    /// Like [`Self::step`], but off the UI thread: takes a finished worker's cloth and starts
+    /// the next frame's steps on a new worker; while one runs the UI keeps drawing the last
+    /// cloth (implicit steps of a 128² cloth take longer than a frame).
+    pub fn step_background(&mut self, s: &ClothSettings) {
+        if let Some(rx) = &self.job {
+            match rx.try_recv() {
+                Ok((cloth, error, ms)) => {
+                    self.job = None;
+                    self.waiting_frames = 0;
+                    self.cloth = cloth;
+                    self.step_ms = ms;
+                    if let Some(p) = self.pending_pins.take() {
+                        let _ = self.set_corners_pinned(p);
+                    }
+                    if let Some((i, q)) = self.pending_drag {
+                        let _ = self.cloth.set_position(i, q);
+                    }
+                    if error.is_some() {
+                        self.blew_up = error;
+                    }
+                    self.energy.push(self.cloth.energy().total());
+                    if self.energy.len() > 600 {
+                        self.energy.remove(0);
+                    }
+                }
+                Err(std::sync::mpsc::TryRecvError::Empty) => {
+                    self.waiting_frames += 1;
+                    return;
+                }
+                Err(std::sync::mpsc::TryRecvError::Disconnected) => {
+                    self.job = None;
+                    self.blew_up = Some("the cloth worker stopped".into());
+                    return;
+                }
+            }
+        }
+        if self.blew_up.is_some() {
+            return;
+        }
+        let mut cloth = self.cloth.clone();
+        cloth.params = ClothParams {
+            k_structural: s.k_structural,
+            k_shear: s.k_shear,
+            k_bend: s.k_bend,
+            spring_damping: s.damping,
+            wind: [0.0, 0.0, s.wind],
+            integrator: s.integrator,
+            ..cloth.params.clone()
+        };
+        let (dt, substeps) = (s.dt, s.substeps);
+        let (tx, rx) = std::sync::mpsc::channel();
+        std::thread::spawn(move || {
+            let t = std::time::Instant::now();
+            let mut error = None;
+            for _ in 0..substeps {
+                if let Err(e) = cloth.step(dt) {
+                    error = Some(e.to_string());
+                    break;
+                }
+            }
+            let _ = tx.send((cloth, error, t.elapsed().as_secs_f32() * 1e3));
+        });
+        self.job = Some(rx);
+    }
+
     /// Pins or unpins the two top corners.
     pub fn set_corners_pinned(&mut self, pinned: bool) -> Result<(), String> {
+        if self.job.is_some() {
+            self.pending_pins = Some(pinned);
+        }
         let n = self.cloth.nx();
         for p in [0, n - 1] {
             self.cloth
@@ -214,7 +297,7 @@ pub fn cloth_panel_ui(ui: &mut egui::Ui, s: &mut ClothSettings, state: Option<&m
 /// Steps and draws the cloth; drag a particle with the left mouse button (shift/right: orbit
 /// camera pans, scroll zooms; dragging empty space orbits).
 pub fn cloth_view(ui: &mut egui::Ui, s: &mut ClothSettings, r3d: &Render3d, st: &mut ClothState) {
-    st.step(s);
+    st.step_background(s);
     let mut pos = Vec::new();
     st.cloth.interleaved_positions(&mut pos);
     for (m, p) in st.mesh.positions.iter_mut().zip(&pos) {
@@ -288,6 +371,7 @@ pub fn cloth_view(ui: &mut egui::Ui, s: &mut ClothSettings, r3d: &Render3d, st: 
     }
     if shown.response.drag_stopped() {
         st.dragging = None;
+        st.pending_drag = None;
     }
     match (st.dragging, &ray) {
         (Some(i), Some(r)) if shown.response.dragged() => {
@@ -298,6 +382,7 @@ pub fn cloth_view(ui: &mut egui::Ui, s: &mut ClothSettings, r3d: &Render3d, st: 
                 let t = (p - r.origin).dot(normal) / denom;
                 let q = r.origin + r.direction * t;
                 let _ = st.cloth.set_position(i, q.to_array());
+                st.pending_drag = Some((i, q.to_array()));
             }
         }
         _ => s.camera.handle(ui, &shown.response),
@@ -337,5 +422,31 @@ mod tests {
         assert!(st.blew_up.is_none() && st.energy.len() == 50);
         st.set_corners_pinned(false).unwrap();
         assert!(!st.cloth.is_pinned(0));
+    }
+
+    #[test]
+    fn background_steps_arrive_and_keep_edits() {
+        let s = ClothSettings {
+            n: 16,
+            ..Default::default()
+        };
+        let mut st = ClothState::new(&s).unwrap();
+        let t0 = st.cloth.time();
+        st.step_background(&s);
+        // an edit while the worker runs is applied to its result
+        st.set_corners_pinned(false).unwrap();
+        for _ in 0..500 {
+            st.step_background(&s);
+            if st.cloth.time() > t0 {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(2));
+        }
+        assert!(st.cloth.time() > t0, "no background step arrived");
+        assert!(
+            !st.cloth.is_pinned(0),
+            "the unpin made during the step was lost"
+        );
+        assert!(!st.energy.is_empty());
     }
 }
