@@ -125,7 +125,9 @@ impl ClothState {
         })
     }
 
-    /// Copies the sliders and advances one frame of `substeps` steps.
+    /// Copies the sliders and advances one frame of `substeps` steps on this thread (the
+    /// deterministic path the tests use; the app uses [`Self::step_background`]).
+    #[cfg(test)]
     pub fn step(&mut self, s: &ClothSettings) {
         if self.blew_up.is_some() {
             return;
