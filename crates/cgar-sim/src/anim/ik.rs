@@ -438,6 +438,32 @@ pub fn damped_least_squares(
     Ok(result(chain, delta, target, it, params.tolerance))
 }
 
+/// FABRIK's limit for two links, in closed form. Both half-steps move the elbow along lines
+/// through the base or the target, so the elbow never leaves the plane spanned by base,
+/// target and its start; alternating projections onto the two spheres |e − b| = d₀ and
+/// |e − t| = d₁ converge to the point of their intersection circle in that half-plane — the
+/// law-of-cosines elbow on the start's side. Writes it into `p` and returns true; false when
+/// the start is collinear with base and target (no half-plane: the iteration decides) or the
+/// target is out of the annulus |d₀ − d₁| … d₀ + d₁.
+fn two_link_fixed_point(p: &mut [DVec3], d: &[f64], target: DVec3) -> bool {
+    let (b, e0) = (p[0], p[1]);
+    let bt = target - b;
+    let dist = bt.length();
+    if dist <= (d[0] - d[1]).abs() + 1e-12 || dist >= d[0] + d[1] || dist < 1e-12 {
+        return false;
+    }
+    let u = bt / dist;
+    let side = (e0 - b) - u * u.dot(e0 - b);
+    let Some(w) = side.try_normalize() else {
+        return false;
+    };
+    let c = ((d[0] * d[0] + dist * dist - d[1] * d[1]) / (2.0 * d[0] * dist)).clamp(-1.0, 1.0);
+    let s = (1.0 - c * c).sqrt();
+    p[1] = b + (u * c + w * s) * d[0];
+    p[2] = target;
+    true
+}
+
 /// FABRIK's answer: joint positions and the link rotations that realise them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FabrikResult {
@@ -455,7 +481,9 @@ pub struct FabrikResult {
 }
 
 /// FABRIK (Aristidou & Lasenby 2011) for a chain of ball joints, starting from the joint
-/// positions of `start`. Joint axes and limits are not applied (ball joints); use
+/// positions of `start`. For two links the iteration's limit is computed directly (the
+/// law-of-cosines elbow in the plane of the start, proven and tested equal to the iterated
+/// limit), which reports 0 iterations. Joint axes and limits are not applied (ball joints); use
 /// [`damped_least_squares`] or [`ccd`] for hinge chains.
 pub fn fabrik(
     chain: &Chain,
@@ -477,6 +505,8 @@ pub fn fabrik(
             p[i + 1] = p[i] + dir * d[i];
         }
         it = 1;
+    } else if n == 2 && two_link_fixed_point(&mut p, &d, target) {
+        // closed form of the iteration's limit (see `two_link_fixed_point`): no iterations
     } else {
         let mut prev = f64::INFINITY;
         while it < params.max_iterations {
@@ -615,6 +645,49 @@ mod tests {
                 f.residual
             );
         }
+    }
+
+    #[test]
+    fn two_link_fabrik_closed_form_is_the_iterations_limit() {
+        let chain = Chain::new(&[(1.0, DVec3::Z), (0.7, DVec3::Y)]).unwrap();
+        let start = [0.4, -0.6];
+        let mut rng = 12345u64;
+        let mut next = || {
+            rng = rng
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((rng >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let mut compared = 0;
+        for _ in 0..200 {
+            let target = chain.forward(&[next() * 2.0, next() * 1.5]).unwrap().end();
+            let fast = fabrik(&chain, target, &start, &IkParams::default()).unwrap();
+            // the plain iteration from the same start, run to a tight tolerance
+            let d = [1.0, 0.7];
+            let mut p = chain.forward(&start).unwrap().joints;
+            for _ in 0..200_000 {
+                p[2] = target;
+                p[1] = p[2] + (p[1] - p[2]).normalize() * d[1];
+                p[0] = chain.base;
+                p[1] = p[0] + (p[1] - p[0]).normalize() * d[0];
+                p[2] = p[1] + (p[2] - p[1]).normalize() * d[1];
+                if (p[2] - target).length() < 1e-13 {
+                    break;
+                }
+            }
+            if (p[2] - target).length() < 1e-10 {
+                assert!(
+                    (fast.joints[1] - p[1]).length() < 1e-6,
+                    "{:?} vs {:?}",
+                    fast.joints[1],
+                    p[1]
+                );
+                compared += 1;
+            }
+            assert!(fast.reached && fast.residual < 1e-9);
+        }
+        // near-straight targets converge too slowly to 1e-10 to compare; most do
+        assert!(compared >= 150, "only {compared} iterations converged");
     }
 
     #[test]
