@@ -155,7 +155,7 @@ impl ClothState {
         }
     }
 
-    /// Like [`Self::step`], but off the UI thread: takes a finished worker's cloth and starts
+    /// The frame's steps off the UI thread: takes a finished worker's cloth and starts
     /// the next frame's steps on a new worker; while one runs the UI keeps drawing the last
     /// cloth (implicit steps of a 128² cloth take longer than a frame).
     pub fn step_background(&mut self, s: &ClothSettings) {
