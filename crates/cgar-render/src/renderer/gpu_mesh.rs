@@ -11,44 +11,53 @@ pub struct GpuMesh {
     vertex_count: usize,
 }
 
+/// The GPU vertices of `mesh`, after the checks both upload and update need: triangles whose
+/// indices are in range, finite positions, and normals — computed from the triangles when the
+/// (public) field is empty, an error when it has the wrong length.
+fn vertices(mesh: &Mesh) -> Result<Vec<Vertex>> {
+    let n = mesh.positions.len() as u32;
+    if !mesh.indices.len().is_multiple_of(3) || mesh.indices.iter().any(|&i| i >= n) {
+        return Err(RenderError::Mesh(format!(
+            "{} indices (need a multiple of 3, each < {n})",
+            mesh.indices.len()
+        )));
+    }
+    if mesh.positions.iter().any(|p| !p.is_finite()) {
+        return Err(RenderError::Mesh("non-finite vertex position".into()));
+    }
+    let computed;
+    let normals = if mesh.normals.len() == mesh.positions.len() {
+        &mesh.normals
+    } else if mesh.normals.is_empty() {
+        computed = crate::mesh::vertex_normals(&mesh.positions, &mesh.indices);
+        &computed
+    } else {
+        return Err(RenderError::Mesh(format!(
+            "{} normals for {} vertices",
+            mesh.normals.len(),
+            mesh.positions.len()
+        )));
+    };
+    Ok(mesh
+        .positions
+        .iter()
+        .zip(normals)
+        .enumerate()
+        .map(|(i, (p, n))| Vertex {
+            position: p.to_array(),
+            normal: n.to_array(),
+            uv: mesh.uvs.get(i).map_or([0.0, 0.0], |u| u.to_array()),
+        })
+        .collect())
+}
+
 impl GpuMesh {
-    /// Uploads `mesh`; fails for an empty mesh.
+    /// Uploads `mesh`; fails for an empty or inconsistent mesh (see [`GpuMesh::update`]).
     pub fn upload(gpu: &Gpu, mesh: &Mesh) -> Result<Self> {
         if mesh.indices.is_empty() {
             return Err(RenderError::Mesh("nothing to draw: no triangles".into()));
         }
-        let n = mesh.positions.len() as u32;
-        if !mesh.indices.len().is_multiple_of(3) || mesh.indices.iter().any(|&i| i >= n) {
-            return Err(RenderError::Mesh(format!(
-                "{} indices (need a multiple of 3, each < {n})",
-                mesh.indices.len()
-            )));
-        }
-        // the fields are public, so a hand-built mesh may lack normals: compute them
-        let computed;
-        let normals = if mesh.normals.len() == mesh.positions.len() {
-            &mesh.normals
-        } else if mesh.normals.is_empty() {
-            computed = crate::mesh::vertex_normals(&mesh.positions, &mesh.indices);
-            &computed
-        } else {
-            return Err(RenderError::Mesh(format!(
-                "{} normals for {} vertices",
-                mesh.normals.len(),
-                mesh.positions.len()
-            )));
-        };
-        let verts: Vec<Vertex> = mesh
-            .positions
-            .iter()
-            .zip(normals)
-            .enumerate()
-            .map(|(i, (p, n))| Vertex {
-                position: p.to_array(),
-                normal: n.to_array(),
-                uv: mesh.uvs.get(i).map_or([0.0, 0.0], |u| u.to_array()),
-            })
-            .collect();
+        let verts = vertices(mesh)?;
         let vertices = gpu
             .device
             .create_buffer_init(&wgpu::util::BufferInitDescriptor {
@@ -73,7 +82,8 @@ impl GpuMesh {
 
     /// Rewrites the vertex data in place (cloth, CPU-skinned meshes): same vertex count, the
     /// index buffer and the allocation are kept. Normals are recomputed from `indices` when
-    /// `normals` is empty.
+    /// `normals` is empty; a wrong-length `normals`, out-of-range indices or non-finite
+    /// positions are errors.
     pub fn update(&self, gpu: &Gpu, mesh: &Mesh) -> Result<()> {
         if mesh.positions.len() != self.vertex_count {
             return Err(RenderError::Mesh(format!(
@@ -82,27 +92,7 @@ impl GpuMesh {
                 self.vertex_count
             )));
         }
-        if mesh.positions.iter().any(|p| !p.is_finite()) {
-            return Err(RenderError::Mesh("non-finite vertex position".into()));
-        }
-        let computed;
-        let normals = if mesh.normals.len() == mesh.positions.len() {
-            &mesh.normals
-        } else {
-            computed = crate::mesh::vertex_normals(&mesh.positions, &mesh.indices);
-            &computed
-        };
-        let verts: Vec<Vertex> = mesh
-            .positions
-            .iter()
-            .zip(normals)
-            .enumerate()
-            .map(|(i, (p, n))| Vertex {
-                position: p.to_array(),
-                normal: n.to_array(),
-                uv: mesh.uvs.get(i).map_or([0.0, 0.0], |u| u.to_array()),
-            })
-            .collect();
+        let verts = vertices(mesh)?;
         gpu.queue
             .write_buffer(&self.vertices, 0, bytemuck::cast_slice(&verts));
         Ok(())

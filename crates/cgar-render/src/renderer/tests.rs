@@ -477,3 +477,27 @@ fn render_into_a_bgra_view_matches_the_offscreen_image() {
     assert_eq!(own, expected);
     assert!(Renderer::with_format(&gpu, wgpu::TextureFormat::Rgba16Float, 1).is_err());
 }
+
+/// Upload and update share one check: bad meshes are errors, never a wgpu panic.
+#[test]
+fn gpu_mesh_upload_and_update_reject_inconsistent_meshes() {
+    let Some(gpu) = gpu_or_skip("gpu_mesh_upload_and_update_reject_inconsistent_meshes") else {
+        return;
+    };
+    let cube = Mesh::cube(0.5);
+    let g = GpuMesh::upload(&gpu, &cube).unwrap();
+    let mut m = cube.clone();
+    m.normals.clear();
+    assert!(g.update(&gpu, &m).is_ok(), "empty normals are computed");
+    m.normals = vec![Vec3::Y; 3];
+    assert!(g.update(&gpu, &m).is_err() && GpuMesh::upload(&gpu, &m).is_err());
+    let mut m = cube.clone();
+    m.indices[0] = 999;
+    assert!(g.update(&gpu, &m).is_err() && GpuMesh::upload(&gpu, &m).is_err());
+    let mut m = cube.clone();
+    m.positions[0].x = f32::NAN;
+    assert!(g.update(&gpu, &m).is_err() && GpuMesh::upload(&gpu, &m).is_err());
+    let mut m = cube.clone();
+    m.positions.pop();
+    assert!(g.update(&gpu, &m).is_err());
+}
