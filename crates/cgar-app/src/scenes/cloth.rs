@@ -52,6 +52,18 @@ impl Default for ClothSettings {
     }
 }
 
+impl ClothSettings {
+    /// Copies the sliders into the simulation's parameters (the rest stay as they are).
+    pub fn apply(&self, params: &mut ClothParams<f32>) {
+        params.k_structural = self.k_structural;
+        params.k_shear = self.k_shear;
+        params.k_bend = self.k_bend;
+        params.spring_damping = self.damping;
+        params.wind = [0.0, 0.0, self.wind];
+        params.integrator = self.integrator;
+    }
+}
+
 /// The cloth, its mesh and its history.
 pub struct ClothState {
     /// The simulation.
@@ -132,15 +144,7 @@ impl ClothState {
         if self.blew_up.is_some() {
             return;
         }
-        self.cloth.params = ClothParams {
-            k_structural: s.k_structural,
-            k_shear: s.k_shear,
-            k_bend: s.k_bend,
-            spring_damping: s.damping,
-            wind: [0.0, 0.0, s.wind],
-            integrator: s.integrator,
-            ..self.cloth.params.clone()
-        };
+        s.apply(&mut self.cloth.params);
         let t = std::time::Instant::now();
         for _ in 0..s.substeps {
             if let Err(e) = self.cloth.step(s.dt) {
@@ -149,10 +153,7 @@ impl ClothState {
             }
         }
         self.step_ms = t.elapsed().as_secs_f32() * 1e3;
-        self.energy.push(self.cloth.energy().total());
-        if self.energy.len() > 600 {
-            self.energy.remove(0);
-        }
+        self.record_energy();
     }
 
     /// The frame's steps off the UI thread: takes a finished worker's cloth and starts
@@ -175,10 +176,7 @@ impl ClothState {
                     if error.is_some() {
                         self.blew_up = error;
                     }
-                    self.energy.push(self.cloth.energy().total());
-                    if self.energy.len() > 600 {
-                        self.energy.remove(0);
-                    }
+                    self.record_energy();
                 }
                 Err(std::sync::mpsc::TryRecvError::Empty) => {
                     self.waiting_frames += 1;
@@ -195,15 +193,7 @@ impl ClothState {
             return;
         }
         let mut cloth = self.cloth.clone();
-        cloth.params = ClothParams {
-            k_structural: s.k_structural,
-            k_shear: s.k_shear,
-            k_bend: s.k_bend,
-            spring_damping: s.damping,
-            wind: [0.0, 0.0, s.wind],
-            integrator: s.integrator,
-            ..cloth.params.clone()
-        };
+        s.apply(&mut cloth.params);
         let (dt, substeps) = (s.dt, s.substeps);
         let (tx, rx) = std::sync::mpsc::channel();
         std::thread::spawn(move || {
@@ -218,6 +208,14 @@ impl ClothState {
             let _ = tx.send((cloth, error, t.elapsed().as_secs_f32() * 1e3));
         });
         self.job = Some(rx);
+    }
+
+    /// Appends the total energy to the plot's history (the last 600 frames).
+    fn record_energy(&mut self) {
+        self.energy.push(self.cloth.energy().total());
+        if self.energy.len() > 600 {
+            self.energy.remove(0);
+        }
     }
 
     /// Pins or unpins the two top corners.
