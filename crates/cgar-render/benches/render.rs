@@ -1,8 +1,11 @@
 //! Renderer benchmarks: `cargo bench -p cgar-render --bench render`.
 //!
 //! - `bvh/build_1M_triangles`: the picking BVH over a 1M-triangle sphere;
-//! - `bvh/cast_100k`: 100 000 random rays against a 100k-triangle sphere, both cores
-//!   (throughput in rays/s);
+//! - `bvh/cast_100k`: 100 000 random (incoherent) rays against a 100k-triangle sphere, both
+//!   cores (throughput in rays/s);
+//! - `bvh/pick_image_1024x768`: one ray per pixel of a 1024×768 view of the same sphere
+//!   (64.5 % of the pixels hit it), ray generation included, packets of 4×4 pixels;
+//! - `bvh/cast_many_camera_rays`: the same rays precomputed, row-major, through `cast_many`;
 //! - `frame/sphere_100k_1024x768`: one offscreen frame with readback (skipped without a GPU).
 
 // A benchmark aborts on a broken setup; criterion_group! generates undocumented items.
@@ -55,6 +58,25 @@ fn bvh(c: &mut Criterion) {
         let scene = PickScene::build_with(&[(&sphere, Mat4::IDENTITY)], q).expect("bvh");
         g.bench_function(name, |b| b.iter(|| black_box(scene.cast_many(&rays))));
     }
+    let cam = GpuCamera {
+        eye: Vec3::new(0.0, 0.3, 1.9),
+        ..Default::default()
+    };
+    let pipe = GpuPipeline::new(&cam, 1024, 768).expect("camera");
+    g.throughput(Throughput::Elements(1024 * 768));
+    g.bench_function("pick_image_1024x768", |b| {
+        b.iter(|| black_box(scene.pick_image(&pipe).expect("pick")))
+    });
+    let camera_rays: Vec<Ray<Vec3>> = (0..768)
+        .flat_map(|y| (0..1024).map(move |x| (x, y)))
+        .map(|(x, y)| {
+            pipe.pixel_ray(glam::Vec2::new(x as f32 + 0.5, y as f32 + 0.5))
+                .expect("ray")
+        })
+        .collect();
+    g.bench_function("cast_many_camera_rays", |b| {
+        b.iter(|| black_box(scene.cast_many(&camera_rays)))
+    });
     g.finish();
 }
 
