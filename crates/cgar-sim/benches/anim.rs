@@ -5,7 +5,9 @@
 //!   weights: the bandwidth limit);
 //! - `ik/<solver>/<n>`: one solve on the peers' 3D chains (`../shared/peers/README.md`: n links
 //!   of length 1/n, axes z, y, x in turn, targets = forward kinematics of random angles in
-//!   [−1, 1], tolerance 1e-6 m), cycling through 64 targets.
+//!   [−1, 1], tolerance 1e-6 m), cycling through 64 targets; `gradient_descent_bb` is the
+//!   lecture's gradient descent with Barzilai–Borwein steps, `lecture_gradient_descent` with
+//!   the lecture's fixed step (2 links only: it needs thousands of iterations on longer chains).
 
 // A benchmark aborts on a broken setup; criterion_group! generates undocumented items.
 #![allow(clippy::expect_used, missing_docs)]
@@ -13,7 +15,8 @@
 use std::hint::black_box;
 
 use cgar_sim::anim::ik::{
-    Chain, GradientDescentParams, IkParams, ccd, damped_least_squares, fabrik, gradient_descent,
+    Chain, GradientDescentParams, IkParams, StepRule, ccd, damped_least_squares, fabrik,
+    gradient_descent,
 };
 use cgar_sim::anim::skeleton::Skeleton;
 use cgar_sim::anim::skinning::{
@@ -126,6 +129,23 @@ fn ik(c: &mut Criterion) {
                     )
                     .expect("fabrik"),
                 )
+            })
+        });
+        let bb = GradientDescentParams {
+            step_rule: StepRule::BarzilaiBorwein,
+            ..GradientDescentParams::default()
+        };
+        // equal accuracy is per target: say how many of the 64 each solver reaches
+        let reached = |f: &dyn Fn(DVec3) -> bool| targets.iter().filter(|t| f(**t)).count();
+        eprintln!(
+            "ik {n} links, targets reached to 1e-6 m of 64: ccd {}, gradient descent (BB) {}",
+            reached(&|t| ccd(&chain, t, &zero, &p).expect("ccd").reached),
+            reached(&|t| gradient_descent(&chain, t, &zero, &bb).expect("gd").reached),
+        );
+        g.bench_with_input(BenchmarkId::new("gradient_descent_bb", n), &n, |b, _| {
+            b.iter(|| {
+                k = (k + 1) % targets.len();
+                black_box(gradient_descent(&chain, targets[k], &zero, &bb).expect("gd"))
             })
         });
         if n == 2 {

@@ -1,0 +1,70 @@
+//! Damped least squares.
+
+use glam::DVec3;
+
+use super::{Chain, IkParams, IkResult, check_target, result};
+use crate::error::Result;
+
+/// Damped least squares with the analytic Jacobian (Buss 2004): Jₖ = aₖ × (f − pₖ),
+/// Δδ = Jᵀ (J Jᵀ + λ² I)⁻¹ (a − f). λ starts at `damping` and adapts: halved after an
+/// improving step, a failed step is undone and retried with 4λ (Levenberg–Marquardt).
+pub fn damped_least_squares(
+    chain: &Chain,
+    target: DVec3,
+    start: &[f64],
+    damping: f64,
+    params: &IkParams,
+) -> Result<IkResult> {
+    chain.check(start)?;
+    check_target(target)?;
+    crate::error::positive("damping", damping)?;
+    let n = start.len();
+    let mut delta = start.to_vec();
+    chain.clamp(&mut delta);
+    let mut lambda = damping;
+    let mut trial = delta.clone();
+    let mut axes = Vec::with_capacity(n);
+    let mut cols = vec![DVec3::ZERO; n];
+    let mut end = chain.axes_into(&delta, &mut axes);
+    let mut e = (target - end).length_squared();
+    let mut it = 0;
+    while it < params.max_iterations && e.sqrt() > params.tolerance {
+        it += 1;
+        let r = target - end;
+        // J Jᵀ (3×3, symmetric) from the columns aₖ × (f − pₖ)
+        let mut jjt = glam::DMat3::ZERO;
+        for (c, (p, a)) in cols.iter_mut().zip(&axes) {
+            *c = a.cross(end - *p);
+            jjt += glam::DMat3::from_cols(*c * c.x, *c * c.y, *c * c.z);
+        }
+        let m = jjt + glam::DMat3::from_diagonal(DVec3::splat(lambda * lambda));
+        let det = m.determinant();
+        if det.is_nan() || det.abs() <= 1e-300 {
+            lambda *= 4.0;
+            continue;
+        }
+        let y = m.inverse() * r;
+        for k in 0..n {
+            trial[k] = delta[k] + cols[k].dot(y);
+        }
+        chain.clamp(&mut trial);
+        let end_new = chain.end_unchecked(&trial);
+        let e_new = (target - end_new).length_squared();
+        if e_new < e {
+            let improvement = e - e_new;
+            delta.copy_from_slice(&trial);
+            end = chain.axes_into(&delta, &mut axes);
+            e = e_new;
+            lambda = (lambda * 0.5).max(1e-9);
+            if improvement < params.stall {
+                break;
+            }
+        } else {
+            lambda *= 4.0;
+            if lambda > 1e6 {
+                break; // no step improves: a local minimum (or an unreachable target)
+            }
+        }
+    }
+    Ok(result(chain, delta, target, it, params.tolerance))
+}

@@ -1,0 +1,269 @@
+//! Inverse kinematics (Skript 6.3, 6.3.1), in `f64`.
+//!
+//! A chain of links, each with a joint of one to three rotation axes at its start and a fixed
+//! translation to the next joint; f(δ) is the end point for joint angles δ. Solvers:
+//!
+//! - [`gradient_descent`] — the lecture's method: ε(δ) = |f(δ) − a|², the gradient by forward
+//!   differences with step h, δ ← δ − s ∇ε, stopping when the target is reached, when ε stops
+//!   changing, or after a maximum of iterations;
+//! - [`ccd`] — cyclic coordinate descent (Wang & Chen 1991);
+//! - [`damped_least_squares`] — Δδ = Jᵀ (J Jᵀ + λ² I)⁻¹ (a − f) with the analytic Jacobian
+//!   Jₖ = aₖ × (f − pₖ) (Buss 2004), λ adapted Levenberg–Marquardt style;
+//! - [`fabrik`] — forward and backward reaching on joint positions (Aristidou & Lasenby 2011),
+//!   for chains of ball joints.
+//!
+//! Joint limits clamp every angle. An unreachable target gives the closest reach found and its
+//! residual distance; every solver stops after its iteration limit.
+
+use glam::{DQuat, DVec3};
+
+use crate::error::{Result, SimError};
+
+mod ccd;
+mod dls;
+mod fabrik;
+mod gradient;
+#[cfg(test)]
+mod tests;
+
+pub use ccd::ccd;
+pub use dls::damped_least_squares;
+pub use fabrik::{FabrikResult, fabrik};
+pub use gradient::{GradientDescentParams, StepRule, gradient_descent};
+
+/// One link of a chain.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Link {
+    /// Joint axes at the link's start, in the link's frame, applied in order (1–3).
+    pub axes: Vec<DVec3>,
+    /// Angle limits (min, max) in rad, one per axis.
+    pub limits: Vec<(f64, f64)>,
+    /// Translation from this joint to the next, in the link's frame.
+    pub offset: DVec3,
+}
+
+/// A serial chain anchored at `base`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Chain {
+    /// World position of the first joint.
+    pub base: DVec3,
+    /// The links from the base outwards.
+    pub links: Vec<Link>,
+}
+
+/// Forward kinematics of a chain for some angles.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainState {
+    /// World position of every joint (link starts) and, last, of the end effector.
+    pub joints: Vec<DVec3>,
+    /// For every degree of freedom: (joint position, world axis).
+    pub axes: Vec<(DVec3, DVec3)>,
+    /// World orientation of every link after its joint rotation.
+    pub orientations: Vec<DQuat>,
+}
+
+impl ChainState {
+    /// The end effector f(δ).
+    pub fn end(&self) -> DVec3 {
+        self.joints.last().copied().unwrap_or(DVec3::ZERO)
+    }
+}
+
+impl Chain {
+    /// A chain of 1-DOF links along local +x: `(length, axis)` per link, no limits.
+    pub fn new(links: &[(f64, DVec3)]) -> Result<Self> {
+        let mut out = Vec::with_capacity(links.len());
+        for &(len, axis) in links {
+            crate::error::positive("link length", len)?;
+            out.push(Link {
+                axes: vec![cgar_math::vector::normalize(axis)?],
+                limits: vec![(f64::NEG_INFINITY, f64::INFINITY)],
+                offset: DVec3::new(len, 0.0, 0.0),
+            });
+        }
+        Ok(Self {
+            base: DVec3::ZERO,
+            links: out,
+        })
+    }
+
+    /// The peers' test chains (`../shared/peers/README.md`): n links of length 1/n, all axes z
+    /// (planar) or z, y, x in turn (3D).
+    pub fn peers(n: usize, planar: bool) -> Result<Self> {
+        let axes = [DVec3::Z, DVec3::Y, DVec3::X];
+        let links: Vec<(f64, DVec3)> = (0..n)
+            .map(|i| (1.0 / n as f64, if planar { DVec3::Z } else { axes[i % 3] }))
+            .collect();
+        Self::new(&links)
+    }
+
+    /// Degrees of freedom.
+    pub fn dof(&self) -> usize {
+        self.links.iter().map(|l| l.axes.len()).sum()
+    }
+
+    /// Σ link lengths: the chain's reach.
+    pub fn reach(&self) -> f64 {
+        self.links.iter().map(|l| l.offset.length()).sum()
+    }
+
+    fn check(&self, angles: &[f64]) -> Result<()> {
+        if angles.len() != self.dof() {
+            return Err(SimError::DimensionMismatch {
+                what: "joint angles",
+                expected: self.dof(),
+                found: angles.len(),
+            });
+        }
+        if angles.iter().any(|a| !a.is_finite()) {
+            return Err(SimError::InvalidParameter {
+                name: "joint angle",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
+        for l in &self.links {
+            if l.axes.is_empty() || l.axes.len() > 3 || l.limits.len() != l.axes.len() {
+                return Err(SimError::InvalidParameter {
+                    name: "link",
+                    value: l.axes.len() as f64,
+                    reason: "a link needs 1–3 axes and one limit pair per axis",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Forward kinematics f(δ): the lecture's product R₁ T₁ R₂ T₂ … applied to the origin.
+    pub fn forward(&self, angles: &[f64]) -> Result<ChainState> {
+        self.check(angles)?;
+        Ok(self.forward_unchecked(angles))
+    }
+
+    fn forward_unchecked(&self, angles: &[f64]) -> ChainState {
+        let mut q = DQuat::IDENTITY;
+        let mut p = self.base;
+        let mut joints = Vec::with_capacity(self.links.len() + 1);
+        let mut axes = Vec::with_capacity(angles.len());
+        let mut orientations = Vec::with_capacity(self.links.len());
+        let mut k = 0;
+        for l in &self.links {
+            joints.push(p);
+            for a in &l.axes {
+                axes.push((p, q * *a));
+                q *= DQuat::from_axis_angle(*a, angles[k]);
+                k += 1;
+            }
+            orientations.push(q);
+            p += q * l.offset;
+        }
+        joints.push(p);
+        ChainState {
+            joints,
+            axes,
+            orientations,
+        }
+    }
+
+    /// The (joint position, world axis) of every degree of freedom into `axes` (cleared
+    /// first); returns the end point. Allocation-free once `axes` has capacity.
+    fn axes_into(&self, angles: &[f64], axes: &mut Vec<(DVec3, DVec3)>) -> DVec3 {
+        axes.clear();
+        let mut q = DQuat::IDENTITY;
+        let mut p = self.base;
+        let mut k = 0;
+        for l in &self.links {
+            for a in &l.axes {
+                axes.push((p, q * *a));
+                q *= DQuat::from_axis_angle(*a, angles[k]);
+                k += 1;
+            }
+            p += q * l.offset;
+        }
+        p
+    }
+
+    fn end_unchecked(&self, angles: &[f64]) -> DVec3 {
+        let mut q = DQuat::IDENTITY;
+        let mut p = self.base;
+        let mut k = 0;
+        for l in &self.links {
+            for a in &l.axes {
+                q *= DQuat::from_axis_angle(*a, angles[k]);
+                k += 1;
+            }
+            p += q * l.offset;
+        }
+        p
+    }
+
+    fn clamp(&self, angles: &mut [f64]) {
+        let mut k = 0;
+        for l in &self.links {
+            for &(lo, hi) in &l.limits {
+                angles[k] = angles[k].clamp(lo, hi);
+                k += 1;
+            }
+        }
+    }
+}
+
+/// Stopping rules shared by the solvers.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IkParams {
+    /// The target counts as reached within this distance in m. Default 1e-6.
+    pub tolerance: f64,
+    /// Most iterations (sweeps for CCD and FABRIK). Default 1000.
+    pub max_iterations: usize,
+    /// Stop when the error changes by less than this between iterations (m²). Default 1e-16.
+    pub stall: f64,
+}
+
+impl Default for IkParams {
+    fn default() -> Self {
+        Self {
+            tolerance: 1e-6,
+            max_iterations: 1000,
+            stall: 1e-16,
+        }
+    }
+}
+
+/// What a solver found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IkResult {
+    /// Joint angles in rad.
+    pub angles: Vec<f64>,
+    /// The end point reached.
+    pub end: DVec3,
+    /// Distance from the end point to the target in m.
+    pub residual: f64,
+    /// Iterations used.
+    pub iterations: usize,
+    /// Whether the residual is within the tolerance.
+    pub reached: bool,
+}
+
+fn check_target(target: DVec3) -> Result<()> {
+    if target.is_finite() {
+        Ok(())
+    } else {
+        Err(SimError::InvalidParameter {
+            name: "target",
+            value: f64::NAN,
+            reason: "must be finite",
+        })
+    }
+}
+
+fn result(chain: &Chain, angles: Vec<f64>, target: DVec3, iterations: usize, tol: f64) -> IkResult {
+    let end = chain.end_unchecked(&angles);
+    let residual = (end - target).length();
+    IkResult {
+        angles,
+        end,
+        residual,
+        iterations,
+        reached: residual <= tol,
+    }
+}

@@ -1,0 +1,253 @@
+use super::*;
+
+fn planar_two_bone() -> Chain {
+    Chain::new(&[(1.0, DVec3::Z), (0.8, DVec3::Z)]).unwrap()
+}
+
+/// The closed form of the planar two-bone chain: the elbow angle from the law of cosines.
+fn closed_form(x: f64, y: f64) -> (f64, f64) {
+    let (l1, l2) = (1.0, 0.8);
+    let c = (x * x + y * y - l1 * l1 - l2 * l2) / (2.0 * l1 * l2);
+    let beta = c.clamp(-1.0, 1.0).acos();
+    let alpha = y.atan2(x) - (l2 * beta.sin()).atan2(l1 + l2 * beta.cos());
+    (alpha, beta)
+}
+
+fn wrap(a: f64) -> f64 {
+    (a + core::f64::consts::PI).rem_euclid(core::f64::consts::TAU) - core::f64::consts::PI
+}
+
+#[test]
+fn two_bone_solvers_match_the_closed_form() {
+    let chain = planar_two_bone();
+    let target = DVec3::new(1.2, 0.7, 0.0);
+    let (alpha, beta) = closed_form(target.x, target.y);
+    let start = [0.1, 0.3]; // on the elbow-positive side, where the closed form's branch is
+    let p = IkParams::default();
+    let results = [
+        gradient_descent(&chain, target, &start, &GradientDescentParams::default()).unwrap(),
+        ccd(&chain, target, &start, &p).unwrap(),
+        damped_least_squares(&chain, target, &start, 0.1, &p).unwrap(),
+    ];
+    for r in &results {
+        assert!(r.reached, "{r:?}");
+        assert!(
+            (wrap(r.angles[0] - alpha)).abs() < 1e-4 && (wrap(r.angles[1] - beta)).abs() < 1e-4,
+            "{r:?} vs ({alpha}, {beta})"
+        );
+    }
+    let f = fabrik(&chain, target, &start, &p).unwrap();
+    assert!(f.reached);
+    // the elbow of the planar solution
+    let elbow = DVec3::new(alpha.cos(), alpha.sin(), 0.0);
+    let mirrored = DVec3::new(
+        (alpha + 2.0 * (beta.sin() * 0.8).atan2(1.0 + 0.8 * beta.cos())).cos(),
+        (alpha + 2.0 * (beta.sin() * 0.8).atan2(1.0 + 0.8 * beta.cos())).sin(),
+        0.0,
+    );
+    assert!((f.joints[1] - elbow).length() < 1e-4 || (f.joints[1] - mirrored).length() < 1e-4);
+}
+
+struct Lcg(u64);
+impl Lcg {
+    fn next(&mut self) -> f64 {
+        self.0 = self
+            .0
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    }
+}
+
+#[test]
+fn a_thousand_reachable_targets_on_a_six_link_chain() {
+    let chain = Chain::peers(6, false).unwrap();
+    let tol = 1e-4 * chain.reach();
+    let p = IkParams {
+        tolerance: tol * 0.1,
+        max_iterations: 500,
+        ..IkParams::default()
+    };
+    let mut rng = Lcg(42);
+    let zero = vec![0.0; 6];
+    for i in 0..1000 {
+        let angles: Vec<f64> = (0..6).map(|_| rng.next()).collect();
+        let target = chain.forward(&angles).unwrap().end();
+        let d = damped_least_squares(&chain, target, &zero, 0.05, &p).unwrap();
+        assert!(d.residual <= tol, "DLS target {i}: residual {}", d.residual);
+        let f = fabrik(
+            &chain,
+            target,
+            &zero,
+            &IkParams {
+                max_iterations: 5000,
+                ..p
+            },
+        )
+        .unwrap();
+        assert!(
+            f.residual <= tol,
+            "FABRIK target {i}: residual {}",
+            f.residual
+        );
+    }
+}
+
+#[test]
+fn two_link_fabrik_closed_form_is_the_iterations_limit() {
+    let chain = Chain::new(&[(1.0, DVec3::Z), (0.7, DVec3::Y)]).unwrap();
+    let start = [0.4, -0.6];
+    let mut rng = 12345u64;
+    let mut next = || {
+        rng = rng
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        ((rng >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+    };
+    let mut compared = 0;
+    for _ in 0..200 {
+        let target = chain.forward(&[next() * 2.0, next() * 1.5]).unwrap().end();
+        let fast = fabrik(&chain, target, &start, &IkParams::default()).unwrap();
+        // the plain iteration from the same start, run to a tight tolerance
+        let d = [1.0, 0.7];
+        let mut p = chain.forward(&start).unwrap().joints;
+        for _ in 0..200_000 {
+            p[2] = target;
+            p[1] = p[2] + (p[1] - p[2]).normalize() * d[1];
+            p[0] = chain.base;
+            p[1] = p[0] + (p[1] - p[0]).normalize() * d[0];
+            p[2] = p[1] + (p[2] - p[1]).normalize() * d[1];
+            if (p[2] - target).length() < 1e-13 {
+                break;
+            }
+        }
+        if (p[2] - target).length() < 1e-10 {
+            assert!(
+                (fast.joints[1] - p[1]).length() < 1e-6,
+                "{:?} vs {:?}",
+                fast.joints[1],
+                p[1]
+            );
+            compared += 1;
+        }
+        assert!(fast.reached && fast.residual < 1e-9);
+    }
+    // near-straight targets converge too slowly to 1e-10 to compare; most do
+    assert!(compared >= 150, "only {compared} iterations converged");
+}
+
+#[test]
+fn unreachable_targets_return_the_closest_reach() {
+    let chain = planar_two_bone();
+    let target = DVec3::new(5.0, 0.0, 0.0);
+    let p = IkParams::default();
+    for r in [
+        ccd(&chain, target, &[0.3, 0.3], &p).unwrap(),
+        damped_least_squares(&chain, target, &[0.3, 0.3], 0.1, &p).unwrap(),
+        gradient_descent(
+            &chain,
+            target,
+            &[0.3, 0.3],
+            &GradientDescentParams::default(),
+        )
+        .unwrap(),
+    ] {
+        assert!(!r.reached);
+        assert!((r.residual - 3.2).abs() < 1e-3, "{r:?}");
+        assert!(r.iterations <= 100_000);
+    }
+    let f = fabrik(&chain, target, &[0.3, 0.3], &p).unwrap();
+    assert!((f.residual - 3.2).abs() < 1e-9);
+}
+
+#[test]
+fn joint_limits_are_respected() {
+    let mut chain = planar_two_bone();
+    chain.links[1].limits = vec![(0.0, 0.5)];
+    let target = DVec3::new(0.5, 1.0, 0.0); // needs a sharper elbow than 0.5 rad
+    let r = damped_least_squares(&chain, target, &[0.0, 0.0], 0.1, &IkParams::default()).unwrap();
+    assert!(r.angles[1] <= 0.5 + 1e-12 && r.angles[1] >= 0.0);
+    let r = ccd(&chain, target, &[0.0, 0.0], &IkParams::default()).unwrap();
+    assert!(r.angles[1] <= 0.5 + 1e-12);
+}
+
+#[test]
+fn bad_input() {
+    let chain = planar_two_bone();
+    assert!(ccd(&chain, DVec3::NAN, &[0.0, 0.0], &IkParams::default()).is_err());
+    assert!(ccd(&chain, DVec3::X, &[0.0], &IkParams::default()).is_err());
+    assert!(
+        damped_least_squares(&chain, DVec3::X, &[0.0, 0.0], 0.0, &IkParams::default()).is_err()
+    );
+    assert!(Chain::new(&[(0.0, DVec3::Z)]).is_err());
+    assert!(Chain::new(&[(1.0, DVec3::ZERO)]).is_err());
+}
+
+#[test]
+fn a_probe_is_the_tail_turned_about_the_joint_axis() {
+    // the identity gradient_descent's forward differences rest on
+    let chain = Chain::peers(6, false).unwrap();
+    let mut rng = Lcg(5);
+    for _ in 0..50 {
+        let angles: Vec<f64> = (0..6).map(|_| rng.next()).collect();
+        let mut axes = Vec::new();
+        let end = chain.axes_into(&angles, &mut axes);
+        for (k, (p, a)) in axes.iter().enumerate() {
+            let h = 0.3 * rng.next();
+            let mut probe = angles.clone();
+            probe[k] += h;
+            let turned = *p + glam::DQuat::from_axis_angle(*a, h) * (end - *p);
+            assert!((turned - chain.end_unchecked(&probe)).length() < 1e-14);
+        }
+    }
+}
+
+#[test]
+fn barzilai_borwein_steps_reach_the_targets_in_far_fewer_iterations() {
+    for n in [2usize, 6, 20] {
+        let chain = Chain::peers(n, false).unwrap();
+        let mut rng = Lcg(11 + n as u64);
+        let zero = vec![0.0; n];
+        let (mut fixed_it, mut bb_it, mut reached) = (0, 0, 0);
+        for _ in 0..32 {
+            let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+            let target = chain.forward(&a).unwrap().end();
+            let params = GradientDescentParams {
+                step_rule: StepRule::BarzilaiBorwein,
+                ..Default::default()
+            };
+            let bb = gradient_descent(&chain, target, &zero, &params).unwrap();
+            bb_it += bb.iterations;
+            if bb.reached {
+                reached += 1;
+            } else {
+                // a descent method may end in a stationary point of ε that is not the target:
+                // then the gradient vanishes there (no step of any size helps)
+                let e = |d: &[f64]| (chain.end_unchecked(d) - target).length_squared();
+                for k in 0..n {
+                    let mut p = bb.angles.clone();
+                    p[k] += 1e-6;
+                    assert!(
+                        (e(&p) - e(&bb.angles)).abs() < 1e-9,
+                        "{n} links: not stationary"
+                    );
+                }
+            }
+            if n == 2 {
+                let fixed =
+                    gradient_descent(&chain, target, &zero, &GradientDescentParams::default())
+                        .unwrap();
+                assert!(fixed.reached && bb.reached);
+                fixed_it += fixed.iterations;
+            }
+        }
+        assert!(reached >= 29, "{n} links: {reached} of 32 reached");
+        assert!(
+            bb_it < 32 * 100,
+            "{n} links: {bb_it} iterations for 32 solves"
+        );
+        if n == 2 {
+            assert!(bb_it * 4 < fixed_it, "BB {bb_it} vs fixed {fixed_it}");
+        }
+    }
+}
