@@ -2,7 +2,7 @@
 //! solver, its step size and iteration budget as parameters.
 
 use cgar_sim::anim::ik::{
-    Chain, GradientDescentParams, IkParams, IkResult, ccd, damped_least_squares, fabrik,
+    Chain, GradientDescentParams, IkParams, IkResult, StepRule, ccd, damped_least_squares, fabrik,
     gradient_descent,
 };
 use glam::{DVec3, Vec2};
@@ -33,6 +33,8 @@ pub struct IkSettings {
     pub solver: Solver,
     /// Gradient-descent step size s.
     pub step: f64,
+    /// Gradient descent with Barzilai–Borwein steps (beyond the lecture) instead of the fixed s.
+    pub barzilai_borwein: bool,
     /// Iteration budget.
     pub max_iterations: usize,
     /// The target (drag it).
@@ -48,6 +50,7 @@ impl Default for IkSettings {
             reach: 4.0,
             solver: Solver::Dls,
             step: 0.1,
+            barzilai_borwein: false,
             max_iterations: 200,
             target: Vec2::new(2.0, 1.5),
             angles: vec![0.3; 4],
@@ -98,6 +101,11 @@ impl IkSettings {
                         let p = GradientDescentParams {
                             step: self.step.max(1e-6),
                             stop,
+                            step_rule: if self.barzilai_borwein {
+                                StepRule::BarzilaiBorwein
+                            } else {
+                                StepRule::Fixed
+                            },
                             ..GradientDescentParams::default()
                         };
                         gradient_descent(&chain, target, &self.angles, &p).map_err(err)?
@@ -148,6 +156,10 @@ pub fn ik_panel_ui(
             egui::Slider::new(&mut s.step, 0.001..=0.5)
                 .logarithmic(true)
                 .text("step s"),
+        );
+        ui.checkbox(
+            &mut s.barzilai_borwein,
+            "Barzilai–Borwein steps (beyond the lecture)",
         );
     }
     ui.add(
@@ -223,6 +235,13 @@ mod tests {
             assert!(o.residual < 1e-3, "{solver:?}: {}", o.residual);
             assert_eq!(o.joints.len(), s.links + 1);
         }
+        let mut bb = IkSettings {
+            solver: Solver::GradientDescent,
+            barzilai_borwein: true,
+            ..IkSettings::default()
+        };
+        let o = bb.solve().unwrap();
+        assert!(o.residual < 1e-3 && o.iterations < 200, "{o:?}");
         // changing the link count resets the angles instead of failing
         let mut s = IkSettings {
             links: 7,

@@ -5,7 +5,9 @@
 //!
 //! - [`gradient_descent`] — the lecture's method: ε(δ) = |f(δ) − a|², the gradient by forward
 //!   differences with step h, δ ← δ − s ∇ε, stopping when the target is reached, when ε stops
-//!   changing, or after a maximum of iterations;
+//!   changing, or after a maximum of iterations. Beyond the lecture: the n probes come from
+//!   one forward pass (the tail turned about each joint axis), and [`StepRule::BarzilaiBorwein`]
+//!   adapts s to the curvature (about 10 iterations instead of about 100 on two links);
 //! - [`ccd`] — cyclic coordinate descent (Wang & Chen 1991);
 //! - [`damped_least_squares`] — Δδ = Jᵀ (J Jᵀ + λ² I)⁻¹ (a − f) with the analytic Jacobian
 //!   Jₖ = aₖ × (f − pₖ) (Buss 2004), λ adapted Levenberg–Marquardt style;
