@@ -1,7 +1,9 @@
 //! Picking: a ray from a pixel through the inverse GPU pipeline (cgar-math's
-//! [`GpuPipeline::pixel_ray`]), cast through an obvhs compressed wide BVH over the scene's
-//! world-space triangles. obvhs builds the tree; cgar collapses it into a 4-wide BVH and
-//! traverses it itself ([`wide`]: 4 boxes or 4 triangles per SIMD step), with the same
+//! [`GpuPipeline::pixel_ray`]), cast through a BVH over the scene's world-space triangles.
+//! obvhs builds a binary tree (PLOC, reinsertion, leaves of ≤ 4 triangles); cgar collapses it
+//! into a 4-wide BVH and traverses it itself — 4 boxes or 4 triangles per SIMD step for one
+//! ray, and 4×4-pixel ray packets culled by interval bounds for coherent rays
+//! ([`PickScene::pick_image`], coherent runs in [`PickScene::cast_many`]) — with the same
 //! Möller–Trumbore test as cgar-math's, so the BVH answer is the brute-force answer, only
 //! faster.
 

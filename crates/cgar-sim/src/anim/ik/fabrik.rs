@@ -51,7 +51,8 @@ pub struct FabrikResult {
 /// positions of `start`. For two links the iteration's limit is computed directly (the
 /// law-of-cosines elbow in the plane of the start, proven and tested equal to the iterated
 /// limit), which reports 0 iterations. Joint axes and limits are not applied (ball joints); use
-/// [`damped_least_squares`] or [`ccd`] for hinge chains.
+/// [`damped_least_squares`](super::damped_least_squares) or [`ccd`](super::ccd) for hinge
+/// chains.
 pub fn fabrik(
     chain: &Chain,
     target: DVec3,
