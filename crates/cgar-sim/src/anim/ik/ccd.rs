@@ -14,7 +14,7 @@ pub fn ccd(chain: &Chain, target: DVec3, start: &[f64], params: &IkParams) -> Re
     chain.clamp(&mut delta);
     let mut prev = f64::INFINITY;
     let mut it = 0;
-    let mut axes = Vec::with_capacity(delta.len());
+    let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); delta.len()];
     while it < params.max_iterations {
         // Going from the last joint to the first, turning joint k moves nothing before it, so
         // one forward pass per sweep gives every (pₖ, aₖ); the end point is rotated along.

@@ -23,7 +23,7 @@ pub fn damped_least_squares(
     chain.clamp(&mut delta);
     let mut lambda = damping;
     let mut trial = delta.clone();
-    let mut axes = Vec::with_capacity(n);
+    let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); n];
     let mut cols = vec![DVec3::ZERO; n];
     let mut end = chain.axes_into(&delta, &mut axes);
     let mut e = (target - end).length_squared();

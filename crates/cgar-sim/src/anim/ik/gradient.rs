@@ -72,9 +72,9 @@ pub fn gradient_descent(
     let n = start.len();
     let mut delta = start.to_vec();
     chain.clamp(&mut delta);
-    let mut axes = Vec::with_capacity(n);
-    let mut trial_axes = Vec::with_capacity(n);
-    let mut end = chain.axes_into(&delta, &mut axes);
+    let mut pairs = vec![(DVec3::ZERO, DVec3::ZERO); 2 * n];
+    let (mut axes, mut trial_axes) = pairs.split_at_mut(n);
+    let mut end = chain.axes_into(&delta, axes);
     let mut e = (end - target).length_squared();
     // one allocation for the four work vectors (the solve takes about a microsecond: the
     // allocator would be a sizeable part of it)
@@ -93,7 +93,7 @@ pub fn gradient_descent(
     let mut recent = [e; 10];
     while it < params.stop.max_iterations && e > tol2 {
         if fresh_gradient {
-            for (g, (p, a)) in grad.iter_mut().zip(&axes) {
+            for (g, (p, a)) in grad.iter_mut().zip(axes.iter()) {
                 // Rodrigues: R(a, h) v = v cos h + (a × v) sin h + a (a·v)(1 − cos h)
                 let v = end - *p;
                 let turned = v * cos_h + a.cross(v) * sin_h + *a * (a.dot(v) * (1.0 - cos_h));
@@ -116,7 +116,7 @@ pub fn gradient_descent(
             *t = d - s * g;
         }
         chain.clamp(trial);
-        let end_new = chain.axes_into(trial, &mut trial_axes);
+        let end_new = chain.axes_into(trial, trial_axes);
         let e_new = (end_new - target).length_squared();
         it += 1;
         let rejected = match params.step_rule {

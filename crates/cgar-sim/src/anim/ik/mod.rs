@@ -167,34 +167,38 @@ impl Chain {
         }
     }
 
-    /// The (joint position, world axis) of every degree of freedom into `axes` (cleared
-    /// first); returns the end point. Allocation-free once `axes` has capacity.
-    fn axes_into(&self, angles: &[f64], axes: &mut Vec<(DVec3, DVec3)>) -> DVec3 {
-        axes.clear();
-        let mut q = DQuat::IDENTITY;
+    /// The (joint position, world axis) of every degree of freedom into `axes` (one slot per
+    /// degree of freedom); returns the end point. Allocation-free.
+    ///
+    /// The solvers' hot path: the world rotation is kept as three columns, so a turn about a
+    /// local x, y or z axis (every chain [`Chain::new`] builds along principal axes) updates
+    /// two columns and the world axis is a column; other axes take the general product. Equal
+    /// to [`Self::forward`]'s quaternion product up to rounding (tested).
+    fn axes_into(&self, angles: &[f64], axes: &mut [(DVec3, DVec3)]) -> DVec3 {
+        let mut r = [DVec3::X, DVec3::Y, DVec3::Z];
         let mut p = self.base;
         let mut k = 0;
         for l in &self.links {
             for a in &l.axes {
-                axes.push((p, q * *a));
-                q *= DQuat::from_axis_angle(*a, angles[k]);
+                axes[k] = (p, rotate(&r, *a));
+                turn(&mut r, *a, angles[k]);
                 k += 1;
             }
-            p += q * l.offset;
+            p += rotate(&r, l.offset);
         }
         p
     }
 
     fn end_unchecked(&self, angles: &[f64]) -> DVec3 {
-        let mut q = DQuat::IDENTITY;
+        let mut r = [DVec3::X, DVec3::Y, DVec3::Z];
         let mut p = self.base;
         let mut k = 0;
         for l in &self.links {
             for a in &l.axes {
-                q *= DQuat::from_axis_angle(*a, angles[k]);
+                turn(&mut r, *a, angles[k]);
                 k += 1;
             }
-            p += q * l.offset;
+            p += rotate(&r, l.offset);
         }
         p
     }
@@ -207,6 +211,41 @@ impl Chain {
                 k += 1;
             }
         }
+    }
+}
+
+/// `r · v` for a rotation given by its columns; a vector along a principal axis (link
+/// offsets, joint axes) picks out one column.
+#[inline(always)]
+fn rotate(r: &[DVec3; 3], v: DVec3) -> DVec3 {
+    if v.y == 0.0 && v.z == 0.0 {
+        r[0] * v.x
+    } else if v.x == 0.0 && v.z == 0.0 {
+        r[1] * v.y
+    } else if v.x == 0.0 && v.y == 0.0 {
+        r[2] * v.z
+    } else {
+        r[0] * v.x + r[1] * v.y + r[2] * v.z
+    }
+}
+
+/// `r ← r · R(a, angle)` (a in the local frame of `r`).
+#[inline(always)]
+fn turn(r: &mut [DVec3; 3], a: DVec3, angle: f64) {
+    let (s, c) = angle.sin_cos();
+    let [c0, c1, c2] = *r;
+    if a == DVec3::X {
+        r[1] = c1 * c + c2 * s;
+        r[2] = c2 * c - c1 * s;
+    } else if a == DVec3::Y {
+        r[0] = c0 * c - c2 * s;
+        r[2] = c0 * s + c2 * c;
+    } else if a == DVec3::Z {
+        r[0] = c0 * c + c1 * s;
+        r[1] = c1 * c - c0 * s;
+    } else {
+        let m = glam::DMat3::from_cols(c0, c1, c2) * glam::DMat3::from_axis_angle(a, angle);
+        *r = [m.x_axis, m.y_axis, m.z_axis];
     }
 }
 

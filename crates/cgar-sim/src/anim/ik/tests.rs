@@ -190,7 +190,7 @@ fn a_probe_is_the_tail_turned_about_the_joint_axis() {
     let mut rng = Lcg(5);
     for _ in 0..50 {
         let angles: Vec<f64> = (0..6).map(|_| rng.next()).collect();
-        let mut axes = Vec::new();
+        let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); chain.dof()];
         let end = chain.axes_into(&angles, &mut axes);
         for (k, (p, a)) in axes.iter().enumerate() {
             let h = 0.3 * rng.next();
@@ -248,6 +248,36 @@ fn barzilai_borwein_steps_reach_the_targets_in_far_fewer_iterations() {
         );
         if n == 2 {
             assert!(bb_it * 4 < fixed_it, "BB {bb_it} vs fixed {fixed_it}");
+        }
+    }
+}
+
+#[test]
+fn the_column_kinematics_equal_the_quaternion_product() {
+    // principal axes (the fast turns) and general ones, offsets along x and skewed
+    let mut rng = Lcg(3);
+    let skew = DVec3::new(0.3, -0.5, 0.8).normalize();
+    let mut chain = Chain::new(&[
+        (0.5, DVec3::Z),
+        (0.4, DVec3::Y),
+        (0.3, skew),
+        (0.2, DVec3::X),
+        (0.6, -DVec3::Y),
+    ])
+    .unwrap();
+    chain.base = DVec3::new(0.1, 0.2, -0.3);
+    chain.links[1].offset = DVec3::new(0.1, 0.2, 0.3);
+    chain.links[3].axes.push(DVec3::Z);
+    chain.links[3].limits.push((-3.0, 3.0));
+    for _ in 0..100 {
+        let angles: Vec<f64> = (0..chain.dof()).map(|_| 3.0 * rng.next()).collect();
+        let state = chain.forward(&angles).unwrap();
+        let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); chain.dof()];
+        let end = chain.axes_into(&angles, &mut axes);
+        assert!((end - state.end()).length() < 1e-13);
+        assert!((chain.end_unchecked(&angles) - state.end()).length() < 1e-13);
+        for ((p, a), (q, b)) in axes.iter().zip(&state.axes) {
+            assert!((*p - *q).length() < 1e-13 && (*a - *b).length() < 1e-13);
         }
     }
 }
