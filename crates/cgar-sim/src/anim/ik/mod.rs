@@ -30,7 +30,7 @@ mod tests;
 
 pub use ccd::ccd;
 pub use dls::damped_least_squares;
-pub use fabrik::{FabrikResult, fabrik};
+pub use fabrik::{FabrikIteration, FabrikResult, fabrik, fabrik_with};
 pub use gradient::{GradientDescentParams, StepRule, gradient_descent};
 
 /// One link of a chain.

@@ -281,3 +281,33 @@ fn the_column_kinematics_equal_the_quaternion_product() {
         }
     }
 }
+
+#[test]
+fn anderson_accelerated_fabrik_reaches_the_same_targets_in_fewer_passes() {
+    for n in [6usize, 20] {
+        let chain = Chain::peers(n, false).unwrap();
+        let lengths: Vec<f64> = chain.links.iter().map(|l| l.offset.length()).collect();
+        let mut rng = Lcg(7 + n as u64);
+        let zero = vec![0.0; n];
+        let p = IkParams {
+            max_iterations: 5000,
+            ..IkParams::default()
+        };
+        let (mut plain_it, mut fast_it) = (0, 0);
+        for _ in 0..64 {
+            let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+            let t = chain.forward(&a).unwrap().end();
+            let plain = fabrik_with(&chain, t, &zero, &p, FabrikIteration::Plain).unwrap();
+            let fast = fabrik_with(&chain, t, &zero, &p, FabrikIteration::Anderson).unwrap();
+            assert!(plain.reached && fast.reached, "{n}: {} {}", plain.residual, fast.residual);
+            // still a FABRIK pass's output: the base in place, every link its length
+            assert_eq!(fast.joints[0], chain.base);
+            for (w, len) in fast.joints.windows(2).zip(&lengths) {
+                assert!(((w[1] - w[0]).length() - len).abs() < 1e-12);
+            }
+            plain_it += plain.iterations;
+            fast_it += fast.iterations;
+        }
+        assert!(fast_it * 3 < plain_it, "{n} links: {fast_it} vs {plain_it} passes");
+    }
+}
