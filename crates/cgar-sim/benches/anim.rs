@@ -5,7 +5,9 @@
 //!   weights: the bandwidth limit);
 //! - `ik/<solver>/<n>`: one solve on the peers' 3D chains (`../shared/peers/README.md`: n links
 //!   of length 1/n, axes z, y, x in turn, targets = forward kinematics of random angles in
-//!   [−1, 1], tolerance 1e-6 m), cycling through 64 targets; `gradient_descent_bb` is the
+//!   [−1, 1], tolerance 1e-6 m), cycling through 64 targets; `ccd` and `fabrik_ball_joints`
+//!   are Anderson-accelerated (the default), `*_plain` the published iterations;
+//!   `gradient_descent_bb` is the
 //!   lecture's gradient descent with Barzilai–Borwein steps, `lecture_gradient_descent` with
 //!   the lecture's fixed step (2 links only: it needs thousands of iterations on longer chains).
 
@@ -15,8 +17,8 @@
 use std::hint::black_box;
 
 use cgar_sim::anim::ik::{
-    Chain, GradientDescentParams, IkParams, StepRule, ccd, damped_least_squares, fabrik,
-    gradient_descent,
+    Acceleration, Chain, GradientDescentParams, IkParams, StepRule, ccd, ccd_with,
+    damped_least_squares, fabrik, fabrik_with, gradient_descent,
 };
 use cgar_sim::anim::skeleton::Skeleton;
 use cgar_sim::anim::skinning::{
@@ -137,10 +139,37 @@ fn ik(c: &mut Criterion) {
         };
         // equal accuracy is per target: say how many of the 64 each solver reaches
         let reached = |f: &dyn Fn(DVec3) -> bool| targets.iter().filter(|t| f(**t)).count();
+        let plain = Acceleration::Plain;
+        let fab = IkParams {
+            max_iterations: 5000,
+            ..p
+        };
         eprintln!(
-            "ik {n} links, targets reached to 1e-6 m of 64: ccd {}, gradient descent (BB) {}",
+            "ik {n} links, targets reached to 1e-6 m of 64: ccd {} (plain {}), fabrik {} \
+             (plain {}), gradient descent (BB) {}",
             reached(&|t| ccd(&chain, t, &zero, &p).expect("ccd").reached),
+            reached(&|t| ccd_with(&chain, t, &zero, &p, plain).expect("ccd").reached),
+            reached(&|t| fabrik(&chain, t, &zero, &fab).expect("fabrik").reached),
+            reached(&|t| fabrik_with(&chain, t, &zero, &fab, plain)
+                .expect("fabrik")
+                .reached),
             reached(&|t| gradient_descent(&chain, t, &zero, &bb).expect("gd").reached),
+        );
+        g.bench_with_input(BenchmarkId::new("ccd_plain", n), &n, |b, _| {
+            b.iter(|| {
+                k = (k + 1) % targets.len();
+                black_box(ccd_with(&chain, targets[k], &zero, &p, plain).expect("ccd"))
+            })
+        });
+        g.bench_with_input(
+            BenchmarkId::new("fabrik_plain_ball_joints", n),
+            &n,
+            |b, _| {
+                b.iter(|| {
+                    k = (k + 1) % targets.len();
+                    black_box(fabrik_with(&chain, targets[k], &zero, &fab, plain).expect("fabrik"))
+                })
+            },
         );
         g.bench_with_input(BenchmarkId::new("gradient_descent_bb", n), &n, |b, _| {
             b.iter(|| {

@@ -2,7 +2,7 @@
 
 use glam::{DQuat, DVec3};
 
-use super::{Chain, IkParams, check_target};
+use super::{Acceleration, Chain, IkParams, check_target};
 use crate::error::Result;
 
 /// FABRIK's limit for two links, in closed form. Both half-steps move the elbow along lines
@@ -47,27 +47,14 @@ pub struct FabrikResult {
     pub reached: bool,
 }
 
-/// How [`fabrik_with`] iterates.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum FabrikIteration {
-    /// Aristidou & Lasenby's backward and forward passes as published.
-    Plain,
-    /// Beyond the paper: the passes as a fixed-point map F, mixed by Anderson acceleration
-    /// (Walker & Ni 2011, depth 1, restarted when the error grows). Every iterate is still a
-    /// pass's output, so link lengths hold exactly and the answer is a FABRIK fixed point;
-    /// it needs 4–9× fewer passes near the target, where plain FABRIK crawls. The default.
-    #[default]
-    Anderson,
-}
-
-/// FABRIK with [`FabrikIteration::Anderson`]; see [`fabrik_with`].
+/// FABRIK with [`Acceleration::Anderson`]; see [`fabrik_with`].
 pub fn fabrik(
     chain: &Chain,
     target: DVec3,
     start: &[f64],
     params: &IkParams,
 ) -> Result<FabrikResult> {
-    fabrik_with(chain, target, start, params, FabrikIteration::default())
+    fabrik_with(chain, target, start, params, Acceleration::default())
 }
 
 /// FABRIK (Aristidou & Lasenby 2011) for a chain of ball joints, starting from the joint
@@ -81,7 +68,7 @@ pub fn fabrik_with(
     target: DVec3,
     start: &[f64],
     params: &IkParams,
-    iteration: FabrikIteration,
+    acceleration: Acceleration,
 ) -> Result<FabrikResult> {
     chain.check(start)?;
     check_target(target)?;
@@ -101,45 +88,16 @@ pub fn fabrik_with(
         // closed form of the iteration's limit (see `two_link_fixed_point`): no iterations
     } else {
         let mut prev = f64::INFINITY;
-        let accelerate = iteration == FabrikIteration::Anderson;
-        // the last pass's input x, and the previous pass's output F and residual F − x
-        let mut x = p.clone();
-        let mut f_prev = p.clone();
-        let mut g_prev = vec![DVec3::ZERO; n + 1];
-        let mut history = false;
+        let mut anderson = super::Anderson::new(&p, acceleration);
         while it < params.max_iterations {
             let e = (p[n] - target).length();
             if e <= params.tolerance || (prev - e).abs() < params.stall {
                 break;
             }
-            let increased = e > prev;
-            prev = e;
-            if accelerate && it > 0 {
-                // p = F(x). Anderson (m = 1): the affine mix of the last two outputs whose
-                // mixed residual is smallest; restarted whenever the error grew
-                if history && !increased {
-                    let (mut num, mut den) = (0.0, 0.0);
-                    for i in 0..=n {
-                        let dg = g_prev[i] - (p[i] - x[i]);
-                        num -= (p[i] - x[i]).dot(dg);
-                        den += dg.dot(dg);
-                    }
-                    let theta = if den > 1e-300 { num / den } else { 0.0 };
-                    for i in 0..=n {
-                        let fx = p[i];
-                        g_prev[i] = fx - x[i];
-                        p[i] = fx + (f_prev[i] - fx) * theta;
-                        f_prev[i] = fx;
-                    }
-                } else {
-                    for i in 0..=n {
-                        g_prev[i] = p[i] - x[i];
-                        f_prev[i] = p[i];
-                    }
-                    history = true;
-                }
+            if it > 0 {
+                anderson.mix(&mut p, e > prev, |_| {});
             }
-            x.copy_from_slice(&p);
+            prev = e;
             // backward: end to the target
             p[n] = target;
             for i in (0..n).rev() {

@@ -297,9 +297,14 @@ fn anderson_accelerated_fabrik_reaches_the_same_targets_in_fewer_passes() {
         for _ in 0..64 {
             let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
             let t = chain.forward(&a).unwrap().end();
-            let plain = fabrik_with(&chain, t, &zero, &p, FabrikIteration::Plain).unwrap();
-            let fast = fabrik_with(&chain, t, &zero, &p, FabrikIteration::Anderson).unwrap();
-            assert!(plain.reached && fast.reached, "{n}: {} {}", plain.residual, fast.residual);
+            let plain = fabrik_with(&chain, t, &zero, &p, Acceleration::Plain).unwrap();
+            let fast = fabrik_with(&chain, t, &zero, &p, Acceleration::Anderson).unwrap();
+            assert!(
+                plain.reached && fast.reached,
+                "{n}: {} {}",
+                plain.residual,
+                fast.residual
+            );
             // still a FABRIK pass's output: the base in place, every link its length
             assert_eq!(fast.joints[0], chain.base);
             for (w, len) in fast.joints.windows(2).zip(&lengths) {
@@ -308,6 +313,41 @@ fn anderson_accelerated_fabrik_reaches_the_same_targets_in_fewer_passes() {
             plain_it += plain.iterations;
             fast_it += fast.iterations;
         }
-        assert!(fast_it * 3 < plain_it, "{n} links: {fast_it} vs {plain_it} passes");
+        assert!(
+            fast_it * 3 < plain_it,
+            "{n} links: {fast_it} vs {plain_it} passes"
+        );
+    }
+}
+
+#[test]
+fn anderson_accelerated_ccd_reaches_at_least_as_many_targets_in_fewer_sweeps() {
+    for n in [6usize, 20] {
+        let chain = Chain::peers(n, false).unwrap();
+        let mut rng = Lcg(7 + n as u64);
+        let zero = vec![0.0; n];
+        let p = IkParams::default();
+        let (mut plain_it, mut fast_it, mut plain_ok, mut fast_ok) = (0, 0, 0, 0);
+        for _ in 0..64 {
+            let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+            let t = chain.forward(&a).unwrap().end();
+            let plain = ccd_with(&chain, t, &zero, &p, Acceleration::Plain).unwrap();
+            let fast = ccd_with(&chain, t, &zero, &p, Acceleration::Anderson).unwrap();
+            plain_it += plain.iterations;
+            fast_it += fast.iterations;
+            plain_ok += plain.reached as usize;
+            fast_ok += fast.reached as usize;
+            // the reported end is the forward kinematics of the reported angles
+            let end = chain.forward(&fast.angles).unwrap().end();
+            assert!((end - fast.end).length() < 1e-12);
+        }
+        assert!(
+            fast_ok >= plain_ok,
+            "{n} links: {fast_ok} vs {plain_ok} reached"
+        );
+        assert!(
+            fast_it * 3 < plain_it,
+            "{n} links: {fast_it} vs {plain_it} sweeps"
+        );
     }
 }
