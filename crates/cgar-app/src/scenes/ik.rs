@@ -2,8 +2,8 @@
 //! solver, its step size and iteration budget as parameters.
 
 use cgar_sim::anim::ik::{
-    Chain, GradientDescentParams, IkParams, IkResult, StepRule, ccd, damped_least_squares, fabrik,
-    gradient_descent,
+    Acceleration, Chain, GradientDescentParams, IkParams, IkResult, StepRule, ccd_with,
+    damped_least_squares, fabrik_with, gradient_descent,
 };
 use glam::{DVec3, Vec2};
 
@@ -35,6 +35,8 @@ pub struct IkSettings {
     pub step: f64,
     /// Gradient descent with Barzilai–Borwein steps (beyond the lecture) instead of the fixed s.
     pub barzilai_borwein: bool,
+    /// CCD and FABRIK with Anderson acceleration (beyond the papers) instead of plain sweeps.
+    pub anderson: bool,
     /// Iteration budget.
     pub max_iterations: usize,
     /// The target (drag it).
@@ -51,6 +53,7 @@ impl Default for IkSettings {
             solver: Solver::Dls,
             step: 0.1,
             barzilai_borwein: false,
+            anderson: true,
             max_iterations: 200,
             target: Vec2::new(2.0, 1.5),
             angles: vec![0.3; 4],
@@ -70,6 +73,14 @@ pub struct IkOutcome {
 }
 
 impl IkSettings {
+    fn acceleration(&self) -> Acceleration {
+        if self.anderson {
+            Acceleration::Anderson
+        } else {
+            Acceleration::Plain
+        }
+    }
+
     fn chain(&self) -> Result<Chain, String> {
         let n = self.links.max(1);
         Chain::new(&vec![(self.reach / n as f64, DVec3::Z); n]).map_err(|e| e.to_string())
@@ -92,7 +103,8 @@ impl IkSettings {
         // joint positions, which are drawn directly
         let (joints, residual, iterations) = match self.solver {
             Solver::Fabrik => {
-                let r = fabrik(&chain, target, &self.angles, &stop).map_err(err)?;
+                let r = fabrik_with(&chain, target, &self.angles, &stop, self.acceleration())
+                    .map_err(err)?;
                 (r.joints, r.residual, r.iterations)
             }
             solver => {
@@ -110,7 +122,10 @@ impl IkSettings {
                         };
                         gradient_descent(&chain, target, &self.angles, &p).map_err(err)?
                     }
-                    Solver::Ccd => ccd(&chain, target, &self.angles, &stop).map_err(err)?,
+                    Solver::Ccd => {
+                        ccd_with(&chain, target, &self.angles, &stop, self.acceleration())
+                            .map_err(err)?
+                    }
                     _ => damped_least_squares(&chain, target, &self.angles, 0.05, &stop)
                         .map_err(err)?,
                 };
@@ -161,6 +176,9 @@ pub fn ik_panel_ui(
             &mut s.barzilai_borwein,
             "Barzilai–Borwein steps (beyond the lecture)",
         );
+    }
+    if matches!(s.solver, Solver::Ccd | Solver::Fabrik) {
+        ui.checkbox(&mut s.anderson, "Anderson acceleration (beyond the papers)");
     }
     ui.add(
         egui::Slider::new(&mut s.max_iterations, 1..=5000)
@@ -234,6 +252,18 @@ mod tests {
             let o = s.solve().unwrap();
             assert!(o.residual < 1e-3, "{solver:?}: {}", o.residual);
             assert_eq!(o.joints.len(), s.links + 1);
+        }
+        for solver in [Solver::Ccd, Solver::Fabrik] {
+            for anderson in [false, true] {
+                let mut s = IkSettings {
+                    solver,
+                    anderson,
+                    max_iterations: 20_000,
+                    ..IkSettings::default()
+                };
+                let o = s.solve().unwrap();
+                assert!(o.residual < 1e-3, "{solver:?} {anderson}: {}", o.residual);
+            }
         }
         let mut bb = IkSettings {
             solver: Solver::GradientDescent,
