@@ -31,7 +31,8 @@ pub struct GradientDescentParams {
     /// Stopping rules (the default allows 100 000 iterations: plain gradient descent is slow).
     pub stop: IkParams,
     /// Safeguard beyond the lecture: a step that increases ε is undone and s halved for the
-    /// rest of the solve (a fixed s oscillates far from the target). Default true.
+    /// rest of the solve (a fixed s oscillates far from the target). Default true. Only for
+    /// [`StepRule::Fixed`]; Barzilai–Borwein steps always use their own acceptance rule.
     pub halve_on_increase: bool,
     /// How s is chosen. Default [`StepRule::Fixed`] (the lecture's).
     pub step_rule: StepRule,
