@@ -78,6 +78,27 @@ pub enum BvhQuality {
 }
 
 /// World-space triangles of a scene with their BVH.
+///
+/// ```
+/// use cgar_math::camera::{GpuCamera, GpuPipeline};
+/// use cgar_render::mesh::Mesh;
+/// use cgar_render::picking::PickScene;
+/// use glam::{Mat4, Vec2, Vec3};
+///
+/// let cube = Mesh::cube(0.5);
+/// let scene = PickScene::build(&[(&cube, Mat4::from_translation(Vec3::new(0.0, 0.0, -1.0)))])?;
+/// let camera = GpuCamera { eye: Vec3::new(0.0, 0.0, 3.0), ..Default::default() };
+/// let view = GpuPipeline::new(&camera, 64, 48)?;
+/// // the pixel at the centre sees the cube's front face at z = −0.5
+/// let hit = scene.pick(&view, Vec2::new(32.0, 24.0))?.ok_or("the cube is in view")?;
+/// assert_eq!(hit.mesh, 0);
+/// assert!((hit.point.z + 0.5).abs() < 1e-5);
+/// // the whole view at once: one entry per pixel, row-major
+/// let buffer = scene.pick_image(&view)?;
+/// assert_eq!(buffer.len(), 64 * 48);
+/// assert!(buffer[0].is_none() && buffer[24 * 64 + 32].is_some());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug)]
 pub struct PickScene {
     bvh: wide::Bvh4,
@@ -343,6 +364,9 @@ mod tests {
             })
             .collect();
         mixed.extend(random_rays(333, 8, 4.0, 1.2));
+        assert!(scene.cast_many(&[]).is_empty());
+        let one = GpuPipeline::new(&cam, 1, 1).unwrap();
+        assert_eq!(scene.pick_image(&one).unwrap().len(), 1);
         let many = scene.cast_many(&mixed);
         assert_eq!(many.len(), mixed.len());
         let mut hit = 0;
