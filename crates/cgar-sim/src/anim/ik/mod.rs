@@ -21,6 +21,30 @@
 //!
 //! Joint limits clamp every angle. An unreachable target gives the closest reach found and its
 //! residual distance; every solver stops after its iteration limit.
+//!
+//! ```
+//! use cgar_sim::anim::ik::{
+//!     Chain, GradientDescentParams, IkParams, StepRule, ccd, damped_least_squares, fabrik,
+//!     gradient_descent,
+//! };
+//! use glam::DVec3;
+//!
+//! // the peers' 6-link chain: links of 1/6 m, hinge axes z, y, x in turn
+//! let chain = Chain::peers(6, false)?;
+//! let target = chain.forward(&[0.3, -0.2, 0.5, 0.1, -0.4, 0.2])?.end();
+//! let start = [0.0; 6];
+//! let stop = IkParams::default(); // 1e-6 m
+//! assert!(damped_least_squares(&chain, target, &start, 0.05, &stop)?.reached);
+//! assert!(ccd(&chain, target, &start, &stop)?.reached);
+//! assert!(fabrik(&chain, target, &start, &stop)?.reached);
+//! let bb = GradientDescentParams { step_rule: StepRule::BarzilaiBorwein, ..Default::default() };
+//! let r = gradient_descent(&chain, target, &start, &bb)?;
+//! assert!(r.reached && (r.end - target).length() <= 1e-6);
+//! // out of reach: the closest reach, not an endless loop
+//! let far = damped_least_squares(&chain, DVec3::new(3.0, 0.0, 0.0), &start, 0.05, &stop)?;
+//! assert!(!far.reached && (far.residual - 2.0).abs() < 1e-6);
+//! # Ok::<(), cgar_sim::error::SimError>(())
+//! ```
 
 use glam::{DQuat, DVec3};
 
