@@ -52,6 +52,26 @@ pub enum SimError {
 /// Shorthand for `Result<T, SimError>`.
 pub type Result<T, E = SimError> = std::result::Result<T, E>;
 
+/// Joint angles: one per degree of freedom (`expected`), all finite (IK chains in f64 and
+/// skeletons in f32 both check through here).
+pub(crate) fn joint_angles(found: usize, expected: usize, all_finite: bool) -> Result<()> {
+    if found != expected {
+        return Err(SimError::DimensionMismatch {
+            what: "joint angles",
+            expected,
+            found,
+        });
+    }
+    if !all_finite {
+        return Err(SimError::InvalidParameter {
+            name: "joint angle",
+            value: f64::NAN,
+            reason: "must be finite",
+        });
+    }
+    Ok(())
+}
+
 pub(crate) fn positive(name: &'static str, v: f64) -> Result<()> {
     if v.is_finite() && v > 0.0 {
         Ok(())

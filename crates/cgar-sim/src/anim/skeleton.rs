@@ -127,20 +127,11 @@ impl Skeleton {
 
     /// A pose from joint angles in radians, one per axis, bones in order.
     pub fn pose_from_angles(&self, angles: &[f32]) -> Result<Pose> {
-        if angles.len() != self.dof() {
-            return Err(SimError::DimensionMismatch {
-                what: "joint angles",
-                expected: self.dof(),
-                found: angles.len(),
-            });
-        }
-        if angles.iter().any(|a| !a.is_finite()) {
-            return Err(SimError::InvalidParameter {
-                name: "joint angle",
-                value: f64::NAN,
-                reason: "must be finite",
-            });
-        }
+        crate::error::joint_angles(
+            angles.len(),
+            self.dof(),
+            angles.iter().all(|a| a.is_finite()),
+        )?;
         let mut k = 0;
         let rotations = self
             .bones

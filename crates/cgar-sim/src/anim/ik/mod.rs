@@ -139,20 +139,11 @@ impl Chain {
     }
 
     fn check(&self, angles: &[f64]) -> Result<()> {
-        if angles.len() != self.dof() {
-            return Err(SimError::DimensionMismatch {
-                what: "joint angles",
-                expected: self.dof(),
-                found: angles.len(),
-            });
-        }
-        if angles.iter().any(|a| !a.is_finite()) {
-            return Err(SimError::InvalidParameter {
-                name: "joint angle",
-                value: f64::NAN,
-                reason: "must be finite",
-            });
-        }
+        crate::error::joint_angles(
+            angles.len(),
+            self.dof(),
+            angles.iter().all(|a| a.is_finite()),
+        )?;
         for l in &self.links {
             if l.axes.is_empty() || l.axes.len() > 3 || l.limits.len() != l.axes.len() {
                 return Err(SimError::InvalidParameter {
