@@ -147,8 +147,12 @@ impl PickScene {
         // one 4-lane triangle block per leaf
         params.max_prims_per_leaf = 4;
         let bvh2 = build_bvh2_from_tris(&tris, params, &mut Duration::default());
-        let bvh = wide::Bvh4::from_bvh2(&bvh2, &triangles)
-            .map_err(|_| RenderError::Mesh("BVH leaf larger than 64 triangles".into()))?;
+        let bvh = wide::Bvh4::from_bvh2(&bvh2, &triangles).map_err(|_| {
+            RenderError::Mesh(
+                "BVH too large for picking: a leaf over 64 triangles or over 2^27 leaf blocks"
+                    .into(),
+            )
+        })?;
         let (lo, hi) = triangles
             .iter()
             .flatten()

@@ -63,7 +63,8 @@ pub(crate) struct Bvh4 {
     root_leaf: u32,
 }
 
-/// Refuses child counts the encoding cannot hold (obvhs' leaves hold ≤ 255 triangles).
+/// A tree the encoding cannot hold: a leaf of more than 64 triangles or more than 2²⁷ leaf
+/// blocks.
 #[derive(Debug)]
 pub(crate) struct TooLargeLeaf;
 
@@ -268,6 +269,16 @@ impl Bvh4 {
     }
 }
 
+/// 1 / d for slab tests. A zero component would make 0·∞ = NaN there; a tiny one of the same
+/// sign gives the same answer (the slab is then hit everywhere or nowhere).
+fn slab_inverse(d: f32) -> f32 {
+    1.0 / if d.abs() < 1e-30 {
+        1e-30f32.copysign(d)
+    } else {
+        d
+    }
+}
+
 /// One ray splatted into SIMD lanes, with the slab test's near/far plane choice per axis.
 struct RayLanes {
     o: [Vec4; 3],
@@ -279,16 +290,7 @@ struct RayLanes {
 
 impl RayLanes {
     fn new(origin: Vec3, direction: Vec3) -> Self {
-        // a zero component would make 0·∞ = NaN in the slab test; a tiny one of the same
-        // sign gives the same answer (the slab is then hit everywhere or nowhere)
-        let inv = direction.to_array().map(|d| {
-            let d = if d.abs() < 1e-30 {
-                1e-30f32.copysign(d)
-            } else {
-                d
-            };
-            1.0 / d
-        });
+        let inv = direction.to_array().map(slab_inverse);
         let o = origin.to_array();
         Self {
             o: o.map(Vec4::splat),

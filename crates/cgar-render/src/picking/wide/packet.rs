@@ -4,7 +4,9 @@
 
 use glam::{Vec3, Vec4};
 
-use super::{Bvh4, COUNT_SHIFT, EMPTY, INDEX_MASK, LEAF, Node4, Tri4, WideHit, moller_trumbore};
+use super::{
+    Bvh4, COUNT_SHIFT, EMPTY, INDEX_MASK, LEAF, Node4, Tri4, WideHit, moller_trumbore, slab_inverse,
+};
 
 /// Rays per packet of `cast_many` and `pick_image`: 4 SIMD groups of 4 lanes (a 4×4 pixel
 /// tile).
@@ -72,14 +74,9 @@ impl Bvh4 {
         for (i, (o, d)) in rays.iter().take(PACKET).enumerate() {
             let (g, l) = (i / 4, i % 4);
             for axis in 0..3 {
-                let di = if d[axis].abs() < 1e-30 {
-                    1e-30f32.copysign(d[axis])
-                } else {
-                    d[axis]
-                };
                 p.o[g][axis][l] = o[axis];
                 p.d[g][axis][l] = d[axis];
-                p.inv[g][axis][l] = 1.0 / di;
+                p.inv[g][axis][l] = slab_inverse(d[axis]);
             }
             p.t[g][l] = f32::INFINITY;
         }
@@ -203,15 +200,11 @@ impl PacketBounds {
             o_lo = o_lo.min(*o);
             o_hi = o_hi.max(*o);
             for a in 0..3 {
-                let da = if d[a].abs() < 1e-30 {
-                    1e-30f32.copysign(d[a])
-                } else {
-                    d[a]
-                };
-                pos[a] |= da > 0.0;
-                neg[a] |= da < 0.0;
-                i_lo[a] = i_lo[a].min(1.0 / da);
-                i_hi[a] = i_hi[a].max(1.0 / da);
+                let inv = slab_inverse(d[a]);
+                pos[a] |= inv > 0.0;
+                neg[a] |= inv < 0.0;
+                i_lo[a] = i_lo[a].min(inv);
+                i_hi[a] = i_hi[a].max(inv);
             }
         }
         Self {
