@@ -6,7 +6,8 @@
 //! - `ik/<solver>/<n>`: one solve on the peers' 3D chains (`../shared/peers/README.md`: n links
 //!   of length 1/n, axes z, y, x in turn, targets = forward kinematics of random angles in
 //!   [−1, 1], tolerance 1e-6 m), cycling through 64 targets; `ccd` and `fabrik_ball_joints`
-//!   are Anderson-accelerated (the default), `*_plain` the published iterations;
+//!   are Anderson-accelerated (the default), `*_plain` the published iterations (CCD's turns
+//!   capped at the default 0.5 rad in both);
 //!   `gradient_descent_bb` is the
 //!   lecture's gradient descent with Barzilai–Borwein steps, `lecture_gradient_descent` with
 //!   the lecture's fixed step (2 links only: it needs thousands of iterations on longer chains).
@@ -17,7 +18,7 @@
 use std::hint::black_box;
 
 use cgar_sim::anim::ik::{
-    Acceleration, Chain, GradientDescentParams, IkParams, StepRule, ccd, ccd_with,
+    Acceleration, CcdParams, Chain, GradientDescentParams, IkParams, StepRule, ccd, ccd_with,
     damped_least_squares, fabrik, fabrik_with, gradient_descent,
 };
 use cgar_sim::anim::skeleton::Skeleton;
@@ -140,6 +141,10 @@ fn ik(c: &mut Criterion) {
         // equal accuracy is per target: say how many of the 64 each solver reaches
         let reached = |f: &dyn Fn(DVec3) -> bool| targets.iter().filter(|t| f(**t)).count();
         let plain = Acceleration::Plain;
+        let ccd_plain = CcdParams {
+            acceleration: plain,
+            ..CcdParams::default()
+        };
         let fab = IkParams {
             max_iterations: 5000,
             ..p
@@ -148,7 +153,9 @@ fn ik(c: &mut Criterion) {
             "ik {n} links, targets reached to 1e-6 m of 64: ccd {} (plain {}), fabrik {} \
              (plain {}), gradient descent (BB) {}",
             reached(&|t| ccd(&chain, t, &zero, &p).expect("ccd").reached),
-            reached(&|t| ccd_with(&chain, t, &zero, &p, plain).expect("ccd").reached),
+            reached(&|t| ccd_with(&chain, t, &zero, &p, &ccd_plain)
+                .expect("ccd")
+                .reached),
             reached(&|t| fabrik(&chain, t, &zero, &fab).expect("fabrik").reached),
             reached(&|t| fabrik_with(&chain, t, &zero, &fab, plain)
                 .expect("fabrik")
@@ -158,7 +165,7 @@ fn ik(c: &mut Criterion) {
         g.bench_with_input(BenchmarkId::new("ccd_plain", n), &n, |b, _| {
             b.iter(|| {
                 k = (k + 1) % targets.len();
-                black_box(ccd_with(&chain, targets[k], &zero, &p, plain).expect("ccd"))
+                black_box(ccd_with(&chain, targets[k], &zero, &p, &ccd_plain).expect("ccd"))
             })
         });
         g.bench_with_input(

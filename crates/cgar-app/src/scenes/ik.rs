@@ -2,7 +2,7 @@
 //! solver, its step size and iteration budget as parameters.
 
 use cgar_sim::anim::ik::{
-    Acceleration, Chain, GradientDescentParams, IkParams, IkResult, StepRule, ccd_with,
+    Acceleration, CcdParams, Chain, GradientDescentParams, IkParams, IkResult, StepRule, ccd_with,
     damped_least_squares, fabrik_with, gradient_descent,
 };
 use glam::{DVec3, Vec2};
@@ -37,6 +37,9 @@ pub struct IkSettings {
     pub barzilai_borwein: bool,
     /// CCD and FABRIK with Anderson acceleration (beyond the papers) instead of plain sweeps.
     pub anderson: bool,
+    /// CCD's largest turn of one joint per sweep in rad (`f64::INFINITY`: the paper's full
+    /// turns).
+    pub ccd_max_turn: f64,
     /// Iteration budget.
     pub max_iterations: usize,
     /// The target (drag it).
@@ -54,6 +57,7 @@ impl Default for IkSettings {
             step: 0.1,
             barzilai_borwein: false,
             anderson: true,
+            ccd_max_turn: CcdParams::default().max_turn,
             max_iterations: 200,
             target: Vec2::new(2.0, 1.5),
             angles: vec![0.3; 4],
@@ -123,8 +127,11 @@ impl IkSettings {
                         gradient_descent(&chain, target, &self.angles, &p).map_err(err)?
                     }
                     Solver::Ccd => {
-                        ccd_with(&chain, target, &self.angles, &stop, self.acceleration())
-                            .map_err(err)?
+                        let p = CcdParams {
+                            acceleration: self.acceleration(),
+                            max_turn: self.ccd_max_turn,
+                        };
+                        ccd_with(&chain, target, &self.angles, &stop, &p).map_err(err)?
                     }
                     _ => damped_least_squares(&chain, target, &self.angles, 0.05, &stop)
                         .map_err(err)?,
@@ -179,6 +186,22 @@ pub fn ik_panel_ui(
     }
     if matches!(s.solver, Solver::Ccd | Solver::Fabrik) {
         ui.checkbox(&mut s.anderson, "Anderson acceleration (beyond the papers)");
+    }
+    if s.solver == Solver::Ccd {
+        let mut full = s.ccd_max_turn.is_infinite();
+        ui.checkbox(&mut full, "full turns (the paper)");
+        if full {
+            s.ccd_max_turn = f64::INFINITY;
+        } else {
+            if s.ccd_max_turn.is_infinite() {
+                s.ccd_max_turn = CcdParams::default().max_turn;
+            }
+            ui.add(
+                egui::Slider::new(&mut s.ccd_max_turn, 0.05..=3.0)
+                    .logarithmic(true)
+                    .text("max turn per sweep (rad)"),
+            );
+        }
     }
     ui.add(
         egui::Slider::new(&mut s.max_iterations, 1..=5000)
@@ -255,14 +278,17 @@ mod tests {
         }
         for solver in [Solver::Ccd, Solver::Fabrik] {
             for anderson in [false, true] {
-                let mut s = IkSettings {
-                    solver,
-                    anderson,
-                    max_iterations: 20_000,
-                    ..IkSettings::default()
-                };
-                let o = s.solve().unwrap();
-                assert!(o.residual < 1e-3, "{solver:?} {anderson}: {}", o.residual);
+                for ccd_max_turn in [0.5, f64::INFINITY] {
+                    let mut s = IkSettings {
+                        solver,
+                        anderson,
+                        ccd_max_turn,
+                        max_iterations: 20_000,
+                        ..IkSettings::default()
+                    };
+                    let o = s.solve().unwrap();
+                    assert!(o.residual < 1e-3, "{solver:?} {anderson}: {}", o.residual);
+                }
             }
         }
         let mut bb = IkSettings {

@@ -3,26 +3,59 @@
 use glam::DVec3;
 
 use super::{Acceleration, Chain, IkParams, IkResult, check_target, result};
-use crate::error::Result;
+use crate::error::{Result, SimError};
 
-/// CCD with [`Acceleration::Anderson`]; see [`ccd_with`].
+/// Parameters of CCD beyond the shared stopping rules.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CcdParams {
+    /// Largest turn of one joint in one sweep, in rad (three.js' `CCDIKSolver` calls it
+    /// `maxAngle`). Default 0.5. The paper turns each joint fully (`f64::INFINITY`): from a
+    /// straight chain the first sweeps then fold the outer links onto the target and often
+    /// end in a local minimum of the distance: 15–17 % of random targets of the peers'
+    /// 6-link chain (axes z, y, x) stay about 0.2 m away. Capped at 0.5 rad, none of 20 000
+    /// did (0.35–0.7 rad behave alike; the cap costs a sweep or two on short chains).
+    pub max_turn: f64,
+    /// How the sweeps iterate. Default [`Acceleration::Anderson`].
+    pub acceleration: Acceleration,
+}
+
+impl Default for CcdParams {
+    fn default() -> Self {
+        Self {
+            max_turn: 0.5,
+            acceleration: Acceleration::Anderson,
+        }
+    }
+}
+
+/// CCD with the default [`CcdParams`]; see [`ccd_with`].
 pub fn ccd(chain: &Chain, target: DVec3, start: &[f64], params: &IkParams) -> Result<IkResult> {
-    ccd_with(chain, target, start, params, Acceleration::default())
+    ccd_with(chain, target, start, params, &CcdParams::default())
 }
 
 /// Cyclic coordinate descent (Wang & Chen 1991): from the last joint to the first, each axis
-/// turns the end point towards the target in the plane perpendicular to the axis. With
-/// [`Acceleration::Anderson`] the sweeps, a fixed-point map on the angles, are mixed by
-/// Anderson acceleration (beyond the paper; every answer is still a sweep's output).
+/// turns the end point towards the target in the plane perpendicular to the axis, by at most
+/// [`CcdParams::max_turn`]. With [`Acceleration::Anderson`] the sweeps, a fixed-point map on
+/// the angles, are mixed by Anderson acceleration (beyond the paper; every answer is still a
+/// sweep's output): only after sweeps that turned no joint by the full cap, and moving no
+/// angle by more than the cap, so that the mix cannot jump the chain into another basin.
 pub fn ccd_with(
     chain: &Chain,
     target: DVec3,
     start: &[f64],
     params: &IkParams,
-    acceleration: Acceleration,
+    ccd: &CcdParams,
 ) -> Result<IkResult> {
     chain.check(start)?;
     check_target(target)?;
+    if ccd.max_turn.is_nan() || ccd.max_turn <= 0.0 {
+        return Err(SimError::InvalidParameter {
+            name: "max_turn",
+            value: ccd.max_turn,
+            reason: "must be positive (f64::INFINITY for full turns)",
+        });
+    }
+    let max_turn = ccd.max_turn;
     let n = start.len();
     let limits: Vec<(f64, f64)> = chain
         .links
@@ -34,11 +67,12 @@ pub fn ccd_with(
     let mut prev = f64::INFINITY;
     let mut it = 0;
     let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); n];
-    let mut anderson = super::Anderson::new(&delta, acceleration);
+    let mut anderson = super::Anderson::new(&delta, ccd.acceleration).with_max_move(max_turn);
     while it < params.max_iterations {
         // Going from the last joint to the first, turning joint k moves nothing before it, so
         // one forward pass per sweep gives every (pₖ, aₖ); the end point is turned along.
         let mut end = chain.axes_into(&delta, &mut axes);
+        let mut capped = false;
         for k in (0..n).rev() {
             let (p, a) = axes[k];
             let v = end - p;
@@ -50,7 +84,8 @@ pub fn ccd_with(
             }
             let angle = a.dot(u.cross(w)).atan2(u.dot(w));
             let (lo, hi) = limits[k];
-            let turned = (delta[k] + angle).clamp(lo, hi) - delta[k];
+            capped |= angle.abs() > max_turn;
+            let turned = (delta[k] + angle.clamp(-max_turn, max_turn)).clamp(lo, hi) - delta[k];
             delta[k] += turned;
             end = if turned == angle {
                 // the full turn lays u onto w's direction: no trigonometry needed
@@ -67,7 +102,7 @@ pub fn ccd_with(
         }
         let increased = e > prev;
         prev = e;
-        anderson.mix(&mut delta, increased, |d| chain.clamp(d));
+        anderson.mix(&mut delta, increased || capped, |d| chain.clamp(d));
     }
     Ok(result(chain, delta, target, it, params.tolerance))
 }

@@ -8,7 +8,9 @@
 //!   changing, or after a maximum of iterations. Beyond the lecture: the n probes come from
 //!   one forward pass (the tail turned about each joint axis), and [`StepRule::BarzilaiBorwein`]
 //!   adapts s to the curvature (about 10 iterations instead of about 100 on two links);
-//! - [`ccd`] — cyclic coordinate descent (Wang & Chen 1991);
+//! - [`ccd`] — cyclic coordinate descent (Wang & Chen 1991), each turn capped per sweep
+//!   ([`CcdParams::max_turn`], beyond the paper: full turns fold a straight chain into local
+//!   minima);
 //! - [`damped_least_squares`] — Δδ = Jᵀ (J Jᵀ + λ² I)⁻¹ (a − f) with the analytic Jacobian
 //!   Jₖ = aₖ × (f − pₖ) (Buss 2004), λ adapted Levenberg–Marquardt style;
 //! - [`fabrik`] — forward and backward reaching on joint positions (Aristidou & Lasenby 2011),
@@ -57,7 +59,7 @@ mod gradient;
 #[cfg(test)]
 mod tests;
 
-pub use ccd::{ccd, ccd_with};
+pub use ccd::{CcdParams, ccd, ccd_with};
 pub use dls::damped_least_squares;
 pub use fabrik::{FabrikResult, fabrik, fabrik_with};
 pub use gradient::{GradientDescentParams, StepRule, gradient_descent};
@@ -293,6 +295,8 @@ struct Anderson<T> {
     g_prev: Vec<T>,
     f_prev: Vec<T>,
     history: bool,
+    /// Largest distance the mix may move one value from G(x) (∞: unbounded).
+    max_move: f64,
 }
 
 impl<T> Anderson<T>
@@ -310,7 +314,14 @@ where
             g_prev: x0.to_vec(),
             f_prev: x0.to_vec(),
             history: false,
+            max_move: f64::INFINITY,
         }
+    }
+
+    /// Bounds how far the mix may move one value away from the map's output.
+    fn with_max_move(mut self, max_move: f64) -> Self {
+        self.max_move = max_move;
+        self
     }
 
     /// `v` holds G(x) for the last input x; replaces it by the next input (passed through
@@ -331,7 +342,21 @@ where
             }
             // restart when the error or the fixed-point residual grew: the mix went astray
             if self.history && !restart && g2 <= g2_prev {
-                let theta = if den > 1e-300 { num / den } else { 0.0 };
+                let mut theta = if den > 1e-300 { num / den } else { 0.0 };
+                if self.max_move.is_finite() {
+                    // the mix moves each value by θ (G_prev − G): keep that within max_move
+                    let far = (0..v.len())
+                        .map(|i| {
+                            let d = self.f_prev[i] - v[i];
+                            d.dot(d)
+                        })
+                        .fold(0.0, f64::max)
+                        .sqrt()
+                        * theta.abs();
+                    if far > self.max_move {
+                        theta *= self.max_move / far;
+                    }
+                }
                 for i in 0..v.len() {
                     let fx = v[i];
                     self.g_prev[i] = fx - self.x[i];

@@ -331,8 +331,12 @@ fn anderson_accelerated_ccd_reaches_at_least_as_many_targets_in_fewer_sweeps() {
         for _ in 0..64 {
             let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
             let t = chain.forward(&a).unwrap().end();
-            let plain = ccd_with(&chain, t, &zero, &p, Acceleration::Plain).unwrap();
-            let fast = ccd_with(&chain, t, &zero, &p, Acceleration::Anderson).unwrap();
+            let with = |acceleration| CcdParams {
+                acceleration,
+                ..CcdParams::default()
+            };
+            let plain = ccd_with(&chain, t, &zero, &p, &with(Acceleration::Plain)).unwrap();
+            let fast = ccd_with(&chain, t, &zero, &p, &with(Acceleration::Anderson)).unwrap();
             plain_it += plain.iterations;
             fast_it += fast.iterations;
             plain_ok += plain.reached as usize;
@@ -349,5 +353,80 @@ fn anderson_accelerated_ccd_reaches_at_least_as_many_targets_in_fewer_sweeps() {
             fast_it * 3 < plain_it,
             "{n} links: {fast_it} vs {plain_it} sweeps"
         );
+    }
+}
+
+#[test]
+fn capped_ccd_turns_escape_the_local_minima_of_full_turns() {
+    // From the straight 6-link chain (axes z, y, x), the paper's full turns fold the outer
+    // links onto the target and leave a good share of targets in local minima far away;
+    // turns capped at 0.5 rad per sweep (the default) avoid them.
+    let n = 6;
+    let chain = Chain::peers(n, false).unwrap();
+    let mut rng = Lcg(2024);
+    let zero = vec![0.0; n];
+    let p = IkParams::default();
+    let full = CcdParams {
+        max_turn: f64::INFINITY,
+        ..CcdParams::default()
+    };
+    let (mut full_ok, mut full_far, mut capped_ok, mut capped_far) = (0, 0, 0, 0);
+    let count = 300;
+    for _ in 0..count {
+        let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+        let t = chain.forward(&a).unwrap().end();
+        let r = ccd_with(&chain, t, &zero, &p, &full).unwrap();
+        full_ok += r.reached as usize;
+        full_far += (r.residual > 0.05 && r.iterations < p.max_iterations) as usize;
+        let r = ccd(&chain, t, &zero, &p).unwrap();
+        capped_ok += r.reached as usize;
+        capped_far += (r.residual > 0.05 && r.iterations < p.max_iterations) as usize;
+    }
+    assert!(
+        full_far * 10 > count,
+        "full turns stuck far away: {full_far} of {count}"
+    );
+    assert!(full_ok + full_far <= count);
+    // none ends in a far local minimum; CCD still crawls at the workspace's border (a nearly
+    // straight chain), where a rare target runs out of sweeps short of 1e-6 m
+    assert_eq!(
+        capped_far, 0,
+        "capped turns stuck far away: {capped_far} of {count}"
+    );
+    assert!(
+        capped_ok * 100 >= count * 99,
+        "capped turns reached {capped_ok} of {count}"
+    );
+}
+
+#[test]
+fn ccd_turns_each_joint_by_at_most_max_turn_per_sweep() {
+    let chain = Chain::peers(6, false).unwrap();
+    let target = DVec3::new(-0.2, 0.3, 0.1);
+    let zero = [0.0; 6];
+    let one = IkParams {
+        max_iterations: 1,
+        ..IkParams::default()
+    };
+    for max_turn in [0.1, 0.5, 2.0] {
+        let cp = CcdParams {
+            max_turn,
+            acceleration: Acceleration::Plain,
+        };
+        let r = ccd_with(&chain, target, &zero, &one, &cp).unwrap();
+        assert_eq!(r.iterations, 1);
+        assert!(
+            r.angles.iter().all(|a| a.abs() <= max_turn + 1e-15),
+            "{:?}",
+            r.angles
+        );
+        assert!(r.angles.iter().any(|a| a.abs() > 0.0));
+    }
+    for bad in [0.0, -1.0, f64::NAN] {
+        let cp = CcdParams {
+            max_turn: bad,
+            ..CcdParams::default()
+        };
+        assert!(ccd_with(&chain, target, &zero, &one, &cp).is_err(), "{bad}");
     }
 }
