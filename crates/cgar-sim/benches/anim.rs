@@ -10,7 +10,9 @@
 //!   capped at the default 0.5 rad in both);
 //!   `gradient_descent_bb` is the
 //!   lecture's gradient descent with Barzilai–Borwein steps, `lecture_gradient_descent` with
-//!   the lecture's fixed step (2 links only: it needs thousands of iterations on longer chains).
+//!   the lecture's fixed step at the default s = 0.1 (2 links only: it needs thousands of
+//!   iterations on longer chains), `lecture_gradient_descent_stable_step` with the fixed
+//!   s = `GradientDescentParams::stable_step(&chain)`.
 
 // A benchmark aborts on a broken setup; criterion_group! generates undocumented items.
 #![allow(clippy::expect_used, missing_docs)]
@@ -151,7 +153,7 @@ fn ik(c: &mut Criterion) {
         };
         eprintln!(
             "ik {n} links, targets reached to 1e-6 m of 64: ccd {} (plain {}), fabrik {} \
-             (plain {}), gradient descent (BB) {}",
+             (plain {}), gradient descent (BB) {}, fixed stable step {}",
             reached(&|t| ccd(&chain, t, &zero, &p).expect("ccd").reached),
             reached(&|t| ccd_with(&chain, t, &zero, &p, &ccd_plain)
                 .expect("ccd")
@@ -161,6 +163,15 @@ fn ik(c: &mut Criterion) {
                 .expect("fabrik")
                 .reached),
             reached(&|t| gradient_descent(&chain, t, &zero, &bb).expect("gd").reached),
+            reached(&|t| {
+                let stable = GradientDescentParams {
+                    step: GradientDescentParams::stable_step(&chain),
+                    ..GradientDescentParams::default()
+                };
+                gradient_descent(&chain, t, &zero, &stable)
+                    .expect("gd")
+                    .reached
+            }),
         );
         g.bench_with_input(BenchmarkId::new("ccd_plain", n), &n, |b, _| {
             b.iter(|| {
@@ -184,6 +195,20 @@ fn ik(c: &mut Criterion) {
                 black_box(gradient_descent(&chain, targets[k], &zero, &bb).expect("gd"))
             })
         });
+        let stable = GradientDescentParams {
+            step: GradientDescentParams::stable_step(&chain),
+            ..GradientDescentParams::default()
+        };
+        g.bench_with_input(
+            BenchmarkId::new("lecture_gradient_descent_stable_step", n),
+            &n,
+            |b, _| {
+                b.iter(|| {
+                    k = (k + 1) % targets.len();
+                    black_box(gradient_descent(&chain, targets[k], &zero, &stable).expect("gd"))
+                })
+            },
+        );
         if n == 2 {
             let gd = GradientDescentParams::default();
             g.bench_with_input(

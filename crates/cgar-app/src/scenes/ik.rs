@@ -179,6 +179,15 @@ pub fn ik_panel_ui(
                 .logarithmic(true)
                 .text("step s"),
         );
+        if let Ok(chain) = s.chain() {
+            let stable = GradientDescentParams::stable_step(&chain);
+            if ui
+                .button(format!("s = 1/Σ R² = {stable:.4} (stable everywhere)"))
+                .clicked()
+            {
+                s.step = stable;
+            }
+        }
         ui.checkbox(
             &mut s.barzilai_borwein,
             "Barzilai–Borwein steps (beyond the lecture)",

@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::{Acceleration, Chain, IkParams, IkResult, check_target, result};
+use super::{Acceleration, Chain, Flat, IkParams, IkResult, check_target, result};
 use crate::error::{Result, SimError};
 
 /// Parameters of CCD beyond the shared stopping rules.
@@ -48,6 +48,7 @@ pub fn ccd_with(
 ) -> Result<IkResult> {
     chain.check(start)?;
     check_target(target)?;
+    let flat = Flat::new(chain);
     if ccd.max_turn.is_nan() || ccd.max_turn <= 0.0 {
         return Err(SimError::InvalidParameter {
             name: "max_turn",
@@ -57,13 +58,8 @@ pub fn ccd_with(
     }
     let max_turn = ccd.max_turn;
     let n = start.len();
-    let limits: Vec<(f64, f64)> = chain
-        .links
-        .iter()
-        .flat_map(|l| l.limits.iter().copied())
-        .collect();
     let mut delta = start.to_vec();
-    chain.clamp(&mut delta);
+    flat.clamp(&mut delta);
     let mut prev = f64::INFINITY;
     let mut it = 0;
     let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); n];
@@ -71,7 +67,7 @@ pub fn ccd_with(
     while it < params.max_iterations {
         // Going from the last joint to the first, turning joint k moves nothing before it, so
         // one forward pass per sweep gives every (pₖ, aₖ); the end point is turned along.
-        let mut end = chain.axes_into(&delta, &mut axes);
+        let mut end = flat.axes_into(&delta, &mut axes);
         let mut capped = false;
         for k in (0..n).rev() {
             let (p, a) = axes[k];
@@ -83,7 +79,7 @@ pub fn ccd_with(
                 continue;
             }
             let angle = a.dot(u.cross(w)).atan2(u.dot(w));
-            let (lo, hi) = limits[k];
+            let (lo, hi) = flat.limits(k);
             capped |= angle.abs() > max_turn;
             let turned = (delta[k] + angle.clamp(-max_turn, max_turn)).clamp(lo, hi) - delta[k];
             delta[k] += turned;
@@ -102,7 +98,7 @@ pub fn ccd_with(
         }
         let increased = e > prev;
         prev = e;
-        anderson.mix(&mut delta, increased || capped, |d| chain.clamp(d));
+        anderson.mix(&mut delta, increased || capped, |d| flat.clamp(d));
     }
-    Ok(result(chain, delta, target, it, params.tolerance))
+    Ok(result(&flat, delta, target, it, params.tolerance))
 }

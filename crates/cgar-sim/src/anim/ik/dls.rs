@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::{Chain, IkParams, IkResult, check_target, result};
+use super::{Chain, Flat, IkParams, IkResult, check_target, result};
 use crate::error::Result;
 
 /// Damped least squares with the analytic Jacobian (Buss 2004): Jₖ = aₖ × (f − pₖ),
@@ -17,15 +17,16 @@ pub fn damped_least_squares(
 ) -> Result<IkResult> {
     chain.check(start)?;
     check_target(target)?;
+    let flat = Flat::new(chain);
     crate::error::positive("damping", damping)?;
     let n = start.len();
     let mut delta = start.to_vec();
-    chain.clamp(&mut delta);
+    flat.clamp(&mut delta);
     let mut lambda = damping;
     let mut trial = delta.clone();
     let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); n];
     let mut cols = vec![DVec3::ZERO; n];
-    let mut end = chain.axes_into(&delta, &mut axes);
+    let mut end = flat.axes_into(&delta, &mut axes);
     let mut e = (target - end).length_squared();
     let mut it = 0;
     while it < params.max_iterations && e.sqrt() > params.tolerance {
@@ -47,13 +48,13 @@ pub fn damped_least_squares(
         for k in 0..n {
             trial[k] = delta[k] + cols[k].dot(y);
         }
-        chain.clamp(&mut trial);
-        let end_new = chain.end_unchecked(&trial);
+        flat.clamp(&mut trial);
+        let end_new = flat.end(&trial);
         let e_new = (target - end_new).length_squared();
         if e_new < e {
             let improvement = e - e_new;
             delta.copy_from_slice(&trial);
-            end = chain.axes_into(&delta, &mut axes);
+            end = flat.axes_into(&delta, &mut axes);
             e = e_new;
             lambda = (lambda * 0.5).max(1e-9);
             if improvement < params.stall {
@@ -66,5 +67,5 @@ pub fn damped_least_squares(
             }
         }
     }
-    Ok(result(chain, delta, target, it, params.tolerance))
+    Ok(result(&flat, delta, target, it, params.tolerance))
 }

@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::{Chain, IkParams, IkResult, check_target, result};
+use super::{Chain, Flat, IkParams, IkResult, check_target, result};
 use crate::error::Result;
 
 /// How the step size s of δ ← δ − s ∇ε is chosen.
@@ -53,6 +53,28 @@ impl Default for GradientDescentParams {
     }
 }
 
+impl GradientDescentParams {
+    /// A fixed step for [`StepRule::Fixed`] derived from the chain: s = 1 / Σₖ Rₖ², with Rₖ
+    /// the reach from degree of freedom k to the end (the link lengths from its joint on).
+    ///
+    /// The lecture wants s "so groß wie möglich, ohne dass das Verfahren instabil wird"
+    /// (Skript 6.3.1). Near a solution the step multiplies the residual's components by
+    /// 1 − 2sλ for the eigenvalues λ of J Jᵀ (J = ∂f/∂δ), so it is stable while
+    /// s ≤ 1/λ_max; and λ_max ≤ tr(JᵀJ) = Σₖ |∂f/∂δₖ|² ≤ Σₖ Rₖ², because turning joint k
+    /// moves the end at most Rₖ per radian. This s is therefore stable in every configuration
+    /// of the chain — the bound is attained by a straight chain of parallel axes, and is
+    /// conservative for others (on the peers' 3D chains, 1.5 s still converges).
+    pub fn stable_step(chain: &Chain) -> f64 {
+        let mut reach_after = chain.reach();
+        let mut sum = 0.0;
+        for l in &chain.links {
+            sum += l.axes.len() as f64 * reach_after * reach_after;
+            reach_after -= l.offset.length();
+        }
+        if sum > 0.0 { 1.0 / sum } else { 1.0 }
+    }
+}
+
 /// The lecture's gradient descent (Skript 6.3.1): ∂ε/∂δₖ = (ε(δ + h eₖ) − ε(δ)) / h,
 /// δ ← δ − s ∇ε, until reached, stalled or out of iterations.
 ///
@@ -68,68 +90,71 @@ pub fn gradient_descent(
 ) -> Result<IkResult> {
     chain.check(start)?;
     check_target(target)?;
+    let flat = Flat::new(chain);
     crate::error::positive("step", params.step)?;
     crate::error::positive("h", params.h)?;
     let n = start.len();
-    let mut delta = start.to_vec();
-    chain.clamp(&mut delta);
     let mut pairs = vec![(DVec3::ZERO, DVec3::ZERO); 2 * n];
     let (mut axes, mut trial_axes) = pairs.split_at_mut(n);
-    let mut end = chain.axes_into(&delta, axes);
+    // one allocation for the five work vectors (the solve takes about a microsecond: the
+    // allocator would be a sizeable part of it); accepted steps swap them, never copy
+    let mut work = vec![0.0; 5 * n];
+    let (mut delta, rest) = work.split_at_mut(n);
+    let (mut trial, rest) = rest.split_at_mut(n);
+    let (mut prev_delta, rest) = rest.split_at_mut(n);
+    let (mut grad, mut prev_grad) = rest.split_at_mut(n);
+    delta.copy_from_slice(start);
+    flat.clamp(delta);
+    prev_delta.copy_from_slice(delta);
+    let mut end = flat.axes_into(delta, axes);
     let mut e = (end - target).length_squared();
-    // one allocation for the four work vectors (the solve takes about a microsecond: the
-    // allocator would be a sizeable part of it)
-    let mut work = vec![0.0; 4 * n];
-    let (grad, rest) = work.split_at_mut(n);
-    let (prev_grad, rest) = rest.split_at_mut(n);
-    let (prev_delta, trial) = rest.split_at_mut(n);
-    prev_delta.copy_from_slice(&delta);
-    trial.copy_from_slice(&delta);
     let tol2 = params.stop.tolerance * params.stop.tolerance;
     let (sin_h, cos_h) = params.h.sin_cos();
+    let inv_h = 1.0 / params.h;
+    let bb = params.step_rule == StepRule::BarzilaiBorwein;
     let mut it = 0;
     let mut s = params.step;
     let mut fresh_gradient = true;
     let mut backtracked = false;
     let mut recent = [e; 10];
+    let mut g2 = 0.0;
     while it < params.stop.max_iterations && e > tol2 {
         if fresh_gradient {
-            for (g, (p, a)) in grad.iter_mut().zip(axes.iter()) {
+            // ∂ε/∂δₖ by the forward difference, and the sums the step rules need
+            let (mut dd, mut dg) = (0.0, 0.0);
+            g2 = 0.0;
+            for k in 0..n {
+                let (p, a) = axes[k];
                 // Rodrigues: R(a, h) v = v cos h + (a × v) sin h + a (a·v)(1 − cos h)
-                let v = end - *p;
-                let turned = v * cos_h + a.cross(v) * sin_h + *a * (a.dot(v) * (1.0 - cos_h));
-                *g = ((*p + turned - target).length_squared() - e) / params.h;
+                let v = end - p;
+                let turned = v * cos_h + a.cross(v) * sin_h + a * (a.dot(v) * (1.0 - cos_h));
+                let g = ((p + turned - target).length_squared() - e) * inv_h;
+                let sd = delta[k] - prev_delta[k];
+                dd += sd * sd;
+                dg += sd * (g - prev_grad[k]);
+                g2 += g * g;
+                grad[k] = g;
             }
-            if params.step_rule == StepRule::BarzilaiBorwein && it > 0 {
-                let (mut dd, mut dg) = (0.0, 0.0);
-                for k in 0..n {
-                    let sd = delta[k] - prev_delta[k];
-                    dd += sd * sd;
-                    dg += sd * (grad[k] - prev_grad[k]);
-                }
-                // a non-positive curvature estimate says nothing: keep the last step
-                if dg > 0.0 && dd > 0.0 {
-                    s = dd / dg;
-                }
+            // a non-positive curvature estimate says nothing: keep the last step
+            if bb && it > 0 && dg > 0.0 && dd > 0.0 {
+                s = dd / dg;
             }
         }
-        for ((t, d), g) in trial.iter_mut().zip(&delta).zip(grad.iter()) {
+        for ((t, d), g) in trial.iter_mut().zip(delta.iter()).zip(grad.iter()) {
             *t = d - s * g;
         }
-        chain.clamp(trial);
-        let end_new = chain.axes_into(trial, trial_axes);
+        flat.clamp(trial);
+        let end_new = flat.axes_into(trial, trial_axes);
         let e_new = (end_new - target).length_squared();
         it += 1;
-        let rejected = match params.step_rule {
-            StepRule::Fixed => params.halve_on_increase && e_new > e,
+        let rejected = if bb {
             // Raydan's (1997) non-monotone acceptance: BB steps may raise ε for a while, as
             // long as they stay below the worst of the last few values by a sufficient
             // decrease (Armijo, 10⁻⁴)
-            StepRule::BarzilaiBorwein => {
-                let g2: f64 = grad.iter().map(|g| g * g).sum();
-                let worst = recent.iter().fold(e, |m, x| m.max(*x));
-                e_new > worst - 1e-4 * s * g2
-            }
+            let worst = recent.iter().fold(e, |m, x| m.max(*x));
+            e_new > worst - 1e-4 * s * g2
+        } else {
+            params.halve_on_increase && e_new > e
         };
         if rejected {
             s *= 0.5;
@@ -140,12 +165,13 @@ pub fn gradient_descent(
             }
             continue;
         }
-        if params.step_rule == StepRule::BarzilaiBorwein {
+        if bb {
             recent[it % recent.len()] = e_new;
         }
-        prev_delta.copy_from_slice(&delta);
-        prev_grad.copy_from_slice(grad);
-        delta.copy_from_slice(trial);
+        // prev_delta ← delta ← trial, prev_grad ← grad: by swapping the buffers
+        std::mem::swap(&mut prev_delta, &mut delta);
+        std::mem::swap(&mut delta, &mut trial);
+        std::mem::swap(&mut prev_grad, &mut grad);
         std::mem::swap(&mut axes, &mut trial_axes);
         end = end_new;
         fresh_gradient = true;
@@ -157,5 +183,11 @@ pub fn gradient_descent(
             break;
         }
     }
-    Ok(result(chain, delta, target, it, params.stop.tolerance))
+    Ok(result(
+        &flat,
+        delta.to_vec(),
+        target,
+        it,
+        params.stop.tolerance,
+    ))
 }

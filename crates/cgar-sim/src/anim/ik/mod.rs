@@ -51,10 +51,12 @@
 use glam::{DQuat, DVec3};
 
 use crate::error::{Result, SimError};
+use flat::Flat;
 
 mod ccd;
 mod dls;
 mod fabrik;
+mod flat;
 mod gradient;
 #[cfg(test)]
 mod tests;
@@ -187,87 +189,6 @@ impl Chain {
             axes,
             orientations,
         }
-    }
-
-    /// The (joint position, world axis) of every degree of freedom into `axes` (one slot per
-    /// degree of freedom); returns the end point. Allocation-free.
-    ///
-    /// The solvers' hot path: the world rotation is kept as three columns, so a turn about a
-    /// local x, y or z axis (every chain [`Chain::new`] builds along principal axes) updates
-    /// two columns and the world axis is a column; other axes take the general product. Equal
-    /// to [`Self::forward`]'s quaternion product up to rounding (tested).
-    fn axes_into(&self, angles: &[f64], axes: &mut [(DVec3, DVec3)]) -> DVec3 {
-        let mut r = [DVec3::X, DVec3::Y, DVec3::Z];
-        let mut p = self.base;
-        let mut k = 0;
-        for l in &self.links {
-            for a in &l.axes {
-                axes[k] = (p, rotate(&r, *a));
-                turn(&mut r, *a, angles[k]);
-                k += 1;
-            }
-            p += rotate(&r, l.offset);
-        }
-        p
-    }
-
-    fn end_unchecked(&self, angles: &[f64]) -> DVec3 {
-        let mut r = [DVec3::X, DVec3::Y, DVec3::Z];
-        let mut p = self.base;
-        let mut k = 0;
-        for l in &self.links {
-            for a in &l.axes {
-                turn(&mut r, *a, angles[k]);
-                k += 1;
-            }
-            p += rotate(&r, l.offset);
-        }
-        p
-    }
-
-    fn clamp(&self, angles: &mut [f64]) {
-        let mut k = 0;
-        for l in &self.links {
-            for &(lo, hi) in &l.limits {
-                angles[k] = angles[k].clamp(lo, hi);
-                k += 1;
-            }
-        }
-    }
-}
-
-/// `r · v` for a rotation given by its columns; a vector along a principal axis (link
-/// offsets, joint axes) picks out one column.
-#[inline(always)]
-fn rotate(r: &[DVec3; 3], v: DVec3) -> DVec3 {
-    if v.y == 0.0 && v.z == 0.0 {
-        r[0] * v.x
-    } else if v.x == 0.0 && v.z == 0.0 {
-        r[1] * v.y
-    } else if v.x == 0.0 && v.y == 0.0 {
-        r[2] * v.z
-    } else {
-        r[0] * v.x + r[1] * v.y + r[2] * v.z
-    }
-}
-
-/// `r ← r · R(a, angle)` (a in the local frame of `r`).
-#[inline(always)]
-fn turn(r: &mut [DVec3; 3], a: DVec3, angle: f64) {
-    let (s, c) = angle.sin_cos();
-    let [c0, c1, c2] = *r;
-    if a == DVec3::X {
-        r[1] = c1 * c + c2 * s;
-        r[2] = c2 * c - c1 * s;
-    } else if a == DVec3::Y {
-        r[0] = c0 * c - c2 * s;
-        r[2] = c0 * s + c2 * c;
-    } else if a == DVec3::Z {
-        r[0] = c0 * c + c1 * s;
-        r[1] = c1 * c - c0 * s;
-    } else {
-        let m = glam::DMat3::from_cols(c0, c1, c2) * glam::DMat3::from_axis_angle(a, angle);
-        *r = [m.x_axis, m.y_axis, m.z_axis];
     }
 }
 
@@ -441,8 +362,8 @@ fn check_target(target: DVec3) -> Result<()> {
     }
 }
 
-fn result(chain: &Chain, angles: Vec<f64>, target: DVec3, iterations: usize, tol: f64) -> IkResult {
-    let end = chain.end_unchecked(&angles);
+fn result(flat: &Flat, angles: Vec<f64>, target: DVec3, iterations: usize, tol: f64) -> IkResult {
+    let end = flat.end(&angles);
     let residual = (end - target).length();
     IkResult {
         angles,

@@ -191,13 +191,14 @@ fn a_probe_is_the_tail_turned_about_the_joint_axis() {
     for _ in 0..50 {
         let angles: Vec<f64> = (0..6).map(|_| rng.next()).collect();
         let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); chain.dof()];
-        let end = chain.axes_into(&angles, &mut axes);
+        let flat = Flat::new(&chain);
+        let end = flat.axes_into(&angles, &mut axes);
         for (k, (p, a)) in axes.iter().enumerate() {
             let h = 0.3 * rng.next();
             let mut probe = angles.clone();
             probe[k] += h;
             let turned = *p + glam::DQuat::from_axis_angle(*a, h) * (end - *p);
-            assert!((turned - chain.end_unchecked(&probe)).length() < 1e-14);
+            assert!((turned - flat.end(&probe)).length() < 1e-14);
         }
     }
 }
@@ -223,7 +224,7 @@ fn barzilai_borwein_steps_reach_the_targets_in_far_fewer_iterations() {
             } else {
                 // a descent method may end in a stationary point of ε that is not the target:
                 // then the gradient vanishes there (no step of any size helps)
-                let e = |d: &[f64]| (chain.end_unchecked(d) - target).length_squared();
+                let e = |d: &[f64]| (Flat::new(&chain).end(d) - target).length_squared();
                 for k in 0..n {
                     let mut p = bb.angles.clone();
                     p[k] += 1e-6;
@@ -267,15 +268,18 @@ fn the_column_kinematics_equal_the_quaternion_product() {
     .unwrap();
     chain.base = DVec3::new(0.1, 0.2, -0.3);
     chain.links[1].offset = DVec3::new(0.1, 0.2, 0.3);
+    chain.links[2].offset = DVec3::new(0.0, 0.25, 0.0);
+    chain.links[4].offset = DVec3::new(0.0, 0.0, -0.6);
     chain.links[3].axes.push(DVec3::Z);
     chain.links[3].limits.push((-3.0, 3.0));
     for _ in 0..100 {
         let angles: Vec<f64> = (0..chain.dof()).map(|_| 3.0 * rng.next()).collect();
         let state = chain.forward(&angles).unwrap();
         let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); chain.dof()];
-        let end = chain.axes_into(&angles, &mut axes);
+        let flat = Flat::new(&chain);
+        let end = flat.axes_into(&angles, &mut axes);
         assert!((end - state.end()).length() < 1e-13);
-        assert!((chain.end_unchecked(&angles) - state.end()).length() < 1e-13);
+        assert!((flat.end(&angles) - state.end()).length() < 1e-13);
         for ((p, a), (q, b)) in axes.iter().zip(&state.axes) {
             assert!((*p - *q).length() < 1e-13 && (*a - *b).length() < 1e-13);
         }
@@ -429,4 +433,56 @@ fn ccd_turns_each_joint_by_at_most_max_turn_per_sweep() {
         };
         assert!(ccd_with(&chain, target, &zero, &one, &cp).is_err(), "{bad}");
     }
+}
+
+#[test]
+fn the_stable_step_bounds_the_jacobian_in_every_configuration() {
+    let two = Chain::peers(2, false).unwrap();
+    assert!((GradientDescentParams::stable_step(&two) - 0.8).abs() < 1e-12);
+    let mut rng = Lcg(11);
+    for chain in [
+        Chain::peers(6, false).unwrap(),
+        Chain::peers(6, true).unwrap(),
+        Chain::peers(20, false).unwrap(),
+    ] {
+        let bound = 1.0 / GradientDescentParams::stable_step(&chain);
+        let flat = Flat::new(&chain);
+        let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); chain.dof()];
+        for _ in 0..200 {
+            let angles: Vec<f64> = (0..chain.dof()).map(|_| 3.0 * rng.next()).collect();
+            let end = flat.axes_into(&angles, &mut axes);
+            // tr(JᵀJ) = Σ |aₖ × (f − pₖ)|² ≥ λ_max
+            let trace: f64 = axes
+                .iter()
+                .map(|(p, a)| a.cross(end - *p).length_squared())
+                .sum();
+            assert!(trace <= bound * (1.0 + 1e-12), "{trace} > {bound}");
+        }
+        // attained by the straight planar chain (all columns parallel: λ_max = trace)
+        if chain.links.iter().all(|l| l.axes == [DVec3::Z]) {
+            let end = flat.axes_into(&vec![0.0; chain.dof()], &mut axes);
+            let trace: f64 = axes
+                .iter()
+                .map(|(p, a)| a.cross(end - *p).length_squared())
+                .sum();
+            assert!((trace - bound).abs() < 1e-12 * bound);
+        }
+    }
+    // the fixed step at this s: ~10x fewer iterations than the default s = 0.1, all reached
+    let zero = [0.0; 2];
+    let (mut fast, mut slow) = (0, 0);
+    for _ in 0..32 {
+        let t = two.forward(&[rng.next(), rng.next()]).unwrap().end();
+        let stable = GradientDescentParams {
+            step: GradientDescentParams::stable_step(&two),
+            ..GradientDescentParams::default()
+        };
+        let r = gradient_descent(&two, t, &zero, &stable).unwrap();
+        assert!(r.reached, "{}", r.residual);
+        fast += r.iterations;
+        slow += gradient_descent(&two, t, &zero, &GradientDescentParams::default())
+            .unwrap()
+            .iterations;
+    }
+    assert!(fast * 5 < slow, "{fast} vs {slow} iterations");
 }
