@@ -13,11 +13,16 @@
 //!   the lecture's fixed step at the default s = 0.1 (2 links only: it needs thousands of
 //!   iterations on longer chains), `lecture_gradient_descent_stable_step` with the fixed
 //!   s = `GradientDescentParams::stable_step(&chain)`.
+//!
+//! Criterion's figure for `ik/*` is the mean over the 64 targets. After the group, the bench
+//! prints bench_ik.py's own statistic for each solver: the median and 90th percentile over
+//! the targets of the time per solve, the median iterations and the targets reached.
 
 // A benchmark aborts on a broken setup; criterion_group! generates undocumented items.
 #![allow(clippy::expect_used, missing_docs)]
 
 use std::hint::black_box;
+use std::time::Instant;
 
 use cgar_sim::anim::ik::{
     Acceleration, CcdParams, Chain, GradientDescentParams, IkParams, StepRule, ccd, ccd_with,
@@ -83,6 +88,9 @@ impl Lcg {
     }
 }
 
+/// One IK solver as the benchmark runs it: (target reached, iterations).
+type Solve<'a> = Box<dyn Fn(DVec3) -> (bool, usize) + 'a>;
+
 fn ik(c: &mut Criterion) {
     let mut g = c.benchmark_group("ik");
     g.sample_size(30);
@@ -91,6 +99,19 @@ fn ik(c: &mut Criterion) {
         max_iterations: 1000,
         ..IkParams::default()
     };
+    let fab = IkParams {
+        max_iterations: 5000,
+        ..p
+    };
+    let ccd_plain = CcdParams {
+        acceleration: Acceleration::Plain,
+        ..CcdParams::default()
+    };
+    let bb = GradientDescentParams {
+        step_rule: StepRule::BarzilaiBorwein,
+        ..GradientDescentParams::default()
+    };
+    let mut report = Vec::new();
     for n in [2usize, 6, 20] {
         let chain = Chain::peers(n, false).expect("chain");
         let mut rng = Lcg(7 + n as u64);
@@ -101,129 +122,127 @@ fn ik(c: &mut Criterion) {
             })
             .collect();
         let zero = vec![0.0; n];
-        // equal accuracy: every solver must reach 1e-6 m on these targets
-        for t in &targets {
-            let r = damped_least_squares(&chain, *t, &zero, 0.05, &p).expect("dls");
-            assert!(r.residual <= 1e-6, "DLS {n}: {}", r.residual);
-        }
-        let mut k = 0;
-        g.bench_with_input(BenchmarkId::new("dls", n), &n, |b, _| {
-            b.iter(|| {
-                k = (k + 1) % targets.len();
-                black_box(damped_least_squares(&chain, targets[k], &zero, 0.05, &p).expect("dls"))
-            })
-        });
-        g.bench_with_input(BenchmarkId::new("ccd", n), &n, |b, _| {
-            b.iter(|| {
-                k = (k + 1) % targets.len();
-                black_box(ccd(&chain, targets[k], &zero, &p).expect("ccd"))
-            })
-        });
-        g.bench_with_input(BenchmarkId::new("fabrik_ball_joints", n), &n, |b, _| {
-            b.iter(|| {
-                k = (k + 1) % targets.len();
-                black_box(
-                    fabrik(
-                        &chain,
-                        targets[k],
-                        &zero,
-                        &IkParams {
-                            max_iterations: 5000,
-                            ..p
-                        },
-                    )
-                    .expect("fabrik"),
-                )
-            })
-        });
-        let bb = GradientDescentParams {
-            step_rule: StepRule::BarzilaiBorwein,
-            ..GradientDescentParams::default()
-        };
-        // equal accuracy is per target: say how many of the 64 each solver reaches
-        let reached = |f: &dyn Fn(DVec3) -> bool| targets.iter().filter(|t| f(**t)).count();
-        let plain = Acceleration::Plain;
-        let ccd_plain = CcdParams {
-            acceleration: plain,
-            ..CcdParams::default()
-        };
-        let fab = IkParams {
-            max_iterations: 5000,
-            ..p
-        };
-        eprintln!(
-            "ik {n} links, targets reached to 1e-6 m of 64: ccd {} (plain {}), fabrik {} \
-             (plain {}), gradient descent (BB) {}, fixed stable step {}",
-            reached(&|t| ccd(&chain, t, &zero, &p).expect("ccd").reached),
-            reached(&|t| ccd_with(&chain, t, &zero, &p, &ccd_plain)
-                .expect("ccd")
-                .reached),
-            reached(&|t| fabrik(&chain, t, &zero, &fab).expect("fabrik").reached),
-            reached(&|t| fabrik_with(&chain, t, &zero, &fab, plain)
-                .expect("fabrik")
-                .reached),
-            reached(&|t| gradient_descent(&chain, t, &zero, &bb).expect("gd").reached),
-            reached(&|t| {
-                let stable = GradientDescentParams {
-                    step: GradientDescentParams::stable_step(&chain),
-                    ..GradientDescentParams::default()
-                };
-                gradient_descent(&chain, t, &zero, &stable)
-                    .expect("gd")
-                    .reached
-            }),
-        );
-        g.bench_with_input(BenchmarkId::new("ccd_plain", n), &n, |b, _| {
-            b.iter(|| {
-                k = (k + 1) % targets.len();
-                black_box(ccd_with(&chain, targets[k], &zero, &p, &ccd_plain).expect("ccd"))
-            })
-        });
-        g.bench_with_input(
-            BenchmarkId::new("fabrik_plain_ball_joints", n),
-            &n,
-            |b, _| {
-                b.iter(|| {
-                    k = (k + 1) % targets.len();
-                    black_box(fabrik_with(&chain, targets[k], &zero, &fab, plain).expect("fabrik"))
-                })
-            },
-        );
-        g.bench_with_input(BenchmarkId::new("gradient_descent_bb", n), &n, |b, _| {
-            b.iter(|| {
-                k = (k + 1) % targets.len();
-                black_box(gradient_descent(&chain, targets[k], &zero, &bb).expect("gd"))
-            })
-        });
         let stable = GradientDescentParams {
             step: GradientDescentParams::stable_step(&chain),
             ..GradientDescentParams::default()
         };
-        g.bench_with_input(
-            BenchmarkId::new("lecture_gradient_descent_stable_step", n),
-            &n,
-            |b, _| {
+        let (chain, zero) = (&chain, &zero);
+        let mut solvers: Vec<(&str, Solve)> = vec![
+            (
+                "dls",
+                Box::new(|t| {
+                    let r = damped_least_squares(chain, t, zero, 0.05, &p).expect("dls");
+                    (r.reached, r.iterations)
+                }),
+            ),
+            (
+                "ccd",
+                Box::new(|t| {
+                    let r = ccd(chain, t, zero, &p).expect("ccd");
+                    (r.reached, r.iterations)
+                }),
+            ),
+            (
+                "ccd_plain",
+                Box::new(|t| {
+                    let r = ccd_with(chain, t, zero, &p, &ccd_plain).expect("ccd");
+                    (r.reached, r.iterations)
+                }),
+            ),
+            (
+                "fabrik_ball_joints",
+                Box::new(|t| {
+                    let r = fabrik(chain, t, zero, &fab).expect("fabrik");
+                    (r.reached, r.iterations)
+                }),
+            ),
+            (
+                "fabrik_plain_ball_joints",
+                Box::new(|t| {
+                    let r = fabrik_with(chain, t, zero, &fab, Acceleration::Plain).expect("fabrik");
+                    (r.reached, r.iterations)
+                }),
+            ),
+            (
+                "gradient_descent_bb",
+                Box::new(|t| {
+                    let r = gradient_descent(chain, t, zero, &bb).expect("gd");
+                    (r.reached, r.iterations)
+                }),
+            ),
+            (
+                "lecture_gradient_descent_stable_step",
+                Box::new(move |t| {
+                    let r = gradient_descent(chain, t, zero, &stable).expect("gd");
+                    (r.reached, r.iterations)
+                }),
+            ),
+        ];
+        if n == 2 {
+            solvers.push((
+                "lecture_gradient_descent",
+                Box::new(|t| {
+                    let gd = GradientDescentParams::default();
+                    let r = gradient_descent(chain, t, zero, &gd).expect("gd");
+                    (r.reached, r.iterations)
+                }),
+            ));
+        }
+        // equal accuracy: DLS must reach 1e-6 m on every target; the others say how many
+        assert!(targets.iter().all(|t| solvers[0].1(*t).0), "DLS {n}");
+        for (name, solve) in &solvers {
+            let mut k = 0;
+            g.bench_with_input(BenchmarkId::new(*name, n), &n, |b, _| {
                 b.iter(|| {
                     k = (k + 1) % targets.len();
-                    black_box(gradient_descent(&chain, targets[k], &zero, &stable).expect("gd"))
+                    black_box(solve(targets[k]))
                 })
-            },
-        );
-        if n == 2 {
-            let gd = GradientDescentParams::default();
-            g.bench_with_input(
-                BenchmarkId::new("lecture_gradient_descent", n),
-                &n,
-                |b, _| {
-                    b.iter(|| {
-                        k = (k + 1) % targets.len();
-                        black_box(gradient_descent(&chain, targets[k], &zero, &gd).expect("gd"))
-                    })
-                },
-            );
+            });
+            report.push(per_target(name, n, solve, &targets));
         }
     }
     g.finish();
+    eprintln!(
+        "\nik per target, as bench_ik.py reports ikpy (median and p90 over the targets of \
+         the time per solve; each target the fastest of 5 batches of solves):"
+    );
+    for line in report {
+        eprintln!("{line}");
+    }
+}
+
+/// ikpy's statistic: the time of one solve per target (the fastest of five batches of
+/// repeated solves of it), its
+/// median and 90th percentile over the 64 targets, and how many targets reach 1e-6 m.
+fn per_target(name: &str, n: usize, solve: &Solve, targets: &[DVec3]) -> String {
+    let mut times: Vec<f64> = targets
+        .iter()
+        .map(|t| {
+            // the fastest of 5 batches of about 0.2 ms: robust to the machine's noise
+            (0..5)
+                .map(|_| {
+                    let start = Instant::now();
+                    let mut reps = 0u32;
+                    while reps < 3 || start.elapsed().as_secs_f64() < 2e-4 {
+                        black_box(solve(black_box(*t)));
+                        reps += 1;
+                    }
+                    start.elapsed().as_secs_f64() / f64::from(reps)
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let reached = targets.iter().filter(|t| solve(**t).0).count();
+    let mut iterations: Vec<usize> = targets.iter().map(|t| solve(*t).1).collect();
+    iterations.sort_unstable();
+    format!(
+        "ik {name}/{n}: median {:.3} µs, p90 {:.3} µs per solve; median {} iterations; \
+         {reached}/64 reached",
+        times[times.len() / 2] * 1e6,
+        times[times.len() * 9 / 10] * 1e6,
+        iterations[iterations.len() / 2],
+    )
 }
 
 criterion_group!(benches, lbs, ik);
