@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::{Chain, Flat, IkParams, IkResult, check_target, result};
+use super::{Chain, Flat, IkParams, IkResult, check_target, result_at};
 use crate::error::Result;
 
 /// Damped least squares with the analytic Jacobian (Buss 2004): Jₖ = aₖ × (f − pₖ),
@@ -67,5 +67,5 @@ pub fn damped_least_squares(
             }
         }
     }
-    Ok(result(&flat, delta, target, it, params.tolerance))
+    Ok(result_at(delta, end, target, it, params.tolerance))
 }

@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::{Chain, Flat, IkParams, IkResult, check_target, result};
+use super::{Chain, Flat, IkParams, IkResult, check_target, result_at};
 use crate::error::Result;
 
 /// How the step size s of δ ← δ − s ∇ε is chosen.
@@ -183,9 +183,9 @@ pub fn gradient_descent(
             break;
         }
     }
-    Ok(result(
-        &flat,
+    Ok(result_at(
         delta.to_vec(),
+        end,
         target,
         it,
         params.stop.tolerance,

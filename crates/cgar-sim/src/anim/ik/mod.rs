@@ -6,8 +6,12 @@
 //! - [`gradient_descent`] — the lecture's method: ε(δ) = |f(δ) − a|², the gradient by forward
 //!   differences with step h, δ ← δ − s ∇ε, stopping when the target is reached, when ε stops
 //!   changing, or after a maximum of iterations. Beyond the lecture: the n probes come from
-//!   one forward pass (the tail turned about each joint axis), and [`StepRule::BarzilaiBorwein`]
-//!   adapts s to the curvature (about 10 iterations instead of about 100 on two links);
+//!   one forward pass (the tail turned about each joint axis);
+//!   [`GradientDescentParams::stable_step`] gives a constant s that is stable in every
+//!   configuration of the chain (the lecture asks for s as large as possible without
+//!   instability); [`StepRule::BarzilaiBorwein`] adapts s to the curvature (about 10
+//!   iterations instead of 25 at the stable s and about 240 at s = 0.1 on the peers' 2-link
+//!   chain);
 //! - [`ccd`] — cyclic coordinate descent (Wang & Chen 1991), each turn capped per sweep
 //!   ([`CcdParams::max_turn`], beyond the paper: full turns fold a straight chain into local
 //!   minima);
@@ -364,6 +368,12 @@ fn check_target(target: DVec3) -> Result<()> {
 
 fn result(flat: &Flat, angles: Vec<f64>, target: DVec3, iterations: usize, tol: f64) -> IkResult {
     let end = flat.end(&angles);
+    result_at(angles, end, target, iterations, tol)
+}
+
+/// [`result`] for a solver that holds the end point of its angles (from the same forward
+/// pass, so bit for bit what `result` would compute).
+fn result_at(angles: Vec<f64>, end: DVec3, target: DVec3, iterations: usize, tol: f64) -> IkResult {
     let residual = (end - target).length();
     IkResult {
         angles,

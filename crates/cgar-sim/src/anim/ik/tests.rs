@@ -486,3 +486,29 @@ fn the_stable_step_bounds_the_jacobian_in_every_configuration() {
     }
     assert!(fast * 5 < slow, "{fast} vs {slow} iterations");
 }
+
+#[test]
+fn every_solver_reports_the_forward_kinematics_of_its_angles() {
+    let chain = Chain::peers(6, false).unwrap();
+    let flat = Flat::new(&chain);
+    let mut rng = Lcg(21);
+    let zero = [0.0; 6];
+    let bb = GradientDescentParams {
+        step_rule: StepRule::BarzilaiBorwein,
+        ..GradientDescentParams::default()
+    };
+    for _ in 0..20 {
+        let a: Vec<f64> = (0..6).map(|_| rng.next()).collect();
+        let t = chain.forward(&a).unwrap().end();
+        for r in [
+            gradient_descent(&chain, t, &zero, &bb).unwrap(),
+            gradient_descent(&chain, t, &zero, &GradientDescentParams::default()).unwrap(),
+            damped_least_squares(&chain, t, &zero, 0.05, &IkParams::default()).unwrap(),
+            ccd(&chain, t, &zero, &IkParams::default()).unwrap(),
+        ] {
+            // bit for bit: the end the solver held is the one a fresh pass computes
+            assert_eq!(r.end, flat.end(&r.angles));
+            assert_eq!(r.residual, (r.end - t).length());
+        }
+    }
+}
