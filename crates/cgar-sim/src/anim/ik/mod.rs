@@ -160,6 +160,38 @@ impl Chain {
                     reason: "a link needs 1–3 axes and one limit pair per axis",
                 });
             }
+            // the solvers turn about these axes as given: a non-unit axis would scale the
+            // turns, a NaN would spread through every answer
+            let unit = |a: &DVec3| (a.length() - 1.0).abs() < 1e-9; // false for NaN
+            if let Some(a) = l.axes.iter().find(|a| !unit(a)) {
+                return Err(SimError::InvalidParameter {
+                    name: "joint axis",
+                    value: a.length(),
+                    reason: "must be a unit vector",
+                });
+            }
+            if !l.offset.is_finite() {
+                return Err(SimError::InvalidParameter {
+                    name: "link offset",
+                    value: f64::NAN,
+                    reason: "must be finite",
+                });
+            }
+            let ordered = |&(lo, hi): &(f64, f64)| lo <= hi; // false for NaN
+            if let Some(&(lo, hi)) = l.limits.iter().find(|l| !ordered(l)) {
+                return Err(SimError::InvalidParameter {
+                    name: "joint limits",
+                    value: lo - hi,
+                    reason: "need min ≤ max (and no NaN)",
+                });
+            }
+        }
+        if !self.base.is_finite() {
+            return Err(SimError::InvalidParameter {
+                name: "chain base",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
         }
         Ok(())
     }

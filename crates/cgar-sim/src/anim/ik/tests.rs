@@ -512,3 +512,38 @@ fn every_solver_reports_the_forward_kinematics_of_its_angles() {
         }
     }
 }
+
+#[test]
+fn malformed_chains_are_errors_not_garbage() {
+    let good = Chain::peers(3, false).unwrap();
+    let t = DVec3::new(0.3, 0.2, 0.1);
+    let zero = [0.0; 3];
+    let p = IkParams::default();
+    let mut bad = Vec::new();
+    let mut c = good.clone();
+    c.links[1].axes[0] = DVec3::new(0.0, 2.0, 0.0);
+    bad.push(c);
+    let mut c = good.clone();
+    c.links[0].axes[0] = DVec3::NAN;
+    bad.push(c);
+    let mut c = good.clone();
+    c.links[2].offset = DVec3::new(f64::INFINITY, 0.0, 0.0);
+    bad.push(c);
+    let mut c = good.clone();
+    c.links[1].limits[0] = (1.0, -1.0);
+    bad.push(c);
+    let mut c = good.clone();
+    c.links[1].limits[0] = (f64::NAN, 1.0);
+    bad.push(c);
+    let mut c = good.clone();
+    c.base = DVec3::new(0.0, f64::NAN, 0.0);
+    bad.push(c);
+    for c in &bad {
+        assert!(c.forward(&zero).is_err());
+        assert!(ccd(c, t, &zero, &p).is_err());
+        assert!(damped_least_squares(c, t, &zero, 0.05, &p).is_err());
+        assert!(fabrik(c, t, &zero, &p).is_err());
+        assert!(gradient_descent(c, t, &zero, &GradientDescentParams::default()).is_err());
+    }
+    assert!(ccd(&good, t, &zero, &p).is_ok());
+}
