@@ -48,7 +48,6 @@ pub fn ccd_with(
 ) -> Result<IkResult> {
     chain.check(start)?;
     check_target(target)?;
-    let flat = Flat::new(chain);
     if ccd.max_turn.is_nan() || ccd.max_turn <= 0.0 {
         return Err(SimError::InvalidParameter {
             name: "max_turn",
@@ -56,6 +55,7 @@ pub fn ccd_with(
             reason: "must be positive (f64::INFINITY for full turns)",
         });
     }
+    let flat = Flat::new(chain);
     let max_turn = ccd.max_turn;
     let n = start.len();
     let mut delta = start.to_vec();

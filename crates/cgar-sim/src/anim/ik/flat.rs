@@ -60,8 +60,6 @@ impl Along {
 #[derive(Debug, Clone, Copy)]
 struct Dof {
     axis: Along,
-    /// The unit axis itself (for the general rotation).
-    unit: DVec3,
     lo: f64,
     hi: f64,
     offset: Option<Along>,
@@ -85,7 +83,6 @@ impl Flat {
             for (i, (a, &(lo, hi))) in l.axes.iter().zip(&l.limits).enumerate() {
                 dofs.push(Dof {
                     axis: Along::axis(*a),
-                    unit: *a,
                     lo,
                     hi,
                     offset: (i == last).then(|| Along::new(l.offset)),
@@ -181,8 +178,8 @@ fn turn(r: &mut [DVec3; 3], d: &Dof, s: f64, c: f64, angle: f64) {
             r[0] = c0 * c + c1 * s;
             r[1] = c1 * c - c0 * s;
         }
-        Along::Other(_) => {
-            let m = DMat3::from_cols(c0, c1, c2) * DMat3::from_axis_angle(d.unit, angle);
+        Along::Other(a) => {
+            let m = DMat3::from_cols(c0, c1, c2) * DMat3::from_axis_angle(a, angle);
             *r = [m.x_axis, m.y_axis, m.z_axis];
         }
     }
