@@ -233,8 +233,9 @@ fn per_target(name: &str, n: usize, solve: &Solve, targets: &[DVec3]) -> String 
         })
         .collect();
     times.sort_by(f64::total_cmp);
-    let reached = targets.iter().filter(|t| solve(**t).0).count();
-    let mut iterations: Vec<usize> = targets.iter().map(|t| solve(*t).1).collect();
+    let outcomes: Vec<(bool, usize)> = targets.iter().map(|t| solve(*t)).collect();
+    let reached = outcomes.iter().filter(|o| o.0).count();
+    let mut iterations: Vec<usize> = outcomes.iter().map(|o| o.1).collect();
     iterations.sort_unstable();
     format!(
         "ik {name}/{n}: median {:.3} µs, p90 {:.3} µs per solve; median {} iterations; \
