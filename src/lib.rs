@@ -1,27 +1,59 @@
 //! # cgar — computer graphics for augmented reality
 //!
-//! The lecture *Einführung in die Computergrafik für Augmented Reality* as a Rust library.
+//! The lecture *Einführung in die Computergrafik für Augmented Reality* as a Rust library:
+//! every formula of the course, tested, and where the field has moved on, what it uses today.
 //! This facade re-exports the workspace's crates:
 //!
-//! - [`math`] (`cgar-math`): vectors, matrices, homogeneous transforms, coordinate systems, the
-//!   lecture's and the GPU's camera pipelines, geometry, curves, tracking. Its crate docs state
-//!   the conventions (right-handed, column vectors, column-major, radians, WebGPU depth 0..1).
-//! - [`sim`] (`cgar-sim`): simulation and animation (in progress).
-//! - [`render`] (`cgar-render`): the wgpu renderer (in progress).
+//! - [`math`] (`cgar-math`, always): vectors, matrices, homogeneous transforms, coordinate
+//!   systems, the lecture's and the GPU's camera pipelines, geometry, curves, tracking (the 2D
+//!   marker model, PnP, planar poses, square markers). Its crate docs state the conventions
+//!   (right-handed, column vectors, column-major, radians, WebGPU depth 0..1) and
+//!   [`math::lecture_notes`] the decisions where the printed lecture slips.
+//! - [`sim`] (`cgar-sim`, feature **`sim`**, on by default): integrators, particles and fire,
+//!   cloth, 2D rigid bodies with contacts, shape-matching deformables; skeletons, skinning,
+//!   glTF skins and clips, inverse kinematics.
+//! - [`render`] (`cgar-render`, feature **`render`**, on by default): the wgpu renderer —
+//!   Blinn-Phong meshes, textures, lines and billboards, a scene graph, OBJ/glTF loaders, BVH
+//!   picking, the AR loop — on a GPU or, headless, on Mesa's lavapipe. It brings wgpu, and with
+//!   it most of the dependency tree.
+//! - [`glam`]: the vector library all three speak, at the version they use.
+//!
+//! For the mathematics alone (a few crates instead of the renderer's hundred):
+//!
+//! ```toml
+//! cgar = { version = "0.1", default-features = false }
+//! ```
 //!
 //! ```
-//! use cgar::math::glam::DVec3;
+//! use cgar::glam::{DMat4, DVec3};
 //! use cgar::math::camera::{Intrinsics, LectureCamera, LecturePipeline};
 //! // The running example of Skript 3.2.
 //! let cam = LectureCamera::look_at(DVec3::new(2.0, 3.0, 0.0), DVec3::new(5.0, 2.0, 0.0), DVec3::Z)?;
 //! let pipe = LecturePipeline::new(cam, 1.0, Intrinsics::from_fovx(1024, 768, 60f64.to_radians())?)?;
-//! let trace = pipe.trace(cgar::math::glam::DMat4::IDENTITY, DVec3::new(5.0, 2.0, 0.0))?;
+//! let trace = pipe.trace(DMat4::IDENTITY, DVec3::new(5.0, 2.0, 0.0))?;
 //! assert!((trace.pixel.x - 512.0).abs() < 1e-9); // the reference point lands in the centre
 //! # Ok::<(), cgar::math::MathError>(())
 //! ```
+//!
+//! `examples/first_program.rs` (`cargo run --release --example first_program`) uses all three:
+//! it traces the lecture camera, renders and picks a textured model headless, drops a cloth,
+//! solves IK, runs a fire and estimates a pose by PnP.
 
 #![warn(missing_docs)]
 
 pub use cgar_math as math;
+pub use cgar_math::glam;
+#[cfg(feature = "render")]
 pub use cgar_render as render;
+#[cfg(feature = "sim")]
 pub use cgar_sim as sim;
+
+/// The READMEs' examples (the crate's and the repository's), run as doc tests so that they
+/// stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../crates/README-cgar.md")]
+struct ReadmeDoctests;
+
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct RepositoryReadmeDoctests;

@@ -1,4 +1,4 @@
-//! A seeded mutation fuzzer over the shared OBJ and glTF assets: every mutated file must load
+//! A seeded mutation fuzzer over the shipped OBJ and glTF models: every mutated file must load
 //! or fail with an error, never panic. Both loaders are exercised: cgar-render's model loader
 //! and cgar-sim's glTF skin loader.
 //!
@@ -76,11 +76,19 @@ fn mutate(rng: &mut Rng, data: &[u8]) -> Vec<u8> {
     d
 }
 
-fn shared(rel: &str) -> Option<PathBuf> {
-    let p = Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../shared/assets")
-        .join(rel);
-    p.exists().then_some(p)
+/// A shipped model (`assets/models/`, or `$CGAR_ASSETS`); missing is a failure, not a skip.
+fn asset(rel: &str) -> PathBuf {
+    let dir = std::env::var_os("CGAR_ASSETS").map_or_else(
+        || Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models"),
+        PathBuf::from,
+    );
+    let p = dir.join(rel);
+    assert!(
+        p.exists(),
+        "{} is missing (assets/models/ ships it)",
+        p.display()
+    );
+    p
 }
 
 fn load_all(path: &Path) -> bool {
@@ -124,10 +132,7 @@ fn loaders_never_panic_on_mutated_files() {
     ];
     let mut total = 0usize;
     for (k, rel) in targets.iter().enumerate() {
-        let Some(src) = shared(rel) else {
-            eprintln!("SKIPPED fuzz target {rel}: ../shared/assets is absent");
-            continue;
-        };
+        let src = asset(rel);
         let data = std::fs::read(&src).unwrap();
         let ext = src
             .extension()

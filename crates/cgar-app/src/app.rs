@@ -1,6 +1,7 @@
-//! The app: scene list (left), view (centre), parameters and numbers (right), a File menu,
-//! drag-and-drop of models loaded off the UI thread, and the scripted run modes used for
-//! screenshots and frame-time measurements.
+//! The app's shell: the scene list (left), the current scene's panel (right) and view
+//! (centre), a File menu, drag-and-drop of models loaded off the UI thread, and the scripted
+//! run modes used for screenshots and frame-time measurements. It holds the scenes, the
+//! current one, the GPU and the shell — nothing of any one scene.
 
 use std::path::PathBuf;
 use std::sync::Arc;
@@ -10,28 +11,8 @@ use std::time::Instant;
 
 use cgar_render::loaders::{LoadedMesh, load_model};
 
-use crate::scenes::SceneId;
-use crate::scenes::camera::{CameraResources, CameraSettings, camera_panel_ui, camera_view};
-use crate::scenes::cloth::{ClothSettings, ClothState, cloth_panel_ui, cloth_view};
-use crate::scenes::coordinates::{CoordinatesSettings, coordinates_panel_ui, coordinates_view};
-use crate::scenes::curves::{CurvesSettings, curves_panel_ui, curves_view};
-use crate::scenes::deformables::{
-    DeformablesSettings, DeformablesState, deformables_panel_ui, deformables_view,
-};
-use crate::scenes::ik::{IkOutcome, IkSettings, ik_panel_ui, ik_view};
-use crate::scenes::lighting::{
-    LightingResources, LightingSettings, LoadedModel, lighting_panel_ui, lighting_view,
-};
-use crate::scenes::particles::{
-    ParticlesSettings, ParticlesState, particles_panel_ui, particles_view,
-};
-use crate::scenes::rigid::{RigidSettings, rigid_panel_ui, rigid_view};
-use crate::scenes::skinning::{
-    SkinningResources, SkinningSettings, skinning_panel_ui, skinning_view,
-};
-use crate::scenes::tracking::{ArState, TrackingSettings, tracking_panel_ui, tracking_view};
-use crate::scenes::vectors::{VectorsSettings, vectors_panel_ui, vectors_view};
-use crate::view3d::Render3d;
+use crate::gfx::Gfx;
+use crate::scenes::{Scene, registry};
 
 /// The simulation time step per frame: fixed, so runs are reproducible.
 pub const FRAME_DT: f32 = 1.0 / 60.0;
@@ -80,47 +61,11 @@ pub enum RunMode {
     },
 }
 
-/// Lazily created resources of one scene: not yet tried, ready, or failed with a message.
-enum Lazy<T> {
-    Untried,
-    Ready(T),
-    Failed(String),
-}
-
-impl<T> Lazy<T> {
-    fn get_or_init(&mut self, f: impl FnOnce() -> Result<T, String>) -> Result<&mut T, String> {
-        if matches!(self, Lazy::Untried) {
-            *self = match f() {
-                Ok(v) => Lazy::Ready(v),
-                Err(e) => Lazy::Failed(e),
-            };
-        }
-        match self {
-            Lazy::Ready(v) => Ok(v),
-            Lazy::Failed(e) => Err(e.clone()),
-            Lazy::Untried => Err("not initialised".into()),
-        }
-    }
-
-    fn get(&self) -> Option<&T> {
-        match self {
-            Lazy::Ready(v) => Some(v),
-            _ => None,
-        }
-    }
-
-    fn get_mut(&mut self) -> Option<&mut T> {
-        match self {
-            Lazy::Ready(v) => Some(v),
-            _ => None,
-        }
-    }
-}
-
-/// The app's state: the chosen scene and every scene's settings and resources.
+/// The app's state: the scenes, the current one, the GPU and the shell.
 pub struct CgarApp {
-    /// The scene shown.
-    pub scene: SceneId,
+    scenes: Vec<Box<dyn Scene>>,
+    current: usize,
+    gfx: Result<Gfx, String>,
     mode: RunMode,
     status: Arc<AtomicI32>,
     frame: u64,
@@ -129,51 +74,39 @@ pub struct CgarApp {
     screenshot_requested: bool,
     ui_times: Vec<f64>,
     screenshot: Option<mpsc::Receiver<Arc<egui::ColorImage>>>,
-    r3d: Lazy<Render3d>,
-    /// Scene settings (plain data).
-    pub vectors: VectorsSettings,
-    /// Coordinate systems.
-    pub coordinates: CoordinatesSettings,
-    /// Camera pipeline.
-    pub camera: CameraSettings,
-    camera_res: Lazy<CameraResources>,
-    /// Tracking.
-    pub tracking: TrackingSettings,
-    ar: ArState,
-    /// Curves.
-    pub curves: CurvesSettings,
-    /// Lighting.
-    pub lighting: LightingSettings,
-    lighting_res: Lazy<LightingResources>,
-    /// Skinning.
-    pub skinning: SkinningSettings,
-    skinning_res: SkinningResources,
-    /// IK.
-    pub ik: IkSettings,
-    ik_last: Option<Result<IkOutcome, String>>,
-    /// Particles.
-    pub particles: ParticlesSettings,
-    particles_state: Lazy<ParticlesState>,
-    /// Cloth.
-    pub cloth: ClothSettings,
-    cloth_state: Lazy<ClothState>,
-    /// Rigid bodies.
-    pub rigid: RigidSettings,
-    /// Deformables.
-    pub deformables: DeformablesSettings,
-    deformables_state: Lazy<DeformablesState>,
+    /// Readbacks and resident memory when the timed frames of a bench run began.
+    bench_start: Option<(usize, f64)>,
+    /// Resident memory half-way through a bench run.
+    bench_mid_rss: Option<f64>,
     open_path: String,
     open_window: bool,
     loading: Option<(String, LoadJob)>,
     /// The last message of the model loader.
     pub load_message: Option<String>,
+    /// Whether the window is cleared to the panel colour (eframe honours `clear_color`).
+    window_clears_to_panel: bool,
 }
 
 impl CgarApp {
-    /// The app on `scene`, run as `mode`; `status` receives a non-zero exit code on failure.
-    pub fn new(scene: SceneId, mode: RunMode, status: Arc<AtomicI32>) -> Self {
+    /// The app on the scene named `scene` (the first when unknown), run as `mode`, drawing on
+    /// eframe's wgpu device when `render_state` has one; `status` receives a non-zero exit
+    /// code on failure.
+    pub fn new(
+        render_state: Option<&eframe::egui_wgpu::RenderState>,
+        scene: &str,
+        mode: RunMode,
+        status: Arc<AtomicI32>,
+    ) -> Self {
+        let scenes = registry();
+        let current = scenes.iter().position(|s| s.name() == scene).unwrap_or(0);
+        let gfx = match render_state {
+            Some(rs) => Gfx::new(rs),
+            None => Err("eframe runs without a wgpu device".into()),
+        };
         Self {
-            scene,
+            scenes,
+            current,
+            gfx,
             mode,
             status,
             frame: 0,
@@ -182,32 +115,50 @@ impl CgarApp {
             screenshot_requested: false,
             ui_times: Vec::new(),
             screenshot: None,
-            r3d: Lazy::Untried,
-            vectors: VectorsSettings::default(),
-            coordinates: CoordinatesSettings::default(),
-            camera: CameraSettings::default(),
-            camera_res: Lazy::Untried,
-            tracking: TrackingSettings::default(),
-            ar: ArState::default(),
-            curves: CurvesSettings::default(),
-            lighting: LightingSettings::default(),
-            lighting_res: Lazy::Untried,
-            skinning: SkinningSettings::default(),
-            skinning_res: SkinningResources::new(),
-            ik: IkSettings::default(),
-            ik_last: None,
-            particles: ParticlesSettings::default(),
-            particles_state: Lazy::Untried,
-            cloth: ClothSettings::default(),
-            cloth_state: Lazy::Untried,
-            rigid: RigidSettings::default(),
-            deformables: DeformablesSettings::default(),
-            deformables_state: Lazy::Untried,
+            bench_start: None,
+            bench_mid_rss: None,
             open_path: String::new(),
             open_window: false,
             loading: None,
             load_message: None,
+            window_clears_to_panel: false,
         }
+    }
+
+    /// For eframe's native window, which clears to [`eframe::App::clear_color`]: the central
+    /// panel then draws no fill of its own.
+    pub fn in_window(mut self) -> Self {
+        self.window_clears_to_panel = true;
+        self
+    }
+
+    /// The current scene.
+    pub fn scene(&self) -> &dyn Scene {
+        self.scenes[self.current].as_ref()
+    }
+
+    /// The current scene as its concrete type.
+    #[cfg(test)]
+    pub fn scene_as<T: Scene>(&self) -> Option<&T> {
+        crate::scenes::downcast::<T>(self.scene())
+    }
+
+    /// Switches to the scene named `name`; false when there is none.
+    #[cfg(test)]
+    pub fn select(&mut self, name: &str) -> bool {
+        match self.scenes.iter().position(|s| s.name() == name) {
+            Some(i) => {
+                self.current = i;
+                true
+            }
+            None => false,
+        }
+    }
+
+    /// The shared GPU, if there is one.
+    #[cfg(test)]
+    pub fn gfx(&self) -> Option<&Gfx> {
+        self.gfx.as_ref().ok()
     }
 
     /// Starts loading a model on a worker thread; the UI keeps running.
@@ -238,19 +189,20 @@ impl CgarApp {
         };
         let name = name.clone();
         self.loading = None;
+        // the first scene that takes models gets it; a bad file shows an error, changes nothing
+        let gfx = self.gfx.as_ref();
+        let scenes = &mut self.scenes;
         let uploaded = result.and_then(|meshes| {
-            let r3d = self.r3d.get_or_init(Render3d::new)?;
-            let res = self
-                .lighting_res
-                .get_or_init(|| LightingResources::new(r3d))?;
-            let model = LoadedModel::upload(r3d, name.clone(), &meshes)?;
-            res.model = Some(model);
-            Ok(())
+            let gfx = gfx.map_err(|e| e.clone())?;
+            scenes
+                .iter_mut()
+                .enumerate()
+                .find_map(|(i, s)| s.open_model(gfx, &name, &meshes).map(|r| r.map(|()| i)))
+                .unwrap_or_else(|| Err("no scene shows models".into()))
         });
-        // a bad file shows an error and changes nothing
         self.load_message = Some(match uploaded {
-            Ok(()) => {
-                self.scene = SceneId::Lighting;
+            Ok(i) => {
+                self.current = i;
                 format!("opened {name}")
             }
             Err(e) => format!("could not open {name}: {e}"),
@@ -265,8 +217,8 @@ impl CgarApp {
                     ui.close();
                 }
                 if ui.button("Close model").clicked() {
-                    if let Some(r) = self.lighting_res.get_mut() {
-                        r.model = None;
+                    for s in &mut self.scenes {
+                        s.close_model();
                     }
                     ui.close();
                 }
@@ -366,6 +318,12 @@ impl CgarApp {
             RunMode::Bench { frames } => {
                 ctx.request_repaint();
                 // the first 10 frames warm up (lazy GPU resources, shader compilation)
+                if self.frame == 10 {
+                    self.bench_start = Some((self.readbacks(), rss_mb()));
+                }
+                if self.frame == 10 + frames / 2 {
+                    self.bench_mid_rss = Some(rss_mb());
+                }
                 if self.frame >= frames + 10 && !self.screenshot_requested {
                     self.screenshot_requested = true;
                     let mut t: Vec<f64> = self.frame_times.iter().skip(10).copied().collect();
@@ -381,9 +339,10 @@ impl CgarApp {
                     let mut u: Vec<f64> = self.ui_times.iter().skip(10).copied().collect();
                     u.sort_by(f64::total_cmp);
                     let ui_median = u.get(u.len() / 2).copied().unwrap_or(0.0);
+                    let (readbacks_start, rss_start) = self.bench_start.unwrap_or((0, 0.0));
                     println!(
-                        "{{\"scene\":\"{}\",\"frames\":{},\"width\":{},\"height\":{},\"mean_ms\":{:.2},\"median_ms\":{:.2},\"p95_ms\":{:.2},\"fps_median\":{:.1},\"ui_median_ms\":{:.2}}}",
-                        self.scene.name(),
+                        "{{\"scene\":\"{}\",\"frames\":{},\"width\":{},\"height\":{},\"mean_ms\":{:.2},\"median_ms\":{:.2},\"p95_ms\":{:.2},\"fps_median\":{:.1},\"ui_median_ms\":{:.2},\"readbacks\":{},\"rss_mb_start\":{:.1},\"rss_mb_mid\":{:.1},\"rss_mb_end\":{:.1}}}",
+                        self.scene().name(),
                         t.len(),
                         size.x.round(),
                         size.y.round(),
@@ -391,7 +350,11 @@ impl CgarApp {
                         q(0.5),
                         q(0.95),
                         1000.0 / q(0.5).max(1e-9),
-                        ui_median
+                        ui_median,
+                        self.readbacks() - readbacks_start,
+                        rss_start,
+                        self.bench_mid_rss.unwrap_or(0.0),
+                        rss_mb(),
                     );
                     ctx.send_viewport_cmd(egui::ViewportCommand::Close);
                 }
@@ -399,7 +362,13 @@ impl CgarApp {
         }
     }
 
-    /// One frame of the whole UI.
+    /// Frames the renderer has read back so far (0 without a GPU).
+    fn readbacks(&self) -> usize {
+        self.gfx.as_ref().map_or(0, Gfx::readbacks)
+    }
+
+    /// One frame of the whole UI: the scene's update first, then its panel and view, so the
+    /// numbers the panel shows are this frame's.
     pub fn frame_ui(&mut self, ui: &mut egui::Ui) {
         let ctx = ui.ctx().clone();
         self.scripted(&ctx);
@@ -417,6 +386,12 @@ impl CgarApp {
         if self.loading.is_some() {
             ctx.request_repaint();
         }
+        let gfx = self.gfx.as_ref().ok();
+        let scene = &mut self.scenes[self.current];
+        scene.update(gfx, FRAME_DT);
+        if scene.animated() {
+            ctx.request_repaint();
+        }
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
         self.open_dialog(&ctx);
         egui::Panel::left("scenes")
@@ -425,173 +400,49 @@ impl CgarApp {
                 ui.heading("cgar");
                 ui.label("Computer graphics for AR");
                 ui.separator();
-                for s in SceneId::ALL {
-                    ui.selectable_value(&mut self.scene, s, s.title());
+                for (i, s) in self.scenes.iter().enumerate() {
+                    ui.selectable_value(&mut self.current, i, s.title());
                 }
             });
-        // 3D scenes need the renderer; animated ones repaint continuously
-        let needs_gpu = matches!(
-            self.scene,
-            SceneId::Camera
-                | SceneId::Lighting
-                | SceneId::Skinning
-                | SceneId::Particles
-                | SceneId::Cloth
-                | SceneId::Tracking
-        );
-        if needs_gpu {
-            let _ = self.r3d.get_or_init(Render3d::new);
-        }
-        if matches!(
-            self.scene,
-            SceneId::Skinning
-                | SceneId::Particles
-                | SceneId::Cloth
-                | SceneId::Rigid
-                | SceneId::Deformables
-        ) {
-            ctx.request_repaint();
-        }
-        let r3d = self.r3d.get();
-        if let Some(r3d) = r3d {
-            match self.scene {
-                SceneId::Camera => {
-                    let _ = self.camera_res.get_or_init(|| CameraResources::new(r3d));
-                }
-                SceneId::Lighting => {
-                    let _ = self
-                        .lighting_res
-                        .get_or_init(|| LightingResources::new(r3d));
-                }
-                _ => {}
-            }
-        }
-        match self.scene {
-            SceneId::Particles => {
-                let s = &self.particles;
-                let _ = self.particles_state.get_or_init(|| ParticlesState::new(s));
-            }
-            SceneId::Cloth => {
-                let s = &self.cloth;
-                let _ = self.cloth_state.get_or_init(|| ClothState::new(s));
-            }
-            SceneId::Deformables => {
-                let s = &self.deformables;
-                let _ = self
-                    .deformables_state
-                    .get_or_init(|| DeformablesState::new(s));
-            }
-            _ => {}
-        }
-        let mut reset_cloth = false;
-        let mut reset_particles = false;
-        let mut reset_blob = false;
+        let scene = &mut self.scenes[self.current];
         egui::Panel::right("parameters")
             .default_size(330.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| match self.scene {
-                    SceneId::Vectors => vectors_panel_ui(ui, &mut self.vectors),
-                    SceneId::Coordinates => coordinates_panel_ui(ui, &mut self.coordinates),
-                    SceneId::Camera => camera_panel_ui(ui, &mut self.camera, self.camera_res.get()),
-                    SceneId::Tracking => tracking_panel_ui(ui, &mut self.tracking),
-                    SceneId::Curves => curves_panel_ui(ui, &mut self.curves),
-                    SceneId::Lighting => {
-                        lighting_panel_ui(ui, &mut self.lighting, self.lighting_res.get())
-                    }
-                    SceneId::Skinning => {
-                        skinning_panel_ui(ui, &mut self.skinning, Some(&self.skinning_res))
-                    }
-                    SceneId::Ik => ik_panel_ui(ui, &mut self.ik, self.ik_last.as_ref()),
-                    SceneId::Particles => {
-                        particles_panel_ui(ui, &mut self.particles, self.particles_state.get());
-                        reset_particles = ui.button("Reset particles").clicked();
-                    }
-                    SceneId::Cloth => {
-                        cloth_panel_ui(ui, &mut self.cloth, self.cloth_state.get_mut());
-                        reset_cloth = ui.button("Reset cloth").clicked();
-                    }
-                    SceneId::Rigid => rigid_panel_ui(ui, &mut self.rigid),
-                    SceneId::Deformables => {
-                        deformables_panel_ui(
-                            ui,
-                            &mut self.deformables,
-                            self.deformables_state.get_mut(),
-                        );
-                        reset_blob = ui.button("Reset blob").clicked();
-                    }
-                });
+                egui::ScrollArea::vertical().show(ui, |ui| scene.panel(ui));
             });
-        if reset_cloth {
-            self.cloth_state = Lazy::Untried;
+        let gfx = self.gfx.as_ref();
+        // In a window the central panel has no fill of its own: eframe clears the window to the
+        // panel colour (`clear_color`), so nothing looks different, and lavapipe shades the
+        // panel's pixels once instead of twice (fill, then the scene) — 18 of 41 ms a frame of
+        // the vectors scene at 720p. (Test harnesses that clear to another colour keep the fill.)
+        let mut central = egui::CentralPanel::default_margins();
+        if self.window_clears_to_panel {
+            central = central
+                .frame(egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT));
         }
-        if reset_particles {
-            self.particles_state = Lazy::Untried;
-        }
-        if reset_blob {
-            self.deformables_state = Lazy::Untried;
-        }
-        let r3d = self.r3d.get();
-        let gpu_error = match &self.r3d {
-            Lazy::Failed(e) => Some(e.clone()),
-            _ => None,
-        };
-        egui::CentralPanel::default_margins().show(ui, |ui| {
-            if needs_gpu && r3d.is_none() && self.scene != SceneId::Tracking {
-                ui.colored_label(
-                    egui::Color32::LIGHT_RED,
-                    format!("no renderer: {}", gpu_error.clone().unwrap_or_default()),
-                );
-                return;
+        central.show(ui, |ui| match gfx {
+            Err(e) if scene.needs_gpu() => {
+                crate::scenes::error_label(ui, format!("no renderer: {e}"));
             }
-            match self.scene {
-                SceneId::Vectors => vectors_view(ui, &mut self.vectors),
-                SceneId::Coordinates => coordinates_view(ui, &mut self.coordinates),
-                SceneId::Camera => match (r3d, self.camera_res.get_mut()) {
-                    (Some(r), Some(res)) => camera_view(ui, &mut self.camera, r, res),
-                    _ => {
-                        ui.label("camera scene unavailable");
-                    }
-                },
-                SceneId::Tracking => tracking_view(ui, &mut self.tracking, r3d, &mut self.ar),
-                SceneId::Curves => curves_view(ui, &mut self.curves),
-                SceneId::Lighting => match (r3d, self.lighting_res.get_mut()) {
-                    (Some(r), Some(res)) => lighting_view(ui, &mut self.lighting, r, res),
-                    _ => {
-                        ui.label("lighting scene unavailable");
-                    }
-                },
-                SceneId::Skinning => {
-                    if let Some(r) = r3d {
-                        skinning_view(ui, &mut self.skinning, r, &mut self.skinning_res, FRAME_DT)
-                    }
-                }
-                SceneId::Ik => self.ik_last = Some(ik_view(ui, &mut self.ik)),
-                SceneId::Particles => match (r3d, self.particles_state.get_mut()) {
-                    (Some(r), Some(st)) => particles_view(ui, &mut self.particles, r, st, FRAME_DT),
-                    _ => {
-                        ui.label("particles unavailable");
-                    }
-                },
-                SceneId::Cloth => match (r3d, &mut self.cloth_state) {
-                    (Some(r), Lazy::Ready(st)) => cloth_view(ui, &mut self.cloth, r, st),
-                    (_, Lazy::Failed(e)) => {
-                        ui.colored_label(egui::Color32::LIGHT_RED, e.as_str());
-                    }
-                    _ => {}
-                },
-                SceneId::Rigid => rigid_view(ui, &mut self.rigid, FRAME_DT as f64),
-                SceneId::Deformables => match self.deformables_state.get_mut() {
-                    Some(st) => deformables_view(ui, &mut self.deformables, st, FRAME_DT),
-                    None => {
-                        ui.label("deformables unavailable");
-                    }
-                },
-            }
+            _ => scene.view(ui, gfx.ok()),
         });
     }
 }
 
+/// The resident memory of this process in MB (Linux: /proc/self/statm; 0 elsewhere).
+fn rss_mb() -> f64 {
+    let pages = std::fs::read_to_string("/proc/self/statm")
+        .ok()
+        .and_then(|s| s.split_whitespace().nth(1)?.parse::<f64>().ok())
+        .unwrap_or(0.0);
+    pages * 4096.0 / 1e6
+}
+
 impl eframe::App for CgarApp {
+    fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
+        visuals.panel_fill.to_normalized_gamma_f32()
+    }
+
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let t = Instant::now();
         self.frame_ui(ui);
@@ -603,20 +454,46 @@ impl eframe::App for CgarApp {
 mod tests {
     //! The whole app under egui_kittest with its wgpu renderer (lavapipe in CI).
     use super::*;
+    use crate::scenes::{
+        camera::CameraScene, cloth::ClothScene, coordinates::CoordinatesScene, curves::CurvesScene,
+        deformables::DeformablesScene, ik::IkScene, lighting::LightingScene,
+        particles::ParticlesScene, rigid::RigidScene, skinning::SkinningScene,
+        tracking::TrackingScene, vectors::VectorsScene,
+    };
     use cgar_render::golden::{Tolerance, check};
     use cgar_render::gpu::gpu_or_skip;
     use egui_kittest::Harness;
     use egui_kittest::kittest::{By, Queryable};
 
-    fn harness(scene: SceneId) -> Harness<'static, CgarApp> {
-        Harness::builder()
+    type EframeDevice = Arc<std::sync::Mutex<Option<wgpu::Device>>>;
+
+    /// The app on `scene`, and the device eframe (kittest's wgpu renderer) created.
+    fn harness_with_device(scene: &'static str) -> (Harness<'static, CgarApp>, EframeDevice) {
+        let device: EframeDevice = Arc::default();
+        let seen = device.clone();
+        let h = Harness::builder()
             .with_size(egui::vec2(1280.0, 720.0))
             .with_pixels_per_point(1.0)
             .wgpu()
-            .build_eframe(move |_cc| {
-                CgarApp::new(scene, RunMode::Interactive, Arc::new(AtomicI32::new(0)))
-            })
+            .build_eframe(move |cc| {
+                if let (Some(rs), Ok(mut d)) = (cc.wgpu_render_state.as_ref(), seen.lock()) {
+                    *d = Some(rs.device.clone());
+                }
+                CgarApp::new(
+                    cc.wgpu_render_state.as_ref(),
+                    scene,
+                    RunMode::Interactive,
+                    Arc::new(AtomicI32::new(0)),
+                )
+            });
+        (h, device)
     }
+
+    fn harness(scene: &'static str) -> Harness<'static, CgarApp> {
+        harness_with_device(scene).0
+    }
+
+    use cgar_render::wgpu;
 
     #[test]
     fn every_scene_builds_renders_and_its_main_control_changes_its_state() {
@@ -625,61 +502,81 @@ mod tests {
         {
             return;
         }
-        // (scene, label of its main control, value to set, check on the app state)
+        // (scene, label of its main control, value to set, check on the scene's state)
         type Check = fn(&CgarApp) -> bool;
-        let cases: [(SceneId, &str, Option<f64>, Check); 12] = [
-            (SceneId::Vectors, "projection of v onto w", None, |a| {
-                !a.vectors.show_projection
+        let cases: [(&str, &str, Option<f64>, Check); 12] = [
+            ("vectors", "projection of v onto w", None, |a| {
+                a.scene_as::<VectorsScene>()
+                    .is_some_and(|s| !s.settings.show_projection)
             }),
-            (SceneId::Coordinates, "K2 angle °", Some(45.0), |a| {
-                (a.coordinates.k2.angle.to_degrees() - 45.0).abs() < 1e-6
+            ("coordinates", "K2 angle °", Some(45.0), |a| {
+                a.scene_as::<CoordinatesScene>()
+                    .is_some_and(|s| (s.settings.k2.angle.to_degrees() - 45.0).abs() < 1e-6)
             }),
-            (SceneId::Camera, "fovy °", Some(60.0), |a| {
-                a.camera.fovy_deg == 60.0
+            ("camera", "fovy °", Some(60.0), |a| {
+                a.scene_as::<CameraScene>()
+                    .is_some_and(|s| s.settings.fovy_deg == 60.0)
             }),
-            (SceneId::Tracking, "x₁ observed px", Some(140.0), |a| {
-                a.tracking.observed[0] == 140.0
+            ("tracking", "x₁ observed px", Some(140.0), |a| {
+                a.scene_as::<TrackingScene>()
+                    .is_some_and(|s| s.settings.observed[0] == 140.0)
             }),
-            (SceneId::Curves, "samples", Some(42.0), |a| {
-                a.curves.samples == 42
+            ("curves", "samples", Some(42.0), |a| {
+                a.scene_as::<CurvesScene>()
+                    .is_some_and(|s| s.settings.samples == 42)
             }),
-            (SceneId::Lighting, "shininess n", Some(100.0), |a| {
-                a.lighting.shininess == 100.0
+            ("lighting", "shininess n", Some(100.0), |a| {
+                a.scene_as::<LightingScene>()
+                    .is_some_and(|s| s.settings.material.shininess == 100.0)
             }),
-            (SceneId::Skinning, "joint 2 °", Some(90.0), |a| {
-                a.skinning.angle1_deg == 90.0
+            ("skinning", "joint 2 °", Some(90.0), |a| {
+                a.scene_as::<SkinningScene>()
+                    .is_some_and(|s| s.settings.angle1_deg == 90.0)
             }),
-            (SceneId::Ik, "links", Some(7.0), |a| a.ik.links == 7),
-            (SceneId::Particles, "lifetime s", Some(1.5), |a| {
-                a.particles.lifetime == 1.5
+            ("ik", "links", Some(7.0), |a| {
+                a.scene_as::<IkScene>()
+                    .is_some_and(|s| s.settings.links == 7 && s.angles.len() == 7)
             }),
-            (SceneId::Cloth, "k structural N/m", Some(2500.0), |a| {
-                a.cloth.k_structural == 2500.0
+            ("particles", "lifetime s", Some(1.5), |a| {
+                a.scene_as::<ParticlesScene>()
+                    .is_some_and(|s| s.settings.emitter.lifetime == 1.5)
             }),
-            (SceneId::Rigid, "restitution", Some(0.5), |a| {
-                a.rigid.restitution == 0.5
+            ("cloth", "k structural N/m", Some(2500.0), |a| {
+                a.scene_as::<ClothScene>()
+                    .is_some_and(|s| s.settings.params.k_structural == 2500.0)
             }),
-            (SceneId::Deformables, "stiffness α", Some(0.7), |a| {
-                (a.deformables.stiffness - 0.7).abs() < 1e-6
+            ("rigid-bodies", "restitution", Some(0.5), |a| {
+                a.scene_as::<RigidScene>().is_some_and(|s| {
+                    s.settings.restitution == 0.5
+                        && s.world.bodies[1..].iter().all(|b| b.restitution == 0.5)
+                })
+            }),
+            ("deformables", "stiffness α", Some(0.7), |a| {
+                a.scene_as::<DeformablesScene>().is_some_and(|s| {
+                    (s.settings.params.stiffness - 0.7).abs() < 1e-6
+                        && s.state
+                            .get()
+                            .is_some_and(|st| (st.body.params.stiffness - 0.7).abs() < 1e-6)
+                })
             }),
         ];
         for (scene, label, value, changed) in cases {
             let mut h = harness(scene);
             h.run_steps(3);
+            assert_eq!(h.state().scene().name(), scene);
             let img = h
                 .render()
-                .unwrap_or_else(|e| panic!("{}: render failed: {e}", scene.name()));
-            assert!(view_spread(&img) > 8.0, "{} renders blank", scene.name());
+                .unwrap_or_else(|e| panic!("{scene}: render failed: {e}"));
+            assert!(view_spread(&img) > 8.0, "{scene} renders blank");
             assert!(
                 !changed(h.state()),
-                "{}: the check holds before the change",
-                scene.name()
+                "{scene}: the check holds before the change"
             );
             // a slider and its value box share the label: the slider comes first
             let node = h
                 .query_all(By::new().label(label))
                 .next()
-                .unwrap_or_else(|| panic!("{}: no control {label:?}", scene.name()));
+                .unwrap_or_else(|| panic!("{scene}: no control {label:?}"));
             match value {
                 Some(v) => node.set_value_accesskit(v),
                 None => node.click(),
@@ -687,8 +584,39 @@ mod tests {
             h.run_steps(2);
             assert!(
                 changed(h.state()),
-                "{}: setting {label:?} did not reach the state",
-                scene.name()
+                "{scene}: setting {label:?} did not reach the state"
+            );
+        }
+    }
+
+    /// The 3D views draw on eframe's own device into textures egui shows: after a warm-up
+    /// (lazy resources; the tracking scene's AR loop reads its camera frame once, on purpose),
+    /// 60 frames of every scene read nothing back, and the renderer is on eframe's device.
+    #[test]
+    fn interactive_frames_read_nothing_back_and_share_eframes_device() {
+        if gpu_or_skip("interactive_frames_read_nothing_back_and_share_eframes_device").is_none() {
+            return;
+        }
+        for scene in crate::scenes::registry().iter().map(|s| s.name()) {
+            let (mut h, device) = harness_with_device(scene);
+            h.run_steps(5);
+            let eframe_device = device.lock().ok().and_then(|d| d.clone());
+            let gfx = h.state().gfx().expect("a GPU");
+            assert_eq!(
+                Some(&gfx.gpu.device),
+                eframe_device.as_ref(),
+                "{scene}: a second device"
+            );
+            let before = gfx.readbacks();
+            for _ in 0..60 {
+                h.run_steps(1);
+            }
+            let after = h.state().gfx().map_or(usize::MAX, Gfx::readbacks);
+            assert_eq!(
+                after,
+                before,
+                "{scene}: {} readbacks in 60 frames",
+                after - before
             );
         }
     }
@@ -701,17 +629,12 @@ mod tests {
         if gpu_or_skip("scene_snapshots_match_their_golden_images").is_none() {
             return;
         }
-        for scene in [
-            SceneId::Vectors,
-            SceneId::Coordinates,
-            SceneId::Curves,
-            SceneId::Camera,
-        ] {
+        for scene in ["vectors", "coordinates", "curves", "camera"] {
             let mut h = harness(scene);
             h.run_steps(4);
             let img = h.render().unwrap_or_else(|e| panic!("{e}"));
             check(
-                &format!("app-{}", scene.name()),
+                &format!("app-{scene}"),
                 &img,
                 Tolerance { mean: 1.0, p99: 12 },
             )
@@ -728,7 +651,7 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let bad = dir.join("broken.obj");
         std::fs::write(&bad, "v 0 0 0\nf 1 2 3\n").unwrap();
-        let mut h = harness(SceneId::Vectors);
+        let mut h = harness("vectors");
         h.run_steps(2);
         h.state_mut().open_model(bad);
         for _ in 0..200 {
@@ -740,7 +663,7 @@ mod tests {
         }
         let msg = h.state().load_message.clone().unwrap_or_default();
         assert!(msg.contains("could not open"), "{msg}");
-        assert_eq!(h.state().scene, SceneId::Vectors);
+        assert_eq!(h.state().scene().name(), "vectors");
         // a good one (generated here) opens and switches to the lighting scene
         let good = dir.join("cube.obj");
         std::fs::write(&good, cgar_render::mesh::Mesh::cube(0.5).to_obj("cube")).unwrap();
@@ -753,10 +676,19 @@ mod tests {
             std::thread::sleep(std::time::Duration::from_millis(10));
         }
         assert_eq!(
-            h.state().scene,
-            SceneId::Lighting,
+            h.state().scene().name(),
+            "lighting",
             "{:?}",
             h.state().load_message
         );
+        assert!(
+            h.state()
+                .scene_as::<LightingScene>()
+                .is_some_and(|s| s.model.as_ref().is_some_and(|m| m.triangles == 12))
+        );
+        // and the other scenes still work after it
+        assert!(h.state_mut().select("cloth"));
+        h.run_steps(3);
+        assert!(view_spread(&h.render().unwrap()) > 8.0);
     }
 }

@@ -9,19 +9,20 @@
 //! ```
 
 mod app;
+mod gfx;
 mod scenes;
 mod view3d;
 
 use app::{CgarApp, RunMode};
-use scenes::SceneId;
 
 fn usage() -> &'static str {
     "usage: cgar-app [--list-scenes] [--scene NAME] [--frames N] [--screenshot OUT.png] \
      [--bench-frames N] [--size WxH]"
 }
 
-fn parse_args() -> Result<Option<(SceneId, RunMode, [f32; 2])>, String> {
-    let mut scene = SceneId::Vectors;
+fn parse_args() -> Result<Option<(String, RunMode, [f32; 2])>, String> {
+    let names: Vec<&str> = scenes::registry().iter().map(|s| s.name()).collect();
+    let mut scene = names[0].to_string();
     let mut frames: Option<u64> = None;
     let mut screenshot: Option<String> = None;
     let mut bench: Option<u64> = None;
@@ -34,15 +35,20 @@ fn parse_args() -> Result<Option<(SceneId, RunMode, [f32; 2])>, String> {
         };
         match a.as_str() {
             "--list-scenes" => {
-                for s in SceneId::ALL {
-                    println!("{}", s.name());
+                for name in &names {
+                    println!("{name}");
                 }
                 return Ok(None);
             }
             "--scene" => {
                 let name = value("--scene")?;
-                scene = SceneId::from_name(&name)
-                    .ok_or(format!("unknown scene {name:?}; try --list-scenes"))?;
+                if !names.contains(&name.as_str()) {
+                    return Err(format!(
+                        "unknown scene {name:?}; the scenes are {}",
+                        names.join(", ")
+                    ));
+                }
+                scene = name;
             }
             "--frames" => {
                 frames = Some(
@@ -121,7 +127,11 @@ fn main() -> std::process::ExitCode {
     match eframe::run_native(
         "cgar",
         options,
-        Box::new(move |_cc| Ok(Box::new(CgarApp::new(scene, mode, app_status)))),
+        Box::new(move |cc| {
+            Ok(Box::new(
+                CgarApp::new(cc.wgpu_render_state.as_ref(), &scene, mode, app_status).in_window(),
+            ))
+        }),
     ) {
         Ok(()) => match status.load(std::sync::atomic::Ordering::SeqCst) {
             0 => std::process::ExitCode::SUCCESS,

@@ -1,27 +1,13 @@
-//! 3D views: cgar-render draws offscreen (the same renderer the tests check on lavapipe), the
-//! frame becomes an egui texture, and an orbit camera follows the mouse.
+//! 3D views: cgar-render draws straight into a texture on eframe's own device (the renderer
+//! the tests check on lavapipe), egui shows that texture, and an orbit camera follows the
+//! mouse. Nothing is read back.
 
 use cgar_math::camera::{GpuCamera, GpuPipeline};
-use cgar_render::gpu::Gpu;
-use cgar_render::renderer::{DirectionalLight, DrawItem, Overlay, Renderer};
+use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, Overlay};
+use cgar_render::wgpu;
 use glam::{Vec2, Vec3, Vec4};
 
-/// The GPU and renderer shared by every 3D scene.
-pub struct Render3d {
-    /// Adapter, device and queue.
-    pub gpu: Gpu,
-    /// The offscreen renderer.
-    pub renderer: Renderer,
-}
-
-impl Render3d {
-    /// A GPU and renderer, or the reason there is none (shown in the view instead).
-    pub fn new() -> Result<Self, String> {
-        let gpu = Gpu::new().map_err(|e| e.to_string())?;
-        let renderer = Renderer::new(&gpu).map_err(|e| e.to_string())?;
-        Ok(Self { gpu, renderer })
-    }
-}
+use crate::gfx::Gfx;
 
 /// A camera orbiting a target (y up): drag to orbit, right-drag or shift-drag to pan, scroll
 /// to zoom.
@@ -103,12 +89,141 @@ impl OrbitCamera {
     }
 }
 
-/// One 3D view: its texture and the time its last frame took.
+/// The texture a [`View3d`] draws into: `Rgba8Unorm` storage (what egui samples, sRGB-encoded
+/// bytes as egui's own textures hold) written through an `Rgba8UnormSrgb` view, so the
+/// renderer's linear output is encoded on the GPU. Registered with egui once; freed on drop.
+struct Target {
+    _texture: wgpu::Texture,
+    srgb_view: wgpu::TextureView,
+    id: egui::TextureId,
+    size: (u32, u32),
+    egui: std::sync::Arc<egui::mutex::RwLock<eframe::egui_wgpu::Renderer>>,
+}
+
+impl Target {
+    /// The texture, the view the renderer writes and the view egui samples.
+    fn textures(
+        gfx: &Gfx,
+        (width, height): (u32, u32),
+    ) -> (wgpu::Texture, wgpu::TextureView, wgpu::TextureView) {
+        let texture = gfx.gpu.device.create_texture(&wgpu::TextureDescriptor {
+            label: Some("cgar view"),
+            size: wgpu::Extent3d {
+                width,
+                height,
+                depth_or_array_layers: 1,
+            },
+            mip_level_count: 1,
+            sample_count: 1,
+            dimension: wgpu::TextureDimension::D2,
+            format: wgpu::TextureFormat::Rgba8Unorm,
+            usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
+            view_formats: &[wgpu::TextureFormat::Rgba8UnormSrgb],
+        });
+        let srgb_view = texture.create_view(&wgpu::TextureViewDescriptor {
+            format: Some(wgpu::TextureFormat::Rgba8UnormSrgb),
+            ..Default::default()
+        });
+        let plain_view = texture.create_view(&Default::default());
+        (texture, srgb_view, plain_view)
+    }
+
+    fn new(gfx: &Gfx, size: (u32, u32)) -> Self {
+        let (texture, srgb_view, plain_view) = Self::textures(gfx, size);
+        let id = gfx.egui.write().register_native_texture(
+            &gfx.gpu.device,
+            &plain_view,
+            wgpu::FilterMode::Nearest,
+        );
+        Self {
+            _texture: texture,
+            srgb_view,
+            id,
+            size,
+            egui: gfx.egui.clone(),
+        }
+    }
+
+    /// A texture of the new size under the same egui id (the old one is dropped).
+    fn resize(&mut self, gfx: &Gfx, size: (u32, u32)) {
+        let (texture, srgb_view, plain_view) = Self::textures(gfx, size);
+        gfx.egui.write().update_egui_texture_from_wgpu_texture(
+            &gfx.gpu.device,
+            &plain_view,
+            wgpu::FilterMode::Nearest,
+            self.id,
+        );
+        (self._texture, self.srgb_view, self.size) = (texture, srgb_view, size);
+    }
+}
+
+impl Drop for Target {
+    fn drop(&mut self) {
+        self.egui.write().free_texture(&self.id);
+    }
+}
+
+/// One 3D view: the texture it draws into on eframe's device and the time its last frame took.
+/// A frame whose inputs equal the last one's (camera, lights, background, the meshes' contents,
+/// materials and textures, the overlay) is not drawn again: egui shows the texture as it is, so a
+/// still view costs the GPU nothing.
 #[derive(Default)]
 pub struct View3d {
-    texture: Option<egui::TextureHandle>,
-    /// Milliseconds the last render + readback took.
+    target: Option<Target>,
+    last_key: Option<u64>,
+    /// Milliseconds the last drawn frame took to record and submit.
     pub last_ms: f32,
+    /// Frames drawn into the texture so far (skipped frames not counted).
+    pub draws: u64,
+}
+
+/// Billboards beyond this count are not hashed: such a view is drawn every frame.
+const MAX_HASHED_POINTS: usize = 20_000;
+
+/// A hash of everything `frame` draws at `size` pixels, or `None` when it is not worth
+/// hashing (large particle overlays change every frame anyway).
+fn frame_key(size: (u32, u32), frame: &Frame3d<'_>) -> Option<u64> {
+    use std::hash::{Hash, Hasher};
+    if frame.overlay.points.len() > MAX_HASHED_POINTS {
+        return None;
+    }
+    let mut h = std::hash::DefaultHasher::new();
+    let floats = |h: &mut std::hash::DefaultHasher, v: &[f32]| {
+        for x in v {
+            x.to_bits().hash(h);
+        }
+    };
+    size.hash(&mut h);
+    let c = &frame.camera;
+    floats(&mut h, &c.eye.to_array());
+    floats(&mut h, &c.target.to_array());
+    floats(&mut h, &c.up.to_array());
+    floats(&mut h, &[c.fovy, c.near, c.far]);
+    let l = &frame.light;
+    floats(&mut h, &l.direction.to_array());
+    floats(&mut h, &l.color.to_array());
+    floats(&mut h, &[l.ambient]);
+    floats(&mut h, &frame.background.to_array());
+    frame.items.len().hash(&mut h);
+    for item in frame.items {
+        item.mesh.content_key().hash(&mut h);
+        floats(&mut h, &item.world_from_object.to_cols_array());
+        floats(&mut h, &item.material.base_color.to_array());
+        floats(&mut h, &[item.material.specular, item.material.shininess]);
+        item.texture.map(|(t, f)| (t.content_key(), f)).hash(&mut h);
+    }
+    let o = &frame.overlay;
+    (o.lines.len(), o.points.len(), o.blend as u8).hash(&mut h);
+    for v in o.lines {
+        floats(&mut h, &v.position);
+        floats(&mut h, &v.color);
+    }
+    for p in o.points {
+        floats(&mut h, &p.center);
+        floats(&mut h, &[p.size]);
+        floats(&mut h, &p.color);
+    }
+    Some(h.finish())
 }
 
 /// What [`View3d::show`] hands back: the response (for clicks and drags) and the pipeline it
@@ -149,11 +264,13 @@ pub struct Frame3d<'a> {
 }
 
 impl View3d {
-    /// Renders `frame` at the size `size` (points) and shows it.
+    /// Draws `frame` at the size `size` (points) straight into this view's texture on eframe's
+    /// device and shows it; nothing is read back. A failure (a degenerate camera, a view
+    /// beyond the device's limits, a lost device) is shown in place of the image.
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
-        r3d: &Render3d,
+        gfx: &Gfx,
         size: egui::Vec2,
         frame: Frame3d<'_>,
     ) -> Shown {
@@ -164,44 +281,48 @@ impl View3d {
         let result = GpuPipeline::new(&frame.camera, w, h)
             .map_err(|e| e.to_string())
             .and_then(|pipe| {
-                r3d.renderer
-                    .render_with(
-                        &r3d.gpu,
-                        &pipe,
-                        frame.camera.eye,
-                        &frame.light,
-                        frame.background,
-                        frame.items,
-                        frame.overlay,
-                    )
-                    .map(|img| (img, pipe))
-                    .map_err(|e| e.to_string())
-            });
-        self.last_ms = started.elapsed().as_secs_f32() * 1e3;
-        match result {
-            Ok((img, pipe)) => {
-                let color = egui::ColorImage::from_rgba_unmultiplied(
-                    [img.width() as usize, img.height() as usize],
-                    img.as_raw(),
-                );
-                match &mut self.texture {
-                    Some(t) => t.set(color, egui::TextureOptions::LINEAR),
-                    None => {
-                        self.texture = Some(ui.ctx().load_texture(
-                            "view3d",
-                            color,
-                            egui::TextureOptions::LINEAR,
-                        ))
-                    }
+                let limit = gfx.gpu.device.limits().max_texture_dimension_2d;
+                if w > limit || h > limit {
+                    return Err(format!("a {w}×{h} view exceeds the GPU's limit of {limit}"));
                 }
-                let response = match &self.texture {
-                    Some(t) => ui.add(
-                        egui::Image::new(t)
-                            .fit_to_exact_size(size)
-                            .sense(egui::Sense::click_and_drag()),
-                    ),
-                    None => ui.label("no texture"),
+                let key = frame_key((w, h), &frame);
+                let target = match &mut self.target {
+                    Some(t) => {
+                        if t.size != (w, h) {
+                            t.resize(gfx, (w, h));
+                            self.last_key = None;
+                        }
+                        t
+                    }
+                    None => self.target.insert(Target::new(gfx, (w, h))),
                 };
+                if key.is_some() && key == self.last_key {
+                    return Ok((target.id, pipe));
+                }
+                self.last_key = None;
+                self.draws += 1;
+                gfx.renderer
+                    .render_into(
+                        &gfx.gpu,
+                        &target.srgb_view,
+                        &Frame::new(pipe)
+                            .with_light(frame.light)
+                            .with_background(frame.background)
+                            .with_items(frame.items)
+                            .with_overlay(frame.overlay),
+                    )
+                    .map(|()| (target.id, pipe))
+                    .map_err(|e| e.to_string())?;
+                self.last_key = key;
+                self.last_ms = started.elapsed().as_secs_f32() * 1e3;
+                Ok((target.id, pipe))
+            });
+        match result {
+            Ok((id, pipe)) => {
+                let response = ui.add(
+                    egui::Image::from_texture(egui::load::SizedTexture::new(id, size))
+                        .sense(egui::Sense::click_and_drag()),
+                );
                 Shown {
                     response,
                     pipeline: Some(pipe),
@@ -214,6 +335,96 @@ impl View3d {
                 pixels_per_point: ppp,
             },
         }
+    }
+}
+
+/// What a [`Viewport3d`] draws: meshes, lines and billboards under one light.
+pub struct Content<'a> {
+    /// The light. Default [`default_light`].
+    pub light: DirectionalLight,
+    /// The meshes.
+    pub items: &'a [DrawItem<'a>],
+    /// Lines and billboards.
+    pub overlay: Overlay<'a>,
+}
+
+impl<'a> Content<'a> {
+    /// `items` under the standard light, no overlay.
+    pub fn new(items: &'a [DrawItem<'a>]) -> Self {
+        Self {
+            light: default_light(),
+            items,
+            overlay: Overlay::default(),
+        }
+    }
+
+    /// With this overlay.
+    pub fn with_overlay(mut self, overlay: Overlay<'a>) -> Self {
+        self.overlay = overlay;
+        self
+    }
+
+    /// Under this light.
+    pub fn with_light(mut self, light: DirectionalLight) -> Self {
+        self.light = light;
+        self
+    }
+}
+
+/// A 3D view with its orbit camera: the block every 3D scene shares — a hint line with a
+/// "Reset view" button, the view, and the mouse driving the camera (drag: orbit, right- or
+/// shift-drag: pan, scroll: zoom).
+pub struct Viewport3d {
+    /// The orbit camera.
+    pub camera: OrbitCamera,
+    /// The view's texture.
+    pub view: View3d,
+}
+
+impl Viewport3d {
+    /// A viewport looking from `camera`.
+    pub fn new(camera: OrbitCamera) -> Self {
+        Self {
+            camera,
+            view: View3d::default(),
+        }
+    }
+
+    /// The hint and reset button, then the view filling `size` (points, less the hint's line)
+    /// drawn with this viewport's camera on the standard background. With `orbit = false` the
+    /// caller decides what a drag does (and calls [`OrbitCamera::handle`] itself when the
+    /// camera should follow).
+    pub fn show(
+        &mut self,
+        ui: &mut egui::Ui,
+        gfx: &Gfx,
+        size: egui::Vec2,
+        content: Content<'_>,
+        orbit: bool,
+    ) -> Shown {
+        ui.horizontal(|ui| {
+            if ui.small_button("Reset view").clicked() {
+                self.camera.reset();
+            }
+            ui.small("drag: orbit · right/shift-drag: pan · scroll: zoom");
+        });
+        let size = egui::vec2(size.x, (size.y - 24.0).max(16.0));
+        let shown = self.view.show(
+            ui,
+            gfx,
+            size,
+            Frame3d {
+                camera: self.camera.gpu_camera(),
+                light: content.light,
+                background: BACKGROUND,
+                items: content.items,
+                overlay: content.overlay,
+            },
+        );
+        if orbit {
+            self.camera.handle(ui, &shown.response);
+        }
+        shown
     }
 }
 
@@ -259,6 +470,143 @@ pub const BACKGROUND: Vec4 = Vec4::new(0.06, 0.07, 0.09, 1.0);
 #[cfg(test)]
 mod tests {
     use super::*;
+    use egui_kittest::kittest::Queryable;
+
+    /// A view that cannot be drawn — wider than the device allows — shows why in its place;
+    /// the next frame at a drawable size works again on the same texture slot.
+    #[test]
+    fn a_view_that_cannot_be_drawn_says_why_and_the_next_one_works() {
+        if cgar_render::gpu::gpu_or_skip("a_view_that_cannot_be_drawn_says_why").is_none() {
+            return;
+        }
+        struct Probe {
+            gfx: Option<Gfx>,
+            view: View3d,
+            size: egui::Vec2,
+            drawn: Option<bool>,
+        }
+        impl eframe::App for Probe {
+            fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+                egui::CentralPanel::default().show(ui, |ui| {
+                    if let Some(gfx) = &self.gfx {
+                        let shown = self.view.show(
+                            ui,
+                            gfx,
+                            self.size,
+                            Frame3d {
+                                camera: OrbitCamera::new(Vec3::ZERO, 3.0, 0.0, 0.0).gpu_camera(),
+                                light: default_light(),
+                                background: BACKGROUND,
+                                items: &[],
+                                overlay: Overlay::default(),
+                            },
+                        );
+                        self.drawn = Some(shown.pipeline.is_some());
+                    }
+                });
+            }
+        }
+        let mut h = egui_kittest::Harness::builder()
+            .with_size(egui::vec2(400.0, 300.0))
+            .wgpu()
+            .build_eframe(|cc| Probe {
+                gfx: cc
+                    .wgpu_render_state
+                    .as_ref()
+                    .and_then(|rs| Gfx::new(rs).ok()),
+                view: View3d::default(),
+                size: egui::vec2(100_000.0, 50.0),
+                drawn: None,
+            });
+        h.run_steps(2);
+        assert_eq!(h.state().drawn, Some(false));
+        assert!(
+            h.query_by_label_contains("exceeds the GPU's limit")
+                .is_some(),
+            "no message in the view"
+        );
+        h.state_mut().size = egui::vec2(200.0, 150.0);
+        h.run_steps(2);
+        assert_eq!(h.state().drawn, Some(true));
+        assert!(h.query_by_label_contains("render failed").is_none());
+        assert_eq!(h.state().gfx.as_ref().map(Gfx::readbacks), Some(0));
+    }
+
+    /// A still view is drawn once; a moved camera or a rewritten mesh draws it again.
+    #[test]
+    fn a_still_view_is_drawn_once() {
+        if cgar_render::gpu::gpu_or_skip("a_still_view_is_drawn_once").is_none() {
+            return;
+        }
+        struct Still {
+            gfx: Option<Gfx>,
+            cube: Option<cgar_render::renderer::GpuMesh>,
+            view: View3d,
+            distance: f32,
+        }
+        impl eframe::App for Still {
+            fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+                egui::CentralPanel::default().show(ui, |ui| {
+                    let (Some(gfx), Some(cube)) = (&self.gfx, &self.cube) else {
+                        return;
+                    };
+                    let items = [DrawItem {
+                        mesh: cube,
+                        world_from_object: glam::Mat4::IDENTITY,
+                        material: Default::default(),
+                        texture: None,
+                    }];
+                    self.view.show(
+                        ui,
+                        gfx,
+                        egui::vec2(120.0, 90.0),
+                        Frame3d {
+                            camera: OrbitCamera::new(Vec3::ZERO, self.distance, 0.3, 0.2)
+                                .gpu_camera(),
+                            light: default_light(),
+                            background: BACKGROUND,
+                            items: &items,
+                            overlay: Overlay::default(),
+                        },
+                    );
+                });
+            }
+        }
+        let mut h = egui_kittest::Harness::builder()
+            .with_size(egui::vec2(200.0, 150.0))
+            .wgpu()
+            .build_eframe(|cc| {
+                let gfx = cc
+                    .wgpu_render_state
+                    .as_ref()
+                    .and_then(|rs| Gfx::new(rs).ok());
+                let cube = gfx.as_ref().and_then(|g| {
+                    cgar_render::renderer::GpuMesh::upload(
+                        &g.gpu,
+                        &cgar_render::mesh::Mesh::cube(0.5),
+                    )
+                    .ok()
+                });
+                Still {
+                    gfx,
+                    cube,
+                    view: View3d::default(),
+                    distance: 3.0,
+                }
+            });
+        h.run_steps(4);
+        assert_eq!(h.state().view.draws, 1);
+        h.state_mut().distance = 4.0;
+        h.run_steps(3);
+        assert_eq!(h.state().view.draws, 2);
+        let state = h.state_mut();
+        if let (Some(gfx), Some(cube)) = (&state.gfx, &state.cube) {
+            cube.update(&gfx.gpu, &cgar_render::mesh::Mesh::cube(0.7))
+                .unwrap();
+        }
+        h.run_steps(3);
+        assert_eq!(h.state().view.draws, 3);
+    }
 
     #[test]
     fn orbit_camera_keeps_its_distance_and_resets() {

@@ -5,14 +5,15 @@
 //! ```
 //!
 //! prints one JSON object per line, `{"exercise": "<id>", ...}`. Matrices are arrays of rows,
-//! vectors arrays. Inputs are the lecture's, with the corrections of `NOTES.md`. Nothing here is
+//! vectors arrays. Inputs are the lecture's, with the decisions of `cgar_math::lecture_notes`. Nothing here is
 //! a literal answer: every number comes out of the library.
 
 use std::error::Error;
 
 use cgar_math::MathError;
 use cgar_math::camera::lecture::{
-    LectureCamera, LecturePipeline, central_projection, perspective_divide, unit_cube_depth,
+    LectureCamera, LecturePipeline, central_projection, perspective_divide, unit_cube_coordinate,
+    unit_cube_depth,
 };
 use cgar_math::camera::{Intrinsics, PixelProjection};
 use cgar_math::coords::{Basis2, Camera2d, change_of_basis_2d};
@@ -23,15 +24,18 @@ use cgar_math::matrix::{Matrix, inverse_2x2};
 use cgar_math::scene_graph::SceneGraph;
 use cgar_math::tracking::{Intrinsics1d, MarkerCamera2d};
 use cgar_math::transform::f64 as transform;
-use cgar_math::vector::{angle, cross_f64, dot, length, normalize, project, scale};
-use glam::{DMat2, DMat4, DVec2, DVec3};
+use cgar_math::vector::{
+    angle, cross_f64, dot, length, normalize, orthogonal_2d_f64, parallelogram_area, point_h_2d,
+    project, scale, triangle_area,
+};
+use glam::{DMat2, DMat4, DVec2, DVec3, Vec2, Vec3};
 use serde_json::{Value, json};
 
 type Res = Result<Value, Box<dyn Error>>;
 
 const IDS: &[&str] = &[
-    "1.1", "1.3", "1.4", "1.5", "1.6", "1.8", "2.0", "2.1", "2.2", "2.3", "2.4", "3.1", "B3.1",
-    "3.3", "3.4", "3.5", "B3.2", "3.6", "T3.3", "4.1", "7.1", "7.2",
+    "1.1", "1.2", "1.3", "1.4", "1.5", "1.6", "1.7", "1.8", "1.9", "2.0", "2.1", "2.2", "2.3",
+    "2.4", "3.1", "3.2", "B3.1", "3.3", "3.4", "3.5", "B3.2", "3.6", "T3.3", "4.1", "7.1", "7.2",
 ];
 
 fn v2(v: DVec2) -> Value {
@@ -45,6 +49,19 @@ fn exercise(id: &str) -> Res {
     let fields = match id {
         // Übung 1.1: normalise (1, 1).
         "1.1" => json!({ "v": v2(normalize(DVec2::new(1.0, 1.0))?) }),
+        // Übung 1.2: the difference of two position vectors is a direction vector — in
+        // homogeneous coordinates w = 1 − 1 = 0.
+        "1.2" => {
+            let (p, q) = (
+                point_h_2d(Vec2::new(3.0, 1.0)),
+                point_h_2d(Vec2::new(1.0, 2.0)),
+            );
+            let d = q - p;
+            json!({
+                "answer": "a direction vector (Richtungsvektor): the difference of two position vectors has w = 1 − 1 = 0",
+                "check": { "p": p.to_array(), "q": q.to_array(), "q_minus_p": d.to_array(), "w": d.z },
+            })
+        }
         // Übung 1.3: scale (−1, 2) by 1.5.
         "1.3" => json!({ "v": v2(scale(DVec2::new(-1.0, 2.0), 1.5)) }),
         // Übung 1.4: (−1, 2) · (2, 1).
@@ -65,10 +82,29 @@ fn exercise(id: &str) -> Res {
             let foot = p + proj.vector;
             json!({ "s": proj.length, "foot": foot.to_array(), "distance": length(q - foot) })
         }
+        // Übung 1.7: a non-zero vector perpendicular to (−1, 2): turn it by 90° (Skript 1.1.5).
+        "1.7" => {
+            let v = DVec2::new(-1.0, 2.0);
+            let w = orthogonal_2d_f64(v);
+            json!({ "vector": v2(w), "dot": dot(v, w), "length": length(w) })
+        }
         // Übung 1.8 with two parallel vectors.
         "1.8" => {
             let c = cross_f64(DVec3::new(1.0, 2.0, 3.0), DVec3::new(2.0, 4.0, 6.0));
             json!({ "cross_norm": length(c) })
+        }
+        // Übung 1.9: the triangle between v and w is half their parallelogram.
+        "1.9" => {
+            let (v, w) = (Vec3::new(3.0, 0.0, 0.0), Vec3::new(1.0, 2.0, 0.0));
+            json!({
+                "answer": "the triangle spanned by v and w is half the parallelogram: A = |v × w| / 2",
+                "check": {
+                    "v": v.to_array(),
+                    "w": w.to_array(),
+                    "parallelogram": parallelogram_area(v, w),
+                    "triangle": triangle_area(v, w),
+                },
+            })
         }
         // 2.1.3: the fish/apple system ((1, 1), (1, −2)) x = (18, 0), by the 2×2 formula.
         "2.0" => {
@@ -104,6 +140,17 @@ fn exercise(id: &str) -> Res {
             json!({ "m": rows_3(m) })
         }
         // Beispiel 1 of 3.1.5: v₁ = (1, 1) in T₁, to Cartesian and to T₂.
+        // Übung 3.2: a 2D basis of two perpendicular vectors of length √2, one pointing
+        // north-east: b₀ = √2 · normalize(1, 1), b₁ = b₀ turned by 90°.
+        "3.2" => {
+            let b0 = scale(normalize(DVec2::new(1.0, 1.0))?, 2f64.sqrt());
+            let b1 = orthogonal_2d_f64(b0);
+            json!({
+                "basis": [b0.to_array(), b1.to_array()],
+                "lengths": [length(b0), length(b1)],
+                "dot": dot(b0, b1),
+            })
+        }
         "B3.1" => {
             let t1 = Basis2::new(DVec2::new(1.0, 1.0), DVec2::new(-1.0, 1.0))?;
             let t2 = Basis2::new(DVec2::new(1.0, -1.0), DVec2::new(1.0, 1.0))?;
@@ -139,13 +186,19 @@ fn exercise(id: &str) -> Res {
             let cam = LectureCamera::look_at(DVec3::ZERO, DVec3::Z, DVec3::Y)?;
             let p_cam =
                 transform::transform_point(cam.camera_from_world(), DVec3::new(0.0, 3.0, 3.0))?;
-            let image = perspective_divide(central_projection(1.0)? * p_cam.extend(1.0))?;
+            let (near, far, y_limit) = (1.0, 5.0, 5.0);
+            let image = perspective_divide(central_projection(near)? * p_cam.extend(1.0))?;
+            // decision 12 of cgar_math::lecture_notes: the view volume bounded at y = ±5 at the
+            // far plane is ±5·near/far on the image plane
+            let half_extent = y_limit * near / far;
             json!({
                 "y_projected": image.y,
-                "z_unit_cube": unit_cube_depth(p_cam.z, 1.0, 5.0)?,
+                "z_unit_cube": unit_cube_depth(p_cam.z, near, far)?,
+                "y_unit_cube": unit_cube_coordinate(image.y, half_extent)?,
+                "note": "the lecture's printed 0.6 maps the unprojected y = 3 with the box formula",
             })
         }
-        // Tracking exercise 3.3 (NOTES.md item 5): evaluated at eye = (1, 4); at (4, 1) the
+        // Tracking exercise 3.3 (decision 5 of cgar_math::lecture_notes): evaluated at eye = (1, 4); at (4, 1) the
         // marker is behind the camera.
         "T3.3" => {
             let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]])?;
@@ -322,6 +375,29 @@ mod tests {
         close(&e["foot"], &[45.0 / 17.0, 24.0 / 17.0]);
         assert!((num(&e, "distance") - 11.0 / r17).abs() < 1e-12);
         assert_eq!(num(&get("1.8"), "cross_norm"), 0.0);
+        // 1.2: (1, 2, 1) − (3, 1, 1) = (−2, 1, 0), a direction
+        let e = get("1.2");
+        close(&e["check"]["q_minus_p"], &[-2.0, 1.0, 0.0]);
+        assert!(e["answer"].as_str().unwrap().contains("direction"));
+        // 1.7: (−1, 2) turned by 90° is (−2, −1): dot 0, length √5
+        let e = get("1.7");
+        close(&e["vector"], &[-2.0, -1.0]);
+        assert_eq!(num(&e, "dot"), 0.0);
+        // 1.9: v = (3, 0, 0), w = (1, 2, 0): |v × w| = 6, the triangle 3
+        let e = get("1.9");
+        assert_eq!(
+            (
+                num(&e["check"], "parallelogram"),
+                num(&e["check"], "triangle")
+            ),
+            (6.0, 3.0)
+        );
+        // 3.2: (1, 1) and (−1, 1), both √2 long, perpendicular
+        let e = get("3.2");
+        let b = e["basis"].as_array().unwrap();
+        close(&b[0], &[1.0, 1.0]);
+        close(&b[1], &[-1.0, 1.0]);
+        assert!(num(&e, "dot").abs() < 1e-12);
     }
 
     #[test]
@@ -383,7 +459,7 @@ mod tests {
             &e["pixel_from_lecture_p_cam"],
             &[f * 1.242 / 7.901 + 512.0, 384.0],
         );
-        // a rigid view keeps the distance to the eye (NOTES.md item 11)
+        // a rigid view keeps the distance to the eye (decision 11 of cgar_math::lecture_notes)
         let p = vec_of(&e["p_cam"]);
         assert!((p.iter().map(|v| v * v).sum::<f64>().sqrt() - 11f64.sqrt()).abs() < 1e-12);
     }
@@ -392,6 +468,8 @@ mod tests {
     fn projection_tracking_curves_geometry() {
         let e = get("3.6");
         assert_eq!((num(&e, "y_projected"), num(&e, "z_unit_cube")), (1.0, 0.0));
+        // y′ = 3·1/3 = 1 on the frustum's top plane: y″ = 2(1 − (−1))/(1 − (−1)) − 1 = 1
+        assert_eq!(num(&e, "y_unit_cube"), 1.0);
         let e = get("T3.3");
         // eye (1, 4), y_c = (1, −1)/√2: depths 5/√2, sideways ±1/√2 → u = 128 ± 128/5
         close(&e["eye_1_4"]["pixels"], &[153.6, 102.4]);

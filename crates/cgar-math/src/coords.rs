@@ -136,7 +136,7 @@ pub fn change_of_basis_3d(k1: &Basis3, k2: &Basis3) -> DMat3 {
 
 /// The 2D camera of Übung 3.5 and the tracking exercise 3.3: its y axis y_c points from the eye
 /// to the reference point (the viewing direction), and x_c = (y_c.y, −y_c.x) is y_c turned
-/// clockwise, "to the right" (NOTES.md item 5).
+/// clockwise, "to the right" (decision 5 of [`crate::lecture_notes`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Camera2d {
     /// The eye point in world coordinates.

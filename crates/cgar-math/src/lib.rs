@@ -22,7 +22,7 @@
 //!     WebGPU clip depth 0..1 (near ↦ 0, far ↦ 1), pixels with the origin at the top left.
 //!
 //!   The lecture frame is the GPU frame with x and z negated; a lecture pixel is the GPU pixel
-//!   mirrored in both axes, `(width − x, height − y)` (NOTES.md item 1).
+//!   mirrored in both axes, `(width − x, height − y)` (decision 1 of [`crate::lecture_notes`]).
 //! - **Depth**: the lecture's unit-cube map is linear, z'' = 2(z − near)/(far − near) − 1
 //!   ([`camera::lecture::unit_cube_depth`]); the GPU projection is hyperbolic, 0..1.
 //! - **Precision**: `f32` for rendering and simulation; `f64` where it matters (the general
@@ -34,7 +34,7 @@
 //!
 //! ## Where the library goes beyond the lecture
 //!
-//! The lecture's formulas are reproduced exactly (with the corrections of `NOTES.md`); in
+//! The lecture's formulas are reproduced exactly (with the decisions of [`lecture_notes`]); in
 //! addition the crate offers the GPU camera pipeline, general n×n inverses by Gauss–Jordan,
 //! Möller–Trumbore ray–triangle and slab ray–box tests, Bézier/Hermite/Catmull-Rom/B-spline
 //! curves, and a batch projection of point slices ([`camera::PixelProjection`]).
@@ -46,6 +46,7 @@ pub mod coords;
 pub mod curves;
 pub mod error;
 pub mod geometry;
+pub mod lecture_notes;
 pub mod matrix;
 pub mod real;
 pub mod scene_graph;
@@ -82,3 +83,8 @@ mod conventions {
         let _: Mat4 = a;
     }
 }
+
+/// The README's examples, run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

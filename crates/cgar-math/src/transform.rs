@@ -1,7 +1,7 @@
 //! Homogeneous transforms (Skript 3.1.1, 3.1.3): 3×3 matrices for 2D and 4×4 for 3D that
 //! combine a linear map with a translation. A 2×2/3×3 matrix gives a *linear* map; the
-//! homogeneous matrix gives an *affine* one (translations are affine but not linear; NOTES.md
-//! item 8).
+//! homogeneous matrix gives an *affine* one (translations are affine but not linear; decision
+//! 8 of [`crate::lecture_notes`]).
 //!
 //! Names follow `a_from_b`: `world_from_object * p_in_object = p_in_world`.
 

@@ -17,7 +17,7 @@ use cgar_math::camera::{GpuCamera, GpuPipeline};
 use cgar_math::geometry::Ray;
 use cgar_render::mesh::Mesh;
 use cgar_render::picking::{BvhQuality, PickScene};
-use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material, Renderer};
+use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, GpuMesh, Material, Renderer};
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use glam::{Mat4, Vec3, Vec4};
 
@@ -107,11 +107,10 @@ fn frame(c: &mut Criterion) {
                 renderer
                     .render(
                         &gpu,
-                        &pipe,
-                        cam.eye,
-                        &DirectionalLight::default(),
-                        Vec4::ZERO,
-                        &items,
+                        &Frame::new(pipe)
+                            .with_light(DirectionalLight::default())
+                            .with_background(Vec4::ZERO)
+                            .with_items(&items),
                     )
                     .expect("frame"),
             )

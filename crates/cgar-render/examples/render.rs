@@ -16,7 +16,7 @@ use std::error::Error;
 use cgar_math::camera::{GpuCamera, GpuPipeline};
 use cgar_render::gpu::Gpu;
 use cgar_render::loaders::{bounds, load_model};
-use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Renderer, framing_camera};
+use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, GpuMesh, Renderer, framing_camera};
 use cgar_render::texture::{Filter, GpuTexture};
 use glam::{Vec3, Vec4};
 
@@ -132,7 +132,13 @@ fn main() -> Result<(), Box<dyn Error>> {
         direction: (target - eye).normalize() + Vec3::new(0.3, -0.8, 0.0),
         ..Default::default()
     };
-    let image = renderer.render(&gpu, &pipe, eye, &light, bg, &items)?;
+    let image = renderer.render(
+        &gpu,
+        &Frame::new(pipe)
+            .with_light(light)
+            .with_background(bg)
+            .with_items(&items),
+    )?;
     image.save(&out)?;
     println!("wrote {out} ({}×{})", size.0, size.1);
     Ok(())

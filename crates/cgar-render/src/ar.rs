@@ -22,7 +22,7 @@ use crate::error::{RenderError, Result};
 use crate::gpu::Gpu;
 use crate::mesh::Mesh;
 use crate::overlay::{LineVertex, axes_lines};
-use crate::renderer::{DirectionalLight, DrawItem, GpuMesh, Material, Overlay, Renderer};
+use crate::renderer::{DirectionalLight, DrawItem, Frame, GpuMesh, Material, Overlay, Renderer};
 use crate::texture::{Filter, GpuTexture};
 
 /// The synthetic AR set-up.
@@ -252,10 +252,6 @@ impl ArScene {
         })
     }
 
-    fn eye(pose: &Pose) -> Vec3 {
-        (-(pose.rotation.transpose() * pose.translation)).as_vec3()
-    }
-
     fn light() -> DirectionalLight {
         DirectionalLight {
             direction: Vec3::new(0.3, 0.2, -1.0).normalize(),
@@ -293,11 +289,10 @@ impl ArScene {
         ];
         let mut img = renderer.render(
             gpu,
-            &pipe,
-            Self::eye(truth),
-            &Self::light(),
-            Vec4::new(0.05, 0.05, 0.06, 1.0),
-            &items,
+            &Frame::new(pipe)
+                .with_light(Self::light())
+                .with_background(Vec4::new(0.05, 0.05, 0.06, 1.0))
+                .with_items(&items),
         )?;
         if self.settings.blur_radius > 0 {
             img = box_blur(&img, self.settings.blur_radius);
@@ -397,17 +392,16 @@ impl ArScene {
                 });
             }
         }
-        let layer = renderer.render_with(
+        let layer = renderer.render(
             gpu,
-            &pipe,
-            Self::eye(estimated),
-            &Self::light(),
-            Vec4::ZERO,
-            &[item],
-            Overlay {
-                lines: &axes,
-                ..Default::default()
-            },
+            &Frame::new(pipe)
+                .with_light(Self::light())
+                .with_background(Vec4::ZERO)
+                .with_items(&[item])
+                .with_overlay(Overlay {
+                    lines: &axes,
+                    ..Default::default()
+                }),
         )?;
         if layer.dimensions() != frame.dimensions() {
             return Err(RenderError::TargetSize {

@@ -55,6 +55,20 @@ impl Gpu {
         })
     }
 
+    /// A `Gpu` on an adapter, device and queue someone else made — an app framework's own
+    /// device (eframe's `RenderState`), so that cgar draws on the device that presents, with
+    /// no second device and no copy between them. The device's limits are the creator's: a
+    /// render target beyond them is an error when it is made.
+    pub fn from_parts(adapter: wgpu::Adapter, device: wgpu::Device, queue: wgpu::Queue) -> Self {
+        let info = adapter.get_info();
+        Self {
+            adapter,
+            device,
+            queue,
+            info,
+        }
+    }
+
     /// One line describing the adapter: name, backend, device type.
     pub fn describe(&self) -> String {
         format!(
@@ -62,6 +76,13 @@ impl Gpu {
             self.info.name, self.info.backend, self.info.device_type
         )
     }
+}
+
+/// Identities of uploaded meshes and textures: unique for the life of the process, so a cache
+/// keyed by them can never mistake a new upload for an old one.
+pub(crate) fn next_resource_id() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 /// For tests and tools: the GPU, or — when none is available — `None` after one loud line on

@@ -50,14 +50,38 @@ pub fn load_model(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     }
 }
 
-/// Loads an OBJ file (triangulated, one index per vertex); MTL diffuse colours become base
-/// colours, missing normals are computed.
+/// Loads an OBJ file (triangulated, one index per vertex); MTL diffuse colours (`Kd`) become
+/// base colours and diffuse textures (`map_Kd`, PNG or JPEG, resolved against the OBJ's folder)
+/// base-colour textures, each image decoded once; missing normals are computed. A missing MTL
+/// file leaves the default material; a texture the MTL names but that cannot be read is an
+/// error naming it.
+///
+/// ```
+/// use cgar_render::loaders::load_obj;
+/// use cgar_render::mesh::Mesh;
+/// // write a cube, load it back
+/// let path = std::env::temp_dir().join(format!("cgar-doc-cube-{}.obj", std::process::id()));
+/// std::fs::write(&path, Mesh::cube(0.5).to_obj("cube"))?;
+/// let meshes = load_obj(&path)?;
+/// assert_eq!(meshes[0].mesh.triangle_count(), 12);
+/// assert!(meshes[0].texture.is_none());
+/// # std::fs::remove_file(&path)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     let path = path.as_ref();
     let (models, materials) =
         tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| load_err(path, e.to_string()))?;
     // A missing or broken MTL file is not fatal: the meshes keep the default material.
     let materials = materials.unwrap_or_default();
+    let folder = path.parent().unwrap_or(Path::new(""));
+    let mut textures: Vec<Option<std::sync::Arc<image::RgbaImage>>> = Vec::new();
+    for mat in &materials {
+        textures.push(match &mat.diffuse_texture {
+            Some(name) => Some(obj_texture(path, folder, name)?),
+            None => None,
+        });
+    }
     let mut out = Vec::new();
     for m in models {
         let p = &m.mesh.positions;
@@ -107,12 +131,16 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
         {
             material.base_color = Vec4::new(d[0], d[1], d[2], 1.0);
         }
+        let texture = m
+            .mesh
+            .material_id
+            .and_then(|i| textures.get(i).cloned().flatten());
         out.push(LoadedMesh {
             name: m.name,
             mesh,
             world_from_object: Mat4::IDENTITY,
             material,
-            texture: None,
+            texture,
         });
     }
     if out.is_empty() {
@@ -121,10 +149,47 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     Ok(out)
 }
 
+/// Reads an MTL `map_Kd` image. The statement may carry options before the file name
+/// (`map_Kd -s 1 1 1 wood.png`); the file is its last word.
+fn obj_texture(
+    obj: &Path,
+    folder: &Path,
+    statement: &str,
+) -> Result<std::sync::Arc<image::RgbaImage>> {
+    let name = statement.split_whitespace().last().unwrap_or(statement);
+    let file = folder.join(name);
+    let img = image::open(&file)
+        .map_err(|e| load_err(obj, format!("texture {} (map_Kd): {e}", file.display())))?;
+    Ok(std::sync::Arc::new(img.to_rgba8()))
+}
+
 /// Loads the default scene of a glTF file: every triangle primitive under every node, with
 /// the node hierarchy's model matrix, base colour factor and texture. (The gltf crate itself
 /// can panic on some malformed documents — found by fuzzing — so the parse runs under
 /// `catch_unwind` and such a panic becomes an error.)
+///
+/// ```
+/// use cgar_render::loaders::load_gltf;
+/// use cgar_render::math::glam::{Mat4, Vec3};
+/// // one triangle under a node moved by (0, 0, -2); the buffer is 3 positions, base64
+/// let gltf = r#"{"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+///   "nodes": [{"mesh": 0, "name": "tri", "translation": [0, 0, -2]}],
+///   "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+///   "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+///                  "min": [0, 0, 0], "max": [1, 1, 0]}],
+///   "bufferViews": [{"buffer": 0, "byteLength": 36}],
+///   "buffers": [{"byteLength": 36,
+///     "uri": "data:application/octet-stream;base64,AAAAAAAAAAAAAAAAAACAPwAAAAAAAAAAAAAAAAAAgD8AAAAA"}]}"#;
+/// let path = std::env::temp_dir().join(format!("cgar-doc-tri-{}.gltf", std::process::id()));
+/// std::fs::write(&path, gltf)?;
+/// let meshes = load_gltf(&path)?;
+/// assert_eq!((meshes.len(), meshes[0].name.as_str()), (1, "tri"));
+/// assert_eq!(meshes[0].mesh.positions[1], Vec3::X); // object coordinates
+/// assert_eq!(meshes[0].world_from_object, Mat4::from_translation(Vec3::new(0.0, 0.0, -2.0)));
+/// assert_eq!(meshes[0].mesh.normals[0], Vec3::Z); // computed: the file has none
+/// # std::fs::remove_file(&path)?;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     let path = path.as_ref();
     std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| load_gltf_unguarded(path)))
@@ -327,20 +392,24 @@ mod tests {
     use super::*;
     use std::path::PathBuf;
 
-    fn asset(rel: &str) -> Option<PathBuf> {
-        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../../../shared/assets")
-            .join(rel);
-        if p.exists() {
-            Some(p)
-        } else {
-            eprintln!("SKIPPED: ../shared/assets/{rel} is absent");
-            None
-        }
+    /// A shipped model: `$CGAR_ASSETS/rel`, else the repository's `assets/models/rel`. A
+    /// missing file fails the test: nothing is skipped.
+    fn asset(rel: &str) -> PathBuf {
+        let dir = std::env::var_os("CGAR_ASSETS").map_or_else(
+            || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/models"),
+            PathBuf::from,
+        );
+        let p = dir.join(rel);
+        assert!(
+            p.exists(),
+            "{} is missing (assets/models/ ships it)",
+            p.display()
+        );
+        p
     }
 
     #[test]
-    fn shared_models_load() {
+    fn shipped_models_load() {
         for (rel, min_tris) in [
             ("cube-mtl/cube.obj", 12),
             ("spot/spot_triangulated.obj", 5000),
@@ -348,7 +417,7 @@ mod tests {
             ("BoxTextured/BoxTextured.gltf", 12),
             ("CesiumMan/CesiumMan.gltf", 4000),
         ] {
-            let Some(p) = asset(rel) else { continue };
+            let p = asset(rel);
             let meshes = load_model(&p).unwrap_or_else(|e| panic!("{e}"));
             let tris: usize = meshes.iter().map(|m| m.mesh.triangle_count()).sum();
             assert!(tris >= min_tris, "{rel}: {tris} triangles");
@@ -356,7 +425,8 @@ mod tests {
             assert!(b.extent().max_element() > 0.0);
         }
         // the cube's MTL gives its faces colours
-        if let Some(p) = asset("cube-mtl/cube.obj") {
+        {
+            let p = asset("cube-mtl/cube.obj");
             let meshes = load_obj(p).unwrap();
             assert!(
                 meshes
@@ -369,10 +439,12 @@ mod tests {
     /// Real models against golden images (tolerance as for the lit cube: interior shading
     /// within a few 8-bit steps across drivers, edges absorbed by the 99th percentile).
     #[test]
-    fn shared_models_match_their_golden_images() {
+    fn shipped_models_match_their_golden_images() {
         use crate::golden::{Tolerance, check};
-        use crate::renderer::{DirectionalLight, DrawItem, GpuMesh, Renderer, framing_camera};
-        let Some(gpu) = crate::gpu::gpu_or_skip("shared_models_match_their_golden_images") else {
+        use crate::renderer::{
+            DirectionalLight, DrawItem, Frame, GpuMesh, Renderer, framing_camera,
+        };
+        let Some(gpu) = crate::gpu::gpu_or_skip("shipped_models_match_their_golden_images") else {
             return;
         };
         let renderer = Renderer::new(&gpu).unwrap();
@@ -381,7 +453,7 @@ mod tests {
             ("Box/Box.gltf", "box-gltf"),
             ("BoxTextured/BoxTextured.gltf", "box-textured-gltf"),
         ] {
-            let Some(p) = asset(rel) else { continue };
+            let p = asset(rel);
             let meshes = load_model(&p).unwrap();
             let cam = framing_camera(&bounds(&meshes).unwrap(), 45f32.to_radians());
             let pipe = cgar_math::camera::GpuPipeline::new(&cam, 160, 120).unwrap();
@@ -411,15 +483,58 @@ mod tests {
             let img = renderer
                 .render(
                     &gpu,
-                    &pipe,
-                    cam.eye,
-                    &DirectionalLight::default(),
-                    Vec4::new(0.02, 0.02, 0.03, 1.0),
-                    &items,
+                    &Frame::new(pipe)
+                        .with_light(DirectionalLight::default())
+                        .with_background(Vec4::new(0.02, 0.02, 0.03, 1.0))
+                        .with_items(&items),
                 )
                 .unwrap();
             check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
         }
+    }
+
+    /// `map_Kd` becomes the texture: spot's MTL names its 1024² PNG, and the texture is that
+    /// image, pixel for pixel (decoded independently here); a texture the MTL names but that is
+    /// absent is an error naming it.
+    #[test]
+    fn obj_diffuse_textures_load() {
+        let meshes = load_obj(asset("spot/spot_textured.obj")).unwrap();
+        assert_eq!(meshes.len(), 1);
+        let tex = meshes[0].texture.as_ref().expect("spot's map_Kd");
+        let want = image::open(asset("spot/spot_texture.png"))
+            .unwrap()
+            .to_rgba8();
+        assert_eq!(tex.dimensions(), (1024, 1024));
+        assert!(**tex == want);
+        assert!(meshes[0].mesh.uvs.len() == meshes[0].mesh.positions.len());
+        // the same geometry as the untextured file
+        let plain = load_obj(asset("spot/spot_triangulated.obj")).unwrap();
+        assert_eq!(plain[0].mesh.positions, meshes[0].mesh.positions);
+        assert!(plain[0].texture.is_none());
+
+        let dir = std::env::temp_dir().join(format!("cgar-mapkd-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(
+            dir.join("m.mtl"),
+            "newmtl a\nKd 1 0 0\nmap_Kd -s 1 1 1 gone.png\n",
+        )
+        .unwrap();
+        std::fs::write(
+            dir.join("t.obj"),
+            "mtllib m.mtl\nusemtl a\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n",
+        )
+        .unwrap();
+        let e = load_obj(dir.join("t.obj")).unwrap_err().to_string();
+        assert!(e.contains("gone.png") && e.contains("t.obj"), "{e}");
+        // once the image is there it loads, its pixels as written
+        image::RgbaImage::from_pixel(2, 2, image::Rgba([10, 20, 30, 255]))
+            .save(dir.join("gone.png"))
+            .unwrap();
+        let m = load_obj(dir.join("t.obj")).unwrap();
+        let t = m[0].texture.as_ref().unwrap();
+        assert_eq!(t.get_pixel(1, 1).0, [10, 20, 30, 255]);
+        assert_eq!(m[0].material.base_color, Vec4::new(1.0, 0.0, 0.0, 1.0));
+        std::fs::remove_dir_all(&dir).ok();
     }
 
     #[test]

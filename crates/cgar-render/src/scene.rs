@@ -1,21 +1,51 @@
 //! A renderable scene: cgar-math's scene graph (Skript 3.2.1) with meshes, materials and
-//! textures attached to its nodes, and the lights. [`Renderer::render_scene`] traverses the
+//! textures attached to its nodes, and the lights. [`RenderScene::draw_items`] traverses the
 //! graph from the identity, multiplying each node's parent_from_node onto its parent's
 //! world_from_node exactly as the lecture's traversal does, and draws every attached mesh
 //! with the accumulated world_from_object.
+//!
+//! A loaded model becomes a scene in one call ([`RenderScene::from_loaded`]), and a scene
+//! frames itself ([`RenderScene::framing_camera`]), so a headless picture of any OBJ or glTF
+//! file is a handful of lines:
+//!
+//! ```
+//! use cgar_render::color::linear_from_srgb8;
+//! use cgar_render::loaders::load_obj;
+//! use cgar_render::mesh::Mesh;
+//! use cgar_render::renderer::Renderer;
+//! use cgar_render::scene::RenderScene;
+//! use cgar_render::math::camera::GpuPipeline;
+//! # let path = std::env::temp_dir().join(format!("cgar-doc-scene-{}.obj", std::process::id()));
+//! # std::fs::write(&path, Mesh::uv_sphere(1.0, 16, 32)?.to_obj("ball"))?;
+//! let meshes = load_obj(&path)?; // or load_model: .obj, .gltf, .glb
+//! # let Some(gpu) = cgar_render::gpu::gpu_or_skip("the RenderScene doc example") else { return Ok(()) };
+//! // let gpu = cgar_render::gpu::Gpu::new()?;
+//! let renderer = Renderer::new(&gpu)?;
+//! let scene = RenderScene::from_loaded(&gpu, &meshes)?;
+//! let camera = scene.framing_camera(45f32.to_radians())?;
+//! let pipeline = GpuPipeline::new(&camera, 160, 120)?;
+//! let background = linear_from_srgb8([30, 30, 36]);
+//! let items = scene.draw_items();
+//! let image = renderer.render(&gpu, &scene.frame(pipeline, &items).with_background(background))?;
+//! assert_eq!(image.dimensions(), (160, 120));
+//! // the ball fills the centre, the corners show the background
+//! assert_ne!(image.get_pixel(80, 60).0, [30, 30, 36, 255]);
+//! assert_eq!(image.get_pixel(0, 0).0, [30, 30, 36, 255]);
+//! # std::fs::remove_file(&path)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
-use cgar_math::camera::GpuPipeline;
+use cgar_math::camera::{GpuCamera, GpuPipeline};
+use cgar_math::geometry::Aabb;
 use cgar_math::scene_graph::{NodeId, SceneGraph};
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec3};
 use image::RgbaImage;
 
 use crate::error::{RenderError, Result};
 use crate::gpu::Gpu;
+use crate::loaders::LoadedMesh;
 use crate::mesh::Mesh;
-use crate::renderer::{
-    DirectionalLight, DrawItem, GpuMesh, Lights, MAX_POINT_LIGHTS, Material, Overlay, PointLight,
-    Renderer,
-};
+use crate::renderer::{DirectionalLight, DrawItem, Frame, GpuMesh, Lights, Material, PointLight};
 use crate::texture::{Filter, GpuTexture};
 
 /// Index of a mesh in a [`RenderScene`].
@@ -43,11 +73,13 @@ pub struct RenderScene {
     /// The node hierarchy.
     pub graph: SceneGraph<Mat4>,
     meshes: Vec<GpuMesh>,
+    // each mesh's bounds in object coordinates (None for a mesh without positions)
+    mesh_bounds: Vec<Option<Aabb<Vec3>>>,
     textures: Vec<GpuTexture>,
     drawables: Vec<(NodeId, Drawable)>,
     /// The directional light (and the ambient fraction).
     pub light: DirectionalLight,
-    /// Point lights, at most [`MAX_POINT_LIGHTS`].
+    /// Point lights, at most [`MAX_POINT_LIGHTS`](crate::renderer::MAX_POINT_LIGHTS).
     pub point_lights: Vec<PointLight>,
 }
 
@@ -57,10 +89,104 @@ impl RenderScene {
         Self::default()
     }
 
+    /// A scene of loaded meshes ([`crate::loaders`]): one root node per mesh with its
+    /// world_from_object, its material, and its texture (trilinear; meshes that share an image
+    /// share one upload).
+    pub fn from_loaded(gpu: &Gpu, meshes: &[LoadedMesh]) -> Result<Self> {
+        let mut scene = Self::new();
+        let mut uploaded: Vec<(*const image::RgbaImage, TextureId)> = Vec::new();
+        for m in meshes {
+            let mesh = scene.add_mesh(gpu, &m.mesh)?;
+            let texture = match &m.texture {
+                None => None,
+                Some(img) => {
+                    let key = std::sync::Arc::as_ptr(img);
+                    let id = match uploaded.iter().find(|(k, _)| *k == key) {
+                        Some((_, id)) => *id,
+                        None => {
+                            let id = scene.add_texture(gpu, img)?;
+                            uploaded.push((key, id));
+                            id
+                        }
+                    };
+                    Some((id, Filter::Trilinear))
+                }
+            };
+            let node = scene.add_node(None, &m.name, m.world_from_object)?;
+            scene.attach(
+                node,
+                Drawable {
+                    mesh,
+                    material: m.material,
+                    texture,
+                },
+            )?;
+        }
+        Ok(scene)
+    }
+
     /// Uploads a mesh.
     pub fn add_mesh(&mut self, gpu: &Gpu, mesh: &Mesh) -> Result<MeshId> {
         self.meshes.push(GpuMesh::upload(gpu, mesh)?);
+        self.mesh_bounds
+            .push(Aabb::from_points(mesh.positions.iter().copied()).ok());
         Ok(MeshId(self.meshes.len() - 1))
+    }
+
+    /// The world-space bounding box of everything the scene draws (each mesh's box carried by
+    /// its node's world_from_object: its eight corners transformed), or `None` when nothing is
+    /// attached.
+    pub fn bounds(&self) -> Option<Aabb<Vec3>> {
+        let mut world = vec![Mat4::IDENTITY; self.graph.len()];
+        self.graph.traverse(|id, _, m| world[id.0] = m);
+        let corners = self.drawables.iter().flat_map(|(node, d)| {
+            let m = world[node.0];
+            self.mesh_bounds[d.mesh.0].into_iter().flat_map(move |b| {
+                (0..8).map(move |i| {
+                    let pick = |bit: usize, lo: f32, hi: f32| if i & bit == 0 { lo } else { hi };
+                    m.transform_point3(Vec3::new(
+                        pick(1, b.min.x, b.max.x),
+                        pick(2, b.min.y, b.max.y),
+                        pick(4, b.min.z, b.max.z),
+                    ))
+                })
+            })
+        });
+        Aabb::from_points(corners).ok()
+    }
+
+    /// The scene's lights, as a [`Frame`] takes them.
+    pub fn lights(&self) -> Lights<'_> {
+        Lights {
+            directional: self.light,
+            points: &self.point_lights,
+        }
+    }
+
+    /// A frame of this scene seen through `pipeline`: its lights and `items`, the scene's
+    /// [`Self::draw_items`] (made by the caller so that the frame can borrow them).
+    pub fn frame<'a>(&'a self, pipeline: GpuPipeline, items: &'a [DrawItem<'a>]) -> Frame<'a> {
+        Frame::new(pipeline)
+            .with_lights(self.lights())
+            .with_items(items)
+    }
+
+    /// A camera that frames the whole scene ([`crate::renderer::framing_camera`] on
+    /// [`Self::bounds`]) with vertical field of view `fovy` (radians, in (0, π)). Fails for an
+    /// empty scene or an invalid `fovy`.
+    pub fn framing_camera(&self, fovy: f32) -> Result<GpuCamera> {
+        if !(fovy > 0.0 && fovy < core::f32::consts::PI) {
+            return Err(cgar_math::MathError::InvalidParameter {
+                name: "fovy",
+                value: f64::from(fovy),
+                reason: "a field of view must lie in (0, π) radians",
+            }
+            .into());
+        }
+        let bounds = self
+            .bounds()
+            .ok_or(RenderError::Mesh("an empty scene cannot be framed".into()))?;
+        Ok(crate::renderer::framing_camera(&bounds, fovy))
     }
 
     /// Uploads a texture (with its mip chain).
@@ -121,45 +247,26 @@ impl RenderScene {
     }
 }
 
-impl Renderer {
-    /// Renders a [`RenderScene`] from `camera` (eye position `eye` for the specular term).
-    pub fn render_scene(
-        &self,
-        gpu: &Gpu,
-        camera: &GpuPipeline,
-        eye: Vec3,
-        scene: &RenderScene,
-        background: Vec4,
-        overlay: Overlay<'_>,
-    ) -> Result<RgbaImage> {
-        if scene.point_lights.len() > MAX_POINT_LIGHTS {
-            return Err(RenderError::Mesh(format!(
-                "{} point lights (at most {MAX_POINT_LIGHTS})",
-                scene.point_lights.len()
-            )));
-        }
-        let lights = Lights {
-            directional: scene.light,
-            points: &scene.point_lights,
-        };
-        self.render_lit(
-            gpu,
-            camera,
-            eye,
-            &lights,
-            background,
-            &scene.draw_items(),
-            overlay,
-        )
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::golden::{Tolerance, check};
     use crate::gpu::gpu_or_skip;
+    use crate::renderer::{MAX_POINT_LIGHTS, Renderer};
     use cgar_math::camera::GpuCamera;
+    use glam::Vec4;
+
+    /// The scene's frame through `pipe` on `background`, read back.
+    fn draw(
+        renderer: &Renderer,
+        gpu: &crate::gpu::Gpu,
+        pipe: &GpuPipeline,
+        scene: &RenderScene,
+        background: Vec4,
+    ) -> Result<RgbaImage> {
+        let items = scene.draw_items();
+        renderer.render(gpu, &scene.frame(*pipe, &items).with_background(background))
+    }
 
     fn camera(w: u32, h: u32) -> (GpuPipeline, Vec3) {
         let cam = GpuCamera {
@@ -205,33 +312,48 @@ mod tests {
                 .unwrap();
         }
         let (pipe, eye) = camera(128, 96);
-        let via_graph = renderer
-            .render_scene(
-                &gpu,
-                &pipe,
-                eye,
-                &scene,
-                Vec4::new(0.1, 0.1, 0.1, 1.0),
-                Overlay::default(),
-            )
-            .unwrap();
+        let via_graph = draw(
+            &renderer,
+            &gpu,
+            &pipe,
+            &scene,
+            Vec4::new(0.1, 0.1, 0.1, 1.0),
+        )
+        .unwrap();
         let items = scene.draw_items();
         assert_eq!(items[1].world_from_object, t_root * t_child);
         assert_eq!(
             items[2].world_from_object,
             t_root * t_child * Mat4::from_translation(Vec3::X)
         );
+        // the expectation, built by hand: each cube with the product along its path
+        let gpu_cube = GpuMesh::upload(&gpu, &Mesh::cube(0.3)).unwrap();
+        let hand: Vec<DrawItem<'_>> = [
+            (t_root, 0.9),
+            (t_root * t_child, 0.5),
+            (t_root * t_child * Mat4::from_translation(Vec3::X), 0.2),
+        ]
+        .map(|(m, c)| DrawItem {
+            mesh: &gpu_cube,
+            world_from_object: m,
+            material: Material {
+                base_color: Vec4::new(c, 0.6, 1.0 - c, 1.0),
+                ..Default::default()
+            },
+            texture: None,
+        })
+        .to_vec();
         let flat = renderer
             .render(
                 &gpu,
-                &pipe,
-                eye,
-                &scene.light,
-                Vec4::new(0.1, 0.1, 0.1, 1.0),
-                &items,
+                &Frame::new(pipe)
+                    .with_light(scene.light)
+                    .with_background(Vec4::new(0.1, 0.1, 0.1, 1.0))
+                    .with_items(&hand),
             )
             .unwrap();
         assert_eq!(via_graph, flat);
+        let _ = eye;
         assert!(
             scene
                 .attach(
@@ -257,6 +379,90 @@ mod tests {
                 .is_err()
         );
         assert!(scene.add_node(None, "bad", Mat4::NAN).is_err());
+    }
+
+    /// The scene's bounds are the transformed mesh boxes: a unit cube (half 0.5) under a
+    /// translation (2, 0, 0) and a child scaled by 3 at (0, 5, 0) span [−1.5, 1.5]×… by hand.
+    #[test]
+    fn bounds_follow_the_graph() {
+        let Some(gpu) = gpu_or_skip("bounds_follow_the_graph") else {
+            return;
+        };
+        let mut scene = RenderScene::new();
+        assert!(scene.bounds().is_none());
+        assert!(scene.framing_camera(1.0).is_err());
+        let cube = scene.add_mesh(&gpu, &Mesh::cube(0.5)).unwrap();
+        let a = scene
+            .add_node(None, "a", Mat4::from_translation(Vec3::new(2.0, 0.0, 0.0)))
+            .unwrap();
+        let b = scene
+            .add_node(
+                Some(a),
+                "b",
+                Mat4::from_translation(Vec3::new(-2.0, 5.0, 0.0))
+                    * Mat4::from_scale(Vec3::splat(3.0)),
+            )
+            .unwrap();
+        let d = Drawable {
+            mesh: cube,
+            material: Material::default(),
+            texture: None,
+        };
+        scene.attach(a, d).unwrap();
+        let only_a = scene.bounds().unwrap();
+        assert_eq!(
+            (only_a.min, only_a.max),
+            (Vec3::new(1.5, -0.5, -0.5), Vec3::new(2.5, 0.5, 0.5))
+        );
+        scene.attach(b, d).unwrap();
+        let both = scene.bounds().unwrap();
+        assert_eq!(both.min, Vec3::new(-1.5, -0.5, -1.5));
+        assert_eq!(both.max, Vec3::new(2.5, 6.5, 1.5));
+        assert!(scene.framing_camera(0.0).is_err());
+        assert!(scene.framing_camera(f32::NAN).is_err());
+        let cam = scene.framing_camera(1.0).unwrap();
+        assert_eq!(cam.target, both.center());
+    }
+
+    /// A loaded model becomes one node per mesh; two meshes sharing an image upload it once.
+    #[test]
+    fn from_loaded_keeps_transforms_materials_and_shared_textures() {
+        let Some(gpu) = gpu_or_skip("from_loaded_keeps_transforms_materials_and_shared_textures")
+        else {
+            return;
+        };
+        let img = std::sync::Arc::new(image::RgbaImage::from_pixel(
+            4,
+            4,
+            image::Rgba([9, 9, 9, 255]),
+        ));
+        let red = Material {
+            base_color: Vec4::new(1.0, 0.0, 0.0, 1.0),
+            ..Default::default()
+        };
+        let loaded = |x: f32, tex: Option<std::sync::Arc<image::RgbaImage>>| LoadedMesh {
+            name: format!("m{x}"),
+            mesh: Mesh::cube(0.5),
+            world_from_object: Mat4::from_translation(Vec3::new(x, 0.0, 0.0)),
+            material: red,
+            texture: tex,
+        };
+        let meshes = [
+            loaded(0.0, Some(img.clone())),
+            loaded(3.0, Some(img.clone())),
+            loaded(-3.0, None),
+        ];
+        let scene = RenderScene::from_loaded(&gpu, &meshes).unwrap();
+        assert_eq!(scene.textures.len(), 1);
+        let items = scene.draw_items();
+        assert_eq!(items.len(), 3);
+        for (item, m) in items.iter().zip(&meshes) {
+            assert_eq!(item.world_from_object, m.world_from_object);
+            assert_eq!(item.material, red);
+            assert_eq!(item.texture.is_some(), m.texture.is_some());
+        }
+        let b = scene.bounds().unwrap();
+        assert_eq!((b.min.x, b.max.x), (-3.5, 3.5));
     }
 
     /// A floor lit only by a point light (no directional light, no ambient): bright under the
@@ -327,16 +533,14 @@ mod tests {
             ..Default::default()
         };
         let pipe = GpuPipeline::new(&cam, 160, 120).unwrap();
-        let img = renderer
-            .render_scene(
-                &gpu,
-                &pipe,
-                cam.eye,
-                &scene,
-                Vec4::new(0.0, 0.0, 0.0, 1.0),
-                Overlay::default(),
-            )
-            .unwrap();
+        let img = draw(
+            &renderer,
+            &gpu,
+            &pipe,
+            &scene,
+            Vec4::new(0.0, 0.0, 0.0, 1.0),
+        )
+        .unwrap();
         let at = |x: f32| {
             let px = pipe.project(Vec3::new(x, 0.0, 0.0)).unwrap().pixel;
             img.get_pixel(px.x as u32, px.y as u32).0[0]
@@ -367,32 +571,22 @@ mod tests {
                 range: 4.0,
             },
         ];
-        let img = renderer
-            .render_scene(
-                &gpu,
-                &pipe,
-                cam.eye,
-                &scene,
-                Vec4::new(0.0, 0.0, 0.0, 1.0),
-                Overlay::default(),
-            )
-            .unwrap();
+        let img = draw(
+            &renderer,
+            &gpu,
+            &pipe,
+            &scene,
+            Vec4::new(0.0, 0.0, 0.0, 1.0),
+        )
+        .unwrap();
         check("point-lights", &img, Tolerance { mean: 1.0, p99: 12 })
             .unwrap_or_else(|e| panic!("{e}"));
         scene.point_lights = vec![PointLight::default(); MAX_POINT_LIGHTS + 1];
-        assert!(
-            renderer
-                .render_scene(&gpu, &pipe, cam.eye, &scene, Vec4::ONE, Overlay::default())
-                .is_err()
-        );
+        assert!(draw(&renderer, &gpu, &pipe, &scene, Vec4::ONE).is_err());
         scene.point_lights = vec![PointLight {
             range: 0.0,
             ..Default::default()
         }];
-        assert!(
-            renderer
-                .render_scene(&gpu, &pipe, cam.eye, &scene, Vec4::ONE, Overlay::default())
-                .is_err()
-        );
+        assert!(draw(&renderer, &gpu, &pipe, &scene, Vec4::ONE).is_err());
     }
 }

@@ -58,21 +58,11 @@ impl Filter {
 }
 
 fn srgb_to_linear(v: u8) -> f32 {
-    let c = v as f32 / 255.0;
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
+    crate::color::srgb_to_linear(f32::from(v) / 255.0)
 }
 
 fn linear_to_srgb(l: f32) -> u8 {
-    let c = if l <= 0.003_130_8 {
-        12.92 * l
-    } else {
-        1.055 * l.powf(1.0 / 2.4) - 0.055
-    };
-    (c * 255.0).round().clamp(0.0, 255.0) as u8
+    (crate::color::linear_to_srgb(l) * 255.0).round() as u8
 }
 
 /// The mip chain of an sRGB image: each level half the previous (rounded down, at least 1),
@@ -117,6 +107,7 @@ pub struct GpuTexture {
     pub(crate) view: wgpu::TextureView,
     /// Number of mip levels.
     pub mip_levels: u32,
+    id: u64,
 }
 
 impl GpuTexture {
@@ -172,7 +163,14 @@ impl GpuTexture {
         Ok(Self {
             view: texture.create_view(&Default::default()),
             mip_levels: levels.len() as u32,
+            id: crate::gpu::next_resource_id(),
         })
+    }
+
+    /// This texture's identity, unique among every texture and mesh uploaded in this process
+    /// (textures never change after upload).
+    pub fn content_key(&self) -> u64 {
+        self.id
     }
 }
 

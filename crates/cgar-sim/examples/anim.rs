@@ -4,7 +4,7 @@
 //! cargo run -q -p cgar-sim --example anim -- <fk_two_bone|ik_two_bone_gd|skin_two_bone|gltf_cesium_man|all>
 //! ```
 //!
-//! Each prints one JSON line. `gltf_cesium_man` reads `../shared/assets/CesiumMan/CesiumMan.gltf`
+//! Each prints one JSON line. `gltf_cesium_man` reads `assets/models/CesiumMan/CesiumMan.gltf`
 //! (relative to the repository root; override with `CGAR_ASSETS`).
 
 use std::error::Error;
@@ -84,7 +84,7 @@ fn skin_two_bone() -> Result<Value, Box<dyn Error>> {
 fn assets() -> PathBuf {
     std::env::var_os("CGAR_ASSETS")
         .map(PathBuf::from)
-        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../../shared/assets"))
+        .unwrap_or_else(|| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/models"))
 }
 
 fn gltf_cesium_man() -> Result<Value, Box<dyn Error>> {
@@ -206,10 +206,6 @@ mod tests {
 
     #[test]
     fn cesium_man_loads_and_skins() {
-        if !assets().join("CesiumMan/CesiumMan.gltf").exists() {
-            eprintln!("SKIPPED: ../shared/assets/CesiumMan is absent");
-            return;
-        }
         let r = gltf_cesium_man().unwrap();
         assert!(r["vertex_count"].as_u64().unwrap() > 3000);
         assert_eq!(r["first_10"].as_array().unwrap().len(), 10);

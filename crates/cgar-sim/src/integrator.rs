@@ -6,7 +6,7 @@
 //!
 //! - [`Integrator::ExplicitEuler`] — exactly the lecture's order: the position moves with the
 //!   *old* velocity, then the velocity with the old acceleration: p += Δt·v; v += Δt·F/m
-//!   (NOTES.md item 7). First order; gains energy on oscillators.
+//!   (decision 7 of [`cgar_math::lecture_notes`]). First order; gains energy on oscillators.
 //! - [`Integrator::SymplecticEuler`] — velocity first, then position with the *new* velocity.
 //!   First order, but symplectic: energy stays bounded on oscillators.
 //! - [`Integrator::VelocityVerlet`] — second order, symplectic for position-only forces.

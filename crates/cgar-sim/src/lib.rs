@@ -30,3 +30,8 @@ pub mod rigid;
 
 pub use cgar_math as math;
 pub use error::{Result, SimError};
+
+/// The README's examples, run as doc tests so that they stay true.
+#[cfg(doctest)]
+#[doc = include_str!("../README.md")]
+struct ReadmeDoctests;

@@ -5,6 +5,26 @@
 //! is replaced by the last alive one (its slot is reused), so the arrays the renderer reads
 //! hold no holes. Stepping is deterministic: the emitter draws from a seeded generator and the
 //! parallel path (feature `parallel`) computes exactly what the sequential one does.
+//!
+//! A flame in three lines, then its first second at 60 steps per second; the renderer reads the
+//! positions and colours each particle by its life fraction:
+//!
+//! ```
+//! use cgar_sim::particles::{ParticleSystem, fire};
+//! use glam::Vec3;
+//! let mut flame = ParticleSystem::fire(Vec3::ZERO)?;
+//! for _ in 0..60 {
+//!     flame.step(1.0 / 60.0)?;
+//! }
+//! let p = &flame.particles;
+//! assert!((900..=1100).contains(&p.len())); // 1000 particles/s, none dead yet (they live ~2 s)
+//! assert!(p.positions.iter().all(|x| x.y >= 0.0)); // launched upwards, buoyancy beats gravity
+//! let colours: Vec<_> = p.life_fractions().map(fire::colour).collect(); // premultiplied RGBA
+//! assert_eq!(colours.len(), p.len());
+//! // a step that is not a positive finite number is an error, and nothing changes
+//! assert!(flame.step(f32::NAN).is_err());
+//! # Ok::<(), cgar_sim::SimError>(())
+//! ```
 
 use glam::{Vec3, Vec4};
 
@@ -269,6 +289,16 @@ pub struct StepReport {
     pub alive: usize,
 }
 
+/// How many particles an emitter owes: Σ rate · dt over the steps taken, and how many it has
+/// emitted (or dropped at the particle limit). Whole particles are born as the total owed
+/// passes them, so fractional rates accumulate exactly, and a change of dt or rate carries on
+/// from where emission stood (no jump, nothing lost).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Emission {
+    owed: f64,
+    emitted: u64,
+}
+
 /// A particle system: state, emitters and parameters.
 #[derive(Debug, Clone)]
 pub struct ParticleSystem {
@@ -276,9 +306,9 @@ pub struct ParticleSystem {
     pub particles: Particles,
     /// Parameters.
     pub params: ParticleParams,
-    emitters: Vec<(Emitter, Rng)>,
+    /// Each emitter with its generator and its emission account.
+    emitters: Vec<(Emitter, Rng, Emission)>,
     time: f64,
-    steps: u64,
     scratch: Scratch<f32>,
 }
 
@@ -313,27 +343,44 @@ impl ParticleSystem {
             params,
             emitters: Vec::new(),
             time: 0.0,
-            steps: 0,
             scratch: Scratch::default(),
         })
+    }
+
+    /// The fire preset ready to step: [`fire::forces`] and one [`fire::emitter`] at
+    /// `position`, integrated by the lecture's explicit Euler.
+    pub fn fire(position: Vec3) -> Result<Self> {
+        if !position.is_finite() {
+            return Err(SimError::InvalidParameter {
+                name: "fire position",
+                value: f64::from(position.x + position.y + position.z),
+                reason: "must be finite",
+            });
+        }
+        let mut system = Self::new(ParticleParams {
+            forces: fire::forces(),
+            ..Default::default()
+        })?;
+        system.add_emitter(fire::emitter(position))?;
+        Ok(system)
     }
 
     /// Adds an emitter; fails for invalid emitter parameters.
     pub fn add_emitter(&mut self, emitter: Emitter) -> Result<()> {
         emitter.validate()?;
         let rng = Rng::new(emitter.seed);
-        self.emitters.push((emitter, rng));
+        self.emitters.push((emitter, rng, Emission::default()));
         Ok(())
     }
 
     /// The emitters.
     pub fn emitters(&self) -> impl Iterator<Item = &Emitter> {
-        self.emitters.iter().map(|(e, _)| e)
+        self.emitters.iter().map(|(e, _, _)| e)
     }
 
     /// Mutable access to emitter `i` (rate, position … may change between steps).
     pub fn emitter_mut(&mut self, i: usize) -> Option<&mut Emitter> {
-        self.emitters.get_mut(i).map(|(e, _)| e)
+        self.emitters.get_mut(i).map(|(e, _, _)| e)
     }
 
     /// Simulated time in s.
@@ -346,7 +393,7 @@ impl ParticleSystem {
     pub fn step(&mut self, dt: f32) -> Result<StepReport> {
         integrator::check_dt(dt as f64)?;
         self.params.forces.validate()?;
-        for (e, _) in &self.emitters {
+        for (e, _, _) in &self.emitters {
             e.validate()?;
         }
         // 1. age and die
@@ -367,14 +414,15 @@ impl ParticleSystem {
         }
         // 2. move
         self.integrate(dt)?;
-        // 3. emit: the number born up to time t is floor(rate · t), so fractional rates
-        //    accumulate exactly over steps.
-        let t0 = self.steps as f64 * dt as f64;
-        let t1 = (self.steps + 1) as f64 * dt as f64;
+        // 3. emit: each emitter owes rate · dt more particles ([`Emission`]); the tolerance is
+        //    relative to the running total, so a rate and step that make a whole number of
+        //    particles per second give exactly that number.
         let mut spawned = 0;
-        for (e, rng) in &mut self.emitters {
-            let born = |t: f64| (e.rate as f64 * t * (1.0 + TIME_TOLERANCE)).floor() as u64;
-            let n = born(t1).saturating_sub(born(t0));
+        for (e, rng, account) in &mut self.emitters {
+            account.owed += e.rate as f64 * dt as f64;
+            let due = (account.owed * (1.0 + TIME_TOLERANCE)).floor() as u64;
+            let n = due.saturating_sub(account.emitted);
+            account.emitted += n;
             for _ in 0..n {
                 if self.particles.len() >= self.params.max_particles {
                     break;
@@ -384,8 +432,7 @@ impl ParticleSystem {
                 spawned += 1;
             }
         }
-        self.steps += 1;
-        self.time = t1;
+        self.time += dt as f64;
         Ok(StepReport {
             spawned,
             died,
@@ -630,6 +677,51 @@ mod tests {
         .unwrap();
         s.add_emitter(fire::emitter(Vec3::ZERO)).unwrap();
         s
+    }
+
+    /// The shortcut is the preset assembled by hand, step for step (bitwise), and rejects a
+    /// non-finite position.
+    #[test]
+    fn fire_shortcut_equals_the_hand_built_preset() {
+        let mut a = ParticleSystem::fire(Vec3::ZERO).unwrap();
+        let mut b = fire_system();
+        for _ in 0..30 {
+            assert_eq!(a.step(0.02).unwrap(), b.step(0.02).unwrap());
+        }
+        assert_eq!(a.particles, b.particles);
+        assert!(ParticleSystem::fire(Vec3::new(f32::NAN, 0.0, 0.0)).is_err());
+    }
+
+    /// Emission and time follow the steps actually taken: 0.5 s at 10 ms then 0.5 s at
+    /// 2.5 ms is 1 s of time and, at 1000 particles/s (living longer), 1000 particles — with
+    /// a constant-step clock (t = steps · dt) the second half would rewind time to 0.625 s.
+    #[test]
+    fn a_change_of_step_keeps_time_and_emission_continuous() {
+        let mut s = ParticleSystem::new(ParticleParams::default()).unwrap();
+        s.add_emitter(Emitter {
+            rate: 1000.0,
+            lifetime: 5.0,
+            lifetime_spread: 0.0,
+            ..Default::default()
+        })
+        .unwrap();
+        for _ in 0..50 {
+            s.step(0.01).unwrap();
+        }
+        assert_eq!(s.particles.len(), 500);
+        for _ in 0..200 {
+            s.step(0.0025).unwrap();
+        }
+        assert!((s.time() - 1.0).abs() < 1e-6, "{}", s.time());
+        assert_eq!(s.particles.len(), 1000);
+        // a rate change carries on from there: 0.1 s at 200/s adds 20
+        if let Some(e) = s.emitter_mut(0) {
+            e.rate = 200.0;
+        }
+        for _ in 0..10 {
+            s.step(0.01).unwrap();
+        }
+        assert_eq!(s.particles.len(), 1020);
     }
 
     #[test]

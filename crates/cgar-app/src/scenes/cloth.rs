@@ -2,75 +2,112 @@
 //! damping, time step and integrator (explicit, symplectic, implicit); pin and unpin corners,
 //! drag particles with the mouse, wind; an energy plot; a blow-up is a message with a reset.
 
+use std::sync::mpsc;
+
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{Billboard, PointBlend};
 use cgar_render::renderer::{DrawItem, GpuMesh, Material, Overlay};
 use cgar_sim::cloth::{Cloth, ClothIntegrator, ClothParams, GridPlane};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
-use crate::view3d::{BACKGROUND, Frame3d, OrbitCamera, Render3d, View3d, default_light};
+use super::Lazy;
+use crate::gfx::Gfx;
+use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
-/// Settings of the cloth scene.
+/// Settings of the cloth scene: the library's parameters and the scene's own.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ClothSettings {
-    /// Particles per side.
+    /// Particles per side (a change rebuilds the cloth).
     pub n: usize,
-    /// Structural stiffness, N/m.
-    pub k_structural: f32,
-    /// Shear stiffness, N/m.
-    pub k_shear: f32,
-    /// Bend stiffness, N/m.
-    pub k_bend: f32,
-    /// Spring damping, N·s/m.
-    pub damping: f32,
+    /// The simulation's parameters: stiffnesses, damping, wind, integrator, limits.
+    pub params: ClothParams<f32>,
     /// Time step, s.
     pub dt: f32,
-    /// Sub-steps per frame.
+    /// Steps per frame.
     pub substeps: usize,
-    /// Integrator.
-    pub integrator: ClothIntegrator,
-    /// Wind force along z per particle, N.
-    pub wind: f32,
-    /// The orbit camera.
-    pub camera: OrbitCamera,
 }
 
 impl Default for ClothSettings {
     fn default() -> Self {
         Self {
             n: 64,
-            k_structural: 1000.0,
-            k_shear: 1000.0,
-            k_bend: 1000.0,
-            damping: 10.0,
+            params: ClothParams::default(),
             dt: 1e-3,
             substeps: 8,
-            integrator: ClothIntegrator::SymplecticEuler,
-            wind: 0.0,
-            camera: OrbitCamera::new(Vec3::new(3.2, -3.0, 1.5), 14.0, 0.5, 0.25),
         }
     }
 }
 
-impl ClothSettings {
-    /// Copies the sliders into the simulation's parameters (the rest stay as they are).
-    pub fn apply(&self, params: &mut ClothParams<f32>) {
-        params.k_structural = self.k_structural;
-        params.k_shear = self.k_shear;
-        params.k_bend = self.k_bend;
-        params.spring_damping = self.damping;
-        params.wind = [0.0, 0.0, self.wind];
-        params.integrator = self.integrator;
+/// A frame's steps: the cloth goes to the worker and comes back stepped.
+struct StepJob {
+    cloth: Cloth<f32>,
+    dt: f32,
+    substeps: usize,
+}
+
+/// What the worker hands back: the stepped cloth, the first error, the milliseconds taken.
+struct StepDone {
+    cloth: Cloth<f32>,
+    error: Option<String>,
+    ms: f32,
+}
+
+/// The scene's one worker thread, alive as long as the scene's cloth: fed a cloth per frame
+/// through a channel (the cloth moves there and back; nothing is copied), so the UI keeps
+/// drawing while implicit steps of a 128² cloth take longer than a frame.
+struct Worker {
+    jobs: mpsc::Sender<StepJob>,
+    done: mpsc::Receiver<StepDone>,
+}
+
+impl Worker {
+    fn spawn() -> Result<Self, String> {
+        let (jobs, job_rx) = mpsc::channel::<StepJob>();
+        let (done_tx, done) = mpsc::channel();
+        std::thread::Builder::new()
+            .name("cgar cloth".into())
+            .spawn(move || {
+                // ends when the scene drops its sender
+                while let Ok(StepJob {
+                    mut cloth,
+                    dt,
+                    substeps,
+                }) = job_rx.recv()
+                {
+                    let t = std::time::Instant::now();
+                    let mut error = None;
+                    for _ in 0..substeps {
+                        if let Err(e) = cloth.step(dt) {
+                            error = Some(e.to_string());
+                            break;
+                        }
+                    }
+                    let ms = t.elapsed().as_secs_f32() * 1e3;
+                    if done_tx.send(StepDone { cloth, error, ms }).is_err() {
+                        break;
+                    }
+                }
+            })
+            .map_err(|e| format!("cannot start the cloth worker: {e}"))?;
+        Ok(Self { jobs, done })
     }
 }
 
-/// The cloth, its mesh and its history.
+/// The cloth, its mesh, its worker and its history.
 pub struct ClothState {
-    /// The simulation.
-    pub cloth: Cloth<f32>,
+    /// The simulation, here unless the worker is stepping it.
+    cloth: Option<Cloth<f32>>,
+    /// The positions last drawn (kept while the worker has the cloth).
+    positions: Vec<[f32; 3]>,
+    /// Pinned particles, as last seen.
+    pinned: Vec<usize>,
+    /// Particle and spring counts.
+    counts: (usize, usize),
+    /// The simulated time, s, as last seen.
+    pub time: f64,
     mesh: Mesh,
     gpu: Option<GpuMesh>,
-    view: View3d,
+    worker: Option<Worker>,
     /// Total energy after each frame (J), for the plot.
     pub energy: Vec<f64>,
     /// Set when a step blew up (the step is undone); cleared by a reset.
@@ -78,112 +115,123 @@ pub struct ClothState {
     /// Milliseconds the last frame's steps took.
     pub step_ms: f32,
     dragging: Option<usize>,
-    /// The frame's steps running on a worker thread.
-    job: Option<std::sync::mpsc::Receiver<StepJob>>,
     /// Frames drawn while the current job runs (the progress shown).
     pub waiting_frames: u32,
-    /// Edits made while a job runs, re-applied to its result: (particle, position) drags and
-    /// corner pinning.
+    /// Edits made while a job runs, applied to its result: a drag and corner pinning.
     pending_drag: Option<(usize, [f32; 3])>,
     pending_pins: Option<bool>,
+    n: usize,
 }
-
-/// What a worker hands back: the stepped cloth, the first error, the time taken.
-type StepJob = (Cloth<f32>, Option<String>, f32);
 
 impl ClothState {
     /// A fresh cloth hanging from its two top corners.
     pub fn new(s: &ClothSettings) -> Result<Self, String> {
         let n = s.n.clamp(2, 256);
-        let cloth = Cloth::<f32>::grid(n, n)
+        let mut cloth = Cloth::<f32>::grid(n, n)
             .spacing(0.1)
             .particle_mass(0.1)
             .plane(GridPlane::Horizontal)
             .pin_top_corners()
             .build()
             .map_err(|e| e.to_string())?;
-        let mut mesh = Mesh::default();
-        let mut pos = Vec::new();
-        cloth.interleaved_positions(&mut pos);
-        mesh.positions = pos.iter().map(|p| Vec3::from_array(*p)).collect();
-        for j in 0..n - 1 {
-            for i in 0..n - 1 {
-                let (a, b, c, d) = (
-                    (j * n + i) as u32,
-                    (j * n + i + 1) as u32,
-                    ((j + 1) * n + i + 1) as u32,
-                    ((j + 1) * n + i) as u32,
-                );
-                // one winding: a second, reversed copy would z-fight with the first
-                mesh.indices.extend([a, c, b, a, d, c]);
-            }
-        }
-        mesh.uvs = (0..n * n)
-            .map(|k| Vec2::new((k % n) as f32, (k / n) as f32) / n as f32)
-            .collect();
-        Ok(Self {
-            cloth,
+        cloth.params = s.params.clone();
+        let mut positions = Vec::new();
+        cloth.interleaved_positions(&mut positions);
+        let mesh = Mesh {
+            positions: positions.iter().map(|p| Vec3::from_array(*p)).collect(),
+            indices: cloth.triangle_indices(),
+            uvs: cloth
+                .texture_coordinates()
+                .into_iter()
+                .map(Vec2::from_array)
+                .collect(),
+            ..Mesh::default()
+        };
+        let mut state = Self {
+            pinned: Vec::new(),
+            counts: (cloth.len(), cloth.spring_count()),
+            time: cloth.time(),
+            cloth: None,
+            positions,
             mesh,
             gpu: None,
-            view: View3d::default(),
+            worker: None,
             energy: Vec::new(),
             blew_up: None,
             step_ms: 0.0,
             dragging: None,
-            job: None,
             waiting_frames: 0,
             pending_drag: None,
             pending_pins: None,
-        })
+            n: s.n,
+        };
+        state.took_back(cloth);
+        Ok(state)
     }
 
-    /// Copies the sliders and advances one frame of `substeps` steps on this thread (the
-    /// deterministic path the tests use; the app uses [`Self::step_background`]).
+    /// The cloth is back on this thread: record what the UI shows of it.
+    fn took_back(&mut self, cloth: Cloth<f32>) {
+        cloth.interleaved_positions(&mut self.positions);
+        self.pinned = (0..cloth.len()).filter(|&p| cloth.is_pinned(p)).collect();
+        self.time = cloth.time();
+        self.cloth = Some(cloth);
+    }
+
+    /// Takes the settings and advances one frame of `substeps` steps on this thread (the
+    /// deterministic path the tests use; the app steps on the worker).
     #[cfg(test)]
     pub fn step(&mut self, s: &ClothSettings) {
-        if self.blew_up.is_some() {
+        let Some(mut cloth) = self.cloth.take() else {
             return;
-        }
-        s.apply(&mut self.cloth.params);
-        let t = std::time::Instant::now();
-        for _ in 0..s.substeps {
-            if let Err(e) = self.cloth.step(s.dt) {
-                self.blew_up = Some(e.to_string());
-                break;
+        };
+        if self.blew_up.is_none() {
+            cloth.params = s.params.clone();
+            let t = std::time::Instant::now();
+            for _ in 0..s.substeps {
+                if let Err(e) = cloth.step(s.dt) {
+                    self.blew_up = Some(e.to_string());
+                    break;
+                }
             }
+            self.step_ms = t.elapsed().as_secs_f32() * 1e3;
+            self.energy_of(&cloth);
         }
-        self.step_ms = t.elapsed().as_secs_f32() * 1e3;
-        self.record_energy();
+        self.took_back(cloth);
     }
 
-    /// The frame's steps off the UI thread: takes a finished worker's cloth and starts
-    /// the next frame's steps on a new worker; while one runs the UI keeps drawing the last
-    /// cloth (implicit steps of a 128² cloth take longer than a frame).
-    pub fn step_background(&mut self, s: &ClothSettings) {
-        if let Some(rx) = &self.job {
-            match rx.try_recv() {
-                Ok((cloth, error, ms)) => {
-                    self.job = None;
+    /// One frame on the worker: collects a finished job (applying the edits made meanwhile)
+    /// and hands the cloth over for the next frame's steps.
+    pub fn step_on_worker(&mut self, s: &ClothSettings) {
+        if self.cloth.is_none() {
+            let Some(w) = &self.worker else {
+                return;
+            };
+            match w.done.try_recv() {
+                Ok(StepDone {
+                    mut cloth,
+                    error,
+                    ms,
+                }) => {
                     self.waiting_frames = 0;
-                    self.cloth = cloth;
                     self.step_ms = ms;
                     if let Some(p) = self.pending_pins.take() {
-                        let _ = self.set_corners_pinned(p);
+                        let _ = pin_corners(&mut cloth, p);
                     }
                     if let Some((i, q)) = self.pending_drag {
-                        let _ = self.cloth.set_position(i, q);
+                        let _ = cloth.set_position(i, q);
                     }
                     if error.is_some() {
                         self.blew_up = error;
                     }
-                    self.record_energy();
+                    self.energy_of(&cloth);
+                    self.took_back(cloth);
                 }
-                Err(std::sync::mpsc::TryRecvError::Empty) => {
+                Err(mpsc::TryRecvError::Empty) => {
                     self.waiting_frames += 1;
                     return;
                 }
-                Err(std::sync::mpsc::TryRecvError::Disconnected) => {
-                    self.job = None;
+                Err(mpsc::TryRecvError::Disconnected) => {
+                    self.worker = None;
                     self.blew_up = Some("the cloth worker stopped".into());
                     return;
                 }
@@ -192,200 +240,295 @@ impl ClothState {
         if self.blew_up.is_some() {
             return;
         }
-        let mut cloth = self.cloth.clone();
-        s.apply(&mut cloth.params);
-        let (dt, substeps) = (s.dt, s.substeps);
-        let (tx, rx) = std::sync::mpsc::channel();
-        std::thread::spawn(move || {
-            let t = std::time::Instant::now();
-            let mut error = None;
-            for _ in 0..substeps {
-                if let Err(e) = cloth.step(dt) {
-                    error = Some(e.to_string());
-                    break;
+        if self.worker.is_none() {
+            match Worker::spawn() {
+                Ok(w) => self.worker = Some(w),
+                Err(e) => {
+                    self.blew_up = Some(e);
+                    return;
                 }
             }
-            let _ = tx.send((cloth, error, t.elapsed().as_secs_f32() * 1e3));
-        });
-        self.job = Some(rx);
+        }
+        let (Some(w), Some(mut cloth)) = (&self.worker, self.cloth.take()) else {
+            return;
+        };
+        cloth.params = s.params.clone();
+        let job = StepJob {
+            cloth,
+            dt: s.dt,
+            substeps: s.substeps,
+        };
+        if let Err(mpsc::SendError(job)) = w.jobs.send(job) {
+            self.took_back(job.cloth);
+            self.worker = None;
+        }
     }
 
     /// Appends the total energy to the plot's history (the last 600 frames).
-    fn record_energy(&mut self) {
-        self.energy.push(self.cloth.energy().total());
+    fn energy_of(&mut self, cloth: &Cloth<f32>) {
+        self.energy.push(cloth.energy().total());
         if self.energy.len() > 600 {
             self.energy.remove(0);
         }
     }
 
-    /// Pins or unpins the two top corners.
+    /// Pins or unpins the two top corners (now, or when the worker hands the cloth back).
     pub fn set_corners_pinned(&mut self, pinned: bool) -> Result<(), String> {
-        if self.job.is_some() {
-            self.pending_pins = Some(pinned);
+        match &mut self.cloth {
+            Some(c) => {
+                pin_corners(c, pinned)?;
+                self.pinned = (0..c.len()).filter(|&p| c.is_pinned(p)).collect();
+                Ok(())
+            }
+            None => {
+                self.pending_pins = Some(pinned);
+                Ok(())
+            }
         }
-        let n = self.cloth.nx();
-        for p in [0, n - 1] {
-            self.cloth
-                .set_pinned(p, pinned)
-                .map_err(|e| e.to_string())?;
+    }
+
+    /// Moves particle `i` (now, or when the worker hands the cloth back).
+    fn drag_to(&mut self, i: usize, q: [f32; 3]) {
+        if let Some(c) = &mut self.cloth {
+            let _ = c.set_position(i, q);
         }
-        Ok(())
+        self.positions[i] = q;
+        self.pending_drag = Some((i, q));
+    }
+
+    /// Whether particle `p` is pinned, as last seen.
+    #[cfg(test)]
+    pub fn is_pinned(&self, p: usize) -> bool {
+        self.pinned.contains(&p)
+    }
+
+    /// The mesh on the GPU with this frame's positions (uploaded on first use).
+    fn upload(&mut self, gfx: &Gfx) {
+        for (m, p) in self.mesh.positions.iter_mut().zip(&self.positions) {
+            *m = Vec3::from_array(*p);
+        }
+        self.mesh.normals.clear();
+        let ok = match &self.gpu {
+            None => {
+                self.gpu = GpuMesh::upload(&gfx.gpu, &self.mesh).ok();
+                true
+            }
+            Some(g) => g.update(&gfx.gpu, &self.mesh).is_ok(),
+        };
+        if !ok {
+            self.gpu = None;
+        }
     }
 }
 
-/// The parameter panel.
-pub fn cloth_panel_ui(ui: &mut egui::Ui, s: &mut ClothSettings, state: Option<&mut ClothState>) {
-    ui.heading("Cloth");
-    ui.add(egui::Slider::new(&mut s.n, 4..=128).text("grid n (reset)"));
-    ui.add(egui::Slider::new(&mut s.k_structural, 0.0..=5000.0).text("k structural N/m"));
-    ui.add(egui::Slider::new(&mut s.k_shear, 0.0..=5000.0).text("k shear N/m"));
-    ui.add(egui::Slider::new(&mut s.k_bend, 0.0..=5000.0).text("k bend N/m"));
-    ui.add(egui::Slider::new(&mut s.damping, 0.0..=50.0).text("damping N·s/m"));
-    ui.add(
-        egui::Slider::new(&mut s.dt, 1e-4..=2e-2)
-            .logarithmic(true)
-            .text("dt s"),
-    );
-    ui.add(egui::Slider::new(&mut s.substeps, 1..=32).text("steps / frame"));
-    ui.add(egui::Slider::new(&mut s.wind, -0.5..=0.5).text("wind N"));
-    egui::ComboBox::from_label("integrator")
-        .selected_text(format!("{:?}", s.integrator))
-        .show_ui(ui, |ui| {
-            for i in [
-                ClothIntegrator::ExplicitEuler,
-                ClothIntegrator::SymplecticEuler,
-                ClothIntegrator::Implicit,
-            ] {
-                ui.selectable_value(&mut s.integrator, i, format!("{i:?}"));
+fn pin_corners(cloth: &mut Cloth<f32>, pinned: bool) -> Result<(), String> {
+    let n = cloth.nx();
+    for p in [0, n - 1] {
+        cloth.set_pinned(p, pinned).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+/// Scene 10: mass–spring cloth (Skript 8.1.4).
+pub struct ClothScene {
+    /// The settings.
+    pub settings: ClothSettings,
+    /// The cloth.
+    pub state: Lazy<ClothState>,
+    viewport: Viewport3d,
+}
+
+impl Default for ClothScene {
+    fn default() -> Self {
+        Self {
+            settings: ClothSettings::default(),
+            state: Lazy::Untried,
+            viewport: Viewport3d::new(OrbitCamera::new(Vec3::new(3.2, -3.0, 1.5), 14.0, 0.5, 0.25)),
+        }
+    }
+}
+
+impl super::Scene for ClothScene {
+    fn name(&self) -> &'static str {
+        "cloth"
+    }
+
+    fn title(&self) -> &'static str {
+        "10 Cloth"
+    }
+
+    fn needs_gpu(&self) -> bool {
+        true
+    }
+
+    fn animated(&self) -> bool {
+        true
+    }
+
+    fn update(&mut self, gfx: Option<&Gfx>, _dt: f32) {
+        if self.state.get().is_some_and(|st| st.n != self.settings.n) {
+            self.state = Lazy::Untried;
+        }
+        let s = &self.settings;
+        if let Ok(st) = self.state.get_or_init(|| ClothState::new(s)) {
+            st.step_on_worker(s);
+            if let Some(gfx) = gfx {
+                st.upload(gfx);
+            }
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Cloth (Skript 8.1.4)");
+        ui.add(egui::Slider::new(&mut s.n, 4..=128).text("grid n (reset)"));
+        let p = &mut s.params;
+        ui.add(egui::Slider::new(&mut p.k_structural, 0.0..=5000.0).text("k structural N/m"));
+        ui.add(egui::Slider::new(&mut p.k_shear, 0.0..=5000.0).text("k shear N/m"));
+        ui.add(egui::Slider::new(&mut p.k_bend, 0.0..=5000.0).text("k bend N/m"));
+        ui.add(egui::Slider::new(&mut p.spring_damping, 0.0..=50.0).text("damping N·s/m"));
+        ui.add(egui::Slider::new(&mut p.wind[2], -0.5..=0.5).text("wind N"));
+        egui::ComboBox::from_label("integrator")
+            .selected_text(format!("{:?}", p.integrator))
+            .show_ui(ui, |ui| {
+                for i in [
+                    ClothIntegrator::ExplicitEuler,
+                    ClothIntegrator::SymplecticEuler,
+                    ClothIntegrator::Implicit,
+                ] {
+                    ui.selectable_value(&mut p.integrator, i, format!("{i:?}"));
+                }
+            });
+        ui.add(
+            egui::Slider::new(&mut s.dt, 1e-4..=2e-2)
+                .logarithmic(true)
+                .text("dt s"),
+        );
+        ui.add(egui::Slider::new(&mut s.substeps, 1..=32).text("steps / frame"));
+        if ui.button("Reset cloth").clicked() {
+            self.state = Lazy::Untried;
+        }
+        if let Some(e) = self.state.error() {
+            super::error_label(ui, e);
+        }
+        let Some(st) = self.state.get_mut() else {
+            return;
+        };
+        ui.horizontal(|ui| {
+            if ui.button("Pin corners").clicked() {
+                let _ = st.set_corners_pinned(true);
+            }
+            if ui.button("Unpin corners").clicked() {
+                let _ = st.set_corners_pinned(false);
             }
         });
-    let Some(st) = state else { return };
-    ui.horizontal(|ui| {
-        if ui.button("Pin corners").clicked() {
-            let _ = st.set_corners_pinned(true);
+        ui.monospace(format!(
+            "{} particles, {} springs, t = {:.3} s",
+            st.counts.0, st.counts.1, st.time
+        ));
+        ui.monospace(format!(
+            "steps {:.2} ms, render {:.1} ms",
+            st.step_ms, self.viewport.view.last_ms
+        ));
+        if st.waiting_frames > 1 {
+            ui.monospace(format!("stepping… ({} frames)", st.waiting_frames));
         }
-        if ui.button("Unpin corners").clicked() {
-            let _ = st.set_corners_pinned(false);
+        if let Some(e) = &st.blew_up {
+            super::error_label(ui, format!("blew up: {e}"));
+            ui.label("Lower dt or the stiffness, or pick the implicit integrator, then reset.");
         }
-    });
-    ui.monospace(format!(
-        "{} particles, {} springs",
-        st.cloth.len(),
-        st.cloth.spring_count()
-    ));
-    ui.monospace(format!(
-        "steps {:.2} ms, render {:.1} ms",
-        st.step_ms, st.view.last_ms
-    ));
-    if let Some(e) = &st.blew_up {
-        ui.colored_label(egui::Color32::LIGHT_RED, format!("blew up: {e}"));
-        ui.label("Lower dt or the stiffness, or pick the implicit integrator, then reset.");
+        let pts: egui_plot::PlotPoints = st
+            .energy
+            .iter()
+            .enumerate()
+            .map(|(i, e)| [i as f64, *e])
+            .collect();
+        egui_plot::Plot::new("cloth_energy")
+            .height(140.0)
+            .x_axis_label("frame")
+            .y_axis_label("energy J")
+            .show(ui, |p| p.line(egui_plot::Line::new("total energy", pts)));
     }
-    let pts: egui_plot::PlotPoints = st
-        .energy
-        .iter()
-        .enumerate()
-        .map(|(i, e)| [i as f64, *e])
-        .collect();
-    egui_plot::Plot::new("cloth_energy")
-        .height(140.0)
-        .x_axis_label("frame")
-        .y_axis_label("energy J")
-        .show(ui, |p| p.line(egui_plot::Line::new("total energy", pts)));
-}
 
-/// Steps and draws the cloth; drag a particle with the left mouse button (shift/right: orbit
-/// camera pans, scroll zooms; dragging empty space orbits).
-pub fn cloth_view(ui: &mut egui::Ui, s: &mut ClothSettings, r3d: &Render3d, st: &mut ClothState) {
-    st.step_background(s);
-    let mut pos = Vec::new();
-    st.cloth.interleaved_positions(&mut pos);
-    for (m, p) in st.mesh.positions.iter_mut().zip(&pos) {
-        *m = Vec3::from_array(*p);
-    }
-    st.mesh.normals.clear();
-    if st.gpu.is_none() {
-        st.gpu = GpuMesh::upload(&r3d.gpu, &st.mesh).ok();
-    } else if let Some(g) = &st.gpu
-        && g.update(&r3d.gpu, &st.mesh).is_err()
-    {
-        st.gpu = None;
-    }
-    let items: Vec<DrawItem<'_>> = st
-        .gpu
-        .iter()
-        .map(|g| DrawItem {
-            mesh: g,
-            world_from_object: Mat4::IDENTITY,
-            material: Material {
-                base_color: Vec4::new(0.25, 0.45, 0.85, 1.0),
-                specular: 0.2,
-                ..Default::default()
-            },
-            texture: None,
-        })
-        .collect();
-    let pins: Vec<Billboard> = (0..st.cloth.len())
-        .filter(|&p| st.cloth.is_pinned(p))
-        .map(|p| Billboard {
-            center: pos[p],
-            size: 0.15,
-            color: [1.0, 0.3, 0.2, 1.0],
-        })
-        .collect();
-    let size = ui.available_size();
-    let shown = st.view.show(
-        ui,
-        r3d,
-        size,
-        Frame3d {
-            camera: s.camera.gpu_camera(),
-            light: default_light(),
-            background: BACKGROUND,
-            items: &items,
-            overlay: Overlay {
+    /// Draws the cloth; drag a particle with the left mouse button (shift/right: the camera
+    /// pans, scroll zooms; dragging empty space orbits).
+    fn view(&mut self, ui: &mut egui::Ui, gfx: Option<&Gfx>) {
+        let (Some(gfx), Some(st)) = (gfx, self.state.get_mut()) else {
+            return;
+        };
+        let items: Vec<DrawItem<'_>> = st
+            .gpu
+            .iter()
+            .map(|g| DrawItem {
+                mesh: g,
+                world_from_object: Mat4::IDENTITY,
+                material: Material {
+                    base_color: Vec4::new(0.25, 0.45, 0.85, 1.0),
+                    specular: 0.2,
+                    ..Default::default()
+                },
+                texture: None,
+            })
+            .collect();
+        let pins: Vec<Billboard> = st
+            .pinned
+            .iter()
+            .map(|&p| Billboard {
+                center: st.positions[p],
+                size: 0.15,
+                color: [1.0, 0.3, 0.2, 1.0],
+            })
+            .collect();
+        let size = ui.available_size();
+        let shown = self.viewport.show(
+            ui,
+            gfx,
+            size,
+            Content::new(&items).with_overlay(Overlay {
                 lines: &[],
                 points: &pins,
                 blend: PointBlend::Alpha,
-            },
-        },
-    );
-    // drag a particle: the nearest to the pointer's ray, moved in the plane facing the camera
-    let ray = shown
-        .hover_pixel()
-        .and_then(|px| shown.pipeline.and_then(|p| p.pixel_ray(px).ok()));
-    if shown.response.drag_started_by(egui::PointerButton::Primary)
-        && !ui.input(|i| i.modifiers.shift)
-        && let Some(r) = &ray
-    {
-        st.dragging = pos
-            .iter()
-            .enumerate()
-            .map(|(i, p)| {
-                let d = Vec3::from_array(*p) - r.origin;
-                (i, (d - r.direction * d.dot(r.direction)).length())
-            })
-            .filter(|(_, d)| *d < 0.2)
-            .min_by(|a, b| a.1.total_cmp(&b.1))
-            .map(|(i, _)| i);
-    }
-    if shown.response.drag_stopped() {
-        st.dragging = None;
-        st.pending_drag = None;
-    }
-    match (st.dragging, &ray) {
-        (Some(i), Some(r)) if shown.response.dragged() => {
-            let p = Vec3::from_array(pos[i]);
-            let normal = (s.camera.eye() - s.camera.target).normalize_or_zero();
-            let denom = r.direction.dot(normal);
-            if denom.abs() > 1e-6 {
-                let t = (p - r.origin).dot(normal) / denom;
-                let q = r.origin + r.direction * t;
-                let _ = st.cloth.set_position(i, q.to_array());
-                st.pending_drag = Some((i, q.to_array()));
-            }
+            }),
+            false,
+        );
+        drop(items);
+        // drag a particle: the nearest to the pointer's ray, moved in the plane facing the camera
+        let ray = shown
+            .hover_pixel()
+            .and_then(|px| shown.pipeline.and_then(|p| p.pixel_ray(px).ok()));
+        if shown.response.drag_started_by(egui::PointerButton::Primary)
+            && !ui.input(|i| i.modifiers.shift)
+            && let Some(r) = &ray
+        {
+            st.dragging = st
+                .positions
+                .iter()
+                .enumerate()
+                .map(|(i, p)| {
+                    let d = Vec3::from_array(*p) - r.origin;
+                    (i, (d - r.direction * d.dot(r.direction)).length())
+                })
+                .filter(|(_, d)| *d < 0.2)
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .map(|(i, _)| i);
         }
-        _ => s.camera.handle(ui, &shown.response),
+        if shown.response.drag_stopped() {
+            st.dragging = None;
+            st.pending_drag = None;
+        }
+        let camera = &mut self.viewport.camera;
+        match (st.dragging, &ray) {
+            (Some(i), Some(r)) if shown.response.dragged() => {
+                let p = Vec3::from_array(st.positions[i]);
+                let normal = (camera.eye() - camera.target).normalize_or_zero();
+                let denom = r.direction.dot(normal);
+                if denom.abs() > 1e-6 {
+                    let t = (p - r.origin).dot(normal) / denom;
+                    st.drag_to(i, (r.origin + r.direction * t).to_array());
+                }
+            }
+            _ => camera.handle(ui, &shown.response),
+        }
     }
 }
 
@@ -397,9 +540,12 @@ mod tests {
     fn blow_up_is_caught_and_stops_the_cloth() {
         let s = ClothSettings {
             n: 16,
-            integrator: ClothIntegrator::ExplicitEuler,
+            params: ClothParams {
+                integrator: ClothIntegrator::ExplicitEuler,
+                k_structural: 5000.0,
+                ..Default::default()
+            },
             dt: 2e-2,
-            k_structural: 5000.0,
             ..Default::default()
         };
         let mut st = ClothState::new(&s).unwrap();
@@ -421,32 +567,51 @@ mod tests {
         }
         assert!(st.blew_up.is_none() && st.energy.len() == 50);
         st.set_corners_pinned(false).unwrap();
-        assert!(!st.cloth.is_pinned(0));
+        assert!(!st.is_pinned(0));
     }
 
     #[test]
-    fn background_steps_arrive_and_keep_edits() {
+    fn worker_steps_arrive_and_keep_edits() {
         let s = ClothSettings {
             n: 16,
             ..Default::default()
         };
         let mut st = ClothState::new(&s).unwrap();
-        let t0 = st.cloth.time();
-        st.step_background(&s);
+        let t0 = st.time;
+        st.step_on_worker(&s);
+        assert!(st.cloth.is_none(), "the cloth went to the worker");
         // an edit while the worker runs is applied to its result
         st.set_corners_pinned(false).unwrap();
         for _ in 0..500 {
-            st.step_background(&s);
-            if st.cloth.time() > t0 {
+            st.step_on_worker(&s);
+            if st.time > t0 {
                 break;
             }
             std::thread::sleep(std::time::Duration::from_millis(2));
         }
-        assert!(st.cloth.time() > t0, "no background step arrived");
-        assert!(
-            !st.cloth.is_pinned(0),
-            "the unpin made during the step was lost"
-        );
+        assert!(st.time > t0, "no worker step arrived");
+        assert!(!st.is_pinned(0), "the unpin made during the step was lost");
         assert!(!st.energy.is_empty());
+        // the same worker serves frame after frame: ten more frames advance ten times
+        let t1 = st.time;
+        let mut frames = 0;
+        for _ in 0..5000 {
+            let before = st.time;
+            st.step_on_worker(&s);
+            if st.time > before {
+                frames += 1;
+                if frames == 10 {
+                    break;
+                }
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        assert_eq!(frames, 10);
+        let expected = t1 + 10.0 * (s.substeps as f64) * s.dt as f64;
+        assert!(
+            (st.time - expected).abs() < 1e-6,
+            "{} vs {expected}",
+            st.time
+        );
     }
 }

@@ -252,6 +252,31 @@ pub fn coordinates_view(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
     }
 }
 
+/// Scene 2: coordinate systems and the change of basis (Skript 3.1).
+#[derive(Default)]
+pub struct CoordinatesScene {
+    /// The scene's settings.
+    pub settings: CoordinatesSettings,
+}
+
+impl super::Scene for CoordinatesScene {
+    fn name(&self) -> &'static str {
+        "coordinates"
+    }
+
+    fn title(&self) -> &'static str {
+        "2 Coordinate systems"
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        coordinates_panel_ui(ui, &mut self.settings);
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        coordinates_view(ui, &mut self.settings);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

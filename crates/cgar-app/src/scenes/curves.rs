@@ -163,6 +163,31 @@ pub fn curves_view(ui: &mut egui::Ui, s: &mut CurvesSettings) {
     }
 }
 
+/// Scene 5: curves and their basis functions (Skript 4.1).
+#[derive(Default)]
+pub struct CurvesScene {
+    /// The scene's settings.
+    pub settings: CurvesSettings,
+}
+
+impl super::Scene for CurvesScene {
+    fn name(&self) -> &'static str {
+        "curves"
+    }
+
+    fn title(&self) -> &'static str {
+        "5 Curves"
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        curves_panel_ui(ui, &mut self.settings);
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        curves_view(ui, &mut self.settings);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

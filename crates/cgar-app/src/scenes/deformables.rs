@@ -5,29 +5,29 @@
 use cgar_sim::deformable::{DeformableBody, ShapeMatchingParams};
 use glam::{Vec2, Vec3};
 
-use super::Canvas;
+use super::{Canvas, Lazy};
 
-/// Settings of the deformables scene.
+/// Settings of the deformables scene: the library's parameters and the scene's own.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DeformablesSettings {
-    /// Stiffness α ∈ [0, 1].
-    pub stiffness: f32,
-    /// Linear blend β ∈ [0, 1].
-    pub linear_blend: f32,
-    /// Velocity damping.
-    pub damping: f32,
+    /// Shape matching (stiffness α, linear blend β, damping, gravity, ground y = 0).
+    pub params: ShapeMatchingParams,
     /// Speed a poke gives, m/s.
     pub poke: f32,
-    /// Particles per side.
+    /// Particles per side (a change rebuilds the blob).
     pub n: usize,
 }
 
 impl Default for DeformablesSettings {
     fn default() -> Self {
         Self {
-            stiffness: 0.3,
-            linear_blend: 0.3,
-            damping: 0.02,
+            params: ShapeMatchingParams {
+                stiffness: 0.3,
+                linear_blend: 0.3,
+                damping: 0.02,
+                ground: Some(0.0),
+                ..Default::default()
+            },
             poke: 4.0,
             n: 6,
         }
@@ -40,29 +40,26 @@ pub struct DeformablesState {
     pub body: DeformableBody,
     /// The last error.
     pub error: Option<String>,
+    /// The particles per side it was built with.
+    n: usize,
 }
 
 impl DeformablesState {
     /// A fresh blob above the ground.
     pub fn new(s: &DeformablesSettings) -> Result<Self, String> {
-        let params = ShapeMatchingParams {
-            stiffness: s.stiffness,
-            linear_blend: s.linear_blend,
-            damping: s.damping,
-            ground: Some(0.0),
-            ..Default::default()
-        };
-        let body =
-            DeformableBody::cube(s.n.clamp(2, 12), 1.2, 1.0, Vec3::new(0.0, 2.0, 0.0), params)
-                .map_err(|e| e.to_string())?;
-        Ok(Self { body, error: None })
+        let n = s.n.clamp(2, 12);
+        let body = DeformableBody::cube(n, 1.2, 1.0, Vec3::new(0.0, 2.0, 0.0), s.params)
+            .map_err(|e| e.to_string())?;
+        Ok(Self {
+            body,
+            error: None,
+            n: s.n,
+        })
     }
 
-    /// Copies the sliders and advances by `dt` in four sub-steps.
+    /// Takes the settings' parameters and advances by `dt` in four sub-steps.
     pub fn step(&mut self, s: &DeformablesSettings, dt: f32) {
-        self.body.params.stiffness = s.stiffness.clamp(0.0, 1.0);
-        self.body.params.linear_blend = s.linear_blend.clamp(0.0, 1.0);
-        self.body.params.damping = s.damping.clamp(0.0, 1.0);
+        self.body.params = s.params;
         for _ in 0..4 {
             if let Err(e) = self.body.step(dt / 4.0) {
                 self.error = Some(e.to_string());
@@ -90,76 +87,107 @@ impl DeformablesState {
     }
 }
 
-/// The parameter panel.
-pub fn deformables_panel_ui(
-    ui: &mut egui::Ui,
-    s: &mut DeformablesSettings,
-    state: Option<&mut DeformablesState>,
-) {
-    ui.heading("Shape matching");
-    ui.add(egui::Slider::new(&mut s.stiffness, 0.0..=1.0).text("stiffness α"));
-    ui.add(egui::Slider::new(&mut s.linear_blend, 0.0..=1.0).text("linear blend β"));
-    ui.add(egui::Slider::new(&mut s.damping, 0.0..=0.5).text("damping"));
-    ui.add(egui::Slider::new(&mut s.poke, 0.0..=15.0).text("poke speed m/s"));
-    ui.add(egui::Slider::new(&mut s.n, 2..=12).text("particles per side (reset)"));
-    ui.label("Click in the view to poke the blob.");
-    if let Some(st) = state {
-        let c = st.body.center_of_mass();
-        ui.monospace(format!(
-            "centre of mass ({:.2}, {:.2}, {:.2})",
-            c.x, c.y, c.z
-        ));
-        ui.monospace(format!("deformation {:.4}", st.body.deformation()));
-        if let Some(e) = &st.error {
-            ui.colored_label(egui::Color32::LIGHT_RED, e);
-        }
-    }
+/// Scene 12: shape-matching deformables (Skript 8.3).
+#[derive(Default)]
+pub struct DeformablesScene {
+    /// The settings.
+    pub settings: DeformablesSettings,
+    /// The blob.
+    pub state: Lazy<DeformablesState>,
 }
 
-/// Steps and draws the blob (x–y projection).
-pub fn deformables_view(
-    ui: &mut egui::Ui,
-    s: &mut DeformablesSettings,
-    st: &mut DeformablesState,
-    dt: f32,
-) {
-    st.step(s, dt);
-    let (response, painter) =
-        ui.allocate_painter(ui.available_size(), egui::Sense::click_and_drag());
-    let canvas = Canvas {
-        rect: response.rect,
-        scale: 80.0,
-        center: Vec2::new(0.0, 1.5),
-    };
-    canvas.grid(&painter);
-    let left = canvas.to_screen(Vec2::new(-20.0, 0.0));
-    let right = canvas.to_screen(Vec2::new(20.0, 0.0));
-    painter.line_segment(
-        [left, right],
-        egui::Stroke::new(3.0, egui::Color32::from_gray(160)),
-    );
-    let goals = st.body.goals();
-    for (p, g) in st.body.positions.iter().zip(&goals) {
+impl super::Scene for DeformablesScene {
+    fn name(&self) -> &'static str {
+        "deformables"
+    }
+
+    fn title(&self) -> &'static str {
+        "12 Deformables"
+    }
+
+    fn animated(&self) -> bool {
+        true
+    }
+
+    fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, dt: f32) {
+        if self.state.get().is_some_and(|st| st.n != self.settings.n) {
+            self.state = Lazy::Untried;
+        }
+        let s = &self.settings;
+        if let Ok(st) = self.state.get_or_init(|| DeformablesState::new(s)) {
+            st.step(s, dt);
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Shape matching (Skript 8.3)");
+        ui.add(egui::Slider::new(&mut s.params.stiffness, 0.0..=1.0).text("stiffness α"));
+        ui.add(egui::Slider::new(&mut s.params.linear_blend, 0.0..=1.0).text("linear blend β"));
+        ui.add(egui::Slider::new(&mut s.params.damping, 0.0..=0.5).text("damping"));
+        ui.add(egui::Slider::new(&mut s.poke, 0.0..=15.0).text("poke speed m/s"));
+        ui.add(egui::Slider::new(&mut s.n, 2..=12).text("particles per side"));
+        if ui.button("Reset blob").clicked() {
+            self.state = Lazy::Untried;
+        }
+        ui.label("Click in the view to poke the blob.");
+        if let Some(e) = self.state.error() {
+            super::error_label(ui, e);
+        }
+        if let Some(st) = self.state.get_mut() {
+            let c = st.body.center_of_mass();
+            ui.monospace(format!(
+                "centre of mass ({:.2}, {:.2}, {:.2})",
+                c.x, c.y, c.z
+            ));
+            ui.monospace(format!("deformation {:.4}", st.body.deformation()));
+            if let Some(e) = &st.error {
+                super::error_label(ui, e);
+            }
+        }
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        let Some(st) = self.state.get_mut() else {
+            return;
+        };
+        let (response, painter) =
+            ui.allocate_painter(ui.available_size(), egui::Sense::click_and_drag());
+        let canvas = Canvas {
+            rect: response.rect,
+            scale: 80.0,
+            center: Vec2::new(0.0, 1.5),
+        };
+        canvas.grid(&painter);
+        let left = canvas.to_screen(Vec2::new(-20.0, 0.0));
+        let right = canvas.to_screen(Vec2::new(20.0, 0.0));
         painter.line_segment(
-            [
+            [left, right],
+            egui::Stroke::new(3.0, egui::Color32::from_gray(160)),
+        );
+        let goals = st.body.goals();
+        for (p, g) in st.body.positions.iter().zip(&goals) {
+            painter.line_segment(
+                [
+                    canvas.to_screen(p.truncate()),
+                    canvas.to_screen(g.truncate()),
+                ],
+                egui::Stroke::new(1.0, egui::Color32::from_rgb(90, 90, 140)),
+            );
+        }
+        for p in &st.body.positions {
+            let shade = (150.0 + 100.0 * (p.z / 1.2).clamp(-0.5, 0.5)) as u8;
+            painter.circle_filled(
                 canvas.to_screen(p.truncate()),
-                canvas.to_screen(g.truncate()),
-            ],
-            egui::Stroke::new(1.0, egui::Color32::from_rgb(90, 90, 140)),
-        );
-    }
-    for p in &st.body.positions {
-        let shade = (150.0 + 100.0 * (p.z / 1.2).clamp(-0.5, 0.5)) as u8;
-        painter.circle_filled(
-            canvas.to_screen(p.truncate()),
-            4.0,
-            egui::Color32::from_rgb(shade, 120, 60),
-        );
-    }
-    if response.clicked()
-        && let Some(pos) = response.interact_pointer_pos()
-    {
-        st.poke(canvas.to_world(pos), s.poke);
+                4.0,
+                egui::Color32::from_rgb(shade, 120, 60),
+            );
+        }
+        if response.clicked()
+            && let Some(pos) = response.interact_pointer_pos()
+        {
+            st.poke(canvas.to_world(pos), self.settings.poke);
+        }
     }
 }
 

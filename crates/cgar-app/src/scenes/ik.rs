@@ -2,27 +2,14 @@
 //! solver, its step size and iteration budget as parameters.
 
 use cgar_sim::anim::ik::{
-    Acceleration, CcdParams, Chain, GradientDescentParams, IkParams, IkResult, StepRule, ccd_with,
-    damped_least_squares, fabrik_with, gradient_descent,
+    Acceleration, CcdParams, Chain, GradientDescentParams, IkParams, Solver, StepRule, solve,
 };
 use glam::{DVec3, Vec2};
 
 use super::Canvas;
 
-/// The IK solvers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Solver {
-    /// The lecture's gradient descent.
-    GradientDescent,
-    /// Cyclic coordinate descent.
-    Ccd,
-    /// Damped least squares.
-    Dls,
-    /// FABRIK (positions only).
-    Fabrik,
-}
-
-/// Settings of the IK scene.
+/// Settings of the IK scene: the chain, the target, and cgar-sim's solver value (the method
+/// with its parameters and stopping rule), which the controls edit in place.
 #[derive(Debug, Clone, PartialEq)]
 pub struct IkSettings {
     /// Number of links.
@@ -31,37 +18,36 @@ pub struct IkSettings {
     pub reach: f64,
     /// The solver.
     pub solver: Solver,
-    /// Gradient-descent step size s.
-    pub step: f64,
-    /// Gradient descent with Barzilai–Borwein steps (beyond the lecture) instead of the fixed s.
-    pub barzilai_borwein: bool,
-    /// CCD and FABRIK with Anderson acceleration (beyond the papers) instead of plain sweeps.
-    pub anderson: bool,
-    /// CCD's largest turn of one joint per sweep in rad (`f64::INFINITY`: the paper's full
-    /// turns).
-    pub ccd_max_turn: f64,
-    /// Iteration budget.
-    pub max_iterations: usize,
     /// The target (drag it).
     pub target: Vec2,
-    /// The current joint angles (each solve starts from them).
-    pub angles: Vec<f64>,
+}
+
+/// The stopping rule of the scene: 1e-6 with a budget of 200 iterations per frame.
+fn scene_stop() -> IkParams {
+    IkParams {
+        tolerance: 1e-6,
+        max_iterations: 200,
+        ..IkParams::default()
+    }
 }
 
 impl Default for IkSettings {
     fn default() -> Self {
+        let mut solver = Solver::default();
+        *solver.stop_mut() = scene_stop();
         Self {
             links: 4,
             reach: 4.0,
-            solver: Solver::Dls,
-            step: 0.1,
-            barzilai_borwein: false,
-            anderson: true,
-            ccd_max_turn: CcdParams::default().max_turn,
-            max_iterations: 200,
+            solver,
             target: Vec2::new(2.0, 1.5),
-            angles: vec![0.3; 4],
         }
+    }
+}
+
+impl IkSettings {
+    fn chain(&self) -> Result<Chain, String> {
+        let n = self.links.max(1);
+        Chain::new(&vec![(self.reach / n as f64, DVec3::Z); n]).map_err(|e| e.to_string())
     }
 }
 
@@ -76,192 +62,211 @@ pub struct IkOutcome {
     pub iterations: usize,
 }
 
-impl IkSettings {
-    fn acceleration(&self) -> Acceleration {
-        if self.anderson {
-            Acceleration::Anderson
-        } else {
-            Acceleration::Plain
+/// Scene 8: inverse kinematics on an N-link planar chain (Skript 6.3).
+pub struct IkScene {
+    /// The settings.
+    pub settings: IkSettings,
+    /// The current joint angles (each frame's solve starts from them).
+    pub angles: Vec<f64>,
+    /// This frame's outcome.
+    pub last: Option<Result<IkOutcome, String>>,
+}
+
+impl Default for IkScene {
+    fn default() -> Self {
+        Self {
+            settings: IkSettings::default(),
+            angles: vec![0.3; 4],
+            last: None,
         }
     }
+}
 
-    fn chain(&self) -> Result<Chain, String> {
-        let n = self.links.max(1);
-        Chain::new(&vec![(self.reach / n as f64, DVec3::Z); n]).map_err(|e| e.to_string())
-    }
-
-    /// Solves from the current angles towards the target and keeps the new angles.
+impl IkScene {
+    /// Solves from the current angles towards the target and keeps the new angles (FABRIK,
+    /// which moves positions, leaves them as they are).
     pub fn solve(&mut self) -> Result<IkOutcome, String> {
-        let chain = self.chain()?;
+        let s = &self.settings;
+        let chain = s.chain()?;
         if self.angles.len() != chain.dof() {
             self.angles = vec![0.3; chain.dof()];
         }
-        let target = DVec3::new(self.target.x as f64, self.target.y as f64, 0.0);
-        let stop = IkParams {
-            tolerance: 1e-6,
-            max_iterations: self.max_iterations.max(1),
-            ..IkParams::default()
-        };
-        let err = |e: cgar_sim::SimError| e.to_string();
-        // angle-based solvers keep their angles (the next solve starts there); FABRIK works on
-        // joint positions, which are drawn directly
-        let (joints, residual, iterations) = match self.solver {
-            Solver::Fabrik => {
-                let r = fabrik_with(&chain, target, &self.angles, &stop, self.acceleration())
-                    .map_err(err)?;
-                (r.joints, r.residual, r.iterations)
-            }
-            solver => {
-                let r: IkResult = match solver {
-                    Solver::GradientDescent => {
-                        let p = GradientDescentParams {
-                            step: self.step.max(1e-6),
-                            stop,
-                            step_rule: if self.barzilai_borwein {
-                                StepRule::BarzilaiBorwein
-                            } else {
-                                StepRule::Fixed
-                            },
-                            ..GradientDescentParams::default()
-                        };
-                        gradient_descent(&chain, target, &self.angles, &p).map_err(err)?
-                    }
-                    Solver::Ccd => {
-                        let p = CcdParams {
-                            acceleration: self.acceleration(),
-                            max_turn: self.ccd_max_turn,
-                        };
-                        ccd_with(&chain, target, &self.angles, &stop, &p).map_err(err)?
-                    }
-                    _ => damped_least_squares(&chain, target, &self.angles, 0.05, &stop)
-                        .map_err(err)?,
-                };
-                self.angles.clone_from(&r.angles);
-                (
-                    chain.forward(&r.angles).map_err(err)?.joints,
-                    r.residual,
-                    r.iterations,
-                )
-            }
-        };
+        let target = DVec3::new(s.target.x as f64, s.target.y as f64, 0.0);
+        let r = solve(&chain, target, &self.angles, &s.solver).map_err(|e| e.to_string())?;
+        if let Some(a) = r.angles {
+            self.angles = a;
+        }
         Ok(IkOutcome {
-            joints: joints
+            joints: r
+                .joints
                 .iter()
                 .map(|p| Vec2::new(p.x as f32, p.y as f32))
                 .collect(),
-            residual,
-            iterations,
+            residual: r.residual,
+            iterations: r.iterations,
         })
     }
 }
 
-/// The parameter panel; shows the last outcome.
-pub fn ik_panel_ui(
-    ui: &mut egui::Ui,
-    s: &mut IkSettings,
-    last: Option<&Result<IkOutcome, String>>,
-) {
-    ui.heading("Inverse kinematics (Skript 6.3)");
-    ui.label("Drag the target (red).");
-    ui.add(egui::Slider::new(&mut s.links, 1..=20).text("links"));
-    ui.add(egui::Slider::new(&mut s.reach, 1.0..=6.0).text("reach"));
-    ui.radio_value(
-        &mut s.solver,
-        Solver::GradientDescent,
-        "gradient descent (lecture)",
-    );
-    ui.radio_value(&mut s.solver, Solver::Ccd, "CCD");
-    ui.radio_value(&mut s.solver, Solver::Dls, "damped least squares");
-    ui.radio_value(&mut s.solver, Solver::Fabrik, "FABRIK");
-    if s.solver == Solver::GradientDescent {
-        ui.add(
-            egui::Slider::new(&mut s.step, 0.001..=0.5)
-                .logarithmic(true)
-                .text("step s"),
-        );
-        if let Ok(chain) = s.chain() {
-            let stable = GradientDescentParams::stable_step(&chain);
+/// The solver's own controls.
+fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
+    let stop = *solver.stop();
+    let pick = |ui: &mut egui::Ui, solver: &mut Solver, choice: Solver, label: &str| {
+        if ui
+            .radio(
+                std::mem::discriminant(solver) == std::mem::discriminant(&choice),
+                label,
+            )
+            .clicked()
+            && std::mem::discriminant(solver) != std::mem::discriminant(&choice)
+        {
+            *solver = choice;
+            *solver.stop_mut() = stop;
+        }
+    };
+    for choice in Solver::all() {
+        let label = match choice {
+            Solver::GradientDescent(_) => "gradient descent (lecture)",
+            _ => choice.name(),
+        };
+        pick(ui, solver, choice, label);
+    }
+    let anderson = |ui: &mut egui::Ui, a: &mut Acceleration| {
+        let mut on = *a == Acceleration::Anderson;
+        if ui
+            .checkbox(&mut on, "Anderson acceleration (beyond the papers)")
+            .changed()
+        {
+            *a = if on {
+                Acceleration::Anderson
+            } else {
+                Acceleration::Plain
+            };
+        }
+    };
+    match solver {
+        Solver::GradientDescent(p) => {
+            ui.add(
+                egui::Slider::new(&mut p.step, 0.001..=0.5)
+                    .logarithmic(true)
+                    .text("step s"),
+            );
+            if let Some(chain) = chain {
+                let stable = GradientDescentParams::stable_step(chain);
+                if ui
+                    .button(format!("s = 1/Σ R² = {stable:.4} (stable everywhere)"))
+                    .clicked()
+                {
+                    p.step = stable;
+                }
+            }
+            let mut bb = p.step_rule == StepRule::BarzilaiBorwein;
             if ui
-                .button(format!("s = 1/Σ R² = {stable:.4} (stable everywhere)"))
-                .clicked()
+                .checkbox(&mut bb, "Barzilai–Borwein steps (beyond the lecture)")
+                .changed()
             {
-                s.step = stable;
+                p.step_rule = if bb {
+                    StepRule::BarzilaiBorwein
+                } else {
+                    StepRule::Fixed
+                };
             }
         }
-        ui.checkbox(
-            &mut s.barzilai_borwein,
-            "Barzilai–Borwein steps (beyond the lecture)",
-        );
-    }
-    if matches!(s.solver, Solver::Ccd | Solver::Fabrik) {
-        ui.checkbox(&mut s.anderson, "Anderson acceleration (beyond the papers)");
-    }
-    if s.solver == Solver::Ccd {
-        let mut full = s.ccd_max_turn.is_infinite();
-        ui.checkbox(&mut full, "full turns (the paper)");
-        if full {
-            s.ccd_max_turn = f64::INFINITY;
-        } else {
-            if s.ccd_max_turn.is_infinite() {
-                s.ccd_max_turn = CcdParams::default().max_turn;
+        Solver::Ccd { params, .. } => {
+            anderson(ui, &mut params.acceleration);
+            let mut full = params.max_turn.is_infinite();
+            ui.checkbox(&mut full, "full turns (the paper)");
+            if full {
+                params.max_turn = f64::INFINITY;
+            } else {
+                if params.max_turn.is_infinite() {
+                    params.max_turn = CcdParams::default().max_turn;
+                }
+                ui.add(
+                    egui::Slider::new(&mut params.max_turn, 0.05..=3.0)
+                        .logarithmic(true)
+                        .text("max turn per sweep (rad)"),
+                );
             }
+        }
+        Solver::DampedLeastSquares { damping, .. } => {
             ui.add(
-                egui::Slider::new(&mut s.ccd_max_turn, 0.05..=3.0)
+                egui::Slider::new(damping, 0.001..=1.0)
                     .logarithmic(true)
-                    .text("max turn per sweep (rad)"),
+                    .text("starting damping λ"),
             );
         }
+        Solver::Fabrik { acceleration, .. } => anderson(ui, acceleration),
     }
     ui.add(
-        egui::Slider::new(&mut s.max_iterations, 1..=5000)
+        egui::Slider::new(&mut solver.stop_mut().max_iterations, 1..=5000)
             .logarithmic(true)
             .text("iterations"),
     );
-    ui.separator();
-    match last {
-        Some(Ok(o)) => {
-            ui.monospace(format!("residual = {:.3e}", o.residual));
-            ui.monospace(format!("iterations = {}", o.iterations));
-        }
-        Some(Err(e)) => {
-            ui.colored_label(egui::Color32::LIGHT_RED, e);
-        }
-        None => {}
-    }
 }
 
-/// The canvas; solves every frame and returns the outcome.
-pub fn ik_view(ui: &mut egui::Ui, s: &mut IkSettings) -> Result<IkOutcome, String> {
-    let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::drag());
-    let canvas = Canvas {
-        rect: response.rect,
-        scale: 60.0,
-        center: Vec2::new(1.0, 0.5),
-    };
-    canvas.grid(&painter);
-    if let Some(p) = response
-        .interact_pointer_pos()
-        .filter(|_| response.dragged())
-    {
-        s.target = canvas.to_world(p);
+impl super::Scene for IkScene {
+    fn name(&self) -> &'static str {
+        "ik"
     }
-    let out = s.solve();
-    if let Ok(o) = &out {
-        let pts: Vec<egui::Pos2> = o.joints.iter().map(|p| canvas.to_screen(*p)).collect();
-        painter.add(egui::Shape::line(
-            pts.clone(),
-            egui::Stroke::new(4.0, egui::Color32::from_rgb(220, 220, 230)),
-        ));
-        for p in &pts {
-            painter.circle_filled(*p, 5.0, egui::Color32::from_rgb(90, 150, 240));
+
+    fn title(&self) -> &'static str {
+        "8 Inverse kinematics"
+    }
+
+    fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, _dt: f32) {
+        self.last = Some(self.solve());
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Inverse kinematics (Skript 6.3)");
+        ui.label("Drag the target (red).");
+        ui.add(egui::Slider::new(&mut s.links, 1..=20).text("links"));
+        ui.add(egui::Slider::new(&mut s.reach, 1.0..=6.0).text("reach"));
+        let chain = s.chain().ok();
+        solver_ui(ui, &mut s.solver, chain.as_ref());
+        ui.separator();
+        match &self.last {
+            Some(Ok(o)) => {
+                ui.monospace(format!("residual = {:.3e}", o.residual));
+                ui.monospace(format!("iterations = {}", o.iterations));
+            }
+            Some(Err(e)) => super::error_label(ui, e),
+            None => {}
         }
     }
-    painter.circle_filled(
-        canvas.to_screen(s.target),
-        7.0,
-        egui::Color32::from_rgb(230, 70, 60),
-    );
-    out
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::drag());
+        let canvas = Canvas {
+            rect: response.rect,
+            scale: 60.0,
+            center: Vec2::new(1.0, 0.5),
+        };
+        canvas.grid(&painter);
+        if let Some(p) = response
+            .interact_pointer_pos()
+            .filter(|_| response.dragged())
+        {
+            self.settings.target = canvas.to_world(p);
+        }
+        if let Some(Ok(o)) = &self.last {
+            let pts: Vec<egui::Pos2> = o.joints.iter().map(|p| canvas.to_screen(*p)).collect();
+            painter.add(egui::Shape::line(
+                pts.clone(),
+                egui::Stroke::new(4.0, egui::Color32::from_rgb(220, 220, 230)),
+            ));
+            for p in &pts {
+                painter.circle_filled(*p, 5.0, egui::Color32::from_rgb(90, 150, 240));
+            }
+        }
+        painter.circle_filled(
+            canvas.to_screen(self.settings.target),
+            7.0,
+            egui::Color32::from_rgb(230, 70, 60),
+        );
+    }
 }
 
 #[cfg(test)]
@@ -270,48 +275,48 @@ mod tests {
 
     #[test]
     fn every_solver_reaches_a_reachable_target() {
-        for solver in [
-            Solver::GradientDescent,
-            Solver::Ccd,
-            Solver::Dls,
-            Solver::Fabrik,
-        ] {
-            let mut s = IkSettings {
-                solver,
-                max_iterations: 20_000,
-                ..IkSettings::default()
-            };
+        let scene = |solver: Solver| {
+            let mut s = IkScene::default();
+            s.settings.solver = solver;
+            s.settings.solver.stop_mut().max_iterations = 20_000;
+            s
+        };
+        for solver in Solver::all() {
+            let mut s = scene(solver);
             let o = s.solve().unwrap();
-            assert!(o.residual < 1e-3, "{solver:?}: {}", o.residual);
-            assert_eq!(o.joints.len(), s.links + 1);
+            assert!(o.residual < 1e-3, "{}: {}", solver.name(), o.residual);
+            assert_eq!(o.joints.len(), s.settings.links + 1);
         }
-        for solver in [Solver::Ccd, Solver::Fabrik] {
-            for anderson in [false, true] {
-                for ccd_max_turn in [0.5, f64::INFINITY] {
-                    let mut s = IkSettings {
-                        solver,
-                        anderson,
-                        ccd_max_turn,
-                        max_iterations: 20_000,
-                        ..IkSettings::default()
-                    };
-                    let o = s.solve().unwrap();
-                    assert!(o.residual < 1e-3, "{solver:?} {anderson}: {}", o.residual);
+        for acceleration in [Acceleration::Plain, Acceleration::Anderson] {
+            for max_turn in [0.5, f64::INFINITY] {
+                let ccd = Solver::Ccd {
+                    params: CcdParams {
+                        max_turn,
+                        acceleration,
+                    },
+                    stop: IkParams::default(),
+                };
+                let fabrik = Solver::Fabrik {
+                    acceleration,
+                    stop: IkParams::default(),
+                };
+                for solver in [ccd, fabrik] {
+                    let o = scene(solver).solve().unwrap();
+                    assert!(o.residual < 1e-3, "{solver:?}: {}", o.residual);
                 }
             }
         }
-        let mut bb = IkSettings {
-            solver: Solver::GradientDescent,
-            barzilai_borwein: true,
-            ..IkSettings::default()
-        };
+        let mut bb = IkScene::default();
+        bb.settings.solver = Solver::GradientDescent(GradientDescentParams {
+            step_rule: StepRule::BarzilaiBorwein,
+            stop: scene_stop(),
+            ..Default::default()
+        });
         let o = bb.solve().unwrap();
         assert!(o.residual < 1e-3 && o.iterations < 200, "{o:?}");
         // changing the link count resets the angles instead of failing
-        let mut s = IkSettings {
-            links: 7,
-            ..IkSettings::default()
-        };
+        let mut s = IkScene::default();
+        s.settings.links = 7;
         assert!(s.solve().is_ok());
         assert_eq!(s.angles.len(), 7);
     }

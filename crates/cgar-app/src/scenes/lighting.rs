@@ -5,21 +5,20 @@
 
 use cgar_render::loaders::{LoadedMesh, bounds};
 use cgar_render::mesh::Mesh;
-use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material, Overlay};
+use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material};
 use cgar_render::texture::{Filter, GpuTexture, mip_chain};
 use glam::{Mat4, Vec3, Vec4};
 
-use crate::view3d::{BACKGROUND, Frame3d, OrbitCamera, Render3d, View3d};
+use super::Lazy;
+use crate::gfx::Gfx;
+use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
 /// Settings of the lighting scene.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LightingSettings {
-    /// Base colour (linear RGB).
-    pub base_color: [f32; 3],
-    /// Specular strength.
-    pub specular: f32,
-    /// Blinn-Phong exponent.
-    pub shininess: f32,
+    /// The sphere's material (linear RGB base colour, k_s, shininess n); k_s and n also apply
+    /// to an opened model.
+    pub material: Material,
     /// Ambient fraction.
     pub ambient: f32,
     /// Light azimuth, degrees.
@@ -30,22 +29,21 @@ pub struct LightingSettings {
     pub filter: Filter,
     /// Texture the floor.
     pub textured: bool,
-    /// The orbit camera.
-    pub camera: OrbitCamera,
 }
 
 impl Default for LightingSettings {
     fn default() -> Self {
         Self {
-            base_color: [0.8, 0.35, 0.2],
-            specular: 0.5,
-            shininess: 32.0,
+            material: Material {
+                base_color: Vec4::new(0.8, 0.35, 0.2, 1.0),
+                specular: 0.5,
+                shininess: 32.0,
+            },
             ambient: 0.2,
             light_azimuth: 40.0,
             light_elevation: 50.0,
             filter: Filter::Trilinear,
             textured: true,
-            camera: OrbitCamera::new(Vec3::new(0.0, 0.6, 0.0), 4.5, 0.6, 0.35),
         }
     }
 }
@@ -80,7 +78,7 @@ pub struct LoadedModel {
 
 impl LoadedModel {
     /// Uploads loaded meshes.
-    pub fn upload(r3d: &Render3d, name: String, loaded: &[LoadedMesh]) -> Result<Self, String> {
+    pub fn upload(gfx: &Gfx, name: String, loaded: &[LoadedMesh]) -> Result<Self, String> {
         let b = bounds(loaded).ok_or("the model has no vertices")?;
         let mut meshes = Vec::new();
         let mut triangles = 0;
@@ -90,11 +88,11 @@ impl LoadedModel {
             }
             triangles += m.mesh.triangle_count();
             let tex = match &m.texture {
-                Some(t) => Some(GpuTexture::upload(&r3d.gpu, t).map_err(|e| e.to_string())?),
+                Some(t) => Some(GpuTexture::upload(&gfx.gpu, t).map_err(|e| e.to_string())?),
                 None => None,
             };
             meshes.push((
-                GpuMesh::upload(&r3d.gpu, &m.mesh).map_err(|e| e.to_string())?,
+                GpuMesh::upload(&gfx.gpu, &m.mesh).map_err(|e| e.to_string())?,
                 m.world_from_object,
                 m.material,
                 tex,
@@ -119,14 +117,11 @@ pub struct LightingResources {
     floor: GpuMesh,
     checker: GpuTexture,
     mip_levels: usize,
-    view: View3d,
-    /// The opened model, drawn instead of the sphere.
-    pub model: Option<LoadedModel>,
 }
 
 impl LightingResources {
     /// Uploads the sphere, the floor and its checker texture.
-    pub fn new(r3d: &Render3d) -> Result<Self, String> {
+    pub fn new(gfx: &Gfx) -> Result<Self, String> {
         let checker = image::RgbaImage::from_fn(256, 256, |x, y| {
             if ((x / 16) + (y / 16)) % 2 == 0 {
                 image::Rgba([235, 235, 235, 255])
@@ -135,132 +130,170 @@ impl LightingResources {
             }
         });
         let err = |e: cgar_render::RenderError| e.to_string();
-        let sphere = Mesh::uv_sphere(0.6, 48, 96).map_err(err)?;
-        let mut sphere = sphere;
+        let mut sphere = Mesh::uv_sphere(0.6, 48, 96).map_err(err)?;
         sphere
             .positions
             .iter_mut()
             .for_each(|p| *p += Vec3::new(0.0, 0.6, 0.0));
         Ok(Self {
-            sphere: GpuMesh::upload(&r3d.gpu, &sphere).map_err(err)?,
-            floor: GpuMesh::upload(&r3d.gpu, &Mesh::plane(40.0, 1, 40.0).map_err(err)?)
+            sphere: GpuMesh::upload(&gfx.gpu, &sphere).map_err(err)?,
+            floor: GpuMesh::upload(&gfx.gpu, &Mesh::plane(40.0, 1, 40.0).map_err(err)?)
                 .map_err(err)?,
             mip_levels: mip_chain(&checker).len(),
-            checker: GpuTexture::upload(&r3d.gpu, &checker).map_err(err)?,
-            view: View3d::default(),
-            model: None,
+            checker: GpuTexture::upload(&gfx.gpu, &checker).map_err(err)?,
         })
     }
 }
 
-/// The parameter panel.
-pub fn lighting_panel_ui(
-    ui: &mut egui::Ui,
-    s: &mut LightingSettings,
-    res: Option<&LightingResources>,
-) {
-    ui.heading("Blinn-Phong");
-    ui.horizontal(|ui| {
-        ui.label("base colour");
-        ui.color_edit_button_rgb(&mut s.base_color);
-    });
-    ui.add(egui::Slider::new(&mut s.specular, 0.0..=2.0).text("specular k_s"));
-    ui.add(
-        egui::Slider::new(&mut s.shininess, 1.0..=256.0)
-            .logarithmic(true)
-            .text("shininess n"),
-    );
-    ui.add(egui::Slider::new(&mut s.ambient, 0.0..=1.0).text("ambient"));
-    ui.add(egui::Slider::new(&mut s.light_azimuth, -180.0..=180.0).text("light azimuth °"));
-    ui.add(egui::Slider::new(&mut s.light_elevation, -10.0..=90.0).text("light elevation °"));
-    ui.separator();
-    ui.heading("Texture");
-    ui.checkbox(&mut s.textured, "checkerboard floor");
-    egui::ComboBox::from_label("filter")
-        .selected_text(format!("{:?}", s.filter))
-        .show_ui(ui, |ui| {
-            for f in Filter::ALL {
-                ui.selectable_value(&mut s.filter, f, format!("{f:?}"));
-            }
-        });
-    if let Some(r) = res {
-        ui.label(format!(
-            "256² texture, {} mip levels (linear-light box filter)",
-            r.mip_levels
-        ));
-        if let Some(m) = &r.model {
-            ui.label(format!("model: {} ({} triangles)", m.name, m.triangles));
+/// Scene 6: lighting and textures (Skript 5).
+pub struct LightingScene {
+    /// The settings.
+    pub settings: LightingSettings,
+    resources: Lazy<LightingResources>,
+    /// The opened model, drawn instead of the sphere.
+    pub model: Option<LoadedModel>,
+    viewport: Viewport3d,
+}
+
+impl Default for LightingScene {
+    fn default() -> Self {
+        Self {
+            settings: LightingSettings::default(),
+            resources: Lazy::Untried,
+            model: None,
+            viewport: Viewport3d::new(OrbitCamera::new(Vec3::new(0.0, 0.6, 0.0), 4.5, 0.6, 0.35)),
         }
-    }
-    ui.small("File -> Open or drop an OBJ/glTF file on the window to view it here.");
-    if ui.button("Reset view").clicked() {
-        s.camera.reset();
     }
 }
 
-/// The 3D view.
-pub fn lighting_view(
-    ui: &mut egui::Ui,
-    s: &mut LightingSettings,
-    r3d: &Render3d,
-    res: &mut LightingResources,
-) {
-    let material = Material {
-        base_color: Vec4::new(s.base_color[0], s.base_color[1], s.base_color[2], 1.0),
-        specular: s.specular,
-        shininess: s.shininess,
-    };
-    let mut items = vec![DrawItem {
-        mesh: &res.floor,
-        world_from_object: Mat4::IDENTITY,
-        material: Material {
-            base_color: Vec4::ONE,
-            specular: 0.1,
-            ..Default::default()
-        },
-        texture: s.textured.then_some((&res.checker, s.filter)),
-    }];
-    match &res.model {
-        Some(m) => {
-            // scale the model to a 1.2 m radius standing on the floor
-            let k = 1.2 / m.radius;
-            let place = Mat4::from_translation(Vec3::new(0.0, 1.2, 0.0))
-                * Mat4::from_scale(Vec3::splat(k))
-                * Mat4::from_translation(-m.center);
-            for (g, t, mat, tex) in &m.meshes {
-                items.push(DrawItem {
-                    mesh: g,
-                    world_from_object: place * *t,
-                    material: Material {
-                        specular: s.specular,
-                        shininess: s.shininess,
-                        ..*mat
-                    },
-                    texture: tex.as_ref().map(|t| (t, s.filter)),
-                });
-            }
-        }
-        None => items.push(DrawItem {
-            mesh: &res.sphere,
-            world_from_object: Mat4::IDENTITY,
-            material,
-            texture: None,
-        }),
+impl super::Scene for LightingScene {
+    fn name(&self) -> &'static str {
+        "lighting"
     }
-    let size = ui.available_size();
-    let shown = res.view.show(
-        ui,
-        r3d,
-        size,
-        Frame3d {
-            camera: s.camera.gpu_camera(),
-            light: s.light(),
-            background: BACKGROUND,
-            items: &items,
-            overlay: Overlay::default(),
-        },
-    );
-    s.camera.handle(ui, &shown.response);
+
+    fn title(&self) -> &'static str {
+        "6 Lighting and textures"
+    }
+
+    fn needs_gpu(&self) -> bool {
+        true
+    }
+
+    fn update(&mut self, gfx: Option<&Gfx>, _dt: f32) {
+        if let Some(gfx) = gfx {
+            let _ = self.resources.get_or_init(|| LightingResources::new(gfx));
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Blinn-Phong (Skript 5)");
+        ui.horizontal(|ui| {
+            ui.label("base colour");
+            let c = &mut s.material.base_color;
+            let mut rgb = [c.x, c.y, c.z];
+            if ui.color_edit_button_rgb(&mut rgb).changed() {
+                *c = Vec4::new(rgb[0], rgb[1], rgb[2], c.w);
+            }
+        });
+        ui.add(egui::Slider::new(&mut s.material.specular, 0.0..=2.0).text("specular k_s"));
+        ui.add(
+            egui::Slider::new(&mut s.material.shininess, 1.0..=256.0)
+                .logarithmic(true)
+                .text("shininess n"),
+        );
+        ui.add(egui::Slider::new(&mut s.ambient, 0.0..=1.0).text("ambient"));
+        ui.add(egui::Slider::new(&mut s.light_azimuth, -180.0..=180.0).text("light azimuth °"));
+        ui.add(egui::Slider::new(&mut s.light_elevation, -10.0..=90.0).text("light elevation °"));
+        ui.separator();
+        ui.heading("Texture");
+        ui.checkbox(&mut s.textured, "checkerboard floor");
+        egui::ComboBox::from_label("filter")
+            .selected_text(format!("{:?}", s.filter))
+            .show_ui(ui, |ui| {
+                for f in Filter::ALL {
+                    ui.selectable_value(&mut s.filter, f, format!("{f:?}"));
+                }
+            });
+        if let Some(r) = self.resources.get() {
+            ui.label(format!(
+                "256² texture, {} mip levels (linear-light box filter)",
+                r.mip_levels
+            ));
+        }
+        if let Some(e) = self.resources.error() {
+            super::error_label(ui, e);
+        }
+        if let Some(m) = &self.model {
+            ui.label(format!("model: {} ({} triangles)", m.name, m.triangles));
+        }
+        ui.small("File -> Open or drop an OBJ/glTF file on the window to view it here.");
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, gfx: Option<&Gfx>) {
+        let (Some(gfx), Some(res)) = (gfx, self.resources.get()) else {
+            return;
+        };
+        let s = &self.settings;
+        let mut items = vec![DrawItem {
+            mesh: &res.floor,
+            world_from_object: Mat4::IDENTITY,
+            material: Material {
+                base_color: Vec4::ONE,
+                specular: 0.1,
+                ..Default::default()
+            },
+            texture: s.textured.then_some((&res.checker, s.filter)),
+        }];
+        match &self.model {
+            Some(m) => {
+                // scale the model to a 1.2 m radius standing on the floor
+                let k = 1.2 / m.radius;
+                let place = Mat4::from_translation(Vec3::new(0.0, 1.2, 0.0))
+                    * Mat4::from_scale(Vec3::splat(k))
+                    * Mat4::from_translation(-m.center);
+                for (g, t, mat, tex) in &m.meshes {
+                    items.push(DrawItem {
+                        mesh: g,
+                        world_from_object: place * *t,
+                        material: Material {
+                            specular: s.material.specular,
+                            shininess: s.material.shininess,
+                            ..*mat
+                        },
+                        texture: tex.as_ref().map(|t| (t, s.filter)),
+                    });
+                }
+            }
+            None => items.push(DrawItem {
+                mesh: &res.sphere,
+                world_from_object: Mat4::IDENTITY,
+                material: s.material,
+                texture: None,
+            }),
+        }
+        let size = ui.available_size();
+        self.viewport.show(
+            ui,
+            gfx,
+            size,
+            Content::new(&items).with_light(s.light()),
+            true,
+        );
+    }
+
+    fn open_model(
+        &mut self,
+        gfx: &Gfx,
+        name: &str,
+        meshes: &[LoadedMesh],
+    ) -> Option<Result<(), String>> {
+        Some(LoadedModel::upload(gfx, name.to_string(), meshes).map(|m| self.model = Some(m)))
+    }
+
+    fn close_model(&mut self) {
+        self.model = None;
+    }
 }
 
 #[cfg(test)]

@@ -1,5 +1,15 @@
-//! The scenes of the app: each has a settings struct (plain data, testable without a window),
-//! a `*_panel_ui` for its parameters and a `*_view` that draws it.
+//! The scenes of the app, one per file behind one trait (the `Demo`/`View` split of
+//! egui_demo_lib): [`Scene::update`] steps and solves without egui, then [`Scene::panel`]
+//! draws the controls and numbers and [`Scene::view`] the picture and its pointer input, so a
+//! panel shows this frame's numbers. Settings are plain data embedding the libraries'
+//! parameter structs; runtime state (worlds, angles, histories, GPU resources) lives beside
+//! them in the scene. A new scene is one file and one line in [`registry`].
+
+use std::any::Any;
+
+use cgar_render::loaders::LoadedMesh;
+
+use crate::gfx::Gfx;
 
 pub mod camera;
 pub mod cloth;
@@ -14,92 +24,123 @@ pub mod skinning;
 pub mod tracking;
 pub mod vectors;
 
-/// Every scene, by its command-line name (single kebab-case words).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SceneId {
-    /// Vectors: dot, angle, projection, orthogonal, cross/area (Skript 1.1).
-    Vectors,
-    /// Coordinate systems and the change of basis; the 2D camera of Übung 3.5 (Skript 2).
-    Coordinates,
-    /// The camera pipeline, lecture and GPU conventions, with an observer view (Skript 3.2).
-    Camera,
-    /// Marker tracking in 2D and the AR loop (Skript 3.3).
-    Tracking,
-    /// Curves and basis functions (Skript 4.1).
-    Curves,
-    /// Blinn-Phong lighting and texture filtering (Skript 5).
-    Lighting,
-    /// Skeletons and skinning (Skript 6.2).
-    Skinning,
-    /// Inverse kinematics on an N-link planar chain (Skript 6.3).
-    Ik,
-    /// Particles and fire (Skript 8.1).
-    Particles,
-    /// Mass–spring cloth (Skript 8.1).
-    Cloth,
-    /// 2D rigid bodies with contacts (Skript 8.2).
-    Rigid,
-    /// Shape-matching deformables (Skript 8.3).
-    Deformables,
+/// One live scene of the lecture.
+pub trait Scene: Any {
+    /// The command-line name: one kebab-case word (`--scene NAME`).
+    fn name(&self) -> &'static str;
+    /// The menu title, with the scene's number.
+    fn title(&self) -> &'static str;
+    /// Whether the scene draws with the GPU (without one it shows why instead).
+    fn needs_gpu(&self) -> bool {
+        false
+    }
+    /// Whether the scene moves by itself (the app then repaints continuously).
+    fn animated(&self) -> bool {
+        false
+    }
+    /// Advances the scene by one frame of `dt` seconds: steps simulations, solves, creates GPU
+    /// resources on `gfx` when it has them. No egui here.
+    fn update(&mut self, gfx: Option<&Gfx>, dt: f32) {
+        let _ = (gfx, dt);
+    }
+    /// The right-hand panel: parameters and the numbers behind the picture.
+    fn panel(&mut self, ui: &mut egui::Ui);
+    /// The central view: the picture and what the pointer does to it.
+    fn view(&mut self, ui: &mut egui::Ui, gfx: Option<&Gfx>);
+    /// Takes a model opened by the user; scenes that show models return `Some`.
+    fn open_model(
+        &mut self,
+        gfx: &Gfx,
+        name: &str,
+        meshes: &[LoadedMesh],
+    ) -> Option<Result<(), String>> {
+        let _ = (gfx, name, meshes);
+        None
+    }
+    /// Forgets an opened model.
+    fn close_model(&mut self) {}
 }
 
-impl SceneId {
-    /// All scenes in menu order.
-    pub const ALL: [SceneId; 12] = [
-        SceneId::Vectors,
-        SceneId::Coordinates,
-        SceneId::Camera,
-        SceneId::Tracking,
-        SceneId::Curves,
-        SceneId::Lighting,
-        SceneId::Skinning,
-        SceneId::Ik,
-        SceneId::Particles,
-        SceneId::Cloth,
-        SceneId::Rigid,
-        SceneId::Deformables,
-    ];
+/// Every scene, in menu order: the one place a scene is listed.
+pub fn registry() -> Vec<Box<dyn Scene>> {
+    vec![
+        Box::new(vectors::VectorsScene::default()),
+        Box::new(coordinates::CoordinatesScene::default()),
+        Box::new(camera::CameraScene::default()),
+        Box::new(tracking::TrackingScene::default()),
+        Box::new(curves::CurvesScene::default()),
+        Box::new(lighting::LightingScene::default()),
+        Box::new(skinning::SkinningScene::default()),
+        Box::new(ik::IkScene::default()),
+        Box::new(particles::ParticlesScene::default()),
+        Box::new(cloth::ClothScene::default()),
+        Box::new(rigid::RigidScene::default()),
+        Box::new(deformables::DeformablesScene::default()),
+    ]
+}
 
-    /// The command-line name.
-    pub fn name(self) -> &'static str {
+/// A scene as its concrete type (for tests).
+#[cfg(test)]
+pub fn downcast<T: Scene>(scene: &dyn Scene) -> Option<&T> {
+    (scene as &dyn Any).downcast_ref::<T>()
+}
+
+/// GPU resources made on first use: not yet tried, ready, or failed with a message.
+#[derive(Default)]
+pub enum Lazy<T> {
+    /// Not tried yet.
+    #[default]
+    Untried,
+    /// Made.
+    Ready(T),
+    /// Could not be made; the message is shown.
+    Failed(String),
+}
+
+impl<T> Lazy<T> {
+    /// Makes the value on first call.
+    pub fn get_or_init(&mut self, f: impl FnOnce() -> Result<T, String>) -> Result<&mut T, String> {
+        if matches!(self, Lazy::Untried) {
+            *self = match f() {
+                Ok(v) => Lazy::Ready(v),
+                Err(e) => Lazy::Failed(e),
+            };
+        }
         match self {
-            SceneId::Vectors => "vectors",
-            SceneId::Coordinates => "coordinates",
-            SceneId::Camera => "camera",
-            SceneId::Tracking => "tracking",
-            SceneId::Curves => "curves",
-            SceneId::Lighting => "lighting",
-            SceneId::Skinning => "skinning",
-            SceneId::Ik => "ik",
-            SceneId::Particles => "particles",
-            SceneId::Cloth => "cloth",
-            SceneId::Rigid => "rigid-bodies",
-            SceneId::Deformables => "deformables",
+            Lazy::Ready(v) => Ok(v),
+            Lazy::Failed(e) => Err(e.clone()),
+            Lazy::Untried => Err("not initialised".into()),
         }
     }
 
-    /// The menu title.
-    pub fn title(self) -> &'static str {
+    /// The value, if made.
+    pub fn get(&self) -> Option<&T> {
         match self {
-            SceneId::Vectors => "1 Vectors and matrices",
-            SceneId::Coordinates => "2 Coordinate systems",
-            SceneId::Camera => "3 Camera pipeline",
-            SceneId::Tracking => "4 Tracking and AR",
-            SceneId::Curves => "5 Curves",
-            SceneId::Lighting => "6 Lighting and textures",
-            SceneId::Skinning => "7 Skinning",
-            SceneId::Ik => "8 Inverse kinematics",
-            SceneId::Particles => "9 Particles and fire",
-            SceneId::Cloth => "10 Cloth",
-            SceneId::Rigid => "11 Rigid bodies 2D",
-            SceneId::Deformables => "12 Deformables",
+            Lazy::Ready(v) => Some(v),
+            _ => None,
         }
     }
 
-    /// The scene with this command-line name.
-    pub fn from_name(name: &str) -> Option<Self> {
-        Self::ALL.into_iter().find(|s| s.name() == name)
+    /// The value, if made.
+    pub fn get_mut(&mut self) -> Option<&mut T> {
+        match self {
+            Lazy::Ready(v) => Some(v),
+            _ => None,
+        }
     }
+
+    /// Why it could not be made, if it failed.
+    pub fn error(&self) -> Option<&str> {
+        match self {
+            Lazy::Failed(e) => Some(e),
+            _ => None,
+        }
+    }
+}
+
+/// Shows `e` in red.
+pub fn error_label(ui: &mut egui::Ui, e: impl std::fmt::Display) {
+    ui.colored_label(egui::Color32::LIGHT_RED, e.to_string());
 }
 
 /// A labelled 3-vector of drag values; true when changed.
@@ -188,16 +229,16 @@ mod tests {
     use super::*;
 
     #[test]
-    fn names_are_single_kebab_case_words_and_round_trip() {
-        for s in SceneId::ALL {
-            assert!(
-                s.name().chars().all(|c| c.is_ascii_lowercase() || c == '-'),
-                "{}",
-                s.name()
-            );
-            assert_eq!(SceneId::from_name(s.name()), Some(s));
+    fn names_are_unique_single_kebab_case_words() {
+        let scenes = registry();
+        assert_eq!(scenes.len(), 12);
+        let mut names: Vec<&str> = scenes.iter().map(|s| s.name()).collect();
+        for n in &names {
+            assert!(n.chars().all(|c| c.is_ascii_lowercase() || c == '-'), "{n}");
         }
-        assert_eq!(SceneId::from_name("nope"), None);
+        names.sort_unstable();
+        names.dedup();
+        assert_eq!(names.len(), 12, "a name is used twice");
     }
 
     #[test]

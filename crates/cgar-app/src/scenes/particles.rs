@@ -3,47 +3,38 @@
 
 use cgar_render::overlay::{Billboard, PointBlend};
 use cgar_render::renderer::Overlay;
-use cgar_sim::particles::{ParticleParams, ParticleSystem, fire};
+use cgar_sim::particles::{Emitter, ParticleParams, ParticleSystem, fire};
 use glam::{Vec3, Vec4};
 
-use crate::view3d::{Frame3d, OrbitCamera, Render3d, View3d, default_light};
+use super::Lazy;
+use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
-/// Settings of the particle scene.
+/// Settings of the particle scene: the library's parameters and emitter, and the scene's own.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ParticlesSettings {
-    /// Particles per second.
-    pub rate: f32,
-    /// Mean lifetime, s.
-    pub lifetime: f32,
-    /// Wind force along x, N (per particle of 1 g).
-    pub wind: f32,
-    /// Gravity, m/s² (downwards).
-    pub gravity: f32,
-    /// Buoyancy, m/s² (upwards).
-    pub buoyancy: f32,
-    /// Most particles alive.
-    pub max_particles: usize,
+    /// Forces, integrator and the particle limit (the fire preset's forces by default).
+    pub params: ParticleParams,
+    /// The emitter (the fire preset's, at 50 000 particles/s).
+    pub emitter: Emitter,
     /// Additive blending (fire) instead of alpha.
     pub additive: bool,
     /// Pause the simulation.
     pub paused: bool,
-    /// The orbit camera.
-    pub camera: OrbitCamera,
 }
 
 impl Default for ParticlesSettings {
     fn default() -> Self {
-        let f = fire::forces();
         Self {
-            rate: 50_000.0,
-            lifetime: 2.0,
-            wind: f.wind.x,
-            gravity: -f.gravity.y,
-            buoyancy: f.buoyancy.y,
-            max_particles: 100_000,
+            params: ParticleParams {
+                forces: fire::forces(),
+                ..Default::default()
+            },
+            emitter: Emitter {
+                rate: 50_000.0,
+                ..fire::emitter(Vec3::ZERO)
+            },
             additive: true,
             paused: false,
-            camera: OrbitCamera::new(Vec3::new(0.0, 1.0, 0.0), 4.0, 0.0, 0.15),
         }
     }
 }
@@ -53,7 +44,8 @@ pub struct ParticlesState {
     /// The particle system.
     pub system: ParticleSystem,
     billboards: Vec<Billboard>,
-    view: View3d,
+    /// Every `stride`-th particle is drawn.
+    stride: usize,
     /// Milliseconds of the last step.
     pub step_ms: f32,
     /// The last error.
@@ -63,126 +55,179 @@ pub struct ParticlesState {
 impl ParticlesState {
     /// A fresh system for the settings.
     pub fn new(s: &ParticlesSettings) -> Result<Self, String> {
-        let mut system = ParticleSystem::new(ParticleParams {
-            forces: fire::forces(),
-            max_particles: s.max_particles,
-            ..Default::default()
-        })
-        .map_err(|e| e.to_string())?;
+        let mut system = ParticleSystem::new(s.params.clone()).map_err(|e| e.to_string())?;
         system
-            .add_emitter(fire::emitter(Vec3::ZERO))
+            .add_emitter(s.emitter.clone())
             .map_err(|e| e.to_string())?;
         Ok(Self {
             system,
             billboards: Vec::new(),
-            view: View3d::default(),
+            stride: 1,
             step_ms: 0.0,
             error: None,
         })
     }
 
-    /// Copies the sliders into the system and steps it by `dt`.
+    /// Takes the settings' parameters and emitter and steps the system by `dt`.
     pub fn step(&mut self, s: &ParticlesSettings, dt: f32) {
-        self.system.params.forces.wind = Vec3::new(s.wind, 0.0, 0.0);
-        self.system.params.forces.gravity = Vec3::new(0.0, -s.gravity, 0.0);
-        self.system.params.forces.buoyancy = Vec3::new(0.0, s.buoyancy, 0.0);
-        self.system.params.max_particles = s.max_particles;
+        self.system.params = s.params.clone();
         if let Some(e) = self.system.emitter_mut(0) {
-            e.rate = s.rate;
-            e.lifetime = s.lifetime;
+            e.clone_from(&s.emitter);
         }
         let t = std::time::Instant::now();
         self.error = self.system.step(dt).err().map(|e| e.to_string());
         self.step_ms = t.elapsed().as_secs_f32() * 1e3;
     }
+
+    /// The billboards of the particles: fire's colour and size over life. Beyond ~3000
+    /// billboards each shrinks so that the covered area n·size² stays constant — the flame
+    /// keeps its brightness instead of saturating to white. Beyond [`MAX_DRAWN`] particles
+    /// every s-th is drawn (s = ⌈n / MAX_DRAWN⌉), sized by the same rule for the count drawn:
+    /// the same covered area and brightness, at a fraction of the rasteriser's per-billboard
+    /// cost; the simulation keeps all of them (the panel says how many are drawn).
+    fn update_billboards(&mut self) {
+        let p = &self.system.particles;
+        let stride = p.len().div_ceil(MAX_DRAWN).max(1);
+        let drawn = p.len().div_ceil(stride);
+        let k = (3000.0 / drawn.max(1) as f32).min(1.0).sqrt();
+        self.billboards.clear();
+        self.billboards.extend(
+            p.positions
+                .iter()
+                .zip(p.life_fractions())
+                .step_by(stride)
+                .map(|(x, t)| {
+                    let c: Vec4 = fire::colour(t);
+                    Billboard {
+                        center: x.to_array(),
+                        size: fire::size(t) * k,
+                        color: c.to_array(),
+                    }
+                }),
+        );
+        self.stride = stride;
+    }
 }
 
-/// The parameter panel.
-pub fn particles_panel_ui(
-    ui: &mut egui::Ui,
-    s: &mut ParticlesSettings,
-    state: Option<&ParticlesState>,
-) {
-    ui.heading("Particles and fire");
-    ui.add(
-        egui::Slider::new(&mut s.rate, 0.0..=200_000.0)
-            .logarithmic(true)
-            .text("rate /s"),
-    );
-    ui.add(egui::Slider::new(&mut s.lifetime, 0.1..=5.0).text("lifetime s"));
-    ui.add(egui::Slider::new(&mut s.wind, -0.02..=0.02).text("wind N"));
-    ui.add(egui::Slider::new(&mut s.gravity, 0.0..=20.0).text("gravity m/s²"));
-    ui.add(egui::Slider::new(&mut s.buoyancy, 0.0..=20.0).text("buoyancy m/s²"));
-    ui.add(
-        egui::Slider::new(&mut s.max_particles, 1000..=1_000_000)
-            .logarithmic(true)
-            .text("max particles"),
-    );
-    ui.checkbox(&mut s.additive, "additive blending");
-    ui.checkbox(&mut s.paused, "pause");
-    if let Some(st) = state {
-        ui.monospace(format!("alive {}", st.system.particles.len()));
-        ui.monospace(format!(
-            "step {:.2} ms, render {:.1} ms",
-            st.step_ms, st.view.last_ms
-        ));
-        if let Some(e) = &st.error {
-            ui.colored_label(egui::Color32::LIGHT_RED, e);
+/// The most billboards the view draws (lavapipe's per-triangle setup dominates beyond this).
+pub const MAX_DRAWN: usize = 20_000;
+
+/// Scene 9: particles and fire (Skript 8.1.1).
+pub struct ParticlesScene {
+    /// The settings.
+    pub settings: ParticlesSettings,
+    /// The simulation.
+    pub state: Lazy<ParticlesState>,
+    viewport: Viewport3d,
+}
+
+impl Default for ParticlesScene {
+    fn default() -> Self {
+        Self {
+            settings: ParticlesSettings::default(),
+            state: Lazy::Untried,
+            viewport: Viewport3d::new(OrbitCamera::new(Vec3::new(0.0, 1.0, 0.0), 4.0, 0.0, 0.15)),
         }
     }
-    if ui.button("Reset view").clicked() {
-        s.camera.reset();
-    }
 }
 
-/// Steps and draws the particles.
-pub fn particles_view(
-    ui: &mut egui::Ui,
-    s: &mut ParticlesSettings,
-    r3d: &Render3d,
-    st: &mut ParticlesState,
-    dt: f32,
-) {
-    if !s.paused {
-        st.step(s, dt);
+impl super::Scene for ParticlesScene {
+    fn name(&self) -> &'static str {
+        "particles"
     }
-    let p = &st.system.particles;
-    // density-normalised splats: beyond ~3000 particles each billboard shrinks so that the
-    // covered area n·size² stays constant — the flame keeps its brightness instead of
-    // saturating to white, and the fill cost no longer grows with the count
-    let k = (3000.0 / p.len().max(1) as f32).min(1.0).sqrt();
-    st.billboards.clear();
-    st.billboards
-        .extend(p.positions.iter().zip(p.life_fractions()).map(|(x, t)| {
-            let c: Vec4 = fire::colour(t);
-            Billboard {
-                center: x.to_array(),
-                size: fire::size(t) * k,
-                color: c.to_array(),
+
+    fn title(&self) -> &'static str {
+        "9 Particles and fire"
+    }
+
+    fn needs_gpu(&self) -> bool {
+        true
+    }
+
+    fn animated(&self) -> bool {
+        !self.settings.paused
+    }
+
+    fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, dt: f32) {
+        let s = &self.settings;
+        if let Ok(st) = self.state.get_or_init(|| ParticlesState::new(s)) {
+            if !s.paused {
+                st.step(s, dt);
             }
-        }));
-    let size = ui.available_size();
-    let shown = st.view.show(
-        ui,
-        r3d,
-        size,
-        Frame3d {
-            camera: s.camera.gpu_camera(),
-            light: default_light(),
-            background: Vec4::new(0.01, 0.01, 0.015, 1.0),
-            items: &[],
-            overlay: Overlay {
+            st.update_billboards();
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Particles and fire (Skript 8.1.1)");
+        ui.add(
+            egui::Slider::new(&mut s.emitter.rate, 0.0..=200_000.0)
+                .logarithmic(true)
+                .text("rate /s"),
+        );
+        ui.add(egui::Slider::new(&mut s.emitter.lifetime, 0.1..=5.0).text("lifetime s"));
+        ui.add(egui::Slider::new(&mut s.params.forces.wind.x, -0.02..=0.02).text("wind N"));
+        ui.add(
+            egui::Slider::new(&mut s.params.forces.gravity.y, -20.0..=0.0).text("gravity y m/s²"),
+        );
+        ui.add(
+            egui::Slider::new(&mut s.params.forces.buoyancy.y, 0.0..=20.0).text("buoyancy m/s²"),
+        );
+        ui.add(
+            egui::Slider::new(&mut s.params.max_particles, 1000..=1_000_000)
+                .logarithmic(true)
+                .text("max particles"),
+        );
+        ui.checkbox(&mut s.additive, "additive blending");
+        ui.checkbox(&mut s.paused, "pause");
+        if ui.button("Reset particles").clicked() {
+            self.state = Lazy::Untried;
+        }
+        if let Some(e) = self.state.error() {
+            super::error_label(ui, e);
+        }
+        if let Some(st) = self.state.get() {
+            ui.monospace(format!("alive {}", st.system.particles.len()));
+            if st.stride > 1 {
+                ui.monospace(format!(
+                    "drawn {} (every {}-th, sized to cover the same area)",
+                    st.billboards.len(),
+                    st.stride
+                ));
+            }
+            ui.monospace(format!(
+                "step {:.2} ms, render {:.1} ms",
+                st.step_ms, self.viewport.view.last_ms
+            ));
+            if let Some(e) = &st.error {
+                super::error_label(ui, e);
+            }
+        }
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, gfx: Option<&crate::gfx::Gfx>) {
+        let (Some(gfx), Some(st)) = (gfx, self.state.get()) else {
+            return;
+        };
+        let blend = if self.settings.additive {
+            PointBlend::Additive
+        } else {
+            PointBlend::Alpha
+        };
+        let size = ui.available_size();
+        self.viewport.show(
+            ui,
+            gfx,
+            size,
+            Content::new(&[]).with_overlay(Overlay {
                 lines: &[],
                 points: &st.billboards,
-                blend: if s.additive {
-                    PointBlend::Additive
-                } else {
-                    PointBlend::Alpha
-                },
-            },
-        },
-    );
-    s.camera.handle(ui, &shown.response);
+                blend,
+            }),
+            true,
+        );
+    }
 }
 
 #[cfg(test)]
@@ -191,17 +236,40 @@ mod tests {
 
     #[test]
     fn sliders_reach_the_simulation() {
-        let s = ParticlesSettings {
-            rate: 1000.0,
-            ..Default::default()
-        };
+        let mut s = ParticlesSettings::default();
+        s.emitter.rate = 1000.0;
         let mut st = ParticlesState::new(&s).unwrap();
         for _ in 0..30 {
             st.step(&s, 1.0 / 60.0);
         }
         let n = st.system.particles.len();
         assert!((400..=600).contains(&n), "{n}");
-        let none = ParticlesSettings { rate: 0.0, ..s };
+        // beyond MAX_DRAWN the view draws every s-th particle, covering the same area
+        let mut many = ParticlesState::new(&ParticlesSettings::default()).unwrap();
+        for _ in 0..90 {
+            many.step(&ParticlesSettings::default(), 1.0 / 60.0);
+        }
+        many.update_billboards();
+        let n = many.system.particles.len();
+        assert!(n > 2 * MAX_DRAWN, "{n}");
+        assert!(many.billboards.len() <= MAX_DRAWN && many.stride == n.div_ceil(MAX_DRAWN));
+        let area = |st: &ParticlesState| st.billboards.iter().map(|b| b.size * b.size).sum::<f32>();
+        let all = {
+            let mut one = ParticlesState::new(&ParticlesSettings::default()).unwrap();
+            one.system = many.system.clone();
+            let p = &one.system.particles;
+            let k = (3000.0 / p.len() as f32).sqrt();
+            p.life_fractions()
+                .map(|t| (fire::size(t) * k).powi(2))
+                .sum::<f32>()
+        };
+        assert!(
+            (area(&many) / all - 1.0).abs() < 0.05,
+            "{} vs {all}",
+            area(&many)
+        );
+        let mut none = s.clone();
+        none.emitter.rate = 0.0;
         let mut st2 = ParticlesState::new(&none).unwrap();
         st2.step(&none, 1.0 / 60.0);
         assert_eq!(st2.system.particles.len(), 0);

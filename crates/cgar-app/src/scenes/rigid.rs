@@ -6,8 +6,8 @@ use glam::{DVec2, Vec2};
 
 use super::Canvas;
 
-/// Settings and state of the rigid-body scene.
-#[derive(Debug, Clone)]
+/// Settings of the rigid-body scene (plain data; the world lives in [`RigidScene`]).
+#[derive(Debug, Clone, PartialEq)]
 pub struct RigidSettings {
     /// Boxes in the stack.
     pub boxes: usize,
@@ -17,31 +17,26 @@ pub struct RigidSettings {
     pub friction: f64,
     /// Impulse of a click in N·s.
     pub push: f64,
-    /// The simulation.
-    pub world: World2d,
-    /// The last push: point and torque, for display.
-    pub last_push: Option<(Vec2, f64)>,
+    /// The contact solver's parameters (gravity, iterations, Baumgarte, slop …).
+    pub world: WorldParams,
 }
 
 impl Default for RigidSettings {
     fn default() -> Self {
-        let mut s = Self {
+        Self {
             boxes: 5,
             restitution: 0.1,
             friction: 0.6,
             push: 3.0,
-            world: World2d::default(),
-            last_push: None,
-        };
-        s.reset();
-        s
+            world: WorldParams::default(),
+        }
     }
 }
 
 impl RigidSettings {
-    /// Rebuilds the stack.
-    pub fn reset(&mut self) {
-        let mut w = World2d::new(WorldParams::default());
+    /// The stack these settings describe, at rest on the ground.
+    pub fn build(&self) -> World2d {
+        let mut w = World2d::new(self.world);
         if let Ok(mut g) = RigidBody2d::fixed(
             Shape::Rectangle {
                 width: 30.0,
@@ -66,105 +61,160 @@ impl RigidSettings {
                 w.add(b);
             }
         }
-        self.world = w;
-        self.last_push = None;
+        w
     }
+}
 
-    /// Pushes the body under `p` (world) with a horizontal impulse, applied as a force over
-    /// one step at that point.
-    pub fn push_at(&mut self, p: Vec2, dt: f64) {
-        let q = DVec2::new(p.x as f64, p.y as f64);
-        for b in self.world.bodies.iter_mut().filter(|b| !b.is_static()) {
-            let local = DVec2::from_angle(-b.angle).rotate(q - b.position);
-            if local.x.abs() <= 0.5 && local.y.abs() <= 0.5 {
-                let force = DVec2::new(self.push / dt, 0.0);
-                if b.apply_force_at(force, q).is_ok() {
-                    self.last_push = Some((p, torque(q - b.position, DVec2::new(self.push, 0.0))));
-                }
-                return;
-            }
+/// Scene 11: 2D rigid bodies (Skript 8.2).
+pub struct RigidScene {
+    /// The settings.
+    pub settings: RigidSettings,
+    /// The simulation.
+    pub world: World2d,
+    /// The last push: point and angular impulse r × J (N·m·s), for display.
+    pub last_push: Option<(Vec2, f64)>,
+    /// Why the last step failed, if it did.
+    pub error: Option<String>,
+    built_from: RigidSettings,
+}
+
+impl Default for RigidScene {
+    fn default() -> Self {
+        let settings = RigidSettings::default();
+        Self {
+            world: settings.build(),
+            built_from: settings.clone(),
+            settings,
+            last_push: None,
+            error: None,
         }
     }
 }
 
-/// The parameter panel.
-pub fn rigid_panel_ui(ui: &mut egui::Ui, s: &mut RigidSettings) {
-    ui.heading("Rigid bodies 2D (Skript 8.2)");
-    ui.label("Click a box to push it sideways at that point.");
-    let mut changed = ui
-        .add(egui::Slider::new(&mut s.boxes, 1..=12).text("boxes"))
-        .changed();
-    changed |= ui
-        .add(egui::Slider::new(&mut s.restitution, 0.0..=1.0).text("restitution"))
-        .changed();
-    changed |= ui
-        .add(egui::Slider::new(&mut s.friction, 0.0..=1.5).text("friction"))
-        .changed();
-    ui.add(egui::Slider::new(&mut s.push, 0.5..=10.0).text("push impulse N·s"));
-    if ui.button("reset").clicked() || changed {
-        s.reset();
+impl RigidScene {
+    /// Rebuilds the stack from the settings.
+    pub fn reset(&mut self) {
+        self.world = self.settings.build();
+        self.built_from = self.settings.clone();
+        self.last_push = None;
+        self.error = None;
     }
-    ui.separator();
-    ui.monospace(format!(
-        "t = {:.2} s, contacts = {}",
-        s.world.time(),
-        s.world.contact_count()
-    ));
-    if let Some((p, tau)) = s.last_push {
-        ui.monospace(format!(
-            "push at ({:.2}, {:.2}): τ = r_x F_y − r_y F_x = {tau:.2} N·m·s",
-            p.x, p.y
-        ));
+
+    /// Pushes the body under `p` (world) — whatever its shape — with a horizontal impulse,
+    /// applied as a force over the next step of `dt` at that point.
+    pub fn push_at(&mut self, p: Vec2, dt: f64) {
+        let q = DVec2::new(p.x as f64, p.y as f64);
+        let impulse = DVec2::new(self.settings.push, 0.0);
+        if let Some(b) = self
+            .world
+            .bodies
+            .iter_mut()
+            .find(|b| !b.is_static() && b.contains(q))
+            && b.apply_force_at(impulse / dt, q).is_ok()
+        {
+            self.last_push = Some((p, torque(q - b.position, impulse)));
+        }
     }
 }
 
-/// The canvas; advances the world by `dt` each frame.
-pub fn rigid_view(ui: &mut egui::Ui, s: &mut RigidSettings, dt: f64) {
-    let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::click());
-    let canvas = Canvas {
-        rect: response.rect,
-        scale: 40.0,
-        center: Vec2::new(0.0, 4.0),
-    };
-    canvas.grid(&painter);
-    if let Some(p) = response
-        .interact_pointer_pos()
-        .filter(|_| response.clicked())
-    {
-        s.push_at(canvas.to_world(p), dt);
+impl super::Scene for RigidScene {
+    fn name(&self) -> &'static str {
+        "rigid-bodies"
     }
-    if let Err(e) = s.world.step(dt) {
-        painter.text(
-            response.rect.center(),
-            egui::Align2::CENTER_CENTER,
-            format!("{e} — press reset"),
-            egui::FontId::proportional(16.0),
-            egui::Color32::LIGHT_RED,
+
+    fn title(&self) -> &'static str {
+        "11 Rigid bodies 2D"
+    }
+
+    fn animated(&self) -> bool {
+        true
+    }
+
+    fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, dt: f32) {
+        if self.settings != self.built_from {
+            self.reset();
+        }
+        if self.error.is_none()
+            && let Err(e) = self.world.step(dt as f64)
+        {
+            self.error = Some(e.to_string());
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Rigid bodies 2D (Skript 8.2)");
+        ui.label("Click a body to push it sideways at that point.");
+        ui.add(egui::Slider::new(&mut s.boxes, 1..=12).text("boxes"));
+        ui.add(egui::Slider::new(&mut s.restitution, 0.0..=1.0).text("restitution"));
+        ui.add(egui::Slider::new(&mut s.friction, 0.0..=1.5).text("friction"));
+        ui.add(egui::Slider::new(&mut s.push, 0.5..=10.0).text("push impulse N·s"));
+        ui.add(
+            egui::Slider::new(&mut s.world.velocity_iterations, 1..=50).text("solver iterations"),
         );
-    }
-    for b in &s.world.bodies {
-        if let Some(poly) = b.shape.polygon() {
-            let pts: Vec<egui::Pos2> = poly
-                .vertices()
-                .iter()
-                .map(|v| {
-                    let w = b.world_point(*v);
-                    canvas.to_screen(Vec2::new(w.x as f32, w.y as f32))
-                })
-                .collect();
-            let fill = if b.is_static() {
-                egui::Color32::from_gray(70)
-            } else {
-                egui::Color32::from_rgb(200, 140, 70)
-            };
-            painter.add(egui::Shape::convex_polygon(
-                pts,
-                fill,
-                egui::Stroke::new(1.0, egui::Color32::from_gray(20)),
+        if ui.button("reset").clicked() {
+            self.reset();
+        }
+        ui.separator();
+        ui.monospace(format!(
+            "t = {:.2} s, contacts = {}",
+            self.world.time(),
+            self.world.contact_count()
+        ));
+        if let Some((p, l)) = self.last_push {
+            ui.monospace(format!(
+                "push J at ({:.2}, {:.2}): angular impulse r_x J_y − r_y J_x = {l:.2} N·m·s",
+                p.x, p.y
             ));
         }
     }
-    ui.ctx().request_repaint();
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::click());
+        let canvas = Canvas {
+            rect: response.rect,
+            scale: 40.0,
+            center: Vec2::new(0.0, 4.0),
+        };
+        canvas.grid(&painter);
+        if let Some(p) = response
+            .interact_pointer_pos()
+            .filter(|_| response.clicked())
+        {
+            self.push_at(canvas.to_world(p), crate::app::FRAME_DT as f64);
+        }
+        if let Some(e) = &self.error {
+            painter.text(
+                response.rect.center(),
+                egui::Align2::CENTER_CENTER,
+                format!("{e} — press reset"),
+                egui::FontId::proportional(16.0),
+                egui::Color32::LIGHT_RED,
+            );
+        }
+        for b in &self.world.bodies {
+            if let Some(poly) = b.shape.polygon() {
+                let pts: Vec<egui::Pos2> = poly
+                    .vertices()
+                    .iter()
+                    .map(|v| {
+                        let w = b.world_point(*v);
+                        canvas.to_screen(Vec2::new(w.x as f32, w.y as f32))
+                    })
+                    .collect();
+                let fill = if b.is_static() {
+                    egui::Color32::from_gray(70)
+                } else {
+                    egui::Color32::from_rgb(200, 140, 70)
+                };
+                painter.add(egui::Shape::convex_polygon(
+                    pts,
+                    fill,
+                    egui::Stroke::new(1.0, egui::Color32::from_gray(20)),
+                ));
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -173,14 +223,28 @@ mod tests {
 
     #[test]
     fn the_stack_settles_and_a_push_moves_a_box() {
-        let mut s = RigidSettings::default();
+        use crate::scenes::Scene;
+        let mut s = RigidScene::default();
         for _ in 0..240 {
-            s.world.step(1.0 / 60.0).unwrap();
+            s.update(None, 1.0 / 60.0);
         }
         let before = s.world.bodies[1].position;
-        s.push_at(Vec2::new(0.0, 0.5), 1.0 / 60.0);
-        assert!(s.last_push.is_some());
-        s.world.step(1.0 / 60.0).unwrap();
+        // below the bottom box's centre: r = (−0.05·0, −0.3), J = (3, 0): r_x J_y − r_y J_x = 0.9
+        s.push_at(
+            Vec2::new(before.x as f32, before.y as f32 - 0.3),
+            1.0 / 60.0,
+        );
+        let (_, l) = s.last_push.expect("the click hit the bottom box");
+        assert!((l - 0.9).abs() < 1e-3, "{l}");
+        s.update(None, 1.0 / 60.0);
         assert!(s.world.bodies[1].position.x > before.x);
+        // empty space pushes nothing
+        s.last_push = None;
+        s.push_at(Vec2::new(10.0, 10.0), 1.0 / 60.0);
+        assert!(s.last_push.is_none());
+        // a settings change rebuilds the stack
+        s.settings.boxes = 3;
+        s.update(None, 1.0 / 60.0);
+        assert_eq!(s.world.bodies.len(), 4);
     }
 }

@@ -1,6 +1,6 @@
 //! Scene 7: skinning (Skript 6.2) — a generated two-bone arm bent or twisted by joint
 //! sliders, skinned by the lecture's nearest-bone rule, by Gaussian weights (σ slider) or by
-//! dual quaternions; weights shown as colours; and CesiumMan from `../shared/assets` (glTF
+//! dual quaternions; weights shown as colours; and CesiumMan, built in (glTF
 //! linear blend skinning) with its clip playing, paused or scrubbed.
 
 use std::path::PathBuf;
@@ -16,7 +16,9 @@ use cgar_sim::anim::skinning::{
 };
 use glam::{Mat4, Vec3, Vec4};
 
-use crate::view3d::{BACKGROUND, Frame3d, OrbitCamera, Render3d, View3d, default_light};
+use super::Lazy;
+use crate::gfx::Gfx;
+use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
 /// How the arm is skinned.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -55,12 +57,8 @@ pub struct SkinningSettings {
     pub sigma: f32,
     /// Show the weights as coloured points.
     pub show_weights: bool,
-    /// Animation time, s.
-    pub time: f32,
-    /// Play the clip.
+    /// Play CesiumMan's clip.
     pub playing: bool,
-    /// The orbit camera.
-    pub camera: OrbitCamera,
 }
 
 impl Default for SkinningSettings {
@@ -73,9 +71,7 @@ impl Default for SkinningSettings {
             angle1_deg: 60.0,
             sigma: 0.25,
             show_weights: false,
-            time: 0.0,
             playing: true,
-            camera: OrbitCamera::new(Vec3::new(1.0, 0.3, 0.0), 4.0, 0.3, 0.3),
         }
     }
 }
@@ -119,235 +115,265 @@ pub fn skin_arm(s: &SkinningSettings) -> Result<(Vec<Vec3>, SkinWeights, Skeleto
     Ok((out, weights, sk, mesh))
 }
 
-fn assets_dir() -> Option<PathBuf> {
-    if let Ok(p) = std::env::var("CGAR_ASSETS") {
-        return Some(PathBuf::from(p));
+/// CesiumMan (CC-BY 4.0, © Cesium; `crates/cgar-app/assets/CREDITS.md`), built into the binary so that
+/// an installed app needs no asset folder.
+const CESIUM_MAN: &[u8] = include_bytes!("../../assets/CesiumMan.gltf");
+
+/// CesiumMan's skins: from `$CGAR_ASSETS/CesiumMan/CesiumMan.gltf` when `CGAR_ASSETS` is set,
+/// else the copy built into the app.
+fn cesium_skins() -> Result<GltfSkins, String> {
+    match std::env::var_os("CGAR_ASSETS") {
+        Some(dir) => GltfSkins::load(PathBuf::from(dir).join("CesiumMan/CesiumMan.gltf")),
+        None => GltfSkins::from_slice(CESIUM_MAN, "CesiumMan.gltf (built in)"),
     }
-    [
-        "../shared/assets",
-        "../../shared/assets",
-        "../../../shared/assets",
-    ]
-    .into_iter()
-    .map(PathBuf::from)
-    .find(|p| p.is_dir())
+    .map_err(|e| e.to_string())
 }
 
 /// CesiumMan's skins and its meshes on the GPU (with their CPU copies for updates).
 type Cesium = (GltfSkins, Vec<(GpuMesh, Mesh)>);
 
-/// GPU resources of the skinning scene.
-pub struct SkinningResources {
-    arm: Option<(GpuMesh, Mesh, JointKind)>,
-    cesium: Option<Result<Cesium, String>>,
-    view: View3d,
-    /// The last error or status line.
-    pub status: String,
-}
-
-impl SkinningResources {
-    /// Nothing uploaded yet; meshes are made on first use.
-    pub fn new() -> Self {
-        Self {
-            arm: None,
-            cesium: None,
-            view: View3d::default(),
-            status: String::new(),
-        }
-    }
-}
-
-impl Default for SkinningResources {
-    fn default() -> Self {
-        Self::new()
-    }
-}
-
-/// The parameter panel.
-pub fn skinning_panel_ui(
-    ui: &mut egui::Ui,
-    s: &mut SkinningSettings,
-    res: Option<&SkinningResources>,
-) {
-    ui.heading("Skinning");
-    ui.horizontal(|ui| {
-        ui.radio_value(&mut s.cesium_man, false, "generated arm");
-        ui.radio_value(&mut s.cesium_man, true, "CesiumMan (glTF)");
-    });
-    if s.cesium_man {
-        ui.checkbox(&mut s.playing, "play");
-        ui.add(egui::Slider::new(&mut s.time, 0.0..=2.0).text("time s"));
-    } else {
-        ui.horizontal(|ui| {
-            ui.radio_value(&mut s.mode, SkinMode::Nearest, "nearest");
-            ui.radio_value(&mut s.mode, SkinMode::Gaussian, "Gaussian LBS");
-            ui.radio_value(&mut s.mode, SkinMode::DualQuaternion, "dual quat");
-        });
-        ui.horizontal(|ui| {
-            ui.radio_value(&mut s.joint, JointKind::Bend, "bend");
-            ui.radio_value(&mut s.joint, JointKind::Twist, "twist");
-        });
-        ui.add(egui::Slider::new(&mut s.angle0_deg, -90.0..=90.0).text("joint 1 °"));
-        ui.add(egui::Slider::new(&mut s.angle1_deg, -180.0..=180.0).text("joint 2 °"));
-        ui.add(egui::Slider::new(&mut s.sigma, 0.02..=1.0).text("σ (Gaussian)"));
-        ui.checkbox(&mut s.show_weights, "weights as colours (red = bone 2)");
-    }
-    if let Some(r) = res {
-        ui.label(&r.status);
-    }
-    if ui.button("Reset view").clicked() {
-        s.camera.reset();
-    }
-}
-
-/// The 3D view.
-pub fn skinning_view(
-    ui: &mut egui::Ui,
-    s: &mut SkinningSettings,
-    r3d: &Render3d,
-    res: &mut SkinningResources,
-    dt: f32,
-) {
-    let mut lines: Vec<LineVertex> = Vec::new();
-    let mut points: Vec<Billboard> = Vec::new();
-    let material = Material {
-        base_color: Vec4::new(0.85, 0.75, 0.6, 1.0),
-        ..Default::default()
-    };
-    let mut items: Vec<DrawItem<'_>> = Vec::new();
-    if s.cesium_man {
-        if res.cesium.is_none() {
-            res.cesium = Some(load_cesium(r3d));
-        }
-        match &res.cesium {
-            Some(Ok((skins, meshes))) => {
-                if s.playing {
-                    let d = skins
-                        .animations
-                        .first()
-                        .map_or(1.0, |a| a.duration.max(1e-3));
-                    s.time = (s.time + dt) % d;
-                }
-                let mut status = format!("t = {:.2} s, {} meshes", s.time, meshes.len());
-                for (m, (g, cpu)) in meshes.iter().enumerate() {
-                    match skins.skin(m, Some(0), s.time) {
-                        Ok((pos, nrm)) => {
-                            let mut mesh = cpu.clone();
-                            mesh.positions = pos;
-                            mesh.normals = if nrm.len() == mesh.positions.len() {
-                                nrm
-                            } else {
-                                Vec::new()
-                            };
-                            if let Err(e) = g.update(&r3d.gpu, &mesh) {
-                                status = e.to_string();
-                            }
-                        }
-                        Err(e) => status = e.to_string(),
-                    }
-                }
-                res.status = status;
-                for (g, _) in meshes {
-                    items.push(DrawItem {
-                        mesh: g,
-                        world_from_object: Mat4::IDENTITY,
-                        material,
-                        texture: None,
-                    });
-                }
-            }
-            Some(Err(e)) => res.status = e.clone(),
-            None => {}
-        }
-    } else {
-        match skin_arm(s) {
-            Ok((pos, weights, sk, rest_mesh)) => {
-                if res.arm.as_ref().is_none_or(|a| a.2 != s.joint) {
-                    res.arm = GpuMesh::upload(&r3d.gpu, &rest_mesh)
-                        .ok()
-                        .map(|g| (g, rest_mesh.clone(), s.joint));
-                }
-                if let Some((g, cpu, _)) = &res.arm {
-                    let mut mesh = cpu.clone();
-                    mesh.positions = pos.clone();
-                    mesh.normals.clear();
-                    res.status = match g.update(&r3d.gpu, &mesh) {
-                        Ok(()) => format!("{} vertices, {} bones", pos.len(), sk.bones().len()),
-                        Err(e) => e.to_string(),
-                    };
-                    items.push(DrawItem {
-                        mesh: g,
-                        world_from_object: Mat4::IDENTITY,
-                        material,
-                        texture: None,
-                    });
-                }
-                if let Ok(pose) =
-                    sk.pose_from_angles(&[s.angle0_deg.to_radians(), s.angle1_deg.to_radians()])
-                    && let Ok(joints) = sk.joint_positions(&pose)
-                {
-                    for (a, b) in joints {
-                        for p in [a, b] {
-                            lines.push(LineVertex {
-                                position: p.to_array(),
-                                color: [0.2, 1.0, 0.4, 1.0],
-                            });
-                        }
-                    }
-                }
-                if s.show_weights {
-                    for (v, p) in pos.iter().enumerate() {
-                        let w1: f32 = weights
-                            .influences(v)
-                            .filter(|(b, _)| *b == 1)
-                            .map(|(_, w)| w)
-                            .sum();
-                        points.push(Billboard {
-                            center: p.to_array(),
-                            size: 0.05,
-                            color: [w1, 0.2, 1.0 - w1, 1.0],
-                        });
-                    }
-                }
-            }
-            Err(e) => res.status = e,
-        }
-    }
-    let size = ui.available_size();
-    let shown = res.view.show(
-        ui,
-        r3d,
-        size,
-        Frame3d {
-            camera: s.camera.gpu_camera(),
-            light: default_light(),
-            background: BACKGROUND,
-            items: &items,
-            overlay: Overlay {
-                lines: &lines,
-                points: &points,
-                blend: PointBlend::Alpha,
-            },
-        },
-    );
-    s.camera.handle(ui, &shown.response);
-}
-
-fn load_cesium(r3d: &Render3d) -> Result<Cesium, String> {
-    let dir = assets_dir().ok_or(
-        "../shared/assets not found (set CGAR_ASSETS): CesiumMan is not shipped with cgar",
-    )?;
-    let skins = GltfSkins::load(dir.join("CesiumMan/CesiumMan.gltf")).map_err(|e| e.to_string())?;
+fn load_cesium(gfx: &Gfx) -> Result<Cesium, String> {
+    let skins = cesium_skins()?;
     let mut meshes = Vec::new();
     for m in &skins.meshes {
         let mesh = Mesh::new(m.positions.clone(), m.normals.clone(), m.indices.clone())
             .map_err(|e| e.to_string())?;
         meshes.push((
-            GpuMesh::upload(&r3d.gpu, &mesh).map_err(|e| e.to_string())?,
+            GpuMesh::upload(&gfx.gpu, &mesh).map_err(|e| e.to_string())?,
             mesh,
         ));
     }
     Ok((skins, meshes))
+}
+
+/// Scene 7: skeletons and skinning (Skript 6.2).
+pub struct SkinningScene {
+    /// The settings.
+    pub settings: SkinningSettings,
+    /// CesiumMan's clip time, s.
+    pub time: f32,
+    /// The arm on the GPU, with its rest mesh and the settings it was skinned with.
+    arm: Option<(GpuMesh, Mesh, SkinningSettings)>,
+    cesium: Lazy<Cesium>,
+    lines: Vec<LineVertex>,
+    points: Vec<Billboard>,
+    /// The status line.
+    pub status: String,
+    viewport: Viewport3d,
+}
+
+impl Default for SkinningScene {
+    fn default() -> Self {
+        Self {
+            settings: SkinningSettings::default(),
+            time: 0.0,
+            arm: None,
+            cesium: Lazy::Untried,
+            lines: Vec::new(),
+            points: Vec::new(),
+            status: String::new(),
+            viewport: Viewport3d::new(OrbitCamera::new(Vec3::new(1.0, 0.3, 0.0), 4.0, 0.3, 0.3)),
+        }
+    }
+}
+
+const SKIN_MATERIAL: Material = Material {
+    base_color: Vec4::new(0.85, 0.75, 0.6, 1.0),
+    specular: 0.3,
+    shininess: 32.0,
+};
+
+impl SkinningScene {
+    /// CesiumMan at this frame's clip time.
+    fn update_cesium(&mut self, gfx: &Gfx, dt: f32) {
+        self.lines.clear();
+        self.points.clear();
+        let (skins, meshes) = match self.cesium.get_or_init(|| load_cesium(gfx)) {
+            Ok(c) => c,
+            Err(e) => {
+                self.status = e;
+                return;
+            }
+        };
+        if self.settings.playing {
+            let d = skins
+                .animations
+                .first()
+                .map_or(1.0, |a| a.duration.max(1e-3));
+            self.time = (self.time + dt) % d;
+        }
+        let mut status = format!("t = {:.2} s, {} meshes", self.time, meshes.len());
+        for (m, (g, cpu)) in meshes.iter_mut().enumerate() {
+            match skins.skin(m, Some(0), self.time) {
+                Ok((pos, nrm)) => {
+                    cpu.positions = pos;
+                    cpu.normals = if nrm.len() == cpu.positions.len() {
+                        nrm
+                    } else {
+                        Vec::new()
+                    };
+                    if let Err(e) = g.update(&gfx.gpu, cpu) {
+                        status = e.to_string();
+                    }
+                }
+                Err(e) => status = e.to_string(),
+            }
+        }
+        self.status = status;
+    }
+
+    /// The arm, skinned again only when the settings changed.
+    fn update_arm(&mut self, gfx: &Gfx) {
+        let s = &self.settings;
+        if self.arm.as_ref().is_some_and(|(_, _, done)| done == s) {
+            return;
+        }
+        let (pos, weights, sk, rest_mesh) = match skin_arm(s) {
+            Ok(r) => r,
+            Err(e) => {
+                self.status = e;
+                return;
+            }
+        };
+        let reuse = self
+            .arm
+            .take()
+            .filter(|(_, m, done)| done.joint == s.joint && m.positions.len() == pos.len());
+        let (g, _, _) = match reuse {
+            Some(a) => a,
+            None => match GpuMesh::upload(&gfx.gpu, &rest_mesh) {
+                Ok(g) => (g, rest_mesh.clone(), s.clone()),
+                Err(e) => {
+                    self.status = e.to_string();
+                    return;
+                }
+            },
+        };
+        let mut mesh = rest_mesh;
+        mesh.positions = pos.clone();
+        mesh.normals.clear();
+        self.status = match g.update(&gfx.gpu, &mesh) {
+            Ok(()) => format!("{} vertices, {} bones", pos.len(), sk.bones().len()),
+            Err(e) => e.to_string(),
+        };
+        self.lines.clear();
+        if let Ok(pose) =
+            sk.pose_from_angles(&[s.angle0_deg.to_radians(), s.angle1_deg.to_radians()])
+            && let Ok(joints) = sk.joint_positions(&pose)
+        {
+            for (a, b) in joints {
+                for p in [a, b] {
+                    self.lines.push(LineVertex {
+                        position: p.to_array(),
+                        color: [0.2, 1.0, 0.4, 1.0],
+                    });
+                }
+            }
+        }
+        self.points.clear();
+        if s.show_weights {
+            for (v, p) in pos.iter().enumerate() {
+                let w1: f32 = weights
+                    .influences(v)
+                    .filter(|(b, _)| *b == 1)
+                    .map(|(_, w)| w)
+                    .sum();
+                self.points.push(Billboard {
+                    center: p.to_array(),
+                    size: 0.05,
+                    color: [w1, 0.2, 1.0 - w1, 1.0],
+                });
+            }
+        }
+        self.arm = Some((g, mesh, s.clone()));
+    }
+}
+
+impl super::Scene for SkinningScene {
+    fn name(&self) -> &'static str {
+        "skinning"
+    }
+
+    fn title(&self) -> &'static str {
+        "7 Skinning"
+    }
+
+    fn needs_gpu(&self) -> bool {
+        true
+    }
+
+    fn animated(&self) -> bool {
+        self.settings.cesium_man && self.settings.playing
+    }
+
+    fn update(&mut self, gfx: Option<&Gfx>, dt: f32) {
+        let Some(gfx) = gfx else { return };
+        if self.settings.cesium_man {
+            self.update_cesium(gfx, dt);
+        } else {
+            self.update_arm(gfx);
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Skinning (Skript 6.2)");
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut s.cesium_man, false, "generated arm");
+            ui.radio_value(&mut s.cesium_man, true, "CesiumMan (glTF)");
+        });
+        if s.cesium_man {
+            ui.checkbox(&mut s.playing, "play");
+            ui.add(egui::Slider::new(&mut self.time, 0.0..=2.0).text("time s"));
+        } else {
+            ui.horizontal(|ui| {
+                ui.radio_value(&mut s.mode, SkinMode::Nearest, "nearest");
+                ui.radio_value(&mut s.mode, SkinMode::Gaussian, "Gaussian LBS");
+                ui.radio_value(&mut s.mode, SkinMode::DualQuaternion, "dual quat");
+            });
+            ui.horizontal(|ui| {
+                ui.radio_value(&mut s.joint, JointKind::Bend, "bend");
+                ui.radio_value(&mut s.joint, JointKind::Twist, "twist");
+            });
+            ui.add(egui::Slider::new(&mut s.angle0_deg, -90.0..=90.0).text("joint 1 °"));
+            ui.add(egui::Slider::new(&mut s.angle1_deg, -180.0..=180.0).text("joint 2 °"));
+            ui.add(egui::Slider::new(&mut s.sigma, 0.02..=1.0).text("σ (Gaussian)"));
+            ui.checkbox(&mut s.show_weights, "weights as colours (red = bone 2)");
+        }
+        ui.label(&self.status);
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, gfx: Option<&Gfx>) {
+        let Some(gfx) = gfx else { return };
+        let items: Vec<DrawItem<'_>> = if self.settings.cesium_man {
+            self.cesium
+                .get()
+                .map(|(_, meshes)| meshes.iter().map(|(g, _)| g).collect::<Vec<_>>())
+                .unwrap_or_default()
+        } else {
+            self.arm.iter().map(|(g, _, _)| g).collect()
+        }
+        .into_iter()
+        .map(|g| DrawItem {
+            mesh: g,
+            world_from_object: Mat4::IDENTITY,
+            material: SKIN_MATERIAL,
+            texture: None,
+        })
+        .collect();
+        let size = ui.available_size();
+        self.viewport.show(
+            ui,
+            gfx,
+            size,
+            Content::new(&items).with_overlay(Overlay {
+                lines: &self.lines,
+                points: &self.points,
+                blend: PointBlend::Alpha,
+            }),
+            true,
+        );
+    }
 }
 
 #[cfg(test)]

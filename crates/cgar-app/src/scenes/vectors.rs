@@ -146,6 +146,31 @@ pub fn vectors_view(ui: &mut egui::Ui, s: &mut VectorsSettings) {
     }
 }
 
+/// Scene 1: vectors (Skript 1.1).
+#[derive(Default)]
+pub struct VectorsScene {
+    /// The scene's settings.
+    pub settings: VectorsSettings,
+}
+
+impl super::Scene for VectorsScene {
+    fn name(&self) -> &'static str {
+        "vectors"
+    }
+
+    fn title(&self) -> &'static str {
+        "1 Vectors and matrices"
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        vectors_panel_ui(ui, &mut self.settings);
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        vectors_view(ui, &mut self.settings);
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -153,6 +153,14 @@ impl GpuPipeline {
         })
     }
 
+    /// The camera's position in world coordinates: camera_from_world⁻¹ applied to the origin
+    /// (for the rigid view matrices of [`GpuCamera`], −Rᵀ·t).
+    pub fn eye_in_world(&self) -> Vec3 {
+        let r = glam::Mat3::from_mat4(self.camera_from_world);
+        let t = self.camera_from_world.w_axis.truncate();
+        -(r.transpose() * t)
+    }
+
     /// clip_from_camera · camera_from_world.
     pub fn clip_from_world(&self) -> Mat4 {
         self.clip_from_camera * self.camera_from_world
@@ -214,6 +222,18 @@ impl GpuPipeline {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_pipeline_knows_its_eye() {
+        let cam = GpuCamera {
+            eye: Vec3::new(1.5, -2.0, 4.0),
+            target: Vec3::new(0.2, 0.3, -1.0),
+            up: Vec3::new(0.1, 1.0, 0.2),
+            ..GpuCamera::default()
+        };
+        let pipe = GpuPipeline::new(&cam, 32, 32).unwrap();
+        assert!((pipe.eye_in_world() - cam.eye).length() < 1e-5);
+    }
     use crate::camera::{Intrinsics, LectureCamera, LecturePipeline};
     use proptest::prelude::*;
 
@@ -284,7 +304,7 @@ mod tests {
         assert!(GpuPipeline::new(&GpuCamera::default(), 0, 10).is_err());
     }
 
-    /// NOTES.md item 1: the lecture pixel (lower-left origin) is the GPU pixel (top-left
+    /// decision 1 of [`crate::lecture_notes`]: the lecture pixel (lower-left origin) is the GPU pixel (top-left
     /// origin) mirrored in both axes; equivalently the lecture's camera frame is the GPU's with
     /// x and z negated.
     #[test]

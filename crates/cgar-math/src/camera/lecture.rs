@@ -20,8 +20,8 @@ use crate::matrix::CheckedInverse;
 
 /// The lecture's view frame (Skript 3.2.2): z = normalize(ref − eye), x = normalize(up × z),
 /// y = z × x, origin at the eye. The camera looks along +z; for a y-up scene its x axis points
-/// to the viewer's left (NOTES.md item 1). x is normalised, which the printed text omits
-/// (NOTES.md item 2).
+/// to the viewer's left (decision 1 of [`crate::lecture_notes`]). x is normalised, which the printed text omits
+/// (decision 2 of [`crate::lecture_notes`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LectureCamera {
     /// The eye point in world coordinates.
@@ -107,7 +107,7 @@ pub fn perspective_divide(p: DVec4) -> Result<DVec3> {
 
 /// The lecture's linear depth map into the unit cube (Skript 3.2.3, Übung 3.6):
 /// z'' = 2 (z − near) / (far − near) − 1, so near ↦ −1 and far ↦ +1. A real perspective
-/// matrix maps depth hyperbolically; see [`super::gpu`] for that (NOTES.md item 4).
+/// matrix maps depth hyperbolically; see [`super::gpu`] for that (decision 4 of [`crate::lecture_notes`]).
 pub fn unit_cube_depth(z: f64, near: f64, far: f64) -> Result<f64> {
     if !(z.is_finite() && near.is_finite() && far.is_finite()) {
         return Err(MathError::NonFinite { what: "depth" });
@@ -150,8 +150,14 @@ pub struct Trace {
     pub image: DVec3,
     /// Pixel coordinates, origin at the lower left, y up (the lecture's convention).
     pub pixel: DVec2,
-    /// Pixel coordinates, origin at the top left, y down (images in memory).
-    pub pixel_top_left: DVec2,
+    /// The *lecture's* pixel with its y axis flipped: origin at the top left, y down, as images
+    /// sit in memory — but still the lecture camera's x, which points to the viewer's left.
+    /// It is **not** where the GPU camera puts the point; that is [`Self::gpu_pixel`].
+    pub lecture_pixel_top_left: DVec2,
+    /// Where the GPU pipeline of the same camera ([`super::GpuPipeline::from_lecture`]) puts the
+    /// point: the lecture pixel mirrored in both axes, (width − x, height − y) (decision 1 of
+    /// [`crate::lecture_notes`]).
+    pub gpu_pixel: DVec2,
 }
 
 /// The whole lecture pipeline: a camera, the image plane z₀ and the intrinsics.
@@ -216,7 +222,11 @@ impl LecturePipeline {
             image_homogeneous,
             image,
             pixel,
-            pixel_top_left: DVec2::new(pixel.x, self.intrinsics.height as f64 - pixel.y),
+            lecture_pixel_top_left: DVec2::new(pixel.x, self.intrinsics.height as f64 - pixel.y),
+            gpu_pixel: DVec2::new(
+                self.intrinsics.width as f64 - pixel.x,
+                self.intrinsics.height as f64 - pixel.y,
+            ),
         })
     }
 

@@ -10,16 +10,18 @@
 //!   the **top left** like images in memory.
 //!
 //! For the same eye, reference point, up vector and field of view the two agree up to a mirror
-//! in both image axes (NOTES.md item 1, 3): `lecture_pixel = (width − x, height − y)` of the GPU
+//! in both image axes (decisions 1 and 3 of [`crate::lecture_notes`]): `lecture_pixel = (width − x, height − y)` of the GPU
 //! pixel. Equivalently the lecture's camera frame is the GPU's with x and z negated; the test
 //! `lecture_and_gpu_pixels_are_mirrored` pins this down.
 //!
 //! The lecture pipeline computes in `f64` (it is the one students inspect stage by stage); the
 //! GPU pipeline in `f32`, as the GPU does.
 //!
-//! [`batch`] pushes whole slices of points through either pipeline.
+//! [`batch`] pushes whole slices of points through either pipeline; [`bridge`] builds the GPU
+//! camera that sees what a lecture camera sees ([`GpuPipeline::from_lecture`]).
 
 pub mod batch;
+pub mod bridge;
 pub mod gpu;
 pub mod intrinsics;
 pub mod lecture;

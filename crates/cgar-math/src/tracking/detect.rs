@@ -60,6 +60,31 @@ pub struct Detection {
 }
 
 /// Finds every marker of `dict` in `image`.
+///
+/// Print marker 3 into a white page and find it again:
+///
+/// ```
+/// use cgar_math::tracking::{DetectorParameters, GrayImage, MarkerDictionary, detect_markers};
+/// let dict = MarkerDictionary::standard();
+/// let marker = dict.render(3, 20)?; // 8×8 cells of 20 px: the black square spans 20..140
+/// let mut page = vec![255u8; 240 * 240];
+/// for y in 0..160 {
+///     for x in 0..160 {
+///         page[(y + 40) * 240 + x + 40] = marker.data[y * 160 + x];
+///     }
+/// }
+/// let page = GrayImage::new(240, 240, page)?;
+/// let found = detect_markers(&page, dict, &DetectorParameters::default())?;
+/// assert_eq!(found.len(), 1);
+/// assert_eq!((found[0].id, found[0].bit_errors), (3, 0));
+/// // corners top-left, top-right, bottom-right, bottom-left of the black square; pixel centres
+/// // sit at integer coordinates (OpenCV's convention), so its pixels 60..=179 span [59.5, 179.5]
+/// let (lo, hi) = (59.5, 179.5);
+/// for (c, want) in found[0].corners.iter().zip([(lo, lo), (hi, lo), (hi, hi), (lo, hi)]) {
+///     assert!((c.x - want.0).abs() < 0.05 && (c.y - want.1).abs() < 0.05, "{c:?}");
+/// }
+/// # Ok::<(), cgar_math::MathError>(())
+/// ```
 pub fn detect_markers(
     image: &GrayImage,
     dict: &MarkerDictionary,

@@ -11,7 +11,6 @@
 
 use std::sync::OnceLock;
 
-pub use super::detect::{Detection, DetectorParameters, detect_markers};
 use crate::error::{MathError, Result};
 
 /// An 8-bit grey image, row-major, `data[y * width + x]`; pixel (x, y) has its centre at the

@@ -1,7 +1,7 @@
 //! Tracking (Skript 3.3): the lecture's 2D marker model, in `f64`.
 //!
 //! A 2D camera at `eye` looks along the unit vector y_c; x_c = (y_c.y, −y_c.x) is y_c turned
-//! clockwise (NOTES.md item 5). A world point p has camera coordinates
+//! clockwise (decision 5 of [`crate::lecture_notes`]). A world point p has camera coordinates
 //! x = (p − eye)·x_c (sideways) and z = (p − eye)·y_c (depth). The 1D intrinsics
 //! K = ((f, c), (0, 1)) map (x, z) homogeneously to the pixel u = (f x + c z) / z. The
 //! reprojection error of the marker corners cᵢ observed at pixels xᵢ is ε = Σ (u(cᵢ) − xᵢ)²,
@@ -194,7 +194,7 @@ impl MarkerCamera2d {
     /// descent on ε over (eye, φ) with forward-difference gradients. As in the IK solver, a
     /// step that would raise ε is retried with half the step size (a safeguard the lecture
     /// does not need for its small example). Fails when the start sees a corner behind the
-    /// camera (NOTES.md item 5).
+    /// camera (decision 5 of [`crate::lecture_notes`]).
     pub fn track_gradient_descent(
         &self,
         k: &Intrinsics1d,

@@ -23,7 +23,8 @@ pub mod pose;
 #[cfg(test)]
 mod tests;
 
-pub use marker::{Detection, DetectorParameters, GrayImage, MarkerDictionary, detect_markers};
+pub use detect::{Detection, DetectorParameters, detect_markers};
+pub use marker::{GrayImage, MarkerDictionary};
 pub use marker2d::{Intrinsics1d, MarkerCamera2d, Tracking2dParameters, Tracking2dResult};
 pub use pinhole::{GPU_FROM_VISION, LECTURE_FROM_VISION, Pinhole};
 pub use planar::{

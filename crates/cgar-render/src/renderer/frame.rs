@@ -1,76 +1,99 @@
-//! Drawing one frame: uniforms, the render pass (meshes, then lines and billboards), and the
-//! target — an offscreen texture read back into an image ([`Renderer::render_lit`]) or any
-//! texture view of the renderer's colour format, such as a window's surface texture
-//! ([`Renderer::render_into`]). Both go through the same pass.
+//! Drawing one frame: a [`Frame`] says what (camera, lights, background, meshes, overlay);
+//! [`Renderer::render`] draws it into an offscreen texture read back into an image, and
+//! [`Renderer::render_into`] into any texture view of the renderer's colour format — a
+//! window's surface texture, a texture an egui app shows — with nothing read back. Both go
+//! through the same pass.
 
 use super::*;
 
 /// The lights of a frame: one directional light (with the ambient term) and up to
 /// [`MAX_POINT_LIGHTS`] point lights.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Lights<'a> {
-    /// The directional light and the ambient fraction.
+    /// The directional light and the ambient fraction. Default [`DirectionalLight::default`].
     pub directional: DirectionalLight,
-    /// Point lights (at most [`MAX_POINT_LIGHTS`]).
+    /// Point lights (at most [`MAX_POINT_LIGHTS`]). Default none.
     pub points: &'a [PointLight],
 }
 
-impl Renderer {
-    /// Renders `items` seen by `camera` (its viewport is the image size) into an image.
-    /// `background` is linear RGBA.
-    pub fn render(
-        &self,
-        gpu: &Gpu,
-        camera: &GpuPipeline,
-        eye: Vec3,
-        light: &DirectionalLight,
-        background: Vec4,
-        items: &[DrawItem<'_>],
-    ) -> Result<RgbaImage> {
-        self.render_with(
-            gpu,
-            camera,
-            eye,
-            light,
-            background,
-            items,
-            Overlay::default(),
-        )
+/// Everything one frame draws. The specular term's eye is the pipeline's camera position
+/// ([`GpuPipeline::eye_in_world`]), so the two cannot disagree.
+///
+/// ```
+/// use cgar_render::renderer::{Frame, Lights, DirectionalLight};
+/// use cgar_render::math::camera::{GpuCamera, GpuPipeline};
+/// use cgar_render::math::glam::Vec4;
+/// let pipeline = GpuPipeline::new(&GpuCamera::default(), 64, 48)?;
+/// let frame = Frame::new(pipeline).with_background(Vec4::new(0.1, 0.1, 0.1, 1.0));
+/// assert!(frame.items.is_empty() && frame.lights.points.is_empty());
+/// # Ok::<(), cgar_render::math::MathError>(())
+/// ```
+#[derive(Debug, Clone, Copy)]
+pub struct Frame<'a> {
+    /// The camera; its viewport is the target's size.
+    pub pipeline: GpuPipeline,
+    /// The lights. Default: the default directional light, no point lights.
+    pub lights: Lights<'a>,
+    /// Linear RGBA clear colour ([`crate::color::linear_from_srgb8`] converts sRGB). Default
+    /// opaque black.
+    pub background: Vec4,
+    /// The meshes. Default none.
+    pub items: &'a [DrawItem<'a>],
+    /// Lines and billboards drawn after the meshes, depth-tested against them. Default none.
+    pub overlay: Overlay<'a>,
+}
+
+impl<'a> Frame<'a> {
+    /// A frame of `pipeline` with the defaults of every other field.
+    pub fn new(pipeline: GpuPipeline) -> Self {
+        Self {
+            pipeline,
+            lights: Lights::default(),
+            background: Vec4::new(0.0, 0.0, 0.0, 1.0),
+            items: &[],
+            overlay: Overlay::default(),
+        }
     }
 
-    /// [`Self::render`] plus lines and billboards drawn after the meshes, depth-tested
-    /// against them.
-    #[allow(clippy::too_many_arguments)]
-    pub fn render_with(
-        &self,
-        gpu: &Gpu,
-        camera: &GpuPipeline,
-        eye: Vec3,
-        light: &DirectionalLight,
-        background: Vec4,
-        items: &[DrawItem<'_>],
-        overlay: Overlay<'_>,
-    ) -> Result<RgbaImage> {
-        let lights = Lights {
-            directional: *light,
+    /// The frame with these meshes.
+    pub fn with_items(mut self, items: &'a [DrawItem<'a>]) -> Self {
+        self.items = items;
+        self
+    }
+
+    /// The frame with these lights.
+    pub fn with_lights(mut self, lights: Lights<'a>) -> Self {
+        self.lights = lights;
+        self
+    }
+
+    /// The frame with one directional light and no point lights.
+    pub fn with_light(mut self, light: DirectionalLight) -> Self {
+        self.lights = Lights {
+            directional: light,
             points: &[],
         };
-        self.render_lit(gpu, camera, eye, &lights, background, items, overlay)
+        self
     }
 
-    /// The general offscreen frame: any lights, meshes and overlay, read back into an image.
-    #[allow(clippy::too_many_arguments)]
-    pub fn render_lit(
-        &self,
-        gpu: &Gpu,
-        camera: &GpuPipeline,
-        eye: Vec3,
-        lights: &Lights<'_>,
-        background: Vec4,
-        items: &[DrawItem<'_>],
-        overlay: Overlay<'_>,
-    ) -> Result<RgbaImage> {
-        let (width, height) = (camera.width, camera.height);
+    /// The frame with this linear RGBA background.
+    pub fn with_background(mut self, background: Vec4) -> Self {
+        self.background = background;
+        self
+    }
+
+    /// The frame with this overlay.
+    pub fn with_overlay(mut self, overlay: Overlay<'a>) -> Self {
+        self.overlay = overlay;
+        self
+    }
+}
+
+impl Renderer {
+    /// Draws `frame` into an offscreen texture of the pipeline's size and reads it back into an
+    /// image (counted by [`Self::readback_count`]).
+    pub fn render(&self, gpu: &Gpu, frame: &Frame<'_>) -> Result<RgbaImage> {
+        let (width, height) = (frame.pipeline.width, frame.pipeline.height);
         self.check_size(gpu, width, height)?;
         let color = gpu.device.create_texture(&wgpu::TextureDescriptor {
             label: Some("cgar color"),
@@ -87,7 +110,9 @@ impl Renderer {
             view_formats: &[],
         });
         let view = color.create_view(&Default::default());
-        let encoder = self.encode(gpu, &view, camera, eye, lights, background, items, overlay)?;
+        let encoder = self.encode(gpu, &view, frame)?;
+        self.readbacks
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let mut img = read_back(gpu, encoder, &color, width, height)?;
         if self.format == wgpu::TextureFormat::Bgra8UnormSrgb {
             for p in img.pixels_mut() {
@@ -97,25 +122,68 @@ impl Renderer {
         Ok(img)
     }
 
-    /// Draws the frame into `target`, a view of a texture of this renderer's
-    /// [`format`](Self::format) and of `camera`'s size — a window's surface texture, or any
+    /// Draws `frame` into `target`, a view of a texture of this renderer's
+    /// [`format`](Self::format) and of the pipeline's size — a window's surface texture, or any
     /// render attachment the caller owns — and submits it. Nothing is read back.
-    #[allow(clippy::too_many_arguments)]
     pub fn render_into(
         &self,
         gpu: &Gpu,
         target: &wgpu::TextureView,
-        camera: &GpuPipeline,
-        eye: Vec3,
-        lights: &Lights<'_>,
-        background: Vec4,
-        items: &[DrawItem<'_>],
-        overlay: Overlay<'_>,
+        frame: &Frame<'_>,
     ) -> Result<()> {
-        self.check_size(gpu, camera.width, camera.height)?;
-        let encoder = self.encode(gpu, target, camera, eye, lights, background, items, overlay)?;
+        self.check_size(gpu, frame.pipeline.width, frame.pipeline.height)?;
+        let encoder = self.encode(gpu, target, frame)?;
         gpu.queue.submit([encoder.finish()]);
         Ok(())
+    }
+
+    /// How many frames [`Self::render`] has read back from the GPU since this renderer was
+    /// made. An interactive view that draws through [`Self::render_into`] keeps it at zero.
+    pub fn readback_count(&self) -> usize {
+        self.readbacks.load(std::sync::atomic::Ordering::Relaxed)
+    }
+
+    /// The depth (and, with MSAA, the multisampled colour) attachments of a frame this size:
+    /// kept for the last few sizes drawn, so an interactive view allocates none per frame.
+    fn attachments(
+        &self,
+        device: &wgpu::Device,
+        extent: wgpu::Extent3d,
+    ) -> Result<(wgpu::TextureView, Option<wgpu::TextureView>)> {
+        const KEEP: usize = 4;
+        let mut cache = self
+            .attachments
+            .lock()
+            .map_err(|_| RenderError::Readback("attachment cache poisoned".into()))?;
+        let key = (extent.width, extent.height);
+        if let Some(i) = cache.iter().position(|(k, _, _)| *k == key) {
+            let hit = cache.remove(i);
+            let views = (hit.1.clone(), hit.2.clone());
+            cache.push(hit);
+            return Ok(views);
+        }
+        let texture = |label, format| {
+            device
+                .create_texture(&wgpu::TextureDescriptor {
+                    label: Some(label),
+                    size: extent,
+                    mip_level_count: 1,
+                    sample_count: self.samples,
+                    dimension: wgpu::TextureDimension::D2,
+                    format,
+                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
+                    view_formats: &[],
+                })
+                .create_view(&Default::default())
+        };
+        let depth = texture("cgar depth", DEPTH_FORMAT);
+        // with MSAA the pass renders into a multisampled texture resolved into the target
+        let msaa = (self.samples > 1).then(|| texture("cgar msaa", self.format));
+        if cache.len() >= KEEP {
+            cache.remove(0);
+        }
+        cache.push((key, depth.clone(), msaa.clone()));
+        Ok((depth, msaa))
     }
 
     fn check_size(&self, gpu: &Gpu, width: u32, height: u32) -> Result<()> {
@@ -131,22 +199,29 @@ impl Renderer {
     }
 
     /// Records the whole frame into a command encoder targeting `color_view`.
-    #[allow(clippy::too_many_arguments)]
     fn encode(
         &self,
         gpu: &Gpu,
         color_view: &wgpu::TextureView,
-        camera: &GpuPipeline,
-        eye: Vec3,
-        lights: &Lights<'_>,
-        background: Vec4,
-        items: &[DrawItem<'_>],
-        overlay: Overlay<'_>,
+        frame: &Frame<'_>,
     ) -> Result<wgpu::CommandEncoder> {
+        let Frame {
+            pipeline: ref camera,
+            ref lights,
+            background,
+            items,
+            overlay,
+        } = *frame;
+        let eye = camera.eye_in_world();
         if lights.points.len() > MAX_POINT_LIGHTS {
             return Err(RenderError::Mesh(format!(
                 "{} point lights (at most {MAX_POINT_LIGHTS})",
                 lights.points.len()
+            )));
+        }
+        if !background.is_finite() {
+            return Err(RenderError::Mesh(format!(
+                "background {background:?} is not finite"
             )));
         }
         let light = &lights.directional;
@@ -157,32 +232,7 @@ impl Renderer {
             height,
             depth_or_array_layers: 1,
         };
-        let depth = device.create_texture(&wgpu::TextureDescriptor {
-            label: Some("cgar depth"),
-            size: extent,
-            mip_level_count: 1,
-            sample_count: self.samples,
-            dimension: wgpu::TextureDimension::D2,
-            format: DEPTH_FORMAT,
-            usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-            view_formats: &[],
-        });
-        let depth_view = depth.create_view(&Default::default());
-        // with MSAA the pass renders into a multisampled texture resolved into the target
-        let msaa_view = (self.samples > 1).then(|| {
-            device
-                .create_texture(&wgpu::TextureDescriptor {
-                    label: Some("cgar msaa"),
-                    size: extent,
-                    mip_level_count: 1,
-                    sample_count: self.samples,
-                    dimension: wgpu::TextureDimension::D2,
-                    format: self.format,
-                    usage: wgpu::TextureUsages::RENDER_ATTACHMENT,
-                    view_formats: &[],
-                })
-                .create_view(&Default::default())
-        });
+        let (depth_view, msaa_view) = self.attachments(device, extent)?;
         let mut point_position = [[0f32; 4]; MAX_POINT_LIGHTS];
         let mut point_color = [[0f32; 4]; MAX_POINT_LIGHTS];
         for (i, p) in lights.points.iter().enumerate() {
@@ -198,7 +248,7 @@ impl Renderer {
             point_position[i] = p.position.extend(p.range).to_array();
             point_color[i] = (p.color * p.intensity).extend(0.0).to_array();
         }
-        let frame = FrameUniform {
+        let frame_uniform = FrameUniform {
             clip_from_world: camera.clip_from_world().to_cols_array_2d(),
             eye_in_world: eye.extend(1.0).to_array(),
             light_direction: light
@@ -215,7 +265,7 @@ impl Renderer {
             device,
             &self.frame_layout,
             "cgar frame",
-            bytemuck::bytes_of(&frame),
+            bytemuck::bytes_of(&frame_uniform),
         );
         let mut object_groups = Vec::with_capacity(items.len());
         for item in items {

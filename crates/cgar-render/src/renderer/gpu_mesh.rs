@@ -2,13 +2,35 @@
 
 use super::*;
 
-/// A mesh uploaded to the GPU.
+/// A mesh uploaded to the GPU: its vertices (position, normal, uv) and triangle indices.
+/// Upload once; [`GpuMesh::update`] rewrites the vertices in place when they move (cloth,
+/// CPU skinning) without a new allocation.
+///
+/// ```
+/// use cgar_render::mesh::Mesh;
+/// use cgar_render::renderer::GpuMesh;
+/// # let Some(gpu) = cgar_render::gpu::gpu_or_skip("the GpuMesh doc example") else { return Ok(()) };
+/// // let gpu = cgar_render::gpu::Gpu::new()?;
+/// let mut plane = Mesh::plane(2.0, 8, 1.0)?; // 8×8 quads
+/// let gpu_plane = GpuMesh::upload(&gpu, &plane)?;
+/// // move the vertices, keep the triangles: normals are recomputed when left empty
+/// for p in &mut plane.positions {
+///     p.y = 0.1 * (3.0 * p.x).sin();
+/// }
+/// plane.normals.clear();
+/// gpu_plane.update(&gpu, &plane)?;
+/// // a different vertex count is an error, not a silent overrun
+/// assert!(gpu_plane.update(&gpu, &Mesh::cube(1.0)).is_err());
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug)]
 pub struct GpuMesh {
     pub(super) vertices: wgpu::Buffer,
     pub(super) indices: wgpu::Buffer,
     pub(super) index_count: u32,
     vertex_count: usize,
+    id: u64,
+    revision: std::sync::atomic::AtomicU64,
 }
 
 /// The GPU vertices of `mesh`, after the checks both upload and update need: triangles whose
@@ -77,6 +99,8 @@ impl GpuMesh {
             indices,
             index_count: mesh.indices.len() as u32,
             vertex_count: verts.len(),
+            id: crate::gpu::next_resource_id(),
+            revision: std::sync::atomic::AtomicU64::new(0),
         })
     }
 
@@ -95,6 +119,18 @@ impl GpuMesh {
         let verts = vertices(mesh)?;
         gpu.queue
             .write_buffer(&self.vertices, 0, bytemuck::cast_slice(&verts));
+        self.revision
+            .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         Ok(())
+    }
+
+    /// What this mesh holds now, as a value: its identity (unique among every mesh uploaded in
+    /// this process) and how often [`Self::update`] rewrote it. Equal keys mean equal contents
+    /// — what a view needs to know to skip drawing a picture that did not change.
+    pub fn content_key(&self) -> (u64, u64) {
+        (
+            self.id,
+            self.revision.load(std::sync::atomic::Ordering::Relaxed),
+        )
     }
 }

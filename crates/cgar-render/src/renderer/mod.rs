@@ -1,4 +1,37 @@
-//! Offscreen rendering of lit meshes, read back into an image.
+//! Lit meshes, lines and billboards in one render pass, into an image read back from the GPU
+//! or into any texture view.
+//!
+//! One lit cube to an image: upload a [`Mesh`] as a [`GpuMesh`], say where it goes and how it
+//! looks in a [`DrawItem`], and render a [`Frame`] of it from a [`GpuPipeline`] camera.
+//!
+//! ```
+//! use cgar_render::gpu::Gpu;
+//! use cgar_render::mesh::Mesh;
+//! use cgar_render::renderer::{DrawItem, Frame, GpuMesh, Material, Renderer};
+//! use cgar_render::math::camera::{GpuCamera, GpuPipeline};
+//! use cgar_render::math::glam::{Mat4, Vec3, Vec4};
+//! # let Some(gpu) = cgar_render::gpu::gpu_or_skip("the renderer doc example") else { return Ok(()) };
+//! // let gpu = Gpu::new()?;
+//! let renderer = Renderer::new(&gpu)?;
+//! let cube = GpuMesh::upload(&gpu, &Mesh::cube(0.5))?;
+//! let item = DrawItem {
+//!     mesh: &cube,
+//!     world_from_object: Mat4::from_rotation_y(0.5),
+//!     material: Material { base_color: Vec4::new(0.9, 0.3, 0.2, 1.0), ..Material::default() },
+//!     texture: None,
+//! };
+//! let camera = GpuCamera { eye: Vec3::new(1.5, 1.5, 3.0), target: Vec3::ZERO, ..GpuCamera::default() };
+//! let pipeline = GpuPipeline::new(&camera, 128, 96)?;
+//! // the default directional light, an opaque black background (linear RGBA)
+//! let items = [item];
+//! let frame = Frame::new(pipeline).with_items(&items).with_background(Vec4::new(0.0, 0.0, 0.0, 1.0));
+//! let image = renderer.render(&gpu, &frame)?;
+//! let centre = image.get_pixel(64, 48).0;
+//! assert!(centre[0] > centre[2], "the cube is red-orange: {centre:?}");
+//! assert_eq!(image.get_pixel(0, 0).0, [0, 0, 0, 255]);
+//! # let _ = Gpu::describe;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 use bytemuck::{Pod, Zeroable};
 use cgar_math::camera::GpuPipeline;
@@ -178,9 +211,14 @@ pub struct Renderer {
     format: wgpu::TextureFormat,
     white: GpuTexture,
     samplers: [wgpu::Sampler; 3],
+    readbacks: std::sync::atomic::AtomicUsize,
+    /// Depth and MSAA attachments of recent frame sizes: (size, depth, msaa).
+    attachments: std::sync::Mutex<AttachmentCache>,
 }
 
-/// Lines and billboards for [`Renderer::render_with`].
+type AttachmentCache = Vec<((u32, u32), wgpu::TextureView, Option<wgpu::TextureView>)>;
+
+/// Lines and billboards of a [`Frame`], drawn after its meshes.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Overlay<'a> {
     /// Line vertices, two per line.
@@ -474,6 +512,8 @@ impl Renderer {
                 DynamicBuffer::new(wgpu::BufferUsages::VERTEX),
                 DynamicBuffer::new(wgpu::BufferUsages::VERTEX),
             )),
+            readbacks: std::sync::atomic::AtomicUsize::new(0),
+            attachments: std::sync::Mutex::new(Vec::new()),
         })
     }
 
@@ -585,5 +625,5 @@ mod gpu_mesh;
 #[cfg(test)]
 mod tests;
 
-pub use frame::Lights;
+pub use frame::{Frame, Lights};
 pub use gpu_mesh::GpuMesh;

@@ -29,11 +29,10 @@ fn cube_scene(gpu: &Gpu, width: u32, height: u32) -> (RgbaImage, GpuPipeline, Ma
     let img = renderer
         .render(
             gpu,
-            &pipe,
-            camera.eye,
-            &DirectionalLight::default(),
-            Vec4::new(0.02, 0.02, 0.03, 1.0),
-            &[item],
+            &Frame::new(pipe)
+                .with_light(DirectionalLight::default())
+                .with_background(Vec4::new(0.02, 0.02, 0.03, 1.0))
+                .with_items(&[item]),
         )
         .unwrap();
     (img, pipe, model)
@@ -133,18 +132,16 @@ fn lines_and_points_match_their_golden_images() {
         (PointBlend::Additive, "points-additive"),
     ] {
         let img = renderer
-            .render_with(
+            .render(
                 &gpu,
-                &pipe,
-                camera.eye,
-                &DirectionalLight::default(),
-                Vec4::new(0.02, 0.02, 0.03, 1.0),
-                &[],
-                Overlay {
-                    lines: &lines,
-                    points: &points,
-                    blend,
-                },
+                &Frame::new(pipe)
+                    .with_light(DirectionalLight::default())
+                    .with_background(Vec4::new(0.02, 0.02, 0.03, 1.0))
+                    .with_overlay(Overlay {
+                        lines: &lines,
+                        points: &points,
+                        blend,
+                    }),
             )
             .unwrap();
         check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
@@ -153,18 +150,16 @@ fn lines_and_points_match_their_golden_images() {
     assert_eq!(renderer.overlay_reallocations(), (1, 1));
     // the projected origin is where the three axes meet: a line pixel
     let img = renderer
-        .render_with(
+        .render(
             &gpu,
-            &pipe,
-            camera.eye,
-            &DirectionalLight::default(),
-            Vec4::ZERO,
-            &[],
-            Overlay {
-                lines: &lines,
-                points: &[],
-                blend: PointBlend::Alpha,
-            },
+            &Frame::new(pipe)
+                .with_light(DirectionalLight::default())
+                .with_background(Vec4::ZERO)
+                .with_overlay(Overlay {
+                    lines: &lines,
+                    points: &[],
+                    blend: PointBlend::Alpha,
+                }),
         )
         .unwrap();
     let o = pipe.project(Vec3::X * 0.5).unwrap().pixel;
@@ -225,11 +220,10 @@ fn textured_plane_under_each_filter_matches_its_golden_image() {
         let img = renderer
             .render(
                 &gpu,
-                &pipe,
-                camera.eye,
-                &light,
-                Vec4::new(0.3, 0.5, 0.8, 1.0),
-                &[item],
+                &Frame::new(pipe)
+                    .with_light(light)
+                    .with_background(Vec4::new(0.3, 0.5, 0.8, 1.0))
+                    .with_items(&[item]),
             )
             .unwrap();
         check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
@@ -286,11 +280,10 @@ fn msaa_smooths_edges() {
     let msaa = msaa_renderer
         .render(
             &gpu,
-            &pipe,
-            camera.eye,
-            &DirectionalLight::default(),
-            Vec4::new(0.02, 0.02, 0.03, 1.0),
-            &[item],
+            &Frame::new(pipe)
+                .with_light(DirectionalLight::default())
+                .with_background(Vec4::new(0.02, 0.02, 0.03, 1.0))
+                .with_items(&[item]),
         )
         .unwrap();
     let levels = |img: &RgbaImage| {
@@ -322,11 +315,9 @@ fn odd_sizes_zero_sizes_and_empty_scenes() {
     let empty = renderer
         .render(
             &gpu,
-            &pipe,
-            Vec3::Z,
-            &DirectionalLight::default(),
-            Vec4::new(1.0, 0.0, 0.0, 1.0),
-            &[],
+            &Frame::new(pipe)
+                .with_light(DirectionalLight::default())
+                .with_background(Vec4::new(1.0, 0.0, 0.0, 1.0)),
         )
         .unwrap();
     assert!(empty.pixels().all(|p| p.0 == [255, 0, 0, 255]));
@@ -335,11 +326,9 @@ fn odd_sizes_zero_sizes_and_empty_scenes() {
     assert!(matches!(
         renderer.render(
             &gpu,
-            &zero,
-            Vec3::Z,
-            &DirectionalLight::default(),
-            Vec4::ONE,
-            &[]
+            &Frame::new(zero)
+                .with_light(DirectionalLight::default())
+                .with_background(Vec4::ONE)
         ),
         Err(RenderError::TargetSize { .. })
     ));
@@ -371,11 +360,10 @@ fn resizing_the_target_between_frames() {
         renderer
             .render(
                 &gpu,
-                &pipe,
-                camera.eye,
-                &DirectionalLight::default(),
-                Vec4::ZERO,
-                &[item],
+                &Frame::new(pipe)
+                    .with_light(DirectionalLight::default())
+                    .with_background(Vec4::ZERO)
+                    .with_items(&[item]),
             )
             .unwrap()
     };
@@ -420,14 +408,12 @@ fn render_into_a_bgra_view_matches_the_offscreen_image() {
     };
     let bg = Vec4::new(0.1, 0.2, 0.6, 1.0);
     let expected = rgba
-        .render_lit(
+        .render(
             &gpu,
-            &pipe,
-            camera.eye,
-            &lights,
-            bg,
-            &[item],
-            Overlay::default(),
+            &Frame::new(pipe)
+                .with_lights(lights)
+                .with_background(bg)
+                .with_items(&[item]),
         )
         .unwrap();
     let target = gpu.device.create_texture(&wgpu::TextureDescriptor {
@@ -448,12 +434,10 @@ fn render_into_a_bgra_view_matches_the_offscreen_image() {
     bgra.render_into(
         &gpu,
         &view,
-        &pipe,
-        camera.eye,
-        &lights,
-        bg,
-        &[item],
-        Overlay::default(),
+        &Frame::new(pipe)
+            .with_lights(lights)
+            .with_background(bg)
+            .with_items(&[item]),
     )
     .unwrap();
     let encoder = gpu.device.create_command_encoder(&Default::default());
@@ -464,14 +448,12 @@ fn render_into_a_bgra_view_matches_the_offscreen_image() {
     assert_eq!(got, expected);
     // the BGRA renderer's own offscreen path swaps back to RGBA
     let own = bgra
-        .render_lit(
+        .render(
             &gpu,
-            &pipe,
-            camera.eye,
-            &lights,
-            bg,
-            &[item],
-            Overlay::default(),
+            &Frame::new(pipe)
+                .with_lights(lights)
+                .with_background(bg)
+                .with_items(&[item]),
         )
         .unwrap();
     assert_eq!(own, expected);

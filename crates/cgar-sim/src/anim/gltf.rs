@@ -226,13 +226,33 @@ impl GltfSkins {
     /// parse runs under `catch_unwind` and such a panic becomes an error.)
     pub fn load(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| Self::load_unguarded(path)))
-            .unwrap_or_else(|_| Err(err(path, "the glTF parser panicked on this malformed file")))
+        let bytes = std::fs::read(path).map_err(|e| err(path, e.to_string()))?;
+        Self::parse(&bytes, path, path.parent())
     }
 
-    fn load_unguarded(path: &Path) -> Result<Self> {
-        let gltf = gltf::Gltf::open(path).map_err(|e| err(path, e.to_string()))?;
-        let base = path.parent();
+    /// Parses a `.gltf` or `.glb` file held in memory (an embedded asset, bytes from a browser's
+    /// file picker). Buffers must be embedded (`data:` URIs or the GLB chunk): there is no
+    /// folder to resolve external ones against. `name` stands for the file in error messages.
+    ///
+    /// ```
+    /// use cgar_sim::anim::gltf::GltfSkins;
+    /// // not a glTF document: an error that names the source, no panic
+    /// let e = GltfSkins::from_slice(b"{ not json", "inline.gltf").unwrap_err();
+    /// assert!(e.to_string().contains("inline.gltf"));
+    /// ```
+    pub fn from_slice(bytes: &[u8], name: &str) -> Result<Self> {
+        Self::parse(bytes, Path::new(name), None)
+    }
+
+    fn parse(bytes: &[u8], path: &Path, base: Option<&Path>) -> Result<Self> {
+        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            Self::parse_unguarded(bytes, path, base)
+        }))
+        .unwrap_or_else(|_| Err(err(path, "the glTF parser panicked on this malformed file")))
+    }
+
+    fn parse_unguarded(bytes: &[u8], path: &Path, base: Option<&Path>) -> Result<Self> {
+        let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| err(path, e.to_string()))?;
         let buffers = gltf::import_buffers(&gltf.document, base, gltf.blob.clone())
             .map_err(|e| err(path, e.to_string()))?;
         let doc = &gltf.document;
@@ -617,18 +637,20 @@ mod tests {
     use super::*;
     use std::path::PathBuf;
 
-    fn asset(rel: &str) -> Option<PathBuf> {
-        let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../../../shared/assets")
-            .join(rel);
-        if p.exists() {
-            Some(p)
-        } else {
-            eprintln!(
-                "SKIPPED: ../shared/assets/{rel} is absent; the glTF skin test needs the shared assets"
-            );
-            None
-        }
+    /// A shipped model: `$CGAR_ASSETS/rel`, else the repository's `assets/models/rel`. A
+    /// missing file fails the test: nothing is skipped.
+    fn asset(rel: &str) -> PathBuf {
+        let dir = std::env::var_os("CGAR_ASSETS").map_or_else(
+            || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/models"),
+            PathBuf::from,
+        );
+        let p = dir.join(rel);
+        assert!(
+            p.exists(),
+            "{} is missing (assets/models/ ships it)",
+            p.display()
+        );
+        p
     }
 
     const MODELS: [&str; 4] = [
@@ -641,7 +663,7 @@ mod tests {
     #[test]
     fn bind_pose_skinning_is_the_identity_for_every_model() {
         for rel in MODELS {
-            let Some(path) = asset(rel) else { continue };
+            let path = asset(rel);
             let s = GltfSkins::load(&path).unwrap();
             assert!(!s.meshes.is_empty(), "{rel}: no skinned mesh");
             for (m, mesh) in s.meshes.iter().enumerate() {
@@ -669,7 +691,7 @@ mod tests {
     #[test]
     fn mid_animation_poses_are_sane_for_every_model() {
         for rel in MODELS {
-            let Some(path) = asset(rel) else { continue };
+            let path = asset(rel);
             let s = GltfSkins::load(&path).unwrap();
             assert!(!s.animations.is_empty(), "{rel}: no animation");
             let t = s.animations[0].duration * 0.3; // SimpleSkin is back at rest half-way
@@ -728,12 +750,28 @@ mod tests {
         }
     }
 
+    /// The in-memory parse reads what the file parse reads; an external buffer cannot resolve.
+    #[test]
+    fn from_slice_equals_load() {
+        for rel in MODELS {
+            let path = asset(rel);
+            let bytes = std::fs::read(&path).unwrap();
+            assert_eq!(
+                GltfSkins::from_slice(&bytes, rel).unwrap(),
+                GltfSkins::load(&path).unwrap(),
+                "{rel}"
+            );
+        }
+        let external =
+            br#"{"asset":{"version":"2.0"},"buffers":[{"uri":"skin.bin","byteLength":4}]}"#;
+        let e = GltfSkins::from_slice(external, "external.gltf").unwrap_err();
+        assert!(e.to_string().contains("external.gltf"), "{e}");
+    }
+
     /// SimpleSkin: joint 1 rotates about z; a vertex weighted only to it turns with it.
     #[test]
     fn simple_skin_follows_its_joint() {
-        let Some(path) = asset("SimpleSkin/SimpleSkin.gltf") else {
-            return;
-        };
+        let path = asset("SimpleSkin/SimpleSkin.gltf");
         let s = GltfSkins::load(&path).unwrap();
         let mesh = &s.meshes[0];
         let t = 1.5;
@@ -761,7 +799,7 @@ mod tests {
             "CesiumMan/khronos-2017-d9c5cbf/CesiumMan.gltf",
             "RiggedFigure/khronos-2017-d9c5cbf/RiggedFigure.gltf",
         ] {
-            let Some(path) = asset(rel) else { continue };
+            let path = asset(rel);
             let s = GltfSkins::load(&path).unwrap();
             let off: usize = s.meshes.iter().map(|m| m.report.off_vertices).sum();
             assert!(

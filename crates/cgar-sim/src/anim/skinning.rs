@@ -9,6 +9,26 @@
 //!
 //! Beyond the lecture, [`skin_dqs`] blends the bones' rigid motions as dual quaternions
 //! (Kavan et al. 2007), which keeps volume where linear blending collapses (twists).
+//!
+//! Two bones along +x, the elbow bent by 90° about z; a vertex near the forearm turns with it
+//! about the elbow at (1, 0, 0), one near the upper arm stays:
+//!
+//! ```
+//! use cgar_sim::anim::skeleton::Skeleton;
+//! use cgar_sim::anim::skinning::{bone_matrices, bone_segments, nearest_bone_weights, skin_lbs};
+//! use glam::Vec3;
+//! let arm = Skeleton::chain(&[(1.0, Vec3::Z), (1.0, Vec3::Z)])?; // bones [0,1] and [1,2] on x
+//! let mesh = [Vec3::new(0.5, 0.2, 0.0), Vec3::new(1.9, 0.2, 0.0)];
+//! // weights from the rest pose (Skript 6.2.2: the nearest bone segment)
+//! let weights = nearest_bone_weights(&mesh, &bone_segments(&arm, &arm.rest_pose())?)?;
+//! let bent = arm.pose_from_angles(&[0.0, 90f32.to_radians()])?;
+//! let mut skinned = [Vec3::ZERO; 2];
+//! skin_lbs(&mesh, &weights, &bone_matrices(&arm, &bent)?, &mut skinned)?; // v' = T_B' T_B⁻¹ v
+//! assert!((skinned[0] - mesh[0]).length() < 1e-6);
+//! // (0.9, 0.2) from the elbow, turned by 90°: (−0.2, 0.9)
+//! assert!((skinned[1] - Vec3::new(0.8, 0.9, 0.0)).length() < 1e-5);
+//! # Ok::<(), cgar_sim::SimError>(())
+//! ```
 
 use cgar_math::geometry::Segment;
 use cgar_math::matrix::CheckedInverse;

@@ -467,6 +467,36 @@ impl<S: Real> Cloth<S> {
         out.extend((0..self.len()).map(|p| [self.x[0][p], self.x[1][p], self.x[2][p]]));
     }
 
+    /// The grid's triangles for a renderer: two per cell, (a, c, b) and (a, d, c) with
+    /// a = (i, j), b = (i + 1, j), c = (i + 1, j + 1), d = (i, j + 1), indices into
+    /// [`Self::interleaved_positions`]. One winding only: a second, reversed copy would
+    /// z-fight with the first (draw both sides with back-face culling off instead).
+    pub fn triangle_indices(&self) -> Vec<u32> {
+        let (nx, ny) = (self.nx(), self.ny());
+        let mut out = Vec::with_capacity(6 * nx.saturating_sub(1) * ny.saturating_sub(1));
+        for j in 0..ny.saturating_sub(1) {
+            for i in 0..nx.saturating_sub(1) {
+                let (a, b, c, d) = (
+                    (j * nx + i) as u32,
+                    (j * nx + i + 1) as u32,
+                    ((j + 1) * nx + i + 1) as u32,
+                    ((j + 1) * nx + i) as u32,
+                );
+                out.extend([a, c, b, a, d, c]);
+            }
+        }
+        out
+    }
+
+    /// Texture coordinates of the particles, (i / nx, j / ny) in the order of
+    /// [`Self::interleaved_positions`].
+    pub fn texture_coordinates(&self) -> Vec<[f32; 2]> {
+        let (nx, ny) = (self.nx(), self.ny());
+        (0..nx * ny)
+            .map(|k| [(k % nx) as f32 / nx as f32, (k / nx) as f32 / ny as f32])
+            .collect()
+    }
+
     /// Whether particle p is pinned.
     pub fn is_pinned(&self, p: usize) -> bool {
         self.pinned.get(p).copied().unwrap_or(false)

@@ -221,3 +221,32 @@ fn bad_builds_are_errors() {
             .is_err()
     );
 }
+
+/// The render triangulation covers the grid once with one winding: 2(nx−1)(ny−1) triangles
+/// whose areas sum to the sheet's (nx−1)(ny−1)·h², all facing the same way, every index in
+/// range; texture coordinates run (i/nx, j/ny).
+#[test]
+fn render_triangles_tile_the_sheet_once() {
+    let (nx, ny, h) = (4usize, 3usize, 0.5f32);
+    let c = Cloth::<f32>::grid(nx, ny).spacing(h).build().unwrap();
+    let tri = c.triangle_indices();
+    assert_eq!(tri.len(), 6 * (nx - 1) * (ny - 1));
+    assert!(tri.iter().all(|&i| (i as usize) < nx * ny));
+    let mut pos = Vec::new();
+    c.interleaved_positions(&mut pos);
+    let p = |i: u32| glam::Vec3::from_array(pos[i as usize]);
+    let normals: Vec<glam::Vec3> = tri
+        .chunks_exact(3)
+        .map(|t| (p(t[1]) - p(t[0])).cross(p(t[2]) - p(t[0])))
+        .collect();
+    let area: f32 = normals.iter().map(|n| 0.5 * n.length()).sum();
+    assert!(
+        (area - ((nx - 1) * (ny - 1)) as f32 * h * h).abs() < 1e-5,
+        "{area}"
+    );
+    let first = normals[0].normalize();
+    assert!(normals.iter().all(|n| n.normalize().dot(first) > 0.999));
+    let uv = c.texture_coordinates();
+    assert_eq!(uv.len(), nx * ny);
+    assert_eq!(uv[nx + 2], [2.0 / nx as f32, 1.0 / ny as f32]);
+}

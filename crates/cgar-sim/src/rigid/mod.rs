@@ -299,6 +299,27 @@ impl RigidBody2d {
         self.position + DVec2::from_angle(self.angle).rotate(r_in_body)
     }
 
+    /// Whether the world point lies inside (or on) the body's shape: the point is taken into
+    /// the body frame, r = R(−φ)(q − p), and tested against the rectangle, disc or convex
+    /// polygon. A non-finite point is outside.
+    pub fn contains(&self, world_point: DVec2) -> bool {
+        if !world_point.is_finite() {
+            return false;
+        }
+        let r = DVec2::from_angle(-self.angle).rotate(world_point - self.position);
+        match &self.shape {
+            Shape::Rectangle { width, height } => {
+                r.x.abs() <= 0.5 * width && r.y.abs() <= 0.5 * height
+            }
+            Shape::Disc { radius } => r.length_squared() <= radius * radius,
+            Shape::Polygon(poly) => poly
+                .vertices()
+                .iter()
+                .zip(poly.normals())
+                .all(|(v, n)| n.dot(r - *v) <= 0.0),
+        }
+    }
+
     /// The velocity of the body at a world point: v + ω × r.
     pub fn velocity_at(&self, world_point: DVec2) -> DVec2 {
         let r = world_point - self.position;
@@ -445,6 +466,33 @@ mod tests {
         assert_eq!(t, 4.0); // r_x F_y − r_y F_x = 1·4 − 0.5·0
         let (_, a, _, alpha) = b.derivative(f, t);
         assert!((a.y - 4.0 / 3.0).abs() < 1e-12 && (alpha - 4.0 / 1.25).abs() < 1e-12);
+    }
+
+    #[test]
+    fn contains_follows_the_shape_and_the_pose() {
+        // a 2 × 1 rectangle turned by 90° at (3, 1): it spans x ∈ [2.5, 3.5], y ∈ [0, 2]
+        let b = RigidBody2d::new(
+            Shape::Rectangle {
+                width: 2.0,
+                height: 1.0,
+            },
+            1.0,
+        )
+        .unwrap()
+        .at(DVec2::new(3.0, 1.0), core::f64::consts::FRAC_PI_2);
+        assert!(b.contains(DVec2::new(3.0, 1.9)) && b.contains(DVec2::new(3.4, 0.1)));
+        assert!(!b.contains(DVec2::new(3.9, 1.0)) && !b.contains(DVec2::new(3.0, 2.1)));
+        assert!(!b.contains(DVec2::NAN));
+        let disc = RigidBody2d::new(Shape::Disc { radius: 0.5 }, 1.0).unwrap();
+        assert!(disc.contains(DVec2::new(0.3, 0.3)) && !disc.contains(DVec2::new(0.4, 0.4)));
+        // a triangle (0,0), (2,0), (0,2) about its centroid (2/3, 2/3)
+        let (tri, c) =
+            ConvexPolygon::new(&[DVec2::ZERO, DVec2::new(2.0, 0.0), DVec2::new(0.0, 2.0)]).unwrap();
+        let t = RigidBody2d::new(Shape::Polygon(tri), 1.0)
+            .unwrap()
+            .at(c, 0.0);
+        assert!(t.contains(DVec2::new(0.5, 0.5)) && t.contains(DVec2::new(0.1, 1.8)));
+        assert!(!t.contains(DVec2::new(1.2, 1.2)) && !t.contains(DVec2::new(-0.1, 0.5)));
     }
 
     #[test]

@@ -70,6 +70,27 @@ struct Arbiter {
 }
 
 /// Bodies, their contacts and the solver.
+///
+/// A box dropped on the ground comes to rest on it:
+///
+/// ```
+/// use cgar_sim::rigid::{RigidBody2d, Shape};
+/// use cgar_sim::rigid::{World2d, WorldParams};
+/// use glam::DVec2;
+/// let mut world = World2d::new(WorldParams::default()); // gravity (0, −9.81) m/s²
+/// let ground = Shape::Rectangle { width: 10.0, height: 1.0 };
+/// world.add(RigidBody2d::fixed(ground, DVec2::new(0.0, -0.5))?); // top face at y = 0
+/// let crate_ = Shape::Rectangle { width: 1.0, height: 1.0 };
+/// let b = world.add(RigidBody2d::new(crate_, 2.0)?.at(DVec2::new(0.0, 2.0), 0.0));
+/// for _ in 0..240 {
+///     world.step(1.0 / 60.0)?; // 4 s
+/// }
+/// let body = &world.bodies[b];
+/// assert!((body.position.y - 0.5).abs() < 0.01, "resting on the ground: {}", body.position.y);
+/// assert!(body.velocity.length() < 1e-3 && body.angle.abs() < 1e-6);
+/// assert!(world.step(-1.0).is_err()); // a negative or non-finite step is an error
+/// # Ok::<(), cgar_sim::SimError>(())
+/// ```
 #[derive(Debug, Clone, Default)]
 pub struct World2d {
     /// The bodies; indices are stable.

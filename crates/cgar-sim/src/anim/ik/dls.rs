@@ -5,9 +5,20 @@ use glam::DVec3;
 use super::{Chain, Flat, IkParams, IkResult, check_target, result_at};
 use crate::error::Result;
 
+/// The starting damping λ for chains of about 1 m reach, in m: what the benches, the app and
+/// the peers' comparisons use. Scale it with the chain (≈ 0.05 × reach); see
+/// [`damped_least_squares`].
+pub const DEFAULT_DLS_DAMPING: f64 = 0.05;
+
 /// Damped least squares with the analytic Jacobian (Buss 2004): Jₖ = aₖ × (f − pₖ),
 /// Δδ = Jᵀ (J Jᵀ + λ² I)⁻¹ (a − f). λ starts at `damping` and adapts: halved after an
 /// improving step, a failed step is undone and retried with 4λ (Levenberg–Marquardt).
+///
+/// `damping` is the starting λ in metres (the units of the end-effector error; it must be
+/// positive): the step stays short where J Jᵀ has singular values below λ — near a stretched
+/// or folded chain — instead of jumping. Because λ adapts, the start matters little for
+/// convergence; [`DEFAULT_DLS_DAMPING`] (0.05) suits chains of about 1 m, and a chain of length
+/// L takes about 0.05·L. Too large a start only costs the first few iterations (short steps).
 pub fn damped_least_squares(
     chain: &Chain,
     target: DVec3,

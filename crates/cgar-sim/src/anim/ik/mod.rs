@@ -30,8 +30,8 @@
 //!
 //! ```
 //! use cgar_sim::anim::ik::{
-//!     Chain, GradientDescentParams, IkParams, StepRule, ccd, damped_least_squares, fabrik,
-//!     gradient_descent,
+//!     Chain, DEFAULT_DLS_DAMPING, GradientDescentParams, IkParams, StepRule, ccd,
+//!     damped_least_squares, fabrik, gradient_descent,
 //! };
 //! use glam::DVec3;
 //!
@@ -40,14 +40,14 @@
 //! let target = chain.forward(&[0.3, -0.2, 0.5, 0.1, -0.4, 0.2])?.end();
 //! let start = [0.0; 6];
 //! let stop = IkParams::default(); // 1e-6 m
-//! assert!(damped_least_squares(&chain, target, &start, 0.05, &stop)?.reached);
+//! assert!(damped_least_squares(&chain, target, &start, DEFAULT_DLS_DAMPING, &stop)?.reached);
 //! assert!(ccd(&chain, target, &start, &stop)?.reached);
 //! assert!(fabrik(&chain, target, &start, &stop)?.reached);
 //! let bb = GradientDescentParams { step_rule: StepRule::BarzilaiBorwein, ..Default::default() };
 //! let r = gradient_descent(&chain, target, &start, &bb)?;
 //! assert!(r.reached && (r.end - target).length() <= 1e-6);
 //! // out of reach: the closest reach, not an endless loop
-//! let far = damped_least_squares(&chain, DVec3::new(3.0, 0.0, 0.0), &start, 0.05, &stop)?;
+//! let far = damped_least_squares(&chain, DVec3::new(3.0, 0.0, 0.0), &start, DEFAULT_DLS_DAMPING, &stop)?;
 //! assert!(!far.reached && (far.residual - 2.0).abs() < 1e-6);
 //! # Ok::<(), cgar_sim::error::SimError>(())
 //! ```
@@ -62,13 +62,15 @@ mod dls;
 mod fabrik;
 mod flat;
 mod gradient;
+mod solver;
 #[cfg(test)]
 mod tests;
 
 pub use ccd::{CcdParams, ccd, ccd_with};
-pub use dls::damped_least_squares;
+pub use dls::{DEFAULT_DLS_DAMPING, damped_least_squares};
 pub use fabrik::{FabrikResult, fabrik, fabrik_with};
 pub use gradient::{GradientDescentParams, StepRule, gradient_descent};
+pub use solver::{IkSolution, Solver, solve};
 
 /// One link of a chain.
 #[derive(Debug, Clone, PartialEq)]

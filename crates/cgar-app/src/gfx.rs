@@ -1,0 +1,41 @@
+//! The GPU the app draws its 3D views with: eframe's own adapter, device and queue (no second
+//! device), cgar-render's renderer on it, and egui's renderer to register the views' textures.
+
+use std::sync::Arc;
+
+use cgar_render::gpu::Gpu;
+use cgar_render::renderer::Renderer;
+use eframe::egui_wgpu;
+
+/// The shared GPU of every 3D scene.
+pub struct Gfx {
+    /// eframe's adapter, device and queue.
+    pub gpu: Gpu,
+    /// cgar-render's pipelines on that device (drawing into sRGB views of the views' textures).
+    pub renderer: Renderer,
+    /// egui's renderer: the 3D views register their textures with it.
+    pub(crate) egui: Arc<egui::mutex::RwLock<egui_wgpu::Renderer>>,
+}
+
+impl Gfx {
+    /// The renderer on eframe's device, or why there is none.
+    pub fn new(state: &egui_wgpu::RenderState) -> Result<Self, String> {
+        let gpu = Gpu::from_parts(
+            state.adapter.clone(),
+            state.device.clone(),
+            state.queue.clone(),
+        );
+        let renderer = Renderer::new(&gpu).map_err(|e| e.to_string())?;
+        Ok(Self {
+            gpu,
+            renderer,
+            egui: state.renderer.clone(),
+        })
+    }
+
+    /// Frames read back from the GPU so far: the interactive views draw into textures egui
+    /// shows, so this stays at zero (tested).
+    pub fn readbacks(&self) -> usize {
+        self.renderer.readback_count()
+    }
+}
