@@ -8,23 +8,11 @@
 //! An input that panics is saved under `tests/fuzz-regressions/` (commit it as a regression
 //! test: files there are replayed first).
 
+use cgar::math::random::SplitMix64;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> u64 {
-        self.0 ^= self.0 << 13;
-        self.0 ^= self.0 >> 7;
-        self.0 ^= self.0 << 17;
-        self.0
-    }
-    fn below(&mut self, n: usize) -> usize {
-        (self.next() % n.max(1) as u64) as usize
-    }
-}
-
-fn mutate(rng: &mut Rng, data: &[u8]) -> Vec<u8> {
+fn mutate(rng: &mut SplitMix64, data: &[u8]) -> Vec<u8> {
     let mut d = data.to_vec();
     for _ in 0..1 + rng.below(4) {
         let len = d.len().max(1);
@@ -139,7 +127,7 @@ fn loaders_never_panic_on_mutated_files() {
             .and_then(|e| e.to_str())
             .unwrap_or("bin")
             .to_string();
-        let mut rng = Rng(0x9E37_79B9_7F4A_7C15 ^ (k as u64 + 1));
+        let mut rng = SplitMix64::new(k as u64 + 1);
         let deadline = Instant::now() + Duration::from_secs(seconds) / targets.len() as u32;
         let mut runs = 0usize;
         while Instant::now() < deadline {

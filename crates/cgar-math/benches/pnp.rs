@@ -5,31 +5,14 @@
 #![allow(clippy::expect_used, missing_docs)]
 
 use cgar_math::glam::{DMat3, DQuat, DVec2, DVec3};
+use cgar_math::random::SplitMix64;
 use cgar_math::tracking::{
     Pinhole, PnpMethod, Pose, solve_pnp, solve_square_marker, square_marker_points,
 };
 use criterion::{Criterion, criterion_group, criterion_main};
 use std::hint::black_box;
 
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-    fn normal(&mut self) -> f64 {
-        let u1 = self.next().max(1e-300);
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * self.next()).cos()
-    }
-}
-
-fn observe(k: &Pinhole, obj: &[DVec3], pose: &Pose, rng: &mut Rng) -> Option<Vec<DVec2>> {
+fn observe(k: &Pinhole, obj: &[DVec3], pose: &Pose, rng: &mut SplitMix64) -> Option<Vec<DVec2>> {
     obj.iter()
         .map(|p| {
             let pc = pose.transform_point(*p);
@@ -38,22 +21,28 @@ fn observe(k: &Pinhole, obj: &[DVec3], pose: &Pose, rng: &mut Rng) -> Option<Vec
             }
             let uv = k.project(pc).ok()?;
             (uv.x >= 0.0 && uv.x <= 640.0 && uv.y >= 0.0 && uv.y <= 480.0)
-                .then(|| uv + DVec2::new(rng.normal(), rng.normal()) * 0.5)
+                .then(|| uv + DVec2::new(rng.normal_f64(), rng.normal_f64()) * 0.5)
         })
         .collect()
 }
 
 fn cases(k: &Pinhole, square: bool, n: usize) -> Vec<(Vec<DVec3>, Vec<DVec2>)> {
-    let mut rng = Rng(42);
+    let mut rng = SplitMix64::new(42);
     let mut out = Vec::new();
     while out.len() < n {
         let (obj, pose) = if square {
-            let tilt = rng.uniform(0.0, 45f64.to_radians());
-            let a = rng.uniform(0.0, std::f64::consts::TAU);
+            let tilt = rng.range_f64(0.0, 45f64.to_radians());
+            let a = rng.range_f64(0.0, std::f64::consts::TAU);
             let r = DMat3::from_axis_angle(DVec3::new(a.cos(), a.sin(), 0.0), tilt)
-                * DMat3::from_rotation_z(rng.uniform(-std::f64::consts::PI, std::f64::consts::PI));
-            let z = rng.uniform(0.3, 1.0);
-            let t = DVec3::new(rng.uniform(-0.3, 0.3) * z, rng.uniform(-0.2, 0.2) * z, z);
+                * DMat3::from_rotation_z(
+                    rng.range_f64(-std::f64::consts::PI, std::f64::consts::PI),
+                );
+            let z = rng.range_f64(0.3, 1.0);
+            let t = DVec3::new(
+                rng.range_f64(-0.3, 0.3) * z,
+                rng.range_f64(-0.2, 0.2) * z,
+                z,
+            );
             (
                 square_marker_points(0.1).to_vec(),
                 Pose {
@@ -65,16 +54,25 @@ fn cases(k: &Pinhole, square: bool, n: usize) -> Vec<(Vec<DVec3>, Vec<DVec2>)> {
             let obj: Vec<DVec3> = (0..50)
                 .map(|_| {
                     DVec3::new(
-                        rng.uniform(-0.2, 0.2),
-                        rng.uniform(-0.2, 0.2),
-                        rng.uniform(-0.2, 0.2),
+                        rng.range_f64(-0.2, 0.2),
+                        rng.range_f64(-0.2, 0.2),
+                        rng.range_f64(-0.2, 0.2),
                     )
                 })
                 .collect();
-            let q = DQuat::from_xyzw(rng.normal(), rng.normal(), rng.normal(), rng.normal())
-                .normalize();
-            let z = rng.uniform(1.0, 2.0);
-            let t = DVec3::new(rng.uniform(-0.2, 0.2) * z, rng.uniform(-0.15, 0.15) * z, z);
+            let q = DQuat::from_xyzw(
+                rng.normal_f64(),
+                rng.normal_f64(),
+                rng.normal_f64(),
+                rng.normal_f64(),
+            )
+            .normalize();
+            let z = rng.range_f64(1.0, 2.0);
+            let t = DVec3::new(
+                rng.range_f64(-0.2, 0.2) * z,
+                rng.range_f64(-0.15, 0.15) * z,
+                z,
+            );
             (
                 obj,
                 Pose {

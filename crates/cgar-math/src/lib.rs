@@ -48,6 +48,7 @@ pub mod error;
 pub mod geometry;
 pub mod lecture_notes;
 pub mod matrix;
+pub mod random;
 pub mod real;
 pub mod scene_graph;
 pub mod tracking;

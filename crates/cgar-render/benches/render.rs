@@ -15,6 +15,7 @@ use std::hint::black_box;
 
 use cgar_math::camera::{GpuCamera, GpuPipeline};
 use cgar_math::geometry::Ray;
+use cgar_math::random::SplitMix64;
 use cgar_render::mesh::Mesh;
 use cgar_render::picking::{BvhQuality, PickScene};
 use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, GpuMesh, Material, Renderer};
@@ -31,13 +32,8 @@ fn bvh(c: &mut Criterion) {
     });
     let sphere = Mesh::uv_sphere(1.0, 224, 224).expect("sphere"); // 100k triangles
     let scene = PickScene::build(&[(&sphere, Mat4::IDENTITY)]).expect("bvh");
-    let mut s = 99u64;
-    let mut rnd = || {
-        s = s
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((s >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
-    };
+    let mut s = SplitMix64::new(99);
+    let mut rnd = || s.range_f32(-1.0, 1.0);
     let rays: Vec<Ray<Vec3>> = (0..100_000)
         .filter_map(|_| {
             Ray::through(

@@ -11,7 +11,8 @@
 
 use std::error::Error;
 
-use cgar_render::ar::{ArScene, ArSettings, SplitMix};
+use cgar_math::random::SplitMix64;
+use cgar_render::ar::{ArScene, ArSettings};
 use cgar_render::gpu::Gpu;
 use cgar_render::renderer::Renderer;
 use serde_json::json;
@@ -49,7 +50,7 @@ fn main() -> Result<(), Box<dyn Error>> {
             ..Default::default()
         },
     )?;
-    let mut rng = SplitMix::new(seed);
+    let mut rng = SplitMix64::new(seed);
     let (mut found, mut corner_sq) = (0usize, 0.0);
     let (mut rot, mut trans, mut reproj) = (Vec::new(), Vec::new(), Vec::new());
     let mut last = None;

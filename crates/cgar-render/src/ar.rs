@@ -10,7 +10,8 @@
 //! [`Pinhole::clip_from_camera_gpu`] so that a point the intrinsics map to the pixel (u, v)
 //! is drawn where the detector measures (u, v).
 
-use cgar_math::glam::{DMat3, DVec2, DVec3, Mat4, Vec3, Vec4};
+use cgar_math::glam::{DVec2, DVec3, Mat4, Vec3, Vec4};
+use cgar_math::random::SplitMix64;
 use cgar_math::tracking::{
     DetectorParameters, GPU_FROM_VISION, GrayImage, MarkerDictionary, Pinhole, PlanarPoses, Pose,
     detect_markers, solve_square_marker, square_marker_points,
@@ -89,61 +90,6 @@ pub struct ArReport {
     pub corner_rms_px: f64,
     /// Reprojection RMS of the estimated pose on the detected corners, pixels.
     pub reprojection_rms: f64,
-}
-
-/// A tiny deterministic generator (splitmix64) for views and noise.
-#[derive(Debug, Clone)]
-pub struct SplitMix(u64);
-
-impl SplitMix {
-    /// A generator from a seed.
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-    /// Uniform in [0, 1).
-    pub fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Uniform in [lo, hi).
-    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next_f64()
-    }
-    /// Standard normal (Box–Muller).
-    pub fn normal(&mut self) -> f64 {
-        let u = self.next_f64().max(1e-300);
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * self.next_f64()).cos()
-    }
-}
-
-/// The vision camera at `eye` looking at `target` with `roll` radians about its optical axis
-/// (roll 0 keeps the world z axis pointing up in the image as far as possible).
-pub fn look_at(eye: DVec3, target: DVec3, roll: f64) -> Result<Pose> {
-    let d = target - eye;
-    if !(d.is_finite() && roll.is_finite()) {
-        return Err(MathError::NonFinite { what: "AR camera" }.into());
-    }
-    let z = d
-        .try_normalize()
-        .ok_or(MathError::DegenerateCamera("eye = target"))?;
-    let up = if z.cross(DVec3::Z).length() > 1e-6 {
-        DVec3::Z
-    } else {
-        DVec3::Y
-    };
-    // image y points down: x = z × up points right
-    let x = z.cross(up).normalize();
-    let y = z.cross(x);
-    let (s, c) = roll.sin_cos();
-    let (x, y) = (x * c + y * s, y * c - x * s);
-    let rotation = DMat3::from_cols(x, y, z).transpose();
-    Ok(Pose {
-        rotation,
-        translation: -(rotation * eye),
-    })
 }
 
 /// The marker including its white quiet zone (8 cells of 6 per marker side), object corners.
@@ -298,10 +244,10 @@ impl ArScene {
             img = box_blur(&img, self.settings.blur_radius);
         }
         if self.settings.noise_sigma > 0.0 {
-            let mut rng = SplitMix::new(self.settings.seed);
+            let mut rng = SplitMix64::new(self.settings.seed);
             for p in img.pixels_mut() {
                 for c in 0..3 {
-                    let v = p.0[c] as f64 + rng.normal() * self.settings.noise_sigma;
+                    let v = p.0[c] as f64 + rng.normal_f64() * self.settings.noise_sigma;
                     p.0[c] = v.round().clamp(0.0, 255.0) as u8;
                 }
             }
@@ -425,26 +371,26 @@ impl ArScene {
     /// with the whole marker (quiet zone included) at least 4 px inside the frame.
     pub fn random_view(
         &self,
-        rng: &mut SplitMix,
+        rng: &mut SplitMix64,
         distance: (f64, f64),
         max_tilt: f64,
     ) -> Result<Pose> {
         let s = &self.settings;
         for _ in 0..1000 {
-            let d = rng.uniform(distance.0, distance.1);
-            let tilt = rng.uniform(0.0, max_tilt);
-            let az = rng.uniform(0.0, std::f64::consts::TAU);
+            let d = rng.range_f64(distance.0, distance.1);
+            let tilt = rng.range_f64(0.0, max_tilt);
+            let az = rng.range_f64(0.0, std::f64::consts::TAU);
             let target = DVec3::new(
-                rng.uniform(-0.5, 0.5) * s.marker_side,
-                rng.uniform(-0.5, 0.5) * s.marker_side,
+                rng.range_f64(-0.5, 0.5) * s.marker_side,
+                rng.range_f64(-0.5, 0.5) * s.marker_side,
                 0.0,
             );
             let eye =
                 target + d * DVec3::new(tilt.sin() * az.cos(), tilt.sin() * az.sin(), tilt.cos());
-            let pose = look_at(
+            let pose = Pose::look_at(
                 eye,
                 target,
-                rng.uniform(-std::f64::consts::PI, std::f64::consts::PI),
+                rng.range_f64(-std::f64::consts::PI, std::f64::consts::PI),
             )?;
             let inside = outer_corners(s.marker_side).iter().all(|p| {
                 s.intrinsics
@@ -536,11 +482,11 @@ mod tests {
 
     #[test]
     fn look_at_builds_a_vision_camera() {
-        let pose = look_at(DVec3::new(0.0, 0.0, 1.0), DVec3::ZERO, 0.0).unwrap();
+        let pose = Pose::look_at(DVec3::new(0.0, 0.0, 1.0), DVec3::ZERO, 0.0).unwrap();
         // straight down at the marker: it is 1 m ahead
         assert!((pose.transform_point(DVec3::ZERO) - DVec3::new(0.0, 0.0, 1.0)).length() < 1e-12);
         assert!((pose.rotation.determinant() - 1.0).abs() < 1e-12);
-        assert!(look_at(DVec3::ONE, DVec3::ONE, 0.0).is_err());
+        assert!(Pose::look_at(DVec3::ONE, DVec3::ONE, 0.0).is_err());
     }
 
     /// The detection target: ≥ 19 of 20 random views (0.3–2 m, tilt ≤ 60°) found and
@@ -558,7 +504,7 @@ mod tests {
                 ..Default::default()
             };
             let scene = ArScene::new(&gpu, settings).unwrap();
-            let mut rng = SplitMix::new(2026);
+            let mut rng = SplitMix64::new(2026);
             let (mut found, mut sq) = (0, 0.0);
             for i in 0..20 {
                 let truth = scene
@@ -602,7 +548,8 @@ mod tests {
             ..Default::default()
         };
         let scene = ArScene::new(&gpu, settings).unwrap();
-        let truth = look_at(DVec3::new(0.25, -0.3, 0.35), DVec3::new(0.0, 0.0, 0.0), 0.2).unwrap();
+        let truth =
+            Pose::look_at(DVec3::new(0.25, -0.3, 0.35), DVec3::new(0.0, 0.0, 0.0), 0.2).unwrap();
         let frame = scene.render_camera_frame(&gpu, &renderer, &truth).unwrap();
         let t = scene.track(&frame).unwrap();
         let r = scene.report(&t, &truth).unwrap();
@@ -626,7 +573,8 @@ mod tests {
         let (x, y) = (c.x.round() as u32, c.y.round() as u32);
         assert_ne!(out.get_pixel(x, y), frame.get_pixel(x, y));
         // errors: a frame without the marker
-        let away = look_at(DVec3::new(1.2, 1.2, 0.3), DVec3::new(1.4, 1.4, 0.0), 0.0).unwrap();
+        let away =
+            Pose::look_at(DVec3::new(1.2, 1.2, 0.3), DVec3::new(1.4, 1.4, 0.0), 0.0).unwrap();
         let empty = scene.render_camera_frame(&gpu, &renderer, &away).unwrap();
         assert!(matches!(scene.track(&empty), Err(RenderError::Tracking(_))));
     }

@@ -40,9 +40,38 @@ pub enum RenderError {
         /// naga's report.
         message: String,
     },
-    /// A mesh that cannot be drawn (indices out of range, non-finite positions …).
+    /// A mesh that cannot be drawn or picked (indices out of range, non-finite positions, no
+    /// triangles, an update of the wrong size).
     #[error("invalid mesh: {0}")]
     Mesh(String),
+    /// A colour format or sample count the renderer does not draw into.
+    #[error("unsupported render target: {0}")]
+    UnsupportedTarget(String),
+    /// More point lights than the shader holds.
+    #[error("{count} point lights (at most {max})")]
+    TooManyLights {
+        /// Lights asked for.
+        count: usize,
+        /// [`crate::renderer::MAX_POINT_LIGHTS`].
+        max: usize,
+    },
+    /// A frame's parameters are not finite or out of range (a light, the background).
+    #[error("invalid frame: {0}")]
+    InvalidFrame(String),
+    /// A handle that names no mesh or texture of the scene.
+    #[error("no {kind} {index} in the scene")]
+    UnknownHandle {
+        /// "mesh" or "texture".
+        kind: &'static str,
+        /// The handle's index.
+        index: usize,
+    },
+    /// An empty scene has no bounds to frame a camera on.
+    #[error("an empty scene cannot be framed")]
+    EmptyScene,
+    /// A mesh beyond what the picking structure can index.
+    #[error("picking: {0}")]
+    PickingLimit(String),
     /// A model file that could not be read or is malformed.
     #[error("model file {file}: {problem}")]
     Load {

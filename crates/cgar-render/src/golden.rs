@@ -1,4 +1,5 @@
-//! Golden-image comparison for render tests.
+//! Golden-image comparison for render tests (feature `test-support`: it resolves paths inside
+//! this repository, so it is a test helper, not part of the published API).
 //!
 //! An image is compared with `assets/golden/<name>.png` by the per-pixel difference (the
 //! largest channel difference, 0–255): its mean and its 99th percentile must stay within the

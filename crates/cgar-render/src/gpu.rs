@@ -85,8 +85,9 @@ pub(crate) fn next_resource_id() -> u64 {
     NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
-/// For tests and tools: the GPU, or — when none is available — `None` after one loud line on
+/// For tests (feature `test-support`): the GPU, or — when none is available — `None` after one loud line on
 /// stderr. With `CGAR_REQUIRE_GPU=1` (set by CI) a missing GPU is a failure instead.
+#[cfg(any(test, feature = "test-support"))]
 pub fn gpu_or_skip(what: &str) -> Option<Gpu> {
     match Gpu::new() {
         Ok(g) => Some(g),

@@ -43,6 +43,7 @@
 pub mod ar;
 pub mod color;
 pub mod error;
+#[cfg(any(test, feature = "test-support"))]
 pub mod golden;
 pub mod gpu;
 pub mod loaders;

@@ -183,9 +183,7 @@ impl RenderScene {
             }
             .into());
         }
-        let bounds = self
-            .bounds()
-            .ok_or(RenderError::Mesh("an empty scene cannot be framed".into()))?;
+        let bounds = self.bounds().ok_or(RenderError::EmptyScene)?;
         Ok(crate::renderer::framing_camera(&bounds, fovy))
     }
 
@@ -220,12 +218,18 @@ impl RenderScene {
     pub fn attach(&mut self, node: NodeId, drawable: Drawable) -> Result<()> {
         self.graph.node(node)?;
         if drawable.mesh.0 >= self.meshes.len() {
-            return Err(RenderError::Mesh(format!("no mesh {}", drawable.mesh.0)));
+            return Err(RenderError::UnknownHandle {
+                kind: "mesh",
+                index: drawable.mesh.0,
+            });
         }
         if let Some((t, _)) = drawable.texture
             && t.0 >= self.textures.len()
         {
-            return Err(RenderError::Mesh(format!("no texture {}", t.0)));
+            return Err(RenderError::UnknownHandle {
+                kind: "texture",
+                index: t.0,
+            });
         }
         self.drawables.push((node, drawable));
         Ok(())

@@ -24,6 +24,7 @@
 use std::hint::black_box;
 use std::time::Instant;
 
+use cgar_math::random::SplitMix64;
 use cgar_sim::anim::ik::{
     Acceleration, CcdParams, Chain, GradientDescentParams, IkParams, StepRule, ccd, ccd_with,
     damped_least_squares, fabrik, fabrik_with, gradient_descent,
@@ -77,17 +78,6 @@ fn lbs(c: &mut Criterion) {
     g.finish();
 }
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
-
 /// One IK solver as the benchmark runs it: (target reached, iterations).
 type Solve<'a> = Box<dyn Fn(DVec3) -> (bool, usize) + 'a>;
 
@@ -114,10 +104,10 @@ fn ik(c: &mut Criterion) {
     let mut report = Vec::new();
     for n in [2usize, 6, 20] {
         let chain = Chain::peers(n, false).expect("chain");
-        let mut rng = Lcg(7 + n as u64);
+        let mut rng = SplitMix64::new(7 + n as u64);
         let targets: Vec<DVec3> = (0..64)
             .map(|_| {
-                let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+                let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
                 chain.forward(&a).expect("fk").end()
             })
             .collect();

@@ -26,41 +26,11 @@
 //! # Ok::<(), cgar_sim::SimError>(())
 //! ```
 
+use cgar_math::random::SplitMix64;
 use glam::{Vec3, Vec4};
 
 use crate::error::{Result, SimError, non_negative, positive};
 use crate::integrator::{self, Integrator, Scratch, SecondOrderSystem};
-
-/// A small deterministic random generator (SplitMix64): equal seeds give equal runs on every
-/// platform.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Rng(u64);
-
-impl Rng {
-    /// A generator from a seed.
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-
-    /// The next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-
-    /// Uniform in [0, 1).
-    pub fn next_f32(&mut self) -> f32 {
-        (self.next_u64() >> 40) as f32 / (1u64 << 24) as f32
-    }
-
-    /// Uniform in [−1, 1).
-    pub fn symmetric(&mut self) -> f32 {
-        self.next_f32() * 2.0 - 1.0
-    }
-}
 
 /// External forces on every particle (Skript 8.1.1).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -307,7 +277,7 @@ pub struct ParticleSystem {
     /// Parameters.
     pub params: ParticleParams,
     /// Each emitter with its generator and its emission account.
-    emitters: Vec<(Emitter, Rng, Emission)>,
+    emitters: Vec<(Emitter, SplitMix64, Emission)>,
     time: f64,
     scratch: Scratch<f32>,
 }
@@ -368,7 +338,7 @@ impl ParticleSystem {
     /// Adds an emitter; fails for invalid emitter parameters.
     pub fn add_emitter(&mut self, emitter: Emitter) -> Result<()> {
         emitter.validate()?;
-        let rng = Rng::new(emitter.seed);
+        let rng = SplitMix64::new(emitter.seed);
         self.emitters.push((emitter, rng, Emission::default()));
         Ok(())
     }
@@ -583,7 +553,7 @@ fn euler(p: &mut Particles, f: Forces, dt: f32, symplectic: bool) -> bool {
 
 /// Draws one particle: a point of the emitter disc, a direction in the cone, a speed and a
 /// lifetime.
-fn sample(e: &Emitter, rng: &mut Rng) -> (Vec3, Vec3, f32) {
+fn sample(e: &Emitter, rng: &mut SplitMix64) -> (Vec3, Vec3, f32) {
     let axis = e.direction.normalize_or(Vec3::Y);
     let (t1, t2) = axis.any_orthonormal_pair();
     // uniform on the disc
@@ -596,8 +566,8 @@ fn sample(e: &Emitter, rng: &mut Rng) -> (Vec3, Vec3, f32) {
     let sin_t = (1.0 - cos_t * cos_t).max(0.0).sqrt();
     let phi = rng.next_f32() * core::f32::consts::TAU;
     let dir = axis * cos_t + (t1 * phi.cos() + t2 * phi.sin()) * sin_t;
-    let speed = (e.speed + e.speed_spread * rng.symmetric()).max(0.0);
-    let life = e.lifetime + e.lifetime_spread * rng.symmetric();
+    let speed = (e.speed + e.speed_spread * rng.range_f32(-1.0, 1.0)).max(0.0);
+    let life = e.lifetime + e.lifetime_spread * rng.range_f32(-1.0, 1.0);
     (pos, dir * speed, life)
 }
 

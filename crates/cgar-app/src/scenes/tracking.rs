@@ -2,8 +2,9 @@
 //! reprojection error, step the optimisers with an error plot) and the AR loop on rendered
 //! frames (detect the marker, estimate the pose, draw a cube on it).
 
+use cgar_math::random::SplitMix64;
 use cgar_math::tracking::{Intrinsics1d, MarkerCamera2d, Tracking2dParameters};
-use cgar_render::ar::{ArScene, ArSettings, SplitMix};
+use cgar_render::ar::{ArScene, ArSettings};
 use glam::{DVec2, Vec2};
 
 use super::Canvas;
@@ -94,7 +95,7 @@ impl ArState {
             self.report = "AR scene unavailable".into();
             return;
         };
-        let mut rng = SplitMix::new(seed);
+        let mut rng = SplitMix64::new(seed);
         let result = (|| -> Result<(image::RgbaImage, String), String> {
             let truth = scene
                 .random_view(&mut rng, (0.3, 2.0), 60f64.to_radians())

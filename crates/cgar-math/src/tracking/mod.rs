@@ -20,6 +20,7 @@ pub mod pinhole;
 pub mod planar;
 pub mod pnp;
 pub mod pose;
+mod refine;
 #[cfg(test)]
 mod tests;
 

@@ -14,11 +14,11 @@ use glam::{DMat3, DVec2, DVec3};
 
 use super::linalg::{rotation_z_to, solve};
 use super::pinhole::Pinhole;
-use super::pnp::{
+use super::pose::Pose;
+use super::refine::{
     LmParameters, PnpSolution, Shape, check_image_spread, check_in_front, check_inputs, refine_lm,
     shape, spread,
 };
-use super::pose::Pose;
 use crate::error::{MathError, Result};
 
 /// Both poses of a planar target, ranked: `best` has the lower reprojection error.

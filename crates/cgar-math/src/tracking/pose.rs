@@ -2,6 +2,7 @@
 
 use glam::{DMat3, DMat4, DVec3};
 
+use crate::camera::LectureCamera;
 use crate::error::{MathError, Result};
 
 /// The pose of an object in front of a camera: `p_in_camera = rotation · p_in_object +
@@ -20,6 +21,48 @@ impl Pose {
         rotation: DMat3::IDENTITY,
         translation: DVec3::ZERO,
     };
+
+    /// The pose (camera_from_world) of a vision camera (x right, y down, z forward:
+    /// [`super::pinhole`]) at `eye` looking at `target`, turned by `roll` radians about its
+    /// optical axis. Roll 0 keeps world +z up in the image, or world +y when the view runs
+    /// along z.
+    ///
+    /// The axes are the lecture's look-at frame (Skript 3.2.2, [`LectureCamera::look_at`])
+    /// turned by 180° about the viewing direction: the lecture's mirrored x and y next to
+    /// the vision ones, so there is one look-at in the project.
+    ///
+    /// ```
+    /// # use cgar_math::glam::DVec3;
+    /// # use cgar_math::tracking::Pose;
+    /// let pose = Pose::look_at(DVec3::new(0.0, -2.0, 0.0), DVec3::ZERO, 0.0)?;
+    /// // the target lies straight ahead, 2 units along the optical axis
+    /// assert!((pose.transform_point(DVec3::ZERO) - DVec3::new(0.0, 0.0, 2.0)).length() < 1e-12);
+    /// // world up (+z) points up in the image, i.e. along −y of the vision frame
+    /// assert!((pose.rotation * DVec3::Z - DVec3::new(0.0, -1.0, 0.0)).length() < 1e-12);
+    /// # Ok::<(), cgar_math::MathError>(())
+    /// ```
+    pub fn look_at(eye: DVec3, target: DVec3, roll: f64) -> Result<Self> {
+        if !roll.is_finite() {
+            return Err(MathError::NonFinite {
+                what: "camera roll",
+            });
+        }
+        let view = (target - eye).normalize_or_zero();
+        let up = if view.cross(DVec3::Z).length() > 1e-3 {
+            DVec3::Z
+        } else {
+            DVec3::Y
+        };
+        let lecture = LectureCamera::look_at(eye, target, up)?;
+        let (x, y, z) = (-lecture.x, -lecture.y, lecture.z);
+        let (s, c) = roll.sin_cos();
+        let (x, y) = (x * c + y * s, y * c - x * s);
+        let rotation = DMat3::from_cols(x, y, z).transpose();
+        Ok(Self {
+            rotation,
+            translation: -(rotation * eye),
+        })
+    }
 
     /// Maps a point from object to camera coordinates.
     pub fn transform_point(&self, p_in_object: DVec3) -> DVec3 {

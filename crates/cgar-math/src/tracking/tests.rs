@@ -8,45 +8,27 @@ use glam::{DMat3, DVec2, DVec3};
 use super::*;
 use crate::error::MathError;
 
-/// splitmix64: a tiny deterministic generator for test data.
-pub(crate) struct Rng(u64);
-
-impl Rng {
-    pub(crate) fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-    pub(crate) fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    pub(crate) fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
-    }
-    pub(crate) fn normal(&mut self) -> f64 {
-        let u1 = self.uniform(1e-300, 1.0);
-        let u2 = self.uniform(0.0, 1.0);
-        (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-    }
-}
+use crate::random::SplitMix64;
 
 fn k() -> Pinhole {
     Pinhole::new(800.0, 800.0, 320.0, 240.0).unwrap()
 }
 
 /// The peers' square-marker case: tilt ≤ 45°, z in 0.3..1 m, in view.
-fn square_case(rng: &mut Rng, noise: f64) -> (Vec<DVec3>, Vec<DVec2>, Pose) {
+fn square_case(rng: &mut SplitMix64, noise: f64) -> (Vec<DVec3>, Vec<DVec2>, Pose) {
     loop {
         let obj = square_marker_points(0.1).to_vec();
-        let tilt = rng.uniform(0.0, 45f64.to_radians());
-        let ang = rng.uniform(0.0, std::f64::consts::TAU);
+        let tilt = rng.range_f64(0.0, 45f64.to_radians());
+        let ang = rng.range_f64(0.0, std::f64::consts::TAU);
         let axis = DVec3::new(ang.cos(), ang.sin(), 0.0);
         let rot = DMat3::from_axis_angle(axis, tilt)
-            * DMat3::from_rotation_z(rng.uniform(-std::f64::consts::PI, std::f64::consts::PI));
-        let z = rng.uniform(0.3, 1.0);
-        let t = DVec3::new(rng.uniform(-0.3, 0.3) * z, rng.uniform(-0.2, 0.2) * z, z);
+            * DMat3::from_rotation_z(rng.range_f64(-std::f64::consts::PI, std::f64::consts::PI));
+        let z = rng.range_f64(0.3, 1.0);
+        let t = DVec3::new(
+            rng.range_f64(-0.3, 0.3) * z,
+            rng.range_f64(-0.2, 0.2) * z,
+            z,
+        );
         let pose = Pose {
             rotation: rot,
             translation: t,
@@ -57,27 +39,36 @@ fn square_case(rng: &mut Rng, noise: f64) -> (Vec<DVec3>, Vec<DVec2>, Pose) {
     }
 }
 
-fn random_rotation(rng: &mut Rng) -> DMat3 {
-    let q = glam::DQuat::from_xyzw(rng.normal(), rng.normal(), rng.normal(), rng.normal());
+fn random_rotation(rng: &mut SplitMix64) -> DMat3 {
+    let q = glam::DQuat::from_xyzw(
+        rng.normal_f64(),
+        rng.normal_f64(),
+        rng.normal_f64(),
+        rng.normal_f64(),
+    );
     DMat3::from_quat(q.normalize())
 }
 
 /// The peers' 50-point case: a 0.4 m cube at 1–2 m, uniform rotation.
-fn cloud_case(rng: &mut Rng, noise: f64) -> (Vec<DVec3>, Vec<DVec2>, Pose) {
+fn cloud_case(rng: &mut SplitMix64, noise: f64) -> (Vec<DVec3>, Vec<DVec2>, Pose) {
     loop {
         let obj: Vec<DVec3> = (0..50)
             .map(|_| {
                 DVec3::new(
-                    rng.uniform(-0.2, 0.2),
-                    rng.uniform(-0.2, 0.2),
-                    rng.uniform(-0.2, 0.2),
+                    rng.range_f64(-0.2, 0.2),
+                    rng.range_f64(-0.2, 0.2),
+                    rng.range_f64(-0.2, 0.2),
                 )
             })
             .collect();
-        let z = rng.uniform(1.0, 2.0);
+        let z = rng.range_f64(1.0, 2.0);
         let pose = Pose {
             rotation: random_rotation(rng),
-            translation: DVec3::new(rng.uniform(-0.2, 0.2) * z, rng.uniform(-0.15, 0.15) * z, z),
+            translation: DVec3::new(
+                rng.range_f64(-0.2, 0.2) * z,
+                rng.range_f64(-0.15, 0.15) * z,
+                z,
+            ),
         };
         if let Some(img) = observe(&obj, &pose, rng, noise) {
             return (obj, img, pose);
@@ -85,7 +76,7 @@ fn cloud_case(rng: &mut Rng, noise: f64) -> (Vec<DVec3>, Vec<DVec2>, Pose) {
     }
 }
 
-fn observe(obj: &[DVec3], pose: &Pose, rng: &mut Rng, noise: f64) -> Option<Vec<DVec2>> {
+fn observe(obj: &[DVec3], pose: &Pose, rng: &mut SplitMix64, noise: f64) -> Option<Vec<DVec2>> {
     let mut out = Vec::new();
     for p in obj {
         let pc = pose.transform_point(*p);
@@ -96,7 +87,7 @@ fn observe(obj: &[DVec3], pose: &Pose, rng: &mut Rng, noise: f64) -> Option<Vec<
         if uv.x < 0.0 || uv.x > 640.0 || uv.y < 0.0 || uv.y > 480.0 {
             return None;
         }
-        out.push(uv + DVec2::new(rng.normal(), rng.normal()) * noise);
+        out.push(uv + DVec2::new(rng.normal_f64(), rng.normal_f64()) * noise);
     }
     Some(out)
 }
@@ -108,7 +99,7 @@ fn median(mut v: Vec<f64>) -> f64 {
 
 #[test]
 fn exact_data_gives_the_exact_pose() {
-    let mut rng = Rng::new(1);
+    let mut rng = SplitMix64::new(1);
     for _ in 0..50 {
         let (obj, img, truth) = cloud_case(&mut rng, 0.0);
         let dlt = solve_pnp_dlt(&k(), &obj, &img).unwrap();
@@ -169,7 +160,7 @@ fn planar_ambiguity_gives_both_poses_ranked() {
 fn noisy_accuracy_matches_the_peers_figures() {
     // bench_pnp.py (0.5 px noise): cv2 IPPE_SQUARE median rotation error ~1.0°, ITERATIVE on
     // 50 points 0.09°. The thresholds here sit 25 % above those medians.
-    let mut rng = Rng::new(7);
+    let mut rng = SplitMix64::new(7);
     let (mut rs, mut rc, mut ts) = (Vec::new(), Vec::new(), Vec::new());
     for _ in 0..400 {
         let (_, img, truth) = square_case(&mut rng, 0.5);
@@ -264,7 +255,7 @@ fn bad_inputs_are_typed_errors() {
 
 #[test]
 fn solves_are_deterministic() {
-    let mut rng = Rng::new(3);
+    let mut rng = SplitMix64::new(3);
     let (obj, img, _) = cloud_case(&mut rng, 0.5);
     let a = solve_pnp(&k(), &obj, &img, PnpMethod::Lm).unwrap();
     let b = solve_pnp(&k(), &obj, &img, PnpMethod::Lm).unwrap();
@@ -340,7 +331,7 @@ pub(crate) fn warp_marker(id: usize, side: f64, pose: &Pose) -> GrayImage {
 
 #[test]
 fn detects_warped_markers_with_subpixel_corners_and_rotation() {
-    let mut rng = Rng::new(11);
+    let mut rng = SplitMix64::new(11);
     // the warp averages intensities linearly (no sRGB encoding): gamma 1
     let params = DetectorParameters {
         edge_gamma: 1.0,

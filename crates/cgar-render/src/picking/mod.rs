@@ -148,9 +148,8 @@ impl PickScene {
         params.max_prims_per_leaf = 4;
         let bvh2 = build_bvh2_from_tris(&tris, params, &mut Duration::default());
         let bvh = wide::Bvh4::from_bvh2(&bvh2, &triangles).map_err(|_| {
-            RenderError::Mesh(
-                "BVH too large for picking: a leaf over 64 triangles or over 2^27 leaf blocks"
-                    .into(),
+            RenderError::PickingLimit(
+                "BVH too large: a leaf over 64 triangles or over 2^27 leaf blocks".into(),
             )
         })?;
         let (lo, hi) = triangles
@@ -301,15 +300,11 @@ impl PickScene {
 mod tests {
     use super::*;
     use cgar_math::camera::GpuCamera;
+    use cgar_math::random::SplitMix64;
 
     fn random_rays(n: usize, seed: u64, from: f32, aim: f32) -> Vec<Ray<Vec3>> {
-        let mut s = seed;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((s >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
-        };
+        let mut s = SplitMix64::new(seed);
+        let mut rnd = || s.range_f32(-1.0, 1.0);
         (0..n)
             .filter_map(|_| {
                 let origin = Vec3::new(rnd(), rnd(), rnd()) * from;
@@ -424,13 +419,8 @@ mod tests {
             (&cube, Mat4::from_translation(Vec3::new(1.5, 0.0, 0.0))),
         ])
         .unwrap();
-        let mut s = 12345u64;
-        let mut rnd = || {
-            s = s
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((s >> 40) as f32 / (1u64 << 24) as f32) * 2.0 - 1.0
-        };
+        let mut s = SplitMix64::new(12345);
+        let mut rnd = || s.range_f32(-1.0, 1.0);
         let mut hits = 0;
         for _ in 0..2000 {
             let origin = Vec3::new(rnd(), rnd(), rnd()) * 4.0;

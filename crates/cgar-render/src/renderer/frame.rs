@@ -214,13 +214,13 @@ impl Renderer {
         } = *frame;
         let eye = camera.eye_in_world();
         if lights.points.len() > MAX_POINT_LIGHTS {
-            return Err(RenderError::Mesh(format!(
-                "{} point lights (at most {MAX_POINT_LIGHTS})",
-                lights.points.len()
-            )));
+            return Err(RenderError::TooManyLights {
+                count: lights.points.len(),
+                max: MAX_POINT_LIGHTS,
+            });
         }
         if !background.is_finite() {
-            return Err(RenderError::Mesh(format!(
+            return Err(RenderError::InvalidFrame(format!(
                 "background {background:?} is not finite"
             )));
         }
@@ -243,7 +243,7 @@ impl Renderer {
                 && p.range.is_finite()
                 && p.range > 0.0;
             if !valid {
-                return Err(RenderError::Mesh(format!("invalid point light {i}: {p:?}")));
+                return Err(RenderError::InvalidFrame(format!("point light {i}: {p:?}")));
             }
             point_position[i] = p.position.extend(p.range).to_array();
             point_color[i] = (p.color * p.intensity).extend(0.0).to_array();

@@ -335,13 +335,13 @@ impl Renderer {
                 | wgpu::TextureFormat::Rgba8Unorm
                 | wgpu::TextureFormat::Bgra8Unorm
         ) {
-            return Err(RenderError::Mesh(format!(
-                "colour format {format:?} is not supported (use an 8-bit RGBA/BGRA format)"
+            return Err(RenderError::UnsupportedTarget(format!(
+                "colour format {format:?} (use an 8-bit RGBA/BGRA format)"
             )));
         }
         if !matches!(samples, 1 | 4) {
-            return Err(RenderError::Mesh(format!(
-                "{samples}× multisampling is not supported (use 1 or 4)"
+            return Err(RenderError::UnsupportedTarget(format!(
+                "{samples}× multisampling (use 1 or 4)"
             )));
         }
         let device = &gpu.device;

@@ -4,61 +4,8 @@
 
 use cgar_math::Real;
 
+use super::work::PARALLEL_MIN_PARTICLES;
 use super::{Cloth, OFFSETS};
-
-/// Grids with at least this many particles use rayon (with the `parallel` feature).
-pub(crate) const PARALLEL_MIN_PARTICLES: usize = 64 * 64;
-
-/// Scratch buffers of a cloth, allocated once.
-#[derive(Debug, Clone)]
-pub(crate) struct Work<S> {
-    /// Per-spring vectors: `fs[o][component][a]`. Entries of invalid springs stay zero.
-    pub fs: [[Vec<S>; 3]; 6],
-    /// Per-particle sums.
-    pub f: [Vec<S>; 3],
-    /// Run on the calling thread only (tests compare the two paths).
-    pub sequential: bool,
-    /// Implicit-solver buffers, sized on first use.
-    pub implicit: super::implicit::ImplicitWork<S>,
-    /// The next (or, after the swap, the previous) positions and velocities.
-    pub x_next: [Vec<S>; 3],
-    /// See `x_next`.
-    pub v_next: [Vec<S>; 3],
-    /// 1/m, zero for pinned particles (kept current by `Cloth::set_pinned`).
-    pub inv_m: Vec<S>,
-    /// 1 for free particles, 0 for pinned ones.
-    pub free: Vec<S>,
-    /// Second band's force sums (banded grids only).
-    pub f2: [Vec<S>; 3],
-    /// Row scratch of the two bands.
-    pub tmp: [Vec<S>; 3],
-    /// See `tmp`.
-    pub tmp2: [Vec<S>; 3],
-}
-
-impl<S: Real> Work<S> {
-    pub fn new(n: usize) -> Self {
-        let z = || vec![S::ZERO; n];
-        let three = || [z(), z(), z()];
-        Self {
-            fs: [three(), three(), three(), three(), three(), three()],
-            f: three(),
-            sequential: false,
-            implicit: Default::default(),
-            x_next: three(),
-            v_next: three(),
-            inv_m: z(),
-            free: z(),
-            f2: [Vec::new(), Vec::new(), Vec::new()],
-            tmp: [Vec::new(), Vec::new(), Vec::new()],
-            tmp2: [Vec::new(), Vec::new(), Vec::new()],
-        }
-    }
-
-    pub fn parallel(&self, n: usize) -> bool {
-        cfg!(feature = "parallel") && !self.sequential && n >= PARALLEL_MIN_PARTICLES
-    }
-}
 
 /// The springs (a, b) at grid offset (dr rows, dc columns): a = r·nx + c, b = a + dr·nx + dc.
 pub(crate) fn springs_of(

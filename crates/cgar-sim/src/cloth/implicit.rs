@@ -12,58 +12,9 @@
 use cgar_math::Real;
 
 use super::forces::{for_each_spring_row, gather};
+use super::work::ImplicitWork;
 use super::{Cloth, OFFSETS};
 use crate::error::{Result, SimError};
-
-/// Buffers of the implicit solver.
-#[derive(Debug, Clone)]
-pub(crate) struct ImplicitWork<S> {
-    /// Per spring: α, β and the unit direction n (5 values) at `[o][k][a]`.
-    blocks: Vec<[Vec<S>; 5]>,
-    rhs: [Vec<S>; 3],
-    dv: [Vec<S>; 3],
-    r: [Vec<S>; 3],
-    z: [Vec<S>; 3],
-    p: [Vec<S>; 3],
-    ap: [Vec<S>; 3],
-    diag: [Vec<S>; 3],
-}
-
-fn zeros<S: Real>(n: usize) -> [Vec<S>; 3] {
-    [vec![S::ZERO; n], vec![S::ZERO; n], vec![S::ZERO; n]]
-}
-
-impl<S: Real> Default for ImplicitWork<S> {
-    fn default() -> Self {
-        Self {
-            blocks: Vec::new(),
-            rhs: zeros(0),
-            dv: zeros(0),
-            r: zeros(0),
-            z: zeros(0),
-            p: zeros(0),
-            ap: zeros(0),
-            diag: zeros(0),
-        }
-    }
-}
-
-impl<S: Real> ImplicitWork<S> {
-    fn ensure(&mut self, n: usize) {
-        if self.rhs[0].len() != n || self.blocks.is_empty() {
-            self.blocks = (0..6)
-                .map(|_| core::array::from_fn(|_| vec![S::ZERO; n]))
-                .collect();
-            self.rhs = zeros(n);
-            self.dv = zeros(n);
-            self.r = zeros(n);
-            self.z = zeros(n);
-            self.p = zeros(n);
-            self.ap = zeros(n);
-            self.diag = zeros(n);
-        }
-    }
-}
 
 fn dot<S: Real>(a: &[Vec<S>; 3], b: &[Vec<S>; 3]) -> f64 {
     let mut s = 0.0;

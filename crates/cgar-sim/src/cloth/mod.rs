@@ -29,6 +29,7 @@
 mod constraints;
 mod forces;
 mod implicit;
+mod work;
 
 use cgar_math::Real;
 
@@ -329,7 +330,7 @@ pub struct Cloth<S = f32> {
     /// Parameters.
     pub params: ClothParams<S>,
     time: f64,
-    work: forces::Work<S>,
+    work: work::Work<S>,
 }
 
 impl<S: Real> Cloth<S> {
@@ -404,7 +405,7 @@ impl<S: Real> Cloth<S> {
             rest,
             params,
             time: 0.0,
-            work: forces::Work::new(n),
+            work: work::Work::new(n),
         };
         cloth.update_inverse_masses();
         Ok(cloth)

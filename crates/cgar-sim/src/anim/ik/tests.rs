@@ -1,4 +1,5 @@
 use super::*;
+use cgar_math::random::SplitMix64;
 
 fn planar_two_bone() -> Chain {
     Chain::new(&[(1.0, DVec3::Z), (0.8, DVec3::Z)]).unwrap()
@@ -48,17 +49,6 @@ fn two_bone_solvers_match_the_closed_form() {
     assert!((f.joints[1] - elbow).length() < 1e-4 || (f.joints[1] - mirrored).length() < 1e-4);
 }
 
-struct Lcg(u64);
-impl Lcg {
-    fn next(&mut self) -> f64 {
-        self.0 = self
-            .0
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((self.0 >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
-}
-
 #[test]
 fn a_thousand_reachable_targets_on_a_six_link_chain() {
     let chain = Chain::peers(6, false).unwrap();
@@ -68,10 +58,10 @@ fn a_thousand_reachable_targets_on_a_six_link_chain() {
         max_iterations: 500,
         ..IkParams::default()
     };
-    let mut rng = Lcg(42);
+    let mut rng = SplitMix64::new(42);
     let zero = vec![0.0; 6];
     for i in 0..1000 {
-        let angles: Vec<f64> = (0..6).map(|_| rng.next()).collect();
+        let angles: Vec<f64> = (0..6).map(|_| rng.range_f64(-1.0, 1.0)).collect();
         let target = chain.forward(&angles).unwrap().end();
         let d = damped_least_squares(&chain, target, &zero, 0.05, &p).unwrap();
         assert!(d.residual <= tol, "DLS target {i}: residual {}", d.residual);
@@ -97,13 +87,8 @@ fn a_thousand_reachable_targets_on_a_six_link_chain() {
 fn two_link_fabrik_closed_form_is_the_iterations_limit() {
     let chain = Chain::new(&[(1.0, DVec3::Z), (0.7, DVec3::Y)]).unwrap();
     let start = [0.4, -0.6];
-    let mut rng = 12345u64;
-    let mut next = || {
-        rng = rng
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((rng >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    };
+    let mut rng = SplitMix64::new(12345);
+    let mut next = || rng.range_f64(-1.0, 1.0);
     let mut compared = 0;
     for _ in 0..200 {
         let target = chain.forward(&[next() * 2.0, next() * 1.5]).unwrap().end();
@@ -187,14 +172,14 @@ fn bad_input() {
 fn a_probe_is_the_tail_turned_about_the_joint_axis() {
     // the identity gradient_descent's forward differences rest on
     let chain = Chain::peers(6, false).unwrap();
-    let mut rng = Lcg(5);
+    let mut rng = SplitMix64::new(5);
     for _ in 0..50 {
-        let angles: Vec<f64> = (0..6).map(|_| rng.next()).collect();
+        let angles: Vec<f64> = (0..6).map(|_| rng.range_f64(-1.0, 1.0)).collect();
         let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); chain.dof()];
         let flat = Flat::new(&chain);
         let end = flat.axes_into(&angles, &mut axes);
         for (k, (p, a)) in axes.iter().enumerate() {
-            let h = 0.3 * rng.next();
+            let h = 0.3 * rng.range_f64(-1.0, 1.0);
             let mut probe = angles.clone();
             probe[k] += h;
             let turned = *p + glam::DQuat::from_axis_angle(*a, h) * (end - *p);
@@ -207,11 +192,11 @@ fn a_probe_is_the_tail_turned_about_the_joint_axis() {
 fn barzilai_borwein_steps_reach_the_targets_in_far_fewer_iterations() {
     for n in [2usize, 6, 20] {
         let chain = Chain::peers(n, false).unwrap();
-        let mut rng = Lcg(11 + n as u64);
+        let mut rng = SplitMix64::new(11 + n as u64);
         let zero = vec![0.0; n];
         let (mut fixed_it, mut bb_it, mut reached) = (0, 0, 0);
         for _ in 0..32 {
-            let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+            let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
             let target = chain.forward(&a).unwrap().end();
             let params = GradientDescentParams {
                 step_rule: StepRule::BarzilaiBorwein,
@@ -256,7 +241,7 @@ fn barzilai_borwein_steps_reach_the_targets_in_far_fewer_iterations() {
 #[test]
 fn the_column_kinematics_equal_the_quaternion_product() {
     // principal axes (the fast turns) and general ones, offsets along x and skewed
-    let mut rng = Lcg(3);
+    let mut rng = SplitMix64::new(3);
     let skew = DVec3::new(0.3, -0.5, 0.8).normalize();
     let mut chain = Chain::new(&[
         (0.5, DVec3::Z),
@@ -273,7 +258,9 @@ fn the_column_kinematics_equal_the_quaternion_product() {
     chain.links[3].axes.push(DVec3::Z);
     chain.links[3].limits.push((-3.0, 3.0));
     for _ in 0..100 {
-        let angles: Vec<f64> = (0..chain.dof()).map(|_| 3.0 * rng.next()).collect();
+        let angles: Vec<f64> = (0..chain.dof())
+            .map(|_| 3.0 * rng.range_f64(-1.0, 1.0))
+            .collect();
         let state = chain.forward(&angles).unwrap();
         let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); chain.dof()];
         let flat = Flat::new(&chain);
@@ -291,7 +278,7 @@ fn anderson_accelerated_fabrik_reaches_the_same_targets_in_fewer_passes() {
     for n in [6usize, 20] {
         let chain = Chain::peers(n, false).unwrap();
         let lengths: Vec<f64> = chain.links.iter().map(|l| l.offset.length()).collect();
-        let mut rng = Lcg(7 + n as u64);
+        let mut rng = SplitMix64::new(7 + n as u64);
         let zero = vec![0.0; n];
         let p = IkParams {
             max_iterations: 5000,
@@ -299,7 +286,7 @@ fn anderson_accelerated_fabrik_reaches_the_same_targets_in_fewer_passes() {
         };
         let (mut plain_it, mut fast_it) = (0, 0);
         for _ in 0..64 {
-            let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+            let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
             let t = chain.forward(&a).unwrap().end();
             let plain = fabrik_with(&chain, t, &zero, &p, Acceleration::Plain).unwrap();
             let fast = fabrik_with(&chain, t, &zero, &p, Acceleration::Anderson).unwrap();
@@ -328,12 +315,12 @@ fn anderson_accelerated_fabrik_reaches_the_same_targets_in_fewer_passes() {
 fn anderson_accelerated_ccd_reaches_at_least_as_many_targets_in_fewer_sweeps() {
     for n in [6usize, 20] {
         let chain = Chain::peers(n, false).unwrap();
-        let mut rng = Lcg(7 + n as u64);
+        let mut rng = SplitMix64::new(7 + n as u64);
         let zero = vec![0.0; n];
         let p = IkParams::default();
         let (mut plain_it, mut fast_it, mut plain_ok, mut fast_ok) = (0, 0, 0, 0);
         for _ in 0..64 {
-            let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+            let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
             let t = chain.forward(&a).unwrap().end();
             let with = |acceleration| CcdParams {
                 acceleration,
@@ -367,7 +354,7 @@ fn capped_ccd_turns_escape_the_local_minima_of_full_turns() {
     // turns capped at 0.5 rad per sweep (the default) avoid them.
     let n = 6;
     let chain = Chain::peers(n, false).unwrap();
-    let mut rng = Lcg(2024);
+    let mut rng = SplitMix64::new(2024);
     let zero = vec![0.0; n];
     let p = IkParams::default();
     let full = CcdParams {
@@ -377,7 +364,7 @@ fn capped_ccd_turns_escape_the_local_minima_of_full_turns() {
     let (mut full_ok, mut full_far, mut capped_ok, mut capped_far) = (0, 0, 0, 0);
     let count = 300;
     for _ in 0..count {
-        let a: Vec<f64> = (0..n).map(|_| rng.next()).collect();
+        let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
         let t = chain.forward(&a).unwrap().end();
         let r = ccd_with(&chain, t, &zero, &p, &full).unwrap();
         full_ok += r.reached as usize;
@@ -439,7 +426,7 @@ fn ccd_turns_each_joint_by_at_most_max_turn_per_sweep() {
 fn the_stable_step_bounds_the_jacobian_in_every_configuration() {
     let two = Chain::peers(2, false).unwrap();
     assert!((GradientDescentParams::stable_step(&two) - 0.8).abs() < 1e-12);
-    let mut rng = Lcg(11);
+    let mut rng = SplitMix64::new(11);
     for chain in [
         Chain::peers(6, false).unwrap(),
         Chain::peers(6, true).unwrap(),
@@ -449,7 +436,9 @@ fn the_stable_step_bounds_the_jacobian_in_every_configuration() {
         let flat = Flat::new(&chain);
         let mut axes = vec![(DVec3::ZERO, DVec3::ZERO); chain.dof()];
         for _ in 0..200 {
-            let angles: Vec<f64> = (0..chain.dof()).map(|_| 3.0 * rng.next()).collect();
+            let angles: Vec<f64> = (0..chain.dof())
+                .map(|_| 3.0 * rng.range_f64(-1.0, 1.0))
+                .collect();
             let end = flat.axes_into(&angles, &mut axes);
             // tr(JᵀJ) = Σ |aₖ × (f − pₖ)|² ≥ λ_max
             let trace: f64 = axes
@@ -472,7 +461,10 @@ fn the_stable_step_bounds_the_jacobian_in_every_configuration() {
     let zero = [0.0; 2];
     let (mut fast, mut slow) = (0, 0);
     for _ in 0..32 {
-        let t = two.forward(&[rng.next(), rng.next()]).unwrap().end();
+        let t = two
+            .forward(&[rng.range_f64(-1.0, 1.0), rng.range_f64(-1.0, 1.0)])
+            .unwrap()
+            .end();
         let stable = GradientDescentParams {
             step: GradientDescentParams::stable_step(&two),
             ..GradientDescentParams::default()
@@ -491,14 +483,14 @@ fn the_stable_step_bounds_the_jacobian_in_every_configuration() {
 fn every_solver_reports_the_forward_kinematics_of_its_angles() {
     let chain = Chain::peers(6, false).unwrap();
     let flat = Flat::new(&chain);
-    let mut rng = Lcg(21);
+    let mut rng = SplitMix64::new(21);
     let zero = [0.0; 6];
     let bb = GradientDescentParams {
         step_rule: StepRule::BarzilaiBorwein,
         ..GradientDescentParams::default()
     };
     for _ in 0..20 {
-        let a: Vec<f64> = (0..6).map(|_| rng.next()).collect();
+        let a: Vec<f64> = (0..6).map(|_| rng.range_f64(-1.0, 1.0)).collect();
         let t = chain.forward(&a).unwrap().end();
         for r in [
             gradient_descent(&chain, t, &zero, &bb).unwrap(),
