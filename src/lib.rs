@@ -16,6 +16,9 @@
 //!   Blinn-Phong meshes, textures, lines and billboards, a scene graph, OBJ/glTF loaders, BVH
 //!   picking, the AR loop — on a GPU or, headless, on Mesa's lavapipe. It brings wgpu, and with
 //!   it most of the dependency tree.
+//! - [`gltf`] (`cgar-gltf`, with either): one checked glTF 2.0 reader — a `.gltf`/`.glb` file
+//!   into plain data (nodes, meshes, materials, images, skins, clips), every index and byte
+//!   range checked before the gltf crate reads, so malformed files are errors, never panics.
 //! - [`glam`]: the vector library all three speak, at the version they use.
 //!
 //! For the mathematics alone (a few crates instead of the renderer's hundred):
@@ -41,6 +44,8 @@
 
 #![warn(missing_docs)]
 
+#[cfg(feature = "gltf")]
+pub use cgar_gltf as gltf;
 pub use cgar_math as math;
 pub use cgar_math::glam;
 #[cfg(feature = "render")]

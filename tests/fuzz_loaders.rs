@@ -79,16 +79,49 @@ fn asset(rel: &str) -> PathBuf {
     p
 }
 
-fn load_all(path: &Path) -> bool {
-    let render = std::panic::catch_unwind(|| {
-        let _ = cgar::render::loaders::load_model(path);
-    });
-    let sim = std::panic::catch_unwind(|| {
-        if path.extension().is_some_and(|e| e == "gltf") {
-            let _ = cgar::sim::anim::gltf::GltfSkins::load(path);
+/// Both loaders on `path`: `Err` when either panics (no loader catches panics, so a panic
+/// anywhere below them is a crash) or returns a model that breaks its invariants.
+fn load_all(path: &Path) -> Result<(), String> {
+    let render = std::panic::catch_unwind(|| cgar::render::loaders::load_model(path))
+        .map_err(|_| "cgar-render's loader panicked".to_string())?;
+    if let Ok(meshes) = render {
+        for m in &meshes {
+            let g = &m.mesh;
+            let n = g.positions.len();
+            let ok = g.positions.iter().all(|p| p.is_finite())
+                && g.indices.iter().all(|&i| (i as usize) < n)
+                && g.indices.len().is_multiple_of(3)
+                && g.normals.len() == n
+                && g.normals.iter().all(|v| (v.length() - 1.0).abs() < 1e-3)
+                && m.world_from_object.is_finite()
+                && m.material.base_color.is_finite();
+            if !ok {
+                return Err(format!(
+                    "a loaded mesh of {} breaks an invariant",
+                    path.display()
+                ));
+            }
         }
-    });
-    render.is_ok() && sim.is_ok()
+    }
+    if path.extension().is_some_and(|e| e == "gltf") {
+        let sim = std::panic::catch_unwind(|| cgar::sim::anim::gltf::GltfSkins::load(path))
+            .map_err(|_| "cgar-sim's glTF loader panicked".to_string())?;
+        if let Ok(skins) = sim {
+            for m in &skins.meshes {
+                let ok = m.positions.iter().all(|p| p.is_finite())
+                    && m.indices.iter().all(|&i| (i as usize) < m.positions.len())
+                    && m.inverse_bind.len() == m.joints.len()
+                    && m.joints.iter().all(|&j| j < skins.nodes.len());
+                if !ok {
+                    return Err(format!(
+                        "a skinned mesh of {} breaks an invariant",
+                        path.display()
+                    ));
+                }
+            }
+        }
+    }
+    Ok(())
 }
 
 #[test]
@@ -103,11 +136,9 @@ fn loaders_never_panic_on_mutated_files() {
     // replay saved crashers first
     if let Ok(entries) = std::fs::read_dir(&regressions) {
         for e in entries.flatten() {
-            assert!(
-                load_all(&e.path()),
-                "regression input {} panics again",
-                e.path().display()
-            );
+            if let Err(why) = load_all(&e.path()) {
+                panic!("regression input {}: {why}", e.path().display());
+            }
         }
     }
     let targets = [
@@ -134,15 +165,12 @@ fn loaders_never_panic_on_mutated_files() {
             let input = mutate(&mut rng, &data);
             let path = dir.join(format!("input.{ext}"));
             std::fs::write(&path, &input).unwrap();
-            if !load_all(&path) {
+            if let Err(why) = load_all(&path) {
                 std::fs::create_dir_all(&regressions).unwrap();
                 let keep =
                     regressions.join(format!("crash-{}-{runs}.{ext}", rel.replace('/', "_")));
                 std::fs::write(&keep, &input).unwrap();
-                panic!(
-                    "{rel}: mutated input panics a loader; saved as {}",
-                    keep.display()
-                );
+                panic!("{rel}: mutated input: {why}; saved as {}", keep.display());
             }
             runs += 1;
         }

@@ -15,72 +15,81 @@ mod view3d;
 
 use app::{CgarApp, RunMode};
 
-fn usage() -> &'static str {
-    "usage: cgar-app [--list-scenes] [--scene NAME] [--frames N] [--screenshot OUT.png] \
-     [--bench-frames N] [--size WxH]"
+/// What the command line asks for. Flag names and value formats are fixed: scripts and CI
+/// call them.
+#[derive(Debug, clap::Parser)]
+#[command(
+    name = "cgar-app",
+    version,
+    about = "The lecture as live scenes: vectors to cameras, tracking, curves, lighting, \
+             skinning, IK and simulation",
+    after_help = scene_help()
+)]
+struct Cli {
+    /// Print the scene names, one per line, and exit.
+    #[arg(long)]
+    list_scenes: bool,
+    /// The scene to open.
+    #[arg(long, value_name = "NAME", default_value = scene_names()[0], value_parser = clap::builder::PossibleValuesParser::new(scene_names()))]
+    scene: String,
+    /// Draw N frames, then exit; with --screenshot, the frames before the shot (default 10,
+    /// at least 2).
+    #[arg(long, value_name = "N")]
+    frames: Option<u64>,
+    /// After the frames, save the window as a PNG and exit.
+    #[arg(long, value_name = "OUT.png")]
+    screenshot: Option<String>,
+    /// Draw N frames (at least 2) as fast as possible, then print frame-time statistics as
+    /// JSON on stdout and exit.
+    #[arg(long, value_name = "N")]
+    bench_frames: Option<u64>,
+    /// Window size in logical pixels, each side 64..=8192.
+    #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
+    size: Size,
 }
 
-fn parse_args() -> Result<Option<(String, RunMode, [f32; 2])>, String> {
-    let names: Vec<&str> = scenes::registry().iter().map(|s| s.name()).collect();
-    let mut scene = names[0].to_string();
-    let mut frames: Option<u64> = None;
-    let mut screenshot: Option<String> = None;
-    let mut bench: Option<u64> = None;
-    let mut size = [1280.0, 720.0];
-    let mut args = std::env::args().skip(1);
-    while let Some(a) = args.next() {
-        let mut value = |flag: &str| {
-            args.next()
-                .ok_or_else(|| format!("{flag} needs a value; {}", usage()))
-        };
-        match a.as_str() {
-            "--list-scenes" => {
-                for name in &names {
-                    println!("{name}");
-                }
-                return Ok(None);
-            }
-            "--scene" => {
-                let name = value("--scene")?;
-                if !names.contains(&name.as_str()) {
-                    return Err(format!(
-                        "unknown scene {name:?}; the scenes are {}",
-                        names.join(", ")
-                    ));
-                }
-                scene = name;
-            }
-            "--frames" => {
-                frames = Some(
-                    value("--frames")?
-                        .parse()
-                        .map_err(|e| format!("--frames: {e}"))?,
-                )
-            }
-            "--screenshot" => screenshot = Some(value("--screenshot")?),
-            "--bench-frames" => {
-                bench = Some(
-                    value("--bench-frames")?
-                        .parse()
-                        .map_err(|e| format!("--bench-frames: {e}"))?,
-                )
-            }
-            "--size" => {
-                let v = value("--size")?;
-                let (w, h) = v.split_once('x').ok_or(format!("--size WxH, got {v:?}"))?;
-                size = [
-                    w.parse().map_err(|e| format!("--size: {e}"))?,
-                    h.parse().map_err(|e| format!("--size: {e}"))?,
-                ];
-            }
-            "-h" | "--help" => {
-                println!("{}", usage());
-                return Ok(None);
-            }
-            other => return Err(format!("unknown argument {other:?}; {}", usage())),
+/// A window size (logical pixels).
+#[derive(Debug, Clone, Copy)]
+struct Size([f32; 2]);
+
+fn parse_size(v: &str) -> Result<Size, String> {
+    let (w, h) = v
+        .split_once('x')
+        .ok_or_else(|| format!("expected WxH such as 1280x720, got {v:?}"))?;
+    let side = |s: &str| -> Result<f32, String> {
+        let n: u32 = s
+            .parse()
+            .map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
+        if (64..=8192).contains(&n) {
+            Ok(n as f32)
+        } else {
+            Err(format!("each side must lie in 64..=8192, got {n}"))
         }
+    };
+    Ok(Size([side(w)?, side(h)?]))
+}
+
+fn scene_names() -> Vec<&'static str> {
+    scenes::registry().iter().map(|s| s.name()).collect()
+}
+
+fn scene_help() -> String {
+    let list: Vec<String> = scenes::registry()
+        .iter()
+        .map(|s| format!("  {:<12} {}", s.name(), s.title()))
+        .collect();
+    format!("Scenes:\n{}", list.join("\n"))
+}
+
+fn parse_args() -> Option<(String, RunMode, [f32; 2])> {
+    let cli = <Cli as clap::Parser>::parse();
+    if cli.list_scenes {
+        for name in scene_names() {
+            println!("{name}");
+        }
+        return None;
     }
-    let mode = match (bench, screenshot, frames) {
+    let mode = match (cli.bench_frames, cli.screenshot, cli.frames) {
         (Some(n), _, _) => RunMode::Bench { frames: n.max(2) },
         (None, Some(out), n) => RunMode::Screenshot {
             frames: n.unwrap_or(10).max(2),
@@ -89,17 +98,12 @@ fn parse_args() -> Result<Option<(String, RunMode, [f32; 2])>, String> {
         (None, None, Some(n)) => RunMode::Frames { frames: n },
         (None, None, None) => RunMode::Interactive,
     };
-    Ok(Some((scene, mode, size)))
+    Some((cli.scene, mode, cli.size.0))
 }
 
 fn main() -> std::process::ExitCode {
-    let (scene, mode, size) = match parse_args() {
-        Ok(Some(x)) => x,
-        Ok(None) => return std::process::ExitCode::SUCCESS,
-        Err(e) => {
-            eprintln!("{e}");
-            return std::process::ExitCode::from(2);
-        }
+    let Some((scene, mode, size)) = parse_args() else {
+        return std::process::ExitCode::SUCCESS;
     };
     let options = eframe::NativeOptions {
         viewport: egui::ViewportBuilder::default()
@@ -138,7 +142,7 @@ fn main() -> std::process::ExitCode {
             _ => std::process::ExitCode::FAILURE,
         },
         Err(e) => {
-            eprintln!("cgar could not open a window: {e}");
+            eprintln!("error: cgar could not open a window: {e}");
             eprintln!("(headless? run it under Xvfb: xvfb-run -a cargo run --release)");
             std::process::ExitCode::FAILURE
         }

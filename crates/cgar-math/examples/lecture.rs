@@ -298,17 +298,34 @@ fn running_camera_example() -> Res {
     }))
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
-    let arg = std::env::args().nth(1).unwrap_or_else(|| "all".into());
-    let ids: Vec<&str> = if arg == "all" {
-        IDS.to_vec()
-    } else {
-        vec![arg.as_str()]
+#[derive(Debug, clap::Parser)]
+#[command(
+    name = "lecture",
+    version,
+    about = "Prints the lecture's exercises, computed, as JSON lines."
+)]
+struct Cli {
+    /// The exercise to print (Skript numbering; `all` prints every one, one JSON line each).
+    #[arg(value_name = "ID", default_value = "all", value_parser = clap::builder::PossibleValuesParser::new(std::iter::once("all").chain(IDS.iter().copied())))]
+    which: String,
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = <Cli as clap::Parser>::parse();
+    let ids: Vec<&str> = match cli.which.as_str() {
+        "all" => IDS.to_vec(),
+        one => vec![one],
     };
     for id in ids {
-        println!("{}", serde_json::to_string(&exercise(id)?)?);
+        match exercise(id).and_then(|v| Ok(serde_json::to_string(&v)?)) {
+            Ok(line) => println!("{line}"),
+            Err(e) => {
+                eprintln!("error: {id}: {e}");
+                return std::process::ExitCode::FAILURE;
+            }
+        }
     }
-    Ok(())
+    std::process::ExitCode::SUCCESS
 }
 
 #[cfg(test)]

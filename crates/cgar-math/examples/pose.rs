@@ -74,11 +74,19 @@ fn solve(text: &str) -> Result<PnpSolution, String> {
     solve_pnp(&k, &object, &image, method).map_err(|e| e.to_string())
 }
 
+/// Solves PnP for the points in a JSON file and prints the pose in OpenCV's solvePnP
+/// convention as one JSON line.
+#[derive(Debug, clap::Parser)]
+#[command(name = "pose", version)]
+struct Cli {
+    /// The input: {"intrinsics": {"fx", "fy", "cx", "cy"}, "object_points": [[x, y, z], …],
+    /// "image_points": [[u, v], …], "method": "lm" | "planar" (default "lm")}.
+    #[arg(value_name = "FILE.json")]
+    file: String,
+}
+
 fn main() -> ExitCode {
-    let Some(path) = std::env::args().nth(1) else {
-        eprintln!("usage: pose FILE.json");
-        return ExitCode::from(2);
-    };
+    let path = <Cli as clap::Parser>::parse().file;
     let text = match std::fs::read_to_string(&path) {
         Ok(t) => t,
         Err(e) => {

@@ -10,9 +10,12 @@
 //! Views: distance 0.3–2 m, tilt up to 60° from the table's normal, any azimuth and roll.
 
 use std::error::Error;
+use std::process::ExitCode;
+
+use clap::Parser;
 
 use cgar_math::random::SplitMix64;
-use cgar_render::ar::{ArScene, ArSettings};
+use cgar_render::ar::{ArParams, ArScene};
 use cgar_render::gpu::Gpu;
 use cgar_render::renderer::Renderer;
 use serde_json::json;
@@ -22,28 +25,51 @@ fn median(mut v: Vec<f64>) -> Option<f64> {
     v.get(v.len() / 2).copied()
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
-    let args: Vec<String> = std::env::args().skip(1).collect();
-    let get = |flag: &str| {
-        args.iter()
-            .position(|a| a == flag)
-            .and_then(|i| args.get(i + 1))
-    };
-    let views: usize = get("--views").map(|v| v.parse()).transpose()?.unwrap_or(20);
-    let noise: f64 = get("--noise")
-        .map(|v| v.parse())
-        .transpose()?
-        .unwrap_or(0.0);
-    let blur: u32 = get("--blur").map(|v| v.parse()).transpose()?.unwrap_or(0);
-    let seed: u64 = get("--seed")
-        .map(|v| v.parse())
-        .transpose()?
-        .unwrap_or(2026);
+/// The AR loop on rendered frames; prints one JSON line of statistics.
+#[derive(Debug, Parser)]
+#[command(name = "ar", version)]
+struct Cli {
+    /// Random views to render and track (at least 1).
+    #[arg(long, value_name = "N", default_value_t = 20, value_parser = clap::value_parser!(u64).range(1..=100_000))]
+    views: u64,
+    /// Gaussian pixel noise σ in grey levels (0–255 scale), at least 0.
+    #[arg(long, value_name = "SIGMA", default_value_t = 0.0, value_parser = parse_noise)]
+    noise: f64,
+    /// Box-blur radius in pixels, 0..=64.
+    #[arg(long, value_name = "RADIUS", default_value_t = 0, value_parser = clap::value_parser!(u32).range(0..=64))]
+    blur: u32,
+    /// Seed of the views and the noise.
+    #[arg(long, value_name = "S", default_value_t = 2026)]
+    seed: u64,
+    /// Write the augmented last tracked frame to this PNG.
+    #[arg(long, value_name = "augmented.png")]
+    out: Option<String>,
+}
+
+fn parse_noise(s: &str) -> Result<f64, String> {
+    match s.parse::<f64>() {
+        Ok(x) if x.is_finite() && x >= 0.0 => Ok(x),
+        _ => Err(format!("expected a finite σ ≥ 0, got {s:?}")),
+    }
+}
+
+fn main() -> ExitCode {
+    match run(&Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(cli: &Cli) -> Result<(), Box<dyn Error>> {
+    let (views, noise, blur, seed) = (cli.views as usize, cli.noise, cli.blur, cli.seed);
     let gpu = Gpu::new()?;
     let renderer = Renderer::new(&gpu)?;
     let scene = ArScene::new(
         &gpu,
-        ArSettings {
+        ArParams {
             noise_sigma: noise,
             blur_radius: blur,
             seed,
@@ -79,8 +105,11 @@ fn main() -> Result<(), Box<dyn Error>> {
             "reprojection_rms_px_median": median(reproj),
         })
     );
-    if let (Some(path), Some((frame, pose))) = (get("--out"), last) {
-        scene.augment(&gpu, &renderer, &frame, &pose)?.save(path)?;
+    if let (Some(path), Some((frame, pose))) = (&cli.out, last) {
+        scene
+            .augment(&gpu, &renderer, &frame, &pose)?
+            .save(path)
+            .map_err(|e| format!("cannot write {path}: {e}"))?;
     }
     Ok(())
 }

@@ -12,23 +12,87 @@
 //! (0, 0) at the top left — so anyone can reproduce where a vertex lands.
 
 use std::error::Error;
+use std::process::ExitCode;
+
+use clap::Parser;
 
 use cgar_math::camera::{GpuCamera, GpuPipeline};
+use cgar_render::error::RenderError;
 use cgar_render::gpu::Gpu;
 use cgar_render::loaders::{bounds, load_model};
 use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, GpuMesh, Renderer, framing_camera};
 use cgar_render::texture::{Filter, GpuTexture};
 use glam::{Vec3, Vec4};
 
-fn parse_vec3(s: &str) -> Result<Vec3, Box<dyn Error>> {
+/// Renders any OBJ or glTF model with one light into a PNG, headless.
+#[derive(Debug, Parser)]
+#[command(name = "render", version)]
+struct Cli {
+    /// The model: .obj (with its .mtl), .gltf or .glb.
+    #[arg(long, value_name = "FILE")]
+    model: String,
+    /// The PNG to write.
+    #[arg(long, value_name = "OUT.png")]
+    out: String,
+    /// The eye point in model coordinates [default: framing the model's bounds].
+    #[arg(long, value_name = "x,y,z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    eye: Option<Vec3>,
+    /// The point looked at [default: the centre of the model's bounds].
+    #[arg(long, value_name = "x,y,z", value_parser = parse_vec3, allow_hyphen_values = true)]
+    target: Option<Vec3>,
+    /// The up vector.
+    #[arg(long, value_name = "x,y,z", default_value = "0,1,0", value_parser = parse_vec3, allow_hyphen_values = true)]
+    up: Vec3,
+    /// The vertical field of view in degrees, in (0, 180).
+    #[arg(long, value_name = "D", default_value_t = 45.0, value_parser = parse_fovy)]
+    fovy_deg: f32,
+    /// The image size in pixels, each side 1..=8192.
+    #[arg(long, value_name = "WxH", default_value = "800x600", value_parser = parse_size)]
+    size: (u32, u32),
+    /// The background colour, sRGB 0–255 per channel.
+    #[arg(long, value_name = "r,g,b", default_value = "30,30,36", value_parser = parse_background)]
+    background: Vec3,
+}
+
+fn parse_vec3(s: &str) -> Result<Vec3, String> {
     let v: Vec<f32> = s
         .split(',')
         .map(|x| x.trim().parse::<f32>())
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, _>>()
+        .map_err(|_| format!("expected three numbers x,y,z, got {s:?}"))?;
     match v[..] {
         [x, y, z] if v.iter().all(|c| c.is_finite()) => Ok(Vec3::new(x, y, z)),
-        _ => Err(format!("expected three numbers x,y,z, got {s:?}").into()),
+        _ => Err(format!("expected three finite numbers x,y,z, got {s:?}")),
     }
+}
+
+fn parse_background(s: &str) -> Result<Vec3, String> {
+    let c = parse_vec3(s)?;
+    if c.cmpge(Vec3::ZERO).all() && c.cmple(Vec3::splat(255.0)).all() {
+        Ok(c)
+    } else {
+        Err(format!("each channel must lie in 0..=255, got {s:?}"))
+    }
+}
+
+fn parse_fovy(s: &str) -> Result<f32, String> {
+    match s.parse::<f32>() {
+        Ok(d) if d > 0.0 && d < 180.0 => Ok(d),
+        _ => Err(format!("expected degrees in (0, 180), got {s:?}")),
+    }
+}
+
+fn parse_size(v: &str) -> Result<(u32, u32), String> {
+    let (w, h) = v
+        .split_once(['x', 'X'])
+        .ok_or_else(|| format!("expected WxH such as 800x600, got {v:?}"))?;
+    let side = |s: &str| match s.parse::<u32>() {
+        Ok(n) if (1..=8192).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "each side must be a whole number in 1..=8192, got {s:?}"
+        )),
+    };
+    Ok((side(w)?, side(h)?))
 }
 
 fn srgb_to_linear(c: f32) -> f32 {
@@ -39,50 +103,30 @@ fn srgb_to_linear(c: f32) -> f32 {
     }
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
-    let mut args = std::env::args().skip(1);
-    let (mut model, mut out) = (None, None);
-    let (mut eye, mut target, mut up) = (None, None, Vec3::Y);
-    let (mut fovy_deg, mut size, mut background) =
-        (45.0f32, (800u32, 600u32), Vec3::new(30.0, 30.0, 36.0));
-    while let Some(flag) = args.next() {
-        let mut value = || args.next().ok_or_else(|| format!("{flag} needs a value"));
-        match flag.as_str() {
-            "--model" => model = Some(value()?),
-            "--out" => out = Some(value()?),
-            "--eye" => eye = Some(parse_vec3(&value()?)?),
-            "--target" => target = Some(parse_vec3(&value()?)?),
-            "--up" => up = parse_vec3(&value()?)?,
-            "--fovy-deg" => fovy_deg = value()?.parse()?,
-            "--size" => {
-                let v = value()?;
-                let (w, h) = v
-                    .split_once(['x', 'X'])
-                    .ok_or_else(|| format!("--size wants WxH, got {v:?}"))?;
-                size = (w.parse()?, h.parse()?);
-            }
-            "--background" => background = parse_vec3(&value()?)?,
-            "-h" | "--help" => {
-                println!(
-                    "usage: render --model FILE [--eye x,y,z] [--target x,y,z] [--up x,y,z] [--fovy-deg D] [--size WxH] [--background r,g,b] --out out.png"
-                );
-                return Ok(());
-            }
-            other => return Err(format!("unknown flag {other:?} (try --help)").into()),
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(&cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e}");
+            ExitCode::FAILURE
         }
     }
-    let model = model.ok_or("--model FILE is required")?;
-    let out = out.ok_or("--out out.png is required")?;
-    let meshes = load_model(&model)?;
+}
+
+fn run(cli: &Cli) -> Result<(), Box<dyn Error>> {
+    let (model, out, size) = (&cli.model, &cli.out, cli.size);
+    let (up, fovy_deg, background) = (cli.up, cli.fovy_deg, cli.background);
+    let meshes = load_model(model).map_err(|e| match e {
+        RenderError::Load { problem, .. } => format!("cannot load {model}: {problem}"),
+        other => format!("cannot load {model}: {other}"),
+    })?;
     let b = bounds(&meshes).ok_or("the model has no vertices")?;
     let fovy = fovy_deg.to_radians();
-    if !(fovy > 0.0 && fovy < core::f32::consts::PI) {
-        return Err(format!("--fovy-deg must lie in (0, 180), got {fovy_deg}").into());
-    }
     let framed = framing_camera(&b, fovy);
     let (center, radius) = (b.center(), (b.extent().length() * 0.5).max(1e-6));
-    let target = target.unwrap_or(framed.target);
-    let eye = eye.unwrap_or(framed.eye);
+    let target = cli.target.unwrap_or(framed.target);
+    let eye = cli.eye.unwrap_or(framed.eye);
     let distance = (eye - center).length();
     let camera = GpuCamera {
         eye,
@@ -139,7 +183,9 @@ fn main() -> Result<(), Box<dyn Error>> {
             .with_background(bg)
             .with_items(&items),
     )?;
-    image.save(&out)?;
+    image
+        .save(out)
+        .map_err(|e| format!("cannot write {out}: {e}"))?;
     println!("wrote {out} ({}×{})", size.0, size.1);
     Ok(())
 }

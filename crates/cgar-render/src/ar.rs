@@ -13,7 +13,7 @@
 use cgar_math::glam::{DVec2, DVec3, Mat4, Vec3, Vec4};
 use cgar_math::random::SplitMix64;
 use cgar_math::tracking::{
-    DetectorParameters, GPU_FROM_VISION, GrayImage, MarkerDictionary, Pinhole, PlanarPoses, Pose,
+    DetectorParams, GPU_FROM_VISION, GrayImage, MarkerDictionary, Pinhole, PlanarPoses, Pose,
     detect_markers, solve_square_marker, square_marker_points,
 };
 use cgar_math::{MathError, camera::GpuPipeline};
@@ -28,7 +28,7 @@ use crate::texture::{Filter, GpuTexture};
 
 /// The synthetic AR set-up.
 #[derive(Debug, Clone, PartialEq)]
-pub struct ArSettings {
+pub struct ArParams {
     /// Frame width in pixels. Default 640.
     pub width: u32,
     /// Frame height in pixels. Default 480.
@@ -49,7 +49,7 @@ pub struct ArSettings {
     pub seed: u64,
 }
 
-impl Default for ArSettings {
+impl Default for ArParams {
     fn default() -> Self {
         Self {
             width: 640,
@@ -99,7 +99,7 @@ fn outer_corners(side: f64) -> [DVec3; 4] {
 
 /// The textures, meshes and settings of the AR scene.
 pub struct ArScene {
-    settings: ArSettings,
+    settings: ArParams,
     table: GpuMesh,
     table_texture: GpuTexture,
     marker: GpuMesh,
@@ -110,7 +110,7 @@ pub struct ArScene {
 impl ArScene {
     /// Uploads the table (a procedural wood-like plank texture), the marker and the virtual
     /// cube.
-    pub fn new(gpu: &Gpu, settings: ArSettings) -> Result<Self> {
+    pub fn new(gpu: &Gpu, settings: ArParams) -> Result<Self> {
         let s = settings.marker_side;
         if !(s > 0.0 && s.is_finite() && settings.table_size > 2.0 * s) {
             return Err(MathError::InvalidParameter {
@@ -179,7 +179,7 @@ impl ArScene {
     }
 
     /// The settings.
-    pub fn settings(&self) -> &ArSettings {
+    pub fn settings(&self) -> &ArParams {
         &self.settings
     }
 
@@ -262,7 +262,7 @@ impl ArScene {
         let found = detect_markers(
             &gray,
             MarkerDictionary::standard(),
-            &DetectorParameters::default(),
+            &DetectorParams::default(),
         )?;
         let det = found
             .iter()
@@ -498,7 +498,7 @@ mod tests {
         };
         let renderer = Renderer::new(&gpu).unwrap();
         for (noise, blur) in [(0.0, 0), (3.0, 1)] {
-            let settings = ArSettings {
+            let settings = ArParams {
                 noise_sigma: noise,
                 blur_radius: blur,
                 ..Default::default()
@@ -539,7 +539,7 @@ mod tests {
             return;
         };
         let renderer = Renderer::new(&gpu).unwrap();
-        let settings = ArSettings {
+        let settings = ArParams {
             width: 320,
             height: 240,
             intrinsics: Pinhole::new(400.0, 400.0, 159.5, 119.5).unwrap(),

@@ -5,8 +5,8 @@
 //! ([`mesh`]), lit, textured triangles with per-pixel Blinn-Phong under a directional and up to
 //! four point lights, lines and billboards ([`renderer`], [`overlay`], [`texture`]), a scene
 //! graph of meshes ([`scene`]), sRGB helpers ([`color`]), OBJ/glTF loading ([`loaders`]), BVH
-//! picking ([`picking`]), the AR loop closed on rendered frames ([`ar`]) and golden-image
-//! comparison ([`golden`]). A frame goes to an image read back from the GPU
+//! picking ([`picking`]) and the AR loop closed on rendered frames ([`ar`]); golden-image
+//! comparison for tests (`golden`) comes with the `test-support` feature. A frame goes to an image read back from the GPU
 //! ([`renderer::Renderer::render`]) or into any texture view — a window's surface, a
 //! texture an egui app shows — with nothing read back ([`renderer::Renderer::render_into`]).
 //! Cameras are cgar-math's GPU pipeline (right-handed, WebGPU depth 0..1). Every WGSL file is

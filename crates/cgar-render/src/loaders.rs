@@ -5,7 +5,7 @@
 use std::path::Path;
 
 use cgar_math::geometry::Aabb;
-use glam::{Mat4, Quat, Vec3, Vec4};
+use glam::{Mat4, Vec3, Vec4};
 
 use crate::error::{RenderError, Result};
 use crate::mesh::Mesh;
@@ -163,10 +163,10 @@ fn obj_texture(
     Ok(std::sync::Arc::new(img.to_rgba8()))
 }
 
-/// Loads the default scene of a glTF file: every triangle primitive under every node, with
-/// the node hierarchy's model matrix, base colour factor and texture. (The gltf crate itself
-/// can panic on some malformed documents — found by fuzzing — so the parse runs under
-/// `catch_unwind` and such a panic becomes an error.)
+/// Loads the default scene of a glTF file through `cgar-gltf`: every triangle primitive under
+/// every node of the scene, with the node hierarchy's model matrix, base colour factor and
+/// texture. Every index and byte range is checked before the gltf crate reads, so malformed
+/// files are errors naming the fault, never panics.
 ///
 /// ```
 /// use cgar_render::loaders::load_gltf;
@@ -192,127 +192,80 @@ fn obj_texture(
 /// ```
 pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     let path = path.as_ref();
-    std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| load_gltf_unguarded(path)))
-        .unwrap_or_else(|_| {
-            Err(load_err(
-                path,
-                "the glTF parser panicked on this malformed file",
-            ))
-        })
+    let doc = cgar_gltf::GltfDocument::load(path)?;
+    gltf_from_document(&doc, &path.display().to_string())
 }
 
-fn load_gltf_unguarded(path: &Path) -> Result<Vec<LoadedMesh>> {
-    let gltf = gltf::Gltf::open(path).map_err(|e| load_err(path, e.to_string()))?;
-    let buffers = gltf::import_buffers(&gltf.document, path.parent(), gltf.blob.clone())
-        .map_err(|e| load_err(path, e.to_string()))?;
-    let doc = &gltf.document;
-    let images: Vec<std::sync::Arc<image::RgbaImage>> =
-        gltf::import_images(doc, path.parent(), &buffers)
-            .map_err(|e| load_err(path, e.to_string()))?
-            .into_iter()
-            .map(|d| to_rgba(path, d).map(std::sync::Arc::new))
-            .collect::<Result<_>>()?;
-    let scene = doc
-        .default_scene()
-        .or_else(|| doc.scenes().next())
+/// [`load_gltf`] for a file held in memory (an embedded asset, bytes from a browser's file
+/// picker); buffers and images must be embedded. `name` stands for the file in errors.
+pub fn gltf_from_slice(bytes: &[u8], name: &str) -> Result<Vec<LoadedMesh>> {
+    let doc = cgar_gltf::GltfDocument::from_slice(bytes, name)?;
+    gltf_from_document(&doc, name)
+}
+
+/// The drawable meshes of a document `cgar-gltf` has read: the default scene (or the first)
+/// walked from its roots, triangle primitives only. `file` names the source in errors.
+pub fn gltf_from_document(doc: &cgar_gltf::GltfDocument, file: &str) -> Result<Vec<LoadedMesh>> {
+    let path = Path::new(file);
+    let images: Vec<std::sync::Arc<image::RgbaImage>> = doc
+        .images
+        .iter()
+        .map(|im| {
+            image::RgbaImage::from_raw(im.width, im.height, im.rgba.clone())
+                .map(std::sync::Arc::new)
+                .ok_or_else(|| load_err(path, "texture size mismatch"))
+        })
+        .collect::<Result<_>>()?;
+    let roots = doc
+        .scene
+        .as_ref()
         .ok_or_else(|| load_err(path, "the file has no scene"))?;
+    let world = doc.world_from_node();
     let mut out = Vec::new();
-    let mut stack: Vec<(gltf::Node<'_>, Mat4, usize)> =
-        scene.nodes().map(|n| (n, Mat4::IDENTITY, 0)).collect();
-    while let Some((node, parent, depth)) = stack.pop() {
-        if depth > 256 {
-            return Err(load_err(
-                path,
-                "the node hierarchy is deeper than 256 (a cycle?)",
-            ));
-        }
-        let (t, r, s) = node.transform().decomposed();
-        let world = parent
-            * Mat4::from_scale_rotation_translation(
-                Vec3::from(s),
-                Quat::from_array(r).normalize(),
-                Vec3::from(t),
-            );
-        if let Some(mesh) = node.mesh() {
-            for prim in mesh.primitives() {
-                if prim.mode() != gltf::mesh::Mode::Triangles {
+    // depth first from the roots, as the scene lists them
+    let mut stack: Vec<usize> = roots.clone();
+    while let Some(n) = stack.pop() {
+        let node = &doc.nodes[n];
+        if let Some(m) = node.mesh {
+            let mesh = &doc.meshes[m];
+            for prim in &mesh.primitives {
+                if prim.topology != cgar_gltf::Topology::Triangles {
                     continue;
                 }
-                {
-                    use gltf::accessor::{DataType as T, Dimensions as D};
-                    check_accessor(
-                        path,
-                        prim.get(&gltf::Semantic::Positions),
-                        D::Vec3,
-                        &[T::F32],
-                        "POSITION",
-                    )?;
-                    check_accessor(
-                        path,
-                        prim.get(&gltf::Semantic::Normals),
-                        D::Vec3,
-                        &[T::F32],
-                        "NORMAL",
-                    )?;
-                    check_accessor(
-                        path,
-                        prim.get(&gltf::Semantic::TexCoords(0)),
-                        D::Vec2,
-                        &[T::F32, T::U8, T::U16],
-                        "TEXCOORD_0",
-                    )?;
-                    check_accessor(
-                        path,
-                        prim.indices(),
-                        D::Scalar,
-                        &[T::U8, T::U16, T::U32],
-                        "index",
-                    )?;
+                let mut geometry = Mesh::new(
+                    prim.positions.clone(),
+                    prim.normals.clone(),
+                    prim.indices.clone(),
+                )
+                .map_err(|e| load_err(path, e.to_string()))?;
+                if !prim.uvs.is_empty() {
+                    geometry = geometry
+                        .with_uvs(prim.uvs.clone())
+                        .map_err(|e| load_err(path, e.to_string()))?;
                 }
-                let reader = prim.reader(|b| buffers.get(b.index()).map(|d| &d.0[..]));
-                let positions: Vec<Vec3> = reader
-                    .read_positions()
-                    .ok_or_else(|| load_err(path, "a primitive has no POSITION"))?
-                    .map(Vec3::from)
-                    .collect();
-                let normals: Vec<Vec3> = reader
-                    .read_normals()
-                    .map(|n| n.map(Vec3::from).collect())
-                    .unwrap_or_default();
-                let indices: Vec<u32> = match reader.read_indices() {
-                    Some(i) => i.into_u32().collect(),
-                    None => (0..positions.len() as u32).collect(),
-                };
-                let uvs: Vec<glam::Vec2> = reader
-                    .read_tex_coords(0)
-                    .map(|t| t.into_f32().map(glam::Vec2::from).collect())
-                    .unwrap_or_default();
-                let mut m = Mesh::new(positions, normals, indices)
-                    .map_err(|e| load_err(path, e.to_string()))?;
-                if !uvs.is_empty() {
-                    m = m.with_uvs(uvs).map_err(|e| load_err(path, e.to_string()))?;
-                }
-                let pbr = prim.material().pbr_metallic_roughness();
-                let texture = pbr
-                    .base_color_texture()
-                    .and_then(|t| images.get(t.texture().source().index()).cloned());
-                let c = pbr.base_color_factor();
-                let material = Material {
-                    base_color: Vec4::from(c),
-                    ..Material::default()
+                let material = prim.material.map(|i| &doc.materials[i]);
+                let texture = material
+                    .and_then(|m| m.base_color_image)
+                    .and_then(|i| images.get(i).cloned());
+                let base_color = material.map_or(Vec4::ONE, |m| m.base_color);
+                let name = if node.name.is_empty() {
+                    &mesh.name
+                } else {
+                    &node.name
                 };
                 out.push(LoadedMesh {
-                    name: node.name().or(mesh.name()).unwrap_or_default().to_string(),
-                    mesh: m,
-                    world_from_object: world,
-                    material,
+                    name: name.clone(),
+                    mesh: geometry,
+                    world_from_object: world[n],
+                    material: Material {
+                        base_color,
+                        ..Material::default()
+                    },
                     texture,
                 });
             }
         }
-        for child in node.children() {
-            stack.push((child, world, depth + 1));
-        }
+        stack.extend(node.children.iter().copied());
     }
     if out.is_empty() {
         return Err(load_err(path, "no triangle meshes in the default scene"));
@@ -320,60 +273,13 @@ fn load_gltf_unguarded(path: &Path) -> Result<Vec<LoadedMesh>> {
     Ok(out)
 }
 
-fn to_rgba(path: &Path, d: gltf::image::Data) -> Result<image::RgbaImage> {
-    use gltf::image::Format;
-    let n = (d.width * d.height) as usize;
-    let px = &d.pixels;
-    let rgba: Vec<u8> = match d.format {
-        Format::R8G8B8A8 if px.len() == 4 * n => px.clone(),
-        Format::R8G8B8 if px.len() == 3 * n => px
-            .chunks_exact(3)
-            .flat_map(|c| [c[0], c[1], c[2], 255])
-            .collect(),
-        Format::R8G8 if px.len() == 2 * n => px
-            .chunks_exact(2)
-            .flat_map(|c| [c[0], c[0], c[0], c[1]])
-            .collect(),
-        Format::R8 if px.len() == n => px.iter().flat_map(|&c| [c, c, c, 255]).collect(),
-        other => {
-            return Err(load_err(
-                path,
-                format!("unsupported texture format {other:?}"),
-            ));
+impl From<cgar_gltf::GltfError> for RenderError {
+    fn from(e: cgar_gltf::GltfError) -> Self {
+        RenderError::Load {
+            file: e.file().to_string(),
+            problem: e.problem(),
         }
-    };
-    image::RgbaImage::from_raw(d.width, d.height, rgba)
-        .ok_or_else(|| load_err(path, "texture size mismatch"))
-}
-
-/// Checks an accessor's shape before the gltf crate reads it (its readers assume the types the
-/// specification prescribes and assert on others).
-fn check_accessor(
-    file: &Path,
-    accessor: Option<gltf::Accessor<'_>>,
-    dims: gltf::accessor::Dimensions,
-    types: &[gltf::accessor::DataType],
-    what: &str,
-) -> Result<()> {
-    let Some(a) = accessor else { return Ok(()) };
-    if a.dimensions() != dims || !types.contains(&a.data_type()) {
-        return Err(load_err(
-            file,
-            format!(
-                "{what} accessor {} is {:?} {:?}, expected {dims:?} of {types:?}",
-                a.index(),
-                a.dimensions(),
-                a.data_type()
-            ),
-        ));
     }
-    if a.view().is_none() && a.sparse().is_none() {
-        return Err(load_err(
-            file,
-            format!("{what} accessor {} has no data", a.index()),
-        ));
-    }
-    Ok(())
 }
 
 /// The world-space bounding box of loaded meshes.

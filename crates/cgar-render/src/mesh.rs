@@ -18,8 +18,9 @@ pub struct Mesh {
 }
 
 impl Mesh {
-    /// A mesh; computes area-weighted vertex normals when `normals` is empty. Fails for
-    /// indices out of range, a count not divisible by three, or non-finite positions.
+    /// A mesh; computes area-weighted vertex normals when `normals` is empty and normalises
+    /// given ones. Fails for indices out of range, a count not divisible by three, non-finite
+    /// positions, or a given normal that is zero or not finite.
     pub fn new(positions: Vec<Vec3>, normals: Vec<Vec3>, indices: Vec<u32>) -> Result<Self> {
         if !indices.len().is_multiple_of(3) {
             return Err(RenderError::Mesh(format!(
@@ -45,7 +46,15 @@ impl Mesh {
                 positions.len()
             )));
         } else {
-            normals
+            // glTF and OBJ want unit normals; files slip, and the shader assumes unit length
+            let unit: Vec<Vec3> = normals.iter().map(|v| v.normalize_or_zero()).collect();
+            if let Some(i) = unit.iter().position(|v| *v == Vec3::ZERO) {
+                return Err(RenderError::Mesh(format!(
+                    "normal {i} ({}) is zero or not finite",
+                    normals[i]
+                )));
+            }
+            unit
         };
         Ok(Self {
             positions,

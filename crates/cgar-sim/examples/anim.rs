@@ -115,17 +115,34 @@ fn scenario(name: &str) -> Result<Value, Box<dyn Error>> {
     }
 }
 
-fn main() -> Result<(), Box<dyn Error>> {
-    let arg = std::env::args().nth(1).unwrap_or_else(|| "all".into());
-    let names: Vec<&str> = if arg == "all" {
-        NAMES.to_vec()
-    } else {
-        vec![arg.as_str()]
+#[derive(Debug, clap::Parser)]
+#[command(
+    name = "anim",
+    version,
+    about = "Prints the animation chapter's reference scenarios as JSON lines."
+)]
+struct Cli {
+    /// The scenario to print (`all` prints every one, one JSON line each).
+    #[arg(value_name = "NAME", default_value = "all", value_parser = clap::builder::PossibleValuesParser::new(std::iter::once("all").chain(NAMES.iter().copied())))]
+    which: String,
+}
+
+fn main() -> std::process::ExitCode {
+    let cli = <Cli as clap::Parser>::parse();
+    let names: Vec<&str> = match cli.which.as_str() {
+        "all" => NAMES.to_vec(),
+        one => vec![one],
     };
-    for name in names {
-        println!("{}", serde_json::to_string(&scenario(name)?)?);
+    for id in names {
+        match scenario(id).and_then(|v| Ok(serde_json::to_string(&v)?)) {
+            Ok(line) => println!("{line}"),
+            Err(e) => {
+                eprintln!("error: {id}: {e}");
+                return std::process::ExitCode::FAILURE;
+            }
+        }
     }
-    Ok(())
+    std::process::ExitCode::SUCCESS
 }
 
 #[cfg(test)]

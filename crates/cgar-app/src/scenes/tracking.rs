@@ -3,8 +3,8 @@
 //! frames (detect the marker, estimate the pose, draw a cube on it).
 
 use cgar_math::random::SplitMix64;
-use cgar_math::tracking::{Intrinsics1d, MarkerCamera2d, Tracking2dParameters};
-use cgar_render::ar::{ArScene, ArSettings};
+use cgar_math::tracking::{Intrinsics1d, MarkerCamera2d, Tracking2dParams};
+use cgar_render::ar::{ArParams, ArScene};
 use glam::{DVec2, Vec2};
 
 use super::Canvas;
@@ -35,7 +35,7 @@ pub struct TrackingSettings {
     pub optimiser: Optimiser,
     /// The minimisers' parameters (gradient descent's step size s and difference h, the
     /// stopping rules).
-    pub params: Tracking2dParameters,
+    pub params: Tracking2dParams,
     /// AR loop: image noise σ (grey levels).
     pub ar_noise: f64,
 }
@@ -48,7 +48,7 @@ impl Default for TrackingSettings {
             focal: 128.0,
             center: 128.0,
             optimiser: Optimiser::GaussNewton,
-            params: Tracking2dParameters {
+            params: Tracking2dParams {
                 step_size: 1e-5,
                 ..Default::default()
             },
@@ -78,7 +78,7 @@ impl ArState {
     /// camera frame back on purpose — detection runs on the CPU, as on a webcam's image — so
     /// it runs on demand, not every frame.
     pub fn run(&mut self, gfx: &Gfx, seed: u64, noise: f64) {
-        let settings = ArSettings {
+        let settings = ArParams {
             noise_sigma: noise,
             blur_radius: 1,
             seed,

@@ -14,7 +14,7 @@ use crate::error::{MathError, Result};
 
 /// Parameters of [`detect_markers`].
 #[derive(Debug, Clone, PartialEq)]
-pub struct DetectorParameters {
+pub struct DetectorParams {
     /// Half-widths of the adaptive-threshold windows, pixels; each is one detection pass.
     /// Default `[6, 16, 48]`.
     pub window_radii: Vec<u32>,
@@ -33,7 +33,7 @@ pub struct DetectorParameters {
     pub edge_gamma: f64,
 }
 
-impl Default for DetectorParameters {
+impl Default for DetectorParams {
     fn default() -> Self {
         Self {
             window_radii: vec![6, 16, 48],
@@ -64,7 +64,7 @@ pub struct Detection {
 /// Print marker 3 into a white page and find it again:
 ///
 /// ```
-/// use cgar_math::tracking::{DetectorParameters, GrayImage, MarkerDictionary, detect_markers};
+/// use cgar_math::tracking::{DetectorParams, GrayImage, MarkerDictionary, detect_markers};
 /// let dict = MarkerDictionary::standard();
 /// let marker = dict.render(3, 20)?; // 8×8 cells of 20 px: the black square spans 20..140
 /// let mut page = vec![255u8; 240 * 240];
@@ -74,7 +74,7 @@ pub struct Detection {
 ///     }
 /// }
 /// let page = GrayImage::new(240, 240, page)?;
-/// let found = detect_markers(&page, dict, &DetectorParameters::default())?;
+/// let found = detect_markers(&page, dict, &DetectorParams::default())?;
 /// assert_eq!(found.len(), 1);
 /// assert_eq!((found[0].id, found[0].bit_errors), (3, 0));
 /// // corners top-left, top-right, bottom-right, bottom-left of the black square; pixel centres
@@ -88,7 +88,7 @@ pub struct Detection {
 pub fn detect_markers(
     image: &GrayImage,
     dict: &MarkerDictionary,
-    params: &DetectorParameters,
+    params: &DetectorParams,
 ) -> Result<Vec<Detection>> {
     if !(params.edge_gamma > 0.0 && params.edge_gamma.is_finite()) {
         return Err(MathError::InvalidParameter {

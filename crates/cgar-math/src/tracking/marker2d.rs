@@ -132,7 +132,7 @@ impl MarkerCamera2d {
 
 /// Parameters of the 2D marker trackers.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Tracking2dParameters {
+pub struct Tracking2dParams {
     /// Gradient descent step size s in δ ← δ − s ∇ε (px⁻² · unit²). Default 1e-5.
     pub step_size: f64,
     /// Forward-difference step h of the numerical gradient (world units / radians). Default 1e-7.
@@ -145,7 +145,7 @@ pub struct Tracking2dParameters {
     pub min_change: f64,
 }
 
-impl Default for Tracking2dParameters {
+impl Default for Tracking2dParams {
     fn default() -> Self {
         Self {
             step_size: 1e-5,
@@ -200,7 +200,7 @@ impl MarkerCamera2d {
         k: &Intrinsics1d,
         corners: &[DVec2],
         observed: &[f64],
-        params: &Tracking2dParameters,
+        params: &Tracking2dParams,
     ) -> Result<Tracking2dResult> {
         if !(params.step_size > 0.0 && params.h > 0.0) {
             return Err(MathError::InvalidParameter {
@@ -262,7 +262,7 @@ impl MarkerCamera2d {
         k: &Intrinsics1d,
         corners: &[DVec2],
         observed: &[f64],
-        params: &Tracking2dParameters,
+        params: &Tracking2dParams,
     ) -> Result<Tracking2dResult> {
         let mut cam = *self;
         let mut e = cam.checked_error(k, corners, observed)?;
@@ -361,7 +361,7 @@ mod tests {
         let observed = [150.0, 100.0];
         let start = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
         let e0 = start.reprojection_error(&k, &corners, &observed).unwrap();
-        let p = Tracking2dParameters::default();
+        let p = Tracking2dParams::default();
         let gd = start
             .track_gradient_descent(&k, &corners, &observed, &p)
             .unwrap();

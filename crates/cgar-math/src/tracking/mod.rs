@@ -24,14 +24,14 @@ mod refine;
 #[cfg(test)]
 mod tests;
 
-pub use detect::{Detection, DetectorParameters, detect_markers};
+pub use detect::{Detection, DetectorParams, detect_markers};
 pub use marker::{GrayImage, MarkerDictionary};
-pub use marker2d::{Intrinsics1d, MarkerCamera2d, Tracking2dParameters, Tracking2dResult};
+pub use marker2d::{Intrinsics1d, MarkerCamera2d, Tracking2dParams, Tracking2dResult};
 pub use pinhole::{GPU_FROM_VISION, LECTURE_FROM_VISION, Pinhole};
 pub use planar::{
     PlanarPoses, homography, solve_planar, solve_square_marker, square_marker_points,
 };
 pub use pnp::{
-    LmParameters, PnpMethod, PnpSolution, refine_lm, reprojection_rms, solve_pnp, solve_pnp_dlt,
+    LmParams, PnpMethod, PnpSolution, refine_lm, reprojection_rms, solve_pnp, solve_pnp_dlt,
 };
 pub use pose::{Pose, rotation_angle, rotation_from_vector, rotation_vector};

@@ -16,7 +16,7 @@ use super::linalg::{rotation_z_to, solve};
 use super::pinhole::Pinhole;
 use super::pose::Pose;
 use super::refine::{
-    LmParameters, PnpSolution, Shape, check_image_spread, check_in_front, check_inputs, refine_lm,
+    LmParams, PnpSolution, Shape, check_image_spread, check_in_front, check_inputs, refine_lm,
     shape, spread,
 };
 use crate::error::{MathError, Result};
@@ -55,7 +55,7 @@ pub fn solve_square_marker(k: &Pinhole, side: f64, corners: &[DVec2; 4]) -> Resu
         k,
         &square_marker_points(side),
         corners,
-        &LmParameters::default(),
+        &LmParams::default(),
     )
 }
 
@@ -192,7 +192,7 @@ pub fn solve_planar(
     k: &Pinhole,
     object: &[DVec3],
     image: &[DVec2],
-    params: &LmParameters,
+    params: &LmParams,
 ) -> Result<PlanarPoses> {
     check_inputs("planar PnP", object, image, 4)?;
     let (c, w, v) = spread(object);

@@ -23,7 +23,7 @@ use super::linalg::{nearest_rotation, smallest_eigenvector};
 use super::pinhole::Pinhole;
 use super::planar;
 use super::pose::Pose;
-pub use super::refine::{LmParameters, PnpSolution, refine_lm, reprojection_rms};
+pub use super::refine::{LmParams, PnpSolution, refine_lm, reprojection_rms};
 use super::refine::{Shape, check_image_spread, check_in_front, check_inputs, shape, spread};
 use crate::error::{MathError, Result};
 
@@ -138,7 +138,7 @@ pub fn solve_pnp(
     image: &[DVec2],
     method: PnpMethod,
 ) -> Result<PnpSolution> {
-    let params = LmParameters::default();
+    let params = LmParams::default();
     match method {
         PnpMethod::Planar => Ok(planar::solve_planar(k, object, image, &params)?.best),
         PnpMethod::Lm => {

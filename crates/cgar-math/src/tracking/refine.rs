@@ -14,7 +14,7 @@ use super::pose::{Pose, exp_so3, skew};
 use crate::error::{MathError, Result};
 /// Parameters of the Levenberg–Marquardt refinement.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct LmParameters {
+pub struct LmParams {
     /// Most iterations (Jacobian evaluations). Default 50.
     pub max_iterations: usize,
     /// Stop when a step changes the parameters by less than this (radians / object units).
@@ -24,7 +24,7 @@ pub struct LmParameters {
     pub cost_tolerance: f64,
 }
 
-impl Default for LmParameters {
+impl Default for LmParams {
     fn default() -> Self {
         Self {
             max_iterations: 50,
@@ -173,7 +173,7 @@ pub fn refine_lm(
     object: &[DVec3],
     image: &[DVec2],
     initial: Pose,
-    params: &LmParameters,
+    params: &LmParams,
 ) -> Result<PnpSolution> {
     check_inputs("PnP Levenberg–Marquardt", object, image, 3)?;
     check_in_front(&initial, object)?;

@@ -333,7 +333,7 @@ pub(crate) fn warp_marker(id: usize, side: f64, pose: &Pose) -> GrayImage {
 fn detects_warped_markers_with_subpixel_corners_and_rotation() {
     let mut rng = SplitMix64::new(11);
     // the warp averages intensities linearly (no sRGB encoding): gamma 1
-    let params = DetectorParameters {
+    let params = DetectorParams {
         edge_gamma: 1.0,
         ..Default::default()
     };

@@ -10,64 +10,28 @@
 
 use std::path::Path;
 
+use cgar_gltf::{GltfDocument, GltfError, ReadParams};
 use glam::{Mat4, Quat, Vec3, Vec4};
 
 use super::skinning::{SkinWeights, skin_dqs, skin_lbs, skin_normals_lbs};
 use crate::error::{Result, SimError};
 
+pub use cgar_gltf::{Interpolation, Node, Property};
+
 /// A weight sum farther than this from 1 is reported.
 pub const WEIGHT_SUM_TOLERANCE: f32 = 1e-3;
 
-fn err(file: &Path, problem: impl Into<String>) -> SimError {
+fn err(file: &str, problem: impl Into<String>) -> SimError {
     SimError::Gltf {
-        file: file.display().to_string(),
+        file: file.to_string(),
         problem: problem.into(),
     }
 }
 
-/// Checks an accessor's shape before the gltf crate reads it (its readers assume the types the
-/// specification prescribes and assert on others).
-pub(crate) fn check_accessor(
-    file: &Path,
-    accessor: Option<gltf::Accessor<'_>>,
-    dims: gltf::accessor::Dimensions,
-    types: &[gltf::accessor::DataType],
-    what: &str,
-) -> Result<()> {
-    let Some(a) = accessor else { return Ok(()) };
-    if a.dimensions() != dims || !types.contains(&a.data_type()) {
-        return Err(err(
-            file,
-            format!(
-                "{what} accessor {} is {:?} {:?}, expected {dims:?} of {types:?}",
-                a.index(),
-                a.dimensions(),
-                a.data_type()
-            ),
-        ));
+impl From<GltfError> for SimError {
+    fn from(e: GltfError) -> Self {
+        err(e.file(), e.problem())
     }
-    if a.view().is_none() && a.sparse().is_none() {
-        return Err(err(
-            file,
-            format!("{what} accessor {} has no data", a.index()),
-        ));
-    }
-    Ok(())
-}
-
-/// A node of the scene hierarchy with its rest transform.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Node {
-    /// Name (may be empty).
-    pub name: String,
-    /// Parent node.
-    pub parent: Option<usize>,
-    /// Rest translation.
-    pub translation: Vec3,
-    /// Rest rotation.
-    pub rotation: Quat,
-    /// Rest scale.
-    pub scale: Vec3,
 }
 
 /// How weights compared with the glTF rule that they sum to 1.
@@ -102,28 +66,6 @@ pub struct SkinnedMesh {
     pub report: WeightReport,
 }
 
-/// Interpolation of an animation sampler.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Interpolation {
-    /// Hold the previous key.
-    Step,
-    /// Linear (slerp for rotations).
-    Linear,
-    /// Cubic Hermite with in/out tangents.
-    CubicSpline,
-}
-
-/// The animated property.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Property {
-    /// Translation.
-    Translation,
-    /// Rotation (quaternion xyzw).
-    Rotation,
-    /// Scale.
-    Scale,
-}
-
 /// One animation channel.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Channel {
@@ -137,6 +79,18 @@ pub struct Channel {
     pub times: Vec<f32>,
     /// Key values (xyz or xyzw); for cubic splines triples (in-tangent, value, out-tangent).
     pub values: Vec<Vec4>,
+}
+
+impl From<&cgar_gltf::Channel> for Channel {
+    fn from(c: &cgar_gltf::Channel) -> Self {
+        Self {
+            node: c.node,
+            property: c.property,
+            interpolation: c.interpolation,
+            times: c.times.clone(),
+            values: c.values.clone(),
+        }
+    }
 }
 
 impl Channel {
@@ -220,14 +174,13 @@ pub struct GltfSkins {
 }
 
 impl GltfSkins {
-    /// Loads a `.gltf` (embedded or external buffers) or `.glb` file. Errors name the file and
-    /// the problem; nothing panics on malformed input. (The gltf crate itself can panic on
-    /// some malformed documents — found by fuzzing, see `tests/fuzz-regressions/` — so the
-    /// parse runs under `catch_unwind` and such a panic becomes an error.)
+    /// Loads a `.gltf` (embedded or external buffers) or `.glb` file through `cgar-gltf`
+    /// (images are not decoded). Errors name the file and the problem; nothing panics on
+    /// malformed input: every index and byte range is checked before the gltf crate reads.
     pub fn load(path: impl AsRef<Path>) -> Result<Self> {
         let path = path.as_ref();
-        let bytes = std::fs::read(path).map_err(|e| err(path, e.to_string()))?;
-        Self::parse(&bytes, path, path.parent())
+        let doc = GltfDocument::load_with(path, ReadParams { images: false })?;
+        Self::from_document(&doc, &path.display().to_string())
     }
 
     /// Parses a `.gltf` or `.glb` file held in memory (an embedded asset, bytes from a browser's
@@ -241,157 +194,36 @@ impl GltfSkins {
     /// assert!(e.to_string().contains("inline.gltf"));
     /// ```
     pub fn from_slice(bytes: &[u8], name: &str) -> Result<Self> {
-        Self::parse(bytes, Path::new(name), None)
+        let doc = GltfDocument::from_slice_with(bytes, name, ReadParams { images: false })?;
+        Self::from_document(&doc, name)
     }
 
-    fn parse(bytes: &[u8], path: &Path, base: Option<&Path>) -> Result<Self> {
-        std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-            Self::parse_unguarded(bytes, path, base)
-        }))
-        .unwrap_or_else(|_| Err(err(path, "the glTF parser panicked on this malformed file")))
-    }
-
-    fn parse_unguarded(bytes: &[u8], path: &Path, base: Option<&Path>) -> Result<Self> {
-        let gltf = gltf::Gltf::from_slice(bytes).map_err(|e| err(path, e.to_string()))?;
-        let buffers = gltf::import_buffers(&gltf.document, base, gltf.blob.clone())
-            .map_err(|e| err(path, e.to_string()))?;
-        let doc = &gltf.document;
-        let get = |b: gltf::Buffer<'_>| buffers.get(b.index()).map(|d| &d.0[..]);
-
-        let mut nodes: Vec<Node> = doc
-            .nodes()
-            .map(|n| {
-                let (t, r, s) = n.transform().decomposed();
-                Node {
-                    name: n.name().unwrap_or_default().to_string(),
-                    parent: None,
-                    translation: Vec3::from(t),
-                    rotation: Quat::from_array(r).normalize(),
-                    scale: Vec3::from(s),
-                }
-            })
-            .collect();
-        for n in doc.nodes() {
-            for c in n.children() {
-                if nodes[c.index()].parent.is_some() {
-                    return Err(err(path, format!("node {} has two parents", c.index())));
-                }
-                nodes[c.index()].parent = Some(n.index());
-            }
-        }
-        // reject cycles: every chain of parents must end
-        for start in 0..nodes.len() {
-            let (mut cur, mut steps) = (nodes[start].parent, 0);
-            while let Some(p) = cur {
-                steps += 1;
-                if steps > nodes.len() {
-                    return Err(err(path, "the node hierarchy has a cycle"));
-                }
-                cur = nodes[p].parent;
-            }
-        }
-
+    /// The skins and clips of a document `cgar-gltf` has read (indices, counts and key times
+    /// already checked there). What skinning needs beyond that is checked here: every skinned
+    /// primitive has JOINTS_0 and WEIGHTS_0, every weighted joint exists in its skin; weight
+    /// sums are reported in [`WeightReport`]. `file` names the source in errors.
+    pub fn from_document(doc: &GltfDocument, file: &str) -> Result<Self> {
         let mut meshes = Vec::new();
-        for node in doc.nodes() {
-            let (Some(mesh), Some(skin)) = (node.mesh(), node.skin()) else {
+        for (n, node) in doc.nodes.iter().enumerate() {
+            let (Some(mesh), Some(skin)) = (node.mesh, node.skin) else {
                 continue;
             };
-            let joints: Vec<usize> = skin.joints().map(|j| j.index()).collect();
-            {
-                use gltf::accessor::{DataType as T, Dimensions as D};
-                check_accessor(
-                    path,
-                    skin.inverse_bind_matrices(),
-                    D::Mat4,
-                    &[T::F32],
-                    "inverse bind matrix",
-                )?;
-                for prim in mesh.primitives() {
-                    check_accessor(
-                        path,
-                        prim.get(&gltf::Semantic::Positions),
-                        D::Vec3,
-                        &[T::F32],
-                        "POSITION",
-                    )?;
-                    check_accessor(
-                        path,
-                        prim.get(&gltf::Semantic::Normals),
-                        D::Vec3,
-                        &[T::F32],
-                        "NORMAL",
-                    )?;
-                    check_accessor(
-                        path,
-                        prim.get(&gltf::Semantic::Joints(0)),
-                        D::Vec4,
-                        &[T::U8, T::U16],
-                        "JOINTS_0",
-                    )?;
-                    check_accessor(
-                        path,
-                        prim.get(&gltf::Semantic::Weights(0)),
-                        D::Vec4,
-                        &[T::F32, T::U8, T::U16],
-                        "WEIGHTS_0",
-                    )?;
-                    check_accessor(
-                        path,
-                        prim.indices(),
-                        D::Scalar,
-                        &[T::U8, T::U16, T::U32],
-                        "index",
-                    )?;
-                }
-            }
-            let ibm: Vec<Mat4> = match skin.reader(get).read_inverse_bind_matrices() {
-                Some(it) => it.map(|m| Mat4::from_cols_array_2d(&m)).collect(),
-                None => vec![Mat4::IDENTITY; joints.len()],
-            };
-            if ibm.len() != joints.len() {
-                return Err(err(
-                    path,
-                    "inverse bind matrices and joints differ in count",
-                ));
-            }
-            for prim in mesh.primitives() {
-                let reader = prim.reader(get);
-                let positions: Vec<Vec3> = reader
-                    .read_positions()
-                    .ok_or_else(|| err(path, "a skinned primitive has no POSITION"))?
-                    .map(Vec3::from)
-                    .collect();
-                let normals: Vec<Vec3> = reader
-                    .read_normals()
-                    .map(|n| n.map(Vec3::from).collect())
-                    .unwrap_or_default();
-                let indices: Vec<u32> = match reader.read_indices() {
-                    Some(i) => i.into_u32().collect(),
-                    None => (0..positions.len() as u32).collect(),
-                };
-                let js: Vec<[u16; 4]> = reader
-                    .read_joints(0)
-                    .ok_or_else(|| err(path, "a skinned primitive has no JOINTS_0"))?
-                    .into_u16()
-                    .collect();
-                let ws: Vec<[f32; 4]> = reader
-                    .read_weights(0)
-                    .ok_or_else(|| err(path, "a skinned primitive has no WEIGHTS_0"))?
-                    .into_f32()
-                    .collect();
-                if js.len() != positions.len() || ws.len() != positions.len() {
-                    return Err(err(path, "JOINTS_0/WEIGHTS_0 and POSITION differ in count"));
-                }
-                if indices.iter().any(|&i| i as usize >= positions.len()) {
-                    return Err(err(path, "an index points past the vertices"));
+            let skin = &doc.skins[skin];
+            for (j, prim) in doc.meshes[mesh].primitives.iter().enumerate() {
+                let at = format!("mesh {mesh} primitive {j}");
+                if prim.joints.is_empty() || prim.weights.is_empty() {
+                    return Err(err(
+                        file,
+                        format!("{at} is skinned but has no JOINTS_0 or WEIGHTS_0"),
+                    ));
                 }
                 let mut report = WeightReport {
                     off_vertices: 0,
                     min_sum: f32::INFINITY,
                     max_sum: 0.0,
                 };
-                let mut lists = Vec::with_capacity(positions.len());
-                for (v, (j4, w4)) in js.iter().zip(&ws).enumerate() {
+                let mut lists = Vec::with_capacity(prim.positions.len());
+                for (v, (j4, w4)) in prim.joints.iter().zip(&prim.weights).enumerate() {
                     let sum: f32 = w4.iter().sum();
                     report.min_sum = report.min_sum.min(sum);
                     report.max_sum = report.max_sum.max(sum);
@@ -401,12 +233,12 @@ impl GltfSkins {
                     let mut list = Vec::with_capacity(4);
                     for (j, w) in j4.iter().zip(w4) {
                         if *w > 0.0 {
-                            if *j as usize >= joints.len() {
+                            if *j as usize >= skin.joints.len() {
                                 return Err(err(
-                                    path,
+                                    file,
                                     format!(
-                                        "vertex {v} uses joint {j}, the skin has {}",
-                                        joints.len()
+                                        "{at}: vertex {v} uses joint {j}, the skin has {}",
+                                        skin.joints.len()
                                     ),
                                 ));
                             }
@@ -416,105 +248,30 @@ impl GltfSkins {
                     lists.push(list);
                 }
                 let weights =
-                    SkinWeights::from_lists(&lists).map_err(|e| err(path, e.to_string()))?;
+                    SkinWeights::from_lists(&lists).map_err(|e| err(file, format!("{at}: {e}")))?;
                 meshes.push(SkinnedMesh {
-                    node: node.index(),
-                    positions,
-                    normals,
-                    indices,
+                    node: n,
+                    positions: prim.positions.clone(),
+                    normals: prim.normals.clone(),
+                    indices: prim.indices.clone(),
                     weights,
-                    joints: joints.clone(),
-                    inverse_bind: ibm.clone(),
+                    joints: skin.joints.clone(),
+                    inverse_bind: skin.inverse_bind.clone(),
                     report,
                 });
             }
         }
-
-        let mut animations = Vec::new();
-        for a in doc.animations() {
-            let mut channels = Vec::new();
-            let mut duration: f32 = 0.0;
-            for ch in a.channels() {
-                let property = match ch.target().property() {
-                    gltf::animation::Property::Translation => Property::Translation,
-                    gltf::animation::Property::Rotation => Property::Rotation,
-                    gltf::animation::Property::Scale => Property::Scale,
-                    gltf::animation::Property::MorphTargetWeights => continue, // morphs: not skinning
-                };
-                let interpolation = match ch.sampler().interpolation() {
-                    gltf::animation::Interpolation::Step => Interpolation::Step,
-                    gltf::animation::Interpolation::Linear => Interpolation::Linear,
-                    gltf::animation::Interpolation::CubicSpline => Interpolation::CubicSpline,
-                };
-                {
-                    use gltf::accessor::{DataType as T, Dimensions as D};
-                    check_accessor(
-                        path,
-                        Some(ch.sampler().input()),
-                        D::Scalar,
-                        &[T::F32],
-                        "animation input",
-                    )?;
-                    let (dims, types): (D, &[T]) = match property {
-                        Property::Rotation => (D::Vec4, &[T::F32, T::I8, T::U8, T::I16, T::U16]),
-                        _ => (D::Vec3, &[T::F32]),
-                    };
-                    check_accessor(
-                        path,
-                        Some(ch.sampler().output()),
-                        dims,
-                        types,
-                        "animation output",
-                    )?;
-                }
-                let reader = ch.reader(get);
-                let times: Vec<f32> = reader
-                    .read_inputs()
-                    .ok_or_else(|| err(path, "an animation sampler has no input"))?
-                    .collect();
-                let values: Vec<Vec4> = match reader
-                    .read_outputs()
-                    .ok_or_else(|| err(path, "an animation sampler has no output"))?
-                {
-                    gltf::animation::util::ReadOutputs::Translations(t) => {
-                        t.map(|v| Vec3::from(v).extend(0.0)).collect()
-                    }
-                    gltf::animation::util::ReadOutputs::Scales(t) => {
-                        t.map(|v| Vec3::from(v).extend(0.0)).collect()
-                    }
-                    gltf::animation::util::ReadOutputs::Rotations(r) => {
-                        r.into_f32().map(Vec4::from).collect()
-                    }
-                    gltf::animation::util::ReadOutputs::MorphTargetWeights(_) => continue,
-                };
-                let per_key = if interpolation == Interpolation::CubicSpline {
-                    3
-                } else {
-                    1
-                };
-                if values.len() != times.len() * per_key
-                    || times.windows(2).any(|w| w[1] < w[0])
-                    || times.iter().any(|t| !t.is_finite())
-                {
-                    return Err(err(path, "an animation sampler's keys are inconsistent"));
-                }
-                duration = duration.max(times.last().copied().unwrap_or(0.0));
-                channels.push(Channel {
-                    node: ch.target().node().index(),
-                    property,
-                    interpolation,
-                    times,
-                    values,
-                });
-            }
-            animations.push(Animation {
-                name: a.name().unwrap_or_default().to_string(),
-                channels,
-                duration,
-            });
-        }
+        let animations = doc
+            .animations
+            .iter()
+            .map(|a| Animation {
+                name: a.name.clone(),
+                channels: a.channels.iter().map(Channel::from).collect(),
+                duration: a.duration,
+            })
+            .collect();
         Ok(Self {
-            nodes,
+            nodes: doc.nodes.clone(),
             meshes,
             animations,
         })

@@ -1,0 +1,292 @@
+//! Shipped models read; malformed ones are errors naming the fault, never panics. The
+//! expectations come from the files' JSON (counts, transforms) read by hand, not from the
+//! reader.
+
+use std::path::PathBuf;
+
+use glam::{Mat4, Vec3};
+use serde_json::{Value, json};
+
+use super::*;
+
+fn asset(rel: &str) -> PathBuf {
+    let dir = std::env::var_os("CGAR_ASSETS").map_or_else(
+        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/models"),
+        PathBuf::from,
+    );
+    let p = dir.join(rel);
+    assert!(
+        p.exists(),
+        "{} is missing (assets/models/ ships it)",
+        p.display()
+    );
+    p
+}
+
+fn simple_skin() -> Value {
+    let text = std::fs::read_to_string(asset("SimpleSkin/SimpleSkin.gltf")).unwrap();
+    serde_json::from_str(&text).unwrap()
+}
+
+fn read(v: &Value) -> Result<GltfDocument> {
+    GltfDocument::from_slice(v.to_string().as_bytes(), "mutant.gltf")
+}
+
+fn problem(v: &Value) -> String {
+    match read(v) {
+        Ok(_) => panic!("the mutant was accepted"),
+        Err(e) => {
+            assert_eq!(e.file(), "mutant.gltf");
+            e.to_string()
+        }
+    }
+}
+
+#[test]
+fn simple_skin_reads_as_its_json_says() {
+    let doc = GltfDocument::load(asset("SimpleSkin/SimpleSkin.gltf")).unwrap();
+    // the JSON: 3 nodes, node 1 → child 2 translated (0, 1, 0); one mesh of 10 vertices and
+    // 24 indices with joints and weights; a skin of joints [1, 2]; one rotation channel of
+    // 12 linear keys ending at 5.5 s
+    assert_eq!(doc.nodes.len(), 3);
+    assert_eq!(doc.scene.as_deref(), Some(&[0, 1][..]));
+    assert_eq!(
+        (doc.nodes[2].parent, doc.nodes[1].children.as_slice()),
+        (Some(1), &[2][..])
+    );
+    assert_eq!((doc.nodes[0].mesh, doc.nodes[0].skin), (Some(0), Some(0)));
+    let world = doc.world_from_node();
+    assert_eq!(world[2], Mat4::from_translation(Vec3::Y));
+    assert_eq!(world[1], Mat4::IDENTITY);
+    let p = &doc.meshes[0].primitives[0];
+    assert_eq!((p.positions.len(), p.indices.len()), (10, 24));
+    assert_eq!((p.joints.len(), p.weights.len()), (10, 10));
+    assert!(p.normals.is_empty() && p.uvs.is_empty());
+    assert_eq!(p.topology, Topology::Triangles);
+    assert_eq!(p.positions[0], Vec3::new(-0.5, 0.0, 0.0));
+    assert_eq!(doc.skins[0].joints, [1, 2]);
+    assert_eq!(doc.skins[0].inverse_bind.len(), 2);
+    let ch = &doc.animations[0].channels[0];
+    assert_eq!(
+        (ch.node, ch.property, ch.interpolation),
+        (2, Property::Rotation, Interpolation::Linear)
+    );
+    assert_eq!((ch.times.len(), ch.values.len()), (12, 12));
+    assert_eq!(doc.animations[0].duration, 5.5);
+}
+
+#[test]
+fn every_shipped_gltf_reads_and_the_glb_equals_its_gltf() {
+    for rel in [
+        "AnimatedTriangle/AnimatedTriangle.gltf",
+        "Box/Box.gltf",
+        "BoxTextured/BoxTextured.gltf",
+        "CesiumMan/CesiumMan.gltf",
+        "RiggedFigure/RiggedFigure.gltf",
+        "RiggedSimple/RiggedSimple.gltf",
+        "SimpleSkin/SimpleSkin.gltf",
+    ] {
+        let doc = GltfDocument::load(asset(rel)).unwrap_or_else(|e| panic!("{rel}: {e}"));
+        assert!(doc.scene.is_some(), "{rel}");
+        for m in &doc.meshes {
+            for p in &m.primitives {
+                assert!(
+                    p.indices.iter().all(|&i| (i as usize) < p.positions.len()),
+                    "{rel}"
+                );
+            }
+        }
+        for im in &doc.images {
+            assert_eq!(
+                im.rgba.len(),
+                im.width as usize * im.height as usize * 4,
+                "{rel}"
+            );
+        }
+    }
+    let textured = GltfDocument::load(asset("BoxTextured/BoxTextured.gltf")).unwrap();
+    assert_eq!(textured.images.len(), 1);
+    assert_eq!(textured.materials[0].base_color_image, Some(0));
+    let bare = GltfDocument::load_with(
+        asset("BoxTextured/BoxTextured.gltf"),
+        ReadParams { images: false },
+    )
+    .unwrap();
+    assert!(bare.images.is_empty());
+    assert_eq!(bare.meshes, textured.meshes);
+
+    let gltf = GltfDocument::load(asset("RiggedFigure/RiggedFigure.gltf")).unwrap();
+    let glb = GltfDocument::load(asset("RiggedFigure/RiggedFigure.glb")).unwrap();
+    assert_eq!(gltf, glb);
+}
+
+#[test]
+fn an_out_of_range_position_index_is_an_error_not_a_panic() {
+    // gltf-json's validation indexes accessors[POSITION] unchecked: this one would panic there
+    let mut v = simple_skin();
+    v["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = json!(99);
+    let e = problem(&v);
+    assert!(
+        e.contains("POSITION names accessor 99, but the file has 7"),
+        "{e}"
+    );
+}
+
+#[test]
+fn every_kind_of_dangling_index_is_named() {
+    let cases: [(&str, Value, &str); 6] = [
+        (
+            "/nodes/0/mesh",
+            json!(5),
+            "node 0 names mesh 5, but the file has 1",
+        ),
+        (
+            "/skins/0/joints",
+            json!([1, 7]),
+            "skin 0's joints names node 7",
+        ),
+        (
+            "/animations/0/channels/0/sampler",
+            json!(3),
+            "sampler of the animation 3",
+        ),
+        (
+            "/animations/0/samplers/0/output",
+            json!(70),
+            "names accessor 70",
+        ),
+        (
+            "/accessors/2/bufferView",
+            json!(9),
+            "accessor 2 names buffer view 9",
+        ),
+        (
+            "/bufferViews/0/buffer",
+            json!(4),
+            "buffer view 0 names buffer 4, but the file has 4",
+        ),
+    ];
+    for (pointer, value, expect) in cases {
+        let mut v = simple_skin();
+        *v.pointer_mut(pointer).unwrap() = value;
+        let e = problem(&v);
+        assert!(e.contains(expect), "{pointer}: {e}");
+    }
+}
+
+#[test]
+fn a_node_cycle_is_a_cycle_and_two_parents_are_two_parents() {
+    let mut v = simple_skin();
+    v["nodes"][2]["children"] = json!([1]);
+    let e = problem(&v);
+    assert!(e.contains("cycle"), "{e}");
+
+    let mut v = simple_skin();
+    v["nodes"][0]["children"] = json!([2]);
+    let e = problem(&v);
+    assert!(e.contains("node 2 has two parents"), "{e}");
+}
+
+#[test]
+fn byte_ranges_are_checked_and_named() {
+    // an accessor offset far past its view (the second fuzz regression): no overflow, no panic
+    let mut v = simple_skin();
+    v["accessors"][1]["byteOffset"] = json!(999_999_999_998u64);
+    let e = problem(&v);
+    assert!(
+        e.contains("accessor 1") && e.contains("reads past buffer view 1"),
+        "{e}"
+    );
+
+    // one element too many for its view: the reader would return nothing
+    let mut v = simple_skin();
+    v["accessors"][1]["count"] = json!(11);
+    let e = problem(&v);
+    assert!(
+        e.contains(
+            "accessor 1 (11 elements of 12 bytes from byte 0) reads past buffer view 1 (120 bytes)"
+        ),
+        "{e}"
+    );
+
+    // a view past its buffer
+    let mut v = simple_skin();
+    v["bufferViews"][1]["byteLength"] = json!(1000);
+    let e = problem(&v);
+    assert!(
+        e.contains("buffer view 1") && e.contains("reaches past buffer 0"),
+        "{e}"
+    );
+
+    // a stride narrower than the elements
+    let mut v = simple_skin();
+    v["bufferViews"][2]["byteStride"] = json!(4);
+    let e = problem(&v);
+    assert!(e.contains("stride 4"), "{e}");
+}
+
+#[test]
+fn wrong_accessor_shapes_and_sparse_types_are_errors() {
+    // the first fuzz regression: the animation's output is the index accessor
+    let mut v = simple_skin();
+    v["animations"][0]["samplers"][0]["output"] = json!(0);
+    let e = problem(&v);
+    assert!(e.contains("output accessor 0 is Scalar"), "{e}");
+
+    // sparse indices must be unsigned integers (the gltf crate has `unreachable!` otherwise)
+    let mut v = simple_skin();
+    v["accessors"][1]["sparse"] = json!({
+        "count": 1,
+        "indices": {"bufferView": 0, "componentType": 5126},
+        "values": {"bufferView": 1}
+    });
+    let e = problem(&v);
+    assert!(e.contains("sparse indices"), "{e}");
+}
+
+#[test]
+fn values_the_gltf_crate_would_unwrap_are_checked() {
+    // a fuzz regression: gltf-json does not validate channel targets, gltf unwraps the path
+    let mut v = simple_skin();
+    v["animations"][0]["channels"][0]["target"]["path"] = json!("ro:tation");
+    let e = problem(&v);
+    assert!(
+        e.contains("animation 0 channel 0's target path is not a value glTF 2.0 defines"),
+        "{e}"
+    );
+    let mut v = simple_skin();
+    v["animations"][0]["samplers"][0]["interpolation"] = json!("SMOOTH");
+    assert!(read(&v).is_err());
+    // a fuzz regression: a base colour of 8e38 (infinite as f32) reached the renderer
+    let mut v = simple_skin();
+    v["materials"] = json!([{"pbrMetallicRoughness": {"baseColorFactor": [8e38, 0, 0, 1]}}]);
+    v["meshes"][0]["primitives"][0]["material"] = json!(0);
+    let e = problem(&v);
+    assert!(e.contains("material 0's base colour factor"), "{e}");
+}
+
+#[test]
+fn not_gltf_at_all_is_a_syntax_error_and_a_missing_file_an_io_error() {
+    let e = GltfDocument::from_slice(b"{ not json", "x.gltf").unwrap_err();
+    assert!(matches!(e, GltfError::Syntax { .. }), "{e}");
+    let e = GltfDocument::from_slice(b"glTF\x02\0\0\0\xff\xff\xff\x7f", "x.glb").unwrap_err();
+    assert!(matches!(e, GltfError::Syntax { .. }), "{e}");
+    let e = GltfDocument::load("/nonexistent/cgar.gltf").unwrap_err();
+    assert!(
+        matches!(e, GltfError::Io { .. }) && e.file().contains("cgar.gltf"),
+        "{e}"
+    );
+}
+
+#[test]
+fn the_fuzz_regressions_are_errors() {
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fuzz-regressions");
+    let mut seen = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let e = GltfDocument::load(&path).unwrap_err();
+        assert!(!e.problem().contains("panicked"), "{}: {e}", path.display());
+        seen += 1;
+    }
+    assert!(seen >= 2);
+}
