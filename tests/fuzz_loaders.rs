@@ -9,7 +9,7 @@
 //! test: files there are replayed first).
 
 use cgar::math::random::SplitMix64;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::{Duration, Instant};
 
 fn mutate(rng: &mut SplitMix64, data: &[u8]) -> Vec<u8> {
@@ -64,20 +64,7 @@ fn mutate(rng: &mut SplitMix64, data: &[u8]) -> Vec<u8> {
     d
 }
 
-/// A shipped model (`assets/models/`, or `$CGAR_ASSETS`); missing is a failure, not a skip.
-fn asset(rel: &str) -> PathBuf {
-    let dir = std::env::var_os("CGAR_ASSETS").map_or_else(
-        || Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/models"),
-        PathBuf::from,
-    );
-    let p = dir.join(rel);
-    assert!(
-        p.exists(),
-        "{} is missing (assets/models/ ships it)",
-        p.display()
-    );
-    p
-}
+use cgar_gltf::test_support::model_path as asset;
 
 /// Both loaders on `path`: `Err` when either panics (no loader catches panics, so a panic
 /// anywhere below them is a crash) or returns a model that breaks its invariants.

@@ -40,6 +40,8 @@
 mod check;
 pub mod error;
 mod read;
+#[cfg(any(test, feature = "test-support"))]
+pub mod test_support;
 
 use std::path::Path;
 

@@ -9,19 +9,7 @@ use serde_json::{Value, json};
 
 use super::*;
 
-fn asset(rel: &str) -> PathBuf {
-    let dir = std::env::var_os("CGAR_ASSETS").map_or_else(
-        || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/models"),
-        PathBuf::from,
-    );
-    let p = dir.join(rel);
-    assert!(
-        p.exists(),
-        "{} is missing (assets/models/ ships it)",
-        p.display()
-    );
-    p
-}
+use crate::test_support::model_path as asset;
 
 fn simple_skin() -> Value {
     let text = std::fs::read_to_string(asset("SimpleSkin/SimpleSkin.gltf")).unwrap();

@@ -296,23 +296,9 @@ pub fn bounds(meshes: &[LoadedMesh]) -> Option<Aabb<Vec3>> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::PathBuf;
 
     /// A shipped model: `$CGAR_ASSETS/rel`, else the repository's `assets/models/rel`. A
-    /// missing file fails the test: nothing is skipped.
-    fn asset(rel: &str) -> PathBuf {
-        let dir = std::env::var_os("CGAR_ASSETS").map_or_else(
-            || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/models"),
-            PathBuf::from,
-        );
-        let p = dir.join(rel);
-        assert!(
-            p.exists(),
-            "{} is missing (assets/models/ ships it)",
-            p.display()
-        );
-        p
-    }
+    use cgar_gltf::test_support::model_path as asset;
 
     #[test]
     fn shipped_models_load() {

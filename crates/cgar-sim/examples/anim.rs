@@ -115,34 +115,16 @@ fn scenario(name: &str) -> Result<Value, Box<dyn Error>> {
     }
 }
 
-#[derive(Debug, clap::Parser)]
-#[command(
-    name = "anim",
-    version,
-    about = "Prints the animation chapter's reference scenarios as JSON lines."
-)]
-struct Cli {
-    /// The scenario to print (`all` prints every one, one JSON line each).
-    #[arg(value_name = "NAME", default_value = "all", value_parser = clap::builder::PossibleValuesParser::new(std::iter::once("all").chain(NAMES.iter().copied())))]
-    which: String,
-}
+#[path = "common/json_lines.rs"]
+mod json_lines;
 
 fn main() -> std::process::ExitCode {
-    let cli = <Cli as clap::Parser>::parse();
-    let names: Vec<&str> = match cli.which.as_str() {
-        "all" => NAMES.to_vec(),
-        one => vec![one],
-    };
-    for id in names {
-        match scenario(id).and_then(|v| Ok(serde_json::to_string(&v)?)) {
-            Ok(line) => println!("{line}"),
-            Err(e) => {
-                eprintln!("error: {id}: {e}");
-                return std::process::ExitCode::FAILURE;
-            }
-        }
-    }
-    std::process::ExitCode::SUCCESS
+    json_lines::run(
+        "anim",
+        "Prints the animation chapter's reference scenarios as JSON lines.",
+        NAMES,
+        scenario,
+    )
 }
 
 #[cfg(test)]

@@ -16,7 +16,7 @@ use glam::{Mat4, Quat, Vec3, Vec4};
 use super::skinning::{SkinWeights, skin_dqs, skin_lbs, skin_normals_lbs};
 use crate::error::{Result, SimError};
 
-pub use cgar_gltf::{Interpolation, Node, Property};
+pub use cgar_gltf::{Animation, Channel, Interpolation, Node, Property};
 
 /// A weight sum farther than this from 1 is reported.
 pub const WEIGHT_SUM_TOLERANCE: f32 = 1e-3;
@@ -66,36 +66,15 @@ pub struct SkinnedMesh {
     pub report: WeightReport,
 }
 
-/// One animation channel.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Channel {
-    /// Target node.
-    pub node: usize,
-    /// Target property.
-    pub property: Property,
-    /// Interpolation.
-    pub interpolation: Interpolation,
-    /// Key times in s, increasing.
-    pub times: Vec<f32>,
-    /// Key values (xyz or xyzw); for cubic splines triples (in-tangent, value, out-tangent).
-    pub values: Vec<Vec4>,
+/// Sampling of a glTF animation channel.
+pub trait SampleChannel {
+    /// The value at time `t` (clamped to the keys' range), interpolated by the channel's
+    /// rule: step, linear (slerp for rotations) or cubic Hermite; rotations come out unit.
+    fn sample(&self, t: f32) -> Vec4;
 }
 
-impl From<&cgar_gltf::Channel> for Channel {
-    fn from(c: &cgar_gltf::Channel) -> Self {
-        Self {
-            node: c.node,
-            property: c.property,
-            interpolation: c.interpolation,
-            times: c.times.clone(),
-            values: c.values.clone(),
-        }
-    }
-}
-
-impl Channel {
-    /// The value at time `t` (clamped to the keys' range).
-    pub fn sample(&self, t: f32) -> Vec4 {
+impl SampleChannel for Channel {
+    fn sample(&self, t: f32) -> Vec4 {
         let n = self.times.len();
         let cubic = self.interpolation == Interpolation::CubicSpline;
         let value = |k: usize| {
@@ -109,10 +88,10 @@ impl Channel {
             return Vec4::ZERO;
         }
         if t <= self.times[0] || n == 1 {
-            return self.normalise(value(0));
+            return normalise(self, value(0));
         }
         if t >= self.times[n - 1] {
-            return self.normalise(value(n - 1));
+            return normalise(self, value(n - 1));
         }
         let k = self.times.partition_point(|&x| x <= t) - 1;
         let (t0, t1) = (self.times[k], self.times[k + 1]);
@@ -139,27 +118,16 @@ impl Channel {
                     + in_tangent * (dt * (s3 - s2))
             }
         };
-        self.normalise(v)
-    }
-
-    fn normalise(&self, v: Vec4) -> Vec4 {
-        if self.property == Property::Rotation {
-            v.normalize_or(Vec4::W)
-        } else {
-            v
-        }
+        normalise(self, v)
     }
 }
 
-/// An animation clip.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Animation {
-    /// Name (may be empty).
-    pub name: String,
-    /// Channels.
-    pub channels: Vec<Channel>,
-    /// The last key time in s.
-    pub duration: f32,
+fn normalise(c: &Channel, v: Vec4) -> Vec4 {
+    if c.property == Property::Rotation {
+        v.normalize_or(Vec4::W)
+    } else {
+        v
+    }
 }
 
 /// Nodes, skinned meshes and animations of a glTF file.
@@ -261,19 +229,10 @@ impl GltfSkins {
                 });
             }
         }
-        let animations = doc
-            .animations
-            .iter()
-            .map(|a| Animation {
-                name: a.name.clone(),
-                channels: a.channels.iter().map(Channel::from).collect(),
-                duration: a.duration,
-            })
-            .collect();
         Ok(Self {
             nodes: doc.nodes.clone(),
             meshes,
-            animations,
+            animations: doc.animations.clone(),
         })
     }
 
@@ -392,23 +351,9 @@ impl GltfSkins {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use std::path::PathBuf;
 
     /// A shipped model: `$CGAR_ASSETS/rel`, else the repository's `assets/models/rel`. A
-    /// missing file fails the test: nothing is skipped.
-    fn asset(rel: &str) -> PathBuf {
-        let dir = std::env::var_os("CGAR_ASSETS").map_or_else(
-            || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/models"),
-            PathBuf::from,
-        );
-        let p = dir.join(rel);
-        assert!(
-            p.exists(),
-            "{} is missing (assets/models/ ships it)",
-            p.display()
-        );
-        p
-    }
+    use cgar_gltf::test_support::model_path as asset;
 
     const MODELS: [&str; 4] = [
         "SimpleSkin/SimpleSkin.gltf",
