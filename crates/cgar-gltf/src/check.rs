@@ -280,6 +280,10 @@ pub(crate) fn ranges(doc: &gltf::Document, f: &Faults<'_>) -> Result<()> {
         }
     }
     for a in doc.accessors() {
+        // the specification's minimum; the gltf crate's readers compute `count − 1`
+        if a.count() == 0 {
+            return Err(f.invalid(format!("accessor {} has count 0 (at least 1)", a.index())));
+        }
         let size = a.size();
         if let Some(v) = a.view() {
             let stride = v.stride().unwrap_or(size);
@@ -290,10 +294,9 @@ pub(crate) fn ranges(doc: &gltf::Document, f: &Faults<'_>) -> Result<()> {
                     v.index()
                 )));
             }
-            let span = match a.count() {
-                0 => Some(0),
-                n => stride.checked_mul(n - 1).and_then(|s| s.checked_add(size)),
-            };
+            let span = stride
+                .checked_mul(a.count() - 1)
+                .and_then(|s| s.checked_add(size));
             if !span.is_some_and(|span| fits(a.offset(), span, v.length())) {
                 return Err(f.invalid(format!(
                     "accessor {} ({} elements of {size} bytes from byte {}) reads past buffer view {} ({} bytes)",

@@ -206,6 +206,12 @@ fn byte_ranges_are_checked_and_named() {
         "{e}"
     );
 
+    // a fuzz regression: count 0 made the gltf crate compute 0 − 1
+    let mut v = simple_skin();
+    v["accessors"][4]["count"] = json!(0);
+    let e = problem(&v);
+    assert!(e.contains("accessor 4 has count 0"), "{e}");
+
     // a stride narrower than the elements
     let mut v = simple_skin();
     v["bufferViews"][2]["byteStride"] = json!(4);
