@@ -27,6 +27,15 @@ use cgar::sim::anim::ik::{Chain, DEFAULT_DLS_DAMPING, IkParams, damped_least_squ
 use cgar::sim::cloth::Cloth;
 use cgar::sim::particles::ParticleSystem;
 
+/// A first program on all of cgar.
+#[derive(Debug, clap::Parser)]
+#[command(name = "first_program", version)]
+struct Cli {
+    /// Where to write the render [default: spot.png in the temporary folder].
+    #[arg(value_name = "OUT.png")]
+    out: Option<PathBuf>,
+}
+
 fn main() -> Result<(), Box<dyn Error>> {
     lecture_camera()?;
     render_and_pick()?;
@@ -86,9 +95,9 @@ fn render_and_pick() -> Result<(), Box<dyn Error>> {
             .frame(pipeline, &scene.draw_items())
             .with_background(background),
     )?;
-    let out = std::env::args()
-        .nth(1)
-        .map_or_else(|| std::env::temp_dir().join("spot.png"), PathBuf::from);
+    let out = <Cli as clap::Parser>::parse()
+        .out
+        .unwrap_or_else(|| std::env::temp_dir().join("spot.png"));
     image.save(&out)?;
     println!("render: spot on {} → {}", gpu.describe(), out.display());
 

@@ -30,11 +30,17 @@ fn stats(name: &str, mut r: Vec<f64>, mut t: Vec<f64>) {
     );
 }
 
+/// Scores cgar's PnP on the peers' noisy cases and prints error quantiles per method.
+#[derive(Debug, clap::Parser)]
+#[command(name = "pnp_eval", version)]
+struct Cli {
+    /// The cases: {"cases": [...]} as the peers' script writes them.
+    #[arg(value_name = "FILE.json")]
+    file: String,
+}
+
 fn main() -> ExitCode {
-    let Some(path) = std::env::args().nth(1) else {
-        eprintln!("usage: pnp_eval FILE.json");
-        return ExitCode::from(2);
-    };
+    let path = <Cli as clap::Parser>::parse().file;
     let Ok(text) = std::fs::read_to_string(&path) else {
         eprintln!("error: cannot read {path}");
         return ExitCode::FAILURE;

@@ -68,10 +68,17 @@ fn cube_edges() -> Vec<[Vec3; 2]> {
     edges
 }
 
+/// Draws the README's wireframe picture with cgar-math alone.
+#[derive(Debug, clap::Parser)]
+#[command(name = "wireframe", version)]
+struct Cli {
+    /// The PNG to write.
+    #[arg(value_name = "OUT.png", default_value = "wireframe.png")]
+    out: String,
+}
+
 fn main() -> Result<(), Box<dyn Error>> {
-    let out_path = std::env::args()
-        .nth(1)
-        .unwrap_or_else(|| "wireframe.png".into());
+    let out_path = <Cli as clap::Parser>::parse().out;
     let mut img = RgbImage::from_pixel(W, H, Rgb([24, 26, 32]));
     let camera = GpuCamera {
         eye: Vec3::new(3.2, 2.4, 4.2),

@@ -19,15 +19,23 @@ use cgar_render::picking::PickScene;
 use cgar_render::renderer::{PointLight, Renderer};
 use cgar_render::scene::RenderScene;
 
+/// Renders spot through its MTL, then picks a pixel.
+#[derive(Debug, clap::Parser)]
+#[command(name = "render_basics", version)]
+struct Cli {
+    /// The PNG to write [default: cgar-render-basics.png in the temporary folder].
+    #[arg(value_name = "OUT.png")]
+    out: Option<PathBuf>,
+}
+
 fn main() -> Result<(), Box<dyn Error>> {
     let models = std::env::var_os("CGAR_ASSETS").map_or_else(
         || PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../assets/models"),
         PathBuf::from,
     );
-    let out = std::env::args().nth(1).map_or_else(
-        || std::env::temp_dir().join("cgar-render-basics.png"),
-        PathBuf::from,
-    );
+    let out = <Cli as clap::Parser>::parse()
+        .out
+        .unwrap_or_else(|| std::env::temp_dir().join("cgar-render-basics.png"));
 
     let meshes = load_model(models.join("spot/spot_textured.obj"))?; // OBJ + MTL + map_Kd
     let gpu = Gpu::new()?; // hardware first, then lavapipe; no adapter is an error saying why
