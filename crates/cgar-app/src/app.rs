@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicI32, Ordering};
 use std::sync::mpsc;
-use std::time::Instant;
+use web_time::Instant;
 
 use cgar_render::loaders::{LoadedMesh, load_model};
 
@@ -37,7 +37,8 @@ pub fn view_spread(img: &image::RgbaImage) -> f64 {
 /// The receiving end of a model load running on a worker thread.
 type LoadJob = mpsc::Receiver<Result<Vec<LoadedMesh>, String>>;
 
-/// How the app runs.
+/// How the app runs (the scripted modes are the desktop's: the browser runs interactively).
+#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum RunMode {
     /// Until the window is closed.
@@ -172,6 +173,38 @@ impl CgarApp {
         self.loading = Some((name, rx));
     }
 
+    /// Loads a model from bytes (a browser's file picker or drop: no file system, no
+    /// threads): parsed on this thread, then handed to the scenes as a file would be.
+    #[cfg(any(test, target_arch = "wasm32"))]
+    pub fn open_model_bytes(&mut self, name: &str, bytes: &[u8]) {
+        let (tx, rx) = mpsc::channel();
+        let _ =
+            tx.send(cgar_render::loaders::load_model_bytes(name, bytes).map_err(|e| e.to_string()));
+        self.loading = Some((name.to_string(), rx));
+    }
+
+    /// A file dropped on the window: read from its path on the desktop, from the browser's
+    /// file object (asynchronously) on the web.
+    fn open_dropped(&mut self, file: egui::DroppedFileHandle) {
+        #[cfg(not(target_arch = "wasm32"))]
+        self.open_model(file.path().to_path_buf());
+        #[cfg(target_arch = "wasm32")]
+        {
+            let (tx, rx) = mpsc::channel();
+            let name = file.path().display().to_string();
+            let key = name.clone();
+            wasm_bindgen_futures::spawn_local(async move {
+                let r = match file.bytes_async().await {
+                    Ok(bytes) => cgar_render::loaders::load_model_bytes(&key, &bytes)
+                        .map_err(|e| e.to_string()),
+                    Err(e) => Err(e),
+                };
+                let _ = tx.send(r);
+            });
+            self.loading = Some((name, rx));
+        }
+    }
+
     /// Whether a model is being loaded.
     #[cfg(test)]
     pub fn is_loading(&self) -> bool {
@@ -200,20 +233,29 @@ impl CgarApp {
                 .find_map(|(i, s)| s.open_model(gfx, &name, &meshes).map(|r| r.map(|()| i)))
                 .unwrap_or_else(|| Err("no scene shows models".into()))
         });
-        self.load_message = Some(match uploaded {
+        let message = match uploaded {
             Ok(i) => {
                 self.current = i;
                 format!("opened {name}")
             }
             Err(e) => format!("could not open {name}: {e}"),
-        });
+        };
+        #[cfg(target_arch = "wasm32")]
+        crate::web::model_message(&message);
+        self.load_message = Some(message);
     }
 
     fn menu(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
                 if ui.button("Open model…").clicked() {
-                    self.open_window = true;
+                    // the browser has no paths to type: its file picker instead
+                    #[cfg(target_arch = "wasm32")]
+                    crate::web::pick_file();
+                    #[cfg(not(target_arch = "wasm32"))]
+                    {
+                        self.open_window = true;
+                    }
                     ui.close();
                 }
                 if ui.button("Close model").clicked() {
@@ -259,6 +301,8 @@ impl CgarApp {
 
     fn scripted(&mut self, ctx: &egui::Context) {
         self.frame += 1;
+        #[cfg(target_arch = "wasm32")]
+        crate::web::frame_done(self.frame, self.scene().name());
         let now = Instant::now();
         if let Some(last) = self.last_frame {
             self.frame_times
@@ -373,15 +417,13 @@ impl CgarApp {
         let ctx = ui.ctx().clone();
         self.scripted(&ctx);
         self.poll_loading();
-        let dropped: Vec<PathBuf> = ctx.input(|i| {
-            i.raw
-                .dropped_files
-                .iter()
-                .map(|f| f.path().to_path_buf())
-                .collect()
-        });
-        if let Some(p) = dropped.into_iter().next() {
-            self.open_model(p);
+        let dropped = ctx.input(|i| i.raw.dropped_files.first().cloned());
+        if let Some(file) = dropped {
+            self.open_dropped(file);
+        }
+        #[cfg(target_arch = "wasm32")]
+        for (name, bytes) in crate::web::take_opened_files() {
+            self.open_model_bytes(&name, &bytes);
         }
         if self.loading.is_some() {
             ctx.request_repaint();
@@ -640,6 +682,30 @@ mod tests {
             )
             .unwrap_or_else(|e| panic!("{e}"));
         }
+    }
+
+    #[test]
+    fn model_bytes_open_as_the_browser_hands_them_over() {
+        if gpu_or_skip("model_bytes_open_as_the_browser_hands_them_over").is_none() {
+            return;
+        }
+        let mut h = harness("vectors");
+        h.run_steps(2);
+        h.state_mut()
+            .open_model_bytes("broken.obj", b"v 0 0 0\nf 1 2 3\n");
+        h.run_steps(2);
+        let msg = h.state().load_message.clone().unwrap_or_default();
+        assert!(msg.contains("could not open broken.obj"), "{msg}");
+        assert_eq!(h.state().scene().name(), "vectors");
+        let cube = cgar_render::mesh::Mesh::cube(0.5).to_obj("cube");
+        h.state_mut().open_model_bytes("cube.obj", cube.as_bytes());
+        h.run_steps(2);
+        assert_eq!(h.state().scene().name(), "lighting");
+        assert!(
+            h.state()
+                .scene_as::<LightingScene>()
+                .is_some_and(|s| s.model.as_ref().is_some_and(|m| m.triangles == 12))
+        );
     }
 
     #[test]

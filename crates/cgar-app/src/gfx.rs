@@ -5,14 +5,17 @@ use std::sync::Arc;
 
 use cgar_render::gpu::Gpu;
 use cgar_render::renderer::Renderer;
-use eframe::egui_wgpu;
+use eframe::{egui_wgpu, wgpu};
 
 /// The shared GPU of every 3D scene.
 pub struct Gfx {
     /// eframe's adapter, device and queue.
     pub gpu: Gpu,
-    /// cgar-render's pipelines on that device (drawing into sRGB views of the views' textures).
+    /// cgar-render's pipelines on that device, drawing into sRGB views of the views' textures
+    /// or, where the device has no such views (WebGL2), into the plain textures themselves.
     pub renderer: Renderer,
+    /// Whether textures may have views of another format (WebGPU, Vulkan: yes; WebGL2: no).
+    pub srgb_views: bool,
     /// egui's renderer: the 3D views register their textures with it.
     pub(crate) egui: Arc<egui::mutex::RwLock<egui_wgpu::Renderer>>,
 }
@@ -25,10 +28,23 @@ impl Gfx {
             state.device.clone(),
             state.queue.clone(),
         );
-        let renderer = Renderer::new(&gpu).map_err(|e| e.to_string())?;
+        // egui samples gamma-encoded Rgba8Unorm textures; the renderer writes an sRGB view of
+        // one, or, without view formats, the texture itself with the shaders encoding sRGB
+        let srgb_views = state
+            .adapter
+            .get_downlevel_capabilities()
+            .flags
+            .contains(wgpu::DownlevelFlags::VIEW_FORMATS);
+        let renderer = if srgb_views {
+            Renderer::new(&gpu)
+        } else {
+            Renderer::with_format(&gpu, wgpu::TextureFormat::Rgba8Unorm, 1)
+        }
+        .map_err(|e| e.to_string())?;
         Ok(Self {
             gpu,
             renderer,
+            srgb_views,
             egui: state.renderer.clone(),
         })
     }

@@ -118,13 +118,22 @@ impl Target {
             dimension: wgpu::TextureDimension::D2,
             format: wgpu::TextureFormat::Rgba8Unorm,
             usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::TEXTURE_BINDING,
-            view_formats: &[wgpu::TextureFormat::Rgba8UnormSrgb],
-        });
-        let srgb_view = texture.create_view(&wgpu::TextureViewDescriptor {
-            format: Some(wgpu::TextureFormat::Rgba8UnormSrgb),
-            ..Default::default()
+            view_formats: if gfx.srgb_views {
+                &[wgpu::TextureFormat::Rgba8UnormSrgb]
+            } else {
+                &[]
+            },
         });
         let plain_view = texture.create_view(&Default::default());
+        // without view formats (WebGL2) the renderer encodes sRGB into the plain texture
+        let srgb_view = if gfx.srgb_views {
+            texture.create_view(&wgpu::TextureViewDescriptor {
+                format: Some(wgpu::TextureFormat::Rgba8UnormSrgb),
+                ..Default::default()
+            })
+        } else {
+            plain_view.clone()
+        };
         (texture, srgb_view, plain_view)
     }
 
@@ -277,7 +286,7 @@ impl View3d {
         let ppp = ui.pixels_per_point();
         let w = ((size.x * ppp) as u32).max(1);
         let h = ((size.y * ppp) as u32).max(1);
-        let started = std::time::Instant::now();
+        let started = web_time::Instant::now();
         let result = GpuPipeline::new(&frame.camera, w, h)
             .map_err(|e| e.to_string())
             .and_then(|pipe| {

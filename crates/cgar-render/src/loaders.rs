@@ -82,6 +82,54 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
             None => None,
         });
     }
+    obj_meshes(path, models, &materials, &textures)
+}
+
+/// [`load_model`] for a file held in memory (bytes from a browser's file picker or a drop):
+/// `.obj` (its MTL and textures cannot be fetched, so the meshes keep the default
+/// material), `.gltf` or `.glb` (buffers and images embedded), chosen by `name`'s extension.
+/// `name` stands for the file in errors.
+///
+/// ```
+/// use cgar_render::loaders::load_model_bytes;
+/// use cgar_render::mesh::Mesh;
+/// let obj = Mesh::cube(0.5).to_obj("cube");
+/// let meshes = load_model_bytes("cube.obj", obj.as_bytes())?;
+/// assert_eq!(meshes[0].mesh.triangle_count(), 12);
+/// assert!(load_model_bytes("cube.stl", b"solid").is_err());
+/// # Ok::<(), cgar_render::error::RenderError>(())
+/// ```
+pub fn load_model_bytes(name: &str, bytes: &[u8]) -> Result<Vec<LoadedMesh>> {
+    let path = Path::new(name);
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("obj") => {
+            let (models, _) = tobj::load_obj_buf(
+                &mut std::io::Cursor::new(bytes),
+                &tobj::GPU_LOAD_OPTIONS,
+                |_| Err(tobj::LoadError::OpenFileFailed),
+            )
+            .map_err(|e| load_err(path, e.to_string()))?;
+            obj_meshes(path, models, &[], &[])
+        }
+        Some("gltf") | Some("glb") => gltf_from_slice(bytes, name),
+        _ => Err(load_err(
+            path,
+            "unknown model format (expected .obj, .gltf or .glb)",
+        )),
+    }
+}
+
+/// tobj's models as meshes, with their materials' colours and textures.
+fn obj_meshes(
+    path: &Path,
+    models: Vec<tobj::Model>,
+    materials: &[tobj::Material],
+    textures: &[Option<std::sync::Arc<image::RgbaImage>>],
+) -> Result<Vec<LoadedMesh>> {
     let mut out = Vec::new();
     for m in models {
         let p = &m.mesh.positions;

@@ -2,6 +2,7 @@
 //! damping, time step and integrator (explicit, symplectic, implicit); pin and unpin corners,
 //! drag particles with the mouse, wind; an energy plot; a blow-up is a message with a reset.
 
+#[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc;
 
 use cgar_render::mesh::Mesh;
@@ -39,6 +40,7 @@ impl Default for ClothSettings {
 }
 
 /// A frame's steps: the cloth goes to the worker and comes back stepped.
+#[cfg(not(target_arch = "wasm32"))]
 struct StepJob {
     cloth: Cloth<f32>,
     dt: f32,
@@ -46,6 +48,7 @@ struct StepJob {
 }
 
 /// What the worker hands back: the stepped cloth, the first error, the milliseconds taken.
+#[cfg(not(target_arch = "wasm32"))]
 struct StepDone {
     cloth: Cloth<f32>,
     error: Option<String>,
@@ -55,11 +58,13 @@ struct StepDone {
 /// The scene's one worker thread, alive as long as the scene's cloth: fed a cloth per frame
 /// through a channel (the cloth moves there and back; nothing is copied), so the UI keeps
 /// drawing while implicit steps of a 128² cloth take longer than a frame.
+#[cfg(not(target_arch = "wasm32"))]
 struct Worker {
     jobs: mpsc::Sender<StepJob>,
     done: mpsc::Receiver<StepDone>,
 }
 
+#[cfg(not(target_arch = "wasm32"))]
 impl Worker {
     fn spawn() -> Result<Self, String> {
         let (jobs, job_rx) = mpsc::channel::<StepJob>();
@@ -74,7 +79,7 @@ impl Worker {
                     substeps,
                 }) = job_rx.recv()
                 {
-                    let t = std::time::Instant::now();
+                    let t = web_time::Instant::now();
                     let mut error = None;
                     for _ in 0..substeps {
                         if let Err(e) = cloth.step(dt) {
@@ -107,6 +112,7 @@ pub struct ClothState {
     pub time: f64,
     mesh: Mesh,
     gpu: Option<GpuMesh>,
+    #[cfg(not(target_arch = "wasm32"))]
     worker: Option<Worker>,
     /// Total energy after each frame (J), for the plot.
     pub energy: Vec<f64>,
@@ -155,6 +161,7 @@ impl ClothState {
             positions,
             mesh,
             gpu: None,
+            #[cfg(not(target_arch = "wasm32"))]
             worker: None,
             energy: Vec::new(),
             blew_up: None,
@@ -178,15 +185,16 @@ impl ClothState {
     }
 
     /// Takes the settings and advances one frame of `substeps` steps on this thread (the
-    /// deterministic path the tests use; the app steps on the worker).
-    #[cfg(test)]
+    /// deterministic path the tests use, and the browser's, which has no threads; the desktop
+    /// app steps on the worker).
+    #[cfg(any(test, target_arch = "wasm32"))]
     pub fn step(&mut self, s: &ClothSettings) {
         let Some(mut cloth) = self.cloth.take() else {
             return;
         };
         if self.blew_up.is_none() {
             cloth.params = s.params.clone();
-            let t = std::time::Instant::now();
+            let t = web_time::Instant::now();
             for _ in 0..s.substeps {
                 if let Err(e) = cloth.step(s.dt) {
                     self.blew_up = Some(e.to_string());
@@ -201,6 +209,7 @@ impl ClothState {
 
     /// One frame on the worker: collects a finished job (applying the edits made meanwhile)
     /// and hands the cloth over for the next frame's steps.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn step_on_worker(&mut self, s: &ClothSettings) {
         if self.cloth.is_none() {
             let Some(w) = &self.worker else {
@@ -371,6 +380,10 @@ impl super::Scene for ClothScene {
         }
         let s = &self.settings;
         if let Ok(st) = self.state.get_or_init(|| ClothState::new(s)) {
+            // the browser has no threads: the frame's steps run here
+            #[cfg(target_arch = "wasm32")]
+            st.step(s);
+            #[cfg(not(target_arch = "wasm32"))]
             st.step_on_worker(s);
             if let Some(gfx) = gfx {
                 st.upload(gfx);

@@ -74,7 +74,7 @@ impl ParticlesState {
         if let Some(e) = self.system.emitter_mut(0) {
             e.clone_from(&s.emitter);
         }
-        let t = std::time::Instant::now();
+        let t = web_time::Instant::now();
         self.error = self.system.step(dt).err().map(|e| e.to_string());
         self.step_ms = t.elapsed().as_secs_f32() * 1e3;
     }

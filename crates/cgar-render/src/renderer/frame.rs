@@ -324,6 +324,19 @@ impl Renderer {
         line_buf.write(device, &gpu.queue, bytemuck::cast_slice(overlay.lines));
         point_buf.write(device, &gpu.queue, bytemuck::cast_slice(overlay.points));
 
+        // a plain 8-bit target stores what it is given: the clear colour is encoded as the
+        // shaders encode their output (see ENCODE_SRGB)
+        let clear = if self.format.is_srgb() {
+            background
+        } else {
+            let e = crate::color::linear_to_srgb;
+            Vec4::new(
+                e(background.x),
+                e(background.y),
+                e(background.z),
+                background.w,
+            )
+        };
         let mut encoder = device.create_command_encoder(&wgpu::CommandEncoderDescriptor {
             label: Some("cgar frame"),
         });
@@ -336,10 +349,10 @@ impl Renderer {
                     resolve_target: msaa_view.as_ref().map(|_| color_view),
                     ops: wgpu::Operations {
                         load: wgpu::LoadOp::Clear(wgpu::Color {
-                            r: background.x as f64,
-                            g: background.y as f64,
-                            b: background.z as f64,
-                            a: background.w as f64,
+                            r: clear.x as f64,
+                            g: clear.y as f64,
+                            b: clear.z as f64,
+                            a: clear.w as f64,
                         }),
                         store: wgpu::StoreOp::Store,
                     },

@@ -271,7 +271,10 @@ fn build_pipeline(
         fragment: Some(wgpu::FragmentState {
             module: spec.module,
             entry_point: Some("fs_main"),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: &[("ENCODE_SRGB", f64::from(u8::from(!format.is_srgb())))],
+                ..Default::default()
+            },
             targets: &[Some(wgpu::ColorTargetState {
                 format,
                 blend: spec.blend,
@@ -326,7 +329,10 @@ impl Renderer {
 
     /// A renderer whose pipelines draw into textures of `format` — a window surface's format
     /// (`Bgra8UnormSrgb` on most desktops) for [`Self::render_into`]. Offscreen reads back
-    /// `Rgba8UnormSrgb` and `Bgra8UnormSrgb`; other formats are an error.
+    /// `Rgba8UnormSrgb` and `Bgra8UnormSrgb`; other formats are an error. For the plain
+    /// `Rgba8Unorm`/`Bgra8Unorm` (a WebGL2 texture egui shows, which cannot have an sRGB view)
+    /// the shaders and the clear colour encode sRGB themselves, so the stored bytes are the
+    /// same; blending then happens on encoded values.
     pub fn with_format(gpu: &Gpu, format: wgpu::TextureFormat, samples: u32) -> Result<Self> {
         if !matches!(
             format,

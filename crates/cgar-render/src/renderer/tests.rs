@@ -458,6 +458,46 @@ fn render_into_a_bgra_view_matches_the_offscreen_image() {
         .unwrap();
     assert_eq!(own, expected);
     assert!(Renderer::with_format(&gpu, wgpu::TextureFormat::Rgba16Float, 1).is_err());
+
+    // a plain Rgba8Unorm target (WebGL2, which has no sRGB views of such a texture): the
+    // shaders encode sRGB themselves, so its bytes match the sRGB target's to rounding
+    let unorm = Renderer::with_format(&gpu, wgpu::TextureFormat::Rgba8Unorm, 1).unwrap();
+    let plain = gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("a WebGL2 view stand-in"),
+        size: wgpu::Extent3d {
+            width: 96,
+            height: 72,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format: wgpu::TextureFormat::Rgba8Unorm,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    });
+    unorm
+        .render_into(
+            &gpu,
+            &plain.create_view(&Default::default()),
+            &Frame::new(pipe)
+                .with_lights(lights)
+                .with_background(bg)
+                .with_items(&[item]),
+        )
+        .unwrap();
+    let encoder = gpu.device.create_command_encoder(&Default::default());
+    let got = read_back(&gpu, encoder, &plain, 96, 72).unwrap();
+    let worst = got
+        .pixels()
+        .zip(expected.pixels())
+        .flat_map(|(a, b)| (0..4).map(move |c| a.0[c].abs_diff(b.0[c])))
+        .max()
+        .unwrap_or(0);
+    assert!(worst <= 1, "largest channel difference {worst}");
+    // the background is encoded too: the corner is sRGB(0.1, 0.2, 0.6), not the raw values
+    assert_eq!(got.get_pixel(0, 0).0[..3], expected.get_pixel(0, 0).0[..3]);
+    assert!(got.get_pixel(0, 0).0[2] > 190);
 }
 
 /// Upload and update share one check: bad meshes are errors, never a wgpu panic.

@@ -1,0 +1,138 @@
+//! The desktop start: the command line (clap), the window (eframe's native runner).
+
+use crate::app::{CgarApp, RunMode};
+use crate::scenes;
+
+/// What the command line asks for. Flag names and value formats are fixed: scripts and CI
+/// call them.
+#[derive(Debug, clap::Parser)]
+#[command(
+    name = "cgar-app",
+    version,
+    about = "The lecture as live scenes: vectors to cameras, tracking, curves, lighting, \
+             skinning, IK and simulation",
+    after_help = scene_help()
+)]
+struct Cli {
+    /// Print the scene names, one per line, and exit.
+    #[arg(long)]
+    list_scenes: bool,
+    /// The scene to open.
+    #[arg(long, value_name = "NAME", default_value = scene_names()[0], value_parser = clap::builder::PossibleValuesParser::new(scene_names()))]
+    scene: String,
+    /// Draw N frames, then exit; with --screenshot, the frames before the shot (default 10,
+    /// at least 2).
+    #[arg(long, value_name = "N")]
+    frames: Option<u64>,
+    /// After the frames, save the window as a PNG and exit.
+    #[arg(long, value_name = "OUT.png")]
+    screenshot: Option<String>,
+    /// Draw N frames (at least 2) as fast as possible, then print frame-time statistics as
+    /// JSON on stdout and exit.
+    #[arg(long, value_name = "N")]
+    bench_frames: Option<u64>,
+    /// Window size in logical pixels, each side 64..=8192.
+    #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
+    size: Size,
+}
+
+/// A window size (logical pixels).
+#[derive(Debug, Clone, Copy)]
+struct Size([f32; 2]);
+
+fn parse_size(v: &str) -> Result<Size, String> {
+    let (w, h) = v
+        .split_once('x')
+        .ok_or_else(|| format!("expected WxH such as 1280x720, got {v:?}"))?;
+    let side = |s: &str| -> Result<f32, String> {
+        let n: u32 = s
+            .parse()
+            .map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
+        if (64..=8192).contains(&n) {
+            Ok(n as f32)
+        } else {
+            Err(format!("each side must lie in 64..=8192, got {n}"))
+        }
+    };
+    Ok(Size([side(w)?, side(h)?]))
+}
+
+fn scene_names() -> Vec<&'static str> {
+    scenes::registry().iter().map(|s| s.name()).collect()
+}
+
+fn scene_help() -> String {
+    let list: Vec<String> = scenes::registry()
+        .iter()
+        .map(|s| format!("  {:<12} {}", s.name(), s.title()))
+        .collect();
+    format!("Scenes:\n{}", list.join("\n"))
+}
+
+fn parse_args() -> Option<(String, RunMode, [f32; 2])> {
+    let cli = <Cli as clap::Parser>::parse();
+    if cli.list_scenes {
+        for name in scene_names() {
+            println!("{name}");
+        }
+        return None;
+    }
+    let mode = match (cli.bench_frames, cli.screenshot, cli.frames) {
+        (Some(n), _, _) => RunMode::Bench { frames: n.max(2) },
+        (None, Some(out), n) => RunMode::Screenshot {
+            frames: n.unwrap_or(10).max(2),
+            out,
+        },
+        (None, None, Some(n)) => RunMode::Frames { frames: n },
+        (None, None, None) => RunMode::Interactive,
+    };
+    Some((cli.scene, mode, cli.size.0))
+}
+
+pub fn main() -> std::process::ExitCode {
+    let Some((scene, mode, size)) = parse_args() else {
+        return std::process::ExitCode::SUCCESS;
+    };
+    let options = eframe::NativeOptions {
+        viewport: egui::ViewportBuilder::default()
+            .with_inner_size(size)
+            .with_title("cgar")
+            .with_drag_and_drop(true),
+        // dithering costs lavapipe a noise function per pixel of every panel
+        dithering: false,
+        // scripted runs measure the app, not the display's refresh
+        wgpu_options: eframe::egui_wgpu::WgpuConfiguration {
+            surface: eframe::egui_wgpu::SurfaceConfig {
+                present_mode: if matches!(mode, RunMode::Interactive) {
+                    eframe::wgpu::PresentMode::AutoVsync
+                } else {
+                    eframe::wgpu::PresentMode::AutoNoVsync
+                },
+                desired_maximum_frame_latency: Some(2),
+            },
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let status = std::sync::Arc::new(std::sync::atomic::AtomicI32::new(0));
+    let app_status = status.clone();
+    match eframe::run_native(
+        "cgar",
+        options,
+        Box::new(move |cc| {
+            Ok(Box::new(
+                CgarApp::new(cc.wgpu_render_state.as_ref(), &scene, mode, app_status).in_window(),
+            ))
+        }),
+    ) {
+        Ok(()) => match status.load(std::sync::atomic::Ordering::SeqCst) {
+            0 => std::process::ExitCode::SUCCESS,
+            _ => std::process::ExitCode::FAILURE,
+        },
+        Err(e) => {
+            eprintln!("error: cgar could not open a window: {e}");
+            eprintln!("(headless? run it under Xvfb: xvfb-run -a cargo run --release)");
+            std::process::ExitCode::FAILURE
+        }
+    }
+}

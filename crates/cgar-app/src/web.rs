@@ -1,0 +1,167 @@
+//! The browser start (wasm32): the page's URL chooses the scene (`?scene=NAME`) and the
+//! graphics API (`?backend=gl` forces WebGL2; otherwise WebGPU with WebGL2 as the fallback),
+//! eframe's `WebRunner` runs the same [`CgarApp`] as the desktop on the page's canvas, and a
+//! few hooks connect it with the page: the file input (File → Open and the test's
+//! `setInputFiles`), the ready signal (`document.title = "cgar — NAME"` once the scene's first
+//! frame is painted), and on `<body>` `data-cgar-adapter` (the backend and adapter in use) and
+//! `data-cgar-model` after a model load.
+
+use std::cell::RefCell;
+use std::sync::Arc;
+use std::sync::atomic::AtomicI32;
+
+use wasm_bindgen::JsCast;
+use wasm_bindgen::prelude::*;
+
+use crate::app::{CgarApp, RunMode};
+use crate::scenes;
+
+thread_local! {
+    /// Files the page's file input read, waiting for the next frame.
+    static OPENED: RefCell<Vec<(String, Vec<u8>)>> = const { RefCell::new(Vec::new()) };
+}
+
+fn document() -> Option<web_sys::Document> {
+    web_sys::window()?.document()
+}
+
+/// The value of `?key=…` in the page's URL.
+fn url_parameter(key: &str) -> Option<String> {
+    let search = web_sys::window()?.location().search().ok()?;
+    web_sys::UrlSearchParams::new_with_str(&search)
+        .ok()?
+        .get(key)
+}
+
+/// Shows a start-up failure on the page (and in the console).
+fn fail(message: &str) {
+    log::error!("{message}");
+    if let Some(e) = document().and_then(|d| d.get_element_by_id("cgar-error")) {
+        e.set_text_content(Some(message));
+    }
+}
+
+/// Starts the app on `<canvas id="cgar-canvas">`.
+pub fn start() {
+    let _ = eframe::WebLogger::init(log::LevelFilter::Warn);
+    let names: Vec<&str> = scenes::registry().iter().map(|s| s.name()).collect();
+    let scene = match url_parameter("scene") {
+        None => names[0].to_string(),
+        Some(s) if names.contains(&s.as_str()) => s,
+        Some(s) => {
+            fail(&format!(
+                "unknown scene {s:?}; the scenes are {}",
+                names.join(", ")
+            ));
+            return;
+        }
+    };
+    let mut options = eframe::WebOptions {
+        // dithering costs a software rasteriser a noise function per pixel of every panel
+        dithering: false,
+        ..Default::default()
+    };
+    if url_parameter("backend").as_deref() == Some("gl")
+        && let eframe::egui_wgpu::WgpuSetup::CreateNew(new) = &mut options.wgpu_options.wgpu_setup
+    {
+        new.instance_descriptor.backends = wgpu::Backends::GL;
+    }
+    let Some(canvas) = document()
+        .and_then(|d| d.get_element_by_id("cgar-canvas"))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlCanvasElement>().ok())
+    else {
+        fail("the page has no <canvas id=\"cgar-canvas\">");
+        return;
+    };
+    watch_file_input();
+    wasm_bindgen_futures::spawn_local(async move {
+        let started = eframe::WebRunner::new()
+            .start(
+                canvas,
+                options,
+                Box::new(move |cc| {
+                    if let Some(rs) = cc.wgpu_render_state.as_ref() {
+                        let info = rs.adapter.get_info();
+                        set_body_data("cgarAdapter", &format!("{:?}: {}", info.backend, info.name));
+                    }
+                    let status = Arc::new(AtomicI32::new(0));
+                    let app = CgarApp::new(
+                        cc.wgpu_render_state.as_ref(),
+                        &scene,
+                        RunMode::Interactive,
+                        status,
+                    );
+                    Ok(Box::new(app.in_window()))
+                }),
+            )
+            .await;
+        if let Err(e) = started {
+            fail(&format!("cgar could not start: {e:?}"));
+        }
+    });
+}
+
+/// Reads whatever the page's `<input type="file" id="cgar-file">` is given into [`OPENED`].
+fn watch_file_input() {
+    let Some(input) = document()
+        .and_then(|d| d.get_element_by_id("cgar-file"))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlInputElement>().ok())
+    else {
+        return;
+    };
+    let reader = input.clone();
+    let on_change = Closure::<dyn FnMut()>::new(move || {
+        let Some(file) = reader.files().and_then(|f| f.get(0)) else {
+            return;
+        };
+        wasm_bindgen_futures::spawn_local(async move {
+            let name = file.name();
+            match wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await {
+                Ok(buffer) => {
+                    let bytes = js_sys::Uint8Array::new(&buffer).to_vec();
+                    OPENED.with(|o| o.borrow_mut().push((name, bytes)));
+                }
+                Err(e) => log::error!("cannot read {name}: {e:?}"),
+            }
+        });
+    });
+    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
+    on_change.forget(); // lives as long as the page
+}
+
+/// The files read since the last call.
+pub fn take_opened_files() -> Vec<(String, Vec<u8>)> {
+    OPENED.with(|o| std::mem::take(&mut *o.borrow_mut()))
+}
+
+/// File → Open in the browser: the page's file picker.
+pub fn pick_file() {
+    if let Some(input) = document()
+        .and_then(|d| d.get_element_by_id("cgar-file"))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
+    {
+        input.click();
+    }
+}
+
+/// Called every frame: once the scene's first frame has been painted (the second `ui` call
+/// begins after it), the title says so.
+pub fn frame_done(frame: u64, scene: &str) {
+    if frame == 2
+        && let Some(d) = document()
+    {
+        d.set_title(&format!("cgar — {scene}"));
+    }
+}
+
+/// After a model load: `<body data-cgar-model="opened NAME">` or `"could not open NAME: …"`.
+pub fn model_message(message: &str) {
+    set_body_data("cgarModel", message);
+}
+
+/// `<body data-KEY="value">`: what the page's tests read (the adapter, a model load).
+fn set_body_data(key: &str, value: &str) {
+    if let Some(body) = document().and_then(|d| d.body()) {
+        let _ = body.dataset().set(key, value);
+    }
+}

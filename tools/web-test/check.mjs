@@ -1,0 +1,203 @@
+// The app in a real browser: Debian's Chromium (never a downloaded one) driven by
+// playwright-core, the page served on 127.0.0.1 by `tools/web.sh serve`.
+//
+//   node tools/web-test/check.mjs BASE_URL OUT_DIR
+//
+// For every scene, on WebGL2 (`?backend=gl`) and on WebGPU (SwiftShader's adapter, no backend
+// parameter): open it, wait for the ready signal (`document.title == "cgar — NAME"`), take a
+// screenshot, and fail on any console error, page error or a blank view (the grey-level
+// spread of the central region, as the native screenshots are judged). Then three
+// interactions: drag in the vectors view (the panel's numbers change), move the cloth's
+// first slider (the picture changes), open a model through the page's file input (the
+// lighting scene shows it). Prints one JSON line per check and a summary; exits 1 on failure.
+import { chromium } from "playwright-core";
+import { PNG } from "pngjs";
+import fs from "node:fs";
+import path from "node:path";
+
+const [base, outDir] = process.argv.slice(2);
+if (!base || !outDir) {
+  console.error("usage: node check.mjs BASE_URL OUT_DIR");
+  process.exit(2);
+}
+fs.mkdirSync(outDir, { recursive: true });
+const SCENES = (process.env.CGAR_SCENES ||
+  "vectors coordinates camera tracking curves lighting skinning ik particles cloth rigid-bodies deformables").split(" ");
+const VIEWPORT = { width: 1280, height: 720 };
+const READY_MS = 120000;
+
+const browser = await chromium.launch({
+  executablePath: "/usr/bin/chromium",
+  headless: true,
+  args: [
+    "--no-sandbox", // root in CI
+    "--use-angle=swiftshader",
+    "--enable-unsafe-swiftshader",
+    "--enable-unsafe-webgpu",
+    "--use-webgpu-adapter=swiftshader",
+    // no network beyond 127.0.0.1
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--disable-quic",
+    "--no-first-run",
+  ],
+});
+
+/** The grey-level spread of the central region (x in [w/5, 3w/4), y in [h/8, 7h/8)). */
+function spread(png) {
+  const { width: w, height: h, data } = png;
+  let sum = 0, sum2 = 0, n = 0;
+  for (let y = Math.floor(h / 8); y < Math.floor((h * 7) / 8); y++) {
+    for (let x = Math.floor(w / 5); x < Math.floor((w * 3) / 4); x++) {
+      const i = 4 * (y * w + x);
+      const l = data[i] + data[i + 1] + data[i + 2];
+      sum += l; sum2 += l * l; n++;
+    }
+  }
+  const mean = sum / n;
+  return Math.sqrt(Math.max(0, sum2 / n - mean * mean));
+}
+
+/** Pixels that differ between two screenshots inside a rectangle. */
+function changed(a, b, x0, y0, x1, y1) {
+  let count = 0;
+  for (let y = y0; y < y1; y++) {
+    for (let x = x0; x < x1; x++) {
+      const i = 4 * (y * a.width + x);
+      if (Math.abs(a.data[i] - b.data[i]) + Math.abs(a.data[i + 1] - b.data[i + 1]) +
+          Math.abs(a.data[i + 2] - b.data[i + 2]) > 24) count++;
+    }
+  }
+  return count;
+}
+
+const failures = [];
+const report = (o) => {
+  console.log(JSON.stringify(o));
+  if (!o.ok) failures.push(o);
+};
+
+/** Opens `scene` on `backend` ("gl" or "webgpu"); resolves to { page, errors, ms }. */
+async function open(scene, backend) {
+  const page = await browser.newPage({ viewport: VIEWPORT });
+  const errors = [];
+  page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+  page.on("pageerror", (e) => errors.push(String(e)));
+  const query = backend === "gl" ? `?scene=${scene}&backend=gl` : `?scene=${scene}`;
+  await page.goto(base + "/" + query);
+  await page.waitForFunction((t) => document.title === t, `cgar — ${scene}`, { timeout: READY_MS });
+  const ms = await page.evaluate(() => performance.now());
+  return { page, errors, ms };
+}
+
+/** Median interval between animation frames over about two seconds (ms). */
+async function frameMedian(page) {
+  return page.evaluate(() => new Promise((resolve) => {
+    const dts = [];
+    let last = performance.now();
+    const t0 = last;
+    function tick(now) {
+      dts.push(now - last);
+      last = now;
+      if (now - t0 < 2000 && dts.length < 240) requestAnimationFrame(tick);
+      else { dts.sort((a, b) => a - b); resolve(dts[Math.floor(dts.length / 2)]); }
+    }
+    requestAnimationFrame(tick);
+  }));
+}
+
+const shot = async (page, file) => PNG.sync.read(await page.screenshot({ path: file }));
+
+for (const backend of ["gl", "webgpu"]) {
+  for (const scene of SCENES) {
+    const check = { check: "scene", scene, backend };
+    try {
+      const { page, errors, ms } = await open(scene, backend);
+      await page.waitForTimeout(500);
+      const png = await shot(page, path.join(outDir, `${scene}-${backend}.png`));
+      const s = spread(png);
+      const frame_ms = await frameMedian(page);
+      const adapter = await page.evaluate(() => document.body.dataset.cgarAdapter || "");
+      Object.assign(check, { first_frame_ms: Math.round(ms), spread: +s.toFixed(1), frame_ms: +frame_ms.toFixed(1), adapter, errors });
+      check.ok = errors.length === 0 && s > 8;
+      await page.close();
+    } catch (e) {
+      Object.assign(check, { ok: false, error: String(e) });
+    }
+    report(check);
+  }
+}
+
+// Interactions (WebGL2, the fallback every browser has).
+try {
+  const { page, errors } = await open("vectors", "gl");
+  await page.waitForTimeout(300);
+  const before = await shot(page, path.join(outDir, "drag-before.png"));
+  const cx = Math.round(VIEWPORT.width * 0.45), cy = Math.round(VIEWPORT.height * 0.5);
+  await page.mouse.move(cx, cy);
+  await page.mouse.down();
+  await page.mouse.move(cx + 60, cy - 40, { steps: 8 });
+  await page.mouse.up();
+  await page.waitForTimeout(300);
+  const after = await shot(page, path.join(outDir, "drag-after.png"));
+  const panel = changed(before, after, Math.round(VIEWPORT.width * 0.75), 0, VIEWPORT.width, VIEWPORT.height);
+  report({ check: "drag a vector", panel_pixels_changed: panel, errors, ok: panel > 50 && errors.length === 0 });
+  await page.close();
+} catch (e) { report({ check: "drag a vector", ok: false, error: String(e) }); }
+
+try {
+  const { page, errors } = await open("cloth", "gl");
+  await page.waitForTimeout(300);
+  // the first slider of the panel: found as the panel's first wide horizontal rail
+  const box = await page.evaluate(() => null);
+  const before = await shot(page, path.join(outDir, "slider-before.png"));
+  const rail = findRail(before);
+  if (!rail) throw new Error("no slider rail found in the panel");
+  await page.mouse.click(rail.x0 + 4, rail.y);
+  await page.waitForTimeout(800);
+  const after = await shot(page, path.join(outDir, "slider-after.png"));
+  const view = changed(before, after, Math.round(VIEWPORT.width * 0.2), Math.round(VIEWPORT.height * 0.125),
+    Math.round(VIEWPORT.width * 0.75), Math.round(VIEWPORT.height * 0.875));
+  report({ check: "move a cloth slider", rail, view_pixels_changed: view, errors, ok: view > 200 && errors.length === 0, box });
+  await page.close();
+} catch (e) { report({ check: "move a cloth slider", ok: false, error: String(e) }); }
+
+try {
+  const { page, errors } = await open("lighting", "gl");
+  await page.waitForTimeout(300);
+  const model = process.env.CGAR_WEB_MODEL;
+  const before = await shot(page, path.join(outDir, "model-before.png"));
+  await page.setInputFiles("#cgar-file", model);
+  await page.waitForFunction(() => (document.body.dataset.cgarModel || "").length > 0, null, { timeout: 60000 });
+  const message = await page.evaluate(() => document.body.dataset.cgarModel);
+  await page.waitForTimeout(800);
+  const after = await shot(page, path.join(outDir, "model-after.png"));
+  const view = changed(before, after, Math.round(VIEWPORT.width * 0.2), Math.round(VIEWPORT.height * 0.125),
+    Math.round(VIEWPORT.width * 0.75), Math.round(VIEWPORT.height * 0.875));
+  report({ check: "open a model file", message, view_pixels_changed: view, errors,
+    ok: message.startsWith("opened") && view > 200 && errors.length === 0 });
+  await page.close();
+} catch (e) { report({ check: "open a model file", ok: false, error: String(e) }); }
+
+await browser.close();
+console.log(JSON.stringify({ summary: true, failures: failures.length }));
+process.exit(failures.length ? 1 : 0);
+
+/** The first egui slider rail in the right-hand panel: a run of ≥ 60 equal, non-background
+ * pixels on one row, scanning from the top. */
+function findRail(png) {
+  const { width: w, height: h, data } = png;
+  const x0 = Math.round(w * 0.78);
+  for (let y = 40; y < h - 10; y++) {
+    let run = 0, start = 0;
+    for (let x = x0; x < w - 4; x++) {
+      const i = 4 * (y * w + x), j = i - 4;
+      const same = Math.abs(data[i] - data[j]) + Math.abs(data[i + 1] - data[j + 1]) + Math.abs(data[i + 2] - data[j + 2]) < 3;
+      const bg = Math.abs(data[i] - data[4 * (y * w + w - 2)]) < 3;
+      if (same && !bg) { if (run === 0) start = x; run++; } else run = 0;
+      if (run >= 60) return { x0: start, y };
+    }
+  }
+  return null;
+}

@@ -1,0 +1,70 @@
+#!/usr/bin/env bash
+# The app as a web page (wasm32, WebGPU with a WebGL2 fallback), with no tool that downloads
+# binaries from outside the package registries:
+#
+#   tools/web.sh build          cargo build --release --target wasm32-unknown-unknown -p cgar-app,
+#                               then wasm-bindgen --target web into target/web/ with index.html
+#   tools/web.sh serve [PORT]   serves target/web/ on http://127.0.0.1:PORT/ (default 8765)
+#   tools/web.sh test [OUT]     the browser checks (tools/web-test/check.mjs) in Debian's headless
+#                               Chromium against a private server; screenshots into OUT
+#                               (default target/web-shots)
+#
+# Needs `rustup target add wasm32-unknown-unknown`; installs wasm-bindgen-cli from crates.io at
+# exactly the wasm-bindgen version in Cargo.lock when that one is absent.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT=target/web
+
+wasm_bindgen_version() {
+  awk '/^name = "wasm-bindgen"$/ { getline; gsub(/version = |"/, ""); print; exit }' Cargo.lock
+}
+
+ensure_wasm_bindgen() {
+  local want have
+  want=$(wasm_bindgen_version)
+  have=$(wasm-bindgen --version 2>/dev/null | awk '{ print $2 }' || true)
+  if [ "$have" != "$want" ]; then
+    echo "== installing wasm-bindgen-cli $want (Cargo.lock's wasm-bindgen; found: ${have:-none})"
+    cargo install wasm-bindgen-cli --version "$want" --force
+  fi
+}
+
+case "${1:-build}" in
+  build)
+    ensure_wasm_bindgen
+    cargo build --release --target wasm32-unknown-unknown -p cgar-app
+    rm -rf "$OUT" && mkdir -p "$OUT"
+    wasm-bindgen --target web --no-typescript --out-dir "$OUT" --out-name cgar-app \
+      target/wasm32-unknown-unknown/release/cgar-app.wasm
+    cp tools/web/index.html "$OUT/"
+    raw=$(stat -c %s "$OUT/cgar-app_bg.wasm")
+    gz=$(gzip -9 -c "$OUT/cgar-app_bg.wasm" | wc -c)
+    echo "== $OUT: cgar-app_bg.wasm $((raw / 1024)) KiB, $((gz / 1024)) KiB gzipped"
+    ;;
+  serve)
+    port="${2:-8765}"
+    test -f "$OUT/index.html" || { echo "no $OUT/index.html: run tools/web.sh build first" >&2; exit 1; }
+    echo "== http://127.0.0.1:$port/  (?scene=NAME, ?backend=gl)"
+    exec python3 -m http.server "$port" --bind 127.0.0.1 --directory "$OUT"
+    ;;
+  test)
+    shots="${2:-target/web-shots}"
+    test -f "$OUT/index.html" || { echo "no $OUT/index.html: run tools/web.sh build first" >&2; exit 1; }
+    test -x /usr/bin/chromium || { echo "no /usr/bin/chromium: apt-get install chromium" >&2; exit 1; }
+    (cd tools/web-test && npm ci --no-audit --no-fund --loglevel=error)
+    port=$((20000 + RANDOM % 20000))
+    python3 -m http.server "$port" --bind 127.0.0.1 --directory "$OUT" >/dev/null 2>&1 &
+    server=$!
+    trap 'kill $server 2>/dev/null || true' EXIT
+    for _ in $(seq 50); do
+      curl -sf "http://127.0.0.1:$port/index.html" >/dev/null && break
+      sleep 0.2
+    done
+    CGAR_WEB_MODEL="${CGAR_WEB_MODEL:-assets/models/BoxTextured/BoxTextured.gltf}" \
+      node tools/web-test/check.mjs "http://127.0.0.1:$port" "$shots"
+    ;;
+  *)
+    echo "usage: tools/web.sh build | serve [PORT] | test [OUT]" >&2
+    exit 2
+    ;;
+esac
