@@ -35,6 +35,9 @@ const browser = await chromium.launch({
     "--enable-unsafe-swiftshader",
     "--enable-unsafe-webgpu",
     "--use-webgpu-adapter=swiftshader",
+    // without a Vulkan compositor a headless screenshot of a WebGPU canvas comes back white
+    "--use-vulkan=swiftshader",
+    "--enable-features=Vulkan",
     // no network beyond 127.0.0.1
     "--disable-background-networking",
     "--disable-component-update",
@@ -150,7 +153,6 @@ try {
   const { page, errors } = await open("cloth", "gl");
   await page.waitForTimeout(300);
   // the first slider of the panel: found as the panel's first wide horizontal rail
-  const box = await page.evaluate(() => null);
   const before = await shot(page, path.join(outDir, "slider-before.png"));
   const rail = findRail(before);
   if (!rail) throw new Error("no slider rail found in the panel");
@@ -159,7 +161,7 @@ try {
   const after = await shot(page, path.join(outDir, "slider-after.png"));
   const view = changed(before, after, Math.round(VIEWPORT.width * 0.2), Math.round(VIEWPORT.height * 0.125),
     Math.round(VIEWPORT.width * 0.75), Math.round(VIEWPORT.height * 0.875));
-  report({ check: "move a cloth slider", rail, view_pixels_changed: view, errors, ok: view > 200 && errors.length === 0, box });
+  report({ check: "move a cloth slider", rail, view_pixels_changed: view, errors, ok: view > 200 && errors.length === 0 });
   await page.close();
 } catch (e) { report({ check: "move a cloth slider", ok: false, error: String(e) }); }
 

@@ -632,8 +632,9 @@ mod tests {
     }
 
     /// The 3D views draw on eframe's own device into textures egui shows: after a warm-up
-    /// (lazy resources; the tracking scene's AR loop reads its camera frame once, on purpose),
-    /// 60 frames of every scene read nothing back, and the renderer is on eframe's device.
+    /// (lazy resources; the tracking scene's AR loop reads its camera frame and its overlay
+    /// back once per view, on purpose, over a few frames), 60 frames of every scene read
+    /// nothing back, and the renderer is on eframe's device.
     #[test]
     fn interactive_frames_read_nothing_back_and_share_eframes_device() {
         if gpu_or_skip("interactive_frames_read_nothing_back_and_share_eframes_device").is_none() {
@@ -642,6 +643,13 @@ mod tests {
         for scene in crate::scenes::registry().iter().map(|s| s.name()) {
             let (mut h, device) = harness_with_device(scene);
             h.run_steps(5);
+            // the AR view on its way back from the GPU (polled, as a browser must)
+            for _ in 0..200 {
+                if scene != "tracking" || !h.state().scene().animated() {
+                    break;
+                }
+                h.run_steps(1);
+            }
             let eframe_device = device.lock().ok().and_then(|d| d.clone());
             let gfx = h.state().gfx().expect("a GPU");
             assert_eq!(

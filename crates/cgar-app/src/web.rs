@@ -19,6 +19,8 @@ use crate::scenes;
 thread_local! {
     /// Files the page's file input read, waiting for the next frame.
     static OPENED: RefCell<Vec<(String, Vec<u8>)>> = const { RefCell::new(Vec::new()) };
+    /// egui's context, to ask for that frame (a still scene draws none of its own).
+    static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
 }
 
 fn document() -> Option<web_sys::Document> {
@@ -80,6 +82,7 @@ pub fn start() {
                 canvas,
                 options,
                 Box::new(move |cc| {
+                    CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
                     if let Some(rs) = cc.wgpu_render_state.as_ref() {
                         let info = rs.adapter.get_info();
                         set_body_data("cgarAdapter", &format!("{:?}: {}", info.backend, info.name));
@@ -120,6 +123,11 @@ fn watch_file_input() {
                 Ok(buffer) => {
                     let bytes = js_sys::Uint8Array::new(&buffer).to_vec();
                     OPENED.with(|o| o.borrow_mut().push((name, bytes)));
+                    CONTEXT.with(|c| {
+                        if let Some(ctx) = c.borrow().as_ref() {
+                            ctx.request_repaint();
+                        }
+                    });
                 }
                 Err(e) => log::error!("cannot read {name}: {e:?}"),
             }

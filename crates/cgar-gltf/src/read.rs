@@ -82,6 +82,20 @@ pub(crate) fn document(
     let images = if options.images {
         let mut images = Vec::new();
         for im in doc.images() {
+            // gltf refuses every URI without a folder, data: URIs included; those need none
+            // (its data branch reads no file), so they get a stand-in folder
+            let base = match (base, im.source()) {
+                (None, gltf::image::Source::Uri { uri, .. }) if uri.starts_with("data:") => {
+                    Some(Path::new("."))
+                }
+                (None, gltf::image::Source::Uri { .. }) => {
+                    return Err(f.unsupported(format!(
+                        "image {} is an external file, which bytes in memory cannot reach",
+                        im.index()
+                    )));
+                }
+                (base, _) => base,
+            };
             let data = gltf::image::Data::from_source(im.source(), base, &buffers)
                 .map_err(|e| f.invalid(format!("image {}: {e}", im.index())))?;
             images.push(to_rgba(data, &f, im.index())?);

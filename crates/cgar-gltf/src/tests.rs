@@ -103,6 +103,11 @@ fn every_shipped_gltf_reads_and_the_glb_equals_its_gltf() {
     assert!(bare.images.is_empty());
     assert_eq!(bare.meshes, textured.meshes);
 
+    // from bytes (a browser's file picker): the embedded data: image decodes too
+    let bytes = std::fs::read(asset("BoxTextured/BoxTextured.gltf")).unwrap();
+    let in_memory = GltfDocument::from_slice(&bytes, "BoxTextured.gltf").unwrap();
+    assert_eq!(in_memory, textured);
+
     let gltf = GltfDocument::load(asset("RiggedFigure/RiggedFigure.gltf")).unwrap();
     let glb = GltfDocument::load(asset("RiggedFigure/RiggedFigure.glb")).unwrap();
     assert_eq!(gltf, glb);

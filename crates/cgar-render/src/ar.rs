@@ -23,7 +23,9 @@ use crate::error::{RenderError, Result};
 use crate::gpu::Gpu;
 use crate::mesh::Mesh;
 use crate::overlay::{LineVertex, axes_lines};
-use crate::renderer::{DirectionalLight, DrawItem, Frame, GpuMesh, Material, Overlay, Renderer};
+use crate::renderer::{
+    DirectionalLight, DrawItem, Frame, GpuMesh, Material, Overlay, PendingImage, Renderer,
+};
 use crate::texture::{Filter, GpuTexture};
 
 /// The synthetic AR set-up.
@@ -213,6 +215,20 @@ impl ArScene {
         renderer: &Renderer,
         truth: &Pose,
     ) -> Result<RgbaImage> {
+        let raw = self
+            .render_camera_frame_pending(gpu, renderer, truth)?
+            .wait(gpu)?;
+        Ok(self.develop(raw))
+    }
+
+    /// [`Self::render_camera_frame`] without waiting (a browser cannot): the raw frame comes
+    /// from [`PendingImage::try_take`]; [`Self::develop`] then adds the camera's blur and noise.
+    pub fn render_camera_frame_pending(
+        &self,
+        gpu: &Gpu,
+        renderer: &Renderer,
+        truth: &Pose,
+    ) -> Result<PendingImage> {
         let pipe = self.pipeline(truth)?;
         let plain = Material {
             base_color: Vec4::ONE,
@@ -233,13 +249,19 @@ impl ArScene {
                 texture: Some((&self.marker_texture, Filter::Trilinear)),
             },
         ];
-        let mut img = renderer.render(
+        renderer.render_pending(
             gpu,
             &Frame::new(pipe)
                 .with_light(Self::light())
                 .with_background(Vec4::new(0.05, 0.05, 0.06, 1.0))
                 .with_items(&items),
-        )?;
+        )
+    }
+
+    /// What the camera's sensor does to a rendered frame: the settings' blur, then their
+    /// noise (seeded, so a view is reproducible).
+    pub fn develop(&self, rendered: RgbaImage) -> RgbaImage {
+        let mut img = rendered;
         if self.settings.blur_radius > 0 {
             img = box_blur(&img, self.settings.blur_radius);
         }
@@ -252,7 +274,7 @@ impl ArScene {
                 }
             }
         }
-        Ok(img)
+        img
     }
 
     /// Detects the marker and estimates the pose; [`RenderError::Tracking`] when the marker is
@@ -317,6 +339,18 @@ impl ArScene {
         frame: &RgbaImage,
         estimated: &Pose,
     ) -> Result<RgbaImage> {
+        let layer = self.augment_pending(gpu, renderer, estimated)?.wait(gpu)?;
+        Self::composite(frame, &layer)
+    }
+
+    /// The virtual layer of [`Self::augment`] without waiting (a browser cannot): when
+    /// [`PendingImage::try_take`] delivers it, [`Self::composite`] lays it over the frame.
+    pub fn augment_pending(
+        &self,
+        gpu: &Gpu,
+        renderer: &Renderer,
+        estimated: &Pose,
+    ) -> Result<PendingImage> {
         let pipe = self.pipeline(estimated)?;
         let item = DrawItem {
             mesh: &self.cube,
@@ -338,7 +372,7 @@ impl ArScene {
                 });
             }
         }
-        let layer = renderer.render(
+        renderer.render_pending(
             gpu,
             &Frame::new(pipe)
                 .with_light(Self::light())
@@ -348,7 +382,12 @@ impl ArScene {
                     lines: &axes,
                     ..Default::default()
                 }),
-        )?;
+        )
+    }
+
+    /// The rendered virtual `layer` (transparent where nothing is drawn) over the camera
+    /// `frame`, by its alpha.
+    pub fn composite(frame: &RgbaImage, layer: &RgbaImage) -> Result<RgbaImage> {
         if layer.dimensions() != frame.dimensions() {
             return Err(RenderError::TargetSize {
                 width: frame.width(),

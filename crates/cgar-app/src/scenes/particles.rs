@@ -30,7 +30,7 @@ impl Default for ParticlesSettings {
                 ..Default::default()
             },
             emitter: Emitter {
-                rate: 50_000.0,
+                rate: DEFAULT_RATE,
                 ..fire::emitter(Vec3::ZERO)
             },
             additive: true,
@@ -110,7 +110,18 @@ impl ParticlesState {
 }
 
 /// The most billboards the view draws (lavapipe's per-triangle setup dominates beyond this).
+#[cfg(not(target_arch = "wasm32"))]
 pub const MAX_DRAWN: usize = 20_000;
+/// The browser's software rasterisers (SwiftShader) and one thread: a smaller fire.
+#[cfg(target_arch = "wasm32")]
+pub const MAX_DRAWN: usize = 5_000;
+
+/// Particles emitted per second by default: 100 000 alive at the fire's 2 s lifetime.
+#[cfg(not(target_arch = "wasm32"))]
+const DEFAULT_RATE: f32 = 50_000.0;
+/// In the browser (one thread, no SIMD build): 20 000 alive.
+#[cfg(target_arch = "wasm32")]
+const DEFAULT_RATE: f32 = 10_000.0;
 
 /// Scene 9: particles and fire (Skript 8.1.1).
 pub struct ParticlesScene {
@@ -161,6 +172,11 @@ impl super::Scene for ParticlesScene {
     fn panel(&mut self, ui: &mut egui::Ui) {
         let s = &mut self.settings;
         ui.heading("Particles and fire (Skript 8.1.1)");
+        #[cfg(target_arch = "wasm32")]
+        ui.label(format!(
+            "In the browser: {DEFAULT_RATE:.0} particles/s by default (the desktop: 50 000) and at \
+             most {MAX_DRAWN} drawn; it steps on one thread."
+        ));
         ui.add(
             egui::Slider::new(&mut s.emitter.rate, 0.0..=200_000.0)
                 .logarithmic(true)

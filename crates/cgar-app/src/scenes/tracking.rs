@@ -3,8 +3,10 @@
 //! frames (detect the marker, estimate the pose, draw a cube on it).
 
 use cgar_math::random::SplitMix64;
+use cgar_math::tracking::Pose;
 use cgar_math::tracking::{Intrinsics1d, MarkerCamera2d, Tracking2dParams};
 use cgar_render::ar::{ArParams, ArScene};
+use cgar_render::renderer::PendingImage;
 use glam::{DVec2, Vec2};
 
 use super::Canvas;
@@ -63,20 +65,36 @@ impl TrackingSettings {
     }
 }
 
+/// A view of the AR loop on its way back from the GPU: first the camera frame, then the
+/// virtual layer drawn from the pose tracked in it. Polled every frame, because a browser
+/// cannot wait for a readback (its WebGPU maps buffers from the event loop).
+enum ArJob {
+    /// The rendered camera frame of the true pose.
+    Camera { truth: Pose, pending: PendingImage },
+    /// The layer to lay over `frame`; `line` is the report for the result.
+    Augment {
+        frame: image::RgbaImage,
+        line: String,
+        pending: PendingImage,
+    },
+}
+
 /// The AR loop's last frame and result.
 #[derive(Default)]
 pub struct ArState {
     scene: Option<Result<ArScene, String>>,
     frame: Option<image::RgbaImage>,
     texture: Option<egui::TextureHandle>,
+    job: Option<ArJob>,
     /// One line per result.
     pub report: String,
 }
 
 impl ArState {
-    /// Renders a new random view, tracks it and augments it. The AR loop reads its rendered
-    /// camera frame back on purpose — detection runs on the CPU, as on a webcam's image — so
-    /// it runs on demand, not every frame.
+    /// Starts a new random view: renders it (to be tracked and augmented as the frames come
+    /// back, see [`Self::poll`]). The AR loop reads its rendered camera frame back on purpose —
+    /// detection runs on the CPU, as on a webcam's image — so it runs on demand, not every
+    /// frame.
     pub fn run(&mut self, gfx: &Gfx, seed: u64, noise: f64) {
         let settings = ArParams {
             noise_sigma: noise,
@@ -96,40 +114,88 @@ impl ArState {
             return;
         };
         let mut rng = SplitMix64::new(seed);
-        let result = (|| -> Result<(image::RgbaImage, String), String> {
-            let truth = scene
-                .random_view(&mut rng, (0.3, 2.0), 60f64.to_radians())
-                .map_err(|e| e.to_string())?;
-            let frame = scene
-                .render_camera_frame(&gfx.gpu, &gfx.renderer, &truth)
-                .map_err(|e| e.to_string())?;
-            match scene.track(&frame) {
-                Ok(t) => {
-                    let rep = scene.report(&t, &truth).map_err(|e| e.to_string())?;
-                    let out = scene
-                        .augment(&gfx.gpu, &gfx.renderer, &frame, &t.poses.best.pose)
-                        .map_err(|e| e.to_string())?;
-                    Ok((
-                        out,
-                        format!(
-                            "detected; rotation error {:.3}°, translation error {:.2} mm, corner RMS {:.3} px, reprojection RMS {:.3} px, distance {:.2} m",
-                            rep.rotation_error_deg,
-                            rep.translation_error * 1e3,
-                            rep.corner_rms_px,
-                            rep.reprojection_rms,
-                            truth.translation.length()
-                        ),
-                    ))
+        let started = scene
+            .random_view(&mut rng, (0.3, 2.0), 60f64.to_radians())
+            .and_then(|truth| {
+                let pending = scene.render_camera_frame_pending(&gfx.gpu, &gfx.renderer, &truth)?;
+                Ok(ArJob::Camera { truth, pending })
+            });
+        match started {
+            Ok(job) => {
+                self.job = Some(job);
+                self.report = "rendering the camera frame…".into();
+            }
+            Err(e) => self.report = e.to_string(),
+        }
+    }
+
+    /// Whether a view is on its way.
+    pub fn busy(&self) -> bool {
+        self.job.is_some()
+    }
+
+    /// Advances the view on its way, if its frame has come back: tracks the camera frame and
+    /// starts the augmentation, or shows the augmented frame.
+    pub fn poll(&mut self, gfx: &Gfx) {
+        let (Some(job), Some(Ok(scene))) = (self.job.take(), &self.scene) else {
+            return;
+        };
+        match job {
+            ArJob::Camera { truth, pending } => match pending.try_take(&gfx.gpu) {
+                None => self.job = Some(ArJob::Camera { truth, pending }),
+                Some(Err(e)) => self.report = e.to_string(),
+                Some(Ok(raw)) => {
+                    let frame = scene.develop(raw);
+                    let tracked = scene.track(&frame).and_then(|t| {
+                        let rep = scene.report(&t, &truth)?;
+                        let pending =
+                            scene.augment_pending(&gfx.gpu, &gfx.renderer, &t.poses.best.pose)?;
+                        Ok((rep, pending))
+                    });
+                    match tracked {
+                        Ok((rep, pending)) => {
+                            let line = format!(
+                                "detected; rotation error {:.3}°, translation error {:.2} mm, corner RMS {:.3} px, reprojection RMS {:.3} px, distance {:.2} m",
+                                rep.rotation_error_deg,
+                                rep.translation_error * 1e3,
+                                rep.corner_rms_px,
+                                rep.reprojection_rms,
+                                truth.translation.length()
+                            );
+                            self.report = "drawing the cube…".into();
+                            self.job = Some(ArJob::Augment {
+                                frame,
+                                line,
+                                pending,
+                            });
+                        }
+                        Err(e) => {
+                            self.report = format!("not tracked: {e}");
+                            self.frame = Some(frame);
+                        }
+                    }
                 }
-                Err(e) => Ok((frame, format!("not tracked: {e}"))),
-            }
-        })();
-        match result {
-            Ok((img, line)) => {
-                self.frame = Some(img);
-                self.report = line;
-            }
-            Err(e) => self.report = e,
+            },
+            ArJob::Augment {
+                frame,
+                line,
+                pending,
+            } => match pending.try_take(&gfx.gpu) {
+                None => {
+                    self.job = Some(ArJob::Augment {
+                        frame,
+                        line,
+                        pending,
+                    })
+                }
+                Some(layer) => match layer.and_then(|l| ArScene::composite(&frame, &l)) {
+                    Ok(out) => {
+                        self.frame = Some(out);
+                        self.report = line;
+                    }
+                    Err(e) => self.report = e.to_string(),
+                },
+            },
         }
     }
 }
@@ -232,6 +298,14 @@ impl super::Scene for TrackingScene {
                 None => self.ar.report = "no GPU: the AR loop needs the renderer".into(),
             }
         }
+        if let Some(gfx) = gfx {
+            self.ar.poll(gfx);
+        }
+    }
+
+    fn animated(&self) -> bool {
+        // frames keep coming while a view is on its way back from the GPU
+        self.ar.busy()
     }
 
     fn panel(&mut self, ui: &mut egui::Ui) {

@@ -36,14 +36,14 @@ impl Default for Scratch {
     }
 }
 
-use std::time::Duration;
-
 use cgar_math::camera::GpuPipeline;
 use cgar_math::geometry::{Ray, intersect_ray_triangle};
 use cgar_math::matrix::CheckedInverse;
 use glam::{Mat4, Vec2, Vec3};
 use obvhs::BvhBuildParams;
-use obvhs::bvh2::builder::build_bvh2_from_tris;
+use obvhs::bvh2::{Bvh2, leaf_collapser::collapse, reinsertion::ReinsertionOptimizer};
+use obvhs::ploc::PlocBuilder;
+use obvhs::splits::split_aabbs_preset;
 use obvhs::triangle::Triangle;
 
 use crate::error::{RenderError, Result};
@@ -146,7 +146,7 @@ impl PickScene {
         };
         // one 4-lane triangle block per leaf
         params.max_prims_per_leaf = 4;
-        let bvh2 = build_bvh2_from_tris(&tris, params, &mut Duration::default());
+        let bvh2 = build_bvh2(&tris, &params);
         let bvh = wide::Bvh4::from_bvh2(&bvh2, &triangles).map_err(|_| {
             RenderError::PickingLimit(
                 "BVH too large: a leaf over 64 triangles or over 2^27 leaf blocks".into(),
@@ -294,6 +294,48 @@ impl PickScene {
     pub fn pick(&self, pipeline: &GpuPipeline, pixel: Vec2) -> Result<Option<PickHit>> {
         Ok(self.cast(&pipeline.pixel_ray(pixel)?))
     }
+}
+
+/// obvhs's `build_bvh2_from_tris` (its "feel free to reimplement" helper) minus its build
+/// timer: `std::time::Instant` panics in the browser (wasm32).
+fn build_bvh2(tris: &[Triangle], params: &BvhBuildParams) -> Bvh2 {
+    let mut bvh2 = if params.pre_split {
+        // spatial splits of the largest triangles' boxes first (the High preset)
+        let mut aabbs: Vec<_> = tris.iter().map(|t| t.aabb()).collect();
+        let largest = aabbs.iter().map(|a| a.half_area()).fold(0.0f32, f32::max);
+        let average = aabbs.iter().map(|a| a.half_area()).sum::<f32>() / tris.len().max(1) as f32;
+        let mut indices: Vec<u32> = (0..tris.len() as u32).collect();
+        split_aabbs_preset(&mut aabbs, &mut indices, tris, average, largest);
+        PlocBuilder::with_capacity(aabbs.len()).build(
+            params.ploc_search_distance,
+            &aabbs,
+            indices,
+            params.sort_precision,
+            params.search_depth_threshold,
+        )
+    } else {
+        PlocBuilder::with_capacity(tris.len()).build(
+            params.ploc_search_distance,
+            tris,
+            (0..tris.len() as u32).collect::<Vec<_>>(),
+            params.sort_precision,
+            params.search_depth_threshold,
+        )
+    };
+    bvh2.uses_spatial_splits = params.pre_split;
+    let mut reinsertion = ReinsertionOptimizer::default();
+    reinsertion.run(&mut bvh2, params.reinsertion_batch_ratio, None);
+    collapse(
+        &mut bvh2,
+        params.max_prims_per_leaf.clamp(1, 255),
+        params.collapse_traversal_cost,
+    );
+    reinsertion.run(
+        &mut bvh2,
+        params.reinsertion_batch_ratio * params.post_collapse_reinsertion_batch_ratio_multiplier,
+        None,
+    );
+    bvh2
 }
 
 #[cfg(test)]

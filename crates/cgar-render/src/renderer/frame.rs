@@ -91,8 +91,16 @@ impl<'a> Frame<'a> {
 
 impl Renderer {
     /// Draws `frame` into an offscreen texture of the pipeline's size and reads it back into an
-    /// image (counted by [`Self::readback_count`]).
+    /// image (counted by [`Self::readback_count`]). Blocks until the GPU is done: in a browser
+    /// use [`Self::render_pending`].
     pub fn render(&self, gpu: &Gpu, frame: &Frame<'_>) -> Result<RgbaImage> {
+        self.render_pending(gpu, frame)?.wait(gpu)
+    }
+
+    /// [`Self::render`] without waiting: the frame is drawn and its copy submitted; the image
+    /// comes from [`PendingImage::try_take`] (a browser, polled frame after frame) or
+    /// [`PendingImage::wait`].
+    pub fn render_pending(&self, gpu: &Gpu, frame: &Frame<'_>) -> Result<PendingImage> {
         let (width, height) = (frame.pipeline.width, frame.pipeline.height);
         self.check_size(gpu, width, height)?;
         let color = gpu.device.create_texture(&wgpu::TextureDescriptor {
@@ -113,13 +121,12 @@ impl Renderer {
         let encoder = self.encode(gpu, &view, frame)?;
         self.readbacks
             .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        let mut img = read_back(gpu, encoder, &color, width, height)?;
-        if self.format == wgpu::TextureFormat::Bgra8UnormSrgb {
-            for p in img.pixels_mut() {
-                p.0.swap(0, 2);
-            }
-        }
-        Ok(img)
+        let mut pending = start_read_back(gpu, encoder, &color, width, height);
+        pending.swap_red_blue = matches!(
+            self.format,
+            wgpu::TextureFormat::Bgra8UnormSrgb | wgpu::TextureFormat::Bgra8Unorm
+        );
+        Ok(pending)
     }
 
     /// Draws `frame` into `target`, a view of a texture of this renderer's

@@ -328,8 +328,8 @@ impl Renderer {
     }
 
     /// A renderer whose pipelines draw into textures of `format` — a window surface's format
-    /// (`Bgra8UnormSrgb` on most desktops) for [`Self::render_into`]. Offscreen reads back
-    /// `Rgba8UnormSrgb` and `Bgra8UnormSrgb`; other formats are an error. For the plain
+    /// (`Bgra8UnormSrgb` on most desktops) for [`Self::render_into`]; offscreen frames
+    /// ([`Self::render`]) come back as RGBA whichever of the four it is. For the plain
     /// `Rgba8Unorm`/`Bgra8Unorm` (a WebGL2 texture egui shows, which cannot have an sRGB view)
     /// the shaders and the clear colour encode sRGB themselves, so the stored bytes are the
     /// same; blending then happens on encoded values.
@@ -559,15 +559,91 @@ fn uniform_group(
     })
 }
 
-/// Copies `texture` (RGBA8) into a buffer whose rows are padded to wgpu's 256-byte alignment
-/// and unpads them into an image.
-fn read_back(
+/// A frame drawn and on its way back from the GPU ([`Renderer::render_pending`]): the copy is
+/// submitted, the buffer's mapping requested. A browser cannot block on it — its WebGPU maps
+/// buffers from the event loop, after the frame returns — so [`Self::try_take`] asks without
+/// waiting, frame after frame; on the desktop [`Self::wait`] blocks instead.
+pub struct PendingImage {
+    buffer: wgpu::Buffer,
+    mapped: std::sync::mpsc::Receiver<std::result::Result<(), wgpu::BufferAsyncError>>,
+    width: u32,
+    height: u32,
+    padded: u32,
+    swap_red_blue: bool,
+}
+
+impl std::fmt::Debug for PendingImage {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("PendingImage")
+            .field("width", &self.width)
+            .field("height", &self.height)
+            .finish_non_exhaustive()
+    }
+}
+
+impl PendingImage {
+    /// The image if the GPU has delivered it (polling the device without blocking), `None`
+    /// while it is still on its way.
+    pub fn try_take(&self, gpu: &Gpu) -> Option<Result<RgbaImage>> {
+        if let Err(e) = gpu.device.poll(wgpu::PollType::Poll) {
+            return Some(Err(RenderError::Readback(e.to_string())));
+        }
+        match self.mapped.try_recv() {
+            Ok(Ok(())) => Some(self.unpad()),
+            Ok(Err(e)) => Some(Err(RenderError::Readback(e.to_string()))),
+            Err(std::sync::mpsc::TryRecvError::Empty) => None,
+            Err(std::sync::mpsc::TryRecvError::Disconnected) => Some(Err(RenderError::Readback(
+                "the mapping request was dropped".into(),
+            ))),
+        }
+    }
+
+    /// Blocks until the image is there (not in a browser: see [`Self::try_take`]).
+    pub fn wait(self, gpu: &Gpu) -> Result<RgbaImage> {
+        gpu.device
+            .poll(wgpu::PollType::Wait {
+                submission_index: None,
+                timeout: None,
+            })
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        self.mapped
+            .recv()
+            .map_err(|e| RenderError::Readback(e.to_string()))?
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        self.unpad()
+    }
+
+    fn unpad(&self) -> Result<RgbaImage> {
+        let slice = self.buffer.slice(..);
+        let data = slice
+            .get_mapped_range()
+            .map_err(|e| RenderError::Readback(e.to_string()))?;
+        let unpadded = (self.width * 4) as usize;
+        let mut pixels = Vec::with_capacity(unpadded * self.height as usize);
+        for row in data.chunks_exact(self.padded as usize) {
+            pixels.extend_from_slice(&row[..unpadded]);
+        }
+        drop(data);
+        self.buffer.unmap();
+        if self.swap_red_blue {
+            for p in pixels.chunks_exact_mut(4) {
+                p.swap(0, 2);
+            }
+        }
+        RgbaImage::from_raw(self.width, self.height, pixels)
+            .ok_or_else(|| RenderError::Readback("image size mismatch".into()))
+    }
+}
+
+/// Copies `texture` (RGBA8) into a buffer whose rows are padded to wgpu's 256-byte alignment,
+/// submits, and asks for the buffer's mapping; the image is unpadded when it arrives.
+fn start_read_back(
     gpu: &Gpu,
     mut encoder: wgpu::CommandEncoder,
     texture: &wgpu::Texture,
     width: u32,
     height: u32,
-) -> Result<RgbaImage> {
+) -> PendingImage {
     let unpadded = width * 4;
     let align = wgpu::COPY_BYTES_PER_ROW_ALIGNMENT;
     let padded = unpadded.div_ceil(align) * align;
@@ -599,31 +675,30 @@ fn read_back(
         },
     );
     gpu.queue.submit([encoder.finish()]);
-    let slice = buffer.slice(..);
-    let (tx, rx) = std::sync::mpsc::channel();
-    slice.map_async(wgpu::MapMode::Read, move |r| {
+    let (tx, mapped) = std::sync::mpsc::channel();
+    buffer.slice(..).map_async(wgpu::MapMode::Read, move |r| {
         let _ = tx.send(r);
     });
-    gpu.device
-        .poll(wgpu::PollType::Wait {
-            submission_index: None,
-            timeout: None,
-        })
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    rx.recv()
-        .map_err(|e| RenderError::Readback(e.to_string()))?
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    let data = slice
-        .get_mapped_range()
-        .map_err(|e| RenderError::Readback(e.to_string()))?;
-    let mut pixels = Vec::with_capacity((unpadded * height) as usize);
-    for row in data.chunks_exact(padded as usize) {
-        pixels.extend_from_slice(&row[..unpadded as usize]);
+    PendingImage {
+        buffer,
+        mapped,
+        width,
+        height,
+        padded,
+        swap_red_blue: false,
     }
-    drop(data);
-    buffer.unmap();
-    RgbaImage::from_raw(width, height, pixels)
-        .ok_or_else(|| RenderError::Readback("image size mismatch".into()))
+}
+
+/// [`start_read_back`], waited for.
+#[cfg(test)]
+fn read_back(
+    gpu: &Gpu,
+    encoder: wgpu::CommandEncoder,
+    texture: &wgpu::Texture,
+    width: u32,
+    height: u32,
+) -> Result<RgbaImage> {
+    start_read_back(gpu, encoder, texture, width, height).wait(gpu)
 }
 
 mod frame;
