@@ -161,7 +161,10 @@ try {
   const after = await shot(page, path.join(outDir, "slider-after.png"));
   const view = changed(before, after, Math.round(VIEWPORT.width * 0.2), Math.round(VIEWPORT.height * 0.125),
     Math.round(VIEWPORT.width * 0.75), Math.round(VIEWPORT.height * 0.875));
-  report({ check: "move a cloth slider", rail, view_pixels_changed: view, errors, ok: view > 200 && errors.length === 0 });
+  // the cloth moves on its own, so the slider's own number (right of its rail) must change too
+  const number = changed(before, after, rail.x1, rail.y - 9, Math.min(VIEWPORT.width, rail.x1 + 80), rail.y + 9);
+  report({ check: "move a cloth slider", rail, number_pixels_changed: number, view_pixels_changed: view, errors,
+    ok: number > 20 && view > 200 && errors.length === 0 });
   await page.close();
 } catch (e) { report({ check: "move a cloth slider", ok: false, error: String(e) }); }
 
@@ -197,8 +200,10 @@ function findRail(png) {
       const i = 4 * (y * w + x), j = i - 4;
       const same = Math.abs(data[i] - data[j]) + Math.abs(data[i + 1] - data[j + 1]) + Math.abs(data[i + 2] - data[j + 2]) < 3;
       const bg = Math.abs(data[i] - data[4 * (y * w + w - 2)]) < 3;
-      if (same && !bg) { if (run === 0) start = x; run++; } else run = 0;
-      if (run >= 60) return { x0: start, y };
+      if (same && !bg) { if (run === 0) start = x; run++; } else {
+        if (run >= 60) return { x0: start, x1: x, y };
+        run = 0;
+      }
     }
   }
   return null;
