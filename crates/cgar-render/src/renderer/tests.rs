@@ -523,3 +523,91 @@ fn gpu_mesh_upload_and_update_reject_inconsistent_meshes() {
     m.positions.pop();
     assert!(g.update(&gpu, &m).is_err());
 }
+
+/// Everything the app draws fits WebGL2, the browser's fallback: on a device created with
+/// wgpu's WebGL2 limits (`Limits::downlevel_webgl2_defaults`, textures as large as the
+/// adapter's), a textured lit mesh, lines and both billboard blends render into the plain
+/// Rgba8Unorm target the browser's view uses, with and without MSAA, and come out as on the
+/// full device (to rounding of the blend on encoded values).
+#[test]
+fn a_frame_fits_webgl2_limits() {
+    use crate::texture::{Filter, GpuTexture};
+    let Some(full) = gpu_or_skip("a_frame_fits_webgl2_limits") else {
+        return;
+    };
+    let limits = wgpu::Limits::downlevel_webgl2_defaults().using_resolution(full.adapter.limits());
+    let (device, queue) =
+        pollster::block_on(full.adapter.request_device(&wgpu::DeviceDescriptor {
+            label: Some("cgar webgl2 limits"),
+            required_limits: limits,
+            ..Default::default()
+        }))
+        .unwrap();
+    let small = Gpu::from_parts(full.adapter.clone(), device, queue);
+    let draw = |gpu: &Gpu, samples: u32| {
+        let renderer =
+            Renderer::with_format(gpu, wgpu::TextureFormat::Rgba8Unorm, samples).unwrap();
+        let checker = RgbaImage::from_fn(64, 64, |x, y| {
+            if (x / 8 + y / 8) % 2 == 0 {
+                image::Rgba([230, 230, 230, 255])
+            } else {
+                image::Rgba([30, 30, 30, 255])
+            }
+        });
+        let texture = GpuTexture::upload(gpu, &checker).unwrap();
+        let plane = GpuMesh::upload(gpu, &Mesh::plane(3.0, 2, 4.0).unwrap()).unwrap();
+        let camera = GpuCamera {
+            eye: Vec3::new(1.5, 1.2, 2.5),
+            target: Vec3::ZERO,
+            ..Default::default()
+        };
+        let pipe = GpuPipeline::new(&camera, 128, 96).unwrap();
+        let lines = [
+            LineVertex {
+                position: [0.0; 3],
+                color: [1.0, 0.2, 0.2, 1.0],
+            },
+            LineVertex {
+                position: [1.0, 0.5, 0.0],
+                color: [1.0, 0.2, 0.2, 1.0],
+            },
+        ];
+        let points: Vec<Billboard> = (0..8)
+            .map(|i| Billboard {
+                center: [0.2 * i as f32 - 0.7, 0.4, 0.0],
+                size: 0.2,
+                color: [1.0, 0.6, 0.1, 0.6],
+            })
+            .collect();
+        let item = DrawItem {
+            mesh: &plane,
+            world_from_object: Mat4::IDENTITY,
+            material: Material::default(),
+            texture: Some((&texture, Filter::Trilinear)),
+        };
+        [PointBlend::Alpha, PointBlend::Additive].map(|blend| {
+            renderer
+                .render_pending(
+                    gpu,
+                    &Frame::new(pipe)
+                        .with_light(DirectionalLight::default())
+                        .with_items(&[item])
+                        .with_overlay(Overlay {
+                            lines: &lines,
+                            points: &points,
+                            blend,
+                        }),
+                )
+                .unwrap()
+                .wait(gpu)
+                .unwrap()
+        })
+    };
+    for samples in [1, 4] {
+        let (a, b) = (draw(&small, samples), draw(&full, samples));
+        for (x, y) in a.iter().zip(&b) {
+            assert_eq!(x, y, "{samples}×: the limits change nothing drawn");
+        }
+        assert!(a[0] != a[1], "the two blends differ");
+    }
+}
