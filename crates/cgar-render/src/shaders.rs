@@ -2,17 +2,31 @@
 
 use crate::error::{RenderError, Result};
 
+/// The output encoding every fragment shader ends with: sRGB encoded in the shader when the
+/// target is a plain 8-bit format (the `ENCODE_SRGB` override), prepended to each source.
+pub const ENCODE: &str = include_str!("shaders/encode.wgsl");
+
 /// Lit triangles: per-pixel Blinn-Phong, one directional light.
-pub const LIT: &str = include_str!("shaders/lit.wgsl");
+pub const LIT: &str = concat!(
+    include_str!("shaders/encode.wgsl"),
+    include_str!("shaders/lit.wgsl")
+);
 
 /// Unlit coloured lines.
-pub const LINES: &str = include_str!("shaders/lines.wgsl");
+pub const LINES: &str = concat!(
+    include_str!("shaders/encode.wgsl"),
+    include_str!("shaders/lines.wgsl")
+);
 
 /// Camera-facing billboards with per-particle colour and size.
-pub const POINTS: &str = include_str!("shaders/points.wgsl");
+pub const POINTS: &str = concat!(
+    include_str!("shaders/encode.wgsl"),
+    include_str!("shaders/points.wgsl")
+);
 
 /// Every shader of the crate, by file name.
 pub const ALL: &[(&str, &str)] = &[
+    ("encode.wgsl", ENCODE),
     ("lit.wgsl", LIT),
     ("lines.wgsl", LINES),
     ("points.wgsl", POINTS),
