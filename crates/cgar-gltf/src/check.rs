@@ -12,7 +12,7 @@ use gltf::json;
 
 use crate::error::{GltfError, Result};
 
-/// Collects the first fault.
+/// Makes the errors of one file (every check stops at its first fault).
 pub(crate) struct Faults<'f> {
     file: &'f str,
 }

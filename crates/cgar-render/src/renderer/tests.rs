@@ -416,20 +416,7 @@ fn render_into_a_bgra_view_matches_the_offscreen_image() {
                 .with_items(&[item]),
         )
         .unwrap();
-    let target = gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("a window's surface stand-in"),
-        size: wgpu::Extent3d {
-            width: 96,
-            height: 72,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Bgra8UnormSrgb,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let target = target_96x72(&gpu, wgpu::TextureFormat::Bgra8UnormSrgb);
     let view = target.create_view(&Default::default());
     bgra.render_into(
         &gpu,
@@ -462,20 +449,7 @@ fn render_into_a_bgra_view_matches_the_offscreen_image() {
     // a plain Rgba8Unorm target (WebGL2, which has no sRGB views of such a texture): the
     // shaders encode sRGB themselves, so its bytes match the sRGB target's to rounding
     let unorm = Renderer::with_format(&gpu, wgpu::TextureFormat::Rgba8Unorm, 1).unwrap();
-    let plain = gpu.device.create_texture(&wgpu::TextureDescriptor {
-        label: Some("a WebGL2 view stand-in"),
-        size: wgpu::Extent3d {
-            width: 96,
-            height: 72,
-            depth_or_array_layers: 1,
-        },
-        mip_level_count: 1,
-        sample_count: 1,
-        dimension: wgpu::TextureDimension::D2,
-        format: wgpu::TextureFormat::Rgba8Unorm,
-        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
-        view_formats: &[],
-    });
+    let plain = target_96x72(&gpu, wgpu::TextureFormat::Rgba8Unorm);
     unorm
         .render_into(
             &gpu,
@@ -522,6 +496,25 @@ fn gpu_mesh_upload_and_update_reject_inconsistent_meshes() {
     let mut m = cube.clone();
     m.positions.pop();
     assert!(g.update(&gpu, &m).is_err());
+}
+
+/// A 96×72 render target of `format` that can be read back: a stand-in for a window's
+/// surface or for the texture a browser's view draws into.
+fn target_96x72(gpu: &Gpu, format: wgpu::TextureFormat) -> wgpu::Texture {
+    gpu.device.create_texture(&wgpu::TextureDescriptor {
+        label: Some("a view stand-in"),
+        size: wgpu::Extent3d {
+            width: 96,
+            height: 72,
+            depth_or_array_layers: 1,
+        },
+        mip_level_count: 1,
+        sample_count: 1,
+        dimension: wgpu::TextureDimension::D2,
+        format,
+        usage: wgpu::TextureUsages::RENDER_ATTACHMENT | wgpu::TextureUsages::COPY_SRC,
+        view_formats: &[],
+    })
 }
 
 /// Everything the app draws fits WebGL2, the browser's fallback: on a device created with
