@@ -22,7 +22,7 @@ if (!base || !outDir) {
 }
 fs.mkdirSync(outDir, { recursive: true });
 const SCENES = (process.env.CGAR_SCENES ||
-  "vectors coordinates camera tracking curves lighting skinning ik particles cloth rigid-bodies deformables").split(" ");
+  "vectors matrices coordinates camera tracking curves lighting skinning ik lines-planes particles cloth rigid-bodies deformables").split(" ");
 const VIEWPORT = { width: 1280, height: 720 };
 const READY_MS = 120000;
 
@@ -81,13 +81,14 @@ const report = (o) => {
   if (!o.ok) failures.push(o);
 };
 
-/** Opens `scene` on `backend` ("gl" or "webgpu"); resolves to { page, errors, ms }. */
-async function open(scene, backend) {
+/** Opens `scene` on `backend` ("gl" or "webgpu"), with `extra` appended to the query (such as
+ * "&preset=lecture"); resolves to { page, errors, ms }. */
+async function open(scene, backend, extra = "") {
   const page = await browser.newPage({ viewport: VIEWPORT });
   const errors = [];
   page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
   page.on("pageerror", (e) => errors.push(String(e)));
-  const query = backend === "gl" ? `?scene=${scene}&backend=gl` : `?scene=${scene}`;
+  const query = (backend === "gl" ? `?scene=${scene}&backend=gl` : `?scene=${scene}`) + extra;
   await page.goto(base + "/" + query);
   await page.waitForFunction((t) => document.title === t, `cgar — ${scene}`, { timeout: READY_MS });
   const ms = await page.evaluate(() => performance.now());
@@ -184,6 +185,32 @@ try {
     ok: message.startsWith("opened") && view > 200 && errors.length === 0 });
   await page.close();
 } catch (e) { report({ check: "open a model file", ok: false, error: String(e) }); }
+
+// ?preset=ID loads a preset: Übung 2.1's matrices change the panel's numbers against the
+// scene's default (the lecture's Lotta system), and an unknown preset is refused on the page.
+try {
+  const plain = await open("matrices", "gl");
+  await plain.page.waitForTimeout(300);
+  const before = await shot(plain.page, path.join(outDir, "preset-before.png"));
+  await plain.page.close();
+  const { page, errors } = await open("matrices", "gl", "&preset=2.1");
+  await page.waitForTimeout(300);
+  const after = await shot(page, path.join(outDir, "preset-after.png"));
+  const panel = changed(before, after, Math.round(VIEWPORT.width * 0.75), 0, VIEWPORT.width, VIEWPORT.height);
+  report({ check: "open a scene with ?preset=2.1", panel_pixels_changed: panel, errors,
+    ok: panel > 200 && errors.length === 0 });
+  await page.close();
+} catch (e) { report({ check: "open a scene with ?preset=2.1", ok: false, error: String(e) }); }
+
+try {
+  const page = await browser.newPage({ viewport: VIEWPORT });
+  await page.goto(base + "/?scene=matrices&preset=no-such&backend=gl");
+  await page.waitForFunction(() => (document.getElementById("cgar-error")?.textContent || "").length > 0,
+    null, { timeout: READY_MS });
+  const message = await page.evaluate(() => document.getElementById("cgar-error").textContent);
+  report({ check: "an unknown preset is refused", message, ok: message.includes("has no preset") });
+  await page.close();
+} catch (e) { report({ check: "an unknown preset is refused", ok: false, error: String(e) }); }
 
 await browser.close();
 console.log(JSON.stringify({ summary: true, failures: failures.length }));

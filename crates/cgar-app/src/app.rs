@@ -156,6 +156,11 @@ impl CgarApp {
         }
     }
 
+    /// Loads preset `id` into the current scene; false when the scene has none of that id.
+    pub fn load_preset(&mut self, id: &str) -> bool {
+        self.scenes[self.current].load_preset(id)
+    }
+
     /// The shared GPU, if there is one.
     #[cfg(test)]
     pub fn gfx(&self) -> Option<&Gfx> {
@@ -450,7 +455,10 @@ impl CgarApp {
         egui::Panel::right("parameters")
             .default_size(330.0)
             .show(ui, |ui| {
-                egui::ScrollArea::vertical().show(ui, |ui| scene.panel(ui));
+                egui::ScrollArea::vertical().show(ui, |ui| {
+                    crate::scenes::preset_bar(ui, scene.as_mut());
+                    scene.panel(ui);
+                });
             });
         let gfx = self.gfx.as_ref();
         // In a window the central panel has no fill of its own: eframe clears the window to the
@@ -469,6 +477,25 @@ impl CgarApp {
             _ => scene.view(ui, gfx.ok()),
         });
     }
+}
+
+/// egui's default fonts with Hack (its monospace font) as a fallback for the proportional text
+/// too: Ubuntu-Light has no ⁻, ″, ∇ or →, which the lecture's formulas use (T₂⁻¹, y″), and
+/// egui panics on a glyph no font of the family has.
+pub fn install_fonts(ctx: &egui::Context) {
+    let mut fonts = egui::FontDefinitions::default();
+    let hack = fonts
+        .families
+        .get(&egui::FontFamily::Monospace)
+        .and_then(|m| m.first().cloned());
+    if let (Some(hack), Some(prop)) = (
+        hack,
+        fonts.families.get_mut(&egui::FontFamily::Proportional),
+    ) {
+        // after Ubuntu-Light, so only its missing glyphs come from Hack
+        prop.insert(1.min(prop.len()), hack);
+    }
+    ctx.set_fonts(fonts);
 }
 
 /// The resident memory of this process in MB (Linux: /proc/self/statm; 0 elsewhere).
@@ -498,9 +525,9 @@ mod tests {
     use super::*;
     use crate::scenes::{
         camera::CameraScene, cloth::ClothScene, coordinates::CoordinatesScene, curves::CurvesScene,
-        deformables::DeformablesScene, ik::IkScene, lighting::LightingScene,
-        particles::ParticlesScene, rigid::RigidScene, skinning::SkinningScene,
-        tracking::TrackingScene, vectors::VectorsScene,
+        deformables::DeformablesScene, ik::IkScene, lighting::LightingScene, lines::LinesScene,
+        matrices::MatricesScene, particles::ParticlesScene, rigid::RigidScene,
+        skinning::SkinningScene, tracking::TrackingScene, vectors::VectorsScene,
     };
     use cgar_render::golden::{Tolerance, check};
     use cgar_render::gpu::gpu_or_skip;
@@ -518,6 +545,7 @@ mod tests {
             .with_pixels_per_point(1.0)
             .wgpu()
             .build_eframe(move |cc| {
+                install_fonts(&cc.egui_ctx);
                 if let (Some(rs), Ok(mut d)) = (cc.wgpu_render_state.as_ref(), seen.lock()) {
                     *d = Some(rs.device.clone());
                 }
@@ -546,18 +574,22 @@ mod tests {
         }
         // (scene, label of its main control, value to set, check on the scene's state)
         type Check = fn(&CgarApp) -> bool;
-        let cases: [(&str, &str, Option<f64>, Check); 12] = [
+        let cases: [(&str, &str, Option<f64>, Check); 14] = [
             ("vectors", "projection of v onto w", None, |a| {
                 a.scene_as::<VectorsScene>()
                     .is_some_and(|s| !s.settings.show_projection)
             }),
-            ("coordinates", "K2 angle °", Some(45.0), |a| {
-                a.scene_as::<CoordinatesScene>()
-                    .is_some_and(|s| (s.settings.k2.angle.to_degrees() - 45.0).abs() < 1e-6)
+            ("matrices", "A row 0", Some(4.0), |a| {
+                a.scene_as::<MatricesScene>()
+                    .is_some_and(|s| s.settings.a[0][0] == 4.0)
             }),
-            ("camera", "fovy °", Some(60.0), |a| {
+            ("coordinates", "K2 x axis", Some(2.5), |a| {
+                a.scene_as::<CoordinatesScene>()
+                    .is_some_and(|s| s.settings.k2.x_axis.x == 2.5)
+            }),
+            ("camera", "fov °", Some(60.0), |a| {
                 a.scene_as::<CameraScene>()
-                    .is_some_and(|s| s.settings.fovy_deg == 60.0)
+                    .is_some_and(|s| s.settings.fov_deg == 60.0)
             }),
             ("tracking", "x₁ observed px", Some(140.0), |a| {
                 a.scene_as::<TrackingScene>()
@@ -578,6 +610,10 @@ mod tests {
             ("ik", "links", Some(7.0), |a| {
                 a.scene_as::<IkScene>()
                     .is_some_and(|s| s.settings.links == 7 && s.angles.len() == 7)
+            }),
+            ("lines-planes", "p₁", Some(3.0), |a| {
+                a.scene_as::<LinesScene>()
+                    .is_some_and(|s| s.settings.p1.x == 3.0)
             }),
             ("particles", "lifetime s", Some(1.5), |a| {
                 a.scene_as::<ParticlesScene>()
@@ -629,6 +665,255 @@ mod tests {
                 "{scene}: setting {label:?} did not reach the state"
             );
         }
+    }
+
+    /// Every scene's presets, loaded through the UI (the button above the panel): the numbers
+    /// the panel then shows, read back through AccessKit, are the hand-derived ones of the
+    /// lecture's example (or of the decision in `cgar_math::lecture_notes` that replaces a
+    /// printed slip). The expectations are worked out in the comments, not taken from cgar.
+    #[test]
+    fn every_preset_loads_through_the_ui_and_shows_the_lecture_numbers() {
+        if gpu_or_skip("every_preset_loads_through_the_ui_and_shows_the_lecture_numbers").is_none()
+        {
+            return;
+        }
+        let h2 = 0.5f64.sqrt();
+        let f = 512.0 / 30f64.to_radians().tan();
+        let printed_px = 512.0 + f * 1.242 / 7.901;
+        // (scene, preset button, labels the panel must show afterwards)
+        let cases: Vec<(&str, &str, Vec<String>)> = vec![
+            // (−1, 2)·(2, 1) = 0; (−1, 2) × (2, 1) = (0, 0, −1·1 − 2·2)
+            (
+                "vectors",
+                "Lecture example",
+                vec![
+                    "v·w = 0.000".into(),
+                    "angle = 90.00°".into(),
+                    "v × w = (0.000, 0.000, -5.000)".into(),
+                    "parallelogram |v × w| = 5.000".into(),
+                    "triangle ½|v × w| = 2.500".into(),
+                    format!(
+                        "v/|v| = ({:.3}, {:.3})",
+                        -1.0 / 5f64.sqrt(),
+                        2.0 / 5f64.sqrt()
+                    ),
+                ],
+            ),
+            // Übung 1.5: (2, 0) and (0, 1) are perpendicular
+            (
+                "vectors",
+                "Übung 1.5",
+                vec!["angle = 90.00°".into(), "|v| = 2.000".into()],
+            ),
+            // Skript 2.1.3: det = −2 − 1, x = ⅓(2 1; 1 −1)(18, 0) = (12, 6)
+            (
+                "matrices",
+                "Lecture example",
+                vec![
+                    "det A = -3.000".into(),
+                    "A⁻¹ = [(0.667, 0.333), (0.333, -0.333)]".into(),
+                    "x = A⁻¹·v = (12.000, 6.000)".into(),
+                ],
+            ),
+            // Übung 2.1: (2 1; 5 3)(−1 1; −2 2) = (−4 4; −11 11), A(2, 3) = (7, 19)
+            (
+                "matrices",
+                "Übung 2.1",
+                vec![
+                    "A·B = [(-4.000, 4.000), (-11.000, 11.000)]".into(),
+                    "A·v = (7.000, 19.000)".into(),
+                ],
+            ),
+            // Übung 2.2: det = 6 − 5 = 1, inverse (3 −1; −5 2)
+            (
+                "matrices",
+                "Übung 2.2",
+                vec!["A⁻¹ = [(3.000, -1.000), (-5.000, 2.000)]".into()],
+            ),
+            // Übung 2.3: diag(0.5, 3)(2, 2) = (1, 6)
+            ("matrices", "Übung 2.3", vec!["A·v = (1.000, 6.000)".into()]),
+            // Übung 2.4: e_x turns to (√½, √½)
+            (
+                "matrices",
+                "Übung 2.4",
+                vec![format!("A·v = ({h2:.3}, {h2:.3})")],
+            ),
+            // Beispiel 1: T₁(1, 1) = (0, 2), T₂⁻¹ = ½(1 −1; 1 1), v₂ = (−1, 1)
+            (
+                "coordinates",
+                "Lecture example",
+                vec![
+                    "p in K = (0.000, 2.000)".into(),
+                    "p in K2 = (-1.000, 1.000)".into(),
+                    "T₂⁻¹ = [[0.500, -0.500], [0.500, 0.500]]".into(),
+                ],
+            ),
+            // Übung 3.3 (decision 13): T₁ = A⁻¹ = (4 2; −1 3)
+            (
+                "coordinates",
+                "Übung 3.3",
+                vec!["T₁ = [[4.000, 2.000], [-1.000, 3.000]]".into()],
+            ),
+            // Übung 3.4: M = (4/3)(1 −½; −½ 1)(1 2; 1 3) = (⅔ ⅔; ⅔ 8/3)
+            (
+                "coordinates",
+                "Übung 3.4",
+                vec!["M = T₂⁻¹·T₁ = [[0.667, 0.667], [0.667, 2.667]]".into()],
+            ),
+            // Übung 3.5: (3, 3) + ¼(√½, −√½) + (√½, √½)
+            (
+                "coordinates",
+                "Übung 3.5",
+                vec![format!(
+                    "p_c in world = ({:.3}, {:.3})",
+                    3.0 + 1.25 * h2,
+                    3.0 + 0.75 * h2
+                )],
+            ),
+            // the running example (decision 11): M·p = (5, 3 + √2, 0), the camera point
+            // ((3 + 3√2)/√10, 0, (9 − √2)/√10), f = 512/tan 30°; the printed point's pixel
+            (
+                "camera",
+                "Lecture example",
+                vec![
+                    format!("p world = (5.000, {:.3}, 0.000)", 3.0 + 2f64.sqrt()),
+                    format!(
+                        "p camera = ({:.3}, 0.000, {:.3})",
+                        (3.0 + 3.0 * 2f64.sqrt()) / 10f64.sqrt(),
+                        (9.0 - 2f64.sqrt()) / 10f64.sqrt()
+                    ),
+                    format!("focal f px = {f:.3}"),
+                    format!("pixel of the printed p camera = ({printed_px:.3}, 384.000)"),
+                ],
+            ),
+            // Skript 3.3 at eye = (1, 4) (decision 5): u = 128·(±⅕) + 128, ε = 3.6² + 2.4²
+            (
+                "tracking",
+                "Lecture example",
+                vec![
+                    "u1 = 153.600 px".into(),
+                    "u2 = 102.400 px".into(),
+                    "ε = 18.7200 px²".into(),
+                ],
+            ),
+            // Skript 4.1: the mean at λ = ½; Übung 4.1: ¾v₀ + ¼v₁ for v = (−2, −1), (2, 1)
+            (
+                "curves",
+                "Lecture example",
+                vec![
+                    "f(λ) = (0.000, 0.000)".into(),
+                    "b0(λ) = 0.5000".into(),
+                    "b1(λ) = 0.5000".into(),
+                ],
+            ),
+            (
+                "curves",
+                "Übung 4.1",
+                vec![
+                    "f(λ) = (-1.000, -0.500)".into(),
+                    "b0(λ) = 0.7500".into(),
+                    "b1(λ) = 0.2500".into(),
+                ],
+            ),
+            // nearest bone: the root vertex follows bone 1 alone
+            (
+                "skinning",
+                "Lecture example",
+                vec!["weight bone 1 = 1.0000".into()],
+            ),
+            // the lecture's chain reaches its target only at α = 30°, β = 60°
+            (
+                "ik",
+                "Lecture example",
+                vec!["α = 30.00°".into(), "β = 60.00°".into()],
+            ),
+            // Übung 7.1: t = 3, s = 1, (2, 2); Übung 7.2: s = −2, (−1, 2)
+            (
+                "lines-planes",
+                "Lecture example",
+                vec![
+                    "intersection = (2.000, 2.000)".into(),
+                    "s = 1.000".into(),
+                    "t = 3.000".into(),
+                ],
+            ),
+            (
+                "lines-planes",
+                "Übung 7.2",
+                vec!["intersection = (-1.000, 2.000)".into(), "s = -2.000".into()],
+            ),
+            (
+                "lines-planes",
+                "parallel",
+                vec!["intersection = none: parallel".into()],
+            ),
+            // F_G = 0.001 kg · (0, −9.81, 0); a = g + F_wind/m = (0.002/0.001, −9.81, 0)
+            (
+                "particles",
+                "Lecture example",
+                vec![
+                    "F_G = m·g = (0.000, -0.010, 0.000)".into(),
+                    "a = F/m at v = 0 = (2.000, -9.810, 0.000)".into(),
+                ],
+            ),
+            // I = m(b² + h²)/12 = 1.25/12, τ = r_x F_y − r_y F_x = 0.5·1
+            (
+                "rigid-bodies",
+                "Lecture example",
+                vec![
+                    format!("I = {:.4} kg·m²", 1.25 / 12.0),
+                    "τ = 0.5000 N·m".into(),
+                    "ω = 0.0000 rad/s".into(),
+                ],
+            ),
+            ("lighting", "grazing view, anisotropic", vec![]),
+            ("cloth", "Lecture example", vec![]),
+            ("deformables", "Lecture example", vec![]),
+        ];
+        let mut scenes_seen = std::collections::BTreeSet::new();
+        for (scene, button, labels) in &cases {
+            scenes_seen.insert(*scene);
+            let mut h = harness(scene);
+            h.run_steps(2);
+            assert!(
+                h.query_all(By::new().label_contains("Skript "))
+                    .next()
+                    .is_some(),
+                "{scene}: no section reference on the panel"
+            );
+            h.get_by_label(button).click();
+            // the IK scene converges over frames from the straight chain
+            h.run_steps(if *scene == "ik" { 40 } else { 3 });
+            for l in labels {
+                assert!(
+                    h.query_by_label(l).is_some(),
+                    "{scene} / {button}: the panel does not show {l:?}"
+                );
+            }
+        }
+        // the lighting preset chose the anisotropic filter
+        let mut h = harness("lighting");
+        h.run_steps(2);
+        h.get_by_label("grazing view, anisotropic").click();
+        h.run_steps(2);
+        assert!(
+            h.state()
+                .scene_as::<LightingScene>()
+                .is_some_and(|s| s.settings.filter == cgar_render::texture::Filter::Anisotropic)
+        );
+        // one explicit Euler step of the single body: ω = Δt·τ/I = (1/60)·0.5/(1.25/12)
+        let mut h = harness("rigid-bodies");
+        h.run_steps(2);
+        h.get_by_label("Lecture example").click();
+        h.run_steps(2);
+        h.get_by_label("step").click();
+        h.run_steps(2);
+        let omega = (1.0 / 60.0) * 0.5 / (1.25 / 12.0);
+        let want = format!("ω = {omega:.4} rad/s");
+        assert!(h.query_by_label(&want).is_some(), "no {want:?}");
+        let all: std::collections::BTreeSet<&str> =
+            crate::scenes::registry().iter().map(|s| s.name()).collect();
+        assert_eq!(scenes_seen, all, "a scene without a preset test");
     }
 
     /// The 3D views draw on eframe's own device into textures egui shows: after a warm-up

@@ -20,6 +20,10 @@ struct Cli {
     /// The scene to open.
     #[arg(long, value_name = "NAME", default_value = scene_names()[0], value_parser = clap::builder::PossibleValuesParser::new(scene_names()))]
     scene: String,
+    /// Open the scene with a preset loaded: `lecture` (every scene: the lecture's own example)
+    /// or one of the scene's exercises (listed below).
+    #[arg(long, value_name = "ID")]
+    preset: Option<String>,
     /// Draw N frames, then exit; with --screenshot, the frames before the shot (default 10,
     /// at least 2).
     #[arg(long, value_name = "N")]
@@ -64,13 +68,52 @@ fn scene_names() -> Vec<&'static str> {
 fn scene_help() -> String {
     let list: Vec<String> = scenes::registry()
         .iter()
-        .map(|s| format!("  {:<12} {}", s.name(), s.title()))
+        .map(|s| {
+            let presets: Vec<&str> = s.presets().iter().map(|p| p.id).collect();
+            format!(
+                "  {:<12} {} (presets: {})",
+                s.name(),
+                s.title(),
+                presets.join(", ")
+            )
+        })
         .collect();
     format!("Scenes:\n{}", list.join("\n"))
 }
 
-fn parse_args() -> Option<(String, RunMode, [f32; 2])> {
+/// Whether scene `scene` has the preset `id`; the error lists the ones it has.
+fn check_preset(scene: &str, id: &str) -> Result<(), String> {
+    let registry = scenes::registry();
+    let Some(s) = registry.iter().find(|s| s.name() == scene) else {
+        return Err(format!("there is no scene {scene:?}"));
+    };
+    if s.presets().iter().any(|p| p.id == id) {
+        return Ok(());
+    }
+    let ids: Vec<&str> = s.presets().iter().map(|p| p.id).collect();
+    Err(format!(
+        "scene {scene} has no preset {id:?}; its presets are {}",
+        ids.join(", ")
+    ))
+}
+
+/// What the window opens on.
+struct Start {
+    scene: String,
+    preset: Option<String>,
+    mode: RunMode,
+    size: [f32; 2],
+}
+
+fn parse_args() -> Option<Start> {
     let cli = <Cli as clap::Parser>::parse();
+    if let Some(id) = &cli.preset
+        && let Err(message) = check_preset(&cli.scene, id)
+    {
+        <Cli as clap::CommandFactory>::command()
+            .error(clap::error::ErrorKind::InvalidValue, message)
+            .exit();
+    }
     if cli.list_scenes {
         for name in scene_names() {
             println!("{name}");
@@ -86,11 +129,22 @@ fn parse_args() -> Option<(String, RunMode, [f32; 2])> {
         (None, None, Some(n)) => RunMode::Frames { frames: n },
         (None, None, None) => RunMode::Interactive,
     };
-    Some((cli.scene, mode, cli.size.0))
+    Some(Start {
+        scene: cli.scene,
+        preset: cli.preset,
+        mode,
+        size: cli.size.0,
+    })
 }
 
 pub fn main() -> std::process::ExitCode {
-    let Some((scene, mode, size)) = parse_args() else {
+    let Some(Start {
+        scene,
+        preset,
+        mode,
+        size,
+    }) = parse_args()
+    else {
         return std::process::ExitCode::SUCCESS;
     };
     let options = eframe::NativeOptions {
@@ -120,9 +174,13 @@ pub fn main() -> std::process::ExitCode {
         "cgar",
         options,
         Box::new(move |cc| {
-            Ok(Box::new(
-                CgarApp::new(cc.wgpu_render_state.as_ref(), &scene, mode, app_status).in_window(),
-            ))
+            crate::app::install_fonts(&cc.egui_ctx);
+            let mut app = CgarApp::new(cc.wgpu_render_state.as_ref(), &scene, mode, app_status);
+            if let Some(id) = &preset {
+                // checked against the scene's presets above
+                app.load_preset(id);
+            }
+            Ok(Box::new(app.in_window()))
         }),
     ) {
         Ok(()) => match status.load(std::sync::atomic::Ordering::SeqCst) {
@@ -134,5 +192,32 @@ pub fn main() -> std::process::ExitCode {
             eprintln!("(headless? run it under Xvfb: xvfb-run -a cargo run --release)");
             std::process::ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn presets_are_checked_against_the_scene() {
+        let cli = <Cli as clap::Parser>::try_parse_from([
+            "cgar-app", "--scene", "camera", "--preset", "lecture",
+        ])
+        .unwrap();
+        assert_eq!(cli.preset.as_deref(), Some("lecture"));
+        assert!(check_preset("camera", "lecture").is_ok());
+        assert!(check_preset("matrices", "2.1").is_ok());
+        let e = check_preset("camera", "2.1").unwrap_err();
+        assert!(
+            e.contains("has no preset \"2.1\"") && e.contains("lecture"),
+            "{e}"
+        );
+        // every scene answers to `lecture`
+        for s in scenes::registry() {
+            assert!(check_preset(s.name(), "lecture").is_ok(), "{}", s.name());
+        }
+        // the help lists each scene's presets
+        assert!(scene_help().contains("matrices") && scene_help().contains("2.4"));
     }
 }

@@ -1,4 +1,5 @@
-//! The browser start (wasm32): the page's URL chooses the scene (`?scene=NAME`) and the
+//! The browser start (wasm32): the page's URL chooses the scene (`?scene=NAME`, with
+//! `&preset=ID` a preset such as `lecture`) and the
 //! graphics API (`?backend=gl` forces WebGL2; otherwise WebGPU with WebGL2 as the fallback),
 //! eframe's `WebRunner` runs the same [`CgarApp`] as the desktop on the page's canvas, and a
 //! few hooks connect it with the page: the file input (File → Open and the test's
@@ -58,6 +59,22 @@ pub fn start() {
             return;
         }
     };
+    let preset = url_parameter("preset");
+    if let Some(id) = &preset {
+        let registry = scenes::registry();
+        let ids: Vec<&str> = registry
+            .iter()
+            .find(|s| s.name() == scene)
+            .map(|s| s.presets().iter().map(|p| p.id).collect())
+            .unwrap_or_default();
+        if !ids.contains(&id.as_str()) {
+            fail(&format!(
+                "scene {scene} has no preset {id:?}; its presets are {}",
+                ids.join(", ")
+            ));
+            return;
+        }
+    }
     let mut options = eframe::WebOptions {
         // dithering costs a software rasteriser a noise function per pixel of every panel
         dithering: false,
@@ -83,17 +100,21 @@ pub fn start() {
                 options,
                 Box::new(move |cc| {
                     CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
+                    crate::app::install_fonts(&cc.egui_ctx);
                     if let Some(rs) = cc.wgpu_render_state.as_ref() {
                         let info = rs.adapter.get_info();
                         set_body_data("cgarAdapter", &format!("{:?}: {}", info.backend, info.name));
                     }
                     let status = Arc::new(AtomicI32::new(0));
-                    let app = CgarApp::new(
+                    let mut app = CgarApp::new(
                         cc.wgpu_render_state.as_ref(),
                         &scene,
                         RunMode::Interactive,
                         status,
                     );
+                    if let Some(id) = &preset {
+                        app.load_preset(id);
+                    }
                     Ok(Box::new(app.in_window()))
                 }),
             )

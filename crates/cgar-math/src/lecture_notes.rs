@@ -1,7 +1,7 @@
 //! # Where cgar departs from the printed lecture, and why
 //!
 //! The lecture notes (*Einführung in die Computergrafik für Augmented Reality*) are cgar's
-//! specification. Reading them formula by formula turned up thirteen slips; this page records
+//! specification. Reading them formula by formula turned up fourteen slips (the first thirteen are the course's own notes, the fourteenth cgar's); this page records
 //! each and what cgar does about it, so that the docs can cite a decision by number
 //! ("decision 5") and a reader who has only this crate can check it. Where the printed text and
 //! a decision disagree, the decision is what the code implements and the tests pin.
@@ -58,6 +58,11 @@
 //! 13. **Übung 3.3 (Lösung 2).** The printed inverse T₁ = A⁻¹ = (1/14)·(4 2; 1 3) is wrong:
 //!     A = (1/14)·(3 −2; 1 4) has det A = 1/14, so A⁻¹ = (4 2; −1 3). The basis vectors the
 //!     solution then names, x₁ = (4, −1) and y₁ = (2, 3), are the columns of the correct inverse.
+//! 14. **Lotta's fish and apples (2.1, 2.1.3).** The story says Lotta eats two apples for every
+//!     fish (apple = 2·fish); the system printed beside it, fish − 2·apple = 0, says two fish
+//!     per apple, and the printed answer (fish, apple) = (12, 6) solves the printed system. cgar's
+//!     matrices scene sets up the system as printed and shows (12, 6), as the lecture does, and
+//!     says that the story's reading, 2·fish − apple = 0, gives (6, 12).
 //!
 //! The exercises themselves, with these decisions applied, print as JSON from
 //! `cargo run -p cgar-math --example lecture -- all`.

@@ -1,5 +1,6 @@
-//! Textures with generated mipmaps and the three classic filters (Skript 5; Heckbert 1986):
-//! nearest, bilinear (one level), trilinear (bilinear within and linear between mip levels).
+//! Textures with generated mipmaps and the classic filters (Skript 5; Heckbert 1986):
+//! nearest, bilinear (one level), trilinear (bilinear within and linear between mip levels)
+//! and anisotropic (trilinear with up to 16 samples along the footprint's long axis).
 //! Sampling a texture that is minified without mipmaps aliases — Shannon's sampling theorem at
 //! work — which the golden images of the three filters show.
 
@@ -18,11 +19,32 @@ pub enum Filter {
     /// Bilinear within and linear between mip levels. The default.
     #[default]
     Trilinear,
+    /// Trilinear with anisotropic filtering (wgpu's `anisotropy_clamp` = 16): at grazing
+    /// angles a pixel's footprint on the texture is a long thin ellipse; isotropic filtering
+    /// picks the mip level of its long axis and blurs across the short one (a distant checker
+    /// turns grey), anisotropic filtering takes several samples along the long axis at the
+    /// level of the short one.
+    Anisotropic,
 }
 
 impl Filter {
     /// Every mode.
-    pub const ALL: [Filter; 3] = [Filter::Nearest, Filter::Bilinear, Filter::Trilinear];
+    pub const ALL: [Filter; 4] = [
+        Filter::Nearest,
+        Filter::Bilinear,
+        Filter::Trilinear,
+        Filter::Anisotropic,
+    ];
+
+    /// The mode's name for UIs.
+    pub fn name(self) -> &'static str {
+        match self {
+            Filter::Nearest => "nearest",
+            Filter::Bilinear => "bilinear",
+            Filter::Trilinear => "trilinear",
+            Filter::Anisotropic => "anisotropic 16×",
+        }
+    }
 
     pub(crate) fn sampler(self, device: &wgpu::Device) -> wgpu::Sampler {
         let (filter, mip, lod_max) = match self {
@@ -36,12 +58,14 @@ impl Filter {
                 wgpu::MipmapFilterMode::Nearest,
                 0.0,
             ),
-            Filter::Trilinear => (
+            Filter::Trilinear | Filter::Anisotropic => (
                 wgpu::FilterMode::Linear,
                 wgpu::MipmapFilterMode::Linear,
                 32.0,
             ),
         };
+        // wgpu clamps this to 1 on adapters without anisotropic filtering
+        let anisotropy_clamp = if self == Filter::Anisotropic { 16 } else { 1 };
         device.create_sampler(&wgpu::SamplerDescriptor {
             label: Some("cgar sampler"),
             address_mode_u: wgpu::AddressMode::Repeat,
@@ -52,6 +76,7 @@ impl Filter {
             mipmap_filter: mip,
             lod_min_clamp: 0.0,
             lod_max_clamp: lod_max,
+            anisotropy_clamp,
             ..Default::default()
         })
     }

@@ -1,6 +1,9 @@
-//! Scene 3: the camera pipeline (Skript 3.2) — a camera with sliders (eye, reference, up,
-//! field of view, near/far, resolution), its view, an observer view with the frustum drawn,
-//! and a picked vertex followed through every stage in the lecture's and the GPU convention.
+//! Scene 3.2: the camera pipeline (Skript 3.2) — a camera with sliders (eye, reference, up,
+//! horizontal or vertical field of view, near/far, resolution), a model matrix with rotation,
+//! its view, an observer view with the frustum drawn, M, V, P and K as matrices, and a point
+//! (typed in object coordinates, or a picked vertex) followed through every stage in the
+//! lecture's and the GPU convention. The lecture's running example is the `lecture` preset
+//! (decision 11 of `cgar_math::lecture_notes`).
 
 use cgar_math::camera::intrinsics::Intrinsics;
 use cgar_math::camera::lecture::{LectureCamera, LecturePipeline};
@@ -11,7 +14,7 @@ use cgar_render::picking::PickScene;
 use cgar_render::renderer::{DrawItem, GpuMesh, Material, Overlay};
 use glam::{Mat4, Vec3, Vec4};
 
-use super::{Lazy, fmt3, vec3_row};
+use super::{Check, Lazy, Preset, fmt2, fmt3, vec3_row};
 use crate::gfx::Gfx;
 use crate::view3d::{BACKGROUND, Content, Frame3d, OrbitCamera, View3d, Viewport3d, default_light};
 
@@ -24,8 +27,10 @@ pub struct CameraSettings {
     pub target: Vec3,
     /// Up vector.
     pub up: Vec3,
-    /// Vertical field of view, degrees.
-    pub fovy_deg: f32,
+    /// Which field of view [`Self::fov_deg`] is.
+    pub fov_axis: FovAxis,
+    /// The field of view, degrees (horizontal or vertical, see [`Self::fov_axis`]).
+    pub fov_deg: f32,
     /// Near plane distance.
     pub near: f32,
     /// Far plane distance.
@@ -34,6 +39,22 @@ pub struct CameraSettings {
     pub width: u32,
     /// Image height, pixels.
     pub height: u32,
+    /// The model matrix M = T(translation) · R_z(rotation) of the first object, the cube.
+    pub model_translation: Vec3,
+    /// M's rotation about z, degrees.
+    pub model_rotation_z_deg: f32,
+    /// The traced point: object index (0 = the cube M moves) and position in object
+    /// coordinates (typed, or the vertex picked in the camera view).
+    pub traced: (usize, Vec3),
+}
+
+/// Which field of view the slider sets (the lecture gives fovx, Skript 3.2.4).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FovAxis {
+    /// Horizontal: f = w / (2 tan(fovx / 2)).
+    Horizontal,
+    /// Vertical: f = h / (2 tan(fovy / 2)).
+    Vertical,
 }
 
 impl Default for CameraSettings {
@@ -42,12 +63,149 @@ impl Default for CameraSettings {
             eye: Vec3::new(2.5, 1.5, 3.0),
             target: Vec3::new(0.0, 0.3, 0.0),
             up: Vec3::Y,
-            fovy_deg: 45.0,
+            fov_axis: FovAxis::Vertical,
+            fov_deg: 45.0,
             near: 0.5,
             far: 8.0,
             width: 320,
             height: 240,
+            model_translation: Vec3::new(-0.6, 0.5, 0.0),
+            model_rotation_z_deg: 0.0,
+            traced: (0, Vec3::splat(0.25)),
         }
+    }
+}
+
+impl CameraSettings {
+    /// Skript 3.2's running example: p = (−1, 1, 0) on the object, M = T(5, 3, 0)·R_z(−45°),
+    /// eye = (2, 3, 0), ref = (5, 2, 0), up = (0, 0, 1), z_near = z₀ = 1, 1024×768 pixels and
+    /// fovx = 60°.
+    pub fn lecture_example() -> Self {
+        Self {
+            eye: Vec3::new(2.0, 3.0, 0.0),
+            target: Vec3::new(5.0, 2.0, 0.0),
+            up: Vec3::Z,
+            fov_axis: FovAxis::Horizontal,
+            fov_deg: 60.0,
+            near: 1.0,
+            far: 10.0,
+            width: 1024,
+            height: 768,
+            model_translation: Vec3::new(5.0, 3.0, 0.0),
+            model_rotation_z_deg: -45.0,
+            traced: (0, Vec3::new(-1.0, 1.0, 0.0)),
+        }
+    }
+
+    /// M = T · R_z, as the lecture composes it.
+    pub fn world_from_model(&self) -> Mat4 {
+        Mat4::from_translation(self.model_translation)
+            * Mat4::from_rotation_z(self.model_rotation_z_deg.to_radians())
+    }
+
+    /// The vertical field of view in radians, from whichever the slider sets.
+    pub fn fovy(&self) -> f32 {
+        let fov = self.fov_deg.to_radians();
+        match self.fov_axis {
+            FovAxis::Vertical => fov,
+            FovAxis::Horizontal => {
+                2.0 * ((0.5 * fov).tan() * self.height as f32 / self.width as f32).atan()
+            }
+        }
+    }
+
+    /// The lecture's intrinsics for the slider's field of view.
+    pub fn intrinsics(&self) -> Result<Intrinsics, String> {
+        let fov = (self.fov_deg as f64).to_radians();
+        match self.fov_axis {
+            FovAxis::Horizontal => Intrinsics::from_fovx(self.width, self.height, fov),
+            FovAxis::Vertical => Intrinsics::from_fovy(self.width, self.height, fov),
+        }
+        .map_err(|e| e.to_string())
+    }
+
+    /// The world_from_object matrix of object `index` (the cube follows M).
+    pub fn object_matrix(&self, index: usize) -> Mat4 {
+        match index {
+            0 => self.world_from_model(),
+            i => objects().get(i).map_or(Mat4::IDENTITY, |o| o.1),
+        }
+    }
+
+    /// The traced point through the lecture's stages, as the panel lists them (and where
+    /// the GPU pipeline puts it).
+    pub fn stage_checks(&self) -> Vec<Check> {
+        let lp = match self.lecture() {
+            Ok(lp) => lp,
+            Err(e) => return vec![Check::new("camera", e)],
+        };
+        let (obj, p) = self.traced;
+        let m = self.object_matrix(obj).as_dmat4();
+        let t = match lp.trace(m, p.as_dvec3()) {
+            Ok(t) => t,
+            Err(e) => return vec![Check::new("point", e.to_string())],
+        };
+        let lecture = *self == Self::lecture_example();
+        let mut camera = Check::new("p camera", fmt3(t.camera));
+        if lecture {
+            camera = camera.printed("(1.242, 0, 7.901)", "decision 11: computed from the inputs");
+        }
+        let h = t.image_homogeneous;
+        let k = &lp.intrinsics;
+        let z0 = lp.z0;
+        // the image plane's half extents at z₀ (Skript 3.2.3): x'' = x' / (z₀·w / 2f)
+        let cube = |v: f64, side: u32| {
+            cgar_math::camera::lecture::unit_cube_coordinate(v, z0 * side as f64 / (2.0 * k.focal))
+                .map_or_else(|e| e.to_string(), |c| format!("{c:.3}"))
+        };
+        let depth = cgar_math::camera::lecture::unit_cube_depth(
+            t.camera.z,
+            self.near as f64,
+            self.far as f64,
+        )
+        .map_or_else(|e| e.to_string(), |c| format!("{c:.3}"));
+        let inside = (0.0..=k.width as f64).contains(&t.pixel.x)
+            && (0.0..=k.height as f64).contains(&t.pixel.y)
+            && (self.near as f64..=self.far as f64).contains(&t.camera.z);
+        let mut rows = vec![
+            Check::new("p object", fmt3(t.object)),
+            Check::new("p world", fmt3(t.world)),
+            camera,
+            Check::new(
+                "p image (homogeneous)",
+                format!("({:.3}, {:.3}, {:.3}, {:.3})", h.x, h.y, h.z, h.w),
+            ),
+            Check::new("p image", fmt3(t.image)),
+            Check::new(
+                "p unit cube",
+                format!(
+                    "({}, {}, {})",
+                    cube(t.image.x, k.width),
+                    cube(t.image.y, k.height),
+                    depth
+                ),
+            ),
+            Check::new("focal f px", format!("{:.3}", k.focal)),
+            Check::new("pixel (lower left)", fmt2(t.pixel)),
+            Check::new(
+                "in the image",
+                if inside {
+                    "yes".to_string()
+                } else {
+                    "no: outside the image or the near/far range".to_string()
+                },
+            ),
+            Check::new("GPU pixel (top left)", fmt2(t.gpu_pixel)),
+        ];
+        if lecture {
+            let printed = glam::DVec3::new(1.242, 0.0, 7.901);
+            rows.push(Check::new(
+                "pixel of the printed p camera",
+                lp.pixel_from_camera(printed)
+                    .map_or_else(|e| e.to_string(), fmt2),
+            ));
+        }
+        rows
     }
 }
 
@@ -92,6 +250,14 @@ impl CameraResources {
             .map_err(|e| e.to_string())?;
         Ok(Self { meshes, cpu, pick })
     }
+
+    /// Moves the cube (object 0) to `world_from_object` for picking.
+    fn move_cube(&mut self, world_from_object: Mat4) -> Result<(), String> {
+        self.cpu[0].1 = world_from_object;
+        let refs: Vec<(&Mesh, Mat4)> = self.cpu.iter().map(|(m, t)| (m, *t)).collect();
+        self.pick = PickScene::build(&refs).map_err(|e| e.to_string())?;
+        Ok(())
+    }
 }
 
 impl CameraSettings {
@@ -101,7 +267,7 @@ impl CameraSettings {
             eye: self.eye,
             target: self.target,
             up: self.up,
-            fovy: self.fovy_deg.to_radians(),
+            fovy: self.fovy(),
             near: self.near,
             far: self.far,
         }
@@ -112,7 +278,8 @@ impl CameraSettings {
         GpuPipeline::new(&self.gpu_camera(), self.width, self.height).map_err(|e| e.to_string())
     }
 
-    /// The lecture's pipeline for the same camera (z₀ = near, focal length from the fov).
+    /// The lecture's pipeline for the same camera (z₀ = near, focal length from the fov;
+    /// Skript 3.2.2–3.2.4).
     pub fn lecture(&self) -> Result<LecturePipeline, String> {
         let cam = LectureCamera::look_at(
             self.eye.as_dvec3(),
@@ -120,17 +287,7 @@ impl CameraSettings {
             self.up.as_dvec3(),
         )
         .map_err(|e| e.to_string())?;
-        let focal = 0.5 * self.height as f64 / (0.5 * self.fovy_deg.to_radians() as f64).tan();
-        LecturePipeline::new(
-            cam,
-            self.near as f64,
-            Intrinsics {
-                width: self.width,
-                height: self.height,
-                focal,
-            },
-        )
-        .map_err(|e| e.to_string())
+        LecturePipeline::new(cam, self.near as f64, self.intrinsics()?).map_err(|e| e.to_string())
     }
 }
 
@@ -138,8 +295,6 @@ impl CameraSettings {
 pub struct CameraScene {
     /// The settings.
     pub settings: CameraSettings,
-    /// The picked vertex: object index and position in object coordinates.
-    pub picked: Option<(usize, Vec3)>,
     resources: Lazy<CameraResources>,
     camera_view: View3d,
     observer: Viewport3d,
@@ -149,7 +304,6 @@ impl Default for CameraScene {
     fn default() -> Self {
         Self {
             settings: CameraSettings::default(),
-            picked: None,
             resources: Lazy::Untried,
             camera_view: View3d::default(),
             observer: Viewport3d::new(OrbitCamera::new(Vec3::new(0.5, 0.5, 0.5), 11.0, 1.9, 0.45)),
@@ -163,7 +317,25 @@ impl super::Scene for CameraScene {
     }
 
     fn title(&self) -> &'static str {
-        "3 Camera pipeline"
+        "3.2 Camera pipeline"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6"
+    }
+
+    fn presets(&self) -> &'static [Preset] {
+        &[super::LECTURE]
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        if id != "lecture" {
+            return false;
+        }
+        self.settings = CameraSettings::lecture_example();
+        // the observer looks at the example's scene around the moved cube
+        self.observer = Viewport3d::new(OrbitCamera::new(Vec3::new(3.5, 2.5, 0.0), 12.0, 1.2, 0.5));
+        true
     }
 
     fn needs_gpu(&self) -> bool {
@@ -171,8 +343,16 @@ impl super::Scene for CameraScene {
     }
 
     fn update(&mut self, gfx: Option<&Gfx>, _dt: f32) {
-        if let Some(gfx) = gfx {
-            let _ = self.resources.get_or_init(|| CameraResources::new(gfx));
+        if let Some(gfx) = gfx
+            && let Ok(res) = self.resources.get_or_init(|| CameraResources::new(gfx))
+        {
+            let m = self.settings.world_from_model();
+            if res.cpu[0].1 != m {
+                // picking follows the cube where M puts it
+                if let Err(e) = res.move_cube(m) {
+                    self.resources = Lazy::Failed(e);
+                }
+            }
         }
     }
 
@@ -183,11 +363,27 @@ impl super::Scene for CameraScene {
         vec3_row(ui, "eye", &mut s.eye, 0.05);
         vec3_row(ui, "ref", &mut s.target, 0.05);
         vec3_row(ui, "up", &mut s.up, 0.05);
-        ui.add(egui::Slider::new(&mut s.fovy_deg, 5.0..=150.0).text("fovy °"));
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut s.fov_axis, FovAxis::Horizontal, "fovx");
+            ui.selectable_value(&mut s.fov_axis, FovAxis::Vertical, "fovy");
+        });
+        ui.add(egui::Slider::new(&mut s.fov_deg, 5.0..=150.0).text("fov °"));
         ui.add(egui::Slider::new(&mut s.near, 0.05..=5.0).text("near"));
         ui.add(egui::Slider::new(&mut s.far, 1.0..=30.0).text("far"));
         ui.add(egui::Slider::new(&mut s.width, 16..=1280).text("width px"));
         ui.add(egui::Slider::new(&mut s.height, 16..=960).text("height px"));
+        ui.label(egui::RichText::new("Model matrix M = T · R_z (the cube)").strong());
+        vec3_row(ui, "M translation", &mut s.model_translation, 0.05);
+        ui.add(
+            egui::Slider::new(&mut s.model_rotation_z_deg, -180.0..=180.0).text("M rotation z °"),
+        );
+        ui.label("The traced point (object coordinates; or click a surface in the camera view):");
+        let (obj, p) = &mut s.traced;
+        vec3_row(ui, "p object", p, 0.05);
+        ui.label(format!(
+            "on object {obj} ({})",
+            ["cube", "sphere", "floor"].get(*obj).unwrap_or(&"?")
+        ));
         if ui.button("Reset camera").clicked() {
             *s = CameraSettings::default();
         }
@@ -195,22 +391,42 @@ impl super::Scene for CameraScene {
             super::error_label(ui, e);
         }
         ui.separator();
-        ui.label("Click a surface in the camera view to pick its nearest vertex.");
-        let Some((obj, p)) = self.picked else {
-            return;
-        };
         let s = &self.settings;
-        let world_from_object = self
-            .resources
-            .get()
-            .and_then(|r| r.cpu.get(obj))
-            .map_or(Mat4::IDENTITY, |c| c.1);
+        ui.label(egui::RichText::new("Lecture convention (Skript 3.2.2, looks along +z)").strong());
+        match s.lecture() {
+            Ok(lp) => {
+                let rows = |m: glam::DMat4| cgar_math::matrix::f64::rows_4(m);
+                super::matrix_ui(
+                    ui,
+                    "M (world from object)",
+                    rows(s.object_matrix(s.traced.0).as_dmat4()),
+                );
+                super::matrix_ui(
+                    ui,
+                    "V (camera from world)",
+                    rows(lp.camera.camera_from_world()),
+                );
+                if let Ok(p) = lp.projection() {
+                    super::matrix_ui(ui, "P (z₀ = near)", rows(p));
+                }
+                super::matrix_ui(
+                    ui,
+                    "K (pixels, origin lower left)",
+                    lp.intrinsics.k_matrix(),
+                );
+            }
+            Err(e) => super::error_label(ui, e),
+        }
+        super::checks_ui(ui, "The point, stage by stage", &s.stage_checks());
+        ui.small("lecture pixel = GPU pixel mirrored: (w − x, h − y) (decision 1)");
+        ui.separator();
         ui.label(egui::RichText::new("GPU convention (looks down −z, depth 0..1)").strong());
+        let (obj, p) = s.traced;
+        let world_from_object = s.object_matrix(obj);
         match s.pipeline() {
             Ok(pipe) => {
                 let w = world_from_object.transform_point3(p);
                 let c = pipe.camera_from_world.transform_point3(w);
-                ui.monospace(format!("object {}", fmt3(p)));
                 ui.monospace(format!("world  {}", fmt3(w)));
                 ui.monospace(format!("camera {}", fmt3(c)));
                 match pipe.project(w) {
@@ -230,23 +446,6 @@ impl super::Scene for CameraScene {
             }
             Err(e) => super::error_label(ui, e),
         }
-        ui.label(egui::RichText::new("Lecture convention (Skript 3.2.2, looks along +z)").strong());
-        match s.lecture() {
-            Ok(lp) => match lp.trace(world_from_object.as_dmat4(), p.as_dvec3()) {
-                Ok(t) => {
-                    ui.monospace(format!("world  {}", fmt3(t.world)));
-                    ui.monospace(format!("camera {}", fmt3(t.camera)));
-                    ui.monospace(format!("image  {}", fmt3(t.image)));
-                    ui.monospace(format!(
-                        "pixel  ({:.2}, {:.2}) lower-left",
-                        t.pixel.x, t.pixel.y
-                    ));
-                    ui.small("lecture pixel = GPU pixel mirrored: (w − x, h − y)");
-                }
-                Err(e) => super::error_label(ui, e),
-            },
-            Err(e) => super::error_label(ui, e),
-        }
     }
 
     /// The camera view (left) and the observer view with the frustum (right).
@@ -260,9 +459,10 @@ impl super::Scene for CameraScene {
         let items: Vec<DrawItem<'_>> = res
             .meshes
             .iter()
-            .map(|(m, t, c)| DrawItem {
+            .enumerate()
+            .map(|(i, (m, _, c))| DrawItem {
                 mesh: m,
-                world_from_object: *t,
+                world_from_object: s.object_matrix(i),
                 material: Material {
                     base_color: *c,
                     ..Default::default()
@@ -270,8 +470,10 @@ impl super::Scene for CameraScene {
                 texture: None,
             })
             .collect();
-        let (camera_view, observer, picked) =
-            (&mut self.camera_view, &mut self.observer, &mut self.picked);
+        let mut picked = None;
+        let traced = s.traced;
+        let camera_view = &mut self.camera_view;
+        let observer = &mut self.observer;
         ui.horizontal_top(|ui| {
             let half = egui::vec2((avail.x - 12.0) * 0.5, avail.y);
             // the camera's own image, letter-boxed to its aspect
@@ -285,19 +487,9 @@ impl super::Scene for CameraScene {
                 ui.label(format!("camera view {}×{}", s.width, s.height));
                 match &pipe {
                     Ok(_) => {
-                        let marker;
-                        let overlay_lines: &[cgar_render::overlay::LineVertex] =
-                            if let Some((o, p)) = *picked {
-                                let w = res
-                                    .cpu
-                                    .get(o)
-                                    .map_or(Mat4::IDENTITY, |c| c.1)
-                                    .transform_point3(p);
-                                marker = cross_lines(w, 0.05);
-                                &marker
-                            } else {
-                                &[]
-                            };
+                        let w = s.object_matrix(traced.0).transform_point3(traced.1);
+                        let marker = cross_lines(w, 0.05);
+                        let overlay_lines: &[cgar_render::overlay::LineVertex] = &marker;
                         let shown = camera_view.show(
                             ui,
                             gfx,
@@ -318,7 +510,7 @@ impl super::Scene for CameraScene {
                                 (shown.hover_pixel(), shown.pipeline)
                             && let Ok(Some(hit)) = res.pick.pick(&view_pipe, px)
                         {
-                            *picked = nearest_vertex(&res.cpu, hit.mesh, hit.triangle, hit.point);
+                            picked = nearest_vertex(&res.cpu, s, hit.mesh, hit.triangle, hit.point);
                         }
                     }
                     Err(e) => super::error_label(ui, format!("no image: {e}")),
@@ -344,6 +536,9 @@ impl super::Scene for CameraScene {
                 );
             });
         });
+        if let Some(p) = picked {
+            self.settings.traced = p;
+        }
     }
 }
 
@@ -369,11 +564,13 @@ fn cross_lines(p: Vec3, r: f32) -> Vec<cgar_render::overlay::LineVertex> {
 /// The vertex of the hit triangle nearest to the hit point (object coordinates).
 fn nearest_vertex(
     cpu: &[(Mesh, Mat4)],
+    s: &CameraSettings,
     mesh: usize,
     triangle: usize,
     point: Vec3,
 ) -> Option<(usize, Vec3)> {
-    let (m, t) = cpu.get(mesh)?;
+    let (m, _) = cpu.get(mesh)?;
+    let t = s.object_matrix(mesh);
     let tri = m.indices.get(3 * triangle..3 * triangle + 3)?;
     tri.iter()
         .filter_map(|&i| m.positions.get(i as usize).copied())
@@ -415,5 +612,52 @@ mod tests {
         bad = s;
         bad.up = bad.target - bad.eye;
         assert!(bad.pipeline().is_err());
+    }
+
+    /// The running example by hand (decision 11): M·p = (5, 3, 0) + R_z(−45°)(−1, 1, 0) =
+    /// (5, 3 + √2, 0); the view axes z = (3, −1, 0)/√10, x = up × z = (1, 3, 0)/√10, y = z × x
+    /// = (0, 0, 1); the camera point ((p − eye)·x, ·y, ·z) = ((3 + 3√2)/√10, 0, (9 − √2)/√10);
+    /// f = 512 / tan 30°; the pixel (512 + f·x/z, 384).
+    #[test]
+    fn the_running_example_by_hand() {
+        let s = CameraSettings::lecture_example();
+        let rows = s.stage_checks();
+        let get = |q: &str| rows.iter().find(|r| r.quantity == q).unwrap().cgar.clone();
+        let r2 = 2f64.sqrt();
+        let r10 = 10f64.sqrt();
+        assert_eq!(get("p world"), fmt3(glam::DVec3::new(5.0, 3.0 + r2, 0.0)));
+        let (cx, cz) = ((3.0 + 3.0 * r2) / r10, (9.0 - r2) / r10);
+        assert_eq!(get("p camera"), fmt3(glam::DVec3::new(cx, 0.0, cz)));
+        let f = 512.0 / (30f64.to_radians()).tan();
+        assert_eq!(get("focal f px"), format!("{f:.3}"));
+        assert_eq!(
+            get("pixel (lower left)"),
+            fmt2(glam::DVec2::new(512.0 + f * cx / cz, 384.0))
+        );
+        // x/z = 0.955 > tan 30°: computed from its inputs, the example's point lies outside
+        // the 60° image (the printed camera point, x/z = 0.157, would lie inside)
+        assert!(get("in the image").starts_with("no"));
+        assert_eq!(
+            get("pixel of the printed p camera"),
+            fmt2(glam::DVec2::new(512.0 + f * 1.242 / 7.901, 384.0))
+        );
+        // unit cube: x'' = x' / (w / 2f) with z₀ = 1, z'' = 2(z − 1)/(10 − 1) − 1
+        let xc = (cx / cz) / (1024.0 / (2.0 * f));
+        let zc = 2.0 * (cz - 1.0) / 9.0 - 1.0;
+        assert_eq!(get("p unit cube"), format!("({xc:.3}, 0.000, {zc:.3})"));
+        // a point in the image and inside near/far is flagged as such; beyond far it is not
+        let mut wide = s.clone();
+        wide.fov_deg = 120.0;
+        let rows = wide.stage_checks();
+        assert!(
+            rows.iter()
+                .any(|r| r.quantity == "in the image" && r.cgar == "yes")
+        );
+        wide.far = 2.0;
+        let rows = wide.stage_checks();
+        assert!(
+            rows.iter()
+                .any(|r| r.quantity == "in the image" && r.cgar.starts_with("no"))
+        );
     }
 }

@@ -363,7 +363,33 @@ impl super::Scene for ClothScene {
     }
 
     fn title(&self) -> &'static str {
-        "10 Cloth"
+        "8.1.4 Cloth"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 8.1.4 (mass–spring cloth after [TPBF87]; implicit steps after [BW98])"
+    }
+
+    fn presets(&self) -> &'static [super::Preset] {
+        &[
+            super::LECTURE,
+            super::Preset {
+                id: "implicit",
+                label: "implicit Euler [BW98]",
+            },
+        ]
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        let mut s = ClothSettings::default();
+        match id {
+            "lecture" => {}
+            "implicit" => s.params.integrator = ClothIntegrator::Implicit,
+            _ => return false,
+        }
+        self.settings = s;
+        self.state = Lazy::Untried;
+        true
     }
 
     fn needs_gpu(&self) -> bool {

@@ -1,30 +1,41 @@
-//! Scene 2: coordinate systems — two frames K1, K2 (origin, rotation, scale), a point given in
-//! K1, its coordinates in K2 through T2⁻¹·T1, and the 2D camera of Übung 3.5 (Skript 2, 3.1).
+//! Scene 3.1: coordinate systems — two frames K1, K2 given by their origin and basis vectors
+//! (typed, non-orthogonal allowed), a point given in K1 and its coordinates in the Cartesian
+//! system K and in K2 through T2⁻¹·T1, and the 2D camera of Übung 3.5: a point seen in camera
+//! coordinates, in world coordinates (Skript 3.1.2–3.1.5).
 
 use cgar_math::coords::Camera2d;
 use cgar_math::matrix::CheckedInverse;
 use glam::{DMat3, DVec2, DVec3, Vec2};
 
-use super::Canvas;
+use super::{Canvas, Check, Preset, fmt_rows, fmt2};
 
-/// One 2D frame: origin, rotation and axis scales.
+/// One 2D frame: origin and basis vectors, in Cartesian coordinates.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Frame2 {
-    /// Origin in world coordinates.
+    /// Origin in Cartesian (world) coordinates.
     pub origin: DVec2,
-    /// Rotation of the first axis from world x, radians.
-    pub angle: f64,
-    /// Lengths of the two axes.
-    pub scale: DVec2,
+    /// The first basis vector x⃗.
+    pub x_axis: DVec2,
+    /// The second basis vector y⃗.
+    pub y_axis: DVec2,
 }
 
 impl Frame2 {
-    /// T = world_from_frame as a homogeneous 3×3 matrix (columns: axes, origin).
+    /// A frame at the origin with basis vectors `x`, `y`.
+    pub fn basis(x: DVec2, y: DVec2) -> Self {
+        Self {
+            origin: DVec2::ZERO,
+            x_axis: x,
+            y_axis: y,
+        }
+    }
+
+    /// T = world_from_frame as a homogeneous 3×3 matrix (columns: x⃗, y⃗, origin; Skript 3.1.5
+    /// writes the basis vectors into the columns).
     pub fn world_from_frame(&self) -> DMat3 {
-        let (s, c) = self.angle.sin_cos();
         DMat3::from_cols(
-            DVec3::new(c, s, 0.0) * self.scale.x,
-            DVec3::new(-s, c, 0.0) * self.scale.y,
+            self.x_axis.extend(0.0),
+            self.y_axis.extend(0.0),
             self.origin.extend(1.0),
         )
     }
@@ -43,24 +54,64 @@ pub struct CoordinatesSettings {
     pub eye: DVec2,
     /// Reference point the 2D camera looks at.
     pub reference: DVec2,
+    /// A point as the camera sees it, in its (normalised) coordinates (Übung 3.5).
+    pub p_in_camera: DVec2,
 }
 
 impl Default for CoordinatesSettings {
     fn default() -> Self {
+        Self::example_1()
+    }
+}
+
+impl CoordinatesSettings {
+    /// Skript 3.1.5, Beispiel 1: T₁ = ((1, 1), (−1, 1)), T₂ = ((1, −1), (1, 1)), v₁ = (1, 1) in
+    /// T₁; the camera of Übung 3.5 beside it.
+    pub fn example_1() -> Self {
         Self {
-            k1: Frame2 {
-                origin: DVec2::new(1.0, 1.0),
-                angle: 0.0,
-                scale: DVec2::ONE,
-            },
+            k1: Frame2::basis(DVec2::new(1.0, 1.0), DVec2::new(-1.0, 1.0)),
+            k2: Frame2::basis(DVec2::new(1.0, -1.0), DVec2::new(1.0, 1.0)),
+            p_in_k1: DVec2::new(1.0, 1.0),
+            ..Self::exercise_3_5()
+        }
+    }
+
+    /// Übung 3.3: A = (1/14)·(3 −2; 1 4) maps Cartesian coordinates into T₁, so T₁ = A⁻¹
+    /// (decision 13); K2 is the Cartesian system.
+    pub fn exercise_3_3() -> Self {
+        let a = glam::DMat2::from_cols(DVec2::new(3.0, 1.0), DVec2::new(-2.0, 4.0)) / 14.0;
+        let t1 = a.checked_inverse().unwrap_or(glam::DMat2::IDENTITY);
+        Self {
+            k1: Frame2::basis(t1.x_axis, t1.y_axis),
+            k2: Frame2::basis(DVec2::X, DVec2::Y),
+            p_in_k1: DVec2::new(1.0, 0.0),
+            ..Self::exercise_3_5()
+        }
+    }
+
+    /// Übung 3.4: K1 = ((1, 1), (2, 3)), K2 = ((1, 0.5), (0.5, 1)); M = K2⁻¹·K1.
+    pub fn exercise_3_4() -> Self {
+        Self {
+            k1: Frame2::basis(DVec2::new(1.0, 1.0), DVec2::new(2.0, 3.0)),
+            k2: Frame2::basis(DVec2::new(1.0, 0.5), DVec2::new(0.5, 1.0)),
+            p_in_k1: DVec2::new(1.0, 1.0),
+            ..Self::exercise_3_5()
+        }
+    }
+
+    /// Übung 3.5: the camera at (3, 3) looking at (4, 4) sees p_c = (0.25, 1).
+    pub fn exercise_3_5() -> Self {
+        Self {
+            k1: Frame2::basis(DVec2::X, DVec2::Y),
             k2: Frame2 {
                 origin: DVec2::new(-2.0, 2.0),
-                angle: 30f64.to_radians(),
-                scale: DVec2::new(1.5, 1.0),
+                x_axis: DVec2::new(1.3, 0.75),
+                y_axis: DVec2::new(-0.5, 0.87),
             },
             p_in_k1: DVec2::new(1.0, 2.0),
-            eye: DVec2::new(-3.0, -2.0),
-            reference: DVec2::new(1.0, 1.0),
+            eye: DVec2::new(3.0, 3.0),
+            reference: DVec2::new(4.0, 4.0),
+            p_in_camera: DVec2::new(0.25, 1.0),
         }
     }
 }
@@ -68,18 +119,25 @@ impl Default for CoordinatesSettings {
 /// The numbers behind the picture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CoordinatesResult {
+    /// T1 (K1 → K).
+    pub t1: DMat3,
+    /// T2 (K2 → K).
+    pub t2: DMat3,
+    /// T2⁻¹.
+    pub t2_inv: DMat3,
     /// T2⁻¹ · T1 (K1 → K2).
     pub k2_from_k1: DMat3,
     /// The point in world coordinates.
     pub p_in_world: DVec2,
     /// The point in K2 coordinates.
     pub p_in_k2: DVec2,
-    /// The point in the 2D camera's coordinates, or why there is none.
-    pub p_in_camera: Result<DVec2, String>,
+    /// The camera's axes x_c, y_c and the camera point in world coordinates, or why there is
+    /// no camera.
+    pub camera: Result<(DVec2, DVec2, DVec2), String>,
 }
 
 impl CoordinatesSettings {
-    /// Computes everything; an error when K2 is singular (a zero scale).
+    /// Computes everything; an error when K2 is singular (parallel or zero basis vectors).
     pub fn compute(&self) -> Result<CoordinatesResult, String> {
         let t1 = self.k1.world_from_frame();
         let t2 = self.k2.world_from_frame();
@@ -87,84 +145,129 @@ impl CoordinatesSettings {
         let k2_from_k1 = t2_inv * t1;
         let p_in_world = (t1 * self.p_in_k1.extend(1.0)).truncate();
         let p_in_k2 = (k2_from_k1 * self.p_in_k1.extend(1.0)).truncate();
-        let p_in_camera = Camera2d::look_at(self.eye, self.reference)
-            .map(|c| c.to_camera(p_in_world))
+        let camera = Camera2d::look_at(self.eye, self.reference)
+            .map(|c| (c.x_c, c.y_c, c.to_world(self.p_in_camera)))
             .map_err(|e| e.to_string());
         Ok(CoordinatesResult {
+            t1,
+            t2,
+            t2_inv,
             k2_from_k1,
             p_in_world,
             p_in_k2,
-            p_in_camera,
+            camera,
         })
     }
+
+    /// Whether both frames sit at the Cartesian origin (then T is the 2×2 of the lecture).
+    fn linear(&self) -> bool {
+        self.k1.origin == DVec2::ZERO && self.k2.origin == DVec2::ZERO
+    }
+}
+
+/// A homogeneous 2D matrix as the lecture writes it: its 2×2 part when the frames share the
+/// origin, all of it otherwise.
+fn fmt_t(m: &DMat3, linear: bool) -> String {
+    let r = cgar_math::matrix::f64::rows_3(*m);
+    if linear {
+        fmt_rows([[r[0][0], r[0][1]], [r[1][0], r[1][1]]])
+    } else {
+        fmt_rows(r)
+    }
+}
+
+/// The panel's numbers.
+pub fn checks(s: &CoordinatesSettings) -> Vec<Check> {
+    let r = match s.compute() {
+        Ok(r) => r,
+        Err(e) => return vec![Check::new("error", e)],
+    };
+    let lin = s.linear();
+    let mut t2_inv = Check::new("T₂⁻¹", fmt_t(&r.t2_inv, lin));
+    if *s == CoordinatesSettings::example_1() {
+        t2_inv = t2_inv.printed("½·(1 −1; 1 1)", "the same");
+    }
+    let mut t1 = Check::new("T₁", fmt_t(&r.t1, lin));
+    if *s == CoordinatesSettings::exercise_3_3() {
+        t1 = t1.printed("(1/14)·(4 2; 1 3)", "decision 13: A⁻¹ = (4 2; −1 3)");
+    }
+    let mut rows = vec![
+        t1,
+        Check::new("T₂", fmt_t(&r.t2, lin)),
+        t2_inv,
+        Check::new("M = T₂⁻¹·T₁", fmt_t(&r.k2_from_k1, lin)),
+        Check::new("p in K1", fmt2(s.p_in_k1)),
+        Check::new("p in K", fmt2(r.p_in_world)),
+        Check::new("p in K2", fmt2(r.p_in_k2)),
+    ];
+    match r.camera {
+        Ok((x_c, y_c, p)) => {
+            rows.push(Check::new("x_c", fmt2(x_c)));
+            rows.push(Check::new("y_c", fmt2(y_c)));
+            rows.push(Check::new("p_c in world", fmt2(p)));
+        }
+        Err(e) => rows.push(Check::new("camera", e)),
+    }
+    rows
 }
 
 fn frame_ui(ui: &mut egui::Ui, name: &str, f: &mut Frame2) {
     ui.label(egui::RichText::new(name).strong());
-    ui.horizontal(|ui| {
-        let l = ui.label(format!("{name} origin")).id;
-        ui.add(egui::DragValue::new(&mut f.origin.x).speed(0.05))
-            .labelled_by(l);
-        ui.add(egui::DragValue::new(&mut f.origin.y).speed(0.05))
-            .labelled_by(l);
-    });
-    let mut deg = f.angle.to_degrees();
-    if ui
-        .add(egui::Slider::new(&mut deg, -180.0..=180.0).text(format!("{name} angle °")))
-        .changed()
-    {
-        f.angle = deg.to_radians();
+    for (what, v) in [
+        ("origin", &mut f.origin),
+        ("x axis", &mut f.x_axis),
+        ("y axis", &mut f.y_axis),
+    ] {
+        ui.horizontal(|ui| {
+            let l = ui.label(format!("{name} {what}")).id;
+            ui.add(egui::DragValue::new(&mut v.x).speed(0.05).max_decimals(3))
+                .labelled_by(l);
+            ui.add(egui::DragValue::new(&mut v.y).speed(0.05).max_decimals(3))
+                .labelled_by(l);
+        });
     }
-    ui.add(egui::Slider::new(&mut f.scale.x, -3.0..=3.0).text(format!("{name} |x axis|")));
-    ui.add(egui::Slider::new(&mut f.scale.y, -3.0..=3.0).text(format!("{name} |y axis|")));
 }
 
-fn mat_label(ui: &mut egui::Ui, m: &DMat3) {
-    for r in 0..3 {
-        let row = m.row(r);
-        ui.monospace(format!("{:8.3} {:8.3} {:8.3}", row.x, row.y, row.z));
-    }
+fn vec_row(ui: &mut egui::Ui, label: &str, v: &mut DVec2) {
+    ui.horizontal(|ui| {
+        let l = ui.label(label).id;
+        ui.add(egui::DragValue::new(&mut v.x).speed(0.05).max_decimals(3))
+            .labelled_by(l);
+        ui.add(egui::DragValue::new(&mut v.y).speed(0.05).max_decimals(3))
+            .labelled_by(l);
+    });
 }
+
+/// The presets.
+pub const PRESETS: &[Preset] = &[
+    super::LECTURE,
+    Preset {
+        id: "3.3",
+        label: "Übung 3.3",
+    },
+    Preset {
+        id: "3.4",
+        label: "Übung 3.4",
+    },
+    Preset {
+        id: "3.5",
+        label: "Übung 3.5",
+    },
+];
 
 /// The parameter panel.
 pub fn coordinates_panel_ui(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
-    ui.heading("Coordinate systems");
+    ui.heading("Coordinate systems (Skript 3.1)");
     frame_ui(ui, "K1", &mut s.k1);
     frame_ui(ui, "K2", &mut s.k2);
     ui.separator();
-    ui.horizontal(|ui| {
-        let l = ui.label("p in K1").id;
-        ui.add(egui::DragValue::new(&mut s.p_in_k1.x).speed(0.05))
-            .labelled_by(l);
-        ui.add(egui::DragValue::new(&mut s.p_in_k1.y).speed(0.05))
-            .labelled_by(l);
-    });
+    vec_row(ui, "p in K1", &mut s.p_in_k1);
     ui.label("2D camera (Übung 3.5): drag the eye (blue) and reference (yellow) points");
-    if ui.button("Reset").clicked() {
-        *s = CoordinatesSettings::default();
-    }
+    vec_row(ui, "eye", &mut s.eye);
+    vec_row(ui, "reference", &mut s.reference);
+    vec_row(ui, "p_c (camera)", &mut s.p_in_camera);
     ui.separator();
-    match s.compute() {
-        Ok(r) => {
-            ui.label("T2^-1 · T1 (K1 -> K2):");
-            mat_label(ui, &r.k2_from_k1);
-            ui.monospace(format!(
-                "p in world = ({:.3}, {:.3})",
-                r.p_in_world.x, r.p_in_world.y
-            ));
-            ui.monospace(format!(
-                "p in K2    = ({:.3}, {:.3})",
-                r.p_in_k2.x, r.p_in_k2.y
-            ));
-            match r.p_in_camera {
-                Ok(c) => ui.monospace(format!("p in camera = ({:.3}, {:.3})", c.x, c.y)),
-                Err(e) => ui.colored_label(egui::Color32::LIGHT_RED, e),
-            };
-        }
-        Err(e) => {
-            ui.colored_label(egui::Color32::LIGHT_RED, e);
-        }
-    }
+    super::checks_ui(ui, "Computed by cgar-math", &checks(s));
 }
 
 /// The canvas: both frames with their grids, the point, and the camera.
@@ -184,8 +287,7 @@ pub fn coordinates_view(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
     ] {
         let t = f.world_from_frame();
         let o = f.origin;
-        let x = (t * DVec3::new(1.0, 0.0, 1.0)).truncate();
-        let y = (t * DVec3::new(0.0, 1.0, 1.0)).truncate();
+        let (x, y) = (o + f.x_axis, o + f.y_axis);
         painter.arrow(to(o), to(x) - to(o), egui::Stroke::new(2.5, col));
         painter.arrow(
             to(o),
@@ -222,8 +324,13 @@ pub fn coordinates_view(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
             egui::Color32::WHITE,
         );
     }
-    // the 2D camera: eye, view direction and its x axis; drag the handles
+    // the 2D camera: eye, view direction and its x axis, the point it sees; drag the handles
     if let Ok(cam) = Camera2d::look_at(s.eye, s.reference) {
+        painter.circle_filled(
+            to(cam.to_world(s.p_in_camera)),
+            5.0,
+            egui::Color32::from_rgb(200, 120, 240),
+        );
         let w = cam.world_from_camera();
         let xc = (w * DVec3::new(1.0, 0.0, 0.0)).truncate();
         let yc = (w * DVec3::new(0.0, 1.0, 0.0)).truncate();
@@ -265,7 +372,26 @@ impl super::Scene for CoordinatesScene {
     }
 
     fn title(&self) -> &'static str {
-        "2 Coordinate systems"
+        "3.1 Coordinate systems"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.3–3.5"
+    }
+
+    fn presets(&self) -> &'static [Preset] {
+        PRESETS
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        self.settings = match id {
+            "lecture" => CoordinatesSettings::example_1(),
+            "3.3" => CoordinatesSettings::exercise_3_3(),
+            "3.4" => CoordinatesSettings::exercise_3_4(),
+            "3.5" => CoordinatesSettings::exercise_3_5(),
+            _ => return false,
+        };
+        true
     }
 
     fn panel(&mut self, ui: &mut egui::Ui) {
@@ -287,12 +413,48 @@ mod tests {
         let r = s.compute().unwrap();
         let back = (s.k2.world_from_frame() * r.p_in_k2.extend(1.0)).truncate();
         assert!((back - r.p_in_world).length() < 1e-12);
-        assert!(r.p_in_camera.is_ok());
+        assert!(r.camera.is_ok());
         let mut bad = s.clone();
-        bad.k2.scale.x = 0.0;
-        assert!(bad.compute().is_err());
+        bad.k2.y_axis = bad.k2.x_axis * 2.0;
+        assert!(bad.compute().is_err(), "parallel basis vectors");
         bad = s;
         bad.reference = bad.eye;
-        assert!(bad.compute().unwrap().p_in_camera.is_err());
+        assert!(bad.compute().unwrap().camera.is_err());
+    }
+
+    /// Beispiel 1 by hand: v_K = T₁(1, 1) = (0, 2); T₂⁻¹ = ½(1 −1; 1 1), v₂ = (−1, 1).
+    #[test]
+    fn example_1_by_hand() {
+        let r = CoordinatesSettings::example_1().compute().unwrap();
+        assert!((r.p_in_world - DVec2::new(0.0, 2.0)).length() < 1e-12);
+        assert!((r.p_in_k2 - DVec2::new(-1.0, 1.0)).length() < 1e-12);
+        let m = cgar_math::matrix::f64::rows_3(r.t2_inv);
+        assert_eq!([m[0][0], m[0][1], m[1][0], m[1][1]], [0.5, -0.5, 0.5, 0.5]);
+    }
+
+    /// Übung 3.3 (decision 13): the basis vectors are the columns of A⁻¹ = (4 2; −1 3).
+    /// Übung 3.4: M = K2⁻¹·K1 = (4/3)·(1 −½; −½ 1)·(1 2; 1 3) = (2/3 2/3; 2/3 8/3).
+    /// Übung 3.5: y_c = (1, 1)/√2, x_c = (1, −1)/√2 (decision 5), p = (3, 3) + ¼x_c + y_c.
+    #[test]
+    fn exercises_3_3_to_3_5_by_hand() {
+        let s = CoordinatesSettings::exercise_3_3();
+        assert!((s.k1.x_axis - DVec2::new(4.0, -1.0)).length() < 1e-12);
+        assert!((s.k1.y_axis - DVec2::new(2.0, 3.0)).length() < 1e-12);
+        let r = CoordinatesSettings::exercise_3_4().compute().unwrap();
+        let m = cgar_math::matrix::f64::rows_3(r.k2_from_k1);
+        let want = [[2.0 / 3.0, 2.0 / 3.0], [2.0 / 3.0, 8.0 / 3.0]];
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!((m[i][j] - want[i][j]).abs() < 1e-12, "{m:?}");
+            }
+        }
+        let (_, _, p) = CoordinatesSettings::exercise_3_5()
+            .compute()
+            .unwrap()
+            .camera
+            .unwrap();
+        let h = 0.5f64.sqrt();
+        let want = DVec2::new(3.0 + 0.25 * h + h, 3.0 - 0.25 * h + h);
+        assert!((p - want).length() < 1e-12, "{p}");
     }
 }

@@ -102,7 +102,24 @@ impl super::Scene for DeformablesScene {
     }
 
     fn title(&self) -> &'static str {
-        "12 Deformables"
+        "8.3 Deformables"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 8.3 (mesh-free deformables of particles; shape matching, Müller et al. 2005)"
+    }
+
+    fn presets(&self) -> &'static [super::Preset] {
+        &[super::LECTURE]
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        if id != "lecture" {
+            return false;
+        }
+        self.settings = DeformablesSettings::default();
+        self.state = Lazy::Untried;
+        true
     }
 
     fn animated(&self) -> bool {

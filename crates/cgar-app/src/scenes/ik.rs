@@ -1,5 +1,7 @@
-//! Scene 8: an N-link planar chain reaching for a target you drag (Skript 6.3), with the
-//! solver, its step size and iteration budget as parameters.
+//! Scene 6.3: inverse kinematics (Skript 6.3) — the lecture's two-bone chain (B₁ turns about
+//! y, B₂ about z: p = R₁,y(α)·T₁·R₂,z(β)·T₂·0) solved by its gradient descent with the step s
+//! and the difference h exposed and the safeguard switchable, its first iterations listed; and
+//! an N-link planar chain reaching for a target you drag, with every solver of cgar-sim.
 
 use cgar_sim::anim::ik::{
     Acceleration, CcdParams, Chain, GradientDescentParams, IkParams, Solver, StepRule, solve,
@@ -20,6 +22,11 @@ pub struct IkSettings {
     pub solver: Solver,
     /// The target (drag it).
     pub target: Vec2,
+    /// The lecture's chain (Skript 6.3): two unit bones, the first turning about y, the
+    /// second about z, instead of the planar chain.
+    pub lecture_chain: bool,
+    /// The target's z (the lecture's chain leaves the plane).
+    pub target_z: f32,
 }
 
 /// The stopping rule of the scene: 1e-6 with a budget of 200 iterations per frame.
@@ -40,12 +47,54 @@ impl Default for IkSettings {
             reach: 4.0,
             solver,
             target: Vec2::new(2.0, 1.5),
+            lecture_chain: false,
+            target_z: 0.0,
         }
+    }
+}
+
+/// A view of the chain: 3D point → canvas point.
+type Projection = fn(glam::Vec3) -> Vec2;
+
+/// The lecture preset's target: reached exactly at α = 30°, β = 60° (the end is
+/// R_y(α)·(1 + cos β, sin β, 0) = (1.5 cos 30°, sin 60°, −1.5 sin 30°)).
+pub const LECTURE_TARGET: [f32; 3] = [1.299_038, 0.866_025_4, -0.75];
+
+impl IkSettings {
+    /// The lecture's chain and gradient descent as it states it: fixed s = 0.1, forward
+    /// difference h = 1e-7, no safeguard.
+    pub fn lecture() -> Self {
+        Self {
+            links: 2,
+            reach: 2.0,
+            solver: Solver::GradientDescent(GradientDescentParams {
+                step: 0.1,
+                h: 1e-7,
+                stop: scene_stop(),
+                halve_on_increase: false,
+                step_rule: StepRule::Fixed,
+            }),
+            target: Vec2::new(LECTURE_TARGET[0], LECTURE_TARGET[1]),
+            lecture_chain: true,
+            target_z: LECTURE_TARGET[2],
+        }
+    }
+
+    fn target3(&self) -> DVec3 {
+        let z = if self.lecture_chain {
+            self.target_z
+        } else {
+            0.0
+        };
+        DVec3::new(self.target.x as f64, self.target.y as f64, z as f64)
     }
 }
 
 impl IkSettings {
     fn chain(&self) -> Result<Chain, String> {
+        if self.lecture_chain {
+            return Chain::new(&[(1.0, DVec3::Y), (1.0, DVec3::Z)]).map_err(|e| e.to_string());
+        }
         let n = self.links.max(1);
         Chain::new(&vec![(self.reach / n as f64, DVec3::Z); n]).map_err(|e| e.to_string())
     }
@@ -55,7 +104,7 @@ impl IkSettings {
 #[derive(Debug, Clone, PartialEq)]
 pub struct IkOutcome {
     /// Joint positions, base first.
-    pub joints: Vec<Vec2>,
+    pub joints: Vec<glam::Vec3>,
     /// Distance to the target.
     pub residual: f64,
     /// Iterations used.
@@ -91,20 +140,39 @@ impl IkScene {
         if self.angles.len() != chain.dof() {
             self.angles = vec![0.3; chain.dof()];
         }
-        let target = DVec3::new(s.target.x as f64, s.target.y as f64, 0.0);
+        let target = s.target3();
         let r = solve(&chain, target, &self.angles, &s.solver).map_err(|e| e.to_string())?;
         if let Some(a) = r.angles {
             self.angles = a;
         }
         Ok(IkOutcome {
-            joints: r
-                .joints
-                .iter()
-                .map(|p| Vec2::new(p.x as f32, p.y as f32))
-                .collect(),
+            joints: r.joints.iter().map(|p| p.as_vec3()).collect(),
             residual: r.residual,
             iterations: r.iterations,
         })
+    }
+}
+
+impl IkScene {
+    /// The first `n` iterations from the straight chain (all angles 0): the angles and ε after
+    /// each, one iteration of the chosen solver at a time (for the lecture's plain gradient
+    /// descent exactly its iteration δ ← δ − s∇ε).
+    pub fn trace(&self, n: usize) -> Result<Vec<(Vec<f64>, f64)>, String> {
+        let s = &self.settings;
+        let chain = s.chain()?;
+        let mut solver = s.solver;
+        solver.stop_mut().max_iterations = 1;
+        let mut angles = vec![0.0; chain.dof()];
+        let mut out = Vec::with_capacity(n);
+        for _ in 0..n {
+            let r = solve(&chain, s.target3(), &angles, &solver).map_err(|e| e.to_string())?;
+            let Some(a) = r.angles else {
+                return Err("this solver moves positions, not angles".into());
+            };
+            angles = a;
+            out.push((angles.clone(), r.residual * r.residual));
+        }
+        Ok(out)
     }
 }
 
@@ -150,6 +218,15 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
                 egui::Slider::new(&mut p.step, 0.001..=0.5)
                     .logarithmic(true)
                     .text("step s"),
+            );
+            ui.add(
+                egui::Slider::new(&mut p.h, 1e-9..=1e-1)
+                    .logarithmic(true)
+                    .text("difference h rad"),
+            );
+            ui.checkbox(
+                &mut p.halve_on_increase,
+                "safeguard: undo a step that raises ε and halve s (beyond the lecture)",
             );
             if let Some(chain) = chain {
                 let stable = GradientDescentParams::stable_step(chain);
@@ -211,7 +288,39 @@ impl super::Scene for IkScene {
     }
 
     fn title(&self) -> &'static str {
-        "8 Inverse kinematics"
+        "6.3 Inverse kinematics"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 6.3–6.3.1 (the two-bone chain, ε(α, β), gradient descent, difference quotient)"
+    }
+
+    fn presets(&self) -> &'static [super::Preset] {
+        &[
+            super::LECTURE,
+            super::Preset {
+                id: "planar",
+                label: "planar chain, 4 links",
+            },
+        ]
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        self.settings = match id {
+            "lecture" => IkSettings::lecture(),
+            "planar" => IkSettings::default(),
+            _ => return false,
+        };
+        self.angles = vec![
+            0.0;
+            if self.settings.lecture_chain {
+                2
+            } else {
+                self.settings.links
+            }
+        ];
+        self.last = None;
+        true
     }
 
     fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, _dt: f32) {
@@ -222,18 +331,56 @@ impl super::Scene for IkScene {
         let s = &mut self.settings;
         ui.heading("Inverse kinematics (Skript 6.3)");
         ui.label("Drag the target (red).");
-        ui.add(egui::Slider::new(&mut s.links, 1..=20).text("links"));
-        ui.add(egui::Slider::new(&mut s.reach, 1.0..=6.0).text("reach"));
+        ui.checkbox(
+            &mut s.lecture_chain,
+            "the lecture's chain: B₁ about y, B₂ about z",
+        );
+        if s.lecture_chain {
+            ui.add(egui::Slider::new(&mut s.target_z, -2.0..=2.0).text("target z"));
+        } else {
+            ui.add(egui::Slider::new(&mut s.links, 1..=20).text("links"));
+            ui.add(egui::Slider::new(&mut s.reach, 1.0..=6.0).text("reach"));
+        }
         let chain = s.chain().ok();
         solver_ui(ui, &mut s.solver, chain.as_ref());
         ui.separator();
         match &self.last {
             Some(Ok(o)) => {
-                ui.monospace(format!("residual = {:.3e}", o.residual));
-                ui.monospace(format!("iterations = {}", o.iterations));
+                let mut rows = vec![
+                    super::Check::new("ε", format!("{:.3e}", o.residual * o.residual)),
+                    super::Check::new("residual", format!("{:.3e}", o.residual)),
+                    super::Check::new("iterations", o.iterations.to_string()),
+                ];
+                if self.settings.lecture_chain && self.angles.len() == 2 {
+                    rows.insert(
+                        0,
+                        super::Check::new("α", format!("{:.2}°", self.angles[0].to_degrees())),
+                    );
+                    rows.insert(
+                        1,
+                        super::Check::new("β", format!("{:.2}°", self.angles[1].to_degrees())),
+                    );
+                }
+                super::checks_ui(ui, "This frame's solve (from last frame's angles)", &rows);
             }
             Some(Err(e)) => super::error_label(ui, e),
             None => {}
+        }
+        if matches!(self.settings.solver, Solver::GradientDescent(_)) {
+            ui.label(egui::RichText::new("First iterations from δ = 0").strong());
+            match self.trace(8) {
+                Ok(t) => {
+                    for (k, (a, e)) in t.iter().enumerate() {
+                        let deg: Vec<String> = a
+                            .iter()
+                            .take(4)
+                            .map(|x| format!("{:7.2}°", x.to_degrees()))
+                            .collect();
+                        ui.monospace(format!("{:2}: {}  ε = {e:.4}", k + 1, deg.join(" ")));
+                    }
+                }
+                Err(e) => super::error_label(ui, e),
+            }
         }
     }
 
@@ -251,21 +398,47 @@ impl super::Scene for IkScene {
         {
             self.settings.target = canvas.to_world(p);
         }
-        if let Some(Ok(o)) = &self.last {
-            let pts: Vec<egui::Pos2> = o.joints.iter().map(|p| canvas.to_screen(*p)).collect();
-            painter.add(egui::Shape::line(
-                pts.clone(),
-                egui::Stroke::new(4.0, egui::Color32::from_rgb(220, 220, 230)),
-            ));
-            for p in &pts {
-                painter.circle_filled(*p, 5.0, egui::Color32::from_rgb(90, 150, 240));
-            }
-        }
-        painter.circle_filled(
-            canvas.to_screen(self.settings.target),
-            7.0,
-            egui::Color32::from_rgb(230, 70, 60),
+        // the front view (x, y); the lecture's chain also gets a top view (x, −z) below
+        let views: &[(f32, Projection)] = if self.settings.lecture_chain {
+            &[
+                (0.0, |p| Vec2::new(p.x, p.y)),
+                (-3.5, |p| Vec2::new(p.x, -p.z)),
+            ]
+        } else {
+            &[(0.0, |p| Vec2::new(p.x, p.y))]
+        };
+        let target = glam::Vec3::new(
+            self.settings.target.x,
+            self.settings.target.y,
+            if self.settings.lecture_chain {
+                self.settings.target_z
+            } else {
+                0.0
+            },
         );
+        for (dy, project) in views {
+            let at = |p: glam::Vec3| canvas.to_screen(project(p) + Vec2::new(0.0, *dy));
+            if let Some(Ok(o)) = &self.last {
+                let pts: Vec<egui::Pos2> = o.joints.iter().map(|p| at(*p)).collect();
+                painter.add(egui::Shape::line(
+                    pts.clone(),
+                    egui::Stroke::new(4.0, egui::Color32::from_rgb(220, 220, 230)),
+                ));
+                for p in &pts {
+                    painter.circle_filled(*p, 5.0, egui::Color32::from_rgb(90, 150, 240));
+                }
+            }
+            painter.circle_filled(at(target), 7.0, egui::Color32::from_rgb(230, 70, 60));
+        }
+        if self.settings.lecture_chain {
+            painter.text(
+                canvas.to_screen(Vec2::new(-1.5, -2.5)),
+                egui::Align2::LEFT_TOP,
+                "top view (x, −z)",
+                egui::FontId::proportional(14.0),
+                egui::Color32::GRAY,
+            );
+        }
     }
 }
 
@@ -319,5 +492,36 @@ mod tests {
         s.settings.links = 7;
         assert!(s.solve().is_ok());
         assert_eq!(s.angles.len(), 7);
+    }
+
+    /// The lecture's chain by hand: the target is reached only at α = 30°, β = 60°; the plain
+    /// iteration's first step is δ₁ = −s·∇ε(0) with ∇ε by the closed form (ε = |f − a|²,
+    /// ∂f/∂α = a_y × f, ∂f/∂β = a_z × (f − p₁) at δ = 0).
+    #[test]
+    fn the_lecture_chain_by_hand() {
+        use super::super::Scene;
+        let mut scene = IkScene::default();
+        assert!(scene.load_preset("lecture"));
+        for _ in 0..50 {
+            scene.update(None, 1.0 / 60.0);
+        }
+        let a = &scene.angles;
+        assert!((a[0].to_degrees() - 30.0).abs() < 1e-3, "{a:?}");
+        assert!((a[1].to_degrees() - 60.0).abs() < 1e-3, "{a:?}");
+        let t = scene.trace(3).unwrap();
+        let target = DVec3::new(
+            LECTURE_TARGET[0] as f64,
+            LECTURE_TARGET[1] as f64,
+            LECTURE_TARGET[2] as f64,
+        );
+        let f = DVec3::new(2.0, 0.0, 0.0);
+        let r = f - target;
+        let df_da = DVec3::Y.cross(f);
+        let df_db = DVec3::Z.cross(f - DVec3::X);
+        let g = [2.0 * r.dot(df_da), 2.0 * r.dot(df_db)];
+        for (k, (got, g)) in t[0].0.iter().zip(g).enumerate() {
+            assert!((got + 0.1 * g).abs() < 1e-5, "{k}: {got} vs {}", -0.1 * g);
+        }
+        assert!(t[2].1 < t[1].1 && t[1].1 < t[0].1, "ε falls: {t:?}");
     }
 }

@@ -172,7 +172,45 @@ impl super::Scene for LightingScene {
     }
 
     fn title(&self) -> &'static str {
-        "6 Lighting and textures"
+        "5 Lighting and textures"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 5 (a heading in the text; Phong/Blinn-Phong and filtering as the field has them, decision 10)"
+    }
+
+    fn presets(&self) -> &'static [super::Preset] {
+        &[
+            super::LECTURE,
+            super::Preset {
+                id: "grazing",
+                label: "grazing view, trilinear",
+            },
+            super::Preset {
+                id: "anisotropic",
+                label: "grazing view, anisotropic",
+            },
+        ]
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        let (filter, elevation) = match id {
+            "lecture" => (Filter::Trilinear, 0.35),
+            "grazing" => (Filter::Trilinear, 0.06),
+            "anisotropic" => (Filter::Anisotropic, 0.06),
+            _ => return false,
+        };
+        self.settings = LightingSettings {
+            filter,
+            ..LightingSettings::default()
+        };
+        self.viewport = Viewport3d::new(OrbitCamera::new(
+            Vec3::new(0.0, 0.6, 0.0),
+            4.5,
+            0.6,
+            elevation,
+        ));
+        true
     }
 
     fn needs_gpu(&self) -> bool {
@@ -209,12 +247,17 @@ impl super::Scene for LightingScene {
         ui.heading("Texture");
         ui.checkbox(&mut s.textured, "checkerboard floor");
         egui::ComboBox::from_label("filter")
-            .selected_text(format!("{:?}", s.filter))
+            .selected_text(s.filter.name())
             .show_ui(ui, |ui| {
                 for f in Filter::ALL {
-                    ui.selectable_value(&mut s.filter, f, format!("{f:?}"));
+                    ui.selectable_value(&mut s.filter, f, f.name());
                 }
             });
+        ui.small(
+            "At grazing angles a pixel covers a long thin patch of the texture: trilinear \
+             filtering averages it as a square (the distant checker turns grey or shows moiré), \
+             anisotropic filtering samples along the patch.",
+        );
         if let Some(r) = self.resources.get() {
             ui.label(format!(
                 "256² texture, {} mip levels (linear-light box filter)",

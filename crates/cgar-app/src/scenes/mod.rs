@@ -18,11 +18,29 @@ pub mod curves;
 pub mod deformables;
 pub mod ik;
 pub mod lighting;
+pub mod lines;
+pub mod matrices;
 pub mod particles;
 pub mod rigid;
+pub mod single_body;
 pub mod skinning;
 pub mod tracking;
 pub mod vectors;
+
+/// A named setup of a scene (`--preset ID`, `?preset=ID`, a button above the panel).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Preset {
+    /// The command-line id: one kebab-case word or an exercise number (`lecture`, `2.1`).
+    pub id: &'static str,
+    /// The button's text.
+    pub label: &'static str,
+}
+
+/// The preset every scene has first: the lecture's own example, with its numbers.
+pub const LECTURE: Preset = Preset {
+    id: "lecture",
+    label: "Lecture example",
+};
 
 /// One live scene of the lecture.
 pub trait Scene: Any {
@@ -30,6 +48,13 @@ pub trait Scene: Any {
     fn name(&self) -> &'static str;
     /// The menu title, with the scene's number.
     fn title(&self) -> &'static str;
+    /// The lecture sections the scene follows, as the panel cites them ("Skript 3.2").
+    fn section(&self) -> &'static str;
+    /// The scene's presets; the first is [`LECTURE`].
+    fn presets(&self) -> &'static [Preset];
+    /// Sets the scene up as preset `id` says (settings and state); false when the scene has no
+    /// such preset.
+    fn load_preset(&mut self, id: &str) -> bool;
     /// Whether the scene draws with the GPU (without one it shows why instead).
     fn needs_gpu(&self) -> bool {
         false
@@ -65,6 +90,7 @@ pub trait Scene: Any {
 pub fn registry() -> Vec<Box<dyn Scene>> {
     vec![
         Box::new(vectors::VectorsScene::default()),
+        Box::new(matrices::MatricesScene::default()),
         Box::new(coordinates::CoordinatesScene::default()),
         Box::new(camera::CameraScene::default()),
         Box::new(tracking::TrackingScene::default()),
@@ -72,6 +98,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
         Box::new(lighting::LightingScene::default()),
         Box::new(skinning::SkinningScene::default()),
         Box::new(ik::IkScene::default()),
+        Box::new(lines::LinesScene::default()),
         Box::new(particles::ParticlesScene::default()),
         Box::new(cloth::ClothScene::default()),
         Box::new(rigid::RigidScene::default()),
@@ -143,6 +170,108 @@ pub fn error_label(ui: &mut egui::Ui, e: impl std::fmt::Display) {
     ui.colored_label(egui::Color32::LIGHT_RED, e.to_string());
 }
 
+/// The lecture's section and the preset buttons, above every panel; true when a preset was
+/// loaded.
+pub fn preset_bar(ui: &mut egui::Ui, scene: &mut dyn Scene) -> bool {
+    ui.label(egui::RichText::new(scene.section()).weak());
+    let mut loaded = false;
+    ui.horizontal_wrapped(|ui| {
+        for p in scene.presets() {
+            if ui.button(p.label).clicked() {
+                loaded |= scene.load_preset(p.id);
+            }
+        }
+    });
+    ui.separator();
+    loaded
+}
+
+/// One row of a preset's comparison: what cgar computes, what the lecture prints (when its
+/// text still prints a value) and the decision of `cgar_math::lecture_notes` that differs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Check {
+    /// The quantity.
+    pub quantity: &'static str,
+    /// cgar's value, formatted.
+    pub cgar: String,
+    /// The value the lecture prints, if it prints one.
+    pub lecture: Option<&'static str>,
+    /// The note that decides where the two differ (`"NOTES 11"`).
+    pub note: Option<&'static str>,
+}
+
+impl Check {
+    /// A row with cgar's value only (the lecture leaves the result to the reader).
+    pub fn new(quantity: &'static str, cgar: impl Into<String>) -> Self {
+        Self {
+            quantity,
+            cgar: cgar.into(),
+            lecture: None,
+            note: None,
+        }
+    }
+
+    /// The value the lecture prints and the note deciding between them.
+    pub fn printed(mut self, lecture: &'static str, note: &'static str) -> Self {
+        self.lecture = Some(lecture);
+        self.note = Some(note);
+        self
+    }
+}
+
+/// The comparison table of a preset: quantity, cgar, lecture, note. Each value is its own
+/// label (`"quantity = value"`), so tests read them through AccessKit.
+pub fn checks_ui(ui: &mut egui::Ui, title: &str, rows: &[Check]) {
+    ui.label(egui::RichText::new(title).strong());
+    for r in rows {
+        ui.monospace(format!("{} = {}", r.quantity, r.cgar));
+        if let Some(printed) = r.lecture {
+            let note = r.note.unwrap_or("");
+            ui.label(
+                egui::RichText::new(format!("  lecture prints {printed} ({note})"))
+                    .small()
+                    .weak(),
+            );
+        }
+    }
+}
+
+/// Formats a 2-vector for the number tables.
+pub fn fmt2(v: impl Into<glam::DVec2>) -> String {
+    let v = v.into();
+    format!("({:.3}, {:.3})", clean(v.x), clean(v.y))
+}
+
+/// A matrix as rows, `[[a, b], [c, d]]`, 3 decimals.
+pub fn fmt_rows<const N: usize>(rows: [[f64; N]; N]) -> String {
+    let inner: Vec<String> = rows
+        .iter()
+        .map(|r| {
+            let c: Vec<String> = r.iter().map(|x| format!("{:.3}", clean(*x))).collect();
+            format!("[{}]", c.join(", "))
+        })
+        .collect();
+    format!("[{}]", inner.join(", "))
+}
+
+/// −0.000 reads as 0.000.
+pub fn clean(x: f64) -> f64 {
+    if x.abs() < 5e-4 { 0.0 } else { x }
+}
+
+/// A matrix shown as a monospace block, one label per row.
+pub fn matrix_ui<const N: usize, const M: usize>(
+    ui: &mut egui::Ui,
+    name: &str,
+    rows: [[f64; M]; N],
+) {
+    ui.label(egui::RichText::new(name).strong());
+    for r in rows {
+        let c: Vec<String> = r.iter().map(|x| format!("{:8.3}", clean(*x))).collect();
+        ui.monospace(c.join(" "));
+    }
+}
+
 /// A labelled 3-vector of drag values; true when changed.
 pub fn vec3_row(ui: &mut egui::Ui, label: &str, v: &mut glam::Vec3, speed: f32) -> bool {
     ui.horizontal(|ui| {
@@ -159,10 +288,10 @@ pub fn vec3_row(ui: &mut egui::Ui, label: &str, v: &mut glam::Vec3, speed: f32) 
     .inner
 }
 
-/// Formats a 3-vector for the number tables.
+/// Formats a 3-vector for the number tables (−0.000 reads as 0.000).
 pub fn fmt3(v: impl Into<glam::DVec3>) -> String {
     let v = v.into();
-    format!("({:.3}, {:.3}, {:.3})", v.x, v.y, v.z)
+    format!("({:.3}, {:.3}, {:.3})", clean(v.x), clean(v.y), clean(v.z))
 }
 
 /// Maps a canvas: world units (y up) to screen points (y down), centred in `rect`.
@@ -231,14 +360,44 @@ mod tests {
     #[test]
     fn names_are_unique_single_kebab_case_words() {
         let scenes = registry();
-        assert_eq!(scenes.len(), 12);
+        assert_eq!(scenes.len(), 14);
         let mut names: Vec<&str> = scenes.iter().map(|s| s.name()).collect();
         for n in &names {
             assert!(n.chars().all(|c| c.is_ascii_lowercase() || c == '-'), "{n}");
         }
         names.sort_unstable();
         names.dedup();
-        assert_eq!(names.len(), 12, "a name is used twice");
+        assert_eq!(names.len(), 14, "a name is used twice");
+    }
+
+    #[test]
+    fn every_scene_has_the_lecture_preset_first_and_cites_its_section() {
+        for mut scene in registry() {
+            let name = scene.name();
+            assert!(scene.section().starts_with("Skript "), "{name}");
+            let presets = scene.presets();
+            assert_eq!(presets.first(), Some(&LECTURE), "{name}");
+            let mut ids: Vec<&str> = presets.iter().map(|p| p.id).collect();
+            ids.sort_unstable();
+            ids.dedup();
+            assert_eq!(ids.len(), presets.len(), "{name}: a preset id twice");
+            for p in presets {
+                assert!(
+                    scene.load_preset(p.id),
+                    "{name}: preset {} did not load",
+                    p.id
+                );
+            }
+            assert!(!scene.load_preset("no-such-preset"), "{name}");
+        }
+    }
+
+    #[test]
+    fn matrices_format_by_rows_without_negative_zero() {
+        assert_eq!(
+            fmt_rows([[1.0, -0.00001], [2.5, -3.0]]),
+            "[[1.000, 0.000], [2.500, -3.000]]"
+        );
     }
 
     #[test]

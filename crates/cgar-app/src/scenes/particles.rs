@@ -1,12 +1,16 @@
-//! Scene 9: particles and fire (Skript 8.1) — an emitter with rate, lifetime, wind and
-//! gravity sliders, particles drawn as additive billboards; particle count and step time.
+//! Scene 8.1: particles and fire (Skript 8.1) — an emitter with rate, lifetime, start
+//! velocity and mass, wind and gravity, the time step and the integrator (the lecture's
+//! explicit Euler first); particles drawn as additive billboards; particle count and step
+//! time.
 
 use cgar_render::overlay::{Billboard, PointBlend};
 use cgar_render::renderer::Overlay;
 use cgar_sim::particles::{Emitter, ParticleParams, ParticleSystem, fire};
 use glam::{Vec3, Vec4};
 
-use super::Lazy;
+use cgar_sim::integrator::Integrator;
+
+use super::{Lazy, Preset};
 use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
 /// Settings of the particle scene: the library's parameters and emitter, and the scene's own.
@@ -20,6 +24,8 @@ pub struct ParticlesSettings {
     pub additive: bool,
     /// Pause the simulation.
     pub paused: bool,
+    /// The time step Δt in s (one step per frame). Default 1/60.
+    pub dt: f32,
 }
 
 impl Default for ParticlesSettings {
@@ -35,7 +41,27 @@ impl Default for ParticlesSettings {
             },
             additive: true,
             paused: false,
+            dt: crate::app::FRAME_DT,
         }
+    }
+}
+
+impl ParticlesSettings {
+    /// Skript 8.1.1–8.1.3's fire: each particle starts with a velocity v(t₀) upwards, then
+    /// gravity F_G = m·g and a horizontal wind F_WIND act on it, advanced by explicit Euler.
+    pub fn lecture() -> Self {
+        let mut s = Self::default();
+        s.params.integrator = Integrator::ExplicitEuler;
+        s.params.forces.gravity = Vec3::new(0.0, -9.81, 0.0);
+        s.params.forces.buoyancy = Vec3::ZERO;
+        s.params.forces.drag = 0.0;
+        s.params.forces.wind = Vec3::new(0.002, 0.0, 0.0);
+        s.emitter.mass = 0.001;
+        s.emitter.speed = 4.0;
+        s.emitter.direction = Vec3::Y;
+        s.emitter.lifetime = 0.8;
+        s.dt = crate::app::FRAME_DT;
+        s
     }
 }
 
@@ -148,7 +174,31 @@ impl super::Scene for ParticlesScene {
     }
 
     fn title(&self) -> &'static str {
-        "9 Particles and fire"
+        "8.1 Particles and fire"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 8.1.1–8.1.3 (fire, integration, the particle system)"
+    }
+
+    fn presets(&self) -> &'static [Preset] {
+        &[
+            super::LECTURE,
+            Preset {
+                id: "flame",
+                label: "flame (buoyancy, drag)",
+            },
+        ]
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        self.settings = match id {
+            "lecture" => ParticlesSettings::lecture(),
+            "flame" => ParticlesSettings::default(),
+            _ => return false,
+        };
+        self.state = Lazy::Untried;
+        true
     }
 
     fn needs_gpu(&self) -> bool {
@@ -159,11 +209,12 @@ impl super::Scene for ParticlesScene {
         !self.settings.paused
     }
 
-    fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, dt: f32) {
+    fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, _dt: f32) {
         let s = &self.settings;
         if let Ok(st) = self.state.get_or_init(|| ParticlesState::new(s)) {
             if !s.paused {
-                st.step(s, dt);
+                // the scene's Δt, not the frame's: the integrator is what is being studied
+                st.step(s, s.dt);
             }
             st.update_billboards();
         }
@@ -183,6 +234,22 @@ impl super::Scene for ParticlesScene {
                 .text("rate /s"),
         );
         ui.add(egui::Slider::new(&mut s.emitter.lifetime, 0.1..=5.0).text("lifetime s"));
+        ui.add(egui::Slider::new(&mut s.emitter.speed, 0.0..=10.0).text("start speed |v(t₀)| m/s"));
+        ui.add(
+            egui::Slider::new(&mut s.emitter.mass, 1e-4..=0.1)
+                .logarithmic(true)
+                .text("mass m kg"),
+        );
+        ui.add(
+            egui::Slider::new(&mut s.dt, 1e-3..=0.1)
+                .logarithmic(true)
+                .text("Δt s"),
+        );
+        ui.horizontal_wrapped(|ui| {
+            for i in Integrator::ALL {
+                ui.radio_value(&mut s.params.integrator, i, i.name());
+            }
+        });
         ui.add(egui::Slider::new(&mut s.params.forces.wind.x, -0.02..=0.02).text("wind N"));
         ui.add(
             egui::Slider::new(&mut s.params.forces.gravity.y, -20.0..=0.0).text("gravity y m/s²"),
@@ -203,6 +270,20 @@ impl super::Scene for ParticlesScene {
         if let Some(e) = self.state.error() {
             super::error_label(ui, e);
         }
+        let f = &s.params.forces;
+        let m = s.emitter.mass;
+        super::checks_ui(
+            ui,
+            "Per particle (Skript 8.1.1)",
+            &[
+                super::Check::new("F_G = m·g", super::fmt3(f.gravity * m)),
+                super::Check::new("F_WIND", super::fmt3(f.wind)),
+                super::Check::new(
+                    "a = F/m at v = 0",
+                    super::fmt3(f.acceleration(Vec3::ZERO, m)),
+                ),
+            ],
+        );
         if let Some(st) = self.state.get() {
             ui.monospace(format!("alive {}", st.system.particles.len()));
             if st.stride > 1 {

@@ -1,10 +1,21 @@
-//! Scene 11: 2D rigid bodies — a box stack on the ground; click a box to push it at that
-//! point (the torque r × F is shown) (Skript 8.2).
+//! Scene 8.2: 2D rigid bodies — the lecture's single body under a force at a point (p, v, φ,
+//! ω, I, τ, explicit Euler), and a box stack on the ground with contacts; click a box to push
+//! it at that point (the angular impulse r × J is shown) (Skript 8.2).
 
 use cgar_sim::rigid::{RigidBody2d, Shape, World2d, WorldParams, torque};
 use glam::{DVec2, Vec2};
 
-use super::Canvas;
+use super::single_body::SingleBody;
+use super::{Canvas, Preset};
+
+/// What the scene shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RigidMode {
+    /// The lecture's single body (Skript 8.2).
+    SingleBody,
+    /// A stack of boxes with contacts and friction (beyond the lecture).
+    Contacts,
+}
 
 /// Settings of the rigid-body scene (plain data; the world lives in [`RigidScene`]).
 #[derive(Debug, Clone, PartialEq)]
@@ -75,6 +86,10 @@ pub struct RigidScene {
     pub last_push: Option<(Vec2, f64)>,
     /// Why the last step failed, if it did.
     pub error: Option<String>,
+    /// Single body or contact world.
+    pub mode: RigidMode,
+    /// The lecture's single body.
+    pub single: SingleBody,
     built_from: RigidSettings,
 }
 
@@ -87,6 +102,8 @@ impl Default for RigidScene {
             settings,
             last_push: None,
             error: None,
+            mode: RigidMode::Contacts,
+            single: SingleBody::default(),
         }
     }
 }
@@ -123,7 +140,37 @@ impl super::Scene for RigidScene {
     }
 
     fn title(&self) -> &'static str {
-        "11 Rigid bodies 2D"
+        "8.2 Rigid bodies 2D"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 8.2 (state x = (p, v, φ, ω), τ = r_x F_y − r_y F_x)"
+    }
+
+    fn presets(&self) -> &'static [Preset] {
+        &[
+            super::LECTURE,
+            Preset {
+                id: "stack",
+                label: "box stack",
+            },
+        ]
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        match id {
+            "lecture" => {
+                self.mode = RigidMode::SingleBody;
+                self.single = SingleBody::default();
+            }
+            "stack" => {
+                self.mode = RigidMode::Contacts;
+                self.settings = RigidSettings::default();
+                self.reset();
+            }
+            _ => return false,
+        }
+        true
     }
 
     fn animated(&self) -> bool {
@@ -131,6 +178,10 @@ impl super::Scene for RigidScene {
     }
 
     fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, dt: f32) {
+        if self.mode == RigidMode::SingleBody {
+            self.single.update();
+            return;
+        }
         if self.settings != self.built_from {
             self.reset();
         }
@@ -142,8 +193,20 @@ impl super::Scene for RigidScene {
     }
 
     fn panel(&mut self, ui: &mut egui::Ui) {
-        let s = &mut self.settings;
         ui.heading("Rigid bodies 2D (Skript 8.2)");
+        ui.horizontal(|ui| {
+            ui.selectable_value(
+                &mut self.mode,
+                RigidMode::SingleBody,
+                "single body (lecture)",
+            );
+            ui.selectable_value(&mut self.mode, RigidMode::Contacts, "box stack");
+        });
+        if self.mode == RigidMode::SingleBody {
+            self.single.panel(ui);
+            return;
+        }
+        let s = &mut self.settings;
         ui.label("Click a body to push it sideways at that point.");
         ui.add(egui::Slider::new(&mut s.boxes, 1..=12).text("boxes"));
         ui.add(egui::Slider::new(&mut s.restitution, 0.0..=1.0).text("restitution"));
@@ -170,6 +233,10 @@ impl super::Scene for RigidScene {
     }
 
     fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        if self.mode == RigidMode::SingleBody {
+            self.single.view(ui);
+            return;
+        }
         let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::click());
         let canvas = Canvas {
             rect: response.rect,

@@ -16,7 +16,7 @@ use cgar_sim::anim::skinning::{
 };
 use glam::{Mat4, Vec3, Vec4};
 
-use super::Lazy;
+use super::{Lazy, Preset};
 use crate::gfx::Gfx;
 use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
@@ -53,8 +53,15 @@ pub struct SkinningSettings {
     pub angle0_deg: f32,
     /// Second joint angle, degrees.
     pub angle1_deg: f32,
-    /// Gaussian σ (m).
+    /// Gaussian σ (m), when not estimated.
     pub sigma: f32,
+    /// Estimate σ from the mesh (the RMS distance of the vertices to their nearest bone,
+    /// Skript 6.2.3) instead of using [`Self::sigma`].
+    pub estimate_sigma: bool,
+    /// Gaussian weights over the n nearest bones only; 0 = all bones.
+    pub nearest_n: usize,
+    /// The vertex whose weights the panel lists.
+    pub picked_vertex: usize,
     /// Show the weights as coloured points.
     pub show_weights: bool,
     /// Play CesiumMan's clip.
@@ -70,6 +77,9 @@ impl Default for SkinningSettings {
             angle0_deg: 0.0,
             angle1_deg: 60.0,
             sigma: 0.25,
+            estimate_sigma: false,
+            nearest_n: 0,
+            picked_vertex: 0,
             show_weights: false,
             playing: true,
         }
@@ -87,21 +97,59 @@ pub fn arm(joint: JointKind) -> Result<(Skeleton, Mesh), String> {
     Ok((sk, mesh))
 }
 
+/// The arm's weights for the settings, and the σ used (none for nearest-bone skinning).
+fn weights_for(
+    s: &SkinningSettings,
+    mesh: &Mesh,
+    bones: &[cgar_math::geometry::Segment<Vec3>],
+) -> Result<(SkinWeights, Option<f32>), String> {
+    match s.mode {
+        SkinMode::Nearest => nearest_bone_weights(&mesh.positions, bones)
+            .map(|w| (w, None))
+            .map_err(|e| e.to_string()),
+        SkinMode::Gaussian | SkinMode::DualQuaternion => {
+            let sigma = (!s.estimate_sigma).then_some(s.sigma);
+            let nearest = (s.nearest_n > 0).then_some(s.nearest_n);
+            gaussian_weights(&mesh.positions, bones, sigma, nearest)
+                .map(|(w, sigma)| (w, Some(sigma)))
+                .map_err(|e| e.to_string())
+        }
+    }
+}
+
+/// One vertex of the arm and its weights, for the panel.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VertexWeights {
+    /// The rest position.
+    pub rest: Vec3,
+    /// The σ used (none for nearest-bone skinning).
+    pub sigma: Option<f32>,
+    /// (bone, weight) pairs.
+    pub weights: Vec<(usize, f32)>,
+}
+
+/// The weights of the arm's vertex `v`.
+pub fn arm_vertex_weights(s: &SkinningSettings, v: usize) -> Result<VertexWeights, String> {
+    let (sk, mesh) = arm(s.joint)?;
+    let bones = bone_segments(&sk, &sk.rest_pose()).map_err(|e| e.to_string())?;
+    let (w, sigma) = weights_for(s, &mesh, &bones)?;
+    let p = *mesh
+        .positions
+        .get(v)
+        .ok_or_else(|| format!("the arm has {} vertices", mesh.positions.len()))?;
+    Ok(VertexWeights {
+        rest: p,
+        sigma,
+        weights: w.influences(v).collect(),
+    })
+}
+
 /// The skinned arm positions and the weights used.
 pub fn skin_arm(s: &SkinningSettings) -> Result<(Vec<Vec3>, SkinWeights, Skeleton, Mesh), String> {
     let (sk, mesh) = arm(s.joint)?;
     let rest = sk.rest_pose();
     let bones = bone_segments(&sk, &rest).map_err(|e| e.to_string())?;
-    let weights = match s.mode {
-        SkinMode::Nearest => {
-            nearest_bone_weights(&mesh.positions, &bones).map_err(|e| e.to_string())?
-        }
-        SkinMode::Gaussian | SkinMode::DualQuaternion => {
-            gaussian_weights(&mesh.positions, &bones, Some(s.sigma), None)
-                .map_err(|e| e.to_string())?
-                .0
-        }
-    };
+    let (weights, _) = weights_for(s, &mesh, &bones)?;
     let pose = sk
         .pose_from_angles(&[s.angle0_deg.to_radians(), s.angle1_deg.to_radians()])
         .map_err(|e| e.to_string())?;
@@ -295,7 +343,48 @@ impl super::Scene for SkinningScene {
     }
 
     fn title(&self) -> &'static str {
-        "7 Skinning"
+        "6.2 Skinning"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 6.2.1–6.2.3 (nearest bone, distance to a segment, Gaussian weights)"
+    }
+
+    fn presets(&self) -> &'static [Preset] {
+        &[
+            super::LECTURE,
+            Preset {
+                id: "6.2.3",
+                label: "Gaussian, σ estimated (6.2.3)",
+            },
+            Preset {
+                id: "twist",
+                label: "twist: LBS vs DQS",
+            },
+        ]
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        let base = SkinningSettings::default();
+        self.settings = match id {
+            "lecture" => SkinningSettings {
+                mode: SkinMode::Nearest,
+                ..base
+            },
+            "6.2.3" => SkinningSettings {
+                mode: SkinMode::Gaussian,
+                estimate_sigma: true,
+                ..base
+            },
+            "twist" => SkinningSettings {
+                mode: SkinMode::DualQuaternion,
+                joint: JointKind::Twist,
+                angle1_deg: 150.0,
+                ..base
+            },
+            _ => return false,
+        };
+        true
     }
 
     fn needs_gpu(&self) -> bool {
@@ -337,8 +426,36 @@ impl super::Scene for SkinningScene {
             });
             ui.add(egui::Slider::new(&mut s.angle0_deg, -90.0..=90.0).text("joint 1 °"));
             ui.add(egui::Slider::new(&mut s.angle1_deg, -180.0..=180.0).text("joint 2 °"));
-            ui.add(egui::Slider::new(&mut s.sigma, 0.02..=1.0).text("σ (Gaussian)"));
+            ui.checkbox(&mut s.estimate_sigma, "estimate σ from the mesh (6.2.3)");
+            ui.add_enabled(
+                !s.estimate_sigma,
+                egui::Slider::new(&mut s.sigma, 0.02..=1.0).text("σ (Gaussian)"),
+            );
+            ui.add(egui::Slider::new(&mut s.nearest_n, 0..=2).text("nearest n bones (0 = all)"));
             ui.checkbox(&mut s.show_weights, "weights as colours (red = bone 2)");
+            ui.horizontal(|ui| {
+                let l = ui.label("vertex").id;
+                ui.add(egui::DragValue::new(&mut s.picked_vertex).range(0..=40 * 25))
+                    .labelled_by(l);
+            });
+            match arm_vertex_weights(s, s.picked_vertex) {
+                Ok(VertexWeights {
+                    rest: p,
+                    sigma,
+                    weights: w,
+                }) => {
+                    let mut rows = vec![super::Check::new("rest position", super::fmt3(p))];
+                    if let Some(sigma) = sigma {
+                        rows.push(super::Check::new("σ", format!("{sigma:.4} m")));
+                    }
+                    const NAMES: [&str; 2] = ["weight bone 1", "weight bone 2"];
+                    for (b, x) in w {
+                        rows.push(super::Check::new(NAMES[b.min(1)], format!("{x:.4}")));
+                    }
+                    super::checks_ui(ui, "The vertex's weights", &rows);
+                }
+                Err(e) => super::error_label(ui, e),
+            }
         }
         ui.label(&self.status);
     }
@@ -405,5 +522,57 @@ mod tests {
         };
         let (_, w, ..) = skin_arm(&s).unwrap();
         assert!((0..w.len()).all(|v| w.influences(v).count() == 1));
+    }
+
+    /// Skript 6.2.3 by hand for a vertex on the surface at the arm's root (x = 0, radius 0.2):
+    /// its distance to bone 1 (from (0,0,0) to (1,0,0)) is 0.2 and to bone 2 (from (1,0,0) to
+    /// (2,0,0)) √(1 + 0.04); the weights are ω(d) = exp(−d²/2σ²)/√(2πσ²), normalised.
+    #[test]
+    fn gaussian_weights_of_a_vertex_by_hand() {
+        let s = SkinningSettings::default();
+        let (sk, mesh) = arm(s.joint).unwrap();
+        let v = mesh
+            .positions
+            .iter()
+            .position(|p| p.x.abs() < 1e-6)
+            .expect("a vertex at the root");
+        let p = mesh.positions[v];
+        let r = (p.y * p.y + p.z * p.z).sqrt();
+        let VertexWeights {
+            sigma, weights: w, ..
+        } = arm_vertex_weights(&s, v).unwrap();
+        assert_eq!(sigma, Some(0.25));
+        let g = |d: f32| (-(d * d) / (2.0 * 0.0625)).exp();
+        let (w1, w2) = (g(r), g((1.0 + r * r).sqrt()));
+        let want = [w1 / (w1 + w2), w2 / (w1 + w2)];
+        for (b, x) in w {
+            assert!((x - want[b]).abs() < 1e-5, "bone {b}: {x} vs {}", want[b]);
+        }
+        // nearest n = 1 keeps one bone; the estimate is the RMS distance to the nearest bone
+        let one = SkinningSettings {
+            nearest_n: 1,
+            ..s.clone()
+        };
+        assert_eq!(arm_vertex_weights(&one, v).unwrap().weights.len(), 1);
+        let est = SkinningSettings {
+            estimate_sigma: true,
+            ..s
+        };
+        let bones = bone_segments(&sk, &sk.rest_pose()).unwrap();
+        let rms = (mesh
+            .positions
+            .iter()
+            .map(|p| {
+                bones
+                    .iter()
+                    .map(|b| b.distance(*p))
+                    .fold(f32::INFINITY, f32::min)
+                    .powi(2)
+            })
+            .sum::<f32>()
+            / mesh.positions.len() as f32)
+            .sqrt();
+        let got = arm_vertex_weights(&est, v).unwrap().sigma.unwrap();
+        assert!((got - rms).abs() < 1e-5, "{got} vs {rms}");
     }
 }

@@ -9,7 +9,7 @@ use cgar_render::ar::{ArParams, ArScene};
 use cgar_render::renderer::PendingImage;
 use glam::{DVec2, Vec2};
 
-use super::Canvas;
+use super::{Canvas, Check, Preset, fmt2};
 use crate::gfx::Gfx;
 use crate::view3d::show_image;
 
@@ -242,6 +242,52 @@ impl TrackingScene {
             .map_err(|e| e.to_string())
     }
 
+    /// Skript 3.3's exercise: c₁ = (3, 1), c₂ = (4, 2), K = (128 128; 0 1), x = (150, 100),
+    /// solved by the lecture's gradient descent. `printed_guess` starts at the printed eye =
+    /// (4, 1), from where the marker is behind the camera; otherwise at (1, 4) (decision 5).
+    pub fn lecture(printed_guess: bool) -> Self {
+        let mut s = Self::default();
+        s.settings.optimiser = Optimiser::GradientDescent;
+        s.eye = if printed_guess {
+            DVec2::new(4.0, 1.0)
+        } else {
+            DVec2::new(1.0, 4.0)
+        };
+        s.angle = (-1.0f64).atan2(1.0);
+        s.ar_requested = false;
+        s
+    }
+
+    /// Each corner's camera point c^cam = (x, z), image point c^img = x/z and pixel
+    /// u = f·x/z + c, and ε (Skript 3.3), as the panel lists them.
+    pub fn checks(&self) -> Vec<Check> {
+        let s = &self.settings;
+        let (cam, k) = match (self.camera(), s.intrinsics()) {
+            (Ok(c), Ok(k)) => (c, k),
+            (Err(e), _) | (_, Err(e)) => return vec![Check::new("camera", e)],
+        };
+        let mut rows = vec![
+            Check::new("x_c", fmt2(cam.x_c)),
+            Check::new("y_c", fmt2(cam.y_c)),
+        ];
+        const NAMES: [[&str; 3]; 2] = [["c1 cam", "c1 img", "u1"], ["c2 cam", "c2 img", "u2"]];
+        for (c, names) in s.corners.iter().zip(NAMES) {
+            let p = cam.to_camera(*c);
+            rows.push(Check::new(names[0], fmt2(p)));
+            rows.push(Check::new(names[1], format!("{:.4}", p.x / p.y)));
+            rows.push(Check::new(
+                names[2],
+                k.project(p)
+                    .map_or_else(|e| e.to_string(), |u| format!("{u:.3} px")),
+            ));
+        }
+        rows.push(Check::new(
+            "ε",
+            self.error().map_or_else(|e| e, |e| format!("{e:.4} px²")),
+        ));
+        rows
+    }
+
     /// The reprojection error ε of the current pose (or why there is none).
     pub fn error(&self) -> Result<f64, String> {
         let s = &self.settings;
@@ -278,7 +324,35 @@ impl super::Scene for TrackingScene {
     }
 
     fn title(&self) -> &'static str {
-        "4 Tracking and AR"
+        "3.3 Tracking and AR"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 3.3, the marker exercise (Abbildung 3.15)"
+    }
+
+    fn presets(&self) -> &'static [Preset] {
+        &[
+            super::LECTURE,
+            Preset {
+                id: "printed-guess",
+                label: "printed guess eye = (4, 1)",
+            },
+        ]
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        let printed = match id {
+            "lecture" => false,
+            "printed-guess" => true,
+            _ => return false,
+        };
+        let ar = std::mem::take(&mut self.ar);
+        *self = Self {
+            ar,
+            ..Self::lecture(printed)
+        };
+        true
     }
 
     fn update(&mut self, gfx: Option<&Gfx>, _dt: f32) {
@@ -327,10 +401,31 @@ impl super::Scene for TrackingScene {
         let s = &mut self.settings;
         ui.add(egui::Slider::new(&mut s.observed[0], 0.0..=256.0).text("x₁ observed px"));
         ui.add(egui::Slider::new(&mut s.observed[1], 0.0..=256.0).text("x₂ observed px"));
-        match self.error() {
-            Ok(e) => ui.monospace(format!("ε = Σ (u(c_i) − x_i)² = {e:.4} px²")),
-            Err(e) => ui.colored_label(egui::Color32::LIGHT_RED, e),
-        };
+        ui.horizontal(|ui| {
+            let l = ui.label("K = (f c; 0 1)").id;
+            ui.add(
+                egui::DragValue::new(&mut s.focal)
+                    .speed(1.0)
+                    .range(1.0..=4096.0),
+            )
+            .labelled_by(l);
+            ui.add(egui::DragValue::new(&mut s.center).speed(1.0))
+                .labelled_by(l);
+        });
+        for (i, c) in s.corners.iter_mut().enumerate() {
+            ui.horizontal(|ui| {
+                let l = ui.label(format!("c{} world", i + 1)).id;
+                ui.add(egui::DragValue::new(&mut c.x).speed(0.05))
+                    .labelled_by(l);
+                ui.add(egui::DragValue::new(&mut c.y).speed(0.05))
+                    .labelled_by(l);
+            });
+        }
+        super::checks_ui(
+            ui,
+            "ε = Σ (u(c_i) − x_i)², computed by cgar-math",
+            &self.checks(),
+        );
         let s = &mut self.settings;
         ui.horizontal(|ui| {
             ui.radio_value(
@@ -344,6 +439,11 @@ impl super::Scene for TrackingScene {
             egui::Slider::new(&mut s.params.step_size, 1e-7..=1e-3)
                 .logarithmic(true)
                 .text("GD step size"),
+        );
+        ui.add(
+            egui::Slider::new(&mut s.params.h, 1e-9..=1e-2)
+                .logarithmic(true)
+                .text("GD difference h"),
         );
         ui.horizontal(|ui| {
             if ui.button("Solve").clicked() {
@@ -450,6 +550,28 @@ impl super::Scene for TrackingScene {
 
 #[cfg(test)]
 mod tests {
+    use super::super::Scene;
+
+    /// Skript 3.3 by hand at eye = (1, 4), y_c = (1, −1)/√2, x_c = (−1, −1)/√2 (decision 5):
+    /// c₁ − eye = (2, −3) gives (x, z) = (1, 5)/√2, u₁ = 128·⅕ + 128 = 153.6; c₂ − eye = (3, −2)
+    /// gives (−1, 5)/√2, u₂ = 102.4; ε = 3.6² + 2.4² = 18.72 px².
+    #[test]
+    fn the_lecture_exercise_by_hand() {
+        let mut scene = TrackingScene::default();
+        assert!(scene.load_preset("lecture"));
+        let rows = scene.checks();
+        let get = |q: &str| rows.iter().find(|r| r.quantity == q).unwrap().cgar.clone();
+        assert_eq!(get("u1"), "153.600 px");
+        assert_eq!(get("u2"), "102.400 px");
+        assert_eq!(get("c1 img"), "0.2000");
+        assert_eq!(get("ε"), "18.7200 px²");
+        assert_eq!(scene.settings.optimiser, Optimiser::GradientDescent);
+        // from the printed guess both corners are behind the camera: an error, not a number
+        assert!(scene.load_preset("printed-guess"));
+        let rows = scene.checks();
+        let eps = &rows.iter().find(|r| r.quantity == "ε").unwrap().cgar;
+        assert!(eps.contains("behind"), "{eps}");
+    }
     use super::*;
 
     #[test]

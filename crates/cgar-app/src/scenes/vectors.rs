@@ -1,11 +1,24 @@
 //! Scene 1: two vectors on a canvas and everything the lecture computes from them (Skript 1.1):
-//! lengths, dot product, angle, projection of v onto w, the orthogonal vector, the
-//! parallelogram area |v × w|.
+//! lengths, unit vectors, dot product, angle, projection of v onto w, a perpendicular vector,
+//! the cross product and both areas, |v × w| (parallelogram) and ½|v × w| (triangle).
 
 use cgar_math::vector::{angle, dot, length, orthogonal_2d, project};
 use glam::{Vec2, Vec3};
 
-use super::Canvas;
+use super::{Canvas, Check, Preset, fmt2, fmt3};
+
+/// The presets: the lecture's exercise vectors.
+pub const PRESETS: &[Preset] = &[
+    super::LECTURE,
+    Preset {
+        id: "1.5",
+        label: "Übung 1.5",
+    },
+    Preset {
+        id: "1.1",
+        label: "Übung 1.1",
+    },
+];
 
 /// Settings and state of the vectors scene.
 #[derive(Debug, Clone, PartialEq)]
@@ -44,15 +57,25 @@ pub struct VectorFacts {
     pub projection: Option<Vec2>,
     /// (−v_y, v_x).
     pub orthogonal: Vec2,
-    /// ‖v × w‖ (v, w in the z = 0 plane).
+    /// v / ‖v‖, if v ≠ 0 (Übung 1.1).
+    pub unit_v: Option<Vec2>,
+    /// v × w with v, w in the z = 0 plane (Skript 1.1.6).
+    pub cross: Vec3,
+    /// ‖v × w‖ (parallelogram).
     pub area: f32,
+    /// ½‖v × w‖ (the triangle between v and w, Übung 1.9).
+    pub triangle_area: f32,
 }
 
 impl VectorsSettings {
     /// Everything computed through cgar-math.
     pub fn facts(&self) -> VectorFacts {
-        let cross = cgar_math::vector::cross(self.v.extend(0.0), self.w.extend(0.0));
+        let (v3, w3) = (self.v.extend(0.0), self.w.extend(0.0));
+        let cross = cgar_math::vector::cross(v3, w3);
         VectorFacts {
+            unit_v: cgar_math::vector::normalize(self.v).ok(),
+            cross,
+            triangle_area: cgar_math::vector::triangle_area(v3, w3),
             lengths: (length(self.v), length(self.w)),
             dot: dot(self.v, self.w),
             angle_deg: angle(self.v, self.w).ok().map(f32::to_degrees),
@@ -84,20 +107,31 @@ pub fn vectors_panel_ui(ui: &mut egui::Ui, s: &mut VectorsSettings) {
     ui.checkbox(&mut s.show_projection, "projection of v onto w");
     ui.checkbox(&mut s.show_orthogonal, "orthogonal to v");
     ui.separator();
-    let f = s.facts();
-    ui.monospace(format!(
-        "|v| = {:.3}   |w| = {:.3}",
-        f.lengths.0, f.lengths.1
-    ));
-    ui.monospace(format!("v·w = {:.3}", f.dot));
-    ui.monospace(match f.angle_deg {
-        Some(a) => format!("angle = {a:.2}°"),
-        None => "angle undefined (zero vector)".into(),
-    });
-    if let Some(p) = f.projection {
-        ui.monospace(format!("proj_w v = ({:.3}, {:.3})", p.x, p.y));
-    }
-    ui.monospace(format!("|v × w| = {:.3} (parallelogram)", f.area));
+    super::checks_ui(ui, "Computed by cgar-math", &checks(&s.facts()));
+}
+
+/// The panel's numbers (Skript 1.1.2–1.1.6).
+pub fn checks(f: &VectorFacts) -> Vec<Check> {
+    let f2 = |v: Vec2| fmt2(v.as_dvec2());
+    vec![
+        Check::new("|v|", format!("{:.3}", f.lengths.0)),
+        Check::new("|w|", format!("{:.3}", f.lengths.1)),
+        Check::new("v/|v|", f.unit_v.map_or("undefined (v = 0)".into(), f2)),
+        Check::new("v·w", format!("{:.3}", f.dot)),
+        Check::new(
+            "angle",
+            f.angle_deg
+                .map_or("undefined (zero vector)".into(), |a| format!("{a:.2}°")),
+        ),
+        Check::new(
+            "proj_w v",
+            f.projection.map_or("undefined (w = 0)".into(), f2),
+        ),
+        Check::new("v perpendicular (−v_y, v_x)", f2(f.orthogonal)),
+        Check::new("v × w", fmt3(f.cross)),
+        Check::new("parallelogram |v × w|", format!("{:.3}", f.area)),
+        Check::new("triangle ½|v × w|", format!("{:.3}", f.triangle_area)),
+    ]
 }
 
 /// The canvas.
@@ -159,7 +193,31 @@ impl super::Scene for VectorsScene {
     }
 
     fn title(&self) -> &'static str {
-        "1 Vectors and matrices"
+        "1 Vectors"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 1.1.2–1.1.6, Übungen 1.1–1.9"
+    }
+
+    fn presets(&self) -> &'static [Preset] {
+        PRESETS
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        let (v, w) = match id {
+            // Übungen 1.3, 1.4 and 1.7 use (−1, 2); 1.4 pairs it with (2, 1)
+            "lecture" => (Vec2::new(-1.0, 2.0), Vec2::new(2.0, 1.0)),
+            "1.5" => (Vec2::new(2.0, 0.0), Vec2::new(0.0, 1.0)),
+            "1.1" => (Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0)),
+            _ => return false,
+        };
+        self.settings = VectorsSettings {
+            v,
+            w,
+            ..VectorsSettings::default()
+        };
+        true
     }
 
     fn panel(&mut self, ui: &mut egui::Ui) {
@@ -187,6 +245,16 @@ mod tests {
         assert!((f.angle_deg.unwrap() - 90.0).abs() < 1e-4);
         assert_eq!(f.area, 2.0);
         assert_eq!(f.orthogonal, Vec2::new(0.0, 2.0));
+        // the lecture preset by hand: (−1, 2)·(2, 1) = 0, (−1, 2) × (2, 1) = (0, 0, −1 − 4)
+        let mut scene = VectorsScene::default();
+        super::super::Scene::load_preset(&mut scene, "lecture");
+        let f = scene.settings.facts();
+        assert_eq!(f.dot, 0.0);
+        assert_eq!(f.cross, Vec3::new(0.0, 0.0, -5.0));
+        assert_eq!((f.area, f.triangle_area), (5.0, 2.5));
+        let u = f.unit_v.unwrap();
+        assert!((u - Vec2::new(-1.0, 2.0) / 5f32.sqrt()).length() < 1e-6);
+        assert_eq!(f.projection, Some(Vec2::ZERO));
         let zero = VectorsSettings {
             w: Vec2::ZERO,
             ..Default::default()

@@ -210,7 +210,7 @@ pub struct Renderer {
     samples: u32,
     format: wgpu::TextureFormat,
     white: GpuTexture,
-    samplers: [wgpu::Sampler; 3],
+    samplers: [wgpu::Sampler; Filter::ALL.len()],
     readbacks: std::sync::atomic::AtomicUsize,
     /// Depth and MSAA attachments of recent frame sizes: (size, depth, msaa).
     attachments: std::sync::Mutex<AttachmentCache>,

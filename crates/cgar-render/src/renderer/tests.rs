@@ -249,6 +249,51 @@ fn textured_plane_under_each_filter_matches_its_golden_image() {
         roughness(&images[2]),
         roughness(&images[0])
     );
+    // at grazing angles trilinear filtering blurs the distant checker towards grey (the mip
+    // level follows the footprint's long axis); anisotropic filtering keeps its contrast: the
+    // spread of the red channel over the distant rows is larger
+    let item = DrawItem {
+        mesh: &plane,
+        world_from_object: Mat4::IDENTITY,
+        material: Material {
+            base_color: Vec4::ONE,
+            specular: 0.0,
+            ..Default::default()
+        },
+        texture: Some((&texture, Filter::Anisotropic)),
+    };
+    let aniso = renderer
+        .render(
+            &gpu,
+            &Frame::new(pipe)
+                .with_light(light)
+                .with_background(Vec4::new(0.3, 0.5, 0.8, 1.0))
+                .with_items(&[item]),
+        )
+        .unwrap();
+    check(
+        "plane-anisotropic",
+        &aniso,
+        Tolerance { mean: 1.0, p99: 12 },
+    )
+    .unwrap_or_else(|e| panic!("{e}"));
+    let spread = |img: &RgbaImage| -> f64 {
+        let y0 = (0..img.height())
+            .find(|&y| img.get_pixel(96, y).0[2] < 150)
+            .unwrap_or(40);
+        let v: Vec<f64> = (y0 + 2..y0 + 14)
+            .flat_map(|y| (0..img.width()).map(move |x| (x, y)))
+            .map(|(x, y)| img.get_pixel(x, y).0[0] as f64)
+            .collect();
+        let mean = v.iter().sum::<f64>() / v.len() as f64;
+        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+    };
+    assert!(
+        spread(&aniso) > 1.3 * spread(&images[2]),
+        "anisotropic {} vs trilinear {}",
+        spread(&aniso),
+        spread(&images[2])
+    );
 }
 
 /// 4× MSAA smooths edges: more distinct grey levels along the silhouette than without.

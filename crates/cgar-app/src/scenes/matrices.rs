@@ -1,0 +1,419 @@
+//! Scene 2: matrices (Skript 2.1) — an editable 2×2 or 3×3 matrix A with its determinant,
+//! transpose and inverse (or "singular"), the products A·B and A·v and the solution of A·x = v,
+//! and the unit square and grid as A maps them (a 3×3 matrix acts on homogeneous 2D points,
+//! Skript 3.1.1). The lecture's Lotta example and Übungen 2.1–2.4 are presets.
+
+use cgar_math::matrix::Matrix;
+use glam::{DVec2, Vec2};
+
+use super::{Canvas, Check, Preset};
+
+/// The size of the matrices.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MatrixSize {
+    /// 2×2: a linear map of the plane.
+    Two,
+    /// 3×3: a homogeneous 2D transformation (affine when its last row is (0, 0, 1)).
+    Three,
+}
+
+impl MatrixSize {
+    /// The number of rows (and columns).
+    pub fn n(self) -> usize {
+        match self {
+            MatrixSize::Two => 2,
+            MatrixSize::Three => 3,
+        }
+    }
+}
+
+/// Settings of the matrices scene: A, B and v, of which the top-left `size` part is used.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MatricesSettings {
+    /// 2×2 or 3×3.
+    pub size: MatrixSize,
+    /// The matrix A, by rows.
+    pub a: [[f64; 3]; 3],
+    /// The matrix B, by rows (for A·B).
+    pub b: [[f64; 3]; 3],
+    /// The vector v (for A·v and A·x = v).
+    pub v: [f64; 3],
+}
+
+impl Default for MatricesSettings {
+    fn default() -> Self {
+        Self::lotta()
+    }
+}
+
+const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+impl MatricesSettings {
+    /// Skript 2.1: fish + apple = 18, fish − 2·apple = 0, as printed (see `lecture_notes` 14).
+    pub fn lotta() -> Self {
+        Self {
+            size: MatrixSize::Two,
+            a: [[1.0, 1.0, 0.0], [1.0, -2.0, 0.0], [0.0, 0.0, 1.0]],
+            b: I3,
+            v: [18.0, 0.0, 1.0],
+        }
+    }
+
+    /// The matrices of the preset `id`, if there is one.
+    pub fn preset(id: &str) -> Option<Self> {
+        let two = |a: [[f64; 2]; 2], b: [[f64; 2]; 2], v: [f64; 2]| Self {
+            size: MatrixSize::Two,
+            a: [
+                [a[0][0], a[0][1], 0.0],
+                [a[1][0], a[1][1], 0.0],
+                [0.0, 0.0, 1.0],
+            ],
+            b: [
+                [b[0][0], b[0][1], 0.0],
+                [b[1][0], b[1][1], 0.0],
+                [0.0, 0.0, 1.0],
+            ],
+            v: [v[0], v[1], 1.0],
+        };
+        let id2 = [[1.0, 0.0], [0.0, 1.0]];
+        let (s, c) = 45f64.to_radians().sin_cos();
+        Some(match id {
+            "lecture" => Self::lotta(),
+            "2.1" => two(
+                [[2.0, 1.0], [5.0, 3.0]],
+                [[-1.0, 1.0], [-2.0, 2.0]],
+                [2.0, 3.0],
+            ),
+            "2.2" => two([[2.0, 1.0], [5.0, 3.0]], id2, [1.0, 0.0]),
+            "2.3" => two([[0.5, 0.0], [0.0, 3.0]], id2, [2.0, 2.0]),
+            "2.4" => two([[c, -s], [s, c]], id2, [1.0, 0.0]),
+            // Übung 3.1: turn by 45° counter-clockwise, then move by (1, 2)
+            "3.1" => Self {
+                size: MatrixSize::Three,
+                a: [[c, -s, 1.0], [s, c, 2.0], [0.0, 0.0, 1.0]],
+                b: I3,
+                v: [1.0, 0.0, 1.0],
+            },
+            _ => return None,
+        })
+    }
+
+    fn matrix(&self, m: &[[f64; 3]; 3]) -> Result<Matrix, String> {
+        let n = self.size.n();
+        let rows: Vec<&[f64]> = m[..n].iter().map(|r| &r[..n]).collect();
+        Matrix::from_rows(&rows).map_err(|e| e.to_string())
+    }
+
+    /// Everything the panel shows, through cgar-math's [`Matrix`]; an error for a non-finite
+    /// entry.
+    pub fn facts(&self) -> Result<MatrixFacts, String> {
+        let n = self.size.n();
+        let a = self.matrix(&self.a)?;
+        let b = self.matrix(&self.b)?;
+        let v = &self.v[..n];
+        let det = a.determinant().unwrap_or(f64::NAN);
+        let inverse = a.inverse().ok().map(|m| m.to_rows());
+        Ok(MatrixFacts {
+            det,
+            transpose: a.transpose().to_rows(),
+            inverse,
+            ab: a.mul(&b).map(|m| m.to_rows()).unwrap_or_default(),
+            av: a.mul_vec(v).unwrap_or_default(),
+            solution: a.solve(v).ok(),
+        })
+    }
+
+    /// Where A takes the point p of the plane: A·p for a 2×2, the homogeneous A·(p, 1) divided
+    /// by its w for a 3×3 (none when w is 0).
+    pub fn map_point(&self, p: DVec2) -> Option<DVec2> {
+        let a = &self.a;
+        match self.size {
+            MatrixSize::Two => Some(DVec2::new(
+                a[0][0] * p.x + a[0][1] * p.y,
+                a[1][0] * p.x + a[1][1] * p.y,
+            )),
+            MatrixSize::Three => {
+                let h = |r: usize| a[r][0] * p.x + a[r][1] * p.y + a[r][2];
+                let w = h(2);
+                (w.abs() > 1e-9).then(|| DVec2::new(h(0) / w, h(1) / w))
+            }
+        }
+    }
+}
+
+/// The numbers behind the picture.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MatrixFacts {
+    /// det A (NaN when it cannot be computed).
+    pub det: f64,
+    /// Aᵀ by rows.
+    pub transpose: Vec<Vec<f64>>,
+    /// A⁻¹ by rows, none when A is singular.
+    pub inverse: Option<Vec<Vec<f64>>>,
+    /// A·B by rows.
+    pub ab: Vec<Vec<f64>>,
+    /// A·v.
+    pub av: Vec<f64>,
+    /// x with A·x = v, none when A is singular.
+    pub solution: Option<Vec<f64>>,
+}
+
+/// Formats a matrix given by rows, `[[a, b], [c, d]]`.
+pub fn fmt_matrix(rows: &[Vec<f64>]) -> String {
+    let inner: Vec<String> = rows.iter().map(|r| fmt_vector(r)).collect();
+    format!("[{}]", inner.join(", "))
+}
+
+/// Formats a vector, `(x, y)`.
+pub fn fmt_vector(v: &[f64]) -> String {
+    let c: Vec<String> = v
+        .iter()
+        .map(|x| format!("{:.3}", super::clean(*x)))
+        .collect();
+    format!("({})", c.join(", "))
+}
+
+/// The preset ids and buttons.
+pub const PRESETS: &[Preset] = &[
+    super::LECTURE,
+    Preset {
+        id: "2.1",
+        label: "Übung 2.1",
+    },
+    Preset {
+        id: "2.2",
+        label: "Übung 2.2",
+    },
+    Preset {
+        id: "2.3",
+        label: "Übung 2.3",
+    },
+    Preset {
+        id: "2.4",
+        label: "Übung 2.4",
+    },
+    Preset {
+        id: "3.1",
+        label: "Übung 3.1 (3×3)",
+    },
+];
+
+fn grid_ui(ui: &mut egui::Ui, name: &str, m: &mut [[f64; 3]; 3], n: usize) {
+    ui.label(egui::RichText::new(name).strong());
+    egui::Grid::new(name).show(ui, |ui| {
+        for (i, row) in m.iter_mut().enumerate().take(n) {
+            let l = ui.label(format!("{name} row {i}")).id;
+            for x in row.iter_mut().take(n) {
+                ui.add(egui::DragValue::new(x).speed(0.05).max_decimals(3))
+                    .labelled_by(l);
+            }
+            ui.end_row();
+        }
+    });
+}
+
+/// The parameter panel.
+pub fn matrices_panel_ui(ui: &mut egui::Ui, s: &mut MatricesSettings) {
+    ui.heading("Matrices (Skript 2.1)");
+    ui.horizontal(|ui| {
+        ui.selectable_value(&mut s.size, MatrixSize::Two, "2×2");
+        ui.selectable_value(&mut s.size, MatrixSize::Three, "3×3 (homogeneous 2D)");
+    });
+    let n = s.size.n();
+    grid_ui(ui, "A", &mut s.a, n);
+    grid_ui(ui, "B", &mut s.b, n);
+    ui.horizontal(|ui| {
+        let l = ui.label("v").id;
+        for x in s.v.iter_mut().take(n) {
+            ui.add(egui::DragValue::new(x).speed(0.05).max_decimals(3))
+                .labelled_by(l);
+        }
+    });
+    ui.separator();
+    let f = match s.facts() {
+        Ok(f) => f,
+        Err(e) => return super::error_label(ui, e),
+    };
+    let rows = [
+        Check::new("det A", format!("{:.3}", super::clean(f.det))),
+        Check::new("A^T", fmt_matrix(&f.transpose)),
+        Check::new(
+            "A⁻¹",
+            f.inverse
+                .as_deref()
+                .map_or("singular (det A = 0)".into(), fmt_matrix),
+        ),
+        Check::new("A·B", fmt_matrix(&f.ab)),
+        Check::new("A·v", fmt_vector(&f.av)),
+        Check::new(
+            "x = A⁻¹·v",
+            f.solution
+                .as_deref()
+                .map_or("none (A is singular)".into(), fmt_vector),
+        ),
+    ];
+    super::checks_ui(ui, "Computed by cgar-math", &rows);
+    if *s == MatricesSettings::lotta() {
+        ui.label(
+            "Lotta (Skript 2.1.3): the system as printed gives fish = 12, apple = 6, as the \
+             lecture says; the story (two apples for every fish) would be 2·fish − apple = 0, \
+             giving fish = 6, apple = 12 (cgar_math::lecture_notes, decision 14).",
+        );
+    }
+}
+
+/// The canvas: the grid and the unit square as A maps them, A's columns, v and A·v.
+pub fn matrices_view(ui: &mut egui::Ui, s: &MatricesSettings) {
+    let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::hover());
+    let canvas = Canvas {
+        rect: response.rect,
+        scale: 45.0,
+        center: Vec2::new(1.0, 1.0),
+    };
+    canvas.grid(&painter);
+    let to = |p: DVec2| s.map_point(p).map(|q| canvas.to_screen(q.as_vec2()));
+    let mapped = egui::Stroke::new(1.0, egui::Color32::from_rgb(70, 110, 160));
+    for k in -6..=6 {
+        let k = k as f64;
+        for (a, b) in [
+            (DVec2::new(k, -6.0), DVec2::new(k, 6.0)),
+            (DVec2::new(-6.0, k), DVec2::new(6.0, k)),
+        ] {
+            // lines stay lines under a homogeneous map too (where w keeps its sign)
+            let pts: Vec<egui::Pos2> = (0..=24)
+                .filter_map(|i| to(a + (b - a) * (i as f64 / 24.0)))
+                .collect();
+            painter.add(egui::Shape::line(pts, mapped));
+        }
+    }
+    let square: Vec<egui::Pos2> = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+        .into_iter()
+        .filter_map(|(x, y)| to(DVec2::new(x, y)))
+        .collect();
+    if square.len() == 4 {
+        painter.add(egui::Shape::closed_line(
+            square.clone(),
+            egui::Stroke::new(2.0, egui::Color32::from_rgb(240, 200, 80)),
+        ));
+        painter.add(egui::Shape::convex_polygon(
+            square,
+            egui::Color32::from_rgba_unmultiplied(240, 200, 80, 40),
+            egui::Stroke::NONE,
+        ));
+    }
+    let o = to(DVec2::ZERO).unwrap_or(canvas.to_screen(Vec2::ZERO));
+    let arrow = |from: egui::Pos2, tip: Option<egui::Pos2>, color: egui::Color32| {
+        if let Some(t) = tip {
+            painter.arrow(from, t - from, egui::Stroke::new(3.0, color));
+        }
+    };
+    arrow(o, to(DVec2::X), egui::Color32::from_rgb(230, 90, 90));
+    arrow(o, to(DVec2::Y), egui::Color32::from_rgb(90, 200, 90));
+    let origin = canvas.to_screen(Vec2::ZERO);
+    let v = DVec2::new(s.v[0], s.v[1]);
+    arrow(
+        origin,
+        Some(canvas.to_screen(v.as_vec2())),
+        egui::Color32::from_rgb(240, 150, 60),
+    );
+    arrow(origin, to(v), egui::Color32::from_rgb(200, 120, 240));
+}
+
+/// Scene 2: matrices (Skript 2.1).
+#[derive(Default)]
+pub struct MatricesScene {
+    /// The scene's settings.
+    pub settings: MatricesSettings,
+}
+
+impl super::Scene for MatricesScene {
+    fn name(&self) -> &'static str {
+        "matrices"
+    }
+
+    fn title(&self) -> &'static str {
+        "2 Matrices"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1"
+    }
+
+    fn presets(&self) -> &'static [Preset] {
+        PRESETS
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        match MatricesSettings::preset(id) {
+            Some(s) => {
+                self.settings = s;
+                true
+            }
+            None => false,
+        }
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        matrices_panel_ui(ui, &mut self.settings);
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        matrices_view(ui, &self.settings);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn close(a: &[f64], b: &[f64]) -> bool {
+        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12)
+    }
+
+    /// Hand-derived: Skript 2.1.3 prints det = −3, A⁻¹ = ⅓(2 1; 1 −1) and (12, 6).
+    #[test]
+    fn lotta_solves_as_the_lecture_prints() {
+        let f = MatricesSettings::lotta().facts().unwrap();
+        assert!((f.det + 3.0).abs() < 1e-12);
+        let inv = f.inverse.unwrap();
+        assert!(
+            close(&inv[0], &[2.0 / 3.0, 1.0 / 3.0]) && close(&inv[1], &[1.0 / 3.0, -1.0 / 3.0])
+        );
+        assert!(close(&f.solution.unwrap(), &[12.0, 6.0]));
+    }
+
+    /// Übungen 2.1–2.4 and 3.1 by hand.
+    #[test]
+    fn exercises_by_hand() {
+        let f = MatricesSettings::preset("2.1").unwrap().facts().unwrap();
+        // (2 1; 5 3)(−1 1; −2 2) = (−4 4; −11 11), (2 1; 5 3)(2, 3) = (7, 19)
+        assert!(close(&f.ab[0], &[-4.0, 4.0]) && close(&f.ab[1], &[-11.0, 11.0]));
+        assert!(close(&f.av, &[7.0, 19.0]));
+        let f = MatricesSettings::preset("2.2").unwrap().facts().unwrap();
+        // det = 1, inverse (3 −1; −5 2)
+        let inv = f.inverse.unwrap();
+        assert!(close(&inv[0], &[3.0, -1.0]) && close(&inv[1], &[-5.0, 2.0]));
+        let f = MatricesSettings::preset("2.3").unwrap().facts().unwrap();
+        assert!(close(&f.av, &[1.0, 6.0]));
+        let f = MatricesSettings::preset("2.4").unwrap().facts().unwrap();
+        let h = 0.5f64.sqrt();
+        assert!(close(&f.av, &[h, h]), "e_x turns to (√½, √½)");
+        assert!(close(&f.transpose[1], &[-h, h]), "e_y turns to (−√½, √½)");
+        let s = MatricesSettings::preset("3.1").unwrap();
+        let p = s.map_point(DVec2::X).unwrap();
+        assert!((p - DVec2::new(1.0 + h, 2.0 + h)).length() < 1e-12);
+    }
+
+    #[test]
+    fn a_singular_matrix_has_no_inverse_and_no_solution() {
+        let mut s = MatricesSettings::lotta();
+        s.a[1] = [2.0, 2.0, 0.0];
+        let f = s.facts().unwrap();
+        assert_eq!(f.det, 0.0);
+        assert!(f.inverse.is_none() && f.solution.is_none());
+        // a homogeneous matrix sending a point to w = 0 maps it nowhere
+        let mut h = MatricesSettings::preset("3.1").unwrap();
+        h.a[2] = [1.0, 0.0, -1.0];
+        assert!(h.map_point(DVec2::X).is_none());
+    }
+}
