@@ -681,7 +681,7 @@ mod tests {
         let f = 512.0 / 30f64.to_radians().tan();
         let printed_px = 512.0 + f * 1.242 / 7.901;
         // (scene, preset button, labels the panel must show afterwards)
-        let cases: Vec<(&str, &str, Vec<String>)> = vec![
+        let mut cases: Vec<(&str, &str, Vec<String>)> = vec![
             // (−1, 2)·(2, 1) = 0; (−1, 2) × (2, 1) = (0, 0, −1·1 − 2·2)
             (
                 "vectors",
@@ -870,7 +870,64 @@ mod tests {
             ("cloth", "Lecture example", vec![]),
             ("deformables", "Lecture example", vec![]),
         ];
+        // the other presets; "~text" is a label that contains text (where the rest of the value
+        // is not hand-derived, the preset is checked for loading and showing its quantity)
+        cases.extend([
+            // Übung 1.1: (1, 1)/√2
+            (
+                "vectors",
+                "Übung 1.1",
+                vec![format!("v/|v| = ({h2:.3}, {h2:.3})")],
+            ),
+            // Übung 3.1: turn (1, 0) by 45°, then move by (1, 2), in homogeneous coordinates
+            (
+                "matrices",
+                "Übung 3.1 (3×3)",
+                vec![format!("A·v = ({:.3}, {:.3}, 1.000)", 1.0 + h2, 2.0 + h2)],
+            ),
+            // decision 5: from the printed guess eye = (4, 1) the marker is behind the camera
+            (
+                "tracking",
+                "printed guess eye = (4, 1)",
+                vec!["~ε = point behind the camera".into()],
+            ),
+            (
+                "skinning",
+                "Gaussian, σ estimated (6.2.3)",
+                vec!["~σ = 0.".into(), "~weight bone 2 = ".into()],
+            ),
+            (
+                "skinning",
+                "twist: LBS vs DQS",
+                vec!["~weight bone 2 = ".into()],
+            ),
+            ("ik", "planar chain, 4 links", vec!["~residual = ".into()]),
+            (
+                "lines-planes",
+                "coincident",
+                vec!["intersection = every point: the lines coincide".into()],
+            ),
+            (
+                "lines-planes",
+                "Übung 7.1",
+                vec!["intersection = (2.000, 2.000)".into()],
+            ),
+            (
+                "particles",
+                "flame (buoyancy, drag)",
+                vec!["~F_G = m·g = ".into()],
+            ),
+            (
+                "rigid-bodies",
+                "box stack with contacts",
+                vec!["~contacts = ".into()],
+            ),
+            ("lighting", "Lecture example", vec![]),
+            ("lighting", "grazing view, trilinear", vec![]),
+            ("cloth", "implicit Euler [BW98]", vec![]),
+        ]);
         let mut scenes_seen = std::collections::BTreeSet::new();
+        let mut presets_seen = std::collections::BTreeSet::new();
         for (scene, button, labels) in &cases {
             scenes_seen.insert(*scene);
             let mut h = harness(scene);
@@ -885,12 +942,62 @@ mod tests {
             // the IK scene converges over frames from the straight chain
             h.run_steps(if *scene == "ik" { 40 } else { 3 });
             for l in labels {
+                let found = match l.strip_prefix('~') {
+                    Some(part) => h.query_all(By::new().label_contains(part)).next().is_some(),
+                    None => h.query_by_label(l).is_some(),
+                };
+                assert!(found, "{scene} / {button}: the panel does not show {l:?}");
+            }
+            presets_seen.insert((*scene, *button));
+        }
+        // every preset button of every scene was pressed above
+        for s in crate::scenes::registry() {
+            for p in s.presets() {
                 assert!(
-                    h.query_by_label(l).is_some(),
-                    "{scene} / {button}: the panel does not show {l:?}"
+                    presets_seen.contains(&(s.name(), p.label)),
+                    "{}: preset {} has no case",
+                    s.name(),
+                    p.id
                 );
             }
         }
+        // clicking the arm picks the vertex under the pointer: its index and rest position move
+        // to the panel (a click on the view's centre row and below, until one hits the arm)
+        let mut h = harness("skinning");
+        h.run_steps(3);
+        let mut picked = None;
+        for dy in (0..120).step_by(8) {
+            let pos = egui::pos2(570.0, 360.0 + dy as f32);
+            for pressed in [true, false] {
+                h.input_mut().events.push(egui::Event::PointerMoved(pos));
+                h.input_mut().events.push(egui::Event::PointerButton {
+                    pos,
+                    button: egui::PointerButton::Primary,
+                    pressed,
+                    modifiers: egui::Modifiers::NONE,
+                });
+                h.run_steps(1);
+            }
+            h.run_steps(1);
+            let v = h
+                .state()
+                .scene_as::<SkinningScene>()
+                .map_or(0, |s| s.settings.picked_vertex);
+            if v != 0 {
+                picked = Some(v);
+                break;
+            }
+        }
+        let v = picked.expect("a click on the arm picks a vertex");
+        let s = h
+            .state()
+            .scene_as::<SkinningScene>()
+            .unwrap()
+            .settings
+            .clone();
+        let w = crate::scenes::skinning::arm_vertex_weights(&s, v).unwrap();
+        let want = format!("rest position = {}", crate::scenes::fmt3(w.rest));
+        assert!(h.query_by_label(&want).is_some(), "no {want:?}");
         // the lighting preset chose the anisotropic filter
         let mut h = harness("lighting");
         h.run_steps(2);

@@ -152,7 +152,7 @@ impl super::Scene for RigidScene {
             super::LECTURE,
             Preset {
                 id: "stack",
-                label: "box stack",
+                label: "box stack with contacts",
             },
         ]
     }

@@ -333,7 +333,32 @@ impl SkinningScene {
                 });
             }
         }
+        // the vertex whose weights the panel lists
+        if let Some(p) = pos.get(s.picked_vertex) {
+            self.points.push(Billboard {
+                center: p.to_array(),
+                size: 0.09,
+                color: [1.0, 0.9, 0.2, 1.0],
+            });
+        }
         self.arm = Some((g, mesh, s.clone()));
+    }
+
+    /// The arm's vertex under `pixel` of the view drawn with `pipeline`: the corner of the hit
+    /// triangle nearest to the hit point, on the skinned mesh as drawn.
+    fn pick_vertex(
+        &self,
+        pipeline: &cgar_math::camera::GpuPipeline,
+        pixel: glam::Vec2,
+    ) -> Option<usize> {
+        let (_, mesh, _) = self.arm.as_ref()?;
+        let scene = cgar_render::picking::PickScene::build(&[(mesh, Mat4::IDENTITY)]).ok()?;
+        let hit = scene.pick(pipeline, pixel).ok()??;
+        let tri = mesh.indices.get(3 * hit.triangle..3 * hit.triangle + 3)?;
+        tri.iter().map(|&i| i as usize).min_by(|&a, &b| {
+            let d = |i: usize| (mesh.positions[i] - hit.point).length_squared();
+            d(a).total_cmp(&d(b))
+        })
     }
 }
 
@@ -433,6 +458,7 @@ impl super::Scene for SkinningScene {
             );
             ui.add(egui::Slider::new(&mut s.nearest_n, 0..=2).text("nearest n bones (0 = all)"));
             ui.checkbox(&mut s.show_weights, "weights as colours (red = bone 2)");
+            ui.label("Click the arm to pick a vertex (yellow), or type its index:");
             ui.horizontal(|ui| {
                 let l = ui.label("vertex").id;
                 ui.add(egui::DragValue::new(&mut s.picked_vertex).range(0..=40 * 25))
@@ -479,7 +505,7 @@ impl super::Scene for SkinningScene {
         })
         .collect();
         let size = ui.available_size();
-        self.viewport.show(
+        let shown = self.viewport.show(
             ui,
             gfx,
             size,
@@ -490,6 +516,13 @@ impl super::Scene for SkinningScene {
             }),
             true,
         );
+        if !self.settings.cesium_man
+            && shown.response.clicked()
+            && let (Some(px), Some(pipe)) = (shown.hover_pixel(), shown.pipeline)
+            && let Some(v) = self.pick_vertex(&pipe, px)
+        {
+            self.settings.picked_vertex = v;
+        }
     }
 }
 
