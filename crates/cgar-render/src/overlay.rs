@@ -38,8 +38,13 @@ pub enum PointBlend {
     /// Standard "over" alpha blending.
     #[default]
     Alpha,
-    /// Additive: colour × alpha added (glowing fire).
+    /// Additive: colour × alpha added (glow; many sprites saturate to white).
     Additive,
+    /// Premultiplied alpha "over": `color` is premultiplied (rgb already × α); a sprite adds
+    /// its rgb and hides 1 − α of what is behind. Dense overlaps converge to the colour rgb/α
+    /// rather than to white, so a fire's colour over life stays visible; a low α with a bright
+    /// rgb glows, a high α with a dark rgb is smoke.
+    Premultiplied,
 }
 
 /// A GPU buffer rewritten every frame that keeps its allocation while the data fits.

@@ -606,15 +606,19 @@ pub mod fire {
         }
     }
 
-    /// Premultiplied-alpha colour over life t ∈ [0, 1]: white-yellow core, orange, red, then
-    /// fading dark smoke.
+    /// Premultiplied-alpha colour over life t ∈ [0, 1]: a white-yellow core, orange, red, then
+    /// grey smoke fading out. The opacity stays below one and falls over life, so that blended
+    /// premultiplied ("over") dense regions converge to these colours and sparse edges fade;
+    /// the smoke's grey is darker than the flame and more opaque than its brightness.
     pub fn colour(t: f32) -> Vec4 {
-        const KEYS: [(f32, [f32; 4]); 5] = [
-            (0.0, [1.0, 0.95, 0.7, 1.0]),
-            (0.2, [1.0, 0.7, 0.2, 0.9]),
-            (0.5, [0.9, 0.3, 0.05, 0.6]),
-            (0.8, [0.3, 0.1, 0.05, 0.25]),
-            (1.0, [0.1, 0.1, 0.1, 0.0]),
+        // linear RGB (the renderer encodes sRGB): red needs little green in linear light
+        const KEYS: [(f32, [f32; 4]); 6] = [
+            (0.0, [1.0, 0.85, 0.45, 0.65]),
+            (0.15, [1.0, 0.45, 0.06, 0.55]),
+            (0.4, [0.75, 0.1, 0.012, 0.45]),
+            (0.65, [0.25, 0.04, 0.01, 0.32]),
+            (0.8, [0.06, 0.055, 0.05, 0.22]),
+            (1.0, [0.08, 0.08, 0.08, 0.0]),
         ];
         let t = t.clamp(0.0, 1.0);
         for w in KEYS.windows(2) {
@@ -894,7 +898,13 @@ mod tests {
 
     #[test]
     fn fire_colour_fades_out() {
-        assert!(fire::colour(0.0).w > 0.9);
+        // opaque enough to read as a core, fading to nothing; red before smoke
+        assert!(fire::colour(0.0).w > 0.5 && fire::colour(0.0).x > 0.6);
+        let mid = fire::colour(0.4);
+        assert!(
+            mid.x > 2.0 * mid.y && mid.y > 2.0 * mid.z,
+            "orange-red: {mid}"
+        );
         assert_eq!(fire::colour(1.0).w, 0.0);
         assert!(fire::size(0.5) > fire::size(0.0));
         let mut s = fire_system();

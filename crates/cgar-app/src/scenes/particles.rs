@@ -1,11 +1,13 @@
 //! Scene 8.1: particles and fire (Skript 8.1) — an emitter with rate, lifetime, start
 //! velocity and mass, wind and gravity, the time step and the integrator (the lecture's
-//! explicit Euler first); particles drawn as additive billboards; particle count and step
+//! explicit Euler first); particles drawn as billboards blended premultiplied (the flame keeps
+//! its colour over life where it is dense; additive glow and plain alpha to compare); particle
+//! count and step
 //! time.
 
 use cgar_render::overlay::{Billboard, PointBlend};
 use cgar_render::renderer::Overlay;
-use cgar_sim::particles::{Emitter, ParticleParams, ParticleSystem, fire};
+use cgar_sim::particles::{Emitter, Forces, ParticleParams, ParticleSystem, fire};
 use glam::{Vec3, Vec4};
 
 use cgar_sim::integrator::Integrator;
@@ -20,8 +22,8 @@ pub struct ParticlesSettings {
     pub params: ParticleParams,
     /// The emitter (the fire preset's, at 50 000 particles/s).
     pub emitter: Emitter,
-    /// Additive blending (fire) instead of alpha.
-    pub additive: bool,
+    /// How the billboards blend (premultiplied by default: dense fire keeps its colour).
+    pub blend: PointBlend,
     /// Pause the simulation.
     pub paused: bool,
     /// The time step Δt in s (one step per frame). Default 1/60.
@@ -32,14 +34,18 @@ impl Default for ParticlesSettings {
     fn default() -> Self {
         Self {
             params: ParticleParams {
-                forces: fire::forces(),
+                // a light breeze: the preset's 2 m/s² sideways bends the flame flat
+                forces: Forces {
+                    wind: Vec3::new(0.0005, 0.0, 0.0),
+                    ..fire::forces()
+                },
                 ..Default::default()
             },
             emitter: Emitter {
                 rate: DEFAULT_RATE,
                 ..fire::emitter(Vec3::ZERO)
             },
-            additive: true,
+            blend: PointBlend::Premultiplied,
             paused: false,
             dt: crate::app::FRAME_DT,
         }
@@ -131,6 +137,10 @@ impl ParticlesState {
                     }
                 }),
         );
+        // "over" blending depends on the order: the oldest (smoke) first, the young bright
+        // core last, on top (the alpha of a colour falls over life, so it sorts by age)
+        self.billboards
+            .sort_unstable_by(|a, b| a.color[3].total_cmp(&b.color[3]));
         self.stride = stride;
     }
 }
@@ -262,7 +272,15 @@ impl super::Scene for ParticlesScene {
                 .logarithmic(true)
                 .text("max particles"),
         );
-        ui.checkbox(&mut s.additive, "additive blending");
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut s.blend, PointBlend::Premultiplied, "premultiplied");
+            ui.radio_value(&mut s.blend, PointBlend::Additive, "additive");
+            ui.radio_value(&mut s.blend, PointBlend::Alpha, "alpha");
+        });
+        ui.small(
+            "Additive sprites add up to white where they are dense; premultiplied ones converge \
+             to their own colour, so the core stays yellow and the tips red and smoky.",
+        );
         ui.checkbox(&mut s.paused, "pause");
         if ui.button("Reset particles").clicked() {
             self.state = Lazy::Untried;
@@ -307,11 +325,7 @@ impl super::Scene for ParticlesScene {
         let (Some(gfx), Some(st)) = (gfx, self.state.get()) else {
             return;
         };
-        let blend = if self.settings.additive {
-            PointBlend::Additive
-        } else {
-            PointBlend::Alpha
-        };
+        let blend = self.settings.blend;
         let size = ui.available_size();
         self.viewport.show(
             ui,

@@ -394,6 +394,7 @@ impl Renderer {
                 pass.set_pipeline(match overlay.blend {
                     PointBlend::Alpha => &self.points_alpha,
                     PointBlend::Additive => &self.points_additive,
+                    PointBlend::Premultiplied => &self.points_premultiplied,
                 });
                 pass.set_bind_group(0, &frame_group, &[]);
                 pass.set_bind_group(1, &points_group, &[]);

@@ -205,6 +205,7 @@ pub struct Renderer {
     lines_pipeline: wgpu::RenderPipeline,
     points_alpha: wgpu::RenderPipeline,
     points_additive: wgpu::RenderPipeline,
+    points_premultiplied: wgpu::RenderPipeline,
     buffers: std::sync::Mutex<(DynamicBuffer, DynamicBuffer)>,
     points_uniform_layout: wgpu::BindGroupLayout,
     samples: u32,
@@ -240,6 +241,8 @@ struct PipelineSpec<'a> {
     blend: Option<wgpu::BlendState>,
     depth_write: bool,
     depth_compare: wgpu::CompareFunction,
+    /// The fragment entry point.
+    fragment: &'a str,
 }
 
 fn build_pipeline(
@@ -270,7 +273,7 @@ fn build_pipeline(
         },
         fragment: Some(wgpu::FragmentState {
             module: spec.module,
-            entry_point: Some("fs_main"),
+            entry_point: Some(spec.fragment),
             compilation_options: wgpu::PipelineCompilationOptions {
                 constants: &[("ENCODE_SRGB", f64::from(u8::from(!format.is_srgb())))],
                 ..Default::default()
@@ -408,6 +411,7 @@ impl Renderer {
                 blend: None,
                 depth_write: true,
                 depth_compare: wgpu::CompareFunction::Less,
+                fragment: "fs_main",
             },
             (samples, format),
         );
@@ -449,6 +453,7 @@ impl Renderer {
                 blend: None,
                 depth_write: true,
                 depth_compare: wgpu::CompareFunction::LessEqual,
+                fragment: "fs_main",
             },
             (samples, format),
         );
@@ -479,6 +484,7 @@ impl Renderer {
                 blend: Some(wgpu::BlendState::ALPHA_BLENDING),
                 depth_write: false,
                 depth_compare: wgpu::CompareFunction::LessEqual,
+                fragment: "fs_main",
             },
             (samples, format),
         );
@@ -496,11 +502,33 @@ impl Renderer {
                 blend: Some(additive),
                 depth_write: false,
                 depth_compare: wgpu::CompareFunction::LessEqual,
+                fragment: "fs_main",
+            },
+            (samples, format),
+        );
+        // premultiplied "over": a sprite adds its (emitted) colour and hides (1 − α) of what is
+        // behind, so many sprites of one colour converge to that colour instead of white
+        let points_premultiplied = build_pipeline(
+            device,
+            PipelineSpec {
+                label: "cgar points premultiplied",
+                layout: &points_layout,
+                module: &points_module,
+                buffer: point_buffer(),
+                primitive: wgpu::PrimitiveState {
+                    topology: wgpu::PrimitiveTopology::TriangleList,
+                    ..Default::default()
+                },
+                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
+                depth_write: false,
+                depth_compare: wgpu::CompareFunction::LessEqual,
+                fragment: "fs_premultiplied",
             },
             (samples, format),
         );
         Ok(Self {
             pipeline,
+            points_premultiplied,
             frame_layout,
             object_layout,
             lines_pipeline,

@@ -170,6 +170,85 @@ fn lines_and_points_match_their_golden_images() {
     );
 }
 
+/// Many sprites of one premultiplied colour (c·α, α) stacked on one spot: "over" blending
+/// converges to c itself, (1 − (1 − α)ⁿ)·c = c for n = 64, α = ½, while additive blending
+/// saturates to white — why the fire is drawn premultiplied. Expectation: the closed form,
+/// encoded to 8-bit sRGB by cgar-render's own `color::linear_to_srgb` (checked elsewhere against
+/// the sRGB standard), ±3 levels.
+#[test]
+fn premultiplied_sprites_converge_to_their_colour_additive_ones_to_white() {
+    let Some(gpu) =
+        gpu_or_skip("premultiplied_sprites_converge_to_their_colour_additive_ones_to_white")
+    else {
+        return;
+    };
+    let renderer = Renderer::new(&gpu).unwrap();
+    let camera = GpuCamera {
+        eye: Vec3::new(0.0, 0.0, 3.0),
+        target: Vec3::ZERO,
+        fovy: 40f32.to_radians(),
+        ..Default::default()
+    };
+    let pipe = GpuPipeline::new(&camera, 64, 64).unwrap();
+    let c = [0.9f32, 0.3, 0.05];
+    let a = 0.5;
+    let stack = |premultiplied: bool| -> Vec<Billboard> {
+        let color = if premultiplied {
+            [c[0] * a, c[1] * a, c[2] * a, a]
+        } else {
+            [c[0], c[1], c[2], a]
+        };
+        vec![
+            Billboard {
+                center: [0.0; 3],
+                size: 1.0,
+                color,
+            };
+            64
+        ]
+    };
+    let draw = |blend, points: &[Billboard]| {
+        renderer
+            .render(
+                &gpu,
+                &Frame::new(pipe)
+                    .with_background(Vec4::new(0.0, 0.0, 0.0, 1.0))
+                    .with_overlay(Overlay {
+                        lines: &[],
+                        points,
+                        blend,
+                    }),
+            )
+            .unwrap()
+    };
+    let pre = draw(PointBlend::Premultiplied, &stack(true));
+    let add = draw(PointBlend::Additive, &stack(false));
+    let centre = |img: &RgbaImage| img.get_pixel(32, 32).0;
+    let want = c.map(|x| (crate::color::linear_to_srgb(x) * 255.0).round() as i32);
+    let got = centre(&pre);
+    for k in 0..3 {
+        assert!(
+            (got[k] as i32 - want[k]).abs() <= 3,
+            "premultiplied: {got:?}, expected the colour itself {want:?}"
+        );
+    }
+    let white = centre(&add);
+    assert!(
+        white[0] == 255 && white[1] == 255,
+        "additive saturates: {white:?}"
+    );
+    // a single premultiplied sprite over black is its own premultiplied colour
+    let one = draw(PointBlend::Premultiplied, &stack(true)[..1]);
+    let want1 = c.map(|x| (crate::color::linear_to_srgb(x * a) * 255.0).round() as i32);
+    let got1 = centre(&one);
+    for k in 0..3 {
+        assert!(
+            (got1[k] as i32 - want1[k]).abs() <= 3,
+            "{got1:?} vs {want1:?}"
+        );
+    }
+}
+
 /// A checkerboard plane receding to the horizon under each filter: nearest and bilinear
 /// alias in the distance (moiré), trilinear fades to grey. Same tolerance as the lit cube.
 #[test]
@@ -277,22 +356,30 @@ fn textured_plane_under_each_filter_matches_its_golden_image() {
         Tolerance { mean: 1.0, p99: 12 },
     )
     .unwrap_or_else(|e| panic!("{e}"));
-    let spread = |img: &RgbaImage| -> f64 {
-        let y0 = (0..img.height())
-            .find(|&y| img.get_pixel(96, y).0[2] < 150)
-            .unwrap_or(40);
-        let v: Vec<f64> = (y0 + 2..y0 + 14)
-            .flat_map(|y| (0..img.width()).map(move |x| (x, y)))
-            .map(|(x, y)| img.get_pixel(x, y).0[0] as f64)
-            .collect();
-        let mean = v.iter().sum::<f64>() / v.len() as f64;
-        (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+    // the horizon: the first row where the (aliasing) nearest image leaves the sky colour
+    let sky = images[0].get_pixel(96, 0).0;
+    let horizon = (0..images[0].height())
+        .find(|&y| images[0].get_pixel(96, y).0 != sky)
+        .unwrap_or(40);
+    // the mean over the 16 rows below it of each row's spread of the red channel: how much of
+    // the checker's contrast survives in the distance
+    let contrast = |img: &RgbaImage| -> f64 {
+        let rows = horizon..horizon + 16;
+        let n = rows.len() as f64;
+        rows.map(|y| {
+            let v: Vec<f64> = (0..img.width())
+                .map(|x| img.get_pixel(x, y).0[0] as f64)
+                .collect();
+            let mean = v.iter().sum::<f64>() / v.len() as f64;
+            (v.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / v.len() as f64).sqrt()
+        })
+        .sum::<f64>()
+            / n
     };
+    let (tri, ani, near) = (contrast(&images[2]), contrast(&aniso), contrast(&images[0]));
     assert!(
-        spread(&aniso) > 1.3 * spread(&images[2]),
-        "anisotropic {} vs trilinear {}",
-        spread(&aniso),
-        spread(&images[2])
+        ani > 2.0 * tri && ani < 0.5 * near,
+        "distant contrast: anisotropic {ani:.1}, trilinear {tri:.1}, nearest (aliased) {near:.1}"
     );
 }
 

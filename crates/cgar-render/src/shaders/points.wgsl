@@ -57,3 +57,14 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
     let falloff = 1.0 - smoothstep(0.5, 1.0, r);
     return encode_output(vec4<f32>(in.color.rgb, in.color.a * falloff));
 }
+
+// For premultiplied colours (PointBlend::Premultiplied): the falloff scales rgb and alpha alike.
+@fragment
+fn fs_premultiplied(in: VertexOut) -> @location(0) vec4<f32> {
+    let r = length(in.uv);
+    if r > 1.0 {
+        discard;
+    }
+    let falloff = 1.0 - smoothstep(0.5, 1.0, r);
+    return encode_output(in.color * falloff);
+}
