@@ -1064,8 +1064,9 @@ mod tests {
     }
 
     /// Snapshots of four scenes against `assets/golden/app-*.png` with the renderer's golden
-    /// tolerance (mean ≤ 1.0, p99 ≤ 12 grey levels): egui text and lines rasterise the same
-    /// on lavapipe from run to run; the tolerance absorbs driver-version antialiasing changes.
+    /// tolerance (at most 1/2000 of the pixels off by more than 24 levels, mean difference over
+    /// the foreground ≤ 1.5): egui text and lines rasterise the same on lavapipe from run to
+    /// run; a number that changes, an erased vector or a shifted panel does not pass.
     #[test]
     fn scene_snapshots_match_their_golden_images() {
         if gpu_or_skip("scene_snapshots_match_their_golden_images").is_none() {
@@ -1075,12 +1076,8 @@ mod tests {
             let mut h = harness(scene);
             h.run_steps(4);
             let img = h.render().unwrap_or_else(|e| panic!("{e}"));
-            check(
-                &format!("app-{scene}"),
-                &img,
-                Tolerance { mean: 1.0, p99: 12 },
-            )
-            .unwrap_or_else(|e| panic!("{e}"));
+            check(&format!("app-{scene}"), &img, Tolerance::default())
+                .unwrap_or_else(|e| panic!("{e}"));
         }
     }
 

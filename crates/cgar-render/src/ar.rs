@@ -599,10 +599,9 @@ mod tests {
         let out = scene
             .augment(&gpu, &renderer, &frame, &t.poses.best.pose)
             .unwrap();
-        // noise is seeded, so frames repeat; the tolerance of the other goldens (lavapipe
-        // rasterisation differences stay below mean 1.0, p99 12)
-        check("ar-augmented", &out, Tolerance { mean: 1.0, p99: 12 })
-            .unwrap_or_else(|e| panic!("{e}"));
+        // noise is seeded, so frames repeat; the tolerance of the other goldens (at most 1/2000
+        // of the pixels off by more than 24 levels)
+        check("ar-augmented", &out, Tolerance::default()).unwrap_or_else(|e| panic!("{e}"));
         // the cube covers the marker centre in the augmented frame, not in the camera frame
         let c = scene
             .settings()

@@ -2,8 +2,10 @@
 //! this repository, so it is a test helper, not part of the published API).
 //!
 //! An image is compared with `assets/golden/<name>.png` by the per-pixel difference (the
-//! largest channel difference, 0–255): its mean and its 99th percentile must stay within the
-//! given limits. On failure `<name>-actual.png` and `<name>-diff.png` (git-ignored) are written
+//! largest channel difference, 0–255): at most a small number of pixels may differ by more than
+//! a threshold, and the mean difference over the foreground (where either image is not the
+//! background) must stay small. A test in this module proves the oracle on every committed
+//! golden: an object erased, a 2-pixel shift and a swapped blend mode are each rejected. On failure `<name>-actual.png` and `<name>-diff.png` (git-ignored) are written
 //! next to the golden. `UPDATE_GOLDEN=1` rewrites the golden instead of comparing.
 
 use std::path::{Path, PathBuf};
@@ -15,48 +17,103 @@ pub fn golden_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/golden")
 }
 
-/// Limits for a comparison.
+/// Limits for a comparison: how many pixels may differ visibly, and how much on average where
+/// the picture is (not its background).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Tolerance {
-    /// Largest allowed mean per-pixel difference (0–255).
-    pub mean: f64,
-    /// Largest allowed 99th-percentile per-pixel difference (0–255).
-    pub p99: u8,
+    /// A pixel differs when its largest channel difference exceeds this (0–255). Default 24:
+    /// above a driver's antialiasing noise, below any visible edge.
+    pub threshold: u8,
+    /// Most differing pixels allowed: this fraction of the image (at least 8 pixels).
+    /// Default 1/2000 (461 of 1280×720, 8 of 192×128): an erased object, a 2-pixel shift or a
+    /// swapped blend mode changes far more.
+    pub max_fraction: f64,
+    /// Largest mean difference (0–255) over the foreground: the pixels where the golden or the
+    /// image is not the background (the golden's top-left colour). Default 1.5.
+    pub max_mean: f64,
+}
+
+impl Default for Tolerance {
+    fn default() -> Self {
+        Self {
+            threshold: 24,
+            max_fraction: 1.0 / 2000.0,
+            max_mean: 1.5,
+        }
+    }
+}
+
+impl Tolerance {
+    /// The most differing pixels allowed in an image of `pixels` pixels.
+    pub fn max_pixels(&self, pixels: usize) -> usize {
+        ((pixels as f64 * self.max_fraction) as usize).max(8)
+    }
 }
 
 /// The outcome of a comparison.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Comparison {
-    /// Mean per-pixel difference.
-    pub mean: f64,
-    /// 99th-percentile per-pixel difference.
-    pub p99: u8,
+    /// Pixels whose largest channel difference exceeds the threshold.
+    pub differing: usize,
+    /// Foreground pixels (not the background colour in the golden or in the image).
+    pub foreground: usize,
+    /// Mean largest-channel difference over the foreground.
+    pub mean_foreground: f64,
     /// Largest difference.
     pub max: u8,
 }
 
-/// Per-pixel difference statistics of two images of equal size (`None` if sizes differ) and
-/// the difference image (the difference as grey, amplified ×4).
-pub fn compare(actual: &RgbaImage, expected: &RgbaImage) -> Option<(Comparison, RgbaImage)> {
+impl Comparison {
+    /// Whether the comparison is within `tol` for an image of `pixels` pixels.
+    pub fn within(&self, tol: &Tolerance, pixels: usize) -> bool {
+        self.differing <= tol.max_pixels(pixels) && self.mean_foreground <= tol.max_mean
+    }
+}
+
+/// Difference statistics of two images of equal size (`None` if sizes differ) under the
+/// threshold of `tol`, and the difference image (the difference as grey, amplified ×4;
+/// differing pixels red).
+pub fn compare(
+    actual: &RgbaImage,
+    expected: &RgbaImage,
+    tol: &Tolerance,
+) -> Option<(Comparison, RgbaImage)> {
     if actual.dimensions() != expected.dimensions() {
         return None;
     }
-    let mut diffs: Vec<u8> = Vec::with_capacity((actual.width() * actual.height()) as usize);
+    let background = expected.get_pixel(0, 0).0;
+    let is_background = |p: &Rgba<u8>| (0..3).all(|c| p.0[c].abs_diff(background[c]) <= 2);
     let mut img = RgbaImage::new(actual.width(), actual.height());
+    let (mut differing, mut foreground, mut sum, mut max) = (0usize, 0usize, 0.0f64, 0u8);
     for ((a, e), d) in actual.pixels().zip(expected.pixels()).zip(img.pixels_mut()) {
         let m = (0..4).map(|c| a.0[c].abs_diff(e.0[c])).max().unwrap_or(0);
-        diffs.push(m);
-        let g = m.saturating_mul(4);
-        *d = Rgba([g, g, g, 255]);
+        max = max.max(m);
+        if !(is_background(a) && is_background(e)) {
+            foreground += 1;
+            sum += m as f64;
+        }
+        *d = if m > tol.threshold {
+            differing += 1;
+            Rgba([255, 0, 0, 255])
+        } else {
+            let g = m.saturating_mul(4);
+            Rgba([g, g, g, 255])
+        };
     }
-    let mean = diffs.iter().map(|&x| x as f64).sum::<f64>() / diffs.len().max(1) as f64;
-    let max = diffs.iter().copied().max().unwrap_or(0);
-    diffs.sort_unstable();
-    let p99 = diffs
-        .get(((diffs.len() as f64) * 0.99) as usize)
-        .copied()
-        .unwrap_or(max);
-    Some((Comparison { mean, p99, max }, img))
+    let mean_foreground = if foreground == 0 {
+        0.0
+    } else {
+        sum / foreground as f64
+    };
+    Some((
+        Comparison {
+            differing,
+            foreground,
+            mean_foreground,
+            max,
+        },
+        img,
+    ))
 }
 
 /// Compares `actual` with the golden `name`; see the module docs. Returns the statistics, or
@@ -68,8 +125,9 @@ pub fn check(name: &str, actual: &RgbaImage, tol: Tolerance) -> Result<Compariso
         std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
         actual.save(&golden).map_err(|e| e.to_string())?;
         return Ok(Comparison {
-            mean: 0.0,
-            p99: 0,
+            differing: 0,
+            foreground: 0,
+            mean_foreground: 0.0,
             max: 0,
         });
     }
@@ -83,7 +141,8 @@ pub fn check(name: &str, actual: &RgbaImage, tol: Tolerance) -> Result<Compariso
         .to_rgba8();
     let actual_path = dir.join(format!("{name}-actual.png"));
     let diff_path = dir.join(format!("{name}-diff.png"));
-    match compare(actual, &expected) {
+    let pixels = (actual.width() * actual.height()) as usize;
+    match compare(actual, &expected, &tol) {
         None => {
             let _ = actual.save(&actual_path);
             Err(format!(
@@ -92,15 +151,18 @@ pub fn check(name: &str, actual: &RgbaImage, tol: Tolerance) -> Result<Compariso
                 expected.dimensions()
             ))
         }
-        Some((c, diff)) if c.mean > tol.mean || c.p99 > tol.p99 => {
+        Some((c, diff)) if !c.within(&tol, pixels) => {
             let _ = actual.save(&actual_path);
             let _ = diff.save(&diff_path);
             Err(format!(
-                "{name}: mean difference {:.3} (limit {}), p99 {} (limit {}), max {}; see {} and {}",
-                c.mean,
-                tol.mean,
-                c.p99,
-                tol.p99,
+                "{name}: {} pixels differ by more than {} (limit {}), mean over the {} foreground \
+                 pixels {:.3} (limit {}), max {}; see {} and {}",
+                c.differing,
+                tol.threshold,
+                tol.max_pixels(pixels),
+                c.foreground,
+                c.mean_foreground,
+                tol.max_mean,
                 c.max,
                 actual_path.display(),
                 diff_path.display()
@@ -116,12 +178,113 @@ mod tests {
 
     #[test]
     fn statistics_of_a_known_difference() {
+        let tol = Tolerance::default();
         let a = RgbaImage::from_pixel(20, 20, Rgba([10, 10, 10, 255]));
         let mut b = a.clone();
-        b.put_pixel(0, 0, Rgba([110, 10, 10, 255]));
-        let (c, _) = compare(&a, &b).unwrap();
-        assert_eq!((c.max, c.p99), (100, 0));
-        assert!((c.mean - 0.25).abs() < 1e-12);
-        assert!(compare(&a, &RgbaImage::new(3, 3)).is_none());
+        b.put_pixel(0, 1, Rgba([110, 10, 10, 255]));
+        b.put_pixel(3, 3, Rgba([30, 10, 10, 255]));
+        let (c, _) = compare(&a, &b, &tol).unwrap();
+        // two foreground pixels (where b is not the background), one above the threshold
+        assert_eq!((c.max, c.differing, c.foreground), (100, 1, 2));
+        assert!((c.mean_foreground - 60.0).abs() < 1e-12);
+        assert!(compare(&a, &RgbaImage::new(3, 3), &tol).is_none());
+        assert_eq!(tol.max_pixels(1280 * 720), 460);
+        assert_eq!(tol.max_pixels(100), 8);
+    }
+
+    /// The goldens of the repository, without the failure leftovers.
+    fn goldens() -> Vec<(String, RgbaImage)> {
+        let mut out: Vec<(String, RgbaImage)> = std::fs::read_dir(golden_dir())
+            .map(|d| {
+                d.filter_map(|e| e.ok())
+                    .map(|e| e.path())
+                    .filter(|p| p.extension().is_some_and(|x| x == "png"))
+                    .filter(|p| {
+                        let n = p.file_stem().and_then(|s| s.to_str()).unwrap_or("");
+                        !n.ends_with("-actual") && !n.ends_with("-diff")
+                    })
+                    .filter_map(|p| {
+                        let name = p.file_stem()?.to_str()?.to_string();
+                        Some((name, image::open(&p).ok()?.to_rgba8()))
+                    })
+                    .collect()
+            })
+            .unwrap_or_default();
+        out.sort_by(|a, b| a.0.cmp(&b.0));
+        out
+    }
+
+    fn passes(a: &RgbaImage, b: &RgbaImage) -> bool {
+        let tol = Tolerance::default();
+        compare(a, b, &tol).is_some_and(|(c, _)| c.within(&tol, (a.width() * a.height()) as usize))
+    }
+
+    /// The golden shifted right by `k` pixels (the left columns repeat).
+    fn shifted(img: &RgbaImage, k: u32) -> RgbaImage {
+        RgbaImage::from_fn(img.width(), img.height(), |x, y| {
+            *img.get_pixel(x.saturating_sub(k), y)
+        })
+    }
+
+    /// The golden with its densest patch of foreground (a square of side 1/12 of the smaller
+    /// side, at least 10 pixels) painted in the background colour: an object erased.
+    fn erased(img: &RgbaImage) -> RgbaImage {
+        let bg = *img.get_pixel(0, 0);
+        let side = (img.width().min(img.height()) / 12).max(10);
+        let fg = |x: u32, y: u32| {
+            let p = img.get_pixel(x, y);
+            (0..3).any(|c| p.0[c].abs_diff(bg.0[c]) > 40)
+        };
+        let mut best = (0, 0, 0);
+        for y0 in (0..img.height().saturating_sub(side)).step_by(side as usize / 2) {
+            for x0 in (0..img.width().saturating_sub(side)).step_by(side as usize / 2) {
+                let n = (y0..y0 + side)
+                    .flat_map(|y| (x0..x0 + side).map(move |x| (x, y)))
+                    .filter(|&(x, y)| fg(x, y))
+                    .count();
+                if n > best.0 {
+                    best = (n, x0, y0);
+                }
+            }
+        }
+        let mut out = img.clone();
+        for y in best.2..best.2 + side {
+            for x in best.1..best.1 + side {
+                out.put_pixel(x, y, bg);
+            }
+        }
+        out
+    }
+
+    /// The oracle sees a wrong picture: for every committed golden, the golden itself and a
+    /// copy with ±1 grey level of noise pass; an object erased and a 2-pixel shift are
+    /// rejected; so are the pairs that differ by one setting (alpha vs additive blending,
+    /// trilinear vs anisotropic filtering).
+    #[test]
+    fn every_golden_rejects_a_wrong_picture() {
+        let goldens = goldens();
+        assert!(goldens.len() >= 15, "{} goldens found", goldens.len());
+        let mut rng = cgar_math::random::SplitMix64::new(7);
+        for (name, g) in &goldens {
+            assert!(passes(g, g), "{name}: the golden itself");
+            let mut noisy = g.clone();
+            for p in noisy.pixels_mut() {
+                for c in 0..3 {
+                    let d = rng.below(3) as i32 - 1;
+                    p.0[c] = (p.0[c] as i32 + d).clamp(0, 255) as u8;
+                }
+            }
+            assert!(passes(&noisy, g), "{name}: ±1 level of noise must pass");
+            assert!(!passes(&shifted(g, 2), g), "{name}: a 2-pixel shift passes");
+            assert!(!passes(&erased(g), g), "{name}: an erased object passes");
+        }
+        let get = |n: &str| &goldens.iter().find(|(name, _)| name == n).unwrap().1;
+        for (a, b) in [
+            ("points-alpha", "points-additive"),
+            ("plane-trilinear", "plane-anisotropic"),
+            ("plane-nearest", "plane-bilinear"),
+        ] {
+            assert!(!passes(get(a), get(b)), "{a} passes as {b}");
+        }
     }
 }

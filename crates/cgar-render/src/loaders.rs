@@ -429,7 +429,7 @@ mod tests {
                         .with_items(&items),
                 )
                 .unwrap();
-            check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+            check(golden, &img, Tolerance::default()).unwrap_or_else(|e| panic!("{e}"));
         }
     }
 

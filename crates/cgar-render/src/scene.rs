@@ -583,8 +583,7 @@ mod tests {
             Vec4::new(0.0, 0.0, 0.0, 1.0),
         )
         .unwrap();
-        check("point-lights", &img, Tolerance { mean: 1.0, p99: 12 })
-            .unwrap_or_else(|e| panic!("{e}"));
+        check("point-lights", &img, Tolerance::default()).unwrap_or_else(|e| panic!("{e}"));
         scene.point_lights = vec![PointLight::default(); MAX_POINT_LIGHTS + 1];
         assert!(draw(&renderer, &gpu, &pipe, &scene, Vec4::ONE).is_err());
         scene.point_lights = vec![PointLight {

@@ -48,8 +48,7 @@ fn lit_cube_matches_its_golden_image() {
     };
     eprintln!("rendering on {}", gpu.describe());
     let (img, _, _) = cube_scene(&gpu, 256, 256);
-    let c =
-        check("lit-cube", &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+    let c = check("lit-cube", &img, Tolerance::default()).unwrap_or_else(|e| panic!("{e}"));
     eprintln!("lit-cube: {c:?}");
 }
 
@@ -144,7 +143,7 @@ fn lines_and_points_match_their_golden_images() {
                     }),
             )
             .unwrap();
-        check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+        check(golden, &img, Tolerance::default()).unwrap_or_else(|e| panic!("{e}"));
     }
     // the second frame reused the buffers of the first
     assert_eq!(renderer.overlay_reallocations(), (1, 1));
@@ -305,7 +304,7 @@ fn textured_plane_under_each_filter_matches_its_golden_image() {
                     .with_items(&[item]),
             )
             .unwrap();
-        check(golden, &img, Tolerance { mean: 1.0, p99: 12 }).unwrap_or_else(|e| panic!("{e}"));
+        check(golden, &img, Tolerance::default()).unwrap_or_else(|e| panic!("{e}"));
         images.push(img);
     }
     // far away (the rows just below the horizon) trilinear is smoother than nearest:
@@ -350,12 +349,7 @@ fn textured_plane_under_each_filter_matches_its_golden_image() {
                 .with_items(&[item]),
         )
         .unwrap();
-    check(
-        "plane-anisotropic",
-        &aniso,
-        Tolerance { mean: 1.0, p99: 12 },
-    )
-    .unwrap_or_else(|e| panic!("{e}"));
+    check("plane-anisotropic", &aniso, Tolerance::default()).unwrap_or_else(|e| panic!("{e}"));
     // the horizon: the first row where the (aliasing) nearest image leaves the sky colour
     let sky = images[0].get_pixel(96, 0).0;
     let horizon = (0..images[0].height())
