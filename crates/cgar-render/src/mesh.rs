@@ -291,15 +291,37 @@ mod tests {
     #[test]
     fn cylinder_is_closed_and_outward() {
         let c = Mesh::cylinder(0.2, 2.0, 8, 12).unwrap();
-        // every edge is shared by exactly two triangles (a closed surface)
+        // closed: every edge, taken between vertex *positions* (the caps have vertices of their
+        // own on the rims, for their own normals), is shared by exactly two triangles, once in
+        // each direction (consistently wound)
+        let key = |i: u32| {
+            (c.positions[i as usize] * 1e4)
+                .round()
+                .as_ivec3()
+                .to_array()
+        };
         let mut edges = std::collections::HashMap::new();
         for t in c.indices.chunks_exact(3) {
             for (a, b) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                *edges.entry((a.min(b), a.max(b))).or_insert(0) += 1;
+                let (ka, kb) = (key(a), key(b));
+                assert_ne!(ka, kb, "a degenerate edge");
+                let e = edges.entry((ka.min(kb), ka.max(kb))).or_insert((0, 0));
+                if ka < kb { e.0 += 1 } else { e.1 += 1 }
             }
         }
-        // the caps reuse no side vertex, so side/cap rims are open edges in index space: check
-        // the sides alone close around
+        assert!(
+            edges.values().all(|&k| k == (1, 1)),
+            "open or doubly-used edges: {:?}",
+            edges
+                .iter()
+                .filter(|(_, k)| **k != (1, 1))
+                .take(4)
+                .collect::<Vec<_>>()
+        );
+        // Euler's formula for a closed genus-0 surface: V − E + F = 2 (positions, not indices)
+        let v: std::collections::HashSet<_> = (0..c.positions.len() as u32).map(key).collect();
+        let f = c.indices.len() / 3;
+        assert_eq!(v.len() as i64 - edges.len() as i64 + f as i64, 2);
         let side_tris = 8 * 12 * 2;
         for t in c.indices.chunks_exact(3).take(side_tris) {
             let (a, b, d) = (
@@ -314,7 +336,6 @@ mod tests {
                 "side faces point outwards"
             );
         }
-        assert!(edges.values().all(|&k| k <= 2));
         assert!(Mesh::cylinder(0.0, 1.0, 1, 3).is_err());
     }
 

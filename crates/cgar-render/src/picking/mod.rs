@@ -365,9 +365,17 @@ mod tests {
         .unwrap()
     }
 
+    /// Every field the camera scene uses: the same mesh and triangle, the same point and
+    /// distance, the same barycentric weights.
     fn same_answer(a: Option<PickHit>, b: Option<PickHit>) -> bool {
         match (a, b) {
-            (Some(a), Some(b)) => (a.distance - b.distance).abs() < 1e-5,
+            (Some(a), Some(b)) => {
+                a.mesh == b.mesh
+                    && a.triangle == b.triangle
+                    && (a.distance - b.distance).abs() < 1e-5
+                    && (a.point - b.point).length() < 1e-5
+                    && (a.barycentric - b.barycentric).length() < 1e-4
+            }
             (None, None) => true,
             _ => false,
         }

@@ -362,28 +362,61 @@ mod tests {
         "CesiumMan/CesiumMan.gltf",
     ];
 
+    /// The bind pose against the rest hierarchy, by hand: each joint's global transform is the
+    /// product of its ancestors' node TRS matrices (walked here from the nodes' parent links,
+    /// not through `global_transforms`). Every shipped model is bound in its rest pose up to
+    /// the root's Z-up → Y-up turn: global(joint)·inverse_bind is one rigid rotation C for all
+    /// joints (the identity for SimpleSkin), and skinning at rest returns the bind-pose mesh
+    /// turned by C.
     #[test]
-    fn bind_pose_skinning_is_the_identity_for_every_model() {
+    fn the_rest_hierarchy_is_the_bind_pose() {
         for rel in MODELS {
             let path = asset(rel);
             let s = GltfSkins::load(&path).unwrap();
             assert!(!s.meshes.is_empty(), "{rel}: no skinned mesh");
-            for (m, mesh) in s.meshes.iter().enumerate() {
-                // globals at the bind pose: every joint's global is its inverse bind matrix's inverse
-                let mut globals = s.global_transforms(&s.local_transforms(None, 0.0).unwrap());
-                for (j, ibm) in mesh.joints.iter().zip(&mesh.inverse_bind) {
-                    globals[*j] = ibm.inverse();
+            let by_hand = |mut i: usize| -> Mat4 {
+                let mut m = Mat4::IDENTITY;
+                loop {
+                    let n = &s.nodes[i];
+                    m = Mat4::from_scale_rotation_translation(n.scale, n.rotation, n.translation)
+                        * m;
+                    match n.parent {
+                        Some(p) => i = p,
+                        None => return m,
+                    }
                 }
-                let jm = s.joint_matrices(m, &globals).unwrap();
-                let mut out = vec![Vec3::ZERO; mesh.positions.len()];
-                skin_lbs(&mesh.positions, &mesh.weights, &jm, &mut out).unwrap();
+            };
+            for (m, mesh) in s.meshes.iter().enumerate() {
+                let c0 = by_hand(mesh.joints[0]) * mesh.inverse_bind[0];
+                let worst = mesh
+                    .joints
+                    .iter()
+                    .zip(&mesh.inverse_bind)
+                    .map(|(j, ibm)| {
+                        let d = by_hand(*j) * *ibm - c0;
+                        d.to_cols_array().iter().fold(0.0f32, |a, x| a.max(x.abs()))
+                    })
+                    .fold(0.0f32, f32::max);
+                assert!(worst < 1e-5, "{rel}: the joints disagree on C by {worst}");
+                let r = glam::Mat3::from_mat4(c0);
+                assert!(
+                    (r.transpose() * r - glam::Mat3::IDENTITY)
+                        .to_cols_array()
+                        .iter()
+                        .all(|x| x.abs() < 1e-5)
+                        && (r.determinant() - 1.0).abs() < 1e-5
+                        && c0.w_axis.truncate().length() < 1e-5,
+                    "{rel}: C is not a rotation: {c0}"
+                );
+                let (rest, _) = s.skin(m, None, 0.0).unwrap();
                 let scale = mesh
                     .positions
                     .iter()
                     .map(|p| p.abs().max_element())
                     .fold(1.0f32, f32::max);
-                for (a, b) in out.iter().zip(&mesh.positions) {
-                    assert!((*a - *b).length() <= 1e-5 * scale, "{rel}: {a} vs {b}");
+                for (a, b) in rest.iter().zip(&mesh.positions) {
+                    let want = c0.transform_point3(*b);
+                    assert!((*a - want).length() <= 1e-5 * scale, "{rel}: {a} vs {want}");
                 }
                 assert_eq!(mesh.report.off_vertices, 0, "{rel}: {:?}", mesh.report);
             }
@@ -476,17 +509,55 @@ mod tests {
         let path = asset("SimpleSkin/SimpleSkin.gltf");
         let s = GltfSkins::load(&path).unwrap();
         let mesh = &s.meshes[0];
-        let t = 1.5;
-        let globals = s.global_transforms(&s.local_transforms(Some(0), t).unwrap());
+        // at a key time the pose is the file's key itself: joint 1's rotation there, put on its
+        // node's TRS and under its parent by hand (SimpleSkin's joint 0 does not move), gives
+        // the joint's global transform independently of the sampler and the hierarchy code
+        let joint = mesh.joints[1];
+        let ch = s.animations[0]
+            .channels
+            .iter()
+            .find(|c| c.node == joint && c.property == Property::Rotation)
+            .expect("SimpleSkin animates joint 1's rotation");
+        // the key turned furthest from rest
+        let k = (0..ch.times.len())
+            .max_by(|&a, &b| {
+                let angle = |i: usize| Quat::from_vec4(ch.values[i]).angle_between(Quat::IDENTITY);
+                angle(a).total_cmp(&angle(b))
+            })
+            .unwrap();
+        let t = ch.times[k];
+        let key = Quat::from_vec4(ch.values[k]).normalize();
+        assert!(
+            key.angle_between(Quat::IDENTITY) > 0.1,
+            "a key away from rest"
+        );
+        let trs =
+            |n: &Node, r: Quat| Mat4::from_scale_rotation_translation(n.scale, r, n.translation);
+        let node = &s.nodes[joint];
+        let parent = node.parent.map_or(Mat4::IDENTITY, |p| {
+            let pn = &s.nodes[p];
+            assert!(
+                pn.parent.is_none(),
+                "SimpleSkin's joint 1 hangs from the root joint"
+            );
+            trs(pn, pn.rotation)
+        });
+        let global = parent * trs(node, key);
         let (posed, _) = s.skin(0, Some(0), t).unwrap();
+        let mut checked = 0;
         for v in 0..mesh.positions.len() {
             let inf: Vec<(usize, f32)> = mesh.weights.influences(v).collect();
             if inf.len() == 1 && inf[0].0 == 1 {
-                let want = (globals[mesh.joints[1]] * mesh.inverse_bind[1])
-                    .transform_point3(mesh.positions[v]);
-                assert!((posed[v] - want).length() < 1e-6);
+                let want = (global * mesh.inverse_bind[1]).transform_point3(mesh.positions[v]);
+                assert!(
+                    (posed[v] - want).length() < 1e-5,
+                    "{v}: {} vs {want}",
+                    posed[v]
+                );
+                checked += 1;
             }
         }
+        assert!(checked > 0);
         // and the top of the skin has moved sideways from the rest pose
         let (rest, _) = s.skin(0, None, 0.0).unwrap();
         let top = mesh.positions.len() - 1;

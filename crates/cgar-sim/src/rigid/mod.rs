@@ -405,6 +405,7 @@ impl SecondOrderSystem<f64> for ForcedBody {
 mod tests {
     use super::*;
     use crate::integrator::{Integrator, Scratch, step};
+    use crate::rigid::{World2d, WorldParams};
 
     #[test]
     fn inertia_formulas() {
@@ -493,6 +494,58 @@ mod tests {
             .at(c, 0.0);
         assert!(t.contains(DVec2::new(0.5, 0.5)) && t.contains(DVec2::new(0.1, 1.8)));
         assert!(!t.contains(DVec2::new(1.2, 1.2)) && !t.contains(DVec2::new(-0.1, 0.5)));
+    }
+
+    /// A constant torque τ from a force kept perpendicular to the lever (re-applied each step
+    /// at the world point p + r(φ)), on a 2 × 1 m box of 3 kg (I = m(b² + h²)/12 = 1.25), no
+    /// gravity. The world's symplectic Euler gives, in closed form after n steps of Δt,
+    /// ω_n = n·Δt·τ/I and φ_n = Δt²·(τ/I)·n(n+1)/2, and the linear motion v_n = n·Δt·F/m. A
+    /// sign flip in τ = r_x F_y − r_y F_x or in `apply_force_at`, or a wrong mass or inertia,
+    /// changes these numbers.
+    #[test]
+    fn a_constant_torque_spins_the_body_up_in_closed_form() {
+        let params = WorldParams {
+            gravity: DVec2::ZERO,
+            ..WorldParams::default()
+        };
+        let mut w = World2d::new(params);
+        let b = RigidBody2d::new(
+            Shape::Rectangle {
+                width: 2.0,
+                height: 1.0,
+            },
+            3.0,
+        )
+        .unwrap();
+        assert_eq!((b.mass(), b.inertia()), (3.0, 1.25));
+        w.add(b);
+        let (dt, n, lever, f) = (0.01, 50, 0.8, 2.0);
+        let mut force_sum = DVec2::ZERO;
+        for _ in 0..n {
+            let body = &mut w.bodies[0];
+            let r = DVec2::from_angle(body.angle) * lever;
+            // perpendicular to r, counter-clockwise: τ = |r|·|F| = 1.6 N·m
+            let force = r.perp().normalize() * f;
+            force_sum += force;
+            body.apply_force_at(force, body.position + r).unwrap();
+            assert!((body.accumulated().1 - lever * f).abs() < 1e-12);
+            w.step(dt).unwrap();
+        }
+        let alpha = lever * f / 1.25;
+        let body = &w.bodies[0];
+        let nf = n as f64;
+        assert!((body.angular_velocity - nf * dt * alpha).abs() < 1e-12);
+        assert!((body.angle - dt * dt * alpha * nf * (nf + 1.0) / 2.0).abs() < 1e-12);
+        assert!((body.velocity - force_sum * dt / 3.0).length() < 1e-12);
+        // the velocity of a point on the body: v + ω × r
+        let r = DVec2::new(0.0, 0.5);
+        let v = body.velocity_at(body.position + r);
+        let want = body.velocity + DVec2::new(-r.y, r.x) * body.angular_velocity;
+        assert!((v - want).length() < 1e-12 && (v - body.velocity).x < 0.0);
+        // polygon area and inertia of a triangle by hand: legs 3, 3 → area 4.5
+        let (tri, _) =
+            ConvexPolygon::new(&[DVec2::ZERO, DVec2::new(3.0, 0.0), DVec2::new(0.0, 3.0)]).unwrap();
+        assert!((tri.area() - 4.5).abs() < 1e-12);
     }
 
     #[test]
