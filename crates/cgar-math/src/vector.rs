@@ -289,8 +289,16 @@ mod tests {
         assert!((a - core::f32::consts::FRAC_PI_2).abs() < 1e-6);
         // parallel vectors: rounding would push the cosine above 1 without the clamp
         let v = Vec3::new(0.1, 0.2, 0.3);
-        assert!(angle(v, v * 3.0).unwrap().is_finite());
+        // parallel: 0; antiparallel: π (f32: acos near ±1 resolves to about 1e-3 rad)
+        assert!(angle(v, v * 3.0).unwrap().abs() < 1e-3);
+        assert!((angle(v, v * -2.0).unwrap() - core::f32::consts::PI).abs() < 1e-3);
+        let w = DVec3::new(0.1, 0.2, 0.3);
+        assert!(angle(w, w * 3.0).unwrap().abs() < 1e-7);
+        // 60° by hand: (1, 0)·(1, √3) = 1 = 1·2·cos φ
+        let a60 = angle(DVec2::new(1.0, 0.0), DVec2::new(1.0, 3f64.sqrt())).unwrap();
+        assert!((a60 - core::f64::consts::FRAC_PI_3).abs() < 1e-12);
         assert!(angle(Vec3::ZERO, v).is_err());
+        assert!(angle(Vec3::new(f32::NAN, 0.0, 0.0), v).is_err());
     }
 
     #[test]

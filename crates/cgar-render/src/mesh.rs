@@ -358,6 +358,31 @@ mod tests {
         }
     }
 
+    /// Area weighting by hand: v₀ is shared by a triangle of area 2 facing +z (face vector
+    /// (2,0,0) × (0,2,0) = (0,0,4)) and one of area ½ facing +y ((0,0,1) × (1,0,0) = (0,1,0)):
+    /// its normal is (0, 1, 4)/√17; a vertex of the first alone gets +z; a degenerate
+    /// triangle's lone vertex falls back to +y.
+    #[test]
+    fn vertex_normals_are_area_weighted() {
+        let p = vec![
+            Vec3::ZERO,
+            Vec3::new(2.0, 0.0, 0.0),
+            Vec3::new(0.0, 2.0, 0.0),
+            Vec3::new(0.0, 0.0, 1.0),
+            Vec3::new(1.0, 0.0, 0.0),
+            Vec3::new(5.0, 5.0, 5.0),
+            Vec3::new(6.0, 6.0, 6.0),
+        ];
+        let n = vertex_normals(&p, &[0, 1, 2, 0, 3, 4, 5, 6, 6]);
+        assert!((n[0] - Vec3::new(0.0, 1.0, 4.0) / 17f32.sqrt()).length() < 1e-6);
+        assert!((n[2] - Vec3::Z).length() < 1e-6);
+        assert!((n[3] - Vec3::Y).length() < 1e-6);
+        assert_eq!(n[5], Vec3::Y, "a degenerate triangle gives no direction");
+        // Mesh::new computes them when the file has none
+        let m = Mesh::new(p[..3].to_vec(), vec![], vec![0, 1, 2]).unwrap();
+        assert!(m.normals.iter().all(|v| (*v - Vec3::Z).length() < 1e-6));
+    }
+
     #[test]
     fn cube_faces_point_outwards() {
         let c = Mesh::cube(1.0);

@@ -314,9 +314,24 @@ mod tests {
         fn view_frames_are_orthonormal(e in prop::array::uniform3(-10f64..10.0),
                                        r in prop::array::uniform3(-10f64..10.0),
                                        u in prop::array::uniform3(-1f64..1.0)) {
-            let Ok(cam) = LectureCamera::look_at(e.into(), r.into(), u.into()) else {
-                return Ok(());
+            let (e, r, u) = (DVec3::from(e), DVec3::from(r), DVec3::from(u));
+            // degenerate exactly when the view direction vanishes or up is (nearly) parallel to it
+            let d = r - e;
+            let degenerate = d.length() < 1e-9 || u.cross(d).length() <= 1e-9 * u.length() * d.length();
+            let cam = match LectureCamera::look_at(e, r, u) {
+                Ok(cam) => cam,
+                Err(err) => {
+                    // an error only for a camera the lecture cannot build (decision 2)
+                    prop_assert!(
+                        degenerate || u.cross(d).length() < 1e-6 * u.length().max(1.0) * d.length().max(1.0),
+                        "look_at failed for a proper camera: {err}"
+                    );
+                    return Ok(());
+                }
             };
+            prop_assert!(!degenerate, "a degenerate camera was accepted");
+            // z looks from the eye to the reference point
+            prop_assert!((cam.z - d.normalize()).length() < 1e-9);
             let m = glam::DMat3::from_cols(cam.x, cam.y, cam.z);
             prop_assert!((m.transpose() * m).abs_diff_eq(glam::DMat3::IDENTITY, 1e-5));
             prop_assert!((m.determinant() - 1.0).abs() < 1e-5);

@@ -250,3 +250,82 @@ fn render_triangles_tile_the_sheet_once() {
     assert_eq!(uv.len(), nx * ny);
     assert_eq!(uv[nx + 2], [2.0 / nx as f32, 1.0 / ny as f32]);
 }
+
+/// The largest structural strain l/l₀ − 1 of a cloth built with rest spacing `spacing`.
+fn max_structural_strain(c: &Cloth<f64>, spacing: f64) -> f64 {
+    let [x, y, z] = c.positions();
+    c.springs()
+        .filter(|s| s.2 == SpringFamily::Structural)
+        .map(|(a, b, _)| {
+            let l = ((x[a] - x[b]).powi(2) + (y[a] - y[b]).powi(2) + (z[a] - z[b]).powi(2)).sqrt();
+            l / spacing - 1.0
+        })
+        .fold(f64::MIN, f64::max)
+}
+
+/// Provot's strain limit: a soft cloth (20 N/m) hanging from two corners stretches its
+/// structural springs by far more than 10 %; with `strain_limit = 0.1` no structural spring
+/// ends a step longer than 1.1·l₀ by more than what two Gauss–Seidel passes leave (2 %).
+#[test]
+fn strain_limiting_bounds_the_structural_strain() {
+    let hang = |limit: Option<f64>| {
+        let mut c = Cloth::<f64>::grid(10, 10)
+            .spacing(0.1)
+            .stiffness(20.0, 20.0, 5.0)
+            .pin_top_corners()
+            .build()
+            .unwrap();
+        c.params.strain_limit = limit;
+        let mut worst: f64 = 0.0;
+        for k in 0..1500 {
+            c.step(1e-3).unwrap();
+            if k > 100 {
+                worst = worst.max(max_structural_strain(&c, 0.1));
+            }
+        }
+        worst
+    };
+    let free = hang(None);
+    let limited = hang(Some(0.1));
+    assert!(free > 0.3, "the soft cloth stretches: {free}");
+    assert!(
+        limited <= 0.1 + 0.02,
+        "strain {limited} with a limit of 0.1"
+    );
+    assert!(
+        limited >= 0.05,
+        "the limit is reached, not avoided: {limited}"
+    );
+}
+
+/// Wind alone (no gravity, no drag) on a free cloth: every particle feels the same force, the
+/// springs stay at rest length, and symplectic Euler moves the cloth as one particle:
+/// z_n = Δt²·(F/m)·n(n + 1)/2.
+#[test]
+fn wind_pushes_a_free_cloth_as_the_closed_form() {
+    let mut c = Cloth::<f64>::grid(6, 6)
+        .spacing(0.1)
+        .particle_mass(0.02)
+        .stiffness(50.0, 50.0, 50.0)
+        .build()
+        .unwrap();
+    c.params.gravity = [0.0; 3];
+    // (the default spring damping, 10 N·s/m on 20 g, is beyond explicit stability at 1 ms)
+    c.params.spring_damping = 0.0;
+    c.params.wind = [0.0, 0.0, 0.05];
+    let z0: Vec<f64> = c.positions()[2].to_vec();
+    let (dt, n) = (1e-3, 200);
+    for _ in 0..n {
+        c.step(dt).unwrap();
+    }
+    let a = 0.05 / 0.02;
+    let want = dt * dt * a * (n * (n + 1)) as f64 / 2.0;
+    for (p, z) in c.positions()[2].iter().enumerate() {
+        assert!(
+            (z - z0[p] - want).abs() < 1e-9,
+            "particle {p}: {} vs {want}",
+            z - z0[p]
+        );
+    }
+    assert!(max_structural_strain(&c, 0.1).abs() < 1e-9);
+}

@@ -447,11 +447,15 @@ mod tests {
             w.bodies
                 .iter()
                 .map(|b| {
-                    (
-                        b.position.x.to_bits(),
-                        b.position.y.to_bits(),
-                        b.angle.to_bits(),
-                    )
+                    [
+                        b.position.x,
+                        b.position.y,
+                        b.angle,
+                        b.velocity.x,
+                        b.velocity.y,
+                        b.angular_velocity,
+                    ]
+                    .map(f64::to_bits)
                 })
                 .collect::<Vec<_>>()
         };
