@@ -623,11 +623,9 @@ mod tests {
                 a.scene_as::<ClothScene>()
                     .is_some_and(|s| s.settings.params.k_structural == 2500.0)
             }),
-            ("rigid-bodies", "restitution", Some(0.5), |a| {
-                a.scene_as::<RigidScene>().is_some_and(|s| {
-                    s.settings.restitution == 0.5
-                        && s.world.bodies[1..].iter().all(|b| b.restitution == 0.5)
-                })
+            ("rigid-bodies", "boxes", Some(3.0), |a| {
+                a.scene_as::<RigidScene>()
+                    .is_some_and(|s| s.settings.boxes == 3 && s.world.bodies.len() == 4)
             }),
             ("deformables", "stiffness α", Some(0.7), |a| {
                 a.scene_as::<DeformablesScene>().is_some_and(|s| {
@@ -664,7 +662,59 @@ mod tests {
                 changed(h.state()),
                 "{scene}: setting {label:?} did not reach the state"
             );
+            // the scene reacts: the view is drawn anew and differs in the central panel, and
+            // the panel shows the new number (worked out by hand below)
+            h.run_steps(2);
+            let after = h
+                .render()
+                .unwrap_or_else(|e| panic!("{scene}: render failed: {e}"));
+            let moved = view_pixels_changed(&img, &after);
+            assert!(moved > 100, "{scene}: the view did not react to {label:?} ({moved} pixels)");
+            if let Some(want) = reacts_with(scene) {
+                assert!(
+                    h.query_by_label(&want).is_some(),
+                    "{scene}: after {label:?} the panel does not show {want:?}"
+                );
+            }
         }
+    }
+
+    /// Pixels of the central view (between the scene list and the panel) that differ by more
+    /// than 24 levels in any channel.
+    fn view_pixels_changed(a: &image::RgbaImage, b: &image::RgbaImage) -> usize {
+        let (w, h) = a.dimensions();
+        let (x0, x1) = (w * 200 / 1280, w * 940 / 1280);
+        let (y0, y1) = (h * 40 / 720, h * 700 / 720);
+        (y0..y1)
+            .flat_map(|y| (x0..x1).map(move |x| (x, y)))
+            .filter(|&(x, y)| {
+                let (p, q) = (a.get_pixel(x, y).0, b.get_pixel(x, y).0);
+                (0..3).any(|c| p[c].abs_diff(q[c]) > 24)
+            })
+            .count()
+    }
+
+    /// The panel's number after the main control of `scene` changed, by hand.
+    fn reacts_with(scene: &str) -> Option<String> {
+        Some(match scene {
+            // A = (4 1; 1 −2): det = −8 − 1
+            "matrices" => "det A = -9.000".into(),
+            // T₂ = (2.5 1; −1 1), det 3.5: T₂⁻¹ = (1 −1; 1 2.5)/3.5
+            "coordinates" => format!(
+                "T₂⁻¹ = [[{:.3}, {:.3}], [{:.3}, {:.3}]]",
+                1.0 / 3.5,
+                -1.0 / 3.5,
+                1.0 / 3.5,
+                2.5 / 3.5
+            ),
+            // fovy 60° on 240 rows: f = 120 / tan 30°
+            "camera" => format!("focal f px = {:.3}", 120.0 / 30f64.to_radians().tan()),
+            // u = (153.6, 102.4) at eye (1, 4) against x = (140, 100)
+            "tracking" => format!("ε = {:.4} px²", 13.6f64.powi(2) + 2.4f64.powi(2)),
+            // g₁ from (3, 2) meets g₂ at (2, 2): s = −1
+            "lines-planes" => "s = -1.000".into(),
+            _ => return None,
+        })
     }
 
     /// Every scene's presets, loaded through the UI (the button above the panel): the numbers
