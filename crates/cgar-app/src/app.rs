@@ -669,7 +669,10 @@ mod tests {
                 .render()
                 .unwrap_or_else(|e| panic!("{scene}: render failed: {e}"));
             let moved = view_pixels_changed(&img, &after);
-            assert!(moved > 100, "{scene}: the view did not react to {label:?} ({moved} pixels)");
+            assert!(
+                moved > 100,
+                "{scene}: the view did not react to {label:?} ({moved} pixels)"
+            );
             if let Some(want) = reacts_with(scene) {
                 assert!(
                     h.query_by_label(&want).is_some(),

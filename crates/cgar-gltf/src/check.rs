@@ -189,15 +189,14 @@ pub(crate) fn indices(root: &json::Root, f: &Faults<'_>) -> Result<()> {
                 a.samplers.len(),
             )?;
             f.index(at, c.target.node.value(), "node", n_node)?;
-            // gltf-json's validation of an animation skips its channels' targets, and the
-            // gltf crate unwraps the path
-            known(f, &c.target.path, || format!("{}'s target path", at()))?;
+            // a target path or interpolation glTF 2.0 does not define is an extension's: the
+            // schema allows any string there and clients skip what they do not know (the
+            // reader leaves such channels out; see `known_channel`)
         }
         for (j, s) in a.samplers.iter().enumerate() {
             let at = || format!("animation {i} sampler {j}");
             f.index(at, s.input.value(), "accessor", n_acc)?;
             f.index(at, s.output.value(), "accessor", n_acc)?;
-            known(f, &s.interpolation, || format!("{}'s interpolation", at()))?;
         }
     }
     for (i, m) in root.materials.iter().enumerate() {
@@ -248,6 +247,52 @@ fn known<T>(
         json::validation::Checked::Invalid => {
             Err(f.invalid(format!("{} is not a value glTF 2.0 defines", what())))
         }
+    }
+}
+
+/// The channels whose target path or sampler interpolation glTF 2.0 does not define (an
+/// extension's: the schema allows any string there and clients skip what they do not know), as
+/// (animation, channel) pairs. Unknown interpolations are set to LINEAR in `root` so that the
+/// gltf crate's validation (which rejects them) and its unwrapping (which panics on them) pass;
+/// the reader leaves those channels out.
+pub(crate) fn extension_channels(
+    root: &mut json::Root,
+) -> std::collections::HashSet<(usize, usize)> {
+    use json::validation::Checked::{Invalid, Valid};
+    let mut out = std::collections::HashSet::new();
+    for (i, a) in root.animations.iter_mut().enumerate() {
+        let unknown: Vec<bool> = a
+            .samplers
+            .iter()
+            .map(|s| matches!(s.interpolation, Invalid))
+            .collect();
+        for (j, c) in a.channels.iter().enumerate() {
+            let sampler_unknown = unknown.get(c.sampler.value()).copied().unwrap_or(false);
+            if matches!(c.target.path, Invalid) || sampler_unknown {
+                out.insert((i, j));
+            }
+        }
+        for s in &mut a.samplers {
+            if matches!(s.interpolation, Invalid) {
+                s.interpolation = Valid(json::animation::Interpolation::Linear);
+            }
+        }
+    }
+    out
+}
+
+/// The asset's version must be 2.x: another major version is a format cgar does not read.
+pub(crate) fn version(root: &json::Root, f: &Faults<'_>) -> Result<()> {
+    let v = root.asset.version.trim();
+    let major = v.split('.').next().unwrap_or("");
+    if major == "2"
+        && v.split('.')
+            .nth(1)
+            .is_some_and(|m| m.parse::<u32>().is_ok())
+    {
+        Ok(())
+    } else {
+        Err(f.unsupported(format!("asset version {v:?}: cgar reads glTF 2.x")))
     }
 }
 

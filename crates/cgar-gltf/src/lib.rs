@@ -196,7 +196,9 @@ pub struct Channel {
 pub struct Animation {
     /// Name (may be empty).
     pub name: String,
-    /// Channels (morph-target weights are left out: cgar does not morph).
+    /// Channels. Left out: morph-target weights (cgar does not morph) and channels whose target
+    /// path or interpolation glTF 2.0 does not define (an extension's: the schema allows any
+    /// string there, and clients skip what they do not know).
     pub channels: Vec<Channel>,
     /// The last key time in s.
     pub duration: f32,

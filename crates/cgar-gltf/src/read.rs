@@ -33,7 +33,10 @@ pub(crate) fn document(
         let root = gltf::json::deserialize::from_slice(bytes).map_err(|e| syntax(&e))?;
         (root, None)
     };
+    check::version(&root, &f)?;
     check::indices(&root, &f)?;
+    let mut root = root;
+    let skipped = check::extension_channels(&mut root);
     let doc = gltf::Document::from_json(root).map_err(|e| f.invalid(e.to_string()))?;
     check::ranges(&doc, &f)?;
     let buffers = gltf::import_buffers(&doc, base, blob).map_err(|e| match e {
@@ -110,7 +113,7 @@ pub(crate) fn document(
     }
     let mut animations = Vec::new();
     for a in doc.animations() {
-        animations.push(animation(&a, &get, &f)?);
+        animations.push(animation(&skipped, &a, &get, &f)?);
     }
     Ok(GltfDocument {
         nodes,
@@ -331,6 +334,7 @@ fn skin<'b>(
 }
 
 fn animation<'b>(
+    skipped: &std::collections::HashSet<(usize, usize)>,
     a: &gltf::Animation<'_>,
     get: &(impl Fn(gltf::Buffer<'_>) -> Option<&'b [u8]> + Clone),
     f: &Faults<'_>,
@@ -340,6 +344,10 @@ fn animation<'b>(
     let mut duration: f32 = 0.0;
     for ch in a.channels() {
         let at = format!("animation {} channel {}", a.index(), ch.index());
+        if skipped.contains(&(a.index(), ch.index())) {
+            // an extension's path or interpolation: skipped, as the specification lets clients
+            continue;
+        }
         let property = match ch.target().property() {
             gltf::animation::Property::Translation => Property::Translation,
             gltf::animation::Property::Rotation => Property::Rotation,

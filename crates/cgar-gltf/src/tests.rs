@@ -246,16 +246,22 @@ fn wrong_accessor_shapes_and_sparse_types_are_errors() {
 #[test]
 fn values_the_gltf_crate_would_unwrap_are_checked() {
     // a fuzz regression: gltf-json does not validate channel targets, gltf unwraps the path
+    // a path or interpolation glTF 2.0 does not define is an extension's (the schema allows
+    // any string; the Khronos validator accepts the file): the channel is skipped
     let mut v = simple_skin();
     v["animations"][0]["channels"][0]["target"]["path"] = json!("ro:tation");
-    let e = problem(&v);
-    assert!(
-        e.contains("animation 0 channel 0's target path is not a value glTF 2.0 defines"),
-        "{e}"
-    );
+    let d = read(&v).unwrap();
+    assert!(d.animations[0].channels.is_empty());
     let mut v = simple_skin();
     v["animations"][0]["samplers"][0]["interpolation"] = json!("SMOOTH");
-    assert!(read(&v).is_err());
+    assert!(read(&v).unwrap().animations[0].channels.is_empty());
+    // another major version is not read
+    let mut v = simple_skin();
+    v["asset"]["version"] = json!("3.0");
+    let e = problem(&v);
+    assert!(e.contains("asset version \"3.0\""), "{e}");
+    v["asset"]["version"] = json!("2.1");
+    assert!(read(&v).is_ok());
     // a fuzz regression: a base colour of 8e38 (infinite as f32) reached the renderer
     let mut v = simple_skin();
     v["materials"] = json!([{"pbrMetallicRoughness": {"baseColorFactor": [8e38, 0, 0, 1]}}]);
@@ -278,13 +284,21 @@ fn not_gltf_at_all_is_a_syntax_error_and_a_missing_file_an_io_error() {
 }
 
 #[test]
-fn the_fuzz_regressions_are_errors() {
+fn the_fuzz_regressions_are_errors_or_skip_what_is_unknown() {
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../tests/fuzz-regressions");
     let mut seen = 0;
     for entry in std::fs::read_dir(&dir).unwrap() {
         let path = entry.unwrap().path();
-        let e = GltfDocument::load(&path).unwrap_err();
-        assert!(!e.problem().contains("panicked"), "{}: {e}", path.display());
+        let name = path.file_name().unwrap().to_string_lossy().to_string();
+        match GltfDocument::load(&path) {
+            Err(e) => assert!(!e.problem().contains("panicked"), "{name}: {e}"),
+            // an unknown target path is an extension's: the file loads without that channel
+            // (the Khronos validator accepts it too, tests/gltf_differential.rs)
+            Ok(doc) => {
+                assert!(name.contains("unknown-target-path"), "{name} loaded");
+                assert!(doc.animations.iter().all(|a| a.channels.len() < 3));
+            }
+        }
         seen += 1;
     }
     assert!(seen >= 2);

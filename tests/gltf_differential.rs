@@ -1,0 +1,88 @@
+//! A differential oracle for cgar's glTF reader: the Khronos glTF-Validator judged every file
+//! of `tests/gltf-corpus/` (mutations of shipped models, made and judged by
+//! `tools/gltf-validator/corpus.mjs`; the verdicts are committed in `verdicts.json`, and CI
+//! re-judges the files to keep them current). cgar must agree:
+//! - a file the validator accepts without errors loads (cgar-gltf's document, cgar-render's
+//!   meshes, and cgar-sim's skins where the file has one);
+//! - a file with errors is rejected with an error, unless every one of its errors is in
+//!   [`TOLERATED`], a deviation cgar makes on purpose (each with its reason).
+
+use std::path::Path;
+
+/// Validator errors cgar accepts on purpose, with why: a file whose errors are all here may
+/// load. Empty: on this corpus cgar rejects every file the validator finds an error in (bounds
+/// that disagree with the data, misaligned accessors and the like included, because each such
+/// file also breaks a rule cgar checks).
+const TOLERATED: &[(&str, &str)] = &[];
+
+#[derive(Debug)]
+struct Verdict {
+    file: String,
+    errors: Vec<String>,
+}
+
+/// A minimal reader of verdicts.json's `{"files": [{"file": "...", "errors": ["..."]}]}`.
+fn verdicts(dir: &Path) -> Vec<Verdict> {
+    let text = std::fs::read_to_string(dir.join("verdicts.json")).expect("verdicts.json");
+    let mut out = Vec::new();
+    for part in text.split("\"file\":").skip(1) {
+        let file = part.split('"').nth(1).unwrap().to_string();
+        let errs = part
+            .split("\"errors\":")
+            .nth(1)
+            .and_then(|e| e.split(']').next())
+            .unwrap_or("");
+        let errors = errs
+            .split('"')
+            .skip(1)
+            .step_by(2)
+            .map(str::to_string)
+            .collect();
+        out.push(Verdict { file, errors });
+    }
+    out
+}
+
+/// Loads a file through every glTF consumer of cgar; the first error, if any.
+fn load(bytes: &[u8], name: &str) -> Result<(), String> {
+    let doc = cgar::gltf::GltfDocument::from_slice(bytes, name).map_err(|e| e.to_string())?;
+    cgar::render::loaders::gltf_from_document(&doc, name).map_err(|e| e.to_string())?;
+    if !doc.skins.is_empty() {
+        cgar::sim::anim::gltf::GltfSkins::from_document(&doc, name).map_err(|e| e.to_string())?;
+    }
+    Ok(())
+}
+
+#[test]
+fn cgar_agrees_with_the_khronos_validator() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf-corpus");
+    let verdicts = verdicts(&dir);
+    assert!(verdicts.len() >= 100, "{} verdicts", verdicts.len());
+    let tolerated = |code: &str| TOLERATED.iter().any(|(c, _)| *c == code);
+    let (mut valid, mut rejected, mut tolerated_loads) = (0, 0, 0);
+    let mut disagreements = Vec::new();
+    for v in &verdicts {
+        let bytes = std::fs::read(dir.join(&v.file)).unwrap();
+        let got = load(&bytes, &v.file);
+        match (&got, v.errors.is_empty()) {
+            (Ok(()), true) => valid += 1,
+            (Err(e), true) => disagreements.push(format!("{}: valid, but cgar says {e}", v.file)),
+            (Err(_), false) => rejected += 1,
+            (Ok(()), false) if v.errors.iter().all(|c| tolerated(c)) => tolerated_loads += 1,
+            (Ok(()), false) => disagreements.push(format!(
+                "{}: the validator reports {:?}, cgar loads it",
+                v.file, v.errors
+            )),
+        }
+    }
+    eprintln!(
+        "gltf differential: {valid} valid loaded, {rejected} invalid rejected, \
+         {tolerated_loads} loaded with tolerated errors, {} disagreements",
+        disagreements.len()
+    );
+    assert!(disagreements.is_empty(), "{}", disagreements.join("\n"));
+    assert!(
+        valid >= 15 && rejected >= 60,
+        "{valid} valid, {rejected} rejected"
+    );
+}
