@@ -21,17 +21,22 @@ struct Verdict {
     errors: Vec<String>,
 }
 
-/// A minimal reader of verdicts.json's `{"files": [{"file": "...", "errors": ["..."]}]}`.
-fn verdicts(dir: &Path) -> Vec<Verdict> {
-    let text = std::fs::read_to_string(dir.join("verdicts.json")).expect("verdicts.json");
+/// A minimal reader of verdicts.json's `{"files": [{"file": "...", "errors": ["..."]}]}`
+/// (the workspace has no JSON dependency at its root).
+fn verdicts(dir: &Path) -> Result<Vec<Verdict>, String> {
+    let text = std::fs::read_to_string(dir.join("verdicts.json")).map_err(|e| e.to_string())?;
     let mut out = Vec::new();
     for part in text.split("\"file\":").skip(1) {
-        let file = part.split('"').nth(1).unwrap().to_string();
+        let file = part
+            .split('"')
+            .nth(1)
+            .ok_or_else(|| format!("a file entry without a name: {part:.40}"))?
+            .to_string();
         let errs = part
             .split("\"errors\":")
             .nth(1)
             .and_then(|e| e.split(']').next())
-            .unwrap_or("");
+            .ok_or_else(|| format!("{file}: no errors list"))?;
         let errors = errs
             .split('"')
             .skip(1)
@@ -40,7 +45,7 @@ fn verdicts(dir: &Path) -> Vec<Verdict> {
             .collect();
         out.push(Verdict { file, errors });
     }
-    out
+    Ok(out)
 }
 
 /// Loads a file through every glTF consumer of cgar; the first error, if any.
@@ -56,7 +61,7 @@ fn load(bytes: &[u8], name: &str) -> Result<(), String> {
 #[test]
 fn cgar_agrees_with_the_khronos_validator() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf-corpus");
-    let verdicts = verdicts(&dir);
+    let verdicts = verdicts(&dir).unwrap_or_else(|e| panic!("verdicts.json: {e}"));
     assert!(verdicts.len() >= 100, "{} verdicts", verdicts.len());
     let tolerated = |code: &str| TOLERATED.iter().any(|(c, _)| *c == code);
     let (mut valid, mut rejected, mut tolerated_loads) = (0, 0, 0);
