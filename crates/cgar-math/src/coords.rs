@@ -208,6 +208,33 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// 3D bases by hand: K₁ = columns (1,0,0), (1,1,0), (0,0,2); K₂ = 2·I. The point with
+    /// K₁ coordinates (1, 2, 3) is (1 + 2, 2, 6) = (3, 2, 6) in Cartesian, (1.5, 1, 3) in K₂;
+    /// from_cartesian inverts to_cartesian; dependent vectors are an error.
+    #[test]
+    fn bases_in_3d_by_hand() {
+        let k1 = Basis3::new(
+            DVec3::X,
+            DVec3::new(1.0, 1.0, 0.0),
+            DVec3::new(0.0, 0.0, 2.0),
+        )
+        .unwrap();
+        let k2 = Basis3::new(DVec3::X * 2.0, DVec3::Y * 2.0, DVec3::Z * 2.0).unwrap();
+        let v = DVec3::new(1.0, 2.0, 3.0);
+        assert_eq!(k1.to_cartesian(v), DVec3::new(3.0, 2.0, 6.0));
+        assert!((k1.from_cartesian(DVec3::new(3.0, 2.0, 6.0)) - v).length() < 1e-12);
+        let m = change_of_basis_3d(&k1, &k2);
+        assert!((m * v - DVec3::new(1.5, 1.0, 3.0)).length() < 1e-12);
+        assert!(
+            (k1.basis_from_cartesian() * k1.cartesian_from_basis() - DMat3::IDENTITY)
+                .to_cols_array()
+                .iter()
+                .all(|x| x.abs() < 1e-12)
+        );
+        assert!(Basis3::new(DVec3::X, DVec3::Y, DVec3::X + DVec3::Y).is_err());
+        assert!(Basis3::new(DVec3::X, DVec3::Y, DVec3::new(0.0, 0.0, f64::NAN)).is_err());
+    }
+
     #[test]
     fn lecture_example_3_1_5() {
         let t1 = Basis2::new(DVec2::new(1.0, 1.0), DVec2::new(-1.0, 1.0)).unwrap();

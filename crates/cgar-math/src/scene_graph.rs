@@ -176,6 +176,36 @@ mod tests {
     use crate::transform::{rotation_z, translation};
     use glam::Vec3;
 
+    /// set_transform replaces one node's parent_from_node: its children follow, its parent
+    /// does not; a missing node or a non-finite matrix is an error and changes nothing.
+    #[test]
+    fn set_transform_moves_the_subtree() {
+        let mut g = SceneGraph::<Mat4>::new();
+        let root = g.add_root("root", Mat4::from_translation(Vec3::X));
+        let arm = g.add_child(root, "arm", Mat4::IDENTITY).unwrap();
+        let hand = g
+            .add_child(arm, "hand", Mat4::from_translation(Vec3::Y))
+            .unwrap();
+        g.set_transform(arm, Mat4::from_translation(Vec3::Z * 2.0))
+            .unwrap();
+        let p = |m: Mat4| m.transform_point3(Vec3::ZERO);
+        assert_eq!(p(g.world_from_node(root).unwrap()), Vec3::X);
+        assert_eq!(p(g.world_from_node(arm).unwrap()), Vec3::new(1.0, 0.0, 2.0));
+        assert_eq!(
+            p(g.world_from_node(hand).unwrap()),
+            Vec3::new(1.0, 1.0, 2.0)
+        );
+        assert!(g.set_transform(NodeId(9), Mat4::IDENTITY).is_err());
+        assert!(
+            g.set_transform(arm, Mat4::from_translation(Vec3::NAN))
+                .is_err()
+        );
+        assert_eq!(
+            p(g.world_from_node(hand).unwrap()),
+            Vec3::new(1.0, 1.0, 2.0)
+        );
+    }
+
     #[test]
     fn model_matrix_is_path_product() {
         let mut g = SceneGraph::<Mat4>::new();

@@ -641,6 +641,73 @@ pub mod fire {
 
 #[cfg(test)]
 mod tests {
+
+    /// Emitter sampling against its distributions: 20 000 particles from a tilted disc of
+    /// radius 0.5 (emitted after the step's move, so the first step shows them as sampled):
+    /// every start point on the disc (in the plane ⟂ the axis, within the radius), uniform
+    /// (E[r²] = R²/2); every direction within the cone (uniform on the cap: E[cos θ] =
+    /// (1 + cos θ_max)/2); speeds and lifetimes uniform in their spreads (means 2 and 1). The
+    /// `max_particles` cap stops emission there.
+    #[test]
+    fn emitter_sampling_follows_its_distributions_and_the_cap_holds() {
+        let axis = Vec3::new(1.0, 2.0, 0.5).normalize();
+        let e = Emitter {
+            rate: 4e6,
+            position: Vec3::new(1.0, 2.0, 3.0),
+            radius: 0.5,
+            direction: axis * 3.0,
+            cone_angle: 0.3,
+            speed: 2.0,
+            speed_spread: 0.5,
+            lifetime: 1.0,
+            lifetime_spread: 0.25,
+            mass: 0.01,
+            seed: 9,
+        };
+        let mut sys = ParticleSystem::new(ParticleParams {
+            forces: Forces {
+                gravity: Vec3::ZERO,
+                ..Default::default()
+            },
+            max_particles: 1_000_000,
+            ..Default::default()
+        })
+        .unwrap();
+        sys.add_emitter(e.clone()).unwrap();
+        sys.step(0.005).unwrap();
+        let p = &sys.particles;
+        let n = p.len();
+        assert_eq!(n, 20_000);
+        let (mut r2, mut cos, mut speed, mut life) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        for i in 0..n {
+            let d = p.positions[i] - e.position;
+            assert!(d.dot(axis).abs() < 1e-5, "off the disc plane");
+            assert!(d.length() <= 0.5 + 1e-5, "outside the disc");
+            r2 += d.length_squared() as f64;
+            let v = p.velocities[i];
+            let c = v.normalize().dot(axis);
+            assert!(c >= 0.3f32.cos() - 1e-5, "outside the cone: {c}");
+            cos += c as f64;
+            assert!((1.5 - 1e-5..=2.5 + 1e-5).contains(&v.length()));
+            speed += v.length() as f64;
+            assert!((0.75 - 1e-6..=1.25 + 1e-6).contains(&p.lifetimes[i]));
+            life += p.lifetimes[i] as f64;
+            assert_eq!(p.masses[i], 0.01);
+        }
+        let nf = n as f64;
+        // 4 standard errors: uniform r² on [0, R²] has σ = R²/√12
+        assert!((r2 / nf - 0.125).abs() < 4.0 * 0.25 / 12f64.sqrt() / nf.sqrt());
+        let want_cos = (1.0 + 0.3f64.cos()) / 2.0;
+        assert!(
+            (cos / nf - want_cos).abs() < 4.0 * (1.0 - 0.3f64.cos()) / 12f64.sqrt() / nf.sqrt()
+        );
+        assert!((speed / nf - 2.0).abs() < 4.0 * 1.0 / 12f64.sqrt() / nf.sqrt());
+        assert!((life / nf - 1.0).abs() < 4.0 * 0.5 / 12f64.sqrt() / nf.sqrt());
+        // the cap: emission stops at max_particles, and resumes as particles die
+        sys.params.max_particles = 25_000;
+        let r = sys.step(0.005).unwrap();
+        assert_eq!((r.alive, r.spawned), (25_000, 5_000));
+    }
     use super::*;
 
     fn fire_system() -> ParticleSystem {

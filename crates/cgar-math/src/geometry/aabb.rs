@@ -82,8 +82,12 @@ impl<V: Vector> Aabb<V> {
 
 impl Aabb<Vec3> {
     /// Ray–box intersection by the slab method: the entry and exit distances (t_enter ≤
-    /// t_exit, t_enter clamped to 0 when the origin is inside), `None` on a miss.
+    /// t_exit, t_enter clamped to 0 when the origin is inside), `None` on a miss and for a
+    /// ray with a non-finite origin or direction (whose NaNs would read as "inside the slab").
     pub fn intersect_ray(&self, ray: &Ray<Vec3>) -> Option<(f32, f32)> {
+        if !(ray.origin.is_finite() && ray.direction.is_finite()) {
+            return None;
+        }
         let inv = ray.direction.recip();
         let t0 = (self.min - ray.origin) * inv;
         let t1 = (self.max - ray.origin) * inv;
@@ -109,6 +113,24 @@ impl Aabb<Vec3> {
 mod tests {
     use super::*;
     use glam::Vec2;
+
+    /// Bad input is an error, never a box: NaN or infinite corners and points, an empty
+    /// point set, min above max; a ray with a NaN origin misses rather than hitting.
+    #[test]
+    fn non_finite_input_is_rejected() {
+        assert!(Aabb::new(Vec2::new(f32::NAN, 0.0), Vec2::ONE).is_err());
+        assert!(Aabb::new(Vec2::ZERO, Vec2::new(f32::INFINITY, 1.0)).is_err());
+        assert!(Aabb::new(Vec2::ONE, Vec2::ZERO).is_err());
+        assert!(Aabb::<Vec2>::from_points([]).is_err());
+        assert!(Aabb::from_points([Vec2::ZERO, Vec2::new(1.0, f32::NAN)]).is_err());
+        let b = Aabb::new(Vec3::ZERO, Vec3::ONE).unwrap();
+        assert!(!b.contains(Vec3::NAN));
+        let ray = crate::geometry::Ray {
+            origin: Vec3::new(f32::NAN, 0.5, -1.0),
+            direction: Vec3::Z,
+        };
+        assert!(b.intersect_ray(&ray).is_none());
+    }
 
     #[test]
     fn boxes() {

@@ -17,8 +17,16 @@ pub struct LineIntersection<V: Vector2> {
 }
 
 /// Intersects two lines in 2D (Übung 7.1) by solving s v⃗₁ − t v⃗₂ = p₂ − p₁ with Cramer's
-/// rule. Parallel lines give [`MathError::Parallel`], identical ones [`MathError::Coincident`].
+/// rule. Parallel lines give [`MathError::Parallel`], identical ones [`MathError::Coincident`],
+/// a non-finite line [`MathError::NonFinite`].
 pub fn intersect_lines_2d<V: Vector2>(g1: &Line<V>, g2: &Line<V>) -> Result<LineIntersection<V>> {
+    // the fields are public: a line built by hand may carry a NaN the constructor refuses
+    if ![g1.point, g1.direction, g2.point, g2.direction]
+        .iter()
+        .all(|v| v.is_finite())
+    {
+        return Err(MathError::NonFinite { what: "line" });
+    }
     let (v1, v2) = (g1.direction, g2.direction);
     let d = g2.point - g1.point;
     let den = v1.perp_dot(v2);
@@ -45,6 +53,15 @@ pub fn intersect_lines_2d<V: Vector2>(g1: &Line<V>, g2: &Line<V>) -> Result<Line
 /// Returns λ and the point; a parallel line is [`MathError::Parallel`], one lying in the plane
 /// [`MathError::Coincident`].
 pub fn intersect_line_plane<V: Vector>(line: &Line<V>, plane: &Plane<V>) -> Result<(V::Scalar, V)> {
+    if !(line.point.is_finite()
+        && line.direction.is_finite()
+        && plane.normal.is_finite()
+        && plane.d.is_finite())
+    {
+        return Err(MathError::NonFinite {
+            what: "line or plane",
+        });
+    }
     let den = line.direction.dot(plane.normal);
     let vl = line.direction.dot(line.direction).sqrt();
     let tol = V::Scalar::from_f64(1e-6);
@@ -227,5 +244,49 @@ mod tests {
                 }
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod non_finite_tests {
+    use super::*;
+    use glam::{DVec2, DVec3, Vec3};
+
+    /// NaN and infinite input: the constructors refuse it, and the intersections of lines and
+    /// planes built field by field with a NaN answer with an error, never with a NaN point.
+    #[test]
+    fn nan_input_is_an_error_not_a_nan_answer() {
+        assert!(Line::new(DVec2::new(f64::NAN, 0.0), DVec2::X).is_err());
+        assert!(Line::new(DVec2::ZERO, DVec2::new(0.0, f64::INFINITY)).is_err());
+        assert!(Plane::new(DVec2::new(f64::NAN, 1.0), 1.0).is_err());
+        assert!(Plane::new(DVec2::ONE, f64::NAN).is_err());
+        assert!(Ray::new(Vec3::ZERO, Vec3::new(f32::NAN, 0.0, 1.0)).is_err());
+        let good = Line::new(DVec2::ZERO, DVec2::X).unwrap();
+        let bad = Line {
+            point: DVec2::new(f64::NAN, 1.0),
+            direction: DVec2::Y,
+        };
+        for r in [
+            intersect_lines_2d(&good, &bad),
+            intersect_lines_2d(&bad, &good),
+        ] {
+            assert!(r.is_err(), "{r:?}");
+        }
+        let plane = Plane::new(DVec3::Z, 1.0).unwrap();
+        let line = Line {
+            point: DVec3::new(0.0, f64::NAN, 0.0),
+            direction: DVec3::Z,
+        };
+        assert!(intersect_line_plane(&line, &plane).is_err());
+        let tri = intersect_ray_triangle(
+            &Ray {
+                origin: Vec3::new(f32::NAN, 0.2, -1.0),
+                direction: Vec3::Z,
+            },
+            Vec3::ZERO,
+            Vec3::X,
+            Vec3::Y,
+        );
+        assert!(tri.is_none());
     }
 }

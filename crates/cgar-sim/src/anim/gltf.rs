@@ -350,6 +350,67 @@ impl GltfSkins {
 
 #[cfg(test)]
 mod tests {
+
+    /// STEP holds the previous key; CUBICSPLINE is the Hermite segment of glTF's appendix
+    /// (values stored as in-tangent, value, out-tangent; tangents scaled by the key interval);
+    /// both clamp outside the keys. By hand at s = ½ of the second interval (Δt = 2):
+    /// h₀₀ = h₀₁ = ½, h₁₀ = ⅛, h₁₁ = −⅛, so p = ½·2 + ⅛·2·1 + ½·6 − ⅛·2·3 = 3.5.
+    #[test]
+    fn step_and_cubic_spline_sampling_by_hand() {
+        let v = |x: f32| Vec4::new(x, 0.0, 0.0, 0.0);
+        let step = Channel {
+            node: 0,
+            property: Property::Translation,
+            interpolation: Interpolation::Step,
+            times: vec![0.0, 1.0, 3.0],
+            values: vec![v(0.0), v(2.0), v(6.0)],
+        };
+        assert_eq!(step.sample(0.5), v(0.0));
+        assert_eq!(step.sample(1.0), v(2.0));
+        assert_eq!(step.sample(2.9), v(2.0));
+        assert_eq!(step.sample(-1.0), v(0.0));
+        assert_eq!(step.sample(9.0), v(6.0));
+        let cubic = Channel {
+            interpolation: Interpolation::CubicSpline,
+            // (in, value, out) per key
+            values: vec![
+                v(0.0),
+                v(0.0),
+                v(0.0),
+                v(5.0),
+                v(2.0),
+                v(1.0),
+                v(3.0),
+                v(6.0),
+                v(0.0),
+            ],
+            ..step.clone()
+        };
+        assert!(
+            (cubic.sample(2.0).x - 3.5).abs() < 1e-6,
+            "{}",
+            cubic.sample(2.0)
+        );
+        assert_eq!(cubic.sample(1.0), v(2.0), "keys are hit exactly");
+        assert_eq!(cubic.sample(5.0), v(6.0));
+        // a cubic rotation comes out unit length
+        let q = |z: f32, w: f32| Vec4::new(0.0, 0.0, z, w);
+        let rot = Channel {
+            property: Property::Rotation,
+            interpolation: Interpolation::CubicSpline,
+            times: vec![0.0, 1.0],
+            values: vec![
+                q(0.0, 0.0),
+                q(0.0, 1.0),
+                q(0.5, 0.0),
+                q(0.5, 0.0),
+                q(0.7071, 0.7071),
+                q(0.0, 0.0),
+            ],
+            ..step
+        };
+        assert!((rot.sample(0.5).length() - 1.0).abs() < 1e-6);
+    }
     use super::*;
 
     /// A shipped model: `$CGAR_ASSETS/rel`, else the repository's `assets/models/rel`. A
