@@ -404,7 +404,10 @@ mod tests {
                 q(0.0, 1.0),
                 q(0.5, 0.0),
                 q(0.5, 0.0),
-                q(0.7071, 0.7071),
+                q(
+                    core::f32::consts::FRAC_1_SQRT_2,
+                    core::f32::consts::FRAC_1_SQRT_2,
+                ),
                 q(0.0, 0.0),
             ],
             ..step
