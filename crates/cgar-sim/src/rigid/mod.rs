@@ -548,6 +548,63 @@ mod tests {
         assert!((tri.area() - 4.5).abs() < 1e-12);
     }
 
+    /// Values chosen so that no operator can be swapped unnoticed (no factor 1, no width 2
+    /// where w + w = w·w): I of a 3 × 0.5 box of 4 kg = 4·(9 + 0.25)/12, of a disc of radius
+    /// 3 and 2 kg = ½·2·9; world_point and contains on an asymmetric triangle turned by 90°;
+    /// ForcedBody's acceleration at φ = 90°: r = R(90°)(1, 0) = (0, 1), F = (2, 0), so
+    /// τ = 0·0 − 1·2 = −2, a = (2·½, 0, −2·¼).
+    #[test]
+    fn inertia_points_and_forced_acceleration_by_hand() {
+        let rect = Shape::Rectangle {
+            width: 3.0,
+            height: 0.5,
+        };
+        assert!((rect.inertia(4.0) - 4.0 * 9.25 / 12.0).abs() < 1e-12);
+        assert!((Shape::Disc { radius: 3.0 }.inertia(2.0) - 9.0).abs() < 1e-12);
+        let b = RigidBody2d::new(rect, 4.0)
+            .unwrap()
+            .at(DVec2::new(1.0, 2.0), core::f64::consts::FRAC_PI_2);
+        assert!((b.world_point(DVec2::new(1.0, 0.0)) - DVec2::new(1.0, 3.0)).length() < 1e-12);
+        assert!((b.world_point(DVec2::new(0.0, 0.5)) - DVec2::new(0.5, 2.0)).length() < 1e-12);
+        // the turned 3 × 0.5 box spans x ∈ [0.75, 1.25], y ∈ [0.5, 3.5]
+        assert!(b.contains(DVec2::new(1.2, 3.4)) && !b.contains(DVec2::new(1.3, 2.0)));
+        assert!(!b.contains(DVec2::new(1.0, 3.6)) && b.contains(DVec2::new(0.8, 0.6)));
+        // a right triangle (0,0), (3,0), (0,1) about its centroid (1, ⅓), turned by +90°:
+        // its corners go to (⅓, −1), (⅓, 2), (−⅔, −1), so at y = 1.5 it spans x ∈ [⅙, ⅓];
+        // turned by −90° instead it would span x ∈ [−⅓, −⅙] at y = −1.5
+        let (tri, c) =
+            ConvexPolygon::new(&[DVec2::ZERO, DVec2::new(3.0, 0.0), DVec2::new(0.0, 1.0)]).unwrap();
+        let t = RigidBody2d::new(Shape::Polygon(tri), 1.0)
+            .unwrap()
+            .at(DVec2::ZERO, core::f64::consts::FRAC_PI_2);
+        assert!(c.distance(DVec2::new(1.0, 1.0 / 3.0)) < 1e-12);
+        assert!(t.contains(DVec2::new(0.25, 1.5)), "up the turned long leg");
+        assert!(
+            !t.contains(DVec2::new(-0.25, -1.5)),
+            "where −90° would put it"
+        );
+        let sys = ForcedBody {
+            inv_mass: 0.5,
+            inv_inertia: 0.25,
+            load: BodyFixedForce {
+                force: DVec2::new(2.0, 0.0),
+                point_in_body: DVec2::new(1.0, 0.0),
+            },
+        };
+        let mut a = [0.0; 3];
+        sys.acceleration(
+            0.0,
+            &[5.0, 6.0, core::f64::consts::FRAC_PI_2],
+            &[0.0; 3],
+            &mut a,
+        );
+        assert!(
+            (a[0] - 1.0).abs() < 1e-12 && a[1].abs() < 1e-12 && (a[2] + 0.5).abs() < 1e-12,
+            "{a:?}"
+        );
+        assert_eq!(sys.dof(), 3);
+    }
+
     #[test]
     fn spinning_body_with_the_shared_integrators() {
         // a pure couple-free spin check: force through the centre gives no rotation
