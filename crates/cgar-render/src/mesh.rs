@@ -421,4 +421,37 @@ mod tests {
             assert!((b - a).cross(d - a).y > 0.0, "plane faces +y");
         }
     }
+
+    proptest::proptest! {
+        /// A random mesh written as OBJ and read back by cgar's loader has the same triangles:
+        /// every corner's position bit for bit (Rust prints the shortest round-trip decimal)
+        /// and its normal within rounding.
+        #[test]
+        fn obj_round_trip_keeps_the_geometry(
+            pts in proptest::collection::vec(proptest::array::uniform3(-100f32..100.0), 3..40),
+            tris in proptest::collection::vec(proptest::array::uniform3(0usize..1000), 1..60),
+        ) {
+            let n = pts.len();
+            let positions: Vec<Vec3> = pts.iter().map(|p| Vec3::from(*p)).collect();
+            let indices: Vec<u32> = tris
+                .iter()
+                .flat_map(|t| t.map(|i| (i % n) as u32))
+                .collect();
+            let m = Mesh::new(positions, vec![], indices).unwrap();
+            let dir = std::env::temp_dir().join(format!("cgar-objprop-{}", std::process::id()));
+            std::fs::create_dir_all(&dir).unwrap();
+            let path = dir.join("m.obj");
+            std::fs::write(&path, m.to_obj("m")).unwrap();
+            let back = crate::loaders::load_obj(&path).unwrap();
+            proptest::prop_assert_eq!(back.len(), 1);
+            let b = &back[0].mesh;
+            proptest::prop_assert_eq!(b.indices.len(), m.indices.len());
+            for (i, j) in m.indices.iter().zip(&b.indices) {
+                let (p, q) = (m.positions[*i as usize], b.positions[*j as usize]);
+                proptest::prop_assert_eq!(p.to_array().map(f32::to_bits), q.to_array().map(f32::to_bits));
+                let (a, c) = (m.normals[*i as usize], b.normals[*j as usize]);
+                proptest::prop_assert!((a - c).length() < 1e-5, "{a} vs {c}");
+            }
+        }
+    }
 }

@@ -161,4 +161,41 @@ mod tests {
         let edge = Ray::new(Vec3::new(-5.0, 1.0, 0.0), Vec3::X).unwrap();
         assert_eq!(b.intersect_ray(&edge), Some((4.0, 6.0)));
     }
+
+    proptest::proptest! {
+        /// The slab test against brute force: sample the ray densely from its origin; where
+        /// the samples find the box inside (with a margin that keeps grazing rays out), the
+        /// slab test reports a hit whose interval contains those samples, and where no sample
+        /// is inside and the ray stays clear of the box, it reports a miss.
+        #[test]
+        fn slab_test_agrees_with_marching_the_ray(
+            o in proptest::array::uniform3(-3f32..3.0),
+            d in proptest::array::uniform3(-1f32..1.0),
+        ) {
+            let dir = Vec3::from(d);
+            proptest::prop_assume!(dir.length() > 0.1);
+            let ray = Ray::new(Vec3::from(o), dir).unwrap();
+            let b = Aabb::new(Vec3::new(-0.5, -0.25, -1.0), Vec3::new(0.75, 0.5, 0.25)).unwrap();
+            let inner = Aabb::new(b.min + 0.01, b.max - 0.01).unwrap();
+            let outer = Aabb::new(b.min - 0.01, b.max + 0.01).unwrap();
+            let hit = b.intersect_ray(&ray);
+            let (mut inside, mut near) = (Vec::new(), false);
+            for k in 0..4000 {
+                let t = k as f32 * 0.002;
+                let p = ray.at(t);
+                if inner.contains(p) {
+                    inside.push(t);
+                }
+                near |= outer.contains(p);
+            }
+            if let Some(&first) = inside.first() {
+                let (t0, t1) = hit.expect("the marched ray enters the box");
+                let last = *inside.last().unwrap_or(&first);
+                proptest::prop_assert!(t0 <= first + 1e-4 && last <= t1 + 1e-4, "{t0}..{t1} vs {first}..{last}");
+            } else if !near {
+                // the whole marched segment (length 8) misses: any hit must lie beyond it
+                proptest::prop_assert!(hit.is_none_or(|(t0, _)| t0 > 7.9), "{hit:?}");
+            }
+        }
+    }
 }

@@ -466,4 +466,47 @@ mod tests {
         w.bodies[0].restitution = 2.0;
         assert!(w.step(0.01).is_err());
     }
+
+    proptest::proptest! {
+        /// Without contacts or gravity, a world step changes each body's momentum by exactly
+        /// F·Δt and its angular velocity by τ·Δt/I for the forces applied (random, at random
+        /// points), and the bodies' sum of momenta by ΣF·Δt.
+        #[test]
+        fn momentum_follows_the_applied_forces(
+            forces in proptest::collection::vec(
+                (proptest::array::uniform2(-5f64..5.0), proptest::array::uniform2(-0.4f64..0.4)),
+                3,
+            ),
+            dt in 0.001f64..0.05,
+        ) {
+            let mut w = World2d::new(WorldParams { gravity: DVec2::ZERO, ..WorldParams::default() });
+            for k in 0..3 {
+                // far apart: no contacts
+                let mut b = boxy(10.0 * k as f64, 0.0);
+                b.velocity = DVec2::new(0.3 * k as f64, -0.2);
+                b.angular_velocity = 0.1 * k as f64;
+                w.add(b);
+            }
+            let before: Vec<(DVec2, f64)> =
+                w.bodies.iter().map(|b| (b.velocity * b.mass(), b.angular_velocity)).collect();
+            let mut total = DVec2::ZERO;
+            for (b, (f, r)) in w.bodies.iter_mut().zip(&forces) {
+                let (f, r) = (DVec2::from(*f), DVec2::from(*r));
+                b.apply_force_at(f, b.position + r).unwrap();
+                total += f;
+            }
+            w.step(dt).unwrap();
+            proptest::prop_assert_eq!(w.contact_count(), 0);
+            let mut sum = DVec2::ZERO;
+            for ((b, (p0, w0)), (f, r)) in w.bodies.iter().zip(&before).zip(&forces) {
+                let (f, r) = (DVec2::from(*f), DVec2::from(*r));
+                let p = b.velocity * b.mass();
+                proptest::prop_assert!((p - *p0 - f * dt).length() < 1e-9);
+                let tau = r.x * f.y - r.y * f.x;
+                proptest::prop_assert!((b.angular_velocity - w0 - tau * dt / b.inertia()).abs() < 1e-9);
+                sum += p - *p0;
+            }
+            proptest::prop_assert!((sum - total * dt).length() < 1e-9);
+        }
+    }
 }
