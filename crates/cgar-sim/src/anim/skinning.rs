@@ -364,7 +364,7 @@ pub fn skin_lbs(
 }
 
 /// Linear blend skinning of normals: the blended linear part's inverse transpose (the
-/// cofactor matrix), renormalised.
+/// cofactor matrix), renormalised; zero where the blend collapses the normal's plane.
 pub fn skin_normals_lbs(
     normals: &[Vec3],
     weights: &SkinWeights,
@@ -384,7 +384,20 @@ pub fn skin_normals_lbs(
             m.z_axis.cross(m.x_axis),
             m.x_axis.cross(m.y_axis),
         );
-        *o = (cof * *n).normalize_or_zero();
+        // a blend that collapses the normal's plane (bones turned half a turn apart, evenly
+        // weighted) leaves only rounding noise, which would normalise to an arbitrary
+        // direction: below a millionth of the blend's squared scale it is zero instead
+        let scale2 = m
+            .x_axis
+            .length_squared()
+            .max(m.y_axis.length_squared())
+            .max(m.z_axis.length_squared());
+        let c = cof * *n;
+        *o = if c.length() > 1e-6 * scale2 * n.length() {
+            c.normalize()
+        } else {
+            Vec3::ZERO
+        };
     }
     Ok(())
 }
@@ -475,6 +488,51 @@ pub fn skin_dqs(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Normals by hand: a 90° turn about z takes x to y; a stretch diag(2, 1, 1) takes the
+    /// normal (1, 1, 0)/√2 of the plane x + y = 0 to S⁻ᵀn ∝ (1, 2, 0) (perpendicular to the
+    /// stretched tangent (2, −1, 0)); an even blend of 0° and 90° turns by 45°; a translation
+    /// changes nothing; the blend of 0° and 180° is singular in the plane and gives zero.
+    #[test]
+    fn normals_follow_the_inverse_transpose_by_hand() {
+        let one = SkinWeights::from_lists(&[vec![(0, 1.0)]]).unwrap();
+        let half = SkinWeights::from_lists(&[vec![(0, 0.5), (1, 0.5)]]).unwrap();
+        let mut out = [Vec3::ZERO];
+        let turn = Mat4::from_rotation_z(core::f32::consts::FRAC_PI_2)
+            * Mat4::from_translation(Vec3::new(3.0, 4.0, 5.0));
+        skin_normals_lbs(&[Vec3::X], &one, &[turn], &mut out).unwrap();
+        assert!((out[0] - Vec3::Y).length() < 1e-6, "{}", out[0]);
+        let stretch = Mat4::from_scale(Vec3::new(2.0, 1.0, 1.0));
+        skin_normals_lbs(
+            &[Vec3::new(1.0, 1.0, 0.0).normalize()],
+            &one,
+            &[stretch],
+            &mut out,
+        )
+        .unwrap();
+        assert!(
+            (out[0] - Vec3::new(1.0, 2.0, 0.0) / 5f32.sqrt()).length() < 1e-6,
+            "{}",
+            out[0]
+        );
+        assert!(out[0].dot(Vec3::new(2.0, -1.0, 0.0)).abs() < 1e-6);
+        let mats = [
+            Mat4::IDENTITY,
+            Mat4::from_rotation_z(core::f32::consts::FRAC_PI_2),
+        ];
+        skin_normals_lbs(&[Vec3::X], &half, &mats, &mut out).unwrap();
+        let h = core::f32::consts::FRAC_1_SQRT_2;
+        assert!(
+            (out[0] - Vec3::new(h, h, 0.0)).length() < 1e-6,
+            "{}",
+            out[0]
+        );
+        let opposite = [Mat4::IDENTITY, Mat4::from_rotation_z(core::f32::consts::PI)];
+        skin_normals_lbs(&[Vec3::X], &half, &opposite, &mut out).unwrap();
+        assert!(out[0].length() < 1e-5, "{}", out[0]);
+        // lengths must agree
+        assert!(skin_normals_lbs(&[Vec3::X, Vec3::Y], &one, &[turn], &mut out).is_err());
+    }
 
     fn two_bones() -> Skeleton {
         Skeleton::chain(&[(1.0, Vec3::Z), (1.0, Vec3::Z)]).unwrap()
