@@ -218,24 +218,8 @@ fn frame_ui(ui: &mut egui::Ui, name: &str, f: &mut Frame2) {
         ("x axis", &mut f.x_axis),
         ("y axis", &mut f.y_axis),
     ] {
-        ui.horizontal(|ui| {
-            let l = ui.label(format!("{name} {what}")).id;
-            ui.add(egui::DragValue::new(&mut v.x).speed(0.05).max_decimals(3))
-                .labelled_by(l);
-            ui.add(egui::DragValue::new(&mut v.y).speed(0.05).max_decimals(3))
-                .labelled_by(l);
-        });
+        super::dvec2_row(ui, &format!("{name} {what}"), v);
     }
-}
-
-fn vec_row(ui: &mut egui::Ui, label: &str, v: &mut DVec2) {
-    ui.horizontal(|ui| {
-        let l = ui.label(label).id;
-        ui.add(egui::DragValue::new(&mut v.x).speed(0.05).max_decimals(3))
-            .labelled_by(l);
-        ui.add(egui::DragValue::new(&mut v.y).speed(0.05).max_decimals(3))
-            .labelled_by(l);
-    });
 }
 
 /// The presets.
@@ -261,11 +245,11 @@ pub fn coordinates_panel_ui(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
     frame_ui(ui, "K1", &mut s.k1);
     frame_ui(ui, "K2", &mut s.k2);
     ui.separator();
-    vec_row(ui, "p in K1", &mut s.p_in_k1);
+    super::dvec2_row(ui, "p in K1", &mut s.p_in_k1);
     ui.label("2D camera (Übung 3.5): drag the eye (blue) and reference (yellow) points");
-    vec_row(ui, "eye", &mut s.eye);
-    vec_row(ui, "reference", &mut s.reference);
-    vec_row(ui, "p_c (camera)", &mut s.p_in_camera);
+    super::dvec2_row(ui, "eye", &mut s.eye);
+    super::dvec2_row(ui, "reference", &mut s.reference);
+    super::dvec2_row(ui, "p_c (camera)", &mut s.p_in_camera);
     ui.separator();
     super::checks_ui(ui, "Computed by cgar-math", &checks(s));
 }

@@ -118,16 +118,6 @@ pub const PRESETS: &[Preset] = &[
     },
 ];
 
-fn vec_row(ui: &mut egui::Ui, label: &str, v: &mut DVec2) {
-    ui.horizontal(|ui| {
-        let l = ui.label(label).id;
-        ui.add(egui::DragValue::new(&mut v.x).speed(0.05).max_decimals(3))
-            .labelled_by(l);
-        ui.add(egui::DragValue::new(&mut v.y).speed(0.05).max_decimals(3))
-            .labelled_by(l);
-    });
-}
-
 /// The panel's rows for the current settings.
 pub fn checks(s: &LinesSettings) -> Vec<Check> {
     let r = match s.compute() {
@@ -168,15 +158,15 @@ pub fn lines_panel_ui(ui: &mut egui::Ui, s: &mut LinesSettings) {
         ui.selectable_value(&mut s.mode, LinesMode::LinePlane, "line and plane");
     });
     ui.label("Drag the points (circles) and the direction tips (arrows).");
-    vec_row(ui, "p₁", &mut s.p1);
-    vec_row(ui, "v₁", &mut s.v1);
+    super::dvec2_row(ui, "p₁", &mut s.p1);
+    super::dvec2_row(ui, "v₁", &mut s.v1);
     match s.mode {
         LinesMode::TwoLines => {
-            vec_row(ui, "p₂", &mut s.p2);
-            vec_row(ui, "v₂", &mut s.v2);
+            super::dvec2_row(ui, "p₂", &mut s.p2);
+            super::dvec2_row(ui, "v₂", &mut s.v2);
         }
         LinesMode::LinePlane => {
-            vec_row(ui, "n", &mut s.n);
+            super::dvec2_row(ui, "n", &mut s.n);
             ui.horizontal(|ui| {
                 let l = ui.label("d").id;
                 ui.add(egui::DragValue::new(&mut s.d).speed(0.05).max_decimals(3))

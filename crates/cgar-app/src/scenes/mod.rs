@@ -272,6 +272,17 @@ pub fn matrix_ui<const N: usize, const M: usize>(
     }
 }
 
+/// A labelled 2-vector of drag values (f64).
+pub fn dvec2_row(ui: &mut egui::Ui, label: &str, v: &mut glam::DVec2) {
+    ui.horizontal(|ui| {
+        let l = ui.label(label).id;
+        ui.add(egui::DragValue::new(&mut v.x).speed(0.05).max_decimals(3))
+            .labelled_by(l);
+        ui.add(egui::DragValue::new(&mut v.y).speed(0.05).max_decimals(3))
+            .labelled_by(l);
+    });
+}
+
 /// A labelled 3-vector of drag values; true when changed.
 pub fn vec3_row(ui: &mut egui::Ui, label: &str, v: &mut glam::Vec3, speed: f32) -> bool {
     ui.horizontal(|ui| {
