@@ -470,61 +470,38 @@ impl Renderer {
             },
         };
         // billboards test depth but do not write it, so overlapping sprites all show
-        let points_alpha = build_pipeline(
-            device,
-            PipelineSpec {
-                label: "cgar points alpha",
-                layout: &points_layout,
-                module: &points_module,
-                buffer: point_buffer(),
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    ..Default::default()
+        let points = |label: &str, blend: wgpu::BlendState, fragment: &str| {
+            build_pipeline(
+                device,
+                PipelineSpec {
+                    label,
+                    layout: &points_layout,
+                    module: &points_module,
+                    buffer: point_buffer(),
+                    primitive: wgpu::PrimitiveState {
+                        topology: wgpu::PrimitiveTopology::TriangleList,
+                        ..Default::default()
+                    },
+                    blend: Some(blend),
+                    depth_write: false,
+                    depth_compare: wgpu::CompareFunction::LessEqual,
+                    fragment,
                 },
-                blend: Some(wgpu::BlendState::ALPHA_BLENDING),
-                depth_write: false,
-                depth_compare: wgpu::CompareFunction::LessEqual,
-                fragment: "fs_main",
-            },
-            (samples, format),
+                (samples, format),
+            )
+        };
+        let points_alpha = points(
+            "cgar points alpha",
+            wgpu::BlendState::ALPHA_BLENDING,
+            "fs_main",
         );
-        let points_additive = build_pipeline(
-            device,
-            PipelineSpec {
-                label: "cgar points additive",
-                layout: &points_layout,
-                module: &points_module,
-                buffer: point_buffer(),
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    ..Default::default()
-                },
-                blend: Some(additive),
-                depth_write: false,
-                depth_compare: wgpu::CompareFunction::LessEqual,
-                fragment: "fs_main",
-            },
-            (samples, format),
-        );
+        let points_additive = points("cgar points additive", additive, "fs_main");
         // premultiplied "over": a sprite adds its (emitted) colour and hides (1 − α) of what is
         // behind, so many sprites of one colour converge to that colour instead of white
-        let points_premultiplied = build_pipeline(
-            device,
-            PipelineSpec {
-                label: "cgar points premultiplied",
-                layout: &points_layout,
-                module: &points_module,
-                buffer: point_buffer(),
-                primitive: wgpu::PrimitiveState {
-                    topology: wgpu::PrimitiveTopology::TriangleList,
-                    ..Default::default()
-                },
-                blend: Some(wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING),
-                depth_write: false,
-                depth_compare: wgpu::CompareFunction::LessEqual,
-                fragment: "fs_premultiplied",
-            },
-            (samples, format),
+        let points_premultiplied = points(
+            "cgar points premultiplied",
+            wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING,
+            "fs_premultiplied",
         );
         Ok(Self {
             pipeline,
