@@ -219,3 +219,31 @@ impl MarkerDictionary {
         GrayImage::new(side, side, data)
     }
 }
+
+#[cfg(test)]
+mod gray_tests {
+    use super::*;
+
+    /// Rec. 601 luma by hand, rounded: white 255, black 0, pure red 0.299·255 = 76.2 → 76,
+    /// green 149.7 → 150, blue 29.1 → 29, (10, 20, 30) → 18.1 → 18; alpha is ignored; the
+    /// sizes must agree; `at` clamps to the border.
+    #[test]
+    fn luma_of_rgba_by_hand() {
+        let px: [[u8; 4]; 6] = [
+            [255, 255, 255, 255],
+            [0, 0, 0, 0],
+            [255, 0, 0, 255],
+            [0, 255, 0, 7],
+            [0, 0, 255, 255],
+            [10, 20, 30, 255],
+        ];
+        let rgba: Vec<u8> = px.iter().flatten().copied().collect();
+        let g = GrayImage::from_rgba(3, 2, &rgba).unwrap();
+        assert_eq!(g.data, vec![255, 0, 76, 150, 29, 18]);
+        assert_eq!(g.at(-5, 0), 255.0);
+        assert_eq!(g.at(9, 9), 18.0);
+        assert!(GrayImage::from_rgba(3, 2, &rgba[..20]).is_err());
+        assert!(GrayImage::from_rgba(0, 0, &[]).is_err());
+        assert!(GrayImage::new(2, 2, vec![0; 3]).is_err());
+    }
+}
