@@ -551,8 +551,8 @@ mod tests {
     /// Values chosen so that no operator can be swapped unnoticed (no factor 1, no width 2
     /// where w + w = w·w): I of a 3 × 0.5 box of 4 kg = 4·(9 + 0.25)/12, of a disc of radius
     /// 3 and 2 kg = ½·2·9; world_point and contains on an asymmetric triangle turned by 90°;
-    /// ForcedBody's acceleration at φ = 90°: r = R(90°)(1, 0) = (0, 1), F = (2, 0), so
-    /// τ = 0·0 − 1·2 = −2, a = (2·½, 0, −2·¼).
+    /// ForcedBody's acceleration at φ = 90°: r = R(90°)(1, 0) = (0, 1), F = (2, 1), so
+    /// τ = 0·1 − 1·2 = −2, a = (2·½, 1·½, −2·¼).
     #[test]
     fn inertia_points_and_forced_acceleration_by_hand() {
         let rect = Shape::Rectangle {
@@ -587,7 +587,7 @@ mod tests {
             inv_mass: 0.5,
             inv_inertia: 0.25,
             load: BodyFixedForce {
-                force: DVec2::new(2.0, 0.0),
+                force: DVec2::new(2.0, 1.0),
                 point_in_body: DVec2::new(1.0, 0.0),
             },
         };
