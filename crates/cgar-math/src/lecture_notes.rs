@@ -1,10 +1,11 @@
 //! # Where cgar departs from the printed lecture, and why
 //!
 //! The lecture notes (*Einführung in die Computergrafik für Augmented Reality*) are cgar's
-//! specification. Reading them formula by formula turned up fourteen slips (the first thirteen are the course's own notes, the fourteenth cgar's); this page records
-//! each and what cgar does about it, so that the docs can cite a decision by number
-//! ("decision 5") and a reader who has only this crate can check it. Where the printed text and
-//! a decision disagree, the decision is what the code implements and the tests pin.
+//! specification. Reading them formula by formula turned up fourteen slips (the first thirteen
+//! are the course's own notes, the fourteenth cgar found); this page records each and what cgar
+//! does about it, so that the docs can cite a decision by number ("decision 5") and a reader
+//! who has only this crate can check it. Where the printed text and a decision disagree, the
+//! decision is what the code implements and the tests pin.
 //!
 //! 1. **The camera frame of Skript 3.2.2 mirrors the GPU camera.** With z = normalize(ref −
 //!    eye), x = up × z, y = z × x the camera looks along +z and its x axis points to the viewer's
