@@ -416,4 +416,64 @@ mod tests {
             assert!(q1.iter().all(|x| x.is_finite()) && q1 != vec![0.3, -0.2, 1.0]);
         }
     }
+
+    proptest::proptest! {
+        /// On a harmonic oscillator ω from random initial states: symplectic Euler and
+        /// velocity Verlet keep the energy within a bound that does not grow with time.
+        /// Symplectic Euler conserves H̃ = H − ½Δt·ω²·q·v exactly, and ½Δt·ω²|qv| ≤ (ωΔt/2)·H,
+        /// so |H(t) − H(0)| ≤ ωΔt·H(0)/(1 − ωΔt/2), 10.5 % for ωΔt = 0.1; Verlet's deviation is
+        /// second order, below (ωΔt)² = 1 %. Explicit Euler gains energy by exactly the factor
+        /// 1 + (ωΔt)² every step. Each scheme's phase-space error falls with its order when Δt
+        /// halves.
+        #[test]
+        fn energy_bounds_and_convergence_orders_from_random_states(
+            q0 in -2.0f64..2.0,
+            v0 in -2.0f64..2.0,
+            omega in 0.5f64..3.0,
+        ) {
+            proptest::prop_assume!(q0.abs() + v0.abs() > 0.1);
+            let osc = Oscillator(omega);
+            let energy = |q: f64, v: f64| 0.5 * v * v + 0.5 * omega * omega * q * q;
+            let e0 = energy(q0, v0);
+            let dt = 0.1 / omega;
+            for (int, bound) in [(Integrator::SymplecticEuler, 0.1 / 0.95), (Integrator::VelocityVerlet, 0.01)] {
+                let (mut q, mut v) = (vec![q0], vec![v0]);
+                let mut s = Scratch::default();
+                let mut worst: f64 = 0.0;
+                for k in 0..5000 {
+                    step(int, &osc, k as f64 * dt, dt, &mut q, &mut v, &mut s).unwrap();
+                    worst = worst.max((energy(q[0], v[0]) - e0).abs() / e0);
+                }
+                proptest::prop_assert!(worst <= bound, "{int:?}: energy off by {worst}");
+            }
+            let (q, v) = run(Integrator::ExplicitEuler, &osc, &[q0], &[v0], dt, 100.0 * dt);
+            let want = e0 * (1.0 + 0.01f64).powi(100);
+            proptest::prop_assert!((energy(q[0], v[0]) / want - 1.0).abs() < 1e-9);
+            // the error is the largest phase-space distance √(Δq² + (Δv/ω)²) from the exact
+            // solution q0 cos ωt + v0/ω sin ωt over [0, 2]: a single end time can fall where a
+            // scheme's leading error term cancels (symplectic Euler at half periods)
+            let exact = |t: f64| {
+                let (c, sn) = ((omega * t).cos(), (omega * t).sin());
+                (q0 * c + v0 / omega * sn, -q0 * omega * sn + v0 * c)
+            };
+            let sup_error = |int: Integrator, h: f64| {
+                let (mut q, mut v) = (vec![q0], vec![v0]);
+                let mut s = Scratch::default();
+                let mut worst: f64 = 0.0;
+                for k in 0..(2.0 / h).round() as usize {
+                    step(int, &osc, k as f64 * h, h, &mut q, &mut v, &mut s).unwrap();
+                    let (qe, ve) = exact((k + 1) as f64 * h);
+                    worst = worst.max(((q[0] - qe).powi(2) + ((v[0] - ve) / omega).powi(2)).sqrt());
+                }
+                worst
+            };
+            for int in Integrator::ALL {
+                let (e1, e2) = (sup_error(int, 0.01), sup_error(int, 0.005));
+                proptest::prop_assume!(e2 > 1e-11);
+                let order = (e1 / e2).log2();
+                let want = int.order() as f64;
+                proptest::prop_assert!((order - want).abs() < 0.35, "{int:?}: order {order}");
+            }
+        }
+    }
 }

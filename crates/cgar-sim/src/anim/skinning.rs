@@ -716,4 +716,63 @@ mod tests {
         assert!(SkinWeights::from_lists(&[vec![(0, -1.0)]]).is_err());
         assert!(SkinWeights::from_lists(&[vec![]]).is_err());
     }
+
+    proptest::proptest! {
+        /// The bind pose (every bone matrix the identity) returns the rest mesh for any
+        /// weights, by linear blending and by dual quaternions; under random rigid bone
+        /// motions, a vertex bound to a single bone moves rigidly with it in both, so the two
+        /// agree there.
+        #[test]
+        fn bind_pose_is_the_rest_mesh_and_dqs_equals_lbs_for_one_bone(
+            verts in proptest::collection::vec(
+                (proptest::array::uniform3(-2f32..2.0), 0usize..3, 0usize..3, 0.05f32..1.0, 0usize..4),
+                1..30,
+            ),
+            motions in proptest::collection::vec(
+                (proptest::array::uniform3(-1f32..1.0), -3f32..3.0, proptest::array::uniform3(-2f32..2.0)),
+                3,
+            ),
+        ) {
+            let rest: Vec<Vec3> = verts.iter().map(|v| Vec3::from(v.0)).collect();
+            // every fourth vertex (by its last field) follows one bone alone
+            let lists: Vec<Vec<(usize, f32)>> = verts
+                .iter()
+                .map(|&(_, a, b, w, single)| {
+                    if single == 0 || a == b {
+                        vec![(a, 1.0)]
+                    } else {
+                        vec![(a, w), (b, 1.0 - w + 0.05)]
+                    }
+                })
+                .collect();
+            let weights = SkinWeights::from_lists(&lists).unwrap();
+            let mut out = vec![Vec3::ZERO; rest.len()];
+            let id = [Mat4::IDENTITY; 3];
+            skin_lbs(&rest, &weights, &id, &mut out).unwrap();
+            for (a, b) in out.iter().zip(&rest) {
+                proptest::prop_assert!((*a - *b).length() < 1e-5, "LBS {a} vs {b}");
+            }
+            skin_dqs(&rest, &weights, &id, &mut out).unwrap();
+            for (a, b) in out.iter().zip(&rest) {
+                proptest::prop_assert!((*a - *b).length() < 1e-5, "DQS {a} vs {b}");
+            }
+            let mats: Vec<Mat4> = motions
+                .iter()
+                .map(|(axis, angle, t)| {
+                    let axis = Vec3::from(*axis).normalize_or(Vec3::Z);
+                    Mat4::from_rotation_translation(Quat::from_axis_angle(axis, *angle), Vec3::from(*t))
+                })
+                .collect();
+            let (mut lbs, mut dqs) = (vec![Vec3::ZERO; rest.len()], vec![Vec3::ZERO; rest.len()]);
+            skin_lbs(&rest, &weights, &mats, &mut lbs).unwrap();
+            skin_dqs(&rest, &weights, &mats, &mut dqs).unwrap();
+            for (v, l) in lists.iter().enumerate() {
+                if l.len() == 1 {
+                    let want = mats[l[0].0].transform_point3(rest[v]);
+                    proptest::prop_assert!((lbs[v] - want).length() < 1e-4, "LBS {v}");
+                    proptest::prop_assert!((dqs[v] - want).length() < 1e-4, "DQS {v}: {} vs {want}", dqs[v]);
+                }
+            }
+        }
+    }
 }

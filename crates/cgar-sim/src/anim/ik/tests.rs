@@ -539,3 +539,47 @@ fn malformed_chains_are_errors_not_garbage() {
     }
     assert!(ccd(&good, t, &zero, &p).is_ok());
 }
+
+proptest::proptest! {
+    /// For random targets on a 4-link chain with limits on every joint, every solver that
+    /// answers with angles keeps them within the limits, says "reached" only when the end is
+    /// within the tolerance of the target (measured here by forward kinematics, not taken
+    /// from the solver), and its reported residual is that distance.
+    #[test]
+    fn limits_hold_and_reached_means_within_tolerance(
+        target in proptest::array::uniform3(-3.0f64..3.0),
+        start in proptest::array::uniform4(-0.5f64..0.5),
+    ) {
+        let mut chain = Chain::new(&[
+            (1.0, DVec3::Z),
+            (0.8, DVec3::Y),
+            (0.6, DVec3::Z),
+            (0.4, DVec3::X),
+        ])
+        .unwrap();
+        for l in &mut chain.links {
+            l.limits = vec![(-1.2, 1.2)];
+        }
+        let target = DVec3::from(target);
+        for solver in Solver::all() {
+            let r = solve(&chain, target, &start, &solver).unwrap();
+            let tol = solver.stop().tolerance;
+            if let Some(a) = &r.angles {
+                for x in a {
+                    proptest::prop_assert!((-1.2 - 1e-12..=1.2 + 1e-12).contains(x), "{}: {x}", solver.name());
+                }
+                let end = chain.forward(a).unwrap().end();
+                let d = (end - target).length();
+                proptest::prop_assert!((d - r.residual).abs() < 1e-9, "{}: residual {} vs {d}", solver.name(), r.residual);
+                if r.reached {
+                    proptest::prop_assert!(d <= tol * (1.0 + 1e-9), "{}: reached at {d}", solver.name());
+                }
+            } else {
+                let end = *r.joints.last().unwrap();
+                if r.reached {
+                    proptest::prop_assert!((end - target).length() <= tol * (1.0 + 1e-9));
+                }
+            }
+        }
+    }
+}
