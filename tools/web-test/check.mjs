@@ -217,7 +217,8 @@ console.log(JSON.stringify({ summary: true, failures: failures.length }));
 process.exit(failures.length ? 1 : 0);
 
 /** The first egui slider rail in the right-hand panel: a run of ≥ 60 equal, non-background
- * pixels on one row, scanning from the top. */
+ * pixels on one row with the panel background 7 rows above and below (thin, not a button), scanning
+ * from the top. */
 function findRail(png) {
   const { width: w, height: h, data } = png;
   const x0 = Math.round(w * 0.78);
@@ -228,7 +229,16 @@ function findRail(png) {
       const same = Math.abs(data[i] - data[j]) + Math.abs(data[i + 1] - data[j + 1]) + Math.abs(data[i + 2] - data[j + 2]) < 3;
       const bg = Math.abs(data[i] - data[4 * (y * w + w - 2)]) < 3;
       if (same && !bg) { if (run === 0) start = x; run++; } else {
-        if (run >= 60) return { x0: start, x1: x, y };
+        // a rail is thin: 7 rows above and below it is the panel again (a button, such as the
+        // preset buttons above the panel, is taller)
+        if (run >= 60) {
+          const mid = (start + x) >> 1;
+          const panelAt = (yy) => {
+            const k = 4 * (yy * w + mid), b = 4 * (yy * w + w - 2);
+            return Math.abs(data[k] - data[b]) + Math.abs(data[k + 1] - data[b + 1]) + Math.abs(data[k + 2] - data[b + 2]) < 6;
+          };
+          if (y >= 7 && panelAt(y - 7) && panelAt(y + 7)) return { x0: start, x1: x, y };
+        }
         run = 0;
       }
     }
