@@ -329,3 +329,37 @@ fn wind_pushes_a_free_cloth_as_the_closed_form() {
     }
     assert!(max_structural_strain(&c, 0.1).abs() < 1e-9);
 }
+
+/// The grid's layout by hand: particle (i, j) of a vertical grid with spacing 0.25 from the
+/// origin (1, 2, 3) sits at (1 + 0.25 i, 2 − 0.25 j, 3); of a horizontal one at
+/// (1 + 0.25 i, 2, 3 + 0.25 j). The smallest cloth is 2×2; 1×n and n×1 are errors.
+#[test]
+fn grid_positions_by_hand_and_the_smallest_cloth() {
+    for plane in [GridPlane::Vertical, GridPlane::Horizontal] {
+        let c = Cloth::<f64>::grid(3, 4)
+            .spacing(0.25)
+            .origin([1.0, 2.0, 3.0])
+            .plane(plane)
+            .build()
+            .unwrap();
+        for j in 0..4 {
+            for i in 0..3 {
+                let (fi, fj) = (i as f64 * 0.25, j as f64 * 0.25);
+                let want = match plane {
+                    GridPlane::Vertical => [1.0 + fi, 2.0 - fj, 3.0],
+                    GridPlane::Horizontal => [1.0 + fi, 2.0, 3.0 + fj],
+                };
+                let got = c.position(i, j);
+                for k in 0..3 {
+                    assert!(
+                        (got[k] - want[k]).abs() < 1e-12,
+                        "{plane:?} ({i}, {j}): {got:?} vs {want:?}"
+                    );
+                }
+            }
+        }
+    }
+    assert!(Cloth::<f64>::grid(2, 2).build().is_ok());
+    assert!(Cloth::<f64>::grid(1, 2).build().is_err());
+    assert!(Cloth::<f64>::grid(2, 1).build().is_err());
+}
