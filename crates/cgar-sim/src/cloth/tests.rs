@@ -362,4 +362,14 @@ fn grid_positions_by_hand_and_the_smallest_cloth() {
     assert!(Cloth::<f64>::grid(2, 2).build().is_ok());
     assert!(Cloth::<f64>::grid(1, 2).build().is_err());
     assert!(Cloth::<f64>::grid(2, 1).build().is_err());
+    // a pin below the top row: particle (1, 2) of a 3-wide grid is index 2·3 + 1 = 7
+    let c = Cloth::<f64>::grid(3, 4).pin(1, 2).build().unwrap();
+    assert!((0..12).all(|p| c.is_pinned(p) == (p == 7)));
+    // a pin outside the grid names its would-be index, 1·3 + 5 = 8
+    match Cloth::<f64>::grid(3, 4).pin(5, 1).build() {
+        Err(SimError::InvalidParameter { name, value, .. }) => {
+            assert_eq!((name, value), ("pin", 8.0));
+        }
+        other => panic!("{other:?}"),
+    }
 }
