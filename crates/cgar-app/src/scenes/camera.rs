@@ -128,7 +128,7 @@ impl CameraSettings {
     pub fn object_matrix(&self, index: usize) -> Mat4 {
         match index {
             0 => self.world_from_model(),
-            i => objects().get(i).map_or(Mat4::IDENTITY, |o| o.1),
+            i => fixed_transform(i),
         }
     }
 
@@ -213,20 +213,24 @@ impl CameraSettings {
 fn objects() -> Vec<(Mesh, Mat4, Vec4)> {
     let mut v = vec![(
         Mesh::cube(0.5),
-        Mat4::from_translation(Vec3::new(-0.6, 0.5, 0.0)),
+        CameraSettings::default().world_from_model(),
         Vec4::new(0.9, 0.5, 0.2, 1.0),
     )];
     if let Ok(s) = Mesh::uv_sphere(0.45, 16, 24) {
-        v.push((
-            s,
-            Mat4::from_translation(Vec3::new(0.8, 0.45, -0.3)),
-            Vec4::new(0.3, 0.6, 0.9, 1.0),
-        ));
+        v.push((s, fixed_transform(1), Vec4::new(0.3, 0.6, 0.9, 1.0)));
     }
     if let Ok(p) = Mesh::plane(4.0, 1, 1.0) {
-        v.push((p, Mat4::IDENTITY, Vec4::new(0.5, 0.5, 0.5, 1.0)));
+        v.push((p, fixed_transform(2), Vec4::new(0.5, 0.5, 0.5, 1.0)));
     }
     v
+}
+
+/// world_from_object of the objects M does not move: the sphere (1) and the floor (2).
+fn fixed_transform(index: usize) -> Mat4 {
+    match index {
+        1 => Mat4::from_translation(Vec3::new(0.8, 0.45, -0.3)),
+        _ => Mat4::IDENTITY,
+    }
 }
 
 /// GPU meshes and the picking BVH of the scene.

@@ -230,15 +230,19 @@ pub fn curves_panel_ui(ui: &mut egui::Ui, s: &mut CurvesSettings) {
     let max = s.max_parameter();
     // plotted between −0.25 and 1.25 (Hermite and λ² weights leave 0..1)
     let y = |w: f32| r.bottom() - (w + 0.25) / 1.5 * r.height();
+    // every basis function at 81 parameters, each sample evaluated once for all of them
+    let samples: Vec<(f32, Vec<f32>)> = (0..=80)
+        .filter_map(|k| {
+            let l = k as f32 / 80.0;
+            Some((l, s.basis(l * max).ok()?))
+        })
+        .collect();
     for i in 0..used {
         let hue = i as f32 / used.max(1) as f32;
         let color: egui::Color32 = egui::ecolor::Hsva::new(hue, 0.7, 0.9, 1.0).into();
-        let pts: Vec<egui::Pos2> = (0..=80)
-            .filter_map(|k| {
-                let l = k as f32 / 80.0;
-                let w = s.basis(l * max).ok()?.get(i).copied()?;
-                Some(egui::pos2(r.left() + l * r.width(), y(w)))
-            })
+        let pts: Vec<egui::Pos2> = samples
+            .iter()
+            .filter_map(|(l, b)| Some(egui::pos2(r.left() + l * r.width(), y(*b.get(i)?))))
             .collect();
         painter.add(egui::Shape::line(pts, egui::Stroke::new(1.5, color)));
     }

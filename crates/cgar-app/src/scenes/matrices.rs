@@ -6,7 +6,7 @@
 use cgar_math::matrix::Matrix;
 use glam::{DVec2, Vec2};
 
-use super::{Canvas, Check, Preset};
+use super::{Canvas, Check, Preset, fmt_rows, fmt_vector};
 
 /// The size of the matrices.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -158,21 +158,6 @@ pub struct MatrixFacts {
     pub solution: Option<Vec<f64>>,
 }
 
-/// Formats a matrix given by rows, `[[a, b], [c, d]]`.
-pub fn fmt_matrix(rows: &[Vec<f64>]) -> String {
-    let inner: Vec<String> = rows.iter().map(|r| fmt_vector(r)).collect();
-    format!("[{}]", inner.join(", "))
-}
-
-/// Formats a vector, `(x, y)`.
-pub fn fmt_vector(v: &[f64]) -> String {
-    let c: Vec<String> = v
-        .iter()
-        .map(|x| format!("{:.3}", super::clean(*x)))
-        .collect();
-    format!("({})", c.join(", "))
-}
-
 /// The preset ids and buttons.
 pub const PRESETS: &[Preset] = &[
     super::LECTURE,
@@ -236,14 +221,14 @@ pub fn matrices_panel_ui(ui: &mut egui::Ui, s: &mut MatricesSettings) {
     };
     let rows = [
         Check::new("det A", format!("{:.3}", super::clean(f.det))),
-        Check::new("A^T", fmt_matrix(&f.transpose)),
+        Check::new("A^T", fmt_rows(&f.transpose)),
         Check::new(
             "A⁻¹",
             f.inverse
                 .as_deref()
-                .map_or("singular (det A = 0)".into(), fmt_matrix),
+                .map_or("singular (det A = 0)".into(), fmt_rows),
         ),
-        Check::new("A·B", fmt_matrix(&f.ab)),
+        Check::new("A·B", fmt_rows(&f.ab)),
         Check::new("A·v", fmt_vector(&f.av)),
         Check::new(
             "x = A⁻¹·v",

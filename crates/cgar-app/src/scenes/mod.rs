@@ -242,16 +242,26 @@ pub fn fmt2(v: impl Into<glam::DVec2>) -> String {
     format!("({:.3}, {:.3})", clean(v.x), clean(v.y))
 }
 
-/// A matrix as rows, `[[a, b], [c, d]]`, 3 decimals.
-pub fn fmt_rows<const N: usize>(rows: [[f64; N]; N]) -> String {
+/// A matrix as rows, `[[a, b], [c, d]]`, 3 decimals (any size: fixed arrays or `Vec`s).
+pub fn fmt_rows<R: AsRef<[f64]>>(rows: impl IntoIterator<Item = R>) -> String {
     let inner: Vec<String> = rows
-        .iter()
+        .into_iter()
         .map(|r| {
-            let c: Vec<String> = r.iter().map(|x| format!("{:.3}", clean(*x))).collect();
+            let c: Vec<String> = r
+                .as_ref()
+                .iter()
+                .map(|x| format!("{:.3}", clean(*x)))
+                .collect();
             format!("[{}]", c.join(", "))
         })
         .collect();
     format!("[{}]", inner.join(", "))
+}
+
+/// A vector of any length, `(x, y, …)`, 3 decimals.
+pub fn fmt_vector(v: &[f64]) -> String {
+    let c: Vec<String> = v.iter().map(|x| format!("{:.3}", clean(*x))).collect();
+    format!("({})", c.join(", "))
 }
 
 /// −0.000 reads as 0.000.
