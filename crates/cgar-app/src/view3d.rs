@@ -628,4 +628,94 @@ mod tests {
         let g = c.gpu_camera();
         assert!(g.near > 0.0 && g.far > g.near);
     }
+
+    /// The mouse through egui, by hand: a drag of (50, 20) points turns yaw by −0.5 and pitch
+    /// by +0.2 rad; pitch stops at 1.5; a shift-drag pans the target by
+    /// distance·0.002·(−right·dx + up·dy) (looking down −z: right = +x, up = +y) and keeps
+    /// the angles; a scroll of 100 points multiplies the distance by e^(−0.2).
+    #[test]
+    fn orbit_camera_follows_the_mouse_by_hand() {
+        use egui::{Event, Modifiers, PointerButton, Pos2, Vec2 as EVec2};
+        let mut h = egui_kittest::Harness::builder()
+            .with_size(egui::vec2(400.0, 300.0))
+            .build_ui_state(
+                |ui, cam: &mut OrbitCamera| {
+                    let r =
+                        ui.allocate_response(ui.available_size(), egui::Sense::click_and_drag());
+                    cam.handle(ui, &r);
+                },
+                OrbitCamera::new(Vec3::ZERO, 4.0, 0.0, 0.0),
+            );
+        let press = |h: &mut egui_kittest::Harness<'_, OrbitCamera>, pos: Pos2, pressed| {
+            let modifiers = h.ctx.input(|i| i.modifiers);
+            h.event(Event::PointerButton {
+                pos,
+                button: PointerButton::Primary,
+                pressed,
+                modifiers,
+            });
+            h.step();
+        };
+        let to = |h: &mut egui_kittest::Harness<'_, OrbitCamera>, pos: Pos2| {
+            h.hover_at(pos);
+            h.step();
+        };
+        // start a drag (past egui's click threshold), then one measured move
+        let drag = |h: &mut egui_kittest::Harness<'_, OrbitCamera>, delta: EVec2| {
+            let start = Pos2::new(150.0, 150.0);
+            to(h, start);
+            press(h, start, true);
+            to(h, start + EVec2::new(0.0, 10.0));
+            let before = *h.state();
+            to(h, start + EVec2::new(0.0, 10.0) + delta);
+            let after = *h.state();
+            press(h, start + EVec2::new(0.0, 10.0) + delta, false);
+            (before, after)
+        };
+        let (a, b) = drag(&mut h, EVec2::new(50.0, 20.0));
+        assert!(a.pitch > 0.0, "the threshold move already orbits: {a:?}");
+        assert!((b.yaw - (a.yaw - 0.5)).abs() < 1e-6, "{a:?} -> {b:?}");
+        assert!((b.pitch - (a.pitch + 0.2)).abs() < 1e-6, "{a:?} -> {b:?}");
+        assert_eq!((b.target, b.distance), (Vec3::ZERO, 4.0));
+        let (_, b) = drag(&mut h, EVec2::new(0.0, 200.0));
+        assert_eq!(b.pitch, 1.5, "pitch is clamped");
+
+        h.state_mut().reset();
+        h.event(Event::ModifiersChanged(Modifiers::SHIFT));
+        let (a, b) = drag(&mut h, EVec2::new(50.0, 20.0));
+        h.event(Event::ModifiersChanged(Modifiers::NONE));
+        assert_eq!(
+            (b.yaw, b.pitch, b.distance),
+            (0.0, 0.0, 4.0),
+            "a pan keeps the angles"
+        );
+        let k = 4.0 * 0.002;
+        let want = a.target + Vec3::new(-50.0 * k, 20.0 * k, 0.0);
+        assert!(
+            (b.target - want).length() < 1e-6,
+            "{:?} vs {want}",
+            b.target
+        );
+        assert!(
+            a.target.y > 0.0,
+            "the threshold move already pans up: {a:?}"
+        );
+
+        h.state_mut().reset();
+        to(&mut h, Pos2::new(150.0, 150.0));
+        h.event(Event::MouseWheel {
+            unit: egui::MouseWheelUnit::Point,
+            delta: EVec2::new(0.0, 100.0),
+            phase: egui::TouchPhase::Move,
+            source: egui::MouseWheelSource::Wheel,
+            modifiers: Modifiers::NONE,
+        });
+        // egui spreads a wheel step over frames; their product is e^(−0.002·100)
+        for _ in 0..120 {
+            h.step();
+        }
+        let d = h.state().distance;
+        assert!((d - 4.0 * (-0.2f32).exp()).abs() < 1e-3, "distance {d}");
+        assert_eq!(h.state().target, Vec3::ZERO);
+    }
 }

@@ -5,6 +5,7 @@
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc;
 
+use cgar_math::geometry::Ray;
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{Billboard, PointBlend};
 use cgar_render::renderer::{DrawItem, GpuMesh, Material, Overlay};
@@ -539,17 +540,7 @@ impl super::Scene for ClothScene {
             && !ui.input(|i| i.modifiers.shift)
             && let Some(r) = &ray
         {
-            st.dragging = st
-                .positions
-                .iter()
-                .enumerate()
-                .map(|(i, p)| {
-                    let d = Vec3::from_array(*p) - r.origin;
-                    (i, (d - r.direction * d.dot(r.direction)).length())
-                })
-                .filter(|(_, d)| *d < 0.2)
-                .min_by(|a, b| a.1.total_cmp(&b.1))
-                .map(|(i, _)| i);
+            st.dragging = particle_under(&st.positions, r, GRAB_RADIUS);
         }
         if shown.response.drag_stopped() {
             st.dragging = None;
@@ -559,11 +550,9 @@ impl super::Scene for ClothScene {
         match (st.dragging, &ray) {
             (Some(i), Some(r)) if shown.response.dragged() => {
                 let p = Vec3::from_array(st.positions[i]);
-                let normal = (camera.eye() - camera.target).normalize_or_zero();
-                let denom = r.direction.dot(normal);
-                if denom.abs() > 1e-6 {
-                    let t = (p - r.origin).dot(normal) / denom;
-                    st.drag_to(i, (r.origin + r.direction * t).to_array());
+                let facing = camera.eye() - camera.target;
+                if let Some(q) = drag_point(p, r, facing) {
+                    st.drag_to(i, q.to_array());
                 }
             }
             _ => camera.handle(ui, &shown.response),
@@ -571,9 +560,116 @@ impl super::Scene for ClothScene {
     }
 }
 
+/// How far from the pointer's ray (m) a particle may be and still be grabbed.
+const GRAB_RADIUS: f32 = 0.2;
+
+/// The particle nearest to `ray` (by distance from the line), if one lies within `radius`.
+fn particle_under(positions: &[[f32; 3]], ray: &Ray<Vec3>, radius: f32) -> Option<usize> {
+    positions
+        .iter()
+        .enumerate()
+        .map(|(i, p)| {
+            let d = Vec3::from_array(*p) - ray.origin;
+            (i, (d - ray.direction * d.dot(ray.direction)).length())
+        })
+        .filter(|(_, d)| *d < radius)
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map(|(i, _)| i)
+}
+
+/// Where the pointer's ray meets the plane through the dragged particle `p` that faces the
+/// camera (normal `facing`, eye minus target): the particle follows the pointer at its depth.
+/// `None` when the ray runs along that plane.
+fn drag_point(p: Vec3, ray: &Ray<Vec3>, facing: Vec3) -> Option<Vec3> {
+    let normal = facing.normalize_or_zero();
+    let denom = ray.direction.dot(normal);
+    (denom.abs() > 1e-6).then(|| {
+        let t = (p - ray.origin).dot(normal) / denom;
+        ray.origin + ray.direction * t
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Grabbing by hand: a ray straight down through particle (2, 3) of the flat cloth picks
+    /// it, and so does one 0.04 m beside it; 0.15 m outside the grid's corner the corner is
+    /// grabbed, 0.25 m outside nothing. A drag
+    /// seen from +z moves the particle in its plane z = const to where the ray crosses it.
+    #[test]
+    fn particles_are_grabbed_and_dragged_by_hand() {
+        let st = ClothState::new(&ClothSettings {
+            n: 8,
+            ..Default::default()
+        })
+        .unwrap();
+        let pos = &st.positions;
+        let target = 3 * 8 + 2;
+        let p = Vec3::from_array(pos[target]);
+        let down = |x: Vec3| Ray::new(x + Vec3::Y * 5.0, -Vec3::Y).unwrap();
+        assert_eq!(particle_under(pos, &down(p), GRAB_RADIUS), Some(target));
+        // spacing 0.1: 0.04 beside it is still nearest to it
+        assert_eq!(
+            particle_under(pos, &down(p + Vec3::new(0.04, 0.0, 0.0)), GRAB_RADIUS),
+            Some(target)
+        );
+        // beyond the grid's edge by 0.15 the edge particle is grabbed, by 0.25 nothing
+        let corner = Vec3::from_array(pos[0]);
+        let side = corner - Vec3::new(0.15, 0.0, 0.0);
+        assert_eq!(particle_under(pos, &down(side), GRAB_RADIUS), Some(0));
+        let far = corner - Vec3::new(0.25, 0.0, 0.0);
+        assert_eq!(particle_under(pos, &down(far), GRAB_RADIUS), None);
+        // looking along −z from eye (0.3, 0.4, 5) at the point (0.7, −0.2, p.z): the particle
+        // moves there, keeping its depth
+        let eye = Vec3::new(0.3, 0.4, 5.0);
+        let aim = Vec3::new(0.7, -0.2, p.z);
+        let ray = Ray::new(eye, aim - eye).unwrap();
+        let q = drag_point(p, &ray, Vec3::Z * 3.0).unwrap();
+        assert!((q - aim).length() < 1e-5, "{q} vs {aim}");
+        // a ray along the plane has no crossing
+        let grazing = Ray::new(eye, Vec3::X).unwrap();
+        assert_eq!(drag_point(p, &grazing, Vec3::Z), None);
+    }
+
+    /// A drag made while the worker steps is applied to the cloth it hands back, and the
+    /// dragged particle stays where the pointer holds it frame after frame.
+    #[test]
+    fn a_dragged_particle_follows_the_pointer_across_worker_steps() {
+        let s = ClothSettings {
+            n: 8,
+            ..Default::default()
+        };
+        let mut st = ClothState::new(&s).unwrap();
+        let q = [0.35, -0.1, 0.4];
+        st.step_on_worker(&s);
+        st.drag_to(20, q);
+        let mut arrived = 0;
+        for _ in 0..5000 {
+            let t = st.time;
+            st.step_on_worker(&s);
+            if st.time > t {
+                arrived += 1;
+                assert_eq!(st.positions[20], q, "after worker frame {arrived}");
+                if arrived == 3 {
+                    break;
+                }
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        assert_eq!(arrived, 3);
+        // released: the springs and gravity move it again
+        st.pending_drag = None;
+        for _ in 0..5000 {
+            let t = st.time;
+            st.step_on_worker(&s);
+            if st.time > t {
+                break;
+            }
+            std::thread::sleep(std::time::Duration::from_millis(1));
+        }
+        assert_ne!(st.positions[20], q);
+    }
 
     #[test]
     fn blow_up_is_caught_and_stops_the_cloth() {

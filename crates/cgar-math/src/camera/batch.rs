@@ -19,6 +19,22 @@ pub struct BatchReport {
     /// Points at or behind the eye (w ≤ 0). Their output is `Vec3::NAN`, so they cannot be
     /// mistaken for pixels; this count says how many there are.
     pub behind_camera: usize,
+    /// Points with a NaN or infinite coordinate (their homogeneous w is not finite). Their
+    /// output is `Vec3::NAN` too; they are counted apart from `behind_camera`, which they are
+    /// not.
+    pub non_finite: usize,
+}
+
+impl std::ops::Add for BatchReport {
+    type Output = Self;
+
+    fn add(self, o: Self) -> Self {
+        Self {
+            projected: self.projected + o.projected,
+            behind_camera: self.behind_camera + o.behind_camera,
+            non_finite: self.non_finite + o.non_finite,
+        }
+    }
 }
 
 /// The folded matrix object → (pixel·w, depth·w, w).
@@ -65,10 +81,10 @@ impl PixelProjection {
         }
     }
 
-    /// Projects one point; `None` when it is at or behind the eye.
+    /// Projects one point; `None` when it is at or behind the eye or not finite.
     pub fn project(&self, p: Vec3) -> Option<Vec3> {
         let h = self.pixel_from_object * p.extend(1.0);
-        (h.w > 0.0).then(|| h.truncate() / h.w)
+        (h.w > 0.0 && h.w < f32::INFINITY).then(|| h.truncate() / h.w)
     }
 
     /// Projects `points` into `out` (same length): pixel x, pixel y, depth. With the default
@@ -84,21 +100,14 @@ impl PixelProjection {
             use rayon::prelude::*;
             const CHUNK: usize = 1 << 16;
             if points.len() > CHUNK {
-                let behind = points
+                return Ok(points
                     .par_chunks(CHUNK)
                     .zip(out.par_chunks_mut(CHUNK))
                     .map(|(p, o)| self.kernel(p, o))
-                    .sum();
-                return Ok(BatchReport {
-                    projected: points.len(),
-                    behind_camera: behind,
-                });
+                    .reduce(BatchReport::default, |a, b| a + b));
             }
         }
-        Ok(BatchReport {
-            projected: points.len(),
-            behind_camera: self.kernel(points, out),
-        })
+        Ok(self.kernel(points, out))
     }
 
     /// [`Self::project_slice`] on the calling thread only.
@@ -108,10 +117,7 @@ impl PixelProjection {
         out: &mut [Vec3],
     ) -> Result<BatchReport> {
         self.check(points, out)?;
-        Ok(BatchReport {
-            projected: points.len(),
-            behind_camera: self.kernel(points, out),
-        })
+        Ok(self.kernel(points, out))
     }
 
     fn check(&self, points: &[Vec3], out: &[Vec3]) -> Result<()> {
@@ -130,23 +136,36 @@ impl PixelProjection {
         Ok(())
     }
 
-    /// Returns the number of points behind the camera.
-    fn kernel(&self, points: &[Vec3], out: &mut [Vec3]) -> usize {
+    /// Projects one chunk and counts what could not be projected.
+    fn kernel(&self, points: &[Vec3], out: &mut [Vec3]) -> BatchReport {
         // glam's Mat4 × Vec4 is four SIMD multiply-adds (SSE2/NEON/wasm) and one division by
         // the splatted w finishes the point. Measured faster than 4- and 8-wide
         // structure-of-arrays loops, which pay for (de)interleaving the 12-byte points.
         let m = self.pixel_from_object;
-        let mut behind = 0usize;
+        let (mut behind, mut non_finite) = (0usize, 0usize);
         for (p, o) in points.iter().zip(out.iter_mut()) {
             let h = m * Vec4::new(p.x, p.y, p.z, 1.0);
             if h.w > 0.0 {
                 *o = (h / h.w).truncate();
+                // An infinite coordinate makes every component of h ±∞ or NaN (c·∞, 0·∞ = NaN),
+                // so its output is NaN already; w = +∞ says which points those were. Counted
+                // without a branch: a second test in this branch cost 2.5× the loop's time.
+                non_finite += usize::from(h.w == f32::INFINITY);
             } else {
                 *o = Vec3::NAN;
-                behind += 1;
+                // a NaN coordinate makes w NaN, which fails `w > 0`: it is not "behind"
+                if h.w.is_nan() || h.w == f32::NEG_INFINITY {
+                    non_finite += 1;
+                } else {
+                    behind += 1;
+                }
             }
         }
-        behind
+        BatchReport {
+            projected: points.len(),
+            behind_camera: behind,
+            non_finite,
+        }
     }
 }
 
@@ -191,7 +210,8 @@ mod tests {
             rep,
             BatchReport {
                 projected: 37,
-                behind_camera: 1
+                behind_camera: 1,
+                non_finite: 0,
             }
         );
         let mut lout = vec![Vec3::ZERO; pts.len()];
@@ -229,5 +249,57 @@ mod tests {
                 .zip(&b)
                 .all(|(x, y)| x.to_array().map(f32::to_bits) == y.to_array().map(f32::to_bits))
         );
+    }
+
+    /// A NaN or infinite point is neither a pixel nor "behind the camera": it gets NaN and its
+    /// own count, on both paths; a non-finite matrix is an error.
+    #[test]
+    fn non_finite_points_are_counted_apart_from_those_behind() {
+        let cam = GpuCamera {
+            eye: Vec3::new(0.0, 0.0, 4.0),
+            ..Default::default()
+        };
+        let gpu = GpuPipeline::new(&cam, 320, 240).unwrap();
+        let proj = PixelProjection::gpu(&gpu, Mat4::IDENTITY);
+        let mut pts = vec![Vec3::new(0.1, 0.2, 0.0); 70_001];
+        // every 1000th point NaN in one coordinate, every 1000th + 1 infinite, every
+        // 1000th + 2 behind the eye (z = 10 with the eye at z = 4 looking down −z)
+        let bad = [
+            Vec3::new(f32::NAN, 0.0, 0.0),
+            Vec3::new(0.0, f32::INFINITY, 0.0),
+        ];
+        for k in (0..pts.len()).step_by(1000) {
+            pts[k] = bad[0];
+            if k + 2 < pts.len() {
+                pts[k + 1] = bad[1];
+                pts[k + 2] = Vec3::new(0.0, 0.0, 10.0);
+            }
+        }
+        let (nan, inf, behind) = (71, 70, 70);
+        let want = BatchReport {
+            projected: pts.len(),
+            behind_camera: behind,
+            non_finite: nan + inf,
+        };
+        let (mut a, mut b) = (vec![Vec3::ZERO; pts.len()], vec![Vec3::ZERO; pts.len()]);
+        assert_eq!(proj.project_slice(&pts, &mut a).unwrap(), want);
+        assert_eq!(proj.project_slice_sequential(&pts, &mut b).unwrap(), want);
+        for (k, (p, q)) in pts.iter().zip(&a).enumerate() {
+            let good = p.is_finite() && p.z < 4.0;
+            assert_eq!(q.is_finite(), good, "point {k}: {p} -> {q}");
+            assert_eq!(proj.project(*p).is_some(), good, "point {k}");
+        }
+        // the good point by hand: f = 120/tan(fovy/2), x = 160 + f·0.1/4, y = 120 − f·0.2/4
+        let f = 120.0 / (cam.fovy * 0.5).tan();
+        let p = a[3];
+        assert!((p.x - (160.0 + f * 0.1 / 4.0)).abs() < 1e-3, "{p}");
+        assert!((p.y - (120.0 - f * 0.2 / 4.0)).abs() < 1e-3, "{p}");
+        let broken = PixelProjection {
+            pixel_from_object: Mat4::from_scale(Vec3::new(f32::NAN, 1.0, 1.0)),
+        };
+        assert!(matches!(
+            broken.project_slice(&pts, &mut a),
+            Err(MathError::NonFinite { .. })
+        ));
     }
 }

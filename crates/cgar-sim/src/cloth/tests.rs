@@ -373,3 +373,83 @@ fn grid_positions_by_hand_and_the_smallest_cloth() {
         other => panic!("{other:?}"),
     }
 }
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(12))]
+
+    /// Random grids big enough for the rayon path (≥ 64·64 particles), random parameters and
+    /// a random disturbance: the parallel and the sequential step give the same bits, for
+    /// every integrator, step after step; and no NaN or infinity leaves a step — either the
+    /// step succeeds with a finite state or it fails and leaves the state as it was.
+    #[test]
+    fn parallel_equals_sequential_and_no_nan_leaves_a_step(
+        nx in 64usize..72,
+        ny in 64usize..70,
+        k in 10.0f32..3000.0,
+        damping in 0.0f32..20.0,
+        drag in 0.0f32..0.5,
+        wind in proptest::array::uniform3(-2.0f32..2.0),
+        integrator in 0usize..3,
+        dt_exp in -4.0f32..-1.3,
+        kick in proptest::collection::vec((0usize..4096, proptest::array::uniform3(-0.3f32..0.3)), 1..6),
+        obstacles in 0u8..4,
+        strain in proptest::option::of(0.05f32..0.3),
+    ) {
+        let integrator = [
+            ClothIntegrator::ExplicitEuler,
+            ClothIntegrator::SymplecticEuler,
+            ClothIntegrator::Implicit,
+        ][integrator];
+        let make = |sequential: bool| {
+            let mut c = Cloth::<f32>::grid(nx, ny)
+                .spacing(0.05)
+                .particle_mass(0.01)
+                .pin_top_corners()
+                .build()
+                .unwrap();
+            c.params.k_structural = k;
+            c.params.k_shear = k * 0.5;
+            c.params.k_bend = k * 0.25;
+            c.params.spring_damping = damping;
+            c.params.drag = drag;
+            c.params.wind = wind;
+            c.params.integrator = integrator;
+            c.params.strain_limit = strain;
+            c.params.max_speed = 50.0;
+            if obstacles & 1 == 1 {
+                c.params.sphere = Some(Sphere { center: [1.6, -1.0, 0.0], radius: 0.8 });
+            }
+            if obstacles & 2 == 2 {
+                c.params.ground = Some(-2.0);
+            }
+            for (p, d) in &kick {
+                let p = p % c.len();
+                let x = [0, 1, 2].map(|i| c.x[i][p] + d[i]);
+                c.set_position(p, x).unwrap();
+            }
+            c.work.sequential = sequential;
+            c
+        };
+        let (mut par, mut seq) = (make(false), make(true));
+        let dt = 10f32.powf(dt_exp);
+        for step in 0..4 {
+            let before = bits(&par);
+            let (a, b) = (par.step(dt), seq.step(dt));
+            proptest::prop_assert_eq!(a.is_ok(), b.is_ok(), "step {}", step);
+            proptest::prop_assert_eq!(bits(&par), bits(&seq), "step {}", step);
+            match a {
+                Ok(_) => {
+                    let [x, y, z] = par.positions();
+                    let [u, v, w] = par.velocities();
+                    let finite = (0..par.len())
+                        .all(|p| [x[p], y[p], z[p], u[p], v[p], w[p]].iter().all(|c| c.is_finite()));
+                    proptest::prop_assert!(finite, "step {} left a non-finite state", step);
+                }
+                Err(_) => {
+                    proptest::prop_assert_eq!(bits(&par), before, "a failed step changed the state");
+                    break;
+                }
+            }
+        }
+    }
+}
