@@ -97,11 +97,23 @@ pub fn detect_markers(
             reason: "must be positive and finite",
         });
     }
+    if params.window_radii.is_empty() {
+        return Err(MathError::InvalidParameter {
+            name: "window_radii",
+            value: 0.0,
+            reason: "at least one threshold window is needed (none means no pass runs)",
+        });
+    }
     let lut: [f64; 256] =
         core::array::from_fn(|v| 255.0 * (v as f64 / 255.0).powf(params.edge_gamma));
-    if !(params.threshold_offset.is_finite() && params.min_side_px.is_finite())
-        || params.min_side_px < 4.0
-    {
+    if !params.threshold_offset.is_finite() {
+        return Err(MathError::InvalidParameter {
+            name: "threshold_offset",
+            value: params.threshold_offset,
+            reason: "must be finite",
+        });
+    }
+    if !(params.min_side_px.is_finite() && params.min_side_px >= 4.0) {
         return Err(MathError::InvalidParameter {
             name: "min_side_px",
             value: params.min_side_px,

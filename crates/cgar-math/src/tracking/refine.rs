@@ -166,6 +166,29 @@ fn cost(k: &Pinhole, r: &DMat3, t: DVec3, object: &[DVec3], image: &[DVec2]) -> 
     Some(e)
 }
 
+/// An initial pose must be finite (a NaN cost ends the iteration at once, and the
+/// re-orthonormalisation would turn a NaN rotation into the identity) and a rotation.
+fn check_pose(pose: &Pose) -> Result<()> {
+    if !(pose.rotation.is_finite() && pose.translation.is_finite()) {
+        return Err(MathError::NonFinite {
+            what: "initial pose",
+        });
+    }
+    let r = pose.rotation;
+    let off = (r.transpose() * r - DMat3::IDENTITY)
+        .to_cols_array()
+        .iter()
+        .fold(0.0f64, |m, v| m.max(v.abs()));
+    if off > 1e-6 || r.determinant() < 0.0 {
+        return Err(MathError::InvalidParameter {
+            name: "initial rotation",
+            value: off,
+            reason: "must be a rotation: orthonormal (RᵀR = I within 1e-6) with det +1",
+        });
+    }
+    Ok(())
+}
+
 /// Levenberg–Marquardt refinement of `initial` on the reprojection error (analytic Jacobian;
 /// the rotation is updated multiplicatively, R ← exp(\[ω\]×) R).
 pub fn refine_lm(
@@ -176,6 +199,7 @@ pub fn refine_lm(
     params: &LmParams,
 ) -> Result<PnpSolution> {
     check_inputs("PnP Levenberg–Marquardt", object, image, 3)?;
+    check_pose(&initial)?;
     check_in_front(&initial, object)?;
     let (mut r, mut t) = (initial.rotation, initial.translation);
     let mut e = cost(k, &r, t, object, image).ok_or(MathError::BehindCamera { depth: 0.0 })?;

@@ -375,3 +375,226 @@ fn detects_warped_markers_with_subpixel_corners_and_rotation() {
     );
     assert!(GrayImage::new(4, 4, vec![0; 3]).is_err());
 }
+
+/// NaN or an infinity anywhere in a solver's input is a `NonFinite` error, never a pose:
+/// every coordinate of every corner or point, the intrinsics, the marker side, the initial
+/// pose of a refinement.
+#[test]
+fn non_finite_inputs_to_the_pose_solvers_are_errors() {
+    let k = k();
+    let mut rng = SplitMix64::new(11);
+    let (obj, img, truth) = square_case(&mut rng, 0.0);
+    let corners = [img[0], img[1], img[2], img[3]];
+    let (cloud, cloud_img, _) = cloud_case(&mut rng, 0.0);
+    for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+        for i in 0..4 {
+            for c in 0..2 {
+                let mut px = corners;
+                px[i][c] = bad;
+                let got = solve_square_marker(&k, 0.1, &px);
+                assert!(
+                    matches!(got, Err(MathError::NonFinite { .. })),
+                    "corner {i}.{c} = {bad}: {got:?}"
+                );
+            }
+            for c in 0..3 {
+                let mut o = obj.clone();
+                o[i][c] = bad;
+                let got = solve_planar(&k, &o, &img, &LmParams::default());
+                assert!(matches!(got, Err(MathError::NonFinite { .. })), "{got:?}");
+                let mut o = cloud.clone();
+                o[i * 7][c] = bad;
+                for method in [PnpMethod::Lm, PnpMethod::Planar] {
+                    let got = solve_pnp(&k, &o, &cloud_img, method);
+                    assert!(matches!(got, Err(MathError::NonFinite { .. })), "{got:?}");
+                }
+                let got = solve_pnp_dlt(&k, &o, &cloud_img);
+                assert!(matches!(got, Err(MathError::NonFinite { .. })), "{got:?}");
+            }
+        }
+        assert!(matches!(
+            Pinhole::new(800.0, bad, 320.0, 240.0),
+            Err(MathError::NonFinite { .. })
+        ));
+        assert!(matches!(
+            solve_square_marker(&k, bad, &corners),
+            Err(MathError::InvalidParameter { name: "side", .. })
+        ));
+        let mut init = truth;
+        init.translation.z = bad;
+        let got = refine_lm(&k, &obj, &img, init, &LmParams::default());
+        assert!(
+            matches!(got, Err(MathError::NonFinite { .. })),
+            "a refinement from a {bad} pose: {got:?}"
+        );
+        let mut init = truth;
+        init.rotation.y_axis.x = bad;
+        let got = refine_lm(&k, &obj, &img, init, &LmParams::default());
+        assert!(
+            matches!(got, Err(MathError::NonFinite { .. })),
+            "a refinement from a {bad} rotation: {got:?}"
+        );
+    }
+    // an initial "rotation" that is not one: scaled, or a reflection
+    for r in [
+        truth.rotation * 2.0,
+        truth.rotation * DMat3::from_diagonal(DVec3::new(1.0, 1.0, -1.0)),
+    ] {
+        let init = Pose {
+            rotation: r,
+            translation: truth.translation,
+        };
+        let got = refine_lm(&k, &obj, &img, init, &LmParams::default());
+        assert!(
+            matches!(
+                got,
+                Err(MathError::InvalidParameter {
+                    name: "initial rotation",
+                    ..
+                })
+            ),
+            "{got:?}"
+        );
+    }
+}
+
+/// The detector's parameters are checked before any pixel is read, each error naming its
+/// field; a buffer that does not match the image's size is an error.
+#[test]
+fn detector_parameters_and_buffers_are_checked() {
+    let dict = MarkerDictionary::standard();
+    let img = GrayImage::new(64, 48, vec![200; 64 * 48]).unwrap();
+    let name_of = |p: DetectorParams| match detect_markers(&img, dict, &p) {
+        Err(MathError::InvalidParameter { name, .. }) => name,
+        other => panic!("{p:?}: {other:?}"),
+    };
+    for bad in [f64::NAN, f64::INFINITY] {
+        let p = DetectorParams {
+            threshold_offset: bad,
+            ..Default::default()
+        };
+        assert_eq!(name_of(p), "threshold_offset");
+        let p = DetectorParams {
+            min_side_px: bad,
+            ..Default::default()
+        };
+        assert_eq!(name_of(p), "min_side_px");
+    }
+    for gamma in [0.0, -2.2, f64::NAN, f64::INFINITY] {
+        let p = DetectorParams {
+            edge_gamma: gamma,
+            ..Default::default()
+        };
+        assert_eq!(name_of(p), "edge_gamma");
+    }
+    let p = DetectorParams {
+        min_side_px: 3.9,
+        ..Default::default()
+    };
+    assert_eq!(name_of(p), "min_side_px");
+    let p = DetectorParams {
+        window_radii: Vec::new(),
+        ..Default::default()
+    };
+    assert_eq!(name_of(p), "window_radii");
+    let torn = GrayImage {
+        width: 64,
+        height: 48,
+        data: vec![0; 100],
+    };
+    assert!(matches!(
+        detect_markers(&torn, dict, &DetectorParams::default()),
+        Err(MathError::DimensionMismatch { .. })
+    ));
+}
+
+fn pose_from(w: [f64; 3], t: [f64; 3]) -> Option<Pose> {
+    let w = DVec3::from_array(w);
+    Some(Pose {
+        rotation: rotation_from_vector(w).ok()?,
+        translation: DVec3::from_array(t),
+    })
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(64))]
+
+    /// Exact projections of a random cloud seen by a random pose: the DLT and the refined
+    /// solver return that pose, and it reprojects to the pixels.
+    #[test]
+    fn pnp_round_trips_random_poses(
+        w in proptest::array::uniform3(-1.8f64..1.8),
+        t in (-0.3f64..0.3, -0.2f64..0.2, 1.0f64..2.5),
+        pts in proptest::collection::vec(proptest::array::uniform3(-0.2f64..0.2), 8..14),
+    ) {
+        let truth = pose_from(w, [t.0, t.1, t.2]).unwrap();
+        let obj: Vec<DVec3> = pts.iter().map(|p| DVec3::from_array(*p)).collect();
+        // a well-spread cloud: the smallest spread is not a tenth of the largest
+        let (_, spread_w, _) = super::refine::spread(&obj);
+        proptest::prop_assume!(spread_w[0] > 0.01 * spread_w[2]);
+        let img: Vec<DVec2> = obj
+            .iter()
+            .map(|p| k().project(truth.transform_point(*p)).unwrap())
+            .collect();
+        let dlt = solve_pnp_dlt(&k(), &obj, &img).unwrap();
+        proptest::prop_assert!(dlt.rotation_angle_to(&truth) < 1e-6, "{:?}", dlt);
+        let sol = solve_pnp(&k(), &obj, &img, PnpMethod::Lm).unwrap();
+        proptest::prop_assert!(sol.pose.rotation_angle_to(&truth) < 1e-9);
+        proptest::prop_assert!((sol.pose.translation - truth.translation).length() < 1e-9);
+        proptest::prop_assert!(sol.reprojection_rms < 1e-6);
+    }
+
+    /// A random planar target (a square marker, or points scattered on a tilted plane) seen
+    /// exactly: the best pose fits to rounding, it is ranked no worse than the alternative,
+    /// both put every point in front of the camera, and where the alternative fits visibly
+    /// worse (more than 0.01 px) the best is the truth.
+    #[test]
+    fn planar_poses_round_trip_and_rank(
+        tilt in 0.0f64..1.05,
+        azimuth in 0.0f64..std::f64::consts::TAU,
+        spin in -3.1f64..3.1,
+        t in (-0.1f64..0.1, -0.1f64..0.1, 0.4f64..2.0),
+        scatter in proptest::option::of((
+            proptest::collection::vec(proptest::array::uniform2(-0.1f64..0.1), 5..9),
+            proptest::array::uniform3(-0.8f64..0.8),
+        )),
+    ) {
+        let axis = DVec3::new(azimuth.cos(), azimuth.sin(), 0.0);
+        // seen from the front: the marker's z axis points at the camera
+        let truth = Pose {
+            rotation: DMat3::from_axis_angle(axis, tilt)
+                * DMat3::from_rotation_z(spin)
+                * DMat3::from_rotation_x(std::f64::consts::PI),
+            translation: DVec3::new(t.0, t.1, t.2),
+        };
+        let obj: Vec<DVec3> = match &scatter {
+            None => square_marker_points(0.1).to_vec(),
+            Some((uv, w)) => {
+                let plane = rotation_from_vector(DVec3::from_array(*w)).unwrap();
+                uv.iter()
+                    .map(|p| plane * DVec3::new(p[0], p[1], 0.0) + DVec3::new(0.01, -0.02, 0.03))
+                    .collect()
+            }
+        };
+        let cam: Vec<DVec3> = obj.iter().map(|p| truth.transform_point(*p)).collect();
+        proptest::prop_assume!(cam.iter().all(|p| p.z > 0.1));
+        let img: Vec<DVec2> = cam.iter().map(|p| k().project(*p).unwrap()).collect();
+        let (_, spread_w, _) = super::refine::spread(&obj);
+        proptest::prop_assume!(spread_w[1] > 0.05 * spread_w[2]);
+        let both = solve_planar(&k(), &obj, &img, &LmParams::default()).unwrap();
+        proptest::prop_assert!(both.best.reprojection_rms < 1e-6, "{:?}", both.best);
+        for sol in std::iter::once(&both.best).chain(both.alternative.iter()) {
+            proptest::prop_assert!(obj.iter().all(|p| sol.pose.transform_point(*p).z > 0.0));
+            let rms = reprojection_rms(&k(), &sol.pose, &obj, &img).unwrap();
+            proptest::prop_assert!((rms - sol.reprojection_rms).abs() < 1e-9);
+        }
+        if let Some(alt) = both.alternative {
+            proptest::prop_assert!(both.best.reprojection_rms <= alt.reprojection_rms);
+            if alt.reprojection_rms > 0.01 {
+                proptest::prop_assert!(both.best.pose.rotation_angle_to(&truth) < 1e-7);
+            }
+        } else {
+            proptest::prop_assert!(both.best.pose.rotation_angle_to(&truth) < 1e-7);
+        }
+    }
+}
