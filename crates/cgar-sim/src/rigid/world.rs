@@ -509,4 +509,82 @@ mod tests {
             proptest::prop_assert!((sum - total * dt).length() < 1e-9);
         }
     }
+
+    /// The overlap of two convex polygons along their least-overlapping face normal (the
+    /// separating-axis test, written here apart from the collider); ≤ 0 when they are apart.
+    fn sat_overlap(a: &RigidBody2d, b: &RigidBody2d) -> f64 {
+        let corners = |body: &RigidBody2d| -> Vec<DVec2> {
+            let poly = body.shape.polygon().unwrap();
+            poly.vertices()
+                .iter()
+                .map(|v| body.world_point(*v))
+                .collect()
+        };
+        let (pa, pb) = (corners(a), corners(b));
+        let mut least = f64::INFINITY;
+        for poly in [&pa, &pb] {
+            for i in 0..poly.len() {
+                let edge = poly[(i + 1) % poly.len()] - poly[i];
+                let axis = edge.perp().normalize();
+                let span = |q: &[DVec2]| {
+                    q.iter()
+                        .map(|v| v.dot(axis))
+                        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), d| {
+                            (lo.min(d), hi.max(d))
+                        })
+                };
+                let ((a0, a1), (b0, b1)) = (span(&pa), span(&pb));
+                least = least.min(a1.min(b1) - a0.max(b0));
+            }
+        }
+        least
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+
+        /// Random piles of boxes (sizes, masses, offsets, tilts) dropped on the ground settle:
+        /// after 15 s (a toppling pile of six may still rock at 8 s) every box is at rest and no two bodies overlap by more than the slop plus
+        /// one step of gravity's sink, g·Δt² (the Baumgarte bias pushes any deeper overlap
+        /// back above the slop).
+        #[test]
+        fn random_piles_settle_without_interpenetration(
+            boxes in proptest::collection::vec(
+                (0.4f64..1.4, 0.4f64..1.4, 0.5f64..3.0, -0.3f64..0.3, -0.3f64..0.3),
+                2..7,
+            ),
+        ) {
+            let mut w = World2d::new(WorldParams::default());
+            w.add(ground());
+            let mut y = 0.0;
+            for &(width, height, mass, x, angle) in &boxes {
+                let reach = 0.5 * width.hypot(height);
+                y += reach + 0.05;
+                let b = RigidBody2d::new(Shape::Rectangle { width, height }, mass)
+                    .unwrap()
+                    .at(DVec2::new(x, y), angle);
+                y += reach;
+                w.add(b);
+            }
+            let dt = 1.0 / 60.0;
+            for _ in 0..900 {
+                w.step(dt).unwrap();
+            }
+            let p = w.params;
+            let allowed = p.slop + p.gravity.length() * dt * dt + 1e-6;
+            for (i, b) in w.bodies.iter().enumerate().skip(1) {
+                proptest::prop_assert!(
+                    b.velocity.length() < 0.05 && b.angular_velocity.abs() < 0.05,
+                    "box {} still moves: {:?}", i, b
+                );
+                for (j, c) in w.bodies.iter().enumerate().take(i) {
+                    let overlap = sat_overlap(b, c);
+                    proptest::prop_assert!(
+                        overlap <= allowed,
+                        "bodies {} and {} overlap by {} m (allowed {})", j, i, overlap, allowed
+                    );
+                }
+            }
+        }
+    }
 }
