@@ -442,4 +442,118 @@ mod tests {
         let mut b = DeformableBody::cube(2, 1.0, 1.0, Vec3::ZERO, zero_g()).unwrap();
         assert!(b.step(0.0).is_err());
     }
+
+    /// The linear goals of Müller et al. 2005 §4.2 by hand: for positions F·qᵢ + c with
+    /// F = R₀·D (R₀ a rotation, D = diag(2, 1, ½), det 1), the rigid fit is R₀, the linear fit
+    /// is F itself, and the goals with blend β are (β F + (1 − β) R₀)·qᵢ + c. A uniform
+    /// stretch 2·I is scaled back to the rest volume: the linear goal is the rest shape.
+    #[test]
+    fn linear_goals_blend_the_affine_fit_by_hand() {
+        let params = ShapeMatchingParams {
+            rotation_iterations: 200,
+            ..zero_g()
+        };
+        let mut b = DeformableBody::cube(3, 1.0, 2.7, Vec3::ZERO, params).unwrap();
+        let q: Vec<Vec3> = b.positions.clone(); // centred cube: the offsets themselves
+        let r0 = Mat3::from_axis_angle(Vec3::new(1.0, 2.0, 2.0).normalize(), 0.7);
+        let f = r0 * Mat3::from_diagonal(Vec3::new(2.0, 1.0, 0.5));
+        let c = Vec3::new(0.3, -1.0, 2.0);
+        for beta in [0.0, 0.25, 1.0] {
+            b.params.linear_blend = beta;
+            b.positions = q.iter().map(|x| f * *x + c).collect();
+            let goals = b.goals();
+            let t = f * beta + r0 * (1.0 - beta);
+            for (g, x) in goals.iter().zip(&q) {
+                let want = t * *x + c;
+                assert!((*g - want).length() < 1e-4, "β = {beta}: {g} vs {want}");
+            }
+            let angle = b.rotation().angle_between(Quat::from_mat3(&r0));
+            assert!(angle < 1e-4, "rigid fit off by {angle} rad");
+        }
+        b.params.linear_blend = 1.0;
+        b.positions = q.iter().map(|x| *x * 2.0 + c).collect();
+        for (g, x) in b.goals().iter().zip(&q) {
+            assert!((*g - (*x + c)).length() < 1e-4, "{g} vs {}", *x + c);
+        }
+    }
+
+    /// NaN or an infinity in the parameters, the rest shape, the masses or the step is an
+    /// error; a state made non-finite from outside fails the step and is left as it was.
+    #[test]
+    fn non_finite_input_is_an_error() {
+        let cube = |p: ShapeMatchingParams| DeformableBody::cube(2, 1.0, 1.0, Vec3::ZERO, p);
+        for bad in [f32::NAN, f32::INFINITY] {
+            for p in [
+                ShapeMatchingParams {
+                    stiffness: bad,
+                    ..zero_g()
+                },
+                ShapeMatchingParams {
+                    linear_blend: bad,
+                    ..zero_g()
+                },
+                ShapeMatchingParams {
+                    damping: bad,
+                    ..zero_g()
+                },
+                ShapeMatchingParams {
+                    gravity: Vec3::new(0.0, bad, 0.0),
+                    ..zero_g()
+                },
+                ShapeMatchingParams {
+                    ground: Some(bad),
+                    ..zero_g()
+                },
+            ] {
+                assert!(
+                    matches!(cube(p), Err(SimError::InvalidParameter { .. })),
+                    "{p:?}"
+                );
+            }
+            assert!(DeformableBody::cube(2, bad, 1.0, Vec3::ZERO, zero_g()).is_err());
+            assert!(DeformableBody::cube(2, 1.0, bad, Vec3::ZERO, zero_g()).is_err());
+            let mut rest = DeformableBody::cube(2, 1.0, 1.0, Vec3::ZERO, zero_g())
+                .unwrap()
+                .positions;
+            assert!(
+                DeformableBody::new(
+                    rest.clone(),
+                    vec![1.0, 1.0, bad, 1.0, 1.0, 1.0, 1.0, 1.0],
+                    zero_g()
+                )
+                .is_err()
+            );
+            rest[3].x = bad;
+            assert!(DeformableBody::new(rest, vec![1.0; 8], zero_g()).is_err());
+            let mut b = cube(ShapeMatchingParams::default()).unwrap();
+            assert!(b.step(bad).is_err());
+            b.step(0.01).unwrap();
+            b.positions[5].y = bad;
+            let before = (b.positions.clone(), b.velocities.clone());
+            assert!(matches!(b.step(0.01), Err(SimError::Unstable { .. })));
+            let after = (b.positions.clone(), b.velocities.clone());
+            let bits = |s: &(Vec<Vec3>, Vec<Vec3>)| {
+                s.0.iter()
+                    .chain(&s.1)
+                    .flat_map(|v| v.to_array())
+                    .map(f32::to_bits)
+                    .collect::<Vec<_>>()
+            };
+            assert_eq!(
+                bits(&after),
+                bits(&before),
+                "a failed step changed the state"
+            );
+            // a parameter broken between steps is caught by the step
+            let mut b = cube(zero_g()).unwrap();
+            b.params.stiffness = bad;
+            assert!(matches!(
+                b.step(0.01),
+                Err(SimError::InvalidParameter {
+                    name: "stiffness",
+                    ..
+                })
+            ));
+        }
+    }
 }

@@ -143,6 +143,7 @@ pub fn skin_lbs4(
     check_lengths("skin joints", rest.len(), inf.joints.len())?;
     check_lengths("skin weights", rest.len(), inf.weights.len())?;
     check_lengths("skinned output", rest.len(), out.len())?;
+    check_matrices(matrices)?;
     if let Some(j) = inf
         .joints
         .iter()
@@ -201,8 +202,9 @@ pub fn bone_matrices(skeleton: &Skeleton, pose: &Pose) -> Result<Vec<Mat4>> {
         .collect()
 }
 
-/// Each vertex follows only its nearest bone, by distance to the bone segment (Skript 6.2.1).
-pub fn nearest_bone_weights(vertices: &[Vec3], bones: &[Segment<Vec3>]) -> Result<SkinWeights> {
+/// The inputs of the weight builders: at least one bone, and every vertex and bone end
+/// finite (a NaN distance is never the nearest, so a NaN vertex would silently follow bone 0).
+fn check_weight_inputs(vertices: &[Vec3], bones: &[Segment<Vec3>]) -> Result<()> {
     if bones.is_empty() {
         return Err(SimError::InvalidParameter {
             name: "bones",
@@ -210,6 +212,29 @@ pub fn nearest_bone_weights(vertices: &[Vec3], bones: &[Segment<Vec3>]) -> Resul
             reason: "skinning needs at least one bone",
         });
     }
+    if let Some(v) = vertices.iter().position(|v| !v.is_finite()) {
+        return Err(SimError::InvalidParameter {
+            name: "vertex",
+            value: v as f64,
+            reason: "every vertex must be finite (value: its index)",
+        });
+    }
+    if let Some(b) = bones
+        .iter()
+        .position(|b| !(b.start.is_finite() && b.end.is_finite()))
+    {
+        return Err(SimError::InvalidParameter {
+            name: "bone",
+            value: b as f64,
+            reason: "every bone segment must be finite (value: its index)",
+        });
+    }
+    Ok(())
+}
+
+/// Each vertex follows only its nearest bone, by distance to the bone segment (Skript 6.2.1).
+pub fn nearest_bone_weights(vertices: &[Vec3], bones: &[Segment<Vec3>]) -> Result<SkinWeights> {
+    check_weight_inputs(vertices, bones)?;
     let lists: Vec<Vec<(usize, f32)>> = vertices
         .iter()
         .map(|v| {
@@ -231,7 +256,8 @@ pub fn nearest_bone_weights(vertices: &[Vec3], bones: &[Segment<Vec3>]) -> Resul
 /// bone (the standard deviation of those distances about zero).
 pub fn estimate_sigma(vertices: &[Vec3], bones: &[Segment<Vec3>]) -> Result<f32> {
     let n = vertices.len();
-    if n == 0 || bones.is_empty() {
+    check_weight_inputs(vertices, bones)?;
+    if n == 0 {
         return Err(SimError::InvalidParameter {
             name: "vertices/bones",
             value: 0.0,
@@ -285,13 +311,7 @@ pub fn gaussian_weights(
         }
         None => estimate_sigma(vertices, bones)?,
     };
-    if bones.is_empty() {
-        return Err(SimError::InvalidParameter {
-            name: "bones",
-            value: 0.0,
-            reason: "skinning needs at least one bone",
-        });
-    }
+    check_weight_inputs(vertices, bones)?;
     let keep = nearest.unwrap_or(bones.len()).clamp(1, bones.len());
     let lists: Vec<Vec<(usize, f32)>> = vertices
         .iter()
@@ -327,11 +347,24 @@ fn check_lengths(what: &'static str, expected: usize, found: usize) -> Result<()
 }
 
 /// The shared input checks of the skinning functions: one weight row and one output slot per
-/// vertex, and no weight on a bone without a matrix.
+/// vertex, no weight on a bone without a matrix, and finite bone matrices (a few per frame,
+/// cheap to check; one NaN would spread to every vertex it moves).
 fn check_skin(n: usize, weights: &SkinWeights, matrices: &[Mat4], out: usize) -> Result<()> {
     check_lengths("skin weights", n, weights.len())?;
     check_lengths("skinned output", n, out)?;
+    check_matrices(matrices)?;
     check_bones(weights, matrices.len())
+}
+
+fn check_matrices(matrices: &[Mat4]) -> Result<()> {
+    match matrices.iter().position(|m| !m.is_finite()) {
+        Some(b) => Err(SimError::InvalidParameter {
+            name: "bone matrix",
+            value: b as f64,
+            reason: "every bone matrix must be finite (value: its index)",
+        }),
+        None => Ok(()),
+    }
 }
 
 fn check_bones(weights: &SkinWeights, n_bones: usize) -> Result<()> {
@@ -715,6 +748,59 @@ mod tests {
         );
         assert!(SkinWeights::from_lists(&[vec![(0, -1.0)]]).is_err());
         assert!(SkinWeights::from_lists(&[vec![]]).is_err());
+    }
+
+    /// NaN or an infinity in a vertex, a bone, σ, a weight or a bone matrix is an error that
+    /// names it — a NaN distance is never "nearest", so a NaN vertex used to follow bone 0
+    /// silently, and σ estimated from one came out NaN with "every vertex lies on a bone".
+    #[test]
+    fn non_finite_skinning_input_is_an_error() {
+        let s = two_bones();
+        let segs = bone_segments(&s, &s.rest_pose()).unwrap();
+        let name = |r: Result<()>| match r {
+            Err(SimError::InvalidParameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        for bad in [f32::NAN, f32::INFINITY] {
+            let verts = [Vec3::new(0.2, 0.1, 0.0), Vec3::new(0.5, bad, 0.0)];
+            assert_eq!(
+                name(nearest_bone_weights(&verts, &segs).map(drop)),
+                "vertex"
+            );
+            assert_eq!(name(estimate_sigma(&verts, &segs).map(drop)), "vertex");
+            for sigma in [None, Some(0.3)] {
+                let got = gaussian_weights(&verts, &segs, sigma, None).map(drop);
+                assert_eq!(name(got), "vertex");
+            }
+            assert_eq!(
+                name(gaussian_weights(&verts[..1], &segs, Some(bad), None).map(drop)),
+                "sigma"
+            );
+            let mut broken = segs.clone();
+            broken[1].end.z = bad;
+            assert_eq!(
+                name(nearest_bone_weights(&verts[..1], &broken).map(drop)),
+                "bone"
+            );
+            assert_eq!(
+                name(SkinWeights::from_lists(&[vec![(0, bad)]]).map(drop)),
+                "skin weights"
+            );
+            let w = nearest_bone_weights(&verts[..1], &segs).unwrap();
+            let mut m = [Mat4::IDENTITY; 2];
+            m[1].w_axis.x = bad;
+            let mut out = [Vec3::ZERO];
+            assert_eq!(name(skin_lbs(&verts[..1], &w, &m, &mut out)), "bone matrix");
+            assert_eq!(name(skin_dqs(&verts[..1], &w, &m, &mut out)), "bone matrix");
+            let four = Influences4::from_weights(&w).unwrap();
+            assert_eq!(
+                name(skin_lbs4(&verts[..1], &four, &m, &mut out)),
+                "bone matrix"
+            );
+        }
+        // the finite data still works: the vertex near bone 0 follows bone 0
+        let w = nearest_bone_weights(&[Vec3::new(0.2, 0.1, 0.0)], &segs).unwrap();
+        assert_eq!(w.influences(0).collect::<Vec<_>>(), vec![(0, 1.0)]);
     }
 
     proptest::proptest! {

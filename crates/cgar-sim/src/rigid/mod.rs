@@ -239,6 +239,13 @@ impl RigidBody2d {
     /// A static (immovable, infinite-mass) body such as the ground.
     pub fn fixed(shape: Shape, position: DVec2) -> Result<Self> {
         shape.validate()?;
+        if !position.is_finite() {
+            return Err(SimError::InvalidParameter {
+                name: "position",
+                value: f64::NAN,
+                reason: "must be finite",
+            });
+        }
         Ok(Self {
             position,
             velocity: DVec2::ZERO,
