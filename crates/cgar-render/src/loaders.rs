@@ -348,6 +348,49 @@ mod tests {
     /// A shipped model: `$CGAR_ASSETS/rel`, else the repository's `assets/models/rel`. A
     use cgar_gltf::test_support::model_path as asset;
 
+    /// Bytes in memory load as the file does, by extension (any case): the Box is one mesh
+    /// of 24 vertices and 12 triangles under its file's y-up node matrix; an OBJ keeps the
+    /// normals it gives (here all +x, which no computed normal of a cube would be); an unknown
+    /// extension is an error.
+    #[test]
+    fn model_bytes_load_as_their_files_do() {
+        for rel in [
+            "Box/Box.gltf",
+            "BoxTextured/BoxTextured.gltf",
+            "cube-mtl/cube.obj",
+        ] {
+            let p = asset(rel);
+            let bytes = std::fs::read(&p).unwrap();
+            let name = rel.rsplit('/').next().unwrap().to_ascii_uppercase();
+            let from_bytes = load_model_bytes(&name, &bytes).unwrap();
+            let from_file = load_model(&p).unwrap();
+            assert_eq!(from_bytes.len(), from_file.len(), "{rel}");
+            for (a, b) in from_bytes.iter().zip(&from_file) {
+                assert_eq!(a.mesh, b.mesh, "{rel}");
+                assert_eq!(a.world_from_object, b.world_from_object, "{rel}");
+            }
+        }
+        let bx =
+            gltf_from_slice(&std::fs::read(asset("Box/Box.gltf")).unwrap(), "Box.gltf").unwrap();
+        assert_eq!(bx.len(), 1);
+        assert_eq!(
+            (bx[0].mesh.positions.len(), bx[0].mesh.triangle_count()),
+            (24, 12)
+        );
+        // the file's root matrix turns z-up into y-up: (x, y, z) -> (x, z, -y)
+        let m = bx[0].world_from_object;
+        assert!(
+            (m.transform_vector3(Vec3::Y) - Vec3::new(0.0, 0.0, -1.0)).length() < 1e-6,
+            "{m}"
+        );
+        let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvn 1 0 0\nf 1//1 2//1 3//1\n";
+        let tri = load_model_bytes("tri.obj", obj.as_bytes()).unwrap();
+        assert_eq!(tri[0].mesh.normals, vec![Vec3::X; 3]);
+        assert_eq!(tri[0].mesh.positions[1], Vec3::X);
+        assert!(load_model_bytes("tri.ply", obj.as_bytes()).is_err());
+        assert!(load_model_bytes("noextension", obj.as_bytes()).is_err());
+    }
+
     #[test]
     fn shipped_models_load() {
         for (rel, min_tris) in [

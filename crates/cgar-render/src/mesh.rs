@@ -288,6 +288,34 @@ pub fn vertex_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
 mod tests {
     use super::*;
 
+    /// Each bad argument alone is refused; the smallest plane is 2×2 vertices with UVs 0..s.
+    #[test]
+    fn plane_and_uv_arguments_are_checked_one_by_one() {
+        assert!(Mesh::plane(1.0, 0, 1.0).is_err());
+        for size in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            assert!(Mesh::plane(size, 1, 1.0).is_err(), "size {size}");
+        }
+        for uv in [f32::NAN, f32::INFINITY] {
+            assert!(Mesh::plane(1.0, 1, uv).is_err(), "uv scale {uv}");
+        }
+        let p = Mesh::plane(2.0, 1, 3.0).unwrap();
+        assert_eq!((p.positions.len(), p.triangle_count()), (4, 2));
+        assert_eq!(p.positions[3], Vec3::new(1.0, 0.0, 1.0));
+        assert_eq!(p.uvs[3], glam::Vec2::new(3.0, 3.0));
+        let tri = || Mesh::new(vec![Vec3::ZERO, Vec3::X, Vec3::Y], vec![], vec![0, 1, 2]).unwrap();
+        assert!(
+            tri().with_uvs(vec![glam::Vec2::ZERO; 2]).is_err(),
+            "too few"
+        );
+        let mut nan = vec![glam::Vec2::ZERO; 3];
+        nan[1].y = f32::NAN;
+        assert!(tri().with_uvs(nan).is_err(), "a NaN coordinate");
+        assert_eq!(
+            tri().with_uvs(vec![glam::Vec2::ONE; 3]).unwrap().uvs.len(),
+            3
+        );
+    }
+
     #[test]
     fn cylinder_is_closed_and_outward() {
         let c = Mesh::cylinder(0.2, 2.0, 8, 12).unwrap();
@@ -422,7 +450,144 @@ mod tests {
         }
     }
 
+    /// Standard base64 (RFC 4648, padded), for the data URI of a test's glTF buffer.
+    fn base64(bytes: &[u8]) -> String {
+        const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        let mut out = String::new();
+        for c in bytes.chunks(3) {
+            let n = (c[0] as u32) << 16
+                | (*c.get(1).unwrap_or(&0) as u32) << 8
+                | *c.get(2).unwrap_or(&0) as u32;
+            for k in 0..4 {
+                if k <= c.len() {
+                    out.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
+                } else {
+                    out.push('=');
+                }
+            }
+        }
+        out
+    }
+
+    /// A mesh as a glTF 2.0 file written by hand from the specification (one buffer: positions,
+    /// normals, u32 indices; one node translated by `t`), as .gltf with a data URI or as .glb.
+    fn to_gltf(m: &Mesh, t: Vec3, glb: bool) -> Vec<u8> {
+        let mut bin: Vec<u8> = Vec::new();
+        for v in m.positions.iter().chain(&m.normals) {
+            for c in v.to_array() {
+                bin.extend_from_slice(&c.to_le_bytes());
+            }
+        }
+        for i in &m.indices {
+            bin.extend_from_slice(&i.to_le_bytes());
+        }
+        let n = m.positions.len();
+        let (lo, hi) = m.positions.iter().fold(
+            (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY)),
+            |(lo, hi), p| (lo.min(*p), hi.max(*p)),
+        );
+        let uri = if glb {
+            String::new()
+        } else {
+            format!(
+                r#","uri":"data:application/octet-stream;base64,{}""#,
+                base64(&bin)
+            )
+        };
+        let json = format!(
+            r#"{{"asset":{{"version":"2.0"}},"scene":0,"scenes":[{{"nodes":[0]}}],
+"nodes":[{{"mesh":0,"translation":[{tx:?},{ty:?},{tz:?}]}}],
+"meshes":[{{"primitives":[{{"attributes":{{"POSITION":0,"NORMAL":1}},"indices":2}}]}}],
+"buffers":[{{"byteLength":{len}{uri}}}],
+"bufferViews":[{{"buffer":0,"byteOffset":0,"byteLength":{vb}}},{{"buffer":0,"byteOffset":{vb},"byteLength":{vb}}},{{"buffer":0,"byteOffset":{ib0},"byteLength":{ib}}}],
+"accessors":[{{"bufferView":0,"componentType":5126,"count":{n},"type":"VEC3","min":[{:?},{:?},{:?}],"max":[{:?},{:?},{:?}]}},
+{{"bufferView":1,"componentType":5126,"count":{n},"type":"VEC3"}},
+{{"bufferView":2,"componentType":5125,"count":{ni},"type":"SCALAR"}}]}}"#,
+            lo.x,
+            lo.y,
+            lo.z,
+            hi.x,
+            hi.y,
+            hi.z,
+            tx = t.x,
+            ty = t.y,
+            tz = t.z,
+            len = bin.len(),
+            vb = 12 * n,
+            ib0 = 24 * n,
+            ib = 4 * m.indices.len(),
+            ni = m.indices.len(),
+        );
+        if !glb {
+            return json.into_bytes();
+        }
+        let mut json = json.into_bytes();
+        while json.len() % 4 != 0 {
+            json.push(b' ');
+        }
+        while bin.len() % 4 != 0 {
+            bin.push(0);
+        }
+        let total = 12 + 8 + json.len() + 8 + bin.len();
+        let mut out = Vec::with_capacity(total);
+        out.extend_from_slice(b"glTF");
+        out.extend_from_slice(&2u32.to_le_bytes());
+        out.extend_from_slice(&(total as u32).to_le_bytes());
+        out.extend_from_slice(&(json.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"JSON");
+        out.extend_from_slice(&json);
+        out.extend_from_slice(&(bin.len() as u32).to_le_bytes());
+        out.extend_from_slice(b"BIN\0");
+        out.extend_from_slice(&bin);
+        out
+    }
+
+    #[test]
+    fn base64_matches_the_rfc_vectors() {
+        for (plain, coded) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(plain.as_bytes()), coded);
+        }
+    }
+
     proptest::proptest! {
+        /// A random mesh written as glTF (JSON with a data URI, or GLB) by a writer made from
+        /// the specification and read back by cgar's loader: the same positions and indices
+        /// bit for bit, the normals within rounding, the node's translation as its matrix.
+        #[test]
+        fn gltf_round_trip_keeps_the_geometry(
+            pts in proptest::collection::vec(proptest::array::uniform3(-100f32..100.0), 3..40),
+            tris in proptest::collection::vec(proptest::array::uniform3(0usize..1000), 1..60),
+            t in proptest::array::uniform3(-10f32..10.0),
+            glb in proptest::bool::ANY,
+        ) {
+            let n = pts.len();
+            let positions: Vec<Vec3> = pts.iter().map(|p| Vec3::from(*p)).collect();
+            let indices: Vec<u32> = tris.iter().flat_map(|t| t.map(|i| (i % n) as u32)).collect();
+            let m = Mesh::new(positions, vec![], indices).unwrap();
+            let t = Vec3::from(t);
+            let name = if glb { "m.glb" } else { "m.gltf" };
+            let back = crate::loaders::gltf_from_slice(&to_gltf(&m, t, glb), name)
+                .map_err(|e| proptest::test_runner::TestCaseError::fail(e.to_string()))?;
+            proptest::prop_assert_eq!(back.len(), 1);
+            let b = &back[0].mesh;
+            let bits = |v: &[Vec3]| v.iter().flat_map(|p| p.to_array().map(f32::to_bits)).collect::<Vec<_>>();
+            proptest::prop_assert_eq!(&b.indices, &m.indices);
+            proptest::prop_assert_eq!(bits(&b.positions), bits(&m.positions));
+            for (a, c) in m.normals.iter().zip(&b.normals) {
+                proptest::prop_assert!((*a - *c).length() < 1e-6, "{a} vs {c}");
+            }
+            let want = glam::Mat4::from_translation(t);
+            proptest::prop_assert!(back[0].world_from_object.abs_diff_eq(want, 1e-6));
+        }
+
         /// A random mesh written as OBJ and read back by cgar's loader has the same triangles:
         /// every corner's position bit for bit (Rust prints the shortest round-trip decimal)
         /// and its normal within rounding.
