@@ -708,7 +708,8 @@ mod tests {
             other => panic!("{other:?}"),
         };
         for bad in [f64::NAN, f64::INFINITY] {
-            let breakers: [(&str, fn(&mut World2d, f64)); 9] = [
+            type Breaker = fn(&mut World2d, f64);
+            let breakers: [(&str, Breaker); 9] = [
                 ("baumgarte", |w, x| w.params.baumgarte = x),
                 ("slop", |w, x| w.params.slop = x),
                 ("gravity", |w, x| w.params.gravity.y = x),
