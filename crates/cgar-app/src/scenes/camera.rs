@@ -590,6 +590,71 @@ fn nearest_vertex(
 mod tests {
     use super::*;
 
+    /// A click near a corner of the cube picks that corner: the pixel is the corner's GPU
+    /// projection moved 3 px towards the cube's centre on screen, the BVH is hit on the cube
+    /// and the hit triangle's nearest vertex is the corner. Its stage table then shows the
+    /// corner in object coordinates, M·corner in the world (M = T·R_z built here from the
+    /// settings' numbers) and, as the GPU pixel, the pixel the GPU pipeline projects it to.
+    #[test]
+    fn a_click_near_a_corner_traces_that_corner_through_every_stage() {
+        let mut s = CameraSettings::default();
+        s.model_translation = Vec3::new(-0.7, 0.75, 0.2); // above the floor, clear of the sphere
+        s.model_rotation_z_deg = 30.0;
+        let (c30, s30) = (30f32.to_radians().cos(), 30f32.to_radians().sin());
+        let m = |p: Vec3| {
+            Vec3::new(c30 * p.x - s30 * p.y, s30 * p.x + c30 * p.y, p.z) + s.model_translation
+        };
+        let mut cpu: Vec<(Mesh, Mat4)> = objects().into_iter().map(|(m, t, _)| (m, t)).collect();
+        cpu[0].1 = s.world_from_model();
+        let refs: Vec<(&Mesh, Mat4)> = cpu.iter().map(|(m, t)| (m, *t)).collect();
+        let pick = PickScene::build(&refs).unwrap();
+        let pipe = s.pipeline().unwrap();
+        let centre = pipe.project(m(Vec3::ZERO)).unwrap().pixel;
+        let parse = |v: &str| -> Vec<f64> {
+            v.trim_matches(|c| c == '(' || c == ')')
+                .split(", ")
+                .map(|x| x.parse().unwrap())
+                .collect()
+        };
+        let mut traced = 0;
+        for k in 0..8 {
+            // the scene's cube is Mesh::cube(0.5): [−0.5, 0.5]³
+            let corner = Vec3::new(
+                if k & 1 == 0 { -0.5 } else { 0.5 },
+                if k & 2 == 0 { -0.5 } else { 0.5 },
+                if k & 4 == 0 { -0.5 } else { 0.5 },
+            );
+            let g = pipe.project(m(corner)).unwrap().pixel;
+            let px = g + (centre - g).normalize() * 3.0;
+            let Some(hit) = pick.pick(&pipe, px).unwrap() else {
+                continue;
+            };
+            // a corner hidden behind the cube itself or another object is not clicked
+            let seen = (hit.point - m(corner)).length() < 0.1;
+            if hit.mesh != 0 || !seen {
+                continue;
+            }
+            let picked = nearest_vertex(&cpu, &s, hit.mesh, hit.triangle, hit.point);
+            assert_eq!(picked, Some((0, corner)), "corner {corner}");
+            s.traced = picked.unwrap();
+            let rows = s.stage_checks();
+            let get = |q: &str| rows.iter().find(|r| r.quantity == q).unwrap().cgar.clone();
+            assert_eq!(get("p object"), fmt3(corner.as_dvec3()));
+            let world = parse(&get("p world"));
+            let want = m(corner);
+            for (a, b) in world.iter().zip(want.to_array()) {
+                assert!((a - b as f64).abs() < 1.5e-3, "{world:?} vs {want}");
+            }
+            let gpu = parse(&get("GPU pixel (top left)"));
+            assert!(
+                (gpu[0] - g.x as f64).abs() < 0.02 && (gpu[1] - g.y as f64).abs() < 0.02,
+                "{gpu:?} vs {g}"
+            );
+            traced += 1;
+        }
+        assert!(traced >= 4, "only {traced} corners could be clicked");
+    }
+
     #[test]
     fn pipelines_agree_and_degenerate_cameras_are_reported() {
         let s = CameraSettings::default();
