@@ -4,8 +4,8 @@
 //!
 //! Beyond the lecture, [`World2d`] adds contacts: separating-axis collision between convex
 //! polygons, contact manifolds by clipping, and sequential impulses with restitution, Coulomb
-//! friction, warm starting and Baumgarte stabilisation (the scheme of Catto's Box2D), so a
-//! stack of boxes comes to rest and stays there.
+//! friction, warm starting and Baumgarte stabilisation by split impulses (the scheme of Catto's
+//! Box2D), so a stack of boxes comes to rest and stays there.
 
 mod collision;
 mod world;

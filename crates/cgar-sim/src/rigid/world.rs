@@ -4,8 +4,10 @@
 //! Each step: forces and gravity change the velocities (symplectic Euler); contacts are
 //! found; accumulated normal and friction impulses from the previous step are applied again
 //! (warm starting); a fixed number of iterations projects the relative velocity at every
-//! contact (normal impulses ≥ 0 with restitution and a Baumgarte bias against penetration,
-//! friction |j_t| ≤ μ j_n); finally positions move with the new velocities.
+//! contact (normal impulses ≥ 0 with restitution, friction |j_t| ≤ μ j_n); finally positions
+//! move with the new velocities. Penetration beyond the slop is removed by split impulses
+//! (Catto; Chipmunk's bias velocities): a Baumgarte bias solved on pseudo velocities that move
+//! the positions this step and are then dropped, so the correction adds no kinetic energy.
 
 use std::collections::BTreeMap;
 
