@@ -66,49 +66,15 @@ fn mutate(rng: &mut SplitMix64, data: &[u8]) -> Vec<u8> {
 
 use cgar_gltf::test_support::model_path as asset;
 
+#[path = "support/loader_oracle.rs"]
+mod loader_oracle;
+
 /// Both loaders on `path`: `Err` when either panics (no loader catches panics, so a panic
-/// anywhere below them is a crash) or returns a model that breaks its invariants.
+/// anywhere below them is a crash) or returns a model that breaks its invariants (the oracle
+/// the cargo-fuzz targets use too).
 fn load_all(path: &Path) -> Result<(), String> {
-    let render = std::panic::catch_unwind(|| cgar::render::loaders::load_model(path))
-        .map_err(|_| "cgar-render's loader panicked".to_string())?;
-    if let Ok(meshes) = render {
-        for m in &meshes {
-            let g = &m.mesh;
-            let n = g.positions.len();
-            let ok = g.positions.iter().all(|p| p.is_finite())
-                && g.indices.iter().all(|&i| (i as usize) < n)
-                && g.indices.len().is_multiple_of(3)
-                && g.normals.len() == n
-                && g.normals.iter().all(|v| (v.length() - 1.0).abs() < 1e-3)
-                && m.world_from_object.is_finite()
-                && m.material.base_color.is_finite();
-            if !ok {
-                return Err(format!(
-                    "a loaded mesh of {} breaks an invariant",
-                    path.display()
-                ));
-            }
-        }
-    }
-    if path.extension().is_some_and(|e| e == "gltf") {
-        let sim = std::panic::catch_unwind(|| cgar::sim::anim::gltf::GltfSkins::load(path))
-            .map_err(|_| "cgar-sim's glTF loader panicked".to_string())?;
-        if let Ok(skins) = sim {
-            for m in &skins.meshes {
-                let ok = m.positions.iter().all(|p| p.is_finite())
-                    && m.indices.iter().all(|&i| (i as usize) < m.positions.len())
-                    && m.inverse_bind.len() == m.joints.len()
-                    && m.joints.iter().all(|&j| j < skins.nodes.len());
-                if !ok {
-                    return Err(format!(
-                        "a skinned mesh of {} breaks an invariant",
-                        path.display()
-                    ));
-                }
-            }
-        }
-    }
-    Ok(())
+    std::panic::catch_unwind(|| loader_oracle::load_and_check(path))
+        .map_err(|_| format!("a loader panicked on {}", path.display()))?
 }
 
 #[test]

@@ -35,13 +35,3 @@ pub fn scratch(name: &str, data: &[u8]) -> Option<PathBuf> {
     std::fs::write(&p, data).ok()?;
     Some(p)
 }
-
-/// The loaders turn the gltf crate's internal panics into errors with `catch_unwind`;
-/// libfuzzer-sys's panic hook would abort before that, so the default hook is restored. A
-/// panic that escapes a loader still reaches libfuzzer-sys's own guard and is a crash.
-pub fn default_panic_hook() {
-    static ONCE: std::sync::Once = std::sync::Once::new();
-    ONCE.call_once(|| {
-        std::panic::set_hook(Box::new(|_| {}));
-    });
-}
