@@ -298,6 +298,19 @@ mod tests {
         for uv in [f32::NAN, f32::INFINITY] {
             assert!(Mesh::plane(1.0, 1, uv).is_err(), "uv scale {uv}");
         }
+        // n = 3: 18 triangles, each half of a (2/3)² cell, tiling the 2 × 2 square
+        let p = Mesh::plane(2.0, 3, 1.0).unwrap();
+        let areas: Vec<f32> = p
+            .indices
+            .chunks_exact(3)
+            .map(|t| {
+                let [a, b, c] = [0, 1, 2].map(|k| p.positions[t[k] as usize]);
+                0.5 * (b - a).cross(c - a).length()
+            })
+            .collect();
+        assert_eq!(areas.len(), 18);
+        let cell = (2.0f32 / 3.0).powi(2) * 0.5;
+        assert!(areas.iter().all(|a| (a - cell).abs() < 1e-5), "{areas:?}");
         let p = Mesh::plane(2.0, 1, 3.0).unwrap();
         assert_eq!((p.positions.len(), p.triangle_count()), (4, 2));
         assert_eq!(p.positions[3], Vec3::new(1.0, 0.0, 1.0));
