@@ -136,6 +136,52 @@ mod tests {
         assert!(interpolate(&v, &LinearBasis, f32::NAN).is_err());
     }
 
+    /// NaN or an infinity as a parameter or in a control point is an error for every curve,
+    /// value and derivative alike; a control polygon with one is refused when built.
+    #[test]
+    fn non_finite_parameters_and_points_are_errors() {
+        let pts = vec![
+            Vec2::new(0.0, 0.0),
+            Vec2::new(1.0, 2.0),
+            Vec2::new(3.0, 2.0),
+            Vec2::new(4.0, 0.0),
+            Vec2::new(5.0, 1.0),
+        ];
+        let bezier = Bezier::new(pts.clone()).unwrap();
+        let spline = UniformBSpline::new(pts.clone()).unwrap();
+        let cr = CatmullRom::new(pts.clone()).unwrap();
+        for bad in [f32::NAN, f32::INFINITY, f32::NEG_INFINITY] {
+            assert!(bezier.eval(bad).is_err(), "Bézier at {bad}");
+            assert!(bezier.eval_bernstein(bad).is_err(), "Bernstein at {bad}");
+            assert!(spline.eval(bad).is_err(), "B-spline at {bad}");
+            assert!(
+                spline.derivative(bad).is_err(),
+                "B-spline derivative at {bad}"
+            );
+            assert!(cr.eval(bad).is_err(), "Catmull-Rom at {bad}");
+            assert!(
+                cr.derivative(bad).is_err(),
+                "Catmull-Rom derivative at {bad}"
+            );
+            assert!(interpolate(&pts[..2], &LinearBasis, bad).is_err());
+            let seg = CubicHermite {
+                p0: pts[0],
+                m0: pts[1],
+                p1: pts[2],
+                m1: pts[3],
+            };
+            assert!(seg.eval(bad).is_err() && seg.derivative(bad).is_err());
+            let mut broken = pts.clone();
+            broken[2].y = bad;
+            assert!(Bezier::new(broken.clone()).is_err());
+            assert!(UniformBSpline::new(broken.clone()).is_err());
+            assert!(CatmullRom::new(broken).is_err());
+        }
+        // and the finite ones still evaluate: the Bézier starts and ends at its end points
+        assert_eq!(bezier.eval(0.0).unwrap(), pts[0]);
+        assert_eq!(bezier.eval(1.0).unwrap(), pts[4]);
+    }
+
     #[test]
     fn custom_basis_any_dimension() {
         let b = FnBasis::<f64>::new(vec![Box::new(|l| 1.0 - l * l), Box::new(|l| l * l)]);
