@@ -437,6 +437,26 @@ mod tests {
             let n = (b - a).cross(d - a).normalize();
             assert!((n - c.normals[t[0] as usize]).length() < 1e-6, "winding");
         }
+        // every face carries the whole texture upright: its corners in the order
+        // bottom-left, bottom-right, top-right, top-left get (0, 1), (1, 1), (1, 0), (0, 0)
+        let quad = [
+            glam::Vec2::new(0.0, 1.0),
+            glam::Vec2::new(1.0, 1.0),
+            glam::Vec2::new(1.0, 0.0),
+            glam::Vec2::new(0.0, 0.0),
+        ];
+        assert_eq!(c.uvs, quad.repeat(6));
+        // and the +z face's corners by hand: (−1, −1, 1), (1, −1, 1), (1, 1, 1), (−1, 1, 1)
+        let half = Mesh::cube(0.5);
+        assert_eq!(
+            half.positions[16..20],
+            [
+                Vec3::new(-0.5, -0.5, 0.5),
+                Vec3::new(0.5, -0.5, 0.5),
+                Vec3::new(0.5, 0.5, 0.5),
+                Vec3::new(-0.5, 0.5, 0.5),
+            ]
+        );
         let s = Mesh::uv_sphere(1.0, 8, 12).unwrap();
         let recomputed = vertex_normals(&s.positions, &s.indices);
         // interior vertices: computed normals agree with the analytic ones
