@@ -303,3 +303,56 @@ fn the_fuzz_regressions_are_errors_or_skip_what_is_unknown() {
     }
     assert!(seen >= 2);
 }
+
+/// Every pixel layout a PNG can decode to arrives as RGBA8, by hand: grey → (g, g, g, 255),
+/// grey + alpha → (g, g, g, a), RGB → (r, g, b, 255), RGBA unchanged. The image is a file
+/// beside a copy of BoxTextured, whose texture now points at it.
+#[test]
+fn every_png_layout_reads_as_rgba8() {
+    let dir = std::env::temp_dir().join(format!("cgar-gltf-png-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(asset("BoxTextured/BoxTextured.gltf")).unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    v["images"][0] = json!({"uri": "pixels.png"});
+    let gltf = dir.join("box.gltf");
+    std::fs::write(&gltf, v.to_string()).unwrap();
+    let png = dir.join("pixels.png");
+    let cases: [(image::DynamicImage, [u8; 8]); 4] = [
+        (
+            image::DynamicImage::ImageLuma8(
+                image::GrayImage::from_raw(2, 1, vec![10, 200]).unwrap(),
+            ),
+            [10, 10, 10, 255, 200, 200, 200, 255],
+        ),
+        (
+            image::DynamicImage::ImageLumaA8(
+                image::GrayAlphaImage::from_raw(2, 1, vec![10, 20, 200, 30]).unwrap(),
+            ),
+            [10, 10, 10, 20, 200, 200, 200, 30],
+        ),
+        (
+            image::DynamicImage::ImageRgb8(
+                image::RgbImage::from_raw(2, 1, vec![1, 2, 3, 4, 5, 6]).unwrap(),
+            ),
+            [1, 2, 3, 255, 4, 5, 6, 255],
+        ),
+        (
+            image::DynamicImage::ImageRgba8(
+                image::RgbaImage::from_raw(2, 1, vec![1, 2, 3, 4, 5, 6, 7, 8]).unwrap(),
+            ),
+            [1, 2, 3, 4, 5, 6, 7, 8],
+        ),
+    ];
+    for (img, want) in cases {
+        img.save(&png).unwrap();
+        let doc = GltfDocument::load(&gltf).unwrap();
+        assert_eq!(doc.images.len(), 1);
+        let got = &doc.images[0];
+        assert_eq!((got.width, got.height), (2, 1));
+        assert_eq!(got.rgba, want, "{:?}", img.color());
+        // without image decoding the document has none
+        let bare = GltfDocument::load_with(&gltf, ReadParams { images: false }).unwrap();
+        assert!(bare.images.is_empty());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
