@@ -356,3 +356,89 @@ fn every_png_layout_reads_as_rgba8() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A hand-made file with a sparse accessor: three positions, of which the sparse part
+/// replaces the second with (7, 8, 9). Reading it gives the replaced value; a sparse count
+/// above the accessor's, or sparse values past their view, are errors that say so.
+#[test]
+fn sparse_accessors_replace_their_elements_and_are_bounded() {
+    let dir = std::env::temp_dir().join(format!("cgar-gltf-sparse-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut bin = Vec::new();
+    for x in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+        bin.extend_from_slice(&x.to_le_bytes());
+    }
+    bin.extend_from_slice(&[1, 0, 0, 0]); // sparse index 1 (u8), padded
+    for x in [7.0f32, 8.0, 9.0] {
+        bin.extend_from_slice(&x.to_le_bytes());
+    }
+    std::fs::write(dir.join("data.bin"), &bin).unwrap();
+    let file = |sparse_count: usize, values_length: usize| {
+        let v = json!({
+            "asset": {"version": "2.0"},
+            "scene": 0,
+            "scenes": [{"nodes": [0]}],
+            "nodes": [{"mesh": 0}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+            "buffers": [{"uri": "data.bin", "byteLength": 52}],
+            "bufferViews": [
+                {"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                {"buffer": 0, "byteOffset": 36, "byteLength": 4},
+                {"buffer": 0, "byteOffset": 40, "byteLength": values_length}
+            ],
+            "accessors": [{
+                "bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                "min": [0, 0, 0], "max": [7, 8, 9],
+                "sparse": {
+                    "count": sparse_count,
+                    "indices": {"bufferView": 1, "componentType": 5121},
+                    "values": {"bufferView": 2}
+                }
+            }]
+        });
+        let path = dir.join("sparse.gltf");
+        std::fs::write(&path, v.to_string()).unwrap();
+        GltfDocument::load(&path)
+    };
+    let doc = file(1, 12).unwrap();
+    let p = &doc.meshes[0].primitives[0];
+    assert_eq!(
+        p.positions,
+        [Vec3::ZERO, Vec3::new(7.0, 8.0, 9.0), Vec3::Y],
+        "the sparse value replaces element 1"
+    );
+    let e = file(4, 12).unwrap_err().to_string();
+    assert!(e.contains("replaces 4 of its 3 elements sparsely"), "{e}");
+    let e = file(1, 8).unwrap_err().to_string();
+    assert!(e.contains("sparse indices or values read past"), "{e}");
+    // an infinite value among the positions is refused, not handed on
+    let mut inf = bin.clone();
+    inf[40..44].copy_from_slice(&f32::INFINITY.to_le_bytes());
+    std::fs::write(dir.join("data.bin"), &inf).unwrap();
+    let e = file(1, 12).unwrap_err().to_string();
+    assert!(e.contains("POSITION") && e.contains("non-finite"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Node transforms that are not finite, or a rotation of length zero, are errors naming the
+/// node; a TRS node reads as its numbers.
+#[test]
+fn node_transforms_are_checked_and_read() {
+    let mut v = simple_skin();
+    v["nodes"][2]["translation"] = json!([1.5, -2.0, 0.25]);
+    v["nodes"][2]["scale"] = json!([2.0, 2.0, 2.0]);
+    let d = read(&v).unwrap();
+    assert_eq!(d.nodes[2].translation, Vec3::new(1.5, -2.0, 0.25));
+    assert_eq!(d.nodes[2].scale, Vec3::splat(2.0));
+    let mut v = simple_skin();
+    v["nodes"][1]["rotation"] = json!([0.0, 0.0, 0.0, 0.0]);
+    let e = problem(&v);
+    assert!(e.contains("node 1 has a non-finite transform"), "{e}");
+    let mut v = simple_skin();
+    v["nodes"][2]["translation"] = json!([1e39, 0.0, 0.0]);
+    let e = problem(&v);
+    assert!(e.contains("node 2 has a non-finite transform"), "{e}");
+    let mut v = simple_skin();
+    v["nodes"][2]["scale"] = json!([1.0, 4e38, 1.0]);
+    assert!(problem(&v).contains("node 2"));
+}
