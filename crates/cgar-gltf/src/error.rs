@@ -66,3 +66,49 @@ impl GltfError {
 
 /// Shorthand for `Result<T, GltfError>`.
 pub type Result<T, E = GltfError> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The message is "file: problem" and `problem()` is that message without the file.
+    #[test]
+    fn every_variant_names_its_file_and_problem() {
+        let (file, text) = ("a/b.gltf".to_string(), "node 3 has two parents".to_string());
+        let cases = [
+            (
+                GltfError::Io {
+                    file: file.clone(),
+                    message: text.clone(),
+                },
+                "cannot read: node 3 has two parents",
+            ),
+            (
+                GltfError::Syntax {
+                    file: file.clone(),
+                    message: text.clone(),
+                },
+                "not a glTF 2.0 file: node 3 has two parents",
+            ),
+            (
+                GltfError::Invalid {
+                    file: file.clone(),
+                    problem: text.clone(),
+                },
+                "node 3 has two parents",
+            ),
+            (
+                GltfError::Unsupported {
+                    file: file.clone(),
+                    problem: text.clone(),
+                },
+                "unsupported: node 3 has two parents",
+            ),
+        ];
+        for (e, problem) in cases {
+            assert_eq!(e.file(), "a/b.gltf");
+            assert_eq!(e.problem(), problem);
+            assert_eq!(e.to_string(), format!("a/b.gltf: {problem}"));
+        }
+    }
+}

@@ -354,6 +354,15 @@ fn every_png_layout_reads_as_rgba8() {
         let bare = GltfDocument::load_with(&gltf, ReadParams { images: false }).unwrap();
         assert!(bare.images.is_empty());
     }
+    // bytes in memory have no folder: an image file beside them cannot be found, an
+    // embedded (data: URI) one is decoded
+    let e = GltfDocument::from_slice(v.to_string().as_bytes(), "box.gltf").unwrap_err();
+    assert!(matches!(e, GltfError::Unsupported { .. }), "{e}");
+    let embedded = GltfDocument::from_slice(text.as_bytes(), "BoxTextured.gltf").unwrap();
+    assert_eq!(
+        (embedded.images[0].width, embedded.images[0].height),
+        (256, 256)
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -441,4 +450,127 @@ fn node_transforms_are_checked_and_read() {
     let mut v = simple_skin();
     v["nodes"][2]["scale"] = json!([1.0, 4e38, 1.0]);
     assert!(problem(&v).contains("node 2"));
+}
+
+/// Enumerations the specification closes (a primitive's mode, an accessor's component type
+/// and type) are refused by name when they hold something else; a mode other than triangles
+/// reads as `Topology::Other`, and a skin without inverse binds gets identities, one per
+/// joint.
+#[test]
+fn closed_enumerations_modes_and_default_inverse_binds() {
+    for (path, value, what) in [
+        (("meshes", 0, "primitives"), json!(9), "mode"),
+        (("accessors", 1, ""), json!(5999), "component type"),
+        (("accessors", 1, "type"), json!("VEC7"), "type"),
+    ] {
+        let mut v = simple_skin();
+        let slot = match path {
+            ("meshes", m, "primitives") => &mut v["meshes"][m]["primitives"][0]["mode"],
+            ("accessors", a, "") => &mut v["accessors"][a]["componentType"],
+            (_, a, field) => &mut v["accessors"][a][field],
+        };
+        *slot = value;
+        let e = problem(&v);
+        assert!(
+            e.contains(what) && e.contains("is not a value glTF 2.0 defines"),
+            "{e}"
+        );
+    }
+    let mut v = simple_skin();
+    v["meshes"][0]["primitives"][0]["mode"] = json!(1); // LINES
+    assert_eq!(
+        read(&v).unwrap().meshes[0].primitives[0].topology,
+        Topology::Other
+    );
+    let mut v = simple_skin();
+    v["skins"][0]
+        .as_object_mut()
+        .unwrap()
+        .remove("inverseBindMatrices");
+    let d = read(&v).unwrap();
+    assert_eq!(d.skins[0].inverse_bind, vec![Mat4::IDENTITY; 2]);
+    // the shipped file's own inverse binds are not identities: it is the file's data that came back
+    assert_ne!(
+        read(&simple_skin()).unwrap().skins[0].inverse_bind,
+        vec![Mat4::IDENTITY; 2]
+    );
+}
+
+/// A hand-made clip: node 0's translation as a cubic spline over key times `times`, three
+/// VEC3 values per key (in-tangent, value, out-tangent). Read back as written; a key time
+/// that goes back or is not finite is an error, and so is a spline of one value per key.
+#[test]
+fn cubic_spline_channels_read_as_written_and_key_times_are_checked() {
+    let dir = std::env::temp_dir().join(format!("cgar-gltf-spline-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let clip = |times: [f32; 2], per_key: usize| {
+        let mut bin = Vec::new();
+        // one triangle for the node's mesh, so the file is a whole scene
+        for x in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
+            bin.extend_from_slice(&x.to_le_bytes());
+        }
+        for t in times {
+            bin.extend_from_slice(&t.to_le_bytes());
+        }
+        let n = 2 * per_key;
+        for k in 0..n {
+            for c in 0..3 {
+                bin.extend_from_slice(&((10 * k + c) as f32).to_le_bytes());
+            }
+        }
+        std::fs::write(dir.join("clip.bin"), &bin).unwrap();
+        let v = json!({
+            "asset": {"version": "2.0"},
+            "scene": 0,
+            "scenes": [{"nodes": [0]}],
+            "nodes": [{"mesh": 0}],
+            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+            "buffers": [{"uri": "clip.bin", "byteLength": bin.len()}],
+            "bufferViews": [
+                {"buffer": 0, "byteOffset": 0, "byteLength": 36},
+                {"buffer": 0, "byteOffset": 36, "byteLength": 8},
+                {"buffer": 0, "byteOffset": 44, "byteLength": 12 * n}
+            ],
+            "accessors": [
+                {"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                 "min": [0, 0, 0], "max": [1, 1, 0]},
+                {"bufferView": 1, "componentType": 5126, "count": 2, "type": "SCALAR",
+                 "min": [0], "max": [1]},
+                {"bufferView": 2, "componentType": 5126, "count": n, "type": "VEC3"}
+            ],
+            "animations": [{
+                "samplers": [{"input": 1, "output": 2, "interpolation": "CUBICSPLINE"}],
+                "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]
+            }]
+        });
+        let path = dir.join("clip.gltf");
+        std::fs::write(&path, v.to_string()).unwrap();
+        GltfDocument::load(&path)
+    };
+    let d = clip([0.0, 1.5], 3).unwrap();
+    let ch = &d.animations[0].channels[0];
+    assert_eq!(
+        (ch.node, ch.property, ch.interpolation),
+        (0, Property::Translation, Interpolation::CubicSpline)
+    );
+    assert_eq!(ch.times, [0.0, 1.5]);
+    let want: Vec<glam::Vec4> = (0..6)
+        .map(|k| {
+            glam::Vec4::new(
+                (10 * k) as f32,
+                (10 * k + 1) as f32,
+                (10 * k + 2) as f32,
+                0.0,
+            )
+        })
+        .collect();
+    assert_eq!(ch.values, want);
+    assert_eq!(d.animations[0].duration, 1.5);
+    let e = clip([1.0, 0.5], 3).unwrap_err().to_string();
+    assert!(e.contains("the key times go back"), "{e}");
+    let e = clip([0.0, f32::NAN], 3).unwrap_err().to_string();
+    assert!(e.contains("not finite"), "{e}");
+    let e = clip([0.0, 1.0], 1).unwrap_err().to_string();
+    assert!(e.contains("2 values for 2 key times (3 per key)"), "{e}");
+    let _ = std::fs::remove_dir_all(&dir);
 }
