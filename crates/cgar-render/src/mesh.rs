@@ -288,6 +288,20 @@ pub fn vertex_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
 mod tests {
     use super::*;
 
+    /// The smallest sphere is 2 rings × 3 segments; one fewer of either, or a radius that is
+    /// not positive and finite, is refused on its own. Its vertices lie on the sphere.
+    #[test]
+    fn sphere_arguments_are_checked_one_by_one() {
+        let s = Mesh::uv_sphere(2.0, 2, 3).unwrap();
+        assert_eq!(s.positions.len(), 3 * 4);
+        assert!(s.positions.iter().all(|p| (p.length() - 2.0).abs() < 1e-5));
+        assert!(Mesh::uv_sphere(2.0, 1, 3).is_err());
+        assert!(Mesh::uv_sphere(2.0, 2, 2).is_err());
+        for r in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            assert!(Mesh::uv_sphere(r, 2, 3).is_err(), "radius {r}");
+        }
+    }
+
     /// Each bad argument alone is refused; the smallest plane is 2×2 vertices with UVs 0..s.
     #[test]
     fn plane_and_uv_arguments_are_checked_one_by_one() {
