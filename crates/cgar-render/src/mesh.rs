@@ -295,6 +295,11 @@ mod tests {
         let s = Mesh::uv_sphere(2.0, 2, 3).unwrap();
         assert_eq!(s.positions.len(), 3 * 4);
         assert!(s.positions.iter().all(|p| (p.length() - 2.0).abs() < 1e-5));
+        // UVs: u = segment / segments along each ring, v = ring / rings down the sphere
+        let want: Vec<glam::Vec2> = (0..3)
+            .flat_map(|r| (0..4).map(move |k| glam::Vec2::new(k as f32 / 3.0, r as f32 / 2.0)))
+            .collect();
+        assert_eq!(s.uvs, want);
         assert!(Mesh::uv_sphere(2.0, 1, 3).is_err());
         assert!(Mesh::uv_sphere(2.0, 2, 2).is_err());
         for r in [0.0, -1.0, f32::NAN, f32::INFINITY] {
