@@ -366,6 +366,24 @@ fn every_png_layout_reads_as_rgba8() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A glTF file of one node drawing mesh 0, whose primitive's POSITION is accessor 0, with
+/// one buffer `bin` of `len` bytes beside it; `rest` adds the views, accessors and anything
+/// else (its keys are merged in).
+fn one_node_file(bin: &str, len: usize, rest: Value) -> Value {
+    let mut v = json!({
+        "asset": {"version": "2.0"},
+        "scene": 0,
+        "scenes": [{"nodes": [0]}],
+        "nodes": [{"mesh": 0}],
+        "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+        "buffers": [{"uri": bin, "byteLength": len}]
+    });
+    if let (Some(o), Value::Object(extra)) = (v.as_object_mut(), rest) {
+        o.extend(extra);
+    }
+    v
+}
+
 /// A hand-made file with a sparse accessor: three positions, of which the sparse part
 /// replaces the second with (7, 8, 9). Reading it gives the replaced value; a sparse count
 /// above the accessor's, or sparse values past their view, are errors that say so.
@@ -383,14 +401,10 @@ fn sparse_accessors_replace_their_elements_and_are_bounded() {
     }
     std::fs::write(dir.join("data.bin"), &bin).unwrap();
     let file = |sparse_count: usize, values_length: usize| {
-        let v = json!({
-            "asset": {"version": "2.0"},
-            "scene": 0,
-            "scenes": [{"nodes": [0]}],
-            "nodes": [{"mesh": 0}],
-            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-            "buffers": [{"uri": "data.bin", "byteLength": 52}],
-            "bufferViews": [
+        let v = one_node_file(
+            "data.bin",
+            52,
+            json!({"bufferViews": [
                 {"buffer": 0, "byteOffset": 0, "byteLength": 36},
                 {"buffer": 0, "byteOffset": 36, "byteLength": 4},
                 {"buffer": 0, "byteOffset": 40, "byteLength": values_length}
@@ -403,8 +417,8 @@ fn sparse_accessors_replace_their_elements_and_are_bounded() {
                     "indices": {"bufferView": 1, "componentType": 5121},
                     "values": {"bufferView": 2}
                 }
-            }]
-        });
+            }]}),
+        );
         let path = dir.join("sparse.gltf");
         std::fs::write(&path, v.to_string()).unwrap();
         GltfDocument::load(&path)
@@ -519,14 +533,10 @@ fn cubic_spline_channels_read_as_written_and_key_times_are_checked() {
             }
         }
         std::fs::write(dir.join("clip.bin"), &bin).unwrap();
-        let v = json!({
-            "asset": {"version": "2.0"},
-            "scene": 0,
-            "scenes": [{"nodes": [0]}],
-            "nodes": [{"mesh": 0}],
-            "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-            "buffers": [{"uri": "clip.bin", "byteLength": bin.len()}],
-            "bufferViews": [
+        let v = one_node_file(
+            "clip.bin",
+            bin.len(),
+            json!({"bufferViews": [
                 {"buffer": 0, "byteOffset": 0, "byteLength": 36},
                 {"buffer": 0, "byteOffset": 36, "byteLength": 8},
                 {"buffer": 0, "byteOffset": 44, "byteLength": 12 * n}
@@ -541,8 +551,8 @@ fn cubic_spline_channels_read_as_written_and_key_times_are_checked() {
             "animations": [{
                 "samplers": [{"input": 1, "output": 2, "interpolation": "CUBICSPLINE"}],
                 "channels": [{"sampler": 0, "target": {"node": 0, "path": "translation"}}]
-            }]
-        });
+            }]}),
+        );
         let path = dir.join("clip.gltf");
         std::fs::write(&path, v.to_string()).unwrap();
         GltfDocument::load(&path)

@@ -409,6 +409,24 @@ mod tests {
         .unwrap()
     }
 
+    /// Every body's position, angle and velocities as bits.
+    fn state_bits(w: &World2d) -> Vec<[u64; 6]> {
+        w.bodies
+            .iter()
+            .map(|b| {
+                [
+                    b.position.x,
+                    b.position.y,
+                    b.angle,
+                    b.velocity.x,
+                    b.velocity.y,
+                    b.angular_velocity,
+                ]
+                .map(f64::to_bits)
+            })
+            .collect()
+    }
+
     fn boxy(x: f64, y: f64) -> RigidBody2d {
         RigidBody2d::new(
             Shape::Rectangle {
@@ -511,20 +529,7 @@ mod tests {
             for _ in 0..120 {
                 w.step(1.0 / 60.0).unwrap();
             }
-            w.bodies
-                .iter()
-                .map(|b| {
-                    [
-                        b.position.x,
-                        b.position.y,
-                        b.angle,
-                        b.velocity.x,
-                        b.velocity.y,
-                        b.angular_velocity,
-                    ]
-                    .map(f64::to_bits)
-                })
-                .collect::<Vec<_>>()
+            state_bits(&w)
         };
         assert_eq!(run(), run());
         let mut w = World2d::new(WorldParams::default());
@@ -689,22 +694,6 @@ mod tests {
             w.step(1.0 / 60.0).unwrap();
             w
         };
-        let bits = |w: &World2d| {
-            w.bodies
-                .iter()
-                .flat_map(|b| {
-                    [
-                        b.position.x,
-                        b.position.y,
-                        b.angle,
-                        b.velocity.x,
-                        b.velocity.y,
-                        b.angular_velocity,
-                    ]
-                })
-                .map(f64::to_bits)
-                .collect::<Vec<_>>()
-        };
         let name_of = |w: &mut World2d| match w.step(1.0 / 60.0) {
             Err(SimError::InvalidParameter { name, .. }) => name,
             other => panic!("{other:?}"),
@@ -725,10 +714,10 @@ mod tests {
             for (name, brk) in breakers {
                 let mut w = world();
                 brk(&mut w, bad);
-                let before = bits(&w);
+                let before = state_bits(&w);
                 assert_eq!(name_of(&mut w), name, "{name} = {bad}");
                 assert_eq!(
-                    bits(&w),
+                    state_bits(&w),
                     before,
                     "{name} = {bad}: a failed step moved something"
                 );
