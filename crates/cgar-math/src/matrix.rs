@@ -512,7 +512,52 @@ mod tests {
         );
     }
 
+    /// The singular test is relative to the matrix's largest entry: the same nearly singular
+    /// matrix is refused at every scale (its last pivot is 1e-14 of the scale, below 1e-12).
+    #[test]
+    fn near_singularity_is_judged_relative_to_the_scale() {
+        for s in [1e-3, 1.0, 1e3, 1e6] {
+            let m = Matrix::from_rows(&[&[s, 2.0 * s], &[s, 2.0 * s * (1.0 + 5e-15)]]).unwrap();
+            assert!(
+                matches!(m.inverse(), Err(MathError::Singular { .. })),
+                "scale {s}"
+            );
+            let ok = Matrix::from_rows(&[&[s, 2.0 * s], &[s, 3.0 * s]]).unwrap();
+            assert!(ok.inverse().is_ok(), "scale {s}");
+        }
+    }
+
     proptest! {
+        /// A generalised permutation matrix (one non-zero per row and column) has exactly one
+        /// usable pivot in each column at each step: any other choice is a zero pivot, and a
+        /// wrong row swap scrambles the answer. Its inverse is known in closed form:
+        /// (D·P)⁻¹ has entry 1/d at the transposed position.
+        #[test]
+        fn permutations_need_every_pivot_and_swap_right(
+            perm in Just((0..5).collect::<Vec<usize>>()).prop_shuffle(),
+            d in prop::collection::vec(prop_oneof![-8.0f64..-0.5, 0.5f64..8.0], 5),
+        ) {
+            let mut data = vec![0.0; 25];
+            for (r, &c) in perm.iter().enumerate() {
+                data[r * 5 + c] = d[r];
+            }
+            let m = Matrix::new(5, 5, data).unwrap();
+            let inv = m.inverse().unwrap();
+            for (r, &c) in perm.iter().enumerate() {
+                for k in 0..5 {
+                    let want = if k == r { 1.0 / d[r] } else { 0.0 };
+                    prop_assert!((inv.get(c, k).unwrap() - want).abs() < 1e-12);
+                }
+            }
+            // and A·x = b returns x: b_r = d_r · x_{perm(r)}
+            let x: Vec<f64> = (0..5).map(|i| i as f64 - 1.5).collect();
+            let b: Vec<f64> = perm.iter().enumerate().map(|(r, &c)| d[r] * x[c]).collect();
+            let got = m.solve(&b).unwrap();
+            for (g, w) in got.iter().zip(&x) {
+                prop_assert!((g - w).abs() < 1e-12, "{:?} vs {:?}", got, x);
+            }
+        }
+
         #[test]
         fn inverse_round_trip(entries in prop::collection::vec(-10.0f64..10.0, 16)) {
             // Diagonally dominant: well conditioned by construction.
