@@ -524,6 +524,16 @@ mod tests {
             );
             let ok = Matrix::from_rows(&[&[s, 2.0 * s], &[s, 3.0 * s]]).unwrap();
             assert!(ok.inverse().is_ok(), "scale {s}");
+            // the lecture's 2×2 formula judges alike, det against (largest entry)², and says so
+            let (a, b, c, d) = (s, 2.0 * s, s, 2.0 * s * (1.0 + 5e-15));
+            match inverse_2x2(DMat2::from_cols_array(&[a, c, b, d])) {
+                Err(MathError::Singular { determinant, scale }) => {
+                    assert_eq!(determinant, a * d - b * c);
+                    assert_eq!(scale, d * d, "the largest entry squared");
+                }
+                other => panic!("scale {s}: {other:?}"),
+            }
+            assert!(inverse_2x2(DMat2::from_cols_array(&[s, s, 2.0 * s, 3.0 * s])).is_ok());
         }
     }
 
