@@ -159,6 +159,31 @@ fn blow_up_is_reported_and_the_state_kept() {
     assert!(c.step(1e-3).is_err());
 }
 
+/// Simulated time is the sum of the steps taken (a failed step adds none), and a NaN is
+/// found wherever it sits: in the eight-wide part of the state check (particle 3 of a 3×3
+/// cloth) or in its remainder (particle 8 of it, every particle of a 2×2).
+#[test]
+fn time_adds_up_and_a_nan_is_found_in_every_lane() {
+    let mut c = Cloth::<f32>::grid(3, 3).build().unwrap();
+    let dt = 1.0 / 4096.0; // exact in binary: the sum of seven is exact too
+    for _ in 0..7 {
+        c.step(dt).unwrap();
+    }
+    assert_eq!(c.time(), 7.0 / 4096.0);
+    for (nx, p) in [(3, 3), (3, 8), (2, 0), (2, 3)] {
+        let mut c = Cloth::<f32>::grid(nx, nx).build().unwrap();
+        c.step(1e-3).unwrap();
+        let t = c.time();
+        // a NaN velocity keeps every position finite until the step moves it
+        c.v[1][p] = f32::NAN;
+        assert!(
+            matches!(c.step(1e-3), Err(SimError::Unstable { .. })),
+            "{nx}×{nx}, particle {p}"
+        );
+        assert_eq!(c.time(), t, "a failed step advanced the time");
+    }
+}
+
 #[test]
 fn deterministic_and_parallel_matches_sequential() {
     let run = |sequential: bool, integrator| {
