@@ -597,9 +597,12 @@ mod tests {
     /// settings' numbers) and, as the GPU pixel, the pixel the GPU pipeline projects it to.
     #[test]
     fn a_click_near_a_corner_traces_that_corner_through_every_stage() {
-        let mut s = CameraSettings::default();
-        s.model_translation = Vec3::new(-0.7, 0.75, 0.2); // above the floor, clear of the sphere
-        s.model_rotation_z_deg = 30.0;
+        let mut s = CameraSettings {
+            // above the floor, clear of the sphere
+            model_translation: Vec3::new(-0.7, 0.75, 0.2),
+            model_rotation_z_deg: 30.0,
+            ..Default::default()
+        };
         let (c30, s30) = (30f32.to_radians().cos(), 30f32.to_radians().sin());
         let m = |p: Vec3| {
             Vec3::new(c30 * p.x - s30 * p.y, s30 * p.x + c30 * p.y, p.z) + s.model_translation
