@@ -305,7 +305,7 @@ fn the_fuzz_regressions_are_errors_or_skip_what_is_unknown() {
 }
 
 /// Every pixel layout a PNG can decode to arrives as RGBA8, by hand: grey → (g, g, g, 255),
-/// grey + alpha → (g, g, g, a), RGB → (r, g, b, 255), RGBA unchanged. The image is a file
+/// grey + alpha → (g, g, g, a), RGB → (r, g, b, 255), RGBA unchanged. The 3 × 1 image is a file
 /// beside a copy of BoxTextured, whose texture now points at it.
 #[test]
 fn every_png_layout_reads_as_rgba8() {
@@ -317,30 +317,30 @@ fn every_png_layout_reads_as_rgba8() {
     let gltf = dir.join("box.gltf");
     std::fs::write(&gltf, v.to_string()).unwrap();
     let png = dir.join("pixels.png");
-    let cases: [(image::DynamicImage, [u8; 8]); 4] = [
+    let cases: [(image::DynamicImage, [u8; 12]); 4] = [
         (
             image::DynamicImage::ImageLuma8(
-                image::GrayImage::from_raw(2, 1, vec![10, 200]).unwrap(),
+                image::GrayImage::from_raw(3, 1, vec![10, 200, 7]).unwrap(),
             ),
-            [10, 10, 10, 255, 200, 200, 200, 255],
+            [10, 10, 10, 255, 200, 200, 200, 255, 7, 7, 7, 255],
         ),
         (
             image::DynamicImage::ImageLumaA8(
-                image::GrayAlphaImage::from_raw(2, 1, vec![10, 20, 200, 30]).unwrap(),
+                image::GrayAlphaImage::from_raw(3, 1, vec![10, 20, 200, 30, 7, 40]).unwrap(),
             ),
-            [10, 10, 10, 20, 200, 200, 200, 30],
+            [10, 10, 10, 20, 200, 200, 200, 30, 7, 7, 7, 40],
         ),
         (
             image::DynamicImage::ImageRgb8(
-                image::RgbImage::from_raw(2, 1, vec![1, 2, 3, 4, 5, 6]).unwrap(),
+                image::RgbImage::from_raw(3, 1, vec![1, 2, 3, 4, 5, 6, 7, 8, 9]).unwrap(),
             ),
-            [1, 2, 3, 255, 4, 5, 6, 255],
+            [1, 2, 3, 255, 4, 5, 6, 255, 7, 8, 9, 255],
         ),
         (
             image::DynamicImage::ImageRgba8(
-                image::RgbaImage::from_raw(2, 1, vec![1, 2, 3, 4, 5, 6, 7, 8]).unwrap(),
+                image::RgbaImage::from_raw(3, 1, (1..=12).collect()).unwrap(),
             ),
-            [1, 2, 3, 4, 5, 6, 7, 8],
+            [1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12],
         ),
     ];
     for (img, want) in cases {
@@ -348,7 +348,7 @@ fn every_png_layout_reads_as_rgba8() {
         let doc = GltfDocument::load(&gltf).unwrap();
         assert_eq!(doc.images.len(), 1);
         let got = &doc.images[0];
-        assert_eq!((got.width, got.height), (2, 1));
+        assert_eq!((got.width, got.height), (3, 1));
         assert_eq!(got.rgba, want, "{:?}", img.color());
         // without image decoding the document has none
         let bare = GltfDocument::load_with(&gltf, ReadParams { images: false }).unwrap();
@@ -385,8 +385,9 @@ fn one_node_file(bin: &str, len: usize, rest: Value) -> Value {
 }
 
 /// A hand-made file with a sparse accessor: three positions, of which the sparse part
-/// replaces the second with (7, 8, 9). Reading it gives the replaced value; a sparse count
-/// above the accessor's, or sparse values past their view, are errors that say so.
+/// replaces the first with (7, 8, 9) (or all three). Reading it gives the replaced values; a
+/// sparse count above the accessor's, or sparse values past their view, are errors that say
+/// so.
 #[test]
 fn sparse_accessors_replace_their_elements_and_are_bounded() {
     let dir = std::env::temp_dir().join(format!("cgar-gltf-sparse-{}", std::process::id()));
@@ -395,15 +396,15 @@ fn sparse_accessors_replace_their_elements_and_are_bounded() {
     for x in [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0] {
         bin.extend_from_slice(&x.to_le_bytes());
     }
-    bin.extend_from_slice(&[1, 0, 0, 0]); // sparse index 1 (u8), padded
-    for x in [7.0f32, 8.0, 9.0] {
+    bin.extend_from_slice(&[0, 1, 2, 0]); // sparse indices (u8) 0, 1, 2 (increasing), padded
+    for x in [7.0f32, 8.0, 9.0, 4.0, 5.0, 6.0, 1.0, 2.0, 3.0] {
         bin.extend_from_slice(&x.to_le_bytes());
     }
     std::fs::write(dir.join("data.bin"), &bin).unwrap();
     let file = |sparse_count: usize, values_length: usize| {
         let v = one_node_file(
             "data.bin",
-            52,
+            76,
             json!({"bufferViews": [
                 {"buffer": 0, "byteOffset": 0, "byteLength": 36},
                 {"buffer": 0, "byteOffset": 36, "byteLength": 4},
@@ -427,8 +428,18 @@ fn sparse_accessors_replace_their_elements_and_are_bounded() {
     let p = &doc.meshes[0].primitives[0];
     assert_eq!(
         p.positions,
-        [Vec3::ZERO, Vec3::new(7.0, 8.0, 9.0), Vec3::Y],
-        "the sparse value replaces element 1"
+        [Vec3::new(7.0, 8.0, 9.0), Vec3::X, Vec3::Y],
+        "the sparse value replaces element 0"
+    );
+    // a sparse part may replace every element
+    let all = file(3, 36).unwrap();
+    assert_eq!(
+        all.meshes[0].primitives[0].positions,
+        [
+            Vec3::new(7.0, 8.0, 9.0),
+            Vec3::new(4.0, 5.0, 6.0),
+            Vec3::new(1.0, 2.0, 3.0)
+        ]
     );
     let e = file(4, 12).unwrap_err().to_string();
     assert!(e.contains("replaces 4 of its 3 elements sparsely"), "{e}");
@@ -490,6 +501,14 @@ fn closed_enumerations_modes_and_default_inverse_binds() {
             "{e}"
         );
     }
+    // 23 indices are not whole triangles, but are whole enough for another mode
+    let mut v = simple_skin();
+    let idx = v["meshes"][0]["primitives"][0]["indices"].as_u64().unwrap() as usize;
+    v["accessors"][idx]["count"] = json!(23);
+    let e = problem(&v);
+    assert!(e.contains("23 indices do not make whole triangles"), "{e}");
+    v["meshes"][0]["primitives"][0]["mode"] = json!(0); // POINTS
+    assert_eq!(read(&v).unwrap().meshes[0].primitives[0].indices.len(), 23);
     let mut v = simple_skin();
     v["meshes"][0]["primitives"][0]["mode"] = json!(1); // LINES
     assert_eq!(
@@ -576,6 +595,11 @@ fn cubic_spline_channels_read_as_written_and_key_times_are_checked() {
         .collect();
     assert_eq!(ch.values, want);
     assert_eq!(d.animations[0].duration, 1.5);
+    // equal key times (a jump) are allowed; times that go back are not
+    assert_eq!(
+        clip([0.5, 0.5], 3).unwrap().animations[0].channels[0].times,
+        [0.5, 0.5]
+    );
     let e = clip([1.0, 0.5], 3).unwrap_err().to_string();
     assert!(e.contains("the key times go back"), "{e}");
     let e = clip([0.0, f32::NAN], 3).unwrap_err().to_string();
