@@ -149,7 +149,8 @@ impl PixelProjection {
                 *o = (h / h.w).truncate();
                 // An infinite coordinate makes every component of h ±∞ or NaN (c·∞, 0·∞ = NaN),
                 // so its output is NaN already; w = +∞ says which points those were. Counted
-                // without a branch: a second test in this branch cost 2.5× the loop's time.
+                // without a branch: `w > 0 && w < ∞` above cost 2.7× the loop's time, a
+                // branch-free select 4.9× (criterion, pipeline bench).
                 non_finite += usize::from(h.w == f32::INFINITY);
             } else {
                 *o = Vec3::NAN;
