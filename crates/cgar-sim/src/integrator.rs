@@ -248,6 +248,45 @@ mod tests {
         }
     }
 
+    /// Linear drag v̇ = −c·v: velocity Verlet predicts the end velocity v + Δt·a₀ for the force
+    /// at the end of the step, so one step is Heun's method, v₁ = v·(1 − cΔt + (cΔt)²/2) — the
+    /// second-order Taylor polynomial of the exact e^(−cΔt) — and x moves by Δt·v − cΔt²·v/2.
+    #[test]
+    fn verlet_predicts_the_velocity_for_velocity_dependent_forces() {
+        struct Drag(f64);
+        impl SecondOrderSystem<f64> for Drag {
+            fn dof(&self) -> usize {
+                1
+            }
+            fn acceleration(&self, _t: f64, _q: &[f64], v: &[f64], a: &mut [f64]) {
+                a[0] = -self.0 * v[0];
+            }
+        }
+        let (c, dt, v0) = (3.0, 0.05, 2.0);
+        let (mut q, mut v) = (vec![1.0], vec![v0]);
+        step(
+            Integrator::VelocityVerlet,
+            &Drag(c),
+            0.0,
+            dt,
+            &mut q,
+            &mut v,
+            &mut Scratch::default(),
+        )
+        .unwrap();
+        let h = c * dt;
+        assert!(
+            (v[0] - v0 * (1.0 - h + h * h / 2.0)).abs() < 1e-15,
+            "{}",
+            v[0]
+        );
+        assert!(
+            (q[0] - (1.0 + dt * v0 - 0.5 * dt * dt * c * v0)).abs() < 1e-15,
+            "{}",
+            q[0]
+        );
+    }
+
     fn run(
         int: Integrator,
         sys: &impl SecondOrderSystem<f64>,
