@@ -281,6 +281,18 @@ mod tests {
             Err(MathError::NonFinite { .. })
         ));
         assert!(Dir3::new(Vec3::ZERO).is_err());
+        assert!(Dir2::new(glam::Vec2::new(0.0, f32::NAN)).is_err());
+    }
+
+    /// A direction is its input scaled to length 1, by hand: (3, 0, 4)/5 and (0, −2)/2.
+    #[test]
+    fn directions_are_their_unit_vectors() {
+        let d = Dir3::new(Vec3::new(3.0, 0.0, 4.0)).unwrap();
+        assert_eq!(d.get(), Vec3::new(0.6, 0.0, 0.8));
+        assert_eq!(Vec3::from(d), Vec3::new(0.6, 0.0, 0.8));
+        let e = Dir2::new(glam::Vec2::new(0.0, -2.0)).unwrap();
+        assert_eq!(e.get(), glam::Vec2::new(0.0, -1.0));
+        assert_eq!(glam::Vec2::from(e), glam::Vec2::new(0.0, -1.0));
     }
 
     #[test]

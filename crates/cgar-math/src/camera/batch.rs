@@ -288,7 +288,21 @@ mod tests {
         for (k, (p, q)) in pts.iter().zip(&a).enumerate() {
             let good = p.is_finite() && p.z < 4.0;
             assert_eq!(q.is_finite(), good, "point {k}: {p} -> {q}");
-            assert_eq!(proj.project(*p).is_some(), good, "point {k}");
+            // one point alone gives the slice's answer, bit for bit
+            match proj.project(*p) {
+                Some(one) => assert_eq!(
+                    one.to_array().map(f32::to_bits),
+                    q.to_array().map(f32::to_bits)
+                ),
+                None => assert!(!good, "point {k}"),
+            }
+        }
+        // on the eye plane (w = 0) and infinitely far ahead (w = +∞) there is no pixel
+        for p in [
+            Vec3::new(0.3, 0.0, 4.0),
+            Vec3::new(0.0, 0.0, f32::NEG_INFINITY),
+        ] {
+            assert_eq!(proj.project(p), None, "{p}");
         }
         // the good point by hand: f = 120/tan(fovy/2), x = 160 + f·0.1/4, y = 120 − f·0.2/4
         let f = 120.0 / (cam.fovy * 0.5).tan();
