@@ -200,15 +200,26 @@ mod tests {
     }
 
     fn brute_force(ray: &Ray<Vec3>, a: Vec3, b: Vec3, c: Vec3) -> Option<(f32, f32, f32)> {
-        // Hit the triangle's plane, then test barycentric coordinates by sub-areas.
-        let e = Plane::from_points(a, b, c).ok()?;
-        let (t, p) = intersect_ray_plane(ray, &e).ok()??;
+        // Hit the triangle's plane, then test barycentric coordinates by sub-areas — in f64,
+        // written out here, so that the reference is more accurate than the f32 code it judges
+        // (in f32 a grazing ray's plane hit was off by 1e-3 in barycentric terms).
+        let (a, b, c) = (a.as_dvec3(), b.as_dvec3(), c.as_dvec3());
+        let (o, d) = (ray.origin.as_dvec3(), ray.direction.as_dvec3());
         let n = (b - a).cross(c - a);
-        let area = n.length();
-        let wa = (b - p).cross(c - p).dot(n) / (area * area);
-        let wb = (c - p).cross(a - p).dot(n) / (area * area);
-        let wc = (a - p).cross(b - p).dot(n) / (area * area);
-        (wa >= 0.0 && wb >= 0.0 && wc >= 0.0).then_some((t, wb, wc))
+        let denom = d.dot(n);
+        if denom == 0.0 {
+            return None;
+        }
+        let t = (a - o).dot(n) / denom;
+        if t < 0.0 {
+            return None;
+        }
+        let p = o + d * t;
+        let area2 = n.length_squared();
+        let wa = (b - p).cross(c - p).dot(n) / area2;
+        let wb = (c - p).cross(a - p).dot(n) / area2;
+        let wc = (a - p).cross(b - p).dot(n) / area2;
+        (wa >= 0.0 && wb >= 0.0 && wc >= 0.0).then_some((t as f32, wb as f32, wc as f32))
     }
 
     proptest! {
@@ -227,11 +238,15 @@ mod tests {
             let origin = Vec3::from(o);
             prop_assume!((aim - origin).length() > 0.1);
             let ray = Ray::through(origin, aim).unwrap();
+            // not grazing: within ~3° of the plane the hit moves by 1/sin(angle) times any
+            // rounding of the f32 direction, and no f32 method can agree with a reference
+            let normal = (b - a).cross(c - a).normalize();
+            prop_assume!(ray.direction.dot(normal).abs() > 0.05);
             let mt = intersect_ray_triangle(&ray, a, b, c);
             let bf = brute_force(&ray, a, b, c);
             match (mt, bf) {
                 (Some(h), Some((t, u, v))) => {
-                    prop_assert!((h.t - t).abs() < 1e-3 * t.max(1.0));
+                    prop_assert!((h.t - t).abs() < 1e-3 * t.max(1.0), "t {} vs {}, u {} v {} vs {} {}", h.t, t, h.u, h.v, u, v);
                     prop_assert!((h.u - u).abs() < 1e-3 && (h.v - v).abs() < 1e-3);
                 }
                 (None, None) => {}
