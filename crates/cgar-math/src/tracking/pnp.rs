@@ -55,6 +55,23 @@ pub fn solve_pnp_dlt(k: &Pinhole, object: &[DVec3], image: &[DVec2]) -> Result<P
     }
     check_image_spread(image)?;
     let s = (w.iter().sum::<f64>() / 3.0).sqrt().max(1e-300);
+    // six distinct points at least: with repeated points the 12 unknowns are under-determined
+    // and the smallest eigenvector is an arbitrary member of a larger null space (a cloud of
+    // five coincident points and three others returned a pose 10× too close)
+    let mut distinct: Vec<DVec3> = Vec::with_capacity(6);
+    for p in object {
+        if distinct.len() == 6 {
+            break;
+        }
+        if distinct.iter().all(|q| (*p - *q).length() > 1e-9 * s) {
+            distinct.push(*p);
+        }
+    }
+    if distinct.len() < 6 {
+        return Err(MathError::Degenerate(
+            "DLT needs six distinct object points (some coincide)",
+        ));
+    }
     // AᵀA of the 2n×12 DLT system, accumulated without storing A
     let mut ata = [[0.0; 12]; 12];
     for (p, px) in object.iter().zip(image) {

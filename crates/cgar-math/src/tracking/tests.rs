@@ -214,6 +214,21 @@ fn bad_inputs_are_typed_errors() {
         solve_pnp_dlt(&k, &obj, &img),
         Err(MathError::TooFewPoints { .. })
     ));
+    // eight points, five of them one point: too few distinct ones for the DLT
+    let mut rng = SplitMix64::new(5);
+    let (mut cloud, _, truth) = cloud_case(&mut rng, 0.0);
+    cloud.truncate(8);
+    for i in 1..5 {
+        cloud[i] = cloud[0];
+    }
+    let seen: Vec<DVec2> = cloud
+        .iter()
+        .map(|p| k.project(truth.transform_point(*p)).unwrap())
+        .collect();
+    assert!(matches!(
+        solve_pnp_dlt(&k, &cloud, &seen),
+        Err(MathError::Degenerate(_))
+    ));
     let mut nan = img;
     nan[2].x = f64::NAN;
     assert!(matches!(
