@@ -35,6 +35,20 @@ struct Cli {
     /// JSON on stdout and exit.
     #[arg(long, value_name = "N")]
     bench_frames: Option<u64>,
+    /// Write a printable sheet of marker ID (a 300 dpi PNG, the dictionary, id and side written
+    /// under it) to --out and exit.
+    #[arg(long, value_name = "ID", requires = "out")]
+    print_marker: Option<usize>,
+    /// The dictionary of --print-marker: cgar, aruco-4x4-50, aruco-5x5-100, aruco-6x6-250 or
+    /// apriltag-36h11.
+    #[arg(long, value_name = "D", default_value = "aruco-4x4-50")]
+    dictionary: String,
+    /// Side of the printed marker's black square, millimetres (5..=250).
+    #[arg(long, value_name = "S", default_value_t = 50.0)]
+    side_mm: f64,
+    /// Where --print-marker writes its sheet.
+    #[arg(long, value_name = "FILE.png")]
+    out: Option<std::path::PathBuf>,
     /// Window size in logical pixels, each side 64..=8192.
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
     size: Size,
@@ -105,8 +119,45 @@ struct Start {
     size: [f32; 2],
 }
 
+/// `--print-marker`: the sheet written, or why not.
+fn print_marker(cli: &Cli, id: usize) -> Result<String, String> {
+    use cgar_render::marker_sheet::{MarkerSheetParams, marker_sheet, write_marker_sheet};
+    let dict = cgar_math::tracking::MarkerDictionary::by_name(&cli.dictionary)
+        .map_err(|e| e.to_string())?;
+    let params = MarkerSheetParams {
+        id,
+        side_mm: cli.side_mm,
+        ..MarkerSheetParams::default()
+    };
+    let sheet = marker_sheet(dict, &params).map_err(|e| e.to_string())?;
+    let out = cli
+        .out
+        .as_deref()
+        .ok_or("--print-marker needs --out FILE.png")?;
+    write_marker_sheet(&sheet, out).map_err(|e| e.to_string())?;
+    Ok(format!(
+        "{}: {} ({} × {} px at {} dpi)",
+        out.display(),
+        sheet.caption,
+        sheet.image.width,
+        sheet.image.height,
+        sheet.dpi
+    ))
+}
+
 fn parse_args() -> Option<Start> {
     let cli = <Cli as clap::Parser>::parse();
+    if let Some(id) = cli.print_marker {
+        match print_marker(&cli, id) {
+            Ok(line) => {
+                println!("{line}");
+                return None;
+            }
+            Err(message) => <Cli as clap::CommandFactory>::command()
+                .error(clap::error::ErrorKind::InvalidValue, message)
+                .exit(),
+        }
+    }
     if let Some(id) = &cli.preset
         && let Err(message) = check_preset(&cli.scene, id)
     {

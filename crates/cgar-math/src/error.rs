@@ -97,6 +97,16 @@ pub enum MathError {
         /// Why it is invalid.
         reason: &'static str,
     },
+    /// A name (of a dictionary, a preset, …) that is not one of the known ones.
+    #[error("unknown {what} \"{name}\"; known: {known}")]
+    UnknownName {
+        /// What kind of name it was.
+        what: &'static str,
+        /// The name given.
+        name: String,
+        /// The names that are known, comma-separated.
+        known: &'static str,
+    },
 }
 
 /// Shorthand for `Result<T, MathError>`.

@@ -83,6 +83,15 @@ pub enum RenderError {
     /// The AR loop lost its marker (not detected, or no view fits the frame).
     #[error("tracking: {0}")]
     Tracking(String),
+    /// A PNG that could not be written.
+    #[error("writing {path}: {source}")]
+    WritePng {
+        /// The file.
+        path: String,
+        /// The encoder's (or the file system's) error.
+        #[source]
+        source: png::EncodingError,
+    },
     /// A mathematical error from `cgar-math` (degenerate camera …).
     #[error(transparent)]
     Math(#[from] cgar_math::MathError),

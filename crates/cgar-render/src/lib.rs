@@ -47,6 +47,7 @@ pub mod error;
 pub mod golden;
 pub mod gpu;
 pub mod loaders;
+pub mod marker_sheet;
 pub mod mesh;
 pub mod overlay;
 pub mod picking;

@@ -1,14 +1,15 @@
 //! Marker detection in grey images: adaptive threshold → dark connected components → convex
 //! quadrilaterals → sub-pixel edges (each side fitted to the mid-level crossings across it,
-//! corners from intersecting the fitted lines) → perspective unwarp of the 6×6 cells → bits
-//! read and matched against the dictionary under the four rotations.
+//! corners from intersecting the fitted lines) → perspective unwarp of the (N + 2)² cells →
+//! bits read and matched against the dictionary under the four rotations.
 
 // Index loops mirror the matrix formulas they implement; `!(x > 0.0)` is meant: NaN fails it.
 #![allow(clippy::needless_range_loop, clippy::neg_cmp_op_on_partial_ord)]
 
 use glam::DVec2;
 
-use super::marker::{GrayImage, MarkerDictionary};
+use super::dictionary::MarkerDictionary;
+use super::gray::GrayImage;
 use super::planar::homography;
 use crate::error::{MathError, Result};
 
@@ -22,8 +23,10 @@ pub struct DetectorParams {
     pub threshold_offset: f64,
     /// Smallest accepted side of a marker's black square, pixels. Default 16.
     pub min_side_px: f64,
-    /// Bit errors the code match may correct. Default 1.
-    pub max_bit_errors: u32,
+    /// Bit errors the code match may correct; `None` takes the dictionary's
+    /// [`correctable_bits`](MarkerDictionary::correctable_bits), the most that can never
+    /// confuse two ids. Default `None`.
+    pub max_bit_errors: Option<u32>,
     /// Refine the corners to sub-pixel accuracy from the grey edges. Default true.
     pub refine_edges: bool,
     /// The image's encoding gamma: edges are located where the *linear* intensity
@@ -39,7 +42,7 @@ impl Default for DetectorParams {
             window_radii: vec![6, 16, 48],
             threshold_offset: 7.0,
             min_side_px: 16.0,
-            max_bit_errors: 1,
+            max_bit_errors: None,
             refine_edges: true,
             edge_gamma: 2.2,
         }
@@ -120,6 +123,9 @@ pub fn detect_markers(
             reason: "must be finite and ≥ 4 px",
         });
     }
+    let max_bit_errors = params
+        .max_bit_errors
+        .unwrap_or_else(|| dict.correctable_bits());
     let (w, h) = (image.width as usize, image.height as usize);
     if image.data.len() != w * h {
         return Err(MathError::DimensionMismatch {
@@ -128,122 +134,269 @@ pub fn detect_markers(
             found: format!("{}", image.data.len()),
         });
     }
-    // integral image for the window means
-    let mut integral = vec![0u64; (w + 1) * (h + 1)];
+    // integral image for the window means, in wrapping u32: a box sum computed with wrapping
+    // arithmetic is exact while the true sum fits (97² · 255 < 2³²), and u32 halves the
+    // memory the passes read
+    let mut integral = vec![0u32; (w + 1) * (h + 1)];
     for y in 0..h {
-        let mut row = 0u64;
+        let mut row = 0u32;
         for x in 0..w {
-            row += image.data[y * w + x] as u64;
-            integral[(y + 1) * (w + 1) + x + 1] = integral[y * (w + 1) + x + 1] + row;
+            row = row.wrapping_add(image.data[y * w + x] as u32);
+            integral[(y + 1) * (w + 1) + x + 1] = integral[y * (w + 1) + x + 1].wrapping_add(row);
         }
     }
+    let pass = |&radius: &u32| {
+        detection_pass(image, &integral, &lut, dict, params, radius, max_bit_errors)
+    };
+    // each window size is one independent pass; with `parallel` they run side by side
+    #[cfg(feature = "parallel")]
+    let per_pass: Vec<Vec<Detection>> = {
+        use rayon::prelude::*;
+        params.window_radii.par_iter().map(pass).collect()
+    };
+    #[cfg(not(feature = "parallel"))]
+    let per_pass: Vec<Vec<Detection>> = params.window_radii.iter().map(pass).collect();
+    // merged in pass order: the first pass to find a marker reports it
     let mut found: Vec<Detection> = Vec::new();
-    let mut dark = vec![false; w * h];
-    let mut label = vec![0u32; w * h];
-    let mut stack = Vec::new();
-    let mut pixels: Vec<(u32, u32)> = Vec::new();
-    for &radius in &params.window_radii {
-        let r = radius.max(1) as usize;
-        for y in 0..h {
-            let (y0, y1) = (y.saturating_sub(r), (y + r + 1).min(h));
-            for x in 0..w {
-                let (x0, x1) = (x.saturating_sub(r), (x + r + 1).min(w));
-                let sum = integral[y1 * (w + 1) + x1] + integral[y0 * (w + 1) + x0]
-                    - integral[y0 * (w + 1) + x1]
-                    - integral[y1 * (w + 1) + x0];
-                let mean = sum as f64 / ((x1 - x0) * (y1 - y0)) as f64;
-                dark[y * w + x] = (image.data[y * w + x] as f64) < mean - params.threshold_offset;
-            }
-        }
-        label.iter_mut().for_each(|l| *l = 0);
-        let mut next = 0u32;
-        for start in 0..w * h {
-            if !dark[start] || label[start] != 0 {
-                continue;
-            }
-            next += 1;
-            pixels.clear();
-            stack.push(start);
-            label[start] = next;
-            let mut touches_border = false;
-            while let Some(i) = stack.pop() {
-                let (x, y) = (i % w, i / w);
-                pixels.push((x as u32, y as u32));
-                if x == 0 || y == 0 || x + 1 == w || y + 1 == h {
-                    touches_border = true;
-                }
-                let mut visit = |j: usize| {
-                    if dark[j] && label[j] == 0 {
-                        label[j] = next;
-                        stack.push(j);
-                    }
-                };
-                if x > 0 {
-                    visit(i - 1);
-                }
-                if x + 1 < w {
-                    visit(i + 1);
-                }
-                if y > 0 {
-                    visit(i - w);
-                }
-                if y + 1 < h {
-                    visit(i + w);
-                }
-            }
-            if touches_border || (pixels.len() as f64) < 0.2 * params.min_side_px.powi(2) {
-                continue;
-            }
-            let Some(quad) = quad_of(&pixels, params.min_side_px) else {
-                continue;
-            };
-            let quad = if params.refine_edges {
-                refine(image, &lut, quad).unwrap_or(quad)
-            } else {
-                quad
-            };
-            let Some(det) = decode(image, dict, quad, params.max_bit_errors) else {
-                continue;
-            };
-            let c = det.corners.iter().copied().sum::<DVec2>() / 4.0;
-            let size = (det.corners[0] - det.corners[2]).length();
-            let duplicate = found.iter().any(|f| {
-                let fc = f.corners.iter().copied().sum::<DVec2>() / 4.0;
-                (fc - c).length() < 0.3 * size
-            });
-            if !duplicate {
-                found.push(det);
-            }
+    for det in per_pass.into_iter().flatten() {
+        let c = det.corners.iter().copied().sum::<DVec2>() / 4.0;
+        let size = (det.corners[0] - det.corners[2]).length();
+        let duplicate = found.iter().any(|f| {
+            let fc = f.corners.iter().copied().sum::<DVec2>() / 4.0;
+            (fc - c).length() < 0.3 * size
+        });
+        if !duplicate {
+            found.push(det);
         }
     }
     Ok(found)
+}
+
+/// One detection pass: the adaptive threshold with windows of half-width `radius`, its dark
+/// components, their quads, refined and decoded.
+fn detection_pass(
+    image: &GrayImage,
+    integral: &[u32],
+    lut: &[f64; 256],
+    dict: &MarkerDictionary,
+    params: &DetectorParams,
+    radius: u32,
+    max_bit_errors: u32,
+) -> Vec<Detection> {
+    let (w, h) = (image.width as usize, image.height as usize);
+    let r = radius.max(1) as usize;
+    let offset = params.threshold_offset;
+    // 1. the adaptive threshold, row by row, as runs of dark pixels. Dark means
+    //    v < mean − offset, i.e. sum − v·area > offset·area; both sides are integers but the
+    //    right one, so the test is sum − v·area > ⌊offset·area⌋ (exact, no division).
+    let mut runs: Vec<Run> = Vec::new();
+    let mut row_start = Vec::with_capacity(h + 1);
+    let mut mask = vec![0u8; w];
+    for y in 0..h {
+        row_start.push(runs.len());
+        let (y0, y1) = (y.saturating_sub(r), (y + r + 1).min(h));
+        let (top, bottom) = (&integral[y0 * (w + 1)..], &integral[y1 * (w + 1)..]);
+        let row = &image.data[y * w..(y + 1) * w];
+        let rows_in = (y1 - y0) as i64;
+        let dark_at = |x: usize| {
+            let (x0, x1) = (x.saturating_sub(r), (x + r + 1).min(w));
+            let sum = bottom[x1]
+                .wrapping_add(top[x0])
+                .wrapping_sub(top[x1])
+                .wrapping_sub(bottom[x0]) as i64;
+            let area = (x1 - x0) as i64 * rows_in;
+            let limit = (offset * area as f64).floor() as i64;
+            (sum - row[x] as i64 * area > limit) as u8
+        };
+        // the windows that lie wholly inside the row's span share one area: a loop the
+        // compiler vectorises
+        let (lo, hi) = (r.min(w), w.saturating_sub(r + 1).max(r.min(w)));
+        for x in (0..lo).chain(hi..w) {
+            mask[x] = dark_at(x);
+        }
+        if lo < hi {
+            let area = (2 * r + 1) as i64 * rows_in;
+            let limit = (offset * area as f64)
+                .floor()
+                .clamp(i32::MIN as f64, i32::MAX as f64) as i32;
+            let area = area as i32;
+            let (b1, t0) = (&bottom[lo + r + 1..hi + r + 1], &top[lo - r..hi - r]);
+            let (t1, b0) = (&top[lo + r + 1..hi + r + 1], &bottom[lo - r..hi - r]);
+            for (i, m) in mask[lo..hi].iter_mut().enumerate() {
+                let sum = b1[i]
+                    .wrapping_add(t0[i])
+                    .wrapping_sub(t1[i])
+                    .wrapping_sub(b0[i]) as i32;
+                *m = (sum - row[lo + i] as i32 * area > limit) as u8;
+            }
+        }
+        let mut x = 0;
+        while let Some(x0) = next_byte(&mask, x, 0) {
+            let end = next_byte(&mask, x0, 1).unwrap_or(w);
+            runs.push(Run::new(y as u32, x0 as u32, end as u32 - 1, runs.len()));
+            x = end;
+        }
+    }
+    row_start.push(runs.len());
+    // 2. 4-connected components: union runs that overlap a run of the row above
+    for y in 1..h {
+        let (above, here) = (
+            row_start[y - 1]..row_start[y],
+            row_start[y]..row_start[y + 1],
+        );
+        let mut j = above.start;
+        for i in here {
+            while j < above.end && runs[j].x1 < runs[i].x0 {
+                j += 1;
+            }
+            let mut k = j;
+            while k < above.end && runs[k].x0 <= runs[i].x1 {
+                union(&mut runs, i, k);
+                k += 1;
+            }
+        }
+    }
+    // 3. the runs of each component, in row order; components in the scan order of their
+    //    first pixel
+    //    (a counting sort by root: roots are run indices, so this is linear)
+    let n = runs.len();
+    let roots: Vec<usize> = (0..n).map(|i| find(&mut runs, i)).collect();
+    let mut start = vec![0usize; n + 1];
+    for &root in &roots {
+        start[root + 1] += 1;
+    }
+    for i in 0..n {
+        start[i + 1] += start[i];
+    }
+    let mut order = vec![(0usize, 0usize); n];
+    for (i, &root) in roots.iter().enumerate() {
+        order[start[root]] = (root, i);
+        start[root] += 1;
+    }
+    let mut found: Vec<Detection> = Vec::new();
+    let mut rows: Vec<(u32, u32, u32)> = Vec::new();
+    let min_pixels = 0.2 * params.min_side_px.powi(2);
+    for group in order.chunk_by(|a, b| a.0 == b.0) {
+        let mut pixels = 0usize;
+        let mut touches_border = false;
+        rows.clear();
+        for &(_, i) in group {
+            let run = runs[i];
+            pixels += (run.x1 - run.x0 + 1) as usize;
+            touches_border |=
+                run.y == 0 || run.y as usize + 1 == h || run.x0 == 0 || run.x1 as usize + 1 == w;
+            match rows.last_mut() {
+                Some(last) if last.0 == run.y => {
+                    last.1 = last.1.min(run.x0);
+                    last.2 = last.2.max(run.x1);
+                }
+                _ => rows.push((run.y, run.x0, run.x1)),
+            }
+        }
+        if touches_border || (pixels as f64) < min_pixels {
+            continue;
+        }
+        // a marker's dark pixels (its border ring at least) fill a good part of its bounding
+        // box, and even a steeply tilted one is not a sliver: lines and specks go here
+        let (x_min, x_max) = rows
+            .iter()
+            .fold((u32::MAX, 0), |a, r| (a.0.min(r.1), a.1.max(r.2)));
+        // a 4-connected component covers every row between its first and last
+        let (bw, bh) = ((x_max - x_min + 1) as f64, rows.len() as f64);
+        if (pixels as f64) < 0.12 * bw * bh || bw > 6.0 * bh || bh > 6.0 * bw {
+            continue;
+        }
+        let Some(quad) = quad_of_rows(&rows, params.min_side_px) else {
+            continue;
+        };
+        // a quad whose cells show no black border is no marker: skip the costly edge fit
+        if !border_is_dark(image, dict, quad) {
+            continue;
+        }
+        let quad = if params.refine_edges {
+            refine(image, lut, quad).unwrap_or(quad)
+        } else {
+            quad
+        };
+        if let Some(det) = decode(image, dict, quad, max_bit_errors) {
+            found.push(det);
+        }
+    }
+    found
+}
+
+/// The first index ≥ `from` whose byte of the 0/1 `mask` is not `skip`, eight bytes at a
+/// time (most of a row is one long stretch of either).
+fn next_byte(mask: &[u8], from: usize, skip: u8) -> Option<usize> {
+    let pattern = u64::from_le_bytes([skip; 8]);
+    let mut x = from;
+    while x + 8 <= mask.len() {
+        let mut chunk = [0u8; 8];
+        chunk.copy_from_slice(&mask[x..x + 8]);
+        let differs = u64::from_le_bytes(chunk) ^ pattern;
+        if differs != 0 {
+            return Some(x + differs.trailing_zeros() as usize / 8);
+        }
+        x += 8;
+    }
+    mask[x.min(mask.len())..]
+        .iter()
+        .position(|b| *b != skip)
+        .map(|i| x + i)
+}
+
+/// A horizontal run of dark pixels x0..=x1 in row y, with its union-find parent.
+#[derive(Debug, Clone, Copy)]
+struct Run {
+    y: u32,
+    x0: u32,
+    x1: u32,
+    parent: usize,
+}
+
+impl Run {
+    fn new(y: u32, x0: u32, x1: u32, index: usize) -> Self {
+        Self {
+            y,
+            x0,
+            x1,
+            parent: index,
+        }
+    }
+}
+
+fn find(runs: &mut [Run], mut i: usize) -> usize {
+    while runs[i].parent != i {
+        let grand = runs[runs[i].parent].parent;
+        runs[i].parent = grand; // path halving
+        i = grand;
+    }
+    i
+}
+
+fn union(runs: &mut [Run], a: usize, b: usize) {
+    let (ra, rb) = (find(runs, a), find(runs, b));
+    // the smaller index is the root: a component's root is its first run in scan order
+    if ra < rb {
+        runs[rb].parent = ra;
+    } else if rb < ra {
+        runs[ra].parent = rb;
+    }
 }
 
 fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {
     (a - o).perp_dot(b - o)
 }
 
-/// The convex quadrilateral of a component, clockwise on screen (positive shoelace in y-down
-/// coordinates), when its hull is one.
-pub(super) fn quad_of(pixels: &[(u32, u32)], min_side: f64) -> Option<[DVec2; 4]> {
-    let y_min = pixels.iter().map(|p| p.1).min()?;
-    let y_max = pixels.iter().map(|p| p.1).max()?;
-    let rows = (y_max - y_min + 1) as usize;
-    let mut ext = vec![(u32::MAX, 0u32); rows];
-    for &(x, y) in pixels {
-        let e = &mut ext[(y - y_min) as usize];
-        e.0 = e.0.min(x);
-        e.1 = e.1.max(x);
-    }
-    let mut pts: Vec<DVec2> = Vec::with_capacity(2 * rows);
-    for (i, e) in ext.iter().enumerate() {
-        if e.0 == u32::MAX {
-            continue;
-        }
-        let y = (y_min as usize + i) as f64;
-        pts.push(DVec2::new(e.0 as f64, y));
-        if e.1 != e.0 {
-            pts.push(DVec2::new(e.1 as f64, y));
+/// The convex quadrilateral of a component given by its rows' extents (y, leftmost x,
+/// rightmost x) in increasing y, clockwise on screen, when its hull is one.
+pub(super) fn quad_of_rows(rows: &[(u32, u32, u32)], min_side: f64) -> Option<[DVec2; 4]> {
+    let mut pts: Vec<DVec2> = Vec::with_capacity(2 * rows.len());
+    for &(y, x0, x1) in rows {
+        let y = y as f64;
+        pts.push(DVec2::new(x0 as f64, y));
+        if x1 != x0 {
+            pts.push(DVec2::new(x1 as f64, y));
         }
     }
     // monotone chain hull
@@ -346,13 +499,16 @@ pub(super) fn refine(image: &GrayImage, lut: &[f64; 256], quad: [DVec2; 4]) -> O
         let normal = DVec2::new(dir.y, -dir.x); // outward for a clockwise-on-screen quad
         let samples = (len / 2.0).clamp(8.0, 40.0) as usize;
         let mut pts = Vec::with_capacity(samples);
-        let steps = (2.0 * range / 0.1) as usize;
+        // the bilinear profile is piecewise linear between pixel crossings: quarter-pixel
+        // samples find its mid-level crossing as well as finer ones
+        const STEP: f64 = 0.25;
+        let steps = (2.0 * range / STEP) as usize;
         for s in 0..samples {
             let t = 0.15 + 0.7 * s as f64 / (samples - 1) as f64;
             let base = p0 + (p1 - p0) * t;
             let prof: Vec<f64> = (0..=steps)
                 .map(|k| {
-                    let o = -range + k as f64 * 0.1;
+                    let o = -range + k as f64 * STEP;
                     let q = base + normal * o;
                     sample(q.x, q.y)
                 })
@@ -369,7 +525,7 @@ pub(super) fn refine(image: &GrayImage, lut: &[f64; 256], quad: [DVec2; 4]) -> O
                 .find(|&k| prof[k] <= mid && prof[k + 1] > mid)
             {
                 let f = (mid - prof[k]) / (prof[k + 1] - prof[k]);
-                let o = -range + (k as f64 + f) * 0.1;
+                let o = -range + (k as f64 + f) * STEP;
                 pts.push(base + normal * o);
             }
         }
@@ -406,23 +562,68 @@ pub(super) fn refine(image: &GrayImage, lut: &[f64; 256], quad: [DVec2; 4]) -> O
     Some(out)
 }
 
-/// Reads the 6×6 cells through the quad's homography and matches the code.
+/// A quick look through the rough quad before the edge fit: the ring of border cells must be
+/// darker than the quiet zone just outside it (by 15 levels, three quarters of its cells
+/// below the middle). Most dark blobs of a cluttered scene fail here.
+pub(super) fn border_is_dark(image: &GrayImage, dict: &MarkerDictionary, quad: [DVec2; 4]) -> bool {
+    let cells = (dict.bits() + 2) as f64;
+    let square = [
+        DVec2::new(0.0, 0.0),
+        DVec2::new(cells, 0.0),
+        DVec2::new(cells, cells),
+        DVec2::new(0.0, cells),
+    ];
+    let Ok(h) = homography(&square, &quad) else {
+        return false;
+    };
+    let at = |u: f64, v: f64| {
+        let p = h * glam::DVec3::new(u, v, 1.0);
+        image.bilinear(p.x / p.z, p.y / p.z)
+    };
+    let n = dict.bits() as usize + 2;
+    let mut border = Vec::with_capacity(4 * n);
+    let mut outside = 0.0;
+    for i in 0..n {
+        let c = i as f64 + 0.5;
+        for (u, v, ou, ov) in [
+            (c, 0.5, c, -0.4),
+            (c, cells - 0.5, c, cells + 0.4),
+            (0.5, c, -0.4, c),
+            (cells - 0.5, c, cells + 0.4, c),
+        ] {
+            border.push(at(u, v));
+            outside += at(ou, ov);
+        }
+    }
+    let outside = outside / border.len() as f64;
+    let mean = border.iter().sum::<f64>() / border.len() as f64;
+    if outside - mean < 15.0 {
+        return false;
+    }
+    let mid = 0.5 * (outside + mean);
+    border.iter().filter(|v| **v >= mid).count() * 4 <= border.len()
+}
+
+/// Reads the (N + 2)² cells through the quad's homography and matches the code.
 pub(super) fn decode(
     image: &GrayImage,
     dict: &MarkerDictionary,
     quad: [DVec2; 4],
     max_errors: u32,
 ) -> Option<Detection> {
-    let cells = [
+    let n = dict.bits() as usize;
+    let cells = (n + 2) as f64;
+    let square = [
         DVec2::new(0.0, 0.0),
-        DVec2::new(6.0, 0.0),
-        DVec2::new(6.0, 6.0),
-        DVec2::new(0.0, 6.0),
+        DVec2::new(cells, 0.0),
+        DVec2::new(cells, cells),
+        DVec2::new(0.0, cells),
     ];
-    let h = homography(&cells, &quad).ok()?;
-    let mut values = [[0.0f64; 6]; 6];
-    for (cy, row) in values.iter_mut().enumerate() {
-        for (cx, v) in row.iter_mut().enumerate() {
+    let h = homography(&square, &quad).ok()?;
+    // at most 10 × 10 cells (N ≤ 8)
+    let mut values = [[0.0f64; 10]; 10];
+    for (cy, row) in values.iter_mut().enumerate().take(n + 2) {
+        for (cx, v) in row.iter_mut().enumerate().take(n + 2) {
             let mut sum = 0.0;
             for sy in [-0.2, 0.0, 0.2] {
                 for sx in [-0.2, 0.0, 0.2] {
@@ -433,26 +634,35 @@ pub(super) fn decode(
             *v = sum / 9.0;
         }
     }
-    let border: Vec<f64> = (0..6)
-        .flat_map(|i| [values[0][i], values[5][i], values[i][0], values[i][5]])
+    let last = n + 1;
+    let border: Vec<f64> = (0..last)
+        .flat_map(|i| {
+            [
+                values[0][i],
+                values[last][i + 1],
+                values[i + 1][0],
+                values[i][last],
+            ]
+        })
         .collect();
     let black = border.iter().sum::<f64>() / border.len() as f64;
-    let white = (1..5)
-        .flat_map(|r| (1..5).map(move |c| (r, c)))
+    let white = (1..=n)
+        .flat_map(|r| (1..=n).map(move |c| (r, c)))
         .map(|(r, c)| values[r][c])
         .fold(f64::NEG_INFINITY, f64::max);
     if white - black < 30.0 {
         return None;
     }
     let thr = 0.5 * (black + white);
-    if border.iter().filter(|v| **v >= thr).count() > 1 {
+    // a bright border cell or two (one in twelve) is blur or glare, more is not a marker
+    if border.iter().filter(|v| **v >= thr).count() > (border.len() / 12).max(1) {
         return None;
     }
-    let mut code = 0u16;
-    for r in 0..4 {
-        for c in 0..4 {
+    let mut code = 0u64;
+    for r in 0..n {
+        for c in 0..n {
             if values[r + 1][c + 1] >= thr {
-                code |= 1 << (r * 4 + c);
+                code |= 1 << (r * n + c);
             }
         }
     }

@@ -7,25 +7,36 @@
 //!   lecture's and the GPU's frames and a GPU projection matrix for exact synthetic renders;
 //! - [`pnp`] and [`planar`]: perspective-n-point (DLT + Levenberg–Marquardt, homography + IPPE
 //!   for planar targets and square markers), with OpenCV's `solvePnP` conventions;
-//! - [`marker`]: square fiducial markers (an id in a 4×4 bit pattern inside a black border):
-//!   generation and detection in grey images with sub-pixel corners.
+//! - [`calibrate`]: the intrinsics K (and radial distortion) from views of a planar target,
+//!   Zhang's closed form refined by Levenberg–Marquardt;
+//! - [`smoothing`]: the 1€ filter against pose jitter;
+//! - [`dictionary`]: square fiducial markers (an id in an N×N bit pattern inside a black
+//!   border): cgar's own dictionary and OpenCV's ArUco and AprilTag 36h11 dictionaries; and
+//!   [`detect_markers`], their detection in grey images with sub-pixel corners.
 //!
 //! Everything past the 2D model goes beyond the lecture.
 
+pub mod calibrate;
 mod detect;
+pub mod dictionary;
+mod gray;
 mod linalg;
-pub mod marker;
 pub mod marker2d;
 pub mod pinhole;
 pub mod planar;
 pub mod pnp;
 pub mod pose;
 mod refine;
+pub mod smoothing;
 #[cfg(test)]
 mod tests;
 
+pub use calibrate::{
+    Calibration, CalibrationParams, CalibrationView, calibrate, project_distorted,
+};
 pub use detect::{Detection, DetectorParams, detect_markers};
-pub use marker::{GrayImage, MarkerDictionary};
+pub use dictionary::MarkerDictionary;
+pub use gray::GrayImage;
 pub use marker2d::{Intrinsics1d, MarkerCamera2d, Tracking2dParams, Tracking2dResult};
 pub use pinhole::{GPU_FROM_VISION, LECTURE_FROM_VISION, Pinhole};
 pub use planar::{
@@ -35,3 +46,4 @@ pub use pnp::{
     LmParams, PnpMethod, PnpSolution, refine_lm, reprojection_rms, solve_pnp, solve_pnp_dlt,
 };
 pub use pose::{Pose, rotation_angle, rotation_from_vector, rotation_vector};
+pub use smoothing::{OneEuroFilter, OneEuroParams, PoseFilter};

@@ -284,29 +284,6 @@ fn solves_are_deterministic() {
     );
 }
 
-#[test]
-fn dictionary_is_well_separated() {
-    let d = MarkerDictionary::standard();
-    assert_eq!(d.len(), MarkerDictionary::SIZE);
-    for i in 0..d.len() {
-        let a = d.code(i).unwrap();
-        let mut r = a;
-        for turn in 0..4 {
-            if turn > 0 {
-                assert!((r ^ a).count_ones() >= MarkerDictionary::MIN_DISTANCE);
-            }
-            for j in i + 1..d.len() {
-                assert!((r ^ d.code(j).unwrap()).count_ones() >= MarkerDictionary::MIN_DISTANCE);
-            }
-            r = marker::rotate_code(r);
-        }
-        assert_eq!(marker::rotate_code(r), marker::rotate_code(a));
-        assert_eq!(d.identify(a ^ 1, 1), Some((i, 0, 1)));
-    }
-    assert!(d.code(50).is_err());
-    assert!(d.render(0, 0).is_err());
-}
-
 /// Projects a marker image lying in the z = 0 plane (its black square of `side` metres
 /// centred at the origin, printed top-left at (−s/2, s/2)) into a 640×480 grey frame with 4×4
 /// supersampling over a mid-grey background.
@@ -366,7 +343,7 @@ fn detects_warped_markers_with_subpixel_corners_and_rotation() {
             .iter()
             .map(|p| k().project(truth.transform_point(*p)).unwrap())
             .collect();
-        let id = (trial * 7) % MarkerDictionary::SIZE;
+        let id = (trial * 7) % MarkerDictionary::standard().len();
         let img = warp_marker(id, 0.1, &truth);
         let found = detect_markers(&img, MarkerDictionary::standard(), &params).unwrap();
         assert_eq!(found.len(), 1, "trial {trial}: {found:?}");

@@ -1,0 +1,102 @@
+//! 8-bit grey images, the detector's input, with OpenCV's pixel convention.
+
+use crate::error::{MathError, Result};
+
+/// An 8-bit grey image, row-major, `data[y * width + x]`; pixel (x, y) has its centre at the
+/// continuous coordinate (x, y) (OpenCV's convention).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct GrayImage {
+    /// Width in pixels.
+    pub width: u32,
+    /// Height in pixels.
+    pub height: u32,
+    /// `width * height` intensities.
+    pub data: Vec<u8>,
+}
+
+impl GrayImage {
+    /// Checks that `data` holds `width * height` bytes.
+    pub fn new(width: u32, height: u32, data: Vec<u8>) -> Result<Self> {
+        let n = width as usize * height as usize;
+        if data.len() != n || n == 0 {
+            return Err(MathError::DimensionMismatch {
+                operation: "GrayImage::new",
+                expected: format!("{width}×{height} = {n} > 0 bytes"),
+                found: format!("{}", data.len()),
+            });
+        }
+        Ok(Self {
+            width,
+            height,
+            data,
+        })
+    }
+
+    /// Luma (Rec. 601 weights) of tightly packed RGBA8 pixels.
+    pub fn from_rgba(width: u32, height: u32, rgba: &[u8]) -> Result<Self> {
+        let n = width as usize * height as usize;
+        if rgba.len() != 4 * n || n == 0 {
+            return Err(MathError::DimensionMismatch {
+                operation: "GrayImage::from_rgba",
+                expected: format!("{width}×{height}×4 = {} > 0 bytes", 4 * n),
+                found: format!("{}", rgba.len()),
+            });
+        }
+        let data = rgba
+            .chunks_exact(4)
+            .map(|p| {
+                ((299 * p[0] as u32 + 587 * p[1] as u32 + 114 * p[2] as u32 + 500) / 1000) as u8
+            })
+            .collect();
+        Ok(Self {
+            width,
+            height,
+            data,
+        })
+    }
+
+    /// The intensity at integer (x, y), clamped to the image.
+    pub fn at(&self, x: i64, y: i64) -> f64 {
+        let x = x.clamp(0, self.width as i64 - 1) as usize;
+        let y = y.clamp(0, self.height as i64 - 1) as usize;
+        self.data[y * self.width as usize + x] as f64
+    }
+
+    /// Bilinear intensity at the continuous (x, y) (pixel centres at integers).
+    pub fn bilinear(&self, x: f64, y: f64) -> f64 {
+        let (x0, y0) = (x.floor(), y.floor());
+        let (fx, fy) = (x - x0, y - y0);
+        let (xi, yi) = (x0 as i64, y0 as i64);
+        let a = self.at(xi, yi) * (1.0 - fx) + self.at(xi + 1, yi) * fx;
+        let b = self.at(xi, yi + 1) * (1.0 - fx) + self.at(xi + 1, yi + 1) * fx;
+        a * (1.0 - fy) + b * fy
+    }
+}
+
+#[cfg(test)]
+mod gray_tests {
+    use super::*;
+
+    /// Rec. 601 luma by hand, rounded: white 255, black 0, pure red 0.299·255 = 76.2 → 76,
+    /// green 149.7 → 150, blue 29.1 → 29, (10, 20, 30) → 18.1 → 18; alpha is ignored; the
+    /// sizes must agree; `at` clamps to the border.
+    #[test]
+    fn luma_of_rgba_by_hand() {
+        let px: [[u8; 4]; 6] = [
+            [255, 255, 255, 255],
+            [0, 0, 0, 0],
+            [255, 0, 0, 255],
+            [0, 255, 0, 7],
+            [0, 0, 255, 255],
+            [10, 20, 30, 255],
+        ];
+        let rgba: Vec<u8> = px.iter().flatten().copied().collect();
+        let g = GrayImage::from_rgba(3, 2, &rgba).unwrap();
+        assert_eq!(g.data, vec![255, 0, 76, 150, 29, 18]);
+        assert_eq!(g.at(-5, 0), 255.0);
+        assert_eq!(g.at(9, 9), 18.0);
+        assert!(GrayImage::from_rgba(3, 2, &rgba[..20]).is_err());
+        assert!(GrayImage::from_rgba(0, 0, &[]).is_err());
+        assert!(GrayImage::new(2, 2, vec![0; 3]).is_err());
+    }
+}
