@@ -17,6 +17,7 @@
 use std::io::{BufWriter, Write};
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
 
 use cgar_math::tracking::{
     DetectorParams, GrayImage, MarkerDictionary, Pinhole, detect_markers, solve_square_marker,
@@ -55,6 +56,10 @@ struct Args {
     /// ⌊(distance − 1)/2⌋).
     #[arg(long)]
     max_bit_errors: Option<u32>,
+    /// At the end, print the detection + pose time per frame (median and mean, ms) as one
+    /// JSON line on stderr.
+    #[arg(long)]
+    timing: bool,
 }
 
 fn run(args: &Args) -> Result<(), String> {
@@ -76,6 +81,7 @@ fn run(args: &Args) -> Result<(), String> {
     let mut gray = GrayImage::new(1, 1, vec![0]).map_err(|e| e.to_string())?;
     let stdout = std::io::stdout();
     let mut out = BufWriter::new(stdout.lock());
+    let mut times_ms: Vec<f64> = Vec::new();
     loop {
         let frame = match video.next_frame() {
             Ok(Some(f)) => f,
@@ -84,6 +90,7 @@ fn run(args: &Args) -> Result<(), String> {
         };
         let index = frame.index;
         frame.to_gray(&mut gray).map_err(|e| e.to_string())?;
+        let started = Instant::now();
         let found = detect_markers(&gray, dict, &params).map_err(|e| e.to_string())?;
         let mut markers = Vec::with_capacity(found.len());
         for d in &found {
@@ -104,10 +111,21 @@ fn run(args: &Args) -> Result<(), String> {
                 "rms_px": poses.best.reprojection_rms,
             }));
         }
+        times_ms.push(started.elapsed().as_secs_f64() * 1e3);
         let line = json!({"frame": index, "markers": markers});
         writeln!(out, "{line}").map_err(|e| format!("stdout: {e}"))?;
     }
-    out.flush().map_err(|e| format!("stdout: {e}"))
+    out.flush().map_err(|e| format!("stdout: {e}"))?;
+    if args.timing && !times_ms.is_empty() {
+        let mean = times_ms.iter().sum::<f64>() / times_ms.len() as f64;
+        times_ms.sort_by(f64::total_cmp);
+        let median = times_ms[times_ms.len() / 2];
+        eprintln!(
+            "{}",
+            json!({"frames": times_ms.len(), "detect_pose_ms_median": median, "detect_pose_ms_mean": mean})
+        );
+    }
+    Ok(())
 }
 
 fn main() -> ExitCode {

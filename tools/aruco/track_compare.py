@@ -197,7 +197,9 @@ def opencv_track(path):
     k = np.array([[FX, 0, CX], [0, FY, CY], [0, 0, 1]])
     obj = outer_points(1.0).astype(np.float64)
     out = []
+    times = []
     for i, gray in enumerate(read_y4m(path)):
+        started = time.perf_counter()
         corners, ids, _ = detector.detectMarkers(gray)
         markers = []
         if ids is not None:
@@ -209,7 +211,9 @@ def opencv_track(path):
                 markers.append({"id": int(mid), "corners": c.tolist(),
                                 "rotation": cv2.Rodrigues(rvec)[0].tolist(),
                                 "translation": tvec.ravel().tolist()})
+        times.append((time.perf_counter() - started) * 1e3)
         out.append({"frame": i, "markers": markers})
+    opencv_track.times_ms = times
     return out
 
 
@@ -276,11 +280,12 @@ def main():
     t0 = time.perf_counter()
     proc = subprocess.run([args.track, "--video", video, "--dictionary", DICT_NAME, "--side",
                            str(SIDE), "--fx", str(FX), "--fy", str(FY), "--cx", str(CX),
-                           "--cy", str(CY)], capture_output=True, text=True)
+                           "--cy", str(CY), "--timing"], capture_output=True, text=True)
     cgar_s = time.perf_counter() - t0
     if proc.returncode != 0:
         raise SystemExit(f"track failed: {proc.stderr}")
     cgar = [json.loads(line) for line in proc.stdout.splitlines()]
+    cgar_timing = json.loads(proc.stderr.strip().splitlines()[-1])
     t0 = time.perf_counter()
     cv = opencv_track(video)
     cv_s = time.perf_counter() - t0
@@ -291,7 +296,9 @@ def main():
     def rms(s):
         return float(np.sqrt(np.mean([s["corner_by_key"][k] for k in both]))) if both else 0.0
 
-    result = {"frames": args.frames, "markers": sc["markers"], "both_detected": len(both)}
+    result = {"frames": args.frames, "markers": sc["markers"], "both_detected": len(both),
+              "detect_pose_ms_median": {"cgar": cgar_timing["detect_pose_ms_median"],
+                                        "opencv": float(np.median(opencv_track.times_ms))}}
     for name, s, secs in [("cgar", sc, cgar_s), ("opencv", so, cv_s)]:
         result[name] = {"detected": s["detected"],
                         "rate": s["detected"] / max(s["markers"], 1),

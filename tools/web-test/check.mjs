@@ -22,7 +22,7 @@ if (!base || !outDir) {
 }
 fs.mkdirSync(outDir, { recursive: true });
 const SCENES = (process.env.CGAR_SCENES ||
-  "vectors matrices coordinates camera tracking curves lighting skinning ik lines-planes particles cloth rigid-bodies deformables").split(" ");
+  "vectors matrices coordinates camera tracking live-ar curves lighting skinning ik lines-planes particles cloth rigid-bodies deformables").split(" ");
 const VIEWPORT = { width: 1280, height: 720 };
 const READY_MS = 120000;
 

@@ -156,6 +156,16 @@ impl CgarApp {
         }
     }
 
+    /// Hands the video at `path` to the current scene; an error when it takes none or cannot
+    /// read it.
+    pub fn open_video(&mut self, path: &str) -> Result<(), String> {
+        let scene = &mut self.scenes[self.current];
+        let name = scene.name();
+        scene
+            .open_video(path)
+            .unwrap_or_else(|| Err(format!("scene {name} shows no video")))
+    }
+
     /// Loads preset `id` into the current scene; false when the scene has none of that id.
     pub fn load_preset(&mut self, id: &str) -> bool {
         self.scenes[self.current].load_preset(id)
@@ -526,8 +536,8 @@ mod tests {
     use crate::scenes::{
         camera::CameraScene, cloth::ClothScene, coordinates::CoordinatesScene, curves::CurvesScene,
         deformables::DeformablesScene, ik::IkScene, lighting::LightingScene, lines::LinesScene,
-        matrices::MatricesScene, particles::ParticlesScene, rigid::RigidScene,
-        skinning::SkinningScene, tracking::TrackingScene, vectors::VectorsScene,
+        live_ar::LiveArScene, matrices::MatricesScene, particles::ParticlesScene,
+        rigid::RigidScene, skinning::SkinningScene, tracking::TrackingScene, vectors::VectorsScene,
     };
     use cgar_render::golden::{Tolerance, check};
     use cgar_render::gpu::gpu_or_skip;
@@ -574,7 +584,7 @@ mod tests {
         }
         // (scene, label of its main control, value to set, check on the scene's state)
         type Check = fn(&CgarApp) -> bool;
-        let cases: [(&str, &str, Option<f64>, Check); 14] = [
+        let cases: [(&str, &str, Option<f64>, Check); 15] = [
             ("vectors", "projection of v onto w", None, |a| {
                 a.scene_as::<VectorsScene>()
                     .is_some_and(|s| !s.settings.show_projection)
@@ -594,6 +604,10 @@ mod tests {
             ("tracking", "x₁ observed px", Some(140.0), |a| {
                 a.scene_as::<TrackingScene>()
                     .is_some_and(|s| s.settings.observed[0] == 140.0)
+            }),
+            ("live-ar", "marker side m", Some(0.1), |a| {
+                a.scene_as::<LiveArScene>()
+                    .is_some_and(|s| s.settings.marker_side == 0.1)
             }),
             ("curves", "samples", Some(42.0), |a| {
                 a.scene_as::<CurvesScene>()
@@ -837,6 +851,28 @@ mod tests {
                     ),
                     format!("focal f px = {f:.3}"),
                     format!("pixel of the printed p camera = ({printed_px:.3}, 384.000)"),
+                ],
+            ),
+            // live AR on the synthetic camera: fovx = 2·atan(320/800) on 640 pixels gives
+            // f = 320 / (320/800) = 800, the principal point ((640 − 1)/2, (480 − 1)/2); the
+            // camera sees one marker
+            (
+                "live-ar",
+                "Lecture example",
+                vec![
+                    "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
+                    "markers = 1".into(),
+                    "~id 7: reprojection error".into(),
+                ],
+            ),
+            // the 1€ filter's own controls appear
+            (
+                "live-ar",
+                "1€ filter on",
+                vec![
+                    "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
+                    "~min cutoff Hz".into(),
+                    "~lag added".into(),
                 ],
             ),
             // Skript 3.3 at eye = (1, 4) (decision 5): u = 128·(±⅕) + 128, ε = 3.6² + 2.4²

@@ -49,6 +49,9 @@ struct Cli {
     /// Where --print-marker writes its sheet.
     #[arg(long, value_name = "FILE.png")]
     out: Option<std::path::PathBuf>,
+    /// Play a YUV4MPEG2 video (.y4m) in the live AR scene (opens that scene).
+    #[arg(long, value_name = "FILE.y4m")]
+    video: Option<String>,
     /// Window size in logical pixels, each side 64..=8192.
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
     size: Size,
@@ -114,6 +117,7 @@ fn check_preset(scene: &str, id: &str) -> Result<(), String> {
 /// What the window opens on.
 struct Start {
     scene: String,
+    video: Option<String>,
     preset: Option<String>,
     mode: RunMode,
     size: [f32; 2],
@@ -180,8 +184,24 @@ fn parse_args() -> Option<Start> {
         (None, None, Some(n)) => RunMode::Frames { frames: n },
         (None, None, None) => RunMode::Interactive,
     };
+    if let Some(path) = &cli.video
+        && let Err(e) = cgar_video::Y4mReader::open(path)
+    {
+        <Cli as clap::CommandFactory>::command()
+            .error(
+                clap::error::ErrorKind::InvalidValue,
+                format!("--video {path}: {e}"),
+            )
+            .exit();
+    }
+    let scene = if cli.video.is_some() {
+        "live-ar".to_string()
+    } else {
+        cli.scene
+    };
     Some(Start {
-        scene: cli.scene,
+        scene,
+        video: cli.video,
         preset: cli.preset,
         mode,
         size: cli.size.0,
@@ -191,6 +211,7 @@ fn parse_args() -> Option<Start> {
 pub fn main() -> std::process::ExitCode {
     let Some(Start {
         scene,
+        video,
         preset,
         mode,
         size,
@@ -230,6 +251,12 @@ pub fn main() -> std::process::ExitCode {
             if let Some(id) = &preset {
                 // checked against the scene's presets above
                 app.load_preset(id);
+            }
+            if let Some(path) = &video
+                && let Err(e) = app.open_video(path)
+            {
+                // read once before the window opened, so only a file changed since lands here
+                eprintln!("error: {e}");
             }
             Ok(Box::new(app.in_window()))
         }),

@@ -203,11 +203,23 @@ fn frame_key(size: (u32, u32), frame: &Frame3d<'_>) -> Option<u64> {
         }
     };
     size.hash(&mut h);
-    let c = &frame.camera;
-    floats(&mut h, &c.eye.to_array());
-    floats(&mut h, &c.target.to_array());
-    floats(&mut h, &c.up.to_array());
-    floats(&mut h, &[c.fovy, c.near, c.far]);
+    match &frame.camera {
+        ViewCamera::LookAt(c) => {
+            0u8.hash(&mut h);
+            floats(&mut h, &c.eye.to_array());
+            floats(&mut h, &c.target.to_array());
+            floats(&mut h, &c.up.to_array());
+            floats(&mut h, &[c.fovy, c.near, c.far]);
+        }
+        ViewCamera::Tracked {
+            camera_from_world,
+            clip_from_camera,
+        } => {
+            1u8.hash(&mut h);
+            floats(&mut h, &camera_from_world.to_cols_array());
+            floats(&mut h, &clip_from_camera.to_cols_array());
+        }
+    }
     let l = &frame.light;
     floats(&mut h, &l.direction.to_array());
     floats(&mut h, &l.color.to_array());
@@ -258,10 +270,49 @@ impl Shown {
     }
 }
 
+/// How a 3D view looks at its scene.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum ViewCamera {
+    /// A look-at camera (eye, target, up, field of view); its projection follows the view's
+    /// size.
+    LookAt(GpuCamera),
+    /// Matrices given outright, e.g. a view matrix from camera tracking and the projection of
+    /// the tracked camera's intrinsics (the view must have that camera's aspect ratio).
+    Tracked {
+        /// The view matrix V (GPU convention).
+        camera_from_world: glam::Mat4,
+        /// The projection.
+        clip_from_camera: glam::Mat4,
+    },
+}
+
+impl From<GpuCamera> for ViewCamera {
+    fn from(c: GpuCamera) -> Self {
+        Self::LookAt(c)
+    }
+}
+
+impl ViewCamera {
+    fn pipeline(&self, width: u32, height: u32) -> Result<GpuPipeline, String> {
+        match self {
+            Self::LookAt(c) => GpuPipeline::new(c, width, height).map_err(|e| e.to_string()),
+            Self::Tracked {
+                camera_from_world,
+                clip_from_camera,
+            } => Ok(GpuPipeline {
+                camera_from_world: *camera_from_world,
+                clip_from_camera: *clip_from_camera,
+                width,
+                height,
+            }),
+        }
+    }
+}
+
 /// Everything one frame of a 3D view needs.
 pub struct Frame3d<'a> {
     /// The camera.
-    pub camera: GpuCamera,
+    pub camera: ViewCamera,
     /// The light.
     pub light: DirectionalLight,
     /// Linear RGBA background.
@@ -286,47 +337,7 @@ impl View3d {
         let ppp = ui.pixels_per_point();
         let w = ((size.x * ppp) as u32).max(1);
         let h = ((size.y * ppp) as u32).max(1);
-        let started = web_time::Instant::now();
-        let result = GpuPipeline::new(&frame.camera, w, h)
-            .map_err(|e| e.to_string())
-            .and_then(|pipe| {
-                let limit = gfx.gpu.device.limits().max_texture_dimension_2d;
-                if w > limit || h > limit {
-                    return Err(format!("a {w}×{h} view exceeds the GPU's limit of {limit}"));
-                }
-                let key = frame_key((w, h), &frame);
-                let target = match &mut self.target {
-                    Some(t) => {
-                        if t.size != (w, h) {
-                            t.resize(gfx, (w, h));
-                            self.last_key = None;
-                        }
-                        t
-                    }
-                    None => self.target.insert(Target::new(gfx, (w, h))),
-                };
-                if key.is_some() && key == self.last_key {
-                    return Ok((target.id, pipe));
-                }
-                self.last_key = None;
-                self.draws += 1;
-                gfx.renderer
-                    .render_into(
-                        &gfx.gpu,
-                        &target.srgb_view,
-                        &Frame::new(pipe)
-                            .with_light(frame.light)
-                            .with_background(frame.background)
-                            .with_items(frame.items)
-                            .with_overlay(frame.overlay),
-                    )
-                    .map(|()| (target.id, pipe))
-                    .map_err(|e| e.to_string())?;
-                self.last_key = key;
-                self.last_ms = started.elapsed().as_secs_f32() * 1e3;
-                Ok((target.id, pipe))
-            });
-        match result {
+        match self.draw(gfx, (w, h), frame) {
             Ok((id, pipe)) => {
                 let response = ui.add(
                     egui::Image::from_texture(egui::load::SizedTexture::new(id, size))
@@ -344,6 +355,55 @@ impl View3d {
                 pixels_per_point: ppp,
             },
         }
+    }
+
+    /// Draws `frame` at `w × h` pixels into this view's texture (unless it equals the last
+    /// frame) and returns the texture for egui with the pipeline it drew with — for a caller
+    /// that paints it itself, e.g. over a camera image.
+    pub fn draw(
+        &mut self,
+        gfx: &Gfx,
+        (w, h): (u32, u32),
+        frame: Frame3d<'_>,
+    ) -> Result<(egui::TextureId, GpuPipeline), String> {
+        let started = web_time::Instant::now();
+        frame.camera.pipeline(w, h).and_then(|pipe| {
+            let limit = gfx.gpu.device.limits().max_texture_dimension_2d;
+            if w > limit || h > limit {
+                return Err(format!("a {w}×{h} view exceeds the GPU's limit of {limit}"));
+            }
+            let key = frame_key((w, h), &frame);
+            let target = match &mut self.target {
+                Some(t) => {
+                    if t.size != (w, h) {
+                        t.resize(gfx, (w, h));
+                        self.last_key = None;
+                    }
+                    t
+                }
+                None => self.target.insert(Target::new(gfx, (w, h))),
+            };
+            if key.is_some() && key == self.last_key {
+                return Ok((target.id, pipe));
+            }
+            self.last_key = None;
+            self.draws += 1;
+            gfx.renderer
+                .render_into(
+                    &gfx.gpu,
+                    &target.srgb_view,
+                    &Frame::new(pipe)
+                        .with_light(frame.light)
+                        .with_background(frame.background)
+                        .with_items(frame.items)
+                        .with_overlay(frame.overlay),
+                )
+                .map(|()| (target.id, pipe))
+                .map_err(|e| e.to_string())?;
+            self.last_key = key;
+            self.last_ms = started.elapsed().as_secs_f32() * 1e3;
+            Ok((target.id, pipe))
+        })
     }
 }
 
@@ -423,7 +483,7 @@ impl Viewport3d {
             gfx,
             size,
             Frame3d {
-                camera: self.camera.gpu_camera(),
+                camera: self.camera.gpu_camera().into(),
                 light: content.light,
                 background: BACKGROUND,
                 items: content.items,
@@ -503,7 +563,9 @@ mod tests {
                             gfx,
                             self.size,
                             Frame3d {
-                                camera: OrbitCamera::new(Vec3::ZERO, 3.0, 0.0, 0.0).gpu_camera(),
+                                camera: OrbitCamera::new(Vec3::ZERO, 3.0, 0.0, 0.0)
+                                    .gpu_camera()
+                                    .into(),
                                 light: default_light(),
                                 background: BACKGROUND,
                                 items: &[],
@@ -571,7 +633,8 @@ mod tests {
                         egui::vec2(120.0, 90.0),
                         Frame3d {
                             camera: OrbitCamera::new(Vec3::ZERO, self.distance, 0.3, 0.2)
-                                .gpu_camera(),
+                                .gpu_camera()
+                                .into(),
                             light: default_light(),
                             background: BACKGROUND,
                             items: &items,

@@ -69,11 +69,11 @@ impl SyntheticCamera {
         let dict = MarkerDictionary::by_name(params.dictionary)?;
         let cells_per_side = dict.bits() + 4;
         let img = dict.render(params.marker_id, 1)?;
-        if !(params.marker_side > 0.0 && params.distance > 4.0 * params.marker_side)
-            || !(params.fps > 0.0)
-            || params.width < 16
-            || params.height < 16
-        {
+        let usable = params.marker_side > 0.0
+            && params.distance > 4.0 * params.marker_side
+            && params.fps > 0.0
+            && params.fps.is_finite();
+        if !usable || params.width < 16 || params.height < 16 {
             return Err(VideoError::Settings(format!(
                 "synthetic camera: need side > 0, distance > 4·side, fps > 0 and a frame of at \
                  least 16×16 (got side {}, distance {}, fps {}, {}×{})",

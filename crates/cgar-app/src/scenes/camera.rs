@@ -499,7 +499,7 @@ impl super::Scene for CameraScene {
                             gfx,
                             size,
                             Frame3d {
-                                camera: s.gpu_camera(),
+                                camera: s.gpu_camera().into(),
                                 light: default_light(),
                                 background: BACKGROUND,
                                 items: &items,

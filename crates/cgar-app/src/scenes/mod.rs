@@ -19,6 +19,7 @@ pub mod deformables;
 pub mod ik;
 pub mod lighting;
 pub mod lines;
+pub mod live_ar;
 pub mod matrices;
 pub mod particles;
 pub mod rigid;
@@ -84,6 +85,11 @@ pub trait Scene: Any {
     }
     /// Forgets an opened model.
     fn close_model(&mut self) {}
+    /// Plays a video file (`--video FILE.y4m`); scenes that take video return `Some`.
+    fn open_video(&mut self, path: &str) -> Option<Result<(), String>> {
+        let _ = path;
+        None
+    }
 }
 
 /// Every scene, in menu order: the one place a scene is listed.
@@ -94,6 +100,7 @@ pub fn registry() -> Vec<Box<dyn Scene>> {
         Box::new(coordinates::CoordinatesScene::default()),
         Box::new(camera::CameraScene::default()),
         Box::new(tracking::TrackingScene::default()),
+        Box::new(live_ar::LiveArScene::default()),
         Box::new(curves::CurvesScene::default()),
         Box::new(lighting::LightingScene::default()),
         Box::new(skinning::SkinningScene::default()),
@@ -381,14 +388,14 @@ mod tests {
     #[test]
     fn names_are_unique_single_kebab_case_words() {
         let scenes = registry();
-        assert_eq!(scenes.len(), 14);
+        assert_eq!(scenes.len(), 15);
         let mut names: Vec<&str> = scenes.iter().map(|s| s.name()).collect();
         for n in &names {
             assert!(n.chars().all(|c| c.is_ascii_lowercase() || c == '-'), "{n}");
         }
         names.sort_unstable();
         names.dedup();
-        assert_eq!(names.len(), 14, "a name is used twice");
+        assert_eq!(names.len(), 15, "a name is used twice");
     }
 
     #[test]

@@ -1,0 +1,747 @@
+//! Scene 3.3 (live): AR on camera frames (Skript 3.2.2's *vuforia* camera module: the view
+//! matrix comes from tracking; Skript 3.3). Frames come from a [`FrameSource`] — the synthetic
+//! camera by default, a `.y4m` video with `--video FILE` — and are shown as they are; every
+//! marker found is outlined with its id, its pose is solved (IPPE + Levenberg–Marquardt) and
+//! a cube with the marker's axes is drawn over the frame with **V = the tracked pose**.
+//! Nothing is read back: the frame is uploaded as a texture, the virtual layer is drawn on
+//! eframe's device and laid over it.
+
+use cgar_math::glam::{DMat4, DVec2, Mat4, Vec3, Vec4};
+use cgar_math::tracking::{
+    DetectorParams, GPU_FROM_VISION, GrayImage, LECTURE_FROM_VISION, MarkerDictionary,
+    OneEuroParams, Pinhole, Pose, PoseFilter, detect_markers, solve_square_marker,
+};
+use cgar_render::mesh::Mesh;
+use cgar_render::overlay::{LineVertex, axes_lines};
+use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material, Overlay};
+use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams, Y4mReader};
+
+use super::{LECTURE, Lazy, Preset, error_label, matrix_ui};
+use crate::gfx::Gfx;
+use crate::view3d::{Frame3d, View3d, ViewCamera};
+
+/// A pose older than this is not drawn (seconds of stream time).
+pub const STALE_AFTER_S: f64 = 0.2;
+
+/// How the intrinsics are given.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IntrinsicsInput {
+    /// From the horizontal field of view: f = w / (2 tan(fovx/2)) (Skript 3.2.4), square
+    /// pixels, the principal point in the middle ((w − 1)/2, (h − 1)/2).
+    FieldOfView {
+        /// Horizontal field of view, degrees.
+        fovx_deg: f64,
+    },
+    /// fx, fy, cx, cy typed in (pixels, centres at integers).
+    Typed(Pinhole),
+}
+
+/// Settings of the live AR scene.
+#[derive(Debug, Clone, PartialEq)]
+pub struct LiveArSettings {
+    /// The marker dictionary (one of [`MarkerDictionary::NAMES`]).
+    pub dictionary: &'static str,
+    /// Side of the printed black square, metres. Default 0.05.
+    pub marker_side: f64,
+    /// The camera's intrinsics. Default: fovx = 2·atan(320/800) (f = 800 px at 640 wide).
+    pub intrinsics: IntrinsicsInput,
+    /// Smooth poses with the 1€ filter. Default off.
+    pub smoothing: bool,
+    /// The filter's parameters.
+    pub filter: OneEuroParams,
+    /// The detector's parameters.
+    pub detector: DetectorParams,
+    /// Hold the current frame.
+    pub paused: bool,
+}
+
+impl Default for LiveArSettings {
+    fn default() -> Self {
+        Self {
+            dictionary: "aruco-4x4-50",
+            marker_side: 0.05,
+            intrinsics: IntrinsicsInput::FieldOfView {
+                fovx_deg: 2.0 * (320.0f64 / 800.0).atan().to_degrees(),
+            },
+            smoothing: false,
+            filter: OneEuroParams::default(),
+            detector: DetectorParams::default(),
+            paused: false,
+        }
+    }
+}
+
+impl LiveArSettings {
+    /// The intrinsics for frames of `width × height`.
+    pub fn pinhole(&self, width: u32, height: u32) -> Result<Pinhole, String> {
+        match self.intrinsics {
+            IntrinsicsInput::FieldOfView { fovx_deg } => {
+                let f = width as f64 / (2.0 * (0.5 * fovx_deg.to_radians()).tan());
+                Pinhole::new(
+                    f,
+                    f,
+                    0.5 * (width as f64 - 1.0),
+                    0.5 * (height as f64 - 1.0),
+                )
+            }
+            IntrinsicsInput::Typed(k) => Pinhole::new(k.fx, k.fy, k.cx, k.cy),
+        }
+        .map_err(|e| e.to_string())
+    }
+}
+
+/// Where frames come from.
+pub enum Source {
+    /// The CPU synthetic camera (a marker on a table, a swaying camera).
+    Synthetic(Box<SyntheticCamera>),
+    /// A `.y4m` file, looped.
+    Video {
+        /// Its path.
+        path: String,
+        /// The reader.
+        reader: Box<Y4mReader<std::io::BufReader<std::fs::File>>>,
+        /// Frames per second from its header (30 when it gives none).
+        fps: f64,
+    },
+}
+
+/// One tracked marker.
+pub struct Track {
+    /// Its id.
+    pub id: usize,
+    /// Its corners in this frame (OpenCV's order).
+    pub corners: [DVec2; 4],
+    /// The pose drawn (filtered when smoothing is on): camera_from_marker, vision frame.
+    pub pose: Pose,
+    /// Reprojection RMS of the solved pose, pixels.
+    pub rms_px: f64,
+    /// Stream time it was last seen, seconds.
+    pub last_seen: f64,
+    filter: PoseFilter,
+}
+
+/// The live AR scene.
+pub struct LiveArScene {
+    /// Settings.
+    pub settings: LiveArSettings,
+    /// The frame source.
+    pub source: Result<Source, String>,
+    /// The latest frame's luma.
+    pub gray: GrayImage,
+    /// The markers tracked, the primary (lowest id) first.
+    pub tracks: Vec<Track>,
+    /// Stream time of the latest frame, seconds.
+    pub time: f64,
+    /// Frames processed.
+    pub frames: u64,
+    /// Detection time of the latest frame, ms.
+    pub detect_ms: f64,
+    /// Pose time of the latest frame (all markers), ms.
+    pub pose_ms: f64,
+    /// Frames per second of the app's updates (smoothed).
+    pub fps: f64,
+    /// Why the last frame could not be processed.
+    pub error: Option<String>,
+    frame_dirty: bool,
+    texture: Option<egui::TextureHandle>,
+    cube: Lazy<GpuMesh>,
+    view: View3d,
+}
+
+impl Default for LiveArScene {
+    fn default() -> Self {
+        Self {
+            settings: LiveArSettings::default(),
+            source: synthetic(),
+            gray: GrayImage {
+                width: 0,
+                height: 0,
+                data: Vec::new(),
+            },
+            tracks: Vec::new(),
+            time: 0.0,
+            frames: 0,
+            detect_ms: 0.0,
+            pose_ms: 0.0,
+            fps: 0.0,
+            error: None,
+            frame_dirty: false,
+            texture: None,
+            cube: Lazy::default(),
+            view: View3d::default(),
+        }
+    }
+}
+
+fn synthetic() -> Result<Source, String> {
+    SyntheticCamera::new(SyntheticParams::default())
+        .map(|c| Source::Synthetic(Box::new(c)))
+        .map_err(|e| e.to_string())
+}
+
+const PRESETS: &[Preset] = &[
+    LECTURE,
+    Preset {
+        id: "smoothed",
+        label: "1€ filter on",
+    },
+];
+
+impl LiveArScene {
+    /// Plays the `.y4m` file at `path` (looped); an unreadable file is an error shown in the
+    /// view, and the scene keeps its last frame.
+    pub fn open_video(&mut self, path: &str) -> Result<(), String> {
+        let reader = Y4mReader::open(path).map_err(|e| format!("{path}: {e}"))?;
+        let (n, d) = reader.header().frame_rate;
+        let fps = if n > 0 && d > 0 {
+            n as f64 / d as f64
+        } else {
+            30.0
+        };
+        self.source = Ok(Source::Video {
+            path: path.to_string(),
+            reader: Box::new(reader),
+            fps,
+        });
+        self.tracks.clear();
+        Ok(())
+    }
+
+    /// Reads the next frame, detects, solves and filters. `Ok(false)` when the source has no
+    /// frame to give (a video at its end is reopened).
+    pub fn step(&mut self) -> Result<bool, String> {
+        let source = self.source.as_mut().map_err(|e| e.clone())?;
+        let frame_dt;
+        match source {
+            Source::Synthetic(cam) => {
+                frame_dt = 1.0 / cam.params().fps;
+                let f = cam.next_frame().map_err(|e| e.to_string())?;
+                let Some(f) = f else { return Ok(false) };
+                f.to_gray(&mut self.gray).map_err(|e| e.to_string())?;
+            }
+            Source::Video { path, reader, fps } => {
+                frame_dt = 1.0 / *fps;
+                let got = reader.next_frame().map_err(|e| e.to_string())?;
+                match got {
+                    Some(f) => f.to_gray(&mut self.gray).map_err(|e| e.to_string())?,
+                    None => {
+                        let again = Y4mReader::open(path.as_str()).map_err(|e| e.to_string())?;
+                        **reader = again;
+                        return Ok(false);
+                    }
+                }
+            }
+        }
+        self.frame_dirty = true;
+        self.frames += 1;
+        self.time += frame_dt;
+        let dict =
+            MarkerDictionary::by_name(self.settings.dictionary).map_err(|e| e.to_string())?;
+        let k = self.settings.pinhole(self.gray.width, self.gray.height)?;
+        let started = web_time::Instant::now();
+        let found =
+            detect_markers(&self.gray, dict, &self.settings.detector).map_err(|e| e.to_string())?;
+        self.detect_ms = started.elapsed().as_secs_f64() * 1e3;
+        let started = web_time::Instant::now();
+        for d in &found {
+            let Ok(poses) = solve_square_marker(&k, self.settings.marker_side, &d.corners) else {
+                continue;
+            };
+            let raw = poses.best.pose;
+            let i = match self.tracks.iter().position(|t| t.id == d.id) {
+                Some(i) => i,
+                None => {
+                    self.tracks.push(Track {
+                        id: d.id,
+                        corners: d.corners,
+                        pose: raw,
+                        rms_px: poses.best.reprojection_rms,
+                        last_seen: self.time,
+                        filter: PoseFilter::new(self.settings.filter).map_err(|e| e.to_string())?,
+                    });
+                    self.tracks.len() - 1
+                }
+            };
+            let t = &mut self.tracks[i];
+            let dt = (self.time - t.last_seen).max(frame_dt);
+            if self.time - t.last_seen > STALE_AFTER_S {
+                t.filter.reset();
+            }
+            t.pose = if self.settings.smoothing {
+                t.filter.filter(&raw, dt).map_err(|e| e.to_string())?
+            } else {
+                raw
+            };
+            t.corners = d.corners;
+            t.rms_px = poses.best.reprojection_rms;
+            t.last_seen = self.time;
+        }
+        self.pose_ms = started.elapsed().as_secs_f64() * 1e3;
+        let now = self.time;
+        self.tracks.retain(|t| now - t.last_seen <= STALE_AFTER_S);
+        self.tracks.sort_by_key(|t| t.id);
+        Ok(true)
+    }
+
+    /// The tracks seen in the latest frame (older ones are kept for [`STALE_AFTER_S`] but
+    /// not outlined).
+    pub fn visible(&self) -> impl Iterator<Item = &Track> {
+        self.tracks.iter().filter(|t| t.last_seen == self.time)
+    }
+
+    /// V of the primary marker (camera_from_marker) in the lecture's and the GPU's
+    /// conventions: the same matrix with the camera axes flipped (x, y for the lecture's camera
+    /// looking along +z with y up; y, z for the GPU's looking down −z).
+    pub fn view_matrices(&self) -> Option<(DMat4, DMat4)> {
+        let v = self.tracks.first()?.pose.camera_from_object();
+        let lecture = DMat4::from_mat3(LECTURE_FROM_VISION) * v;
+        let gpu = DMat4::from_mat3(GPU_FROM_VISION) * v;
+        Some((lecture, gpu))
+    }
+
+    fn draw_frame(&mut self, ui: &mut egui::Ui, gfx: Option<&Gfx>) {
+        let (w, h) = (self.gray.width, self.gray.height);
+        if w == 0 || h == 0 {
+            ui.label("no frame yet");
+            return;
+        }
+        if self.frame_dirty || self.texture.is_none() {
+            let image = egui::ColorImage::from_gray([w as usize, h as usize], &self.gray.data);
+            match &mut self.texture {
+                Some(t) => t.set(image, egui::TextureOptions::LINEAR),
+                None => {
+                    self.texture = Some(ui.ctx().load_texture(
+                        "live-ar frame",
+                        image,
+                        egui::TextureOptions::LINEAR,
+                    ))
+                }
+            }
+            self.frame_dirty = false;
+        }
+        let avail = ui.available_size();
+        let scale = (avail.x / w as f32).min(avail.y / h as f32).max(0.05);
+        let (rect, _) = ui.allocate_exact_size(
+            egui::vec2(w as f32 * scale, h as f32 * scale),
+            egui::Sense::hover(),
+        );
+        let painter = ui.painter_at(rect);
+        let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+        if let Some(t) = &self.texture {
+            painter.image(t.id(), rect, uv, egui::Color32::WHITE);
+        }
+        // the virtual layer, drawn with V = the primary marker's pose
+        if let (Some(gfx), Some(first)) = (gfx, self.tracks.first()) {
+            match self.virtual_layer(gfx, rect, ui.pixels_per_point(), first.pose) {
+                Ok(id) => {
+                    painter.image(id, rect, uv, egui::Color32::WHITE);
+                }
+                Err(e) => {
+                    painter.text(
+                        rect.left_top(),
+                        egui::Align2::LEFT_TOP,
+                        e,
+                        egui::FontId::proportional(14.0),
+                        egui::Color32::LIGHT_RED,
+                    );
+                }
+            }
+        }
+        // outlines and ids; pixel (u, v) has its centre at (u + ½, v + ½) of the image rect
+        let to_screen = |p: DVec2| {
+            rect.min + egui::vec2((p.x as f32 + 0.5) * scale, (p.y as f32 + 0.5) * scale)
+        };
+        for t in self.visible() {
+            let pts: Vec<egui::Pos2> = t.corners.iter().map(|c| to_screen(*c)).collect();
+            painter.add(egui::Shape::closed_line(
+                pts.clone(),
+                egui::Stroke::new(2.0, egui::Color32::from_rgb(80, 230, 90)),
+            ));
+            painter.circle_filled(pts[0], 4.0, egui::Color32::from_rgb(240, 60, 60));
+            painter.text(
+                pts[0] - egui::vec2(0.0, 6.0),
+                egui::Align2::LEFT_BOTTOM,
+                format!("id {}", t.id),
+                egui::FontId::proportional(15.0),
+                egui::Color32::YELLOW,
+            );
+        }
+    }
+
+    fn virtual_layer(
+        &mut self,
+        gfx: &Gfx,
+        rect: egui::Rect,
+        ppp: f32,
+        primary: Pose,
+    ) -> Result<egui::TextureId, String> {
+        let (w, h) = (self.gray.width, self.gray.height);
+        let k = self.settings.pinhole(w, h)?;
+        let cube = self.cube.get_or_init(|| {
+            GpuMesh::upload(&gfx.gpu, &Mesh::cube(0.5)).map_err(|e| e.to_string())
+        })?;
+        let s = self.settings.marker_side as f32;
+        // world = the primary marker's frame; the others placed by V⁻¹ · camera_from_marker
+        let v = primary.camera_from_object();
+        let v_inv = v.inverse();
+        let mut items = Vec::new();
+        let mut lines: Vec<LineVertex> = Vec::new();
+        let axes = axes_lines(1.5 * s);
+        for t in &self.tracks {
+            let world_from_marker = (v_inv * t.pose.camera_from_object()).as_mat4();
+            items.push(DrawItem {
+                mesh: cube,
+                world_from_object: world_from_marker
+                    * Mat4::from_translation(Vec3::new(0.0, 0.0, 0.5 * s))
+                    * Mat4::from_scale(Vec3::splat(0.999 * s)),
+                material: Material {
+                    base_color: Vec4::new(0.95, 0.55, 0.15, 1.0),
+                    ..Material::default()
+                },
+                texture: None,
+            });
+            lines.extend(axes.iter().map(|a| {
+                LineVertex {
+                    position: world_from_marker
+                        .transform_point3(Vec3::from_array(a.position))
+                        .to_array(),
+                    color: a.color,
+                }
+            }));
+        }
+        let camera = ViewCamera::Tracked {
+            camera_from_world: (DMat4::from_mat3(GPU_FROM_VISION) * v).as_mat4(),
+            clip_from_camera: k
+                .clip_from_camera_gpu(w, h, 0.01, 50.0)
+                .map_err(|e| e.to_string())?,
+        };
+        let light_dir = (v_inv.transform_vector3(cgar_math::glam::DVec3::new(0.3, 0.6, 1.0)))
+            .normalize()
+            .as_vec3();
+        let size = (
+            ((rect.width() * ppp) as u32).max(1),
+            ((rect.height() * ppp) as u32).max(1),
+        );
+        self.view
+            .draw(
+                gfx,
+                size,
+                Frame3d {
+                    camera,
+                    light: DirectionalLight {
+                        direction: -light_dir,
+                        ambient: 0.45,
+                        ..Default::default()
+                    },
+                    background: Vec4::ZERO,
+                    items: &items,
+                    overlay: Overlay {
+                        lines: &lines,
+                        ..Overlay::default()
+                    },
+                },
+            )
+            .map(|(id, _)| id)
+    }
+}
+
+impl super::Scene for LiveArScene {
+    fn name(&self) -> &'static str {
+        "live-ar"
+    }
+
+    fn title(&self) -> &'static str {
+        "3.3 Live AR"
+    }
+
+    fn section(&self) -> &'static str {
+        "Skript 3.2.2 (the view matrix from tracking) + 3.3"
+    }
+
+    fn presets(&self) -> &'static [Preset] {
+        PRESETS
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        match id {
+            "lecture" => {
+                self.settings = LiveArSettings::default();
+            }
+            "smoothed" => {
+                self.settings = LiveArSettings {
+                    smoothing: true,
+                    ..LiveArSettings::default()
+                };
+            }
+            _ => return false,
+        }
+        self.tracks.clear();
+        true
+    }
+
+    fn needs_gpu(&self) -> bool {
+        true
+    }
+
+    fn animated(&self) -> bool {
+        !self.settings.paused
+    }
+
+    fn open_video(&mut self, path: &str) -> Option<Result<(), String>> {
+        Some(LiveArScene::open_video(self, path))
+    }
+
+    fn update(&mut self, _gfx: Option<&Gfx>, dt: f32) {
+        if dt > 0.0 {
+            let rate = 1.0 / dt as f64;
+            self.fps = if self.fps == 0.0 {
+                rate
+            } else {
+                0.9 * self.fps + 0.1 * rate
+            };
+        }
+        if self.settings.paused && self.frames > 0 {
+            return;
+        }
+        self.error = self.step().err();
+    }
+
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.label(match &self.source {
+            Ok(Source::Synthetic(_)) => {
+                "source: synthetic camera (run with --video FILE.y4m for a video)".to_string()
+            }
+            Ok(Source::Video { path, .. }) => format!("source: {path}"),
+            Err(e) => format!("source: none ({e})"),
+        });
+        ui.checkbox(&mut s.paused, "pause");
+        egui::ComboBox::from_label("dictionary")
+            .selected_text(s.dictionary)
+            .show_ui(ui, |ui| {
+                for name in MarkerDictionary::NAMES {
+                    ui.selectable_value(&mut s.dictionary, name, name);
+                }
+            });
+        ui.add(
+            egui::Slider::new(&mut s.marker_side, 0.01..=0.3)
+                .text("marker side m")
+                .max_decimals(3),
+        );
+        let mut typed = matches!(s.intrinsics, IntrinsicsInput::Typed(_));
+        ui.horizontal(|ui| {
+            ui.radio_value(&mut typed, false, "from fovx");
+            ui.radio_value(&mut typed, true, "fx fy cx cy");
+        });
+        let (w, h) = (self.gray.width.max(1), self.gray.height.max(1));
+        match (&mut s.intrinsics, typed) {
+            (IntrinsicsInput::FieldOfView { fovx_deg }, false) => {
+                ui.add(egui::Slider::new(fovx_deg, 10.0..=120.0).text("fovx °"));
+            }
+            (IntrinsicsInput::Typed(k), true) => {
+                ui.horizontal(|ui| {
+                    for (v, name) in [
+                        (&mut k.fx, "fx"),
+                        (&mut k.fy, "fy"),
+                        (&mut k.cx, "cx"),
+                        (&mut k.cy, "cy"),
+                    ] {
+                        ui.label(name);
+                        ui.add(egui::DragValue::new(v).speed(0.5));
+                    }
+                });
+            }
+            (IntrinsicsInput::FieldOfView { .. }, true) => {
+                let k = LiveArSettings::pinhole(s, w, h).unwrap_or(Pinhole {
+                    fx: 800.0,
+                    fy: 800.0,
+                    cx: 319.5,
+                    cy: 239.5,
+                });
+                s.intrinsics = IntrinsicsInput::Typed(k);
+            }
+            (IntrinsicsInput::Typed(k), false) => {
+                let fovx = 2.0 * (w as f64 / (2.0 * k.fx)).atan().to_degrees();
+                s.intrinsics = IntrinsicsInput::FieldOfView { fovx_deg: fovx };
+            }
+        }
+        match s.pinhole(w, h) {
+            Ok(k) => {
+                ui.label(format!(
+                    "K: fx = {:.2}, fy = {:.2}, cx = {:.2}, cy = {:.2}",
+                    k.fx, k.fy, k.cx, k.cy
+                ));
+            }
+            Err(e) => error_label(ui, e),
+        }
+        ui.checkbox(&mut s.smoothing, "1€ filter");
+        if s.smoothing {
+            let before = s.filter;
+            ui.add(
+                egui::Slider::new(&mut s.filter.min_cutoff, 0.05..=10.0)
+                    .text("min cutoff Hz")
+                    .logarithmic(true),
+            );
+            ui.add(
+                egui::Slider::new(&mut s.filter.beta, 0.0..=20.0)
+                    .text("β")
+                    .logarithmic(true),
+            );
+            if s.filter != before {
+                // new parameters: the filters start again from the next pose
+                for t in &mut self.tracks {
+                    if let Ok(f) = PoseFilter::new(s.filter) {
+                        t.filter = f;
+                    }
+                }
+            }
+            if let Some(t) = self.tracks.first() {
+                ui.label(format!("lag added = {:.1} ms", t.filter.lag() * 1e3));
+            }
+        }
+        ui.separator();
+        ui.label(format!(
+            "frame {} · {}×{}",
+            self.frames, self.gray.width, self.gray.height
+        ));
+        ui.label(format!("detection = {:.2} ms", self.detect_ms));
+        ui.label(format!("pose = {:.2} ms", self.pose_ms));
+        ui.label(format!("frames per second = {:.1}", self.fps));
+        if let Some(e) = &self.error {
+            error_label(ui, e);
+        }
+        let visible: Vec<&Track> = self.visible().collect();
+        ui.label(format!("markers = {}", visible.len()));
+        for t in &visible {
+            ui.label(format!(
+                "id {}: reprojection error = {:.3} px",
+                t.id, t.rms_px
+            ));
+        }
+        if let Some((lecture, gpu)) = self.view_matrices() {
+            let rows = |m: DMat4| -> [[f64; 4]; 4] {
+                core::array::from_fn(|r| core::array::from_fn(|c| m.col(c)[r]))
+            };
+            matrix_ui(
+                ui,
+                "V (lecture camera: x left, y up, looks along +z)",
+                rows(lecture),
+            );
+            matrix_ui(
+                ui,
+                "V (GPU camera: x right, y up, looks along −z)",
+                rows(gpu),
+            );
+        } else {
+            ui.label("no marker: nothing drawn");
+        }
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, gfx: Option<&Gfx>) {
+        if let Err(e) = &self.source {
+            error_label(ui, e);
+        }
+        self.draw_frame(ui, gfx);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use cgar_video::Y4mWriter;
+
+    /// The synthetic camera's frames track to its true pose (corners found, pose within a
+    /// degree and 1 % of the distance); V in the two conventions is the same matrix with the
+    /// camera axes flipped.
+    #[test]
+    fn the_synthetic_camera_is_tracked_to_its_true_pose() {
+        let mut scene = LiveArScene::default();
+        for _ in 0..20 {
+            assert!(scene.step().unwrap());
+            let Ok(Source::Synthetic(cam)) = &scene.source else {
+                panic!("synthetic source")
+            };
+            let truth = cam.truth();
+            assert_eq!(scene.visible().count(), 1);
+            let t = &scene.tracks[0];
+            assert_eq!(t.id, 7);
+            assert!(t.pose.rotation_angle_to(&truth).to_degrees() < 1.0);
+            assert!(
+                (t.pose.translation - truth.translation).length()
+                    < 0.01 * truth.translation.length()
+            );
+        }
+        let (lecture, gpu) = scene.view_matrices().unwrap();
+        let v = scene.tracks[0].pose.camera_from_object();
+        for c in 0..4 {
+            let (l, g, o) = (lecture.col(c), gpu.col(c), v.col(c));
+            assert_eq!((l.x, l.y, l.z, l.w), (-o.x, -o.y, o.z, o.w));
+            assert_eq!((g.x, g.y, g.z, g.w), (o.x, -o.y, -o.z, o.w));
+        }
+    }
+
+    /// f = w / (2 tan(fovx/2)): 60° on 640 pixels is 320/tan 30° = 554.256 px.
+    #[test]
+    fn intrinsics_from_the_field_of_view_by_hand() {
+        let s = LiveArSettings {
+            intrinsics: IntrinsicsInput::FieldOfView { fovx_deg: 60.0 },
+            ..LiveArSettings::default()
+        };
+        let k = s.pinhole(640, 480).unwrap();
+        assert!((k.fx - 320.0 / 30f64.to_radians().tan()).abs() < 1e-9);
+        assert_eq!((k.cx, k.cy), (319.5, 239.5));
+        // the default is the synthetic camera's f = 800 px
+        let k = LiveArSettings::default().pinhole(640, 480).unwrap();
+        assert!((k.fx - 800.0).abs() < 1e-9);
+    }
+
+    /// A video whose marker leaves: no pose is kept beyond 0.2 s of stream time; a truncated
+    /// file is an error naming it, and the scene goes on with what it had.
+    #[test]
+    fn a_marker_that_leaves_is_not_drawn_after_a_fifth_of_a_second() {
+        let dir = std::env::temp_dir().join(format!("cgar-live-ar-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("leaves.y4m");
+        let mut cam = SyntheticCamera::new(SyntheticParams::default()).unwrap();
+        let mut bytes = Vec::new();
+        let mut w = Y4mWriter::new(&mut bytes, 640, 480, (24, 1)).unwrap();
+        let mut gray = GrayImage::new(1, 1, vec![0]).unwrap();
+        for _ in 0..3 {
+            cam.next_frame()
+                .unwrap()
+                .unwrap()
+                .to_gray(&mut gray)
+                .unwrap();
+            w.write_gray(&gray.data).unwrap();
+        }
+        for _ in 0..9 {
+            w.write_gray(&vec![128; 640 * 480]).unwrap();
+        }
+        w.finish().unwrap();
+        std::fs::write(&path, &bytes).unwrap();
+        let mut scene = LiveArScene::default();
+        scene.open_video(path.to_str().unwrap()).unwrap();
+        let mut drawn = Vec::new();
+        for _ in 0..12 {
+            assert!(scene.step().unwrap());
+            drawn.push(scene.tracks.len());
+        }
+        // seen in frames 0–2 (t = 1/24 … 3/24 s); kept while t − 0.125 ≤ 0.2, i.e. while
+        // (k + 1)/24 ≤ 0.325: frames 0–6
+        assert_eq!(drawn, [1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0]);
+        assert_eq!(scene.visible().count(), 0);
+        // a cut file
+        let cut = dir.join("cut.y4m");
+        std::fs::write(&cut, &bytes[..bytes.len() / 2 - 10]).unwrap();
+        scene.open_video(cut.to_str().unwrap()).unwrap();
+        let err = (0..12).find_map(|_| scene.step().err()).unwrap();
+        assert!(err.contains("truncated"), "{err}");
+        assert!(
+            scene
+                .open_video("/no/such.y4m")
+                .unwrap_err()
+                .contains("/no/such.y4m")
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
