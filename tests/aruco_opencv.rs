@@ -3,6 +3,9 @@
 //! `tools/aruco/export_dictionaries.py`), under all four rotations, with OpenCV's corner order:
 //! the printed marker's top-left, top-right, bottom-right, bottom-left.
 
+// helpers of a test: a failure is a panic with its message
+#![allow(clippy::unwrap_used, clippy::panic)]
+
 use cgar_math::glam::DVec2;
 use cgar_math::tracking::{DetectorParams, GrayImage, MarkerDictionary, detect_markers};
 

@@ -157,7 +157,8 @@ impl CgarApp {
     }
 
     /// Hands the video at `path` to the current scene; an error when it takes none or cannot
-    /// read it.
+    /// read it (desktop: a browser has no files to name).
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn open_video(&mut self, path: &str) -> Result<(), String> {
         let scene = &mut self.scenes[self.current];
         let name = scene.name();

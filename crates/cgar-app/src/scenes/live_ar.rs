@@ -14,7 +14,9 @@ use cgar_math::tracking::{
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{LineVertex, axes_lines};
 use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material, Overlay};
-use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams, Y4mReader};
+#[cfg(not(target_arch = "wasm32"))]
+use cgar_video::Y4mReader;
+use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams};
 
 use super::{LECTURE, Lazy, Preset, error_label, matrix_ui};
 use crate::gfx::Gfx;
@@ -94,7 +96,8 @@ impl LiveArSettings {
 pub enum Source {
     /// The CPU synthetic camera (a marker on a table, a swaying camera).
     Synthetic(Box<SyntheticCamera>),
-    /// A `.y4m` file, looped.
+    /// A `.y4m` file, looped (desktop).
+    #[cfg(not(target_arch = "wasm32"))]
     Video {
         /// Its path.
         path: String,
@@ -190,6 +193,7 @@ const PRESETS: &[Preset] = &[
 impl LiveArScene {
     /// Plays the `.y4m` file at `path` (looped); an unreadable file is an error shown in the
     /// view, and the scene keeps its last frame.
+    #[cfg(not(target_arch = "wasm32"))]
     pub fn open_video(&mut self, path: &str) -> Result<(), String> {
         let reader = Y4mReader::open(path).map_err(|e| format!("{path}: {e}"))?;
         let (n, d) = reader.header().frame_rate;
@@ -219,6 +223,7 @@ impl LiveArScene {
                 let Some(f) = f else { return Ok(false) };
                 f.to_gray(&mut self.gray).map_err(|e| e.to_string())?;
             }
+            #[cfg(not(target_arch = "wasm32"))]
             Source::Video { path, reader, fps } => {
                 frame_dt = 1.0 / *fps;
                 let got = reader.next_frame().map_err(|e| e.to_string())?;
@@ -487,6 +492,7 @@ impl super::Scene for LiveArScene {
         !self.settings.paused
     }
 
+    #[cfg(not(target_arch = "wasm32"))]
     fn open_video(&mut self, path: &str) -> Option<Result<(), String>> {
         Some(LiveArScene::open_video(self, path))
     }
@@ -512,6 +518,7 @@ impl super::Scene for LiveArScene {
             Ok(Source::Synthetic(_)) => {
                 "source: synthetic camera (run with --video FILE.y4m for a video)".to_string()
             }
+            #[cfg(not(target_arch = "wasm32"))]
             Ok(Source::Video { path, .. }) => format!("source: {path}"),
             Err(e) => format!("source: none ({e})"),
         });

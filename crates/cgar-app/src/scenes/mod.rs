@@ -86,6 +86,7 @@ pub trait Scene: Any {
     /// Forgets an opened model.
     fn close_model(&mut self) {}
     /// Plays a video file (`--video FILE.y4m`); scenes that take video return `Some`.
+    #[cfg(not(target_arch = "wasm32"))]
     fn open_video(&mut self, path: &str) -> Option<Result<(), String>> {
         let _ = path;
         None

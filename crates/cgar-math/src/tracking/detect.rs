@@ -9,7 +9,7 @@
 use glam::DVec2;
 
 use super::dictionary::MarkerDictionary;
-use super::gray::GrayImage;
+use super::gray::{GrayImage, floor_i64};
 use super::planar::homography;
 use crate::error::{MathError, Result};
 
@@ -205,7 +205,7 @@ fn detection_pass(
                 .wrapping_sub(top[x1])
                 .wrapping_sub(bottom[x0]) as i64;
             let area = (x1 - x0) as i64 * rows_in;
-            let limit = (offset * area as f64).floor() as i64;
+            let limit = floor_i64(offset * area as f64);
             (sum - row[x] as i64 * area > limit) as u8
         };
         // the windows that lie wholly inside the row's span share one area: a loop the
@@ -477,15 +477,7 @@ pub(super) fn quad_of_rows(rows: &[(u32, u32, u32)], min_side: f64) -> Option<[D
 /// Sub-pixel corners: each side refitted to where the grey profile across it crosses the
 /// middle between the black border and the white quiet zone.
 pub(super) fn refine(image: &GrayImage, lut: &[f64; 256], quad: [DVec2; 4]) -> Option<[DVec2; 4]> {
-    let sample = |x: f64, y: f64| {
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let (xi, yi) = (x0 as i64, y0 as i64);
-        let at = |x: i64, y: i64| lut[image.at(x, y) as usize];
-        let a = at(xi, yi) * (1.0 - fx) + at(xi + 1, yi) * fx;
-        let b = at(xi, yi + 1) * (1.0 - fx) + at(xi + 1, yi + 1) * fx;
-        a * (1.0 - fy) + b * fy
-    };
+    let sample = |x: f64, y: f64| image.bilinear_map(x, y, |v| lut[v as usize]);
     let side = (0..4)
         .map(|i| (quad[(i + 1) % 4] - quad[i]).length())
         .sum::<f64>()

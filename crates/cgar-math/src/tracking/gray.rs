@@ -2,6 +2,14 @@
 
 use crate::error::{MathError, Result};
 
+/// ⌊v⌋ as an integer (saturating; NaN gives 0), by hand: without SSE4.1 (x86-64's baseline)
+/// `f64::floor` is a call into libm, and the detector needs it per sample.
+#[inline]
+pub(crate) fn floor_i64(v: f64) -> i64 {
+    let t = v as i64;
+    if (t as f64) > v { t - 1 } else { t }
+}
+
 /// An 8-bit grey image, row-major, `data[y * width + x]`; pixel (x, y) has its centre at the
 /// continuous coordinate (x, y) (OpenCV's convention).
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -64,11 +72,38 @@ impl GrayImage {
 
     /// Bilinear intensity at the continuous (x, y) (pixel centres at integers).
     pub fn bilinear(&self, x: f64, y: f64) -> f64 {
-        let (x0, y0) = (x.floor(), y.floor());
-        let (fx, fy) = (x - x0, y - y0);
-        let (xi, yi) = (x0 as i64, y0 as i64);
-        let a = self.at(xi, yi) * (1.0 - fx) + self.at(xi + 1, yi) * fx;
-        let b = self.at(xi, yi + 1) * (1.0 - fx) + self.at(xi + 1, yi + 1) * fx;
+        self.bilinear_map(x, y, |v| v as f64)
+    }
+
+    /// Bilinear interpolation of `map(intensity)` at (x, y), the image clamped at its border.
+    #[inline]
+    pub(crate) fn bilinear_map(&self, x: f64, y: f64, map: impl Fn(u8) -> f64) -> f64 {
+        let (xi, yi) = (floor_i64(x), floor_i64(y));
+        let (fx, fy) = (x - xi as f64, y - yi as f64);
+        let (w, h) = (self.width as i64, self.height as i64);
+        let (p00, p10, p01, p11) = if xi >= 0 && yi >= 0 && xi + 1 < w && yi + 1 < h {
+            let (i, wu) = ((yi * w + xi) as usize, w as usize);
+            (
+                self.data[i],
+                self.data[i + 1],
+                self.data[i + wu],
+                self.data[i + wu + 1],
+            )
+        } else {
+            let at = |x: i64, y: i64| {
+                let x = x.clamp(0, w - 1) as usize;
+                let y = y.clamp(0, h - 1) as usize;
+                self.data[y * w as usize + x]
+            };
+            (
+                at(xi, yi),
+                at(xi + 1, yi),
+                at(xi, yi + 1),
+                at(xi + 1, yi + 1),
+            )
+        };
+        let a = map(p00) * (1.0 - fx) + map(p10) * fx;
+        let b = map(p01) * (1.0 - fx) + map(p11) * fx;
         a * (1.0 - fy) + b * fy
     }
 }

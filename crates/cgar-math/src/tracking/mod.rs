@@ -7,7 +7,7 @@
 //!   lecture's and the GPU's frames and a GPU projection matrix for exact synthetic renders;
 //! - [`pnp`] and [`planar`]: perspective-n-point (DLT + Levenberg–Marquardt, homography + IPPE
 //!   for planar targets and square markers), with OpenCV's `solvePnP` conventions;
-//! - [`calibrate`]: the intrinsics K (and radial distortion) from views of a planar target,
+//! - [`calibrate`](mod@calibrate): the intrinsics K (and radial distortion) from views of a planar target,
 //!   Zhang's closed form refined by Levenberg–Marquardt;
 //! - [`smoothing`]: the 1€ filter against pose jitter;
 //! - [`dictionary`]: square fiducial markers (an id in an N×N bit pattern inside a black

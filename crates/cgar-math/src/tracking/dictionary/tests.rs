@@ -149,7 +149,7 @@ fn render_lays_out_the_cells() {
     let cell = |r: u32, c: u32| img.data[((2 * r) * 18 + 2 * c) as usize];
     for i in 0..9 {
         assert_eq!(cell(0, i), 255);
-        assert_eq!(cell(1, i.max(1).min(7)), 0);
+        assert_eq!(cell(1, i.clamp(1, 7)), 0);
     }
     for r in 0..5 {
         for c in 0..5 {
