@@ -1113,6 +1113,71 @@ mod tests {
         assert_eq!(scenes_seen, all, "a scene without a preset test");
     }
 
+    /// The live AR scene draws its cube where the synthetic camera's *true* pose puts it:
+    /// points of the cube's top face (marker coordinates (±0.4s, ±0.4s, s)), projected by
+    /// hand through K and the true camera_from_marker, are the cube's orange on screen; points
+    /// of the table well beside it ((±1.5s, ±1.5s, 0)) are not. The oracle is proven by
+    /// perturbation: with the pose turned 6° about the camera's y axis (the picture moved by
+    /// ~5 cm at 0.45 m) the same sampling no longer finds the cube everywhere it should.
+    #[test]
+    fn the_live_ar_cube_stands_where_the_true_pose_puts_it() {
+        use crate::scenes::live_ar::Source;
+        use cgar_math::glam::{DMat3, DVec3};
+        use cgar_math::tracking::Pose;
+        if gpu_or_skip("the_live_ar_cube_stands_where_the_true_pose_puts_it").is_none() {
+            return;
+        }
+        let mut h = harness("live-ar");
+        h.run_steps(4);
+        h.get_by_label("pause").click();
+        h.run_steps(3);
+        let img = h.render().expect("render");
+        let scene = h.state().scene_as::<LiveArScene>().expect("live-ar");
+        let Ok(Source::Synthetic(cam)) = &scene.source else {
+            panic!("the synthetic camera")
+        };
+        let truth = cam.truth();
+        let k = scene.settings.pinhole(640, 480).expect("K");
+        let rect = scene.frame_rect.expect("the frame was shown");
+        let s = scene.settings.marker_side;
+        let scale = rect.width() as f64 / 640.0;
+        let orange = |pose: &Pose, p: DVec3| {
+            let px = k.project(pose.transform_point(p)).expect("in front");
+            let x = rect.min.x as f64 + (px.x + 0.5) * scale;
+            let y = rect.min.y as f64 + (px.y + 0.5) * scale;
+            let c = img.get_pixel(x as u32, y as u32).0;
+            c[0] as i32 > c[2] as i32 + 50 && c[0] > 90
+        };
+        let top: Vec<DVec3> = [
+            (0.0, 0.0),
+            (0.4, 0.4),
+            (-0.4, 0.4),
+            (0.4, -0.4),
+            (-0.4, -0.4),
+        ]
+        .iter()
+        .map(|&(a, b)| DVec3::new(a * s, b * s, s))
+        .collect();
+        let table: Vec<DVec3> = [(1.5, 1.5), (-1.5, 1.5), (1.5, -1.5), (-1.5, -1.5)]
+            .iter()
+            .map(|&(a, b)| DVec3::new(a * s, b * s, 0.0))
+            .collect();
+        for p in &top {
+            assert!(orange(&truth, *p), "no cube at {p} of the true pose");
+        }
+        for p in &table {
+            assert!(!orange(&truth, *p), "cube colour on the table at {p}");
+        }
+        let turned = Pose {
+            rotation: DMat3::from_rotation_y(6f64.to_radians()) * truth.rotation,
+            translation: DMat3::from_rotation_y(6f64.to_radians()) * truth.translation,
+        };
+        assert!(
+            !top.iter().all(|p| orange(&turned, *p)),
+            "the sampling would also accept a picture turned by 6°"
+        );
+    }
+
     /// The 3D views draw on eframe's own device into textures egui shows: after a warm-up
     /// (lazy resources; the tracking scene's AR loop reads its camera frame and its overlay
     /// back once per view, on purpose, over a few frames), 60 frames of every scene read

@@ -145,6 +145,9 @@ pub struct LiveArScene {
     pub fps: f64,
     /// Why the last frame could not be processed.
     pub error: Option<String>,
+    /// Where the frame was last shown (points): frame pixel (u, v) is at
+    /// `min + (u + ½, v + ½) · width / frame width`.
+    pub frame_rect: Option<egui::Rect>,
     frame_dirty: bool,
     texture: Option<egui::TextureHandle>,
     cube: Lazy<GpuMesh>,
@@ -168,6 +171,7 @@ impl Default for LiveArScene {
             pose_ms: 0.0,
             fps: 0.0,
             error: None,
+            frame_rect: None,
             frame_dirty: false,
             texture: None,
             cube: Lazy::default(),
@@ -330,6 +334,7 @@ impl LiveArScene {
             egui::vec2(w as f32 * scale, h as f32 * scale),
             egui::Sense::hover(),
         );
+        self.frame_rect = Some(rect);
         let painter = ui.painter_at(rect);
         let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
         if let Some(t) = &self.texture {

@@ -491,9 +491,10 @@ pub(super) fn refine(image: &GrayImage, lut: &[f64; 256], quad: [DVec2; 4]) -> O
         let normal = DVec2::new(dir.y, -dir.x); // outward for a clockwise-on-screen quad
         let samples = (len / 2.0).clamp(8.0, 40.0) as usize;
         let mut pts = Vec::with_capacity(samples);
-        // the bilinear profile is piecewise linear between pixel crossings: quarter-pixel
-        // samples find its mid-level crossing as well as finer ones
-        const STEP: f64 = 0.25;
+        // tenth-pixel samples of the (gamma-linearised) profile: coarser ones move the crossing
+        // enough to flip the planar pose ambiguity of small, far markers (quarter-pixel steps
+        // did in the AR loop's noisy view 14); only marker-like quads get this far
+        const STEP: f64 = 0.1;
         let steps = (2.0 * range / STEP) as usize;
         for s in 0..samples {
             let t = 0.15 + 0.7 * s as f64 / (samples - 1) as f64;
