@@ -41,7 +41,9 @@ def views(rng, count, noise):
         img = img.reshape(-1, 2) + rng.normal(0, noise, (54, 2))
         if (img < 0).any() or (img[:, 0] > 639).any() or (img[:, 1] > 479).any():
             continue
-        out.append((obj, img))
+        # both solvers get the same numbers: OpenCV takes float32 points, so round them once
+        out.append((obj.astype(np.float32).astype(np.float64),
+                    img.astype(np.float32).astype(np.float64)))
     return out
 
 

@@ -89,6 +89,7 @@ def main():
         lines.append(f"/// `{name}` (OpenCV `{cvname}`): {count} codes of {n}×{n} bits; OpenCV's")
         lines.append(f"/// maxCorrectionBits {d.maxCorrectionBits}; minimum distance under rotation {dist}")
         lines.append("/// (computed by the export script with numpy).")
+        lines.append("#[rustfmt::skip]")
         lines.append(f"pub(super) const {const}: [u64; {count}] = [")
         for i in range(0, count, 4):
             lines.append("    " + " ".join(f"0x{c:09x}," for c in codes[i:i + 4]))
