@@ -1,4 +1,4 @@
-//! Time per PnP solve on the peers' cases (`../shared/peers/README.md`, `bench_pnp.py`):
+//! Time per PnP solve on the workload the peers were timed on (OpenCV's bench_pnp):
 //! a 0.10 m square marker at 0.3–1 m (4 corners) and 50 random points in a 0.4 m cube at
 //! 1–2 m; 640×480, f = 800 px, 0.5 px Gaussian noise. Compare with cv2.solvePnP
 //! IPPE_SQUARE (~12 µs) and SQPNP (~23 µs) measured on the same machine.

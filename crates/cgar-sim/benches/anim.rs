@@ -3,7 +3,7 @@
 //! - `lbs_100k`: linear blend skinning of a generated 100 000-vertex cylinder with four
 //!   influences per vertex, next to a copy of the same vertex bytes (positions, joints,
 //!   weights: the bandwidth limit);
-//! - `ik/<solver>/<n>`: one solve on the peers' 3D chains (`../shared/peers/README.md`: n links
+//! - `ik/<solver>/<n>`: one solve on the peers' 3D chains (the ikpy workload: n links
 //!   of length 1/n, axes z, y, x in turn, targets = forward kinematics of random angles in
 //!   [−1, 1], tolerance 1e-6 m), cycling through 64 targets; `ccd` and `fabrik_ball_joints`
 //!   are Anderson-accelerated (the default), `*_plain` the published iterations (CCD's turns

@@ -2,7 +2,7 @@
 //!
 //! - `particles_1M`: one explicit Euler step of 1M particles under gravity and wind, next to a
 //!   copy of the same bytes (positions, velocities, masses: the bandwidth limit);
-//! - `cloth_symplectic/N`: one step of the peers' cloth model (`../shared/peers/README.md`:
+//! - `cloth_symplectic/N`: one step of the peers' cloth model (Taichi and NumPy's:
 //!   N×N, spacing 0.1 m, 0.1 kg, k = 1000 for all three families, k_d = 10, dt = 1 ms, two
 //!   corners pinned, f32);
 //! - `cloth_implicit_64`: one backward Euler step of the 64² cloth at dt = 1/60 s.

@@ -19,7 +19,7 @@ fn peers_cloth(n: usize) -> Cloth<f32> {
 
 #[test]
 fn spring_counts_match_the_peers_model() {
-    // 128²: 97 026 springs (../shared/peers/README.md)
+    // 128²: 97 026 springs, the count the peers' workload states
     assert_eq!(peers_cloth(128).spring_count(), 97_026);
     assert_eq!(peers_cloth(4).spring_count(), 2 * 12 + 2 * 9 + 2 * 8);
 }

@@ -128,7 +128,7 @@ impl Chain {
         })
     }
 
-    /// The peers' test chains (`../shared/peers/README.md`): n links of length 1/n, all axes z
+    /// The chains the peers (ikpy) were timed on: n links of length 1/n, all axes z
     /// (planar) or z, y, x in turn (3D).
     pub fn peers(n: usize, planar: bool) -> Result<Self> {
         let axes = [DVec3::Z, DVec3::Y, DVec3::X];
