@@ -1,7 +1,7 @@
 """Accuracy of cgar's PnP against cv2.solvePnP on the *same* noisy data.
 
-Generates the cases of ../shared/peers/bench_pnp.py (same distributions, seed 0), solves them
-with OpenCV, writes them to a JSON file, and runs cgar's `pnp_eval` example on that file.
+Generates the peers' PnP cases (a 0.10 m square marker at 0.3–1 m and 50 random points in a
+0.4 m cube at 1–2 m, 640×480, f = 800 px, 0.5 px noise; seed 0), solves them with OpenCV, writes them to a JSON file, and runs cgar's `pnp_eval` example on that file.
 
 usage: python tools/pnp_compare.py [--trials 2000] [--out /tmp/pnp_cases.json]
 (run from the repository root with the peers' venv: $HOME/.cache/cgar-peers/bin/python)
