@@ -22,7 +22,7 @@ use std::time::Instant;
 use cgar_math::tracking::{
     DetectorParams, GrayImage, MarkerDictionary, Pinhole, detect_markers, solve_square_marker,
 };
-use cgar_video::{FrameSource, Y4mReader};
+use cgar_video::{FrameSource, TrackedMarker, Y4mReader, track_line};
 use clap::Parser;
 use serde_json::json;
 
@@ -101,19 +101,15 @@ fn run(args: &Args) -> Result<(), String> {
                     continue;
                 }
             };
-            let pose = poses.best.pose;
-            let r = pose.rotation;
-            markers.push(json!({
-                "id": d.id,
-                "corners": d.corners.iter().map(|c| [c.x, c.y]).collect::<Vec<_>>(),
-                "rotation": (0..3).map(|i| [r.x_axis[i], r.y_axis[i], r.z_axis[i]]).collect::<Vec<_>>(),
-                "translation": [pose.translation.x, pose.translation.y, pose.translation.z],
-                "rms_px": poses.best.reprojection_rms,
-            }));
+            markers.push(TrackedMarker {
+                id: d.id,
+                corners: d.corners,
+                pose: poses.best.pose,
+                rms_px: poses.best.reprojection_rms,
+            });
         }
         times_ms.push(started.elapsed().as_secs_f64() * 1e3);
-        let line = json!({"frame": index, "markers": markers});
-        writeln!(out, "{line}").map_err(|e| format!("stdout: {e}"))?;
+        writeln!(out, "{}", track_line(index, &markers)).map_err(|e| format!("stdout: {e}"))?;
     }
     out.flush().map_err(|e| format!("stdout: {e}"))?;
     if args.timing && !times_ms.is_empty() {

@@ -7,7 +7,10 @@
 #   tools/web.sh serve [PORT]   serves target/web/ on http://127.0.0.1:PORT/ (default 8765)
 #   tools/web.sh test [OUT]     the browser checks (tools/web-test/check.mjs) in Debian's headless
 #                               Chromium against a private server; screenshots into OUT
-#                               (default target/web-shots)
+#                               (default target/web-shots); with CGAR_FAKE_CAMERA=DIR (made by
+#                               tools/aruco/fake_camera.py make) Chromium's fake camera plays
+#                               DIR/video.y4m into the live AR scene and fake_camera.py check
+#                               (run by CGAR_PYTHON, default python3) judges the logged poses
 #
 # Needs `rustup target add wasm32-unknown-unknown`; installs wasm-bindgen-cli from crates.io at
 # exactly the wasm-bindgen version in Cargo.lock when that one is absent.
@@ -62,6 +65,11 @@ case "${1:-build}" in
     done
     CGAR_WEB_MODEL="${CGAR_WEB_MODEL:-assets/models/BoxTextured/BoxTextured.gltf}" \
       node tools/web-test/check.mjs "http://127.0.0.1:$port" "$shots"
+    if [ -n "${CGAR_FAKE_CAMERA:-}" ]; then
+      # the poses the page logged from the fake camera, against the sequence's truth
+      "${CGAR_PYTHON:-python3}" tools/aruco/fake_camera.py check "$CGAR_FAKE_CAMERA" \
+        "$shots/track-gl.jsonl" "$shots/track-webgpu.jsonl"
+    fi
     ;;
   *)
     echo "usage: tools/web.sh build | serve [PORT] | test [OUT]" >&2

@@ -9,7 +9,10 @@
 // spread of the central region, as the native screenshots are judged). Then three
 // interactions: drag in the vectors view (the panel's numbers change), move the cloth's
 // first slider (the picture changes), open a model through the page's file input (the
-// lighting scene shows it). Prints one JSON line per check and a summary; exits 1 on failure.
+// lighting scene shows it). The live AR scene without a camera and with a refused one (the
+// view says so), and with CGAR_FAKE_CAMERA=DIR Chromium's fake camera playing DIR/video.y4m:
+// the page's `cgar-track` lines saved for tools/aruco/fake_camera.py check, and the "Print a
+// marker" button's download. Prints one JSON line per check and a summary; exits 1 on failure.
 import { chromium } from "playwright-core";
 import { PNG } from "pngjs";
 import fs from "node:fs";
@@ -26,10 +29,7 @@ const SCENES = (process.env.CGAR_SCENES ||
 const VIEWPORT = { width: 1280, height: 720 };
 const READY_MS = 120000;
 
-const browser = await chromium.launch({
-  executablePath: "/usr/bin/chromium",
-  headless: true,
-  args: [
+const BROWSER_ARGS = [
     "--no-sandbox", // root in CI
     "--use-angle=swiftshader",
     "--enable-unsafe-swiftshader",
@@ -44,8 +44,15 @@ const browser = await chromium.launch({
     "--disable-sync",
     "--disable-quic",
     "--no-first-run",
-  ],
+];
+/** Debian's Chromium, headless, with `extra` switches (a fake camera). */
+const launch = (extra = []) => chromium.launch({
+  executablePath: "/usr/bin/chromium",
+  headless: true,
+  args: [...BROWSER_ARGS, ...extra],
 });
+// No camera device exists here: this browser has none (the live AR scene says so).
+const browser = await launch();
 
 /** The grey-level spread of the central region (x in [w/5, 3w/4), y in [h/8, 7h/8)). */
 function spread(png) {
@@ -212,9 +219,105 @@ try {
   await page.close();
 } catch (e) { report({ check: "an unknown preset is refused", ok: false, error: String(e) }); }
 
+// The live AR scene without a camera: the view says why and plays the synthetic camera.
+// No device (this machine has none), then a refused permission (a fake device, every
+// permission prompt denied).
+for (const [label, b] of [["no camera", browser],
+  ["camera refused", await launch(["--use-fake-device-for-media-stream", "--deny-permission-prompts"])]]) {
+  try {
+    const page = await b.newPage({ viewport: VIEWPORT });
+    const errors = [];
+    page.on("console", (m) => { if (m.type() === "error") errors.push(m.text()); });
+    page.on("pageerror", (e) => errors.push(String(e)));
+    await page.goto(base + "/?scene=live-ar&backend=gl");
+    await page.waitForFunction(() => {
+      const c = document.body.dataset.cgarCamera || "starting";
+      return c !== "starting" && document.title === "cgar — live-ar";
+    }, null, { timeout: READY_MS });
+    const camera = await page.evaluate(() => document.body.dataset.cgarCamera);
+    await page.waitForTimeout(500);
+    const png = await shot(page, path.join(outDir, `live-ar-${label.replace(" ", "-")}.png`));
+    const s = spread(png);
+    report({ check: `live-ar: ${label}`, camera, spread: +s.toFixed(1), errors,
+      ok: camera.startsWith(label) && camera.includes("synthetic camera") && s > 8 && errors.length === 0 });
+    await page.close();
+  } catch (e) { report({ check: `live-ar: ${label}`, ok: false, error: String(e) }); }
+}
+
+// Chromium's fake camera plays CGAR_FAKE_CAMERA/video.y4m (tools/aruco/fake_camera.py make)
+// into ?scene=live-ar&log=track: every processed frame's `cgar-track {json}` console line is
+// kept in OUT/track-BACKEND.jsonl for fake_camera.py check (the poses against the truth).
+const fake = process.env.CGAR_FAKE_CAMERA;
+if (fake) {
+  const camBrowser = await launch(["--use-fake-device-for-media-stream", "--use-fake-ui-for-media-stream",
+    `--use-file-for-fake-video-capture=${path.join(fake, "video.y4m")}`]);
+  for (const backend of ["gl", "webgpu"]) {
+    const check = { check: "live-ar: fake camera", backend };
+    try {
+      const page = await camBrowser.newPage({ viewport: VIEWPORT });
+      const errors = [], lines = [], at = [];
+      page.on("console", (m) => {
+        if (m.type() === "error") errors.push(m.text());
+        if (m.type() === "log" && m.text().startsWith("cgar-track ")) {
+          lines.push(m.text().slice("cgar-track ".length));
+          at.push(Date.now());
+        }
+      });
+      page.on("pageerror", (e) => errors.push(String(e)));
+      const query = "?scene=live-ar&dictionary=aruco-4x4-50&side=0.05&fx=800&fy=800&cx=319.5&cy=239.5&log=track" +
+        (backend === "gl" ? "&backend=gl" : "");
+      await page.goto(base + "/" + query);
+      await page.waitForFunction(() => document.title === "cgar — live-ar", null, { timeout: READY_MS });
+      const t0 = Date.now();
+      while (lines.length < 40 && Date.now() - t0 < 60000) await page.waitForTimeout(250);
+      const camera = await page.evaluate(() => document.body.dataset.cgarCamera || "");
+      const track_ms = await page.evaluate(() => document.body.dataset.cgarTrackMs || "");
+      await shot(page, path.join(outDir, `live-ar-camera-${backend}.png`));
+      fs.writeFileSync(path.join(outDir, `track-${backend}.jsonl`), lines.join("\n") + "\n");
+      const gaps = at.slice(1).map((t, i) => t - at[i]).sort((a, b) => a - b);
+      const frame_ms = gaps.length ? gaps[gaps.length >> 1] : null;
+      let parsed = true;
+      try { lines.forEach((l) => JSON.parse(l)); } catch { parsed = false; }
+      Object.assign(check, { camera, lines: lines.length, detect_pose_ms_median: track_ms, camera_frame_ms: frame_ms,
+        camera_fps: frame_ms ? +(1000 / frame_ms).toFixed(1) : 0, errors });
+      // the print button: the live AR scene's marker as a 300 dpi PNG download
+      if (backend === "gl") {
+        const [download] = await Promise.all([page.waitForEvent("download", { timeout: 30000 }),
+          page.click("#cgar-print-marker")]);
+        const file = path.join(outDir, download.suggestedFilename());
+        await download.saveAs(file);
+        const bytes = fs.readFileSync(file);
+        const sheet = PNG.sync.read(bytes);
+        const dpi = pngDpi(bytes);
+        Object.assign(check, { printed: download.suggestedFilename(), sheet: [sheet.width, sheet.height], dpi });
+        // 50 mm at 300 dpi is 591 px of black square, with the margins around it
+        check.printed_ok = download.suggestedFilename() === "marker-aruco-4x4-50-7-50mm.png" &&
+          sheet.width > 591 && Math.abs(dpi - 300) < 0.1;
+      }
+      check.ok = errors.length === 0 && parsed && lines.length >= 20 && camera === "playing 640×480" &&
+        check.printed_ok !== false;
+      await page.close();
+    } catch (e) {
+      Object.assign(check, { ok: false, error: String(e) });
+    }
+    report(check);
+  }
+  await camBrowser.close();
+}
+
 await browser.close();
 console.log(JSON.stringify({ summary: true, failures: failures.length }));
 process.exit(failures.length ? 1 : 0);
+
+/** A PNG's resolution from its pHYs chunk, dots per inch (0 without one). */
+function pngDpi(bytes) {
+  for (let i = 8; i + 8 <= bytes.length;) {
+    const len = bytes.readUInt32BE(i), type = bytes.toString("latin1", i + 4, i + 8);
+    if (type === "pHYs" && bytes[i + 16] === 1) return bytes.readUInt32BE(i + 8) * 0.0254;
+    i += 12 + len;
+  }
+  return 0;
+}
 
 /** The first egui slider rail in the right-hand panel: a run of ≥ 60 equal, non-background
  * pixels on one row with the panel background 7 rows above and below (thin, not a button), scanning

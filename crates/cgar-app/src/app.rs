@@ -167,6 +167,12 @@ impl CgarApp {
             .unwrap_or_else(|| Err(format!("scene {name} shows no video")))
     }
 
+    /// Hands the current scene its options (the page's URL parameters).
+    #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+    pub fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), String> {
+        self.scenes[self.current].configure(get)
+    }
+
     /// Loads preset `id` into the current scene; false when the scene has none of that id.
     pub fn load_preset(&mut self, id: &str) -> bool {
         self.scenes[self.current].load_preset(id)

@@ -4,8 +4,12 @@
 //! eframe's `WebRunner` runs the same [`CgarApp`] as the desktop on the page's canvas, and a
 //! few hooks connect it with the page: the file input (File → Open and the test's
 //! `setInputFiles`), the ready signal (`document.title = "cgar — NAME"` once the scene's first
-//! frame is painted), and on `<body>` `data-cgar-adapter` (the backend and adapter in use) and
-//! `data-cgar-model` after a model load.
+//! frame is painted), the "Print a marker" button (`#cgar-print-marker`, shown on the live AR
+//! scene), and on `<body>` `data-cgar-adapter` (the backend and adapter in use),
+//! `data-cgar-model` after a model load and `data-cgar-camera` (the camera's state) and `data-cgar-track-ms` (tracking time per camera
+//! frame).
+//! A scene reads its own parameters from the URL (the live AR scene: `&dictionary=`, `&side=`,
+//! `&fx=&fy=&cx=&cy=`, `&log=track`).
 
 use std::cell::RefCell;
 use std::sync::Arc;
@@ -93,6 +97,7 @@ pub fn start() {
         return;
     };
     watch_file_input();
+    watch_print_button();
     wasm_bindgen_futures::spawn_local(async move {
         let started = eframe::WebRunner::new()
             .start(
@@ -115,6 +120,8 @@ pub fn start() {
                     if let Some(id) = &preset {
                         app.load_preset(id);
                     }
+                    app.configure(&url_parameter)
+                        .map_err(|e| format!("?scene={scene}: {e}"))?;
                     Ok(Box::new(app.in_window()))
                 }),
             )
@@ -176,6 +183,15 @@ pub fn pick_file() {
 /// Called every frame: once the scene's first frame has been painted (the second `ui` call
 /// begins after it), the title says so.
 pub fn frame_done(frame: u64, scene: &str) {
+    thread_local! {
+        static SHOWN: RefCell<String> = const { RefCell::new(String::new()) };
+    }
+    SHOWN.with(|shown| {
+        if *shown.borrow() != scene {
+            show_print_button(scene);
+            *shown.borrow_mut() = scene.to_string();
+        }
+    });
     if frame == 2
         && let Some(d) = document()
     {
@@ -192,5 +208,90 @@ pub fn model_message(message: &str) {
 fn set_body_data(key: &str, value: &str) {
     if let Some(body) = document().and_then(|d| d.body()) {
         let _ = body.dataset().set(key, value);
+    }
+}
+
+thread_local! {
+    /// The page's "Print a marker" button was pressed.
+    static PRINT_REQUESTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
+}
+
+/// `console.log(line)` itself, with no logger prefix (the page's `&log=track` lines).
+pub fn console_log(line: &str) {
+    web_sys::console::log_1(&JsValue::from_str(line));
+}
+
+/// The camera's state for the page and its tests: `<body data-cgar-camera="…">`
+/// (`starting`, then `playing W×H`, or why there is none); a failure is also a console
+/// warning (not an error: the page goes on with the synthetic camera).
+pub fn camera_message(message: &str) {
+    if message != "starting" && !message.starts_with("playing") {
+        log::warn!("{message}");
+    }
+    set_body_data("cgarCamera", message);
+}
+
+/// The live AR scene's detection + pose time per camera frame: `<body
+/// data-cgar-track-ms="MEDIAN over N frames">` (ms; the page's clock is coarse, 0.1 ms).
+pub fn track_timing(median_ms: f64, frames: usize) {
+    set_body_data(
+        "cgarTrackMs",
+        &format!("{median_ms:.2} over {frames} frames"),
+    );
+}
+
+/// Offers `bytes` as a file download named `name`.
+pub fn download(name: &str, bytes: &[u8], mime: &str) {
+    let offered = (|| -> Result<(), JsValue> {
+        let array = js_sys::Uint8Array::from(bytes);
+        let parts = js_sys::Array::of1(&array);
+        let options = web_sys::BlobPropertyBag::new();
+        options.set_type(mime);
+        let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options)?;
+        let url = web_sys::Url::create_object_url_with_blob(&blob)?;
+        let document = document().ok_or("no document")?;
+        let a: web_sys::HtmlAnchorElement = document.create_element("a")?.unchecked_into();
+        a.set_href(&url);
+        a.set_download(name);
+        a.click();
+        web_sys::Url::revoke_object_url(&url)?;
+        Ok(())
+    })();
+    if let Err(e) = offered {
+        log::error!("cannot offer {name} for download: {e:?}");
+    }
+}
+
+/// Whether the page's "Print a marker" button was pressed since the last call.
+pub fn take_print_request() -> bool {
+    PRINT_REQUESTED.with(|p| p.replace(false))
+}
+
+/// The page's `<button id="cgar-print-marker">`: pressed, it asks the live AR scene for a
+/// sheet (the scene's marker id, dictionary and side); shown while that scene is open.
+fn watch_print_button() {
+    let Some(button) = document().and_then(|d| d.get_element_by_id("cgar-print-marker")) else {
+        return;
+    };
+    let on_click = Closure::<dyn FnMut()>::new(move || {
+        PRINT_REQUESTED.with(|p| p.set(true));
+        CONTEXT.with(|c| {
+            if let Some(ctx) = c.borrow().as_ref() {
+                ctx.request_repaint();
+            }
+        });
+    });
+    let _ = button.add_event_listener_with_callback("click", on_click.as_ref().unchecked_ref());
+    on_click.forget(); // lives as long as the page
+}
+
+/// Shows the print button only on the live AR scene.
+fn show_print_button(scene: &str) {
+    if let Some(button) = document()
+        .and_then(|d| d.get_element_by_id("cgar-print-marker"))
+        .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
+    {
+        let display = if scene == "live-ar" { "block" } else { "none" };
+        let _ = button.style().set_property("display", display);
     }
 }

@@ -114,6 +114,17 @@ pub fn marker_sheet(dict: &MarkerDictionary, params: &MarkerSheetParams) -> Resu
     })
 }
 
+/// The sheet as an 8-bit grey PNG file's bytes, its resolution in the `pHYs` chunk (what the
+/// web page offers as a download).
+pub fn marker_sheet_png(sheet: &MarkerSheet) -> Result<Vec<u8>> {
+    let mut bytes = Vec::new();
+    encode(sheet, &mut bytes).map_err(|source| RenderError::WritePng {
+        path: "memory".to_string(),
+        source,
+    })?;
+    Ok(bytes)
+}
+
 /// Writes the sheet as an 8-bit grey PNG with its resolution in the `pHYs` chunk.
 pub fn write_marker_sheet(sheet: &MarkerSheet, path: &Path) -> Result<()> {
     let write_error = |source: png::EncodingError| RenderError::WritePng {
@@ -122,7 +133,11 @@ pub fn write_marker_sheet(sheet: &MarkerSheet, path: &Path) -> Result<()> {
     };
     let file =
         std::fs::File::create(path).map_err(|e| write_error(png::EncodingError::IoError(e)))?;
-    let mut enc = png::Encoder::new(BufWriter::new(file), sheet.image.width, sheet.image.height);
+    encode(sheet, BufWriter::new(file)).map_err(write_error)
+}
+
+fn encode(sheet: &MarkerSheet, out: impl std::io::Write) -> Result<(), png::EncodingError> {
+    let mut enc = png::Encoder::new(out, sheet.image.width, sheet.image.height);
     enc.set_color(png::ColorType::Grayscale);
     enc.set_depth(png::BitDepth::Eight);
     let per_metre = (sheet.dpi / 0.0254).round() as u32;
@@ -131,11 +146,9 @@ pub fn write_marker_sheet(sheet: &MarkerSheet, path: &Path) -> Result<()> {
         yppu: per_metre,
         unit: png::Unit::Meter,
     }));
-    let mut writer = enc.write_header().map_err(write_error)?;
-    writer
-        .write_image_data(&sheet.image.data)
-        .map_err(write_error)?;
-    writer.finish().map_err(write_error)
+    let mut writer = enc.write_header()?;
+    writer.write_image_data(&sheet.image.data)?;
+    writer.finish()
 }
 
 /// 5×7 capitals, digits and a little punctuation, rows top to bottom, bit 4 the leftmost
@@ -252,6 +265,11 @@ mod tests {
         assert_eq!(
             (reader.info().width, reader.info().height),
             (sheet.image.width, sheet.image.height)
+        );
+        // the bytes the web page downloads are the file's bytes
+        assert_eq!(
+            marker_sheet_png(&sheet).unwrap(),
+            std::fs::read(&path).unwrap()
         );
         std::fs::remove_dir_all(&dir).unwrap();
     }

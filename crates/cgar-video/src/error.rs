@@ -49,6 +49,15 @@ pub enum VideoError {
     /// Settings of a frame source that cannot work.
     #[error("invalid frame source settings: {0}")]
     Settings(String),
+    /// No camera can be used: none is connected, it is busy, or the page may not use one.
+    #[error("no camera: {0}")]
+    NoCamera(String),
+    /// The user or the browser refused the camera permission.
+    #[error("camera refused: {0}")]
+    CameraDenied(String),
+    /// The camera was opened but reading it failed.
+    #[error("camera: {0}")]
+    Camera(String),
     /// A grey image the frame could not become.
     #[error(transparent)]
     Math(#[from] cgar_math::MathError),

@@ -8,19 +8,27 @@
 //!   [`GrayImage`](cgar_math::tracking::GrayImage), reusing its buffer;
 //! - [`SyntheticCamera`]: a marker on a table seen by a swaying camera, with the true pose of
 //!   every frame, drawn on the CPU;
+//! - [`track_line`]: the tracker's JSON line per frame (the `track` example, the web page's
+//!   `cgar-track` log);
 //! - [`Y4mReader`] and [`Y4mWriter`]: YUV4MPEG2 files, the format Chromium's fake camera
 //!   plays and ffmpeg writes with `-f yuv4mpegpipe`.
 
 #![warn(missing_docs)]
 
+#[cfg(target_arch = "wasm32")]
+mod browser;
 mod error;
 mod pixel;
 mod synthetic;
+mod track_line;
 mod y4m;
 
+#[cfg(target_arch = "wasm32")]
+pub use browser::BrowserCamera;
 pub use error::{Result, VideoError};
 pub use pixel::{Frame, PixelFormat};
 pub use synthetic::{SyntheticCamera, SyntheticParams};
+pub use track_line::{TrackedMarker, track_line};
 pub use y4m::{Y4mColorSpace, Y4mHeader, Y4mReader, Y4mWriter};
 
 /// A source of video frames, read one after another.
@@ -28,6 +36,7 @@ pub use y4m::{Y4mColorSpace, Y4mHeader, Y4mReader, Y4mWriter};
 /// The frame borrows the source's own buffer, so the next call may overwrite it: convert (or
 /// copy) what you keep before asking for the next one.
 pub trait FrameSource {
-    /// The next frame, `Ok(None)` at the end of the stream (a camera never ends).
+    /// The next frame; `Ok(None)` when there is none: at the end of a file, or while a live
+    /// source (a camera, which never ends) has no new frame yet.
     fn next_frame(&mut self) -> Result<Option<Frame<'_>>>;
 }

@@ -1,6 +1,8 @@
 //! Scene 3.3 (live): AR on camera frames (Skript 3.2.2's *vuforia* camera module: the view
-//! matrix comes from tracking; Skript 3.3). Frames come from a [`FrameSource`] — the synthetic
-//! camera by default, a `.y4m` video with `--video FILE` — and are shown as they are; every
+//! matrix comes from tracking; Skript 3.3). Frames come from a [`FrameSource`] — in the
+//! browser the page's camera (the synthetic camera when there is none or it is refused), on
+//! the desktop the synthetic camera or a `.y4m` video with `--video FILE` — and are shown as
+//! they are; every
 //! marker found is outlined with its id, its pose is solved (IPPE + Levenberg–Marquardt) and
 //! a cube with the marker's axes is drawn over the frame with **V = the tracked pose**.
 //! Nothing is read back: the frame is uploaded as a texture, the virtual layer is drawn on
@@ -14,9 +16,11 @@ use cgar_math::tracking::{
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{LineVertex, axes_lines};
 use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material, Overlay};
+#[cfg(target_arch = "wasm32")]
+use cgar_video::BrowserCamera;
 #[cfg(not(target_arch = "wasm32"))]
 use cgar_video::Y4mReader;
-use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams};
+use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams, TrackedMarker};
 
 use super::{LECTURE, Lazy, Preset, error_label, matrix_ui};
 use crate::gfx::Gfx;
@@ -55,6 +59,9 @@ pub struct LiveArSettings {
     pub detector: DetectorParams,
     /// Hold the current frame.
     pub paused: bool,
+    /// Write every camera frame's tracking as a `cgar-track {json}` console line (the page's
+    /// `&log=track`; the line is the `track` example's). Default off.
+    pub log_track: bool,
 }
 
 impl Default for LiveArSettings {
@@ -69,6 +76,7 @@ impl Default for LiveArSettings {
             filter: OneEuroParams::default(),
             detector: DetectorParams::default(),
             paused: false,
+            log_track: false,
         }
     }
 }
@@ -96,6 +104,9 @@ impl LiveArSettings {
 pub enum Source {
     /// The CPU synthetic camera (a marker on a table, a swaying camera).
     Synthetic(Box<SyntheticCamera>),
+    /// The page's camera (browser).
+    #[cfg(target_arch = "wasm32")]
+    Camera(Box<BrowserCamera>),
     /// A `.y4m` file, looped (desktop).
     #[cfg(not(target_arch = "wasm32"))]
     Video {
@@ -145,6 +156,19 @@ pub struct LiveArScene {
     pub fps: f64,
     /// Why the last frame could not be processed.
     pub error: Option<String>,
+    /// Why the camera is not used (none, refused), shown over the view.
+    pub camera_note: Option<String>,
+    /// The id the "Print a marker" button prints.
+    pub print_id: usize,
+    /// What the last print did.
+    pub print_message: Option<String>,
+    #[cfg(target_arch = "wasm32")]
+    camera_asked: bool,
+    #[cfg(target_arch = "wasm32")]
+    clock: web_time::Instant,
+    #[cfg(target_arch = "wasm32")]
+    camera_ms: Vec<f64>,
+    last_update: Option<web_time::Instant>,
     /// Where the frame was last shown (points): frame pixel (u, v) is at
     /// `min + (u + ½, v + ½) · width / frame width`.
     pub frame_rect: Option<egui::Rect>,
@@ -171,6 +195,16 @@ impl Default for LiveArScene {
             pose_ms: 0.0,
             fps: 0.0,
             error: None,
+            camera_note: None,
+            print_id: 7,
+            print_message: None,
+            #[cfg(target_arch = "wasm32")]
+            camera_asked: false,
+            #[cfg(target_arch = "wasm32")]
+            clock: web_time::Instant::now(),
+            #[cfg(target_arch = "wasm32")]
+            camera_ms: Vec::new(),
+            last_update: None,
             frame_rect: None,
             frame_dirty: false,
             texture: None,
@@ -220,7 +254,33 @@ impl LiveArScene {
     pub fn step(&mut self) -> Result<bool, String> {
         let source = self.source.as_mut().map_err(|e| e.clone())?;
         let frame_dt;
+        #[cfg_attr(not(target_arch = "wasm32"), allow(unused_mut))]
+        let mut camera_frame: Option<u64> = None;
         match source {
+            #[cfg(target_arch = "wasm32")]
+            Source::Camera(cam) => match cam.next_frame() {
+                Ok(None) => return Ok(false),
+                Ok(Some(f)) => {
+                    // a camera's stream time is the wall clock
+                    let now = self.clock.elapsed().as_secs_f64();
+                    frame_dt = (now - self.time).max(1e-3);
+                    self.time = now - frame_dt;
+                    camera_frame = Some(f.index);
+                    if f.index == 0 {
+                        crate::web::camera_message(&format!("playing {}×{}", f.width, f.height));
+                    }
+                    f.to_gray(&mut self.gray).map_err(|e| e.to_string())?;
+                }
+                Err(e) => {
+                    // no camera or refused: say so, and go on with the synthetic one
+                    let note = format!("{e} — showing the synthetic camera instead");
+                    crate::web::camera_message(&note);
+                    self.camera_note = Some(note);
+                    self.source = synthetic();
+                    self.tracks.clear();
+                    return Ok(false);
+                }
+            },
             Source::Synthetic(cam) => {
                 frame_dt = 1.0 / cam.params().fps;
                 let f = cam.next_frame().map_err(|e| e.to_string())?;
@@ -252,11 +312,18 @@ impl LiveArScene {
             detect_markers(&self.gray, dict, &self.settings.detector).map_err(|e| e.to_string())?;
         self.detect_ms = started.elapsed().as_secs_f64() * 1e3;
         let started = web_time::Instant::now();
+        let mut solved = Vec::with_capacity(found.len());
         for d in &found {
             let Ok(poses) = solve_square_marker(&k, self.settings.marker_side, &d.corners) else {
                 continue;
             };
             let raw = poses.best.pose;
+            solved.push(TrackedMarker {
+                id: d.id,
+                corners: d.corners,
+                pose: raw,
+                rms_px: poses.best.reprojection_rms,
+            });
             let i = match self.tracks.iter().position(|t| t.id == d.id) {
                 Some(i) => i,
                 None => {
@@ -289,7 +356,70 @@ impl LiveArScene {
         let now = self.time;
         self.tracks.retain(|t| now - t.last_seen <= STALE_AFTER_S);
         self.tracks.sort_by_key(|t| t.id);
+        #[cfg(target_arch = "wasm32")]
+        if camera_frame.is_some() {
+            // detection + pose per camera frame, the median so far, for the page's tests
+            self.camera_ms.push(self.detect_ms + self.pose_ms);
+            if self.camera_ms.len() > 1000 {
+                self.camera_ms.remove(0);
+            }
+            let mut sorted = self.camera_ms.clone();
+            sorted.sort_by(f64::total_cmp);
+            crate::web::track_timing(sorted[sorted.len() / 2], sorted.len());
+        }
+        #[cfg(target_arch = "wasm32")]
+        if let Some(index) = camera_frame
+            && self.settings.log_track
+        {
+            crate::web::console_log(&format!(
+                "cgar-track {}",
+                cgar_video::track_line(index, &solved)
+            ));
+        }
+        #[cfg(not(target_arch = "wasm32"))]
+        let _ = (camera_frame, solved);
         Ok(true)
+    }
+
+    /// The marker sheet the "Print a marker" button makes: [`Self::print_id`] of the
+    /// dictionary at the marker side set (millimetres), 300 dpi; the PNG's bytes and a file
+    /// name.
+    pub fn print_sheet(&self) -> Result<(String, Vec<u8>), String> {
+        use cgar_render::marker_sheet::{MarkerSheetParams, marker_sheet, marker_sheet_png};
+        let dict =
+            MarkerDictionary::by_name(self.settings.dictionary).map_err(|e| e.to_string())?;
+        let params = MarkerSheetParams {
+            id: self.print_id,
+            side_mm: (self.settings.marker_side * 1000.0).round(),
+            ..MarkerSheetParams::default()
+        };
+        let sheet = marker_sheet(dict, &params).map_err(|e| e.to_string())?;
+        let png = marker_sheet_png(&sheet).map_err(|e| e.to_string())?;
+        let name = format!(
+            "marker-{}-{}-{}mm.png",
+            self.settings.dictionary, self.print_id, params.side_mm
+        );
+        Ok((name, png))
+    }
+
+    /// Makes the sheet and hands it over: a download in the browser, a file in the working
+    /// folder on the desktop.
+    fn print(&mut self) {
+        self.print_message = Some(match self.print_sheet() {
+            Ok((name, png)) => {
+                #[cfg(target_arch = "wasm32")]
+                {
+                    crate::web::download(&name, &png, "image/png");
+                    format!("downloaded {name}")
+                }
+                #[cfg(not(target_arch = "wasm32"))]
+                match std::fs::write(&name, &png) {
+                    Ok(()) => format!("wrote {name} in the working folder"),
+                    Err(e) => format!("cannot write {name}: {e}"),
+                }
+            }
+            Err(e) => format!("cannot print: {e}"),
+        });
     }
 
     /// The tracks seen in the latest frame (older ones are kept for [`STALE_AFTER_S`] but
@@ -502,14 +632,74 @@ impl super::Scene for LiveArScene {
         Some(LiveArScene::open_video(self, path))
     }
 
-    fn update(&mut self, _gfx: Option<&Gfx>, dt: f32) {
-        if dt > 0.0 {
-            let rate = 1.0 / dt as f64;
-            self.fps = if self.fps == 0.0 {
-                rate
-            } else {
-                0.9 * self.fps + 0.1 * rate
-            };
+    fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), String> {
+        let number = |key: &str| -> Result<Option<f64>, String> {
+            match get(key) {
+                None => Ok(None),
+                Some(v) => match v.parse::<f64>() {
+                    Ok(x) if x.is_finite() => Ok(Some(x)),
+                    _ => Err(format!("{key}={v:?} is not a number")),
+                },
+            }
+        };
+        let s = &mut self.settings;
+        if let Some(name) = get("dictionary") {
+            s.dictionary = MarkerDictionary::NAMES
+                .iter()
+                .copied()
+                .find(|n| *n == name)
+                .ok_or_else(|| {
+                    format!(
+                        "dictionary={name:?} is none of {}",
+                        MarkerDictionary::NAMES.join(", ")
+                    )
+                })?;
+        }
+        if let Some(side) = number("side")? {
+            if side <= 0.0 {
+                return Err(format!("side={side} must be a positive number of metres"));
+            }
+            s.marker_side = side;
+        }
+        let k = [number("fx")?, number("fy")?, number("cx")?, number("cy")?];
+        match k {
+            [None, None, None, None] => {}
+            [Some(fx), Some(fy), Some(cx), Some(cy)] => {
+                let k = Pinhole::new(fx, fy, cx, cy).map_err(|e| format!("fx fy cx cy: {e}"))?;
+                s.intrinsics = IntrinsicsInput::Typed(k);
+            }
+            _ => return Err("fx, fy, cx and cy go together: give all four or none".into()),
+        }
+        match get("log").as_deref() {
+            None => {}
+            Some("track") => s.log_track = true,
+            Some(v) => return Err(format!("log={v:?}: the one log is log=track")),
+        }
+        Ok(())
+    }
+
+    fn update(&mut self, _gfx: Option<&Gfx>, _dt: f32) {
+        // frames per second of the app itself (wall clock, not the fixed simulation step)
+        let now = web_time::Instant::now();
+        if let Some(last) = self.last_update.replace(now) {
+            let dt = (now - last).as_secs_f64();
+            if dt > 0.0 {
+                self.fps = if self.fps == 0.0 {
+                    1.0 / dt
+                } else {
+                    0.9 * self.fps + 0.1 / dt
+                };
+            }
+        }
+        #[cfg(target_arch = "wasm32")]
+        if !self.camera_asked {
+            self.camera_asked = true;
+            crate::web::camera_message("starting");
+            self.source = Ok(Source::Camera(Box::new(BrowserCamera::open())));
+        }
+        #[cfg(target_arch = "wasm32")]
+        if crate::web::take_print_request() {
+            self.print();
         }
         if self.settings.paused && self.frames > 0 {
             return;
@@ -520,9 +710,17 @@ impl super::Scene for LiveArScene {
     fn panel(&mut self, ui: &mut egui::Ui) {
         let s = &mut self.settings;
         ui.label(match &self.source {
+            Ok(Source::Synthetic(_)) if cfg!(target_arch = "wasm32") => {
+                "source: synthetic camera".to_string()
+            }
             Ok(Source::Synthetic(_)) => {
                 "source: synthetic camera (run with --video FILE.y4m for a video)".to_string()
             }
+            #[cfg(target_arch = "wasm32")]
+            Ok(Source::Camera(cam)) => match cam.size() {
+                Some((w, h)) => format!("source: camera, {w}×{h}"),
+                None => "source: camera (starting: allow it in the browser)".to_string(),
+            },
             #[cfg(not(target_arch = "wasm32"))]
             Ok(Source::Video { path, .. }) => format!("source: {path}"),
             Err(e) => format!("source: none ({e})"),
@@ -612,6 +810,22 @@ impl super::Scene for LiveArScene {
             }
         }
         ui.separator();
+        let n = MarkerDictionary::by_name(s.dictionary).map_or(1, |d| d.len());
+        ui.horizontal(|ui| {
+            ui.add(egui::DragValue::new(&mut self.print_id).range(0..=n - 1).prefix("id "));
+            if ui
+                .button("Print a marker")
+                .on_hover_text("a 300 dpi PNG of this marker at the side set above, id and side written under it")
+                .clicked()
+            {
+                self.print_id = self.print_id.min(n - 1);
+                self.print();
+            }
+        });
+        if let Some(m) = &self.print_message {
+            ui.label(m);
+        }
+        ui.separator();
         ui.label(format!(
             "frame {} · {}×{}",
             self.frames, self.gray.width, self.gray.height
@@ -652,6 +866,9 @@ impl super::Scene for LiveArScene {
     fn view(&mut self, ui: &mut egui::Ui, gfx: Option<&Gfx>) {
         if let Err(e) = &self.source {
             error_label(ui, e);
+        }
+        if let Some(note) = &self.camera_note {
+            error_label(ui, note);
         }
         self.draw_frame(ui, gfx);
     }
@@ -755,5 +972,84 @@ mod tests {
                 .contains("/no/such.y4m")
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The page's options: each sets what it names, a bad one is an error naming it, and
+    /// the intrinsics come all four or not at all.
+    #[test]
+    fn url_options_set_the_tracker_or_name_their_problem() {
+        use super::super::Scene;
+        let options = |pairs: &'static [(&'static str, &'static str)]| {
+            move |k: &str| {
+                pairs
+                    .iter()
+                    .find(|(key, _)| *key == k)
+                    .map(|(_, v)| v.to_string())
+            }
+        };
+        let mut scene = LiveArScene::default();
+        scene
+            .configure(&options(&[
+                ("dictionary", "aruco-6x6-250"),
+                ("side", "0.08"),
+                ("fx", "610"),
+                ("fy", "612.5"),
+                ("cx", "300"),
+                ("cy", "200.25"),
+                ("log", "track"),
+                ("scene", "live-ar"),
+            ]))
+            .unwrap();
+        let s = &scene.settings;
+        assert_eq!(
+            (s.dictionary, s.marker_side, s.log_track),
+            ("aruco-6x6-250", 0.08, true)
+        );
+        assert_eq!(
+            s.intrinsics,
+            IntrinsicsInput::Typed(Pinhole {
+                fx: 610.0,
+                fy: 612.5,
+                cx: 300.0,
+                cy: 200.25
+            })
+        );
+        let err = |pairs| {
+            LiveArScene::default()
+                .configure(&options(pairs))
+                .unwrap_err()
+        };
+        assert!(err(&[("dictionary", "aruco-9x9")]).contains("aruco-9x9"));
+        assert!(err(&[("side", "big")]).contains("side"));
+        assert!(err(&[("side", "-1")]).contains("positive"));
+        assert!(err(&[("fx", "800")]).contains("all four"));
+        assert!(err(&[("fx", "0"), ("fy", "1"), ("cx", "1"), ("cy", "1")]).contains("fx fy cx cy"));
+        assert!(err(&[("log", "everything")]).contains("log=track"));
+        // nothing given: the defaults stay
+        let mut plain = LiveArScene::default();
+        plain.configure(&|_| None).unwrap();
+        assert_eq!(plain.settings, LiveArSettings::default());
+    }
+
+    /// "Print a marker": the PNG's bytes decode (by the image crate) to a sheet on which the
+    /// detector finds the marker asked for, and the name says what it is.
+    #[test]
+    fn the_printed_sheet_holds_the_marker_asked_for() {
+        let mut scene = LiveArScene {
+            print_id: 23,
+            ..LiveArScene::default()
+        };
+        scene.settings.marker_side = 0.04;
+        let (name, png) = scene.print_sheet().unwrap();
+        assert_eq!(name, "marker-aruco-4x4-50-23-40mm.png");
+        let img = image::load_from_memory(&png).unwrap().to_luma8();
+        // 40 mm at 300 dpi: 472 px of black square, margins around it
+        assert!(img.width() > 472 && img.height() > 472);
+        let gray = GrayImage::new(img.width(), img.height(), img.into_raw()).unwrap();
+        let dict = MarkerDictionary::by_name("aruco-4x4-50").unwrap();
+        let found = detect_markers(&gray, dict, &DetectorParams::default()).unwrap();
+        assert_eq!(found.iter().map(|d| d.id).collect::<Vec<_>>(), [23]);
+        scene.print_id = 50; // aruco-4x4-50 has ids 0..=49
+        assert!(scene.print_sheet().is_err());
     }
 }

@@ -85,6 +85,12 @@ pub trait Scene: Any {
     }
     /// Forgets an opened model.
     fn close_model(&mut self) {}
+    /// Reads the scene's own options from `get` (the web page's URL parameters, `&key=value`):
+    /// an unknown key is not the scene's and is ignored, a bad value is an error naming it.
+    fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), String> {
+        let _ = get;
+        Ok(())
+    }
     /// Plays a video file (`--video FILE.y4m`); scenes that take video return `Some`.
     #[cfg(not(target_arch = "wasm32"))]
     fn open_video(&mut self, path: &str) -> Option<Result<(), String>> {
