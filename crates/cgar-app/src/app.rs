@@ -156,14 +156,14 @@ impl CgarApp {
         }
     }
 
-    /// Hands the video at `path` to the current scene; an error when it takes none or cannot
-    /// read it (desktop: a browser has no files to name).
+    /// Hands a video file or camera to the current scene; an error when it takes none or
+    /// cannot open it (desktop: a browser has no files to name).
     #[cfg(not(target_arch = "wasm32"))]
-    pub fn open_video(&mut self, path: &str) -> Result<(), String> {
+    pub fn open_video(&mut self, input: &crate::scenes::VideoInput) -> Result<(), String> {
         let scene = &mut self.scenes[self.current];
         let name = scene.name();
         scene
-            .open_video(path)
+            .open_video(input)
             .unwrap_or_else(|| Err(format!("scene {name} shows no video")))
     }
 
@@ -1119,17 +1119,11 @@ mod tests {
         assert_eq!(scenes_seen, all, "a scene without a preset test");
     }
 
-    /// The live AR scene draws its cube where the synthetic camera's *true* pose puts it:
-    /// points of the cube's top face (marker coordinates (±0.4s, ±0.4s, s)), projected by
-    /// hand through K and the true camera_from_marker, are the cube's orange on screen; points
-    /// of the table well beside it ((±1.5s, ±1.5s, 0)) are not. The oracle is proven by
-    /// perturbation: with the pose turned 6° about the camera's y axis (the picture moved by
-    /// ~5 cm at 0.45 m) the same sampling no longer finds the cube everywhere it should.
+    /// The live AR scene draws its cube where the synthetic camera's *true* pose puts it
+    /// (the oracle: [`assert_cube_at`]).
     #[test]
     fn the_live_ar_cube_stands_where_the_true_pose_puts_it() {
         use crate::scenes::live_ar::Source;
-        use cgar_math::glam::{DMat3, DVec3};
-        use cgar_math::tracking::Pose;
         if gpu_or_skip("the_live_ar_cube_stands_where_the_true_pose_puts_it").is_none() {
             return;
         }
@@ -1142,7 +1136,65 @@ mod tests {
         let Ok(Source::Synthetic(cam)) = &scene.source else {
             panic!("the synthetic camera")
         };
-        let truth = cam.truth();
+        assert_cube_at(&img, scene, &cam.truth());
+    }
+
+    /// The same oracle on the file source (`--video FILE.y4m`): frames of the synthetic camera
+    /// written to a `.y4m` (grey luma, as a camera's video would be), played back by the
+    /// scene, and the cube drawn where the pose of the frame on screen puts it.
+    #[test]
+    fn the_live_ar_cube_on_a_video_file_stands_where_its_true_pose_puts_it() {
+        use crate::scenes::VideoInput;
+        use cgar_math::tracking::GrayImage;
+        use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams, Y4mWriter};
+        if gpu_or_skip("the_live_ar_cube_on_a_video_file_stands_where_its_true_pose_puts_it")
+            .is_none()
+        {
+            return;
+        }
+        let mut cam = SyntheticCamera::new(SyntheticParams::default()).expect("camera");
+        let (mut bytes, mut truths) = (Vec::new(), Vec::new());
+        let mut w = Y4mWriter::new(&mut bytes, 640, 480, (30, 1)).expect("writer");
+        let mut gray = GrayImage::new(1, 1, vec![0]).expect("image");
+        for _ in 0..24 {
+            let f = cam.next_frame().expect("frame").expect("a frame");
+            f.to_gray(&mut gray).expect("grey");
+            w.write_gray(&gray.data).expect("write");
+            truths.push(cam.truth());
+        }
+        w.finish().expect("finish");
+        let path =
+            std::env::temp_dir().join(format!("cgar-live-ar-file-{}.y4m", std::process::id()));
+        std::fs::write(&path, &bytes).expect("write the video");
+        let mut h = harness("live-ar");
+        h.state_mut()
+            .open_video(&VideoInput::File(path.display().to_string()))
+            .expect("opens");
+        // well into the sway: frame 10 onwards differs from the synthetic start
+        h.run_steps(12);
+        h.get_by_label("pause").click();
+        h.run_steps(3);
+        let img = h.render().expect("render");
+        let scene = h.state().scene_as::<LiveArScene>().expect("live-ar");
+        let shown = scene.frames as usize - 1;
+        assert!(shown >= 10, "frame {shown}");
+        assert_cube_at(&img, scene, &truths[shown]);
+        std::fs::remove_file(&path).expect("clean up");
+    }
+
+    /// The oracle of the two tests above: points of the cube's top face ((0,0,s) and four points
+    /// around it at ±0.4s, marker frame), projected by hand through K and the true
+    /// camera_from_marker, are the cube's orange on screen; points of the table well beside it
+    /// ((±1.5s, ±1.5s, 0)) are not. Proven by perturbation: with the pose turned 6° about the
+    /// camera's y axis (the picture moved by ~5 cm at 0.45 m) the same sampling no longer finds
+    /// the cube everywhere it should.
+    fn assert_cube_at(
+        img: &image::RgbaImage,
+        scene: &LiveArScene,
+        truth: &cgar_math::tracking::Pose,
+    ) {
+        use cgar_math::glam::{DMat3, DVec3};
+        use cgar_math::tracking::Pose;
         let k = scene.settings.pinhole(640, 480).expect("K");
         let rect = scene.frame_rect.expect("the frame was shown");
         let s = scene.settings.marker_side;
@@ -1169,10 +1221,10 @@ mod tests {
             .map(|&(a, b)| DVec3::new(a * s, b * s, 0.0))
             .collect();
         for p in &top {
-            assert!(orange(&truth, *p), "no cube at {p} of the true pose");
+            assert!(orange(truth, *p), "no cube at {p} of the true pose");
         }
         for p in &table {
-            assert!(!orange(&truth, *p), "cube colour on the table at {p}");
+            assert!(!orange(truth, *p), "cube colour on the table at {p}");
         }
         let turned = Pose {
             rotation: DMat3::from_rotation_y(6f64.to_radians()) * truth.rotation,

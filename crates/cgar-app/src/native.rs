@@ -1,7 +1,7 @@
 //! The desktop start: the command line (clap), the window (eframe's native runner).
 
 use crate::app::{CgarApp, RunMode};
-use crate::scenes;
+use crate::scenes::{self, VideoInput};
 
 /// What the command line asks for. Flag names and value formats are fixed: scripts and CI
 /// call them.
@@ -50,8 +50,12 @@ struct Cli {
     #[arg(long, value_name = "FILE.png")]
     out: Option<std::path::PathBuf>,
     /// Play a YUV4MPEG2 video (.y4m) in the live AR scene (opens that scene).
-    #[arg(long, value_name = "FILE.y4m")]
+    #[arg(long, value_name = "FILE.y4m", conflicts_with = "camera")]
     video: Option<String>,
+    /// Track desktop camera INDEX (0 is the first) in the live AR scene (opens that scene);
+    /// needs a build with `--features camera`.
+    #[arg(long, value_name = "INDEX")]
+    camera: Option<u32>,
     /// Window size in logical pixels, each side 64..=8192.
     #[arg(long, value_name = "WxH", default_value = "1280x720", value_parser = parse_size)]
     size: Size,
@@ -117,7 +121,7 @@ fn check_preset(scene: &str, id: &str) -> Result<(), String> {
 /// What the window opens on.
 struct Start {
     scene: String,
-    video: Option<String>,
+    video: Option<VideoInput>,
     preset: Option<String>,
     mode: RunMode,
     size: [f32; 2],
@@ -194,14 +198,28 @@ fn parse_args() -> Option<Start> {
             )
             .exit();
     }
-    let scene = if cli.video.is_some() {
+    let video = match (cli.video, cli.camera) {
+        (Some(path), _) => Some(VideoInput::File(path)),
+        (None, Some(index)) => Some(VideoInput::Camera(index)),
+        (None, None) => None,
+    };
+    #[cfg(not(feature = "camera"))]
+    if cli.camera.is_some() {
+        <Cli as clap::CommandFactory>::command()
+            .error(
+                clap::error::ErrorKind::InvalidValue,
+                crate::scenes::live_ar::NO_CAMERA_FEATURE,
+            )
+            .exit();
+    }
+    let scene = if video.is_some() {
         "live-ar".to_string()
     } else {
         cli.scene
     };
     Some(Start {
         scene,
-        video: cli.video,
+        video,
         preset: cli.preset,
         mode,
         size: cli.size.0,
@@ -252,10 +270,11 @@ pub fn main() -> std::process::ExitCode {
                 // checked against the scene's presets above
                 app.load_preset(id);
             }
-            if let Some(path) = &video
-                && let Err(e) = app.open_video(path)
+            if let Some(input) = &video
+                && let Err(e) = app.open_video(input)
             {
-                // read once before the window opened, so only a file changed since lands here
+                // a file was read once before the window opened, so only one changed since
+                // lands here; a camera that cannot be opened is said here and in the view
                 eprintln!("error: {e}");
             }
             Ok(Box::new(app.in_window()))

@@ -17,6 +17,8 @@
 
 #[cfg(target_arch = "wasm32")]
 mod browser;
+#[cfg(all(feature = "camera", not(target_arch = "wasm32")))]
+mod desktop;
 mod error;
 mod pixel;
 mod synthetic;
@@ -25,6 +27,8 @@ mod y4m;
 
 #[cfg(target_arch = "wasm32")]
 pub use browser::BrowserCamera;
+#[cfg(all(feature = "camera", not(target_arch = "wasm32")))]
+pub use desktop::DesktopCamera;
 pub use error::{Result, VideoError};
 pub use pixel::{Frame, PixelFormat};
 pub use synthetic::{SyntheticCamera, SyntheticParams};

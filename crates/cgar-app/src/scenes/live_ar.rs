@@ -16,15 +16,35 @@ use cgar_math::tracking::{
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{LineVertex, axes_lines};
 use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material, Overlay};
+/// The camera this build can open: the page's in the browser, nokhwa's with `camera`.
 #[cfg(target_arch = "wasm32")]
-use cgar_video::BrowserCamera;
+type Camera = cgar_video::BrowserCamera;
+#[cfg(all(feature = "camera", not(target_arch = "wasm32")))]
+type Camera = cgar_video::DesktopCamera;
 #[cfg(not(target_arch = "wasm32"))]
 use cgar_video::Y4mReader;
 use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams, TrackedMarker};
 
+#[cfg(not(target_arch = "wasm32"))]
+use super::VideoInput;
 use super::{LECTURE, Lazy, Preset, error_label, matrix_ui};
 use crate::gfx::Gfx;
 use crate::view3d::{Frame3d, View3d, ViewCamera};
+
+/// What a build without the desktop camera says to `--camera`.
+#[cfg(all(not(target_arch = "wasm32"), not(feature = "camera")))]
+pub const NO_CAMERA_FEATURE: &str = "this cgar-app was built without the desktop camera: \
+     build it with `cargo run --release -p cgar-app --features camera`";
+
+/// The camera's state where the page shows it (`data-cgar-camera`); the desktop shows it in
+/// the panel only.
+#[cfg(any(target_arch = "wasm32", feature = "camera"))]
+fn camera_status(message: &str) {
+    #[cfg(target_arch = "wasm32")]
+    crate::web::camera_message(message);
+    #[cfg(not(target_arch = "wasm32"))]
+    let _ = message;
+}
 
 /// A pose older than this is not drawn (seconds of stream time).
 pub const STALE_AFTER_S: f64 = 0.2;
@@ -104,9 +124,9 @@ impl LiveArSettings {
 pub enum Source {
     /// The CPU synthetic camera (a marker on a table, a swaying camera).
     Synthetic(Box<SyntheticCamera>),
-    /// The page's camera (browser).
-    #[cfg(target_arch = "wasm32")]
-    Camera(Box<BrowserCamera>),
+    /// A camera: the page's (browser), or a desktop one (`--camera INDEX`, feature `camera`).
+    #[cfg(any(target_arch = "wasm32", feature = "camera"))]
+    Camera(Box<Camera>),
     /// A `.y4m` file, looped (desktop).
     #[cfg(not(target_arch = "wasm32"))]
     Video {
@@ -164,7 +184,7 @@ pub struct LiveArScene {
     pub print_message: Option<String>,
     #[cfg(target_arch = "wasm32")]
     camera_asked: bool,
-    #[cfg(target_arch = "wasm32")]
+    #[cfg(any(target_arch = "wasm32", feature = "camera"))]
     clock: web_time::Instant,
     #[cfg(target_arch = "wasm32")]
     camera_ms: Vec<f64>,
@@ -200,7 +220,7 @@ impl Default for LiveArScene {
             print_message: None,
             #[cfg(target_arch = "wasm32")]
             camera_asked: false,
-            #[cfg(target_arch = "wasm32")]
+            #[cfg(any(target_arch = "wasm32", feature = "camera"))]
             clock: web_time::Instant::now(),
             #[cfg(target_arch = "wasm32")]
             camera_ms: Vec::new(),
@@ -229,10 +249,27 @@ const PRESETS: &[Preset] = &[
 ];
 
 impl LiveArScene {
-    /// Plays the `.y4m` file at `path` (looped); an unreadable file is an error shown in the
-    /// view, and the scene keeps its last frame.
+    /// Plays `input`: a `.y4m` file (looped), or a desktop camera (feature `camera`). A file
+    /// or camera that cannot be opened is an error, and the scene keeps what it had.
     #[cfg(not(target_arch = "wasm32"))]
-    pub fn open_video(&mut self, path: &str) -> Result<(), String> {
+    pub fn open_video(&mut self, input: &VideoInput) -> Result<(), String> {
+        let path = match input {
+            VideoInput::File(path) => path,
+            #[cfg(feature = "camera")]
+            VideoInput::Camera(index) => {
+                let cam = Camera::open(*index).map_err(|e| {
+                    // the view says so too, and the synthetic camera goes on
+                    self.camera_note = Some(format!("{e} — showing the synthetic camera instead"));
+                    e.to_string()
+                })?;
+                self.source = Ok(Source::Camera(Box::new(cam)));
+                self.camera_note = None;
+                self.tracks.clear();
+                return Ok(());
+            }
+            #[cfg(not(feature = "camera"))]
+            VideoInput::Camera(_) => return Err(NO_CAMERA_FEATURE.to_string()),
+        };
         let reader = Y4mReader::open(path).map_err(|e| format!("{path}: {e}"))?;
         let (n, d) = reader.header().frame_rate;
         let fps = if n > 0 && d > 0 {
@@ -254,10 +291,13 @@ impl LiveArScene {
     pub fn step(&mut self) -> Result<bool, String> {
         let source = self.source.as_mut().map_err(|e| e.clone())?;
         let frame_dt;
-        #[cfg_attr(not(target_arch = "wasm32"), allow(unused_mut))]
+        #[cfg_attr(
+            not(any(target_arch = "wasm32", feature = "camera")),
+            allow(unused_mut)
+        )]
         let mut camera_frame: Option<u64> = None;
         match source {
-            #[cfg(target_arch = "wasm32")]
+            #[cfg(any(target_arch = "wasm32", feature = "camera"))]
             Source::Camera(cam) => match cam.next_frame() {
                 Ok(None) => return Ok(false),
                 Ok(Some(f)) => {
@@ -267,14 +307,14 @@ impl LiveArScene {
                     self.time = now - frame_dt;
                     camera_frame = Some(f.index);
                     if f.index == 0 {
-                        crate::web::camera_message(&format!("playing {}×{}", f.width, f.height));
+                        camera_status(&format!("playing {}×{}", f.width, f.height));
                     }
                     f.to_gray(&mut self.gray).map_err(|e| e.to_string())?;
                 }
                 Err(e) => {
                     // no camera or refused: say so, and go on with the synthetic one
                     let note = format!("{e} — showing the synthetic camera instead");
-                    crate::web::camera_message(&note);
+                    camera_status(&note);
                     self.camera_note = Some(note);
                     self.source = synthetic();
                     self.tracks.clear();
@@ -628,8 +668,8 @@ impl super::Scene for LiveArScene {
     }
 
     #[cfg(not(target_arch = "wasm32"))]
-    fn open_video(&mut self, path: &str) -> Option<Result<(), String>> {
-        Some(LiveArScene::open_video(self, path))
+    fn open_video(&mut self, input: &VideoInput) -> Option<Result<(), String>> {
+        Some(LiveArScene::open_video(self, input))
     }
 
     fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), String> {
@@ -695,7 +735,7 @@ impl super::Scene for LiveArScene {
         if !self.camera_asked {
             self.camera_asked = true;
             crate::web::camera_message("starting");
-            self.source = Ok(Source::Camera(Box::new(BrowserCamera::open())));
+            self.source = Ok(Source::Camera(Box::new(Camera::open())));
         }
         #[cfg(target_arch = "wasm32")]
         if crate::web::take_print_request() {
@@ -716,7 +756,7 @@ impl super::Scene for LiveArScene {
             Ok(Source::Synthetic(_)) => {
                 "source: synthetic camera (run with --video FILE.y4m for a video)".to_string()
             }
-            #[cfg(target_arch = "wasm32")]
+            #[cfg(any(target_arch = "wasm32", feature = "camera"))]
             Ok(Source::Camera(cam)) => match cam.size() {
                 Some((w, h)) => format!("source: camera, {w}×{h}"),
                 None => "source: camera (starting: allow it in the browser)".to_string(),
@@ -949,7 +989,9 @@ mod tests {
         w.finish().unwrap();
         std::fs::write(&path, &bytes).unwrap();
         let mut scene = LiveArScene::default();
-        scene.open_video(path.to_str().unwrap()).unwrap();
+        scene
+            .open_video(&VideoInput::File(path.to_str().unwrap().to_string()))
+            .unwrap();
         let mut drawn = Vec::new();
         for _ in 0..12 {
             assert!(scene.step().unwrap());
@@ -962,12 +1004,14 @@ mod tests {
         // a cut file
         let cut = dir.join("cut.y4m");
         std::fs::write(&cut, &bytes[..bytes.len() / 2 - 10]).unwrap();
-        scene.open_video(cut.to_str().unwrap()).unwrap();
+        scene
+            .open_video(&VideoInput::File(cut.to_str().unwrap().to_string()))
+            .unwrap();
         let err = (0..12).find_map(|_| scene.step().err()).unwrap();
         assert!(err.contains("truncated"), "{err}");
         assert!(
             scene
-                .open_video("/no/such.y4m")
+                .open_video(&VideoInput::File("/no/such.y4m".into()))
                 .unwrap_err()
                 .contains("/no/such.y4m")
         );

@@ -37,6 +37,16 @@ pub struct Preset {
     pub label: &'static str,
 }
 
+/// Video for a scene, named on the desktop's command line.
+#[cfg(not(target_arch = "wasm32"))]
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum VideoInput {
+    /// A YUV4MPEG2 file (`--video FILE.y4m`).
+    File(String),
+    /// A desktop camera by index (`--camera INDEX`, feature `camera`).
+    Camera(u32),
+}
+
 /// The preset every scene has first: the lecture's own example, with its numbers.
 pub const LECTURE: Preset = Preset {
     id: "lecture",
@@ -91,10 +101,11 @@ pub trait Scene: Any {
         let _ = get;
         Ok(())
     }
-    /// Plays a video file (`--video FILE.y4m`); scenes that take video return `Some`.
+    /// Plays a video file (`--video FILE.y4m`) or a desktop camera (`--camera INDEX`);
+    /// scenes that take video return `Some`.
     #[cfg(not(target_arch = "wasm32"))]
-    fn open_video(&mut self, path: &str) -> Option<Result<(), String>> {
-        let _ = path;
+    fn open_video(&mut self, input: &VideoInput) -> Option<Result<(), String>> {
+        let _ = input;
         None
     }
 }
