@@ -882,6 +882,12 @@ mod tests {
                     "~lag added".into(),
                 ],
             ),
+            // CesiumMan on the marker: twice the 0.05 m side tall
+            (
+                "live-ar",
+                "CesiumMan on the marker",
+                vec!["~CesiumMan: 0.100 m tall".into(), "markers = 1".into()],
+            ),
             // Skript 3.3 at eye = (1, 4) (decision 5): u = 128·(±⅕) + 128, ε = 3.6² + 2.4²
             (
                 "tracking",
@@ -1180,6 +1186,72 @@ mod tests {
         assert!(shown >= 10, "frame {shown}");
         assert_cube_at(&img, scene, &truths[shown]);
         std::fs::remove_file(&path).expect("clean up");
+    }
+
+    /// CesiumMan stands on the marker (preset `cesium-man`): his skinned vertices, placed on the
+    /// marker and projected by hand through K and the *true* pose, land on his colour (more
+    /// than 80 % of them; hidden ones and the outline's need not); the table beside the marker
+    /// stays grey. Proven by perturbation: with the pose turned by 6° about the camera's y axis
+    /// fewer than half do.
+    #[test]
+    fn cesium_man_stands_on_the_marker_where_the_true_pose_puts_it() {
+        use crate::scenes::live_ar::Source;
+        use cgar_math::glam::{DMat3, DVec3};
+        use cgar_math::tracking::Pose;
+        if gpu_or_skip("cesium_man_stands_on_the_marker_where_the_true_pose_puts_it").is_none() {
+            return;
+        }
+        let mut h = harness("live-ar");
+        assert!(h.state_mut().load_preset("cesium-man"));
+        h.run_steps(4);
+        h.get_by_label("pause").click();
+        h.run_steps(3);
+        let img = h.render().expect("render");
+        let scene = h.state().scene_as::<LiveArScene>().expect("live-ar");
+        let Ok(Source::Synthetic(cam)) = &scene.source else {
+            panic!("the synthetic camera")
+        };
+        let truth = cam.truth();
+        let k = scene.settings.pinhole(640, 480).expect("K");
+        let rect = scene.frame_rect.expect("the frame was shown");
+        let s = scene.settings.marker_side;
+        let scale = rect.width() as f64 / 640.0;
+        let skin = |pose: &Pose, p: DVec3| {
+            let px = k.project(pose.transform_point(p)).expect("in front");
+            let x = rect.min.x as f64 + (px.x + 0.5) * scale;
+            let y = rect.min.y as f64 + (px.y + 0.5) * scale;
+            let c = img.get_pixel(x as u32, y as u32).0;
+            // the frame is grey (r = g = b); his lit beige is warmer
+            c[0] as i32 >= c[2] as i32 + 10
+        };
+        // every 7th vertex of him as drawn, projected by hand with the true pose: most land
+        // on his colour (the rest are hidden behind him or on the anti-aliased outline)
+        let vertices: Vec<DVec3> = scene.man_in_marker().into_iter().step_by(7).collect();
+        assert!(vertices.len() > 300, "{} vertices", vertices.len());
+        let on = |pose: &Pose| {
+            vertices.iter().filter(|p| skin(pose, **p)).count() as f64 / vertices.len() as f64
+        };
+        let seen = on(&truth);
+        assert!(
+            seen > 0.8,
+            "only {seen:.2} of his vertices land on his colour"
+        );
+        for (a, b) in [(1.5, 1.5), (-1.5, 1.5), (1.5, -1.5), (-1.5, -1.5)] {
+            let p = DVec3::new(a * s, b * s, 0.0);
+            assert!(!skin(&truth, p), "skin colour on the table at {p}");
+        }
+        let turned = Pose {
+            rotation: DMat3::from_rotation_y(6f64.to_radians()) * truth.rotation,
+            translation: DMat3::from_rotation_y(6f64.to_radians()) * truth.translation,
+        };
+        let missed = on(&turned);
+        assert!(
+            missed < 0.5,
+            "the sampling would also accept a picture turned by 6° ({missed:.2})"
+        );
+        eprintln!(
+            "CesiumMan: {seen:.3} of his vertices on skin with the true pose, {missed:.3} turned 6°"
+        );
     }
 
     /// The oracle of the two tests above: points of the cube's top face ((0,0,s) and four points

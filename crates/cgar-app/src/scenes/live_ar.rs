@@ -8,7 +8,7 @@
 //! Nothing is read back: the frame is uploaded as a texture, the virtual layer is drawn on
 //! eframe's device and laid over it.
 
-use cgar_math::glam::{DMat4, DVec2, Mat4, Vec3, Vec4};
+use cgar_math::glam::{DMat4, DVec2, DVec3, Mat4, Vec3, Vec4};
 use cgar_math::tracking::{
     DetectorParams, GPU_FROM_VISION, GrayImage, LECTURE_FROM_VISION, MarkerDictionary,
     OneEuroParams, Pinhole, Pose, PoseFilter, detect_markers, solve_square_marker,
@@ -27,6 +27,7 @@ use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams, TrackedMarker};
 
 #[cfg(not(target_arch = "wasm32"))]
 use super::VideoInput;
+use super::skinning::{Cesium, SKIN_MATERIAL, load_cesium, pose_cesium};
 use super::{LECTURE, Lazy, Preset, error_label, matrix_ui};
 use crate::gfx::Gfx;
 use crate::view3d::{Frame3d, View3d, ViewCamera};
@@ -48,6 +49,16 @@ fn camera_status(message: &str) {
 
 /// A pose older than this is not drawn (seconds of stream time).
 pub const STALE_AFTER_S: f64 = 0.2;
+
+/// What stands on each marker.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum VirtualObject {
+    /// A cube of the marker's side on it (the lecture's first AR object).
+    Cube,
+    /// CesiumMan walking (glTF, linear blend skinning; Skript 6.2), twice the marker's side
+    /// tall.
+    CesiumMan,
+}
 
 /// How the intrinsics are given.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -77,6 +88,8 @@ pub struct LiveArSettings {
     pub filter: OneEuroParams,
     /// The detector's parameters.
     pub detector: DetectorParams,
+    /// What stands on the markers. Default the cube.
+    pub object: VirtualObject,
     /// Hold the current frame.
     pub paused: bool,
     /// Write every camera frame's tracking as a `cgar-track {json}` console line (the page's
@@ -95,6 +108,7 @@ impl Default for LiveArSettings {
             smoothing: false,
             filter: OneEuroParams::default(),
             detector: DetectorParams::default(),
+            object: VirtualObject::Cube,
             paused: false,
             log_track: false,
         }
@@ -195,6 +209,12 @@ pub struct LiveArScene {
     frame_dirty: bool,
     texture: Option<egui::TextureHandle>,
     cube: Lazy<GpuMesh>,
+    cesium: Lazy<Cesium>,
+    /// CesiumMan's clip time, s.
+    cesium_time: f32,
+    /// CesiumMan's skinned space (glTF's, Y-up) to one of marker space: feet on the plane,
+    /// centred, one unit tall along the marker's z (from the bounds of the clip's first frame).
+    cesium_fit: Option<Mat4>,
     view: View3d,
 }
 
@@ -229,6 +249,9 @@ impl Default for LiveArScene {
             frame_dirty: false,
             texture: None,
             cube: Lazy::default(),
+            cesium: Lazy::default(),
+            cesium_time: 0.0,
+            cesium_fit: None,
             view: View3d::default(),
         }
     }
@@ -245,6 +268,10 @@ const PRESETS: &[Preset] = &[
     Preset {
         id: "smoothed",
         label: "1€ filter on",
+    },
+    Preset {
+        id: "cesium-man",
+        label: "CesiumMan on the marker",
     },
 ];
 
@@ -421,6 +448,57 @@ impl LiveArScene {
         Ok(true)
     }
 
+    /// CesiumMan's skinned vertices of the current frame in marker coordinates (metres), as
+    /// drawn on each marker; empty before he is first posed (for the tests' oracle).
+    #[cfg(test)]
+    pub fn man_in_marker(&self) -> Vec<DVec3> {
+        let (Some((_, meshes)), Some(fit)) = (self.cesium.get(), self.cesium_fit) else {
+            return Vec::new();
+        };
+        let m = Mat4::from_scale(Vec3::splat(2.0 * self.settings.marker_side as f32)) * fit;
+        meshes
+            .iter()
+            .flat_map(|(_, cpu)| cpu.positions.iter())
+            .map(|p| m.transform_point3(*p).as_dvec3())
+            .collect()
+    }
+
+    /// CesiumMan loaded on first use, his clip advanced by `dt` and skinned.
+    fn pose_man(&mut self, gfx: &Gfx, dt: f32) -> Result<(), String> {
+        let (skins, meshes) = self.cesium.get_or_init(|| load_cesium(gfx))?;
+        let duration = skins
+            .animations
+            .first()
+            .map_or(1.0, |a| a.duration.max(1e-3));
+        if self.cesium_fit.is_none() {
+            pose_cesium(skins, meshes, gfx, 0.0)?;
+            let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
+            for (_, cpu) in meshes.iter() {
+                for p in &cpu.positions {
+                    lo = lo.min(*p);
+                    hi = hi.max(*p);
+                }
+            }
+            let height = hi.y - lo.y;
+            if !(height.is_finite() && height > 0.0) {
+                return Err("CesiumMan has no height".into());
+            }
+            // glTF is Y-up, the marker's normal is its z: turned +90° about x (y → z), feet
+            // on the marker plane, centred on the marker
+            self.cesium_fit = Some(
+                Mat4::from_rotation_x(std::f32::consts::FRAC_PI_2)
+                    * Mat4::from_scale(Vec3::splat(1.0 / height))
+                    * Mat4::from_translation(Vec3::new(
+                        -0.5 * (lo.x + hi.x),
+                        -lo.y,
+                        -0.5 * (lo.z + hi.z),
+                    )),
+            );
+        }
+        self.cesium_time = (self.cesium_time + dt) % duration;
+        pose_cesium(skins, meshes, gfx, self.cesium_time)
+    }
+
     /// The marker sheet the "Print a marker" button makes: [`Self::print_id`] of the
     /// dictionary at the marker side set (millimetres), 300 dpi; the PNG's bytes and a file
     /// name.
@@ -567,19 +645,37 @@ impl LiveArScene {
         let mut items = Vec::new();
         let mut lines: Vec<LineVertex> = Vec::new();
         let axes = axes_lines(1.5 * s);
+        let man = match (self.settings.object, self.cesium.get(), self.cesium_fit) {
+            (VirtualObject::CesiumMan, Some((_, meshes)), Some(fit)) => Some((meshes, fit)),
+            _ => None,
+        };
         for t in &self.tracks {
             let world_from_marker = (v_inv * t.pose.camera_from_object()).as_mat4();
-            items.push(DrawItem {
-                mesh: cube,
-                world_from_object: world_from_marker
-                    * Mat4::from_translation(Vec3::new(0.0, 0.0, 0.5 * s))
-                    * Mat4::from_scale(Vec3::splat(0.999 * s)),
-                material: Material {
-                    base_color: Vec4::new(0.95, 0.55, 0.15, 1.0),
-                    ..Material::default()
-                },
-                texture: None,
-            });
+            match man {
+                Some((meshes, fit)) => {
+                    for (g, _) in meshes.iter() {
+                        items.push(DrawItem {
+                            mesh: g,
+                            world_from_object: world_from_marker
+                                * Mat4::from_scale(Vec3::splat(2.0 * s))
+                                * fit,
+                            material: SKIN_MATERIAL,
+                            texture: None,
+                        });
+                    }
+                }
+                None => items.push(DrawItem {
+                    mesh: &*cube,
+                    world_from_object: world_from_marker
+                        * Mat4::from_translation(Vec3::new(0.0, 0.0, 0.5 * s))
+                        * Mat4::from_scale(Vec3::splat(0.999 * s)),
+                    material: Material {
+                        base_color: Vec4::new(0.95, 0.55, 0.15, 1.0),
+                        ..Material::default()
+                    },
+                    texture: None,
+                }),
+            }
             lines.extend(axes.iter().map(|a| {
                 LineVertex {
                     position: world_from_marker
@@ -595,7 +691,7 @@ impl LiveArScene {
                 .clip_from_camera_gpu(w, h, 0.01, 50.0)
                 .map_err(|e| e.to_string())?,
         };
-        let light_dir = (v_inv.transform_vector3(cgar_math::glam::DVec3::new(0.3, 0.6, 1.0)))
+        let light_dir = (v_inv.transform_vector3(DVec3::new(0.3, 0.6, 1.0)))
             .normalize()
             .as_vec3();
         let size = (
@@ -650,6 +746,12 @@ impl super::Scene for LiveArScene {
             "smoothed" => {
                 self.settings = LiveArSettings {
                     smoothing: true,
+                    ..LiveArSettings::default()
+                };
+            }
+            "cesium-man" => {
+                self.settings = LiveArSettings {
+                    object: VirtualObject::CesiumMan,
                     ..LiveArSettings::default()
                 };
             }
@@ -718,11 +820,13 @@ impl super::Scene for LiveArScene {
         Ok(())
     }
 
-    fn update(&mut self, _gfx: Option<&Gfx>, _dt: f32) {
+    fn update(&mut self, gfx: Option<&Gfx>, _dt: f32) {
         // frames per second of the app itself (wall clock, not the fixed simulation step)
         let now = web_time::Instant::now();
+        let mut wall_dt = 0.0;
         if let Some(last) = self.last_update.replace(now) {
             let dt = (now - last).as_secs_f64();
+            wall_dt = dt;
             if dt > 0.0 {
                 self.fps = if self.fps == 0.0 {
                     1.0 / dt
@@ -742,6 +846,12 @@ impl super::Scene for LiveArScene {
             self.print();
         }
         if self.settings.paused && self.frames > 0 {
+            return;
+        }
+        if let (VirtualObject::CesiumMan, Some(gfx)) = (self.settings.object, gfx)
+            && let Err(e) = self.pose_man(gfx, wall_dt.min(0.1) as f32)
+        {
+            self.error = Some(e);
             return;
         }
         self.error = self.step().err();
@@ -823,6 +933,24 @@ impl super::Scene for LiveArScene {
                 ));
             }
             Err(e) => error_label(ui, e),
+        }
+        ui.horizontal(|ui| {
+            ui.label("on the marker:");
+            ui.radio_value(&mut s.object, VirtualObject::Cube, "cube");
+            ui.radio_value(&mut s.object, VirtualObject::CesiumMan, "CesiumMan");
+        });
+        if s.object == VirtualObject::CesiumMan {
+            let clip = self
+                .cesium
+                .get()
+                .and_then(|(skins, _)| skins.animations.first())
+                .map_or(0.0, |a| a.duration);
+            ui.label(format!(
+                "CesiumMan: {:.3} m tall (twice the side), t = {:.2} s of his {:.2} s walk",
+                2.0 * s.marker_side,
+                self.cesium_time,
+                clip
+            ));
         }
         ui.checkbox(&mut s.smoothing, "1€ filter");
         if s.smoothing {

@@ -178,9 +178,10 @@ fn cesium_skins() -> Result<GltfSkins, String> {
 }
 
 /// CesiumMan's skins and its meshes on the GPU (with their CPU copies for updates).
-type Cesium = (GltfSkins, Vec<(GpuMesh, Mesh)>);
+pub(crate) type Cesium = (GltfSkins, Vec<(GpuMesh, Mesh)>);
 
-fn load_cesium(gfx: &Gfx) -> Result<Cesium, String> {
+/// CesiumMan's skins, and its meshes uploaded (the skinning scene, the live AR scene).
+pub(crate) fn load_cesium(gfx: &Gfx) -> Result<Cesium, String> {
     let skins = cesium_skins()?;
     let mut meshes = Vec::new();
     for m in &skins.meshes {
@@ -192,6 +193,26 @@ fn load_cesium(gfx: &Gfx) -> Result<Cesium, String> {
         ));
     }
     Ok((skins, meshes))
+}
+
+/// CesiumMan's meshes skinned (linear blend) at time `t` of its first clip and uploaded.
+pub(crate) fn pose_cesium(
+    skins: &GltfSkins,
+    meshes: &mut [(GpuMesh, Mesh)],
+    gfx: &Gfx,
+    t: f32,
+) -> Result<(), String> {
+    for (m, (g, cpu)) in meshes.iter_mut().enumerate() {
+        let (pos, nrm) = skins.skin(m, Some(0), t).map_err(|e| e.to_string())?;
+        cpu.positions = pos;
+        cpu.normals = if nrm.len() == cpu.positions.len() {
+            nrm
+        } else {
+            Vec::new()
+        };
+        g.update(&gfx.gpu, cpu).map_err(|e| e.to_string())?;
+    }
+    Ok(())
 }
 
 /// Scene 7: skeletons and skinning (Skript 6.2).
@@ -225,7 +246,8 @@ impl Default for SkinningScene {
     }
 }
 
-const SKIN_MATERIAL: Material = Material {
+/// CesiumMan's material (also on the marker in the live AR scene).
+pub(crate) const SKIN_MATERIAL: Material = Material {
     base_color: Vec4::new(0.85, 0.75, 0.6, 1.0),
     specular: 0.3,
     shininess: 32.0,
@@ -250,24 +272,10 @@ impl SkinningScene {
                 .map_or(1.0, |a| a.duration.max(1e-3));
             self.time = (self.time + dt) % d;
         }
-        let mut status = format!("t = {:.2} s, {} meshes", self.time, meshes.len());
-        for (m, (g, cpu)) in meshes.iter_mut().enumerate() {
-            match skins.skin(m, Some(0), self.time) {
-                Ok((pos, nrm)) => {
-                    cpu.positions = pos;
-                    cpu.normals = if nrm.len() == cpu.positions.len() {
-                        nrm
-                    } else {
-                        Vec::new()
-                    };
-                    if let Err(e) = g.update(&gfx.gpu, cpu) {
-                        status = e.to_string();
-                    }
-                }
-                Err(e) => status = e.to_string(),
-            }
-        }
-        self.status = status;
+        self.status = match pose_cesium(skins, meshes, gfx, self.time) {
+            Ok(()) => format!("t = {:.2} s, {} meshes", self.time, meshes.len()),
+            Err(e) => e,
+        };
     }
 
     /// The arm, skinned again only when the settings changed.
