@@ -888,6 +888,17 @@ mod tests {
                 "CesiumMan on the marker",
                 vec!["~CesiumMan: 0.100 m tall".into(), "markers = 1".into()],
             ),
+            // calibration mode: K starts from fovx = 60°, f = 320 / tan 30° = 554.26 px, and
+            // the board's views are being counted
+            (
+                "live-ar",
+                "Calibrate on a board",
+                vec![
+                    "K: fx = 554.26, fy = 554.26, cx = 319.50, cy = 239.50".into(),
+                    "~views = ".into(),
+                    "~calibration needs 6".into(),
+                ],
+            ),
             // Skript 3.3 at eye = (1, 4) (decision 5): u = 128·(±⅕) + 128, ε = 3.6² + 2.4²
             (
                 "tracking",

@@ -37,13 +37,22 @@ struct Cli {
     bench_frames: Option<u64>,
     /// Write a printable sheet of marker ID (a 300 dpi PNG, the dictionary, id and side written
     /// under it) to --out and exit.
-    #[arg(long, value_name = "ID", requires = "out")]
+    #[arg(
+        long,
+        value_name = "ID",
+        requires = "out",
+        conflicts_with = "print_board"
+    )]
     print_marker: Option<usize>,
-    /// The dictionary of --print-marker: cgar, aruco-4x4-50, aruco-5x5-100, aruco-6x6-250 or
-    /// apriltag-36h11.
+    /// Write a printable calibration board COLSxROWS (such as 5x4: ids from 0 row by row, the
+    /// markers --side-mm wide and two cells apart, 300 dpi) to --out and exit.
+    #[arg(long, value_name = "COLSxROWS", requires = "out", value_parser = parse_grid)]
+    print_board: Option<(u32, u32)>,
+    /// The dictionary of --print-marker and --print-board: cgar, aruco-4x4-50, aruco-5x5-100,
+    /// aruco-6x6-250 or apriltag-36h11.
     #[arg(long, value_name = "D", default_value = "aruco-4x4-50")]
     dictionary: String,
-    /// Side of the printed marker's black square, millimetres (5..=250).
+    /// Side of the printed marker's black square, millimetres (5..=250; a board's markers too).
     #[arg(long, value_name = "S", default_value_t = 50.0)]
     side_mm: f64,
     /// Where --print-marker writes its sheet.
@@ -153,8 +162,64 @@ fn print_marker(cli: &Cli, id: usize) -> Result<String, String> {
     ))
 }
 
+fn parse_grid(v: &str) -> Result<(u32, u32), String> {
+    let (c, r) = v
+        .split_once('x')
+        .ok_or_else(|| format!("expected COLSxROWS such as 5x4, got {v:?}"))?;
+    let n = |s: &str| -> Result<u32, String> {
+        s.parse()
+            .map_err(|_| format!("{s:?} is not a whole number of markers"))
+    };
+    Ok((n(c)?, n(r)?))
+}
+
+/// `--print-board`: the board sheet written, or why not.
+fn print_board(cli: &Cli, (columns, rows): (u32, u32)) -> Result<String, String> {
+    use cgar_math::tracking::{MarkerBoard, MarkerBoardParams, MarkerDictionary};
+    use cgar_render::marker_sheet::{board_sheet, write_marker_sheet};
+    let dictionary = MarkerDictionary::by_name(&cli.dictionary)
+        .map_err(|e| e.to_string())?
+        .name();
+    if !(cli.side_mm.is_finite() && (5.0..=250.0).contains(&cli.side_mm)) {
+        return Err(format!("--side-mm {} must lie in 5..=250", cli.side_mm));
+    }
+    let board = MarkerBoard::new(MarkerBoardParams {
+        dictionary,
+        columns,
+        rows,
+        marker_side: cli.side_mm / 1000.0,
+        ..MarkerBoardParams::default()
+    })
+    .map_err(|e| e.to_string())?;
+    let sheet = board_sheet(&board, 300.0).map_err(|e| e.to_string())?;
+    let out = cli
+        .out
+        .as_deref()
+        .ok_or("--print-board needs --out FILE.png")?;
+    write_marker_sheet(&sheet, out).map_err(|e| e.to_string())?;
+    Ok(format!(
+        "{}: {} ({} × {} px at {} dpi)",
+        out.display(),
+        sheet.caption,
+        sheet.image.width,
+        sheet.image.height,
+        sheet.dpi
+    ))
+}
+
 fn parse_args() -> Option<Start> {
     let cli = <Cli as clap::Parser>::parse();
+    if let Some(grid) = cli.print_board {
+        match print_board(&cli, grid) {
+            Ok(line) => {
+                println!("{line}");
+                return None;
+            }
+            Err(message) => <Cli as clap::CommandFactory>::command()
+                .error(clap::error::ErrorKind::InvalidValue, message)
+                .exit(),
+        }
+    }
     if let Some(id) = cli.print_marker {
         match print_marker(&cli, id) {
             Ok(line) => {

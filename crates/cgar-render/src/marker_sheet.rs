@@ -6,7 +6,7 @@ use std::io::BufWriter;
 use std::path::Path;
 
 use cgar_math::MathError;
-use cgar_math::tracking::{GrayImage, MarkerDictionary};
+use cgar_math::tracking::{GrayImage, MarkerBoard, MarkerDictionary};
 
 use crate::error::{RenderError, Result};
 
@@ -111,6 +111,81 @@ pub fn marker_sheet(dict: &MarkerDictionary, params: &MarkerSheetParams) -> Resu
         square_px: square,
         caption,
         dpi: params.dpi,
+    })
+}
+
+/// Renders a calibration board at its true size: the grid (with a white margin of the gap
+/// around it) sampled at `dpi`, a 10 mm paper margin, and a caption with the dictionary, the
+/// grid, the ids, the side and the gap. `square_origin` and `square_px` are the top-left
+/// marker's black square.
+pub fn board_sheet(board: &MarkerBoard, dpi: f64) -> Result<MarkerSheet> {
+    if !(dpi.is_finite() && (72.0..=1200.0).contains(&dpi)) {
+        return Err(MathError::InvalidParameter {
+            name: "dpi",
+            value: dpi,
+            reason: "outside 72..=1200",
+        }
+        .into());
+    }
+    let cells = board.render(1)?;
+    let px_per_m = dpi / 0.0254;
+    let cell = board.cell();
+    let (grid_w, grid_h) = (
+        (cells.width as f64 * cell * px_per_m).round() as u32,
+        (cells.height as f64 * cell * px_per_m).round() as u32,
+    );
+    let p = board.params();
+    if grid_w > 16384 || grid_h > 16384 {
+        return Err(MathError::InvalidParameter {
+            name: "marker_side",
+            value: p.marker_side,
+            reason: "the board would be more than 16384 pixels wide at this dpi",
+        }
+        .into());
+    }
+    let mm = |m: f64| (m * 1000.0 * 10.0).round() / 10.0;
+    let caption = format!(
+        "{}  GRID {}X{}  IDS {}-{}  SIDE {} MM  GAP {} MM",
+        p.dictionary.to_uppercase(),
+        p.columns,
+        p.rows,
+        board.ids().start,
+        board.ids().end - 1,
+        mm(p.marker_side),
+        mm(p.gap_cells as f64 * cell)
+    );
+    let scale = (mm_to_px(3.0, dpi) / 7).max(1);
+    let text_w = text_width(&caption, scale);
+    let margin = mm_to_px(10.0, dpi);
+    let gap = mm_to_px(4.0, dpi);
+    let width = grid_w.max(text_w) + 2 * margin;
+    let height = margin + grid_h + gap + 7 * scale + margin;
+    let mut data = vec![255u8; width as usize * height as usize];
+    let x0 = (width - grid_w) / 2;
+    for y in 0..grid_h {
+        // nearest cell of the board's one-pixel-per-cell picture
+        let cy = ((y as f64 + 0.5) * cells.height as f64 / grid_h as f64) as u32;
+        for x in 0..grid_w {
+            let cx = ((x as f64 + 0.5) * cells.width as f64 / grid_w as f64) as u32;
+            data[((margin + y) * width + x0 + x) as usize] = cells.data
+                [(cy.min(cells.height - 1) * cells.width + cx.min(cells.width - 1)) as usize];
+        }
+    }
+    draw_text(
+        &mut data,
+        width,
+        (width - text_w) / 2,
+        margin + grid_h + gap,
+        &caption,
+        scale,
+    )?;
+    let quiet = (p.gap_cells.max(1) as f64 * cell * px_per_m).round() as u32;
+    Ok(MarkerSheet {
+        image: GrayImage::new(width, height, data)?,
+        square_origin: (x0 + quiet, margin + quiet),
+        square_px: (p.marker_side * px_per_m).round() as u32,
+        caption,
+        dpi,
     })
 }
 
@@ -272,6 +347,36 @@ mod tests {
             std::fs::read(&path).unwrap()
         );
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// The board sheet: its markers are found, every id once, and the top-left one is where
+    /// the sheet says, its side 30 mm at 300 dpi = 354 px (30 / 25.4 · 300, rounded).
+    #[test]
+    fn a_board_sheet_prints_every_marker_at_its_size() {
+        use cgar_math::tracking::{DetectorParams, MarkerBoardParams, detect_markers};
+        let board = MarkerBoard::new(MarkerBoardParams::default()).unwrap();
+        let sheet = board_sheet(&board, 300.0).unwrap();
+        assert_eq!(sheet.square_px, 354);
+        let found =
+            detect_markers(&sheet.image, board.dictionary(), &DetectorParams::default()).unwrap();
+        let mut ids: Vec<usize> = found.iter().map(|d| d.id).collect();
+        ids.sort_unstable();
+        assert_eq!(ids, board.ids().collect::<Vec<_>>());
+        let first = found.iter().find(|d| d.id == 0).unwrap();
+        let (x0, y0) = sheet.square_origin;
+        // the corner lies on the black square's outer edge: half a pixel before its first pixel
+        assert!(
+            (first.corners[0].x - (x0 as f64 - 0.5)).abs() < 1.0,
+            "{:?}",
+            first.corners[0]
+        );
+        assert!((first.corners[0].y - (y0 as f64 - 0.5)).abs() < 1.0);
+        assert!((first.corners[1].x - first.corners[0].x - 354.0).abs() < 1.0);
+        assert_eq!(
+            sheet.caption,
+            "ARUCO-4X4-50  GRID 5X4  IDS 0-19  SIDE 30 MM  GAP 10 MM"
+        );
+        assert!(board_sheet(&board, 10.0).is_err());
     }
 
     /// The caption under the marker: "7" at scale 1 is the glyph's pixels, by hand.

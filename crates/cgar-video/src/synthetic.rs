@@ -4,7 +4,7 @@
 //! `cgar-render`'s `ar` module; these need no GPU and no readback).
 
 use cgar_math::glam::{DMat3, DVec2, DVec3};
-use cgar_math::tracking::{MarkerDictionary, Pinhole, Pose};
+use cgar_math::tracking::{MarkerBoard, MarkerBoardParams, MarkerDictionary, Pinhole, Pose};
 
 use crate::FrameSource;
 use crate::error::{Result, VideoError};
@@ -29,6 +29,9 @@ pub struct SyntheticParams {
     pub distance: f64,
     /// Frames per second of the sway (one sway cycle is 6 s). Default 30.
     pub fps: f64,
+    /// Show this calibration board in place of the single marker (`dictionary`, `marker_id`
+    /// and `marker_side` then do not apply; the truth is camera_from_board). Default none.
+    pub board: Option<MarkerBoardParams>,
 }
 
 impl Default for SyntheticParams {
@@ -47,6 +50,7 @@ impl Default for SyntheticParams {
             marker_side: 0.05,
             distance: 0.45,
             fps: 30.0,
+            board: None,
         }
     }
 }
@@ -55,9 +59,13 @@ impl Default for SyntheticParams {
 #[derive(Debug, Clone)]
 pub struct SyntheticCamera {
     params: SyntheticParams,
-    /// The marker with its quiet zone, one byte per cell.
+    /// The printed plane (the marker with its quiet zone, or the board with its margin), one
+    /// byte per cell, row-major.
     cells: Vec<u8>,
-    cells_per_side: u32,
+    cells_w: u32,
+    cells_h: u32,
+    /// Side of one cell on the plane, metres.
+    cell: f64,
     buffer: Vec<u8>,
     next: u64,
     truth: Pose,
@@ -66,9 +74,20 @@ pub struct SyntheticCamera {
 impl SyntheticCamera {
     /// A camera with these settings.
     pub fn new(params: SyntheticParams) -> Result<Self> {
-        let dict = MarkerDictionary::by_name(params.dictionary)?;
-        let cells_per_side = dict.bits() + 4;
-        let img = dict.render(params.marker_id, 1)?;
+        let (img, cell) = match &params.board {
+            Some(b) => {
+                let board = MarkerBoard::new(*b)?;
+                (board.render(1)?, board.cell())
+            }
+            None => {
+                let dict = MarkerDictionary::by_name(params.dictionary)?;
+                // the black square is N + 2 of the N + 4 cells (a quiet-zone cell each side)
+                (
+                    dict.render(params.marker_id, 1)?,
+                    params.marker_side / (dict.bits() + 2) as f64,
+                )
+            }
+        };
         let usable = params.marker_side > 0.0
             && params.distance > 4.0 * params.marker_side
             && params.fps > 0.0
@@ -82,8 +101,10 @@ impl SyntheticCamera {
         }
         let n = params.width as usize * params.height as usize;
         Ok(Self {
+            cells_w: img.width,
+            cells_h: img.height,
             cells: img.data,
-            cells_per_side,
+            cell,
             buffer: vec![0; n],
             next: 0,
             truth: Self::pose_at(&params, 0),
@@ -130,20 +151,19 @@ impl SyntheticCamera {
         let hm = k.matrix()
             * DMat3::from_cols(pose.rotation.x_axis, pose.rotation.y_axis, pose.translation);
         let inv = hm.inverse();
-        let cells = self.cells_per_side as f64;
-        // the black square is N + 2 = cells − 2 wide (a quiet-zone cell on each side)
-        let cell = p.marker_side / (cells - 2.0);
-        let half = 0.5 * cell * cells;
+        let (cells_w, cells_h) = (self.cells_w as f64, self.cells_h as f64);
+        let cell = self.cell;
+        let (half_w, half_h) = (0.5 * cell * cells_w, 0.5 * cell * cells_h);
         for y in 0..h {
             for x in 0..w {
                 let mut sum = 0.0;
                 for (dx, dy) in [(-0.25, -0.25), (0.25, -0.25), (-0.25, 0.25), (0.25, 0.25)] {
                     let q = inv * DVec3::new(x as f64 + dx, y as f64 + dy, 1.0);
                     let m = DVec2::new(q.x / q.z, q.y / q.z);
-                    // marker coordinates: (−half, half) is the top-left of the quiet zone
-                    let (u, v) = ((m.x + half) / cell, (half - m.y) / cell);
-                    sum += if q.z > 0.0 && u >= 0.0 && v >= 0.0 && u < cells && v < cells {
-                        let c = self.cells[v as usize * self.cells_per_side as usize + u as usize];
+                    // plane coordinates: (−half_w, half_h) is the top-left of the quiet zone
+                    let (u, v) = ((m.x + half_w) / cell, (half_h - m.y) / cell);
+                    sum += if q.z > 0.0 && u >= 0.0 && v >= 0.0 && u < cells_w && v < cells_h {
+                        let c = self.cells[v as usize * self.cells_w as usize + u as usize];
                         if c > 127 { 210.0 } else { 20.0 }
                     } else {
                         // the table: soft wood-like stripes in the plane
@@ -207,6 +227,44 @@ mod tests {
             assert!(
                 (pose.translation - truth.translation).length() < 0.01 * truth.translation.length()
             );
+        }
+    }
+
+    /// With a board in place of the marker, its markers are found where K and the true
+    /// camera_from_board put the board's own corner points (within half a pixel).
+    #[test]
+    fn a_synthetic_board_is_seen_where_its_pose_puts_it() {
+        let params = SyntheticParams {
+            board: Some(MarkerBoardParams::default()),
+            ..SyntheticParams::default()
+        };
+        let board = MarkerBoard::new(MarkerBoardParams::default()).unwrap();
+        let mut cam = SyntheticCamera::new(params.clone()).unwrap();
+        let mut gray = GrayImage::new(1, 1, vec![0]).unwrap();
+        for _ in 0..4 {
+            for _ in 0..20 {
+                cam.next_frame().unwrap();
+            }
+            cam.next_frame()
+                .unwrap()
+                .unwrap()
+                .to_gray(&mut gray)
+                .unwrap();
+            let truth = cam.truth();
+            let found =
+                detect_markers(&gray, board.dictionary(), &DetectorParams::default()).unwrap();
+            assert!(board.markers_in(&found) >= 16, "{} markers", found.len());
+            for d in &found {
+                let on_board = board.marker_corners(d.id).expect("a board id");
+                for (c, b) in d.corners.iter().zip(on_board) {
+                    let want = params
+                        .intrinsics
+                        .project(truth.transform_point(DVec3::new(b.x, b.y, 0.0)))
+                        .unwrap();
+                    // 2×2 supersampling of 3 cm markers at 0.45 m (≈ 50 px): a few tenths
+                    assert!((*c - want).length() < 0.5, "id {}: {c} vs {want}", d.id);
+                }
+            }
         }
     }
 

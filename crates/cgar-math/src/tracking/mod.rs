@@ -8,7 +8,8 @@
 //! - [`pnp`] and [`planar`]: perspective-n-point (DLT + Levenberg–Marquardt, homography + IPPE
 //!   for planar targets and square markers), with OpenCV's `solvePnP` conventions;
 //! - [`calibrate`](mod@calibrate): the intrinsics K (and radial distortion) from views of a planar target,
-//!   Zhang's closed form refined by Levenberg–Marquardt;
+//!   Zhang's closed form refined by Levenberg–Marquardt; [`MarkerBoard`], a printed grid of
+//!   markers as that target;
 //! - [`smoothing`]: the 1€ filter against pose jitter;
 //! - [`dictionary`]: square fiducial markers (an id in an N×N bit pattern inside a black
 //!   border): cgar's own dictionary and OpenCV's ArUco and AprilTag 36h11 dictionaries; and
@@ -16,6 +17,7 @@
 //!
 //! Everything past the 2D model goes beyond the lecture.
 
+mod board;
 pub mod calibrate;
 mod detect;
 pub mod dictionary;
@@ -31,6 +33,7 @@ pub mod smoothing;
 #[cfg(test)]
 mod tests;
 
+pub use board::{MarkerBoard, MarkerBoardParams};
 pub use calibrate::{
     Calibration, CalibrationParams, CalibrationView, calibrate, project_distorted,
 };

@@ -10,7 +10,7 @@
 
 use cgar_math::glam::{DMat4, DVec2, DVec3, Mat4, Vec3, Vec4};
 use cgar_math::tracking::{
-    DetectorParams, GPU_FROM_VISION, GrayImage, LECTURE_FROM_VISION, MarkerDictionary,
+    Detection, DetectorParams, GPU_FROM_VISION, GrayImage, LECTURE_FROM_VISION, MarkerDictionary,
     OneEuroParams, Pinhole, Pose, PoseFilter, detect_markers, solve_square_marker,
 };
 use cgar_render::mesh::Mesh;
@@ -45,6 +45,21 @@ fn camera_status(message: &str) {
     crate::web::camera_message(message);
     #[cfg(not(target_arch = "wasm32"))]
     let _ = message;
+}
+
+/// Hands a PNG to the user: a download in the browser, a file in the working folder on the
+/// desktop; what happened.
+fn save_or_download(name: &str, png: &[u8]) -> String {
+    #[cfg(target_arch = "wasm32")]
+    {
+        crate::web::download(name, png, "image/png");
+        format!("downloaded {name}")
+    }
+    #[cfg(not(target_arch = "wasm32"))]
+    match std::fs::write(name, png) {
+        Ok(()) => format!("wrote {name} in the working folder"),
+        Err(e) => format!("cannot write {name}: {e}"),
+    }
 }
 
 /// A pose older than this is not drawn (seconds of stream time).
@@ -196,6 +211,14 @@ pub struct LiveArScene {
     pub print_id: usize,
     /// What the last print did.
     pub print_message: Option<String>,
+    /// Calibration mode: views of the board are collected (see [`calibration`]).
+    pub calibrating: bool,
+    /// The calibration's views and result.
+    pub calibration: CalibrationSession,
+    /// What the calibration controls last said.
+    pub calibration_message: Option<String>,
+    /// The latest frame's detections.
+    pub detections: Vec<Detection>,
     #[cfg(target_arch = "wasm32")]
     camera_asked: bool,
     #[cfg(any(target_arch = "wasm32", feature = "camera"))]
@@ -238,6 +261,10 @@ impl Default for LiveArScene {
             camera_note: None,
             print_id: 7,
             print_message: None,
+            calibrating: false,
+            calibration: CalibrationSession::default(),
+            calibration_message: None,
+            detections: Vec::new(),
             #[cfg(target_arch = "wasm32")]
             camera_asked: false,
             #[cfg(any(target_arch = "wasm32", feature = "camera"))]
@@ -272,6 +299,10 @@ const PRESETS: &[Preset] = &[
     Preset {
         id: "cesium-man",
         label: "CesiumMan on the marker",
+    },
+    Preset {
+        id: "calibrate",
+        label: "Calibrate on a board",
     },
 ];
 
@@ -420,6 +451,17 @@ impl LiveArScene {
             t.last_seen = self.time;
         }
         self.pose_ms = started.elapsed().as_secs_f64() * 1e3;
+        self.detections = found;
+        if self.calibrating {
+            let board = self.calibration.board(self.settings.dictionary)?;
+            let size = (self.gray.width, self.gray.height);
+            if self
+                .calibration
+                .offer(&board, &self.detections, size, self.time)
+            {
+                self.calibration_message = None;
+            }
+        }
         let now = self.time;
         self.tracks.retain(|t| now - t.last_seen <= STALE_AFTER_S);
         self.tracks.sort_by_key(|t| t.id);
@@ -499,6 +541,118 @@ impl LiveArScene {
         pose_cesium(skins, meshes, gfx, self.cesium_time)
     }
 
+    /// The calibration controls: the mode, the board, the views, the result and its use.
+    fn calibration_panel(&mut self, ui: &mut egui::Ui) {
+        ui.checkbox(&mut self.calibrating, "calibration mode (Skript 3.3's K)");
+        if !self.calibrating {
+            return;
+        }
+        let c = &mut self.calibration;
+        let b = &mut c.settings.board;
+        ui.horizontal(|ui| {
+            ui.label("board");
+            ui.add(
+                egui::DragValue::new(&mut b.columns)
+                    .range(1..=10)
+                    .suffix(" ×"),
+            );
+            ui.add(egui::DragValue::new(&mut b.rows).range(1..=10));
+            ui.add(
+                egui::DragValue::new(&mut b.marker_side)
+                    .range(0.005..=0.2)
+                    .speed(0.001)
+                    .suffix(" m"),
+            );
+        });
+        let board = c.board(self.settings.dictionary);
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut c.settings.auto_collect, "collect every ½ s");
+            let in_sight = board.as_ref().map_or(0, |b| b.markers_in(&self.detections));
+            if ui
+                .add_enabled(
+                    in_sight >= c.settings.min_markers,
+                    egui::Button::new("Add this view"),
+                )
+                .clicked()
+                && let Ok(b) = &board
+            {
+                let size = (self.gray.width, self.gray.height);
+                self.calibration_message = c.add(b, &self.detections, size, self.time).err();
+            }
+        });
+        ui.label(format!(
+            "views = {} (calibration needs {MIN_VIEWS}); board markers in sight = {}",
+            c.views.len(),
+            board.as_ref().map_or(0, |b| b.markers_in(&self.detections))
+        ));
+        let (mut run, mut clear, mut print) = (false, false, false);
+        ui.horizontal(|ui| {
+            run = ui
+                .add_enabled(c.views.len() >= MIN_VIEWS, egui::Button::new("Calibrate"))
+                .clicked();
+            clear = ui.button("Clear views").clicked();
+            print = ui.button("Print the board").clicked();
+        });
+        if run {
+            self.calibration_message = c.run().err();
+        }
+        if clear {
+            c.clear();
+        }
+        if print {
+            self.print_message = Some(match &board {
+                Ok(b) => self.print_board(b),
+                Err(e) => e.clone(),
+            });
+        }
+        let c = &self.calibration;
+        if let Some(Ok(cal)) = &c.result {
+            let k = cal.intrinsics;
+            ui.label(format!(
+                "fx = {:.2}, fy = {:.2}, cx = {:.2}, cy = {:.2}",
+                k.fx, k.fy, k.cx, k.cy
+            ));
+            ui.label(format!(
+                "k1 = {:.4}, k2 = {:.4}; reprojection RMS = {:.3} px over {} views",
+                cal.distortion[0],
+                cal.distortion[1],
+                cal.rms_px,
+                cal.poses.len()
+            ));
+            if ui
+                .button("Use these intrinsics")
+                .on_hover_text("track with this K (the distortion is not undone)")
+                .clicked()
+            {
+                self.settings.intrinsics = IntrinsicsInput::Typed(k);
+            }
+        }
+        if let Some(Err(e)) = &c.result {
+            error_label(ui, e);
+        }
+        if let Some(e) = &self.calibration_message {
+            error_label(ui, e);
+        }
+    }
+
+    /// The board as a 300 dpi PNG: a download in the browser, a file on the desktop.
+    fn print_board(&self, board: &cgar_math::tracking::MarkerBoard) -> String {
+        use cgar_render::marker_sheet::{board_sheet, marker_sheet_png};
+        let png = board_sheet(board, 300.0).and_then(|sheet| marker_sheet_png(&sheet));
+        let p = board.params();
+        let name = format!(
+            "board-{}-{}x{}-{}mm.png",
+            p.dictionary,
+            p.columns,
+            p.rows,
+            (p.marker_side * 1000.0).round()
+        );
+        match png {
+            Ok(png) => save_or_download(&name, &png),
+            Err(e) => format!("cannot print the board: {e}"),
+        }
+    }
+
     /// The marker sheet the "Print a marker" button makes: [`Self::print_id`] of the
     /// dictionary at the marker side set (millimetres), 300 dpi; the PNG's bytes and a file
     /// name.
@@ -524,18 +678,7 @@ impl LiveArScene {
     /// folder on the desktop.
     fn print(&mut self) {
         self.print_message = Some(match self.print_sheet() {
-            Ok((name, png)) => {
-                #[cfg(target_arch = "wasm32")]
-                {
-                    crate::web::download(&name, &png, "image/png");
-                    format!("downloaded {name}")
-                }
-                #[cfg(not(target_arch = "wasm32"))]
-                match std::fs::write(&name, &png) {
-                    Ok(()) => format!("wrote {name} in the working folder"),
-                    Err(e) => format!("cannot write {name}: {e}"),
-                }
-            }
+            Ok((name, png)) => save_or_download(&name, &png),
             Err(e) => format!("cannot print: {e}"),
         });
     }
@@ -754,6 +897,26 @@ impl super::Scene for LiveArScene {
                     object: VirtualObject::CesiumMan,
                     ..LiveArSettings::default()
                 };
+            }
+            "calibrate" => {
+                // the synthetic camera films the board; K starts from a wrong guess (fovx
+                // 60°, f = 554 px on 640) for the calibration to correct
+                let board = calibration::CalibrationSettings::default().board;
+                self.settings = LiveArSettings {
+                    marker_side: board.marker_side,
+                    intrinsics: IntrinsicsInput::FieldOfView { fovx_deg: 60.0 },
+                    ..LiveArSettings::default()
+                };
+                self.calibrating = true;
+                self.calibration = CalibrationSession::default();
+                if matches!(self.source, Ok(Source::Synthetic(_))) {
+                    self.source = SyntheticCamera::new(SyntheticParams {
+                        board: Some(board),
+                        ..SyntheticParams::default()
+                    })
+                    .map(|c| Source::Synthetic(Box::new(c)))
+                    .map_err(|e| e.to_string());
+                }
             }
             _ => return false,
         }
@@ -994,6 +1157,8 @@ impl super::Scene for LiveArScene {
             ui.label(m);
         }
         ui.separator();
+        self.calibration_panel(ui);
+        ui.separator();
         ui.label(format!(
             "frame {} · {}×{}",
             self.frames, self.gray.width, self.gray.height
@@ -1042,186 +1207,8 @@ impl super::Scene for LiveArScene {
     }
 }
 
+pub mod calibration;
 #[cfg(test)]
-mod tests {
-    use super::*;
-    use cgar_video::Y4mWriter;
+mod tests;
 
-    /// The synthetic camera's frames track to its true pose (corners found, pose within a
-    /// degree and 1 % of the distance); V in the two conventions is the same matrix with the
-    /// camera axes flipped.
-    #[test]
-    fn the_synthetic_camera_is_tracked_to_its_true_pose() {
-        let mut scene = LiveArScene::default();
-        for _ in 0..20 {
-            assert!(scene.step().unwrap());
-            let Ok(Source::Synthetic(cam)) = &scene.source else {
-                panic!("synthetic source")
-            };
-            let truth = cam.truth();
-            assert_eq!(scene.visible().count(), 1);
-            let t = &scene.tracks[0];
-            assert_eq!(t.id, 7);
-            assert!(t.pose.rotation_angle_to(&truth).to_degrees() < 1.0);
-            assert!(
-                (t.pose.translation - truth.translation).length()
-                    < 0.01 * truth.translation.length()
-            );
-        }
-        let (lecture, gpu) = scene.view_matrices().unwrap();
-        let v = scene.tracks[0].pose.camera_from_object();
-        for c in 0..4 {
-            let (l, g, o) = (lecture.col(c), gpu.col(c), v.col(c));
-            assert_eq!((l.x, l.y, l.z, l.w), (-o.x, -o.y, o.z, o.w));
-            assert_eq!((g.x, g.y, g.z, g.w), (o.x, -o.y, -o.z, o.w));
-        }
-    }
-
-    /// f = w / (2 tan(fovx/2)): 60° on 640 pixels is 320/tan 30° = 554.256 px.
-    #[test]
-    fn intrinsics_from_the_field_of_view_by_hand() {
-        let s = LiveArSettings {
-            intrinsics: IntrinsicsInput::FieldOfView { fovx_deg: 60.0 },
-            ..LiveArSettings::default()
-        };
-        let k = s.pinhole(640, 480).unwrap();
-        assert!((k.fx - 320.0 / 30f64.to_radians().tan()).abs() < 1e-9);
-        assert_eq!((k.cx, k.cy), (319.5, 239.5));
-        // the default is the synthetic camera's f = 800 px
-        let k = LiveArSettings::default().pinhole(640, 480).unwrap();
-        assert!((k.fx - 800.0).abs() < 1e-9);
-    }
-
-    /// A video whose marker leaves: no pose is kept beyond 0.2 s of stream time; a truncated
-    /// file is an error naming it, and the scene goes on with what it had.
-    #[test]
-    fn a_marker_that_leaves_is_not_drawn_after_a_fifth_of_a_second() {
-        let dir = std::env::temp_dir().join(format!("cgar-live-ar-{}", std::process::id()));
-        std::fs::create_dir_all(&dir).unwrap();
-        let path = dir.join("leaves.y4m");
-        let mut cam = SyntheticCamera::new(SyntheticParams::default()).unwrap();
-        let mut bytes = Vec::new();
-        let mut w = Y4mWriter::new(&mut bytes, 640, 480, (24, 1)).unwrap();
-        let mut gray = GrayImage::new(1, 1, vec![0]).unwrap();
-        for _ in 0..3 {
-            cam.next_frame()
-                .unwrap()
-                .unwrap()
-                .to_gray(&mut gray)
-                .unwrap();
-            w.write_gray(&gray.data).unwrap();
-        }
-        for _ in 0..9 {
-            w.write_gray(&vec![128; 640 * 480]).unwrap();
-        }
-        w.finish().unwrap();
-        std::fs::write(&path, &bytes).unwrap();
-        let mut scene = LiveArScene::default();
-        scene
-            .open_video(&VideoInput::File(path.to_str().unwrap().to_string()))
-            .unwrap();
-        let mut drawn = Vec::new();
-        for _ in 0..12 {
-            assert!(scene.step().unwrap());
-            drawn.push(scene.tracks.len());
-        }
-        // seen in frames 0–2 (t = 1/24 … 3/24 s); kept while t − 0.125 ≤ 0.2, i.e. while
-        // (k + 1)/24 ≤ 0.325: frames 0–6
-        assert_eq!(drawn, [1, 1, 1, 1, 1, 1, 1, 0, 0, 0, 0, 0]);
-        assert_eq!(scene.visible().count(), 0);
-        // a cut file
-        let cut = dir.join("cut.y4m");
-        std::fs::write(&cut, &bytes[..bytes.len() / 2 - 10]).unwrap();
-        scene
-            .open_video(&VideoInput::File(cut.to_str().unwrap().to_string()))
-            .unwrap();
-        let err = (0..12).find_map(|_| scene.step().err()).unwrap();
-        assert!(err.contains("truncated"), "{err}");
-        assert!(
-            scene
-                .open_video(&VideoInput::File("/no/such.y4m".into()))
-                .unwrap_err()
-                .contains("/no/such.y4m")
-        );
-        std::fs::remove_dir_all(&dir).unwrap();
-    }
-
-    /// The page's options: each sets what it names, a bad one is an error naming it, and
-    /// the intrinsics come all four or not at all.
-    #[test]
-    fn url_options_set_the_tracker_or_name_their_problem() {
-        use super::super::Scene;
-        let options = |pairs: &'static [(&'static str, &'static str)]| {
-            move |k: &str| {
-                pairs
-                    .iter()
-                    .find(|(key, _)| *key == k)
-                    .map(|(_, v)| v.to_string())
-            }
-        };
-        let mut scene = LiveArScene::default();
-        scene
-            .configure(&options(&[
-                ("dictionary", "aruco-6x6-250"),
-                ("side", "0.08"),
-                ("fx", "610"),
-                ("fy", "612.5"),
-                ("cx", "300"),
-                ("cy", "200.25"),
-                ("log", "track"),
-                ("scene", "live-ar"),
-            ]))
-            .unwrap();
-        let s = &scene.settings;
-        assert_eq!(
-            (s.dictionary, s.marker_side, s.log_track),
-            ("aruco-6x6-250", 0.08, true)
-        );
-        assert_eq!(
-            s.intrinsics,
-            IntrinsicsInput::Typed(Pinhole {
-                fx: 610.0,
-                fy: 612.5,
-                cx: 300.0,
-                cy: 200.25
-            })
-        );
-        let err = |pairs| {
-            LiveArScene::default()
-                .configure(&options(pairs))
-                .unwrap_err()
-        };
-        assert!(err(&[("dictionary", "aruco-9x9")]).contains("aruco-9x9"));
-        assert!(err(&[("side", "big")]).contains("side"));
-        assert!(err(&[("side", "-1")]).contains("positive"));
-        assert!(err(&[("fx", "800")]).contains("all four"));
-        assert!(err(&[("fx", "0"), ("fy", "1"), ("cx", "1"), ("cy", "1")]).contains("fx fy cx cy"));
-        assert!(err(&[("log", "everything")]).contains("log=track"));
-        // nothing given: the defaults stay
-        let mut plain = LiveArScene::default();
-        plain.configure(&|_| None).unwrap();
-        assert_eq!(plain.settings, LiveArSettings::default());
-    }
-
-    /// "Print a marker": the PNG's bytes decode (by the image crate) to a sheet on which the
-    /// detector finds the marker asked for, and the name says what it is.
-    #[test]
-    fn the_printed_sheet_holds_the_marker_asked_for() {
-        let mut scene = LiveArScene {
-            print_id: 23,
-            ..LiveArScene::default()
-        };
-        scene.settings.marker_side = 0.04;
-        let (name, png) = scene.print_sheet().unwrap();
-        assert_eq!(name, "marker-aruco-4x4-50-23-40mm.png");
-        let img = image::load_from_memory(&png).unwrap().to_luma8();
-        // 40 mm at 300 dpi: 472 px of black square, margins around it
-        assert!(img.width() > 472 && img.height() > 472);
-        let gray = GrayImage::new(img.width(), img.height(), img.into_raw()).unwrap();
-        let dict = MarkerDictionary::by_name("aruco-4x4-50").unwrap();
-        let found = detect_markers(&gray, dict, &DetectorParams::default()).unwrap();
-        assert_eq!(found.iter().map(|d| d.id).collect::<Vec<_>>(), [23]);
-        scene.print_id = 50; // aruco-4x4-50 has ids 0..=49
-        assert!(scene.print_sheet().is_err());
-    }
-}
+use calibration::{CalibrationSession, MIN_VIEWS};
