@@ -5,6 +5,9 @@ use thiserror::Error;
 /// Everything that can go wrong in `cgar-render`.
 #[derive(Debug, Error)]
 pub enum RenderError {
+    /// Settings of a frame source that cannot work.
+    #[error(transparent)]
+    Video(#[from] cgar_video::VideoError),
     /// No GPU adapter at all, not even a software one.
     #[error(
         "no GPU adapter found ({0}); on Debian/Ubuntu install the Vulkan software renderer: \

@@ -51,6 +51,8 @@ pub mod marker_sheet;
 pub mod mesh;
 pub mod overlay;
 pub mod picking;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod rendered_camera;
 pub mod renderer;
 pub mod scene;
 pub mod shaders;

@@ -58,6 +58,15 @@ pub enum VideoError {
     /// The camera was opened but reading it failed.
     #[error("camera: {0}")]
     Camera(String),
+    /// A frame source's own machinery failed (a renderer, a device).
+    #[error("{what}: {source}")]
+    Backend {
+        /// What was being done.
+        what: String,
+        /// The source's error.
+        #[source]
+        source: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// A grey image the frame could not become.
     #[error(transparent)]
     Math(#[from] cgar_math::MathError),
