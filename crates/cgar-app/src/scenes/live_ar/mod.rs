@@ -1164,7 +1164,12 @@ impl super::Scene for LiveArScene {
             self.frames, self.gray.width, self.gray.height
         ));
         ui.label(format!("detection = {:.2} ms", self.detect_ms));
-        ui.label(format!("pose = {:.2} ms", self.pose_ms));
+        if cfg!(target_arch = "wasm32") && self.pose_ms < 0.1 {
+            // browsers coarsen performance.now() to a tenth of a millisecond
+            ui.label("pose < 0.1 ms (the browser's clock ticks in 0.1 ms)");
+        } else {
+            ui.label(format!("pose = {:.2} ms", self.pose_ms));
+        }
         ui.label(format!("frames per second = {:.1}", self.fps));
         if let Some(e) = &self.error {
             error_label(ui, e);
