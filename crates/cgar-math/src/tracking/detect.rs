@@ -138,11 +138,18 @@ pub fn detect_markers(
     // arithmetic is exact while the true sum fits (97² · 255 < 2³²), and u32 halves the
     // memory the passes read
     let mut integral = vec![0u32; (w + 1) * (h + 1)];
-    for y in 0..h {
+    for (y, src) in image.data.chunks_exact(w).enumerate() {
+        let (above, here) = integral.split_at_mut((y + 1) * (w + 1));
+        let (above, here) = (&above[y * (w + 1)..], &mut here[..w + 1]);
+        // the row's running sum (a serial chain of adds), then the row above added to it (a
+        // loop the compiler vectorises)
         let mut row = 0u32;
-        for x in 0..w {
-            row = row.wrapping_add(image.data[y * w + x] as u32);
-            integral[(y + 1) * (w + 1) + x + 1] = integral[y * (w + 1) + x + 1].wrapping_add(row);
+        for (out, &v) in here[1..].iter_mut().zip(src) {
+            row = row.wrapping_add(v as u32);
+            *out = row;
+        }
+        for (out, &up) in here.iter_mut().zip(above) {
+            *out = out.wrapping_add(up);
         }
     }
     let pass = |&radius: &u32| {
@@ -152,7 +159,16 @@ pub fn detect_markers(
     #[cfg(feature = "parallel")]
     let per_pass: Vec<Vec<Detection>> = {
         use rayon::prelude::*;
-        params.window_radii.par_iter().map(pass).collect()
+        // larger windows cost more (more of each row is border, where windows are clipped):
+        // started largest first, the two cores finish together; merged in the given order
+        let mut order: Vec<usize> = (0..params.window_radii.len()).collect();
+        order.sort_by_key(|&i| std::cmp::Reverse(params.window_radii[i]));
+        let mut done: Vec<(usize, Vec<Detection>)> = order
+            .par_iter()
+            .map(|&i| (i, pass(&params.window_radii[i])))
+            .collect();
+        done.sort_by_key(|(i, _)| *i);
+        done.into_iter().map(|(_, d)| d).collect()
     };
     #[cfg(not(feature = "parallel"))]
     let per_pass: Vec<Vec<Detection>> = params.window_radii.iter().map(pass).collect();
@@ -211,7 +227,10 @@ fn detection_pass(
         // the windows that lie wholly inside the row's span share one area: a loop the
         // compiler vectorises
         let (lo, hi) = (r.min(w), w.saturating_sub(r + 1).max(r.min(w)));
-        for x in (0..lo).chain(hi..w) {
+        for x in 0..lo {
+            mask[x] = dark_at(x);
+        }
+        for x in hi..w {
             mask[x] = dark_at(x);
         }
         if lo < hi {
@@ -499,13 +518,14 @@ pub(super) fn refine(image: &GrayImage, lut: &[f64; 256], quad: [DVec2; 4]) -> O
         for s in 0..samples {
             let t = 0.15 + 0.7 * s as f64 / (samples - 1) as f64;
             let base = p0 + (p1 - p0) * t;
-            let prof: Vec<f64> = (0..=steps)
-                .map(|k| {
-                    let o = -range + k as f64 * STEP;
-                    let q = base + normal * o;
-                    sample(q.x, q.y)
-                })
-                .collect();
+            // steps ≤ 2 · 3 px / 0.1 px = 60: the profile lives on the stack
+            let mut buf = [0.0f64; 64];
+            let prof = &mut buf[..=steps];
+            for (k, v) in prof.iter_mut().enumerate() {
+                let q = base + normal * (-range + k as f64 * STEP);
+                *v = sample(q.x, q.y);
+            }
+            let prof = &*prof;
             let lo = prof.iter().copied().fold(f64::INFINITY, f64::min);
             let hi = prof.iter().copied().fold(f64::NEG_INFINITY, f64::max);
             if hi - lo < 10.0 {
