@@ -590,3 +590,38 @@ proptest::proptest! {
         }
     }
 }
+
+/// A marker cut by the image border is not reported (its corners would be guesses, and a pose
+/// from them wrong); the same marker wholly inside is, and so is one whose quiet zone alone
+/// is cut (its black square is whole).
+#[test]
+fn a_marker_cut_by_the_image_border_is_not_reported() {
+    let dict = MarkerDictionary::by_name("aruco-4x4-50").unwrap();
+    let marker = dict.render(3, 12).unwrap(); // 8 cells of 12 px: the square is 6 cells
+    let find_at = |x0: i64, y0: i64| {
+        let (w, h) = (200i64, 160i64);
+        let mut data = vec![255u8; (w * h) as usize];
+        for y in 0..marker.height as i64 {
+            for x in 0..marker.width as i64 {
+                let (u, v) = (x0 + x, y0 + y);
+                if (0..w).contains(&u) && (0..h).contains(&v) {
+                    data[(v * w + u) as usize] = marker.data[(y * marker.width as i64 + x) as usize];
+                }
+            }
+        }
+        let img = GrayImage::new(w as u32, h as u32, data).unwrap();
+        detect_markers(&img, dict, &DetectorParams::default())
+            .unwrap()
+            .iter()
+            .map(|d| d.id)
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(find_at(50, 30), [3]);
+    // only the white quiet zone (12 px) lies beyond the left edge
+    assert_eq!(find_at(-10, 30), [3]);
+    // a sixth of the black square beyond the left, the top, the right, the bottom edge
+    assert!(find_at(-24, 30).is_empty());
+    assert!(find_at(50, -24).is_empty());
+    assert!(find_at(200 - 96 + 24, 30).is_empty());
+    assert!(find_at(50, 160 - 96 + 24).is_empty());
+}
