@@ -605,7 +605,8 @@ fn a_marker_cut_by_the_image_border_is_not_reported() {
             for x in 0..marker.width as i64 {
                 let (u, v) = (x0 + x, y0 + y);
                 if (0..w).contains(&u) && (0..h).contains(&v) {
-                    data[(v * w + u) as usize] = marker.data[(y * marker.width as i64 + x) as usize];
+                    data[(v * w + u) as usize] =
+                        marker.data[(y * marker.width as i64 + x) as usize];
                 }
             }
         }
