@@ -263,7 +263,7 @@ impl CgarApp {
             Err(e) => format!("could not open {name}: {e}"),
         };
         #[cfg(target_arch = "wasm32")]
-        crate::web::model_message(&message);
+        crate::page::model_message(&message);
         self.load_message = Some(message);
     }
 
@@ -273,7 +273,7 @@ impl CgarApp {
                 if ui.button("Open model…").clicked() {
                     // the browser has no paths to type: its file picker instead
                     #[cfg(target_arch = "wasm32")]
-                    crate::web::pick_file();
+                    crate::page::pick_file();
                     #[cfg(not(target_arch = "wasm32"))]
                     {
                         self.open_window = true;
@@ -324,7 +324,7 @@ impl CgarApp {
     fn scripted(&mut self, ctx: &egui::Context) {
         self.frame += 1;
         #[cfg(target_arch = "wasm32")]
-        crate::web::frame_done(self.frame, self.scene().name());
+        crate::page::frame_done(self.frame, self.scene().name());
         let now = Instant::now();
         if let Some(last) = self.last_frame {
             self.frame_times
@@ -444,7 +444,7 @@ impl CgarApp {
             self.open_dropped(file);
         }
         #[cfg(target_arch = "wasm32")]
-        for (name, bytes) in crate::web::take_opened_files() {
+        for (name, bytes) in crate::page::take_opened_files() {
             self.open_model_bytes(&name, &bytes);
         }
         if self.loading.is_some() {
@@ -1207,7 +1207,7 @@ mod tests {
     #[test]
     fn cesium_man_stands_on_the_marker_where_the_true_pose_puts_it() {
         use crate::scenes::live_ar::Source;
-        use cgar_math::glam::{DMat3, DVec3};
+        use cgar_math::glam::DVec3;
         use cgar_math::tracking::Pose;
         if gpu_or_skip("cesium_man_stands_on_the_marker_where_the_true_pose_puts_it").is_none() {
             return;
@@ -1223,15 +1223,9 @@ mod tests {
             panic!("the synthetic camera")
         };
         let truth = cam.truth();
-        let k = scene.settings.pinhole(640, 480).expect("K");
-        let rect = scene.frame_rect.expect("the frame was shown");
         let s = scene.settings.marker_side;
-        let scale = rect.width() as f64 / 640.0;
         let skin = |pose: &Pose, p: DVec3| {
-            let px = k.project(pose.transform_point(p)).expect("in front");
-            let x = rect.min.x as f64 + (px.x + 0.5) * scale;
-            let y = rect.min.y as f64 + (px.y + 0.5) * scale;
-            let c = img.get_pixel(x as u32, y as u32).0;
+            let c = screen_pixel(&img, scene, pose, p);
             // the frame is grey (r = g = b); his lit beige is warmer
             c[0] as i32 >= c[2] as i32 + 10
         };
@@ -1251,11 +1245,7 @@ mod tests {
             let p = DVec3::new(a * s, b * s, 0.0);
             assert!(!skin(&truth, p), "skin colour on the table at {p}");
         }
-        let turned = Pose {
-            rotation: DMat3::from_rotation_y(6f64.to_radians()) * truth.rotation,
-            translation: DMat3::from_rotation_y(6f64.to_radians()) * truth.translation,
-        };
-        let missed = on(&turned);
+        let missed = on(&turned_6deg(&truth));
         assert!(
             missed < 0.5,
             "the sampling would also accept a picture turned by 6° ({missed:.2})"
@@ -1263,6 +1253,36 @@ mod tests {
         eprintln!(
             "CesiumMan: {seen:.3} of his vertices on skin with the true pose, {missed:.3} turned 6°"
         );
+    }
+
+    /// The screen pixel where the live AR view shows marker point `p_in_marker` for `pose`:
+    /// projected by hand through K, then into the frame's rectangle (pixel (u, v) of the
+    /// frame has its centre at `min + (u + ½, v + ½) · scale`).
+    fn screen_pixel(
+        img: &image::RgbaImage,
+        scene: &LiveArScene,
+        pose: &cgar_math::tracking::Pose,
+        p_in_marker: cgar_math::glam::DVec3,
+    ) -> [u8; 4] {
+        let k = scene.settings.pinhole(640, 480).expect("K");
+        let rect = scene.frame_rect.expect("the frame was shown");
+        let scale = rect.width() as f64 / 640.0;
+        let px = k
+            .project(pose.transform_point(p_in_marker))
+            .expect("in front");
+        let x = rect.min.x as f64 + (px.x + 0.5) * scale;
+        let y = rect.min.y as f64 + (px.y + 0.5) * scale;
+        img.get_pixel(x as u32, y as u32).0
+    }
+
+    /// `pose` turned by 6° about the camera's y axis: the perturbation the oracles must reject
+    /// (about 5 cm at 0.45 m).
+    fn turned_6deg(pose: &cgar_math::tracking::Pose) -> cgar_math::tracking::Pose {
+        let turn = cgar_math::glam::DMat3::from_rotation_y(6f64.to_radians());
+        cgar_math::tracking::Pose {
+            rotation: turn * pose.rotation,
+            translation: turn * pose.translation,
+        }
     }
 
     /// The oracle of the two tests above: points of the cube's top face ((0,0,s) and four points
@@ -1276,17 +1296,11 @@ mod tests {
         scene: &LiveArScene,
         truth: &cgar_math::tracking::Pose,
     ) {
-        use cgar_math::glam::{DMat3, DVec3};
+        use cgar_math::glam::DVec3;
         use cgar_math::tracking::Pose;
-        let k = scene.settings.pinhole(640, 480).expect("K");
-        let rect = scene.frame_rect.expect("the frame was shown");
         let s = scene.settings.marker_side;
-        let scale = rect.width() as f64 / 640.0;
         let orange = |pose: &Pose, p: DVec3| {
-            let px = k.project(pose.transform_point(p)).expect("in front");
-            let x = rect.min.x as f64 + (px.x + 0.5) * scale;
-            let y = rect.min.y as f64 + (px.y + 0.5) * scale;
-            let c = img.get_pixel(x as u32, y as u32).0;
+            let c = screen_pixel(img, scene, pose, p);
             c[0] as i32 > c[2] as i32 + 50 && c[0] > 90
         };
         let top: Vec<DVec3> = [
@@ -1309,10 +1323,7 @@ mod tests {
         for p in &table {
             assert!(!orange(truth, *p), "cube colour on the table at {p}");
         }
-        let turned = Pose {
-            rotation: DMat3::from_rotation_y(6f64.to_radians()) * truth.rotation,
-            translation: DMat3::from_rotation_y(6f64.to_radians()) * truth.translation,
-        };
+        let turned = turned_6deg(truth);
         assert!(
             !top.iter().all(|p| orange(&turned, *p)),
             "the sampling would also accept a picture turned by 6°"

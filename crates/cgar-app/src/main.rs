@@ -13,6 +13,8 @@ mod app;
 mod gfx;
 #[cfg(not(target_arch = "wasm32"))]
 mod native;
+#[cfg(target_arch = "wasm32")]
+mod page;
 mod scenes;
 mod view3d;
 #[cfg(target_arch = "wasm32")]

@@ -138,7 +138,7 @@ struct Start {
 
 /// `--print-marker`: the sheet written, or why not.
 fn print_marker(cli: &Cli, id: usize) -> Result<String, String> {
-    use cgar_render::marker_sheet::{MarkerSheetParams, marker_sheet, write_marker_sheet};
+    use cgar_render::marker_sheet::{MarkerSheetParams, marker_sheet};
     let dict = cgar_math::tracking::MarkerDictionary::by_name(&cli.dictionary)
         .map_err(|e| e.to_string())?;
     let params = MarkerSheetParams {
@@ -147,11 +147,20 @@ fn print_marker(cli: &Cli, id: usize) -> Result<String, String> {
         ..MarkerSheetParams::default()
     };
     let sheet = marker_sheet(dict, &params).map_err(|e| e.to_string())?;
+    write_sheet(cli, "--print-marker", &sheet)
+}
+
+/// Writes a printed sheet to `--out`; the line that says what was written.
+fn write_sheet(
+    cli: &Cli,
+    flag: &str,
+    sheet: &cgar_render::marker_sheet::MarkerSheet,
+) -> Result<String, String> {
     let out = cli
         .out
         .as_deref()
-        .ok_or("--print-marker needs --out FILE.png")?;
-    write_marker_sheet(&sheet, out).map_err(|e| e.to_string())?;
+        .ok_or_else(|| format!("{flag} needs --out FILE.png"))?;
+    cgar_render::marker_sheet::write_marker_sheet(sheet, out).map_err(|e| e.to_string())?;
     Ok(format!(
         "{}: {} ({} × {} px at {} dpi)",
         out.display(),
@@ -176,7 +185,7 @@ fn parse_grid(v: &str) -> Result<(u32, u32), String> {
 /// `--print-board`: the board sheet written, or why not.
 fn print_board(cli: &Cli, (columns, rows): (u32, u32)) -> Result<String, String> {
     use cgar_math::tracking::{MarkerBoard, MarkerBoardParams, MarkerDictionary};
-    use cgar_render::marker_sheet::{board_sheet, write_marker_sheet};
+    use cgar_render::marker_sheet::board_sheet;
     let dictionary = MarkerDictionary::by_name(&cli.dictionary)
         .map_err(|e| e.to_string())?
         .name();
@@ -192,19 +201,7 @@ fn print_board(cli: &Cli, (columns, rows): (u32, u32)) -> Result<String, String>
     })
     .map_err(|e| e.to_string())?;
     let sheet = board_sheet(&board, 300.0).map_err(|e| e.to_string())?;
-    let out = cli
-        .out
-        .as_deref()
-        .ok_or("--print-board needs --out FILE.png")?;
-    write_marker_sheet(&sheet, out).map_err(|e| e.to_string())?;
-    Ok(format!(
-        "{}: {} ({} × {} px at {} dpi)",
-        out.display(),
-        sheet.caption,
-        sheet.image.width,
-        sheet.image.height,
-        sheet.dpi
-    ))
+    write_sheet(cli, "--print-board", &sheet)
 }
 
 fn parse_args() -> Option<Start> {

@@ -1,36 +1,18 @@
 //! The browser start (wasm32): the page's URL chooses the scene (`?scene=NAME`, with
-//! `&preset=ID` a preset such as `lecture`) and the
-//! graphics API (`?backend=gl` forces WebGL2; otherwise WebGPU with WebGL2 as the fallback),
-//! eframe's `WebRunner` runs the same [`CgarApp`] as the desktop on the page's canvas, and a
-//! few hooks connect it with the page: the file input (File → Open and the test's
-//! `setInputFiles`), the ready signal (`document.title = "cgar — NAME"` once the scene's first
-//! frame is painted), the "Print a marker" button (`#cgar-print-marker`, shown on the live AR
-//! scene), and on `<body>` `data-cgar-adapter` (the backend and adapter in use),
-//! `data-cgar-model` after a model load and `data-cgar-camera` (the camera's state) and `data-cgar-track-ms` (tracking time per camera
-//! frame).
-//! A scene reads its own parameters from the URL (the live AR scene: `&dictionary=`, `&side=`,
-//! `&fx=&fy=&cx=&cy=`, `&log=track`).
+//! `&preset=ID` a preset such as `lecture`) and the graphics API (`?backend=gl` forces WebGL2;
+//! otherwise WebGPU with WebGL2 as the fallback), a scene reads its own parameters from the URL
+//! (the live AR scene: `&dictionary=`, `&side=`, `&fx=&fy=&cx=&cy=`, `&log=track`), and
+//! eframe's `WebRunner` runs the same [`CgarApp`] as the desktop on the page's canvas; the
+//! page's hooks are [`crate::page`]'s.
 
-use std::cell::RefCell;
 use std::sync::Arc;
 use std::sync::atomic::AtomicI32;
 
 use wasm_bindgen::JsCast;
-use wasm_bindgen::prelude::*;
 
 use crate::app::{CgarApp, RunMode};
+use crate::page::{document, set_body_data, set_context, watch_file_input, watch_print_button};
 use crate::scenes;
-
-thread_local! {
-    /// Files the page's file input read, waiting for the next frame.
-    static OPENED: RefCell<Vec<(String, Vec<u8>)>> = const { RefCell::new(Vec::new()) };
-    /// egui's context, to ask for that frame (a still scene draws none of its own).
-    static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
-}
-
-fn document() -> Option<web_sys::Document> {
-    web_sys::window()?.document()
-}
 
 /// The value of `?key=…` in the page's URL.
 fn url_parameter(key: &str) -> Option<String> {
@@ -104,7 +86,7 @@ pub fn start() {
                 canvas,
                 options,
                 Box::new(move |cc| {
-                    CONTEXT.with(|c| *c.borrow_mut() = Some(cc.egui_ctx.clone()));
+                    set_context(cc.egui_ctx.clone());
                     crate::app::install_fonts(&cc.egui_ctx);
                     if let Some(rs) = cc.wgpu_render_state.as_ref() {
                         let info = rs.adapter.get_info();
@@ -130,168 +112,4 @@ pub fn start() {
             fail(&format!("cgar could not start: {e:?}"));
         }
     });
-}
-
-/// Reads whatever the page's `<input type="file" id="cgar-file">` is given into [`OPENED`].
-fn watch_file_input() {
-    let Some(input) = document()
-        .and_then(|d| d.get_element_by_id("cgar-file"))
-        .and_then(|e| e.dyn_into::<web_sys::HtmlInputElement>().ok())
-    else {
-        return;
-    };
-    let reader = input.clone();
-    let on_change = Closure::<dyn FnMut()>::new(move || {
-        let Some(file) = reader.files().and_then(|f| f.get(0)) else {
-            return;
-        };
-        wasm_bindgen_futures::spawn_local(async move {
-            let name = file.name();
-            match wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await {
-                Ok(buffer) => {
-                    let bytes = js_sys::Uint8Array::new(&buffer).to_vec();
-                    OPENED.with(|o| o.borrow_mut().push((name, bytes)));
-                    CONTEXT.with(|c| {
-                        if let Some(ctx) = c.borrow().as_ref() {
-                            ctx.request_repaint();
-                        }
-                    });
-                }
-                Err(e) => log::error!("cannot read {name}: {e:?}"),
-            }
-        });
-    });
-    input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
-    on_change.forget(); // lives as long as the page
-}
-
-/// The files read since the last call.
-pub fn take_opened_files() -> Vec<(String, Vec<u8>)> {
-    OPENED.with(|o| std::mem::take(&mut *o.borrow_mut()))
-}
-
-/// File → Open in the browser: the page's file picker.
-pub fn pick_file() {
-    if let Some(input) = document()
-        .and_then(|d| d.get_element_by_id("cgar-file"))
-        .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
-    {
-        input.click();
-    }
-}
-
-/// Called every frame: once the scene's first frame has been painted (the second `ui` call
-/// begins after it), the title says so.
-pub fn frame_done(frame: u64, scene: &str) {
-    thread_local! {
-        static SHOWN: RefCell<String> = const { RefCell::new(String::new()) };
-    }
-    SHOWN.with(|shown| {
-        if *shown.borrow() != scene {
-            show_print_button(scene);
-            *shown.borrow_mut() = scene.to_string();
-        }
-    });
-    if frame == 2
-        && let Some(d) = document()
-    {
-        d.set_title(&format!("cgar — {scene}"));
-    }
-}
-
-/// After a model load: `<body data-cgar-model="opened NAME">` or `"could not open NAME: …"`.
-pub fn model_message(message: &str) {
-    set_body_data("cgarModel", message);
-}
-
-/// `<body data-KEY="value">`: what the page's tests read (the adapter, a model load).
-fn set_body_data(key: &str, value: &str) {
-    if let Some(body) = document().and_then(|d| d.body()) {
-        let _ = body.dataset().set(key, value);
-    }
-}
-
-thread_local! {
-    /// The page's "Print a marker" button was pressed.
-    static PRINT_REQUESTED: std::cell::Cell<bool> = const { std::cell::Cell::new(false) };
-}
-
-/// `console.log(line)` itself, with no logger prefix (the page's `&log=track` lines).
-pub fn console_log(line: &str) {
-    web_sys::console::log_1(&JsValue::from_str(line));
-}
-
-/// The camera's state for the page and its tests: `<body data-cgar-camera="…">`
-/// (`starting`, then `playing W×H`, or why there is none); a failure is also a console
-/// warning (not an error: the page goes on with the synthetic camera).
-pub fn camera_message(message: &str) {
-    if message != "starting" && !message.starts_with("playing") {
-        log::warn!("{message}");
-    }
-    set_body_data("cgarCamera", message);
-}
-
-/// The live AR scene's detection + pose time per camera frame: `<body
-/// data-cgar-track-ms="MEDIAN over N frames">` (ms; the page's clock is coarse, 0.1 ms).
-pub fn track_timing(median_ms: f64, frames: usize) {
-    set_body_data(
-        "cgarTrackMs",
-        &format!("{median_ms:.2} over {frames} frames"),
-    );
-}
-
-/// Offers `bytes` as a file download named `name`.
-pub fn download(name: &str, bytes: &[u8], mime: &str) {
-    let offered = (|| -> Result<(), JsValue> {
-        let array = js_sys::Uint8Array::from(bytes);
-        let parts = js_sys::Array::of1(&array);
-        let options = web_sys::BlobPropertyBag::new();
-        options.set_type(mime);
-        let blob = web_sys::Blob::new_with_u8_array_sequence_and_options(&parts, &options)?;
-        let url = web_sys::Url::create_object_url_with_blob(&blob)?;
-        let document = document().ok_or("no document")?;
-        let a: web_sys::HtmlAnchorElement = document.create_element("a")?.unchecked_into();
-        a.set_href(&url);
-        a.set_download(name);
-        a.click();
-        web_sys::Url::revoke_object_url(&url)?;
-        Ok(())
-    })();
-    if let Err(e) = offered {
-        log::error!("cannot offer {name} for download: {e:?}");
-    }
-}
-
-/// Whether the page's "Print a marker" button was pressed since the last call.
-pub fn take_print_request() -> bool {
-    PRINT_REQUESTED.with(|p| p.replace(false))
-}
-
-/// The page's `<button id="cgar-print-marker">`: pressed, it asks the live AR scene for a
-/// sheet (the scene's marker id, dictionary and side); shown while that scene is open.
-fn watch_print_button() {
-    let Some(button) = document().and_then(|d| d.get_element_by_id("cgar-print-marker")) else {
-        return;
-    };
-    let on_click = Closure::<dyn FnMut()>::new(move || {
-        PRINT_REQUESTED.with(|p| p.set(true));
-        CONTEXT.with(|c| {
-            if let Some(ctx) = c.borrow().as_ref() {
-                ctx.request_repaint();
-            }
-        });
-    });
-    let _ = button.add_event_listener_with_callback("click", on_click.as_ref().unchecked_ref());
-    on_click.forget(); // lives as long as the page
-}
-
-/// Shows the print button only on the live AR scene.
-fn show_print_button(scene: &str) {
-    if let Some(button) = document()
-        .and_then(|d| d.get_element_by_id("cgar-print-marker"))
-        .and_then(|e| e.dyn_into::<web_sys::HtmlElement>().ok())
-    {
-        let display = if scene == "live-ar" { "block" } else { "none" };
-        let _ = button.style().set_property("display", display);
-    }
 }

@@ -42,7 +42,7 @@ pub const NO_CAMERA_FEATURE: &str = "this cgar-app was built without the desktop
 #[cfg(any(target_arch = "wasm32", feature = "camera"))]
 fn camera_status(message: &str) {
     #[cfg(target_arch = "wasm32")]
-    crate::web::camera_message(message);
+    crate::page::camera_message(message);
     #[cfg(not(target_arch = "wasm32"))]
     let _ = message;
 }
@@ -52,7 +52,7 @@ fn camera_status(message: &str) {
 fn save_or_download(name: &str, png: &[u8]) -> String {
     #[cfg(target_arch = "wasm32")]
     {
-        crate::web::download(name, png, "image/png");
+        crate::page::download(name, png, "image/png");
         format!("downloaded {name}")
     }
     #[cfg(not(target_arch = "wasm32"))]
@@ -474,13 +474,13 @@ impl LiveArScene {
             }
             let mut sorted = self.camera_ms.clone();
             sorted.sort_by(f64::total_cmp);
-            crate::web::track_timing(sorted[sorted.len() / 2], sorted.len());
+            crate::page::track_timing(sorted[sorted.len() / 2], sorted.len());
         }
         #[cfg(target_arch = "wasm32")]
         if let Some(index) = camera_frame
             && self.settings.log_track
         {
-            crate::web::console_log(&format!(
+            crate::page::console_log(&format!(
                 "cgar-track {}",
                 cgar_video::track_line(index, &solved)
             ));
@@ -1001,11 +1001,11 @@ impl super::Scene for LiveArScene {
         #[cfg(target_arch = "wasm32")]
         if !self.camera_asked {
             self.camera_asked = true;
-            crate::web::camera_message("starting");
+            crate::page::camera_message("starting");
             self.source = Ok(Source::Camera(Box::new(Camera::open())));
         }
         #[cfg(target_arch = "wasm32")]
-        if crate::web::take_print_request() {
+        if crate::page::take_print_request() {
             self.print();
         }
         if self.settings.paused && self.frames > 0 {
