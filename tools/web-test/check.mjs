@@ -24,8 +24,6 @@ if (!base || !outDir) {
   process.exit(2);
 }
 fs.mkdirSync(outDir, { recursive: true });
-const SCENES = (process.env.CGAR_SCENES ||
-  "vectors matrices coordinates camera tracking live-ar curves lighting skinning ik lines-planes particles cloth rigid-bodies deformables").split(" ");
 const VIEWPORT = { width: 1280, height: 720 };
 const READY_MS = 120000;
 
@@ -81,6 +79,19 @@ function changed(a, b, x0, y0, x1, y1) {
   }
   return count;
 }
+
+// Every scene the app registers: the page writes the registry's names into <body
+// data-cgar-scenes> (CGAR_SCENES="a b" narrows the run by hand).
+async function registeredScenes() {
+  const page = await browser.newPage({ viewport: VIEWPORT });
+  await page.goto(base + "/?backend=gl");
+  await page.waitForFunction(() => (document.body.dataset.cgarScenes || "").length > 0, null, { timeout: READY_MS });
+  const names = await page.evaluate(() => document.body.dataset.cgarScenes);
+  await page.close();
+  return names.split(" ");
+}
+const SCENES = process.env.CGAR_SCENES ? process.env.CGAR_SCENES.split(" ") : await registeredScenes();
+console.log(JSON.stringify({ scenes: SCENES }));
 
 const failures = [];
 const report = (o) => {

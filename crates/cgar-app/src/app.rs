@@ -12,10 +12,7 @@ use web_time::Instant;
 use cgar_render::loaders::{LoadedMesh, load_model};
 
 use crate::gfx::Gfx;
-use crate::scenes::{Scene, registry};
-
-/// The simulation time step per frame: fixed, so runs are reproducible.
-pub const FRAME_DT: f32 = 1.0 / 60.0;
+use crate::scenes::{FRAME_DT, Scene, registry};
 
 /// Grey-level standard deviation of the central region (the scene's view, without the side
 /// panels): near 0 when the view is blank.

@@ -34,6 +34,8 @@ fn fail(message: &str) {
 pub fn start() {
     let _ = eframe::WebLogger::init(log::LevelFilter::Warn);
     let names: Vec<&str> = scenes::registry().iter().map(|s| s.name()).collect();
+    // the registry's names for the page's tests (tools/web-test/check.mjs opens every one)
+    set_body_data("cgarScenes", &names.join(" "));
     let scene = match url_parameter("scene") {
         None => names[0].to_string(),
         Some(s) if names.contains(&s.as_str()) => s,

@@ -28,6 +28,10 @@ pub mod skinning;
 pub mod tracking;
 pub mod vectors;
 
+/// The simulation time step per frame: fixed, so runs are reproducible (the shell steps
+/// every scene by it).
+pub const FRAME_DT: f32 = 1.0 / 60.0;
+
 /// A named setup of a scene (`--preset ID`, `?preset=ID`, a button above the panel).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Preset {

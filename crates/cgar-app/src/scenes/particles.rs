@@ -47,7 +47,7 @@ impl Default for ParticlesSettings {
             },
             blend: PointBlend::Premultiplied,
             paused: false,
-            dt: crate::app::FRAME_DT,
+            dt: super::FRAME_DT,
         }
     }
 }
@@ -66,7 +66,7 @@ impl ParticlesSettings {
         s.emitter.speed = 4.0;
         s.emitter.direction = Vec3::Y;
         s.emitter.lifetime = 0.8;
-        s.dt = crate::app::FRAME_DT;
+        s.dt = super::FRAME_DT;
         s
     }
 }

@@ -248,7 +248,7 @@ impl super::Scene for RigidScene {
             .interact_pointer_pos()
             .filter(|_| response.clicked())
         {
-            self.push_at(canvas.to_world(p), crate::app::FRAME_DT as f64);
+            self.push_at(canvas.to_world(p), super::FRAME_DT as f64);
         }
         if let Some(e) = &self.error {
             painter.text(
