@@ -206,27 +206,21 @@ fn print_board(cli: &Cli, (columns, rows): (u32, u32)) -> Result<String, String>
 
 fn parse_args() -> Option<Start> {
     let cli = <Cli as clap::Parser>::parse();
-    if let Some(grid) = cli.print_board {
-        match print_board(&cli, grid) {
-            Ok(line) => {
-                println!("{line}");
-                return None;
-            }
-            Err(message) => <Cli as clap::CommandFactory>::command()
-                .error(clap::error::ErrorKind::InvalidValue, message)
-                .exit(),
+    // the printing modes write their sheet and exit (the two flags conflict)
+    let printed = match (cli.print_board, cli.print_marker) {
+        (Some(grid), _) => Some(print_board(&cli, grid)),
+        (None, Some(id)) => Some(print_marker(&cli, id)),
+        (None, None) => None,
+    };
+    match printed {
+        Some(Ok(line)) => {
+            println!("{line}");
+            return None;
         }
-    }
-    if let Some(id) = cli.print_marker {
-        match print_marker(&cli, id) {
-            Ok(line) => {
-                println!("{line}");
-                return None;
-            }
-            Err(message) => <Cli as clap::CommandFactory>::command()
-                .error(clap::error::ErrorKind::InvalidValue, message)
-                .exit(),
-        }
+        Some(Err(message)) => <Cli as clap::CommandFactory>::command()
+            .error(clap::error::ErrorKind::InvalidValue, message)
+            .exit(),
+        None => {}
     }
     if let Some(id) = &cli.preset
         && let Err(message) = check_preset(&cli.scene, id)
