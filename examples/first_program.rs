@@ -23,7 +23,7 @@ use cgar::render::loaders::load_model;
 use cgar::render::picking::PickScene;
 use cgar::render::renderer::Renderer;
 use cgar::render::scene::RenderScene;
-use cgar::sim::anim::ik::{Chain, DEFAULT_DLS_DAMPING, IkParams, damped_least_squares};
+use cgar::sim::anim::ik::{Chain, ChainAxes, DampedLeastSquaresParams, damped_least_squares};
 use cgar::sim::cloth::Cloth;
 use cgar::sim::particles::ParticleSystem;
 
@@ -135,14 +135,13 @@ fn cloth() -> Result<(), Box<dyn Error>> {
 
 /// Damped least squares on a 6-link chain.
 fn inverse_kinematics() -> Result<(), Box<dyn Error>> {
-    let chain = Chain::peers(6, false)?;
+    let chain = Chain::uniform(6, ChainAxes::Spatial)?;
     let target = DVec3::new(0.4, 0.5, 0.3);
     let r = damped_least_squares(
         &chain,
         target,
         &[0.0; 6],
-        DEFAULT_DLS_DAMPING,
-        &IkParams::default(),
+        &DampedLeastSquaresParams::default(),
     )?;
     println!(
         "ik: target {target:?} {} after {} iterations, {:.1e} m away",

@@ -119,6 +119,8 @@ fn run(cli: &Cli) -> Result<(), Box<dyn Error>> {
     let (up, fovy_deg, background) = (cli.up, cli.fovy_deg, cli.background);
     let meshes = load_model(model).map_err(|e| match e {
         RenderError::Load { problem, .. } => format!("cannot load {model}: {problem}"),
+        RenderError::Obj { source, .. } => format!("cannot load {model}: {source}"),
+        RenderError::Gltf(e) => format!("cannot load {e}"),
         other => format!("cannot load {model}: {other}"),
     })?;
     let b = bounds(&meshes).ok_or("the model has no vertices")?;

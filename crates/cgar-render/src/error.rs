@@ -75,7 +75,21 @@ pub enum RenderError {
     /// A mesh beyond what the picking structure can index.
     #[error("picking: {0}")]
     PickingLimit(String),
-    /// A model file that could not be read or is malformed.
+    /// A glTF file that could not be read or is malformed; the reader's error is the
+    /// [`source`](std::error::Error::source).
+    #[error("model file {0}")]
+    Gltf(#[from] cgar_gltf::GltfError),
+    /// An OBJ file that tobj could not read; tobj's error is the source.
+    #[error("model file {file}: {source}")]
+    Obj {
+        /// The file.
+        file: String,
+        /// tobj's error.
+        #[source]
+        source: tobj::LoadError,
+    },
+    /// A model file whose content cgar cannot draw (an unknown format, no triangles, a mesh
+    /// that fails [`crate::mesh::Mesh::new`]'s checks).
     #[error("model file {file}: {problem}")]
     Load {
         /// The file.

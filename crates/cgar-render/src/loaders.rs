@@ -33,6 +33,13 @@ fn load_err(file: &Path, problem: impl Into<String>) -> RenderError {
     }
 }
 
+fn obj_err(file: &Path, source: tobj::LoadError) -> RenderError {
+    RenderError::Obj {
+        file: file.display().to_string(),
+        source,
+    }
+}
+
 /// Loads `.obj`, `.gltf` or `.glb` by extension.
 pub fn load_model(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     let path = path.as_ref();
@@ -71,7 +78,7 @@ pub fn load_model(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
 pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     let path = path.as_ref();
     let (models, materials) =
-        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| load_err(path, e.to_string()))?;
+        tobj::load_obj(path, &tobj::GPU_LOAD_OPTIONS).map_err(|e| obj_err(path, e))?;
     // A missing or broken MTL file is not fatal: the meshes keep the default material.
     let materials = materials.unwrap_or_default();
     let folder = path.parent().unwrap_or(Path::new(""));
@@ -112,7 +119,7 @@ pub fn load_model_bytes(name: &str, bytes: &[u8]) -> Result<Vec<LoadedMesh>> {
                 &tobj::GPU_LOAD_OPTIONS,
                 |_| Err(tobj::LoadError::OpenFileFailed),
             )
-            .map_err(|e| load_err(path, e.to_string()))?;
+            .map_err(|e| obj_err(path, e))?;
             obj_meshes(path, models, &[], &[])
         }
         Some("gltf") | Some("glb") => gltf_from_slice(bytes, name),
@@ -319,15 +326,6 @@ pub fn gltf_from_document(doc: &cgar_gltf::GltfDocument, file: &str) -> Result<V
         return Err(load_err(path, "no triangle meshes in the default scene"));
     }
     Ok(out)
-}
-
-impl From<cgar_gltf::GltfError> for RenderError {
-    fn from(e: cgar_gltf::GltfError) -> Self {
-        RenderError::Load {
-            file: e.file().to_string(),
-            problem: e.problem(),
-        }
-    }
 }
 
 /// The world-space bounding box of loaded meshes.
@@ -541,5 +539,28 @@ mod tests {
             assert!(e.contains(name), "{e}");
         }
         assert!(load_model(dir.join("absent.obj")).is_err());
+    }
+
+    /// The readers' own errors travel as the source: glTF's as a `GltfError`, tobj's as its
+    /// `LoadError`, so a caller can tell a broken file from an unreadable one.
+    #[test]
+    fn load_errors_keep_the_readers_error_as_source() {
+        use std::error::Error as _;
+        let e = load_model_bytes("bad.gltf", b"{ not json").unwrap_err();
+        let source = e.source().expect("a source");
+        assert!(
+            matches!(
+                source.downcast_ref::<cgar_gltf::GltfError>(),
+                Some(cgar_gltf::GltfError::Syntax { file, .. }) if file == "bad.gltf"
+            ),
+            "{source:?}"
+        );
+        let e = load_model(std::env::temp_dir().join("cgar-absent-model.obj")).unwrap_err();
+        let source = e.source().expect("a source");
+        assert_eq!(
+            source.downcast_ref::<tobj::LoadError>(),
+            Some(&tobj::LoadError::OpenFileFailed),
+            "{e}"
+        );
     }
 }

@@ -26,8 +26,8 @@ use std::time::Instant;
 
 use cgar_math::random::SplitMix64;
 use cgar_sim::anim::ik::{
-    Acceleration, CcdParams, Chain, GradientDescentParams, IkParams, StepRule, ccd, ccd_with,
-    damped_least_squares, fabrik, fabrik_with, gradient_descent,
+    Acceleration, CcdParams, Chain, ChainAxes, DampedLeastSquaresParams, FabrikParams,
+    GradientDescentParams, IkStop, StepRule, ccd, damped_least_squares, fabrik, gradient_descent,
 };
 use cgar_sim::anim::skeleton::Skeleton;
 use cgar_sim::anim::skinning::{
@@ -84,18 +84,33 @@ type Solve<'a> = Box<dyn Fn(DVec3) -> (bool, usize) + 'a>;
 fn ik(c: &mut Criterion) {
     let mut g = c.benchmark_group("ik");
     g.sample_size(30);
-    let p = IkParams {
+    let p = IkStop {
         tolerance: 1e-6,
         max_iterations: 1000,
-        ..IkParams::default()
+        ..IkStop::default()
     };
-    let fab = IkParams {
-        max_iterations: 5000,
-        ..p
+    let dls = DampedLeastSquaresParams {
+        damping: 0.05,
+        stop: p,
+    };
+    let ccd_fast = CcdParams {
+        stop: p,
+        ..CcdParams::default()
     };
     let ccd_plain = CcdParams {
         acceleration: Acceleration::Plain,
-        ..CcdParams::default()
+        ..ccd_fast
+    };
+    let fab = FabrikParams {
+        acceleration: Acceleration::Anderson,
+        stop: IkStop {
+            max_iterations: 5000,
+            ..p
+        },
+    };
+    let fab_plain = FabrikParams {
+        acceleration: Acceleration::Plain,
+        ..fab
     };
     let bb = GradientDescentParams {
         step_rule: StepRule::BarzilaiBorwein,
@@ -103,7 +118,7 @@ fn ik(c: &mut Criterion) {
     };
     let mut report = Vec::new();
     for n in [2usize, 6, 20] {
-        let chain = Chain::peers(n, false).expect("chain");
+        let chain = Chain::uniform(n, ChainAxes::Spatial).expect("chain");
         let mut rng = SplitMix64::new(7 + n as u64);
         let targets: Vec<DVec3> = (0..64)
             .map(|_| {
@@ -121,21 +136,21 @@ fn ik(c: &mut Criterion) {
             (
                 "dls",
                 Box::new(|t| {
-                    let r = damped_least_squares(chain, t, zero, 0.05, &p).expect("dls");
+                    let r = damped_least_squares(chain, t, zero, &dls).expect("dls");
                     (r.reached, r.iterations)
                 }),
             ),
             (
                 "ccd",
                 Box::new(|t| {
-                    let r = ccd(chain, t, zero, &p).expect("ccd");
+                    let r = ccd(chain, t, zero, &ccd_fast).expect("ccd");
                     (r.reached, r.iterations)
                 }),
             ),
             (
                 "ccd_plain",
                 Box::new(|t| {
-                    let r = ccd_with(chain, t, zero, &p, &ccd_plain).expect("ccd");
+                    let r = ccd(chain, t, zero, &ccd_plain).expect("ccd");
                     (r.reached, r.iterations)
                 }),
             ),
@@ -149,7 +164,7 @@ fn ik(c: &mut Criterion) {
             (
                 "fabrik_plain_ball_joints",
                 Box::new(|t| {
-                    let r = fabrik_with(chain, t, zero, &fab, Acceleration::Plain).expect("fabrik");
+                    let r = fabrik(chain, t, zero, &fab_plain).expect("fabrik");
                     (r.reached, r.iterations)
                 }),
             ),

@@ -49,9 +49,10 @@ fn ik_two_bone_gd() -> Result<Value, Box<dyn Error>> {
         &[0.0, 0.0],
         &GradientDescentParams::default(),
     )?;
+    let angles = r.angles.ok_or("gradient descent answers with angles")?;
     Ok(json!({
-        "alpha_deg": r.angles[0].to_degrees(),
-        "beta_deg": r.angles[1].to_degrees(),
+        "alpha_deg": angles[0].to_degrees(),
+        "beta_deg": angles[1].to_degrees(),
         "distance": r.residual,
         "iterations": r.iterations,
     }))

@@ -7,7 +7,9 @@
 //! ```
 
 use cgar_sim::SimError;
-use cgar_sim::anim::ik::{Chain, DEFAULT_DLS_DAMPING, IkParams, ccd, damped_least_squares};
+use cgar_sim::anim::ik::{
+    CcdParams, Chain, ChainAxes, DampedLeastSquaresParams, ccd, damped_least_squares,
+};
 use cgar_sim::anim::skeleton::Skeleton;
 use cgar_sim::anim::skinning::{bone_matrices, bone_segments, nearest_bone_weights, skin_lbs};
 use cgar_sim::cloth::{Cloth, ClothIntegrator};
@@ -78,20 +80,23 @@ fn main() -> Result<(), SimError> {
     println!("skinning: {:?} → {:.3?}", skin, out);
 
     // Skript 6.3: IK on a 6-link chain; an unreachable target gives the closest reach
-    let chain = Chain::peers(6, false)?;
-    let stop = IkParams::default();
+    let chain = Chain::uniform(6, ChainAxes::Spatial)?;
     let near = damped_least_squares(
         &chain,
         DVec3::new(0.4, 0.5, 0.3),
         &[0.0; 6],
-        DEFAULT_DLS_DAMPING,
-        &stop,
+        &DampedLeastSquaresParams::default(),
     )?;
     println!(
         "ik (DLS): reached = {}, {} iterations, {:.1e} m off",
         near.reached, near.iterations, near.residual
     );
-    let far = ccd(&chain, DVec3::new(3.0, 0.0, 0.0), &[0.0; 6], &stop)?;
+    let far = ccd(
+        &chain,
+        DVec3::new(3.0, 0.0, 0.0),
+        &[0.0; 6],
+        &CcdParams::default(),
+    )?;
     println!(
         "ik (CCD): a target 3 m away is {} — {:.3} m short",
         if far.reached {

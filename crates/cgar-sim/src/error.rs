@@ -36,14 +36,10 @@ pub enum SimError {
         /// What was detected.
         reason: String,
     },
-    /// A glTF file that could not be read or uses what cgar does not support.
-    #[error("glTF file {file}: {problem}")]
-    Gltf {
-        /// The file.
-        file: String,
-        /// What is wrong.
-        problem: String,
-    },
+    /// A glTF file that could not be read, breaks the specification, or lacks what skinning
+    /// needs; the loader's own error is the [`source`](std::error::Error::source).
+    #[error("reading glTF: {0}")]
+    Gltf(#[from] cgar_gltf::GltfError),
     /// A mathematical error from `cgar-math`.
     #[error(transparent)]
     Math(#[from] cgar_math::MathError),

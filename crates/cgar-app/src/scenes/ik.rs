@@ -4,7 +4,7 @@
 //! an N-link planar chain reaching for a target you drag, with every solver of cgar-sim.
 
 use cgar_sim::anim::ik::{
-    Acceleration, CcdParams, Chain, GradientDescentParams, IkParams, Solver, StepRule, solve,
+    Acceleration, CcdParams, Chain, GradientDescentParams, IkStop, Solver, StepRule, solve,
 };
 use glam::{DVec3, Vec2};
 
@@ -30,11 +30,11 @@ pub struct IkSettings {
 }
 
 /// The stopping rule of the scene: 1e-6 with a budget of 200 iterations per frame.
-fn scene_stop() -> IkParams {
-    IkParams {
+fn scene_stop() -> IkStop {
+    IkStop {
         tolerance: 1e-6,
         max_iterations: 200,
-        ..IkParams::default()
+        ..IkStop::default()
     }
 }
 
@@ -249,7 +249,7 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
                 };
             }
         }
-        Solver::Ccd { params, .. } => {
+        Solver::Ccd(params) => {
             anderson(ui, &mut params.acceleration);
             let mut full = params.max_turn.is_infinite();
             ui.checkbox(&mut full, "full turns (the paper)");
@@ -266,14 +266,14 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
                 );
             }
         }
-        Solver::DampedLeastSquares { damping, .. } => {
+        Solver::DampedLeastSquares(params) => {
             ui.add(
-                egui::Slider::new(damping, 0.001..=1.0)
+                egui::Slider::new(&mut params.damping, 0.001..=1.0)
                     .logarithmic(true)
                     .text("starting damping λ"),
             );
         }
-        Solver::Fabrik { acceleration, .. } => anderson(ui, acceleration),
+        Solver::Fabrik(params) => anderson(ui, &mut params.acceleration),
     }
     ui.add(
         egui::Slider::new(&mut solver.stop_mut().max_iterations, 1..=5000)
@@ -462,17 +462,15 @@ mod tests {
         }
         for acceleration in [Acceleration::Plain, Acceleration::Anderson] {
             for max_turn in [0.5, f64::INFINITY] {
-                let ccd = Solver::Ccd {
-                    params: CcdParams {
-                        max_turn,
-                        acceleration,
-                    },
-                    stop: IkParams::default(),
-                };
-                let fabrik = Solver::Fabrik {
+                let ccd = Solver::Ccd(CcdParams {
+                    max_turn,
                     acceleration,
-                    stop: IkParams::default(),
-                };
+                    stop: IkStop::default(),
+                });
+                let fabrik = Solver::Fabrik(cgar_sim::anim::ik::FabrikParams {
+                    acceleration,
+                    stop: IkStop::default(),
+                });
                 for solver in [ccd, fabrik] {
                     let o = scene(solver).solve().unwrap();
                     assert!(o.residual < 1e-3, "{solver:?}: {}", o.residual);

@@ -21,17 +21,12 @@ pub use cgar_gltf::{Animation, Channel, Interpolation, Node, Property};
 /// A weight sum farther than this from 1 is reported.
 pub const WEIGHT_SUM_TOLERANCE: f32 = 1e-3;
 
+/// A file that is valid glTF but not a skinned model cgar can animate.
 fn err(file: &str, problem: impl Into<String>) -> SimError {
-    SimError::Gltf {
+    SimError::Gltf(GltfError::Invalid {
         file: file.to_string(),
         problem: problem.into(),
-    }
-}
-
-impl From<GltfError> for SimError {
-    fn from(e: GltfError) -> Self {
-        err(e.file(), e.problem())
-    }
+    })
 }
 
 /// How weights compared with the glTF rule that they sum to 1.
@@ -664,7 +659,17 @@ mod tests {
         std::fs::create_dir_all(&dir).unwrap();
         let bad = dir.join("broken.gltf");
         std::fs::write(&bad, b"{ this is not json").unwrap();
-        let e = GltfSkins::load(&bad).unwrap_err().to_string();
+        let e = GltfSkins::load(&bad).unwrap_err();
+        // The loader's own error travels as the source, not as its string.
+        let source = std::error::Error::source(&e).expect("the glTF error is the source");
+        assert!(
+            matches!(
+                source.downcast_ref::<GltfError>(),
+                Some(GltfError::Syntax { file, .. }) if file.ends_with("broken.gltf")
+            ),
+            "{source:?}"
+        );
+        let e = e.to_string();
         assert!(e.contains("broken.gltf"), "{e}");
         let missing = dir.join("missing-buffer.gltf");
         std::fs::write(

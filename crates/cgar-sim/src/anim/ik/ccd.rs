@@ -2,10 +2,10 @@
 
 use glam::DVec3;
 
-use super::{Acceleration, Chain, Flat, IkParams, IkResult, check_target, result};
+use super::{Acceleration, Chain, Flat, IkSolution, IkStop, check_target, solution};
 use crate::error::{Result, SimError};
 
-/// Parameters of CCD beyond the shared stopping rules.
+/// Parameters of [`ccd`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CcdParams {
     /// Largest turn of one joint in one sweep, in rad (three.js' `CCDIKSolver` calls it
@@ -17,6 +17,8 @@ pub struct CcdParams {
     pub max_turn: f64,
     /// How the sweeps iterate. Default [`Acceleration::Anderson`].
     pub acceleration: Acceleration,
+    /// When to stop (a sweep counts as an iteration). Default [`IkStop::default`].
+    pub stop: IkStop,
 }
 
 impl Default for CcdParams {
@@ -24,13 +26,9 @@ impl Default for CcdParams {
         Self {
             max_turn: 0.5,
             acceleration: Acceleration::Anderson,
+            stop: IkStop::default(),
         }
     }
-}
-
-/// CCD with the default [`CcdParams`]; see [`ccd_with`].
-pub fn ccd(chain: &Chain, target: DVec3, start: &[f64], params: &IkParams) -> Result<IkResult> {
-    ccd_with(chain, target, start, params, &CcdParams::default())
 }
 
 /// Cyclic coordinate descent (Wang & Chen 1991): from the last joint to the first, each axis
@@ -39,13 +37,7 @@ pub fn ccd(chain: &Chain, target: DVec3, start: &[f64], params: &IkParams) -> Re
 /// the angles, are mixed by Anderson acceleration (beyond the paper; every answer is still a
 /// sweep's output): only after sweeps that turned no joint by the full cap, and moving no
 /// angle by more than the cap, so that the mix cannot jump the chain into another basin.
-pub fn ccd_with(
-    chain: &Chain,
-    target: DVec3,
-    start: &[f64],
-    params: &IkParams,
-    ccd: &CcdParams,
-) -> Result<IkResult> {
+pub fn ccd(chain: &Chain, target: DVec3, start: &[f64], ccd: &CcdParams) -> Result<IkSolution> {
     chain.check(start)?;
     check_target(target)?;
     if ccd.max_turn.is_nan() || ccd.max_turn <= 0.0 {
@@ -55,6 +47,7 @@ pub fn ccd_with(
             reason: "must be positive (f64::INFINITY for full turns)",
         });
     }
+    let params = &ccd.stop;
     let flat = Flat::new(chain);
     let max_turn = ccd.max_turn;
     let n = start.len();
@@ -100,5 +93,6 @@ pub fn ccd_with(
         prev = e;
         anderson.mix(&mut delta, increased || capped, |d| flat.clamp(d));
     }
-    Ok(result(&flat, delta, target, it, params.tolerance))
+    let end = flat.end(&delta);
+    Ok(solution(chain, delta, end, target, it, params))
 }

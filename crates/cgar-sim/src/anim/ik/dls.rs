@@ -2,30 +2,43 @@
 
 use glam::DVec3;
 
-use super::{Chain, Flat, IkParams, IkResult, check_target, result_at};
+use super::{Chain, Flat, IkSolution, IkStop, check_target, solution};
 use crate::error::Result;
 
-/// The starting damping λ for chains of about 1 m reach, in m: what the benches, the app and
-/// the peers' comparisons use. Scale it with the chain (≈ 0.05 × reach); see
-/// [`damped_least_squares`].
-pub const DEFAULT_DLS_DAMPING: f64 = 0.05;
+/// Parameters of [`damped_least_squares`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DampedLeastSquaresParams {
+    /// The starting damping λ in m (the units of the end-effector error; positive). Default
+    /// 0.05, which suits chains of about 1 m reach (the benches', the app's and the peers'
+    /// comparisons'); a chain of length L takes about 0.05·L. Because λ adapts, the start
+    /// matters little for convergence; too large a start only costs the first few iterations
+    /// (short steps).
+    pub damping: f64,
+    /// When to stop. Default [`IkStop::default`].
+    pub stop: IkStop,
+}
+
+impl Default for DampedLeastSquaresParams {
+    fn default() -> Self {
+        Self {
+            damping: 0.05,
+            stop: IkStop::default(),
+        }
+    }
+}
 
 /// Damped least squares with the analytic Jacobian (Buss 2004): Jₖ = aₖ × (f − pₖ),
-/// Δδ = Jᵀ (J Jᵀ + λ² I)⁻¹ (a − f). λ starts at `damping` and adapts: halved after an
-/// improving step, a failed step is undone and retried with 4λ (Levenberg–Marquardt).
-///
-/// `damping` is the starting λ in metres (the units of the end-effector error; it must be
-/// positive): the step stays short where J Jᵀ has singular values below λ — near a stretched
-/// or folded chain — instead of jumping. Because λ adapts, the start matters little for
-/// convergence; [`DEFAULT_DLS_DAMPING`] (0.05) suits chains of about 1 m, and a chain of length
-/// L takes about 0.05·L. Too large a start only costs the first few iterations (short steps).
+/// Δδ = Jᵀ (J Jᵀ + λ² I)⁻¹ (a − f). λ starts at [`DampedLeastSquaresParams::damping`] and
+/// adapts: halved after an improving step, a failed step is undone and retried with 4λ
+/// (Levenberg–Marquardt). The damping keeps the step short where J Jᵀ has singular values
+/// below λ — near a stretched or folded chain — instead of jumping.
 pub fn damped_least_squares(
     chain: &Chain,
     target: DVec3,
     start: &[f64],
-    damping: f64,
-    params: &IkParams,
-) -> Result<IkResult> {
+    dls: &DampedLeastSquaresParams,
+) -> Result<IkSolution> {
+    let (damping, params) = (dls.damping, &dls.stop);
     chain.check(start)?;
     check_target(target)?;
     let flat = Flat::new(chain);
@@ -78,5 +91,5 @@ pub fn damped_least_squares(
             }
         }
     }
-    Ok(result_at(delta, end, target, it, params.tolerance))
+    Ok(solution(chain, delta, end, target, it, params))
 }

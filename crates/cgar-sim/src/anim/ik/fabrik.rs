@@ -1,8 +1,8 @@
 //! FABRIK.
 
-use glam::{DQuat, DVec3};
+use glam::DVec3;
 
-use super::{Acceleration, Chain, IkParams, check_target};
+use super::{Acceleration, Chain, IkSolution, IkStop, check_target};
 use crate::error::Result;
 
 /// FABRIK's limit for two links, in closed form. Both half-steps move the elbow along lines
@@ -31,30 +31,14 @@ fn two_link_fixed_point(p: &mut [DVec3], d: &[f64], target: DVec3) -> bool {
     true
 }
 
-/// FABRIK's answer: joint positions and the link rotations that realise them.
-#[derive(Debug, Clone, PartialEq)]
-pub struct FabrikResult {
-    /// Joint positions, base first, end effector last.
-    pub joints: Vec<DVec3>,
-    /// World rotation of each link, taking its rest direction (its offset) onto the solved
-    /// segment by the shortest arc.
-    pub rotations: Vec<DQuat>,
-    /// Distance from the end effector to the target.
-    pub residual: f64,
-    /// Iterations (backward + forward passes).
-    pub iterations: usize,
-    /// Whether the residual is within the tolerance.
-    pub reached: bool,
-}
-
-/// FABRIK with [`Acceleration::Anderson`]; see [`fabrik_with`].
-pub fn fabrik(
-    chain: &Chain,
-    target: DVec3,
-    start: &[f64],
-    params: &IkParams,
-) -> Result<FabrikResult> {
-    fabrik_with(chain, target, start, params, Acceleration::default())
+/// Parameters of [`fabrik`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct FabrikParams {
+    /// Plain passes or Anderson-accelerated ones. Default [`Acceleration::Anderson`].
+    pub acceleration: Acceleration,
+    /// When to stop (a backward + forward pass counts as an iteration). Default
+    /// [`IkStop::default`].
+    pub stop: IkStop,
 }
 
 /// FABRIK (Aristidou & Lasenby 2011) for a chain of ball joints, starting from the joint
@@ -63,13 +47,15 @@ pub fn fabrik(
 /// limit), which reports 0 iterations. Joint axes and limits are not applied (ball joints); use
 /// [`damped_least_squares`](super::damped_least_squares) or [`ccd`](super::ccd) for hinge
 /// chains.
-pub fn fabrik_with(
+/// The answer has no angles ([`IkSolution::angles`] is `None`);
+/// [`IkSolution::link_rotations`] gives the links' rotations.
+pub fn fabrik(
     chain: &Chain,
     target: DVec3,
     start: &[f64],
-    params: &IkParams,
-    acceleration: Acceleration,
-) -> Result<FabrikResult> {
+    fabrik: &FabrikParams,
+) -> Result<IkSolution> {
+    let (params, acceleration) = (&fabrik.stop, fabrik.acceleration);
     chain.check(start)?;
     check_target(target)?;
     let mut p = chain.forward_unchecked(start).joints;
@@ -113,20 +99,11 @@ pub fn fabrik_with(
             it += 1;
         }
     }
-    let rotations = chain
-        .links
-        .iter()
-        .enumerate()
-        .map(|(i, l)| {
-            let from = l.offset.normalize_or(DVec3::X);
-            let to = (p[i + 1] - p[i]).normalize_or(from);
-            DQuat::from_rotation_arc(from, to)
-        })
-        .collect();
     let residual = (p[n] - target).length();
-    Ok(FabrikResult {
+    Ok(IkSolution {
+        angles: None,
+        end: p[n],
         joints: p,
-        rotations,
         residual,
         iterations: it,
         reached: residual <= params.tolerance,

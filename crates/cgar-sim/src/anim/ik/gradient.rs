@@ -2,7 +2,7 @@
 
 use glam::DVec3;
 
-use super::{Chain, Flat, IkParams, IkResult, check_target, result_at};
+use super::{Chain, Flat, IkSolution, IkStop, check_target, solution};
 use crate::error::Result;
 
 /// How the step size s of δ ← δ − s ∇ε is chosen.
@@ -29,7 +29,7 @@ pub struct GradientDescentParams {
     /// Forward-difference step h in rad. Default 1e-7.
     pub h: f64,
     /// Stopping rules (the default allows 100 000 iterations: plain gradient descent is slow).
-    pub stop: IkParams,
+    pub stop: IkStop,
     /// Safeguard beyond the lecture: a step that increases ε is undone and s halved for the
     /// rest of the solve (a fixed s oscillates far from the target). Default true. Only for
     /// [`StepRule::Fixed`]; Barzilai–Borwein steps always use their own acceptance rule.
@@ -43,9 +43,9 @@ impl Default for GradientDescentParams {
         Self {
             step: 0.1,
             h: 1e-7,
-            stop: IkParams {
+            stop: IkStop {
                 max_iterations: 100_000,
-                ..IkParams::default()
+                ..IkStop::default()
             },
             halve_on_increase: true,
             step_rule: StepRule::Fixed,
@@ -87,7 +87,7 @@ pub fn gradient_descent(
     target: DVec3,
     start: &[f64],
     params: &GradientDescentParams,
-) -> Result<IkResult> {
+) -> Result<IkSolution> {
     chain.check(start)?;
     check_target(target)?;
     let flat = Flat::new(chain);
@@ -183,11 +183,12 @@ pub fn gradient_descent(
             break;
         }
     }
-    Ok(result_at(
+    Ok(solution(
+        chain,
         delta.to_vec(),
         end,
         target,
         it,
-        params.stop.tolerance,
+        &params.stop,
     ))
 }

@@ -21,33 +21,37 @@
 //!   for chains of ball joints.
 //!
 //! CCD and FABRIK are fixed-point iterations that crawl near the target. Beyond their papers,
-//! [`Acceleration::Anderson`] (the default of [`ccd`] and [`fabrik`]; [`ccd_with`] and
-//! [`fabrik_with`] choose) mixes their sweeps and cuts the iterations 3–9× on the peers'
-//! chains, with answers that are still a sweep's output.
+//! [`Acceleration::Anderson`] (the default of [`CcdParams`] and [`FabrikParams`]) mixes their
+//! sweeps and cuts the iterations 3–9× on the peers' chains, with answers that are still a
+//! sweep's output.
+//!
+//! One shape for all four: `solver(chain, target, start, &XParams) -> Result<IkSolution>`,
+//! every parameter struct with its stopping rule in `stop` ([`IkStop`]), and [`Solver`] +
+//! [`solve`] as the front door that picks the method at run time.
 //!
 //! Joint limits clamp every angle. An unreachable target gives the closest reach found and its
 //! residual distance; every solver stops after its iteration limit.
 //!
 //! ```
 //! use cgar_sim::anim::ik::{
-//!     Chain, DEFAULT_DLS_DAMPING, GradientDescentParams, IkParams, StepRule, ccd,
-//!     damped_least_squares, fabrik, gradient_descent,
+//!     CcdParams, Chain, ChainAxes, DampedLeastSquaresParams, FabrikParams,
+//!     GradientDescentParams, StepRule, ccd, damped_least_squares, fabrik, gradient_descent,
 //! };
 //! use glam::DVec3;
 //!
 //! // the peers' 6-link chain: links of 1/6 m, hinge axes z, y, x in turn
-//! let chain = Chain::peers(6, false)?;
+//! let chain = Chain::uniform(6, ChainAxes::Spatial)?;
 //! let target = chain.forward(&[0.3, -0.2, 0.5, 0.1, -0.4, 0.2])?.end();
 //! let start = [0.0; 6];
-//! let stop = IkParams::default(); // 1e-6 m
-//! assert!(damped_least_squares(&chain, target, &start, DEFAULT_DLS_DAMPING, &stop)?.reached);
-//! assert!(ccd(&chain, target, &start, &stop)?.reached);
-//! assert!(fabrik(&chain, target, &start, &stop)?.reached);
+//! let dls = DampedLeastSquaresParams::default(); // stops within 1e-6 m
+//! assert!(damped_least_squares(&chain, target, &start, &dls)?.reached);
+//! assert!(ccd(&chain, target, &start, &CcdParams::default())?.reached);
+//! assert!(fabrik(&chain, target, &start, &FabrikParams::default())?.reached);
 //! let bb = GradientDescentParams { step_rule: StepRule::BarzilaiBorwein, ..Default::default() };
 //! let r = gradient_descent(&chain, target, &start, &bb)?;
 //! assert!(r.reached && (r.end - target).length() <= 1e-6);
 //! // out of reach: the closest reach, not an endless loop
-//! let far = damped_least_squares(&chain, DVec3::new(3.0, 0.0, 0.0), &start, DEFAULT_DLS_DAMPING, &stop)?;
+//! let far = damped_least_squares(&chain, DVec3::new(3.0, 0.0, 0.0), &start, &dls)?;
 //! assert!(!far.reached && (far.residual - 2.0).abs() < 1e-6);
 //! # Ok::<(), cgar_sim::error::SimError>(())
 //! ```
@@ -66,11 +70,11 @@ mod solver;
 #[cfg(test)]
 mod tests;
 
-pub use ccd::{CcdParams, ccd, ccd_with};
-pub use dls::{DEFAULT_DLS_DAMPING, damped_least_squares};
-pub use fabrik::{FabrikResult, fabrik, fabrik_with};
+pub use ccd::{CcdParams, ccd};
+pub use dls::{DampedLeastSquaresParams, damped_least_squares};
+pub use fabrik::{FabrikParams, fabrik};
 pub use gradient::{GradientDescentParams, StepRule, gradient_descent};
-pub use solver::{IkSolution, Solver, solve};
+pub use solver::{Solver, solve};
 
 /// One link of a chain.
 #[derive(Debug, Clone, PartialEq)]
@@ -90,6 +94,15 @@ pub struct Chain {
     pub base: DVec3,
     /// The links from the base outwards.
     pub links: Vec<Link>,
+}
+
+/// The hinge axes of a [`Chain::uniform`] chain.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ChainAxes {
+    /// Every axis z: the chain moves in the xy plane.
+    Planar,
+    /// Axes z, y, x in turn: the chain reaches into 3D.
+    Spatial,
 }
 
 /// Forward kinematics of a chain for some angles.
@@ -128,12 +141,18 @@ impl Chain {
         })
     }
 
-    /// The chains the peers (ikpy) were timed on: n links of length 1/n, all axes z
-    /// (planar) or z, y, x in turn (3D).
-    pub fn peers(n: usize, planar: bool) -> Result<Self> {
-        let axes = [DVec3::Z, DVec3::Y, DVec3::X];
+    /// `n` links of length 1/n m along local +x (reach 1 m), with hinge axes as `axes` says,
+    /// no limits: the chains the peers (ikpy) were timed on.
+    pub fn uniform(n: usize, axes: ChainAxes) -> Result<Self> {
+        let spatial = [DVec3::Z, DVec3::Y, DVec3::X];
         let links: Vec<(f64, DVec3)> = (0..n)
-            .map(|i| (1.0 / n as f64, if planar { DVec3::Z } else { axes[i % 3] }))
+            .map(|i| {
+                let axis = match axes {
+                    ChainAxes::Planar => DVec3::Z,
+                    ChainAxes::Spatial => spatial[i % 3],
+                };
+                (1.0 / n as f64, axis)
+            })
             .collect();
         Self::new(&links)
     }
@@ -204,6 +223,24 @@ impl Chain {
         Ok(self.forward_unchecked(angles))
     }
 
+    /// The joint positions alone (base first, end last) for angles that passed [`Self::check`].
+    fn joints_unchecked(&self, angles: &[f64]) -> Vec<DVec3> {
+        let mut q = DQuat::IDENTITY;
+        let mut p = self.base;
+        let mut joints = Vec::with_capacity(self.links.len() + 1);
+        let mut k = 0;
+        for l in &self.links {
+            joints.push(p);
+            for a in &l.axes {
+                q *= DQuat::from_axis_angle(*a, angles[k]);
+                k += 1;
+            }
+            p += q * l.offset;
+        }
+        joints.push(p);
+        joints
+    }
+
     fn forward_unchecked(&self, angles: &[f64]) -> ChainState {
         let mut q = DQuat::IDENTITY;
         let mut p = self.base;
@@ -230,7 +267,7 @@ impl Chain {
     }
 }
 
-/// How the fixed-point solvers ([`ccd_with`], [`fabrik_with`]) iterate.
+/// How the fixed-point solvers ([`ccd`], [`fabrik`]) iterate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Acceleration {
     /// The published iteration: one sweep (CCD) or backward + forward pass (FABRIK) after
@@ -352,18 +389,18 @@ impl Dot for DVec3 {
     }
 }
 
-/// Stopping rules shared by the solvers.
+/// The stopping rule every solver's parameters carry in `stop`.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct IkParams {
+pub struct IkStop {
     /// The target counts as reached within this distance in m. Default 1e-6.
     pub tolerance: f64,
-    /// Most iterations (sweeps for CCD and FABRIK). Default 1000.
+    /// Most iterations (sweeps for CCD, backward + forward passes for FABRIK). Default 1000.
     pub max_iterations: usize,
     /// Stop when the error changes by less than this between iterations (m²). Default 1e-16.
     pub stall: f64,
 }
 
-impl Default for IkParams {
+impl Default for IkStop {
     fn default() -> Self {
         Self {
             tolerance: 1e-6,
@@ -373,12 +410,15 @@ impl Default for IkParams {
     }
 }
 
-/// What a solver found.
+/// What every solver answers.
 #[derive(Debug, Clone, PartialEq)]
-pub struct IkResult {
-    /// Joint angles in rad.
-    pub angles: Vec<f64>,
-    /// The end point reached.
+pub struct IkSolution {
+    /// Joint angles in rad, one per degree of freedom; `None` for [`fabrik`], which moves
+    /// joint positions (ball joints) rather than angles.
+    pub angles: Option<Vec<f64>>,
+    /// Joint positions, base first, end effector last.
+    pub joints: Vec<DVec3>,
+    /// The end point reached (the last of `joints`).
     pub end: DVec3,
     /// Distance from the end point to the target in m.
     pub residual: f64,
@@ -386,6 +426,34 @@ pub struct IkResult {
     pub iterations: usize,
     /// Whether the residual is within the tolerance.
     pub reached: bool,
+}
+
+impl IkSolution {
+    /// The world rotation of each link of `chain` (the chain that was solved): from the
+    /// angles' forward kinematics where there are angles; for [`fabrik`]'s positions, the
+    /// shortest arc taking each link's rest direction (its offset) onto its solved segment.
+    pub fn link_rotations(&self, chain: &Chain) -> Result<Vec<DQuat>> {
+        if let Some(angles) = &self.angles {
+            return Ok(chain.forward(angles)?.orientations);
+        }
+        if self.joints.len() != chain.links.len() + 1 {
+            return Err(SimError::DimensionMismatch {
+                what: "joint positions of the chain",
+                expected: chain.links.len() + 1,
+                found: self.joints.len(),
+            });
+        }
+        Ok(chain
+            .links
+            .iter()
+            .zip(self.joints.windows(2))
+            .map(|(l, seg)| {
+                let from = l.offset.normalize_or(DVec3::X);
+                let to = (seg[1] - seg[0]).normalize_or(from);
+                DQuat::from_rotation_arc(from, to)
+            })
+            .collect())
+    }
 }
 
 fn check_target(target: DVec3) -> Result<()> {
@@ -400,20 +468,28 @@ fn check_target(target: DVec3) -> Result<()> {
     }
 }
 
-fn result(flat: &Flat, angles: Vec<f64>, target: DVec3, iterations: usize, tol: f64) -> IkResult {
-    let end = flat.end(&angles);
-    result_at(angles, end, target, iterations, tol)
-}
-
-/// [`result`] for a solver that holds the end point of its angles (from the same forward
-/// pass, so bit for bit what `result` would compute).
-fn result_at(angles: Vec<f64>, end: DVec3, target: DVec3, iterations: usize, tol: f64) -> IkResult {
+/// The answer of an angle solver; `end` is the end point of `angles` from the solver's own
+/// forward pass (bit for bit what [`Flat::end`] computes).
+fn solution(
+    chain: &Chain,
+    angles: Vec<f64>,
+    end: DVec3,
+    target: DVec3,
+    iterations: usize,
+    stop: &IkStop,
+) -> IkSolution {
     let residual = (end - target).length();
-    IkResult {
-        angles,
+    let mut joints = chain.joints_unchecked(&angles);
+    // the solver's end point, so that `end`, `residual` and the last joint agree exactly
+    if let Some(last) = joints.last_mut() {
+        *last = end;
+    }
+    IkSolution {
+        angles: Some(angles),
+        joints,
         end,
         residual,
         iterations,
-        reached: residual <= tol,
+        reached: residual <= stop.tolerance,
     }
 }

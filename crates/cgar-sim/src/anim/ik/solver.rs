@@ -1,16 +1,18 @@
-//! One way to call every IK solver: a [`Solver`] value — the method with its parameters and
-//! stopping rule — and [`solve`]. The plain functions ([`gradient_descent`], [`ccd_with`],
-//! [`damped_least_squares`], [`fabrik_with`]) stay as the building blocks.
+//! The front door to every IK solver: a [`Solver`] value — the method with its parameters,
+//! stopping rule included — and [`solve`], for code that picks the method at run time (the
+//! app's menu, the benches). The functions it calls ([`gradient_descent`], [`ccd`],
+//! [`damped_least_squares`], [`fabrik`]) take the same arguments and answer the same
+//! [`IkSolution`].
 //!
 //! ```
-//! use cgar_sim::anim::ik::{Chain, Solver, solve};
+//! use cgar_sim::anim::ik::{Chain, ChainAxes, Solver, solve};
 //! use glam::DVec3;
-//! let chain = Chain::peers(6, false)?;
+//! let chain = Chain::uniform(6, ChainAxes::Spatial)?;
 //! let target = chain.forward(&[0.3, -0.2, 0.5, 0.1, -0.4, 0.2])?.end();
 //! for solver in Solver::all() {
 //!     let s = solve(&chain, target, &[0.0; 6], &solver)?;
 //!     assert!(s.reached, "{}", solver.name());
-//!     assert!((s.joints.last().copied().unwrap_or_default() - target).length() <= 1e-6);
+//!     assert!((s.end - target).length() <= 1e-6);
 //! }
 //! # Ok::<(), cgar_sim::SimError>(())
 //! ```
@@ -18,38 +20,22 @@
 use glam::DVec3;
 
 use super::{
-    Acceleration, CcdParams, Chain, DEFAULT_DLS_DAMPING, GradientDescentParams, IkParams, ccd_with,
-    damped_least_squares, fabrik_with, gradient_descent,
+    CcdParams, Chain, DampedLeastSquaresParams, FabrikParams, GradientDescentParams, IkSolution,
+    IkStop, ccd, damped_least_squares, fabrik, gradient_descent,
 };
 use crate::error::Result;
 
-/// An IK method with its parameters and stopping rule.
+/// An IK method with its parameters (each with its stopping rule in `stop`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Solver {
-    /// The lecture's gradient descent on ε = ‖a − f(δ)‖² (Skript 6.3); its stopping rule is
-    /// inside its parameters.
+    /// The lecture's gradient descent on ε = ‖a − f(δ)‖² (Skript 6.3.1).
     GradientDescent(GradientDescentParams),
     /// Cyclic coordinate descent.
-    Ccd {
-        /// The turn cap and the acceleration.
-        params: CcdParams,
-        /// When to stop (sweeps count as iterations).
-        stop: IkParams,
-    },
+    Ccd(CcdParams),
     /// Damped least squares (Levenberg–Marquardt on the analytic Jacobian).
-    DampedLeastSquares {
-        /// The starting damping λ in m ([`DEFAULT_DLS_DAMPING`]; about 0.05 × the reach).
-        damping: f64,
-        /// When to stop.
-        stop: IkParams,
-    },
+    DampedLeastSquares(DampedLeastSquaresParams),
     /// FABRIK on joint positions (answers carry no angles).
-    Fabrik {
-        /// Plain passes or Anderson-accelerated ones.
-        acceleration: Acceleration,
-        /// When to stop (a backward + forward pass counts as an iteration).
-        stop: IkParams,
-    },
+    Fabrik(FabrikParams),
 }
 
 impl Solver {
@@ -58,18 +44,9 @@ impl Solver {
     pub fn all() -> [Solver; 4] {
         [
             Solver::GradientDescent(GradientDescentParams::default()),
-            Solver::Ccd {
-                params: CcdParams::default(),
-                stop: IkParams::default(),
-            },
-            Solver::DampedLeastSquares {
-                damping: DEFAULT_DLS_DAMPING,
-                stop: IkParams::default(),
-            },
-            Solver::Fabrik {
-                acceleration: Acceleration::default(),
-                stop: IkParams::default(),
-            },
+            Solver::Ccd(CcdParams::default()),
+            Solver::DampedLeastSquares(DampedLeastSquaresParams::default()),
+            Solver::Fabrik(FabrikParams::default()),
         ]
     }
 
@@ -77,29 +54,29 @@ impl Solver {
     pub fn name(&self) -> &'static str {
         match self {
             Solver::GradientDescent(_) => "gradient descent",
-            Solver::Ccd { .. } => "CCD",
-            Solver::DampedLeastSquares { .. } => "damped least squares",
-            Solver::Fabrik { .. } => "FABRIK",
+            Solver::Ccd(_) => "CCD",
+            Solver::DampedLeastSquares(_) => "damped least squares",
+            Solver::Fabrik(_) => "FABRIK",
         }
     }
 
     /// The stopping rule.
-    pub fn stop(&self) -> &IkParams {
+    pub fn stop(&self) -> &IkStop {
         match self {
             Solver::GradientDescent(p) => &p.stop,
-            Solver::Ccd { stop, .. }
-            | Solver::DampedLeastSquares { stop, .. }
-            | Solver::Fabrik { stop, .. } => stop,
+            Solver::Ccd(p) => &p.stop,
+            Solver::DampedLeastSquares(p) => &p.stop,
+            Solver::Fabrik(p) => &p.stop,
         }
     }
 
     /// The stopping rule, to change.
-    pub fn stop_mut(&mut self) -> &mut IkParams {
+    pub fn stop_mut(&mut self) -> &mut IkStop {
         match self {
             Solver::GradientDescent(p) => &mut p.stop,
-            Solver::Ccd { stop, .. }
-            | Solver::DampedLeastSquares { stop, .. }
-            | Solver::Fabrik { stop, .. } => stop,
+            Solver::Ccd(p) => &mut p.stop,
+            Solver::DampedLeastSquares(p) => &mut p.stop,
+            Solver::Fabrik(p) => &mut p.stop,
         }
     }
 }
@@ -107,99 +84,54 @@ impl Solver {
 impl Default for Solver {
     /// Damped least squares: the fastest and most robust on the peers' chains.
     fn default() -> Self {
-        Solver::DampedLeastSquares {
-            damping: DEFAULT_DLS_DAMPING,
-            stop: IkParams::default(),
-        }
+        Solver::DampedLeastSquares(DampedLeastSquaresParams::default())
     }
-}
-
-/// What any solver answers.
-#[derive(Debug, Clone, PartialEq)]
-pub struct IkSolution {
-    /// Joint positions, base first, end effector last.
-    pub joints: Vec<DVec3>,
-    /// Joint angles in rad; `None` for FABRIK, which moves positions.
-    pub angles: Option<Vec<f64>>,
-    /// Distance from the end effector to the target in m.
-    pub residual: f64,
-    /// Iterations used.
-    pub iterations: usize,
-    /// Whether the residual is within the tolerance.
-    pub reached: bool,
 }
 
 /// Solves `chain` for `target` from the angles `start` with `solver`. Errors as the chosen
 /// solver's: a `start` of the wrong length, non-finite input, invalid parameters. An
 /// unreachable target is not an error: the answer is the closest reach, `reached` false.
 pub fn solve(chain: &Chain, target: DVec3, start: &[f64], solver: &Solver) -> Result<IkSolution> {
-    let angles = match solver {
-        Solver::Fabrik { acceleration, stop } => {
-            let r = fabrik_with(chain, target, start, stop, *acceleration)?;
-            return Ok(IkSolution {
-                joints: r.joints,
-                angles: None,
-                residual: r.residual,
-                iterations: r.iterations,
-                reached: r.reached,
-            });
-        }
-        Solver::GradientDescent(p) => gradient_descent(chain, target, start, p)?,
-        Solver::Ccd { params, stop } => ccd_with(chain, target, start, stop, params)?,
-        Solver::DampedLeastSquares { damping, stop } => {
-            damped_least_squares(chain, target, start, *damping, stop)?
-        }
-    };
-    Ok(IkSolution {
-        joints: chain.forward(&angles.angles)?.joints,
-        residual: angles.residual,
-        iterations: angles.iterations,
-        reached: angles.reached,
-        angles: Some(angles.angles),
-    })
+    match solver {
+        Solver::GradientDescent(p) => gradient_descent(chain, target, start, p),
+        Solver::Ccd(p) => ccd(chain, target, start, p),
+        Solver::DampedLeastSquares(p) => damped_least_squares(chain, target, start, p),
+        Solver::Fabrik(p) => fabrik(chain, target, start, p),
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::anim::ik::{ccd, fabrik};
+    use crate::anim::ik::ChainAxes;
 
-    /// `solve` answers what the building blocks answer, bit for bit.
+    /// `solve` answers what the functions answer, bit for bit, for every method.
     #[test]
-    fn solve_is_the_building_blocks() {
-        let chain = Chain::peers(6, false).unwrap();
+    fn solve_is_the_functions() {
+        let chain = Chain::uniform(6, ChainAxes::Spatial).unwrap();
         let target = DVec3::new(0.3, 0.4, 0.2);
         let start = [0.1; 6];
-        let stop = IkParams::default();
-        let c = ccd(&chain, target, &start, &stop).unwrap();
-        let s = solve(
-            &chain,
-            target,
-            &start,
-            &Solver::Ccd {
-                params: CcdParams::default(),
-                stop,
-            },
-        )
-        .unwrap();
-        assert_eq!(s.angles.as_deref(), Some(&c.angles[..]));
-        assert_eq!(
-            (s.residual, s.iterations, s.reached),
-            (c.residual, c.iterations, c.reached)
-        );
-        assert_eq!(s.joints, chain.forward(&c.angles).unwrap().joints);
-        let f = fabrik(&chain, target, &start, &stop).unwrap();
-        let s = solve(
-            &chain,
-            target,
-            &start,
-            &Solver::Fabrik {
-                acceleration: Acceleration::default(),
-                stop,
-            },
-        )
-        .unwrap();
-        assert_eq!((s.joints, s.angles), (f.joints, None));
+        let direct = [
+            gradient_descent(&chain, target, &start, &GradientDescentParams::default()).unwrap(),
+            ccd(&chain, target, &start, &CcdParams::default()).unwrap(),
+            damped_least_squares(&chain, target, &start, &Default::default()).unwrap(),
+            fabrik(&chain, target, &start, &FabrikParams::default()).unwrap(),
+        ];
+        for (solver, d) in Solver::all().iter().zip(&direct) {
+            let s = solve(&chain, target, &start, solver).unwrap();
+            assert_eq!(&s, d, "{}", solver.name());
+            assert_eq!(s.end, *s.joints.last().unwrap());
+            assert_eq!(s.residual, (s.end - target).length());
+            match &s.angles {
+                Some(a) => {
+                    let fk = chain.forward(a).unwrap();
+                    for (j, k) in s.joints.iter().zip(&fk.joints) {
+                        assert!((*j - *k).length() < 1e-12, "{}", solver.name());
+                    }
+                }
+                None => assert_eq!(solver.name(), "FABRIK"),
+            }
+        }
         // the stopping rule is the variant's own
         let mut gd = Solver::all()[0];
         gd.stop_mut().max_iterations = 3;
@@ -209,11 +141,35 @@ mod tests {
         assert_eq!(gd.stop().max_iterations, 3);
     }
 
+    /// The links' rotations carry each link's rest offset onto its solved segment, for angle
+    /// solvers (forward kinematics) and FABRIK (shortest arcs) alike.
+    #[test]
+    fn link_rotations_carry_the_links_onto_the_solved_segments() {
+        let chain = Chain::uniform(4, ChainAxes::Spatial).unwrap();
+        let target = DVec3::new(0.2, 0.5, 0.3);
+        for solver in Solver::all() {
+            let s = solve(&chain, target, &[0.2; 4], &solver).unwrap();
+            let rotations = s.link_rotations(&chain).unwrap();
+            assert_eq!(rotations.len(), 4);
+            for (i, (l, q)) in chain.links.iter().zip(&rotations).enumerate() {
+                let segment = s.joints[i + 1] - s.joints[i];
+                assert!(
+                    (*q * l.offset - segment).length() < 1e-9,
+                    "{} link {i}",
+                    solver.name()
+                );
+            }
+        }
+        let mut fab = fabrik(&chain, target, &[0.0; 4], &FabrikParams::default()).unwrap();
+        fab.joints.pop();
+        assert!(fab.link_rotations(&chain).is_err());
+    }
+
     /// Out of reach: every method gives the closest reach (the chain stretched towards the
     /// target, 1 m long here), not an error; bad input is an error for every method.
     #[test]
     fn unreachable_targets_and_bad_input() {
-        let chain = Chain::peers(2, false).unwrap();
+        let chain = Chain::uniform(2, ChainAxes::Spatial).unwrap();
         let far = DVec3::new(3.0, 0.0, 0.0);
         for solver in Solver::all() {
             let s = solve(&chain, far, &[0.2, 0.1], &solver).unwrap();
@@ -227,5 +183,25 @@ mod tests {
             assert!(solve(&chain, DVec3::NAN, &[0.0, 0.0], &solver).is_err());
             assert!(solve(&chain, far, &[0.0], &solver).is_err());
         }
+    }
+
+    /// The two kinds of chain: planar keeps every joint in the xy plane, spatial does not.
+    #[test]
+    fn uniform_chains_have_the_axes_they_name() {
+        let angles = [0.3, -0.4, 0.5];
+        let planar = Chain::uniform(3, ChainAxes::Planar).unwrap();
+        let spatial = Chain::uniform(3, ChainAxes::Spatial).unwrap();
+        assert!((planar.reach() - 1.0).abs() < 1e-15);
+        assert!(
+            planar
+                .forward(&angles)
+                .unwrap()
+                .joints
+                .iter()
+                .all(|j| j.z == 0.0)
+        );
+        let axes: Vec<DVec3> = spatial.links.iter().map(|l| l.axes[0]).collect();
+        assert_eq!(axes, [DVec3::Z, DVec3::Y, DVec3::X]);
+        assert!(spatial.forward(&angles).unwrap().end().z.abs() > 0.01);
     }
 }

@@ -1,6 +1,31 @@
 use super::*;
 use cgar_math::random::SplitMix64;
 
+/// The angles of an angle solver's answer.
+fn angles(r: &IkSolution) -> &[f64] {
+    r.angles
+        .as_deref()
+        .expect("an angle solver's answer has angles")
+}
+
+fn ccd_p(stop: IkStop) -> CcdParams {
+    CcdParams {
+        stop,
+        ..CcdParams::default()
+    }
+}
+
+fn dls_p(damping: f64, stop: IkStop) -> DampedLeastSquaresParams {
+    DampedLeastSquaresParams { damping, stop }
+}
+
+fn fabrik_p(stop: IkStop) -> FabrikParams {
+    FabrikParams {
+        stop,
+        ..FabrikParams::default()
+    }
+}
+
 fn planar_two_bone() -> Chain {
     Chain::new(&[(1.0, DVec3::Z), (0.8, DVec3::Z)]).unwrap()
 }
@@ -24,20 +49,20 @@ fn two_bone_solvers_match_the_closed_form() {
     let target = DVec3::new(1.2, 0.7, 0.0);
     let (alpha, beta) = closed_form(target.x, target.y);
     let start = [0.1, 0.3]; // on the elbow-positive side, where the closed form's branch is
-    let p = IkParams::default();
+    let p = IkStop::default();
     let results = [
         gradient_descent(&chain, target, &start, &GradientDescentParams::default()).unwrap(),
-        ccd(&chain, target, &start, &p).unwrap(),
-        damped_least_squares(&chain, target, &start, 0.1, &p).unwrap(),
+        ccd(&chain, target, &start, &ccd_p(p)).unwrap(),
+        damped_least_squares(&chain, target, &start, &dls_p(0.1, p)).unwrap(),
     ];
     for r in &results {
         assert!(r.reached, "{r:?}");
         assert!(
-            (wrap(r.angles[0] - alpha)).abs() < 1e-4 && (wrap(r.angles[1] - beta)).abs() < 1e-4,
+            (wrap(angles(r)[0] - alpha)).abs() < 1e-4 && (wrap(angles(r)[1] - beta)).abs() < 1e-4,
             "{r:?} vs ({alpha}, {beta})"
         );
     }
-    let f = fabrik(&chain, target, &start, &p).unwrap();
+    let f = fabrik(&chain, target, &start, &fabrik_p(p)).unwrap();
     assert!(f.reached);
     // the elbow of the planar solution
     let elbow = DVec3::new(alpha.cos(), alpha.sin(), 0.0);
@@ -51,28 +76,28 @@ fn two_bone_solvers_match_the_closed_form() {
 
 #[test]
 fn a_thousand_reachable_targets_on_a_six_link_chain() {
-    let chain = Chain::peers(6, false).unwrap();
+    let chain = Chain::uniform(6, ChainAxes::Spatial).unwrap();
     let tol = 1e-4 * chain.reach();
-    let p = IkParams {
+    let p = IkStop {
         tolerance: tol * 0.1,
         max_iterations: 500,
-        ..IkParams::default()
+        ..IkStop::default()
     };
     let mut rng = SplitMix64::new(42);
     let zero = vec![0.0; 6];
     for i in 0..1000 {
         let angles: Vec<f64> = (0..6).map(|_| rng.range_f64(-1.0, 1.0)).collect();
         let target = chain.forward(&angles).unwrap().end();
-        let d = damped_least_squares(&chain, target, &zero, 0.05, &p).unwrap();
+        let d = damped_least_squares(&chain, target, &zero, &dls_p(0.05, p)).unwrap();
         assert!(d.residual <= tol, "DLS target {i}: residual {}", d.residual);
         let f = fabrik(
             &chain,
             target,
             &zero,
-            &IkParams {
+            &fabrik_p(IkStop {
                 max_iterations: 5000,
                 ..p
-            },
+            }),
         )
         .unwrap();
         assert!(
@@ -92,7 +117,7 @@ fn two_link_fabrik_closed_form_is_the_iterations_limit() {
     let mut compared = 0;
     for _ in 0..200 {
         let target = chain.forward(&[next() * 2.0, next() * 1.5]).unwrap().end();
-        let fast = fabrik(&chain, target, &start, &IkParams::default()).unwrap();
+        let fast = fabrik(&chain, target, &start, &fabrik_p(IkStop::default())).unwrap();
         // the plain iteration from the same start, run to a tight tolerance
         let d = [1.0, 0.7];
         let mut p = chain.forward(&start).unwrap().joints;
@@ -125,10 +150,10 @@ fn two_link_fabrik_closed_form_is_the_iterations_limit() {
 fn unreachable_targets_return_the_closest_reach() {
     let chain = planar_two_bone();
     let target = DVec3::new(5.0, 0.0, 0.0);
-    let p = IkParams::default();
+    let p = IkStop::default();
     for r in [
-        ccd(&chain, target, &[0.3, 0.3], &p).unwrap(),
-        damped_least_squares(&chain, target, &[0.3, 0.3], 0.1, &p).unwrap(),
+        ccd(&chain, target, &[0.3, 0.3], &ccd_p(p)).unwrap(),
+        damped_least_squares(&chain, target, &[0.3, 0.3], &dls_p(0.1, p)).unwrap(),
         gradient_descent(
             &chain,
             target,
@@ -141,7 +166,7 @@ fn unreachable_targets_return_the_closest_reach() {
         assert!((r.residual - 3.2).abs() < 1e-3, "{r:?}");
         assert!(r.iterations <= 100_000);
     }
-    let f = fabrik(&chain, target, &[0.3, 0.3], &p).unwrap();
+    let f = fabrik(&chain, target, &[0.3, 0.3], &fabrik_p(p)).unwrap();
     assert!((f.residual - 3.2).abs() < 1e-9);
 }
 
@@ -150,19 +175,26 @@ fn joint_limits_are_respected() {
     let mut chain = planar_two_bone();
     chain.links[1].limits = vec![(0.0, 0.5)];
     let target = DVec3::new(0.5, 1.0, 0.0); // needs a sharper elbow than 0.5 rad
-    let r = damped_least_squares(&chain, target, &[0.0, 0.0], 0.1, &IkParams::default()).unwrap();
-    assert!(r.angles[1] <= 0.5 + 1e-12 && r.angles[1] >= 0.0);
-    let r = ccd(&chain, target, &[0.0, 0.0], &IkParams::default()).unwrap();
-    assert!(r.angles[1] <= 0.5 + 1e-12);
+    let r =
+        damped_least_squares(&chain, target, &[0.0, 0.0], &dls_p(0.1, IkStop::default())).unwrap();
+    assert!(angles(&r)[1] <= 0.5 + 1e-12 && angles(&r)[1] >= 0.0);
+    let r = ccd(&chain, target, &[0.0, 0.0], &ccd_p(IkStop::default())).unwrap();
+    assert!(angles(&r)[1] <= 0.5 + 1e-12);
 }
 
 #[test]
 fn bad_input() {
     let chain = planar_two_bone();
-    assert!(ccd(&chain, DVec3::NAN, &[0.0, 0.0], &IkParams::default()).is_err());
-    assert!(ccd(&chain, DVec3::X, &[0.0], &IkParams::default()).is_err());
+    assert!(ccd(&chain, DVec3::NAN, &[0.0, 0.0], &ccd_p(IkStop::default())).is_err());
+    assert!(ccd(&chain, DVec3::X, &[0.0], &ccd_p(IkStop::default())).is_err());
     assert!(
-        damped_least_squares(&chain, DVec3::X, &[0.0, 0.0], 0.0, &IkParams::default()).is_err()
+        damped_least_squares(
+            &chain,
+            DVec3::X,
+            &[0.0, 0.0],
+            &dls_p(0.0, IkStop::default())
+        )
+        .is_err()
     );
     assert!(Chain::new(&[(0.0, DVec3::Z)]).is_err());
     assert!(Chain::new(&[(1.0, DVec3::ZERO)]).is_err());
@@ -171,7 +203,7 @@ fn bad_input() {
 #[test]
 fn a_probe_is_the_tail_turned_about_the_joint_axis() {
     // the identity gradient_descent's forward differences rest on
-    let chain = Chain::peers(6, false).unwrap();
+    let chain = Chain::uniform(6, ChainAxes::Spatial).unwrap();
     let mut rng = SplitMix64::new(5);
     for _ in 0..50 {
         let angles: Vec<f64> = (0..6).map(|_| rng.range_f64(-1.0, 1.0)).collect();
@@ -191,7 +223,7 @@ fn a_probe_is_the_tail_turned_about_the_joint_axis() {
 #[test]
 fn barzilai_borwein_steps_reach_the_targets_in_far_fewer_iterations() {
     for n in [2usize, 6, 20] {
-        let chain = Chain::peers(n, false).unwrap();
+        let chain = Chain::uniform(n, ChainAxes::Spatial).unwrap();
         let mut rng = SplitMix64::new(11 + n as u64);
         let zero = vec![0.0; n];
         let (mut fixed_it, mut bb_it, mut reached) = (0, 0, 0);
@@ -211,10 +243,10 @@ fn barzilai_borwein_steps_reach_the_targets_in_far_fewer_iterations() {
                 // then the gradient vanishes there (no step of any size helps)
                 let e = |d: &[f64]| (Flat::new(&chain).end(d) - target).length_squared();
                 for k in 0..n {
-                    let mut p = bb.angles.clone();
+                    let mut p = angles(&bb).to_vec();
                     p[k] += 1e-6;
                     assert!(
-                        (e(&p) - e(&bb.angles)).abs() < 1e-9,
+                        (e(&p) - e(angles(&bb))).abs() < 1e-9,
                         "{n} links: not stationary"
                     );
                 }
@@ -276,20 +308,24 @@ fn the_column_kinematics_equal_the_quaternion_product() {
 #[test]
 fn anderson_accelerated_fabrik_reaches_the_same_targets_in_fewer_passes() {
     for n in [6usize, 20] {
-        let chain = Chain::peers(n, false).unwrap();
+        let chain = Chain::uniform(n, ChainAxes::Spatial).unwrap();
         let lengths: Vec<f64> = chain.links.iter().map(|l| l.offset.length()).collect();
         let mut rng = SplitMix64::new(7 + n as u64);
         let zero = vec![0.0; n];
-        let p = IkParams {
+        let p = IkStop {
             max_iterations: 5000,
-            ..IkParams::default()
+            ..IkStop::default()
         };
         let (mut plain_it, mut fast_it) = (0, 0);
         for _ in 0..64 {
             let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
             let t = chain.forward(&a).unwrap().end();
-            let plain = fabrik_with(&chain, t, &zero, &p, Acceleration::Plain).unwrap();
-            let fast = fabrik_with(&chain, t, &zero, &p, Acceleration::Anderson).unwrap();
+            let with = |acceleration| FabrikParams {
+                acceleration,
+                stop: p,
+            };
+            let plain = fabrik(&chain, t, &zero, &with(Acceleration::Plain)).unwrap();
+            let fast = fabrik(&chain, t, &zero, &with(Acceleration::Anderson)).unwrap();
             assert!(
                 plain.reached && fast.reached,
                 "{n}: {} {}",
@@ -314,10 +350,9 @@ fn anderson_accelerated_fabrik_reaches_the_same_targets_in_fewer_passes() {
 #[test]
 fn anderson_accelerated_ccd_reaches_at_least_as_many_targets_in_fewer_sweeps() {
     for n in [6usize, 20] {
-        let chain = Chain::peers(n, false).unwrap();
+        let chain = Chain::uniform(n, ChainAxes::Spatial).unwrap();
         let mut rng = SplitMix64::new(7 + n as u64);
         let zero = vec![0.0; n];
-        let p = IkParams::default();
         let (mut plain_it, mut fast_it, mut plain_ok, mut fast_ok) = (0, 0, 0, 0);
         for _ in 0..64 {
             let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
@@ -326,14 +361,14 @@ fn anderson_accelerated_ccd_reaches_at_least_as_many_targets_in_fewer_sweeps() {
                 acceleration,
                 ..CcdParams::default()
             };
-            let plain = ccd_with(&chain, t, &zero, &p, &with(Acceleration::Plain)).unwrap();
-            let fast = ccd_with(&chain, t, &zero, &p, &with(Acceleration::Anderson)).unwrap();
+            let plain = ccd(&chain, t, &zero, &with(Acceleration::Plain)).unwrap();
+            let fast = ccd(&chain, t, &zero, &with(Acceleration::Anderson)).unwrap();
             plain_it += plain.iterations;
             fast_it += fast.iterations;
             plain_ok += plain.reached as usize;
             fast_ok += fast.reached as usize;
             // the reported end is the forward kinematics of the reported angles
-            let end = chain.forward(&fast.angles).unwrap().end();
+            let end = chain.forward(angles(&fast)).unwrap().end();
             assert!((end - fast.end).length() < 1e-12);
         }
         assert!(
@@ -353,10 +388,10 @@ fn capped_ccd_turns_escape_the_local_minima_of_full_turns() {
     // links onto the target and leave a good share of targets in local minima far away;
     // turns capped at 0.5 rad per sweep (the default) avoid them.
     let n = 6;
-    let chain = Chain::peers(n, false).unwrap();
+    let chain = Chain::uniform(n, ChainAxes::Spatial).unwrap();
     let mut rng = SplitMix64::new(2024);
     let zero = vec![0.0; n];
-    let p = IkParams::default();
+    let p = IkStop::default();
     let full = CcdParams {
         max_turn: f64::INFINITY,
         ..CcdParams::default()
@@ -366,10 +401,10 @@ fn capped_ccd_turns_escape_the_local_minima_of_full_turns() {
     for _ in 0..count {
         let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
         let t = chain.forward(&a).unwrap().end();
-        let r = ccd_with(&chain, t, &zero, &p, &full).unwrap();
+        let r = ccd(&chain, t, &zero, &full).unwrap();
         full_ok += r.reached as usize;
         full_far += (r.residual > 0.05 && r.iterations < p.max_iterations) as usize;
-        let r = ccd(&chain, t, &zero, &p).unwrap();
+        let r = ccd(&chain, t, &zero, &ccd_p(p)).unwrap();
         capped_ok += r.reached as usize;
         capped_far += (r.residual > 0.05 && r.iterations < p.max_iterations) as usize;
     }
@@ -392,45 +427,47 @@ fn capped_ccd_turns_escape_the_local_minima_of_full_turns() {
 
 #[test]
 fn ccd_turns_each_joint_by_at_most_max_turn_per_sweep() {
-    let chain = Chain::peers(6, false).unwrap();
+    let chain = Chain::uniform(6, ChainAxes::Spatial).unwrap();
     let target = DVec3::new(-0.2, 0.3, 0.1);
     let zero = [0.0; 6];
-    let one = IkParams {
+    let one = IkStop {
         max_iterations: 1,
-        ..IkParams::default()
+        ..IkStop::default()
     };
     for max_turn in [0.1, 0.5, 2.0] {
         let cp = CcdParams {
             max_turn,
             acceleration: Acceleration::Plain,
+            stop: one,
         };
-        let r = ccd_with(&chain, target, &zero, &one, &cp).unwrap();
+        let r = ccd(&chain, target, &zero, &cp).unwrap();
         assert_eq!(r.iterations, 1);
         assert!(
-            r.angles.iter().all(|a| a.abs() <= max_turn + 1e-15),
+            angles(&r).iter().all(|a| a.abs() <= max_turn + 1e-15),
             "{:?}",
             r.angles
         );
-        assert!(r.angles.iter().any(|a| a.abs() > 0.0));
+        assert!(angles(&r).iter().any(|a| a.abs() > 0.0));
     }
     for bad in [0.0, -1.0, f64::NAN] {
         let cp = CcdParams {
             max_turn: bad,
+            stop: one,
             ..CcdParams::default()
         };
-        assert!(ccd_with(&chain, target, &zero, &one, &cp).is_err(), "{bad}");
+        assert!(ccd(&chain, target, &zero, &cp).is_err(), "{bad}");
     }
 }
 
 #[test]
 fn the_stable_step_bounds_the_jacobian_in_every_configuration() {
-    let two = Chain::peers(2, false).unwrap();
+    let two = Chain::uniform(2, ChainAxes::Spatial).unwrap();
     assert!((GradientDescentParams::stable_step(&two) - 0.8).abs() < 1e-12);
     let mut rng = SplitMix64::new(11);
     for chain in [
-        Chain::peers(6, false).unwrap(),
-        Chain::peers(6, true).unwrap(),
-        Chain::peers(20, false).unwrap(),
+        Chain::uniform(6, ChainAxes::Spatial).unwrap(),
+        Chain::uniform(6, ChainAxes::Planar).unwrap(),
+        Chain::uniform(20, ChainAxes::Spatial).unwrap(),
     ] {
         let bound = 1.0 / GradientDescentParams::stable_step(&chain);
         let flat = Flat::new(&chain);
@@ -481,7 +518,7 @@ fn the_stable_step_bounds_the_jacobian_in_every_configuration() {
 
 #[test]
 fn every_solver_reports_the_forward_kinematics_of_its_angles() {
-    let chain = Chain::peers(6, false).unwrap();
+    let chain = Chain::uniform(6, ChainAxes::Spatial).unwrap();
     let flat = Flat::new(&chain);
     let mut rng = SplitMix64::new(21);
     let zero = [0.0; 6];
@@ -495,11 +532,11 @@ fn every_solver_reports_the_forward_kinematics_of_its_angles() {
         for r in [
             gradient_descent(&chain, t, &zero, &bb).unwrap(),
             gradient_descent(&chain, t, &zero, &GradientDescentParams::default()).unwrap(),
-            damped_least_squares(&chain, t, &zero, 0.05, &IkParams::default()).unwrap(),
-            ccd(&chain, t, &zero, &IkParams::default()).unwrap(),
+            damped_least_squares(&chain, t, &zero, &dls_p(0.05, IkStop::default())).unwrap(),
+            ccd(&chain, t, &zero, &ccd_p(IkStop::default())).unwrap(),
         ] {
             // bit for bit: the end the solver held is the one a fresh pass computes
-            assert_eq!(r.end, flat.end(&r.angles));
+            assert_eq!(r.end, flat.end(angles(&r)));
             assert_eq!(r.residual, (r.end - t).length());
         }
     }
@@ -507,10 +544,10 @@ fn every_solver_reports_the_forward_kinematics_of_its_angles() {
 
 #[test]
 fn malformed_chains_are_errors_not_garbage() {
-    let good = Chain::peers(3, false).unwrap();
+    let good = Chain::uniform(3, ChainAxes::Spatial).unwrap();
     let t = DVec3::new(0.3, 0.2, 0.1);
     let zero = [0.0; 3];
-    let p = IkParams::default();
+    let p = IkStop::default();
     let mut bad = Vec::new();
     let mut c = good.clone();
     c.links[1].axes[0] = DVec3::new(0.0, 2.0, 0.0);
@@ -532,12 +569,12 @@ fn malformed_chains_are_errors_not_garbage() {
     bad.push(c);
     for c in &bad {
         assert!(c.forward(&zero).is_err());
-        assert!(ccd(c, t, &zero, &p).is_err());
-        assert!(damped_least_squares(c, t, &zero, 0.05, &p).is_err());
-        assert!(fabrik(c, t, &zero, &p).is_err());
+        assert!(ccd(c, t, &zero, &ccd_p(p)).is_err());
+        assert!(damped_least_squares(c, t, &zero, &dls_p(0.05, p)).is_err());
+        assert!(fabrik(c, t, &zero, &fabrik_p(p)).is_err());
         assert!(gradient_descent(c, t, &zero, &GradientDescentParams::default()).is_err());
     }
-    assert!(ccd(&good, t, &zero, &p).is_ok());
+    assert!(ccd(&good, t, &zero, &ccd_p(p)).is_ok());
 }
 
 proptest::proptest! {
