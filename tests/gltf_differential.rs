@@ -51,7 +51,7 @@ fn verdicts(dir: &Path) -> Result<Vec<Verdict>, String> {
 /// Loads a file through every glTF consumer of cgar; the first error, if any.
 fn load(bytes: &[u8], name: &str) -> Result<(), String> {
     let doc = cgar::gltf::GltfDocument::from_slice(bytes, name).map_err(|e| e.to_string())?;
-    cgar::render::loaders::gltf_from_document(&doc, name).map_err(|e| e.to_string())?;
+    cgar::render::loaders::load_gltf_document(&doc, name).map_err(|e| e.to_string())?;
     if !doc.skins.is_empty() {
         cgar::sim::anim::gltf::GltfSkins::from_document(&doc, name).map_err(|e| e.to_string())?;
     }

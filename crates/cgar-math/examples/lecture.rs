@@ -19,7 +19,7 @@ use cgar_math::camera::{Intrinsics, PixelProjection};
 use cgar_math::coords::{Basis2, Camera2d, change_of_basis_2d};
 use cgar_math::curves::{FnBasis, weights};
 use cgar_math::geometry::{Line, Plane, intersect_line_plane, intersect_lines_2d};
-use cgar_math::matrix::f64::{rotation_2d, rows_2, rows_3, scaling_2d};
+use cgar_math::matrix::f64::{mat2_rotation, mat2_scaling, rows_2, rows_3};
 use cgar_math::matrix::{Matrix, inverse_2x2};
 use cgar_math::scene_graph::SceneGraph;
 use cgar_math::tracking::{Intrinsics1d, MarkerCamera2d};
@@ -125,10 +125,10 @@ fn exercise(id: &str) -> Res {
             json!({ "inverse": inverse_2x2(m)?.transpose().to_cols_array_2d() })
         }
         // Übung 2.3: scale x by 0.5 and y by 3, applied to (2, 2).
-        "2.3" => json!({ "v": v2(scaling_2d(0.5, 3.0) * DVec2::new(2.0, 2.0)) }),
+        "2.3" => json!({ "v": v2(mat2_scaling(0.5, 3.0) * DVec2::new(2.0, 2.0)) }),
         // Übung 2.4: rotate the unit axes by 45° counter-clockwise.
         "2.4" => {
-            let r = rotation_2d(45f64.to_radians());
+            let r = mat2_rotation(45f64.to_radians());
             json!({ "e0": v2(r * DVec2::X), "e1": v2(r * DVec2::Y) })
         }
         // Übung 3.1: rotate by 45° counter-clockwise, then translate by (1, 2).

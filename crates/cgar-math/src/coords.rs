@@ -70,7 +70,7 @@ impl Basis2 {
     }
 
     /// The coordinates in this basis of a Cartesian vector.
-    pub fn from_cartesian(&self, v: DVec2) -> DVec2 {
+    pub fn to_basis(&self, v: DVec2) -> DVec2 {
         self.basis_from_cartesian * v
     }
 }
@@ -124,7 +124,7 @@ impl Basis3 {
     }
 
     /// Coordinates in this basis.
-    pub fn from_cartesian(&self, v: DVec3) -> DVec3 {
+    pub fn to_basis(&self, v: DVec3) -> DVec3 {
         self.basis_from_cartesian * v
     }
 }
@@ -210,7 +210,7 @@ mod tests {
 
     /// 3D bases by hand: K₁ = columns (1,0,0), (1,1,0), (0,0,2); K₂ = 2·I. The point with
     /// K₁ coordinates (1, 2, 3) is (1 + 2, 2, 6) = (3, 2, 6) in Cartesian, (1.5, 1, 3) in K₂;
-    /// from_cartesian inverts to_cartesian; dependent vectors are an error.
+    /// to_basis inverts to_cartesian; dependent vectors are an error.
     #[test]
     fn bases_in_3d_by_hand() {
         let k1 = Basis3::new(
@@ -222,7 +222,7 @@ mod tests {
         let k2 = Basis3::new(DVec3::X * 2.0, DVec3::Y * 2.0, DVec3::Z * 2.0).unwrap();
         let v = DVec3::new(1.0, 2.0, 3.0);
         assert_eq!(k1.to_cartesian(v), DVec3::new(3.0, 2.0, 6.0));
-        assert!((k1.from_cartesian(DVec3::new(3.0, 2.0, 6.0)) - v).length() < 1e-12);
+        assert!((k1.to_basis(DVec3::new(3.0, 2.0, 6.0)) - v).length() < 1e-12);
         let m = change_of_basis_3d(&k1, &k2);
         assert!((m * v - DVec3::new(1.5, 1.0, 3.0)).length() < 1e-12);
         assert!(

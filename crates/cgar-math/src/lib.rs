@@ -14,6 +14,12 @@
 //! - **Radians** everywhere in the API; degrees only in printed output named `*_deg`.
 //! - **Names say the direction**: `world_from_object` maps object to world coordinates, so
 //!   `camera_from_world * world_from_object * p_in_object` reads correctly.
+//! - **Names say what comes back**: [`matrix`] builds plain (linear) matrices and names them by
+//!   their shape (`mat2_rotation`, `mat3_rotation_z`, `mat2_from_rows`); [`transform`] builds
+//!   the homogeneous transforms and names them by what they do (`rotation_2d` is a 3×3,
+//!   `rotation_z` a 4×4). A conversion is `b_from_a` (`linear_from_srgb`), a method that
+//!   changes coordinates is `to_x` (`Basis2::to_cartesian`, `to_basis`); `from_*` is kept for
+//!   constructors.
 //! - **Two camera conventions**, both offered by name ([`camera`]):
 //!   - the *lecture camera* (Skript 3.2.2): z = normalize(ref − eye), x = normalize(up × z),
 //!     y = z × x; it looks along +z and for y-up scenes its x axis points to the viewer's left;
@@ -82,6 +88,21 @@ mod conventions {
         assert!((r.transform_point3(Vec3::X) - Vec3::Y).length() < 1e-6);
         assert_eq!(crate::transform::compose(&[a, b]), a * b);
         let _: Mat4 = a;
+    }
+
+    /// The naming rule: `matrix::` gives the linear matrix, `transform::` the homogeneous one
+    /// with that matrix in its upper-left block and 1 in the corner.
+    #[test]
+    fn matrix_names_the_shape_transform_the_homogeneous_map() {
+        use glam::{Mat2, Mat3};
+        let phi = 0.7;
+        let linear: Mat3 = crate::matrix::mat3_rotation_z(phi);
+        let homogeneous: Mat4 = crate::transform::rotation_z(phi);
+        assert_eq!(Mat4::from_mat3(linear), homogeneous);
+        let linear: Mat2 = crate::matrix::mat2_rotation(phi);
+        let homogeneous: Mat3 = crate::transform::rotation_2d(phi);
+        assert_eq!(Mat3::from_mat2(linear), homogeneous);
+        assert_eq!(homogeneous.z_axis, glam::Vec3::Z);
     }
 }
 

@@ -387,36 +387,36 @@ macro_rules! square_matrices {
         }
 
         /// The 2D scaling matrix ((a, 0), (0, b)) (Skript 2.1.4).
-        pub fn scaling_2d(a: $s, b: $s) -> $m2 {
+        pub fn mat2_scaling(a: $s, b: $s) -> $m2 {
             $m2::from_diagonal($v2::new(a, b))
         }
 
         /// The 3D scaling matrix diag(a, b, c).
-        pub fn scaling_3d(s: $v3) -> $m3 {
+        pub fn mat3_scaling(s: $v3) -> $m3 {
             $m3::from_diagonal(s)
         }
 
         /// The 2D rotation by φ radians counter-clockwise, ((cos φ, −sin φ), (sin φ, cos φ))
         /// (Skript 2.1.5).
-        pub fn rotation_2d(phi: $s) -> $m2 {
+        pub fn mat2_rotation(phi: $s) -> $m2 {
             let (s, c) = phi.sin_cos();
             mat2_from_rows([[c, -s], [s, c]])
         }
 
         /// R_x(φ) = ((1, 0, 0), (0, cos φ, −sin φ), (0, sin φ, cos φ)) (Skript 2.1.5).
-        pub fn rotation_x(phi: $s) -> $m3 {
+        pub fn mat3_rotation_x(phi: $s) -> $m3 {
             let (s, c) = phi.sin_cos();
             mat3_from_rows([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
         }
 
         /// R_y(φ) = ((cos φ, 0, sin φ), (0, 1, 0), (−sin φ, 0, cos φ)) (Skript 2.1.5).
-        pub fn rotation_y(phi: $s) -> $m3 {
+        pub fn mat3_rotation_y(phi: $s) -> $m3 {
             let (s, c) = phi.sin_cos();
             mat3_from_rows([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
         }
 
         /// R_z(φ) = ((cos φ, −sin φ, 0), (sin φ, cos φ, 0), (0, 0, 1)) (Skript 2.1.5).
-        pub fn rotation_z(phi: $s) -> $m3 {
+        pub fn mat3_rotation_z(phi: $s) -> $m3 {
             let (s, c) = phi.sin_cos();
             mat3_from_rows([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
         }
@@ -501,13 +501,13 @@ mod tests {
     #[test]
     fn rotations_match_glam() {
         for phi in [-2.0f32, -0.3, 0.0, 0.7, 3.0] {
-            assert!(rotation_x(phi).abs_diff_eq(Mat3::from_rotation_x(phi), 1e-6));
-            assert!(rotation_y(phi).abs_diff_eq(Mat3::from_rotation_y(phi), 1e-6));
-            assert!(rotation_z(phi).abs_diff_eq(Mat3::from_rotation_z(phi), 1e-6));
-            assert!(rotation_2d(phi).abs_diff_eq(Mat2::from_angle(phi), 1e-6));
+            assert!(mat3_rotation_x(phi).abs_diff_eq(Mat3::from_rotation_x(phi), 1e-6));
+            assert!(mat3_rotation_y(phi).abs_diff_eq(Mat3::from_rotation_y(phi), 1e-6));
+            assert!(mat3_rotation_z(phi).abs_diff_eq(Mat3::from_rotation_z(phi), 1e-6));
+            assert!(mat2_rotation(phi).abs_diff_eq(Mat2::from_angle(phi), 1e-6));
         }
         assert_eq!(
-            scaling_2d(0.5, 3.0) * Vec2::new(2.0, 2.0),
+            mat2_scaling(0.5, 3.0) * Vec2::new(2.0, 2.0),
             Vec2::new(1.0, 6.0)
         );
     }

@@ -31,12 +31,12 @@ macro_rules! homogeneous_transforms {
 
         /// The homogeneous 2D rotation by φ radians counter-clockwise.
         pub fn rotation_2d(phi: $s) -> $m3 {
-            homogeneous_2d(matrix::rotation_2d(phi))
+            homogeneous_2d(matrix::mat2_rotation(phi))
         }
 
         /// The homogeneous 2D scaling diag(a, b, 1).
         pub fn scaling_2d(a: $s, b: $s) -> $m3 {
-            homogeneous_2d(matrix::scaling_2d(a, b))
+            homogeneous_2d(matrix::mat2_scaling(a, b))
         }
 
         /// The 3D translation by `t`: identity with `t` in the last column.
@@ -51,22 +51,22 @@ macro_rules! homogeneous_transforms {
 
         /// Homogeneous R_x(φ).
         pub fn rotation_x(phi: $s) -> $m4 {
-            homogeneous_3d(matrix::rotation_x(phi))
+            homogeneous_3d(matrix::mat3_rotation_x(phi))
         }
 
         /// Homogeneous R_y(φ).
         pub fn rotation_y(phi: $s) -> $m4 {
-            homogeneous_3d(matrix::rotation_y(phi))
+            homogeneous_3d(matrix::mat3_rotation_y(phi))
         }
 
         /// Homogeneous R_z(φ).
         pub fn rotation_z(phi: $s) -> $m4 {
-            homogeneous_3d(matrix::rotation_z(phi))
+            homogeneous_3d(matrix::mat3_rotation_z(phi))
         }
 
         /// Homogeneous scaling diag(s_x, s_y, s_z, 1).
         pub fn scaling(s: $v3) -> $m4 {
-            homogeneous_3d(matrix::scaling_3d(s))
+            homogeneous_3d(matrix::mat3_scaling(s))
         }
 
         /// The composition M₀·M₁·…·Mₙ₋₁ (applied right to left: the last matrix acts first),

@@ -95,14 +95,6 @@ fn parse_size(v: &str) -> Result<(u32, u32), String> {
     Ok((side(w)?, side(h)?))
 }
 
-fn srgb_to_linear(c: f32) -> f32 {
-    if c <= 0.04045 {
-        c / 12.92
-    } else {
-        ((c + 0.055) / 1.055).powf(2.4)
-    }
-}
-
 fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(&cli) {
@@ -168,9 +160,9 @@ fn run(cli: &Cli) -> Result<(), Box<dyn Error>> {
         .collect();
     let bg = background / 255.0;
     let bg = Vec4::new(
-        srgb_to_linear(bg.x),
-        srgb_to_linear(bg.y),
-        srgb_to_linear(bg.z),
+        cgar_render::color::linear_from_srgb(bg.x),
+        cgar_render::color::linear_from_srgb(bg.y),
+        cgar_render::color::linear_from_srgb(bg.z),
         1.0,
     );
     // one light from over the viewer's shoulder

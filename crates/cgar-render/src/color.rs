@@ -14,7 +14,7 @@ use glam::Vec4;
 
 /// The sRGB transfer function's inverse (IEC 61966-2-1): an encoded value in [0, 1] to linear
 /// light in [0, 1]. Values outside [0, 1] are clamped first; NaN gives 0.
-pub fn srgb_to_linear(encoded: f32) -> f32 {
+pub fn linear_from_srgb(encoded: f32) -> f32 {
     let c = if encoded.is_nan() {
         0.0
     } else {
@@ -29,7 +29,7 @@ pub fn srgb_to_linear(encoded: f32) -> f32 {
 
 /// The sRGB transfer function: linear light in [0, 1] to an encoded value in [0, 1]. Values
 /// outside [0, 1] are clamped first; NaN gives 0.
-pub fn linear_to_srgb(linear: f32) -> f32 {
+pub fn srgb_from_linear(linear: f32) -> f32 {
     let l = if linear.is_nan() {
         0.0
     } else {
@@ -44,7 +44,7 @@ pub fn linear_to_srgb(linear: f32) -> f32 {
 
 /// An opaque sRGB colour of 8-bit channels as the linear RGBA the renderer takes.
 pub fn linear_from_srgb8(rgb: [u8; 3]) -> Vec4 {
-    let f = |c: u8| srgb_to_linear(f32::from(c) / 255.0);
+    let f = |c: u8| linear_from_srgb(f32::from(c) / 255.0);
     Vec4::new(f(rgb[0]), f(rgb[1]), f(rgb[2]), 1.0)
 }
 
@@ -52,9 +52,9 @@ pub fn linear_from_srgb8(rgb: [u8; 3]) -> Vec4 {
 pub fn srgb8_from_linear(linear: Vec4) -> [u8; 4] {
     let q = |c: f32| (c * 255.0).round().clamp(0.0, 255.0) as u8;
     [
-        q(linear_to_srgb(linear.x)),
-        q(linear_to_srgb(linear.y)),
-        q(linear_to_srgb(linear.z)),
+        q(srgb_from_linear(linear.x)),
+        q(srgb_from_linear(linear.y)),
+        q(srgb_from_linear(linear.z)),
         q(if linear.w.is_nan() { 0.0 } else { linear.w }),
     ]
 }
@@ -67,13 +67,13 @@ mod tests {
     /// 1/12.92), and mid-grey 0.5 ↦ 0.21404 (IEC 61966-2-1's curve, to 5 digits).
     #[test]
     fn transfer_function_anchor_points() {
-        assert_eq!(srgb_to_linear(0.0), 0.0);
-        assert!((srgb_to_linear(1.0) - 1.0).abs() < 1e-6);
-        assert!((srgb_to_linear(0.04) - 0.04 / 12.92).abs() < 1e-7);
-        assert!((srgb_to_linear(0.5) - 0.214_04).abs() < 1e-5);
-        assert!((linear_to_srgb(0.214_04) - 0.5).abs() < 1e-5);
-        assert_eq!(srgb_to_linear(f32::NAN), 0.0);
-        assert_eq!(srgb_to_linear(2.0), srgb_to_linear(1.0));
+        assert_eq!(linear_from_srgb(0.0), 0.0);
+        assert!((linear_from_srgb(1.0) - 1.0).abs() < 1e-6);
+        assert!((linear_from_srgb(0.04) - 0.04 / 12.92).abs() < 1e-7);
+        assert!((linear_from_srgb(0.5) - 0.214_04).abs() < 1e-5);
+        assert!((srgb_from_linear(0.214_04) - 0.5).abs() < 1e-5);
+        assert_eq!(linear_from_srgb(f32::NAN), 0.0);
+        assert_eq!(linear_from_srgb(2.0), linear_from_srgb(1.0));
     }
 
     /// Every 8-bit value survives the round trip exactly.

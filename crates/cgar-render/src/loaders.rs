@@ -1,6 +1,11 @@
 //! Loading models: OBJ (+MTL) through tobj, glTF 2.0 (.gltf with embedded or external
 //! buffers, .glb) through gltf. Errors name the file and the problem; nothing panics on
 //! malformed input.
+//!
+//! One family, by where the model comes from: [`load_model`] (a path, the format by its
+//! extension) and [`load_model_bytes`] (bytes with a name); [`load_obj`], [`load_gltf`] and
+//! [`load_gltf_bytes`] for one format; [`load_gltf_document`] for a document `cgar-gltf`
+//! has read already.
 
 use std::path::Path;
 
@@ -122,7 +127,7 @@ pub fn load_model_bytes(name: &str, bytes: &[u8]) -> Result<Vec<LoadedMesh>> {
             .map_err(|e| obj_err(path, e))?;
             obj_meshes(path, models, &[], &[])
         }
-        Some("gltf") | Some("glb") => gltf_from_slice(bytes, name),
+        Some("gltf") | Some("glb") => load_gltf_bytes(name, bytes),
         _ => Err(load_err(
             path,
             "unknown model format (expected .obj, .gltf or .glb)",
@@ -248,19 +253,19 @@ fn obj_texture(
 pub fn load_gltf(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     let path = path.as_ref();
     let doc = cgar_gltf::GltfDocument::load(path)?;
-    gltf_from_document(&doc, &path.display().to_string())
+    load_gltf_document(&doc, &path.display().to_string())
 }
 
 /// [`load_gltf`] for a file held in memory (an embedded asset, bytes from a browser's file
 /// picker); buffers and images must be embedded. `name` stands for the file in errors.
-pub fn gltf_from_slice(bytes: &[u8], name: &str) -> Result<Vec<LoadedMesh>> {
+pub fn load_gltf_bytes(name: &str, bytes: &[u8]) -> Result<Vec<LoadedMesh>> {
     let doc = cgar_gltf::GltfDocument::from_slice(bytes, name)?;
-    gltf_from_document(&doc, name)
+    load_gltf_document(&doc, name)
 }
 
 /// The drawable meshes of a document `cgar-gltf` has read: the default scene (or the first)
 /// walked from its roots, triangle primitives only. `file` names the source in errors.
-pub fn gltf_from_document(doc: &cgar_gltf::GltfDocument, file: &str) -> Result<Vec<LoadedMesh>> {
+pub fn load_gltf_document(doc: &cgar_gltf::GltfDocument, file: &str) -> Result<Vec<LoadedMesh>> {
     let path = Path::new(file);
     let images: Vec<std::sync::Arc<image::RgbaImage>> = doc
         .images
@@ -369,7 +374,7 @@ mod tests {
             }
         }
         let bx =
-            gltf_from_slice(&std::fs::read(asset("Box/Box.gltf")).unwrap(), "Box.gltf").unwrap();
+            load_gltf_bytes("Box.gltf", &std::fs::read(asset("Box/Box.gltf")).unwrap()).unwrap();
         assert_eq!(bx.len(), 1);
         assert_eq!(
             (bx[0].mesh.positions.len(), bx[0].mesh.triangle_count()),

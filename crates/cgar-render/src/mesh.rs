@@ -626,7 +626,7 @@ mod tests {
             let m = Mesh::new(positions, vec![], indices).unwrap();
             let t = Vec3::from(t);
             let name = if glb { "m.glb" } else { "m.gltf" };
-            let back = crate::loaders::gltf_from_slice(&to_gltf(&m, t, glb), name)
+            let back = crate::loaders::load_gltf_bytes(name, &to_gltf(&m, t, glb))
                 .map_err(|e| proptest::test_runner::TestCaseError::fail(e.to_string()))?;
             proptest::prop_assert_eq!(back.len(), 1);
             let b = &back[0].mesh;

@@ -82,12 +82,12 @@ impl Filter {
     }
 }
 
-fn srgb_to_linear(v: u8) -> f32 {
-    crate::color::srgb_to_linear(f32::from(v) / 255.0)
+fn decode8(v: u8) -> f32 {
+    crate::color::linear_from_srgb(f32::from(v) / 255.0)
 }
 
-fn linear_to_srgb(l: f32) -> u8 {
-    (crate::color::linear_to_srgb(l) * 255.0).round() as u8
+fn encode8(l: f32) -> u8 {
+    (crate::color::srgb_from_linear(l) * 255.0).round() as u8
 }
 
 /// The mip chain of an sRGB image: each level half the previous (rounded down, at least 1),
@@ -95,7 +95,7 @@ fn linear_to_srgb(l: f32) -> u8 {
 /// averaged, re-encoded; alpha averaged as is). Averaging the encoded values instead would
 /// darken every black–white edge and make dark shapes grow at a distance.
 pub fn mip_chain(image: &RgbaImage) -> Vec<RgbaImage> {
-    let lut: [f32; 256] = core::array::from_fn(|v| srgb_to_linear(v as u8));
+    let lut: [f32; 256] = core::array::from_fn(|v| decode8(v as u8));
     let mut levels = vec![image.clone()];
     while let Some(last) = levels.last() {
         let (w, h) = last.dimensions();
@@ -115,9 +115,9 @@ pub fn mip_chain(image: &RgbaImage) -> Vec<RgbaImage> {
                 acc[3] += p[3] as f32;
             }
             image::Rgba([
-                linear_to_srgb(acc[0] / 4.0),
-                linear_to_srgb(acc[1] / 4.0),
-                linear_to_srgb(acc[2] / 4.0),
+                encode8(acc[0] / 4.0),
+                encode8(acc[1] / 4.0),
+                encode8(acc[2] / 4.0),
                 (acc[3] / 4.0).round() as u8,
             ])
         });
@@ -223,6 +223,6 @@ mod tests {
                 assert!((187..=189).contains(&p.0[0]) && p.0[3] == 255, "{p:?}");
             }
         }
-        assert_eq!(linear_to_srgb(srgb_to_linear(77)), 77);
+        assert_eq!(encode8(decode8(77)), 77);
     }
 }

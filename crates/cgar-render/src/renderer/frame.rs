@@ -336,7 +336,7 @@ impl Renderer {
         let clear = if self.format.is_srgb() {
             background
         } else {
-            let e = crate::color::linear_to_srgb;
+            let e = crate::color::srgb_from_linear;
             Vec4::new(
                 e(background.x),
                 e(background.y),

@@ -172,7 +172,7 @@ fn lines_and_points_match_their_golden_images() {
 /// Many sprites of one premultiplied colour (c·α, α) stacked on one spot: "over" blending
 /// converges to c itself, (1 − (1 − α)ⁿ)·c = c for n = 64, α = ½, while additive blending
 /// saturates to white — why the fire is drawn premultiplied. Expectation: the closed form,
-/// encoded to 8-bit sRGB by cgar-render's own `color::linear_to_srgb` (checked elsewhere against
+/// encoded to 8-bit sRGB by cgar-render's own `color::srgb_from_linear` (checked elsewhere against
 /// the sRGB standard), ±3 levels.
 #[test]
 fn premultiplied_sprites_converge_to_their_colour_additive_ones_to_white() {
@@ -223,7 +223,7 @@ fn premultiplied_sprites_converge_to_their_colour_additive_ones_to_white() {
     let pre = draw(PointBlend::Premultiplied, &stack(true));
     let add = draw(PointBlend::Additive, &stack(false));
     let centre = |img: &RgbaImage| img.get_pixel(32, 32).0;
-    let want = c.map(|x| (crate::color::linear_to_srgb(x) * 255.0).round() as i32);
+    let want = c.map(|x| (crate::color::srgb_from_linear(x) * 255.0).round() as i32);
     let got = centre(&pre);
     for k in 0..3 {
         assert!(
@@ -238,7 +238,7 @@ fn premultiplied_sprites_converge_to_their_colour_additive_ones_to_white() {
     );
     // a single premultiplied sprite over black is its own premultiplied colour
     let one = draw(PointBlend::Premultiplied, &stack(true)[..1]);
-    let want1 = c.map(|x| (crate::color::linear_to_srgb(x * a) * 255.0).round() as i32);
+    let want1 = c.map(|x| (crate::color::srgb_from_linear(x * a) * 255.0).round() as i32);
     let got1 = centre(&one);
     for k in 0..3 {
         assert!(
