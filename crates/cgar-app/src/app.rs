@@ -96,7 +96,10 @@ impl CgarApp {
         status: Arc<AtomicI32>,
     ) -> Self {
         let scenes = registry();
-        let current = scenes.iter().position(|s| s.name() == scene).unwrap_or(0);
+        let current = scenes
+            .iter()
+            .position(|s| s.info().name == scene)
+            .unwrap_or(0);
         let gfx = match render_state {
             Some(rs) => Gfx::new(rs),
             None => Err("eframe runs without a wgpu device".into()),
@@ -144,7 +147,7 @@ impl CgarApp {
     /// Switches to the scene named `name`; false when there is none.
     #[cfg(test)]
     pub fn select(&mut self, name: &str) -> bool {
-        match self.scenes.iter().position(|s| s.name() == name) {
+        match self.scenes.iter().position(|s| s.info().name == name) {
             Some(i) => {
                 self.current = i;
                 true
@@ -158,7 +161,7 @@ impl CgarApp {
     #[cfg(not(target_arch = "wasm32"))]
     pub fn open_video(&mut self, input: &crate::scenes::VideoInput) -> Result<(), String> {
         let scene = &mut self.scenes[self.current];
-        let name = scene.name();
+        let name = scene.info().name;
         scene
             .open_video(input)
             .unwrap_or_else(|| Err(format!("scene {name} shows no video")))
@@ -321,7 +324,7 @@ impl CgarApp {
     fn scripted(&mut self, ctx: &egui::Context) {
         self.frame += 1;
         #[cfg(target_arch = "wasm32")]
-        crate::page::frame_done(self.frame, self.scene().name());
+        crate::page::frame_done(self.frame, self.scene().info().name);
         let now = Instant::now();
         if let Some(last) = self.last_frame {
             self.frame_times
@@ -405,7 +408,7 @@ impl CgarApp {
                     let (readbacks_start, rss_start) = self.bench_start.unwrap_or((0, 0.0));
                     println!(
                         "{{\"scene\":\"{}\",\"frames\":{},\"width\":{},\"height\":{},\"mean_ms\":{:.2},\"median_ms\":{:.2},\"p95_ms\":{:.2},\"fps_median\":{:.1},\"ui_median_ms\":{:.2},\"readbacks\":{},\"rss_mb_start\":{:.1},\"rss_mb_mid\":{:.1},\"rss_mb_end\":{:.1}}}",
-                        self.scene().name(),
+                        self.scene().info().name,
                         t.len(),
                         size.x.round(),
                         size.y.round(),
@@ -462,7 +465,7 @@ impl CgarApp {
                 ui.label("Computer graphics for AR");
                 ui.separator();
                 for (i, s) in self.scenes.iter().enumerate() {
-                    ui.selectable_value(&mut self.current, i, s.title());
+                    ui.selectable_value(&mut self.current, i, s.info().title);
                 }
             });
         let scene = &mut self.scenes[self.current];
@@ -657,7 +660,7 @@ mod tests {
         for (scene, label, value, changed) in cases {
             let mut h = harness(scene);
             h.run_steps(3);
-            assert_eq!(h.state().scene().name(), scene);
+            assert_eq!(h.state().scene().info().name, scene);
             let img = h
                 .render()
                 .unwrap_or_else(|e| panic!("{scene}: render failed: {e}"));
@@ -1062,11 +1065,11 @@ mod tests {
         }
         // every preset button of every scene was pressed above
         for s in crate::scenes::registry() {
-            for p in s.presets() {
+            for p in s.info().presets {
                 assert!(
-                    presets_seen.contains(&(s.name(), p.label)),
+                    presets_seen.contains(&(s.info().name, p.label)),
                     "{}: preset {} has no case",
-                    s.name(),
+                    s.info().name,
                     p.id
                 );
             }
@@ -1128,8 +1131,10 @@ mod tests {
         let omega = (1.0 / 60.0) * 0.5 / (1.25 / 12.0);
         let want = format!("ω = {omega:.4} rad/s");
         assert!(h.query_by_label(&want).is_some(), "no {want:?}");
-        let all: std::collections::BTreeSet<&str> =
-            crate::scenes::registry().iter().map(|s| s.name()).collect();
+        let all: std::collections::BTreeSet<&str> = crate::scenes::registry()
+            .iter()
+            .map(|s| s.info().name)
+            .collect();
         assert_eq!(scenes_seen, all, "a scene without a preset test");
     }
 
@@ -1336,7 +1341,7 @@ mod tests {
         if gpu_or_skip("interactive_frames_read_nothing_back_and_share_eframes_device").is_none() {
             return;
         }
-        for scene in crate::scenes::registry().iter().map(|s| s.name()) {
+        for scene in crate::scenes::registry().iter().map(|s| s.info().name) {
             let (mut h, device) = harness_with_device(scene);
             h.run_steps(5);
             // the AR view on its way back from the GPU (polled, as a browser must)
@@ -1397,11 +1402,11 @@ mod tests {
         h.run_steps(2);
         let msg = h.state().load_message.clone().unwrap_or_default();
         assert!(msg.contains("could not open broken.obj"), "{msg}");
-        assert_eq!(h.state().scene().name(), "vectors");
+        assert_eq!(h.state().scene().info().name, "vectors");
         let cube = cgar_render::mesh::Mesh::cube(0.5).to_obj("cube");
         h.state_mut().open_model_bytes("cube.obj", cube.as_bytes());
         h.run_steps(2);
-        assert_eq!(h.state().scene().name(), "lighting");
+        assert_eq!(h.state().scene().info().name, "lighting");
         assert!(
             h.state()
                 .scene_as::<LightingScene>()
@@ -1430,7 +1435,7 @@ mod tests {
         }
         let msg = h.state().load_message.clone().unwrap_or_default();
         assert!(msg.contains("could not open"), "{msg}");
-        assert_eq!(h.state().scene().name(), "vectors");
+        assert_eq!(h.state().scene().info().name, "vectors");
         // a good one (generated here) opens and switches to the lighting scene
         let good = dir.join("cube.obj");
         std::fs::write(&good, cgar_render::mesh::Mesh::cube(0.5).to_obj("cube")).unwrap();
@@ -1443,7 +1448,7 @@ mod tests {
             std::thread::sleep(std::time::Duration::from_millis(10));
         }
         assert_eq!(
-            h.state().scene().name(),
+            h.state().scene().info().name,
             "lighting",
             "{:?}",
             h.state().load_message

@@ -92,18 +92,18 @@ fn parse_size(v: &str) -> Result<Size, String> {
 }
 
 fn scene_names() -> Vec<&'static str> {
-    scenes::registry().iter().map(|s| s.name()).collect()
+    scenes::registry().iter().map(|s| s.info().name).collect()
 }
 
 fn scene_help() -> String {
     let list: Vec<String> = scenes::registry()
         .iter()
         .map(|s| {
-            let presets: Vec<&str> = s.presets().iter().map(|p| p.id).collect();
+            let presets: Vec<&str> = s.info().presets.iter().map(|p| p.id).collect();
             format!(
                 "  {:<12} {} (presets: {})",
-                s.name(),
-                s.title(),
+                s.info().name,
+                s.info().title,
                 presets.join(", ")
             )
         })
@@ -114,13 +114,13 @@ fn scene_help() -> String {
 /// Whether scene `scene` has the preset `id`; the error lists the ones it has.
 fn check_preset(scene: &str, id: &str) -> Result<(), String> {
     let registry = scenes::registry();
-    let Some(s) = registry.iter().find(|s| s.name() == scene) else {
+    let Some(s) = registry.iter().find(|s| s.info().name == scene) else {
         return Err(format!("there is no scene {scene:?}"));
     };
-    if s.presets().iter().any(|p| p.id == id) {
+    if s.info().presets.iter().any(|p| p.id == id) {
         return Ok(());
     }
-    let ids: Vec<&str> = s.presets().iter().map(|p| p.id).collect();
+    let ids: Vec<&str> = s.info().presets.iter().map(|p| p.id).collect();
     Err(format!(
         "scene {scene} has no preset {id:?}; its presets are {}",
         ids.join(", ")
@@ -368,7 +368,11 @@ mod tests {
         );
         // every scene answers to `lecture`
         for s in scenes::registry() {
-            assert!(check_preset(s.name(), "lecture").is_ok(), "{}", s.name());
+            assert!(
+                check_preset(s.info().name, "lecture").is_ok(),
+                "{}",
+                s.info().name
+            );
         }
         // the help lists each scene's presets
         assert!(scene_help().contains("matrices") && scene_help().contains("2.4"));

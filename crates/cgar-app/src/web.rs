@@ -33,7 +33,7 @@ fn fail(message: &str) {
 /// Starts the app on `<canvas id="cgar-canvas">`.
 pub fn start() {
     let _ = eframe::WebLogger::init(log::LevelFilter::Warn);
-    let names: Vec<&str> = scenes::registry().iter().map(|s| s.name()).collect();
+    let names: Vec<&str> = scenes::registry().iter().map(|s| s.info().name).collect();
     // the registry's names for the page's tests (tools/web-test/check.mjs opens every one)
     set_body_data("cgarScenes", &names.join(" "));
     let scene = match url_parameter("scene") {
@@ -52,8 +52,8 @@ pub fn start() {
         let registry = scenes::registry();
         let ids: Vec<&str> = registry
             .iter()
-            .find(|s| s.name() == scene)
-            .map(|s| s.presets().iter().map(|p| p.id).collect())
+            .find(|s| s.info().name == scene)
+            .map(|s| s.info().presets.iter().map(|p| p.id).collect())
             .unwrap_or_default();
         if !ids.contains(&id.as_str()) {
             fail(&format!(

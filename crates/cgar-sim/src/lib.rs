@@ -15,6 +15,21 @@
 //!
 //! State is plain data (slices of positions and velocities) that the renderer reads; the crate
 //! knows nothing of GPUs. Every simulation is deterministic for equal inputs.
+//!
+//! ## Precision (the one rule)
+//!
+//! - **`f32` where the result is drawn every frame and errors do not accumulate past a
+//!   frame's use**: particles and fire, shape-matching deformables, skeletons, skinning and
+//!   glTF clips — the renderer's type (glam's `Vec3`/`Mat4`), no conversion per vertex.
+//! - **`f64` where a solve or a long integration needs it**: inverse kinematics (tolerances of
+//!   1e-6 m over chains of 20 links, finite differences with h = 1e-7 would drown in `f32`
+//!   rounding) and 2D rigid bodies (contacts resolved by iteration, stacks that must come to
+//!   rest).
+//! - **Generic over [`math::Real`] where both have a use**: the integrators and cloth
+//!   (`Cloth<f32>` for the app, `Cloth<f64>` for the closed-form and convergence tests).
+//!
+//! Time steps and parameters come in the type of the state they act on; errors report their
+//! values as `f64` whatever the type.
 
 #![warn(missing_docs)]
 // Index loops over parallel component arrays read more clearly than zips of six iterators.

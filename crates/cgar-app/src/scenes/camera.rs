@@ -14,7 +14,7 @@ use cgar_render::picking::PickScene;
 use cgar_render::renderer::{DrawItem, GpuMesh, Material, Overlay};
 use glam::{Mat4, Vec3, Vec4};
 
-use super::{Check, Lazy, Preset, fmt2, fmt3, vec3_row};
+use super::{Check, Lazy, fmt2, fmt3, vec3_row};
 use crate::gfx::Gfx;
 use crate::view3d::{BACKGROUND, Content, Frame3d, OrbitCamera, View3d, Viewport3d, default_light};
 
@@ -295,7 +295,7 @@ impl CameraSettings {
     }
 }
 
-/// Scene 3: the camera pipeline (Skript 3.2).
+/// Scene 3.2: the camera pipeline (Skript 3.2).
 pub struct CameraScene {
     /// The settings.
     pub settings: CameraSettings,
@@ -315,21 +315,17 @@ impl Default for CameraScene {
     }
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "camera",
+    title: "3.2 Camera pipeline",
+    section: "Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6",
+    presets: &[super::LECTURE],
+};
+
 impl super::Scene for CameraScene {
-    fn name(&self) -> &'static str {
-        "camera"
-    }
-
-    fn title(&self) -> &'static str {
-        "3.2 Camera pipeline"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        &[super::LECTURE]
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

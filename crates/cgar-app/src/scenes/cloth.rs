@@ -1,4 +1,4 @@
-//! Scene 10: cloth (Skript 8.1) — a mass–spring grid with a slider for every spring family,
+//! Scene 8.1.4: cloth (Skript 8.1) — a mass–spring grid with a slider for every spring family,
 //! damping, time step and integrator (explicit, symplectic, implicit); pin and unpin corners,
 //! drag particles with the mouse, wind; an energy plot; a blow-up is a message with a reset.
 
@@ -339,7 +339,7 @@ fn pin_corners(cloth: &mut Cloth<f32>, pinned: bool) -> Result<(), String> {
     Ok(())
 }
 
-/// Scene 10: mass–spring cloth (Skript 8.1.4).
+/// Scene 8.1.4: mass–spring cloth (Skript 8.1.4).
 pub struct ClothScene {
     /// The settings.
     pub settings: ClothSettings,
@@ -358,27 +358,23 @@ impl Default for ClothScene {
     }
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "cloth",
+    title: "8.1.4 Cloth",
+    section: "Skript 8.1.4 (mass–spring cloth after [TPBF87]; implicit steps after [BW98])",
+    presets: &[
+        super::LECTURE,
+        super::Preset {
+            id: "implicit",
+            label: "implicit Euler [BW98]",
+        },
+    ],
+};
+
 impl super::Scene for ClothScene {
-    fn name(&self) -> &'static str {
-        "cloth"
-    }
-
-    fn title(&self) -> &'static str {
-        "8.1.4 Cloth"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 8.1.4 (mass–spring cloth after [TPBF87]; implicit steps after [BW98])"
-    }
-
-    fn presets(&self) -> &'static [super::Preset] {
-        &[
-            super::LECTURE,
-            super::Preset {
-                id: "implicit",
-                label: "implicit Euler [BW98]",
-            },
-        ]
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

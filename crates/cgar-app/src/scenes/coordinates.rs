@@ -343,28 +343,24 @@ pub fn coordinates_view(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
     }
 }
 
-/// Scene 2: coordinate systems and the change of basis (Skript 3.1).
+/// Scene 3.1: coordinate systems and the change of basis (Skript 3.1).
 #[derive(Default)]
 pub struct CoordinatesScene {
     /// The scene's settings.
     pub settings: CoordinatesSettings,
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "coordinates",
+    title: "3.1 Coordinate systems",
+    section: "Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.3–3.5",
+    presets: PRESETS,
+};
+
 impl super::Scene for CoordinatesScene {
-    fn name(&self) -> &'static str {
-        "coordinates"
-    }
-
-    fn title(&self) -> &'static str {
-        "3.1 Coordinate systems"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.3–3.5"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        PRESETS
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

@@ -310,28 +310,24 @@ pub fn curves_view(ui: &mut egui::Ui, s: &mut CurvesSettings) {
     }
 }
 
-/// Scene 5: curves and their basis functions (Skript 4.1).
+/// Scene 4: curves and their basis functions (Skript 4.1).
 #[derive(Default)]
 pub struct CurvesScene {
     /// The scene's settings.
     pub settings: CurvesSettings,
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "curves",
+    title: "4 Curves",
+    section: "Skript 4.1, Übung 4.1",
+    presets: PRESETS,
+};
+
 impl super::Scene for CurvesScene {
-    fn name(&self) -> &'static str {
-        "curves"
-    }
-
-    fn title(&self) -> &'static str {
-        "4 Curves"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 4.1, Übung 4.1"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        PRESETS
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

@@ -1,4 +1,4 @@
-//! Scene 12: deformables (Skript 8.3) — a shape-matching blob (Müller et al. 2005) that falls,
+//! Scene 8.3: deformables (Skript 8.3) — a shape-matching blob (Müller et al. 2005) that falls,
 //! bounces on the ground and can be poked with the mouse; stiffness α and the linear blend β
 //! as sliders. Drawn in the x–y plane.
 
@@ -87,7 +87,7 @@ impl DeformablesState {
     }
 }
 
-/// Scene 12: shape-matching deformables (Skript 8.3).
+/// Scene 8.3: shape-matching deformables (Skript 8.3).
 #[derive(Default)]
 pub struct DeformablesScene {
     /// The settings.
@@ -96,21 +96,17 @@ pub struct DeformablesScene {
     pub state: Lazy<DeformablesState>,
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "deformables",
+    title: "8.3 Deformables",
+    section: "Skript 8.3 (mesh-free deformables of particles; shape matching, Müller et al. 2005)",
+    presets: &[super::LECTURE],
+};
+
 impl super::Scene for DeformablesScene {
-    fn name(&self) -> &'static str {
-        "deformables"
-    }
-
-    fn title(&self) -> &'static str {
-        "8.3 Deformables"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 8.3 (mesh-free deformables of particles; shape matching, Müller et al. 2005)"
-    }
-
-    fn presets(&self) -> &'static [super::Preset] {
-        &[super::LECTURE]
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

@@ -111,7 +111,7 @@ pub struct IkOutcome {
     pub iterations: usize,
 }
 
-/// Scene 8: inverse kinematics on an N-link planar chain (Skript 6.3).
+/// Scene 6.3: inverse kinematics on an N-link planar chain (Skript 6.3).
 pub struct IkScene {
     /// The settings.
     pub settings: IkSettings,
@@ -282,27 +282,23 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
     );
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "ik",
+    title: "6.3 Inverse kinematics",
+    section: "Skript 6.3–6.3.1 (the two-bone chain, ε(α, β), gradient descent, difference quotient)",
+    presets: &[
+        super::LECTURE,
+        super::Preset {
+            id: "planar",
+            label: "planar chain, 4 links",
+        },
+    ],
+};
+
 impl super::Scene for IkScene {
-    fn name(&self) -> &'static str {
-        "ik"
-    }
-
-    fn title(&self) -> &'static str {
-        "6.3 Inverse kinematics"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 6.3–6.3.1 (the two-bone chain, ε(α, β), gradient descent, difference quotient)"
-    }
-
-    fn presets(&self) -> &'static [super::Preset] {
-        &[
-            super::LECTURE,
-            super::Preset {
-                id: "planar",
-                label: "planar chain, 4 links",
-            },
-        ]
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

@@ -1,4 +1,4 @@
-//! Scene 6: lighting and textures (Skript 5) — per-pixel Blinn-Phong with sliders, the light
+//! Scene 5: lighting and textures (Skript 5) — per-pixel Blinn-Phong with sliders, the light
 //! direction, texture filtering (nearest / bilinear / trilinear with generated mipmaps) on a
 //! receding checkerboard, and any OBJ/glTF model opened with File → Open or dropped on the
 //! window.
@@ -145,7 +145,7 @@ impl LightingResources {
     }
 }
 
-/// Scene 6: lighting and textures (Skript 5).
+/// Scene 5: lighting and textures (Skript 5).
 pub struct LightingScene {
     /// The settings.
     pub settings: LightingSettings,
@@ -166,31 +166,27 @@ impl Default for LightingScene {
     }
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "lighting",
+    title: "5 Lighting and textures",
+    section: "Skript 5 (a heading in the text; Phong/Blinn-Phong and filtering as the field has them, decision 10)",
+    presets: &[
+        super::LECTURE,
+        super::Preset {
+            id: "grazing",
+            label: "grazing view, trilinear",
+        },
+        super::Preset {
+            id: "anisotropic",
+            label: "grazing view, anisotropic",
+        },
+    ],
+};
+
 impl super::Scene for LightingScene {
-    fn name(&self) -> &'static str {
-        "lighting"
-    }
-
-    fn title(&self) -> &'static str {
-        "5 Lighting and textures"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 5 (a heading in the text; Phong/Blinn-Phong and filtering as the field has them, decision 10)"
-    }
-
-    fn presets(&self) -> &'static [super::Preset] {
-        &[
-            super::LECTURE,
-            super::Preset {
-                id: "grazing",
-                label: "grazing view, trilinear",
-            },
-            super::Preset {
-                id: "anisotropic",
-                label: "grazing view, anisotropic",
-            },
-        ]
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

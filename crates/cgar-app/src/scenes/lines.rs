@@ -1,4 +1,4 @@
-//! Scene 13: lines and planes (Skript 7.1) — two lines g₁ = p₁ + s·v⃗₁ and g₂ = p₂ + t·v⃗₂
+//! Scene 7.1: lines and planes (Skript 7.1) — two lines g₁ = p₁ + s·v⃗₁ and g₂ = p₂ + t·v⃗₂
 //! (Übung 7.1) and a line against a plane in Hesse normal form x·n⃗ − d = 0 (Übung 7.2; in 2D a
 //! "plane" is a line), each point and direction dragged on the canvas; the intersection with its
 //! parameters, the distances, and the parallel and coincident cases named.
@@ -271,28 +271,24 @@ pub fn lines_view(ui: &mut egui::Ui, s: &mut LinesSettings) {
     }
 }
 
-/// Scene 13: lines and planes (Skript 7.1).
+/// Scene 7.1: lines and planes (Skript 7.1).
 #[derive(Default)]
 pub struct LinesScene {
     /// The scene's settings.
     pub settings: LinesSettings,
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "lines-planes",
+    title: "7.1 Lines and planes",
+    section: "Skript 7.1.1–7.1.2, Übungen 7.1–7.2",
+    presets: PRESETS,
+};
+
 impl super::Scene for LinesScene {
-    fn name(&self) -> &'static str {
-        "lines-planes"
-    }
-
-    fn title(&self) -> &'static str {
-        "7.1 Lines and planes"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 7.1.1–7.1.2, Übungen 7.1–7.2"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        PRESETS
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

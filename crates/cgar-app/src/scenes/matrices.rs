@@ -311,21 +311,17 @@ pub struct MatricesScene {
     pub settings: MatricesSettings,
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "matrices",
+    title: "2 Matrices",
+    section: "Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1",
+    presets: PRESETS,
+};
+
 impl super::Scene for MatricesScene {
-    fn name(&self) -> &'static str {
-        "matrices"
-    }
-
-    fn title(&self) -> &'static str {
-        "2 Matrices"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        PRESETS
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

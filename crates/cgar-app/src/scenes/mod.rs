@@ -57,16 +57,31 @@ pub const LECTURE: Preset = Preset {
     label: "Lecture example",
 };
 
+/// What a scene is, as data: the menu and the command line read it, tests check it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct SceneInfo {
+    /// The command-line name: one kebab-case word (`--scene NAME`).
+    pub name: &'static str,
+    /// The menu title, starting with the scene's number: the Skript section it follows.
+    pub title: &'static str,
+    /// The lecture sections the scene follows, as the panel cites them ("Skript 3.2").
+    pub section: &'static str,
+    /// The scene's presets; the first is [`LECTURE`].
+    pub presets: &'static [Preset],
+}
+
+#[cfg(test)]
+impl SceneInfo {
+    /// The scene's number: the title's first word (`3.2` of "3.2 Camera pipeline").
+    pub fn number(&self) -> &'static str {
+        self.title.split(' ').next().unwrap_or("")
+    }
+}
+
 /// One live scene of the lecture.
 pub trait Scene: Any {
-    /// The command-line name: one kebab-case word (`--scene NAME`).
-    fn name(&self) -> &'static str;
-    /// The menu title, with the scene's number.
-    fn title(&self) -> &'static str;
-    /// The lecture sections the scene follows, as the panel cites them ("Skript 3.2").
-    fn section(&self) -> &'static str;
-    /// The scene's presets; the first is [`LECTURE`].
-    fn presets(&self) -> &'static [Preset];
+    /// The scene's name, title, sections and presets (each scene file's `INFO`).
+    fn info(&self) -> &'static SceneInfo;
     /// Sets the scene up as preset `id` says (settings and state); false when the scene has no
     /// such preset.
     fn load_preset(&mut self, id: &str) -> bool;
@@ -141,7 +156,12 @@ pub fn downcast<T: Scene>(scene: &dyn Scene) -> Option<&T> {
     (scene as &dyn Any).downcast_ref::<T>()
 }
 
-/// GPU resources made on first use: not yet tried, ready, or failed with a message.
+/// A scene's state that is made on first use and then kept: its GPU resources (meshes and
+/// textures on the device: lighting, camera), a model it loads (skinning's CesiumMan) or a
+/// simulation built from its settings with the view's resources (particles, cloth,
+/// deformables). Making it can fail (no GPU, a bad file, parameters the library refuses); the
+/// failure is kept with its message, shown in the view and not retried every frame, until the
+/// scene resets it to `Untried`.
 #[derive(Default)]
 pub enum Lazy<T> {
     /// Not tried yet.
@@ -202,10 +222,10 @@ pub fn error_label(ui: &mut egui::Ui, e: impl std::fmt::Display) {
 /// The lecture's section and the preset buttons, above every panel; true when a preset was
 /// loaded.
 pub fn preset_bar(ui: &mut egui::Ui, scene: &mut dyn Scene) -> bool {
-    ui.label(egui::RichText::new(scene.section()).weak());
+    ui.label(egui::RichText::new(scene.info().section).weak());
     let mut loaded = false;
     ui.horizontal_wrapped(|ui| {
-        for p in scene.presets() {
+        for p in scene.info().presets {
             if ui.button(p.label).clicked() {
                 loaded |= scene.load_preset(p.id);
             }
@@ -410,22 +430,91 @@ mod tests {
     #[test]
     fn names_are_unique_single_kebab_case_words() {
         let scenes = registry();
-        assert_eq!(scenes.len(), 15);
-        let mut names: Vec<&str> = scenes.iter().map(|s| s.name()).collect();
+        let mut names: Vec<&str> = scenes.iter().map(|s| s.info().name).collect();
         for n in &names {
             assert!(n.chars().all(|c| c.is_ascii_lowercase() || c == '-'), "{n}");
         }
         names.sort_unstable();
         names.dedup();
-        assert_eq!(names.len(), 15, "a name is used twice");
+        assert_eq!(names.len(), scenes.len(), "a name is used twice");
+    }
+
+    /// The scene files as written: (file, its first doc line, the title in its `INFO`).
+    fn scene_files() -> Vec<(String, String, String)> {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/scenes");
+        let mut files = Vec::new();
+        for entry in std::fs::read_dir(&dir).expect("src/scenes") {
+            let path = entry.expect("entry").path();
+            if path.file_name().is_some_and(|n| n == "mod.rs") {
+                continue; // this file: the trait and the registry
+            }
+            let path = if path.is_dir() {
+                path.join("mod.rs")
+            } else {
+                path
+            };
+            let text = std::fs::read_to_string(&path).unwrap_or_default();
+            let Some(at) = text.find("pub const INFO: super::SceneInfo") else {
+                continue;
+            };
+            let title = text[at..]
+                .split_once("title: \"")
+                .and_then(|(_, rest)| rest.split_once('"'))
+                .map(|(t, _)| t.to_string())
+                .unwrap_or_default();
+            let first = text.lines().next().unwrap_or("").to_string();
+            files.push((path.display().to_string(), first, title));
+        }
+        files
+    }
+
+    /// Every file that declares a scene is in the registry (a scene file without its registry
+    /// line fails here), and each scene is numbered once: its title's number is the Skript
+    /// section it cites first and the number its file's doc comment gives.
+    #[test]
+    fn every_scene_file_is_registered_and_numbered_by_its_section() {
+        let scenes = registry();
+        let files = scene_files();
+        assert_eq!(
+            files.len(),
+            scenes.len(),
+            "scene files {:?} against the registry's {} scenes",
+            files.iter().map(|f| &f.0).collect::<Vec<_>>(),
+            scenes.len()
+        );
+        for (file, first, title) in &files {
+            let scene = scenes
+                .iter()
+                .find(|s| s.info().title == title)
+                .unwrap_or_else(|| panic!("{file}: the title {title:?} is not registered"));
+            let info = scene.info();
+            let number = info.number();
+            assert!(
+                number.split('.').all(|d| d.parse::<u32>().is_ok()),
+                "{file}: the title {title:?} does not start with a section number"
+            );
+            let cited = info.section.trim_start_matches("Skript ");
+            assert!(
+                cited.starts_with(number)
+                    && !cited[number.len()..].starts_with(|c: char| c.is_ascii_digit()),
+                "{}: number {number} but it cites {:?} first",
+                info.name,
+                info.section
+            );
+            assert!(
+                first.starts_with(&format!("//! Scene {number}:"))
+                    || first.starts_with(&format!("//! Scene {number} ")),
+                "{file}: its doc comment says {first:?}, its title {title:?}"
+            );
+        }
     }
 
     #[test]
     fn every_scene_has_the_lecture_preset_first_and_cites_its_section() {
         for mut scene in registry() {
-            let name = scene.name();
-            assert!(scene.section().starts_with("Skript "), "{name}");
-            let presets = scene.presets();
+            let name = scene.info().name;
+            assert!(scene.info().section.starts_with("Skript "), "{name}");
+            let presets = scene.info().presets;
             assert_eq!(presets.first(), Some(&LECTURE), "{name}");
             let mut ids: Vec<&str> = presets.iter().map(|p| p.id).collect();
             ids.sort_unstable();

@@ -159,7 +159,7 @@ const DEFAULT_RATE: f32 = 50_000.0;
 #[cfg(target_arch = "wasm32")]
 const DEFAULT_RATE: f32 = 10_000.0;
 
-/// Scene 9: particles and fire (Skript 8.1.1).
+/// Scene 8.1: particles and fire (Skript 8.1.1).
 pub struct ParticlesScene {
     /// The settings.
     pub settings: ParticlesSettings,
@@ -178,27 +178,23 @@ impl Default for ParticlesScene {
     }
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "particles",
+    title: "8.1 Particles and fire",
+    section: "Skript 8.1.1–8.1.3 (fire, integration, the particle system)",
+    presets: &[
+        super::LECTURE,
+        Preset {
+            id: "flame",
+            label: "flame (buoyancy, drag)",
+        },
+    ],
+};
+
 impl super::Scene for ParticlesScene {
-    fn name(&self) -> &'static str {
-        "particles"
-    }
-
-    fn title(&self) -> &'static str {
-        "8.1 Particles and fire"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 8.1.1–8.1.3 (fire, integration, the particle system)"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        &[
-            super::LECTURE,
-            Preset {
-                id: "flame",
-                label: "flame (buoyancy, drag)",
-            },
-        ]
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

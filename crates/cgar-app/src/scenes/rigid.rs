@@ -76,7 +76,7 @@ impl RigidSettings {
     }
 }
 
-/// Scene 11: 2D rigid bodies (Skript 8.2).
+/// Scene 8.2: 2D rigid bodies (Skript 8.2).
 pub struct RigidScene {
     /// The settings.
     pub settings: RigidSettings,
@@ -134,27 +134,23 @@ impl RigidScene {
     }
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "rigid-bodies",
+    title: "8.2 Rigid bodies 2D",
+    section: "Skript 8.2 (state x = (p, v, φ, ω), τ = r_x F_y − r_y F_x)",
+    presets: &[
+        super::LECTURE,
+        Preset {
+            id: "stack",
+            label: "box stack with contacts",
+        },
+    ],
+};
+
 impl super::Scene for RigidScene {
-    fn name(&self) -> &'static str {
-        "rigid-bodies"
-    }
-
-    fn title(&self) -> &'static str {
-        "8.2 Rigid bodies 2D"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 8.2 (state x = (p, v, φ, ω), τ = r_x F_y − r_y F_x)"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        &[
-            super::LECTURE,
-            Preset {
-                id: "stack",
-                label: "box stack with contacts",
-            },
-        ]
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

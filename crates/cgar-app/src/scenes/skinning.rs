@@ -1,4 +1,4 @@
-//! Scene 7: skinning (Skript 6.2) — a generated two-bone arm bent or twisted by joint
+//! Scene 6.2: skinning (Skript 6.2) — a generated two-bone arm bent or twisted by joint
 //! sliders, skinned by the lecture's nearest-bone rule, by Gaussian weights (σ slider) or by
 //! dual quaternions; weights shown as colours; and CesiumMan, built in (glTF
 //! linear blend skinning) with its clip playing, paused or scrubbed.
@@ -215,7 +215,7 @@ pub(crate) fn pose_cesium(
     Ok(())
 }
 
-/// Scene 7: skeletons and skinning (Skript 6.2).
+/// Scene 6.2: skeletons and skinning (Skript 6.2).
 pub struct SkinningScene {
     /// The settings.
     pub settings: SkinningSettings,
@@ -370,31 +370,27 @@ impl SkinningScene {
     }
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "skinning",
+    title: "6.2 Skinning",
+    section: "Skript 6.2.1–6.2.3 (nearest bone, distance to a segment, Gaussian weights)",
+    presets: &[
+        super::LECTURE,
+        Preset {
+            id: "6.2.3",
+            label: "Gaussian, σ estimated (6.2.3)",
+        },
+        Preset {
+            id: "twist",
+            label: "twist: LBS vs DQS",
+        },
+    ],
+};
+
 impl super::Scene for SkinningScene {
-    fn name(&self) -> &'static str {
-        "skinning"
-    }
-
-    fn title(&self) -> &'static str {
-        "6.2 Skinning"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 6.2.1–6.2.3 (nearest bone, distance to a segment, Gaussian weights)"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        &[
-            super::LECTURE,
-            Preset {
-                id: "6.2.3",
-                label: "Gaussian, σ estimated (6.2.3)",
-            },
-            Preset {
-                id: "twist",
-                label: "twist: LBS vs DQS",
-            },
-        ]
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

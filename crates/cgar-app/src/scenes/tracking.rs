@@ -1,4 +1,4 @@
-//! Scene 4: tracking (Skript 3.3) — the lecture's 2D marker exercise (drag the camera, see the
+//! Scene 3.3: tracking (Skript 3.3) — the lecture's 2D marker exercise (drag the camera, see the
 //! reprojection error, step the optimisers with an error plot) and the AR loop on rendered
 //! frames (detect the marker, estimate the pose, draw a cube on it).
 
@@ -200,7 +200,7 @@ impl ArState {
     }
 }
 
-/// Scene 4: tracking (Skript 3.3) and the AR loop.
+/// Scene 3.3: tracking (Skript 3.3) and the AR loop.
 pub struct TrackingScene {
     /// The settings.
     pub settings: TrackingSettings,
@@ -318,27 +318,23 @@ impl TrackingScene {
     }
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "tracking",
+    title: "3.3 Tracking and AR",
+    section: "Skript 3.3, the marker exercise (Abbildung 3.15)",
+    presets: &[
+        super::LECTURE,
+        Preset {
+            id: "printed-guess",
+            label: "printed guess eye = (4, 1)",
+        },
+    ],
+};
+
 impl super::Scene for TrackingScene {
-    fn name(&self) -> &'static str {
-        "tracking"
-    }
-
-    fn title(&self) -> &'static str {
-        "3.3 Tracking and AR"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 3.3, the marker exercise (Abbildung 3.15)"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        &[
-            super::LECTURE,
-            Preset {
-                id: "printed-guess",
-                label: "printed guess eye = (4, 1)",
-            },
-        ]
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

@@ -187,21 +187,17 @@ pub struct VectorsScene {
     pub settings: VectorsSettings,
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "vectors",
+    title: "1 Vectors",
+    section: "Skript 1.1.2–1.1.6, Übungen 1.1–1.9",
+    presets: PRESETS,
+};
+
 impl super::Scene for VectorsScene {
-    fn name(&self) -> &'static str {
-        "vectors"
-    }
-
-    fn title(&self) -> &'static str {
-        "1 Vectors"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 1.1.2–1.1.6, Übungen 1.1–1.9"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        PRESETS
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {

@@ -864,21 +864,17 @@ impl LiveArScene {
     }
 }
 
+/// The scene's name, title, sections and presets.
+pub const INFO: super::SceneInfo = super::SceneInfo {
+    name: "live-ar",
+    title: "3.3 Live AR",
+    section: "Skript 3.3 + 3.2.2 (the view matrix from tracking)",
+    presets: PRESETS,
+};
+
 impl super::Scene for LiveArScene {
-    fn name(&self) -> &'static str {
-        "live-ar"
-    }
-
-    fn title(&self) -> &'static str {
-        "3.3 Live AR"
-    }
-
-    fn section(&self) -> &'static str {
-        "Skript 3.2.2 (the view matrix from tracking) + 3.3"
-    }
-
-    fn presets(&self) -> &'static [Preset] {
-        PRESETS
+    fn info(&self) -> &'static super::SceneInfo {
+        &INFO
     }
 
     fn load_preset(&mut self, id: &str) -> bool {
