@@ -3,6 +3,7 @@
 //! run modes used for screenshots and frame-time measurements. It holds the scenes, the
 //! current one, the GPU and the shell — nothing of any one scene.
 
+use crate::error::AppError;
 use std::path::PathBuf;
 use std::sync::Arc;
 use std::sync::atomic::{AtomicI32, Ordering};
@@ -32,7 +33,7 @@ pub fn view_spread(img: &image::RgbaImage) -> f64 {
 }
 
 /// The receiving end of a model load running on a worker thread.
-type LoadJob = mpsc::Receiver<Result<Vec<LoadedMesh>, String>>;
+type LoadJob = mpsc::Receiver<Result<Vec<LoadedMesh>, AppError>>;
 
 /// How the app runs (the scripted modes are the desktop's: the browser runs interactively).
 #[cfg_attr(target_arch = "wasm32", allow(dead_code))]
@@ -63,7 +64,7 @@ pub enum RunMode {
 pub struct CgarApp {
     scenes: Vec<Box<dyn Scene>>,
     current: usize,
-    gfx: Result<Gfx, String>,
+    gfx: Result<Gfx, AppError>,
     mode: RunMode,
     status: Arc<AtomicI32>,
     frame: u64,
@@ -102,7 +103,7 @@ impl CgarApp {
             .unwrap_or(0);
         let gfx = match render_state {
             Some(rs) => Gfx::new(rs),
-            None => Err("eframe runs without a wgpu device".into()),
+            None => Err(AppError::Gpu("eframe runs without a wgpu device".into())),
         };
         Self {
             scenes,
@@ -159,17 +160,17 @@ impl CgarApp {
     /// Hands a video file or camera to the current scene; an error when it takes none or
     /// cannot open it (desktop: a browser has no files to name).
     #[cfg(not(target_arch = "wasm32"))]
-    pub fn open_video(&mut self, input: &crate::scenes::VideoInput) -> Result<(), String> {
+    pub fn open_video(&mut self, input: &crate::scenes::VideoInput) -> Result<(), AppError> {
         let scene = &mut self.scenes[self.current];
         let name = scene.info().name;
         scene
             .open_video(input)
-            .unwrap_or_else(|| Err(format!("scene {name} shows no video")))
+            .unwrap_or_else(|| Err(AppError::setting(format!("scene {name} shows no video"))))
     }
 
     /// Hands the current scene its options (the page's URL parameters).
     #[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
-    pub fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), String> {
+    pub fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), AppError> {
         self.scenes[self.current].configure(get)
     }
 
@@ -189,7 +190,7 @@ impl CgarApp {
         let (tx, rx) = mpsc::channel();
         let name = path.display().to_string();
         std::thread::spawn(move || {
-            let r = load_model(&path).map_err(|e| e.to_string());
+            let r = load_model(&path).map_err(AppError::from);
             let _ = tx.send(r);
         });
         self.loading = Some((name, rx));
@@ -201,7 +202,7 @@ impl CgarApp {
     pub fn open_model_bytes(&mut self, name: &str, bytes: &[u8]) {
         let (tx, rx) = mpsc::channel();
         let _ =
-            tx.send(cgar_render::loaders::load_model_bytes(name, bytes).map_err(|e| e.to_string()));
+            tx.send(cgar_render::loaders::load_model_bytes(name, bytes).map_err(AppError::from));
         self.loading = Some((name.to_string(), rx));
     }
 
@@ -217,9 +218,10 @@ impl CgarApp {
             let key = name.clone();
             wasm_bindgen_futures::spawn_local(async move {
                 let r = match file.bytes_async().await {
-                    Ok(bytes) => cgar_render::loaders::load_model_bytes(&key, &bytes)
-                        .map_err(|e| e.to_string()),
-                    Err(e) => Err(e),
+                    Ok(bytes) => {
+                        cgar_render::loaders::load_model_bytes(&key, &bytes).map_err(AppError::from)
+                    }
+                    Err(e) => Err(AppError::Platform(format!("{key}: {e}"))),
                 };
                 let _ = tx.send(r);
             });
@@ -240,7 +242,9 @@ impl CgarApp {
         let result = match rx.try_recv() {
             Ok(r) => r,
             Err(mpsc::TryRecvError::Empty) => return,
-            Err(mpsc::TryRecvError::Disconnected) => Err("the loader thread stopped".into()),
+            Err(mpsc::TryRecvError::Disconnected) => {
+                Err(AppError::Platform("the loader thread stopped".into()))
+            }
         };
         let name = name.clone();
         self.loading = None;
@@ -253,7 +257,7 @@ impl CgarApp {
                 .iter_mut()
                 .enumerate()
                 .find_map(|(i, s)| s.open_model(gfx, &name, &meshes).map(|r| r.map(|()| i)))
-                .unwrap_or_else(|| Err("no scene shows models".into()))
+                .unwrap_or_else(|| Err(AppError::setting("no scene shows models")))
         });
         let message = match uploaded {
             Ok(i) => {
@@ -356,13 +360,18 @@ impl CgarApp {
                     let [w, h] = img.size;
                     let bytes: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
                     let saved = image::RgbaImage::from_raw(w as u32, h as u32, bytes)
-                        .ok_or_else(|| "bad screenshot buffer".to_string())
+                        .ok_or(AppError::setting("bad screenshot buffer"))
                         .and_then(|i| {
-                            i.save(&out).map_err(|e| e.to_string())?;
+                            i.save(&out).map_err(|e| AppError::Write {
+                                what: out.clone(),
+                                source: std::sync::Arc::new(e),
+                            })?;
                             // a scene that drew nothing (or only its panels) is a failure
                             let s = view_spread(&i);
                             if s < 8.0 {
-                                return Err(format!("{out} is blank (grey-level spread {s:.1})"));
+                                return Err(AppError::setting(format!(
+                                    "{out} is blank (grey-level spread {s:.1})"
+                                )));
                             }
                             Ok(())
                         });

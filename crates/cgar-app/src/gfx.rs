@@ -1,6 +1,7 @@
 //! The GPU the app draws its 3D views with: eframe's own adapter, device and queue (no second
 //! device), cgar-render's renderer on it, and egui's renderer to register the views' textures.
 
+use crate::error::AppError;
 use std::sync::Arc;
 
 use cgar_render::gpu::Gpu;
@@ -22,7 +23,7 @@ pub struct Gfx {
 
 impl Gfx {
     /// The renderer on eframe's device, or why there is none.
-    pub fn new(state: &egui_wgpu::RenderState) -> Result<Self, String> {
+    pub fn new(state: &egui_wgpu::RenderState) -> Result<Self, AppError> {
         let gpu = Gpu::from_parts(
             state.adapter.clone(),
             state.device.clone(),
@@ -39,8 +40,7 @@ impl Gfx {
             Renderer::new(&gpu)
         } else {
             Renderer::with_format(&gpu, wgpu::TextureFormat::Rgba8Unorm, 1)
-        }
-        .map_err(|e| e.to_string())?;
+        }?;
         Ok(Self {
             gpu,
             renderer,

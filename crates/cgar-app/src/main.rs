@@ -10,6 +10,7 @@
 //! ```
 
 mod app;
+mod error;
 mod gfx;
 #[cfg(not(target_arch = "wasm32"))]
 mod native;

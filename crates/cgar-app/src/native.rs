@@ -1,6 +1,7 @@
 //! The desktop start: the command line (clap), the window (eframe's native runner).
 
 use crate::app::{CgarApp, RunMode};
+use crate::error::AppError;
 use crate::scenes::{self, VideoInput};
 
 /// What the command line asks for. Flag names and value formats are fixed: scripts and CI
@@ -74,18 +75,20 @@ struct Cli {
 #[derive(Debug, Clone, Copy)]
 struct Size([f32; 2]);
 
-fn parse_size(v: &str) -> Result<Size, String> {
+fn parse_size(v: &str) -> Result<Size, AppError> {
     let (w, h) = v
         .split_once('x')
-        .ok_or_else(|| format!("expected WxH such as 1280x720, got {v:?}"))?;
-    let side = |s: &str| -> Result<f32, String> {
+        .ok_or_else(|| AppError::setting(format!("expected WxH such as 1280x720, got {v:?}")))?;
+    let side = |s: &str| -> Result<f32, AppError> {
         let n: u32 = s
             .parse()
-            .map_err(|_| format!("{s:?} is not a whole number of pixels"))?;
+            .map_err(|_| AppError::setting(format!("{s:?} is not a whole number of pixels")))?;
         if (64..=8192).contains(&n) {
             Ok(n as f32)
         } else {
-            Err(format!("each side must lie in 64..=8192, got {n}"))
+            Err(AppError::setting(format!(
+                "each side must lie in 64..=8192, got {n}"
+            )))
         }
     };
     Ok(Size([side(w)?, side(h)?]))
@@ -112,19 +115,19 @@ fn scene_help() -> String {
 }
 
 /// Whether scene `scene` has the preset `id`; the error lists the ones it has.
-fn check_preset(scene: &str, id: &str) -> Result<(), String> {
+fn check_preset(scene: &str, id: &str) -> Result<(), AppError> {
     let registry = scenes::registry();
     let Some(s) = registry.iter().find(|s| s.info().name == scene) else {
-        return Err(format!("there is no scene {scene:?}"));
+        return Err(AppError::setting(format!("there is no scene {scene:?}")));
     };
     if s.info().presets.iter().any(|p| p.id == id) {
         return Ok(());
     }
     let ids: Vec<&str> = s.info().presets.iter().map(|p| p.id).collect();
-    Err(format!(
+    Err(AppError::setting(format!(
         "scene {scene} has no preset {id:?}; its presets are {}",
         ids.join(", ")
-    ))
+    )))
 }
 
 /// What the window opens on.
@@ -137,16 +140,15 @@ struct Start {
 }
 
 /// `--print-marker`: the sheet written, or why not.
-fn print_marker(cli: &Cli, id: usize) -> Result<String, String> {
+fn print_marker(cli: &Cli, id: usize) -> Result<String, AppError> {
     use cgar_render::marker_sheet::{MarkerSheetParams, marker_sheet};
-    let dict = cgar_math::tracking::MarkerDictionary::by_name(&cli.dictionary)
-        .map_err(|e| e.to_string())?;
+    let dict = cgar_math::tracking::MarkerDictionary::by_name(&cli.dictionary)?;
     let params = MarkerSheetParams {
         id,
         side_mm: cli.side_mm,
         ..MarkerSheetParams::default()
     };
-    let sheet = marker_sheet(dict, &params).map_err(|e| e.to_string())?;
+    let sheet = marker_sheet(dict, &params)?;
     write_sheet(cli, "--print-marker", &sheet)
 }
 
@@ -155,12 +157,12 @@ fn write_sheet(
     cli: &Cli,
     flag: &str,
     sheet: &cgar_render::marker_sheet::MarkerSheet,
-) -> Result<String, String> {
+) -> Result<String, AppError> {
     let out = cli
         .out
         .as_deref()
-        .ok_or_else(|| format!("{flag} needs --out FILE.png"))?;
-    cgar_render::marker_sheet::write_marker_sheet(sheet, out).map_err(|e| e.to_string())?;
+        .ok_or_else(|| AppError::setting(format!("{flag} needs --out FILE.png")))?;
+    cgar_render::marker_sheet::write_marker_sheet(sheet, out)?;
     Ok(format!(
         "{}: {} ({} × {} px at {} dpi)",
         out.display(),
@@ -171,26 +173,27 @@ fn write_sheet(
     ))
 }
 
-fn parse_grid(v: &str) -> Result<(u32, u32), String> {
+fn parse_grid(v: &str) -> Result<(u32, u32), AppError> {
     let (c, r) = v
         .split_once('x')
-        .ok_or_else(|| format!("expected COLSxROWS such as 5x4, got {v:?}"))?;
-    let n = |s: &str| -> Result<u32, String> {
+        .ok_or_else(|| AppError::setting(format!("expected COLSxROWS such as 5x4, got {v:?}")))?;
+    let n = |s: &str| -> Result<u32, AppError> {
         s.parse()
-            .map_err(|_| format!("{s:?} is not a whole number of markers"))
+            .map_err(|_| AppError::setting(format!("{s:?} is not a whole number of markers")))
     };
     Ok((n(c)?, n(r)?))
 }
 
 /// `--print-board`: the board sheet written, or why not.
-fn print_board(cli: &Cli, (columns, rows): (u32, u32)) -> Result<String, String> {
+fn print_board(cli: &Cli, (columns, rows): (u32, u32)) -> Result<String, AppError> {
     use cgar_math::tracking::{MarkerBoard, MarkerBoardParams, MarkerDictionary};
     use cgar_render::marker_sheet::board_sheet;
-    let dictionary = MarkerDictionary::by_name(&cli.dictionary)
-        .map_err(|e| e.to_string())?
-        .name();
+    let dictionary = MarkerDictionary::by_name(&cli.dictionary)?.name();
     if !(cli.side_mm.is_finite() && (5.0..=250.0).contains(&cli.side_mm)) {
-        return Err(format!("--side-mm {} must lie in 5..=250", cli.side_mm));
+        return Err(AppError::setting(format!(
+            "--side-mm {} must lie in 5..=250",
+            cli.side_mm
+        )));
     }
     let board = MarkerBoard::new(MarkerBoardParams {
         dictionary,
@@ -198,9 +201,8 @@ fn print_board(cli: &Cli, (columns, rows): (u32, u32)) -> Result<String, String>
         rows,
         marker_side: cli.side_mm / 1000.0,
         ..MarkerBoardParams::default()
-    })
-    .map_err(|e| e.to_string())?;
-    let sheet = board_sheet(&board, 300.0).map_err(|e| e.to_string())?;
+    })?;
+    let sheet = board_sheet(&board, 300.0)?;
     write_sheet(cli, "--print-board", &sheet)
 }
 
@@ -361,7 +363,7 @@ mod tests {
         assert_eq!(cli.preset.as_deref(), Some("lecture"));
         assert!(check_preset("camera", "lecture").is_ok());
         assert!(check_preset("matrices", "2.1").is_ok());
-        let e = check_preset("camera", "2.1").unwrap_err();
+        let e = check_preset("camera", "2.1").unwrap_err().to_string();
         assert!(
             e.contains("has no preset \"2.1\"") && e.contains("lecture"),
             "{e}"

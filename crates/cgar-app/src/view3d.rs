@@ -2,6 +2,7 @@
 //! the tests check on lavapipe), egui shows that texture, and an orbit camera follows the
 //! mouse. Nothing is read back.
 
+use crate::error::AppError;
 use cgar_math::camera::{GpuCamera, GpuPipeline};
 use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, Overlay};
 use cgar_render::wgpu;
@@ -293,9 +294,9 @@ impl From<GpuCamera> for ViewCamera {
 }
 
 impl ViewCamera {
-    fn pipeline(&self, width: u32, height: u32) -> Result<GpuPipeline, String> {
+    fn pipeline(&self, width: u32, height: u32) -> Result<GpuPipeline, AppError> {
         match self {
-            Self::LookAt(c) => GpuPipeline::new(c, width, height).map_err(|e| e.to_string()),
+            Self::LookAt(c) => GpuPipeline::new(c, width, height).map_err(AppError::from),
             Self::Tracked {
                 camera_from_world,
                 clip_from_camera,
@@ -365,12 +366,14 @@ impl View3d {
         gfx: &Gfx,
         (w, h): (u32, u32),
         frame: Frame3d<'_>,
-    ) -> Result<(egui::TextureId, GpuPipeline), String> {
+    ) -> Result<(egui::TextureId, GpuPipeline), AppError> {
         let started = web_time::Instant::now();
         frame.camera.pipeline(w, h).and_then(|pipe| {
             let limit = gfx.gpu.device.limits().max_texture_dimension_2d;
             if w > limit || h > limit {
-                return Err(format!("a {w}×{h} view exceeds the GPU's limit of {limit}"));
+                return Err(AppError::Gpu(format!(
+                    "a {w}×{h} view exceeds the GPU's limit of {limit}"
+                )));
             }
             let key = frame_key((w, h), &frame);
             let target = match &mut self.target {
@@ -398,8 +401,7 @@ impl View3d {
                         .with_items(frame.items)
                         .with_overlay(frame.overlay),
                 )
-                .map(|()| (target.id, pipe))
-                .map_err(|e| e.to_string())?;
+                .map(|()| (target.id, pipe))?;
             self.last_key = key;
             self.last_ms = started.elapsed().as_secs_f32() * 1e3;
             Ok((target.id, pipe))

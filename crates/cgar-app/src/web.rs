@@ -5,6 +5,7 @@
 //! eframe's `WebRunner` runs the same [`CgarApp`] as the desktop on the page's canvas; the
 //! page's hooks are [`crate::page`]'s.
 
+use crate::error::AppError;
 use std::sync::Arc;
 use std::sync::atomic::AtomicI32;
 
@@ -105,7 +106,7 @@ pub fn start() {
                         app.load_preset(id);
                     }
                     app.configure(&url_parameter)
-                        .map_err(|e| format!("?scene={scene}: {e}"))?;
+                        .map_err(|e| AppError::within(format!("?scene={scene}"), e))?;
                     Ok(Box::new(app.in_window()))
                 }),
             )

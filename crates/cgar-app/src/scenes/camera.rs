@@ -5,6 +5,7 @@
 //! lecture's and the GPU convention. The lecture's running example is the `lecture` preset
 //! (decision 11 of `cgar_math::lecture_notes`).
 
+use crate::error::AppError;
 use cgar_math::camera::intrinsics::Intrinsics;
 use cgar_math::camera::lecture::{LectureCamera, LecturePipeline};
 use cgar_math::camera::{GpuCamera, GpuPipeline};
@@ -115,13 +116,13 @@ impl CameraSettings {
     }
 
     /// The lecture's intrinsics for the slider's field of view.
-    pub fn intrinsics(&self) -> Result<Intrinsics, String> {
+    pub fn intrinsics(&self) -> Result<Intrinsics, AppError> {
         let fov = (self.fov_deg as f64).to_radians();
         match self.fov_axis {
             FovAxis::Horizontal => Intrinsics::from_fovx(self.width, self.height, fov),
             FovAxis::Vertical => Intrinsics::from_fovy(self.width, self.height, fov),
         }
-        .map_err(|e| e.to_string())
+        .map_err(AppError::from)
     }
 
     /// The world_from_object matrix of object `index` (the cube follows M).
@@ -137,7 +138,7 @@ impl CameraSettings {
     pub fn stage_checks(&self) -> Vec<Check> {
         let lp = match self.lecture() {
             Ok(lp) => lp,
-            Err(e) => return vec![Check::new("camera", e)],
+            Err(e) => return vec![Check::new("camera", e.to_string())],
         };
         let (obj, p) = self.traced;
         let m = self.object_matrix(obj).as_dmat4();
@@ -242,24 +243,23 @@ pub struct CameraResources {
 
 impl CameraResources {
     /// Uploads the objects.
-    pub fn new(gfx: &Gfx) -> Result<Self, String> {
+    pub fn new(gfx: &Gfx) -> Result<Self, AppError> {
         let objs = objects();
         let cpu: Vec<(Mesh, Mat4)> = objs.iter().map(|(m, t, _)| (m.clone(), *t)).collect();
         let refs: Vec<(&Mesh, Mat4)> = cpu.iter().map(|(m, t)| (m, *t)).collect();
-        let pick = PickScene::build(&refs).map_err(|e| e.to_string())?;
+        let pick = PickScene::build(&refs)?;
         let meshes = objs
             .iter()
             .map(|(m, t, c)| GpuMesh::upload(&gfx.gpu, m).map(|g| (g, *t, *c)))
-            .collect::<Result<_, _>>()
-            .map_err(|e| e.to_string())?;
+            .collect::<Result<_, _>>()?;
         Ok(Self { meshes, cpu, pick })
     }
 
     /// Moves the cube (object 0) to `world_from_object` for picking.
-    fn move_cube(&mut self, world_from_object: Mat4) -> Result<(), String> {
+    fn move_cube(&mut self, world_from_object: Mat4) -> Result<(), AppError> {
         self.cpu[0].1 = world_from_object;
         let refs: Vec<(&Mesh, Mat4)> = self.cpu.iter().map(|(m, t)| (m, *t)).collect();
-        self.pick = PickScene::build(&refs).map_err(|e| e.to_string())?;
+        self.pick = PickScene::build(&refs)?;
         Ok(())
     }
 }
@@ -278,20 +278,19 @@ impl CameraSettings {
     }
 
     /// The GPU pipeline, or why the camera is degenerate (eye = target, up ∥ view, …).
-    pub fn pipeline(&self) -> Result<GpuPipeline, String> {
-        GpuPipeline::new(&self.gpu_camera(), self.width, self.height).map_err(|e| e.to_string())
+    pub fn pipeline(&self) -> Result<GpuPipeline, AppError> {
+        GpuPipeline::new(&self.gpu_camera(), self.width, self.height).map_err(AppError::from)
     }
 
     /// The lecture's pipeline for the same camera (z₀ = near, focal length from the fov;
     /// Skript 3.2.2–3.2.4).
-    pub fn lecture(&self) -> Result<LecturePipeline, String> {
+    pub fn lecture(&self) -> Result<LecturePipeline, AppError> {
         let cam = LectureCamera::look_at(
             self.eye.as_dvec3(),
             self.target.as_dvec3(),
             self.up.as_dvec3(),
-        )
-        .map_err(|e| e.to_string())?;
-        LecturePipeline::new(cam, self.near as f64, self.intrinsics()?).map_err(|e| e.to_string())
+        )?;
+        LecturePipeline::new(cam, self.near as f64, self.intrinsics()?).map_err(AppError::from)
     }
 }
 

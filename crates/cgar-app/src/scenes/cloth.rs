@@ -2,6 +2,7 @@
 //! damping, time step and integrator (explicit, symplectic, implicit); pin and unpin corners,
 //! drag particles with the mouse, wind; an energy plot; a blow-up is a message with a reset.
 
+use crate::error::AppError;
 #[cfg(not(target_arch = "wasm32"))]
 use std::sync::mpsc;
 
@@ -52,7 +53,7 @@ struct StepJob {
 #[cfg(not(target_arch = "wasm32"))]
 struct StepDone {
     cloth: Cloth<f32>,
-    error: Option<String>,
+    error: Option<AppError>,
     ms: f32,
 }
 
@@ -67,7 +68,7 @@ struct Worker {
 
 #[cfg(not(target_arch = "wasm32"))]
 impl Worker {
-    fn spawn() -> Result<Self, String> {
+    fn spawn() -> Result<Self, AppError> {
         let (jobs, job_rx) = mpsc::channel::<StepJob>();
         let (done_tx, done) = mpsc::channel();
         std::thread::Builder::new()
@@ -84,7 +85,7 @@ impl Worker {
                     let mut error = None;
                     for _ in 0..substeps {
                         if let Err(e) = cloth.step(dt) {
-                            error = Some(e.to_string());
+                            error = Some(e.into());
                             break;
                         }
                     }
@@ -94,7 +95,7 @@ impl Worker {
                     }
                 }
             })
-            .map_err(|e| format!("cannot start the cloth worker: {e}"))?;
+            .map_err(|e| AppError::Platform(format!("cannot start the cloth worker: {e}")))?;
         Ok(Self { jobs, done })
     }
 }
@@ -118,7 +119,7 @@ pub struct ClothState {
     /// Total energy after each frame (J), for the plot.
     pub energy: Vec<f64>,
     /// Set when a step blew up (the step is undone); cleared by a reset.
-    pub blew_up: Option<String>,
+    pub blew_up: Option<AppError>,
     /// Milliseconds the last frame's steps took.
     pub step_ms: f32,
     dragging: Option<usize>,
@@ -132,15 +133,14 @@ pub struct ClothState {
 
 impl ClothState {
     /// A fresh cloth hanging from its two top corners.
-    pub fn new(s: &ClothSettings) -> Result<Self, String> {
+    pub fn new(s: &ClothSettings) -> Result<Self, AppError> {
         let n = s.n.clamp(2, 256);
         let mut cloth = Cloth::<f32>::grid(n, n)
             .spacing(0.1)
             .particle_mass(0.1)
             .plane(GridPlane::Horizontal)
             .pin_top_corners()
-            .build()
-            .map_err(|e| e.to_string())?;
+            .build()?;
         cloth.params = s.params.clone();
         let mut positions = Vec::new();
         cloth.interleaved_positions(&mut positions);
@@ -198,7 +198,7 @@ impl ClothState {
             let t = web_time::Instant::now();
             for _ in 0..s.substeps {
                 if let Err(e) = cloth.step(s.dt) {
-                    self.blew_up = Some(e.to_string());
+                    self.blew_up = Some(e.into());
                     break;
                 }
             }
@@ -242,7 +242,7 @@ impl ClothState {
                 }
                 Err(mpsc::TryRecvError::Disconnected) => {
                     self.worker = None;
-                    self.blew_up = Some("the cloth worker stopped".into());
+                    self.blew_up = Some(AppError::Platform("the cloth worker stopped".into()));
                     return;
                 }
             }
@@ -283,7 +283,7 @@ impl ClothState {
     }
 
     /// Pins or unpins the two top corners (now, or when the worker hands the cloth back).
-    pub fn set_corners_pinned(&mut self, pinned: bool) -> Result<(), String> {
+    pub fn set_corners_pinned(&mut self, pinned: bool) -> Result<(), AppError> {
         match &mut self.cloth {
             Some(c) => {
                 pin_corners(c, pinned)?;
@@ -331,10 +331,10 @@ impl ClothState {
     }
 }
 
-fn pin_corners(cloth: &mut Cloth<f32>, pinned: bool) -> Result<(), String> {
+fn pin_corners(cloth: &mut Cloth<f32>, pinned: bool) -> Result<(), AppError> {
     let n = cloth.nx();
     for p in [0, n - 1] {
-        cloth.set_pinned(p, pinned).map_err(|e| e.to_string())?;
+        cloth.set_pinned(p, pinned)?;
     }
     Ok(())
 }

@@ -3,6 +3,7 @@
 //! system K and in K2 through T2⁻¹·T1, and the 2D camera of Übung 3.5: a point seen in camera
 //! coordinates, in world coordinates (Skript 3.1.2–3.1.5).
 
+use crate::error::AppError;
 use cgar_math::coords::Camera2d;
 use cgar_math::matrix::CheckedInverse;
 use glam::{DMat3, DVec2, DVec3, Vec2};
@@ -133,21 +134,22 @@ pub struct CoordinatesResult {
     pub p_in_k2: DVec2,
     /// The camera's axes x_c, y_c and the camera point in world coordinates, or why there is
     /// no camera.
-    pub camera: Result<(DVec2, DVec2, DVec2), String>,
+    pub camera: Result<(DVec2, DVec2, DVec2), cgar_math::MathError>,
 }
 
 impl CoordinatesSettings {
     /// Computes everything; an error when K2 is singular (parallel or zero basis vectors).
-    pub fn compute(&self) -> Result<CoordinatesResult, String> {
+    pub fn compute(&self) -> Result<CoordinatesResult, AppError> {
         let t1 = self.k1.world_from_frame();
         let t2 = self.k2.world_from_frame();
-        let t2_inv = t2.checked_inverse().map_err(|e| format!("K2: {e}"))?;
+        let t2_inv = t2
+            .checked_inverse()
+            .map_err(|e| AppError::within("K2", e))?;
         let k2_from_k1 = t2_inv * t1;
         let p_in_world = (t1 * self.p_in_k1.extend(1.0)).truncate();
         let p_in_k2 = (k2_from_k1 * self.p_in_k1.extend(1.0)).truncate();
         let camera = Camera2d::look_at(self.eye, self.reference)
-            .map(|c| (c.x_c, c.y_c, c.to_world(self.p_in_camera)))
-            .map_err(|e| e.to_string());
+            .map(|c| (c.x_c, c.y_c, c.to_world(self.p_in_camera)));
         Ok(CoordinatesResult {
             t1,
             t2,
@@ -180,7 +182,7 @@ fn fmt_t(m: &DMat3, linear: bool) -> String {
 pub fn checks(s: &CoordinatesSettings) -> Vec<Check> {
     let r = match s.compute() {
         Ok(r) => r,
-        Err(e) => return vec![Check::new("error", e)],
+        Err(e) => return vec![Check::new("error", e.to_string())],
     };
     let lin = s.linear();
     let mut t2_inv = Check::new("T₂⁻¹", fmt_t(&r.t2_inv, lin));
@@ -206,7 +208,7 @@ pub fn checks(s: &CoordinatesSettings) -> Vec<Check> {
             rows.push(Check::new("y_c", fmt2(y_c)));
             rows.push(Check::new("p_c in world", fmt2(p)));
         }
-        Err(e) => rows.push(Check::new("camera", e)),
+        Err(e) => rows.push(Check::new("camera", e.to_string())),
     }
     rows
 }

@@ -3,6 +3,7 @@
 //! curves from control points; a λ slider with f(λ) and every basis function plotted and
 //! evaluated at λ.
 
+use crate::error::AppError;
 use cgar_math::curves::{
     Bezier, CatmullRom, CubicHermite, FnBasis, LinearBasis, UniformBSpline, interpolate,
 };
@@ -71,13 +72,13 @@ impl Default for CurvesSettings {
 }
 
 /// Evaluates the curve of `kind` over `points` at parameter `u` (in the curve's own range).
-fn eval(kind: CurveKind, points: &[Vec2], u: f32) -> Result<Vec2, String> {
-    let two = || -> Result<&[Vec2], String> {
+fn eval(kind: CurveKind, points: &[Vec2], u: f32) -> Result<Vec2, AppError> {
+    let two = || -> Result<&[Vec2], AppError> {
         points
             .get(..2)
-            .ok_or_else(|| "the basis needs two points v₀, v₁".to_string())
+            .ok_or(AppError::setting("the basis needs two points v₀, v₁"))
     };
-    let e = |r: Result<Vec2, cgar_math::MathError>| r.map_err(|e| e.to_string());
+    let e = |r: Result<Vec2, cgar_math::MathError>| r.map_err(AppError::from);
     match kind {
         CurveKind::Linear => e(interpolate(two()?, &LinearBasis, u)),
         CurveKind::Squared => {
@@ -92,7 +93,7 @@ fn eval(kind: CurveKind, points: &[Vec2], u: f32) -> Result<Vec2, String> {
             let [p0, p1, p2, p3] = points
                 .get(..4)
                 .and_then(|p| <[Vec2; 4]>::try_from(p).ok())
-                .ok_or_else(|| "a Hermite segment needs four points".to_string())?;
+                .ok_or(AppError::setting("a Hermite segment needs four points"))?;
             e(CubicHermite {
                 p0,
                 m0: p1 - p0,
@@ -127,13 +128,13 @@ impl CurvesSettings {
     }
 
     /// f at parameter u.
-    pub fn eval(&self, u: f32) -> Result<Vec2, String> {
+    pub fn eval(&self, u: f32) -> Result<Vec2, AppError> {
         eval(self.kind, &self.points, u)
     }
 
     /// The basis functions at u: bᵢ(u) is the curve through the impulse control points
     /// (δᵢⱼ, 0), so f(u) = Σ Pᵢ·bᵢ(u) holds by construction of a linear curve (Skript 4.1).
-    pub fn basis(&self, u: f32) -> Result<Vec<f32>, String> {
+    pub fn basis(&self, u: f32) -> Result<Vec<f32>, AppError> {
         let n = self.used_points();
         (0..n)
             .map(|i| {
@@ -145,7 +146,7 @@ impl CurvesSettings {
     }
 
     /// The sampled curve, or the reason there is none.
-    pub fn polyline(&self) -> Result<Vec<Vec2>, String> {
+    pub fn polyline(&self) -> Result<Vec<Vec2>, AppError> {
         let n = self.samples.max(2);
         let max = self.max_parameter();
         (0..n)
@@ -171,7 +172,7 @@ impl CurvesSettings {
                     format!("{:.4}", b.iter().sum::<f32>()),
                 ));
             }
-            (Err(e), _) | (_, Err(e)) => rows.push(Check::new("f(λ)", e)),
+            (Err(e), _) | (_, Err(e)) => rows.push(Check::new("f(λ)", e.to_string())),
         }
         rows
     }

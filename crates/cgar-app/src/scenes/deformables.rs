@@ -2,6 +2,7 @@
 //! bounces on the ground and can be poked with the mouse; stiffness α and the linear blend β
 //! as sliders. Drawn in the x–y plane.
 
+use crate::error::AppError;
 use cgar_sim::deformable::{DeformableBody, ShapeMatchingParams};
 use glam::{Vec2, Vec3};
 
@@ -39,17 +40,16 @@ pub struct DeformablesState {
     /// The simulation.
     pub body: DeformableBody,
     /// The last error.
-    pub error: Option<String>,
+    pub error: Option<AppError>,
     /// The particles per side it was built with.
     n: usize,
 }
 
 impl DeformablesState {
     /// A fresh blob above the ground.
-    pub fn new(s: &DeformablesSettings) -> Result<Self, String> {
+    pub fn new(s: &DeformablesSettings) -> Result<Self, AppError> {
         let n = s.n.clamp(2, 12);
-        let body = DeformableBody::cube(n, 1.2, 1.0, Vec3::new(0.0, 2.0, 0.0), s.params)
-            .map_err(|e| e.to_string())?;
+        let body = DeformableBody::cube(n, 1.2, 1.0, Vec3::new(0.0, 2.0, 0.0), s.params)?;
         Ok(Self {
             body,
             error: None,
@@ -62,7 +62,7 @@ impl DeformablesState {
         self.body.params = s.params;
         for _ in 0..4 {
             if let Err(e) = self.body.step(dt / 4.0) {
-                self.error = Some(e.to_string());
+                self.error = Some(e.into());
                 return;
             }
         }

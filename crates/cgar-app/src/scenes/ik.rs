@@ -3,6 +3,7 @@
 //! and the difference h exposed and the safeguard switchable, its first iterations listed; and
 //! an N-link planar chain reaching for a target you drag, with every solver of cgar-sim.
 
+use crate::error::AppError;
 use cgar_sim::anim::ik::{
     Acceleration, CcdParams, Chain, GradientDescentParams, IkStop, Solver, StepRule, solve,
 };
@@ -91,12 +92,12 @@ impl IkSettings {
 }
 
 impl IkSettings {
-    fn chain(&self) -> Result<Chain, String> {
+    fn chain(&self) -> Result<Chain, AppError> {
         if self.lecture_chain {
-            return Chain::new(&[(1.0, DVec3::Y), (1.0, DVec3::Z)]).map_err(|e| e.to_string());
+            return Chain::new(&[(1.0, DVec3::Y), (1.0, DVec3::Z)]).map_err(AppError::from);
         }
         let n = self.links.max(1);
-        Chain::new(&vec![(self.reach / n as f64, DVec3::Z); n]).map_err(|e| e.to_string())
+        Chain::new(&vec![(self.reach / n as f64, DVec3::Z); n]).map_err(AppError::from)
     }
 }
 
@@ -118,7 +119,7 @@ pub struct IkScene {
     /// The current joint angles (each frame's solve starts from them).
     pub angles: Vec<f64>,
     /// This frame's outcome.
-    pub last: Option<Result<IkOutcome, String>>,
+    pub last: Option<Result<IkOutcome, AppError>>,
 }
 
 impl Default for IkScene {
@@ -134,14 +135,14 @@ impl Default for IkScene {
 impl IkScene {
     /// Solves from the current angles towards the target and keeps the new angles (FABRIK,
     /// which moves positions, leaves them as they are).
-    pub fn solve(&mut self) -> Result<IkOutcome, String> {
+    pub fn solve(&mut self) -> Result<IkOutcome, AppError> {
         let s = &self.settings;
         let chain = s.chain()?;
         if self.angles.len() != chain.dof() {
             self.angles = vec![0.3; chain.dof()];
         }
         let target = s.target3();
-        let r = solve(&chain, target, &self.angles, &s.solver).map_err(|e| e.to_string())?;
+        let r = solve(&chain, target, &self.angles, &s.solver)?;
         if let Some(a) = r.angles {
             self.angles = a;
         }
@@ -157,7 +158,7 @@ impl IkScene {
     /// The first `n` iterations from the straight chain (all angles 0): the angles and ε after
     /// each, one iteration of the chosen solver at a time (for the lecture's plain gradient
     /// descent exactly its iteration δ ← δ − s∇ε).
-    pub fn trace(&self, n: usize) -> Result<Vec<(Vec<f64>, f64)>, String> {
+    pub fn trace(&self, n: usize) -> Result<Vec<(Vec<f64>, f64)>, AppError> {
         let s = &self.settings;
         let chain = s.chain()?;
         let mut solver = s.solver;
@@ -165,9 +166,9 @@ impl IkScene {
         let mut angles = vec![0.0; chain.dof()];
         let mut out = Vec::with_capacity(n);
         for _ in 0..n {
-            let r = solve(&chain, s.target3(), &angles, &solver).map_err(|e| e.to_string())?;
+            let r = solve(&chain, s.target3(), &angles, &solver)?;
             let Some(a) = r.angles else {
-                return Err("this solver moves positions, not angles".into());
+                return Err(AppError::setting("this solver moves positions, not angles"));
             };
             angles = a;
             out.push((angles.clone(), r.residual * r.residual));

@@ -3,6 +3,7 @@
 //! receding checkerboard, and any OBJ/glTF model opened with File → Open or dropped on the
 //! window.
 
+use crate::error::AppError;
 use cgar_render::loaders::{LoadedMesh, bounds};
 use cgar_render::mesh::Mesh;
 use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material};
@@ -78,8 +79,8 @@ pub struct LoadedModel {
 
 impl LoadedModel {
     /// Uploads loaded meshes.
-    pub fn upload(gfx: &Gfx, name: String, loaded: &[LoadedMesh]) -> Result<Self, String> {
-        let b = bounds(loaded).ok_or("the model has no vertices")?;
+    pub fn upload(gfx: &Gfx, name: String, loaded: &[LoadedMesh]) -> Result<Self, AppError> {
+        let b = bounds(loaded).ok_or(AppError::setting("the model has no vertices"))?;
         let mut meshes = Vec::new();
         let mut triangles = 0;
         for m in loaded {
@@ -88,18 +89,18 @@ impl LoadedModel {
             }
             triangles += m.mesh.triangle_count();
             let tex = match &m.texture {
-                Some(t) => Some(GpuTexture::upload(&gfx.gpu, t).map_err(|e| e.to_string())?),
+                Some(t) => Some(GpuTexture::upload(&gfx.gpu, t)?),
                 None => None,
             };
             meshes.push((
-                GpuMesh::upload(&gfx.gpu, &m.mesh).map_err(|e| e.to_string())?,
+                GpuMesh::upload(&gfx.gpu, &m.mesh)?,
                 m.world_from_object,
                 m.material,
                 tex,
             ));
         }
         if meshes.is_empty() {
-            return Err("the model has no triangles".into());
+            return Err(AppError::setting("the model has no triangles"));
         }
         Ok(Self {
             name,
@@ -121,7 +122,7 @@ pub struct LightingResources {
 
 impl LightingResources {
     /// Uploads the sphere, the floor and its checker texture.
-    pub fn new(gfx: &Gfx) -> Result<Self, String> {
+    pub fn new(gfx: &Gfx) -> Result<Self, AppError> {
         let checker = image::RgbaImage::from_fn(256, 256, |x, y| {
             if ((x / 16) + (y / 16)) % 2 == 0 {
                 image::Rgba([235, 235, 235, 255])
@@ -129,7 +130,7 @@ impl LightingResources {
                 image::Rgba([40, 40, 50, 255])
             }
         });
-        let err = |e: cgar_render::RenderError| e.to_string();
+        let err = AppError::from;
         let mut sphere = Mesh::uv_sphere(0.6, 48, 96).map_err(err)?;
         sphere
             .positions
@@ -326,7 +327,7 @@ impl super::Scene for LightingScene {
         gfx: &Gfx,
         name: &str,
         meshes: &[LoadedMesh],
-    ) -> Option<Result<(), String>> {
+    ) -> Option<Result<(), AppError>> {
         Some(LoadedModel::upload(gfx, name.to_string(), meshes).map(|m| self.model = Some(m)))
     }
 

@@ -3,6 +3,7 @@
 //! and the unit square and grid as A maps them (a 3×3 matrix acts on homogeneous 2D points,
 //! Skript 3.1.1). The lecture's Lotta example and Übungen 2.1–2.4 are presets.
 
+use crate::error::AppError;
 use cgar_math::matrix::Matrix;
 use glam::{DVec2, Vec2};
 
@@ -98,15 +99,15 @@ impl MatricesSettings {
         })
     }
 
-    fn matrix(&self, m: &[[f64; 3]; 3]) -> Result<Matrix, String> {
+    fn matrix(&self, m: &[[f64; 3]; 3]) -> Result<Matrix, AppError> {
         let n = self.size.n();
         let rows: Vec<&[f64]> = m[..n].iter().map(|r| &r[..n]).collect();
-        Matrix::from_rows(&rows).map_err(|e| e.to_string())
+        Matrix::from_rows(&rows).map_err(AppError::from)
     }
 
     /// Everything the panel shows, through cgar-math's [`Matrix`]; an error for a non-finite
     /// entry.
-    pub fn facts(&self) -> Result<MatrixFacts, String> {
+    pub fn facts(&self) -> Result<MatrixFacts, AppError> {
         let n = self.size.n();
         let a = self.matrix(&self.a)?;
         let b = self.matrix(&self.b)?;

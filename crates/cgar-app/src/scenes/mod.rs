@@ -5,6 +5,7 @@
 //! parameter structs; runtime state (worlds, angles, histories, GPU resources) lives beside
 //! them in the scene. A new scene is one file and one line in [`registry`].
 
+use crate::error::AppError;
 use std::any::Any;
 
 use cgar_render::loaders::LoadedMesh;
@@ -108,7 +109,7 @@ pub trait Scene: Any {
         gfx: &Gfx,
         name: &str,
         meshes: &[LoadedMesh],
-    ) -> Option<Result<(), String>> {
+    ) -> Option<Result<(), AppError>> {
         let _ = (gfx, name, meshes);
         None
     }
@@ -116,14 +117,14 @@ pub trait Scene: Any {
     fn close_model(&mut self) {}
     /// Reads the scene's own options from `get` (the web page's URL parameters, `&key=value`):
     /// an unknown key is not the scene's and is ignored, a bad value is an error naming it.
-    fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), String> {
+    fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), AppError> {
         let _ = get;
         Ok(())
     }
     /// Plays a video file (`--video FILE.y4m`) or a desktop camera (`--camera INDEX`);
     /// scenes that take video return `Some`.
     #[cfg(not(target_arch = "wasm32"))]
-    fn open_video(&mut self, input: &VideoInput) -> Option<Result<(), String>> {
+    fn open_video(&mut self, input: &VideoInput) -> Option<Result<(), AppError>> {
         let _ = input;
         None
     }
@@ -169,13 +170,16 @@ pub enum Lazy<T> {
     Untried,
     /// Made.
     Ready(T),
-    /// Could not be made; the message is shown.
-    Failed(String),
+    /// Could not be made; the error is shown.
+    Failed(AppError),
 }
 
 impl<T> Lazy<T> {
     /// Makes the value on first call.
-    pub fn get_or_init(&mut self, f: impl FnOnce() -> Result<T, String>) -> Result<&mut T, String> {
+    pub fn get_or_init(
+        &mut self,
+        f: impl FnOnce() -> Result<T, AppError>,
+    ) -> Result<&mut T, AppError> {
         if matches!(self, Lazy::Untried) {
             *self = match f() {
                 Ok(v) => Lazy::Ready(v),
@@ -185,7 +189,7 @@ impl<T> Lazy<T> {
         match self {
             Lazy::Ready(v) => Ok(v),
             Lazy::Failed(e) => Err(e.clone()),
-            Lazy::Untried => Err("not initialised".into()),
+            Lazy::Untried => Err(AppError::setting("not initialised")),
         }
     }
 
@@ -206,7 +210,7 @@ impl<T> Lazy<T> {
     }
 
     /// Why it could not be made, if it failed.
-    pub fn error(&self) -> Option<&str> {
+    pub fn error(&self) -> Option<&AppError> {
         match self {
             Lazy::Failed(e) => Some(e),
             _ => None,

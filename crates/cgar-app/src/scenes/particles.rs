@@ -5,6 +5,7 @@
 //! count and step
 //! time.
 
+use crate::error::AppError;
 use cgar_render::overlay::{Billboard, PointBlend};
 use cgar_render::renderer::Overlay;
 use cgar_sim::particles::{Emitter, Forces, ParticleParams, ParticleSystem, fire};
@@ -81,16 +82,14 @@ pub struct ParticlesState {
     /// Milliseconds of the last step.
     pub step_ms: f32,
     /// The last error.
-    pub error: Option<String>,
+    pub error: Option<AppError>,
 }
 
 impl ParticlesState {
     /// A fresh system for the settings.
-    pub fn new(s: &ParticlesSettings) -> Result<Self, String> {
-        let mut system = ParticleSystem::new(s.params.clone()).map_err(|e| e.to_string())?;
-        system
-            .add_emitter(s.emitter.clone())
-            .map_err(|e| e.to_string())?;
+    pub fn new(s: &ParticlesSettings) -> Result<Self, AppError> {
+        let mut system = ParticleSystem::new(s.params.clone())?;
+        system.add_emitter(s.emitter.clone())?;
         Ok(Self {
             system,
             billboards: Vec::new(),
@@ -107,7 +106,7 @@ impl ParticlesState {
             e.clone_from(&s.emitter);
         }
         let t = web_time::Instant::now();
-        self.error = self.system.step(dt).err().map(|e| e.to_string());
+        self.error = self.system.step(dt).err().map(AppError::from);
         self.step_ms = t.elapsed().as_secs_f32() * 1e3;
     }
 

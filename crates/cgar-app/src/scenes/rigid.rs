@@ -2,6 +2,7 @@
 //! ω, I, τ, explicit Euler), and a box stack on the ground with contacts; click a box to push
 //! it at that point (the angular impulse r × J is shown) (Skript 8.2).
 
+use crate::error::AppError;
 use cgar_sim::rigid::{RigidBody2d, Shape, World2d, WorldParams, torque};
 use glam::{DVec2, Vec2};
 
@@ -85,7 +86,7 @@ pub struct RigidScene {
     /// The last push: point and angular impulse r × J (N·m·s), for display.
     pub last_push: Option<(Vec2, f64)>,
     /// Why the last step failed, if it did.
-    pub error: Option<String>,
+    pub error: Option<AppError>,
     /// Single body or contact world.
     pub mode: RigidMode,
     /// The lecture's single body.
@@ -184,7 +185,7 @@ impl super::Scene for RigidScene {
         if self.error.is_none()
             && let Err(e) = self.world.step(dt as f64)
         {
-            self.error = Some(e.to_string());
+            self.error = Some(e.into());
         }
     }
 

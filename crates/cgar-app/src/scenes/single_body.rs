@@ -3,6 +3,7 @@
 //! the body; state x = (p, v, φ, ω), ẋ = (v, F/m, ω, τ/I) with τ = r_x F_y − r_y F_x and
 //! I = m(b² + h²)/12, advanced by cgar-sim's integrators (explicit Euler, as the lecture says).
 
+use crate::error::AppError;
 use cgar_sim::integrator::{Integrator, Scratch, step};
 use cgar_sim::rigid::{BodyFixedForce, ForcedBody, Shape, torque};
 use glam::DVec2;
@@ -56,7 +57,7 @@ pub struct SingleBody {
     /// Whether it advances every frame.
     pub running: bool,
     /// Why the last step failed.
-    pub error: Option<String>,
+    pub error: Option<AppError>,
     scratch: Scratch<f64>,
 }
 
@@ -103,14 +104,16 @@ impl SingleBody {
     }
 
     /// One step of Δt; an error (and no change) for bad parameters or an unstable step.
-    pub fn step(&mut self) -> Result<(), String> {
+    pub fn step(&mut self) -> Result<(), AppError> {
         let s = &self.settings;
         let ok = |x: f64| x.is_finite() && x > 0.0;
         if !(ok(s.mass) && ok(s.width) && ok(s.height)) {
-            return Err("mass, width and height must be positive and finite".into());
+            return Err(AppError::setting(
+                "mass, width and height must be positive and finite",
+            ));
         }
         if !(s.force.is_finite() && s.point_in_body.is_finite()) {
-            return Err("force and point must be finite".into());
+            return Err(AppError::setting("force and point must be finite"));
         }
         let sys = ForcedBody {
             inv_mass: 1.0 / s.mass,
@@ -128,8 +131,7 @@ impl SingleBody {
             &mut self.q,
             &mut self.v,
             &mut self.scratch,
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         self.time += s.dt;
         Ok(())
     }

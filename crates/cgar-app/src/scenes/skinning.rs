@@ -3,6 +3,7 @@
 //! dual quaternions; weights shown as colours; and CesiumMan, built in (glTF
 //! linear blend skinning) with its clip playing, paused or scrubbed.
 
+use crate::error::AppError;
 use std::path::PathBuf;
 
 use cgar_render::mesh::Mesh;
@@ -87,13 +88,13 @@ impl Default for SkinningSettings {
 }
 
 /// The arm's skeleton and rest mesh.
-pub fn arm(joint: JointKind) -> Result<(Skeleton, Mesh), String> {
+pub fn arm(joint: JointKind) -> Result<(Skeleton, Mesh), AppError> {
     let axis = match joint {
         JointKind::Bend => Vec3::Z,
         JointKind::Twist => Vec3::X,
     };
-    let sk = Skeleton::chain(&[(1.0, Vec3::Z), (1.0, axis)]).map_err(|e| e.to_string())?;
-    let mesh = Mesh::cylinder(0.2, 2.0, 40, 24).map_err(|e| e.to_string())?;
+    let sk = Skeleton::chain(&[(1.0, Vec3::Z), (1.0, axis)])?;
+    let mesh = Mesh::cylinder(0.2, 2.0, 40, 24)?;
     Ok((sk, mesh))
 }
 
@@ -102,17 +103,17 @@ fn weights_for(
     s: &SkinningSettings,
     mesh: &Mesh,
     bones: &[cgar_math::geometry::Segment<Vec3>],
-) -> Result<(SkinWeights, Option<f32>), String> {
+) -> Result<(SkinWeights, Option<f32>), AppError> {
     match s.mode {
         SkinMode::Nearest => nearest_bone_weights(&mesh.positions, bones)
             .map(|w| (w, None))
-            .map_err(|e| e.to_string()),
+            .map_err(AppError::from),
         SkinMode::Gaussian | SkinMode::DualQuaternion => {
             let sigma = (!s.estimate_sigma).then_some(s.sigma);
             let nearest = (s.nearest_n > 0).then_some(s.nearest_n);
             gaussian_weights(&mesh.positions, bones, sigma, nearest)
                 .map(|(w, sigma)| (w, Some(sigma)))
-                .map_err(|e| e.to_string())
+                .map_err(AppError::from)
         }
     }
 }
@@ -129,14 +130,13 @@ pub struct VertexWeights {
 }
 
 /// The weights of the arm's vertex `v`.
-pub fn arm_vertex_weights(s: &SkinningSettings, v: usize) -> Result<VertexWeights, String> {
+pub fn arm_vertex_weights(s: &SkinningSettings, v: usize) -> Result<VertexWeights, AppError> {
     let (sk, mesh) = arm(s.joint)?;
-    let bones = bone_segments(&sk, &sk.rest_pose()).map_err(|e| e.to_string())?;
+    let bones = bone_segments(&sk, &sk.rest_pose())?;
     let (w, sigma) = weights_for(s, &mesh, &bones)?;
-    let p = *mesh
-        .positions
-        .get(v)
-        .ok_or_else(|| format!("the arm has {} vertices", mesh.positions.len()))?;
+    let p = *mesh.positions.get(v).ok_or_else(|| {
+        AppError::setting(format!("the arm has {} vertices", mesh.positions.len()))
+    })?;
     Ok(VertexWeights {
         rest: p,
         sigma,
@@ -145,21 +145,20 @@ pub fn arm_vertex_weights(s: &SkinningSettings, v: usize) -> Result<VertexWeight
 }
 
 /// The skinned arm positions and the weights used.
-pub fn skin_arm(s: &SkinningSettings) -> Result<(Vec<Vec3>, SkinWeights, Skeleton, Mesh), String> {
+pub fn skin_arm(
+    s: &SkinningSettings,
+) -> Result<(Vec<Vec3>, SkinWeights, Skeleton, Mesh), AppError> {
     let (sk, mesh) = arm(s.joint)?;
     let rest = sk.rest_pose();
-    let bones = bone_segments(&sk, &rest).map_err(|e| e.to_string())?;
+    let bones = bone_segments(&sk, &rest)?;
     let (weights, _) = weights_for(s, &mesh, &bones)?;
-    let pose = sk
-        .pose_from_angles(&[s.angle0_deg.to_radians(), s.angle1_deg.to_radians()])
-        .map_err(|e| e.to_string())?;
-    let mats = bone_matrices(&sk, &pose).map_err(|e| e.to_string())?;
+    let pose = sk.pose_from_angles(&[s.angle0_deg.to_radians(), s.angle1_deg.to_radians()])?;
+    let mats = bone_matrices(&sk, &pose)?;
     let mut out = vec![Vec3::ZERO; mesh.positions.len()];
     match s.mode {
         SkinMode::DualQuaternion => skin_dqs(&mesh.positions, &weights, &mats, &mut out),
         _ => skin_lbs(&mesh.positions, &weights, &mats, &mut out),
-    }
-    .map_err(|e| e.to_string())?;
+    }?;
     Ok((out, weights, sk, mesh))
 }
 
@@ -169,28 +168,24 @@ const CESIUM_MAN: &[u8] = include_bytes!("../../assets/CesiumMan.gltf");
 
 /// CesiumMan's skins: from `$CGAR_ASSETS/CesiumMan/CesiumMan.gltf` when `CGAR_ASSETS` is set,
 /// else the copy built into the app.
-fn cesium_skins() -> Result<GltfSkins, String> {
+fn cesium_skins() -> Result<GltfSkins, AppError> {
     match std::env::var_os("CGAR_ASSETS") {
         Some(dir) => GltfSkins::load(PathBuf::from(dir).join("CesiumMan/CesiumMan.gltf")),
         None => GltfSkins::from_slice(CESIUM_MAN, "CesiumMan.gltf (built in)"),
     }
-    .map_err(|e| e.to_string())
+    .map_err(AppError::from)
 }
 
 /// CesiumMan's skins and its meshes on the GPU (with their CPU copies for updates).
 pub(crate) type Cesium = (GltfSkins, Vec<(GpuMesh, Mesh)>);
 
 /// CesiumMan's skins, and its meshes uploaded (the skinning scene, the live AR scene).
-pub(crate) fn load_cesium(gfx: &Gfx) -> Result<Cesium, String> {
+pub(crate) fn load_cesium(gfx: &Gfx) -> Result<Cesium, AppError> {
     let skins = cesium_skins()?;
     let mut meshes = Vec::new();
     for m in &skins.meshes {
-        let mesh = Mesh::new(m.positions.clone(), m.normals.clone(), m.indices.clone())
-            .map_err(|e| e.to_string())?;
-        meshes.push((
-            GpuMesh::upload(&gfx.gpu, &mesh).map_err(|e| e.to_string())?,
-            mesh,
-        ));
+        let mesh = Mesh::new(m.positions.clone(), m.normals.clone(), m.indices.clone())?;
+        meshes.push((GpuMesh::upload(&gfx.gpu, &mesh)?, mesh));
     }
     Ok((skins, meshes))
 }
@@ -201,16 +196,16 @@ pub(crate) fn pose_cesium(
     meshes: &mut [(GpuMesh, Mesh)],
     gfx: &Gfx,
     t: f32,
-) -> Result<(), String> {
+) -> Result<(), AppError> {
     for (m, (g, cpu)) in meshes.iter_mut().enumerate() {
-        let (pos, nrm) = skins.skin(m, Some(0), t).map_err(|e| e.to_string())?;
+        let (pos, nrm) = skins.skin(m, Some(0), t)?;
         cpu.positions = pos;
         cpu.normals = if nrm.len() == cpu.positions.len() {
             nrm
         } else {
             Vec::new()
         };
-        g.update(&gfx.gpu, cpu).map_err(|e| e.to_string())?;
+        g.update(&gfx.gpu, cpu)?;
     }
     Ok(())
 }
@@ -261,7 +256,7 @@ impl SkinningScene {
         let (skins, meshes) = match self.cesium.get_or_init(|| load_cesium(gfx)) {
             Ok(c) => c,
             Err(e) => {
-                self.status = e;
+                self.status = e.to_string();
                 return;
             }
         };
@@ -274,7 +269,7 @@ impl SkinningScene {
         }
         self.status = match pose_cesium(skins, meshes, gfx, self.time) {
             Ok(()) => format!("t = {:.2} s, {} meshes", self.time, meshes.len()),
-            Err(e) => e,
+            Err(e) => e.to_string(),
         };
     }
 
@@ -287,7 +282,7 @@ impl SkinningScene {
         let (pos, weights, sk, rest_mesh) = match skin_arm(s) {
             Ok(r) => r,
             Err(e) => {
-                self.status = e;
+                self.status = e.to_string();
                 return;
             }
         };

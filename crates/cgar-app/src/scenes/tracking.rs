@@ -2,6 +2,7 @@
 //! reprojection error, step the optimisers with an error plot) and the AR loop on rendered
 //! frames (detect the marker, estimate the pose, draw a cube on it).
 
+use crate::error::AppError;
 use cgar_math::random::SplitMix64;
 use cgar_math::tracking::Pose;
 use cgar_math::tracking::{Intrinsics1d, MarkerCamera2d, Tracking2dParams};
@@ -60,8 +61,8 @@ impl Default for TrackingSettings {
 }
 
 impl TrackingSettings {
-    fn intrinsics(&self) -> Result<Intrinsics1d, String> {
-        Intrinsics1d::from_rows([[self.focal, self.center], [0.0, 1.0]]).map_err(|e| e.to_string())
+    fn intrinsics(&self) -> Result<Intrinsics1d, AppError> {
+        Intrinsics1d::from_rows([[self.focal, self.center], [0.0, 1.0]]).map_err(AppError::from)
     }
 }
 
@@ -82,7 +83,7 @@ enum ArJob {
 /// The AR loop's last frame and result.
 #[derive(Default)]
 pub struct ArState {
-    scene: Option<Result<ArScene, String>>,
+    scene: Option<Result<ArScene, AppError>>,
     frame: Option<image::RgbaImage>,
     texture: Option<egui::TextureHandle>,
     job: Option<ArJob>,
@@ -107,7 +108,7 @@ impl ArState {
             .as_ref()
             .is_none_or(|s| s.as_ref().is_ok_and(|s| s.settings() != &settings))
         {
-            self.scene = Some(ArScene::new(&gfx.gpu, settings).map_err(|e| e.to_string()));
+            self.scene = Some(ArScene::new(&gfx.gpu, settings).map_err(AppError::from));
         }
         let Some(Ok(scene)) = &self.scene else {
             self.report = "AR scene unavailable".into();
@@ -211,7 +212,7 @@ pub struct TrackingScene {
     /// Error after each iteration of the last solve.
     pub history: Vec<f64>,
     /// Why the last solve failed.
-    pub solve_error: Option<String>,
+    pub solve_error: Option<AppError>,
     solve_requested: bool,
     ar: ArState,
     ar_seed: u64,
@@ -237,9 +238,9 @@ impl Default for TrackingScene {
 
 impl TrackingScene {
     /// The camera of the current pose.
-    pub fn camera(&self) -> Result<MarkerCamera2d, String> {
+    pub fn camera(&self) -> Result<MarkerCamera2d, AppError> {
         MarkerCamera2d::from_parameters([self.eye.x, self.eye.y, self.angle])
-            .map_err(|e| e.to_string())
+            .map_err(AppError::from)
     }
 
     /// Skript 3.3's exercise: c₁ = (3, 1), c₂ = (4, 2), K = (128 128; 0 1), x = (150, 100),
@@ -264,7 +265,7 @@ impl TrackingScene {
         let s = &self.settings;
         let (cam, k) = match (self.camera(), s.intrinsics()) {
             (Ok(c), Ok(k)) => (c, k),
-            (Err(e), _) | (_, Err(e)) => return vec![Check::new("camera", e)],
+            (Err(e), _) | (_, Err(e)) => return vec![Check::new("camera", e.to_string())],
         };
         let mut rows = vec![
             Check::new("x_c", fmt2(cam.x_c)),
@@ -283,21 +284,22 @@ impl TrackingScene {
         }
         rows.push(Check::new(
             "ε",
-            self.error().map_or_else(|e| e, |e| format!("{e:.4} px²")),
+            self.error()
+                .map_or_else(|e| e.to_string(), |e| format!("{e:.4} px²")),
         ));
         rows
     }
 
     /// The reprojection error ε of the current pose (or why there is none).
-    pub fn error(&self) -> Result<f64, String> {
+    pub fn error(&self) -> Result<f64, AppError> {
         let s = &self.settings;
         self.camera()?
             .reprojection_error(&s.intrinsics()?, &s.corners, &s.observed)
-            .map_err(|e| e.to_string())
+            .map_err(AppError::from)
     }
 
     /// Runs the chosen optimiser from the current pose and moves the camera to its result.
-    pub fn solve(&mut self) -> Result<(), String> {
+    pub fn solve(&mut self) -> Result<(), AppError> {
         let s = &self.settings;
         let k = s.intrinsics()?;
         let cam = self.camera()?;
@@ -308,8 +310,7 @@ impl TrackingScene {
             Optimiser::GaussNewton => {
                 cam.track_gauss_newton(&k, &s.corners, &s.observed, &s.params)
             }
-        }
-        .map_err(|e| e.to_string())?;
+        }?;
         let p = r.camera.parameters();
         self.eye = DVec2::new(p[0], p[1]);
         self.angle = p[2];
@@ -579,6 +580,6 @@ mod tests {
         // the printed start sees the marker behind the camera
         s.eye = DVec2::new(4.0, 1.0);
         s.angle = (-1.0f64).atan2(1.0);
-        assert!(s.error().unwrap_err().contains("behind"));
+        assert!(s.error().unwrap_err().to_string().contains("behind"));
     }
 }

@@ -3,6 +3,7 @@
 //! on, `cgar_math::tracking::calibrate` estimates fx, fy, cx, cy, k₁, k₂ (Zhang's closed form
 //! refined by Levenberg–Marquardt), which the scene can then track with.
 
+use crate::error::AppError;
 use cgar_math::tracking::{
     Calibration, CalibrationParams, CalibrationView, Detection, MarkerBoard, MarkerBoardParams,
     calibrate,
@@ -49,18 +50,18 @@ pub struct CalibrationSession {
     /// Frame size of the views (a view of another size starts the collection again).
     pub frame_size: Option<(u32, u32)>,
     /// The last calibration, or why it failed.
-    pub result: Option<Result<Calibration, String>>,
+    pub result: Option<Result<Calibration, AppError>>,
     last_added: Option<f64>,
 }
 
 impl CalibrationSession {
     /// The board, with the scene's dictionary.
-    pub fn board(&self, dictionary: &'static str) -> Result<MarkerBoard, String> {
+    pub fn board(&self, dictionary: &'static str) -> Result<MarkerBoard, AppError> {
         MarkerBoard::new(MarkerBoardParams {
             dictionary,
             ..self.settings.board
         })
-        .map_err(|e| format!("board: {e}"))
+        .map_err(|e| AppError::within("board", e))
     }
 
     /// Adds the view these detections make of the board; an error when it shows fewer than
@@ -71,13 +72,13 @@ impl CalibrationSession {
         detections: &[Detection],
         frame_size: (u32, u32),
         time: f64,
-    ) -> Result<(), String> {
+    ) -> Result<(), AppError> {
         let n = board.markers_in(detections);
         if n < self.settings.min_markers {
-            return Err(format!(
+            return Err(AppError::setting(format!(
                 "the view shows {n} of the board's markers, {} needed",
                 self.settings.min_markers
-            ));
+            )));
         }
         if self.frame_size != Some(frame_size) {
             // intrinsics belong to one frame size
@@ -105,20 +106,20 @@ impl CalibrationSession {
     }
 
     /// Calibrates from the views so far (at least [`MIN_VIEWS`]).
-    pub fn run(&mut self) -> Result<&Calibration, String> {
+    pub fn run(&mut self) -> Result<&Calibration, AppError> {
         let result = if self.views.len() < MIN_VIEWS {
-            Err(format!(
+            Err(AppError::setting(format!(
                 "{} views so far: calibration needs at least {MIN_VIEWS}",
                 self.views.len()
-            ))
+            )))
         } else {
-            calibrate(&self.views, &self.settings.solver).map_err(|e| e.to_string())
+            calibrate(&self.views, &self.settings.solver).map_err(AppError::from)
         };
         self.result = Some(result);
         match &self.result {
             Some(Ok(c)) => Ok(c),
             Some(Err(e)) => Err(e.clone()),
-            None => Err("no result".into()),
+            None => Err(AppError::setting("no result")),
         }
     }
 

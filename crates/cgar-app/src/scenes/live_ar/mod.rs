@@ -8,6 +8,7 @@
 //! Nothing is read back: the frame is uploaded as a texture, the virtual layer is drawn on
 //! eframe's device and laid over it.
 
+use crate::error::AppError;
 use cgar_math::glam::{DMat4, DVec2, DVec3, Mat4, Vec3, Vec4};
 use cgar_math::tracking::{
     Detection, DetectorParams, GPU_FROM_VISION, GrayImage, LECTURE_FROM_VISION, MarkerDictionary,
@@ -132,7 +133,7 @@ impl Default for LiveArSettings {
 
 impl LiveArSettings {
     /// The intrinsics for frames of `width × height`.
-    pub fn pinhole(&self, width: u32, height: u32) -> Result<Pinhole, String> {
+    pub fn pinhole(&self, width: u32, height: u32) -> Result<Pinhole, AppError> {
         match self.intrinsics {
             IntrinsicsInput::FieldOfView { fovx_deg } => {
                 let f = width as f64 / (2.0 * (0.5 * fovx_deg.to_radians()).tan());
@@ -145,7 +146,7 @@ impl LiveArSettings {
             }
             IntrinsicsInput::Typed(k) => Pinhole::new(k.fx, k.fy, k.cx, k.cy),
         }
-        .map_err(|e| e.to_string())
+        .map_err(AppError::from)
     }
 }
 
@@ -188,7 +189,7 @@ pub struct LiveArScene {
     /// Settings.
     pub settings: LiveArSettings,
     /// The frame source.
-    pub source: Result<Source, String>,
+    pub source: Result<Source, AppError>,
     /// The latest frame's luma.
     pub gray: GrayImage,
     /// The markers tracked, the primary (lowest id) first.
@@ -204,7 +205,7 @@ pub struct LiveArScene {
     /// Frames per second of the app's updates (smoothed).
     pub fps: f64,
     /// Why the last frame could not be processed.
-    pub error: Option<String>,
+    pub error: Option<AppError>,
     /// Why the camera is not used (none, refused), shown over the view.
     pub camera_note: Option<String>,
     /// The id the "Print a marker" button prints.
@@ -216,7 +217,7 @@ pub struct LiveArScene {
     /// The calibration's views and result.
     pub calibration: CalibrationSession,
     /// What the calibration controls last said.
-    pub calibration_message: Option<String>,
+    pub calibration_message: Option<AppError>,
     /// The latest frame's detections.
     pub detections: Vec<Detection>,
     #[cfg(target_arch = "wasm32")]
@@ -284,10 +285,10 @@ impl Default for LiveArScene {
     }
 }
 
-fn synthetic() -> Result<Source, String> {
+fn synthetic() -> Result<Source, AppError> {
     SyntheticCamera::new(SyntheticParams::default())
         .map(|c| Source::Synthetic(Box::new(c)))
-        .map_err(|e| e.to_string())
+        .map_err(AppError::from)
 }
 
 const PRESETS: &[Preset] = &[
@@ -310,7 +311,7 @@ impl LiveArScene {
     /// Plays `input`: a `.y4m` file (looped), or a desktop camera (feature `camera`). A file
     /// or camera that cannot be opened is an error, and the scene keeps what it had.
     #[cfg(not(target_arch = "wasm32"))]
-    pub fn open_video(&mut self, input: &VideoInput) -> Result<(), String> {
+    pub fn open_video(&mut self, input: &VideoInput) -> Result<(), AppError> {
         let path = match input {
             VideoInput::File(path) => path,
             #[cfg(feature = "camera")]
@@ -318,7 +319,7 @@ impl LiveArScene {
                 let cam = Camera::open(*index).map_err(|e| {
                     // the view says so too, and the synthetic camera goes on
                     self.camera_note = Some(format!("{e} — showing the synthetic camera instead"));
-                    e.to_string()
+                    AppError::from(e)
                 })?;
                 self.source = Ok(Source::Camera(Box::new(cam)));
                 self.camera_note = None;
@@ -326,9 +327,9 @@ impl LiveArScene {
                 return Ok(());
             }
             #[cfg(not(feature = "camera"))]
-            VideoInput::Camera(_) => return Err(NO_CAMERA_FEATURE.to_string()),
+            VideoInput::Camera(_) => return Err(AppError::setting(NO_CAMERA_FEATURE)),
         };
-        let reader = Y4mReader::open(path).map_err(|e| format!("{path}: {e}"))?;
+        let reader = Y4mReader::open(path).map_err(|e| AppError::within(path.as_str(), e))?;
         let (n, d) = reader.header().frame_rate;
         let fps = if n > 0 && d > 0 {
             n as f64 / d as f64
@@ -346,7 +347,7 @@ impl LiveArScene {
 
     /// Reads the next frame, detects, solves and filters. `Ok(false)` when the source has no
     /// frame to give (a video at its end is reopened).
-    pub fn step(&mut self) -> Result<bool, String> {
+    pub fn step(&mut self) -> Result<bool, AppError> {
         let source = self.source.as_mut().map_err(|e| e.clone())?;
         let frame_dt;
         #[cfg_attr(
@@ -367,7 +368,7 @@ impl LiveArScene {
                     if f.index == 0 {
                         camera_status(&format!("playing {}×{}", f.width, f.height));
                     }
-                    f.to_gray(&mut self.gray).map_err(|e| e.to_string())?;
+                    f.to_gray(&mut self.gray)?;
                 }
                 Err(e) => {
                     // no camera or refused: say so, and go on with the synthetic one
@@ -381,18 +382,18 @@ impl LiveArScene {
             },
             Source::Synthetic(cam) => {
                 frame_dt = 1.0 / cam.params().fps;
-                let f = cam.next_frame().map_err(|e| e.to_string())?;
+                let f = cam.next_frame()?;
                 let Some(f) = f else { return Ok(false) };
-                f.to_gray(&mut self.gray).map_err(|e| e.to_string())?;
+                f.to_gray(&mut self.gray)?;
             }
             #[cfg(not(target_arch = "wasm32"))]
             Source::Video { path, reader, fps } => {
                 frame_dt = 1.0 / *fps;
-                let got = reader.next_frame().map_err(|e| e.to_string())?;
+                let got = reader.next_frame()?;
                 match got {
-                    Some(f) => f.to_gray(&mut self.gray).map_err(|e| e.to_string())?,
+                    Some(f) => f.to_gray(&mut self.gray)?,
                     None => {
-                        let again = Y4mReader::open(path.as_str()).map_err(|e| e.to_string())?;
+                        let again = Y4mReader::open(path.as_str())?;
                         **reader = again;
                         return Ok(false);
                     }
@@ -402,12 +403,10 @@ impl LiveArScene {
         self.frame_dirty = true;
         self.frames += 1;
         self.time += frame_dt;
-        let dict =
-            MarkerDictionary::by_name(self.settings.dictionary).map_err(|e| e.to_string())?;
+        let dict = MarkerDictionary::by_name(self.settings.dictionary)?;
         let k = self.settings.pinhole(self.gray.width, self.gray.height)?;
         let started = web_time::Instant::now();
-        let found =
-            detect_markers(&self.gray, dict, &self.settings.detector).map_err(|e| e.to_string())?;
+        let found = detect_markers(&self.gray, dict, &self.settings.detector)?;
         self.detect_ms = started.elapsed().as_secs_f64() * 1e3;
         let started = web_time::Instant::now();
         let mut solved = Vec::with_capacity(found.len());
@@ -431,7 +430,7 @@ impl LiveArScene {
                         pose: raw,
                         rms_px: poses.best.reprojection_rms,
                         last_seen: self.time,
-                        filter: PoseFilter::new(self.settings.filter).map_err(|e| e.to_string())?,
+                        filter: PoseFilter::new(self.settings.filter)?,
                     });
                     self.tracks.len() - 1
                 }
@@ -442,7 +441,7 @@ impl LiveArScene {
                 t.filter.reset();
             }
             t.pose = if self.settings.smoothing {
-                t.filter.filter(&raw, dt).map_err(|e| e.to_string())?
+                t.filter.filter(&raw, dt)?
             } else {
                 raw
             };
@@ -506,7 +505,7 @@ impl LiveArScene {
     }
 
     /// CesiumMan loaded on first use, his clip advanced by `dt` and skinned.
-    fn pose_man(&mut self, gfx: &Gfx, dt: f32) -> Result<(), String> {
+    fn pose_man(&mut self, gfx: &Gfx, dt: f32) -> Result<(), AppError> {
         let (skins, meshes) = self.cesium.get_or_init(|| load_cesium(gfx))?;
         let duration = skins
             .animations
@@ -523,7 +522,7 @@ impl LiveArScene {
             }
             let height = hi.y - lo.y;
             if !(height.is_finite() && height > 0.0) {
-                return Err("CesiumMan has no height".into());
+                return Err(AppError::setting("CesiumMan has no height"));
             }
             // glTF is Y-up, the marker's normal is its z: turned +90° about x (y → z), feet
             // on the marker plane, centred on the marker
@@ -602,7 +601,7 @@ impl LiveArScene {
         if print {
             self.print_message = Some(match &board {
                 Ok(b) => self.print_board(b),
-                Err(e) => e.clone(),
+                Err(e) => e.to_string(),
             });
         }
         let c = &self.calibration;
@@ -656,17 +655,16 @@ impl LiveArScene {
     /// The marker sheet the "Print a marker" button makes: [`Self::print_id`] of the
     /// dictionary at the marker side set (millimetres), 300 dpi; the PNG's bytes and a file
     /// name.
-    pub fn print_sheet(&self) -> Result<(String, Vec<u8>), String> {
+    pub fn print_sheet(&self) -> Result<(String, Vec<u8>), AppError> {
         use cgar_render::marker_sheet::{MarkerSheetParams, marker_sheet, marker_sheet_png};
-        let dict =
-            MarkerDictionary::by_name(self.settings.dictionary).map_err(|e| e.to_string())?;
+        let dict = MarkerDictionary::by_name(self.settings.dictionary)?;
         let params = MarkerSheetParams {
             id: self.print_id,
             side_mm: (self.settings.marker_side * 1000.0).round(),
             ..MarkerSheetParams::default()
         };
-        let sheet = marker_sheet(dict, &params).map_err(|e| e.to_string())?;
-        let png = marker_sheet_png(&sheet).map_err(|e| e.to_string())?;
+        let sheet = marker_sheet(dict, &params)?;
+        let png = marker_sheet_png(&sheet)?;
         let name = format!(
             "marker-{}-{}-{}mm.png",
             self.settings.dictionary, self.print_id, params.side_mm
@@ -775,12 +773,12 @@ impl LiveArScene {
         rect: egui::Rect,
         ppp: f32,
         primary: Pose,
-    ) -> Result<egui::TextureId, String> {
+    ) -> Result<egui::TextureId, AppError> {
         let (w, h) = (self.gray.width, self.gray.height);
         let k = self.settings.pinhole(w, h)?;
-        let cube = self.cube.get_or_init(|| {
-            GpuMesh::upload(&gfx.gpu, &Mesh::cube(0.5)).map_err(|e| e.to_string())
-        })?;
+        let cube = self
+            .cube
+            .get_or_init(|| GpuMesh::upload(&gfx.gpu, &Mesh::cube(0.5)).map_err(AppError::from))?;
         let s = self.settings.marker_side as f32;
         // world = the primary marker's frame; the others placed by V⁻¹ · camera_from_marker
         let v = primary.camera_from_object();
@@ -830,9 +828,7 @@ impl LiveArScene {
         }
         let camera = ViewCamera::Tracked {
             camera_from_world: (DMat4::from_mat3(GPU_FROM_VISION) * v).as_mat4(),
-            clip_from_camera: k
-                .clip_from_camera_gpu(w, h, 0.01, 50.0)
-                .map_err(|e| e.to_string())?,
+            clip_from_camera: k.clip_from_camera_gpu(w, h, 0.01, 50.0)?,
         };
         let light_dir = (v_inv.transform_vector3(DVec3::new(0.3, 0.6, 1.0)))
             .normalize()
@@ -911,7 +907,7 @@ impl super::Scene for LiveArScene {
                         ..SyntheticParams::default()
                     })
                     .map(|c| Source::Synthetic(Box::new(c)))
-                    .map_err(|e| e.to_string());
+                    .map_err(AppError::from);
                 }
             }
             _ => return false,
@@ -929,17 +925,17 @@ impl super::Scene for LiveArScene {
     }
 
     #[cfg(not(target_arch = "wasm32"))]
-    fn open_video(&mut self, input: &VideoInput) -> Option<Result<(), String>> {
+    fn open_video(&mut self, input: &VideoInput) -> Option<Result<(), AppError>> {
         Some(LiveArScene::open_video(self, input))
     }
 
-    fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), String> {
-        let number = |key: &str| -> Result<Option<f64>, String> {
+    fn configure(&mut self, get: &dyn Fn(&str) -> Option<String>) -> Result<(), AppError> {
+        let number = |key: &str| -> Result<Option<f64>, AppError> {
             match get(key) {
                 None => Ok(None),
                 Some(v) => match v.parse::<f64>() {
                     Ok(x) if x.is_finite() => Ok(Some(x)),
-                    _ => Err(format!("{key}={v:?} is not a number")),
+                    _ => Err(AppError::setting(format!("{key}={v:?} is not a number"))),
                 },
             }
         };
@@ -950,15 +946,17 @@ impl super::Scene for LiveArScene {
                 .copied()
                 .find(|n| *n == name)
                 .ok_or_else(|| {
-                    format!(
+                    AppError::setting(format!(
                         "dictionary={name:?} is none of {}",
                         MarkerDictionary::NAMES.join(", ")
-                    )
+                    ))
                 })?;
         }
         if let Some(side) = number("side")? {
             if side <= 0.0 {
-                return Err(format!("side={side} must be a positive number of metres"));
+                return Err(AppError::setting(format!(
+                    "side={side} must be a positive number of metres"
+                )));
             }
             s.marker_side = side;
         }
@@ -966,15 +964,24 @@ impl super::Scene for LiveArScene {
         match k {
             [None, None, None, None] => {}
             [Some(fx), Some(fy), Some(cx), Some(cy)] => {
-                let k = Pinhole::new(fx, fy, cx, cy).map_err(|e| format!("fx fy cx cy: {e}"))?;
+                let k =
+                    Pinhole::new(fx, fy, cx, cy).map_err(|e| AppError::within("fx fy cx cy", e))?;
                 s.intrinsics = IntrinsicsInput::Typed(k);
             }
-            _ => return Err("fx, fy, cx and cy go together: give all four or none".into()),
+            _ => {
+                return Err(AppError::setting(
+                    "fx, fy, cx and cy go together: give all four or none",
+                ));
+            }
         }
         match get("log").as_deref() {
             None => {}
             Some("track") => s.log_track = true,
-            Some(v) => return Err(format!("log={v:?}: the one log is log=track")),
+            Some(v) => {
+                return Err(AppError::setting(format!(
+                    "log={v:?}: the one log is log=track"
+                )));
+            }
         }
         Ok(())
     }

@@ -90,12 +90,16 @@ fn a_marker_that_leaves_is_not_drawn_after_a_fifth_of_a_second() {
     scene
         .open_video(&VideoInput::File(cut.to_str().unwrap().to_string()))
         .unwrap();
-    let err = (0..12).find_map(|_| scene.step().err()).unwrap();
+    let err = (0..12)
+        .find_map(|_| scene.step().err())
+        .unwrap()
+        .to_string();
     assert!(err.contains("truncated"), "{err}");
     assert!(
         scene
             .open_video(&VideoInput::File("/no/such.y4m".into()))
             .unwrap_err()
+            .to_string()
             .contains("/no/such.y4m")
     );
     std::fs::remove_dir_all(&dir).unwrap();
@@ -145,6 +149,7 @@ fn url_options_set_the_tracker_or_name_their_problem() {
         LiveArScene::default()
             .configure(&options(pairs))
             .unwrap_err()
+            .to_string()
     };
     assert!(err(&[("dictionary", "aruco-9x9")]).contains("aruco-9x9"));
     assert!(err(&[("side", "big")]).contains("side"));
@@ -197,7 +202,14 @@ fn the_board_calibrates_the_synthetic_camera_to_its_true_intrinsics() {
         scene.step().unwrap();
     }
     assert!(scene.calibration.views.len() < MIN_VIEWS);
-    assert!(scene.calibration.run().unwrap_err().contains("at least 6"));
+    assert!(
+        scene
+            .calibration
+            .run()
+            .unwrap_err()
+            .to_string()
+            .contains("at least 6")
+    );
     for _ in 0..130 {
         scene.step().unwrap();
     }
