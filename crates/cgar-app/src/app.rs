@@ -6,77 +6,26 @@
 use crate::error::AppError;
 use std::path::PathBuf;
 use std::sync::Arc;
-use std::sync::atomic::{AtomicI32, Ordering};
+use std::sync::atomic::AtomicI32;
 use std::sync::mpsc;
 use web_time::Instant;
 
 use cgar_render::loaders::{LoadedMesh, load_model};
 
 use crate::gfx::Gfx;
+use crate::run_mode::{RunMode, Script};
 use crate::scenes::{FRAME_DT, Scene, registry};
-
-/// Grey-level standard deviation of the central region (the scene's view, without the side
-/// panels): near 0 when the view is blank.
-pub fn view_spread(img: &image::RgbaImage) -> f64 {
-    let (w, h) = img.dimensions();
-    let (x0, x1, y0, y1) = (w / 5, w * 3 / 4, h / 8, h * 7 / 8);
-    let mut lum = Vec::new();
-    for y in y0..y1 {
-        for x in x0..x1 {
-            let p = img.get_pixel(x, y).0;
-            lum.push(p[0] as f64 + p[1] as f64 + p[2] as f64);
-        }
-    }
-    let n = lum.len().max(1) as f64;
-    let mean = lum.iter().sum::<f64>() / n;
-    (lum.iter().map(|l| (l - mean) * (l - mean)).sum::<f64>() / n).sqrt()
-}
 
 /// The receiving end of a model load running on a worker thread.
 type LoadJob = mpsc::Receiver<Result<Vec<LoadedMesh>, AppError>>;
-
-/// How the app runs (the scripted modes are the desktop's: the browser runs interactively).
-#[cfg_attr(target_arch = "wasm32", allow(dead_code))]
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub enum RunMode {
-    /// Until the window is closed.
-    Interactive,
-    /// `frames` frames, then exit.
-    Frames {
-        /// Frames to draw.
-        frames: u64,
-    },
-    /// `frames` frames, then a screenshot to `out`, then exit.
-    Screenshot {
-        /// Frames before the shot.
-        frames: u64,
-        /// PNG path.
-        out: String,
-    },
-    /// `frames` frames as fast as possible, then frame-time statistics on stdout, then exit.
-    Bench {
-        /// Frames to time.
-        frames: u64,
-    },
-}
 
 /// The app's state: the scenes, the current one, the GPU and the shell.
 pub struct CgarApp {
     scenes: Vec<Box<dyn Scene>>,
     current: usize,
     gfx: Result<Gfx, AppError>,
-    mode: RunMode,
-    status: Arc<AtomicI32>,
-    frame: u64,
-    frame_times: Vec<f64>,
-    last_frame: Option<Instant>,
-    screenshot_requested: bool,
-    ui_times: Vec<f64>,
-    screenshot: Option<mpsc::Receiver<Arc<egui::ColorImage>>>,
-    /// Readbacks and resident memory when the timed frames of a bench run began.
-    bench_start: Option<(usize, f64)>,
-    /// Resident memory half-way through a bench run.
-    bench_mid_rss: Option<f64>,
+    /// The run mode and its bookkeeping (frames drawn, frame times, a screenshot in flight).
+    script: Script,
     open_path: String,
     open_window: bool,
     loading: Option<(String, LoadJob)>,
@@ -109,16 +58,7 @@ impl CgarApp {
             scenes,
             current,
             gfx,
-            mode,
-            status,
-            frame: 0,
-            frame_times: Vec::new(),
-            last_frame: None,
-            screenshot_requested: false,
-            ui_times: Vec::new(),
-            screenshot: None,
-            bench_start: None,
-            bench_mid_rss: None,
+            script: Script::new(mode, status),
             open_path: String::new(),
             open_window: false,
             loading: None,
@@ -325,116 +265,17 @@ impl CgarApp {
         self.open_window = open;
     }
 
+    /// One frame of the scripted run: counts it and, when the run mode says so, takes the
+    /// screenshot, prints the statistics or closes the window.
     fn scripted(&mut self, ctx: &egui::Context) {
-        self.frame += 1;
+        let readbacks = self.readbacks();
+        let frame = self.script.next_frame();
         #[cfg(target_arch = "wasm32")]
-        crate::page::frame_done(self.frame, self.scene().info().name);
-        let now = Instant::now();
-        if let Some(last) = self.last_frame {
-            self.frame_times
-                .push(now.duration_since(last).as_secs_f64() * 1e3);
-        }
-        self.last_frame = Some(now);
-        match self.mode.clone() {
-            RunMode::Interactive => {}
-            RunMode::Frames { frames } => {
-                ctx.request_repaint();
-                if self.frame >= frames {
-                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                }
-            }
-            RunMode::Screenshot { frames, out } => {
-                ctx.request_repaint();
-                if self.frame >= frames && !self.screenshot_requested {
-                    self.screenshot_requested = true;
-                    let (tx, rx) = mpsc::channel();
-                    self.screenshot = Some(rx);
-                    let c = ctx.clone();
-                    ctx.request_screenshot(move |img| {
-                        let _ = tx.send(img);
-                        c.request_repaint();
-                    });
-                }
-                let shot = self.screenshot.as_ref().and_then(|rx| rx.try_recv().ok());
-                if let Some(img) = shot {
-                    let [w, h] = img.size;
-                    let bytes: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
-                    let saved = image::RgbaImage::from_raw(w as u32, h as u32, bytes)
-                        .ok_or(AppError::setting("bad screenshot buffer"))
-                        .and_then(|i| {
-                            i.save(&out).map_err(|e| AppError::Write {
-                                what: out.clone(),
-                                source: std::sync::Arc::new(e),
-                            })?;
-                            // a scene that drew nothing (or only its panels) is a failure
-                            let s = view_spread(&i);
-                            if s < 8.0 {
-                                return Err(AppError::setting(format!(
-                                    "{out} is blank (grey-level spread {s:.1})"
-                                )));
-                            }
-                            Ok(())
-                        });
-                    match saved {
-                        Ok(()) => println!("wrote {out} ({w}×{h})"),
-                        Err(e) => {
-                            eprintln!("screenshot failed: {e}");
-                            self.status.store(1, Ordering::SeqCst);
-                        }
-                    }
-                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                }
-                if self.frame > frames + 120 {
-                    eprintln!("no screenshot arrived after {} frames", self.frame);
-                    self.status.store(1, Ordering::SeqCst);
-                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                }
-            }
-            RunMode::Bench { frames } => {
-                ctx.request_repaint();
-                // the first 10 frames warm up (lazy GPU resources, shader compilation)
-                if self.frame == 10 {
-                    self.bench_start = Some((self.readbacks(), rss_mb()));
-                }
-                if self.frame == 10 + frames / 2 {
-                    self.bench_mid_rss = Some(rss_mb());
-                }
-                if self.frame >= frames + 10 && !self.screenshot_requested {
-                    self.screenshot_requested = true;
-                    let mut t: Vec<f64> = self.frame_times.iter().skip(10).copied().collect();
-                    t.sort_by(f64::total_cmp);
-                    let n = t.len().max(1);
-                    let mean = t.iter().sum::<f64>() / n as f64;
-                    let q = |p: f64| {
-                        t.get(((n - 1) as f64 * p).round() as usize)
-                            .copied()
-                            .unwrap_or(0.0)
-                    };
-                    let size = ctx.content_rect().size() * ctx.pixels_per_point();
-                    let mut u: Vec<f64> = self.ui_times.iter().skip(10).copied().collect();
-                    u.sort_by(f64::total_cmp);
-                    let ui_median = u.get(u.len() / 2).copied().unwrap_or(0.0);
-                    let (readbacks_start, rss_start) = self.bench_start.unwrap_or((0, 0.0));
-                    println!(
-                        "{{\"scene\":\"{}\",\"frames\":{},\"width\":{},\"height\":{},\"mean_ms\":{:.2},\"median_ms\":{:.2},\"p95_ms\":{:.2},\"fps_median\":{:.1},\"ui_median_ms\":{:.2},\"readbacks\":{},\"rss_mb_start\":{:.1},\"rss_mb_mid\":{:.1},\"rss_mb_end\":{:.1}}}",
-                        self.scene().info().name,
-                        t.len(),
-                        size.x.round(),
-                        size.y.round(),
-                        mean,
-                        q(0.5),
-                        q(0.95),
-                        1000.0 / q(0.5).max(1e-9),
-                        ui_median,
-                        self.readbacks() - readbacks_start,
-                        rss_start,
-                        self.bench_mid_rss.unwrap_or(0.0),
-                        rss_mb(),
-                    );
-                    ctx.send_viewport_cmd(egui::ViewportCommand::Close);
-                }
-            }
-        }
+        crate::page::frame_done(frame, self.scene().info().name);
+        #[cfg(not(target_arch = "wasm32"))]
+        let _ = frame;
+        self.script
+            .after_frame(ctx, self.scenes[self.current].info().name, readbacks);
     }
 
     /// Frames the renderer has read back so far (0 without a GPU).
@@ -524,15 +365,6 @@ pub fn install_fonts(ctx: &egui::Context) {
     ctx.set_fonts(fonts);
 }
 
-/// The resident memory of this process in MB (Linux: /proc/self/statm; 0 elsewhere).
-fn rss_mb() -> f64 {
-    let pages = std::fs::read_to_string("/proc/self/statm")
-        .ok()
-        .and_then(|s| s.split_whitespace().nth(1)?.parse::<f64>().ok())
-        .unwrap_or(0.0);
-    pages * 4096.0 / 1e6
-}
-
 impl eframe::App for CgarApp {
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
         visuals.panel_fill.to_normalized_gamma_f32()
@@ -541,7 +373,7 @@ impl eframe::App for CgarApp {
     fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
         let t = Instant::now();
         self.frame_ui(ui);
-        self.ui_times.push(t.elapsed().as_secs_f64() * 1e3);
+        self.script.record_ui(t.elapsed().as_secs_f64() * 1e3);
     }
 }
 
@@ -549,6 +381,7 @@ impl eframe::App for CgarApp {
 mod tests {
     //! The whole app under egui_kittest with its wgpu renderer (lavapipe in CI).
     use super::*;
+    use crate::run_mode::view_spread;
     use crate::scenes::{
         camera::CameraScene, cloth::ClothScene, coordinates::CoordinatesScene, curves::CurvesScene,
         deformables::DeformablesScene, ik::IkScene, lighting::LightingScene, lines::LinesScene,

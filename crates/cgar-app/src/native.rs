@@ -1,7 +1,8 @@
 //! The desktop start: the command line (clap), the window (eframe's native runner).
 
-use crate::app::{CgarApp, RunMode};
+use crate::app::CgarApp;
 use crate::error::AppError;
+use crate::run_mode::RunMode;
 use crate::scenes::{self, VideoInput};
 
 /// What the command line asks for. Flag names and value formats are fixed: scripts and CI
@@ -284,6 +285,8 @@ fn parse_args() -> Option<Start> {
     })
 }
 
+/// Runs the desktop app as the command line says; the exit code is non-zero when a scripted
+/// run failed or an argument was wrong.
 pub fn main() -> std::process::ExitCode {
     let Some(Start {
         scene,

@@ -11,8 +11,9 @@ use std::sync::atomic::AtomicI32;
 
 use wasm_bindgen::JsCast;
 
-use crate::app::{CgarApp, RunMode};
+use crate::app::CgarApp;
 use crate::page::{document, set_body_data, set_context, watch_file_input, watch_print_button};
+use crate::run_mode::RunMode;
 use crate::scenes;
 
 /// The value of `?key=…` in the page's URL.
