@@ -162,8 +162,8 @@ impl Script {
         serde_json::json!({
             "scene": scene,
             "frames": t.len(),
-            "width": size[0].round(),
-            "height": size[1].round(),
+            "width": size[0].round() as u32,
+            "height": size[1].round() as u32,
             "mean_ms": round2(mean),
             "median_ms": round2(median),
             "p95_ms": round2(quantile(&t, 0.95)),
@@ -263,7 +263,10 @@ mod tests {
         let r = s.bench_report("vectors", [1280.0, 720.0], 3);
         assert_eq!(r["scene"], "vectors");
         assert_eq!(r["frames"], 20);
-        assert_eq!(r["width"], 1280.0);
+        assert_eq!(
+            (r["width"].clone(), r["height"].clone()),
+            (1280.into(), 720.into())
+        );
         assert_eq!(r["mean_ms"], 10.5);
         assert_eq!(r["median_ms"], 11.0);
         assert_eq!(r["p95_ms"], 19.0);

@@ -4,7 +4,7 @@
 
 use crate::error::AppError;
 use cgar_math::camera::{GpuCamera, GpuPipeline};
-use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, Overlay};
+use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, Lights, Overlay};
 use cgar_render::wgpu;
 use glam::{Vec2, Vec3, Vec4};
 
@@ -187,67 +187,6 @@ pub struct View3d {
     pub draws: u64,
 }
 
-/// Billboards beyond this count are not hashed: such a view is drawn every frame.
-const MAX_HASHED_POINTS: usize = 20_000;
-
-/// A hash of everything `frame` draws at `size` pixels, or `None` when it is not worth
-/// hashing (large particle overlays change every frame anyway).
-fn frame_key(size: (u32, u32), frame: &Frame3d<'_>) -> Option<u64> {
-    use std::hash::{Hash, Hasher};
-    if frame.overlay.points.len() > MAX_HASHED_POINTS {
-        return None;
-    }
-    let mut h = std::hash::DefaultHasher::new();
-    let floats = |h: &mut std::hash::DefaultHasher, v: &[f32]| {
-        for x in v {
-            x.to_bits().hash(h);
-        }
-    };
-    size.hash(&mut h);
-    match &frame.camera {
-        ViewCamera::LookAt(c) => {
-            0u8.hash(&mut h);
-            floats(&mut h, &c.eye.to_array());
-            floats(&mut h, &c.target.to_array());
-            floats(&mut h, &c.up.to_array());
-            floats(&mut h, &[c.fovy, c.near, c.far]);
-        }
-        ViewCamera::Tracked {
-            camera_from_world,
-            clip_from_camera,
-        } => {
-            1u8.hash(&mut h);
-            floats(&mut h, &camera_from_world.to_cols_array());
-            floats(&mut h, &clip_from_camera.to_cols_array());
-        }
-    }
-    let l = &frame.light;
-    floats(&mut h, &l.direction.to_array());
-    floats(&mut h, &l.color.to_array());
-    floats(&mut h, &[l.ambient]);
-    floats(&mut h, &frame.background.to_array());
-    frame.items.len().hash(&mut h);
-    for item in frame.items {
-        item.mesh.content_key().hash(&mut h);
-        floats(&mut h, &item.world_from_object.to_cols_array());
-        floats(&mut h, &item.material.base_color.to_array());
-        floats(&mut h, &[item.material.specular, item.material.shininess]);
-        item.texture.map(|(t, f)| (t.content_key(), f)).hash(&mut h);
-    }
-    let o = &frame.overlay;
-    (o.lines.len(), o.points.len(), o.blend as u8).hash(&mut h);
-    for v in o.lines {
-        floats(&mut h, &v.position);
-        floats(&mut h, &v.color);
-    }
-    for p in o.points {
-        floats(&mut h, &p.center);
-        floats(&mut h, &[p.size]);
-        floats(&mut h, &p.color);
-    }
-    Some(h.finish())
-}
-
 /// What [`View3d::show`] hands back: the response (for clicks and drags) and the pipeline it
 /// drew with (for picking: pixel = (pointer − rect.min) · pixels_per_point).
 pub struct Shown {
@@ -310,18 +249,32 @@ impl ViewCamera {
     }
 }
 
-/// Everything one frame of a 3D view needs.
+/// Everything one frame of a 3D view needs: cgar-render's [`Frame`] with the camera still to
+/// be fitted to the view's size ([`Frame3d::at_size`]).
 pub struct Frame3d<'a> {
     /// The camera.
     pub camera: ViewCamera,
-    /// The light.
-    pub light: DirectionalLight,
+    /// The lights (directional and point lights).
+    pub lights: Lights<'a>,
     /// Linear RGBA background.
     pub background: Vec4,
     /// The meshes.
     pub items: &'a [DrawItem<'a>],
     /// Lines and billboards.
     pub overlay: Overlay<'a>,
+}
+
+impl<'a> Frame3d<'a> {
+    /// The renderer's frame at `w × h` pixels: the camera's pipeline for that size.
+    pub fn at_size(&self, w: u32, h: u32) -> Result<Frame<'a>, AppError> {
+        Ok(Frame {
+            pipeline: self.camera.pipeline(w, h)?,
+            lights: self.lights,
+            background: self.background,
+            items: self.items,
+            overlay: self.overlay,
+        })
+    }
 }
 
 impl View3d {
@@ -368,65 +321,77 @@ impl View3d {
         frame: Frame3d<'_>,
     ) -> Result<(egui::TextureId, GpuPipeline), AppError> {
         let started = web_time::Instant::now();
-        frame.camera.pipeline(w, h).and_then(|pipe| {
-            let limit = gfx.gpu.device.limits().max_texture_dimension_2d;
-            if w > limit || h > limit {
-                return Err(AppError::Gpu(format!(
-                    "a {w}×{h} view exceeds the GPU's limit of {limit}"
-                )));
-            }
-            let key = frame_key((w, h), &frame);
-            let target = match &mut self.target {
-                Some(t) => {
-                    if t.size != (w, h) {
-                        t.resize(gfx, (w, h));
-                        self.last_key = None;
-                    }
-                    t
+        let frame = frame.at_size(w, h)?;
+        let pipe = frame.pipeline;
+        let limit = gfx.gpu.device.limits().max_texture_dimension_2d;
+        if w > limit || h > limit {
+            return Err(AppError::Gpu(format!(
+                "a {w}×{h} view exceeds the GPU's limit of {limit}"
+            )));
+        }
+        let key = frame.content_key();
+        let target = match &mut self.target {
+            Some(t) => {
+                if t.size != (w, h) {
+                    t.resize(gfx, (w, h));
+                    self.last_key = None;
                 }
-                None => self.target.insert(Target::new(gfx, (w, h))),
-            };
-            if key.is_some() && key == self.last_key {
-                return Ok((target.id, pipe));
+                t
             }
-            self.last_key = None;
-            self.draws += 1;
-            gfx.renderer
-                .render_into(
-                    &gfx.gpu,
-                    &target.srgb_view,
-                    &Frame::new(pipe)
-                        .with_light(frame.light)
-                        .with_background(frame.background)
-                        .with_items(frame.items)
-                        .with_overlay(frame.overlay),
-                )
-                .map(|()| (target.id, pipe))?;
-            self.last_key = key;
-            self.last_ms = started.elapsed().as_secs_f32() * 1e3;
-            Ok((target.id, pipe))
-        })
+            None => self.target.insert(Target::new(gfx, (w, h))),
+        };
+        if key.is_some() && key == self.last_key {
+            return Ok((target.id, pipe));
+        }
+        self.last_key = None;
+        self.draws += 1;
+        gfx.renderer
+            .render_into(&gfx.gpu, &target.srgb_view, &frame)?;
+        self.last_key = key;
+        self.last_ms = started.elapsed().as_secs_f32() * 1e3;
+        Ok((target.id, pipe))
     }
 }
 
-/// What a [`Viewport3d`] draws: meshes, lines and billboards under one light.
+/// What a drag on a [`Viewport3d`] does.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Orbit {
+    /// The camera follows: drag orbits, right/shift-drag pans, scroll zooms. The default.
+    #[default]
+    Follow,
+    /// The scene decides (it drags its own objects) and calls [`OrbitCamera::handle`] itself
+    /// when the camera should move.
+    Manual,
+}
+
+/// What a [`Viewport3d`] draws: meshes, lines and billboards under its lights, and what a
+/// drag does.
 pub struct Content<'a> {
-    /// The light. Default [`default_light`].
-    pub light: DirectionalLight,
+    /// The lights. Default [`default_light`], no point lights.
+    pub lights: Lights<'a>,
     /// The meshes.
     pub items: &'a [DrawItem<'a>],
     /// Lines and billboards.
     pub overlay: Overlay<'a>,
+    /// What a drag does. Default [`Orbit::Follow`].
+    pub orbit: Orbit,
 }
 
 impl<'a> Content<'a> {
     /// `items` under the standard light, no overlay.
     pub fn new(items: &'a [DrawItem<'a>]) -> Self {
         Self {
-            light: default_light(),
+            lights: Lights::directional(default_light()),
             items,
             overlay: Overlay::default(),
+            orbit: Orbit::Follow,
         }
+    }
+
+    /// With drags left to the scene ([`Orbit::Manual`]) or to the camera.
+    pub fn with_orbit(mut self, orbit: Orbit) -> Self {
+        self.orbit = orbit;
+        self
     }
 
     /// With this overlay.
@@ -435,9 +400,15 @@ impl<'a> Content<'a> {
         self
     }
 
-    /// Under this light.
+    /// Under this directional light.
     pub fn with_light(mut self, light: DirectionalLight) -> Self {
-        self.light = light;
+        self.lights.directional = light;
+        self
+    }
+
+    /// With these point lights (at most [`cgar_render::renderer::MAX_POINT_LIGHTS`]).
+    pub fn with_point_lights(mut self, points: &'a [cgar_render::renderer::PointLight]) -> Self {
+        self.lights.points = points;
         self
     }
 }
@@ -462,16 +433,14 @@ impl Viewport3d {
     }
 
     /// The hint and reset button, then the view filling `size` (points, less the hint's line)
-    /// drawn with this viewport's camera on the standard background. With `orbit = false` the
-    /// caller decides what a drag does (and calls [`OrbitCamera::handle`] itself when the
-    /// camera should follow).
+    /// drawn with this viewport's camera on the standard background; a drag does what
+    /// `content.orbit` says.
     pub fn show(
         &mut self,
         ui: &mut egui::Ui,
         gfx: &Gfx,
         size: egui::Vec2,
         content: Content<'_>,
-        orbit: bool,
     ) -> Shown {
         ui.horizontal(|ui| {
             if ui.small_button("Reset view").clicked() {
@@ -486,13 +455,13 @@ impl Viewport3d {
             size,
             Frame3d {
                 camera: self.camera.gpu_camera().into(),
-                light: content.light,
+                lights: content.lights,
                 background: BACKGROUND,
                 items: content.items,
                 overlay: content.overlay,
             },
         );
-        if orbit {
+        if content.orbit == Orbit::Follow {
             self.camera.handle(ui, &shown.response);
         }
         shown
@@ -568,7 +537,7 @@ mod tests {
                                 camera: OrbitCamera::new(Vec3::ZERO, 3.0, 0.0, 0.0)
                                     .gpu_camera()
                                     .into(),
-                                light: default_light(),
+                                lights: Lights::directional(default_light()),
                                 background: BACKGROUND,
                                 items: &[],
                                 overlay: Overlay::default(),
@@ -637,7 +606,7 @@ mod tests {
                             camera: OrbitCamera::new(Vec3::ZERO, self.distance, 0.3, 0.2)
                                 .gpu_camera()
                                 .into(),
-                            light: default_light(),
+                            lights: Lights::directional(default_light()),
                             background: BACKGROUND,
                             items: &items,
                             overlay: Overlay::default(),

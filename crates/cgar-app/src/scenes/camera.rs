@@ -12,7 +12,7 @@ use cgar_math::camera::{GpuCamera, GpuPipeline};
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{axes_lines, frustum_lines};
 use cgar_render::picking::PickScene;
-use cgar_render::renderer::{DrawItem, GpuMesh, Material, Overlay};
+use cgar_render::renderer::{DrawItem, GpuMesh, Lights, Material, Overlay};
 use glam::{Mat4, Vec3, Vec4};
 
 use super::{Check, Lazy, fmt2, fmt3, vec3_row};
@@ -495,7 +495,7 @@ impl super::Scene for CameraScene {
                             size,
                             Frame3d {
                                 camera: s.gpu_camera().into(),
-                                light: default_light(),
+                                lights: Lights::directional(default_light()),
                                 background: BACKGROUND,
                                 items: &items,
                                 overlay: Overlay {
@@ -531,7 +531,6 @@ impl super::Scene for CameraScene {
                         lines: &lines,
                         ..Default::default()
                     }),
-                    true,
                 );
             });
         });

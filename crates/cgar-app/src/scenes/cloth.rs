@@ -15,7 +15,7 @@ use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::Lazy;
 use crate::gfx::Gfx;
-use crate::view3d::{Content, OrbitCamera, Viewport3d};
+use crate::view3d::{Content, Orbit, OrbitCamera, Viewport3d};
 
 /// Settings of the cloth scene: the library's parameters and the scene's own.
 #[derive(Debug, Clone, PartialEq)]
@@ -520,12 +520,13 @@ impl super::Scene for ClothScene {
             ui,
             gfx,
             size,
-            Content::new(&items).with_overlay(Overlay {
-                lines: &[],
-                points: &pins,
-                blend: PointBlend::Alpha,
-            }),
-            false,
+            Content::new(&items)
+                .with_overlay(Overlay {
+                    lines: &[],
+                    points: &pins,
+                    blend: PointBlend::Alpha,
+                })
+                .with_orbit(Orbit::Manual),
         );
         drop(items);
         // drag a particle: the nearest to the pointer's ray, moved in the plane facing the camera

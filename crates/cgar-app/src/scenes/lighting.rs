@@ -313,13 +313,8 @@ impl super::Scene for LightingScene {
             }),
         }
         let size = ui.available_size();
-        self.viewport.show(
-            ui,
-            gfx,
-            size,
-            Content::new(&items).with_light(s.light()),
-            true,
-        );
+        self.viewport
+            .show(ui, gfx, size, Content::new(&items).with_light(s.light()));
     }
 
     fn open_model(

@@ -331,7 +331,6 @@ impl super::Scene for ParticlesScene {
                 points: &st.billboards,
                 blend,
             }),
-            true,
         );
     }
 }

@@ -513,7 +513,6 @@ impl super::Scene for SkinningScene {
                 points: &self.points,
                 blend: PointBlend::Alpha,
             }),
-            true,
         );
         if !self.settings.cesium_man
             && shown.response.clicked()

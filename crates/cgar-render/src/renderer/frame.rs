@@ -16,6 +16,16 @@ pub struct Lights<'a> {
     pub points: &'a [PointLight],
 }
 
+impl Lights<'static> {
+    /// One directional light and no point lights.
+    pub fn directional(light: DirectionalLight) -> Self {
+        Self {
+            directional: light,
+            points: &[],
+        }
+    }
+}
+
 /// Everything one frame draws. The specular term's eye is the pipeline's camera position
 /// ([`GpuPipeline::eye_in_world`]), so the two cannot disagree.
 ///
@@ -69,10 +79,7 @@ impl<'a> Frame<'a> {
 
     /// The frame with one directional light and no point lights.
     pub fn with_light(mut self, light: DirectionalLight) -> Self {
-        self.lights = Lights {
-            directional: light,
-            points: &[],
-        };
+        self.lights = Lights::directional(light);
         self
     }
 

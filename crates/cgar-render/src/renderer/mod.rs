@@ -707,9 +707,11 @@ fn read_back(
 }
 
 mod frame;
+mod frame_key;
 mod gpu_mesh;
 #[cfg(test)]
 mod tests;
 
 pub use frame::{Frame, Lights};
+pub use frame_key::MAX_KEYED_BILLBOARDS;
 pub use gpu_mesh::GpuMesh;

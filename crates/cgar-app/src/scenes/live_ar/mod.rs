@@ -16,7 +16,7 @@ use cgar_math::tracking::{
 };
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{LineVertex, axes_lines};
-use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material, Overlay};
+use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Lights, Material, Overlay};
 /// The camera this build can open: the page's in the browser, nokhwa's with `camera`.
 #[cfg(target_arch = "wasm32")]
 type Camera = cgar_video::BrowserCamera;
@@ -843,11 +843,11 @@ impl LiveArScene {
                 size,
                 Frame3d {
                     camera,
-                    light: DirectionalLight {
+                    lights: Lights::directional(DirectionalLight {
                         direction: -light_dir,
                         ambient: 0.45,
                         ..Default::default()
-                    },
+                    }),
                     background: Vec4::ZERO,
                     items: &items,
                     overlay: Overlay {
