@@ -15,7 +15,9 @@
 #
 # Environment: BENCH selects the bench targets (cargo arguments; default: every bench target
 # of the workspace), ROUNDS the rounds, MEASURE the seconds criterion measures each
-# benchmark (default 3), OUT the JSON file.
+# benchmark (default 3), OUT the JSON file, CACHE where REV's build is kept for the next
+# comparison against the same commit (default /tmp/cgar-bench-compare; delete it to free the
+# space).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -29,7 +31,9 @@ read -r -a SEL <<< "${BENCH:---workspace}"
 
 commit=$(git rev-parse --verify "$REV^{commit}")
 short=$(git rev-parse --short "$commit")
-WORK=$(mktemp -d /tmp/cgar-bench-compare.XXXXXX)
+CACHE="${CACHE:-/tmp/cgar-bench-compare}"
+mkdir -p "$CACHE/$commit"
+WORK=$(mktemp -d /tmp/cgar-bench-compare-run.XXXXXX)
 cleanup() {
     git -C "$ROOT" worktree remove --force "$WORK/tree" >/dev/null 2>&1 || true
     rm -rf "$WORK"
@@ -53,7 +57,7 @@ for line in sys.stdin:
 }
 
 echo "== building the benches of $short (worktree, own target directory) and of the working tree" >&2
-old_exes=$(executables "$WORK/tree" "$WORK/target")
+old_exes=$(executables "$WORK/tree" "$CACHE/$commit/target")
 new_exes=$(executables "$ROOT" "${CARGO_TARGET_DIR:-$ROOT/target}")
 [ -n "$old_exes" ] || { echo "no bench executables built for $short" >&2; exit 1; }
 

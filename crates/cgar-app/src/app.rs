@@ -14,7 +14,7 @@ use cgar_render::loaders::{LoadedMesh, load_model};
 
 use crate::gfx::Gfx;
 use crate::run_mode::{RunMode, Script};
-use crate::scenes::{FRAME_DT, Scene, registry};
+use crate::scenes::{FRAME_DT, Opens, Scene, registry};
 
 /// The receiving end of a model load running on a worker thread.
 type LoadJob = mpsc::Receiver<Result<Vec<LoadedMesh>, AppError>>;
@@ -188,16 +188,23 @@ impl CgarApp {
         };
         let name = name.clone();
         self.loading = None;
-        // the first scene that takes models gets it; a bad file shows an error, changes nothing
+        // the current scene when it opens models, else the first that does
+        // (SceneInfo::opens); a bad file shows an error and changes nothing
+        let opens = |s: &dyn Scene| s.info().opens.contains(&Opens::Models);
+        let target = if opens(self.scene()) {
+            Some(self.current)
+        } else {
+            self.scenes.iter().position(|s| opens(s.as_ref()))
+        };
         let gfx = self.gfx.as_ref();
         let scenes = &mut self.scenes;
         let uploaded = result.and_then(|meshes| {
             let gfx = gfx.map_err(|e| e.clone())?;
-            scenes
-                .iter_mut()
-                .enumerate()
-                .find_map(|(i, s)| s.open_model(gfx, &name, &meshes).map(|r| r.map(|()| i)))
-                .unwrap_or_else(|| Err(AppError::setting("no scene shows models")))
+            let i = target.ok_or(AppError::setting("no scene shows models"))?;
+            scenes[i]
+                .open_model(gfx, &name, &meshes)
+                .unwrap_or_else(|| Err(AppError::setting("the scene does not show models")))
+                .map(|()| i)
         });
         let message = match uploaded {
             Ok(i) => {
@@ -1230,6 +1237,50 @@ mod tests {
             check(&format!("app-{scene}"), &img, Tolerance::default())
                 .unwrap_or_else(|e| panic!("{e}"));
         }
+    }
+
+    /// A scene says what it opens, and what it says is what it does: a scene that does not
+    /// declare models or video refuses them (`None`), one that declares them takes them.
+    #[test]
+    fn scenes_open_what_their_info_declares() {
+        use crate::scenes::{Opens, VideoInput};
+        if gpu_or_skip("scenes_open_what_their_info_declares").is_none() {
+            return;
+        }
+        let h = harness("vectors");
+        let Some(gfx) = h.state().gfx() else {
+            panic!("no renderer in the harness");
+        };
+        let cube = LoadedMesh {
+            name: "cube".into(),
+            mesh: cgar_render::mesh::Mesh::cube(0.5),
+            world_from_object: glam::Mat4::IDENTITY,
+            material: cgar_render::renderer::Material::default(),
+            texture: None,
+        };
+        let mut takers = 0;
+        for mut scene in registry() {
+            let info = scene.info();
+            let taken = scene.open_model(gfx, "cube.obj", std::slice::from_ref(&cube));
+            assert_eq!(
+                taken.is_some(),
+                info.opens.contains(&Opens::Models),
+                "{}",
+                info.name
+            );
+            if let Some(r) = taken {
+                assert!(r.is_ok(), "{}: {r:?}", info.name);
+                takers += 1;
+            }
+            let video = scene.open_video(&VideoInput::File("/no/such.y4m".into()));
+            assert_eq!(
+                video.is_some(),
+                info.opens.contains(&Opens::Video),
+                "{}",
+                info.name
+            );
+        }
+        assert!(takers >= 1, "no scene opens models");
     }
 
     #[test]

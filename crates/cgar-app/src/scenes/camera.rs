@@ -320,6 +320,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     title: "3.2 Camera pipeline",
     section: "Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6",
     presets: &[super::LECTURE],
+    opens: &[],
 };
 
 impl super::Scene for CameraScene {

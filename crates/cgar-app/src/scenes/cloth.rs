@@ -370,6 +370,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
             label: "implicit Euler [BW98]",
         },
     ],
+    opens: &[],
 };
 
 impl super::Scene for ClothScene {

@@ -358,6 +358,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     title: "3.1 Coordinate systems",
     section: "Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.3–3.5",
     presets: PRESETS,
+    opens: &[],
 };
 
 impl super::Scene for CoordinatesScene {

@@ -324,6 +324,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     title: "4 Curves",
     section: "Skript 4.1, Übung 4.1",
     presets: PRESETS,
+    opens: &[],
 };
 
 impl super::Scene for CurvesScene {

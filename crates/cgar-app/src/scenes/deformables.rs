@@ -102,6 +102,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     title: "8.3 Deformables",
     section: "Skript 8.3 (mesh-free deformables of particles; shape matching, Müller et al. 2005)",
     presets: &[super::LECTURE],
+    opens: &[],
 };
 
 impl super::Scene for DeformablesScene {

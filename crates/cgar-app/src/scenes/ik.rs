@@ -295,6 +295,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
             label: "planar chain, 4 links",
         },
     ],
+    opens: &[],
 };
 
 impl super::Scene for IkScene {

@@ -183,6 +183,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
             label: "grazing view, anisotropic",
         },
     ],
+    opens: &[super::Opens::Models],
 };
 
 impl super::Scene for LightingScene {

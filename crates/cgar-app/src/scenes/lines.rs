@@ -284,6 +284,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     title: "7.1 Lines and planes",
     section: "Skript 7.1.1–7.1.2, Übungen 7.1–7.2",
     presets: PRESETS,
+    opens: &[],
 };
 
 impl super::Scene for LinesScene {

@@ -318,6 +318,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     title: "2 Matrices",
     section: "Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1",
     presets: PRESETS,
+    opens: &[],
 };
 
 impl super::Scene for MatricesScene {

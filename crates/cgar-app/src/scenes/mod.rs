@@ -69,6 +69,19 @@ pub struct SceneInfo {
     pub section: &'static str,
     /// The scene's presets; the first is [`LECTURE`].
     pub presets: &'static [Preset],
+    /// What the user can hand the scene. An opened model goes to the current scene when it
+    /// opens [`Opens::Models`], else to the first scene in menu order that does; video
+    /// (`--video`, `--camera`) goes to the current scene only.
+    pub opens: &'static [Opens],
+}
+
+/// What a scene takes from outside: [`Scene::open_model`] or `Scene::open_video`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Opens {
+    /// Models from a file (OBJ, glTF), the File menu or a drop.
+    Models,
+    /// A video file or a camera (desktop).
+    Video,
 }
 
 #[cfg(test)]

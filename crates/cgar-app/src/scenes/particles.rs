@@ -189,6 +189,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
             label: "flame (buoyancy, drag)",
         },
     ],
+    opens: &[],
 };
 
 impl super::Scene for ParticlesScene {

@@ -147,6 +147,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
             label: "box stack with contacts",
         },
     ],
+    opens: &[],
 };
 
 impl super::Scene for RigidScene {

@@ -381,6 +381,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
             label: "twist: LBS vs DQS",
         },
     ],
+    opens: &[],
 };
 
 impl super::Scene for SkinningScene {

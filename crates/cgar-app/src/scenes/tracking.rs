@@ -331,6 +331,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
             label: "printed guess eye = (4, 1)",
         },
     ],
+    opens: &[],
 };
 
 impl super::Scene for TrackingScene {

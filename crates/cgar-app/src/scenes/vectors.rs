@@ -193,6 +193,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     title: "1 Vectors",
     section: "Skript 1.1.2–1.1.6, Übungen 1.1–1.9",
     presets: PRESETS,
+    opens: &[],
 };
 
 impl super::Scene for VectorsScene {

@@ -866,6 +866,7 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     title: "3.3 Live AR",
     section: "Skript 3.3 + 3.2.2 (the view matrix from tracking)",
     presets: PRESETS,
+    opens: &[super::Opens::Video],
 };
 
 impl super::Scene for LiveArScene {

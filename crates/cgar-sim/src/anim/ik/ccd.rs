@@ -93,6 +93,5 @@ pub fn ccd(chain: &Chain, target: DVec3, start: &[f64], ccd: &CcdParams) -> Resu
         prev = e;
         anderson.mix(&mut delta, increased || capped, |d| flat.clamp(d));
     }
-    let end = flat.end(&delta);
-    Ok(solution(chain, delta, end, target, it, params))
+    Ok(solution(&flat, delta, target, it, params))
 }

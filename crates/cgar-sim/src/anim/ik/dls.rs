@@ -91,5 +91,5 @@ pub fn damped_least_squares(
             }
         }
     }
-    Ok(solution(chain, delta, end, target, it, params))
+    Ok(solution(&flat, delta, target, it, params))
 }

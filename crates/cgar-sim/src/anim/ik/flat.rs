@@ -117,17 +117,30 @@ impl Flat {
     /// principal axis updates two of them.
     #[inline]
     pub(super) fn axes_into(&self, angles: &[f64], axes: &mut [(DVec3, DVec3)]) -> DVec3 {
-        self.walk(angles, Some(axes))
+        self.walk(angles, Some(axes), None)
     }
 
     /// The end point alone.
     #[inline]
     pub(super) fn end(&self, angles: &[f64]) -> DVec3 {
-        self.walk(angles, None)
+        self.walk(angles, None, None)
+    }
+
+    /// Every joint position, base first, end point last (one per link, plus the end).
+    pub(super) fn joints(&self, angles: &[f64]) -> Vec<DVec3> {
+        let mut joints = Vec::with_capacity(self.dofs.len() + 1);
+        joints.push(self.base);
+        self.walk(angles, None, Some(&mut joints));
+        joints
     }
 
     #[inline(always)]
-    fn walk(&self, angles: &[f64], mut axes: Option<&mut [(DVec3, DVec3)]>) -> DVec3 {
+    fn walk(
+        &self,
+        angles: &[f64],
+        mut axes: Option<&mut [(DVec3, DVec3)]>,
+        mut joints: Option<&mut Vec<DVec3>>,
+    ) -> DVec3 {
         const CHUNK: usize = 16;
         let mut r = [DVec3::X, DVec3::Y, DVec3::Z];
         let mut p = self.base;
@@ -150,6 +163,9 @@ impl Flat {
                 turn(&mut r, d, s, co, angles[i]);
                 if let Some(o) = d.offset {
                     p += o.rotate(&r);
+                    if let Some(j) = joints.as_deref_mut() {
+                        j.push(p);
+                    }
                 }
             }
         }

@@ -183,12 +183,5 @@ pub fn gradient_descent(
             break;
         }
     }
-    Ok(solution(
-        chain,
-        delta.to_vec(),
-        end,
-        target,
-        it,
-        &params.stop,
-    ))
+    Ok(solution(&flat, delta.to_vec(), target, it, &params.stop))
 }

@@ -223,24 +223,6 @@ impl Chain {
         Ok(self.forward_unchecked(angles))
     }
 
-    /// The joint positions alone (base first, end last) for angles that passed [`Self::check`].
-    fn joints_unchecked(&self, angles: &[f64]) -> Vec<DVec3> {
-        let mut q = DQuat::IDENTITY;
-        let mut p = self.base;
-        let mut joints = Vec::with_capacity(self.links.len() + 1);
-        let mut k = 0;
-        for l in &self.links {
-            joints.push(p);
-            for a in &l.axes {
-                q *= DQuat::from_axis_angle(*a, angles[k]);
-                k += 1;
-            }
-            p += q * l.offset;
-        }
-        joints.push(p);
-        joints
-    }
-
     fn forward_unchecked(&self, angles: &[f64]) -> ChainState {
         let mut q = DQuat::IDENTITY;
         let mut p = self.base;
@@ -468,22 +450,18 @@ fn check_target(target: DVec3) -> Result<()> {
     }
 }
 
-/// The answer of an angle solver; `end` is the end point of `angles` from the solver's own
-/// forward pass (bit for bit what [`Flat::end`] computes).
+/// The answer of an angle solver: one forward pass for the joints, whose last is the end point
+/// (bit for bit what [`Flat::end`] and the solvers' own passes compute: the same walk).
 fn solution(
-    chain: &Chain,
+    flat: &Flat,
     angles: Vec<f64>,
-    end: DVec3,
     target: DVec3,
     iterations: usize,
     stop: &IkStop,
 ) -> IkSolution {
+    let joints = flat.joints(&angles);
+    let end = joints.last().copied().unwrap_or(target);
     let residual = (end - target).length();
-    let mut joints = chain.joints_unchecked(&angles);
-    // the solver's end point, so that `end`, `residual` and the last joint agree exactly
-    if let Some(last) = joints.last_mut() {
-        *last = end;
-    }
     IkSolution {
         angles: Some(angles),
         joints,

@@ -120,7 +120,13 @@ mod tests {
         for (solver, d) in Solver::all().iter().zip(&direct) {
             let s = solve(&chain, target, &start, solver).unwrap();
             assert_eq!(&s, d, "{}", solver.name());
+            // the last joint is the end point bit for bit (one forward pass gives both)
+            // the last joint is the end point bit for bit (one forward pass gives both)
             assert_eq!(s.end, *s.joints.last().unwrap());
+            assert_eq!(s.joints.len(), chain.links.len() + 1);
+            assert_eq!(s.joints[0], chain.base);
+            assert_eq!(s.joints.len(), chain.links.len() + 1);
+            assert_eq!(s.joints[0], chain.base);
             assert_eq!(s.residual, (s.end - target).length());
             match &s.angles {
                 Some(a) => {
