@@ -12,7 +12,8 @@
 #                               DIR/video.y4m into the live AR scene and fake_camera.py check
 #                               (run by CGAR_PYTHON, default python3) judges the logged poses
 #
-# Needs `rustup target add wasm32-unknown-unknown`; installs wasm-bindgen-cli from crates.io at
+# Adds the wasm32-unknown-unknown target through rustup when it is missing (without it the
+# build fails with "can't find crate for `core`"); installs wasm-bindgen-cli from crates.io at
 # exactly the wasm-bindgen version in Cargo.lock when that one is absent.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -32,8 +33,16 @@ ensure_wasm_bindgen() {
   fi
 }
 
+ensure_wasm_target() {
+  if ! rustup target list --installed 2>/dev/null | grep -qx wasm32-unknown-unknown; then
+    echo "== adding the wasm32-unknown-unknown target (rustup target add)"
+    rustup target add wasm32-unknown-unknown
+  fi
+}
+
 case "${1:-build}" in
   build)
+    ensure_wasm_target
     ensure_wasm_bindgen
     cargo build --release --target wasm32-unknown-unknown -p cgar-app
     rm -rf "$OUT" && mkdir -p "$OUT"
