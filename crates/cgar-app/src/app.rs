@@ -389,12 +389,8 @@ mod tests {
     //! The whole app under egui_kittest with its wgpu renderer (lavapipe in CI).
     use super::*;
     use crate::run_mode::view_spread;
-    use crate::scenes::{
-        camera::CameraScene, cloth::ClothScene, coordinates::CoordinatesScene, curves::CurvesScene,
-        deformables::DeformablesScene, ik::IkScene, lighting::LightingScene, lines::LinesScene,
-        live_ar::LiveArScene, matrices::MatricesScene, particles::ParticlesScene,
-        rigid::RigidScene, skinning::SkinningScene, tracking::TrackingScene, vectors::VectorsScene,
-    };
+    use crate::scenes::MainControl;
+    use crate::scenes::{lighting::LightingScene, live_ar::LiveArScene, skinning::SkinningScene};
     use cgar_render::golden::{Tolerance, check};
     use cgar_render::gpu::gpu_or_skip;
     use egui_kittest::Harness;
@@ -438,75 +434,15 @@ mod tests {
         {
             return;
         }
-        // (scene, label of its main control, value to set, check on the scene's state)
-        type Check = fn(&CgarApp) -> bool;
-        let cases: [(&str, &str, Option<f64>, Check); 15] = [
-            ("vectors", "projection of v onto w", None, |a| {
-                a.scene_as::<VectorsScene>()
-                    .is_some_and(|s| !s.settings.show_projection)
-            }),
-            ("matrices", "A row 0", Some(4.0), |a| {
-                a.scene_as::<MatricesScene>()
-                    .is_some_and(|s| s.settings.a[0][0] == 4.0)
-            }),
-            ("coordinates", "K2 x axis", Some(2.5), |a| {
-                a.scene_as::<CoordinatesScene>()
-                    .is_some_and(|s| s.settings.k2.x_axis.x == 2.5)
-            }),
-            ("camera", "fov °", Some(60.0), |a| {
-                a.scene_as::<CameraScene>()
-                    .is_some_and(|s| s.settings.fov_deg == 60.0)
-            }),
-            ("tracking", "x₁ observed px", Some(140.0), |a| {
-                a.scene_as::<TrackingScene>()
-                    .is_some_and(|s| s.settings.observed[0] == 140.0)
-            }),
-            ("live-ar", "marker side m", Some(0.1), |a| {
-                a.scene_as::<LiveArScene>()
-                    .is_some_and(|s| s.settings.marker_side == 0.1)
-            }),
-            ("curves", "samples", Some(42.0), |a| {
-                a.scene_as::<CurvesScene>()
-                    .is_some_and(|s| s.settings.samples == 42)
-            }),
-            ("lighting", "shininess n", Some(100.0), |a| {
-                a.scene_as::<LightingScene>()
-                    .is_some_and(|s| s.settings.material.shininess == 100.0)
-            }),
-            ("skinning", "joint 2 °", Some(90.0), |a| {
-                a.scene_as::<SkinningScene>()
-                    .is_some_and(|s| s.settings.angle1_deg == 90.0)
-            }),
-            ("ik", "links", Some(7.0), |a| {
-                a.scene_as::<IkScene>()
-                    .is_some_and(|s| s.settings.links == 7 && s.angles.len() == 7)
-            }),
-            ("lines-planes", "p₁", Some(3.0), |a| {
-                a.scene_as::<LinesScene>()
-                    .is_some_and(|s| s.settings.p1.x == 3.0)
-            }),
-            ("particles", "lifetime s", Some(1.5), |a| {
-                a.scene_as::<ParticlesScene>()
-                    .is_some_and(|s| s.settings.emitter.lifetime == 1.5)
-            }),
-            ("cloth", "k structural N/m", Some(2500.0), |a| {
-                a.scene_as::<ClothScene>()
-                    .is_some_and(|s| s.settings.params.k_structural == 2500.0)
-            }),
-            ("rigid-bodies", "boxes", Some(3.0), |a| {
-                a.scene_as::<RigidScene>()
-                    .is_some_and(|s| s.settings.boxes == 3 && s.world.bodies.len() == 4)
-            }),
-            ("deformables", "stiffness α", Some(0.7), |a| {
-                a.scene_as::<DeformablesScene>().is_some_and(|s| {
-                    (s.settings.params.stiffness - 0.7).abs() < 1e-6
-                        && s.state
-                            .get()
-                            .is_some_and(|st| (st.body.params.stiffness - 0.7).abs() < 1e-6)
-                })
-            }),
-        ];
-        for (scene, label, value, changed) in cases {
+        // each scene's main control, the value to set and the check on its state: its INFO
+        for scene in registry().iter().map(|s| s.info()) {
+            let MainControl {
+                label,
+                value,
+                changed,
+                shows,
+            } = scene.main_control;
+            let scene = scene.name;
             let mut h = harness(scene);
             h.run_steps(3);
             assert_eq!(h.state().scene().info().name, scene);
@@ -515,7 +451,7 @@ mod tests {
                 .unwrap_or_else(|e| panic!("{scene}: render failed: {e}"));
             assert!(view_spread(&img) > 8.0, "{scene} renders blank");
             assert!(
-                !changed(h.state()),
+                !changed(h.state().scene()),
                 "{scene}: the check holds before the change"
             );
             // a slider and its value box share the label: the slider comes first
@@ -529,7 +465,7 @@ mod tests {
             }
             h.run_steps(2);
             assert!(
-                changed(h.state()),
+                changed(h.state().scene()),
                 "{scene}: setting {label:?} did not reach the state"
             );
             // the scene reacts: the view is drawn anew and differs in the central panel, and
@@ -543,7 +479,7 @@ mod tests {
                 moved > 100,
                 "{scene}: the view did not react to {label:?} ({moved} pixels)"
             );
-            if let Some(want) = reacts_with(scene) {
+            if let Some(want) = shows() {
                 assert!(
                     h.query_by_label(&want).is_some(),
                     "{scene}: after {label:?} the panel does not show {want:?}"
@@ -567,29 +503,6 @@ mod tests {
             .count()
     }
 
-    /// The panel's number after the main control of `scene` changed, by hand.
-    fn reacts_with(scene: &str) -> Option<String> {
-        Some(match scene {
-            // A = (4 1; 1 −2): det = −8 − 1
-            "matrices" => "det A = -9.000".into(),
-            // T₂ = (2.5 1; −1 1), det 3.5: T₂⁻¹ = (1 −1; 1 2.5)/3.5
-            "coordinates" => format!(
-                "T₂⁻¹ = [[{:.3}, {:.3}], [{:.3}, {:.3}]]",
-                1.0 / 3.5,
-                -1.0 / 3.5,
-                1.0 / 3.5,
-                2.5 / 3.5
-            ),
-            // fovy 60° on 240 rows: f = 120 / tan 30°
-            "camera" => format!("focal f px = {:.3}", 120.0 / 30f64.to_radians().tan()),
-            // u = (153.6, 102.4) at eye (1, 4) against x = (140, 100)
-            "tracking" => format!("ε = {:.4} px²", 13.6f64.powi(2) + 2.4f64.powi(2)),
-            // g₁ from (3, 2) meets g₂ at (2, 2): s = −1
-            "lines-planes" => "s = -1.000".into(),
-            _ => return None,
-        })
-    }
-
     /// Every scene's presets, loaded through the UI (the button above the panel): the numbers
     /// the panel then shows, read back through AccessKit, are the hand-derived ones of the
     /// lecture's example (or of the decision in `cgar_math::lecture_notes` that replaces a
@@ -600,294 +513,17 @@ mod tests {
         {
             return;
         }
-        let h2 = 0.5f64.sqrt();
-        let f = 512.0 / 30f64.to_radians().tan();
-        let printed_px = 512.0 + f * 1.242 / 7.901;
-        // (scene, preset button, labels the panel must show afterwards)
-        let mut cases: Vec<(&str, &str, Vec<String>)> = vec![
-            // (−1, 2)·(2, 1) = 0; (−1, 2) × (2, 1) = (0, 0, −1·1 − 2·2)
-            (
-                "vectors",
-                "Lecture example",
-                vec![
-                    "v·w = 0.000".into(),
-                    "angle = 90.00°".into(),
-                    "v × w = (0.000, 0.000, -5.000)".into(),
-                    "parallelogram |v × w| = 5.000".into(),
-                    "triangle ½|v × w| = 2.500".into(),
-                    format!(
-                        "v/|v| = ({:.3}, {:.3})",
-                        -1.0 / 5f64.sqrt(),
-                        2.0 / 5f64.sqrt()
-                    ),
-                ],
-            ),
-            // Übung 1.5: (2, 0) and (0, 1) are perpendicular
-            (
-                "vectors",
-                "Übung 1.5",
-                vec!["angle = 90.00°".into(), "|v| = 2.000".into()],
-            ),
-            // Skript 2.1.3: det = −2 − 1, x = ⅓(2 1; 1 −1)(18, 0) = (12, 6)
-            (
-                "matrices",
-                "Lecture example",
-                vec![
-                    "det A = -3.000".into(),
-                    "A⁻¹ = [[0.667, 0.333], [0.333, -0.333]]".into(),
-                    "x = A⁻¹·v = (12.000, 6.000)".into(),
-                ],
-            ),
-            // Übung 2.1: (2 1; 5 3)(−1 1; −2 2) = (−4 4; −11 11), A(2, 3) = (7, 19)
-            (
-                "matrices",
-                "Übung 2.1",
-                vec![
-                    "A·B = [[-4.000, 4.000], [-11.000, 11.000]]".into(),
-                    "A·v = (7.000, 19.000)".into(),
-                ],
-            ),
-            // Übung 2.2: det = 6 − 5 = 1, inverse (3 −1; −5 2)
-            (
-                "matrices",
-                "Übung 2.2",
-                vec!["A⁻¹ = [[3.000, -1.000], [-5.000, 2.000]]".into()],
-            ),
-            // Übung 2.3: diag(0.5, 3)(2, 2) = (1, 6)
-            ("matrices", "Übung 2.3", vec!["A·v = (1.000, 6.000)".into()]),
-            // Übung 2.4: e_x turns to (√½, √½)
-            (
-                "matrices",
-                "Übung 2.4",
-                vec![format!("A·v = ({h2:.3}, {h2:.3})")],
-            ),
-            // Beispiel 1: T₁(1, 1) = (0, 2), T₂⁻¹ = ½(1 −1; 1 1), v₂ = (−1, 1)
-            (
-                "coordinates",
-                "Lecture example",
-                vec![
-                    "p in K = (0.000, 2.000)".into(),
-                    "p in K2 = (-1.000, 1.000)".into(),
-                    "T₂⁻¹ = [[0.500, -0.500], [0.500, 0.500]]".into(),
-                ],
-            ),
-            // Übung 3.3 (decision 13): T₁ = A⁻¹ = (4 2; −1 3)
-            (
-                "coordinates",
-                "Übung 3.3",
-                vec!["T₁ = [[4.000, 2.000], [-1.000, 3.000]]".into()],
-            ),
-            // Übung 3.4: M = (4/3)(1 −½; −½ 1)(1 2; 1 3) = (⅔ ⅔; ⅔ 8/3)
-            (
-                "coordinates",
-                "Übung 3.4",
-                vec!["M = T₂⁻¹·T₁ = [[0.667, 0.667], [0.667, 2.667]]".into()],
-            ),
-            // Übung 3.5: (3, 3) + ¼(√½, −√½) + (√½, √½)
-            (
-                "coordinates",
-                "Übung 3.5",
-                vec![format!(
-                    "p_c in world = ({:.3}, {:.3})",
-                    3.0 + 1.25 * h2,
-                    3.0 + 0.75 * h2
-                )],
-            ),
-            // the running example (decision 11): M·p = (5, 3 + √2, 0), the camera point
-            // ((3 + 3√2)/√10, 0, (9 − √2)/√10), f = 512/tan 30°; the printed point's pixel
-            (
-                "camera",
-                "Lecture example",
-                vec![
-                    format!("p world = (5.000, {:.3}, 0.000)", 3.0 + 2f64.sqrt()),
-                    format!(
-                        "p camera = ({:.3}, 0.000, {:.3})",
-                        (3.0 + 3.0 * 2f64.sqrt()) / 10f64.sqrt(),
-                        (9.0 - 2f64.sqrt()) / 10f64.sqrt()
-                    ),
-                    format!("focal f px = {f:.3}"),
-                    format!("pixel of the printed p camera = ({printed_px:.3}, 384.000)"),
-                ],
-            ),
-            // live AR on the synthetic camera: fovx = 2·atan(320/800) on 640 pixels gives
-            // f = 320 / (320/800) = 800, the principal point ((640 − 1)/2, (480 − 1)/2); the
-            // camera sees one marker
-            (
-                "live-ar",
-                "Lecture example",
-                vec![
-                    "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
-                    "markers = 1".into(),
-                    "~id 7: reprojection error".into(),
-                ],
-            ),
-            // the 1€ filter's own controls appear
-            (
-                "live-ar",
-                "1€ filter on",
-                vec![
-                    "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
-                    "~min cutoff Hz".into(),
-                    "~lag added".into(),
-                ],
-            ),
-            // CesiumMan on the marker: twice the 0.05 m side tall
-            (
-                "live-ar",
-                "CesiumMan on the marker",
-                vec!["~CesiumMan: 0.100 m tall".into(), "markers = 1".into()],
-            ),
-            // calibration mode: K starts from fovx = 60°, f = 320 / tan 30° = 554.26 px, and
-            // the board's views are being counted
-            (
-                "live-ar",
-                "Calibrate on a board",
-                vec![
-                    "K: fx = 554.26, fy = 554.26, cx = 319.50, cy = 239.50".into(),
-                    "~views = ".into(),
-                    "~calibration needs 6".into(),
-                ],
-            ),
-            // Skript 3.3 at eye = (1, 4) (decision 5): u = 128·(±⅕) + 128, ε = 3.6² + 2.4²
-            (
-                "tracking",
-                "Lecture example",
-                vec![
-                    "u1 = 153.600 px".into(),
-                    "u2 = 102.400 px".into(),
-                    "ε = 18.7200 px²".into(),
-                ],
-            ),
-            // Skript 4.1: the mean at λ = ½; Übung 4.1: ¾v₀ + ¼v₁ for v = (−2, −1), (2, 1)
-            (
-                "curves",
-                "Lecture example",
-                vec![
-                    "f(λ) = (0.000, 0.000)".into(),
-                    "b0(λ) = 0.5000".into(),
-                    "b1(λ) = 0.5000".into(),
-                ],
-            ),
-            (
-                "curves",
-                "Übung 4.1",
-                vec![
-                    "f(λ) = (-1.000, -0.500)".into(),
-                    "b0(λ) = 0.7500".into(),
-                    "b1(λ) = 0.2500".into(),
-                ],
-            ),
-            // nearest bone: the root vertex follows bone 1 alone
-            (
-                "skinning",
-                "Lecture example",
-                vec!["weight bone 1 = 1.0000".into()],
-            ),
-            // the lecture's chain reaches its target only at α = 30°, β = 60°
-            (
-                "ik",
-                "Lecture example",
-                vec!["α = 30.00°".into(), "β = 60.00°".into()],
-            ),
-            // Übung 7.1: t = 3, s = 1, (2, 2); Übung 7.2: s = −2, (−1, 2)
-            (
-                "lines-planes",
-                "Lecture example",
-                vec![
-                    "intersection = (2.000, 2.000)".into(),
-                    "s = 1.000".into(),
-                    "t = 3.000".into(),
-                ],
-            ),
-            (
-                "lines-planes",
-                "Übung 7.2",
-                vec!["intersection = (-1.000, 2.000)".into(), "s = -2.000".into()],
-            ),
-            (
-                "lines-planes",
-                "parallel",
-                vec!["intersection = none: parallel".into()],
-            ),
-            // F_G = 0.001 kg · (0, −9.81, 0); a = g + F_wind/m = (0.002/0.001, −9.81, 0)
-            (
-                "particles",
-                "Lecture example",
-                vec![
-                    "F_G = m·g = (0.000, -0.010, 0.000)".into(),
-                    "a = F/m at v = 0 = (2.000, -9.810, 0.000)".into(),
-                ],
-            ),
-            // I = m(b² + h²)/12 = 1.25/12, τ = r_x F_y − r_y F_x = 0.5·1
-            (
-                "rigid-bodies",
-                "Lecture example",
-                vec![
-                    format!("I = {:.4} kg·m²", 1.25 / 12.0),
-                    "τ = 0.5000 N·m".into(),
-                    "ω = 0.0000 rad/s".into(),
-                ],
-            ),
-            ("lighting", "grazing view, anisotropic", vec![]),
-            ("cloth", "Lecture example", vec![]),
-            ("deformables", "Lecture example", vec![]),
-        ];
-        // the other presets; "~text" is a label that contains text (where the rest of the value
-        // is not hand-derived, the preset is checked for loading and showing its quantity)
-        cases.extend([
-            // Übung 1.1: (1, 1)/√2
-            (
-                "vectors",
-                "Übung 1.1",
-                vec![format!("v/|v| = ({h2:.3}, {h2:.3})")],
-            ),
-            // Übung 3.1: turn (1, 0) by 45°, then move by (1, 2), in homogeneous coordinates
-            (
-                "matrices",
-                "Übung 3.1 (3×3)",
-                vec![format!("A·v = ({:.3}, {:.3}, 1.000)", 1.0 + h2, 2.0 + h2)],
-            ),
-            // decision 5: from the printed guess eye = (4, 1) the marker is behind the camera
-            (
-                "tracking",
-                "printed guess eye = (4, 1)",
-                vec!["~ε = point behind the camera".into()],
-            ),
-            (
-                "skinning",
-                "Gaussian, σ estimated (6.2.3)",
-                vec!["~σ = 0.".into(), "~weight bone 2 = ".into()],
-            ),
-            (
-                "skinning",
-                "twist: LBS vs DQS",
-                vec!["~weight bone 2 = ".into()],
-            ),
-            ("ik", "planar chain, 4 links", vec!["~residual = ".into()]),
-            (
-                "lines-planes",
-                "coincident",
-                vec!["intersection = every point: the lines coincide".into()],
-            ),
-            (
-                "lines-planes",
-                "Übung 7.1",
-                vec!["intersection = (2.000, 2.000)".into()],
-            ),
-            (
-                "particles",
-                "flame (buoyancy, drag)",
-                vec!["~F_G = m·g = ".into()],
-            ),
-            (
-                "rigid-bodies",
-                "box stack with contacts",
-                vec!["~contacts = ".into()],
-            ),
-            ("lighting", "Lecture example", vec![]),
-            ("lighting", "grazing view, trilinear", vec![]),
-            ("cloth", "implicit Euler [BW98]", vec![]),
-        ]);
+        // (scene, preset button, labels the panel must show afterwards): each scene file's
+        // preset_checks
+        let cases: Vec<(&str, &str, Vec<String>)> = registry()
+            .iter()
+            .flat_map(|s| {
+                let info = s.info();
+                (info.preset_checks)()
+                    .into_iter()
+                    .map(move |(button, labels)| (info.name, button, labels))
+            })
+            .collect();
         let mut scenes_seen = std::collections::BTreeSet::new();
         let mut presets_seen = std::collections::BTreeSet::new();
         for (scene, button, labels) in &cases {

@@ -321,6 +321,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     section: "Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6",
     presets: &[super::LECTURE],
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "fov °",
+        value: Some(60.0),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for CameraScene {
@@ -579,6 +588,49 @@ fn nearest_vertex(
             da.total_cmp(&db)
         })
         .map(|p| (mesh, p))
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<CameraScene>(scene).is_some_and(|s| s.settings.fov_deg == 60.0)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    // fovy 60° on 240 rows: f = 120 / tan 30°
+    Some(format!(
+        "focal f px = {:.3}",
+        120.0 / 30f64.to_radians().tan()
+    ))
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    let f = 512.0 / 30f64.to_radians().tan();
+    let printed_px = 512.0 + f * 1.242 / 7.901;
+    vec![
+        // the running example (decision 11): M·p = (5, 3 + √2, 0), the camera point
+        // ((3 + 3√2)/√10, 0, (9 − √2)/√10), f = 512/tan 30°; the printed point's pixel
+        (
+            "Lecture example",
+            vec![
+                format!("p world = (5.000, {:.3}, 0.000)", 3.0 + 2f64.sqrt()),
+                format!(
+                    "p camera = ({:.3}, 0.000, {:.3})",
+                    (3.0 + 3.0 * 2f64.sqrt()) / 10f64.sqrt(),
+                    (9.0 - 2f64.sqrt()) / 10f64.sqrt()
+                ),
+                format!("focal f px = {f:.3}"),
+                format!("pixel of the printed p camera = ({printed_px:.3}, 384.000)"),
+            ],
+        ),
+    ]
 }
 
 #[cfg(test)]

@@ -371,6 +371,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
         },
     ],
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "k structural N/m",
+        value: Some(2500.0),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for ClothScene {
@@ -585,6 +594,30 @@ fn drag_point(p: Vec3, ray: &Ray<Vec3>, facing: Vec3) -> Option<Vec3> {
         let t = (p - ray.origin).dot(normal) / denom;
         ray.origin + ray.direction * t
     })
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<ClothScene>(scene).is_some_and(|s| s.settings.params.k_structural == 2500.0)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    None // the view's change is the check
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![
+        ("Lecture example", vec![]),
+        ("implicit Euler [BW98]", vec![]),
+    ]
 }
 
 #[cfg(test)]

@@ -359,6 +359,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     section: "Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.3–3.5",
     presets: PRESETS,
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "K2 x axis",
+        value: Some(2.5),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for CoordinatesScene {
@@ -384,6 +393,64 @@ impl super::Scene for CoordinatesScene {
     fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
         coordinates_view(ui, &mut self.settings);
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<CoordinatesScene>(scene).is_some_and(|s| s.settings.k2.x_axis.x == 2.5)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    // T₂ = (2.5 1; −1 1), det 3.5: T₂⁻¹ = (1 −1; 1 2.5)/3.5
+    Some(format!(
+        "T₂⁻¹ = [[{:.3}, {:.3}], [{:.3}, {:.3}]]",
+        1.0 / 3.5,
+        -1.0 / 3.5,
+        1.0 / 3.5,
+        2.5 / 3.5
+    ))
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    let h2 = 0.5f64.sqrt();
+    vec![
+        // Beispiel 1: T₁(1, 1) = (0, 2), T₂⁻¹ = ½(1 −1; 1 1), v₂ = (−1, 1)
+        (
+            "Lecture example",
+            vec![
+                "p in K = (0.000, 2.000)".into(),
+                "p in K2 = (-1.000, 1.000)".into(),
+                "T₂⁻¹ = [[0.500, -0.500], [0.500, 0.500]]".into(),
+            ],
+        ),
+        // Übung 3.3 (decision 13): T₁ = A⁻¹ = (4 2; −1 3)
+        (
+            "Übung 3.3",
+            vec!["T₁ = [[4.000, 2.000], [-1.000, 3.000]]".into()],
+        ),
+        // Übung 3.4: M = (4/3)(1 −½; −½ 1)(1 2; 1 3) = (⅔ ⅔; ⅔ 8/3)
+        (
+            "Übung 3.4",
+            vec!["M = T₂⁻¹·T₁ = [[0.667, 0.667], [0.667, 2.667]]".into()],
+        ),
+        // Übung 3.5: (3, 3) + ¼(√½, −√½) + (√½, √½)
+        (
+            "Übung 3.5",
+            vec![format!(
+                "p_c in world = ({:.3}, {:.3})",
+                3.0 + 1.25 * h2,
+                3.0 + 0.75 * h2
+            )],
+        ),
+    ]
 }
 
 #[cfg(test)]

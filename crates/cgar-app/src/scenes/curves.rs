@@ -325,6 +325,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     section: "Skript 4.1, Übung 4.1",
     presets: PRESETS,
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "samples",
+        value: Some(42.0),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for CurvesScene {
@@ -354,6 +363,45 @@ impl super::Scene for CurvesScene {
     fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
         curves_view(ui, &mut self.settings);
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<CurvesScene>(scene).is_some_and(|s| s.settings.samples == 42)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    None // the view's change is the check
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![
+        // Skript 4.1: the mean at λ = ½; Übung 4.1: ¾v₀ + ¼v₁ for v = (−2, −1), (2, 1)
+        (
+            "Lecture example",
+            vec![
+                "f(λ) = (0.000, 0.000)".into(),
+                "b0(λ) = 0.5000".into(),
+                "b1(λ) = 0.5000".into(),
+            ],
+        ),
+        (
+            "Übung 4.1",
+            vec![
+                "f(λ) = (-1.000, -0.500)".into(),
+                "b0(λ) = 0.7500".into(),
+                "b1(λ) = 0.2500".into(),
+            ],
+        ),
+    ]
 }
 
 #[cfg(test)]

@@ -103,6 +103,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     section: "Skript 8.3 (mesh-free deformables of particles; shape matching, Müller et al. 2005)",
     presets: &[super::LECTURE],
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "stiffness α",
+        value: Some(0.7),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for DeformablesScene {
@@ -203,6 +212,32 @@ impl super::Scene for DeformablesScene {
             st.poke(canvas.to_world(pos), self.settings.poke);
         }
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<DeformablesScene>(scene).is_some_and(|s| {
+        (s.settings.params.stiffness - 0.7).abs() < 1e-6
+            && s.state
+                .get()
+                .is_some_and(|st| (st.body.params.stiffness - 0.7).abs() < 1e-6)
+    })
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    None // the view's change is the check
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![("Lecture example", vec![])]
 }
 
 #[cfg(test)]

@@ -184,6 +184,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
         },
     ],
     opens: &[super::Opens::Models],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "shininess n",
+        value: Some(100.0),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for LightingScene {
@@ -330,6 +339,31 @@ impl super::Scene for LightingScene {
     fn close_model(&mut self) {
         self.model = None;
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<LightingScene>(scene).is_some_and(|s| s.settings.material.shininess == 100.0)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    None // the view's change is the check
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![
+        ("grazing view, anisotropic", vec![]),
+        ("Lecture example", vec![]),
+        ("grazing view, trilinear", vec![]),
+    ]
 }
 
 #[cfg(test)]

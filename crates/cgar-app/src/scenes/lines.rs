@@ -285,6 +285,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     section: "Skript 7.1.1–7.1.2, Übungen 7.1–7.2",
     presets: PRESETS,
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "p₁",
+        value: Some(3.0),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for LinesScene {
@@ -317,6 +326,48 @@ impl super::Scene for LinesScene {
     fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
         lines_view(ui, &mut self.settings);
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<LinesScene>(scene).is_some_and(|s| s.settings.p1.x == 3.0)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    // g₁ from (3, 2) meets g₂ at (2, 2): s = −1
+    Some("s = -1.000".into())
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![
+        // Übung 7.1: t = 3, s = 1, (2, 2); Übung 7.2: s = −2, (−1, 2)
+        (
+            "Lecture example",
+            vec![
+                "intersection = (2.000, 2.000)".into(),
+                "s = 1.000".into(),
+                "t = 3.000".into(),
+            ],
+        ),
+        (
+            "Übung 7.2",
+            vec!["intersection = (-1.000, 2.000)".into(), "s = -2.000".into()],
+        ),
+        ("parallel", vec!["intersection = none: parallel".into()]),
+        (
+            "coincident",
+            vec!["intersection = every point: the lines coincide".into()],
+        ),
+        ("Übung 7.1", vec!["intersection = (2.000, 2.000)".into()]),
+    ]
 }
 
 #[cfg(test)]

@@ -319,6 +319,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     section: "Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1",
     presets: PRESETS,
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "A row 0",
+        value: Some(4.0),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for MatricesScene {
@@ -343,6 +352,61 @@ impl super::Scene for MatricesScene {
     fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
         matrices_view(ui, &self.settings);
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<MatricesScene>(scene).is_some_and(|s| s.settings.a[0][0] == 4.0)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    // A = (4 1; 1 −2): det = −8 − 1
+    Some("det A = -9.000".into())
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    let h2 = 0.5f64.sqrt();
+    vec![
+        // Skript 2.1.3: det = −2 − 1, x = ⅓(2 1; 1 −1)(18, 0) = (12, 6)
+        (
+            "Lecture example",
+            vec![
+                "det A = -3.000".into(),
+                "A⁻¹ = [[0.667, 0.333], [0.333, -0.333]]".into(),
+                "x = A⁻¹·v = (12.000, 6.000)".into(),
+            ],
+        ),
+        // Übung 2.1: (2 1; 5 3)(−1 1; −2 2) = (−4 4; −11 11), A(2, 3) = (7, 19)
+        (
+            "Übung 2.1",
+            vec![
+                "A·B = [[-4.000, 4.000], [-11.000, 11.000]]".into(),
+                "A·v = (7.000, 19.000)".into(),
+            ],
+        ),
+        // Übung 2.2: det = 6 − 5 = 1, inverse (3 −1; −5 2)
+        (
+            "Übung 2.2",
+            vec!["A⁻¹ = [[3.000, -1.000], [-5.000, 2.000]]".into()],
+        ),
+        // Übung 2.3: diag(0.5, 3)(2, 2) = (1, 6)
+        ("Übung 2.3", vec!["A·v = (1.000, 6.000)".into()]),
+        // Übung 2.4: e_x turns to (√½, √½)
+        ("Übung 2.4", vec![format!("A·v = ({h2:.3}, {h2:.3})")]),
+        // Übung 3.1: turn (1, 0) by 45°, then move by (1, 2), in homogeneous coordinates
+        (
+            "Übung 3.1 (3×3)",
+            vec![format!("A·v = ({:.3}, {:.3}, 1.000)", 1.0 + h2, 2.0 + h2)],
+        ),
+    ]
 }
 
 #[cfg(test)]

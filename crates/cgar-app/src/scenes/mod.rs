@@ -59,7 +59,7 @@ pub const LECTURE: Preset = Preset {
 };
 
 /// What a scene is, as data: the menu and the command line read it, tests check it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy)]
 pub struct SceneInfo {
     /// The command-line name: one kebab-case word (`--scene NAME`).
     pub name: &'static str,
@@ -73,7 +73,34 @@ pub struct SceneInfo {
     /// opens [`Opens::Models`], else to the first scene in menu order that does; video
     /// (`--video`, `--camera`) goes to the current scene only.
     pub opens: &'static [Opens],
+    /// What each preset shows (tests only; see [`PresetChecks`]).
+    #[cfg(test)]
+    pub preset_checks: fn() -> PresetChecks,
+    /// The main control and its check (tests only).
+    #[cfg(test)]
+    pub main_control: MainControl,
 }
+
+/// A scene's main control for the app's reaction test (tests only): setting it must reach
+/// the scene's state, redraw the view, and (where derived by hand) show a number.
+#[cfg(test)]
+#[derive(Debug, Clone, Copy)]
+pub struct MainControl {
+    /// The control's label (a slider's, or a checkbox's).
+    pub label: &'static str,
+    /// The value a slider is set to; `None` clicks the control.
+    pub value: Option<f64>,
+    /// Whether the scene's state shows the change (false before it).
+    pub changed: fn(&dyn Scene) -> bool,
+    /// The label the panel then shows, derived by hand; `None` when the view's change is the
+    /// check.
+    pub shows: fn() -> Option<String>,
+}
+
+/// Per preset button label, the labels the panel shows after it is pressed (`~text`: a label
+/// that contains text). Each scene file keeps its own, beside the numbers it derives.
+#[cfg(test)]
+pub type PresetChecks = Vec<(&'static str, Vec<String>)>;
 
 /// What a scene takes from outside: [`Scene::open_model`] or `Scene::open_video`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -190,6 +190,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
         },
     ],
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "lifetime s",
+        value: Some(1.5),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for ParticlesScene {
@@ -334,6 +343,37 @@ impl super::Scene for ParticlesScene {
             }),
         );
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<ParticlesScene>(scene).is_some_and(|s| s.settings.emitter.lifetime == 1.5)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    None // the view's change is the check
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![
+        // F_G = 0.001 kg · (0, −9.81, 0); a = g + F_wind/m = (0.002/0.001, −9.81, 0)
+        (
+            "Lecture example",
+            vec![
+                "F_G = m·g = (0.000, -0.010, 0.000)".into(),
+                "a = F/m at v = 0 = (2.000, -9.810, 0.000)".into(),
+            ],
+        ),
+        ("flame (buoyancy, drag)", vec!["~F_G = m·g = ".into()]),
+    ]
 }
 
 #[cfg(test)]

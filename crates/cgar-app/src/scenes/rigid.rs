@@ -148,6 +148,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
         },
     ],
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "boxes",
+        value: Some(3.0),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for RigidScene {
@@ -280,6 +289,39 @@ impl super::Scene for RigidScene {
             }
         }
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<RigidScene>(scene)
+        .is_some_and(|s| s.settings.boxes == 3 && s.world.bodies.len() == 4)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    None // the view's change is the check
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![
+        // I = m(b² + h²)/12 = 1.25/12, τ = r_x F_y − r_y F_x = 0.5·1
+        (
+            "Lecture example",
+            vec![
+                format!("I = {:.4} kg·m²", 1.25 / 12.0),
+                "τ = 0.5000 N·m".into(),
+                "ω = 0.0000 rad/s".into(),
+            ],
+        ),
+        ("box stack with contacts", vec!["~contacts = ".into()]),
+    ]
 }
 
 #[cfg(test)]

@@ -382,6 +382,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
         },
     ],
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "joint 2 °",
+        value: Some(90.0),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for SkinningScene {
@@ -523,6 +532,35 @@ impl super::Scene for SkinningScene {
             self.settings.picked_vertex = v;
         }
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<SkinningScene>(scene).is_some_and(|s| s.settings.angle1_deg == 90.0)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    None // the view's change is the check
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![
+        // nearest bone: the root vertex follows bone 1 alone
+        ("Lecture example", vec!["weight bone 1 = 1.0000".into()]),
+        (
+            "Gaussian, σ estimated (6.2.3)",
+            vec!["~σ = 0.".into(), "~weight bone 2 = ".into()],
+        ),
+        ("twist: LBS vs DQS", vec!["~weight bone 2 = ".into()]),
+    ]
 }
 
 #[cfg(test)]

@@ -332,6 +332,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
         },
     ],
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "x₁ observed px",
+        value: Some(140.0),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for TrackingScene {
@@ -544,6 +553,43 @@ impl super::Scene for TrackingScene {
             );
         }
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<TrackingScene>(scene).is_some_and(|s| s.settings.observed[0] == 140.0)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    // u = (153.6, 102.4) at eye (1, 4) against x = (140, 100)
+    Some(format!("ε = {:.4} px²", 13.6f64.powi(2) + 2.4f64.powi(2)))
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![
+        // Skript 3.3 at eye = (1, 4) (decision 5): u = 128·(±⅕) + 128, ε = 3.6² + 2.4²
+        (
+            "Lecture example",
+            vec![
+                "u1 = 153.600 px".into(),
+                "u2 = 102.400 px".into(),
+                "ε = 18.7200 px²".into(),
+            ],
+        ),
+        // decision 5: from the printed guess eye = (4, 1) the marker is behind the camera
+        (
+            "printed guess eye = (4, 1)",
+            vec!["~ε = point behind the camera".into()],
+        ),
+    ]
 }
 
 #[cfg(test)]

@@ -194,6 +194,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     section: "Skript 1.1.2–1.1.6, Übungen 1.1–1.9",
     presets: PRESETS,
     opens: &[],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "projection of v onto w",
+        value: None,
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for VectorsScene {
@@ -224,6 +233,52 @@ impl super::Scene for VectorsScene {
     fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
         vectors_view(ui, &mut self.settings);
     }
+}
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<VectorsScene>(scene).is_some_and(|s| !s.settings.show_projection)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    None // the view's change is the check
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    let h2 = 0.5f64.sqrt();
+    vec![
+        // (−1, 2)·(2, 1) = 0; (−1, 2) × (2, 1) = (0, 0, −1·1 − 2·2)
+        (
+            "Lecture example",
+            vec![
+                "v·w = 0.000".into(),
+                "angle = 90.00°".into(),
+                "v × w = (0.000, 0.000, -5.000)".into(),
+                "parallelogram |v × w| = 5.000".into(),
+                "triangle ½|v × w| = 2.500".into(),
+                format!(
+                    "v/|v| = ({:.3}, {:.3})",
+                    -1.0 / 5f64.sqrt(),
+                    2.0 / 5f64.sqrt()
+                ),
+            ],
+        ),
+        // Übung 1.5: (2, 0) and (0, 1) are perpendicular
+        (
+            "Übung 1.5",
+            vec!["angle = 90.00°".into(), "|v| = 2.000".into()],
+        ),
+        // Übung 1.1: (1, 1)/√2
+        ("Übung 1.1", vec![format!("v/|v| = ({h2:.3}, {h2:.3})")]),
+    ]
 }
 
 #[cfg(test)]

@@ -867,6 +867,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     section: "Skript 3.3 + 3.2.2 (the view matrix from tracking)",
     presets: PRESETS,
     opens: &[super::Opens::Video],
+    #[cfg(test)]
+    preset_checks,
+    #[cfg(test)]
+    main_control: super::MainControl {
+        label: "marker side m",
+        value: Some(0.1),
+        changed: main_control_changed,
+        shows: main_control_shows,
+    },
 };
 
 impl super::Scene for LiveArScene {
@@ -1217,6 +1226,64 @@ impl super::Scene for LiveArScene {
 }
 
 pub mod calibration;
+
+/// Whether the scene's state shows the change of its main control ([`INFO`]'s
+/// `main_control`), for the app's reaction test.
+#[cfg(test)]
+fn main_control_changed(scene: &dyn super::Scene) -> bool {
+    super::downcast::<LiveArScene>(scene).is_some_and(|s| s.settings.marker_side == 0.1)
+}
+
+/// The panel's number after the main control changed, derived by hand.
+#[cfg(test)]
+fn main_control_shows() -> Option<String> {
+    None // the view's change is the check
+}
+
+/// What each preset shows on the panel: the app's preset test presses every button and looks
+/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
+/// The comments derive the values by hand.
+#[cfg(test)]
+pub(crate) fn preset_checks() -> super::PresetChecks {
+    vec![
+        // live AR on the synthetic camera: fovx = 2·atan(320/800) on 640 pixels gives
+        // f = 320 / (320/800) = 800, the principal point ((640 − 1)/2, (480 − 1)/2); the
+        // camera sees one marker
+        (
+            "Lecture example",
+            vec![
+                "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
+                "markers = 1".into(),
+                "~id 7: reprojection error".into(),
+            ],
+        ),
+        // the 1€ filter's own controls appear
+        (
+            "1€ filter on",
+            vec![
+                "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
+                "~min cutoff Hz".into(),
+                "~lag added".into(),
+            ],
+        ),
+        // CesiumMan on the marker: twice the 0.05 m side tall
+        (
+            "CesiumMan on the marker",
+            vec!["~CesiumMan: 0.100 m tall".into(), "markers = 1".into()],
+        ),
+        // calibration mode: K starts from fovx = 60°, f = 320 / tan 30° = 554.26 px, and
+        // the board's views are being counted
+        (
+            "Calibrate on a board",
+            vec![
+                "K: fx = 554.26, fy = 554.26, cx = 319.50, cy = 239.50".into(),
+                "~views = ".into(),
+                "~calibration needs 6".into(),
+            ],
+        ),
+    ]
+}
+
 #[cfg(test)]
 mod tests;
 
