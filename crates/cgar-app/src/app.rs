@@ -479,7 +479,7 @@ mod tests {
                 moved > 100,
                 "{scene}: the view did not react to {label:?} ({moved} pixels)"
             );
-            if let Some(want) = shows() {
+            if let Some(want) = shows.map(|f| f()) {
                 assert!(
                     h.query_by_label(&want).is_some(),
                     "{scene}: after {label:?} the panel does not show {want:?}"

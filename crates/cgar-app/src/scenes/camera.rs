@@ -327,8 +327,11 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     main_control: super::MainControl {
         label: "fov °",
         value: Some(60.0),
-        changed: main_control_changed,
-        shows: main_control_shows,
+        changed: |scene| {
+            super::downcast::<CameraScene>(scene).is_some_and(|s| s.settings.fov_deg == 60.0)
+        },
+        // fovy 60° on 240 rows: f = 120 / tan 30°
+        shows: Some(|| format!("focal f px = {:.3}", 120.0 / 30f64.to_radians().tan())),
     },
 };
 
@@ -590,26 +593,7 @@ fn nearest_vertex(
         .map(|p| (mesh, p))
 }
 
-/// Whether the scene's state shows the change of its main control ([`INFO`]'s
-/// `main_control`), for the app's reaction test.
-#[cfg(test)]
-fn main_control_changed(scene: &dyn super::Scene) -> bool {
-    super::downcast::<CameraScene>(scene).is_some_and(|s| s.settings.fov_deg == 60.0)
-}
-
-/// The panel's number after the main control changed, derived by hand.
-#[cfg(test)]
-fn main_control_shows() -> Option<String> {
-    // fovy 60° on 240 rows: f = 120 / tan 30°
-    Some(format!(
-        "focal f px = {:.3}",
-        120.0 / 30f64.to_radians().tan()
-    ))
-}
-
-/// What each preset shows on the panel: the app's preset test presses every button and looks
-/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
-/// The comments derive the values by hand.
+/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
 #[cfg(test)]
 pub(crate) fn preset_checks() -> super::PresetChecks {
     let f = 512.0 / 30f64.to_radians().tan();

@@ -377,8 +377,11 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     main_control: super::MainControl {
         label: "k structural N/m",
         value: Some(2500.0),
-        changed: main_control_changed,
-        shows: main_control_shows,
+        changed: |scene| {
+            super::downcast::<ClothScene>(scene)
+                .is_some_and(|s| s.settings.params.k_structural == 2500.0)
+        },
+        shows: None,
     },
 };
 
@@ -596,22 +599,7 @@ fn drag_point(p: Vec3, ray: &Ray<Vec3>, facing: Vec3) -> Option<Vec3> {
     })
 }
 
-/// Whether the scene's state shows the change of its main control ([`INFO`]'s
-/// `main_control`), for the app's reaction test.
-#[cfg(test)]
-fn main_control_changed(scene: &dyn super::Scene) -> bool {
-    super::downcast::<ClothScene>(scene).is_some_and(|s| s.settings.params.k_structural == 2500.0)
-}
-
-/// The panel's number after the main control changed, derived by hand.
-#[cfg(test)]
-fn main_control_shows() -> Option<String> {
-    None // the view's change is the check
-}
-
-/// What each preset shows on the panel: the app's preset test presses every button and looks
-/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
-/// The comments derive the values by hand.
+/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
 #[cfg(test)]
 pub(crate) fn preset_checks() -> super::PresetChecks {
     vec![

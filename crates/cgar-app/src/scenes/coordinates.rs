@@ -365,8 +365,20 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     main_control: super::MainControl {
         label: "K2 x axis",
         value: Some(2.5),
-        changed: main_control_changed,
-        shows: main_control_shows,
+        changed: |scene| {
+            super::downcast::<CoordinatesScene>(scene)
+                .is_some_and(|s| s.settings.k2.x_axis.x == 2.5)
+        },
+        // T₂ = (2.5 1; −1 1), det 3.5: T₂⁻¹ = (1 −1; 1 2.5)/3.5
+        shows: Some(|| {
+            format!(
+                "T₂⁻¹ = [[{:.3}, {:.3}], [{:.3}, {:.3}]]",
+                1.0 / 3.5,
+                -1.0 / 3.5,
+                1.0 / 3.5,
+                2.5 / 3.5
+            )
+        }),
     },
 };
 
@@ -395,29 +407,7 @@ impl super::Scene for CoordinatesScene {
     }
 }
 
-/// Whether the scene's state shows the change of its main control ([`INFO`]'s
-/// `main_control`), for the app's reaction test.
-#[cfg(test)]
-fn main_control_changed(scene: &dyn super::Scene) -> bool {
-    super::downcast::<CoordinatesScene>(scene).is_some_and(|s| s.settings.k2.x_axis.x == 2.5)
-}
-
-/// The panel's number after the main control changed, derived by hand.
-#[cfg(test)]
-fn main_control_shows() -> Option<String> {
-    // T₂ = (2.5 1; −1 1), det 3.5: T₂⁻¹ = (1 −1; 1 2.5)/3.5
-    Some(format!(
-        "T₂⁻¹ = [[{:.3}, {:.3}], [{:.3}, {:.3}]]",
-        1.0 / 3.5,
-        -1.0 / 3.5,
-        1.0 / 3.5,
-        2.5 / 3.5
-    ))
-}
-
-/// What each preset shows on the panel: the app's preset test presses every button and looks
-/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
-/// The comments derive the values by hand.
+/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
 #[cfg(test)]
 pub(crate) fn preset_checks() -> super::PresetChecks {
     let h2 = 0.5f64.sqrt();

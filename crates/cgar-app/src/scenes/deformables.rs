@@ -109,8 +109,15 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     main_control: super::MainControl {
         label: "stiffness α",
         value: Some(0.7),
-        changed: main_control_changed,
-        shows: main_control_shows,
+        changed: |scene| {
+            super::downcast::<DeformablesScene>(scene).is_some_and(|s| {
+                (s.settings.params.stiffness - 0.7).abs() < 1e-6
+                    && s.state
+                        .get()
+                        .is_some_and(|st| (st.body.params.stiffness - 0.7).abs() < 1e-6)
+            })
+        },
+        shows: None,
     },
 };
 
@@ -214,27 +221,7 @@ impl super::Scene for DeformablesScene {
     }
 }
 
-/// Whether the scene's state shows the change of its main control ([`INFO`]'s
-/// `main_control`), for the app's reaction test.
-#[cfg(test)]
-fn main_control_changed(scene: &dyn super::Scene) -> bool {
-    super::downcast::<DeformablesScene>(scene).is_some_and(|s| {
-        (s.settings.params.stiffness - 0.7).abs() < 1e-6
-            && s.state
-                .get()
-                .is_some_and(|st| (st.body.params.stiffness - 0.7).abs() < 1e-6)
-    })
-}
-
-/// The panel's number after the main control changed, derived by hand.
-#[cfg(test)]
-fn main_control_shows() -> Option<String> {
-    None // the view's change is the check
-}
-
-/// What each preset shows on the panel: the app's preset test presses every button and looks
-/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
-/// The comments derive the values by hand.
+/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
 #[cfg(test)]
 pub(crate) fn preset_checks() -> super::PresetChecks {
     vec![("Lecture example", vec![])]

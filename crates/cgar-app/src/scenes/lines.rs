@@ -291,8 +291,11 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     main_control: super::MainControl {
         label: "p₁",
         value: Some(3.0),
-        changed: main_control_changed,
-        shows: main_control_shows,
+        changed: |scene| {
+            super::downcast::<LinesScene>(scene).is_some_and(|s| s.settings.p1.x == 3.0)
+        },
+        // g₁ from (3, 2) meets g₂ at (2, 2): s = −1
+        shows: Some(|| "s = -1.000".into()),
     },
 };
 
@@ -328,23 +331,7 @@ impl super::Scene for LinesScene {
     }
 }
 
-/// Whether the scene's state shows the change of its main control ([`INFO`]'s
-/// `main_control`), for the app's reaction test.
-#[cfg(test)]
-fn main_control_changed(scene: &dyn super::Scene) -> bool {
-    super::downcast::<LinesScene>(scene).is_some_and(|s| s.settings.p1.x == 3.0)
-}
-
-/// The panel's number after the main control changed, derived by hand.
-#[cfg(test)]
-fn main_control_shows() -> Option<String> {
-    // g₁ from (3, 2) meets g₂ at (2, 2): s = −1
-    Some("s = -1.000".into())
-}
-
-/// What each preset shows on the panel: the app's preset test presses every button and looks
-/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
-/// The comments derive the values by hand.
+/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
 #[cfg(test)]
 pub(crate) fn preset_checks() -> super::PresetChecks {
     vec![

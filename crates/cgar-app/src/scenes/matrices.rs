@@ -325,8 +325,11 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     main_control: super::MainControl {
         label: "A row 0",
         value: Some(4.0),
-        changed: main_control_changed,
-        shows: main_control_shows,
+        changed: |scene| {
+            super::downcast::<MatricesScene>(scene).is_some_and(|s| s.settings.a[0][0] == 4.0)
+        },
+        // A = (4 1; 1 −2): det = −8 − 1
+        shows: Some(|| "det A = -9.000".into()),
     },
 };
 
@@ -354,23 +357,7 @@ impl super::Scene for MatricesScene {
     }
 }
 
-/// Whether the scene's state shows the change of its main control ([`INFO`]'s
-/// `main_control`), for the app's reaction test.
-#[cfg(test)]
-fn main_control_changed(scene: &dyn super::Scene) -> bool {
-    super::downcast::<MatricesScene>(scene).is_some_and(|s| s.settings.a[0][0] == 4.0)
-}
-
-/// The panel's number after the main control changed, derived by hand.
-#[cfg(test)]
-fn main_control_shows() -> Option<String> {
-    // A = (4 1; 1 −2): det = −8 − 1
-    Some("det A = -9.000".into())
-}
-
-/// What each preset shows on the panel: the app's preset test presses every button and looks
-/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
-/// The comments derive the values by hand.
+/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
 #[cfg(test)]
 pub(crate) fn preset_checks() -> super::PresetChecks {
     let h2 = 0.5f64.sqrt();

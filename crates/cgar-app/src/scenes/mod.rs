@@ -94,7 +94,7 @@ pub struct MainControl {
     pub changed: fn(&dyn Scene) -> bool,
     /// The label the panel then shows, derived by hand; `None` when the view's change is the
     /// check.
-    pub shows: fn() -> Option<String>,
+    pub shows: Option<fn() -> String>,
 }
 
 /// Per preset button label, the labels the panel shows after it is pressed (`~text`: a label

@@ -338,8 +338,11 @@ pub const INFO: super::SceneInfo = super::SceneInfo {
     main_control: super::MainControl {
         label: "x₁ observed px",
         value: Some(140.0),
-        changed: main_control_changed,
-        shows: main_control_shows,
+        changed: |scene| {
+            super::downcast::<TrackingScene>(scene).is_some_and(|s| s.settings.observed[0] == 140.0)
+        },
+        // u = (153.6, 102.4) at eye (1, 4) against x = (140, 100)
+        shows: Some(|| format!("ε = {:.4} px²", 13.6f64.powi(2) + 2.4f64.powi(2))),
     },
 };
 
@@ -555,23 +558,7 @@ impl super::Scene for TrackingScene {
     }
 }
 
-/// Whether the scene's state shows the change of its main control ([`INFO`]'s
-/// `main_control`), for the app's reaction test.
-#[cfg(test)]
-fn main_control_changed(scene: &dyn super::Scene) -> bool {
-    super::downcast::<TrackingScene>(scene).is_some_and(|s| s.settings.observed[0] == 140.0)
-}
-
-/// The panel's number after the main control changed, derived by hand.
-#[cfg(test)]
-fn main_control_shows() -> Option<String> {
-    // u = (153.6, 102.4) at eye (1, 4) against x = (140, 100)
-    Some(format!("ε = {:.4} px²", 13.6f64.powi(2) + 2.4f64.powi(2)))
-}
-
-/// What each preset shows on the panel: the app's preset test presses every button and looks
-/// for these labels (`~text`: a label containing text, where the rest is not hand-derived).
-/// The comments derive the values by hand.
+/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
 #[cfg(test)]
 pub(crate) fn preset_checks() -> super::PresetChecks {
     vec![
