@@ -3,7 +3,8 @@
 //! draws the controls and numbers and [`Scene::view`] the picture and its pointer input, so a
 //! panel shows this frame's numbers. Settings are plain data embedding the libraries'
 //! parameter structs; runtime state (worlds, angles, histories, GPU resources) lives beside
-//! them in the scene. A new scene is one file and one line in [`registry`].
+//! them in the scene. A new scene is one file and one line in the `registry!` list, which
+//! declares its module and adds it to [`registry`].
 
 use crate::error::AppError;
 use std::any::Any;
@@ -12,22 +13,7 @@ use cgar_render::loaders::LoadedMesh;
 
 use crate::gfx::Gfx;
 
-pub mod camera;
-pub mod cloth;
-pub mod coordinates;
-pub mod curves;
-pub mod deformables;
-pub mod ik;
-pub mod lighting;
-pub mod lines;
-pub mod live_ar;
-pub mod matrices;
-pub mod particles;
-pub mod rigid;
 pub mod single_body;
-pub mod skinning;
-pub mod tracking;
-pub mod vectors;
 
 /// The simulation time step per frame: fixed, so runs are reproducible (the shell steps
 /// every scene by it).
@@ -170,25 +156,35 @@ pub trait Scene: Any {
     }
 }
 
-/// Every scene, in menu order: the one place a scene is listed.
-pub fn registry() -> Vec<Box<dyn Scene>> {
-    vec![
-        Box::new(vectors::VectorsScene::default()),
-        Box::new(matrices::MatricesScene::default()),
-        Box::new(coordinates::CoordinatesScene::default()),
-        Box::new(camera::CameraScene::default()),
-        Box::new(tracking::TrackingScene::default()),
-        Box::new(live_ar::LiveArScene::default()),
-        Box::new(curves::CurvesScene::default()),
-        Box::new(lighting::LightingScene::default()),
-        Box::new(skinning::SkinningScene::default()),
-        Box::new(ik::IkScene::default()),
-        Box::new(lines::LinesScene::default()),
-        Box::new(particles::ParticlesScene::default()),
-        Box::new(cloth::ClothScene::default()),
-        Box::new(rigid::RigidScene::default()),
-        Box::new(deformables::DeformablesScene::default()),
-    ]
+/// Declares each scene's module and lists the scenes in menu order: a new scene is its file
+/// and one line here.
+macro_rules! registry {
+    ($($module:ident :: $scene:ident),* $(,)?) => {
+        $(pub mod $module;)*
+
+        /// Every scene, in menu order: the one place a scene is listed.
+        pub fn registry() -> Vec<Box<dyn Scene>> {
+            vec![$(Box::new($module::$scene::default())),*]
+        }
+    };
+}
+
+registry! {
+    vectors::VectorsScene,
+    matrices::MatricesScene,
+    coordinates::CoordinatesScene,
+    camera::CameraScene,
+    tracking::TrackingScene,
+    live_ar::LiveArScene,
+    curves::CurvesScene,
+    lighting::LightingScene,
+    skinning::SkinningScene,
+    ik::IkScene,
+    lines::LinesScene,
+    particles::ParticlesScene,
+    cloth::ClothScene,
+    rigid::RigidScene,
+    deformables::DeformablesScene,
 }
 
 /// A scene as its concrete type (for tests).
