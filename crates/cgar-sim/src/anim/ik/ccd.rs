@@ -47,7 +47,8 @@ pub fn ccd(chain: &Chain, target: DVec3, start: &[f64], ccd: &CcdParams) -> Resu
             reason: "must be positive (f64::INFINITY for full turns)",
         });
     }
-    let params = &ccd.stop;
+    // the stopping rule by value: the sweep loop then keeps it in registers
+    let params = ccd.stop;
     let flat = Flat::new(chain);
     let max_turn = ccd.max_turn;
     let n = start.len();
@@ -93,5 +94,5 @@ pub fn ccd(chain: &Chain, target: DVec3, start: &[f64], ccd: &CcdParams) -> Resu
         prev = e;
         anderson.mix(&mut delta, increased || capped, |d| flat.clamp(d));
     }
-    Ok(solution(&flat, delta, target, it, params))
+    Ok(solution(&flat, delta, target, it, &params))
 }

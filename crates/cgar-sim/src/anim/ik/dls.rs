@@ -38,7 +38,7 @@ pub fn damped_least_squares(
     start: &[f64],
     dls: &DampedLeastSquaresParams,
 ) -> Result<IkSolution> {
-    let (damping, params) = (dls.damping, &dls.stop);
+    let (damping, params) = (dls.damping, dls.stop);
     chain.check(start)?;
     check_target(target)?;
     let flat = Flat::new(chain);
@@ -91,5 +91,5 @@ pub fn damped_least_squares(
             }
         }
     }
-    Ok(solution(&flat, delta, target, it, params))
+    Ok(solution(&flat, delta, target, it, &params))
 }

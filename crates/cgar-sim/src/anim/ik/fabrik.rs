@@ -55,7 +55,7 @@ pub fn fabrik(
     start: &[f64],
     fabrik: &FabrikParams,
 ) -> Result<IkSolution> {
-    let (params, acceleration) = (&fabrik.stop, fabrik.acceleration);
+    let (params, acceleration) = (fabrik.stop, fabrik.acceleration);
     chain.check(start)?;
     check_target(target)?;
     let mut p = chain.forward_unchecked(start).joints;

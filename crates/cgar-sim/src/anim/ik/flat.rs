@@ -117,30 +117,36 @@ impl Flat {
     /// principal axis updates two of them.
     #[inline]
     pub(super) fn axes_into(&self, angles: &[f64], axes: &mut [(DVec3, DVec3)]) -> DVec3 {
-        self.walk(angles, Some(axes), None)
+        self.walk(angles, Some(axes))
     }
 
     /// The end point alone.
     #[inline]
     pub(super) fn end(&self, angles: &[f64]) -> DVec3 {
-        self.walk(angles, None, None)
+        self.walk(angles, None)
     }
 
-    /// Every joint position, base first, end point last (one per link, plus the end).
+    /// Every joint position, base first, end point last (one per link, plus the end): the
+    /// same operations in the same order as [`Self::end`], so the last is its end bit for bit.
+    /// Its own loop, so that the solvers' hot walk stays as it is.
     pub(super) fn joints(&self, angles: &[f64]) -> Vec<DVec3> {
+        let mut r = [DVec3::X, DVec3::Y, DVec3::Z];
+        let mut p = self.base;
         let mut joints = Vec::with_capacity(self.dofs.len() + 1);
-        joints.push(self.base);
-        self.walk(angles, None, Some(&mut joints));
+        joints.push(p);
+        for (d, &a) in self.dofs.iter().zip(angles) {
+            let (s, c) = a.sin_cos();
+            turn(&mut r, d, s, c, a);
+            if let Some(o) = d.offset {
+                p += o.rotate(&r);
+                joints.push(p);
+            }
+        }
         joints
     }
 
     #[inline(always)]
-    fn walk(
-        &self,
-        angles: &[f64],
-        mut axes: Option<&mut [(DVec3, DVec3)]>,
-        mut joints: Option<&mut Vec<DVec3>>,
-    ) -> DVec3 {
+    fn walk(&self, angles: &[f64], mut axes: Option<&mut [(DVec3, DVec3)]>) -> DVec3 {
         const CHUNK: usize = 16;
         let mut r = [DVec3::X, DVec3::Y, DVec3::Z];
         let mut p = self.base;
@@ -163,9 +169,6 @@ impl Flat {
                 turn(&mut r, d, s, co, angles[i]);
                 if let Some(o) = d.offset {
                     p += o.rotate(&r);
-                    if let Some(j) = joints.as_deref_mut() {
-                        j.push(p);
-                    }
                 }
             }
         }
