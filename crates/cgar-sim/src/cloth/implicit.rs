@@ -67,8 +67,8 @@ impl<S: Real> Cloth<S> {
         }
     }
 
-    /// One backward Euler step; returns the conjugate-gradient iterations used.
-    pub(crate) fn implicit_step(&mut self, h: S) -> Result<usize> {
+    /// One backward Euler step; returns how its conjugate-gradient solve ended.
+    pub(crate) fn implicit_step(&mut self, h: S) -> Result<CgSolve> {
         let (nx, ny, n) = (self.nx, self.ny, self.len());
         self.work.implicit.ensure(n);
         // f₀: spring forces at the current state
@@ -160,7 +160,7 @@ impl<S: Real> Cloth<S> {
         Ok(iterations)
     }
 
-    fn conjugate_gradients(&mut self, h: S) -> Result<usize> {
+    fn conjugate_gradients(&mut self, h: S) -> Result<CgSolve> {
         let n = self.len();
         let tol = self.params.cg_tolerance.to_f64();
         {
@@ -169,7 +169,11 @@ impl<S: Real> Cloth<S> {
         }
         let b_norm = dot(&self.work.implicit.rhs, &self.work.implicit.rhs).sqrt();
         if b_norm == 0.0 {
-            return Ok(0);
+            return Ok(CgSolve {
+                iterations: 0,
+                converged: true,
+                relative_residual: 0.0,
+            });
         }
         let precondition = |iw: &mut ImplicitWork<S>, pinned: &[bool]| {
             for c in 0..3 {
@@ -185,6 +189,7 @@ impl<S: Real> Cloth<S> {
         precondition(&mut self.work.implicit, &self.pinned);
         self.work.implicit.p = self.work.implicit.z.clone();
         let mut rz = dot(&self.work.implicit.r, &self.work.implicit.z);
+        let mut relative_residual = 1.0;
         for it in 0..self.params.cg_max_iterations {
             self.apply_system(h);
             let iw = &mut self.work.implicit;
@@ -203,8 +208,13 @@ impl<S: Real> Cloth<S> {
                 }
             }
             let r_norm = dot(&iw.r, &iw.r).sqrt();
+            relative_residual = r_norm / b_norm;
             if r_norm <= tol * b_norm {
-                return Ok(it + 1);
+                return Ok(CgSolve {
+                    iterations: it + 1,
+                    converged: true,
+                    relative_residual,
+                });
             }
             precondition(iw, &self.pinned);
             let rz_new = dot(&iw.r, &iw.z);
@@ -216,7 +226,18 @@ impl<S: Real> Cloth<S> {
                 }
             }
         }
-        // Not converged: the partial solution is still a descent step; report the count.
-        Ok(self.params.cg_max_iterations)
+        // Not converged: the partial solution is still a descent step; the report says so.
+        Ok(CgSolve {
+            iterations: self.params.cg_max_iterations,
+            converged: false,
+            relative_residual,
+        })
     }
+}
+
+/// How a conjugate-gradient solve ended.
+pub(crate) struct CgSolve {
+    pub(crate) iterations: usize,
+    pub(crate) converged: bool,
+    pub(crate) relative_residual: f64,
 }

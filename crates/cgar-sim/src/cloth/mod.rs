@@ -310,10 +310,26 @@ impl ClothEnergy {
 }
 
 /// What one step did.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ClothStepReport {
-    /// Conjugate-gradient iterations (implicit steps only).
+    /// Conjugate-gradient iterations (implicit steps only; 0 otherwise).
     pub cg_iterations: usize,
+    /// Whether the implicit solve reached [`ClothParams::cg_tolerance`]; false when it stopped
+    /// at [`ClothParams::cg_max_iterations`] and the step used the partial solution (still a
+    /// descent step of the system, but not backward Euler's answer). True for explicit steps.
+    pub cg_converged: bool,
+    /// The solve's final relative residual |b − A Δv| / |b| (0 for explicit steps).
+    pub cg_relative_residual: f64,
+}
+
+impl Default for ClothStepReport {
+    fn default() -> Self {
+        Self {
+            cg_iterations: 0,
+            cg_converged: true,
+            cg_relative_residual: 0.0,
+        }
+    }
 }
 
 /// A cloth simulation.
@@ -594,7 +610,12 @@ impl<S: Real> Cloth<S> {
         match self.params.integrator {
             ClothIntegrator::ExplicitEuler => self.explicit_step(dt, false),
             ClothIntegrator::SymplecticEuler => self.explicit_step(dt, true),
-            ClothIntegrator::Implicit => report.cg_iterations = self.implicit_step(dt)?,
+            ClothIntegrator::Implicit => {
+                let cg = self.implicit_step(dt)?;
+                report.cg_iterations = cg.iterations;
+                report.cg_converged = cg.converged;
+                report.cg_relative_residual = cg.relative_residual;
+            }
         }
         self.swap_state();
         self.apply_constraints(dt);

@@ -478,3 +478,40 @@ proptest::proptest! {
         }
     }
 }
+
+/// A solve cut short says so: with one CG iteration allowed, a falling 16² cloth's implicit step
+/// stops far from the tolerance and reports `cg_converged = false` with its residual; with the
+/// default budget the same step converges and its residual is within the tolerance. An
+/// explicit step reports nothing to converge.
+#[test]
+fn an_unconverged_implicit_solve_is_reported() {
+    let mut c = peers_cloth(16);
+    c.params.integrator = ClothIntegrator::Implicit;
+    // from rest the right-hand side is gravity alone and one iteration solves it: let the
+    // cloth fall and stretch first
+    for _ in 0..20 {
+        assert!(c.step(1e-2).unwrap().cg_converged);
+    }
+    c.params.cg_max_iterations = 1;
+    let cut = c.clone().step(1e-2).unwrap();
+    assert_eq!(cut.cg_iterations, 1);
+    assert!(!cut.cg_converged, "{cut:?}");
+    assert!(
+        cut.cg_relative_residual > f64::from(c.params.cg_tolerance),
+        "{cut:?}"
+    );
+    c.params.cg_max_iterations = ClothParams::<f32>::default().cg_max_iterations;
+    let full = c.step(1e-2).unwrap();
+    assert!(full.cg_converged && full.cg_iterations > 1, "{full:?}");
+    assert!(
+        full.cg_relative_residual <= f64::from(c.params.cg_tolerance),
+        "{full:?}"
+    );
+    let mut e = peers_cloth(16);
+    e.params.integrator = ClothIntegrator::SymplecticEuler;
+    let r = e.step(1e-4).unwrap();
+    assert_eq!(
+        (r.cg_iterations, r.cg_converged, r.cg_relative_residual),
+        (0, true, 0.0)
+    );
+}
