@@ -43,7 +43,7 @@ git worktree add --detach "$WORK/tree" "$commit" >/dev/null
 
 # The bench executables of a tree, one "target-name path" per line.
 executables() {
-    (cd "$1" && CARGO_TARGET_DIR="$2" cargo bench --no-run --message-format=json "${SEL[@]}" 2>/dev/null) |
+    (cd "$1" && CARGO_TARGET_DIR="$2" cargo bench --no-run --message-format=json "${SEL[@]}" 2>"$WORK/build.log") |
         python3 -c '
 import json, sys
 for line in sys.stdin:
@@ -58,8 +58,9 @@ for line in sys.stdin:
 
 echo "== building the benches of $short (worktree, own target directory) and of the working tree" >&2
 old_exes=$(executables "$WORK/tree" "$CACHE/$commit/target")
+[ -n "$old_exes" ] || { echo "no bench executables built for $short:" >&2; tail -20 "$WORK/build.log" >&2; exit 1; }
 new_exes=$(executables "$ROOT" "${CARGO_TARGET_DIR:-$ROOT/target}")
-[ -n "$old_exes" ] || { echo "no bench executables built for $short" >&2; exit 1; }
+[ -n "$new_exes" ] || { echo "no bench executables built for the working tree:" >&2; tail -20 "$WORK/build.log" >&2; exit 1; }
 
 # The median of one run of one benchmark, in ns: criterion writes it under CRITERION_HOME.
 run_one() {

@@ -20,8 +20,8 @@ pub enum AppError {
     Render(Arc<cgar_render::error::RenderError>),
     /// A video file or camera could not be read.
     Video(Arc<cgar_video::VideoError>),
-    /// A value the user set, typed or passed (a slider's combination, a URL parameter, a
-    /// command-line argument) that the scene cannot use, in a sentence naming it.
+    /// Input the scene cannot use — a slider's combination, a typed value, a URL parameter, a
+    /// command-line argument, an opened model without triangles — in a sentence naming it.
     Setting(String),
     /// No GPU for the 3D views, or it cannot do what a view needs.
     Gpu(String),

@@ -208,8 +208,8 @@ fn save_screenshot(img: &egui::ColorImage, out: &str) -> Result<(), AppError> {
     })?;
     let s = view_spread(&i);
     if s < 8.0 {
-        return Err(AppError::Setting(format!(
-            "{out} is blank (grey-level spread {s:.1})"
+        return Err(AppError::Gpu(format!(
+            "{out} is blank (grey-level spread {s:.1}): the view drew nothing"
         )));
     }
     Ok(())

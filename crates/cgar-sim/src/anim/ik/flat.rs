@@ -126,10 +126,10 @@ impl Flat {
         self.walk(angles, None)
     }
 
-    /// Every joint position, base first, end point last (one per link, plus the end): the
-    /// same operations in the same order as [`Self::end`], so the last is its end bit for bit.
-    /// Its own loop, so that the solvers' hot walk stays as it is.
-    pub(super) fn joints(&self, angles: &[f64]) -> Vec<DVec3> {
+    /// Every joint position, base first, end point last (one per link, plus the end), and the
+    /// end point: the same operations in the same order as [`Self::end`], so it is that end bit
+    /// for bit. Its own loop, so that the solvers' hot walk stays as it is.
+    pub(super) fn joints(&self, angles: &[f64]) -> (Vec<DVec3>, DVec3) {
         let mut r = [DVec3::X, DVec3::Y, DVec3::Z];
         let mut p = self.base;
         let mut joints = Vec::with_capacity(self.dofs.len() + 1);
@@ -142,7 +142,7 @@ impl Flat {
                 joints.push(p);
             }
         }
-        joints
+        (joints, p)
     }
 
     #[inline(always)]

@@ -459,8 +459,7 @@ fn solution(
     iterations: usize,
     stop: &IkStop,
 ) -> IkSolution {
-    let joints = flat.joints(&angles);
-    let end = joints.last().copied().unwrap_or(target);
+    let (joints, end) = flat.joints(&angles);
     let residual = (end - target).length();
     IkSolution {
         angles: Some(angles),
