@@ -345,7 +345,7 @@ impl CgarApp {
                 .frame(egui::Frame::central_panel(ui.style()).fill(egui::Color32::TRANSPARENT));
         }
         central.show(ui, |ui| match gfx {
-            Err(e) if scene.needs_gpu() => {
+            Err(e) if scene.info().needs_gpu => {
                 crate::scenes::error_label(ui, format!("no renderer: {e}"));
             }
             _ => scene.view(ui, gfx.ok()),
@@ -434,15 +434,16 @@ mod tests {
         {
             return;
         }
-        // each scene's main control, the value to set and the check on its state: its INFO
-        for scene in registry().iter().map(|s| s.info()) {
+        // each scene's main control, the value to set and the check on its state: its file's
+        // MAIN_CONTROL
+        for tests in crate::scenes::scene_tests() {
             let MainControl {
                 label,
                 value,
                 changed,
                 shows,
-            } = scene.main_control;
-            let scene = scene.name;
+            } = tests.main_control;
+            let scene = tests.name;
             let mut h = harness(scene);
             h.run_steps(3);
             assert_eq!(h.state().scene().info().name, scene);
@@ -513,50 +514,35 @@ mod tests {
         {
             return;
         }
-        // (scene, preset button, labels the panel must show afterwards): each scene file's
-        // preset_checks
-        let cases: Vec<(&str, &str, Vec<String>)> = registry()
-            .iter()
-            .flat_map(|s| {
-                let info = s.info();
-                (info.preset_checks)()
-                    .into_iter()
-                    .map(move |(button, labels)| (info.name, button, labels))
-            })
-            .collect();
-        let mut scenes_seen = std::collections::BTreeSet::new();
-        let mut presets_seen = std::collections::BTreeSet::new();
-        for (scene, button, labels) in &cases {
-            scenes_seen.insert(*scene);
-            let mut h = harness(scene);
-            h.run_steps(2);
-            assert!(
-                h.query_all(By::new().label_contains("Skript "))
-                    .next()
-                    .is_some(),
-                "{scene}: no section reference on the panel"
-            );
-            h.get_by_label(button).click();
-            // the IK scene converges over frames from the straight chain
-            h.run_steps(if *scene == "ik" { 40 } else { 3 });
-            for l in labels {
-                let found = match l.strip_prefix('~') {
-                    Some(part) => h.query_all(By::new().label_contains(part)).next().is_some(),
-                    None => h.query_by_label(l).is_some(),
-                };
-                assert!(found, "{scene} / {button}: the panel does not show {l:?}");
-            }
-            presets_seen.insert((*scene, *button));
-        }
-        // every preset button of every scene was pressed above
-        for s in crate::scenes::registry() {
-            for p in s.info().presets {
+        // every preset button of every scene, and the labels the panel must show afterwards:
+        // each scene file's `shows` (a preset without a case fails)
+        let scenes = registry();
+        let tests = crate::scenes::scene_tests();
+        assert_eq!(tests.len(), scenes.len());
+        for (t, scene) in tests.into_iter().zip(&scenes) {
+            assert_eq!(t.name, scene.info().name);
+            for p in scene.presets() {
+                let name = t.name;
+                let labels = (t.shows)(p.id)
+                    .unwrap_or_else(|| panic!("{name}: preset {} has no case", p.id));
+                let mut h = harness(name);
+                h.run_steps(2);
                 assert!(
-                    presets_seen.contains(&(s.info().name, p.label)),
-                    "{}: preset {} has no case",
-                    s.info().name,
-                    p.id
+                    h.query_all(By::new().label_contains("Skript "))
+                        .next()
+                        .is_some(),
+                    "{name}: no section reference on the panel"
                 );
+                h.get_by_label(p.label).click();
+                // the IK scene converges over frames from the straight chain
+                h.run_steps(if name == "ik" { 40 } else { 3 });
+                for l in &labels {
+                    let found = match l.strip_prefix('~') {
+                        Some(part) => h.query_all(By::new().label_contains(part)).next().is_some(),
+                        None => h.query_by_label(l).is_some(),
+                    };
+                    assert!(found, "{name} / {}: the panel does not show {l:?}", p.label);
+                }
             }
         }
         // clicking the arm picks the vertex under the pointer: its index and rest position move
@@ -616,11 +602,6 @@ mod tests {
         let omega = (1.0 / 60.0) * 0.5 / (1.25 / 12.0);
         let want = format!("ω = {omega:.4} rad/s");
         assert!(h.query_by_label(&want).is_some(), "no {want:?}");
-        let all: std::collections::BTreeSet<&str> = crate::scenes::registry()
-            .iter()
-            .map(|s| s.info().name)
-            .collect();
-        assert_eq!(scenes_seen, all, "a scene without a preset test");
     }
 
     /// The live AR scene draws its cube where the synthetic camera's *true* pose puts it

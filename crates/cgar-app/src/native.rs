@@ -103,7 +103,7 @@ fn scene_help() -> String {
     let list: Vec<String> = scenes::registry()
         .iter()
         .map(|s| {
-            let presets: Vec<&str> = s.info().presets.iter().map(|p| p.id).collect();
+            let presets: Vec<&str> = s.presets().iter().map(|p| p.id).collect();
             format!(
                 "  {:<12} {} (presets: {})",
                 s.info().name,
@@ -121,10 +121,10 @@ fn check_preset(scene: &str, id: &str) -> Result<(), AppError> {
     let Some(s) = registry.iter().find(|s| s.info().name == scene) else {
         return Err(AppError::setting(format!("there is no scene {scene:?}")));
     };
-    if s.info().presets.iter().any(|p| p.id == id) {
+    if s.presets().iter().any(|p| p.id == id) {
         return Ok(());
     }
-    let ids: Vec<&str> = s.info().presets.iter().map(|p| p.id).collect();
+    let ids: Vec<&str> = s.presets().iter().map(|p| p.id).collect();
     Err(AppError::setting(format!(
         "scene {scene} has no preset {id:?}; its presets are {}",
         ids.join(", ")

@@ -375,6 +375,9 @@ pub struct Content<'a> {
     pub overlay: Overlay<'a>,
     /// What a drag does. Default [`Orbit::Follow`].
     pub orbit: Orbit,
+    /// The view's size in points, the hint's line included; `None` (the default) fills the
+    /// space left in the `Ui`.
+    pub size: Option<egui::Vec2>,
 }
 
 impl<'a> Content<'a> {
@@ -385,7 +388,14 @@ impl<'a> Content<'a> {
             items,
             overlay: Overlay::default(),
             orbit: Orbit::Follow,
+            size: None,
         }
+    }
+
+    /// At this size (points) instead of the space left.
+    pub fn with_size(mut self, size: egui::Vec2) -> Self {
+        self.size = Some(size);
+        self
     }
 
     /// With drags left to the scene ([`Orbit::Manual`]) or to the camera.
@@ -432,16 +442,11 @@ impl Viewport3d {
         }
     }
 
-    /// The hint and reset button, then the view filling `size` (points, less the hint's line)
-    /// drawn with this viewport's camera on the standard background; a drag does what
-    /// `content.orbit` says.
-    pub fn show(
-        &mut self,
-        ui: &mut egui::Ui,
-        gfx: &Gfx,
-        size: egui::Vec2,
-        content: Content<'_>,
-    ) -> Shown {
+    /// The hint and reset button, then the view filling `content.size` (points, less the
+    /// hint's line; by default the space left) drawn with this viewport's camera on the
+    /// standard background; a drag does what `content.orbit` says.
+    pub fn show(&mut self, ui: &mut egui::Ui, gfx: &Gfx, content: Content<'_>) -> Shown {
+        let size = content.size.unwrap_or_else(|| ui.available_size());
         ui.horizontal(|ui| {
             if ui.small_button("Reset view").clicked() {
                 self.camera.reset();

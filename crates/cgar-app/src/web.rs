@@ -55,7 +55,7 @@ pub fn start() {
         let ids: Vec<&str> = registry
             .iter()
             .find(|s| s.info().name == scene)
-            .map(|s| s.info().presets.iter().map(|p| p.id).collect())
+            .map(|s| s.presets().iter().map(|p| p.id).collect())
             .unwrap_or_default();
         if !ids.contains(&id.as_str()) {
             fail(&format!(

@@ -15,6 +15,7 @@ use cgar_render::picking::PickScene;
 use cgar_render::renderer::{DrawItem, GpuMesh, Lights, Material, Overlay};
 use glam::{Mat4, Vec3, Vec4};
 
+use super::SceneInfo;
 use super::{Check, Lazy, fmt2, fmt3, vec3_row};
 use crate::gfx::Gfx;
 use crate::view3d::{BACKGROUND, Content, Frame3d, OrbitCamera, View3d, Viewport3d, default_light};
@@ -314,46 +315,43 @@ impl Default for CameraScene {
     }
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "camera",
-    title: "3.2 Camera pipeline",
-    section: "Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6",
-    presets: &[super::LECTURE],
-    opens: &[],
+impl super::SceneData for CameraScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("camera", "3.2 Camera pipeline")
+        .section("Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6")
+        .gpu();
+    const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[(super::LECTURE, |s| {
+        s.settings = CameraSettings::lecture_example();
+        // the observer looks at the example's scene around the moved cube
+        s.observer = Viewport3d::new(OrbitCamera::new(Vec3::new(3.5, 2.5, 0.0), 12.0, 1.2, 0.5));
+    })];
+    // the main control: the field of view; fovy 60° on 240 rows gives f = 120 / tan 30°.
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("fov °", 60.0, |s| s.settings.fov_deg == 60.0)
+            .showing(|| format!("focal f px = {:.3}", 120.0 / 30f64.to_radians().tan()));
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "fov °",
-        value: Some(60.0),
-        changed: |scene| {
-            super::downcast::<CameraScene>(scene).is_some_and(|s| s.settings.fov_deg == 60.0)
-        },
-        // fovy 60° on 240 rows: f = 120 / tan 30°
-        shows: Some(|| format!("focal f px = {:.3}", 120.0 / 30f64.to_radians().tan())),
-    },
-};
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        let f = 512.0 / 30f64.to_radians().tan();
+        let printed_px = 512.0 + f * 1.242 / 7.901;
+        Some(match preset {
+            // the running example (decision 11): M·p = (5, 3 + √2, 0), the camera point
+            // ((3 + 3√2)/√10, 0, (9 − √2)/√10), f = 512/tan 30°; the printed point's pixel
+            "lecture" => vec![
+                format!("p world = (5.000, {:.3}, 0.000)", 3.0 + 2f64.sqrt()),
+                format!(
+                    "p camera = ({:.3}, 0.000, {:.3})",
+                    (3.0 + 3.0 * 2f64.sqrt()) / 10f64.sqrt(),
+                    (9.0 - 2f64.sqrt()) / 10f64.sqrt()
+                ),
+                format!("focal f px = {f:.3}"),
+                format!("pixel of the printed p camera = ({printed_px:.3}, 384.000)"),
+            ],
+            _ => return None,
+        })
+    }
+}
 
 impl super::Scene for CameraScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        if id != "lecture" {
-            return false;
-        }
-        self.settings = CameraSettings::lecture_example();
-        // the observer looks at the example's scene around the moved cube
-        self.observer = Viewport3d::new(OrbitCamera::new(Vec3::new(3.5, 2.5, 0.0), 12.0, 1.2, 0.5));
-        true
-    }
-
-    fn needs_gpu(&self) -> bool {
-        true
-    }
-
     fn update(&mut self, gfx: Option<&Gfx>, _dt: f32) {
         if let Some(gfx) = gfx
             && let Ok(res) = self.resources.get_or_init(|| CameraResources::new(gfx))
@@ -539,11 +537,12 @@ impl super::Scene for CameraScene {
                 observer.show(
                     ui,
                     gfx,
-                    half - egui::vec2(0.0, 20.0),
-                    Content::new(&items).with_overlay(Overlay {
-                        lines: &lines,
-                        ..Default::default()
-                    }),
+                    Content::new(&items)
+                        .with_overlay(Overlay {
+                            lines: &lines,
+                            ..Default::default()
+                        })
+                        .with_size(half - egui::vec2(0.0, 20.0)),
                 );
             });
         });
@@ -591,30 +590,6 @@ fn nearest_vertex(
             da.total_cmp(&db)
         })
         .map(|p| (mesh, p))
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    let f = 512.0 / 30f64.to_radians().tan();
-    let printed_px = 512.0 + f * 1.242 / 7.901;
-    vec![
-        // the running example (decision 11): M·p = (5, 3 + √2, 0), the camera point
-        // ((3 + 3√2)/√10, 0, (9 − √2)/√10), f = 512/tan 30°; the printed point's pixel
-        (
-            "Lecture example",
-            vec![
-                format!("p world = (5.000, {:.3}, 0.000)", 3.0 + 2f64.sqrt()),
-                format!(
-                    "p camera = ({:.3}, 0.000, {:.3})",
-                    (3.0 + 3.0 * 2f64.sqrt()) / 10f64.sqrt(),
-                    (9.0 - 2f64.sqrt()) / 10f64.sqrt()
-                ),
-                format!("focal f px = {f:.3}"),
-                format!("pixel of the printed p camera = ({printed_px:.3}, 384.000)"),
-            ],
-        ),
-    ]
 }
 
 #[cfg(test)]

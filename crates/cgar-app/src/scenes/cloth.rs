@@ -14,6 +14,7 @@ use cgar_sim::cloth::{Cloth, ClothIntegrator, ClothParams, GridPlane};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::Lazy;
+use super::SceneInfo;
 use crate::gfx::Gfx;
 use crate::view3d::{Content, Orbit, OrbitCamera, Viewport3d};
 
@@ -358,54 +359,41 @@ impl Default for ClothScene {
     }
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "cloth",
-    title: "8.1.4 Cloth",
-    section: "Skript 8.1.4 (mass–spring cloth after [TPBF87]; implicit steps after [BW98])",
-    presets: &[
-        super::LECTURE,
-        super::Preset {
-            id: "implicit",
-            label: "implicit Euler [BW98]",
-        },
-    ],
-    opens: &[],
+impl super::SceneData for ClothScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("cloth", "8.1.4 Cloth")
+        .section("Skript 8.1.4 (mass–spring cloth after [TPBF87]; implicit steps after [BW98])")
+        .gpu();
+    const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| s.settings = ClothSettings::default()),
+        (
+            super::Preset::new("implicit", "implicit Euler [BW98]"),
+            |s| {
+                s.settings = ClothSettings::default();
+                s.settings.params.integrator = ClothIntegrator::Implicit;
+            },
+        ),
+    ];
+    // the main control: the structural stiffness.
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("k structural N/m", 2500.0, |s| {
+            s.settings.params.k_structural == 2500.0
+        });
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "k structural N/m",
-        value: Some(2500.0),
-        changed: |scene| {
-            super::downcast::<ClothScene>(scene)
-                .is_some_and(|s| s.settings.params.k_structural == 2500.0)
-        },
-        shows: None,
-    },
-};
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            "lecture" => vec![],
+            "implicit" => vec![],
+            _ => return None,
+        })
+    }
+
+    fn after_preset(&mut self) {
+        self.state = Lazy::Untried;
+    }
+}
 
 impl super::Scene for ClothScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        let mut s = ClothSettings::default();
-        match id {
-            "lecture" => {}
-            "implicit" => s.params.integrator = ClothIntegrator::Implicit,
-            _ => return false,
-        }
-        self.settings = s;
-        self.state = Lazy::Untried;
-        true
-    }
-
-    fn needs_gpu(&self) -> bool {
-        true
-    }
-
     fn animated(&self) -> bool {
         true
     }
@@ -528,11 +516,9 @@ impl super::Scene for ClothScene {
                 color: [1.0, 0.3, 0.2, 1.0],
             })
             .collect();
-        let size = ui.available_size();
         let shown = self.viewport.show(
             ui,
             gfx,
-            size,
             Content::new(&items)
                 .with_overlay(Overlay {
                     lines: &[],
@@ -597,15 +583,6 @@ fn drag_point(p: Vec3, ray: &Ray<Vec3>, facing: Vec3) -> Option<Vec3> {
         let t = (p - ray.origin).dot(normal) / denom;
         ray.origin + ray.direction * t
     })
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        ("Lecture example", vec![]),
-        ("implicit Euler [BW98]", vec![]),
-    ]
 }
 
 #[cfg(test)]

@@ -8,6 +8,7 @@ use cgar_math::coords::Camera2d;
 use cgar_math::matrix::CheckedInverse;
 use glam::{DMat3, DVec2, DVec3, Vec2};
 
+use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt_rows, fmt2};
 
 /// One 2D frame: origin and basis vectors, in Cartesian coordinates.
@@ -224,127 +225,6 @@ fn frame_ui(ui: &mut egui::Ui, name: &str, f: &mut Frame2) {
     }
 }
 
-/// The presets.
-pub const PRESETS: &[Preset] = &[
-    super::LECTURE,
-    Preset {
-        id: "3.3",
-        label: "Übung 3.3",
-    },
-    Preset {
-        id: "3.4",
-        label: "Übung 3.4",
-    },
-    Preset {
-        id: "3.5",
-        label: "Übung 3.5",
-    },
-];
-
-/// The parameter panel.
-pub fn coordinates_panel_ui(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
-    ui.heading("Coordinate systems (Skript 3.1)");
-    frame_ui(ui, "K1", &mut s.k1);
-    frame_ui(ui, "K2", &mut s.k2);
-    ui.separator();
-    super::dvec2_row(ui, "p in K1", &mut s.p_in_k1);
-    ui.label("2D camera (Übung 3.5): drag the eye (blue) and reference (yellow) points");
-    super::dvec2_row(ui, "eye", &mut s.eye);
-    super::dvec2_row(ui, "reference", &mut s.reference);
-    super::dvec2_row(ui, "p_c (camera)", &mut s.p_in_camera);
-    ui.separator();
-    super::checks_ui(ui, "Computed by cgar-math", &checks(s));
-}
-
-/// The canvas: both frames with their grids, the point, and the camera.
-pub fn coordinates_view(ui: &mut egui::Ui, s: &mut CoordinatesSettings) {
-    let (response, painter) =
-        ui.allocate_painter(ui.available_size(), egui::Sense::click_and_drag());
-    let canvas = Canvas {
-        rect: response.rect,
-        scale: 50.0,
-        center: Vec2::ZERO,
-    };
-    canvas.grid(&painter);
-    let to = |p: DVec2| canvas.to_screen(p.as_vec2());
-    for (f, col) in [
-        (&s.k1, egui::Color32::from_rgb(230, 90, 80)),
-        (&s.k2, egui::Color32::from_rgb(90, 200, 120)),
-    ] {
-        let t = f.world_from_frame();
-        let o = f.origin;
-        let (x, y) = (o + f.x_axis, o + f.y_axis);
-        painter.arrow(to(o), to(x) - to(o), egui::Stroke::new(2.5, col));
-        painter.arrow(
-            to(o),
-            to(y) - to(o),
-            egui::Stroke::new(2.5, col.gamma_multiply(0.7)),
-        );
-        // the frame's own grid lines through integer coordinates
-        for k in -3..=3 {
-            let k = k as f64;
-            let a = (t * DVec3::new(k, -3.0, 1.0)).truncate();
-            let b = (t * DVec3::new(k, 3.0, 1.0)).truncate();
-            painter.line_segment(
-                [to(a), to(b)],
-                egui::Stroke::new(0.5, col.gamma_multiply(0.35)),
-            );
-            let a = (t * DVec3::new(-3.0, k, 1.0)).truncate();
-            let b = (t * DVec3::new(3.0, k, 1.0)).truncate();
-            painter.line_segment(
-                [to(a), to(b)],
-                egui::Stroke::new(0.5, col.gamma_multiply(0.35)),
-            );
-        }
-    }
-    if let Ok(r) = s.compute() {
-        painter.circle_filled(to(r.p_in_world), 6.0, egui::Color32::WHITE);
-        painter.text(
-            to(r.p_in_world) + egui::vec2(8.0, -8.0),
-            egui::Align2::LEFT_BOTTOM,
-            format!(
-                "p: K1 ({:.2}, {:.2}), K2 ({:.2}, {:.2})",
-                s.p_in_k1.x, s.p_in_k1.y, r.p_in_k2.x, r.p_in_k2.y
-            ),
-            egui::FontId::proportional(14.0),
-            egui::Color32::WHITE,
-        );
-    }
-    // the 2D camera: eye, view direction and its x axis, the point it sees; drag the handles
-    if let Ok(cam) = Camera2d::look_at(s.eye, s.reference) {
-        painter.circle_filled(
-            to(cam.to_world(s.p_in_camera)),
-            5.0,
-            egui::Color32::from_rgb(200, 120, 240),
-        );
-        let w = cam.world_from_camera();
-        let xc = (w * DVec3::new(1.0, 0.0, 0.0)).truncate();
-        let yc = (w * DVec3::new(0.0, 1.0, 0.0)).truncate();
-        painter.arrow(
-            to(s.eye),
-            (to(s.eye + yc) - to(s.eye)) * 1.5,
-            egui::Stroke::new(2.0, egui::Color32::LIGHT_BLUE),
-        );
-        painter.arrow(
-            to(s.eye),
-            to(s.eye + xc) - to(s.eye),
-            egui::Stroke::new(2.0, egui::Color32::from_rgb(120, 140, 255)),
-        );
-    }
-    painter.circle_filled(to(s.eye), 7.0, egui::Color32::LIGHT_BLUE);
-    painter.circle_filled(to(s.reference), 6.0, egui::Color32::YELLOW);
-    if let Some(pos) = response.interact_pointer_pos()
-        && response.dragged()
-    {
-        let w = canvas.to_world(pos).as_dvec2();
-        if (w - s.eye).length() < (w - s.reference).length() {
-            s.eye = w;
-        } else {
-            s.reference = w;
-        }
-    }
-}
-
 /// Scene 3.1: coordinate systems and the change of basis (Skript 3.1).
 #[derive(Default)]
 pub struct CoordinatesScene {
@@ -352,95 +232,154 @@ pub struct CoordinatesScene {
     pub settings: CoordinatesSettings,
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "coordinates",
-    title: "3.1 Coordinate systems",
-    section: "Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.3–3.5",
-    presets: PRESETS,
-    opens: &[],
-    #[cfg(test)]
-    preset_checks,
-    #[cfg(test)]
-    main_control: super::MainControl {
-        label: "K2 x axis",
-        value: Some(2.5),
-        changed: |scene| {
-            super::downcast::<CoordinatesScene>(scene)
-                .is_some_and(|s| s.settings.k2.x_axis.x == 2.5)
-        },
-        // T₂ = (2.5 1; −1 1), det 3.5: T₂⁻¹ = (1 −1; 1 2.5)/3.5
-        shows: Some(|| {
-            format!(
-                "T₂⁻¹ = [[{:.3}, {:.3}], [{:.3}, {:.3}]]",
-                1.0 / 3.5,
-                -1.0 / 3.5,
-                1.0 / 3.5,
-                2.5 / 3.5
-            )
+impl super::SceneData for CoordinatesScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("coordinates", "3.1 Coordinate systems")
+        .section("Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.3–3.5");
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| {
+            s.settings = CoordinatesSettings::example_1()
         }),
-    },
-};
-
-impl super::Scene for CoordinatesScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        self.settings = match id {
-            "lecture" => CoordinatesSettings::example_1(),
-            "3.3" => CoordinatesSettings::exercise_3_3(),
-            "3.4" => CoordinatesSettings::exercise_3_4(),
-            "3.5" => CoordinatesSettings::exercise_3_5(),
-            _ => return false,
-        };
-        true
-    }
-
-    fn panel(&mut self, ui: &mut egui::Ui) {
-        coordinates_panel_ui(ui, &mut self.settings);
-    }
-
-    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
-        coordinates_view(ui, &mut self.settings);
-    }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    let h2 = 0.5f64.sqrt();
-    vec![
-        // Beispiel 1: T₁(1, 1) = (0, 2), T₂⁻¹ = ½(1 −1; 1 1), v₂ = (−1, 1)
-        (
-            "Lecture example",
-            vec![
+        (Preset::new("3.3", "Übung 3.3"), |s| {
+            s.settings = CoordinatesSettings::exercise_3_3()
+        }),
+        (Preset::new("3.4", "Übung 3.4"), |s| {
+            s.settings = CoordinatesSettings::exercise_3_4()
+        }),
+        (Preset::new("3.5", "Übung 3.5"), |s| {
+            s.settings = CoordinatesSettings::exercise_3_5()
+        }),
+    ];
+    // the main control: K2's x axis; T₂ = (2.5 1; −1 1), det 3.5, so T₂⁻¹ = (1 −1; 1 2.5)/3.5.
+    #[cfg(test)]
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("K2 x axis", 2.5, |s| s.settings.k2.x_axis.x == 2.5)
+            .showing(|| {
+                format!(
+                    "T₂⁻¹ = [[{:.3}, {:.3}], [{:.3}, {:.3}]]",
+                    1.0 / 3.5,
+                    -1.0 / 3.5,
+                    1.0 / 3.5,
+                    2.5 / 3.5
+                )
+            });
+    #[cfg(test)]
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // Beispiel 1: T₁(1, 1) = (0, 2), T₂⁻¹ = ½(1 −1; 1 1), v₂ = (−1, 1)
+            "lecture" => vec![
                 "p in K = (0.000, 2.000)".into(),
                 "p in K2 = (-1.000, 1.000)".into(),
                 "T₂⁻¹ = [[0.500, -0.500], [0.500, 0.500]]".into(),
             ],
-        ),
-        // Übung 3.3 (decision 13): T₁ = A⁻¹ = (4 2; −1 3)
-        (
-            "Übung 3.3",
-            vec!["T₁ = [[4.000, 2.000], [-1.000, 3.000]]".into()],
-        ),
-        // Übung 3.4: M = (4/3)(1 −½; −½ 1)(1 2; 1 3) = (⅔ ⅔; ⅔ 8/3)
-        (
-            "Übung 3.4",
-            vec!["M = T₂⁻¹·T₁ = [[0.667, 0.667], [0.667, 2.667]]".into()],
-        ),
-        // Übung 3.5: (3, 3) + ¼(√½, −√½) + (√½, √½)
-        (
-            "Übung 3.5",
-            vec![format!(
-                "p_c in world = ({:.3}, {:.3})",
-                3.0 + 1.25 * h2,
-                3.0 + 0.75 * h2
-            )],
-        ),
-    ]
+            // Übung 3.3 (decision 13): T₁ = A⁻¹ = (4 2; −1 3)
+            "3.3" => vec!["T₁ = [[4.000, 2.000], [-1.000, 3.000]]".into()],
+            // Übung 3.4: M = (4/3)(1 −½; −½ 1)(1 2; 1 3) = (⅔ ⅔; ⅔ 8/3)
+            "3.4" => vec!["M = T₂⁻¹·T₁ = [[0.667, 0.667], [0.667, 2.667]]".into()],
+            // Übung 3.5: (3, 3) + ¼(√½, −√½) + (√½, √½) = (3 + 1.25·0.70711, 3 + 0.75·0.70711)
+            "3.5" => vec!["p_c in world = (3.884, 3.530)".into()],
+            _ => return None,
+        })
+    }
+}
+
+impl super::Scene for CoordinatesScene {
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Coordinate systems (Skript 3.1)");
+        frame_ui(ui, "K1", &mut s.k1);
+        frame_ui(ui, "K2", &mut s.k2);
+        ui.separator();
+        super::dvec2_row(ui, "p in K1", &mut s.p_in_k1);
+        ui.label("2D camera (Übung 3.5): drag the eye (blue) and reference (yellow) points");
+        super::dvec2_row(ui, "eye", &mut s.eye);
+        super::dvec2_row(ui, "reference", &mut s.reference);
+        super::dvec2_row(ui, "p_c (camera)", &mut s.p_in_camera);
+        ui.separator();
+        super::checks_ui(ui, "Computed by cgar-math", &checks(s));
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        let s = &mut self.settings;
+        let (response, painter, canvas) =
+            Canvas::allocate(ui, 50.0, Vec2::ZERO, egui::Sense::click_and_drag());
+        let to = |p: DVec2| canvas.to_screen(p.as_vec2());
+        for (f, col) in [
+            (&s.k1, egui::Color32::from_rgb(230, 90, 80)),
+            (&s.k2, egui::Color32::from_rgb(90, 200, 120)),
+        ] {
+            let t = f.world_from_frame();
+            let o = f.origin;
+            let (x, y) = (o + f.x_axis, o + f.y_axis);
+            painter.arrow(to(o), to(x) - to(o), egui::Stroke::new(2.5, col));
+            painter.arrow(
+                to(o),
+                to(y) - to(o),
+                egui::Stroke::new(2.5, col.gamma_multiply(0.7)),
+            );
+            // the frame's own grid lines through integer coordinates
+            for k in -3..=3 {
+                let k = k as f64;
+                let a = (t * DVec3::new(k, -3.0, 1.0)).truncate();
+                let b = (t * DVec3::new(k, 3.0, 1.0)).truncate();
+                painter.line_segment(
+                    [to(a), to(b)],
+                    egui::Stroke::new(0.5, col.gamma_multiply(0.35)),
+                );
+                let a = (t * DVec3::new(-3.0, k, 1.0)).truncate();
+                let b = (t * DVec3::new(3.0, k, 1.0)).truncate();
+                painter.line_segment(
+                    [to(a), to(b)],
+                    egui::Stroke::new(0.5, col.gamma_multiply(0.35)),
+                );
+            }
+        }
+        if let Ok(r) = s.compute() {
+            painter.circle_filled(to(r.p_in_world), 6.0, egui::Color32::WHITE);
+            painter.text(
+                to(r.p_in_world) + egui::vec2(8.0, -8.0),
+                egui::Align2::LEFT_BOTTOM,
+                format!(
+                    "p: K1 ({:.2}, {:.2}), K2 ({:.2}, {:.2})",
+                    s.p_in_k1.x, s.p_in_k1.y, r.p_in_k2.x, r.p_in_k2.y
+                ),
+                egui::FontId::proportional(14.0),
+                egui::Color32::WHITE,
+            );
+        }
+        // the 2D camera: eye, view direction and its x axis, the point it sees; drag the handles
+        if let Ok(cam) = Camera2d::look_at(s.eye, s.reference) {
+            painter.circle_filled(
+                to(cam.to_world(s.p_in_camera)),
+                5.0,
+                egui::Color32::from_rgb(200, 120, 240),
+            );
+            let w = cam.world_from_camera();
+            let xc = (w * DVec3::new(1.0, 0.0, 0.0)).truncate();
+            let yc = (w * DVec3::new(0.0, 1.0, 0.0)).truncate();
+            painter.arrow(
+                to(s.eye),
+                (to(s.eye + yc) - to(s.eye)) * 1.5,
+                egui::Stroke::new(2.0, egui::Color32::LIGHT_BLUE),
+            );
+            painter.arrow(
+                to(s.eye),
+                to(s.eye + xc) - to(s.eye),
+                egui::Stroke::new(2.0, egui::Color32::from_rgb(120, 140, 255)),
+            );
+        }
+        painter.circle_filled(to(s.eye), 7.0, egui::Color32::LIGHT_BLUE);
+        painter.circle_filled(to(s.reference), 6.0, egui::Color32::YELLOW);
+        if let Some(pos) = response.interact_pointer_pos()
+            && response.dragged()
+        {
+            let w = canvas.to_world(pos).as_dvec2();
+            if (w - s.eye).length() < (w - s.reference).length() {
+                s.eye = w;
+            } else {
+                s.reference = w;
+            }
+        }
+    }
 }
 
 #[cfg(test)]

@@ -9,6 +9,7 @@ use cgar_math::curves::{
 };
 use glam::Vec2;
 
+use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt2};
 
 /// Which curve.
@@ -183,134 +184,6 @@ const BASIS_NAMES: [&str; 11] = [
     "b10+(λ)",
 ];
 
-/// The presets.
-pub const PRESETS: &[Preset] = &[
-    super::LECTURE,
-    Preset {
-        id: "4.1",
-        label: "Übung 4.1",
-    },
-];
-
-/// The parameter panel.
-pub fn curves_panel_ui(ui: &mut egui::Ui, s: &mut CurvesSettings) {
-    ui.heading("Curves (Skript 4.1)");
-    ui.label("f(λ) = Σ v_i · b_i(λ). Drag the control points.");
-    for (kind, name) in CurveKind::ALL {
-        ui.radio_value(&mut s.kind, kind, name);
-    }
-    ui.add(egui::Slider::new(&mut s.lambda, 0.0..=1.0).text("λ (of the range)"));
-    ui.add(egui::Slider::new(&mut s.samples, 2..=500).text("samples"));
-    ui.horizontal(|ui| {
-        if ui.button("add point").clicked() {
-            let last = s.points.last().copied().unwrap_or(Vec2::ZERO);
-            s.points.push(last + Vec2::new(0.7, 0.3));
-        }
-        if ui.button("remove point").clicked() && s.points.len() > 2 {
-            s.points.pop();
-        }
-    });
-    let used = s.used_points();
-    if used < s.points.len() {
-        ui.label(format!("This basis uses the first {used} points."));
-    }
-    ui.separator();
-    super::checks_ui(ui, "Computed by cgar-math", &s.checks());
-    ui.label("Basis functions b_i over the range (the line marks λ):");
-    let (resp, painter) = ui.allocate_painter(
-        egui::vec2(ui.available_width(), 110.0),
-        egui::Sense::hover(),
-    );
-    let r = resp.rect.shrink(4.0);
-    painter.rect_stroke(
-        resp.rect,
-        0.0,
-        egui::Stroke::new(1.0, egui::Color32::from_gray(70)),
-        egui::StrokeKind::Inside,
-    );
-    let max = s.max_parameter();
-    // plotted between −0.25 and 1.25 (Hermite and λ² weights leave 0..1)
-    let y = |w: f32| r.bottom() - (w + 0.25) / 1.5 * r.height();
-    // every basis function at 81 parameters, each sample evaluated once for all of them
-    let samples: Vec<(f32, Vec<f32>)> = (0..=80)
-        .filter_map(|k| {
-            let l = k as f32 / 80.0;
-            Some((l, s.basis(l * max).ok()?))
-        })
-        .collect();
-    for i in 0..used {
-        let hue = i as f32 / used.max(1) as f32;
-        let color: egui::Color32 = egui::ecolor::Hsva::new(hue, 0.7, 0.9, 1.0).into();
-        let pts: Vec<egui::Pos2> = samples
-            .iter()
-            .filter_map(|(l, b)| Some(egui::pos2(r.left() + l * r.width(), y(*b.get(i)?))))
-            .collect();
-        painter.add(egui::Shape::line(pts, egui::Stroke::new(1.5, color)));
-    }
-    let x = r.left() + s.lambda * r.width();
-    painter.line_segment(
-        [egui::pos2(x, r.top()), egui::pos2(x, r.bottom())],
-        egui::Stroke::new(1.0, egui::Color32::WHITE),
-    );
-}
-
-/// The canvas.
-pub fn curves_view(ui: &mut egui::Ui, s: &mut CurvesSettings) {
-    let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::drag());
-    let canvas = Canvas {
-        rect: response.rect,
-        scale: 70.0,
-        center: Vec2::ZERO,
-    };
-    canvas.grid(&painter);
-    if let Some(p) = response
-        .interact_pointer_pos()
-        .filter(|_| response.dragged())
-    {
-        let q = canvas.to_world(p);
-        if let Some(nearest) = s
-            .points
-            .iter_mut()
-            .min_by(|a, b| (**a - q).length().total_cmp(&(**b - q).length()))
-        {
-            *nearest = q;
-        }
-    }
-    let poly: Vec<egui::Pos2> = s.points.iter().map(|p| canvas.to_screen(*p)).collect();
-    painter.add(egui::Shape::line(
-        poly.clone(),
-        egui::Stroke::new(1.0, egui::Color32::from_gray(130)),
-    ));
-    for p in &poly {
-        painter.circle_filled(*p, 5.0, egui::Color32::WHITE);
-    }
-    if let Ok(f) = s.eval(s.lambda * s.max_parameter()) {
-        painter.circle_filled(
-            canvas.to_screen(f),
-            6.0,
-            egui::Color32::from_rgb(240, 220, 90),
-        );
-    }
-    match s.polyline() {
-        Ok(curve) => {
-            let pts = curve.iter().map(|p| canvas.to_screen(*p)).collect();
-            painter.add(egui::Shape::line(
-                pts,
-                egui::Stroke::new(2.5, egui::Color32::from_rgb(250, 160, 60)),
-            ));
-        }
-        Err(e) => {
-            painter.text(
-                response.rect.center(),
-                egui::Align2::CENTER_CENTER,
-                e,
-                egui::FontId::proportional(16.0),
-                egui::Color32::LIGHT_RED,
-            );
-        }
-    }
-}
-
 /// Scene 4: curves and their basis functions (Skript 4.1).
 #[derive(Default)]
 pub struct CurvesScene {
@@ -318,77 +191,166 @@ pub struct CurvesScene {
     pub settings: CurvesSettings,
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "curves",
-    title: "4 Curves",
-    section: "Skript 4.1, Übung 4.1",
-    presets: PRESETS,
-    opens: &[],
+impl super::SceneData for CurvesScene {
+    const INFO: &'static SceneInfo =
+        &SceneInfo::new("curves", "4 Curves").section("Skript 4.1, Übung 4.1");
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| {
+            s.settings = CurvesSettings::example(CurveKind::Linear)
+        }),
+        (Preset::new("4.1", "Übung 4.1"), |s| {
+            s.settings = CurvesSettings::example(CurveKind::Squared)
+        }),
+    ];
+    // the main control: the number of samples.
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("samples", 42.0, |s| s.settings.samples == 42);
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "samples",
-        value: Some(42.0),
-        changed: |scene| {
-            super::downcast::<CurvesScene>(scene).is_some_and(|s| s.settings.samples == 42)
-        },
-        shows: None,
-    },
-};
-
-impl super::Scene for CurvesScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        let kind = match id {
-            "lecture" => CurveKind::Linear,
-            "4.1" => CurveKind::Squared,
-            _ => return false,
-        };
-        self.settings = CurvesSettings {
-            points: vec![Vec2::new(-2.0, -1.0), Vec2::new(2.0, 1.0)],
-            kind,
-            samples: 200,
-            lambda: 0.5,
-        };
-        true
-    }
-
-    fn panel(&mut self, ui: &mut egui::Ui) {
-        curves_panel_ui(ui, &mut self.settings);
-    }
-
-    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
-        curves_view(ui, &mut self.settings);
-    }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        // Skript 4.1: the mean at λ = ½; Übung 4.1: ¾v₀ + ¼v₁ for v = (−2, −1), (2, 1)
-        (
-            "Lecture example",
-            vec![
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // Skript 4.1: the mean at λ = ½; Übung 4.1: ¾v₀ + ¼v₁ for v = (−2, −1), (2, 1)
+            "lecture" => vec![
                 "f(λ) = (0.000, 0.000)".into(),
                 "b0(λ) = 0.5000".into(),
                 "b1(λ) = 0.5000".into(),
             ],
-        ),
-        (
-            "Übung 4.1",
-            vec![
+            "4.1" => vec![
                 "f(λ) = (-1.000, -0.500)".into(),
                 "b0(λ) = 0.7500".into(),
                 "b1(λ) = 0.2500".into(),
             ],
-        ),
-    ]
+            _ => return None,
+        })
+    }
+}
+
+impl CurvesSettings {
+    /// The lecture's two points (−2, −1) and (2, 1) under the basis `kind`.
+    fn example(kind: CurveKind) -> Self {
+        Self {
+            points: vec![Vec2::new(-2.0, -1.0), Vec2::new(2.0, 1.0)],
+            kind,
+            samples: 200,
+            lambda: 0.5,
+        }
+    }
+}
+
+impl super::Scene for CurvesScene {
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Curves (Skript 4.1)");
+        ui.label("f(λ) = Σ v_i · b_i(λ). Drag the control points.");
+        for (kind, name) in CurveKind::ALL {
+            ui.radio_value(&mut s.kind, kind, name);
+        }
+        ui.add(egui::Slider::new(&mut s.lambda, 0.0..=1.0).text("λ (of the range)"));
+        ui.add(egui::Slider::new(&mut s.samples, 2..=500).text("samples"));
+        ui.horizontal(|ui| {
+            if ui.button("add point").clicked() {
+                let last = s.points.last().copied().unwrap_or(Vec2::ZERO);
+                s.points.push(last + Vec2::new(0.7, 0.3));
+            }
+            if ui.button("remove point").clicked() && s.points.len() > 2 {
+                s.points.pop();
+            }
+        });
+        let used = s.used_points();
+        if used < s.points.len() {
+            ui.label(format!("This basis uses the first {used} points."));
+        }
+        ui.separator();
+        super::checks_ui(ui, "Computed by cgar-math", &s.checks());
+        ui.label("Basis functions b_i over the range (the line marks λ):");
+        let (resp, painter) = ui.allocate_painter(
+            egui::vec2(ui.available_width(), 110.0),
+            egui::Sense::hover(),
+        );
+        let r = resp.rect.shrink(4.0);
+        painter.rect_stroke(
+            resp.rect,
+            0.0,
+            egui::Stroke::new(1.0, egui::Color32::from_gray(70)),
+            egui::StrokeKind::Inside,
+        );
+        let max = s.max_parameter();
+        // plotted between −0.25 and 1.25 (Hermite and λ² weights leave 0..1)
+        let y = |w: f32| r.bottom() - (w + 0.25) / 1.5 * r.height();
+        // every basis function at 81 parameters, each sample evaluated once for all of them
+        let samples: Vec<(f32, Vec<f32>)> = (0..=80)
+            .filter_map(|k| {
+                let l = k as f32 / 80.0;
+                Some((l, s.basis(l * max).ok()?))
+            })
+            .collect();
+        for i in 0..used {
+            let hue = i as f32 / used.max(1) as f32;
+            let color: egui::Color32 = egui::ecolor::Hsva::new(hue, 0.7, 0.9, 1.0).into();
+            let pts: Vec<egui::Pos2> = samples
+                .iter()
+                .filter_map(|(l, b)| Some(egui::pos2(r.left() + l * r.width(), y(*b.get(i)?))))
+                .collect();
+            painter.add(egui::Shape::line(pts, egui::Stroke::new(1.5, color)));
+        }
+        let x = r.left() + s.lambda * r.width();
+        painter.line_segment(
+            [egui::pos2(x, r.top()), egui::pos2(x, r.bottom())],
+            egui::Stroke::new(1.0, egui::Color32::WHITE),
+        );
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        let s = &mut self.settings;
+        let (response, painter, canvas) =
+            Canvas::allocate(ui, 70.0, Vec2::ZERO, egui::Sense::drag());
+        if let Some(p) = response
+            .interact_pointer_pos()
+            .filter(|_| response.dragged())
+        {
+            let q = canvas.to_world(p);
+            if let Some(nearest) = s
+                .points
+                .iter_mut()
+                .min_by(|a, b| (**a - q).length().total_cmp(&(**b - q).length()))
+            {
+                *nearest = q;
+            }
+        }
+        let poly: Vec<egui::Pos2> = s.points.iter().map(|p| canvas.to_screen(*p)).collect();
+        painter.add(egui::Shape::line(
+            poly.clone(),
+            egui::Stroke::new(1.0, egui::Color32::from_gray(130)),
+        ));
+        for p in &poly {
+            painter.circle_filled(*p, 5.0, egui::Color32::WHITE);
+        }
+        if let Ok(f) = s.eval(s.lambda * s.max_parameter()) {
+            painter.circle_filled(
+                canvas.to_screen(f),
+                6.0,
+                egui::Color32::from_rgb(240, 220, 90),
+            );
+        }
+        match s.polyline() {
+            Ok(curve) => {
+                let pts = curve.iter().map(|p| canvas.to_screen(*p)).collect();
+                painter.add(egui::Shape::line(
+                    pts,
+                    egui::Stroke::new(2.5, egui::Color32::from_rgb(250, 160, 60)),
+                ));
+            }
+            Err(e) => {
+                painter.text(
+                    response.rect.center(),
+                    egui::Align2::CENTER_CENTER,
+                    e,
+                    egui::FontId::proportional(16.0),
+                    egui::Color32::LIGHT_RED,
+                );
+            }
+        }
+    }
 }
 
 #[cfg(test)]
@@ -422,7 +384,7 @@ mod tests {
     #[test]
     fn the_lecture_bases_at_one_half() {
         let mut s = CurvesScene::default();
-        use super::super::Scene;
+        use super::super::SceneMeta;
         s.load_preset("lecture");
         let (v0, v1) = (s.settings.points[0], s.settings.points[1]);
         assert!((s.settings.eval(0.5).unwrap() - (v0 + v1) / 2.0).length() < 1e-6);

@@ -6,6 +6,7 @@ use crate::error::AppError;
 use cgar_sim::deformable::{DeformableBody, ShapeMatchingParams};
 use glam::{Vec2, Vec3};
 
+use super::SceneInfo;
 use super::{Canvas, Lazy};
 
 /// Settings of the deformables scene: the library's parameters and the scene's own.
@@ -96,45 +97,36 @@ pub struct DeformablesScene {
     pub state: Lazy<DeformablesState>,
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "deformables",
-    title: "8.3 Deformables",
-    section: "Skript 8.3 (mesh-free deformables of particles; shape matching, Müller et al. 2005)",
-    presets: &[super::LECTURE],
-    opens: &[],
+impl super::SceneData for DeformablesScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("deformables", "8.3 Deformables").section(
+        "Skript 8.3 (mesh-free deformables of particles; shape matching, Müller et al. 2005)",
+    );
+    const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[(super::LECTURE, |s| {
+        s.settings = DeformablesSettings::default()
+    })];
+    // the main control: the stiffness, which must reach the body being simulated.
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("stiffness α", 0.7, |s| {
+            (s.settings.params.stiffness - 0.7).abs() < 1e-6
+                && s.state
+                    .get()
+                    .is_some_and(|st| (st.body.params.stiffness - 0.7).abs() < 1e-6)
+        });
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "stiffness α",
-        value: Some(0.7),
-        changed: |scene| {
-            super::downcast::<DeformablesScene>(scene).is_some_and(|s| {
-                (s.settings.params.stiffness - 0.7).abs() < 1e-6
-                    && s.state
-                        .get()
-                        .is_some_and(|st| (st.body.params.stiffness - 0.7).abs() < 1e-6)
-            })
-        },
-        shows: None,
-    },
-};
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            "lecture" => vec![],
+            _ => return None,
+        })
+    }
+
+    fn after_preset(&mut self) {
+        self.state = Lazy::Untried;
+    }
+}
 
 impl super::Scene for DeformablesScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        if id != "lecture" {
-            return false;
-        }
-        self.settings = DeformablesSettings::default();
-        self.state = Lazy::Untried;
-        true
-    }
-
     fn animated(&self) -> bool {
         true
     }
@@ -181,14 +173,8 @@ impl super::Scene for DeformablesScene {
         let Some(st) = self.state.get_mut() else {
             return;
         };
-        let (response, painter) =
-            ui.allocate_painter(ui.available_size(), egui::Sense::click_and_drag());
-        let canvas = Canvas {
-            rect: response.rect,
-            scale: 80.0,
-            center: Vec2::new(0.0, 1.5),
-        };
-        canvas.grid(&painter);
+        let (response, painter, canvas) =
+            Canvas::allocate(ui, 80.0, Vec2::new(0.0, 1.5), egui::Sense::click_and_drag());
         let left = canvas.to_screen(Vec2::new(-20.0, 0.0));
         let right = canvas.to_screen(Vec2::new(20.0, 0.0));
         painter.line_segment(
@@ -219,12 +205,6 @@ impl super::Scene for DeformablesScene {
             st.poke(canvas.to_world(pos), self.settings.poke);
         }
     }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![("Lecture example", vec![])]
 }
 
 #[cfg(test)]

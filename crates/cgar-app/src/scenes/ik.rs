@@ -10,6 +10,7 @@ use cgar_sim::anim::ik::{
 use glam::{DVec3, Vec2};
 
 use super::Canvas;
+use super::SceneInfo;
 
 /// Settings of the IK scene: the chain, the target, and cgar-sim's solver value (the method
 /// with its parameters and stopping rule), which the controls edit in place.
@@ -283,56 +284,44 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
     );
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "ik",
-    title: "6.3 Inverse kinematics",
-    section: "Skript 6.3–6.3.1 (the two-bone chain, ε(α, β), gradient descent, difference quotient)",
-    presets: &[
-        super::LECTURE,
-        super::Preset {
-            id: "planar",
-            label: "planar chain, 4 links",
-        },
-    ],
-    opens: &[],
+impl super::SceneData for IkScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("ik", "6.3 Inverse kinematics").section(
+        "Skript 6.3–6.3.1 (the two-bone chain, ε(α, β), gradient descent, difference quotient)",
+    );
+    const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| s.settings = IkSettings::lecture()),
+        (super::Preset::new("planar", "planar chain, 4 links"), |s| {
+            s.settings = IkSettings::default()
+        }),
+    ];
+    // the main control: the number of links, which must reach the chain's angles.
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("links", 7.0, |s| {
+            s.settings.links == 7 && s.angles.len() == 7
+        });
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "links",
-        value: Some(7.0),
-        changed: |scene| {
-            super::downcast::<IkScene>(scene)
-                .is_some_and(|s| s.settings.links == 7 && s.angles.len() == 7)
-        },
-        shows: None,
-    },
-};
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // the lecture's chain reaches its target only at α = 30°, β = 60°
+            "lecture" => vec!["α = 30.00°".into(), "β = 60.00°".into()],
+            "planar" => vec!["~residual = ".into()],
+            _ => return None,
+        })
+    }
+
+    fn after_preset(&mut self) {
+        let joints = if self.settings.lecture_chain {
+            2
+        } else {
+            self.settings.links
+        };
+        self.angles = vec![0.0; joints];
+        self.last = None;
+    }
+}
 
 impl super::Scene for IkScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        self.settings = match id {
-            "lecture" => IkSettings::lecture(),
-            "planar" => IkSettings::default(),
-            _ => return false,
-        };
-        self.angles = vec![
-            0.0;
-            if self.settings.lecture_chain {
-                2
-            } else {
-                self.settings.links
-            }
-        ];
-        self.last = None;
-        true
-    }
-
     fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, _dt: f32) {
         self.last = Some(self.solve());
     }
@@ -395,13 +384,8 @@ impl super::Scene for IkScene {
     }
 
     fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
-        let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::drag());
-        let canvas = Canvas {
-            rect: response.rect,
-            scale: 60.0,
-            center: Vec2::new(1.0, 0.5),
-        };
-        canvas.grid(&painter);
+        let (response, painter, canvas) =
+            Canvas::allocate(ui, 60.0, Vec2::new(1.0, 0.5), egui::Sense::drag());
         if let Some(p) = response
             .interact_pointer_pos()
             .filter(|_| response.dragged())
@@ -450,19 +434,6 @@ impl super::Scene for IkScene {
             );
         }
     }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        // the lecture's chain reaches its target only at α = 30°, β = 60°
-        (
-            "Lecture example",
-            vec!["α = 30.00°".into(), "β = 60.00°".into()],
-        ),
-        ("planar chain, 4 links", vec!["~residual = ".into()]),
-    ]
 }
 
 #[cfg(test)]
@@ -520,7 +491,7 @@ mod tests {
     /// ∂f/∂α = a_y × f, ∂f/∂β = a_z × (f − p₁) at δ = 0).
     #[test]
     fn the_lecture_chain_by_hand() {
-        use super::super::Scene;
+        use super::super::{Scene, SceneMeta};
         let mut scene = IkScene::default();
         assert!(scene.load_preset("lecture"));
         for _ in 0..50 {

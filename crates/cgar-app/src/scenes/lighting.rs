@@ -11,6 +11,7 @@ use cgar_render::texture::{Filter, GpuTexture, mip_chain};
 use glam::{Mat4, Vec3, Vec4};
 
 use super::Lazy;
+use super::SceneInfo;
 use crate::gfx::Gfx;
 use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
@@ -167,49 +168,44 @@ impl Default for LightingScene {
     }
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "lighting",
-    title: "5 Lighting and textures",
-    section: "Skript 5 (a heading in the text; Phong/Blinn-Phong and filtering as the field has them, decision 10)",
-    presets: &[
-        super::LECTURE,
-        super::Preset {
-            id: "grazing",
-            label: "grazing view, trilinear",
-        },
-        super::Preset {
-            id: "anisotropic",
-            label: "grazing view, anisotropic",
-        },
-    ],
-    opens: &[super::Opens::Models],
+impl super::SceneData for LightingScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("lighting", "5 Lighting and textures")
+        .section(
+            "Skript 5 (a heading in the text; Phong/Blinn-Phong and filtering as the field has them, decision 10)",
+        )
+        .opens(&[super::Opens::Models])
+        .gpu();
+    const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| s.set(Filter::Trilinear, 0.35)),
+        (
+            super::Preset::new("grazing", "grazing view, trilinear"),
+            |s| s.set(Filter::Trilinear, 0.06),
+        ),
+        (
+            super::Preset::new("anisotropic", "grazing view, anisotropic"),
+            |s| s.set(Filter::Anisotropic, 0.06),
+        ),
+    ];
+    // the main control: the shininess.
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("shininess n", 100.0, |s| {
+            s.settings.material.shininess == 100.0
+        });
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "shininess n",
-        value: Some(100.0),
-        changed: |scene| {
-            super::downcast::<LightingScene>(scene)
-                .is_some_and(|s| s.settings.material.shininess == 100.0)
-        },
-        shows: None,
-    },
-};
-
-impl super::Scene for LightingScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            "anisotropic" => vec![],
+            "lecture" => vec![],
+            "grazing" => vec![],
+            _ => return None,
+        })
     }
+}
 
-    fn load_preset(&mut self, id: &str) -> bool {
-        let (filter, elevation) = match id {
-            "lecture" => (Filter::Trilinear, 0.35),
-            "grazing" => (Filter::Trilinear, 0.06),
-            "anisotropic" => (Filter::Anisotropic, 0.06),
-            _ => return false,
-        };
+impl LightingScene {
+    /// The default settings with texture filter `filter`, seen from `elevation` (radians).
+    fn set(&mut self, filter: Filter, elevation: f32) {
         self.settings = LightingSettings {
             filter,
             ..LightingSettings::default()
@@ -220,13 +216,10 @@ impl super::Scene for LightingScene {
             0.6,
             elevation,
         ));
-        true
     }
+}
 
-    fn needs_gpu(&self) -> bool {
-        true
-    }
-
+impl super::Scene for LightingScene {
     fn update(&mut self, gfx: Option<&Gfx>, _dt: f32) {
         if let Some(gfx) = gfx {
             let _ = self.resources.get_or_init(|| LightingResources::new(gfx));
@@ -325,9 +318,8 @@ impl super::Scene for LightingScene {
                 texture: None,
             }),
         }
-        let size = ui.available_size();
         self.viewport
-            .show(ui, gfx, size, Content::new(&items).with_light(s.light()));
+            .show(ui, gfx, Content::new(&items).with_light(s.light()));
     }
 
     fn open_model(
@@ -342,16 +334,6 @@ impl super::Scene for LightingScene {
     fn close_model(&mut self) {
         self.model = None;
     }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        ("grazing view, anisotropic", vec![]),
-        ("Lecture example", vec![]),
-        ("grazing view, trilinear", vec![]),
-    ]
 }
 
 #[cfg(test)]

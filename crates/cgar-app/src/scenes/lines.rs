@@ -7,6 +7,7 @@ use cgar_math::error::MathError;
 use cgar_math::geometry::{Line, Plane, intersect_line_plane, intersect_lines_2d};
 use glam::{DVec2, Vec2};
 
+use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt2};
 
 /// What the scene intersects.
@@ -97,27 +98,6 @@ pub struct LinesResult {
     pub distance: f64,
 }
 
-/// The presets.
-pub const PRESETS: &[Preset] = &[
-    super::LECTURE,
-    Preset {
-        id: "7.1",
-        label: "Übung 7.1",
-    },
-    Preset {
-        id: "7.2",
-        label: "Übung 7.2",
-    },
-    Preset {
-        id: "parallel",
-        label: "parallel",
-    },
-    Preset {
-        id: "coincident",
-        label: "coincident",
-    },
-];
-
 /// The panel's rows for the current settings.
 pub fn checks(s: &LinesSettings) -> Vec<Check> {
     let r = match s.compute() {
@@ -150,127 +130,6 @@ pub fn checks(s: &LinesSettings) -> Vec<Check> {
     rows
 }
 
-/// The parameter panel.
-pub fn lines_panel_ui(ui: &mut egui::Ui, s: &mut LinesSettings) {
-    ui.heading("Lines and planes (Skript 7.1)");
-    ui.horizontal(|ui| {
-        ui.selectable_value(&mut s.mode, LinesMode::TwoLines, "two lines");
-        ui.selectable_value(&mut s.mode, LinesMode::LinePlane, "line and plane");
-    });
-    ui.label("Drag the points (circles) and the direction tips (arrows).");
-    super::dvec2_row(ui, "p₁", &mut s.p1);
-    super::dvec2_row(ui, "v₁", &mut s.v1);
-    match s.mode {
-        LinesMode::TwoLines => {
-            super::dvec2_row(ui, "p₂", &mut s.p2);
-            super::dvec2_row(ui, "v₂", &mut s.v2);
-        }
-        LinesMode::LinePlane => {
-            super::dvec2_row(ui, "n", &mut s.n);
-            ui.horizontal(|ui| {
-                let l = ui.label("d").id;
-                ui.add(egui::DragValue::new(&mut s.d).speed(0.05).max_decimals(3))
-                    .labelled_by(l);
-            });
-        }
-    }
-    ui.separator();
-    super::checks_ui(ui, "Computed by cgar-math", &checks(s));
-}
-
-/// The canvas.
-pub fn lines_view(ui: &mut egui::Ui, s: &mut LinesSettings) {
-    let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::drag());
-    let canvas = Canvas {
-        rect: response.rect,
-        scale: 50.0,
-        center: Vec2::new(1.0, 1.0),
-    };
-    canvas.grid(&painter);
-    let sp = |p: DVec2| canvas.to_screen(p.as_vec2());
-    // drag the nearest handle: points, and direction tips drawn at p + v
-    if let Some(pos) = response
-        .interact_pointer_pos()
-        .filter(|_| response.dragged())
-    {
-        let q = canvas.to_world(pos).as_dvec2();
-        let two = s.mode == LinesMode::TwoLines;
-        let handles = [
-            (s.p1, 0),
-            (s.p1 + s.v1, 1),
-            (
-                if two {
-                    s.p2
-                } else {
-                    s.n * s.d / s.n.length_squared()
-                },
-                2,
-            ),
-            (
-                if two {
-                    s.p2 + s.v2
-                } else {
-                    s.n * s.d / s.n.length_squared() + s.n
-                },
-                3,
-            ),
-        ];
-        if let Some(&(_, k)) = handles
-            .iter()
-            .filter(|(h, _)| h.is_finite())
-            .min_by(|a, b| (a.0 - q).length().total_cmp(&(b.0 - q).length()))
-        {
-            match (k, two) {
-                (0, _) => s.p1 = q,
-                (1, _) => s.v1 = q - s.p1,
-                (2, true) => s.p2 = q,
-                (3, true) => s.v2 = q - s.p2,
-                // the plane's foot point moves d along n; the tip turns n
-                (2, false) => s.d = q.dot(s.n),
-                _ => {
-                    let foot = s.n * s.d / s.n.length_squared();
-                    s.n = q - foot;
-                    s.d = foot.dot(s.n);
-                }
-            }
-        }
-    }
-    let line = |p: DVec2, v: DVec2, color: egui::Color32| {
-        if v.length() > 1e-9 {
-            let k = 40.0 / v.length();
-            painter.line_segment(
-                [sp(p - v * k), sp(p + v * k)],
-                egui::Stroke::new(2.0, color),
-            );
-            painter.arrow(sp(p), sp(p + v) - sp(p), egui::Stroke::new(3.0, color));
-            painter.circle_stroke(sp(p), 5.0, egui::Stroke::new(2.0, color));
-        }
-    };
-    let orange = egui::Color32::from_rgb(240, 150, 60);
-    let blue = egui::Color32::from_rgb(90, 150, 240);
-    line(s.p1, s.v1, orange);
-    match s.mode {
-        LinesMode::TwoLines => line(s.p2, s.v2, blue),
-        LinesMode::LinePlane => {
-            if s.n.length() > 1e-9 {
-                let foot = s.n * s.d / s.n.length_squared();
-                line(foot, s.n.perp(), blue);
-                painter.arrow(
-                    sp(foot),
-                    sp(foot + s.n) - sp(foot),
-                    egui::Stroke::new(2.0, egui::Color32::from_rgb(120, 220, 120)),
-                );
-            }
-        }
-    }
-    if let Ok(LinesResult {
-        hit: Ok((_, _, p)), ..
-    }) = s.compute()
-    {
-        painter.circle_filled(sp(p), 6.0, egui::Color32::from_rgb(240, 220, 90));
-    }
-}
-
 /// Scene 7.1: lines and planes (Skript 7.1).
 #[derive(Default)]
 pub struct LinesScene {
@@ -278,83 +137,168 @@ pub struct LinesScene {
     pub settings: LinesSettings,
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "lines-planes",
-    title: "7.1 Lines and planes",
-    section: "Skript 7.1.1–7.1.2, Übungen 7.1–7.2",
-    presets: PRESETS,
-    opens: &[],
-    #[cfg(test)]
-    preset_checks,
-    #[cfg(test)]
-    main_control: super::MainControl {
-        label: "p₁",
-        value: Some(3.0),
-        changed: |scene| {
-            super::downcast::<LinesScene>(scene).is_some_and(|s| s.settings.p1.x == 3.0)
-        },
-        // g₁ from (3, 2) meets g₂ at (2, 2): s = −1
-        shows: Some(|| "s = -1.000".into()),
-    },
-};
-
-impl super::Scene for LinesScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        self.settings = match id {
-            "lecture" | "7.1" => LinesSettings::exercise_7_1(),
-            "7.2" => LinesSettings::exercise_7_2(),
-            "parallel" => LinesSettings {
+impl super::SceneData for LinesScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("lines-planes", "7.1 Lines and planes")
+        .section("Skript 7.1.1–7.1.2, Übungen 7.1–7.2");
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| {
+            s.settings = LinesSettings::exercise_7_1()
+        }),
+        (Preset::new("7.1", "Übung 7.1"), |s| {
+            s.settings = LinesSettings::exercise_7_1()
+        }),
+        (Preset::new("7.2", "Übung 7.2"), |s| {
+            s.settings = LinesSettings::exercise_7_2()
+        }),
+        (Preset::new("parallel", "parallel"), |s| {
+            s.settings = LinesSettings {
                 v2: DVec2::new(2.0, 0.0),
                 ..LinesSettings::exercise_7_1()
-            },
-            "coincident" => LinesSettings {
+            }
+        }),
+        (Preset::new("coincident", "coincident"), |s| {
+            s.settings = LinesSettings {
                 p2: DVec2::new(-3.0, 2.0),
                 v2: DVec2::new(-0.5, 0.0),
                 ..LinesSettings::exercise_7_1()
-            },
-            _ => return false,
-        };
-        true
-    }
-
-    fn panel(&mut self, ui: &mut egui::Ui) {
-        lines_panel_ui(ui, &mut self.settings);
-    }
-
-    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
-        lines_view(ui, &mut self.settings);
-    }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        // Übung 7.1: t = 3, s = 1, (2, 2); Übung 7.2: s = −2, (−1, 2)
-        (
-            "Lecture example",
-            vec![
+            }
+        }),
+    ];
+    // the main control: p₁; g₁ from (3, 2) meets g₂ at (2, 2), so s = −1.
+    #[cfg(test)]
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("p₁", 3.0, |s| s.settings.p1.x == 3.0)
+            .showing(|| "s = -1.000".into());
+    #[cfg(test)]
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // Übung 7.1: t = 3, s = 1, (2, 2); Übung 7.2: s = −2, (−1, 2)
+            "lecture" => vec![
                 "intersection = (2.000, 2.000)".into(),
                 "s = 1.000".into(),
                 "t = 3.000".into(),
             ],
-        ),
-        (
-            "Übung 7.2",
-            vec!["intersection = (-1.000, 2.000)".into(), "s = -2.000".into()],
-        ),
-        ("parallel", vec!["intersection = none: parallel".into()]),
-        (
-            "coincident",
-            vec!["intersection = every point: the lines coincide".into()],
-        ),
-        ("Übung 7.1", vec!["intersection = (2.000, 2.000)".into()]),
-    ]
+            "7.2" => vec!["intersection = (-1.000, 2.000)".into(), "s = -2.000".into()],
+            "parallel" => vec!["intersection = none: parallel".into()],
+            "coincident" => vec!["intersection = every point: the lines coincide".into()],
+            "7.1" => vec!["intersection = (2.000, 2.000)".into()],
+            _ => return None,
+        })
+    }
+}
+
+impl super::Scene for LinesScene {
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Lines and planes (Skript 7.1)");
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut s.mode, LinesMode::TwoLines, "two lines");
+            ui.selectable_value(&mut s.mode, LinesMode::LinePlane, "line and plane");
+        });
+        ui.label("Drag the points (circles) and the direction tips (arrows).");
+        super::dvec2_row(ui, "p₁", &mut s.p1);
+        super::dvec2_row(ui, "v₁", &mut s.v1);
+        match s.mode {
+            LinesMode::TwoLines => {
+                super::dvec2_row(ui, "p₂", &mut s.p2);
+                super::dvec2_row(ui, "v₂", &mut s.v2);
+            }
+            LinesMode::LinePlane => {
+                super::dvec2_row(ui, "n", &mut s.n);
+                super::values_row(ui, "d", [&mut s.d], 0.05);
+            }
+        }
+        ui.separator();
+        super::checks_ui(ui, "Computed by cgar-math", &checks(s));
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        let s = &mut self.settings;
+        let (response, painter, canvas) =
+            Canvas::allocate(ui, 50.0, Vec2::new(1.0, 1.0), egui::Sense::drag());
+        let sp = |p: DVec2| canvas.to_screen(p.as_vec2());
+        // drag the nearest handle: points, and direction tips drawn at p + v
+        if let Some(pos) = response
+            .interact_pointer_pos()
+            .filter(|_| response.dragged())
+        {
+            let q = canvas.to_world(pos).as_dvec2();
+            let two = s.mode == LinesMode::TwoLines;
+            let handles = [
+                (s.p1, 0),
+                (s.p1 + s.v1, 1),
+                (
+                    if two {
+                        s.p2
+                    } else {
+                        s.n * s.d / s.n.length_squared()
+                    },
+                    2,
+                ),
+                (
+                    if two {
+                        s.p2 + s.v2
+                    } else {
+                        s.n * s.d / s.n.length_squared() + s.n
+                    },
+                    3,
+                ),
+            ];
+            if let Some(&(_, k)) = handles
+                .iter()
+                .filter(|(h, _)| h.is_finite())
+                .min_by(|a, b| (a.0 - q).length().total_cmp(&(b.0 - q).length()))
+            {
+                match (k, two) {
+                    (0, _) => s.p1 = q,
+                    (1, _) => s.v1 = q - s.p1,
+                    (2, true) => s.p2 = q,
+                    (3, true) => s.v2 = q - s.p2,
+                    // the plane's foot point moves d along n; the tip turns n
+                    (2, false) => s.d = q.dot(s.n),
+                    _ => {
+                        let foot = s.n * s.d / s.n.length_squared();
+                        s.n = q - foot;
+                        s.d = foot.dot(s.n);
+                    }
+                }
+            }
+        }
+        let line = |p: DVec2, v: DVec2, color: egui::Color32| {
+            if v.length() > 1e-9 {
+                let k = 40.0 / v.length();
+                painter.line_segment(
+                    [sp(p - v * k), sp(p + v * k)],
+                    egui::Stroke::new(2.0, color),
+                );
+                painter.arrow(sp(p), sp(p + v) - sp(p), egui::Stroke::new(3.0, color));
+                painter.circle_stroke(sp(p), 5.0, egui::Stroke::new(2.0, color));
+            }
+        };
+        let orange = egui::Color32::from_rgb(240, 150, 60);
+        let blue = egui::Color32::from_rgb(90, 150, 240);
+        line(s.p1, s.v1, orange);
+        match s.mode {
+            LinesMode::TwoLines => line(s.p2, s.v2, blue),
+            LinesMode::LinePlane => {
+                if s.n.length() > 1e-9 {
+                    let foot = s.n * s.d / s.n.length_squared();
+                    line(foot, s.n.perp(), blue);
+                    painter.arrow(
+                        sp(foot),
+                        sp(foot + s.n) - sp(foot),
+                        egui::Stroke::new(2.0, egui::Color32::from_rgb(120, 220, 120)),
+                    );
+                }
+            }
+        }
+        if let Ok(LinesResult {
+            hit: Ok((_, _, p)), ..
+        }) = s.compute()
+        {
+            painter.circle_filled(sp(p), 6.0, egui::Color32::from_rgb(240, 220, 90));
+        }
+    }
 }
 
 #[cfg(test)]
@@ -386,7 +330,7 @@ mod tests {
     #[test]
     fn parallel_coincident_and_degenerate_cases_are_named() {
         let mut scene = LinesScene::default();
-        use super::super::Scene;
+        use super::super::SceneMeta;
         scene.load_preset("parallel");
         let rows = checks(&scene.settings);
         assert_eq!(rows[0].cgar, "none: parallel");

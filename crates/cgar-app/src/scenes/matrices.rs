@@ -7,6 +7,7 @@ use crate::error::AppError;
 use cgar_math::matrix::Matrix;
 use glam::{DVec2, Vec2};
 
+use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt_rows, fmt_vector};
 
 /// The size of the matrices.
@@ -60,9 +61,9 @@ impl MatricesSettings {
         }
     }
 
-    /// The matrices of the preset `id`, if there is one.
-    pub fn preset(id: &str) -> Option<Self> {
-        let two = |a: [[f64; 2]; 2], b: [[f64; 2]; 2], v: [f64; 2]| Self {
+    /// A 2×2 exercise: A, B and v of the plane, kept in the 3×3 storage's upper-left.
+    fn two(a: [[f64; 2]; 2], b: [[f64; 2]; 2], v: [f64; 2]) -> Self {
+        Self {
             size: MatrixSize::Two,
             a: [
                 [a[0][0], a[0][1], 0.0],
@@ -75,28 +76,7 @@ impl MatricesSettings {
                 [0.0, 0.0, 1.0],
             ],
             v: [v[0], v[1], 1.0],
-        };
-        let id2 = [[1.0, 0.0], [0.0, 1.0]];
-        let (s, c) = 45f64.to_radians().sin_cos();
-        Some(match id {
-            "lecture" => Self::lotta(),
-            "2.1" => two(
-                [[2.0, 1.0], [5.0, 3.0]],
-                [[-1.0, 1.0], [-2.0, 2.0]],
-                [2.0, 3.0],
-            ),
-            "2.2" => two([[2.0, 1.0], [5.0, 3.0]], id2, [1.0, 0.0]),
-            "2.3" => two([[0.5, 0.0], [0.0, 3.0]], id2, [2.0, 2.0]),
-            "2.4" => two([[c, -s], [s, c]], id2, [1.0, 0.0]),
-            // Übung 3.1: turn by 45° counter-clockwise, then move by (1, 2)
-            "3.1" => Self {
-                size: MatrixSize::Three,
-                a: [[c, -s, 1.0], [s, c, 2.0], [0.0, 0.0, 1.0]],
-                b: I3,
-                v: [1.0, 0.0, 1.0],
-            },
-            _ => return None,
-        })
+        }
     }
 
     fn matrix(&self, m: &[[f64; 3]; 3]) -> Result<Matrix, AppError> {
@@ -159,31 +139,6 @@ pub struct MatrixFacts {
     pub solution: Option<Vec<f64>>,
 }
 
-/// The preset ids and buttons.
-pub const PRESETS: &[Preset] = &[
-    super::LECTURE,
-    Preset {
-        id: "2.1",
-        label: "Übung 2.1",
-    },
-    Preset {
-        id: "2.2",
-        label: "Übung 2.2",
-    },
-    Preset {
-        id: "2.3",
-        label: "Übung 2.3",
-    },
-    Preset {
-        id: "2.4",
-        label: "Übung 2.4",
-    },
-    Preset {
-        id: "3.1",
-        label: "Übung 3.1 (3×3)",
-    },
-];
-
 fn grid_ui(ui: &mut egui::Ui, name: &str, m: &mut [[f64; 3]; 3], n: usize) {
     ui.label(egui::RichText::new(name).strong());
     egui::Grid::new(name).show(ui, |ui| {
@@ -198,113 +153,6 @@ fn grid_ui(ui: &mut egui::Ui, name: &str, m: &mut [[f64; 3]; 3], n: usize) {
     });
 }
 
-/// The parameter panel.
-pub fn matrices_panel_ui(ui: &mut egui::Ui, s: &mut MatricesSettings) {
-    ui.heading("Matrices (Skript 2.1)");
-    ui.horizontal(|ui| {
-        ui.selectable_value(&mut s.size, MatrixSize::Two, "2×2");
-        ui.selectable_value(&mut s.size, MatrixSize::Three, "3×3 (homogeneous 2D)");
-    });
-    let n = s.size.n();
-    grid_ui(ui, "A", &mut s.a, n);
-    grid_ui(ui, "B", &mut s.b, n);
-    ui.horizontal(|ui| {
-        let l = ui.label("v").id;
-        for x in s.v.iter_mut().take(n) {
-            ui.add(egui::DragValue::new(x).speed(0.05).max_decimals(3))
-                .labelled_by(l);
-        }
-    });
-    ui.separator();
-    let f = match s.facts() {
-        Ok(f) => f,
-        Err(e) => return super::error_label(ui, e),
-    };
-    let rows = [
-        Check::new("det A", format!("{:.3}", super::clean(f.det))),
-        Check::new("A^T", fmt_rows(&f.transpose)),
-        Check::new(
-            "A⁻¹",
-            f.inverse
-                .as_deref()
-                .map_or("singular (det A = 0)".into(), fmt_rows),
-        ),
-        Check::new("A·B", fmt_rows(&f.ab)),
-        Check::new("A·v", fmt_vector(&f.av)),
-        Check::new(
-            "x = A⁻¹·v",
-            f.solution
-                .as_deref()
-                .map_or("none (A is singular)".into(), fmt_vector),
-        ),
-    ];
-    super::checks_ui(ui, "Computed by cgar-math", &rows);
-    if *s == MatricesSettings::lotta() {
-        ui.label(
-            "Lotta (Skript 2.1.3): the system as printed gives fish = 12, apple = 6, as the \
-             lecture says; the story (two apples for every fish) would be 2·fish − apple = 0, \
-             giving fish = 6, apple = 12 (cgar_math::lecture_notes, decision 14).",
-        );
-    }
-}
-
-/// The canvas: the grid and the unit square as A maps them, A's columns, v and A·v.
-pub fn matrices_view(ui: &mut egui::Ui, s: &MatricesSettings) {
-    let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::hover());
-    let canvas = Canvas {
-        rect: response.rect,
-        scale: 45.0,
-        center: Vec2::new(1.0, 1.0),
-    };
-    canvas.grid(&painter);
-    let to = |p: DVec2| s.map_point(p).map(|q| canvas.to_screen(q.as_vec2()));
-    let mapped = egui::Stroke::new(1.0, egui::Color32::from_rgb(70, 110, 160));
-    for k in -6..=6 {
-        let k = k as f64;
-        for (a, b) in [
-            (DVec2::new(k, -6.0), DVec2::new(k, 6.0)),
-            (DVec2::new(-6.0, k), DVec2::new(6.0, k)),
-        ] {
-            // lines stay lines under a homogeneous map too (where w keeps its sign)
-            let pts: Vec<egui::Pos2> = (0..=24)
-                .filter_map(|i| to(a + (b - a) * (i as f64 / 24.0)))
-                .collect();
-            painter.add(egui::Shape::line(pts, mapped));
-        }
-    }
-    let square: Vec<egui::Pos2> = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
-        .into_iter()
-        .filter_map(|(x, y)| to(DVec2::new(x, y)))
-        .collect();
-    if square.len() == 4 {
-        painter.add(egui::Shape::closed_line(
-            square.clone(),
-            egui::Stroke::new(2.0, egui::Color32::from_rgb(240, 200, 80)),
-        ));
-        painter.add(egui::Shape::convex_polygon(
-            square,
-            egui::Color32::from_rgba_unmultiplied(240, 200, 80, 40),
-            egui::Stroke::NONE,
-        ));
-    }
-    let o = to(DVec2::ZERO).unwrap_or(canvas.to_screen(Vec2::ZERO));
-    let arrow = |from: egui::Pos2, tip: Option<egui::Pos2>, color: egui::Color32| {
-        if let Some(t) = tip {
-            painter.arrow(from, t - from, egui::Stroke::new(3.0, color));
-        }
-    };
-    arrow(o, to(DVec2::X), egui::Color32::from_rgb(230, 90, 90));
-    arrow(o, to(DVec2::Y), egui::Color32::from_rgb(90, 200, 90));
-    let origin = canvas.to_screen(Vec2::ZERO);
-    let v = DVec2::new(s.v[0], s.v[1]);
-    arrow(
-        origin,
-        Some(canvas.to_screen(v.as_vec2())),
-        egui::Color32::from_rgb(240, 150, 60),
-    );
-    arrow(origin, to(v), egui::Color32::from_rgb(200, 120, 240));
-}
-
 /// Scene 2: matrices (Skript 2.1).
 #[derive(Default)]
 pub struct MatricesScene {
@@ -312,93 +160,183 @@ pub struct MatricesScene {
     pub settings: MatricesSettings,
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "matrices",
-    title: "2 Matrices",
-    section: "Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1",
-    presets: PRESETS,
-    opens: &[],
-    #[cfg(test)]
-    preset_checks,
-    #[cfg(test)]
-    main_control: super::MainControl {
-        label: "A row 0",
-        value: Some(4.0),
-        changed: |scene| {
-            super::downcast::<MatricesScene>(scene).is_some_and(|s| s.settings.a[0][0] == 4.0)
-        },
-        // A = (4 1; 1 −2): det = −8 − 1
-        shows: Some(|| "det A = -9.000".into()),
-    },
-};
+const ID2: [[f64; 2]; 2] = [[1.0, 0.0], [0.0, 1.0]];
 
-impl super::Scene for MatricesScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
+/// cos 45° and sin 45° (Übungen 2.4 and 3.1).
+const C45: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
-    fn load_preset(&mut self, id: &str) -> bool {
-        match MatricesSettings::preset(id) {
-            Some(s) => {
-                self.settings = s;
-                true
+impl super::SceneData for MatricesScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("matrices", "2 Matrices")
+        .section("Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1");
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| s.settings = MatricesSettings::lotta()),
+        (Preset::new("2.1", "Übung 2.1"), |s| {
+            s.settings = MatricesSettings::two(
+                [[2.0, 1.0], [5.0, 3.0]],
+                [[-1.0, 1.0], [-2.0, 2.0]],
+                [2.0, 3.0],
+            )
+        }),
+        (Preset::new("2.2", "Übung 2.2"), |s| {
+            s.settings = MatricesSettings::two([[2.0, 1.0], [5.0, 3.0]], ID2, [1.0, 0.0])
+        }),
+        (Preset::new("2.3", "Übung 2.3"), |s| {
+            s.settings = MatricesSettings::two([[0.5, 0.0], [0.0, 3.0]], ID2, [2.0, 2.0])
+        }),
+        (Preset::new("2.4", "Übung 2.4"), |s| {
+            s.settings = MatricesSettings::two([[C45, -C45], [C45, C45]], ID2, [1.0, 0.0])
+        }),
+        // Übung 3.1: turn by 45° counter-clockwise, then move by (1, 2)
+        (Preset::new("3.1", "Übung 3.1 (3×3)"), |s| {
+            s.settings = MatricesSettings {
+                size: MatrixSize::Three,
+                a: [[C45, -C45, 1.0], [C45, C45, 2.0], [0.0, 0.0, 1.0]],
+                b: I3,
+                v: [1.0, 0.0, 1.0],
             }
-            None => false,
-        }
-    }
-
-    fn panel(&mut self, ui: &mut egui::Ui) {
-        matrices_panel_ui(ui, &mut self.settings);
-    }
-
-    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
-        matrices_view(ui, &self.settings);
-    }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    let h2 = 0.5f64.sqrt();
-    vec![
-        // Skript 2.1.3: det = −2 − 1, x = ⅓(2 1; 1 −1)(18, 0) = (12, 6)
-        (
-            "Lecture example",
-            vec![
+        }),
+    ];
+    // the main control: A's first entry; A = (4 1; 1 −2) has det = −8 − 1.
+    #[cfg(test)]
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("A row 0", 4.0, |s| s.settings.a[0][0] == 4.0)
+            .showing(|| "det A = -9.000".into());
+    #[cfg(test)]
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // Skript 2.1.3: det = −2 − 1, x = ⅓(2 1; 1 −1)(18, 0) = (12, 6)
+            "lecture" => vec![
                 "det A = -3.000".into(),
                 "A⁻¹ = [[0.667, 0.333], [0.333, -0.333]]".into(),
                 "x = A⁻¹·v = (12.000, 6.000)".into(),
             ],
-        ),
-        // Übung 2.1: (2 1; 5 3)(−1 1; −2 2) = (−4 4; −11 11), A(2, 3) = (7, 19)
-        (
-            "Übung 2.1",
-            vec![
+            // Übung 2.1: (2 1; 5 3)(−1 1; −2 2) = (−4 4; −11 11), A(2, 3) = (7, 19)
+            "2.1" => vec![
                 "A·B = [[-4.000, 4.000], [-11.000, 11.000]]".into(),
                 "A·v = (7.000, 19.000)".into(),
             ],
-        ),
-        // Übung 2.2: det = 6 − 5 = 1, inverse (3 −1; −5 2)
-        (
-            "Übung 2.2",
-            vec!["A⁻¹ = [[3.000, -1.000], [-5.000, 2.000]]".into()],
-        ),
-        // Übung 2.3: diag(0.5, 3)(2, 2) = (1, 6)
-        ("Übung 2.3", vec!["A·v = (1.000, 6.000)".into()]),
-        // Übung 2.4: e_x turns to (√½, √½)
-        ("Übung 2.4", vec![format!("A·v = ({h2:.3}, {h2:.3})")]),
-        // Übung 3.1: turn (1, 0) by 45°, then move by (1, 2), in homogeneous coordinates
-        (
-            "Übung 3.1 (3×3)",
-            vec![format!("A·v = ({:.3}, {:.3}, 1.000)", 1.0 + h2, 2.0 + h2)],
-        ),
-    ]
+            // Übung 2.2: det = 6 − 5 = 1, inverse (3 −1; −5 2)
+            "2.2" => vec!["A⁻¹ = [[3.000, -1.000], [-5.000, 2.000]]".into()],
+            // Übung 2.3: diag(0.5, 3)(2, 2) = (1, 6)
+            "2.3" => vec!["A·v = (1.000, 6.000)".into()],
+            // Übung 2.4: e_x turns to (√½, √½)
+            "2.4" => vec!["A·v = (0.707, 0.707)".into()],
+            // Übung 3.1: turn (1, 0) by 45°, then move by (1, 2), in homogeneous coordinates
+            "3.1" => vec!["A·v = (1.707, 2.707, 1.000)".into()],
+            _ => return None,
+        })
+    }
+}
+
+impl super::Scene for MatricesScene {
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Matrices (Skript 2.1)");
+        ui.horizontal(|ui| {
+            ui.selectable_value(&mut s.size, MatrixSize::Two, "2×2");
+            ui.selectable_value(&mut s.size, MatrixSize::Three, "3×3 (homogeneous 2D)");
+        });
+        let n = s.size.n();
+        grid_ui(ui, "A", &mut s.a, n);
+        grid_ui(ui, "B", &mut s.b, n);
+        super::values_row(ui, "v", s.v.iter_mut().take(n), 0.05);
+        ui.separator();
+        let f = match s.facts() {
+            Ok(f) => f,
+            Err(e) => return super::error_label(ui, e),
+        };
+        let rows = [
+            Check::new("det A", format!("{:.3}", super::clean(f.det))),
+            Check::new("A^T", fmt_rows(&f.transpose)),
+            Check::new(
+                "A⁻¹",
+                f.inverse
+                    .as_deref()
+                    .map_or("singular (det A = 0)".into(), fmt_rows),
+            ),
+            Check::new("A·B", fmt_rows(&f.ab)),
+            Check::new("A·v", fmt_vector(&f.av)),
+            Check::new(
+                "x = A⁻¹·v",
+                f.solution
+                    .as_deref()
+                    .map_or("none (A is singular)".into(), fmt_vector),
+            ),
+        ];
+        super::checks_ui(ui, "Computed by cgar-math", &rows);
+        if *s == MatricesSettings::lotta() {
+            ui.label(
+                "Lotta (Skript 2.1.3): the system as printed gives fish = 12, apple = 6, as the \
+             lecture says; the story (two apples for every fish) would be 2·fish − apple = 0, \
+             giving fish = 6, apple = 12 (cgar_math::lecture_notes, decision 14).",
+            );
+        }
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        let s = &self.settings;
+        let (_response, painter, canvas) =
+            Canvas::allocate(ui, 45.0, Vec2::new(1.0, 1.0), egui::Sense::hover());
+        let to = |p: DVec2| s.map_point(p).map(|q| canvas.to_screen(q.as_vec2()));
+        let mapped = egui::Stroke::new(1.0, egui::Color32::from_rgb(70, 110, 160));
+        for k in -6..=6 {
+            let k = k as f64;
+            for (a, b) in [
+                (DVec2::new(k, -6.0), DVec2::new(k, 6.0)),
+                (DVec2::new(-6.0, k), DVec2::new(6.0, k)),
+            ] {
+                // lines stay lines under a homogeneous map too (where w keeps its sign)
+                let pts: Vec<egui::Pos2> = (0..=24)
+                    .filter_map(|i| to(a + (b - a) * (i as f64 / 24.0)))
+                    .collect();
+                painter.add(egui::Shape::line(pts, mapped));
+            }
+        }
+        let square: Vec<egui::Pos2> = [(0.0, 0.0), (1.0, 0.0), (1.0, 1.0), (0.0, 1.0)]
+            .into_iter()
+            .filter_map(|(x, y)| to(DVec2::new(x, y)))
+            .collect();
+        if square.len() == 4 {
+            painter.add(egui::Shape::closed_line(
+                square.clone(),
+                egui::Stroke::new(2.0, egui::Color32::from_rgb(240, 200, 80)),
+            ));
+            painter.add(egui::Shape::convex_polygon(
+                square,
+                egui::Color32::from_rgba_unmultiplied(240, 200, 80, 40),
+                egui::Stroke::NONE,
+            ));
+        }
+        let o = to(DVec2::ZERO).unwrap_or(canvas.to_screen(Vec2::ZERO));
+        let arrow = |from: egui::Pos2, tip: Option<egui::Pos2>, color: egui::Color32| {
+            if let Some(t) = tip {
+                painter.arrow(from, t - from, egui::Stroke::new(3.0, color));
+            }
+        };
+        arrow(o, to(DVec2::X), egui::Color32::from_rgb(230, 90, 90));
+        arrow(o, to(DVec2::Y), egui::Color32::from_rgb(90, 200, 90));
+        let origin = canvas.to_screen(Vec2::ZERO);
+        let v = DVec2::new(s.v[0], s.v[1]);
+        arrow(
+            origin,
+            Some(canvas.to_screen(v.as_vec2())),
+            egui::Color32::from_rgb(240, 150, 60),
+        );
+        arrow(origin, to(v), egui::Color32::from_rgb(200, 120, 240));
+    }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenes::SceneMeta;
+
+    /// The settings preset `id` loads.
+    fn preset(id: &str) -> MatricesSettings {
+        let mut scene = MatricesScene::default();
+        assert!(scene.load_preset(id), "{id}");
+        scene.settings
+    }
 
     fn close(a: &[f64], b: &[f64]) -> bool {
         a.len() == b.len() && a.iter().zip(b).all(|(x, y)| (x - y).abs() < 1e-12)
@@ -419,21 +357,21 @@ mod tests {
     /// Übungen 2.1–2.4 and 3.1 by hand.
     #[test]
     fn exercises_by_hand() {
-        let f = MatricesSettings::preset("2.1").unwrap().facts().unwrap();
+        let f = preset("2.1").facts().unwrap();
         // (2 1; 5 3)(−1 1; −2 2) = (−4 4; −11 11), (2 1; 5 3)(2, 3) = (7, 19)
         assert!(close(&f.ab[0], &[-4.0, 4.0]) && close(&f.ab[1], &[-11.0, 11.0]));
         assert!(close(&f.av, &[7.0, 19.0]));
-        let f = MatricesSettings::preset("2.2").unwrap().facts().unwrap();
+        let f = preset("2.2").facts().unwrap();
         // det = 1, inverse (3 −1; −5 2)
         let inv = f.inverse.unwrap();
         assert!(close(&inv[0], &[3.0, -1.0]) && close(&inv[1], &[-5.0, 2.0]));
-        let f = MatricesSettings::preset("2.3").unwrap().facts().unwrap();
+        let f = preset("2.3").facts().unwrap();
         assert!(close(&f.av, &[1.0, 6.0]));
-        let f = MatricesSettings::preset("2.4").unwrap().facts().unwrap();
+        let f = preset("2.4").facts().unwrap();
         let h = 0.5f64.sqrt();
         assert!(close(&f.av, &[h, h]), "e_x turns to (√½, √½)");
         assert!(close(&f.transpose[1], &[-h, h]), "e_y turns to (−√½, √½)");
-        let s = MatricesSettings::preset("3.1").unwrap();
+        let s = preset("3.1");
         let p = s.map_point(DVec2::X).unwrap();
         assert!((p - DVec2::new(1.0 + h, 2.0 + h)).length() < 1e-12);
     }
@@ -446,7 +384,7 @@ mod tests {
         assert_eq!(f.det, 0.0);
         assert!(f.inverse.is_none() && f.solution.is_none());
         // a homogeneous matrix sending a point to w = 0 maps it nowhere
-        let mut h = MatricesSettings::preset("3.1").unwrap();
+        let mut h = preset("3.1");
         h.a[2] = [1.0, 0.0, -1.0];
         assert!(h.map_point(DVec2::X).is_none());
     }

@@ -28,6 +28,13 @@ pub struct Preset {
     pub label: &'static str,
 }
 
+impl Preset {
+    /// A preset with its command-line id and button text.
+    pub const fn new(id: &'static str, label: &'static str) -> Self {
+        Self { id, label }
+    }
+}
+
 /// Video for a scene, named on the desktop's command line.
 #[cfg(not(target_arch = "wasm32"))]
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -44,7 +51,8 @@ pub const LECTURE: Preset = Preset {
     label: "Lecture example",
 };
 
-/// What a scene is, as data: the menu and the command line read it, tests check it.
+/// What a scene is, as data: the menu and the command line read it, tests check it. Written
+/// `SceneInfo::new(name, title).section(…)`, with `.opens(…)` where the scene takes input.
 #[derive(Debug, Clone, Copy)]
 pub struct SceneInfo {
     /// The command-line name: one kebab-case word (`--scene NAME`).
@@ -53,40 +61,169 @@ pub struct SceneInfo {
     pub title: &'static str,
     /// The lecture sections the scene follows, as the panel cites them ("Skript 3.2").
     pub section: &'static str,
-    /// The scene's presets; the first is [`LECTURE`].
-    pub presets: &'static [Preset],
     /// What the user can hand the scene. An opened model goes to the current scene when it
     /// opens [`Opens::Models`], else to the first scene in menu order that does; video
     /// (`--video`, `--camera`) goes to the current scene only.
     pub opens: &'static [Opens],
-    /// What each preset shows (tests only; see [`PresetChecks`]).
+    /// Whether the scene draws with the GPU (without one it shows why instead).
+    pub needs_gpu: bool,
+}
+
+impl SceneInfo {
+    /// A scene named `name` (command line) and `title` (menu), citing no section yet and
+    /// opening nothing.
+    pub const fn new(name: &'static str, title: &'static str) -> Self {
+        Self {
+            name,
+            title,
+            section: "",
+            opens: &[],
+            needs_gpu: false,
+        }
+    }
+
+    /// Drawn with the GPU.
+    pub const fn gpu(self) -> Self {
+        Self {
+            needs_gpu: true,
+            ..self
+        }
+    }
+
+    /// The lecture sections it follows.
+    pub const fn section(self, section: &'static str) -> Self {
+        Self { section, ..self }
+    }
+
+    /// What the user can hand it.
+    pub const fn opens(self, opens: &'static [Opens]) -> Self {
+        Self { opens, ..self }
+    }
+}
+
+/// What a preset does to its scene: a plain function (a closure that captures nothing).
+pub type PresetFn<S> = fn(&mut S);
+
+/// A scene's description as data, written once in its file: what it is and its presets, each
+/// button beside what it does. Every scene implements it; [`SceneMeta`] is its face behind
+/// `dyn Scene`.
+pub trait SceneData: Sized + 'static {
+    /// The scene's name, title, sections and what it opens.
+    const INFO: &'static SceneInfo;
+    /// The presets in button order, [`LECTURE`] first.
+    const PRESETS: &'static [(Preset, PresetFn<Self>)];
+    /// The scene's main control, for the app's reaction test (tests only).
     #[cfg(test)]
-    pub preset_checks: fn() -> PresetChecks,
-    /// The main control and its check (tests only).
+    const MAIN_CONTROL: MainControl<Self>;
+    /// The labels the panel shows after preset `preset` (by id) is pressed, derived by hand
+    /// in the comments (`~text`: a label that contains text); `None` for an id the scene has
+    /// no case for, which fails the app's preset test (tests only).
     #[cfg(test)]
-    pub main_control: MainControl,
+    fn shows(preset: &str) -> Option<Vec<String>>;
+    /// Brings the state in line with the settings a preset wrote (a simulation rebuilt,
+    /// histories cleared); runs after every preset. Default: nothing.
+    fn after_preset(&mut self) {}
+}
+
+/// [`SceneData`] as the app calls it on a `dyn Scene` (given to every scene by it).
+pub trait SceneMeta {
+    /// The scene's name, title, sections and what it opens.
+    fn info(&self) -> &'static SceneInfo;
+    /// The presets in button order.
+    fn presets(&self) -> Vec<Preset>;
+    /// Sets the scene up as preset `id` says; false (and nothing changed) when the scene has
+    /// no such preset.
+    fn load_preset(&mut self, id: &str) -> bool;
+}
+
+impl<S: SceneData> SceneMeta for S {
+    fn info(&self) -> &'static SceneInfo {
+        S::INFO
+    }
+
+    fn presets(&self) -> Vec<Preset> {
+        S::PRESETS.iter().map(|(p, _)| *p).collect()
+    }
+
+    fn load_preset(&mut self, id: &str) -> bool {
+        let Some((_, apply)) = S::PRESETS.iter().find(|(p, _)| p.id == id) else {
+            return false;
+        };
+        apply(self);
+        self.after_preset();
+        true
+    }
+}
+
+/// What a scene's tests check, kept in its file (tests only): the presets' numbers
+/// ([`SceneData::shows`]) and the main control ([`SceneData::MAIN_CONTROL`]); the
+/// registry collects them, so a scene without them does not compile.
+#[cfg(test)]
+#[derive(Clone, Copy)]
+pub struct SceneTests {
+    /// The scene's name.
+    pub name: &'static str,
+    /// What each preset shows ([`SceneData::shows`]).
+    pub shows: fn(&str) -> Option<Vec<String>>,
+    /// The main control and its check.
+    pub main_control: MainControl<dyn Scene>,
 }
 
 /// A scene's main control for the app's reaction test (tests only): setting it must reach
 /// the scene's state, redraw the view, and (where derived by hand) show a number.
 #[cfg(test)]
-#[derive(Debug, Clone, Copy)]
-pub struct MainControl {
+pub struct MainControl<S: ?Sized> {
     /// The control's label (a slider's, or a checkbox's).
     pub label: &'static str,
     /// The value a slider is set to; `None` clicks the control.
     pub value: Option<f64>,
     /// Whether the scene's state shows the change (false before it).
-    pub changed: fn(&dyn Scene) -> bool,
+    pub changed: fn(&S) -> bool,
     /// The label the panel then shows, derived by hand; `None` when the view's change is the
     /// check.
     pub shows: Option<fn() -> String>,
 }
 
-/// Per preset button label, the labels the panel shows after it is pressed (`~text`: a label
-/// that contains text). Each scene file keeps its own, beside the numbers it derives.
 #[cfg(test)]
-pub type PresetChecks = Vec<(&'static str, Vec<String>)>;
+impl<S: ?Sized> Clone for MainControl<S> {
+    fn clone(&self) -> Self {
+        *self
+    }
+}
+
+#[cfg(test)]
+impl<S: ?Sized> Copy for MainControl<S> {}
+
+#[cfg(test)]
+impl<S: ?Sized> MainControl<S> {
+    /// A slider set to `value`.
+    pub const fn slider(label: &'static str, value: f64, changed: fn(&S) -> bool) -> Self {
+        Self {
+            label,
+            value: Some(value),
+            changed,
+            shows: None,
+        }
+    }
+
+    /// A checkbox or button, clicked.
+    pub const fn click(label: &'static str, changed: fn(&S) -> bool) -> Self {
+        Self {
+            label,
+            value: None,
+            changed,
+            shows: None,
+        }
+    }
+
+    /// The label the panel then shows.
+    pub const fn showing(self, shows: fn() -> String) -> Self {
+        Self {
+            shows: Some(shows),
+            ..self
+        }
+    }
+}
 
 /// What a scene takes from outside: [`Scene::open_model`] or `Scene::open_video`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -105,17 +242,8 @@ impl SceneInfo {
     }
 }
 
-/// One live scene of the lecture.
-pub trait Scene: Any {
-    /// The scene's name, title, sections and presets (each scene file's `INFO`).
-    fn info(&self) -> &'static SceneInfo;
-    /// Sets the scene up as preset `id` says (settings and state); false when the scene has no
-    /// such preset.
-    fn load_preset(&mut self, id: &str) -> bool;
-    /// Whether the scene draws with the GPU (without one it shows why instead).
-    fn needs_gpu(&self) -> bool {
-        false
-    }
+/// One live scene of the lecture (its description and presets: [`SceneData`]).
+pub trait Scene: Any + SceneMeta {
     /// Whether the scene moves by itself (the app then repaints continuously).
     fn animated(&self) -> bool {
         false
@@ -165,6 +293,26 @@ macro_rules! registry {
         /// Every scene, in menu order: the one place a scene is listed.
         pub fn registry() -> Vec<Box<dyn Scene>> {
             vec![$(Box::new($module::$scene::default())),*]
+        }
+
+        /// Every scene's test expectations, in menu order (each file's `shows` and
+        /// `MAIN_CONTROL`).
+        #[cfg(test)]
+        pub fn scene_tests() -> Vec<SceneTests> {
+            vec![$({
+                const C: MainControl<$module::$scene> =
+                    <$module::$scene as SceneData>::MAIN_CONTROL;
+                SceneTests {
+                    name: <$module::$scene as SceneData>::INFO.name,
+                    shows: <$module::$scene as SceneData>::shows,
+                    main_control: MainControl {
+                        label: C.label,
+                        value: C.value,
+                        changed: |scene| downcast::<$module::$scene>(scene).is_some_and(C.changed),
+                        shows: C.shows,
+                    },
+                }
+            }),*]
         }
     };
 }
@@ -265,7 +413,7 @@ pub fn preset_bar(ui: &mut egui::Ui, scene: &mut dyn Scene) -> bool {
     ui.label(egui::RichText::new(scene.info().section).weak());
     let mut loaded = false;
     ui.horizontal_wrapped(|ui| {
-        for p in scene.info().presets {
+        for p in scene.presets() {
             if ui.button(p.label).clicked() {
                 loaded |= scene.load_preset(p.id);
             }
@@ -373,12 +521,22 @@ pub fn matrix_ui<const N: usize, const M: usize>(
 
 /// A labelled 2-vector of drag values (f64).
 pub fn dvec2_row(ui: &mut egui::Ui, label: &str, v: &mut glam::DVec2) {
+    values_row(ui, label, [&mut v.x, &mut v.y], 0.05);
+}
+
+/// A labelled row of drag values, moving `speed` per point dragged, shown to 3 decimals.
+pub fn values_row<'a, T: egui::emath::Numeric>(
+    ui: &mut egui::Ui,
+    label: &str,
+    values: impl IntoIterator<Item = &'a mut T>,
+    speed: f64,
+) {
     ui.horizontal(|ui| {
         let l = ui.label(label).id;
-        ui.add(egui::DragValue::new(&mut v.x).speed(0.05).max_decimals(3))
-            .labelled_by(l);
-        ui.add(egui::DragValue::new(&mut v.y).speed(0.05).max_decimals(3))
-            .labelled_by(l);
+        for c in values {
+            ui.add(egui::DragValue::new(c).speed(speed).max_decimals(3))
+                .labelled_by(l);
+        }
     });
 }
 
@@ -416,6 +574,24 @@ pub struct Canvas {
 }
 
 impl Canvas {
+    /// Takes the rest of `ui` as a canvas of `scale` points per world unit centred on
+    /// `center`, sensing `sense`, and draws its grid.
+    pub fn allocate(
+        ui: &mut egui::Ui,
+        scale: f32,
+        center: glam::Vec2,
+        sense: egui::Sense,
+    ) -> (egui::Response, egui::Painter, Self) {
+        let (response, painter) = ui.allocate_painter(ui.available_size(), sense);
+        let canvas = Self {
+            rect: response.rect,
+            scale,
+            center,
+        };
+        canvas.grid(&painter);
+        (response, painter, canvas)
+    }
+
     /// World → screen.
     pub fn to_screen(self, p: glam::Vec2) -> egui::Pos2 {
         let c = self.rect.center();
@@ -479,6 +655,9 @@ mod tests {
         assert_eq!(names.len(), scenes.len(), "a name is used twice");
     }
 
+    /// How each scene file starts its description (`.ci/run` counts the files by it too).
+    const INFO_AT: &str = "    const INFO: &'static SceneInfo =";
+
     /// The scene files as written: (file, its first doc line, the title in its `INFO`).
     fn scene_files() -> Vec<(String, String, String)> {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/scenes");
@@ -494,14 +673,18 @@ mod tests {
                 path
             };
             let text = std::fs::read_to_string(&path).unwrap_or_default();
-            let Some(at) = text.find("pub const INFO: super::SceneInfo") else {
+            let Some(at) = text.find(INFO_AT) else {
                 continue;
             };
-            let title = text[at..]
-                .split_once("title: \"")
-                .and_then(|(_, rest)| rest.split_once('"'))
-                .map(|(t, _)| t.to_string())
-                .unwrap_or_default();
+            // … = &SceneInfo::new("name", "title")
+            let title = text[at + INFO_AT.len()..]
+                .trim_start()
+                .strip_prefix("&SceneInfo::new(")
+                .unwrap_or_default()
+                .split('"')
+                .nth(3)
+                .unwrap_or_default()
+                .to_string();
             let first = text.lines().next().unwrap_or("").to_string();
             files.push((path.display().to_string(), first, title));
         }
@@ -554,13 +737,13 @@ mod tests {
         for mut scene in registry() {
             let name = scene.info().name;
             assert!(scene.info().section.starts_with("Skript "), "{name}");
-            let presets = scene.info().presets;
+            let presets = scene.presets();
             assert_eq!(presets.first(), Some(&LECTURE), "{name}");
             let mut ids: Vec<&str> = presets.iter().map(|p| p.id).collect();
             ids.sort_unstable();
             ids.dedup();
             assert_eq!(ids.len(), presets.len(), "{name}: a preset id twice");
-            for p in presets {
+            for p in &presets {
                 assert!(
                     scene.load_preset(p.id),
                     "{name}: preset {} did not load",

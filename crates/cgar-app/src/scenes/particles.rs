@@ -13,6 +13,7 @@ use glam::{Vec3, Vec4};
 
 use cgar_sim::integrator::Integrator;
 
+use super::SceneInfo;
 use super::{Lazy, Preset};
 use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
@@ -177,52 +178,43 @@ impl Default for ParticlesScene {
     }
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "particles",
-    title: "8.1 Particles and fire",
-    section: "Skript 8.1.1–8.1.3 (fire, integration, the particle system)",
-    presets: &[
-        super::LECTURE,
-        Preset {
-            id: "flame",
-            label: "flame (buoyancy, drag)",
-        },
-    ],
-    opens: &[],
+impl super::SceneData for ParticlesScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("particles", "8.1 Particles and fire")
+        .section("Skript 8.1.1–8.1.3 (fire, integration, the particle system)")
+        .gpu();
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| {
+            s.settings = ParticlesSettings::lecture()
+        }),
+        (Preset::new("flame", "flame (buoyancy, drag)"), |s| {
+            s.settings = ParticlesSettings::default()
+        }),
+    ];
+    // the main control: the particles' lifetime.
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("lifetime s", 1.5, |s| {
+            s.settings.emitter.lifetime == 1.5
+        });
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "lifetime s",
-        value: Some(1.5),
-        changed: |scene| {
-            super::downcast::<ParticlesScene>(scene)
-                .is_some_and(|s| s.settings.emitter.lifetime == 1.5)
-        },
-        shows: None,
-    },
-};
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // F_G = 0.001 kg · (0, −9.81, 0); a = g + F_wind/m = (0.002/0.001, −9.81, 0)
+            "lecture" => vec![
+                "F_G = m·g = (0.000, -0.010, 0.000)".into(),
+                "a = F/m at v = 0 = (2.000, -9.810, 0.000)".into(),
+            ],
+            "flame" => vec!["~F_G = m·g = ".into()],
+            _ => return None,
+        })
+    }
+
+    fn after_preset(&mut self) {
+        self.state = Lazy::Untried;
+    }
+}
 
 impl super::Scene for ParticlesScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        self.settings = match id {
-            "lecture" => ParticlesSettings::lecture(),
-            "flame" => ParticlesSettings::default(),
-            _ => return false,
-        };
-        self.state = Lazy::Untried;
-        true
-    }
-
-    fn needs_gpu(&self) -> bool {
-        true
-    }
-
     fn animated(&self) -> bool {
         !self.settings.paused
     }
@@ -334,11 +326,9 @@ impl super::Scene for ParticlesScene {
             return;
         };
         let blend = self.settings.blend;
-        let size = ui.available_size();
         self.viewport.show(
             ui,
             gfx,
-            size,
             Content::new(&[]).with_overlay(Overlay {
                 lines: &[],
                 points: &st.billboards,
@@ -346,22 +336,6 @@ impl super::Scene for ParticlesScene {
             }),
         );
     }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        // F_G = 0.001 kg · (0, −9.81, 0); a = g + F_wind/m = (0.002/0.001, −9.81, 0)
-        (
-            "Lecture example",
-            vec![
-                "F_G = m·g = (0.000, -0.010, 0.000)".into(),
-                "a = F/m at v = 0 = (2.000, -9.810, 0.000)".into(),
-            ],
-        ),
-        ("flame (buoyancy, drag)", vec!["~F_G = m·g = ".into()]),
-    ]
 }
 
 #[cfg(test)]

@@ -6,6 +6,7 @@ use crate::error::AppError;
 use cgar_sim::rigid::{RigidBody2d, Shape, World2d, WorldParams, torque};
 use glam::{DVec2, Vec2};
 
+use super::SceneInfo;
 use super::single_body::SingleBody;
 use super::{Canvas, Preset};
 
@@ -135,54 +136,42 @@ impl RigidScene {
     }
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "rigid-bodies",
-    title: "8.2 Rigid bodies 2D",
-    section: "Skript 8.2 (state x = (p, v, φ, ω), τ = r_x F_y − r_y F_x)",
-    presets: &[
-        super::LECTURE,
-        Preset {
-            id: "stack",
-            label: "box stack with contacts",
-        },
-    ],
-    opens: &[],
+impl super::SceneData for RigidScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("rigid-bodies", "8.2 Rigid bodies 2D")
+        .section("Skript 8.2 (state x = (p, v, φ, ω), τ = r_x F_y − r_y F_x)");
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| {
+            s.mode = RigidMode::SingleBody;
+            s.single = SingleBody::default();
+        }),
+        (Preset::new("stack", "box stack with contacts"), |s| {
+            s.mode = RigidMode::Contacts;
+            s.settings = RigidSettings::default();
+            s.reset();
+        }),
+    ];
+    // the main control: the number of boxes, which must reach the world (and its ground).
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("boxes", 3.0, |s| {
+            s.settings.boxes == 3 && s.world.bodies.len() == 4
+        });
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "boxes",
-        value: Some(3.0),
-        changed: |scene| {
-            super::downcast::<RigidScene>(scene)
-                .is_some_and(|s| s.settings.boxes == 3 && s.world.bodies.len() == 4)
-        },
-        shows: None,
-    },
-};
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // I = m(b² + h²)/12 = 1.25/12, τ = r_x F_y − r_y F_x = 0.5·1
+            "lecture" => vec![
+                format!("I = {:.4} kg·m²", 1.25 / 12.0),
+                "τ = 0.5000 N·m".into(),
+                "ω = 0.0000 rad/s".into(),
+            ],
+            "stack" => vec!["~contacts = ".into()],
+            _ => return None,
+        })
+    }
+}
 
 impl super::Scene for RigidScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        match id {
-            "lecture" => {
-                self.mode = RigidMode::SingleBody;
-                self.single = SingleBody::default();
-            }
-            "stack" => {
-                self.mode = RigidMode::Contacts;
-                self.settings = RigidSettings::default();
-                self.reset();
-            }
-            _ => return false,
-        }
-        true
-    }
-
     fn animated(&self) -> bool {
         true
     }
@@ -247,13 +236,8 @@ impl super::Scene for RigidScene {
             self.single.view(ui);
             return;
         }
-        let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::click());
-        let canvas = Canvas {
-            rect: response.rect,
-            scale: 40.0,
-            center: Vec2::new(0.0, 4.0),
-        };
-        canvas.grid(&painter);
+        let (response, painter, canvas) =
+            Canvas::allocate(ui, 40.0, Vec2::new(0.0, 4.0), egui::Sense::click());
         if let Some(p) = response
             .interact_pointer_pos()
             .filter(|_| response.clicked())
@@ -292,23 +276,6 @@ impl super::Scene for RigidScene {
             }
         }
     }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        // I = m(b² + h²)/12 = 1.25/12, τ = r_x F_y − r_y F_x = 0.5·1
-        (
-            "Lecture example",
-            vec![
-                format!("I = {:.4} kg·m²", 1.25 / 12.0),
-                "τ = 0.5000 N·m".into(),
-                "ω = 0.0000 rad/s".into(),
-            ],
-        ),
-        ("box stack with contacts", vec!["~contacts = ".into()]),
-    ]
 }
 
 #[cfg(test)]

@@ -17,6 +17,7 @@ use cgar_sim::anim::skinning::{
 };
 use glam::{Mat4, Vec3, Vec4};
 
+use super::SceneInfo;
 use super::{Lazy, Preset};
 use crate::gfx::Gfx;
 use crate::view3d::{Content, OrbitCamera, Viewport3d};
@@ -365,68 +366,53 @@ impl SkinningScene {
     }
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "skinning",
-    title: "6.2 Skinning",
-    section: "Skript 6.2.1–6.2.3 (nearest bone, distance to a segment, Gaussian weights)",
-    presets: &[
-        super::LECTURE,
-        Preset {
-            id: "6.2.3",
-            label: "Gaussian, σ estimated (6.2.3)",
-        },
-        Preset {
-            id: "twist",
-            label: "twist: LBS vs DQS",
-        },
-    ],
-    opens: &[],
-    #[cfg(test)]
-    preset_checks,
-    #[cfg(test)]
-    main_control: super::MainControl {
-        label: "joint 2 °",
-        value: Some(90.0),
-        changed: |scene| {
-            super::downcast::<SkinningScene>(scene).is_some_and(|s| s.settings.angle1_deg == 90.0)
-        },
-        shows: None,
-    },
-};
-
-impl super::Scene for SkinningScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        let base = SkinningSettings::default();
-        self.settings = match id {
-            "lecture" => SkinningSettings {
+impl super::SceneData for SkinningScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("skinning", "6.2 Skinning")
+        .section("Skript 6.2.1–6.2.3 (nearest bone, distance to a segment, Gaussian weights)")
+        .gpu();
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| {
+            s.settings = SkinningSettings {
                 mode: SkinMode::Nearest,
-                ..base
+                ..SkinningSettings::default()
+            }
+        }),
+        (
+            Preset::new("6.2.3", "Gaussian, σ estimated (6.2.3)"),
+            |s| {
+                s.settings = SkinningSettings {
+                    mode: SkinMode::Gaussian,
+                    estimate_sigma: true,
+                    ..SkinningSettings::default()
+                }
             },
-            "6.2.3" => SkinningSettings {
-                mode: SkinMode::Gaussian,
-                estimate_sigma: true,
-                ..base
-            },
-            "twist" => SkinningSettings {
+        ),
+        (Preset::new("twist", "twist: LBS vs DQS"), |s| {
+            s.settings = SkinningSettings {
                 mode: SkinMode::DualQuaternion,
                 joint: JointKind::Twist,
                 angle1_deg: 150.0,
-                ..base
-            },
-            _ => return false,
-        };
-        true
+                ..SkinningSettings::default()
+            }
+        }),
+    ];
+    // the main control: the second joint's angle.
+    #[cfg(test)]
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("joint 2 °", 90.0, |s| s.settings.angle1_deg == 90.0);
+    #[cfg(test)]
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // nearest bone: the root vertex follows bone 1 alone
+            "lecture" => vec!["weight bone 1 = 1.0000".into()],
+            "6.2.3" => vec!["~σ = 0.".into(), "~weight bone 2 = ".into()],
+            "twist" => vec!["~weight bone 2 = ".into()],
+            _ => return None,
+        })
     }
+}
 
-    fn needs_gpu(&self) -> bool {
-        true
-    }
-
+impl super::Scene for SkinningScene {
     fn animated(&self) -> bool {
         self.settings.cesium_man && self.settings.playing
     }
@@ -515,11 +501,9 @@ impl super::Scene for SkinningScene {
             texture: None,
         })
         .collect();
-        let size = ui.available_size();
         let shown = self.viewport.show(
             ui,
             gfx,
-            size,
             Content::new(&items).with_overlay(Overlay {
                 lines: &self.lines,
                 points: &self.points,
@@ -534,20 +518,6 @@ impl super::Scene for SkinningScene {
             self.settings.picked_vertex = v;
         }
     }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        // nearest bone: the root vertex follows bone 1 alone
-        ("Lecture example", vec!["weight bone 1 = 1.0000".into()]),
-        (
-            "Gaussian, σ estimated (6.2.3)",
-            vec!["~σ = 0.".into(), "~weight bone 2 = ".into()],
-        ),
-        ("twist: LBS vs DQS", vec!["~weight bone 2 = ".into()]),
-    ]
 }
 
 #[cfg(test)]

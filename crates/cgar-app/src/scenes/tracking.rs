@@ -10,6 +10,7 @@ use cgar_render::ar::{ArParams, ArScene};
 use cgar_render::renderer::PendingImage;
 use glam::{DVec2, Vec2};
 
+use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt2};
 use crate::gfx::Gfx;
 use crate::view3d::show_image;
@@ -319,52 +320,53 @@ impl TrackingScene {
     }
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "tracking",
-    title: "3.3 Tracking and AR",
-    section: "Skript 3.3, the marker exercise (Abbildung 3.15)",
-    presets: &[
-        super::LECTURE,
-        Preset {
-            id: "printed-guess",
-            label: "printed guess eye = (4, 1)",
-        },
-    ],
-    opens: &[],
+impl super::SceneData for TrackingScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("tracking", "3.3 Tracking and AR")
+        .section("Skript 3.3, the marker exercise (Abbildung 3.15)");
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| s.restart(false)),
+        (
+            Preset::new("printed-guess", "printed guess eye = (4, 1)"),
+            |s| s.restart(true),
+        ),
+    ];
+    // the main control: x₁'s observed pixel; at eye (1, 4) u = (153.6, 102.4) against
+    // x = (140, 100).
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("x₁ observed px", 140.0, |s| {
+            s.settings.observed[0] == 140.0
+        })
+        .showing(|| format!("ε = {:.4} px²", 13.6f64.powi(2) + 2.4f64.powi(2)));
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "x₁ observed px",
-        value: Some(140.0),
-        changed: |scene| {
-            super::downcast::<TrackingScene>(scene).is_some_and(|s| s.settings.observed[0] == 140.0)
-        },
-        // u = (153.6, 102.4) at eye (1, 4) against x = (140, 100)
-        shows: Some(|| format!("ε = {:.4} px²", 13.6f64.powi(2) + 2.4f64.powi(2))),
-    },
-};
-
-impl super::Scene for TrackingScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // Skript 3.3 at eye = (1, 4) (decision 5): u = 128·(±⅕) + 128, ε = 3.6² + 2.4²
+            "lecture" => vec![
+                "u1 = 153.600 px".into(),
+                "u2 = 102.400 px".into(),
+                "ε = 18.7200 px²".into(),
+            ],
+            // decision 5: from the printed guess eye = (4, 1) the marker is behind the camera
+            "printed-guess" => vec!["~ε = point behind the camera".into()],
+            _ => return None,
+        })
     }
+}
 
-    fn load_preset(&mut self, id: &str) -> bool {
-        let printed = match id {
-            "lecture" => false,
-            "printed-guess" => true,
-            _ => return false,
-        };
+impl TrackingScene {
+    /// The exercise from its start (`printed`: the script's printed first guess), keeping the
+    /// AR view's resources.
+    fn restart(&mut self, printed: bool) {
         let ar = std::mem::take(&mut self.ar);
         *self = Self {
             ar,
             ..Self::lecture(printed)
         };
-        true
     }
+}
 
+impl super::Scene for TrackingScene {
     fn update(&mut self, gfx: Option<&Gfx>, _dt: f32) {
         if std::mem::take(&mut self.solve_requested) {
             self.solve_error = self.solve().err();
@@ -394,13 +396,7 @@ impl super::Scene for TrackingScene {
 
     fn panel(&mut self, ui: &mut egui::Ui) {
         ui.heading("Marker tracking (2D, Skript 3.3)");
-        ui.horizontal(|ui| {
-            let l = ui.label("eye").id;
-            ui.add(egui::DragValue::new(&mut self.eye.x).speed(0.02))
-                .labelled_by(l);
-            ui.add(egui::DragValue::new(&mut self.eye.y).speed(0.02))
-                .labelled_by(l);
-        });
+        super::values_row(ui, "eye", [&mut self.eye.x, &mut self.eye.y], 0.02);
         let mut deg = self.angle.to_degrees();
         if ui
             .add(egui::Slider::new(&mut deg, -180.0..=180.0).text("view angle °"))
@@ -558,30 +554,9 @@ impl super::Scene for TrackingScene {
     }
 }
 
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        // Skript 3.3 at eye = (1, 4) (decision 5): u = 128·(±⅕) + 128, ε = 3.6² + 2.4²
-        (
-            "Lecture example",
-            vec![
-                "u1 = 153.600 px".into(),
-                "u2 = 102.400 px".into(),
-                "ε = 18.7200 px²".into(),
-            ],
-        ),
-        // decision 5: from the printed guess eye = (4, 1) the marker is behind the camera
-        (
-            "printed guess eye = (4, 1)",
-            vec!["~ε = point behind the camera".into()],
-        ),
-    ]
-}
-
 #[cfg(test)]
 mod tests {
-    use super::super::Scene;
+    use super::super::SceneMeta;
 
     /// Skript 3.3 by hand at eye = (1, 4), y_c = (1, −1)/√2, x_c = (−1, −1)/√2 (decision 5):
     /// c₁ − eye = (2, −3) gives (x, z) = (1, 5)/√2, u₁ = 128·⅕ + 128 = 153.6; c₂ − eye = (3, −2)

@@ -5,20 +5,8 @@
 use cgar_math::vector::{angle, dot, length, orthogonal_2d, project};
 use glam::{Vec2, Vec3};
 
+use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt2, fmt3};
-
-/// The presets: the lecture's exercise vectors.
-pub const PRESETS: &[Preset] = &[
-    super::LECTURE,
-    Preset {
-        id: "1.5",
-        label: "Übung 1.5",
-    },
-    Preset {
-        id: "1.1",
-        label: "Übung 1.1",
-    },
-];
 
 /// Settings and state of the vectors scene.
 #[derive(Debug, Clone, PartialEq)]
@@ -86,30 +74,6 @@ impl VectorsSettings {
     }
 }
 
-/// The parameter panel.
-pub fn vectors_panel_ui(ui: &mut egui::Ui, s: &mut VectorsSettings) {
-    ui.heading("Vectors (Skript 1.1)");
-    ui.label("Drag the tips of v (orange) and w (blue).");
-    ui.horizontal(|ui| {
-        let l = ui.label("v").id;
-        ui.add(egui::DragValue::new(&mut s.v.x).speed(0.05))
-            .labelled_by(l);
-        ui.add(egui::DragValue::new(&mut s.v.y).speed(0.05))
-            .labelled_by(l);
-    });
-    ui.horizontal(|ui| {
-        let l = ui.label("w").id;
-        ui.add(egui::DragValue::new(&mut s.w.x).speed(0.05))
-            .labelled_by(l);
-        ui.add(egui::DragValue::new(&mut s.w.y).speed(0.05))
-            .labelled_by(l);
-    });
-    ui.checkbox(&mut s.show_projection, "projection of v onto w");
-    ui.checkbox(&mut s.show_orthogonal, "orthogonal to v");
-    ui.separator();
-    super::checks_ui(ui, "Computed by cgar-math", &checks(&s.facts()));
-}
-
 /// The panel's numbers (Skript 1.1.2–1.1.6).
 pub fn checks(f: &VectorFacts) -> Vec<Check> {
     let f2 = |v: Vec2| fmt2(v.as_dvec2());
@@ -134,52 +98,6 @@ pub fn checks(f: &VectorFacts) -> Vec<Check> {
     ]
 }
 
-/// The canvas.
-pub fn vectors_view(ui: &mut egui::Ui, s: &mut VectorsSettings) {
-    let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::drag());
-    let canvas = Canvas {
-        rect: response.rect,
-        scale: 60.0,
-        center: Vec2::new(1.0, 1.0),
-    };
-    canvas.grid(&painter);
-    if let Some(p) = response
-        .interact_pointer_pos()
-        .filter(|_| response.dragged())
-    {
-        let q = canvas.to_world(p);
-        if (q - s.v).length() < (q - s.w).length() {
-            s.v = q
-        } else {
-            s.w = q
-        }
-    }
-    let o = canvas.to_screen(Vec2::ZERO);
-    let f = s.facts();
-    // the parallelogram
-    let quad = [Vec2::ZERO, s.v, s.v + s.w, s.w].map(|p| canvas.to_screen(p));
-    painter.add(egui::Shape::convex_polygon(
-        quad.to_vec(),
-        egui::Color32::from_rgba_unmultiplied(120, 120, 200, 30),
-        egui::Stroke::NONE,
-    ));
-    let arrow = |v: Vec2, color: egui::Color32| {
-        painter.arrow(o, canvas.to_screen(v) - o, egui::Stroke::new(3.0, color))
-    };
-    arrow(s.v, egui::Color32::from_rgb(240, 150, 60));
-    arrow(s.w, egui::Color32::from_rgb(90, 150, 240));
-    if let Some(p) = f.projection.filter(|_| s.show_projection) {
-        arrow(p, egui::Color32::from_rgb(240, 220, 90));
-        painter.line_segment(
-            [canvas.to_screen(s.v), canvas.to_screen(p)],
-            egui::Stroke::new(1.0, egui::Color32::GRAY),
-        );
-    }
-    if s.show_orthogonal {
-        arrow(f.orthogonal, egui::Color32::from_rgb(120, 220, 120));
-    }
-}
-
 /// Scene 1: vectors (Skript 1.1).
 #[derive(Default)]
 pub struct VectorsScene {
@@ -187,65 +105,32 @@ pub struct VectorsScene {
     pub settings: VectorsSettings,
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "vectors",
-    title: "1 Vectors",
-    section: "Skript 1.1.2–1.1.6, Übungen 1.1–1.9",
-    presets: PRESETS,
-    opens: &[],
+impl super::SceneData for VectorsScene {
+    const INFO: &'static SceneInfo =
+        &SceneInfo::new("vectors", "1 Vectors").section("Skript 1.1.2–1.1.6, Übungen 1.1–1.9");
+    // Übungen 1.3, 1.4 and 1.7 use (−1, 2); 1.4 pairs it with (2, 1)
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| {
+            s.set(Vec2::new(-1.0, 2.0), Vec2::new(2.0, 1.0))
+        }),
+        (Preset::new("1.5", "Übung 1.5"), |s| {
+            s.set(Vec2::new(2.0, 0.0), Vec2::new(0.0, 1.0))
+        }),
+        (Preset::new("1.1", "Übung 1.1"), |s| {
+            s.set(Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0))
+        }),
+    ];
+    // the main control: the projection's checkbox, clicked off.
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::click("projection of v onto w", |s| {
+            !s.settings.show_projection
+        });
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "projection of v onto w",
-        value: None,
-        changed: |scene| {
-            super::downcast::<VectorsScene>(scene).is_some_and(|s| !s.settings.show_projection)
-        },
-        shows: None,
-    },
-};
-
-impl super::Scene for VectorsScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        let (v, w) = match id {
-            // Übungen 1.3, 1.4 and 1.7 use (−1, 2); 1.4 pairs it with (2, 1)
-            "lecture" => (Vec2::new(-1.0, 2.0), Vec2::new(2.0, 1.0)),
-            "1.5" => (Vec2::new(2.0, 0.0), Vec2::new(0.0, 1.0)),
-            "1.1" => (Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0)),
-            _ => return false,
-        };
-        self.settings = VectorsSettings {
-            v,
-            w,
-            ..VectorsSettings::default()
-        };
-        true
-    }
-
-    fn panel(&mut self, ui: &mut egui::Ui) {
-        vectors_panel_ui(ui, &mut self.settings);
-    }
-
-    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
-        vectors_view(ui, &mut self.settings);
-    }
-}
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    let h2 = 0.5f64.sqrt();
-    vec![
-        // (−1, 2)·(2, 1) = 0; (−1, 2) × (2, 1) = (0, 0, −1·1 − 2·2)
-        (
-            "Lecture example",
-            vec![
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // (−1, 2)·(2, 1) = 0; (−1, 2) × (2, 1) = (0, 0, −1·1 − 2·2)
+            "lecture" => vec![
                 "v·w = 0.000".into(),
                 "angle = 90.00°".into(),
                 "v × w = (0.000, 0.000, -5.000)".into(),
@@ -257,15 +142,79 @@ pub(crate) fn preset_checks() -> super::PresetChecks {
                     2.0 / 5f64.sqrt()
                 ),
             ],
-        ),
-        // Übung 1.5: (2, 0) and (0, 1) are perpendicular
-        (
-            "Übung 1.5",
-            vec!["angle = 90.00°".into(), "|v| = 2.000".into()],
-        ),
-        // Übung 1.1: (1, 1)/√2
-        ("Übung 1.1", vec![format!("v/|v| = ({h2:.3}, {h2:.3})")]),
-    ]
+            // Übung 1.5: (2, 0) and (0, 1) are perpendicular
+            "1.5" => vec!["angle = 90.00°".into(), "|v| = 2.000".into()],
+            // Übung 1.1: (1, 1)/√2, √½ = 0.70711
+            "1.1" => vec!["v/|v| = (0.707, 0.707)".into()],
+            _ => return None,
+        })
+    }
+}
+
+impl VectorsScene {
+    /// The default view of the vectors `v` and `w`.
+    fn set(&mut self, v: Vec2, w: Vec2) {
+        self.settings = VectorsSettings {
+            v,
+            w,
+            ..VectorsSettings::default()
+        };
+    }
+}
+
+impl super::Scene for VectorsScene {
+    fn panel(&mut self, ui: &mut egui::Ui) {
+        let s = &mut self.settings;
+        ui.heading("Vectors (Skript 1.1)");
+        ui.label("Drag the tips of v (orange) and w (blue).");
+        super::values_row(ui, "v", [&mut s.v.x, &mut s.v.y], 0.05);
+        super::values_row(ui, "w", [&mut s.w.x, &mut s.w.y], 0.05);
+        ui.checkbox(&mut s.show_projection, "projection of v onto w");
+        ui.checkbox(&mut s.show_orthogonal, "orthogonal to v");
+        ui.separator();
+        super::checks_ui(ui, "Computed by cgar-math", &checks(&s.facts()));
+    }
+
+    fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        let s = &mut self.settings;
+        let (response, painter, canvas) =
+            Canvas::allocate(ui, 60.0, Vec2::new(1.0, 1.0), egui::Sense::drag());
+        if let Some(p) = response
+            .interact_pointer_pos()
+            .filter(|_| response.dragged())
+        {
+            let q = canvas.to_world(p);
+            if (q - s.v).length() < (q - s.w).length() {
+                s.v = q
+            } else {
+                s.w = q
+            }
+        }
+        let o = canvas.to_screen(Vec2::ZERO);
+        let f = s.facts();
+        // the parallelogram
+        let quad = [Vec2::ZERO, s.v, s.v + s.w, s.w].map(|p| canvas.to_screen(p));
+        painter.add(egui::Shape::convex_polygon(
+            quad.to_vec(),
+            egui::Color32::from_rgba_unmultiplied(120, 120, 200, 30),
+            egui::Stroke::NONE,
+        ));
+        let arrow = |v: Vec2, color: egui::Color32| {
+            painter.arrow(o, canvas.to_screen(v) - o, egui::Stroke::new(3.0, color))
+        };
+        arrow(s.v, egui::Color32::from_rgb(240, 150, 60));
+        arrow(s.w, egui::Color32::from_rgb(90, 150, 240));
+        if let Some(p) = f.projection.filter(|_| s.show_projection) {
+            arrow(p, egui::Color32::from_rgb(240, 220, 90));
+            painter.line_segment(
+                [canvas.to_screen(s.v), canvas.to_screen(p)],
+                egui::Stroke::new(1.0, egui::Color32::GRAY),
+            );
+        }
+        if s.show_orthogonal {
+            arrow(f.orthogonal, egui::Color32::from_rgb(120, 220, 120));
+        }
+    }
 }
 
 #[cfg(test)]
@@ -286,7 +235,7 @@ mod tests {
         assert_eq!(f.orthogonal, Vec2::new(0.0, 2.0));
         // the lecture preset by hand: (−1, 2)·(2, 1) = 0, (−1, 2) × (2, 1) = (0, 0, −1 − 4)
         let mut scene = VectorsScene::default();
-        super::super::Scene::load_preset(&mut scene, "lecture");
+        super::super::SceneMeta::load_preset(&mut scene, "lecture");
         let f = scene.settings.facts();
         assert_eq!(f.dot, 0.0);
         assert_eq!(f.cross, Vec3::new(0.0, 0.0, -5.0));

@@ -26,6 +26,7 @@ type Camera = cgar_video::DesktopCamera;
 use cgar_video::Y4mReader;
 use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams, TrackedMarker};
 
+use super::SceneInfo;
 #[cfg(not(target_arch = "wasm32"))]
 use super::VideoInput;
 use super::skinning::{Cesium, SKIN_MATERIAL, load_cesium, pose_cesium};
@@ -290,22 +291,6 @@ fn synthetic() -> Result<Source, AppError> {
         .map(|c| Source::Synthetic(Box::new(c)))
         .map_err(AppError::from)
 }
-
-const PRESETS: &[Preset] = &[
-    LECTURE,
-    Preset {
-        id: "smoothed",
-        label: "1€ filter on",
-    },
-    Preset {
-        id: "cesium-man",
-        label: "CesiumMan on the marker",
-    },
-    Preset {
-        id: "calibrate",
-        label: "Calibrate on a board",
-    },
-];
 
 impl LiveArScene {
     /// Plays `input`: a `.y4m` file (looped), or a desktop camera (feature `camera`). A file
@@ -860,78 +845,92 @@ impl LiveArScene {
     }
 }
 
-/// The scene's name, title, sections and presets.
-pub const INFO: super::SceneInfo = super::SceneInfo {
-    name: "live-ar",
-    title: "3.3 Live AR",
-    section: "Skript 3.3 + 3.2.2 (the view matrix from tracking)",
-    presets: PRESETS,
-    opens: &[super::Opens::Video],
+impl super::SceneData for LiveArScene {
+    const INFO: &'static SceneInfo = &SceneInfo::new("live-ar", "3.3 Live AR")
+        .section("Skript 3.3 + 3.2.2 (the view matrix from tracking)")
+        .opens(&[super::Opens::Video])
+        .gpu();
+    const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
+        (LECTURE, |s| s.settings = LiveArSettings::default()),
+        (Preset::new("smoothed", "1€ filter on"), |s| {
+            s.settings = LiveArSettings {
+                smoothing: true,
+                ..LiveArSettings::default()
+            }
+        }),
+        (Preset::new("cesium-man", "CesiumMan on the marker"), |s| {
+            s.settings = LiveArSettings {
+                object: VirtualObject::CesiumMan,
+                ..LiveArSettings::default()
+            }
+        }),
+        (Preset::new("calibrate", "Calibrate on a board"), |s| {
+            s.start_calibration()
+        }),
+    ];
+    // the main control: the marker's side.
     #[cfg(test)]
-    preset_checks,
+    const MAIN_CONTROL: super::MainControl<Self> =
+        super::MainControl::<Self>::slider("marker side m", 0.1, |s| s.settings.marker_side == 0.1);
     #[cfg(test)]
-    main_control: super::MainControl {
-        label: "marker side m",
-        value: Some(0.1),
-        changed: |scene| {
-            super::downcast::<LiveArScene>(scene).is_some_and(|s| s.settings.marker_side == 0.1)
-        },
-        shows: None,
-    },
-};
+    fn shows(preset: &str) -> Option<Vec<String>> {
+        Some(match preset {
+            // live AR on the synthetic camera: fovx = 2·atan(320/800) on 640 pixels gives
+            // f = 320 / (320/800) = 800, the principal point ((640 − 1)/2, (480 − 1)/2); the
+            // camera sees one marker
+            "lecture" => vec![
+                "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
+                "markers = 1".into(),
+                "~id 7: reprojection error".into(),
+            ],
+            // the 1€ filter's own controls appear
+            "smoothed" => vec![
+                "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
+                "~min cutoff Hz".into(),
+                "~lag added".into(),
+            ],
+            // CesiumMan on the marker: twice the 0.05 m side tall
+            "cesium-man" => vec!["~CesiumMan: 0.100 m tall".into(), "markers = 1".into()],
+            // calibration mode: K starts from fovx = 60°, f = 320 / tan 30° = 554.26 px, and
+            // the board's views are being counted
+            "calibrate" => vec![
+                "K: fx = 554.26, fy = 554.26, cx = 319.50, cy = 239.50".into(),
+                "~views = ".into(),
+                "~calibration needs 6".into(),
+            ],
+            _ => return None,
+        })
+    }
+
+    fn after_preset(&mut self) {
+        self.tracks.clear();
+    }
+}
+
+impl LiveArScene {
+    /// The calibration preset: the synthetic camera films the board, and K starts from a wrong
+    /// guess (fovx 60°, f = 554 px on 640) for the calibration to correct.
+    fn start_calibration(&mut self) {
+        let board = calibration::CalibrationSettings::default().board;
+        self.settings = LiveArSettings {
+            marker_side: board.marker_side,
+            intrinsics: IntrinsicsInput::FieldOfView { fovx_deg: 60.0 },
+            ..LiveArSettings::default()
+        };
+        self.calibrating = true;
+        self.calibration = CalibrationSession::default();
+        if matches!(self.source, Ok(Source::Synthetic(_))) {
+            self.source = SyntheticCamera::new(SyntheticParams {
+                board: Some(board),
+                ..SyntheticParams::default()
+            })
+            .map(|c| Source::Synthetic(Box::new(c)))
+            .map_err(AppError::from);
+        }
+    }
+}
 
 impl super::Scene for LiveArScene {
-    fn info(&self) -> &'static super::SceneInfo {
-        &INFO
-    }
-
-    fn load_preset(&mut self, id: &str) -> bool {
-        match id {
-            "lecture" => {
-                self.settings = LiveArSettings::default();
-            }
-            "smoothed" => {
-                self.settings = LiveArSettings {
-                    smoothing: true,
-                    ..LiveArSettings::default()
-                };
-            }
-            "cesium-man" => {
-                self.settings = LiveArSettings {
-                    object: VirtualObject::CesiumMan,
-                    ..LiveArSettings::default()
-                };
-            }
-            "calibrate" => {
-                // the synthetic camera films the board; K starts from a wrong guess (fovx
-                // 60°, f = 554 px on 640) for the calibration to correct
-                let board = calibration::CalibrationSettings::default().board;
-                self.settings = LiveArSettings {
-                    marker_side: board.marker_side,
-                    intrinsics: IntrinsicsInput::FieldOfView { fovx_deg: 60.0 },
-                    ..LiveArSettings::default()
-                };
-                self.calibrating = true;
-                self.calibration = CalibrationSession::default();
-                if matches!(self.source, Ok(Source::Synthetic(_))) {
-                    self.source = SyntheticCamera::new(SyntheticParams {
-                        board: Some(board),
-                        ..SyntheticParams::default()
-                    })
-                    .map(|c| Source::Synthetic(Box::new(c)))
-                    .map_err(AppError::from);
-                }
-            }
-            _ => return false,
-        }
-        self.tracks.clear();
-        true
-    }
-
-    fn needs_gpu(&self) -> bool {
-        true
-    }
-
     fn animated(&self) -> bool {
         !self.settings.paused
     }
@@ -1228,48 +1227,6 @@ impl super::Scene for LiveArScene {
 }
 
 pub mod calibration;
-
-/// The presets' numbers, derived by hand in the comments (see [`super::PresetChecks`]).
-#[cfg(test)]
-pub(crate) fn preset_checks() -> super::PresetChecks {
-    vec![
-        // live AR on the synthetic camera: fovx = 2·atan(320/800) on 640 pixels gives
-        // f = 320 / (320/800) = 800, the principal point ((640 − 1)/2, (480 − 1)/2); the
-        // camera sees one marker
-        (
-            "Lecture example",
-            vec![
-                "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
-                "markers = 1".into(),
-                "~id 7: reprojection error".into(),
-            ],
-        ),
-        // the 1€ filter's own controls appear
-        (
-            "1€ filter on",
-            vec![
-                "K: fx = 800.00, fy = 800.00, cx = 319.50, cy = 239.50".into(),
-                "~min cutoff Hz".into(),
-                "~lag added".into(),
-            ],
-        ),
-        // CesiumMan on the marker: twice the 0.05 m side tall
-        (
-            "CesiumMan on the marker",
-            vec!["~CesiumMan: 0.100 m tall".into(), "markers = 1".into()],
-        ),
-        // calibration mode: K starts from fovx = 60°, f = 320 / tan 30° = 554.26 px, and
-        // the board's views are being counted
-        (
-            "Calibrate on a board",
-            vec![
-                "K: fx = 554.26, fy = 554.26, cx = 319.50, cy = 239.50".into(),
-                "~views = ".into(),
-                "~calibration needs 6".into(),
-            ],
-        ),
-    ]
-}
 
 #[cfg(test)]
 mod tests;

@@ -192,7 +192,7 @@ fn the_printed_sheet_holds_the_marker_asked_for() {
 /// with no distortion to speak of; "use" then tracks with it.
 #[test]
 fn the_board_calibrates_the_synthetic_camera_to_its_true_intrinsics() {
-    use super::super::Scene;
+    use super::super::SceneMeta;
     let mut scene = LiveArScene::default();
     assert!(scene.load_preset("calibrate"));
     let guess = scene.settings.pinhole(640, 480).unwrap();
