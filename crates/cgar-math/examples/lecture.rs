@@ -250,7 +250,10 @@ fn exercise(id: &str) -> Res {
 }
 
 /// The running example of Skript 3.2: p = (−1, 1, 0) under M = T(5, 3, 0) · R_z(−45°), the
-/// camera eye = (2, 3, 0), ref = (5, 2, 0), up = (0, 0, 1), z₀ = 1, 1024×768, fovx = 60°.
+/// camera eye = (2, −3, 0), ref = (5, 2, 0), up = (0, 0, 1), z₀ = 1, 1024×768, fovx = 60°.
+/// The script writes eye = (2, 3, 0); every stage it prints follows from (2, −3, 0) (decision
+/// 11 of `cgar_math::lecture_notes`), so that eye is the example's, and the literal one is
+/// traced too (`as_printed`).
 fn running_camera_example() -> Res {
     // The model matrix from a scene-graph path, as the lecture's traversal builds it.
     let mut graph = SceneGraph::<DMat4>::new();
@@ -267,14 +270,19 @@ fn running_camera_example() -> Res {
     )?;
     let world_from_object = graph.world_from_node(object)?;
 
-    let camera = LectureCamera::look_at(
-        DVec3::new(2.0, 3.0, 0.0),
-        DVec3::new(5.0, 2.0, 0.0),
-        DVec3::Z,
-    )?;
     let intrinsics = Intrinsics::from_fovx(1024, 768, 60f64.to_radians())?;
-    let pipeline = LecturePipeline::new(camera, 1.0, intrinsics)?;
-    let trace = pipeline.trace(world_from_object, DVec3::new(-1.0, 1.0, 0.0))?;
+    let pipeline_at = |eye: DVec3| -> Result<LecturePipeline, Box<dyn std::error::Error>> {
+        let camera = LectureCamera::look_at(eye, DVec3::new(5.0, 2.0, 0.0), DVec3::Z)?;
+        Ok(LecturePipeline::new(camera, 1.0, intrinsics)?)
+    };
+    let eye = DVec3::new(2.0, -3.0, 0.0);
+    let pipeline = pipeline_at(eye)?;
+    let camera = pipeline.camera;
+    let p_object = DVec3::new(-1.0, 1.0, 0.0);
+    let trace = pipeline.trace(world_from_object, p_object)?;
+    let printed_eye = DVec3::new(2.0, 3.0, 0.0);
+    let literal = pipeline_at(printed_eye)?;
+    let literal_trace = literal.trace(world_from_object, p_object)?;
 
     // The same pixel through the folded batch matrix: a consistency check of the library.
     let folded = PixelProjection::lecture(&pipeline, world_from_object)
@@ -286,15 +294,23 @@ fn running_camera_example() -> Res {
 
     let printed_p_cam = DVec3::new(1.242, 0.0, 7.901);
     Ok(json!({
+        "eye": v3(eye),
         "p_world": v3(trace.world),
         "z": v3(camera.z),
         "x": v3(camera.x),
         "y": v3(camera.y),
+        "view_translation": v3(camera.camera_from_world().w_axis.truncate()),
         "p_cam": v3(trace.camera),
+        "distance_to_eye": (trace.world - eye).length(),
         "p_image": v3(trace.image),
         "focal": intrinsics.focal,
         "pixel": v2(trace.pixel),
         "pixel_from_lecture_p_cam": v2(pipeline.pixel_from_camera(printed_p_cam)?),
+        "as_printed": {
+            "eye": v3(printed_eye),
+            "p_cam": v3(literal_trace.camera),
+            "pixel": v2(literal_trace.pixel),
+        },
     }))
 }
 
@@ -460,25 +476,55 @@ mod tests {
     #[test]
     fn running_camera_example_b3_2() {
         let e = get("B3.2");
-        let (r2, r10) = (2f64.sqrt(), 10f64.sqrt());
+        let (r2, r34, r10) = (2f64.sqrt(), 34f64.sqrt(), 10f64.sqrt());
+        // eye (2, −3, 0): ref − eye = (3, 5, 0), x = up × z, y = z × x
+        close(&e["eye"], &[2.0, -3.0, 0.0]);
         close(&e["p_world"], &[5.0, 3.0 + r2, 0.0]);
-        close(&e["z"], &[3.0 / r10, -1.0 / r10, 0.0]);
-        close(&e["x"], &[1.0 / r10, 3.0 / r10, 0.0]);
+        close(&e["z"], &[3.0 / r34, 5.0 / r34, 0.0]);
+        close(&e["x"], &[-5.0 / r34, 3.0 / r34, 0.0]);
         close(&e["y"], &[0.0, 0.0, 1.0]);
-        // p − eye = (3, √2, 0)
-        let (xc, zc) = ((3.0 + 3.0 * r2) / r10, (9.0 - r2) / r10);
+        // −Rᵀ·eye = −(x·eye, y·eye, z·eye) = −(−19, 0, −9)/√34
+        close(&e["view_translation"], &[19.0 / r34, 0.0, 9.0 / r34]);
+        // p − eye = (3, 6 + √2, 0)
+        let (xc, zc) = ((3.0 + 3.0 * r2) / r34, (39.0 + 5.0 * r2) / r34);
         close(&e["p_cam"], &[xc, 0.0, zc]);
         close(&e["p_image"], &[xc / zc, 0.0, 1.0]);
         let f = 512.0 * 3f64.sqrt(); // 512 / tan 30°
         assert!((num(&e, "focal") - f).abs() < 1e-9);
         close(&e["pixel"], &[f * xc / zc + 512.0, 384.0]);
+        // a rigid view keeps the distance to the eye: |(3, 6 + √2)|
+        assert!((num(&e, "distance_to_eye") - (47.0 + 12.0 * r2).sqrt()).abs() < 1e-12);
+        let p = vec_of(&e["p_cam"]);
+        assert!(
+            (p.iter().map(|v| v * v).sum::<f64>().sqrt() - (47.0 + 12.0 * r2).sqrt()).abs() < 1e-12
+        );
+        // every value the script prints, to its digits: V's translation (3.258, 0, 1.543),
+        // p_cam (1.242, 0, 7.901), |p_cam| 8.0, p_bild (0.157, 0, 1), pixel 651.41
+        let near = |got: &[f64], printed: &[f64], half_unit: f64| {
+            got.iter()
+                .zip(printed)
+                .all(|(a, b)| (a - b).abs() <= half_unit)
+        };
+        assert!(near(
+            &vec_of(&e["view_translation"]),
+            &[3.258, 0.0, 1.543],
+            5e-4
+        ));
+        assert!(near(&p, &[1.242, 0.0, 7.901], 5e-4));
+        assert!((num(&e, "distance_to_eye") - 8.0).abs() <= 0.05);
+        assert!(near(&vec_of(&e["p_image"]), &[0.157, 0.0, 1.0], 5e-4));
+        assert!(near(&vec_of(&e["pixel"])[..1], &[651.41], 5e-3));
+        // the printed camera point's pixel is then the example's own pixel
         close(
             &e["pixel_from_lecture_p_cam"],
             &[f * 1.242 / 7.901 + 512.0, 384.0],
         );
-        // a rigid view keeps the distance to the eye (decision 11 of cgar_math::lecture_notes)
-        let p = vec_of(&e["p_cam"]);
-        assert!((p.iter().map(|v| v * v).sum::<f64>().sqrt() - 11f64.sqrt()).abs() < 1e-12);
+        // as printed, eye (2, 3, 0): p − eye = (3, √2, 0), z = (3, −1, 0)/√10, x = (1, 3, 0)/√10
+        let lit = &e["as_printed"];
+        close(&lit["eye"], &[2.0, 3.0, 0.0]);
+        let (lx, lz) = ((3.0 + 3.0 * r2) / r10, (9.0 - r2) / r10);
+        close(&lit["p_cam"], &[lx, 0.0, lz]);
+        close(&lit["pixel"], &[f * lx / lz + 512.0, 384.0]);
     }
 
     #[test]

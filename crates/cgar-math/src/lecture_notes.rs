@@ -43,12 +43,17 @@
 //!     them as the field does: Phong/Blinn-Phong shading, textures with nearest, bilinear and
 //!     trilinear filtering and mipmaps (why: sampling), and geometric data structures (scene
 //!     graph, bounding volumes, BVH).
-//! 11. **The running camera example of 3.2** (eye = (2, 3, 0), ref = (5, 2, 0)). The printed
-//!     intermediate results (view axes, V, the camera-space point printed as (1.242, 0, 7.901))
-//!     do not follow from the inputs: a rigid view transform keeps the point's distance to the
-//!     eye (about 3.32 here), and the printed point is 8.0 away. cgar computes every stage from
-//!     the inputs; the later stages (projection, pixel) are also evaluated on the printed
-//!     camera-space point, as the example asks.
+//! 11. **The running camera example of 3.2** (printed eye = (2, 3, 0), ref = (5, 2, 0)). One
+//!     sign slip: the text writes eye = (2, 3, 0), and 2, 3 in the last column of the matrix
+//!     it inverts for V, but every number it prints follows from eye = (2, −3, 0): ref − eye =
+//!     (3, 5, 0) gives z = (0.514, 0.857, 0), x = up × z = (−0.857, 0.514, 0), y = (0, 0, 1);
+//!     V's translation −Rᵀ·eye = (3.258, 0, 1.543); p_world = (5, 4.414, 0) gives p_cam =
+//!     (1.242, 0, 7.901), 8.0 from that eye as a rigid view must keep it; p_bild = (0.157, 0, 1)
+//!     and the pixel (651.41, 384). cgar's example uses eye = (2, −3, 0) and shows each stage
+//!     beside the printed value (they agree to the printed digits); the literal reading
+//!     (2, 3, 0), whose point lies outside the 60° image, stays available as a second preset.
+//!     (This replaces an earlier decision that called the printed stages inconsistent with
+//!     their inputs.)
 //! 12. **Übung 3.6 (y″ in the unit cube).** The printed solution maps the *unprojected* y = 3
 //!     with the box formula (and writes z_MAX where y_MAX is meant), giving 0.6. The view volume
 //!     "bounded at y = −5/+5" is the frustum through the far plane z_far = 5: projected onto the

@@ -80,11 +80,12 @@ impl Default for CameraSettings {
 
 impl CameraSettings {
     /// Skript 3.2's running example: p = (−1, 1, 0) on the object, M = T(5, 3, 0)·R_z(−45°),
-    /// eye = (2, 3, 0), ref = (5, 2, 0), up = (0, 0, 1), z_near = z₀ = 1, 1024×768 pixels and
-    /// fovx = 60°.
+    /// eye = (2, −3, 0), ref = (5, 2, 0), up = (0, 0, 1), z_near = z₀ = 1, 1024×768 pixels and
+    /// fovx = 60°. The script writes eye = (2, 3, 0), but every stage it prints follows from
+    /// (2, −3, 0): one sign slip (decision 11 of `cgar_math::lecture_notes`).
     pub fn lecture_example() -> Self {
         Self {
-            eye: Vec3::new(2.0, 3.0, 0.0),
+            eye: Vec3::new(2.0, -3.0, 0.0),
             target: Vec3::new(5.0, 2.0, 0.0),
             up: Vec3::Z,
             fov_axis: FovAxis::Horizontal,
@@ -96,6 +97,14 @@ impl CameraSettings {
             model_translation: Vec3::new(5.0, 3.0, 0.0),
             model_rotation_z_deg: -45.0,
             traced: (0, Vec3::new(-1.0, 1.0, 0.0)),
+        }
+    }
+
+    /// The running example with the eye as the script writes it, (2, 3, 0).
+    pub fn as_printed() -> Self {
+        Self {
+            eye: Vec3::new(2.0, 3.0, 0.0),
+            ..Self::lecture_example()
         }
     }
 
@@ -147,10 +156,27 @@ impl CameraSettings {
             Ok(t) => t,
             Err(e) => return vec![Check::new("point", e.to_string())],
         };
-        let lecture = *self == Self::lecture_example();
+        // the running example: read right (every printed stage beside cgar's) or as printed
+        let example = *self == Self::lecture_example();
+        let as_printed = *self == Self::as_printed();
+        let agrees = |c: Check, printed: &'static str| {
+            if example {
+                c.printed(printed, "agrees")
+            } else {
+                c
+            }
+        };
+        let v = lp.camera.camera_from_world();
+        let mut eye = Check::new("eye", fmt3(self.eye));
         let mut camera = Check::new("p camera", fmt3(t.camera));
-        if lecture {
-            camera = camera.printed("(1.242, 0, 7.901)", "decision 11: computed from the inputs");
+        if example {
+            eye = eye.printed(
+                "(2, 3, 0)",
+                "NOTES 11: a sign slip, the stages follow from (2, −3, 0)",
+            );
+        } else if as_printed {
+            eye = eye.printed("(2, 3, 0)", "as printed");
+            camera = camera.printed("(1.242, 0, 7.901)", "NOTES 11: from eye (2, −3, 0)");
         }
         let h = t.image_homogeneous;
         let k = &lp.intrinsics;
@@ -170,14 +196,29 @@ impl CameraSettings {
             && (0.0..=k.height as f64).contains(&t.pixel.y)
             && (self.near as f64..=self.far as f64).contains(&t.camera.z);
         let mut rows = vec![
+            eye,
+            agrees(
+                Check::new("view x", fmt3(lp.camera.x)),
+                "(−0.857, 0.514, 0)",
+            ),
+            agrees(Check::new("view y", fmt3(lp.camera.y)), "(0, 0, 1)"),
+            agrees(Check::new("view z", fmt3(lp.camera.z)), "(0.514, 0.857, 0)"),
+            agrees(
+                Check::new("V translation", fmt3(v.w_axis.truncate())),
+                "(3.258, 0, 1.543)",
+            ),
             Check::new("p object", fmt3(t.object)),
-            Check::new("p world", fmt3(t.world)),
-            camera,
+            agrees(Check::new("p world", fmt3(t.world)), "(5, 4.414, 0)"),
+            agrees(camera, "(1.242, 0, 7.901)"),
+            agrees(
+                Check::new("|p world − eye|", format!("{:.3}", t.camera.length())),
+                "8.0",
+            ),
             Check::new(
                 "p image (homogeneous)",
                 format!("({:.3}, {:.3}, {:.3}, {:.3})", h.x, h.y, h.z, h.w),
             ),
-            Check::new("p image", fmt3(t.image)),
+            agrees(Check::new("p image", fmt3(t.image)), "(0.157, 0, 1)"),
             Check::new(
                 "p unit cube",
                 format!(
@@ -188,7 +229,10 @@ impl CameraSettings {
                 ),
             ),
             Check::new("focal f px", format!("{:.3}", k.focal)),
-            Check::new("pixel (lower left)", fmt2(t.pixel)),
+            agrees(
+                Check::new("pixel (lower left)", fmt2(t.pixel)),
+                "(651.41, 384)",
+            ),
             Check::new(
                 "in the image",
                 if inside {
@@ -199,7 +243,7 @@ impl CameraSettings {
             ),
             Check::new("GPU pixel (top left)", fmt2(t.gpu_pixel)),
         ];
-        if lecture {
+        if as_printed {
             let printed = glam::DVec3::new(1.242, 0.0, 7.901);
             rows.push(Check::new(
                 "pixel of the printed p camera",
@@ -319,11 +363,15 @@ impl super::SceneData for CameraScene {
     const INFO: &'static SceneInfo = &SceneInfo::new("camera", "3.2 Camera pipeline")
         .section("Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6")
         .gpu();
-    const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[(super::LECTURE, |s| {
-        s.settings = CameraSettings::lecture_example();
-        // the observer looks at the example's scene around the moved cube
-        s.observer = Viewport3d::new(OrbitCamera::new(Vec3::new(3.5, 2.5, 0.0), 12.0, 1.2, 0.5));
-    })];
+    const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[
+        (super::LECTURE, |s| {
+            s.example(CameraSettings::lecture_example())
+        }),
+        (
+            super::Preset::new("as-printed", "eye as printed (2, 3, 0)"),
+            |s| s.example(CameraSettings::as_printed()),
+        ),
+    ];
     // the main control: the field of view; fovy 60° on 240 rows gives f = 120 / tan 30°.
     #[cfg(test)]
     const MAIN_CONTROL: super::MainControl<Self> =
@@ -332,22 +380,46 @@ impl super::SceneData for CameraScene {
     #[cfg(test)]
     fn shows(preset: &str) -> Option<Vec<String>> {
         let f = 512.0 / 30f64.to_radians().tan();
-        let printed_px = 512.0 + f * 1.242 / 7.901;
+        let (r2, r34, r10) = (2f64.sqrt(), 34f64.sqrt(), 10f64.sqrt());
         Some(match preset {
-            // the running example (decision 11): M·p = (5, 3 + √2, 0), the camera point
-            // ((3 + 3√2)/√10, 0, (9 − √2)/√10), f = 512/tan 30°; the printed point's pixel
-            "lecture" => vec![
-                format!("p world = (5.000, {:.3}, 0.000)", 3.0 + 2f64.sqrt()),
+            // the running example read right (decision 11), eye = (2, −3, 0): M·p =
+            // (5, 3 + √2, 0), z = (3, 5, 0)/√34, x = (−5, 3, 0)/√34, p − eye = (3, 6 + √2, 0),
+            // the camera point ((3 + 3√2)/√34, 0, (39 + 5√2)/√34), f = 512/tan 30°
+            "lecture" => {
+                let (cx, cz) = ((3.0 + 3.0 * r2) / r34, (39.0 + 5.0 * r2) / r34);
+                vec![
+                    "eye = (2.000, -3.000, 0.000)".into(),
+                    format!("view z = ({:.3}, {:.3}, 0.000)", 3.0 / r34, 5.0 / r34),
+                    format!("p world = (5.000, {:.3}, 0.000)", 3.0 + r2),
+                    format!("p camera = ({cx:.3}, 0.000, {cz:.3})"),
+                    format!("focal f px = {f:.3}"),
+                    format!("pixel (lower left) = ({:.3}, 384.000)", 512.0 + f * cx / cz),
+                ]
+            }
+            // as printed, eye = (2, 3, 0): p − eye = (3, √2, 0), z = (3, −1, 0)/√10, x =
+            // (1, 3, 0)/√10: ((3 + 3√2)/√10, 0, (9 − √2)/√10); the printed point's pixel
+            "as-printed" => vec![
+                "eye = (2.000, 3.000, 0.000)".into(),
                 format!(
                     "p camera = ({:.3}, 0.000, {:.3})",
-                    (3.0 + 3.0 * 2f64.sqrt()) / 10f64.sqrt(),
-                    (9.0 - 2f64.sqrt()) / 10f64.sqrt()
+                    (3.0 + 3.0 * r2) / r10,
+                    (9.0 - r2) / r10
                 ),
-                format!("focal f px = {f:.3}"),
-                format!("pixel of the printed p camera = ({printed_px:.3}, 384.000)"),
+                format!(
+                    "pixel of the printed p camera = ({:.3}, 384.000)",
+                    512.0 + f * 1.242 / 7.901
+                ),
             ],
             _ => return None,
         })
+    }
+}
+
+impl CameraScene {
+    /// The running example with `settings`, the observer looking at the moved cube.
+    fn example(&mut self, settings: CameraSettings) {
+        self.settings = settings;
+        self.observer = Viewport3d::new(OrbitCamera::new(Vec3::new(3.5, 0.0, 0.0), 13.0, 1.2, 0.5));
     }
 }
 
@@ -692,32 +764,89 @@ mod tests {
         assert!(bad.pipeline().is_err());
     }
 
-    /// The running example by hand (decision 11): M·p = (5, 3, 0) + R_z(−45°)(−1, 1, 0) =
-    /// (5, 3 + √2, 0); the view axes z = (3, −1, 0)/√10, x = up × z = (1, 3, 0)/√10, y = z × x
-    /// = (0, 0, 1); the camera point ((p − eye)·x, ·y, ·z) = ((3 + 3√2)/√10, 0, (9 − √2)/√10);
-    /// f = 512 / tan 30°; the pixel (512 + f·x/z, 384).
+    /// The running example by hand, read right (decision 11): eye = (2, −3, 0); M·p =
+    /// (5, 3, 0) + R_z(−45°)(−1, 1, 0) = (5, 3 + √2, 0); the view axes z = (3, 5, 0)/√34, x =
+    /// up × z = (−5, 3, 0)/√34, y = z × x = (0, 0, 1); the camera point ((p − eye)·x, ·y, ·z)
+    /// with p − eye = (3, 6 + √2, 0): ((3 + 3√2)/√34, 0, (39 + 5√2)/√34); f = 512 / tan 30°;
+    /// the pixel (512 + f·x/z, 384). Every value the script prints agrees to its digits.
     #[test]
     fn the_running_example_by_hand() {
         let s = CameraSettings::lecture_example();
         let rows = s.stage_checks();
         let get = |q: &str| rows.iter().find(|r| r.quantity == q).unwrap().cgar.clone();
         let r2 = 2f64.sqrt();
-        let r10 = 10f64.sqrt();
+        let r34 = 34f64.sqrt();
+        assert_eq!(
+            get("view z"),
+            fmt3(glam::DVec3::new(3.0 / r34, 5.0 / r34, 0.0))
+        );
+        assert_eq!(
+            get("view x"),
+            fmt3(glam::DVec3::new(-5.0 / r34, 3.0 / r34, 0.0))
+        );
+        assert_eq!(get("view y"), "(0.000, 0.000, 1.000)");
+        // −Rᵀ·eye = −(x·eye, y·eye, z·eye) = (19/√34, 0, 9/√34)
+        assert_eq!(
+            get("V translation"),
+            fmt3(glam::DVec3::new(19.0 / r34, 0.0, 9.0 / r34))
+        );
         assert_eq!(get("p world"), fmt3(glam::DVec3::new(5.0, 3.0 + r2, 0.0)));
-        let (cx, cz) = ((3.0 + 3.0 * r2) / r10, (9.0 - r2) / r10);
+        let (cx, cz) = ((3.0 + 3.0 * r2) / r34, (39.0 + 5.0 * r2) / r34);
         assert_eq!(get("p camera"), fmt3(glam::DVec3::new(cx, 0.0, cz)));
+        // a rigid view keeps the distance: |(3, 6 + √2)|² = 47 + 12√2
+        assert_eq!(
+            get("|p world − eye|"),
+            format!("{:.3}", (47.0 + 12.0 * r2).sqrt())
+        );
         let f = 512.0 / (30f64.to_radians()).tan();
         assert_eq!(get("focal f px"), format!("{f:.3}"));
         assert_eq!(
             get("pixel (lower left)"),
             fmt2(glam::DVec2::new(512.0 + f * cx / cz, 384.0))
         );
-        // x/z = 0.955 > tan 30°: computed from its inputs, the example's point lies outside
-        // the 60° image (the printed camera point, x/z = 0.157, would lie inside)
-        assert!(get("in the image").starts_with("no"));
+        // x/z = 0.157 < tan 30°, 1 ≤ z ≤ 10: the example's point is in the image
+        assert_eq!(get("in the image"), "yes");
+        // every printed value agrees with cgar's to the digits it prints (half a unit of its
+        // last digit); the eye is the one row that differs
+        let numbers = |t: &str| -> Vec<(f64, f64)> {
+            t.trim_matches(|c| c == '(' || c == ')')
+                .split(", ")
+                .map(|x| {
+                    let x = x.replace('−', "-");
+                    let digits = x.split_once('.').map_or(0, |(_, d)| d.len());
+                    (
+                        x.parse().unwrap(),
+                        0.5 * 10f64.powi(-(digits as i32)) + 1e-9,
+                    )
+                })
+                .collect()
+        };
+        let mut compared = 0;
+        for r in &rows {
+            let (Some(printed), Some(note)) = (r.lecture, r.note) else {
+                continue;
+            };
+            if r.quantity == "eye" {
+                assert!(note.starts_with("NOTES 11"), "{note}");
+                continue;
+            }
+            assert_eq!(note, "agrees", "{}", r.quantity);
+            let ours = numbers(&r.cgar);
+            let theirs = numbers(printed);
+            assert_eq!(ours.len(), theirs.len(), "{}", r.quantity);
+            for ((a, _), (b, tol)) in ours.iter().zip(&theirs) {
+                assert!(
+                    (a - b).abs() <= *tol,
+                    "{}: {} against {printed}",
+                    r.quantity,
+                    r.cgar
+                );
+            }
+            compared += 1;
+        }
         assert_eq!(
-            get("pixel of the printed p camera"),
-            fmt2(glam::DVec2::new(512.0 + f * 1.242 / 7.901, 384.0))
+            compared, 9,
+            "view x, y, z, V, p world, p camera, distance, image, pixel"
         );
         // unit cube: x'' = x' / (w / 2f) with z₀ = 1, z'' = 2(z − 1)/(10 − 1) − 1
         let xc = (cx / cz) / (1024.0 / (2.0 * f));
@@ -736,6 +865,30 @@ mod tests {
         assert!(
             rows.iter()
                 .any(|r| r.quantity == "in the image" && r.cgar.starts_with("no"))
+        );
+    }
+
+    /// The example as printed, eye = (2, 3, 0): p − eye = (3, √2, 0), z = (3, −1, 0)/√10, x =
+    /// (1, 3, 0)/√10, the camera point ((3 + 3√2)/√10, 0, (9 − √2)/√10), x/z = 0.955 >
+    /// tan 30°: outside the 60° image. The printed camera point's own pixel is shown beside it.
+    #[test]
+    fn the_running_example_as_printed() {
+        let rows = CameraSettings::as_printed().stage_checks();
+        let get = |q: &str| rows.iter().find(|r| r.quantity == q).unwrap().cgar.clone();
+        let (r2, r10) = (2f64.sqrt(), 10f64.sqrt());
+        let (cx, cz) = ((3.0 + 3.0 * r2) / r10, (9.0 - r2) / r10);
+        assert_eq!(get("p camera"), fmt3(glam::DVec3::new(cx, 0.0, cz)));
+        assert_eq!(get("|p world − eye|"), format!("{:.3}", 11f64.sqrt()));
+        assert!(get("in the image").starts_with("no"));
+        let f = 512.0 / (30f64.to_radians()).tan();
+        assert_eq!(
+            get("pixel of the printed p camera"),
+            fmt2(glam::DVec2::new(512.0 + f * 1.242 / 7.901, 384.0))
+        );
+        let eye = rows.iter().find(|r| r.quantity == "eye").unwrap();
+        assert_eq!(
+            (eye.lecture, eye.note),
+            (Some("(2, 3, 0)"), Some("as printed"))
         );
     }
 }
