@@ -191,11 +191,17 @@ fn exercise(id: &str) -> Res {
             // decision 12 of cgar_math::lecture_notes: the view volume bounded at y = ±5 at the
             // far plane is ±5·near/far on the image plane
             let half_extent = y_limit * near / far;
+            // the two other readings: ±5 bounds the image plane itself, and the printed
+            // solution's box formula applied to the unprojected y
             json!({
                 "y_projected": image.y,
                 "z_unit_cube": unit_cube_depth(p_cam.z, near, far)?,
                 "y_unit_cube": unit_cube_coordinate(image.y, half_extent)?,
-                "note": "the lecture's printed 0.6 maps the unprojected y = 3 with the box formula",
+                "y_unit_cube_image_plane": unit_cube_coordinate(image.y, y_limit)?,
+                "y_unit_cube_printed": unit_cube_coordinate(p_cam.y, y_limit)?,
+                "note": "y_unit_cube: ±5 bounds the far plane (±1 on the near plane); \
+                    y_unit_cube_image_plane: ±5 bounds the image plane; y_unit_cube_printed: the \
+                    lecture's 0.6, the box formula on the unprojected y = 3",
             })
         }
         // Tracking exercise 3.3 (decision 5 of cgar_math::lecture_notes): evaluated at eye = (1, 4); at (4, 1) the
@@ -533,6 +539,9 @@ mod tests {
         assert_eq!((num(&e, "y_projected"), num(&e, "z_unit_cube")), (1.0, 0.0));
         // y′ = 3·1/3 = 1 on the frustum's top plane: y″ = 2(1 − (−1))/(1 − (−1)) − 1 = 1
         assert_eq!(num(&e, "y_unit_cube"), 1.0);
+        // ±5 on the image plane: y″ = 1/5; the printed box reading of y = 3: 2·8/10 − 1
+        assert!((num(&e, "y_unit_cube_image_plane") - 0.2).abs() < 1e-12);
+        assert!((num(&e, "y_unit_cube_printed") - 0.6).abs() < 1e-12);
         let e = get("T3.3");
         // eye (1, 4), y_c = (1, −1)/√2: depths 5/√2, sideways ±1/√2 → u = 128 ± 128/5
         close(&e["eye_1_4"]["pixels"], &[153.6, 102.4]);

@@ -55,12 +55,14 @@
 //!     (This replaces an earlier decision that called the printed stages inconsistent with
 //!     their inputs.)
 //! 12. **Übung 3.6 (y″ in the unit cube).** The printed solution maps the *unprojected* y = 3
-//!     with the box formula (and writes z_MAX where y_MAX is meant), giving 0.6. The view volume
-//!     "bounded at y = −5/+5" is the frustum through the far plane z_far = 5: projected onto the
-//!     near plane z_near = 1 its limits are ±1, and the point (3, 3) lies on the line y = z, the
-//!     frustum's upper boundary. cgar computes y′ = y·z_near/z = 1, z″ = 0 (the linear map of
-//!     decision 4) and y″ = 2(y′ − y′_min)/(y′_max − y′_min) − 1 = 1.0, on the top clipping
-//!     plane, and says that the lecture's 0.6 is the box reading of the unprojected point.
+//!     with the box formula (and writes z_MAX where y_MAX is meant), giving 0.6. The figure
+//!     that would say where "y = −5/+5" bounds the view volume is missing, so two readings
+//!     remain. At the far plane z_far = 5 (±1 on the near plane z_near = 1; the point (3, 3)
+//!     lies on the frustum's upper boundary y = z): y′ = y·z_near/z = 1, z″ = 0 (the linear map
+//!     of decision 4) and y″ = 2(y′ − y′_min)/(y′_max − y′_min) − 1 = 1.0, on the top clipping
+//!     plane. On the image plane itself: y″ = y′/5 = 0.2. cgar's `y_unit_cube` is the far-plane
+//!     reading (1.0) and shows the image-plane reading (0.2) and the printed 0.6 beside it, each
+//!     named.
 //! 13. **Übung 3.3 (Lösung 2).** The printed inverse T₁ = A⁻¹ = (1/14)·(4 2; 1 3) is wrong:
 //!     A = (1/14)·(3 −2; 1 4) has det A = 1/14, so A⁻¹ = (4 2; −1 3). The basis vectors the
 //!     solution then names, x₁ = (4, −1) and y₁ = (2, 3), are the columns of the correct inverse.

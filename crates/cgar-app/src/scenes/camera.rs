@@ -255,6 +255,35 @@ impl CameraSettings {
     }
 }
 
+/// Übung 3.6 in its three readings (decision 12 of `cgar_math::lecture_notes`): the point
+/// (0, 3, 3) seen from the origin along +z, z_near = 1, z_far = 5, the view volume bounded at
+/// y = ±5; y″ in the unit cube when ±5 bounds the far plane (cgar's reading), when it bounds
+/// the image plane, and as the printed solution computes it (the unprojected y in the box
+/// formula).
+pub fn exercise_3_6() -> Vec<Check> {
+    use cgar_math::camera::lecture::unit_cube_coordinate;
+    let (y, z, near, far, bound) = (3.0, 3.0, 1.0, 5.0, 5.0);
+    let projected = y * near / z;
+    let row = |quantity, v: cgar_math::Result<f64>| {
+        Check::new(
+            quantity,
+            v.map_or_else(|e| e.to_string(), |v| format!("{v:.3}")),
+        )
+    };
+    vec![
+        Check::new("y′ = y·z_near/z", format!("{projected:.3}")),
+        row(
+            "y″, ±5 at the far plane",
+            unit_cube_coordinate(projected, bound * near / far),
+        ),
+        row(
+            "y″, ±5 on the image plane",
+            unit_cube_coordinate(projected, bound),
+        ),
+        row("y″, box formula on y = 3", unit_cube_coordinate(y, bound)).printed("0.6", "NOTES 12"),
+    ]
+}
+
 /// The scene's objects: (mesh, world_from_object, colour).
 fn objects() -> Vec<(Mesh, Mat4, Vec4)> {
     let mut v = vec![(
@@ -501,6 +530,10 @@ impl super::Scene for CameraScene {
         }
         super::checks_ui(ui, "The point, stage by stage", &s.stage_checks());
         ui.small("lecture pixel = GPU pixel mirrored: (w − x, h − y) (decision 1)");
+        ui.separator();
+        egui::CollapsingHeader::new("Übung 3.6: y″ of (0, 3, 3), three readings").show(ui, |ui| {
+            super::checks_ui(ui, "near 1, far 5, bounded at y = ±5", &exercise_3_6());
+        });
         ui.separator();
         ui.label(egui::RichText::new("GPU convention (looks down −z, depth 0..1)").strong());
         let (obj, p) = s.traced;
@@ -866,6 +899,17 @@ mod tests {
             rows.iter()
                 .any(|r| r.quantity == "in the image" && r.cgar.starts_with("no"))
         );
+    }
+
+    /// Übung 3.6 by hand: y′ = 3·1/3 = 1; ±5 at the far plane is ±1 on the near plane, so
+    /// y″ = 2(1 + 1)/2 − 1 = 1; ±5 on the image plane: y″ = 2(1 + 5)/10 − 1 = 0.2; the printed
+    /// box reading of y = 3: 2(3 + 5)/10 − 1 = 0.6.
+    #[test]
+    fn exercise_3_6_in_three_readings() {
+        let rows = exercise_3_6();
+        let values: Vec<&str> = rows.iter().map(|r| r.cgar.as_str()).collect();
+        assert_eq!(values, ["1.000", "1.000", "0.200", "0.600"]);
+        assert_eq!(rows[3].lecture, Some("0.6"));
     }
 
     /// The example as printed, eye = (2, 3, 0): p − eye = (3, √2, 0), z = (3, −1, 0)/√10, x =
