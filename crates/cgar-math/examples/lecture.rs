@@ -4,7 +4,14 @@
 //! cargo run -q -p cgar-math --example lecture -- <id>|all
 //! ```
 //!
-//! prints one JSON object per line, `{"exercise": "<id>", ...}`. Matrices are arrays of rows,
+//! prints one JSON object per line, `{"exercise": "<id>", ...}`, and
+//!
+//! ```text
+//! cargo run -q -p cgar-math --example lecture -- check <id> <answer>…
+//! ```
+//!
+//! checks an answer against [`cgar_math::exercises`]' key, printing one line
+//! `{"exercise": "<id>", "correct": bool, "wrong": [parts]}`. Matrices are arrays of rows,
 //! vectors arrays. Inputs are the lecture's, with the decisions of `cgar_math::lecture_notes`. Nothing here is
 //! a literal answer: every number comes out of the library.
 
@@ -33,10 +40,7 @@ use serde_json::{Value, json};
 
 type Res = Result<Value, Box<dyn Error>>;
 
-const IDS: &[&str] = &[
-    "1.1", "1.2", "1.3", "1.4", "1.5", "1.6", "1.7", "1.8", "1.9", "2.0", "2.1", "2.2", "2.3",
-    "2.4", "3.1", "3.2", "B3.1", "3.3", "3.4", "3.5", "B3.2", "3.6", "T3.3", "4.1", "7.1", "7.2",
-];
+use cgar_math::exercises::IDS;
 
 fn v2(v: DVec2) -> Value {
     json!(v.to_array())
@@ -324,16 +328,53 @@ fn running_camera_example() -> Res {
 #[command(
     name = "lecture",
     version,
-    about = "Prints the lecture's exercises, computed, as JSON lines."
+    about = "Prints the lecture's exercises, computed, as JSON lines; `check ID ANSWER…` checks \
+             an answer.",
+    after_help = "check ID ANSWER…: the answer's numbers in the order the task asks (a negative \
+                  number is a number, 2/3 a fraction, an angle may end in deg or rad); prints \
+                  {\"exercise\": ID, \"correct\": bool, \"wrong\": [the wrong parts]}."
 )]
 struct Cli {
-    /// The exercise to print (Skript numbering; `all` prints every one, one JSON line each).
-    #[arg(value_name = "ID", default_value = "all", value_parser = clap::builder::PossibleValuesParser::new(std::iter::once("all").chain(IDS.iter().copied())))]
+    /// The exercise to print (Skript numbering; `all` prints every one, one JSON line each),
+    /// or `check` to check an answer.
+    #[arg(value_name = "ID", default_value = "all", value_parser = clap::builder::PossibleValuesParser::new(["all", "check"].into_iter().chain(IDS.iter().copied())))]
     which: String,
+    /// With `check`: the exercise's id, then the answer's numbers.
+    #[arg(value_name = "ID ANSWER", num_args = 0.., allow_hyphen_values = true, trailing_var_arg = true)]
+    answer: Vec<String>,
+}
+
+/// `check ID ANSWER…`: one JSON line with the verdict, or the reason the answer could not be
+/// read (exit status 2).
+fn check(args: &[String]) -> std::process::ExitCode {
+    let Some((id, answer)) = args.split_first() else {
+        eprintln!("error: check needs an exercise id and the answer's numbers");
+        return std::process::ExitCode::from(2);
+    };
+    match cgar_math::exercises::check(id, answer) {
+        Ok(v) => {
+            println!(
+                "{}",
+                json!({ "exercise": v.exercise, "correct": v.correct, "wrong": v.wrong })
+            );
+            std::process::ExitCode::SUCCESS
+        }
+        Err(e) => {
+            eprintln!("error: {e}");
+            std::process::ExitCode::from(2)
+        }
+    }
 }
 
 fn main() -> std::process::ExitCode {
     let cli = <Cli as clap::Parser>::parse();
+    if cli.which == "check" {
+        return check(&cli.answer);
+    }
+    if !cli.answer.is_empty() {
+        eprintln!("error: an answer is only read after `check ID`");
+        return std::process::ExitCode::from(2);
+    }
     let ids: Vec<&str> = match cli.which.as_str() {
         "all" => IDS.to_vec(),
         one => vec![one],
@@ -477,6 +518,18 @@ mod tests {
             &[&[2.0 / 3.0, 2.0 / 3.0], &[2.0 / 3.0, 8.0 / 3.0]],
         );
         close(&get("3.5")["p"], &[3.0 + 1.25 * h, 3.0 + 0.75 * h]);
+    }
+
+    /// `check ID ANSWER…` reads negative numbers as answers, not as flags.
+    #[test]
+    fn check_takes_negative_numbers_as_answers() {
+        let cli = <Cli as clap::Parser>::try_parse_from(["lecture", "check", "1.3", "-1.5", "3"])
+            .unwrap();
+        assert_eq!(
+            (cli.which.as_str(), cli.answer.as_slice()),
+            ("check", &["1.3".to_string(), "-1.5".into(), "3".into()][..])
+        );
+        assert!(<Cli as clap::Parser>::try_parse_from(["lecture", "no-such"]).is_err());
     }
 
     #[test]

@@ -1,8 +1,8 @@
 //! # Where cgar departs from the printed lecture, and why
 //!
 //! The lecture notes (*Einführung in die Computergrafik für Augmented Reality*) are cgar's
-//! specification. Reading them formula by formula turned up fourteen slips (the first thirteen
-//! are the course's own notes, the fourteenth cgar found); this page records each and what cgar
+//! specification. Reading them formula by formula turned up eighteen slips (thirteen are the
+//! course's own notes, the rest found while building cgar); this page records each and what cgar
 //! does about it, so that the docs can cite a decision by number ("decision 5") and a reader
 //! who has only this crate can check it. Where the printed text and a decision disagree, the
 //! decision is what the code implements and the tests pin.
@@ -71,6 +71,21 @@
 //!     per apple, and the printed answer (fish, apple) = (12, 6) solves the printed system. cgar's
 //!     matrices scene sets up the system as printed and shows (12, 6), as the lecture does, and
 //!     says that the story's reading, 2·fish − apple = 0, gives (6, 12).
+//! 15. **"Komponentenweise" (2.1.2).** The text calls the matrix product componentwise; its own
+//!     formula multiplies rows by columns, and so does cgar. The matrices scene and the
+//!     exercise checker's solution for Übung 2.1 say so where A·B is shown.
+//! 16. **Übung 7.2's n = (1, 1) is not a unit normal.** x·n − d is then √2 times the signed
+//!     distance, not the Hesse normal form the section defines. The intersection point does not
+//!     depend on the scale of n; where a distance is shown, cgar shows the printed formula's value
+//!     and the one with n normalised, each named.
+//! 17. **The springs of 8.1.4 have no damping.** Undamped springs under explicit Euler gain
+//!     energy; cgar's cloth damps its springs by default, and its lecture preset is to show the
+//!     script's own model beside it.
+//! 18. **8.3 names [MKN⁺04]'s point-based elasticity** (phyxels: MLS displacement gradients,
+//!     Green strain, Hooke stress). cgar's deformables use shape matching (Müller et al. 2005),
+//!     a different method; the phyxel method is still to be built beside it.
 //!
-//! The exercises themselves, with these decisions applied, print as JSON from
+//! The exercises, with these decisions applied, are tasks with answer keys in
+//! [`crate::exercises`] (`cargo run -p cgar-math --example lecture -- check ID ANSWER…`), and
+//! print as JSON from
 //! `cargo run -p cgar-math --example lecture -- all`.

@@ -51,6 +51,7 @@ pub mod camera;
 pub mod coords;
 pub mod curves;
 pub mod error;
+pub mod exercises;
 pub mod geometry;
 pub mod lecture_notes;
 pub mod matrix;

@@ -27,7 +27,7 @@ use crate::view3d::{Content, OrbitCamera, Viewport3d};
 pub enum SkinMode {
     /// Each vertex follows its nearest bone (Skript 6.2.1).
     Nearest,
-    /// Gaussian weights over all bones, linear blend (Skript 6.2.2).
+    /// Gaussian weights over all bones, linear blend (Skript 6.2.3).
     Gaussian,
     /// Gaussian weights, dual quaternion blend (Kavan et al. 2007).
     DualQuaternion,
