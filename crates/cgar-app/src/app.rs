@@ -12,6 +12,7 @@ use web_time::Instant;
 
 use cgar_render::loaders::{LoadedMesh, load_model};
 
+use crate::exercise_mode::ExerciseMode;
 use crate::gfx::Gfx;
 use crate::run_mode::{RunMode, Script};
 use crate::scenes::{FRAME_DT, Opens, Scene, registry};
@@ -33,6 +34,8 @@ pub struct CgarApp {
     pub load_message: Option<String>,
     /// Whether the window is cleared to the panel colour (eframe honours `clear_color`).
     window_clears_to_panel: bool,
+    /// The exercises: attempts and progress.
+    pub exercises: ExerciseMode,
 }
 
 impl CgarApp {
@@ -64,7 +67,20 @@ impl CgarApp {
             loading: None,
             load_message: None,
             window_clears_to_panel: false,
+            exercises: ExerciseMode::default(),
         }
+    }
+
+    /// Takes back what [`eframe::App::save`] stored (the solved exercises), in an interactive
+    /// run only: scripted runs neither read nor write stored state.
+    pub fn with_storage(mut self, storage: Option<&dyn eframe::Storage>) -> Self {
+        if self.script.interactive()
+            && let Some(stored) =
+                storage.and_then(|s| s.get_string(crate::exercise_mode::STORAGE_KEY))
+        {
+            self.exercises.restore(&stored);
+        }
+        self
     }
 
     /// For eframe's native window, which clears to [`eframe::App::clear_color`]: the central
@@ -331,6 +347,7 @@ impl CgarApp {
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
                     crate::scenes::preset_bar(ui, scene.as_mut());
+                    self.exercises.ui(ui, scene.info().exercises);
                     scene.panel(ui);
                 });
             });
@@ -382,6 +399,19 @@ impl eframe::App for CgarApp {
         self.frame_ui(ui);
         self.script.record_ui(t.elapsed().as_secs_f64() * 1e3);
     }
+
+    fn save(&mut self, storage: &mut dyn eframe::Storage) {
+        if self.script.interactive() {
+            storage.set_string(
+                crate::exercise_mode::STORAGE_KEY,
+                self.exercises.to_stored(),
+            );
+        }
+    }
+
+    fn persist_egui_memory(&self) -> bool {
+        self.script.interactive()
+    }
 }
 
 #[cfg(test)]
@@ -426,6 +456,104 @@ mod tests {
     }
 
     use cgar_render::wgpu;
+
+    /// Progress survives a restart through eframe's storage, in an interactive run only: a
+    /// scripted run (screenshot, timing, CI) neither reads nor writes it.
+    #[test]
+    fn solved_exercises_are_stored_by_interactive_runs_only() {
+        use eframe::{App as _, Storage as _};
+        #[derive(Default)]
+        struct Memory(std::collections::BTreeMap<String, String>);
+        impl eframe::Storage for Memory {
+            fn get_string(&self, key: &str) -> Option<String> {
+                self.0.get(key).cloned()
+            }
+            fn set_string(&mut self, key: &str, value: String) {
+                self.0.insert(key.into(), value);
+            }
+            fn remove_string(&mut self, key: &str) {
+                self.0.remove(key);
+            }
+            fn flush(&mut self) {}
+        }
+        let app = |mode| CgarApp::new(None, "vectors", mode, Arc::new(AtomicI32::new(0)));
+        let mut stored = Memory::default();
+        let mut first = app(RunMode::Interactive).with_storage(Some(&stored));
+        assert!(first.exercises.check("1.4", "0").unwrap().correct);
+        first.save(&mut stored);
+        assert_eq!(
+            stored
+                .get_string(crate::exercise_mode::STORAGE_KEY)
+                .as_deref(),
+            Some("1.4")
+        );
+        let again = app(RunMode::Interactive).with_storage(Some(&stored));
+        assert_eq!(again.exercises.solved().collect::<Vec<_>>(), ["1.4"]);
+        assert!(again.persist_egui_memory());
+        // scripted: nothing read, nothing written
+        let mut scripted = app(RunMode::Frames { frames: 1 }).with_storage(Some(&stored));
+        assert_eq!(scripted.exercises.solved().count(), 0);
+        assert!(scripted.exercises.check("1.7", "2 1").unwrap().correct);
+        let mut untouched = Memory::default();
+        scripted.save(&mut untouched);
+        assert!(untouched.0.is_empty());
+        assert!(!scripted.persist_egui_memory());
+    }
+
+    /// Exercise mode through the UI: the task shows, an incomplete answer names the missing
+    /// part, a wrong one the wrong part, the right one is counted as solved; the hint and the
+    /// solution's stages open on request.
+    #[test]
+    fn an_exercise_names_the_wrong_part_and_counts_the_right_answer() {
+        if gpu_or_skip("an_exercise_names_the_wrong_part_and_counts_the_right_answer").is_none() {
+            return;
+        }
+        let mut h = harness("matrices");
+        h.run_steps(2);
+        assert!(
+            h.query_by_label_contains("A = (2 1; 5 3)").is_none(),
+            "task hidden at first"
+        );
+        h.get_by_label("Exercises (0/6 solved)").click();
+        h.run_steps(2);
+        h.get_by_label("2.1").click();
+        h.run_steps(2);
+        assert!(h.query_by_label_contains("A = (2 1; 5 3)").is_some());
+        let answer = |h: &mut Harness<'static, CgarApp>, typed: &str| {
+            h.get_by_label("answer").focus();
+            h.run_steps(1);
+            h.get_by_label("answer").type_text(typed);
+            h.run_steps(1);
+            h.get_by_label("Check").click();
+            h.run_steps(2);
+        };
+        // A·B = (−4 4; −11 11), A·v = (7, 19): worked out in cgar-math's exercise tests
+        answer(&mut h, "-4 4 -11 11 7");
+        assert!(h.query_by_label("wrong: A·v (missing)").is_some());
+        answer(&mut h, " 9");
+        assert!(h.query_by_label("wrong: A·v").is_some());
+        assert!(h.query_by_label("correct").is_none());
+        assert_eq!(h.state().exercises.solved().count(), 0);
+        h.get_by_label("Hint").click();
+        h.run_steps(2);
+        assert!(h.query_by_label_contains("Hint: Entry (i, j)").is_some());
+        h.get_by_label("Show the solution's first stage").click();
+        h.run_steps(2);
+        assert!(h.query_by_label_contains("A·B = (-4.000 4.000)").is_some());
+        // the panel shows this scene's own A·v; the exercise's second stage is not open yet
+        assert!(
+            h.query_by_label("A·v = (7.000, 19.000)").is_none(),
+            "one stage at a time"
+        );
+        h.state_mut().exercises = Default::default();
+        h.run_steps(2);
+        h.get_by_label("2.1").click();
+        h.run_steps(2);
+        answer(&mut h, "-4 4 -11 11 7 19");
+        assert!(h.query_by_label("correct").is_some());
+        assert!(h.query_by_label("Exercises (1/6 solved)").is_some());
+        assert_eq!(h.state().exercises.solved().collect::<Vec<_>>(), ["2.1"]);
+    }
 
     #[test]
     fn every_scene_builds_renders_and_its_main_control_changes_its_state() {

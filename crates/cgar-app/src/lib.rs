@@ -26,6 +26,7 @@
 
 pub mod app;
 pub mod error;
+pub mod exercise_mode;
 pub mod gfx;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod native;

@@ -305,6 +305,11 @@ pub fn main() -> std::process::ExitCode {
             .with_drag_and_drop(true),
         // dithering costs lavapipe a noise function per pixel of every panel
         dithering: false,
+        // scripted runs (screenshots, timings, CI) neither read nor write the user's state:
+        // they get a storage file of their own, which nothing writes to
+        persist_window: matches!(mode, RunMode::Interactive),
+        persistence_path: (!matches!(mode, RunMode::Interactive))
+            .then(|| std::env::temp_dir().join("cgar-scripted-run.ron")),
         // scripted runs measure the app, not the display's refresh
         wgpu_options: eframe::egui_wgpu::WgpuConfiguration {
             surface: eframe::egui_wgpu::SurfaceConfig {
@@ -326,7 +331,8 @@ pub fn main() -> std::process::ExitCode {
         options,
         Box::new(move |cc| {
             crate::app::install_fonts(&cc.egui_ctx);
-            let mut app = CgarApp::new(cc.wgpu_render_state.as_ref(), &scene, mode, app_status);
+            let mut app = CgarApp::new(cc.wgpu_render_state.as_ref(), &scene, mode, app_status)
+                .with_storage(cc.storage);
             if let Some(id) = &preset {
                 // checked against the scene's presets above
                 app.load_preset(id);

@@ -57,6 +57,12 @@ pub struct Script {
 }
 
 impl Script {
+    /// Whether the run is the user's own (not scripted): only then is stored state read or
+    /// written.
+    pub fn interactive(&self) -> bool {
+        matches!(self.mode, RunMode::Interactive)
+    }
+
     /// A run as `mode`; failures set `status` to 1.
     pub fn new(mode: RunMode, status: Arc<AtomicI32>) -> Self {
         Self {

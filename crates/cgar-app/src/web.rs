@@ -102,7 +102,8 @@ pub fn start() {
                         &scene,
                         RunMode::Interactive,
                         status,
-                    );
+                    )
+                    .with_storage(cc.storage);
                     if let Some(id) = &preset {
                         app.load_preset(id);
                     }

@@ -391,7 +391,8 @@ impl Default for CameraScene {
 impl super::SceneData for CameraScene {
     const INFO: &'static SceneInfo = &SceneInfo::new("camera", "3.2 Camera pipeline")
         .section("Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6")
-        .gpu();
+        .gpu()
+        .exercises(&["B3.2", "3.6"]);
     const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[
         (super::LECTURE, |s| {
             s.example(CameraSettings::lecture_example())

@@ -234,7 +234,8 @@ pub struct CoordinatesScene {
 
 impl super::SceneData for CoordinatesScene {
     const INFO: &'static SceneInfo = &SceneInfo::new("coordinates", "3.1 Coordinate systems")
-        .section("Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.3–3.5");
+        .section("Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.2–3.5")
+        .exercises(&["3.2", "B3.1", "3.3", "3.4", "3.5"]);
     const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
         (super::LECTURE, |s| {
             s.settings = CoordinatesSettings::example_1()

@@ -192,8 +192,9 @@ pub struct CurvesScene {
 }
 
 impl super::SceneData for CurvesScene {
-    const INFO: &'static SceneInfo =
-        &SceneInfo::new("curves", "4 Curves").section("Skript 4.1, Übung 4.1");
+    const INFO: &'static SceneInfo = &SceneInfo::new("curves", "4 Curves")
+        .section("Skript 4.1, Übung 4.1")
+        .exercises(&["4.1"]);
     const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
         (super::LECTURE, |s| {
             s.settings = CurvesSettings::example(CurveKind::Linear)

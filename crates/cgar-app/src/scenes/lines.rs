@@ -139,7 +139,8 @@ pub struct LinesScene {
 
 impl super::SceneData for LinesScene {
     const INFO: &'static SceneInfo = &SceneInfo::new("lines-planes", "7.1 Lines and planes")
-        .section("Skript 7.1.1–7.1.2, Übungen 7.1–7.2");
+        .section("Skript 7.1.1–7.1.2, Übungen 7.1–7.2")
+        .exercises(&["7.1", "7.2"]);
     const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
         (super::LECTURE, |s| {
             s.settings = LinesSettings::exercise_7_1()

@@ -167,7 +167,8 @@ const C45: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
 impl super::SceneData for MatricesScene {
     const INFO: &'static SceneInfo = &SceneInfo::new("matrices", "2 Matrices")
-        .section("Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1");
+        .section("Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1")
+        .exercises(&["2.0", "2.1", "2.2", "2.3", "2.4", "3.1"]);
     const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
         (super::LECTURE, |s| s.settings = MatricesSettings::lotta()),
         (Preset::new("2.1", "Übung 2.1"), |s| {

@@ -67,6 +67,8 @@ pub struct SceneInfo {
     pub opens: &'static [Opens],
     /// Whether the scene draws with the GPU (without one it shows why instead).
     pub needs_gpu: bool,
+    /// The exercises of [`cgar_math::exercises`] that belong to the scene, by id.
+    pub exercises: &'static [&'static str],
 }
 
 impl SceneInfo {
@@ -79,7 +81,13 @@ impl SceneInfo {
             section: "",
             opens: &[],
             needs_gpu: false,
+            exercises: &[],
         }
+    }
+
+    /// The exercises that belong to it (ids of [`cgar_math::exercises::IDS`]).
+    pub const fn exercises(self, exercises: &'static [&'static str]) -> Self {
+        Self { exercises, ..self }
     }
 
     /// Drawn with the GPU.
@@ -752,6 +760,20 @@ mod tests {
             }
             assert!(!scene.load_preset("no-such-preset"), "{name}");
         }
+    }
+
+    /// Every exercise of the script belongs to exactly one scene, and every id a scene names
+    /// is an exercise.
+    #[test]
+    fn every_exercise_belongs_to_one_scene() {
+        let mut seen: Vec<&str> = registry()
+            .iter()
+            .flat_map(|s| s.info().exercises.iter().copied())
+            .collect();
+        seen.sort_unstable();
+        let mut all = cgar_math::exercises::IDS.to_vec();
+        all.sort_unstable();
+        assert_eq!(seen, all);
     }
 
     #[test]

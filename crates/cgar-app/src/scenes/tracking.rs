@@ -322,7 +322,8 @@ impl TrackingScene {
 
 impl super::SceneData for TrackingScene {
     const INFO: &'static SceneInfo = &SceneInfo::new("tracking", "3.3 Tracking and AR")
-        .section("Skript 3.3, the marker exercise (Abbildung 3.15)");
+        .section("Skript 3.3, the marker exercise (Abbildung 3.15)")
+        .exercises(&["T3.3"]);
     const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
         (super::LECTURE, |s| s.restart(false)),
         (

@@ -106,8 +106,11 @@ pub struct VectorsScene {
 }
 
 impl super::SceneData for VectorsScene {
-    const INFO: &'static SceneInfo =
-        &SceneInfo::new("vectors", "1 Vectors").section("Skript 1.1.2–1.1.6, Übungen 1.1–1.9");
+    const INFO: &'static SceneInfo = &SceneInfo::new("vectors", "1 Vectors")
+        .section("Skript 1.1.2–1.1.6, Übungen 1.1–1.9")
+        .exercises(&[
+            "1.1", "1.2", "1.3", "1.4", "1.5", "1.6", "1.7", "1.8", "1.9",
+        ]);
     // Übungen 1.3, 1.4 and 1.7 use (−1, 2); 1.4 pairs it with (2, 1)
     const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
         (super::LECTURE, |s| {
