@@ -661,15 +661,47 @@ mod tests {
                         .is_some(),
                     "{name}: no section reference on the panel"
                 );
+                let shown = |h: &Harness<'static, CgarApp>, l: &str| match l.strip_prefix('~') {
+                    Some(part) => h.query_all(By::new().label_contains(part)).next().is_some(),
+                    None => h.query_by_label(l).is_some(),
+                };
+                // the numbers must not all be there before the button is pressed: where the
+                // scene opens on this preset's state, another preset goes first, so a button
+                // that did nothing fails
+                let exact: Vec<&String> = labels.iter().filter(|l| !l.starts_with('~')).collect();
+                let all_shown = |h: &Harness<'static, CgarApp>| {
+                    !exact.is_empty() && exact.iter().all(|l| shown(h, l))
+                };
+                // the IK scene converges over frames from the straight chain, the live AR scene
+                // tracks the synthetic camera's next frames
+                let settle = match name {
+                    "ik" => 40,
+                    "live-ar" => 12,
+                    _ => 3,
+                };
+                if all_shown(&h) {
+                    for other in scene.presets().iter().filter(|q| q.id != p.id) {
+                        h.get_by_label(other.label).click();
+                        h.run_steps(settle);
+                        if !all_shown(&h) {
+                            break;
+                        }
+                    }
+                }
+                assert!(
+                    !all_shown(&h),
+                    "{name} / {}: {exact:?} are all shown before the button is pressed",
+                    p.label
+                );
                 h.get_by_label(p.label).click();
                 // the IK scene converges over frames from the straight chain
                 h.run_steps(if name == "ik" { 40 } else { 3 });
                 for l in &labels {
-                    let found = match l.strip_prefix('~') {
-                        Some(part) => h.query_all(By::new().label_contains(part)).next().is_some(),
-                        None => h.query_by_label(l).is_some(),
-                    };
-                    assert!(found, "{name} / {}: the panel does not show {l:?}", p.label);
+                    assert!(
+                        shown(&h, l),
+                        "{name} / {}: the panel does not show {l:?}",
+                        p.label
+                    );
                 }
             }
         }

@@ -277,7 +277,11 @@ impl super::SceneData for CoordinatesScene {
             // Übung 3.4: M = (4/3)(1 −½; −½ 1)(1 2; 1 3) = (⅔ ⅔; ⅔ 8/3)
             "3.4" => vec!["M = T₂⁻¹·T₁ = [[0.667, 0.667], [0.667, 2.667]]".into()],
             // Übung 3.5: (3, 3) + ¼(√½, −√½) + (√½, √½) = (3 + 1.25·0.70711, 3 + 0.75·0.70711)
-            "3.5" => vec!["p_c in world = (3.884, 3.530)".into()],
+            // ... with K the Cartesian system, so p in K is p itself, (1, 2)
+            "3.5" => vec![
+                "p_c in world = (3.884, 3.530)".into(),
+                "p in K = (1.000, 2.000)".into(),
+            ],
             _ => return None,
         })
     }

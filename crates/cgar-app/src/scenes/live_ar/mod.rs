@@ -11,8 +11,9 @@
 use crate::error::AppError;
 use cgar_math::glam::{DMat4, DVec2, DVec3, Mat4, Vec3, Vec4};
 use cgar_math::tracking::{
-    Detection, DetectorParams, GPU_FROM_VISION, GrayImage, LECTURE_FROM_VISION, MarkerDictionary,
-    OneEuroParams, Pinhole, Pose, PoseFilter, detect_markers, solve_square_marker,
+    Detection, DetectorParams, GPU_FROM_VISION, GrayImage, LECTURE_FROM_VISION, MarkerBoardParams,
+    MarkerDictionary, OneEuroParams, Pinhole, Pose, PoseFilter, detect_markers,
+    solve_square_marker,
 };
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{LineVertex, axes_lines};
@@ -851,21 +852,31 @@ impl super::SceneData for LiveArScene {
         .opens(&[super::Opens::Video])
         .gpu();
     const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
-        (LECTURE, |s| s.settings = LiveArSettings::default()),
+        (LECTURE, |s| s.set_up(LiveArSettings::default(), None)),
         (Preset::new("smoothed", "1€ filter on"), |s| {
-            s.settings = LiveArSettings {
+            let smoothed = LiveArSettings {
                 smoothing: true,
                 ..LiveArSettings::default()
-            }
+            };
+            s.set_up(smoothed, None)
         }),
         (Preset::new("cesium-man", "CesiumMan on the marker"), |s| {
-            s.settings = LiveArSettings {
+            let cesium = LiveArSettings {
                 object: VirtualObject::CesiumMan,
                 ..LiveArSettings::default()
-            }
+            };
+            s.set_up(cesium, None)
         }),
         (Preset::new("calibrate", "Calibrate on a board"), |s| {
-            s.start_calibration()
+            // the synthetic camera films the board, and K starts from a wrong guess (fovx
+            // 60°, f = 554 px on 640) for the calibration to correct
+            let board = calibration::CalibrationSettings::default().board;
+            let calibrate = LiveArSettings {
+                marker_side: board.marker_side,
+                intrinsics: IntrinsicsInput::FieldOfView { fovx_deg: 60.0 },
+                ..LiveArSettings::default()
+            };
+            s.set_up(calibrate, Some(board))
         }),
     ];
     // the main control: the marker's side.
@@ -908,20 +919,16 @@ impl super::SceneData for LiveArScene {
 }
 
 impl LiveArScene {
-    /// The calibration preset: the synthetic camera films the board, and K starts from a wrong
-    /// guess (fovx 60°, f = 554 px on 640) for the calibration to correct.
-    fn start_calibration(&mut self) {
-        let board = calibration::CalibrationSettings::default().board;
-        self.settings = LiveArSettings {
-            marker_side: board.marker_side,
-            intrinsics: IntrinsicsInput::FieldOfView { fovx_deg: 60.0 },
-            ..LiveArSettings::default()
-        };
-        self.calibrating = true;
+    /// A preset's set-up: `settings`, and calibration on `board` when there is one. The
+    /// synthetic camera (not a user's video) films the board, or the single marker without
+    /// one, so every preset starts from the same footage whatever came before.
+    fn set_up(&mut self, settings: LiveArSettings, board: Option<MarkerBoardParams>) {
+        self.settings = settings;
+        self.calibrating = board.is_some();
         self.calibration = CalibrationSession::default();
         if matches!(self.source, Ok(Source::Synthetic(_))) {
             self.source = SyntheticCamera::new(SyntheticParams {
-                board: Some(board),
+                board,
                 ..SyntheticParams::default()
             })
             .map(|c| Source::Synthetic(Box::new(c)))
