@@ -230,6 +230,42 @@ try {
   await page.close();
 } catch (e) { report({ check: "an unknown preset is refused", ok: false, error: String(e) }); }
 
+// Exercise mode in the browser: ?exercise=1.7 opens Übung 1.7 with the keyboard in its answer
+// field; a typed wrong answer, then a right one (Enter checks), each reach the page as the
+// verdict the checker gives (data-cgar-verdict, the line `lecture -- check` prints).
+try {
+  const { page, errors } = await open("vectors", "gl", "&exercise=1.7");
+  await page.waitForTimeout(500);
+  const verdict = async (typed) => {
+    await page.evaluate(() => { delete document.body.dataset.cgarVerdict; });
+    await page.keyboard.press("Control+A");
+    await page.keyboard.type(typed);
+    await page.keyboard.press("Enter");
+    await page.waitForFunction(() => (document.body.dataset.cgarVerdict || "").length > 0,
+      null, { timeout: 5000 });
+    return JSON.parse(await page.evaluate(() => document.body.dataset.cgarVerdict));
+  };
+  // (−1, 2)·(1, 2) = 3 ≠ 0; (4, 2) is twice the perpendicular (2, 1)
+  const wrong = await verdict("1 2");
+  const right = await verdict("4 2");
+  await shot(page, path.join(outDir, "exercise-1.7.png"));
+  report({ check: "an exercise typed in the browser", wrong, right, errors,
+    ok: wrong?.correct === false && wrong.wrong?.[0] === "perpendicular vector"
+      && right?.correct === true && errors.length === 0 });
+  await page.close();
+} catch (e) { report({ check: "an exercise typed in the browser", ok: false, error: String(e) }); }
+
+try {
+  const page = await browser.newPage({ viewport: VIEWPORT });
+  await page.goto(base + "/?scene=vectors&exercise=2.1&backend=gl");
+  await page.waitForFunction(() => (document.getElementById("cgar-error")?.textContent || "").length > 0,
+    null, { timeout: READY_MS });
+  const message = await page.evaluate(() => document.getElementById("cgar-error").textContent);
+  report({ check: "an exercise of another scene is refused", message,
+    ok: message.includes("has no exercise") && message.includes("1.7") });
+  await page.close();
+} catch (e) { report({ check: "an exercise of another scene is refused", ok: false, error: String(e) }); }
+
 // The live AR scene without a camera: the view says why and plays the synthetic camera.
 // No device (this machine has none), then a refused permission (a fake device, every
 // permission prompt denied).

@@ -130,6 +130,23 @@ impl CgarApp {
         self.scenes[self.current].configure(get)
     }
 
+    /// Opens the current scene's exercise `id` with the keyboard in its answer field; an
+    /// error naming the scene's exercises when it has no such one.
+    pub fn open_exercise(&mut self, id: &str) -> Result<(), AppError> {
+        let info = self.scene().info();
+        match info.exercises.iter().find(|e| **e == id) {
+            Some(id) => {
+                self.exercises.open_now(id);
+                Ok(())
+            }
+            None => Err(AppError::setting(format!(
+                "scene {} has no exercise {id:?}; its exercises are {}",
+                info.name,
+                info.exercises.join(", ")
+            ))),
+        }
+    }
+
     /// Loads preset `id` into the current scene; false when the scene has none of that id.
     pub fn load_preset(&mut self, id: &str) -> bool {
         self.scenes[self.current].load_preset(id)
@@ -498,6 +515,19 @@ mod tests {
         scripted.save(&mut untouched);
         assert!(untouched.0.is_empty());
         assert!(!scripted.persist_egui_memory());
+    }
+
+    /// `?exercise=ID` opens one of the current scene's exercises; another scene's is an error
+    /// that lists the ones it has.
+    #[test]
+    fn an_exercise_opens_only_in_its_own_scene() {
+        let mut app = CgarApp::new(None, "vectors", RunMode::Interactive, Arc::default());
+        assert!(app.open_exercise("1.7").is_ok());
+        let e = app.open_exercise("2.1").unwrap_err().to_string();
+        assert!(
+            e.contains("has no exercise \"2.1\"") && e.contains("1.1, 1.2"),
+            "{e}"
+        );
     }
 
     /// Exercise mode through the UI: the task shows, an incomplete answer names the missing

@@ -28,6 +28,10 @@ pub struct ExerciseMode {
     solved: BTreeSet<String>,
     /// The exercise open in the panel, by id.
     open: Option<&'static str>,
+    /// Open the section on the next frame (an exercise opened from outside, `?exercise=ID`).
+    expand: bool,
+    /// Give the answer field the keyboard on the next frame.
+    focus_answer: bool,
 }
 
 /// Where the solved exercises are kept (eframe's storage; the browser's local storage).
@@ -54,8 +58,17 @@ impl ExerciseMode {
             .collect();
     }
 
+    /// Opens exercise `id` with the keyboard in its answer field, as the page's
+    /// `?exercise=ID` does.
+    pub fn open_now(&mut self, id: &'static str) {
+        self.open = Some(id);
+        self.expand = true;
+        self.focus_answer = true;
+    }
+
     /// Checks `answer` for exercise `id` as the Check button does, keeping the verdict; a
-    /// right answer marks the exercise solved.
+    /// right answer marks the exercise solved. In the browser the verdict also goes to the
+    /// page, `data-cgar-verdict` on `<body>` (the line `lecture -- check` prints).
     pub fn check(&mut self, id: &'static str, answer: &str) -> Result<Verdict, ExerciseError> {
         let tokens: Vec<&str> = answer
             .split(|c: char| c.is_whitespace() || c == ';')
@@ -70,6 +83,17 @@ impl ExerciseMode {
         {
             self.solved.insert(id.to_string());
         }
+        #[cfg(target_arch = "wasm32")]
+        crate::page::set_body_data(
+            "cgarVerdict",
+            &match &verdict {
+                Ok(v) => serde_json::json!({
+                    "exercise": v.exercise, "correct": v.correct, "wrong": v.wrong
+                }),
+                Err(e) => serde_json::json!({ "exercise": id, "error": e.to_string() }),
+            }
+            .to_string(),
+        );
         verdict
     }
 
@@ -80,29 +104,33 @@ impl ExerciseMode {
             return;
         }
         let done = ids.iter().filter(|id| self.solved.contains(**id)).count();
-        egui::CollapsingHeader::new(format!("Exercises ({done}/{} solved)", ids.len()))
-            .id_salt(ids)
-            .show(ui, |ui| {
-                ui.horizontal_wrapped(|ui| {
-                    for id in ids {
-                        let mark = if self.solved.contains(*id) {
-                            " (solved)"
-                        } else {
-                            ""
-                        };
-                        let open = self.open == Some(*id);
-                        if ui.selectable_label(open, format!("{id}{mark}")).clicked() {
-                            self.open = if open { None } else { Some(*id) };
-                        }
-                    }
-                });
-                if let Some(id) = self.open.filter(|id| ids.contains(id)) {
-                    match exercise(id) {
-                        Ok(e) => self.exercise_ui(ui, &e, id),
-                        Err(e) => crate::scenes::error_label(ui, e),
+        let mut header =
+            egui::CollapsingHeader::new(format!("Exercises ({done}/{} solved)", ids.len()))
+                .id_salt(ids);
+        if std::mem::take(&mut self.expand) {
+            header = header.open(Some(true));
+        }
+        header.show(ui, |ui| {
+            ui.horizontal_wrapped(|ui| {
+                for id in ids {
+                    let mark = if self.solved.contains(*id) {
+                        " (solved)"
+                    } else {
+                        ""
+                    };
+                    let open = self.open == Some(*id);
+                    if ui.selectable_label(open, format!("{id}{mark}")).clicked() {
+                        self.open = if open { None } else { Some(*id) };
                     }
                 }
             });
+            if let Some(id) = self.open.filter(|id| ids.contains(id)) {
+                match exercise(id) {
+                    Ok(e) => self.exercise_ui(ui, &e, id),
+                    Err(e) => crate::scenes::error_label(ui, e),
+                }
+            }
+        });
         ui.separator();
     }
 
@@ -125,8 +153,13 @@ impl ExerciseMode {
             let l = ui.label("answer").id;
             let field = ui.add(egui::TextEdit::singleline(&mut answer).desired_width(180.0));
             let field = field.labelled_by(l);
-            check = ui.button("Check").clicked()
-                || (field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter)));
+            if std::mem::take(&mut self.focus_answer) {
+                field.request_focus();
+            }
+            let entered = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            // Enter checks and keeps the keyboard in the field for the next try
+            self.focus_answer |= entered;
+            check = ui.button("Check").clicked() || entered;
         });
         self.attempts.entry(id).or_default().answer = answer.clone();
         if check {

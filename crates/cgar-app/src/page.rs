@@ -4,7 +4,8 @@
 //! scene) and downloads, the ready signal (`document.title = "cgar — NAME"` once the scene's
 //! first frame is painted), `console.log` lines, and on `<body>` `data-cgar-adapter` (the
 //! backend and adapter in use), `data-cgar-model` after a model load, `data-cgar-camera` (the
-//! camera's state), `data-cgar-track-ms` (tracking time per camera frame) and
+//! camera's state), `data-cgar-track-ms` (tracking time per camera frame), `data-cgar-verdict`
+//! (the last exercise check, as JSON) and
 //! `data-cgar-scenes` (the registry's names, which the browser check opens one by one). It
 //! knows nothing of the app; [`crate::web`] starts the app and wires these up.
 

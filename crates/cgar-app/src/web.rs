@@ -109,6 +109,10 @@ pub fn start() {
                     }
                     app.configure(&url_parameter)
                         .map_err(|e| AppError::within(format!("?scene={scene}"), e))?;
+                    if let Some(id) = url_parameter("exercise") {
+                        app.open_exercise(&id)
+                            .map_err(|e| AppError::within(format!("?exercise={id}"), e))?;
+                    }
                     Ok(Box::new(app.in_window()))
                 }),
             )
