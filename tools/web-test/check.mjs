@@ -220,15 +220,21 @@ try {
   await page.close();
 } catch (e) { report({ check: "open a scene with ?preset=2.1", ok: false, error: String(e) }); }
 
-try {
-  const page = await browser.newPage({ viewport: VIEWPORT });
-  await page.goto(base + "/?scene=matrices&preset=no-such&backend=gl");
-  await page.waitForFunction(() => (document.getElementById("cgar-error")?.textContent || "").length > 0,
-    null, { timeout: READY_MS });
-  const message = await page.evaluate(() => document.getElementById("cgar-error").textContent);
-  report({ check: "an unknown preset is refused", message, ok: message.includes("has no preset") });
-  await page.close();
-} catch (e) { report({ check: "an unknown preset is refused", ok: false, error: String(e) }); }
+/** Opens `query`, which the page must refuse: `ok(message)` judges the error it shows. */
+async function refused(check, query, ok) {
+  try {
+    const page = await browser.newPage({ viewport: VIEWPORT });
+    await page.goto(base + "/" + query);
+    await page.waitForFunction(() => (document.getElementById("cgar-error")?.textContent || "").length > 0,
+      null, { timeout: READY_MS });
+    const message = await page.evaluate(() => document.getElementById("cgar-error").textContent);
+    report({ check, message, ok: ok(message) });
+    await page.close();
+  } catch (e) { report({ check, ok: false, error: String(e) }); }
+}
+
+await refused("an unknown preset is refused", "?scene=matrices&preset=no-such&backend=gl",
+  (m) => m.includes("has no preset"));
 
 // Exercise mode in the browser: ?exercise=1.7 opens Übung 1.7 with the keyboard in its answer
 // field; a typed wrong answer, then a right one (Enter checks), each reach the page as the
@@ -255,16 +261,8 @@ try {
   await page.close();
 } catch (e) { report({ check: "an exercise typed in the browser", ok: false, error: String(e) }); }
 
-try {
-  const page = await browser.newPage({ viewport: VIEWPORT });
-  await page.goto(base + "/?scene=vectors&exercise=2.1&backend=gl");
-  await page.waitForFunction(() => (document.getElementById("cgar-error")?.textContent || "").length > 0,
-    null, { timeout: READY_MS });
-  const message = await page.evaluate(() => document.getElementById("cgar-error").textContent);
-  report({ check: "an exercise of another scene is refused", message,
-    ok: message.includes("has no exercise") && message.includes("1.7") });
-  await page.close();
-} catch (e) { report({ check: "an exercise of another scene is refused", ok: false, error: String(e) }); }
+await refused("an exercise of another scene is refused", "?scene=vectors&exercise=2.1&backend=gl",
+  (m) => m.includes("has no exercise") && m.includes("1.7"));
 
 // The live AR scene without a camera: the view says why and plays the synthetic camera.
 // No device (this machine has none), then a refused permission (a fake device, every
