@@ -123,10 +123,24 @@ pub fn checks(s: &LinesSettings) -> Vec<Check> {
         )),
         Err(e) => rows.push(Check::new("intersection", e.to_string())),
     }
-    rows.push(match s.mode {
-        LinesMode::TwoLines => Check::new("distance p₁ to g₂", format!("{:.3}", r.distance)),
-        LinesMode::LinePlane => Check::new("dist(E, p₁)", format!("{:.3}", r.distance)),
-    });
+    match s.mode {
+        LinesMode::TwoLines => rows.push(Check::new(
+            "distance p₁ to g₂",
+            format!("{:.3}", r.distance),
+        )),
+        LinesMode::LinePlane => {
+            rows.push(Check::new(
+                "dist(E, p₁), n⃗ normalised",
+                format!("{:.3}", r.distance),
+            ));
+            // decision 16: the script's formula with its n⃗ as given, not of unit length, is
+            // |n⃗| times the distance
+            rows.push(Check::new(
+                "p₁·n⃗ − d with n⃗ as given",
+                format!("{:.3}", s.p1.dot(s.n) - s.d),
+            ));
+        }
+    }
     rows
 }
 
@@ -179,7 +193,13 @@ impl super::SceneData for LinesScene {
                 "s = 1.000".into(),
                 "t = 3.000".into(),
             ],
-            "7.2" => vec!["intersection = (-1.000, 2.000)".into(), "s = -2.000".into()],
+            // ... and p₁ = (1, 2): (1 + 2 − 1)/√2 = √2 with n⃗ normalised, 1 + 2 − 1 = 2 as given
+            "7.2" => vec![
+                "intersection = (-1.000, 2.000)".into(),
+                "s = -2.000".into(),
+                format!("dist(E, p₁), n⃗ normalised = {:.3}", 2f64.sqrt()),
+                "p₁·n⃗ − d with n⃗ as given = 2.000".into(),
+            ],
             "parallel" => vec!["intersection = none: parallel".into()],
             "coincident" => vec!["intersection = every point: the lines coincide".into()],
             "7.1" => vec!["intersection = (2.000, 2.000)".into()],
