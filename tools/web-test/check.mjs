@@ -241,15 +241,25 @@ await refused("an unknown preset is refused", "?scene=matrices&preset=no-such&ba
 // verdict the checker gives (data-cgar-verdict, the line `lecture -- check` prints).
 try {
   const { page, errors } = await open("vectors", "gl", "&exercise=1.7");
-  await page.waitForTimeout(500);
+  await page.bringToFront();
+  // the answer field has the keyboard once egui's text input (a hidden <input>) is focused
+  const keyboard = () => page.waitForFunction(() => document.activeElement?.tagName === "INPUT",
+    null, { timeout: READY_MS });
   const verdict = async (typed) => {
+    await keyboard();
     await page.evaluate(() => { delete document.body.dataset.cgarVerdict; });
+    // clear what the field holds (the last answer), then type and check with Enter
     await page.keyboard.press("Control+A");
+    await page.keyboard.press("Backspace");
+    await page.waitForTimeout(200);
     await page.keyboard.type(typed);
     await page.keyboard.press("Enter");
     await page.waitForFunction(() => (document.body.dataset.cgarVerdict || "").length > 0,
-      null, { timeout: 5000 });
-    return JSON.parse(await page.evaluate(() => document.body.dataset.cgarVerdict));
+      null, { timeout: READY_MS });
+    const v = JSON.parse(await page.evaluate(() => document.body.dataset.cgarVerdict));
+    // Enter gives the keyboard back to the field on the next frame
+    await page.waitForTimeout(300);
+    return v;
   };
   // (−1, 2)·(1, 2) = 3 ≠ 0; (4, 2) is twice the perpendicular (2, 1)
   const wrong = await verdict("1 2");
