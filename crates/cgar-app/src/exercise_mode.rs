@@ -14,7 +14,7 @@ struct Attempt {
     /// The answer as typed: numbers separated by spaces.
     answer: String,
     /// The last check: the verdict, or why the answer could not be read.
-    verdict: Option<Result<Verdict, String>>,
+    verdict: Option<Result<Verdict, ExerciseError>>,
     /// Whether the hint is shown.
     hint: bool,
     /// How many stages of the worked solution are open.
@@ -77,7 +77,7 @@ impl ExerciseMode {
         let verdict = exercise(id)?.check(&tokens);
         let attempt = self.attempts.entry(id).or_default();
         attempt.answer = answer.to_string();
-        attempt.verdict = Some(verdict.clone().map_err(|e| e.to_string()));
+        attempt.verdict = Some(verdict.clone());
         if let Ok(v) = &verdict
             && v.correct
         {

@@ -42,6 +42,17 @@ impl Default for ClothSettings {
     }
 }
 
+impl ClothSettings {
+    /// The script's model (Skript 8.1.4, decision 17): springs without damping, explicit
+    /// Euler; whatever it does is what the lecture's model does (cgar's default damps).
+    pub fn lecture() -> Self {
+        let mut s = Self::default();
+        s.params.spring_damping = 0.0;
+        s.params.integrator = ClothIntegrator::ExplicitEuler;
+        s
+    }
+}
+
 /// A frame's steps: the cloth goes to the worker and comes back stepped.
 #[cfg(not(target_arch = "wasm32"))]
 struct StepJob {
@@ -364,7 +375,11 @@ impl super::SceneData for ClothScene {
         .section("Skript 8.1.4 (mass–spring cloth after [TPBF87]; implicit steps after [BW98])")
         .gpu();
     const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[
-        (super::LECTURE, |s| s.settings = ClothSettings::default()),
+        (super::LECTURE, |s| s.settings = ClothSettings::lecture()),
+        (
+            super::Preset::new("damped", "damped springs, symplectic Euler (cgar)"),
+            |s| s.settings = ClothSettings::default(),
+        ),
         (
             super::Preset::new("implicit", "implicit Euler [BW98]"),
             |s| {
@@ -382,8 +397,11 @@ impl super::SceneData for ClothScene {
     #[cfg(test)]
     fn shows(preset: &str) -> Option<Vec<String>> {
         Some(match preset {
-            "lecture" => vec![],
-            "implicit" => vec![],
+            // Skript 8.1.4's springs as printed: no damping, explicit Euler (decision 17)
+            "lecture" => vec!["model: ExplicitEuler, spring damping k_d = 0.000 N·s/m".into()],
+            // cgar's default: ClothParams' damping of 10 N·s/m, symplectic Euler
+            "damped" => vec!["model: SymplecticEuler, spring damping k_d = 10.000 N·s/m".into()],
+            "implicit" => vec!["model: Implicit, spring damping k_d = 10.000 N·s/m".into()],
             _ => return None,
         })
     }
@@ -425,6 +443,10 @@ impl super::Scene for ClothScene {
         ui.add(egui::Slider::new(&mut p.k_bend, 0.0..=5000.0).text("k bend N/m"));
         ui.add(egui::Slider::new(&mut p.spring_damping, 0.0..=50.0).text("damping N·s/m"));
         ui.add(egui::Slider::new(&mut p.wind[2], -0.5..=0.5).text("wind N"));
+        ui.monospace(format!(
+            "model: {:?}, spring damping k_d = {:.3} N·s/m",
+            p.integrator, p.spring_damping
+        ));
         egui::ComboBox::from_label("integrator")
             .selected_text(format!("{:?}", p.integrator))
             .show_ui(ui, |ui| {
