@@ -43,6 +43,9 @@ pub struct VectorFacts {
     pub angle_deg: Option<f32>,
     /// The projection of v onto w, if w ≠ 0.
     pub projection: Option<Vec2>,
+    /// How far v's tip is from the line along w, ‖v − proj_w v‖ (Übung 1.6 with v = Q − P), if
+    /// w ≠ 0.
+    pub distance: Option<f32>,
     /// (−v_y, v_x).
     pub orthogonal: Vec2,
     /// v / ‖v‖, if v ≠ 0 (Übung 1.1).
@@ -68,6 +71,9 @@ impl VectorsSettings {
             dot: dot(self.v, self.w),
             angle_deg: angle(self.v, self.w).ok().map(f32::to_degrees),
             projection: project(self.v, self.w).ok().map(|p| p.vector),
+            distance: project(self.v, self.w)
+                .ok()
+                .map(|p| length(self.v - p.vector)),
             orthogonal: orthogonal_2d(self.v),
             area: length::<Vec3>(cross),
         }
@@ -90,6 +96,11 @@ pub fn checks(f: &VectorFacts) -> Vec<Check> {
         Check::new(
             "proj_w v",
             f.projection.map_or("undefined (w = 0)".into(), f2),
+        ),
+        Check::new(
+            "|v − proj_w v| (v's tip to the line along w)",
+            f.distance
+                .map_or("undefined (w = 0)".into(), |d| format!("{d:.3}")),
         ),
         Check::new("v perpendicular (−v_y, v_x)", f2(f.orthogonal)),
         Check::new("v × w", fmt3(f.cross)),
@@ -122,6 +133,10 @@ impl super::SceneData for VectorsScene {
         (Preset::new("1.1", "Übung 1.1"), |s| {
             s.set(Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0))
         }),
+        // Übung 1.6: v = Q − P = (2, 4) − (1, 1), w = the line's direction (4, 1)
+        (Preset::new("1.6", "Übung 1.6"), |s| {
+            s.set(Vec2::new(1.0, 3.0), Vec2::new(4.0, 1.0))
+        }),
     ];
     // the main control: the projection's checkbox, clicked off.
     #[cfg(test)]
@@ -149,6 +164,15 @@ impl super::SceneData for VectorsScene {
             "1.5" => vec!["angle = 90.00°".into(), "|v| = 2.000".into()],
             // Übung 1.1: (1, 1)/√2, √½ = 0.70711
             "1.1" => vec!["v/|v| = (0.707, 0.707)".into()],
+            // Übung 1.6: v·w = 4 + 3 = 7, proj = (7/17)(4, 1); the tip's distance |v × w|/|w|
+            // = |1·1 − 3·4|/√17 = 11/√17
+            "1.6" => vec![
+                format!("proj_w v = ({:.3}, {:.3})", 28.0 / 17.0, 7.0 / 17.0),
+                format!(
+                    "|v − proj_w v| (v's tip to the line along w) = {:.3}",
+                    11.0 / 17f64.sqrt()
+                ),
+            ],
             _ => return None,
         })
     }
