@@ -100,6 +100,26 @@ impl CameraSettings {
         }
     }
 
+    /// Übung 3.6 in the scene: the camera at the origin looking along +z (up = y), near 1,
+    /// far 5, and the view volume reaching y = ±5 at the far plane — a vertical field of view
+    /// of 2·atan(5/5) = 90° on a square image — with the point (0, 3, 3) traced (M = I).
+    pub fn exercise_3_6() -> Self {
+        Self {
+            eye: Vec3::ZERO,
+            target: Vec3::Z,
+            up: Vec3::Y,
+            fov_axis: FovAxis::Vertical,
+            fov_deg: 90.0,
+            near: 1.0,
+            far: 5.0,
+            width: 240,
+            height: 240,
+            model_translation: Vec3::ZERO,
+            model_rotation_z_deg: 0.0,
+            traced: (0, Vec3::new(0.0, 3.0, 3.0)),
+        }
+    }
+
     /// The running example with the eye as the script writes it, (2, 3, 0).
     pub fn as_printed() -> Self {
         Self {
@@ -401,6 +421,9 @@ impl super::SceneData for CameraScene {
             super::Preset::new("as-printed", "eye as printed (2, 3, 0)"),
             |s| s.example(CameraSettings::as_printed()),
         ),
+        (super::Preset::new("3.6", "Übung 3.6"), |s| {
+            s.example(CameraSettings::exercise_3_6())
+        }),
     ];
     // the main control: the field of view; fovy 60° on 240 rows gives f = 120 / tan 30°.
     #[cfg(test)]
@@ -428,6 +451,14 @@ impl super::SceneData for CameraScene {
             }
             // as printed, eye = (2, 3, 0): p − eye = (3, √2, 0), z = (3, −1, 0)/√10, x =
             // (1, 3, 0)/√10: ((3 + 3√2)/√10, 0, (9 − √2)/√10); the printed point's pixel
+            // Übung 3.6: x = up × z = (1, 0, 0), y = (0, 1, 0), so p camera = (0, 3, 3); divided
+            // by z = 3: (0, 1, 1); f = 120/tan 45° = 120 on 240 rows puts ±1 at the image
+            // plane's edge, so y″ = 1; z″ = 2(3 − 1)/(5 − 1) − 1 = 0
+            "3.6" => vec![
+                "p camera = (0.000, 3.000, 3.000)".into(),
+                "p image = (0.000, 1.000, 1.000)".into(),
+                "p unit cube = (0.000, 1.000, 0.000)".into(),
+            ],
             "as-printed" => vec![
                 "eye = (2.000, 3.000, 0.000)".into(),
                 format!(
