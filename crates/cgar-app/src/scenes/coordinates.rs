@@ -78,6 +78,17 @@ impl CoordinatesSettings {
         }
     }
 
+    /// Übung 3.2: a basis of two perpendicular vectors of length √2, one pointing north-east:
+    /// (1, 1) and (−1, 1) as K1, the Cartesian system as K2, p = (1, 0) in K1.
+    pub fn exercise_3_2() -> Self {
+        Self {
+            k1: Frame2::basis(DVec2::new(1.0, 1.0), DVec2::new(-1.0, 1.0)),
+            k2: Frame2::basis(DVec2::X, DVec2::Y),
+            p_in_k1: DVec2::new(1.0, 0.0),
+            ..Self::exercise_3_5()
+        }
+    }
+
     /// Übung 3.3: A = (1/14)·(3 −2; 1 4) maps Cartesian coordinates into T₁, so T₁ = A⁻¹
     /// (decision 13); K2 is the Cartesian system.
     pub fn exercise_3_3() -> Self {
@@ -199,6 +210,15 @@ pub fn checks(s: &CoordinatesSettings) -> Vec<Check> {
         Check::new("T₂", fmt_t(&r.t2, lin)),
         t2_inv,
         Check::new("M = T₂⁻¹·T₁", fmt_t(&r.k2_from_k1, lin)),
+        Check::new(
+            "K1's axes: |x|, |y|, x·y",
+            format!(
+                "{:.3}, {:.3}, {:.3}",
+                s.k1.x_axis.length(),
+                s.k1.y_axis.length(),
+                super::clean(s.k1.x_axis.dot(s.k1.y_axis))
+            ),
+        ),
         Check::new("p in K1", fmt2(s.p_in_k1)),
         Check::new("p in K", fmt2(r.p_in_world)),
         Check::new("p in K2", fmt2(r.p_in_k2)),
@@ -240,6 +260,9 @@ impl super::SceneData for CoordinatesScene {
         (super::LECTURE, |s| {
             s.settings = CoordinatesSettings::example_1()
         }),
+        (Preset::new("3.2", "Übung 3.2"), |s| {
+            s.settings = CoordinatesSettings::exercise_3_2()
+        }),
         (Preset::new("3.3", "Übung 3.3"), |s| {
             s.settings = CoordinatesSettings::exercise_3_3()
         }),
@@ -271,6 +294,14 @@ impl super::SceneData for CoordinatesScene {
                 "p in K = (0.000, 2.000)".into(),
                 "p in K2 = (-1.000, 1.000)".into(),
                 "T₂⁻¹ = [[0.500, -0.500], [0.500, 0.500]]".into(),
+            ],
+            // Übung 3.2: |(1, 1)| = |(−1, 1)| = √2, (1, 1)·(−1, 1) = 0; p = 1·(1, 1), north-east
+            "3.2" => vec![
+                format!(
+                    "K1's axes: |x|, |y|, x·y = {0:.3}, {0:.3}, 0.000",
+                    2f64.sqrt()
+                ),
+                "p in K = (1.000, 1.000)".into(),
             ],
             // Übung 3.3 (decision 13): T₁ = A⁻¹ = (4 2; −1 3)
             "3.3" => vec!["T₁ = [[4.000, 2.000], [-1.000, 3.000]]".into()],
