@@ -133,18 +133,9 @@ impl CgarApp {
     /// Opens the current scene's exercise `id` with the keyboard in its answer field; an
     /// error naming the scene's exercises when it has no such one.
     pub fn open_exercise(&mut self, id: &str) -> Result<(), AppError> {
-        let info = self.scene().info();
-        match info.exercises.iter().find(|e| **e == id) {
-            Some(id) => {
-                self.exercises.open_now(id);
-                Ok(())
-            }
-            None => Err(AppError::setting(format!(
-                "scene {} has no exercise {id:?}; its exercises are {}",
-                info.name,
-                info.exercises.join(", ")
-            ))),
-        }
+        let id = self.scene().info().exercise(id)?;
+        self.exercises.open_now(id);
+        Ok(())
     }
 
     /// Loads preset `id` into the current scene; false when the scene has none of that id.

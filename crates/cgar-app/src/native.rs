@@ -23,9 +23,12 @@ struct Cli {
     #[arg(long, value_name = "NAME", default_value = scene_names()[0], value_parser = clap::builder::PossibleValuesParser::new(scene_names()))]
     scene: String,
     /// Open the scene with a preset loaded: `lecture` (every scene: the lecture's own example)
-    /// or one of the scene's exercises (listed below).
+    /// or another of its presets (listed below, many named by their Übung).
     #[arg(long, value_name = "ID")]
     preset: Option<String>,
+    /// Open one of the scene's exercises (listed below), the keyboard in its answer field.
+    #[arg(long, value_name = "ID")]
+    exercise: Option<String>,
     /// Draw N frames, then exit; with --screenshot, the frames before the shot (default 10,
     /// at least 2).
     #[arg(long, value_name = "N")]
@@ -104,8 +107,12 @@ fn scene_help() -> String {
         .iter()
         .map(|s| {
             let presets: Vec<&str> = s.presets().iter().map(|p| p.id).collect();
+            let exercises = match s.info().exercises {
+                [] => String::new(),
+                e => format!("; exercises: {}", e.join(", ")),
+            };
             format!(
-                "  {:<12} {} (presets: {})",
+                "  {:<12} {} (presets: {}{exercises})",
                 s.info().name,
                 s.info().title,
                 presets.join(", ")
@@ -131,11 +138,21 @@ fn check_preset(scene: &str, id: &str) -> Result<(), AppError> {
     )))
 }
 
+/// Whether scene `scene` has the exercise `id`; the error lists the ones it has.
+fn check_exercise(scene: &str, id: &str) -> Result<(), AppError> {
+    let registry = scenes::registry();
+    let Some(s) = registry.iter().find(|s| s.info().name == scene) else {
+        return Err(AppError::setting(format!("there is no scene {scene:?}")));
+    };
+    s.info().exercise(id).map(|_| ())
+}
+
 /// What the window opens on.
 struct Start {
     scene: String,
     video: Option<VideoInput>,
     preset: Option<String>,
+    exercise: Option<String>,
     mode: RunMode,
     size: [f32; 2],
 }
@@ -232,6 +249,13 @@ fn parse_args() -> Option<Start> {
             .error(clap::error::ErrorKind::InvalidValue, message)
             .exit();
     }
+    if let Some(id) = &cli.exercise
+        && let Err(message) = check_exercise(&cli.scene, id)
+    {
+        <Cli as clap::CommandFactory>::command()
+            .error(clap::error::ErrorKind::InvalidValue, message)
+            .exit();
+    }
     if cli.list_scenes {
         for name in scene_names() {
             println!("{name}");
@@ -280,6 +304,7 @@ fn parse_args() -> Option<Start> {
         scene,
         video,
         preset: cli.preset,
+        exercise: cli.exercise,
         mode,
         size: cli.size.0,
     })
@@ -292,6 +317,7 @@ pub fn main() -> std::process::ExitCode {
         scene,
         video,
         preset,
+        exercise,
         mode,
         size,
     }) = parse_args()
@@ -337,6 +363,12 @@ pub fn main() -> std::process::ExitCode {
                 // checked against the scene's presets above
                 app.load_preset(id);
             }
+            if let Some(id) = &exercise
+                && let Err(e) = app.open_exercise(id)
+            {
+                // checked against the scene's exercises above
+                eprintln!("error: {e}");
+            }
             if let Some(input) = &video
                 && let Err(e) = app.open_video(input)
             {
@@ -372,6 +404,21 @@ mod tests {
         assert_eq!(cli.preset.as_deref(), Some("lecture"));
         assert!(check_preset("camera", "lecture").is_ok());
         assert!(check_preset("matrices", "2.1").is_ok());
+        let cli = <Cli as clap::Parser>::try_parse_from([
+            "cgar-app",
+            "--scene",
+            "vectors",
+            "--exercise",
+            "1.7",
+        ])
+        .unwrap();
+        assert_eq!(cli.exercise.as_deref(), Some("1.7"));
+        assert!(check_exercise("vectors", "1.7").is_ok());
+        let e = check_exercise("cloth", "1.7").unwrap_err().to_string();
+        assert!(
+            e.contains("has no exercise \"1.7\"") && e.contains("none"),
+            "{e}"
+        );
         let e = check_preset("camera", "2.1").unwrap_err().to_string();
         assert!(
             e.contains("has no preset \"2.1\"") && e.contains("lecture"),

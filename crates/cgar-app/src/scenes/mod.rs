@@ -85,6 +85,26 @@ impl SceneInfo {
         }
     }
 
+    /// Its exercise `id` (`?exercise=ID`, `--exercise ID`), or an error that lists the
+    /// scene's exercises.
+    pub fn exercise(&self, id: &str) -> Result<&'static str, AppError> {
+        self.exercises
+            .iter()
+            .copied()
+            .find(|e| *e == id)
+            .ok_or_else(|| {
+                AppError::setting(format!(
+                    "scene {} has no exercise {id:?}; its exercises are {}",
+                    self.name,
+                    if self.exercises.is_empty() {
+                        "none".to_string()
+                    } else {
+                        self.exercises.join(", ")
+                    }
+                ))
+            })
+    }
+
     /// The exercises that belong to it (ids of [`cgar_math::exercises::IDS`]).
     pub const fn exercises(self, exercises: &'static [&'static str]) -> Self {
         Self { exercises, ..self }
