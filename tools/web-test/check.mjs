@@ -388,8 +388,9 @@ function findRail(png) {
       const bg = Math.abs(data[i] - data[4 * (y * w + w - 2)]) < 3;
       if (same && !bg) { if (run === 0) start = x; run++; } else {
         // a rail is thin: 7 rows above and below it is the panel again (a button, such as the
-        // preset buttons above the panel, is taller)
-        if (run >= 60) {
+        // preset buttons above the panel, is taller); a separator is thin too, but spans the
+        // panel, where a slider's rail leaves room for its number and label
+        if (run >= 60 && run < 0.15 * w) {
           const mid = (start + x) >> 1;
           const panelAt = (yy) => {
             const k = 4 * (yy * w + mid), b = 4 * (yy * w + w - 2);
