@@ -415,14 +415,14 @@ impl super::SceneData for CameraScene {
         .exercises(&["B3.2", "3.6"]);
     const PRESETS: &'static [(super::Preset, super::PresetFn<Self>)] = &[
         (super::LECTURE, |s| {
-            s.example(CameraSettings::lecture_example())
+            s.set_up(CameraSettings::lecture_example())
         }),
         (
             super::Preset::new("as-printed", "eye as printed (2, 3, 0)"),
-            |s| s.example(CameraSettings::as_printed()),
+            |s| s.set_up(CameraSettings::as_printed()),
         ),
         (super::Preset::new("3.6", "Übung 3.6"), |s| {
-            s.example(CameraSettings::exercise_3_6())
+            s.set_up(CameraSettings::exercise_3_6())
         }),
     ];
     // the main control: the field of view; fovy 60° on 240 rows gives f = 120 / tan 30°.
@@ -477,8 +477,8 @@ impl super::SceneData for CameraScene {
 }
 
 impl CameraScene {
-    /// The running example with `settings`, the observer looking at the moved cube.
-    fn example(&mut self, settings: CameraSettings) {
+    /// A preset's `settings`, the observer looking at the running example's moved cube.
+    fn set_up(&mut self, settings: CameraSettings) {
         self.settings = settings;
         self.observer = Viewport3d::new(OrbitCamera::new(Vec3::new(3.5, 0.0, 0.0), 13.0, 1.2, 0.5));
     }

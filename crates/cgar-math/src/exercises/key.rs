@@ -271,10 +271,9 @@ fn lotta() -> Key {
         parts: vec![Part::accepting(
             "(fish, apple)",
             x.to_array(),
-            Accepts::Readings(vec![
-                ("the printed system", x.to_array().to_vec()),
-                ("the story, two apples per fish", story.to_array().to_vec()),
-            ]),
+            // the key solves the printed system; the story (two apples per fish) reads it as
+            // 2·fish − apple = 0
+            Accepts::OrReadings(vec![story.to_array().to_vec()]),
         )],
         stages: vec![
             Stage::new("det A", f(a.determinant())),
@@ -573,10 +572,8 @@ fn e3_6() -> Key {
             Part::accepting(
                 "y″",
                 [far_plane],
-                Accepts::Readings(vec![
-                    ("±5 at the far plane", vec![far_plane]),
-                    ("±5 on the image plane", vec![image_plane]),
-                ]),
+                // the key bounds the far plane at ±5; the other reading bounds the image plane
+                Accepts::OrReadings(vec![vec![image_plane]]),
             ),
         ],
         stages: vec![

@@ -77,8 +77,8 @@ pub enum Accepts {
     /// An angle, the key in degrees; typed as a bare number (degrees), or with `deg`, `°` or
     /// `rad`, compared in the unit typed.
     Angle,
-    /// Any of these readings of an ambiguous task (the key among them), each named.
-    Readings(Vec<(&'static str, Vec<f64>)>),
+    /// The key, or another reading of an ambiguous task (each the key's length).
+    OrReadings(Vec<Vec<f64>>),
     /// A whole set of numbers checked by the task's own rule (a basis with given properties).
     Rule(fn(&[f64]) -> bool),
 }
@@ -130,7 +130,9 @@ impl Part {
                 Some(AngleUnit::Radians) => (t.value - deg.to_radians()).abs() <= TOLERANCE,
                 _ => (t.value - deg).abs() <= TOLERANCE,
             }),
-            Accepts::Readings(readings) => readings.iter().any(|(_, r)| near(&values, r)),
+            Accepts::OrReadings(others) => {
+                near(&values, &self.key) || others.iter().any(|r| near(&values, r))
+            }
             Accepts::Rule(rule) => values.len() == self.key.len() && rule(&values),
         }
     }
