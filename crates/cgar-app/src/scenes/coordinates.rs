@@ -89,6 +89,17 @@ impl CoordinatesSettings {
         }
     }
 
+    /// Skript 3.1.2's basis example: y squeezed by 0.5, b₀ = (1, 0), b₁ = (0, 0.5); v = (1, 2)
+    /// in that basis is the point 1·b₀ + 2·b₁ = (1, 1).
+    pub fn squeezed_basis() -> Self {
+        Self {
+            k1: Frame2::basis(DVec2::X, DVec2::new(0.0, 0.5)),
+            k2: Frame2::basis(DVec2::X, DVec2::Y),
+            p_in_k1: DVec2::new(1.0, 2.0),
+            ..Self::exercise_3_5()
+        }
+    }
+
     /// Übung 3.3: A = (1/14)·(3 −2; 1 4) maps Cartesian coordinates into T₁, so T₁ = A⁻¹
     /// (decision 13); K2 is the Cartesian system.
     pub fn exercise_3_3() -> Self {
@@ -260,6 +271,9 @@ impl super::SceneData for CoordinatesScene {
         (super::LECTURE, |s| {
             s.settings = CoordinatesSettings::example_1()
         }),
+        (Preset::new("3.1.2", "Basis example (3.1.2)"), |s| {
+            s.settings = CoordinatesSettings::squeezed_basis()
+        }),
         (Preset::new("3.2", "Übung 3.2"), |s| {
             s.settings = CoordinatesSettings::exercise_3_2()
         }),
@@ -301,6 +315,11 @@ impl super::SceneData for CoordinatesScene {
                     "K1's axes: |x|, |y|, x·y = {0:.3}, {0:.3}, 0.000",
                     2f64.sqrt()
                 ),
+                "p in K = (1.000, 1.000)".into(),
+            ],
+            // Skript 3.1.2: 1·(1, 0) + 2·(0, 0.5) = (1, 1); the axes are 1 and 0.5 long
+            "3.1.2" => vec![
+                "K1's axes: |x|, |y|, x·y = 1.000, 0.500, 0.000".into(),
                 "p in K = (1.000, 1.000)".into(),
             ],
             // Übung 3.3 (decision 13): T₁ = A⁻¹ = (4 2; −1 3)

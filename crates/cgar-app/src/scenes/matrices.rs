@@ -1,7 +1,8 @@
-//! Scene 2: matrices (Skript 2.1) — an editable 2×2 or 3×3 matrix A with its determinant,
+//! Scene 2: matrices (Skript 2.1) — an editable 2×2, 3×3 or 2×3 matrix A with its determinant,
 //! transpose and inverse (or "singular"), the products A·B and A·v and the solution of A·x = v,
 //! and the unit square and grid as A maps them (a 3×3 matrix acts on homogeneous 2D points,
-//! Skript 3.1.1). The lecture's Lotta example and Übungen 2.1–2.4 are presets.
+//! Skript 3.1.1; a 2×3 one is the affine part of such a matrix). The lecture's Lotta example,
+//! its 2.1.1 transpose example and Übungen 2.1–2.4 are presets.
 
 use crate::error::AppError;
 use cgar_math::matrix::Matrix;
@@ -17,19 +18,31 @@ pub enum MatrixSize {
     Two,
     /// 3×3: a homogeneous 2D transformation (affine when its last row is (0, 0, 1)).
     Three,
+    /// 2×3: not square (no determinant, no inverse); as a map of the plane, the affine
+    /// p ↦ A·(p, 1) — a 3×3 homogeneous matrix without its last row (Skript 2.1.1's example).
+    TwoByThree,
 }
 
 impl MatrixSize {
-    /// The number of rows (and columns).
-    pub fn n(self) -> usize {
+    /// The number of rows.
+    pub fn rows(self) -> usize {
+        match self {
+            MatrixSize::Two | MatrixSize::TwoByThree => 2,
+            MatrixSize::Three => 3,
+        }
+    }
+
+    /// The number of columns (also B's size, so that A·B has A's shape, and v's length).
+    pub fn cols(self) -> usize {
         match self {
             MatrixSize::Two => 2,
-            MatrixSize::Three => 3,
+            MatrixSize::Three | MatrixSize::TwoByThree => 3,
         }
     }
 }
 
-/// Settings of the matrices scene: A, B and v, of which the top-left `size` part is used.
+/// Settings of the matrices scene: A, B and v, of which the top-left part is used (A rows ×
+/// cols, B cols × cols, v cols long).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatricesSettings {
     /// 2×2 or 3×3.
@@ -79,19 +92,29 @@ impl MatricesSettings {
         }
     }
 
-    fn matrix(&self, m: &[[f64; 3]; 3]) -> Result<Matrix, AppError> {
-        let n = self.size.n();
-        let rows: Vec<&[f64]> = m[..n].iter().map(|r| &r[..n]).collect();
+    /// Skript 2.1.1's transpose example, (1 2 3; 4 5 6), with the printed 5 in the last entry
+    /// read as 6 (its transpose is printed with a 6; `lecture_notes` 9).
+    pub fn transpose_example() -> Self {
+        Self {
+            size: MatrixSize::TwoByThree,
+            a: [[1.0, 2.0, 3.0], [4.0, 5.0, 6.0], [0.0, 0.0, 1.0]],
+            b: I3,
+            v: [1.0, 0.0, 1.0],
+        }
+    }
+
+    fn matrix(&self, m: &[[f64; 3]; 3], rows: usize, cols: usize) -> Result<Matrix, AppError> {
+        let rows: Vec<&[f64]> = m[..rows].iter().map(|r| &r[..cols]).collect();
         Matrix::from_rows(&rows).map_err(AppError::from)
     }
 
     /// Everything the panel shows, through cgar-math's [`Matrix`]; an error for a non-finite
     /// entry.
     pub fn facts(&self) -> Result<MatrixFacts, AppError> {
-        let n = self.size.n();
-        let a = self.matrix(&self.a)?;
-        let b = self.matrix(&self.b)?;
-        let v = &self.v[..n];
+        let (rows, cols) = (self.size.rows(), self.size.cols());
+        let a = self.matrix(&self.a, rows, cols)?;
+        let b = self.matrix(&self.b, cols, cols)?;
+        let v = &self.v[..cols];
         let det = a.determinant().unwrap_or(f64::NAN);
         let inverse = a.inverse().ok().map(|m| m.to_rows());
         Ok(MatrixFacts {
@@ -105,7 +128,7 @@ impl MatricesSettings {
     }
 
     /// Where A takes the point p of the plane: A·p for a 2×2, the homogeneous A·(p, 1) divided
-    /// by its w for a 3×3 (none when w is 0).
+    /// by its w for a 3×3 (none when w is 0), A·(p, 1) for a 2×3.
     pub fn map_point(&self, p: DVec2) -> Option<DVec2> {
         let a = &self.a;
         match self.size {
@@ -118,6 +141,10 @@ impl MatricesSettings {
                 let w = h(2);
                 (w.abs() > 1e-9).then(|| DVec2::new(h(0) / w, h(1) / w))
             }
+            MatrixSize::TwoByThree => Some(DVec2::new(
+                a[0][0] * p.x + a[0][1] * p.y + a[0][2],
+                a[1][0] * p.x + a[1][1] * p.y + a[1][2],
+            )),
         }
     }
 }
@@ -125,26 +152,26 @@ impl MatricesSettings {
 /// The numbers behind the picture.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MatrixFacts {
-    /// det A (NaN when it cannot be computed).
+    /// det A (NaN when it cannot be computed or A is not square).
     pub det: f64,
     /// Aᵀ by rows.
     pub transpose: Vec<Vec<f64>>,
-    /// A⁻¹ by rows, none when A is singular.
+    /// A⁻¹ by rows, none when A is singular or not square.
     pub inverse: Option<Vec<Vec<f64>>>,
     /// A·B by rows.
     pub ab: Vec<Vec<f64>>,
     /// A·v.
     pub av: Vec<f64>,
-    /// x with A·x = v, none when A is singular.
+    /// x with A·x = v, none when A is singular or not square.
     pub solution: Option<Vec<f64>>,
 }
 
-fn grid_ui(ui: &mut egui::Ui, name: &str, m: &mut [[f64; 3]; 3], n: usize) {
+fn grid_ui(ui: &mut egui::Ui, name: &str, m: &mut [[f64; 3]; 3], rows: usize, cols: usize) {
     ui.label(egui::RichText::new(name).strong());
     egui::Grid::new(name).show(ui, |ui| {
-        for (i, row) in m.iter_mut().enumerate().take(n) {
+        for (i, row) in m.iter_mut().enumerate().take(rows) {
             let l = ui.label(format!("{name} row {i}")).id;
-            for x in row.iter_mut().take(n) {
+            for x in row.iter_mut().take(cols) {
                 ui.add(egui::DragValue::new(x).speed(0.05).max_decimals(3))
                     .labelled_by(l);
             }
@@ -171,6 +198,9 @@ impl super::SceneData for MatricesScene {
         .exercises(&["2.0", "2.1", "2.2", "2.3", "2.4", "3.1"]);
     const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[
         (super::LECTURE, |s| s.settings = MatricesSettings::lotta()),
+        (Preset::new("2.1.1", "Transpose example (2.1.1)"), |s| {
+            s.settings = MatricesSettings::transpose_example()
+        }),
         (Preset::new("2.1", "Übung 2.1"), |s| {
             s.settings = MatricesSettings::two(
                 [[2.0, 1.0], [5.0, 3.0]],
@@ -211,6 +241,11 @@ impl super::SceneData for MatricesScene {
                 "A⁻¹ = [[0.667, 0.333], [0.333, -0.333]]".into(),
                 "x = A⁻¹·v = (12.000, 6.000)".into(),
             ],
+            // Skript 2.1.1: the rows (1 2 3), (4 5 6) become the columns; no determinant
+            "2.1.1" => vec![
+                "A^T = [[1.000, 4.000], [2.000, 5.000], [3.000, 6.000]]".into(),
+                "det A = undefined (A is 2×3, not square)".into(),
+            ],
             // Übung 2.1: (2 1; 5 3)(−1 1; −2 2) = (−4 4; −11 11), A(2, 3) = (7, 19)
             "2.1" => vec![
                 "A·B = [[-4.000, 4.000], [-11.000, 11.000]]".into(),
@@ -236,32 +271,44 @@ impl super::Scene for MatricesScene {
         ui.horizontal(|ui| {
             ui.selectable_value(&mut s.size, MatrixSize::Two, "2×2");
             ui.selectable_value(&mut s.size, MatrixSize::Three, "3×3 (homogeneous 2D)");
+            ui.selectable_value(&mut s.size, MatrixSize::TwoByThree, "2×3 (affine 2D)");
         });
-        let n = s.size.n();
-        grid_ui(ui, "A", &mut s.a, n);
-        grid_ui(ui, "B", &mut s.b, n);
-        super::values_row(ui, "v", s.v.iter_mut().take(n), 0.05);
+        let (rows, cols) = (s.size.rows(), s.size.cols());
+        grid_ui(ui, "A", &mut s.a, rows, cols);
+        grid_ui(ui, "B", &mut s.b, cols, cols);
+        super::values_row(ui, "v", s.v.iter_mut().take(cols), 0.05);
         ui.separator();
         let f = match s.facts() {
             Ok(f) => f,
             Err(e) => return super::error_label(ui, e),
         };
+        let not_square = (rows != cols).then(|| format!("A is {rows}×{cols}, not square"));
         let rows = [
-            Check::new("det A", format!("{:.3}", super::clean(f.det))),
+            Check::new(
+                "det A",
+                not_square.as_ref().map_or_else(
+                    || format!("{:.3}", super::clean(f.det)),
+                    |why| format!("undefined ({why})"),
+                ),
+            ),
             Check::new("A^T", fmt_rows(&f.transpose)),
             Check::new(
                 "A⁻¹",
-                f.inverse
-                    .as_deref()
-                    .map_or("singular (det A = 0)".into(), fmt_rows),
+                match (&not_square, f.inverse.as_deref()) {
+                    (Some(why), _) => format!("none ({why})"),
+                    (None, Some(inv)) => fmt_rows(inv),
+                    (None, None) => "singular (det A = 0)".into(),
+                },
             ),
             Check::new("A·B", fmt_rows(&f.ab)),
             Check::new("A·v", fmt_vector(&f.av)),
             Check::new(
                 "x = A⁻¹·v",
-                f.solution
-                    .as_deref()
-                    .map_or("none (A is singular)".into(), fmt_vector),
+                match (&not_square, f.solution.as_deref()) {
+                    (Some(why), _) => format!("none ({why})"),
+                    (None, Some(x)) => fmt_vector(x),
+                    (None, None) => "none (A is singular)".into(),
+                },
             ),
         ];
         super::checks_ui(ui, "Computed by cgar-math", &rows);
@@ -375,6 +422,24 @@ mod tests {
         let s = preset("3.1");
         let p = s.map_point(DVec2::X).unwrap();
         assert!((p - DVec2::new(1.0 + h, 2.0 + h)).length() < 1e-12);
+    }
+
+    /// Skript 2.1.1 by hand: (1 2 3; 4 5 6)ᵀ = (1 4; 2 5; 3 6); not square, so no det or inverse;
+    /// as an affine map it takes (0, 0) to its last column and (1, 0) to (1 + 3, 4 + 6).
+    #[test]
+    fn the_transpose_example_is_two_by_three() {
+        let s = preset("2.1.1");
+        let f = s.facts().unwrap();
+        assert_eq!(
+            f.transpose,
+            vec![vec![1.0, 4.0], vec![2.0, 5.0], vec![3.0, 6.0]]
+        );
+        assert!(f.det.is_nan() && f.inverse.is_none() && f.solution.is_none());
+        // A·(1, 0, 1) = (1 + 3, 4 + 6)
+        assert!(close(&f.av, &[4.0, 10.0]));
+        assert_eq!(s.map_point(DVec2::ZERO), Some(DVec2::new(3.0, 6.0)));
+        assert_eq!(s.map_point(DVec2::X), Some(DVec2::new(4.0, 10.0)));
+        assert_eq!(f.ab, vec![vec![1.0, 2.0, 3.0], vec![4.0, 5.0, 6.0]]);
     }
 
     #[test]

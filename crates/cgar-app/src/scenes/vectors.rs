@@ -19,6 +19,8 @@ pub struct VectorsSettings {
     pub show_projection: bool,
     /// Draw the vector orthogonal to v.
     pub show_orthogonal: bool,
+    /// The factor λ of the scaled vector λ·v (Skript 1.1.3; default 2, as in Abbildung 1.3).
+    pub scale: f32,
 }
 
 impl Default for VectorsSettings {
@@ -28,6 +30,7 @@ impl Default for VectorsSettings {
             w: Vec2::new(1.0, 2.5),
             show_projection: true,
             show_orthogonal: true,
+            scale: 2.0,
         }
     }
 }
@@ -37,6 +40,11 @@ impl Default for VectorsSettings {
 pub struct VectorFacts {
     /// ‖v‖, ‖w‖.
     pub lengths: (f32, f32),
+    /// λ·v (Skript 1.1.3, Übung 1.3).
+    pub scaled: Vec2,
+    /// v − w: the difference of two position vectors is a direction vector, from w's tip to
+    /// v's (Übung 1.2).
+    pub difference: Vec2,
     /// v · w.
     pub dot: f32,
     /// The angle in degrees, if both are non-zero.
@@ -68,6 +76,8 @@ impl VectorsSettings {
             cross,
             triangle_area: cgar_math::vector::triangle_area(v3, w3),
             lengths: (length(self.v), length(self.w)),
+            scaled: self.scale * self.v,
+            difference: self.v - self.w,
             dot: dot(self.v, self.w),
             angle_deg: angle(self.v, self.w).ok().map(f32::to_degrees),
             projection: project(self.v, self.w).ok().map(|p| p.vector),
@@ -87,6 +97,8 @@ pub fn checks(f: &VectorFacts) -> Vec<Check> {
         Check::new("|v|", format!("{:.3}", f.lengths.0)),
         Check::new("|w|", format!("{:.3}", f.lengths.1)),
         Check::new("v/|v|", f.unit_v.map_or("undefined (v = 0)".into(), f2)),
+        Check::new("λ·v", f2(f.scaled)),
+        Check::new("v − w (a direction, from w's tip to v's)", f2(f.difference)),
         Check::new("v·w", format!("{:.3}", f.dot)),
         Check::new(
             "angle",
@@ -133,6 +145,15 @@ impl super::SceneData for VectorsScene {
         (Preset::new("1.1", "Übung 1.1"), |s| {
             s.set(Vec2::new(1.0, 1.0), Vec2::new(1.0, 0.0))
         }),
+        // Übung 1.2: two position vectors, P = (3, 2) and Q = (1, 1); P − Q is a direction
+        (Preset::new("1.2", "Übung 1.2"), |s| {
+            s.set(Vec2::new(3.0, 2.0), Vec2::new(1.0, 1.0))
+        }),
+        // Übung 1.3: (−1, 2) scaled by 1.5
+        (Preset::new("1.3", "Übung 1.3"), |s| {
+            s.set(Vec2::new(-1.0, 2.0), Vec2::new(2.0, 1.0));
+            s.settings.scale = 1.5;
+        }),
         // Übung 1.6: v = Q − P = (2, 4) − (1, 1), w = the line's direction (4, 1)
         (Preset::new("1.6", "Übung 1.6"), |s| {
             s.set(Vec2::new(1.0, 3.0), Vec2::new(4.0, 1.0))
@@ -162,6 +183,10 @@ impl super::SceneData for VectorsScene {
             ],
             // Übung 1.5: (2, 0) and (0, 1) are perpendicular
             "1.5" => vec!["angle = 90.00°".into(), "|v| = 2.000".into()],
+            // Übung 1.2: (3, 2) − (1, 1) = (2, 1), the arrow from (1, 1) to (3, 2)
+            "1.2" => vec!["v − w (a direction, from w's tip to v's) = (2.000, 1.000)".into()],
+            // Übung 1.3: 1.5·(−1, 2) = (−1.5, 3)
+            "1.3" => vec!["λ·v = (-1.500, 3.000)".into()],
             // Übung 1.1: (1, 1)/√2, √½ = 0.70711
             "1.1" => vec!["v/|v| = (0.707, 0.707)".into()],
             // Übung 1.6: v·w = 4 + 3 = 7, proj = (7/17)(4, 1); the tip's distance |v × w|/|w|
@@ -196,6 +221,7 @@ impl super::Scene for VectorsScene {
         ui.label("Drag the tips of v (orange) and w (blue).");
         super::values_row(ui, "v", [&mut s.v.x, &mut s.v.y], 0.05);
         super::values_row(ui, "w", [&mut s.w.x, &mut s.w.y], 0.05);
+        ui.add(egui::Slider::new(&mut s.scale, -3.0..=3.0).text("λ (scales v)"));
         ui.checkbox(&mut s.show_projection, "projection of v onto w");
         ui.checkbox(&mut s.show_orthogonal, "orthogonal to v");
         ui.separator();
@@ -229,6 +255,12 @@ impl super::Scene for VectorsScene {
         let arrow = |v: Vec2, color: egui::Color32| {
             painter.arrow(o, canvas.to_screen(v) - o, egui::Stroke::new(3.0, color))
         };
+        // λ·v under v, thin, so v stays visible on top of it
+        painter.arrow(
+            o,
+            canvas.to_screen(f.scaled) - o,
+            egui::Stroke::new(1.5, egui::Color32::from_rgb(200, 120, 220)),
+        );
         arrow(s.v, egui::Color32::from_rgb(240, 150, 60));
         arrow(s.w, egui::Color32::from_rgb(90, 150, 240));
         if let Some(p) = f.projection.filter(|_| s.show_projection) {
