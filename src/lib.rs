@@ -10,8 +10,8 @@
 //!   (right-handed, column vectors, column-major, radians, WebGPU depth 0..1) and
 //!   [`math::lecture_notes`] the decisions where the printed lecture slips.
 //! - [`sim`] (`cgar-sim`, feature **`sim`**, on by default): integrators, particles and fire,
-//!   cloth, 2D rigid bodies with contacts, shape-matching deformables; skeletons, skinning,
-//!   glTF skins and clips, inverse kinematics.
+//!   cloth, 2D rigid bodies with contacts, phyxel and shape-matching deformables; skeletons,
+//!   skinning, glTF skins and clips, inverse kinematics.
 //! - [`render`] (`cgar-render`, feature **`render`**, on by default): the wgpu renderer —
 //!   Blinn-Phong meshes, textures, lines and billboards, a scene graph, OBJ/glTF loaders, BVH
 //!   picking, the AR loop — on a GPU or, headless, on Mesa's lavapipe. It brings wgpu, and with

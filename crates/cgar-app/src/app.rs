@@ -619,12 +619,20 @@ mod tests {
                 "{scene}: setting {label:?} did not reach the state"
             );
             // the scene reacts: the view is drawn anew and differs in the central panel, and
-            // the panel shows the new number (worked out by hand below)
-            h.run_steps(2);
-            let after = h
-                .render()
-                .unwrap_or_else(|e| panic!("{scene}: render failed: {e}"));
-            let moved = view_pixels_changed(&img, &after);
+            // the panel shows the new number (worked out by hand below); the cloth steps on a
+            // worker thread, whose frames arrive when they are done, so a few more frames may
+            // be needed under load
+            let mut moved = 0;
+            for _ in 0..8 {
+                h.run_steps(2);
+                let after = h
+                    .render()
+                    .unwrap_or_else(|e| panic!("{scene}: render failed: {e}"));
+                moved = view_pixels_changed(&img, &after);
+                if moved > 100 {
+                    break;
+                }
+            }
             assert!(
                 moved > 100,
                 "{scene}: the view did not react to {label:?} ({moved} pixels)"

@@ -82,8 +82,9 @@
 //!     energy; cgar's cloth damps its springs by default, and its lecture preset is to show the
 //!     script's own model beside it.
 //! 18. **8.3 names [MKN⁺04]'s point-based elasticity** (phyxels: MLS displacement gradients,
-//!     Green strain, Hooke stress). cgar's deformables use shape matching (Müller et al. 2005),
-//!     a different method; the phyxel method is still to be built beside it.
+//!     Green strain, Hooke stress). cgar-sim builds both: `deformable::phyxel` is that method
+//!     (the app's lecture preset), shape matching (Müller et al. 2005), a different method, is
+//!     the stable alternative beside it.
 //!
 //! The exercises, with these decisions applied, are tasks with answer keys in
 //! [`crate::exercises`] (`cargo run -p cgar-math --example lecture -- check ID ANSWER…`), and

@@ -9,7 +9,8 @@
 //!   (8.1.4);
 //! - [`rigid`]: 2D rigid bodies — inertia, torque, the state derivative (v, F/m, ω, τ/I) — and
 //!   beyond the lecture a contact world with friction and restitution (8.2);
-//! - [`deformable`]: meshless shape matching (Müller et al. 2005) for deformable bodies (8.3);
+//! - [`deformable`]: deformable bodies (8.3) — the point-based elasticity of [MKN⁺04] the
+//!   lecture names (phyxels) and meshless shape matching (Müller et al. 2005);
 //! - [`anim`]: skeletons and forward kinematics, skinning by the lecture's rules, linear blend
 //!   and dual quaternion skinning, glTF skins and clips, and inverse kinematics (ch. 6).
 //!
@@ -19,8 +20,9 @@
 //! ## Precision (the one rule)
 //!
 //! - **`f32` where the result is drawn every frame and errors do not accumulate past a
-//!   frame's use**: particles and fire, shape-matching deformables, skeletons, skinning and
-//!   glTF clips — the renderer's type (glam's `Vec3`/`Mat4`), no conversion per vertex.
+//!   frame's use**: particles and fire, deformables (phyxels and shape matching), skeletons,
+//!   skinning and glTF clips — the renderer's type (glam's `Vec3`/`Mat4`), no conversion per
+//!   vertex.
 //! - **`f64` where a solve or a long integration needs it**: inverse kinematics (tolerances of
 //!   1e-6 m over chains of 20 links, finite differences with h = 1e-7 would drown in `f32`
 //!   rounding) and 2D rigid bodies (contacts resolved by iteration, stacks that must come to

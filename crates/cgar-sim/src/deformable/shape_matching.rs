@@ -1,5 +1,5 @@
-//! Deformable bodies by meshless shape matching (Müller, Heidelberger, Teschner & Gross 2005),
-//! the practical successor of the point-based approach the lecture cites for 8.3 ([MKN⁺04]).
+//! Meshless shape matching (Müller, Heidelberger, Teschner & Gross 2005), the practical
+//! successor of the point-based approach the lecture cites for 8.3 ([MKN⁺04]).
 //!
 //! The body is a cloud of particles with a rest shape. Each step the particles move under the
 //! external forces; then the best rigid transform of the rest shape onto the moved particles is
@@ -14,6 +14,7 @@
 
 use glam::{Mat3, Quat, Vec3};
 
+use super::outer;
 use crate::error::{Result, SimError, non_negative, positive};
 
 /// Shape-matching parameters.
@@ -273,16 +274,7 @@ impl DeformableBody {
         }
         self.damp_velocities();
         if let Some(ground) = self.params.ground {
-            for (x, v) in self.positions.iter_mut().zip(&mut self.velocities) {
-                if x.y < ground {
-                    x.y = ground;
-                    if v.y < 0.0 {
-                        v.y = 0.0;
-                    }
-                    v.x *= 0.9; // ground friction
-                    v.z *= 0.9;
-                }
-            }
+            super::collide_with_ground(&mut self.positions, &mut self.velocities, ground);
         }
         if !self
             .positions
@@ -348,10 +340,6 @@ impl DeformableBody {
             .sum();
         (s / self.positions.len() as f32).sqrt()
     }
-}
-
-fn outer(a: Vec3, b: Vec3) -> Mat3 {
-    Mat3::from_cols(a * b.x, a * b.y, a * b.z)
 }
 
 #[cfg(test)]

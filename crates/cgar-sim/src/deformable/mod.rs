@@ -1,0 +1,39 @@
+//! Deformable bodies (Skript 8.3), two ways:
+//!
+//! - [`phyxel`]: the point-based elasticity the lecture names ([MKN⁺04], Müller, Keiser,
+//!   Nealen, Pauly, Gross & Alexa 2004): a grid of particles ("phyxels"), per phyxel the
+//!   moving-least-squares displacement gradient, Green strain, Hooke stress and the elastic
+//!   forces, integrated explicitly, with optional plasticity — [`PhyxelBody`];
+//! - [`shape_matching`]: meshless shape matching (Müller et al. 2005), unconditionally stable
+//!   and the app's interactive default — [`DeformableBody`].
+//!
+//! Both keep their state as plain `positions` and `velocities` in m and m/s, `f32` (drawn every
+//! frame), and share the ground contact below.
+
+use glam::{Mat3, Vec3};
+
+pub mod phyxel;
+pub mod shape_matching;
+
+pub use phyxel::{PhyxelBody, PhyxelParams, PhyxelSample, Plasticity};
+pub use shape_matching::{DeformableBody, ShapeMatchingParams, extract_rotation};
+
+/// The outer product a bᵀ.
+pub(crate) fn outer(a: Vec3, b: Vec3) -> Mat3 {
+    Mat3::from_cols(a * b.x, a * b.y, a * b.z)
+}
+
+/// Particles below the plane y = `ground` are put back on it, lose their downward speed and a
+/// tenth of their tangential speed (a simple ground friction).
+pub(crate) fn collide_with_ground(positions: &mut [Vec3], velocities: &mut [Vec3], ground: f32) {
+    for (x, v) in positions.iter_mut().zip(velocities) {
+        if x.y < ground {
+            x.y = ground;
+            if v.y < 0.0 {
+                v.y = 0.0;
+            }
+            v.x *= 0.9;
+            v.z *= 0.9;
+        }
+    }
+}
