@@ -5,7 +5,8 @@
 
 use crate::error::AppError;
 use cgar_sim::anim::ik::{
-    Acceleration, CcdParams, Chain, GradientDescentParams, IkStop, Solver, StepRule, solve,
+    Acceleration, CcdParams, Chain, GradientDescentParams, IkStop, Solver, StepRule,
+    difference_quotient, solve,
 };
 use glam::{DVec3, Vec2};
 
@@ -156,27 +157,51 @@ impl IkScene {
 }
 
 impl IkScene {
-    /// The first `n` iterations from the straight chain (all angles 0): the angles and ε after
-    /// each, one iteration of the chosen solver at a time (for the lecture's plain gradient
-    /// descent exactly its iteration δ ← δ − s∇ε).
-    pub fn trace(&self, n: usize) -> Result<Vec<(Vec<f64>, f64)>, AppError> {
+    /// The first `n` iterations from the straight chain (all angles 0), one iteration of the
+    /// chosen solver at a time (for the lecture's plain gradient descent exactly its iteration
+    /// δ ← δ − s∇ε): per iteration ∇ε at its start by the lecture's difference quotient (with
+    /// the solver's h; 1e-7 for the others), then the angles and ε after it.
+    pub fn trace(&self, n: usize) -> Result<Vec<TraceRow>, AppError> {
         let s = &self.settings;
         let chain = s.chain()?;
         let mut solver = s.solver;
         solver.stop_mut().max_iterations = 1;
+        let h = match solver {
+            Solver::GradientDescent(p) => p.h,
+            _ => 1e-7,
+        };
+        let target = s.target3();
         let mut angles = vec![0.0; chain.dof()];
         let mut out = Vec::with_capacity(n);
         for _ in 0..n {
-            let r = solve(&chain, s.target3(), &angles, &solver)?;
+            let gradient = difference_quotient(&chain, target, &angles, h)?;
+            let r = solve(&chain, target, &angles, &solver)?;
             let Some(a) = r.angles else {
                 return Err(AppError::setting("this solver moves positions, not angles"));
             };
             angles = a;
-            out.push((angles.clone(), r.residual * r.residual));
+            out.push(TraceRow {
+                gradient,
+                angles: angles.clone(),
+                epsilon: r.residual * r.residual,
+            });
         }
         Ok(out)
     }
 }
+
+/// One iteration of [`IkScene::trace`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceRow {
+    /// ∇ε at the iteration's start (Skript 6.3.1's difference quotient), per degree of freedom.
+    pub gradient: Vec<f64>,
+    /// The angles after the iteration, rad.
+    pub angles: Vec<f64>,
+    /// ε = |f − target|² after it.
+    pub epsilon: f64,
+}
+
+impl IkScene {}
 
 /// The solver's own controls.
 fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
@@ -304,7 +329,13 @@ impl super::SceneData for IkScene {
     fn shows(preset: &str) -> Option<Vec<String>> {
         Some(match preset {
             // the lecture's chain reaches its target only at α = 30°, β = 60°
-            "lecture" => vec!["α = 30.00°".into(), "β = 60.00°".into()],
+            // and the first iteration's ∇ε(0) = (2 (f − a)·(0, 0, −2), 2 (f − a)·(0, 1, 0))
+            // = (−3, −√3), its step δ₁ = −0.1·∇ε = (0.3, 0.1732) rad = (17.19°, 9.92°)
+            "lecture" => vec![
+                "α = 30.00°".into(),
+                "β = 60.00°".into(),
+                "~1: ∇ε = (-3.000, -1.732) → δ = (17.19°, 9.92°)".into(),
+            ],
             "planar" => vec!["~residual = ".into()],
             _ => return None,
         })
@@ -369,13 +400,27 @@ impl super::Scene for IkScene {
             ui.label(egui::RichText::new("First iterations from δ = 0").strong());
             match self.trace(8) {
                 Ok(t) => {
-                    for (k, (a, e)) in t.iter().enumerate() {
-                        let deg: Vec<String> = a
+                    // the first four degrees of freedom: a 20-link chain's rows stay readable
+                    for (k, row) in t.iter().enumerate() {
+                        let grad: Vec<String> = row
+                            .gradient
                             .iter()
                             .take(4)
-                            .map(|x| format!("{:7.2}°", x.to_degrees()))
+                            .map(|g| format!("{:.3}", super::clean(*g)))
                             .collect();
-                        ui.monospace(format!("{:2}: {}  ε = {e:.4}", k + 1, deg.join(" ")));
+                        let deg: Vec<String> = row
+                            .angles
+                            .iter()
+                            .take(4)
+                            .map(|x| format!("{:.2}°", x.to_degrees()))
+                            .collect();
+                        ui.monospace(format!(
+                            "{}: ∇ε = ({}) → δ = ({}), ε = {:.4}",
+                            k + 1,
+                            grad.join(", "),
+                            deg.join(", "),
+                            row.epsilon
+                        ));
                     }
                 }
                 Err(e) => super::error_label(ui, e),
@@ -511,9 +556,19 @@ mod tests {
         let df_da = DVec3::Y.cross(f);
         let df_db = DVec3::Z.cross(f - DVec3::X);
         let g = [2.0 * r.dot(df_da), 2.0 * r.dot(df_db)];
-        for (k, (got, g)) in t[0].0.iter().zip(g).enumerate() {
+        for (k, (got, g)) in t[0].angles.iter().zip(g).enumerate() {
             assert!((got + 0.1 * g).abs() < 1e-5, "{k}: {got} vs {}", -0.1 * g);
+            assert!(
+                (t[0].gradient[k] - g).abs() < 1e-5,
+                "{k}: ∇ε {:?}",
+                t[0].gradient
+            );
         }
-        assert!(t[2].1 < t[1].1 && t[1].1 < t[0].1, "ε falls: {t:?}");
+        // by hand: f − a = (0.700962, −0.866025, 0.75), ∂f/∂α = (0, 0, −2), ∂f/∂β = (0, 1, 0)
+        assert!((g[0] + 3.0).abs() < 1e-5 && (g[1] + 3f64.sqrt()).abs() < 1e-5);
+        assert!(
+            t[2].epsilon < t[1].epsilon && t[1].epsilon < t[0].epsilon,
+            "ε falls: {t:?}"
+        );
     }
 }

@@ -7,7 +7,7 @@ use cgar_sim::rigid::{RigidBody2d, Shape, World2d, WorldParams, torque};
 use glam::{DVec2, Vec2};
 
 use super::SceneInfo;
-use super::single_body::SingleBody;
+use super::single_body::{SingleBody, SingleBodySettings};
 use super::{Canvas, Preset};
 
 /// What the scene shows.
@@ -144,6 +144,16 @@ impl super::SceneData for RigidScene {
             s.mode = RigidMode::SingleBody;
             s.single = SingleBody::default();
         }),
+        (
+            Preset::new("point-masses", "point masses, left half 3× denser"),
+            |s| {
+                s.mode = RigidMode::SingleBody;
+                s.single = SingleBody::new(SingleBodySettings {
+                    left_density: 3.0,
+                    ..SingleBodySettings::default()
+                });
+            },
+        ),
         (Preset::new("stack", "box stack with contacts"), |s| {
             s.mode = RigidMode::Contacts;
             s.settings = RigidSettings::default();
@@ -164,6 +174,14 @@ impl super::SceneData for RigidScene {
                 format!("I = {:.4} kg·m²", 1.25 / 12.0),
                 "τ = 0.5000 N·m".into(),
                 "ω = 0.0000 rad/s".into(),
+            ],
+            // 16 masses: the left 8 of 3/32 kg, the right 8 of 1/32 kg (by hand in
+            // single_body's tests): p₀ = (−0.125, 0), the printed sum over n = 16 gives
+            // (−0.125/16, 0), I = 0.08203
+            "point-masses" => vec![
+                "p₀ = Σ m_i r_i / Σ m_i = (-0.125, 0.000) m".into(),
+                "Σ m_i r_i / n (as printed, lecture_notes 6) = (-0.008, 0.000) m".into(),
+                "I = Σ m_i |r_i − p₀|² = 0.0820 kg·m²".into(),
             ],
             "stack" => vec!["~contacts = ".into()],
             _ => return None,

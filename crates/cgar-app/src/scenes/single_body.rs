@@ -5,7 +5,7 @@
 
 use crate::error::AppError;
 use cgar_sim::integrator::{Integrator, Scratch, step};
-use cgar_sim::rigid::{BodyFixedForce, ForcedBody, Shape, torque};
+use cgar_sim::rigid::{BodyFixedForce, ForcedBody, Shape, point_masses, torque};
 use glam::DVec2;
 
 use super::{Canvas, Check, fmt2};
@@ -27,6 +27,10 @@ pub struct SingleBodySettings {
     pub dt: f64,
     /// The integrator. Default explicit Euler (Skript 8.2).
     pub integrator: Integrator,
+    /// The body as n×n point masses at its cells' centres (the panel's sums). Default 4.
+    pub points_per_side: usize,
+    /// How much denser the left half is than the right (1 = uniform). Default 1.
+    pub left_density: f64,
 }
 
 impl Default for SingleBodySettings {
@@ -39,7 +43,31 @@ impl Default for SingleBodySettings {
             point_in_body: DVec2::new(0.5, 0.0),
             dt: 1.0 / 60.0,
             integrator: Integrator::ExplicitEuler,
+            points_per_side: 4,
+            left_density: 1.0,
         }
+    }
+}
+
+impl SingleBodySettings {
+    /// The body as point masses in its own frame: n×n cell centres, the left half's masses
+    /// `left_density` times the right's, all together `mass`.
+    pub fn point_masses(&self) -> Vec<(f64, DVec2)> {
+        let n = self.points_per_side.clamp(1, 32);
+        let (b, h) = (self.width, self.height);
+        let weight = |x: f64| if x < 0.0 { self.left_density } else { 1.0 };
+        let mut pts = Vec::with_capacity(n * n);
+        for i in 0..n {
+            for j in 0..n {
+                let x = ((i as f64 + 0.5) / n as f64 - 0.5) * b;
+                let y = ((j as f64 + 0.5) / n as f64 - 0.5) * h;
+                pts.push((weight(x), DVec2::new(x, y)));
+            }
+        }
+        let total: f64 = pts.iter().map(|p| p.0).sum();
+        pts.iter()
+            .map(|&(w, r)| (self.mass * w / total, r))
+            .collect()
     }
 }
 
@@ -155,6 +183,29 @@ impl SingleBody {
         ]
     }
 
+    /// The body as point masses (Skript 8.2): Σ mᵢ, p₀, the printed Σ mᵢ rᵢ / n, I by the sum.
+    pub fn point_mass_checks(&self) -> Result<Vec<Check>, AppError> {
+        let pts = self.settings.point_masses();
+        let props = point_masses(&pts)?;
+        let moment: DVec2 = pts.iter().map(|&(m, r)| m * r).sum();
+        Ok(vec![
+            Check::new("n", pts.len().to_string()),
+            Check::new("Σ m_i", format!("{:.4} kg", props.mass)),
+            Check::new(
+                "p₀ = Σ m_i r_i / Σ m_i",
+                format!("{} m", fmt2(props.center_of_mass)),
+            ),
+            Check::new(
+                "Σ m_i r_i / n (as printed, lecture_notes 6)",
+                format!("{} m", fmt2(moment / pts.len() as f64)),
+            ),
+            Check::new(
+                "I = Σ m_i |r_i − p₀|²",
+                format!("{:.4} kg·m²", props.inertia),
+            ),
+        ])
+    }
+
     /// The controls and numbers.
     pub fn panel(&mut self, ui: &mut egui::Ui) {
         let s = &mut self.settings;
@@ -198,6 +249,25 @@ impl SingleBody {
             super::error_label(ui, e);
         }
         super::checks_ui(ui, "State x = (p, v, φ, ω)", &self.checks());
+        ui.separator();
+        let s = &mut self.settings;
+        ui.add(egui::Slider::new(&mut s.points_per_side, 1..=16).text("point masses per side"));
+        ui.add(
+            egui::Slider::new(&mut s.left_density, 0.25..=4.0)
+                .logarithmic(true)
+                .text("left half's density ×"),
+        );
+        ui.label(
+            egui::RichText::new(
+                "(the motion above stays the uniform rectangle's: I = m(b² + h²)/12 about its \
+                 middle)",
+            )
+            .small(),
+        );
+        match self.point_mass_checks() {
+            Ok(rows) => super::checks_ui(ui, "The body as point masses (body frame)", &rows),
+            Err(e) => super::error_label(ui, e),
+        }
     }
 
     /// Advances one frame when running.
@@ -230,6 +300,24 @@ impl SingleBody {
             egui::Color32::from_rgb(200, 140, 70),
             egui::Stroke::new(1.0, egui::Color32::from_gray(20)),
         ));
+        // the point masses, their area by mass, and their centre p₀ (a ring)
+        let pts = self.settings.point_masses();
+        let largest = pts.iter().map(|q| q.0).fold(0.0, f64::max);
+        for &(m, r) in &pts {
+            let radius = 1.0 + 3.0 * (m / largest).sqrt() as f32;
+            painter.circle_filled(
+                to(p + rot.rotate(r)),
+                radius,
+                egui::Color32::from_rgb(90, 60, 30),
+            );
+        }
+        if let Ok(props) = point_masses(&pts) {
+            painter.circle_stroke(
+                to(p + rot.rotate(props.center_of_mass)),
+                7.0,
+                egui::Stroke::new(2.0, egui::Color32::from_rgb(120, 200, 255)),
+            );
+        }
         painter.circle_filled(to(p), 4.0, egui::Color32::WHITE);
         let at = p + self.r_in_world();
         let f = self.settings.force;
@@ -280,6 +368,22 @@ mod tests {
             ..Default::default()
         });
         assert!((d.torque() - 0.25).abs() < 1e-12);
+    }
+
+    /// The point-mass preset by hand: 4×4 cells of 0.25 × 0.125 m, the left columns' masses
+    /// 3/32 kg, the right's 1/32 kg. Σ mᵢ xᵢ = 4·(3/32)(−0.5) + 4·(1/32)(0.5) = −0.125, so
+    /// p₀ = (−0.125, 0); Σ mᵢ y² = 1·(0.1875² + 0.0625²)/2 = 0.019 531 25 and
+    /// Σ mᵢ x² − m p₀ₓ² = 0.078 125 − 0.015 625, so I = 0.082 031 25.
+    #[test]
+    fn point_masses_by_hand() {
+        let s = SingleBodySettings {
+            left_density: 3.0,
+            ..Default::default()
+        };
+        let p = point_masses(&s.point_masses()).unwrap();
+        assert!((p.mass - 1.0).abs() < 1e-12);
+        assert!((p.center_of_mass - DVec2::new(-0.125, 0.0)).length() < 1e-12);
+        assert!((p.inertia - 0.082_031_25).abs() < 1e-12);
     }
 
     #[test]

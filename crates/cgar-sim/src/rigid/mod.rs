@@ -8,9 +8,11 @@
 //! Box2D), so a stack of boxes comes to rest and stays there.
 
 mod collision;
+mod mass;
 mod world;
 
 pub use collision::{Contact, Manifold, collide};
+pub use mass::{MassProperties, point_masses};
 pub use world::{World2d, WorldParams};
 
 use glam::DVec2;

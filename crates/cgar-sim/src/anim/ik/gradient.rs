@@ -75,6 +75,42 @@ impl GradientDescentParams {
     }
 }
 
+/// The lecture's difference quotient (Skript 6.3.1) of ε(δ) = |f(δ) − target|², each probe a
+/// fresh forward-kinematics pass as the script writes it: ∂ε/∂δₖ ≈ (ε(δ + h eₖ) − ε(δ)) / h.
+/// (The solver below gets the same numbers from one pass; this is the reference it is tested
+/// against and what the app prints per iteration.)
+///
+/// ```
+/// use cgar_sim::anim::ik::{Chain, difference_quotient};
+/// use glam::DVec3;
+///
+/// // one link of length 1 about z, pointing along x: ε = |(cos δ, sin δ) − (0, 1)|²,
+/// // dε/dδ = −2 cos δ at δ = 0
+/// let chain = Chain::new(&[(1.0, DVec3::Z)])?;
+/// let g = difference_quotient(&chain, DVec3::Y, &[0.0], 1e-7)?;
+/// assert!((g[0] + 2.0).abs() < 1e-6);
+/// # Ok::<(), cgar_sim::SimError>(())
+/// ```
+pub fn difference_quotient(
+    chain: &Chain,
+    target: DVec3,
+    angles: &[f64],
+    h: f64,
+) -> Result<Vec<f64>> {
+    check_target(target)?;
+    crate::error::positive("h", h)?;
+    let e = (chain.forward(angles)?.end() - target).length_squared();
+    let mut probe = angles.to_vec();
+    (0..angles.len())
+        .map(|k| {
+            probe[k] = angles[k] + h;
+            let e_k = (chain.forward(&probe)?.end() - target).length_squared();
+            probe[k] = angles[k];
+            Ok((e_k - e) / h)
+        })
+        .collect()
+}
+
 /// The lecture's gradient descent (Skript 6.3.1): ∂ε/∂δₖ = (ε(δ + h eₖ) − ε(δ)) / h,
 /// δ ← δ − s ∇ε, until reached, stalled or out of iterations.
 ///

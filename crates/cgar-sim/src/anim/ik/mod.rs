@@ -73,7 +73,7 @@ mod tests;
 pub use ccd::{CcdParams, ccd};
 pub use dls::{DampedLeastSquaresParams, damped_least_squares};
 pub use fabrik::{FabrikParams, fabrik};
-pub use gradient::{GradientDescentParams, StepRule, gradient_descent};
+pub use gradient::{GradientDescentParams, StepRule, difference_quotient, gradient_descent};
 pub use solver::{Solver, solve};
 
 /// One link of a chain.

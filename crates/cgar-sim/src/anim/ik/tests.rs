@@ -620,3 +620,36 @@ proptest::proptest! {
         }
     }
 }
+
+/// The lecture's difference quotient against the closed form ∂ε/∂δₖ = 2 (f − t)·(aₖ × (f − pₖ))
+/// on a bent 3D chain, and against the solver's own first step δ₁ = δ₀ − s ∇ε (one iteration,
+/// no safeguard): the one-pass probes of `gradient_descent` give the lecture's numbers.
+#[test]
+fn the_difference_quotient_is_the_gradient() {
+    let chain = Chain::uniform(6, ChainAxes::Spatial).unwrap();
+    let start = [0.3, -0.2, 0.5, 0.1, -0.4, 0.25];
+    let target = DVec3::new(0.2, 0.5, -0.3);
+    let g = difference_quotient(&chain, target, &start, 1e-7).unwrap();
+    let state = chain.forward(&start).unwrap();
+    let f = state.end();
+    for (k, (p, a)) in state.axes.iter().enumerate() {
+        let exact = 2.0 * (f - target).dot(a.cross(f - *p));
+        assert!((g[k] - exact).abs() < 1e-6, "{k}: {} vs {exact}", g[k]);
+    }
+    let params = GradientDescentParams {
+        stop: IkStop {
+            max_iterations: 1,
+            ..IkStop::default()
+        },
+        halve_on_increase: false,
+        ..GradientDescentParams::default()
+    };
+    let r = gradient_descent(&chain, target, &start, &params).unwrap();
+    for (k, a) in angles(&r).iter().enumerate() {
+        let want = start[k] - params.step * g[k];
+        assert!((a - want).abs() < 1e-8, "{k}: {a} vs {want}");
+    }
+    assert!(difference_quotient(&chain, target, &start, 0.0).is_err());
+    assert!(difference_quotient(&chain, DVec3::NAN, &start, 1e-7).is_err());
+    assert!(difference_quotient(&chain, target, &start[..2], 1e-7).is_err());
+}
