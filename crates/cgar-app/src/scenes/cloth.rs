@@ -1,6 +1,8 @@
 //! Scene 8.1.4: cloth (Skript 8.1) — a mass–spring grid with a slider for every spring family,
 //! damping, time step and integrator (explicit, symplectic, implicit); pin and unpin corners,
 //! drag particles with the mouse, wind; an energy plot; a blow-up is a message with a reset.
+//! One spring's l₀, l(t) and F = k (l(t) − l₀) on each end are on the panel: the spring from the
+//! last particle grabbed (at first the top edge's middle) along the chosen family.
 
 use crate::error::AppError;
 #[cfg(not(target_arch = "wasm32"))]
@@ -10,7 +12,9 @@ use cgar_math::geometry::Ray;
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{Billboard, PointBlend};
 use cgar_render::renderer::{DrawItem, GpuMesh, Material, Overlay};
-use cgar_sim::cloth::{Cloth, ClothIntegrator, ClothParams, GridPlane};
+use cgar_sim::cloth::{
+    Cloth, ClothIntegrator, ClothParams, GridPlane, SpringFamily, SpringReading,
+};
 use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::Lazy;
@@ -141,6 +145,49 @@ pub struct ClothState {
     pending_drag: Option<(usize, [f32; 3])>,
     pending_pins: Option<bool>,
     n: usize,
+    /// The spring on the panel: from this particle, of this family.
+    pub spring_pick: (usize, SpringFamily),
+    /// Its reading when the cloth was last here.
+    pub spring: Option<Result<SpringReading<f32>, AppError>>,
+}
+
+/// The panel's rows for one spring.
+pub fn spring_checks(r: &SpringReading<f32>) -> Vec<super::Check> {
+    let [x, y, z] = r.force_on_a;
+    let f = glam::DVec3::new(x as f64, y as f64, z as f64);
+    vec![
+        super::Check::new(
+            "spring",
+            format!(
+                "{:?}, particles {}–{}, k = {:.0} N/m",
+                r.family, r.ends.0, r.ends.1, r.stiffness
+            ),
+        ),
+        super::Check::new("l₀", format!("{:.4} m", r.rest_length)),
+        super::Check::new("l(t)", format!("{:.4} m", r.length)),
+        super::Check::new("k (l(t) − l₀)", format!("{:.3} N", r.elastic)),
+        super::Check::new("k_d (v_b − v_a)·n", format!("{:.3} N", r.damping)),
+        super::Check::new("F on a (b: the opposite)", format!("{} N", super::fmt3(f))),
+    ]
+}
+
+/// The partner of particle `a` in an `n`×`n` grid along `family`: the next column (the one
+/// before at the right edge), for shear also the next row (the one before at the bottom), for
+/// bend two columns on.
+pub fn spring_partner(n: usize, a: usize, family: SpringFamily) -> usize {
+    let (row, col) = (a / n, a % n);
+    let step = if family == SpringFamily::Bend { 2 } else { 1 };
+    let col = if col + step < n {
+        col + step
+    } else {
+        col - step
+    };
+    let row = match family {
+        SpringFamily::Shear if row + 1 < n => row + 1,
+        SpringFamily::Shear => row - 1,
+        _ => row,
+    };
+    row * n + col
 }
 
 impl ClothState {
@@ -184,6 +231,8 @@ impl ClothState {
             pending_drag: None,
             pending_pins: None,
             n: s.n,
+            spring_pick: (n / 2, SpringFamily::Structural),
+            spring: None,
         };
         state.took_back(cloth);
         Ok(state)
@@ -194,6 +243,10 @@ impl ClothState {
         cloth.interleaved_positions(&mut self.positions);
         self.pinned = (0..cloth.len()).filter(|&p| cloth.is_pinned(p)).collect();
         self.time = cloth.time();
+        let (a, family) = self.spring_pick;
+        let a = a.min(cloth.len() - 1);
+        let b = spring_partner(cloth.nx(), a, family);
+        self.spring = Some(cloth.spring(a, b).map_err(AppError::from));
         self.cloth = Some(cloth);
     }
 
@@ -398,7 +451,14 @@ impl super::SceneData for ClothScene {
     fn shows(preset: &str) -> Option<Vec<String>> {
         Some(match preset {
             // Skript 8.1.4's springs as printed: no damping, explicit Euler (decision 17)
-            "lecture" => vec!["model: ExplicitEuler, spring damping k_d = 0.000 N·s/m".into()],
+            // and the panel's spring: from the top edge's middle (particle 64/2 = 32) to its
+            // right neighbour, l₀ the grid spacing 0.1 m, k_structural = 1000 N/m
+            "lecture" => vec![
+                "model: ExplicitEuler, spring damping k_d = 0.000 N·s/m".into(),
+                "spring = Structural, particles 32–33, k = 1000 N/m".into(),
+                "l₀ = 0.1000 m".into(),
+                "k_d (v_b − v_a)·n = 0.000 N".into(),
+            ],
             // cgar's default: ClothParams' damping of 10 N·s/m, symplectic Euler
             "damped" => vec!["model: SymplecticEuler, spring damping k_d = 10.000 N·s/m".into()],
             "implicit" => vec!["model: Implicit, spring damping k_d = 10.000 N·s/m".into()],
@@ -496,6 +556,21 @@ impl super::Scene for ClothScene {
             super::error_label(ui, format!("blew up: {e}"));
             ui.label("Lower dt or the stiffness, or pick the implicit integrator, then reset.");
         }
+        ui.horizontal(|ui| {
+            ui.label("spring from the last particle grabbed:");
+            for (f, name) in [
+                (SpringFamily::Structural, "structural"),
+                (SpringFamily::Shear, "shear"),
+                (SpringFamily::Bend, "bend"),
+            ] {
+                ui.selectable_value(&mut st.spring_pick.1, f, name);
+            }
+        });
+        match &st.spring {
+            Some(Ok(r)) => super::checks_ui(ui, "This spring (Skript 8.1.4)", &spring_checks(r)),
+            Some(Err(e)) => super::error_label(ui, e),
+            None => {}
+        }
         let pts: egui_plot::PlotPoints = st
             .energy
             .iter()
@@ -559,6 +634,9 @@ impl super::Scene for ClothScene {
             && let Some(r) = &ray
         {
             st.dragging = particle_under(&st.positions, r, GRAB_RADIUS);
+            if let Some(p) = st.dragging {
+                st.spring_pick.0 = p;
+            }
         }
         if shown.response.drag_stopped() {
             st.dragging = None;
@@ -615,6 +693,19 @@ mod tests {
     /// it, and so does one 0.04 m beside it; 0.15 m outside the grid's corner the corner is
     /// grabbed, 0.25 m outside nothing. A drag
     /// seen from +z moves the particle in its plane z = const to where the ray crosses it.
+    /// The spring partners by hand on a 4×4 grid: 5 (row 1, column 1) → 6 along a row, → 10
+    /// on the diagonal, → 7 two on; at the edges the spring goes back: 7 → 6, 3 → 1 (bend),
+    /// 15 (row 3, column 3) → row 2, column 2 = 10 (shear).
+    #[test]
+    fn spring_partners_stay_in_the_grid() {
+        assert_eq!(spring_partner(4, 5, SpringFamily::Structural), 6);
+        assert_eq!(spring_partner(4, 5, SpringFamily::Shear), 10);
+        assert_eq!(spring_partner(4, 5, SpringFamily::Bend), 7);
+        assert_eq!(spring_partner(4, 7, SpringFamily::Structural), 6);
+        assert_eq!(spring_partner(4, 15, SpringFamily::Shear), 10);
+        assert_eq!(spring_partner(4, 3, SpringFamily::Bend), 1);
+    }
+
     #[test]
     fn particles_are_grabbed_and_dragged_by_hand() {
         let st = ClothState::new(&ClothSettings {

@@ -29,7 +29,10 @@
 mod constraints;
 mod forces;
 mod implicit;
+mod spring;
 mod work;
+
+pub use spring::SpringReading;
 
 use cgar_math::Real;
 
