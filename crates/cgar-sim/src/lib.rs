@@ -2,6 +2,8 @@
 //!
 //! - [`integrator`]: explicit Euler exactly in the lecture's order, symplectic Euler, velocity
 //!   Verlet and RK4 over one [`integrator::SecondOrderSystem`] trait (8.1.2, 8.1.3);
+//! - [`accuracy`]: each integrator's error against a particle's closed form as Δt shrinks, and
+//!   the observed order (8.1.3);
 //! - [`particles`]: structure-of-arrays particle systems with emitters, forces, a life cycle
 //!   and the fire preset (8.1, 8.1.1);
 //! - [`cloth`]: mass-spring cloth with structural, shear and bend springs, explicit,
@@ -37,6 +39,7 @@
 // Index loops over parallel component arrays read more clearly than zips of six iterators.
 #![allow(clippy::needless_range_loop)]
 
+pub mod accuracy;
 pub mod anim;
 pub mod cloth;
 pub mod deformable;

@@ -11,7 +11,9 @@ use cgar_render::renderer::Overlay;
 use cgar_sim::particles::{Emitter, Forces, ParticleParams, ParticleSystem, fire};
 use glam::{Vec3, Vec4};
 
+use cgar_sim::accuracy::{DragParticle, convergence, error_at, observed_order, trace};
 use cgar_sim::integrator::Integrator;
+use glam::DVec3;
 
 use super::SceneInfo;
 use super::{Lazy, Preset};
@@ -178,6 +180,146 @@ impl Default for ParticlesScene {
     }
 }
 
+/// One particle of the emitter (launched at its mean velocity, without the spread) under the
+/// scene's forces, against its closed form (Skript 8.1.3): every integrator's error after 1 s
+/// as Δt halves from ½ s to 1/512 s, and the chosen one's error and path at the scene's Δt.
+pub struct Accuracy {
+    /// One curve per integrator.
+    pub curves: Vec<Curve>,
+    /// The chosen integrator's error at the scene's Δt over `steps` steps.
+    pub error: f64,
+    /// The steps of the scene's Δt that make about 1 s.
+    pub steps: usize,
+    /// The scene's Δt, s.
+    pub dt: f64,
+    /// y(t) of the chosen integrator and of the closed form, per step.
+    pub path: Vec<(f64, f64, f64)>,
+}
+
+/// One integrator's errors.
+pub struct Curve {
+    /// The scheme.
+    pub integrator: Integrator,
+    /// (Δt, error at 1 s), Δt halving.
+    pub points: Vec<(f64, f64)>,
+    /// The observed order; none when the scheme is exact for these forces.
+    pub order: Option<f64>,
+}
+
+/// Below this the error is rounding: the scheme is exact for these forces.
+const EXACT: f64 = 1e-11;
+
+impl Accuracy {
+    /// The study for the scene's settings.
+    pub fn of(s: &ParticlesSettings) -> Result<Self, AppError> {
+        let particle = DragParticle::from_forces(&s.params.forces, s.emitter.mass as f64)?;
+        let v0 = s.emitter.direction.normalize_or_zero().as_dvec3() * s.emitter.speed as f64;
+        let x0 = DVec3::ZERO;
+        let mut curves = Vec::new();
+        for i in Integrator::ALL {
+            let pts = convergence(i, &particle, x0, v0, 1.0, 9)?;
+            let exact = pts.iter().all(|p| p.1 < EXACT);
+            // the finest half of the points: the asymptotic range
+            let order = (!exact).then(|| observed_order(&pts[4..])).flatten();
+            curves.push(Curve {
+                integrator: i,
+                points: pts,
+                order,
+            });
+        }
+        let dt = s.dt as f64;
+        let steps = ((1.0 / dt).round() as usize).max(1);
+        let integrator = s.params.integrator;
+        let error = error_at(integrator, &particle, x0, v0, steps as f64 * dt, steps)?;
+        let path = trace(integrator, &particle, x0, v0, dt, steps)?
+            .into_iter()
+            .enumerate()
+            .map(|(k, p)| {
+                let t = k as f64 * dt;
+                (t, p.y, particle.exact(t, x0, v0).0.y)
+            })
+            .collect();
+        Ok(Self {
+            curves,
+            error,
+            steps,
+            dt,
+            path,
+        })
+    }
+
+    /// The orders as one line: `explicit Euler 1.00, …, RK4 exact`.
+    pub fn orders(&self) -> String {
+        let parts: Vec<String> = self
+            .curves
+            .iter()
+            .map(|c| match c.order {
+                Some(p) => format!("{} {p:.2}", c.integrator.name()),
+                None => format!("{} exact", c.integrator.name()),
+            })
+            .collect();
+        parts.join(", ")
+    }
+
+    fn ui(&self, ui: &mut egui::Ui, integrator: Integrator) {
+        ui.label(
+            egui::RichText::new("One particle against its closed form (Skript 8.1.3)").strong(),
+        );
+        ui.monospace(format!(
+            "{}: |x(T) − exact| at Δt = {:.4} s, T = {:.3} s = {:.4} m",
+            integrator.name(),
+            self.dt,
+            self.steps as f64 * self.dt,
+            self.error
+        ));
+        ui.monospace(format!(
+            "order (slope of log error over log Δt) = {}",
+            self.orders()
+        ));
+        if self.curves.iter().any(|c| c.order.is_none()) {
+            ui.small(
+                "exact: without drag the acceleration is constant, which Verlet and RK4 integrate \
+                 without error (their points lie at rounding level); add drag to see their orders.",
+            );
+        }
+        let colors = [
+            egui::Color32::from_rgb(230, 90, 80),
+            egui::Color32::from_rgb(240, 180, 60),
+            egui::Color32::from_rgb(90, 200, 120),
+            egui::Color32::from_rgb(100, 150, 240),
+        ];
+        egui_plot::Plot::new("particle_convergence")
+            .height(150.0)
+            .legend(egui_plot::Legend::default())
+            .x_axis_label("log₁₀ Δt (s)")
+            .y_axis_label("log₁₀ error (m)")
+            .show(ui, |plot| {
+                for (c, color) in self.curves.iter().zip(colors) {
+                    // rounding-level errors sit on a floor instead of at −∞
+                    let line: egui_plot::PlotPoints = c
+                        .points
+                        .iter()
+                        .map(|(dt, e)| [dt.log10(), e.max(1e-16).log10()])
+                        .collect();
+                    plot.line(egui_plot::Line::new(c.integrator.name(), line).color(color));
+                }
+            });
+        egui_plot::Plot::new("particle_path")
+            .height(110.0)
+            .legend(egui_plot::Legend::default())
+            .x_axis_label("t (s)")
+            .y_axis_label("y (m)")
+            .show(ui, |plot| {
+                let numeric: egui_plot::PlotPoints =
+                    self.path.iter().map(|(t, y, _)| [*t, *y]).collect();
+                let exact: egui_plot::PlotPoints =
+                    self.path.iter().map(|(t, _, y)| [*t, *y]).collect();
+                plot.line(egui_plot::Line::new("closed form", exact));
+                plot.line(egui_plot::Line::new(integrator.name(), numeric));
+            });
+    }
+}
+
 impl super::SceneData for ParticlesScene {
     const INFO: &'static SceneInfo = &SceneInfo::new("particles", "8.1 Particles and fire")
         .section("Skript 8.1.1–8.1.3 (fire, integration, the particle system)")
@@ -200,9 +342,18 @@ impl super::SceneData for ParticlesScene {
     fn shows(preset: &str) -> Option<Vec<String>> {
         Some(match preset {
             // F_G = 0.001 kg · (0, −9.81, 0); a = g + F_wind/m = (0.002/0.001, −9.81, 0)
+            // explicit Euler with a constant a errs by exactly ½|a|·T·Δt = ½·√(2² + 9.81²)/60
+            // = 0.0834 m after T = 1 s (accuracy's hand test); Verlet and RK4 are exact
             "lecture" => vec![
                 "F_G = m·g = (0.000, -0.010, 0.000)".into(),
                 "a = F/m at v = 0 = (2.000, -9.810, 0.000)".into(),
+                format!(
+                    "explicit Euler: |x(T) − exact| at Δt = 0.0167 s, T = 1.000 s = {:.4} m",
+                    0.5 * (4.0f64 + 9.81 * 9.81).sqrt() / 60.0
+                ),
+                "order (slope of log error over log Δt) = explicit Euler 1.00, symplectic Euler \
+                 1.00, velocity Verlet exact, RK4 exact"
+                    .into(),
             ],
             "flame" => vec!["~F_G = m·g = ".into()],
             _ => return None,
@@ -268,6 +419,11 @@ impl super::Scene for ParticlesScene {
             egui::Slider::new(&mut s.params.forces.buoyancy.y, 0.0..=20.0).text("buoyancy m/s²"),
         );
         ui.add(
+            egui::Slider::new(&mut s.params.forces.drag, 0.0..=0.01)
+                .text("drag c N·s/m")
+                .max_decimals(4),
+        );
+        ui.add(
             egui::Slider::new(&mut s.params.max_particles, 1000..=1_000_000)
                 .logarithmic(true)
                 .text("max particles"),
@@ -302,6 +458,10 @@ impl super::Scene for ParticlesScene {
                 ),
             ],
         );
+        match Accuracy::of(s) {
+            Ok(a) => a.ui(ui, s.params.integrator),
+            Err(e) => super::error_label(ui, e),
+        }
         if let Some(st) = self.state.get() {
             ui.monospace(format!("alive {}", st.system.particles.len()));
             if st.stride > 1 {
@@ -322,6 +482,7 @@ impl super::Scene for ParticlesScene {
     }
 
     fn view(&mut self, ui: &mut egui::Ui, gfx: Option<&crate::gfx::Gfx>) {
+        // (the accuracy study is drawn in the panel, below the particle numbers)
         let (Some(gfx), Some(st)) = (gfx, self.state.get()) else {
             return;
         };
