@@ -1,14 +1,22 @@
 //! Scene 7.1: lines and planes (Skript 7.1) — two lines g₁ = p₁ + s·v⃗₁ and g₂ = p₂ + t·v⃗₂
-//! (Übung 7.1) and a line against a plane in Hesse normal form x·n⃗ − d = 0 (Übung 7.2; in 2D a
-//! "plane" is a line), each point and direction dragged on the canvas; the intersection with its
-//! parameters, the distances, and the parallel and coincident cases named.
+//! (Übung 7.1), either of them a ray (λ ≥ 0, 7.1.1), and a line against a plane in Hesse normal
+//! form x·n⃗ − d = 0 (Übung 7.2; in 2D a "plane" is a line), each point and direction dragged on
+//! the canvas; the intersection with its parameters, the distances, and the parallel and
+//! coincident cases named. In 3D (7.1.2): the plane through three points a, b, c with
+//! u⃗ = b − a, v⃗ = c − a, n⃗ = u⃗ × v⃗, and a ray against it, in a view that turns.
 
+use cgar_math::camera::GpuPipeline;
 use cgar_math::error::MathError;
-use cgar_math::geometry::{Line, Plane, intersect_line_plane, intersect_lines_2d};
-use glam::{DVec2, Vec2};
+use cgar_math::geometry::{
+    Line, ParametricPlane, Plane, Ray, intersect_line_plane, intersect_lines_2d,
+    intersect_ray_plane,
+};
+use glam::{DVec2, Vec2, Vec3};
+
+use crate::view3d::OrbitCamera;
 
 use super::SceneInfo;
-use super::{Canvas, Check, Preset, fmt2};
+use super::{Canvas, Check, Preset, fmt2, fmt3};
 
 /// What the scene intersects.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -17,6 +25,74 @@ pub enum LinesMode {
     TwoLines,
     /// g₁ and the plane E (Übung 7.2).
     LinePlane,
+    /// A plane through three points and a ray, in 3D (Skript 7.1.2).
+    Space,
+}
+
+/// The 3D part: a plane through a, b, c and a ray (Skript 7.1.2).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpaceSettings {
+    /// The three points.
+    pub a: Vec3,
+    /// b.
+    pub b: Vec3,
+    /// c.
+    pub c: Vec3,
+    /// The ray's origin.
+    pub origin: Vec3,
+    /// The ray's direction (any length).
+    pub direction: Vec3,
+}
+
+impl Default for SpaceSettings {
+    /// The plane x + y + z = 1 through the unit points, a ray from the origin along (1, 2, 3).
+    fn default() -> Self {
+        Self {
+            a: Vec3::X,
+            b: Vec3::Y,
+            c: Vec3::Z,
+            origin: Vec3::ZERO,
+            direction: Vec3::new(1.0, 2.0, 3.0),
+        }
+    }
+}
+
+/// What the 3D part computes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SpaceResult {
+    /// u⃗ = b − a, v⃗ = c − a.
+    pub u: Vec3,
+    /// v⃗.
+    pub v: Vec3,
+    /// n⃗ = u⃗ × v⃗, not normalised.
+    pub n: Vec3,
+    /// The Hesse form: unit normal and d = n̂·a.
+    pub plane: Plane<Vec3>,
+    /// The ray's λ ≥ 0 (along the direction as given), the point, and its plane parameters
+    /// (s, t); none when it misses.
+    pub hit: Option<(f32, Vec3, (f32, f32))>,
+}
+
+impl SpaceSettings {
+    /// The plane and the ray's hit, through cgar-math; an error for collinear points, a zero
+    /// direction, a ray in the plane or non-finite input.
+    pub fn compute(&self) -> Result<SpaceResult, MathError> {
+        let param = ParametricPlane::from_points(self.a, self.b, self.c)?;
+        let plane = param.to_hesse()?;
+        let ray = Ray::new(self.origin, self.direction)?;
+        let hit = match intersect_ray_plane(&ray, &plane)? {
+            // cgar's rays are unit length; the lecture's λ runs along the direction as given
+            Some((t, p)) => Some((t / self.direction.length(), p, param.parameters(p)?)),
+            None => None,
+        };
+        Ok(SpaceResult {
+            u: param.u,
+            v: param.v,
+            n: param.u.cross(param.v),
+            plane,
+            hit,
+        })
+    }
 }
 
 /// Settings of the lines-and-planes scene.
@@ -36,6 +112,12 @@ pub struct LinesSettings {
     pub n: DVec2,
     /// The plane's d.
     pub d: f64,
+    /// g₁ is a ray: only s ≥ 0 (Skript 7.1.1).
+    pub ray1: bool,
+    /// g₂ is a ray: only t ≥ 0.
+    pub ray2: bool,
+    /// The 3D part.
+    pub space: SpaceSettings,
 }
 
 impl Default for LinesSettings {
@@ -55,6 +137,9 @@ impl LinesSettings {
             v2: DVec2::new(1.0, 1.0),
             n: DVec2::new(1.0, 1.0),
             d: 1.0,
+            ray1: false,
+            ray2: false,
+            space: SpaceSettings::default(),
         }
     }
 
@@ -66,11 +151,12 @@ impl LinesSettings {
         }
     }
 
-    /// The intersection, through cgar-math.
+    /// The intersection, through cgar-math (the 2D modes; the 3D one is
+    /// [`SpaceSettings::compute`]).
     pub fn compute(&self) -> Result<LinesResult, MathError> {
         let g1 = Line::new(self.p1, self.v1)?;
         match self.mode {
-            LinesMode::TwoLines => {
+            LinesMode::TwoLines | LinesMode::Space => {
                 let g2 = Line::new(self.p2, self.v2)?;
                 let hit = intersect_lines_2d(&g1, &g2);
                 Ok(LinesResult {
@@ -98,14 +184,60 @@ pub struct LinesResult {
     pub distance: f64,
 }
 
+/// The 3D part's rows.
+pub fn space_checks(s: &SpaceSettings) -> Vec<Check> {
+    let r = match s.compute() {
+        Ok(r) => r,
+        Err(e) => return vec![Check::new("error", e.to_string())],
+    };
+    let mut rows = vec![
+        Check::new("u⃗ = b − a", fmt3(r.u)),
+        Check::new("v⃗ = c − a", fmt3(r.v)),
+        Check::new("n⃗ = u⃗ × v⃗", fmt3(r.n)),
+        Check::new("n̂ = n⃗/|n⃗|", fmt3(r.plane.normal)),
+        Check::new("d = n̂·a", format!("{:.3}", r.plane.d)),
+        Check::new(
+            "dist(E, ray origin)",
+            format!("{:.3}", r.plane.signed_distance(s.origin)),
+        ),
+    ];
+    match r.hit {
+        Some((lambda, p, (ps, pt))) => {
+            rows.push(Check::new("ray hits at λ", format!("{lambda:.3}")));
+            rows.push(Check::new("point", fmt3(p)));
+            rows.push(Check::new(
+                "= a + s·u⃗ + t·v⃗ with (s, t)",
+                format!("({ps:.3}, {pt:.3})"),
+            ));
+        }
+        None => rows.push(Check::new(
+            "ray hits at λ",
+            "none: parallel, or the plane is behind it (λ < 0)",
+        )),
+    }
+    rows
+}
+
 /// The panel's rows for the current settings.
 pub fn checks(s: &LinesSettings) -> Vec<Check> {
+    if s.mode == LinesMode::Space {
+        return space_checks(&s.space);
+    }
     let r = match s.compute() {
         Ok(r) => r,
         Err(e) => return vec![Check::new("error", e.to_string())],
     };
     let mut rows = Vec::new();
     match &r.hit {
+        // a ray holds only the points with λ ≥ 0 (Skript 7.1.1)
+        Ok((lambda, _, _)) if s.ray1 && *lambda < 0.0 => rows.push(Check::new(
+            "intersection",
+            format!("none on the ray g₁: s = {lambda:.3} < 0"),
+        )),
+        Ok((_, Some(t), _)) if s.ray2 && *t < 0.0 => rows.push(Check::new(
+            "intersection",
+            format!("none on the ray g₂: t = {t:.3} < 0"),
+        )),
         Ok((lambda, t, p)) => {
             rows.push(Check::new("intersection", fmt2(*p)));
             rows.push(Check::new("s", format!("{lambda:.3}")));
@@ -117,14 +249,14 @@ pub fn checks(s: &LinesSettings) -> Vec<Check> {
         Err(MathError::Coincident(_)) => rows.push(Check::new(
             "intersection",
             match s.mode {
-                LinesMode::TwoLines => "every point: the lines coincide",
                 LinesMode::LinePlane => "every point: the line lies in the plane",
+                LinesMode::TwoLines | LinesMode::Space => "every point: the lines coincide",
             },
         )),
         Err(e) => rows.push(Check::new("intersection", e.to_string())),
     }
     match s.mode {
-        LinesMode::TwoLines => rows.push(Check::new(
+        LinesMode::TwoLines | LinesMode::Space => rows.push(Check::new(
             "distance p₁ to g₂",
             format!("{:.3}", r.distance),
         )),
@@ -145,10 +277,20 @@ pub fn checks(s: &LinesSettings) -> Vec<Check> {
 }
 
 /// Scene 7.1: lines and planes (Skript 7.1).
-#[derive(Default)]
 pub struct LinesScene {
     /// The scene's settings.
     pub settings: LinesSettings,
+    /// The 3D view's camera (drag orbits, scroll zooms).
+    camera: OrbitCamera,
+}
+
+impl Default for LinesScene {
+    fn default() -> Self {
+        Self {
+            settings: LinesSettings::default(),
+            camera: OrbitCamera::new(Vec3::splat(0.3), 6.0, 0.9, 0.45),
+        }
+    }
 }
 
 impl super::SceneData for LinesScene {
@@ -165,6 +307,23 @@ impl super::SceneData for LinesScene {
         (Preset::new("7.2", "Übung 7.2"), |s| {
             s.settings = LinesSettings::exercise_7_2()
         }),
+        // g₁ turned round: the lines still meet at s = −1, which the ray g₁ does not reach
+        (Preset::new("ray", "g₁ a ray (λ ≥ 0)"), |s| {
+            s.settings = LinesSettings {
+                v1: DVec2::new(-1.0, 0.0),
+                ray1: true,
+                ..LinesSettings::exercise_7_1()
+            }
+        }),
+        (
+            Preset::new("7.1.2", "plane through three points (3D)"),
+            |s| {
+                s.settings = LinesSettings {
+                    mode: LinesMode::Space,
+                    ..LinesSettings::exercise_7_1()
+                }
+            },
+        ),
         (Preset::new("parallel", "parallel"), |s| {
             s.settings = LinesSettings {
                 v2: DVec2::new(2.0, 0.0),
@@ -200,6 +359,18 @@ impl super::SceneData for LinesScene {
                 format!("dist(E, p₁), n⃗ normalised = {:.3}", 2f64.sqrt()),
                 "p₁·n⃗ − d with n⃗ as given = 2.000".into(),
             ],
+            // g₁ = (1, 2) + s(−1, 0) meets g₂ where 1 − s = 2, s = −1
+            "ray" => vec!["intersection = none on the ray g₁: s = -1.000 < 0".into()],
+            // a, b, c the unit points: u⃗ = (−1, 1, 0), v⃗ = (−1, 0, 1), n⃗ = (1, 1, 1), d = 1/√3;
+            // the ray (1, 2, 3)λ meets x + y + z = 1 at λ = 1/6, (1/6, 1/3, 1/2)
+            // = a + ⅓u⃗ + ½v⃗
+            "7.1.2" => vec![
+                "n⃗ = u⃗ × v⃗ = (1.000, 1.000, 1.000)".into(),
+                format!("d = n̂·a = {:.3}", 1.0 / 3f64.sqrt()),
+                "ray hits at λ = 0.167".into(),
+                "point = (0.167, 0.333, 0.500)".into(),
+                "= a + s·u⃗ + t·v⃗ with (s, t) = (0.333, 0.500)".into(),
+            ],
             "parallel" => vec!["intersection = none: parallel".into()],
             "coincident" => vec!["intersection = every point: the lines coincide".into()],
             "7.1" => vec!["intersection = (2.000, 2.000)".into()],
@@ -215,14 +386,33 @@ impl super::Scene for LinesScene {
         ui.horizontal(|ui| {
             ui.selectable_value(&mut s.mode, LinesMode::TwoLines, "two lines");
             ui.selectable_value(&mut s.mode, LinesMode::LinePlane, "line and plane");
+            ui.selectable_value(&mut s.mode, LinesMode::Space, "3D: plane and ray");
         });
+        if s.mode == LinesMode::Space {
+            let sp = &mut s.space;
+            ui.label("Drag the view to turn it, scroll to zoom.");
+            for (label, v) in [
+                ("a", &mut sp.a),
+                ("b", &mut sp.b),
+                ("c", &mut sp.c),
+                ("ray origin", &mut sp.origin),
+                ("ray direction", &mut sp.direction),
+            ] {
+                super::vec3_row(ui, label, v, 0.05);
+            }
+            ui.separator();
+            super::checks_ui(ui, "Computed by cgar-math", &checks(s));
+            return;
+        }
         ui.label("Drag the points (circles) and the direction tips (arrows).");
         super::dvec2_row(ui, "p₁", &mut s.p1);
         super::dvec2_row(ui, "v₁", &mut s.v1);
+        ui.checkbox(&mut s.ray1, "g₁ is a ray (s ≥ 0)");
         match s.mode {
-            LinesMode::TwoLines => {
+            LinesMode::TwoLines | LinesMode::Space => {
                 super::dvec2_row(ui, "p₂", &mut s.p2);
                 super::dvec2_row(ui, "v₂", &mut s.v2);
+                ui.checkbox(&mut s.ray2, "g₂ is a ray (t ≥ 0)");
             }
             LinesMode::LinePlane => {
                 super::dvec2_row(ui, "n", &mut s.n);
@@ -234,6 +424,9 @@ impl super::Scene for LinesScene {
     }
 
     fn view(&mut self, ui: &mut egui::Ui, _gfx: Option<&crate::gfx::Gfx>) {
+        if self.settings.mode == LinesMode::Space {
+            return space_view(ui, &self.settings.space, &mut self.camera);
+        }
         let s = &mut self.settings;
         let (response, painter, canvas) =
             Canvas::allocate(ui, 50.0, Vec2::new(1.0, 1.0), egui::Sense::drag());
@@ -285,26 +478,25 @@ impl super::Scene for LinesScene {
                 }
             }
         }
-        let line = |p: DVec2, v: DVec2, color: egui::Color32| {
+        // a ray is drawn from its start only
+        let line = |p: DVec2, v: DVec2, ray: bool, color: egui::Color32| {
             if v.length() > 1e-9 {
                 let k = 40.0 / v.length();
-                painter.line_segment(
-                    [sp(p - v * k), sp(p + v * k)],
-                    egui::Stroke::new(2.0, color),
-                );
+                let back = if ray { p } else { p - v * k };
+                painter.line_segment([sp(back), sp(p + v * k)], egui::Stroke::new(2.0, color));
                 painter.arrow(sp(p), sp(p + v) - sp(p), egui::Stroke::new(3.0, color));
                 painter.circle_stroke(sp(p), 5.0, egui::Stroke::new(2.0, color));
             }
         };
         let orange = egui::Color32::from_rgb(240, 150, 60);
         let blue = egui::Color32::from_rgb(90, 150, 240);
-        line(s.p1, s.v1, orange);
+        line(s.p1, s.v1, s.ray1, orange);
         match s.mode {
-            LinesMode::TwoLines => line(s.p2, s.v2, blue),
+            LinesMode::TwoLines | LinesMode::Space => line(s.p2, s.v2, s.ray2, blue),
             LinesMode::LinePlane => {
                 if s.n.length() > 1e-9 {
                     let foot = s.n * s.d / s.n.length_squared();
-                    line(foot, s.n.perp(), blue);
+                    line(foot, s.n.perp(), false, blue);
                     painter.arrow(
                         sp(foot),
                         sp(foot + s.n) - sp(foot),
@@ -314,10 +506,102 @@ impl super::Scene for LinesScene {
             }
         }
         if let Ok(LinesResult {
-            hit: Ok((_, _, p)), ..
+            hit: Ok((lambda, t, p)),
+            ..
         }) = s.compute()
+            && !(s.ray1 && lambda < 0.0)
+            && !(s.ray2 && t.is_some_and(|t| t < 0.0))
         {
             painter.circle_filled(sp(p), 6.0, egui::Color32::from_rgb(240, 220, 90));
+        }
+    }
+}
+
+/// The 3D part drawn through cgar-math's GPU pipeline on the painter: the triangle a, b, c, the
+/// plane around it, n̂ at a, the ray and its hit; dragging orbits the camera.
+fn space_view(ui: &mut egui::Ui, s: &SpaceSettings, camera: &mut OrbitCamera) {
+    let (response, painter) = ui.allocate_painter(ui.available_size(), egui::Sense::drag());
+    let rect = response.rect;
+    painter.rect_filled(rect, 0.0, egui::Color32::from_gray(24));
+    camera.handle(ui, &response);
+    let (w, h) = (rect.width().max(1.0) as u32, rect.height().max(1.0) as u32);
+    let Ok(pipeline) = GpuPipeline::new(&camera.gpu_camera(), w, h) else {
+        return;
+    };
+    let to = |p: Vec3| -> Option<egui::Pos2> {
+        let g = pipeline.project(p).ok()?;
+        Some(rect.min + egui::vec2(g.pixel.x, g.pixel.y))
+    };
+    let segment = |a: Vec3, b: Vec3, stroke: egui::Stroke| {
+        if let (Some(p), Some(q)) = (to(a), to(b)) {
+            painter.line_segment([p, q], stroke);
+        }
+    };
+    // the axes: x red, y green, z blue
+    for (axis, color) in [
+        (Vec3::X, egui::Color32::from_rgb(200, 80, 80)),
+        (Vec3::Y, egui::Color32::from_rgb(80, 180, 80)),
+        (Vec3::Z, egui::Color32::from_rgb(80, 120, 220)),
+    ] {
+        segment(Vec3::ZERO, axis * 2.0, egui::Stroke::new(1.5, color));
+    }
+    let Ok(r) = s.compute() else {
+        return;
+    };
+    // the plane as the parallelogram a + s u⃗ + t v⃗, s, t ∈ [−1, 2]
+    let at = |ps: f32, pt: f32| s.a + r.u * ps + r.v * pt;
+    let quad: Option<Vec<egui::Pos2>> = [(-1.0, -1.0), (2.0, -1.0), (2.0, 2.0), (-1.0, 2.0)]
+        .into_iter()
+        .map(|(ps, pt)| to(at(ps, pt)))
+        .collect();
+    if let Some(q) = quad {
+        painter.add(egui::Shape::convex_polygon(
+            q,
+            egui::Color32::from_rgba_unmultiplied(120, 160, 220, 40),
+            egui::Stroke::new(1.0, egui::Color32::from_gray(90)),
+        ));
+    }
+    let tri = egui::Stroke::new(2.0, egui::Color32::from_rgb(240, 200, 80));
+    segment(s.a, s.b, tri);
+    segment(s.b, s.c, tri);
+    segment(s.c, s.a, tri);
+    let n_hat = r.plane.normal;
+    segment(
+        s.a,
+        s.a + n_hat,
+        egui::Stroke::new(3.0, egui::Color32::from_rgb(120, 220, 120)),
+    );
+    let far = match r.hit {
+        Some((lambda, ..)) => lambda * 1.6 + 1.0,
+        None => 6.0,
+    };
+    let dir = s.direction.normalize_or_zero();
+    segment(
+        s.origin,
+        s.origin + dir * far,
+        egui::Stroke::new(2.0, egui::Color32::from_rgb(240, 150, 60)),
+    );
+    if let Some(p) = to(s.origin) {
+        painter.circle_stroke(
+            p,
+            5.0,
+            egui::Stroke::new(2.0, egui::Color32::from_rgb(240, 150, 60)),
+        );
+    }
+    if let Some((_, hit, _)) = r.hit
+        && let Some(p) = to(hit)
+    {
+        painter.circle_filled(p, 6.0, egui::Color32::from_rgb(240, 220, 90));
+    }
+    for (name, p) in [("a", s.a), ("b", s.b), ("c", s.c)] {
+        if let Some(q) = to(p) {
+            painter.text(
+                q + egui::vec2(6.0, -6.0),
+                egui::Align2::LEFT_BOTTOM,
+                name,
+                egui::FontId::proportional(14.0),
+                egui::Color32::WHITE,
+            );
         }
     }
 }
@@ -346,6 +630,57 @@ mod tests {
         assert!((s + 2.0).abs() < 1e-12 && t.is_none());
         assert!((p - DVec2::new(-1.0, 2.0)).length() < 1e-12);
         assert!((r.distance - 2f64.sqrt()).abs() < 1e-12);
+    }
+
+    /// The 7.1.2 preset by hand (see `shows`): n⃗ = (−1, 1, 0) × (−1, 0, 1) = (1, 1, 1); the ray
+    /// (1, 2, 3)λ meets x + y + z = 1 where 6λ = 1; a ray pointing away, or lying in the plane,
+    /// or collinear points are named.
+    #[test]
+    fn a_ray_against_a_plane_through_three_points() {
+        let s = SpaceSettings::default();
+        let r = s.compute().unwrap();
+        assert_eq!(r.n, Vec3::ONE);
+        assert!((r.plane.d - 1.0 / 3f32.sqrt()).abs() < 1e-6);
+        let (lambda, p, (ps, pt)) = r.hit.unwrap();
+        assert!((lambda - 1.0 / 6.0).abs() < 1e-6);
+        assert!((p - Vec3::new(1.0, 2.0, 3.0) / 6.0).length() < 1e-6);
+        assert!((ps - 1.0 / 3.0).abs() < 1e-6 && (pt - 0.5).abs() < 1e-6);
+        let away = SpaceSettings {
+            direction: -Vec3::ONE,
+            ..SpaceSettings::default()
+        };
+        assert!(away.compute().unwrap().hit.is_none());
+        let inside = SpaceSettings {
+            origin: Vec3::X,
+            direction: Vec3::Y - Vec3::X,
+            ..SpaceSettings::default()
+        };
+        assert!(
+            inside.compute().is_err(),
+            "a ray in the plane hits everywhere"
+        );
+        let collinear = SpaceSettings {
+            c: Vec3::new(2.0, -1.0, 0.0),
+            ..SpaceSettings::default()
+        };
+        assert_eq!(space_checks(&collinear)[0].quantity, "error");
+    }
+
+    /// A ray holds only λ ≥ 0: Übung 7.1's lines meet at s = 1, t = 3, so as rays they still
+    /// meet; with g₁ turned round they meet at s = −1, off the ray.
+    #[test]
+    fn rays_keep_only_positive_parameters() {
+        let mut s = LinesSettings {
+            ray1: true,
+            ray2: true,
+            ..LinesSettings::exercise_7_1()
+        };
+        assert_eq!(checks(&s)[0].cgar, "(2.000, 2.000)");
+        s.v1 = DVec2::new(-1.0, 0.0);
+        assert_eq!(checks(&s)[0].cgar, "none on the ray g₁: s = -1.000 < 0");
+        s.ray1 = false;
+        s.v2 = DVec2::new(-1.0, -1.0);
+        assert_eq!(checks(&s)[0].cgar, "none on the ray g₂: t = -3.000 < 0");
     }
 
     #[test]

@@ -111,6 +111,19 @@ impl ParametricPlane {
         self.a + self.u * s + self.v * t
     }
 
+    /// The parameters (s, t) of the point of the plane nearest `x` (for a point of the plane,
+    /// x = a + s u⃗ + t v⃗ itself): the 2×2 normal equations of u⃗, v⃗. Fails when u⃗ ∥ v⃗.
+    pub fn parameters(&self, x: Vec3) -> Result<(f32, f32)> {
+        let r = x - self.a;
+        let (uu, uv, vv) = (self.u.dot(self.u), self.u.dot(self.v), self.v.dot(self.v));
+        let det = uu * vv - uv * uv;
+        if !(det.is_finite() && det > 1e-12 * uu * vv) {
+            return Err(MathError::Degenerate("u and v are parallel: no plane"));
+        }
+        let (ru, rv) = (r.dot(self.u), r.dot(self.v));
+        Ok(((ru * vv - rv * uv) / det, (rv * uu - ru * uv) / det))
+    }
+
     /// The same plane in Hesse normal form.
     pub fn to_hesse(&self) -> Result<Plane<Vec3>> {
         Plane::from_points(self.a, self.a + self.u, self.a + self.v)
@@ -138,6 +151,20 @@ mod tests {
         assert!(e.signed_distance(Vec3::ONE) > 0.0);
         assert!(Plane::from_points(a, a * 2.0, a * 3.0).is_err());
         assert!(Plane::new(Vec2::ZERO, 1.0).is_err());
+        for (s, t) in [(0.0, 0.0), (0.25, -2.0), (5.0, 1.5)] {
+            let (s2, t2) = p.parameters(p.at(s, t)).unwrap();
+            assert!((s2 - s).abs() < 1e-5 && (t2 - t).abs() < 1e-5, "{s2}, {t2}");
+        }
+        // a point off the plane gets its foot point's parameters: by hand the foot of (1, 1, 1)
+        // on x + y + z = 1 is (⅓, ⅓, ⅓) = a + ⅓u⃗ + ⅓v⃗
+        let (s2, t2) = p.parameters(Vec3::ONE).unwrap();
+        assert!((s2 - 1.0 / 3.0).abs() < 1e-5 && (t2 - 1.0 / 3.0).abs() < 1e-5);
+        let flat = ParametricPlane {
+            a,
+            u: Vec3::X,
+            v: Vec3::X * 2.0,
+        };
+        assert!(flat.parameters(Vec3::ONE).is_err());
         let h = p.to_hesse().unwrap();
         assert!((h.normal - e.normal).length() < 1e-6);
     }
