@@ -768,8 +768,8 @@ mod tests {
             .unwrap()
             .settings
             .clone();
-        let w = crate::scenes::skinning::arm_vertex_weights(&s, v).unwrap();
-        let want = format!("rest position = {}", crate::scenes::fmt3(w.rest));
+        let w = crate::scenes::skinning::arm_vertex(&s, v).unwrap();
+        let want = format!("rest position v = {}", crate::scenes::fmt3(w.rest));
         assert!(h.query_by_label(&want).is_some(), "no {want:?}");
         // the lighting preset chose the anisotropic filter
         let mut h = harness("lighting");

@@ -12,8 +12,8 @@ use cgar_render::renderer::{DrawItem, GpuMesh, Material, Overlay};
 use cgar_sim::anim::gltf::GltfSkins;
 use cgar_sim::anim::skeleton::Skeleton;
 use cgar_sim::anim::skinning::{
-    SkinWeights, bone_matrices, bone_segments, gaussian_weights, nearest_bone_weights, skin_dqs,
-    skin_lbs,
+    SkinWeights, bone_matrices, bone_segments, gaussian, gaussian_weights, nearest_bone_weights,
+    skin_dqs, skin_lbs,
 };
 use glam::{Mat4, Vec3, Vec4};
 
@@ -119,30 +119,129 @@ fn weights_for(
     }
 }
 
-/// One vertex of the arm and its weights, for the panel.
+/// One bone's share in a vertex (Skript 6.2.2–6.2.3).
 #[derive(Debug, Clone, PartialEq)]
-pub struct VertexWeights {
+pub struct BoneShare {
+    /// The bone.
+    pub bone: usize,
+    /// λ of the foot of the perpendicular on the bone's line, before the clamp.
+    pub lambda: f32,
+    /// λ clamped to the bone, [0, 1].
+    pub clamped: f32,
+    /// dᵢ: the distance from the bone (the segment).
+    pub distance: f32,
+    /// The weight before normalisation: ω(dᵢ) for Gaussian weights, 1 or 0 for the nearest bone.
+    pub raw: f32,
+    /// The weight used (normalised; 0 when this bone is not among the vertex's influences).
+    pub weight: f32,
+    /// v′ᵢ = T_B′ · T_B⁻¹ · v: where this bone alone takes the vertex.
+    pub moved: Vec3,
+}
+
+/// One vertex of the arm: its rest position, σ, every bone's share and the blended result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VertexBreakdown {
     /// The rest position.
     pub rest: Vec3,
     /// The σ used (none for nearest-bone skinning).
     pub sigma: Option<f32>,
-    /// (bone, weight) pairs.
-    pub weights: Vec<(usize, f32)>,
+    /// Per bone.
+    pub bones: Vec<BoneShare>,
+    /// Σ wᵢ v′ᵢ (linear blend).
+    pub blended: Vec3,
+    /// The dual-quaternion blend of the same weights.
+    pub dual_quaternion: Vec3,
 }
 
-/// The weights of the arm's vertex `v`.
-pub fn arm_vertex_weights(s: &SkinningSettings, v: usize) -> Result<VertexWeights, AppError> {
+/// Everything the panel shows of the arm's vertex `v`.
+pub fn arm_vertex(s: &SkinningSettings, v: usize) -> Result<VertexBreakdown, AppError> {
     let (sk, mesh) = arm(s.joint)?;
     let bones = bone_segments(&sk, &sk.rest_pose())?;
     let (w, sigma) = weights_for(s, &mesh, &bones)?;
     let p = *mesh.positions.get(v).ok_or_else(|| {
         AppError::setting(format!("the arm has {} vertices", mesh.positions.len()))
     })?;
-    Ok(VertexWeights {
+    let pose = sk.pose_from_angles(&[s.angle0_deg.to_radians(), s.angle1_deg.to_radians()])?;
+    let mats = bone_matrices(&sk, &pose)?;
+    let influences: Vec<(usize, f32)> = w.influences(v).collect();
+    let nearest = bones
+        .iter()
+        .enumerate()
+        .map(|(i, b)| (i, b.distance(p)))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(0, |x| x.0);
+    let shares = bones
+        .iter()
+        .enumerate()
+        .map(|(i, b)| {
+            let axis = b.end - b.start;
+            let closest = b.closest(p);
+            BoneShare {
+                bone: i,
+                lambda: (p - b.start).dot(axis) / axis.length_squared(),
+                clamped: closest.lambda,
+                distance: closest.distance,
+                raw: match sigma {
+                    Some(sigma) => gaussian(closest.distance, sigma),
+                    None => f32::from(i == nearest),
+                },
+                weight: influences.iter().find(|x| x.0 == i).map_or(0.0, |x| x.1),
+                moved: mats[i].transform_point3(p),
+            }
+        })
+        .collect::<Vec<_>>();
+    let blended = shares.iter().map(|b| b.moved * b.weight).sum();
+    let one = SkinWeights::from_lists(&[influences])?;
+    let mut dq = [Vec3::ZERO];
+    skin_dqs(&[p], &one, &mats, &mut dq)?;
+    Ok(VertexBreakdown {
         rest: p,
         sigma,
-        weights: w.influences(v).collect(),
+        bones: shares,
+        blended,
+        dual_quaternion: dq[0],
     })
+}
+
+/// The panel's rows for one vertex.
+pub fn vertex_checks(x: &VertexBreakdown) -> Vec<super::Check> {
+    let mut rows = vec![super::Check::new("rest position v", super::fmt3(x.rest))];
+    if let Some(sigma) = x.sigma {
+        rows.push(super::Check::new("σ", format!("{sigma:.4} m")));
+    }
+    const NAMES: [[&str; 3]; 2] = [
+        [
+            "bone 1: λ → clamped, d",
+            "bone 1: ω(d), weight",
+            "bone 1: v′ = T_B′·T_B⁻¹·v",
+        ],
+        [
+            "bone 2: λ → clamped, d",
+            "bone 2: ω(d), weight",
+            "bone 2: v′ = T_B′·T_B⁻¹·v",
+        ],
+    ];
+    for b in &x.bones {
+        let names = NAMES[b.bone.min(1)];
+        rows.push(super::Check::new(
+            names[0],
+            format!("{:.3} → {:.3}, {:.4} m", b.lambda, b.clamped, b.distance),
+        ));
+        rows.push(super::Check::new(
+            names[1],
+            format!("{:.4}, {:.4}", b.raw, b.weight),
+        ));
+        rows.push(super::Check::new(names[2], super::fmt3(b.moved)));
+    }
+    rows.push(super::Check::new(
+        "v′ = Σ w_i v′_i (linear blend)",
+        super::fmt3(x.blended),
+    ));
+    rows.push(super::Check::new(
+        "v′ (dual quaternions)",
+        super::fmt3(x.dual_quaternion),
+    ));
+    rows
 }
 
 /// The skinned arm positions and the weights used.
@@ -387,6 +486,16 @@ impl super::SceneData for SkinningScene {
                 }
             },
         ),
+        // vertex 720: ring 30 of 40 at angle 0, (1.5, 0.2, 0), halfway along bone 2
+        (
+            Preset::new("vertex", "one vertex by hand (6.2.2–6.2.3)"),
+            |s| {
+                s.settings = SkinningSettings {
+                    picked_vertex: 720,
+                    ..SkinningSettings::default()
+                }
+            },
+        ),
         (Preset::new("twist", "twist: LBS vs DQS"), |s| {
             s.settings = SkinningSettings {
                 mode: SkinMode::DualQuaternion,
@@ -404,12 +513,47 @@ impl super::SceneData for SkinningScene {
     fn shows(preset: &str) -> Option<Vec<String>> {
         Some(match preset {
             // nearest bone: the root vertex follows bone 1 alone
-            "lecture" => vec!["weight bone 1 = 1.0000".into()],
-            "6.2.3" => vec!["~σ = 0.".into(), "~weight bone 2 = ".into()],
-            "twist" => vec!["~weight bone 2 = ".into()],
+            "lecture" => vec!["bone 1: ω(d), weight = 1.0000, 1.0000".into()],
+            "6.2.3" => vec!["~σ = 0.".into(), "~bone 2: ω(d), weight = ".into()],
+            "vertex" => hand_vertex_720(),
+            "twist" => vec!["~bone 2: ω(d), weight = ".into()],
             _ => return None,
         })
     }
+}
+
+/// The `vertex` preset's rows by hand: v = (1.5, 0.2, 0), σ = 0.25, joint 2 bent 60° about z at
+/// (1, 0, 0). Bone 1 ((0,0,0)–(1,0,0)): λ = 1.5, clamped to 1, d₁ = √(0.5² + 0.2²); bone 2:
+/// λ = 0.5, d₂ = 0.2; ω(d) = exp(−d²/2σ²)/√(2πσ²); v′₁ = v (bone 1 does not move), v′₂ = (1, 0, 0)
+/// + R₆₀(0.5, 0.2, 0).
+#[cfg(test)]
+fn hand_vertex_720() -> Vec<String> {
+    let sigma = 0.25f64;
+    let omega = |d: f64| {
+        (-(d * d) / (2.0 * sigma * sigma)).exp() / (std::f64::consts::TAU * sigma * sigma).sqrt()
+    };
+    let (d1, d2) = ((0.25f64 + 0.04).sqrt(), 0.2);
+    let (o1, o2) = (omega(d1), omega(d2));
+    let (w1, w2) = (o1 / (o1 + o2), o2 / (o1 + o2));
+    let (c, s) = (0.5f64, 3f64.sqrt() / 2.0);
+    let moved2 = (1.0 + 0.5 * c - 0.2 * s, 0.5 * s + 0.2 * c);
+    let blend = (w1 * 1.5 + w2 * moved2.0, w1 * 0.2 + w2 * moved2.1);
+    vec![
+        "rest position v = (1.500, 0.200, 0.000)".into(),
+        format!("bone 1: λ → clamped, d = 1.500 → 1.000, {d1:.4} m"),
+        format!("bone 1: ω(d), weight = {o1:.4}, {w1:.4}"),
+        "bone 1: v′ = T_B′·T_B⁻¹·v = (1.500, 0.200, 0.000)".into(),
+        format!("bone 2: λ → clamped, d = 0.500 → 0.500, {d2:.4} m"),
+        format!("bone 2: ω(d), weight = {o2:.4}, {w2:.4}"),
+        format!(
+            "bone 2: v′ = T_B′·T_B⁻¹·v = ({:.3}, {:.3}, 0.000)",
+            moved2.0, moved2.1
+        ),
+        format!(
+            "v′ = Σ w_i v′_i (linear blend) = ({:.3}, {:.3}, 0.000)",
+            blend.0, blend.1
+        ),
+    ]
 }
 
 impl super::Scene for SkinningScene {
@@ -461,22 +605,8 @@ impl super::Scene for SkinningScene {
                 ui.add(egui::DragValue::new(&mut s.picked_vertex).range(0..=40 * 25))
                     .labelled_by(l);
             });
-            match arm_vertex_weights(s, s.picked_vertex) {
-                Ok(VertexWeights {
-                    rest: p,
-                    sigma,
-                    weights: w,
-                }) => {
-                    let mut rows = vec![super::Check::new("rest position", super::fmt3(p))];
-                    if let Some(sigma) = sigma {
-                        rows.push(super::Check::new("σ", format!("{sigma:.4} m")));
-                    }
-                    const NAMES: [&str; 2] = ["weight bone 1", "weight bone 2"];
-                    for (b, x) in w {
-                        rows.push(super::Check::new(NAMES[b.min(1)], format!("{x:.4}")));
-                    }
-                    super::checks_ui(ui, "The vertex's weights", &rows);
-                }
+            match arm_vertex(s, s.picked_vertex) {
+                Ok(x) => super::checks_ui(ui, "The vertex, bone by bone", &vertex_checks(&x)),
                 Err(e) => super::error_label(ui, e),
             }
         }
@@ -565,22 +695,27 @@ mod tests {
             .expect("a vertex at the root");
         let p = mesh.positions[v];
         let r = (p.y * p.y + p.z * p.z).sqrt();
-        let VertexWeights {
-            sigma, weights: w, ..
-        } = arm_vertex_weights(&s, v).unwrap();
-        assert_eq!(sigma, Some(0.25));
+        let x = arm_vertex(&s, v).unwrap();
+        assert_eq!(x.sigma, Some(0.25));
         let g = |d: f32| (-(d * d) / (2.0 * 0.0625)).exp();
         let (w1, w2) = (g(r), g((1.0 + r * r).sqrt()));
         let want = [w1 / (w1 + w2), w2 / (w1 + w2)];
-        for (b, x) in w {
-            assert!((x - want[b]).abs() < 1e-5, "bone {b}: {x} vs {}", want[b]);
+        for b in &x.bones {
+            assert!(
+                (b.weight - want[b.bone]).abs() < 1e-5,
+                "bone {}: {} vs {}",
+                b.bone,
+                b.weight,
+                want[b.bone]
+            );
         }
         // nearest n = 1 keeps one bone; the estimate is the RMS distance to the nearest bone
         let one = SkinningSettings {
             nearest_n: 1,
             ..s.clone()
         };
-        assert_eq!(arm_vertex_weights(&one, v).unwrap().weights.len(), 1);
+        let kept = arm_vertex(&one, v).unwrap();
+        assert_eq!(kept.bones.iter().filter(|b| b.weight > 0.0).count(), 1);
         let est = SkinningSettings {
             estimate_sigma: true,
             ..s
@@ -599,7 +734,7 @@ mod tests {
             .sum::<f32>()
             / mesh.positions.len() as f32)
             .sqrt();
-        let got = arm_vertex_weights(&est, v).unwrap().sigma.unwrap();
+        let got = arm_vertex(&est, v).unwrap().sigma.unwrap();
         assert!((got - rms).abs() < 1e-5, "{got} vs {rms}");
     }
 }
