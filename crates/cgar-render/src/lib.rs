@@ -56,6 +56,7 @@ pub mod rendered_camera;
 pub mod renderer;
 pub mod scene;
 pub mod shaders;
+pub mod shading;
 pub mod texture;
 
 pub use cgar_math as math;

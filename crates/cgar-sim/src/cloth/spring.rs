@@ -111,7 +111,10 @@ mod tests {
         let want = (0.15f64 * 0.15 + 0.1 * 0.1).sqrt();
         assert!((shear.length - want).abs() < 1e-12, "{}", shear.length);
         assert!((shear.rest_length - 0.02f64.sqrt()).abs() < 1e-12);
-        assert!(cloth.spring(0, 4 + 4).is_err(), "0 and 8 are not neighbours");
+        assert!(
+            cloth.spring(0, 4 + 4).is_err(),
+            "0 and 8 are not neighbours"
+        );
         // the step's own force pass agrees: particle 0's only stretched spring is 0–1, so one
         // explicit Euler step without gravity gives it v = Δt·50 N / m along +x
         cloth.params.gravity = [0.0; 3];

@@ -1,0 +1,333 @@
+//! The shader against its formula: a flat plane rendered on the GPU (lavapipe in CI), each
+//! sampled pixel compared with [`shade`] at the point its ray hits, to 2 levels of 8 bits.
+
+use super::*;
+use crate::gpu::{Gpu, gpu_or_skip};
+use crate::mesh::Mesh;
+use crate::renderer::{DirectionalLight, DrawItem, Frame, GpuMesh, Renderer};
+use cgar_math::camera::{GpuCamera, GpuPipeline};
+use glam::{Mat4, Vec2, Vec4};
+
+const SIZE: u32 = 96;
+
+/// The plane y = 0 (4 m square, facing +y) seen from above and in front.
+fn pipeline() -> GpuPipeline {
+    let camera = GpuCamera {
+        eye: Vec3::new(0.4, 2.2, 1.6),
+        target: Vec3::ZERO,
+        fovy: 50f32.to_radians(),
+        ..Default::default()
+    };
+    GpuPipeline::new(&camera, SIZE, SIZE).unwrap()
+}
+
+fn render(gpu: &Gpu, material: Material, lights: Lights<'_>) -> image::RgbaImage {
+    let renderer = Renderer::new(gpu).unwrap();
+    let plane = GpuMesh::upload(gpu, &Mesh::plane(4.0, 4, 1.0).unwrap()).unwrap();
+    let items = [DrawItem {
+        mesh: &plane,
+        world_from_object: Mat4::IDENTITY,
+        material,
+        texture: None,
+    }];
+    renderer
+        .render(
+            gpu,
+            &Frame::new(pipeline())
+                .with_lights(lights)
+                .with_background(Vec4::new(0.0, 0.0, 0.0, 1.0))
+                .with_items(&items),
+        )
+        .unwrap()
+}
+
+/// The formula's value at pixel (x, y): the ray through its centre meets y = 0.
+fn expected(material: &Material, lights: &Lights<'_>, x: u32, y: u32) -> Shading {
+    let pipe = pipeline();
+    let ray = pipe
+        .pixel_ray(Vec2::new(x as f32 + 0.5, y as f32 + 0.5))
+        .unwrap();
+    let t = -ray.origin.y / ray.direction.y;
+    let point = SurfacePoint {
+        position: ray.at(t),
+        normal: Vec3::Y,
+        base: material.base_color.truncate(),
+    };
+    shade(&point, pipe.eye_in_world(), material, lights)
+}
+
+/// Every 8th pixel of the rows and columns that show the plane: GPU against formula, and the
+/// largest difference (levels).
+fn compare(gpu: &Gpu, material: Material, lights: Lights<'_>) -> (u8, usize) {
+    let img = render(gpu, material, lights);
+    let (mut worst, mut n) = (0u8, 0usize);
+    for y in (4..SIZE).step_by(8) {
+        for x in (4..SIZE).step_by(8) {
+            let got = img.get_pixel(x, y).0;
+            if got == [0, 0, 0, 255] {
+                continue; // background: the ray misses the plane
+            }
+            let want = expected(&material, &lights, x, y).srgb8;
+            for c in 0..3 {
+                worst = worst.max(got[c].abs_diff(want[c]));
+            }
+            n += 1;
+        }
+    }
+    (worst, n)
+}
+
+fn directional() -> DirectionalLight {
+    DirectionalLight {
+        direction: Vec3::new(-0.3, -1.0, -0.5),
+        color: Vec3::ONE,
+        ambient: 0.1,
+    }
+}
+
+/// Diffuse and specular of the directional light, for two shininess values: every sampled
+/// pixel within 2 levels. A wrong exponent, a missing (1 − a), Phong's reflection vector
+/// instead of the half vector, or no sRGB encoding miss by far more.
+#[test]
+fn the_directional_light_is_its_formula() {
+    let Some(gpu) = gpu_or_skip("the_directional_light_is_its_formula") else {
+        return;
+    };
+    for shininess in [8.0, 64.0] {
+        let material = Material {
+            base_color: Vec4::new(0.7, 0.45, 0.25, 1.0),
+            specular: 0.6,
+            shininess,
+        };
+        let (worst, n) = compare(&gpu, material, Lights::directional(directional()));
+        assert!(n > 60, "only {n} pixels show the plane");
+        assert!(worst <= 2, "s = {shininess}: {worst} levels off");
+    }
+}
+
+/// The formula itself can tell the exponents apart: the same pixel near the highlight is
+/// darker at s = 64 than at s = 8 (so the test above compares different pictures), and the
+/// brightest pixel of a specular-only frame sits where the mirror direction of the light meets
+/// the plane (n̂·ĥ = 1), within a pixel.
+#[test]
+fn the_highlight_sits_at_the_mirror_point() {
+    let Some(gpu) = gpu_or_skip("the_highlight_sits_at_the_mirror_point") else {
+        return;
+    };
+    // a light whose mirror image the eye sees near the plane's middle
+    let light = DirectionalLight {
+        direction: Vec3::new(0.5, -2.2, 1.3),
+        ambient: 0.0,
+        ..directional()
+    };
+    let material = Material {
+        base_color: Vec4::new(0.0, 0.0, 0.0, 1.0),
+        specular: 0.5,
+        shininess: 64.0,
+    };
+    let img = render(&gpu, material, Lights::directional(light));
+    // the highlight's centre: the centroid of the pixels within 90 % of the brightest (it is
+    // not saturated: k_s = 0.5)
+    let level = |p: &image::Rgba<u8>| p.0[0] as f32;
+    let top = img.pixels().map(level).fold(0.0, f32::max);
+    let (mut sum, mut weight) = (Vec2::ZERO, 0.0);
+    for (x, y, p) in img.enumerate_pixels() {
+        if level(p) >= 0.9 * top {
+            sum += Vec2::new(x as f32 + 0.5, y as f32 + 0.5) * level(p);
+            weight += level(p);
+        }
+    }
+    let centre = sum / weight;
+    let (bx, by) = (centre.x as u32, centre.y as u32);
+    // v̂ = l̂ mirrored about +y: the eye sees the light reflected at p = eye − t·v̂ on y = 0
+    let l = -light.direction.normalize();
+    let v = Vec3::new(-l.x, l.y, -l.z);
+    let pipe = pipeline();
+    let eye = pipe.eye_in_world();
+    let p = eye - v * (eye.y / v.y);
+    let px = pipe.project(p).unwrap().pixel;
+    assert!(
+        top > 100.0 && (centre - px).length() <= 1.0,
+        "highlight centred at {centre}, mirror point at {px}"
+    );
+    let at = |s: f32| {
+        expected(
+            &Material {
+                shininess: s,
+                ..material
+            },
+            &Lights::directional(light),
+            bx + 15,
+            by,
+        )
+        .specular
+        .x
+    };
+    assert!(at(64.0) < 0.9 * at(8.0), "{} vs {}", at(64.0), at(8.0));
+}
+
+/// Four point lights of four colours over four parts of the plane (the directional light
+/// black): every sampled pixel within 2 levels, and under each light its own colour dominates —
+/// a shader that stops after three lights leaves the fourth's corner dark.
+#[test]
+fn four_point_lights_each_count() {
+    let Some(gpu) = gpu_or_skip("four_point_lights_each_count") else {
+        return;
+    };
+    let colors = [
+        Vec3::new(1.0, 0.1, 0.1),
+        Vec3::new(0.1, 1.0, 0.1),
+        Vec3::new(0.1, 0.1, 1.0),
+        Vec3::new(1.0, 1.0, 0.1),
+    ];
+    let spots = [(-0.8, -0.6), (0.8, -0.6), (-0.8, 0.7), (0.8, 0.7)];
+    let points: Vec<PointLight> = spots
+        .iter()
+        .zip(colors)
+        .map(|(&(x, z), color)| PointLight {
+            position: Vec3::new(x, 0.5, z),
+            color,
+            intensity: 0.4,
+            range: 3.0,
+        })
+        .collect();
+    let lights = Lights {
+        directional: DirectionalLight {
+            color: Vec3::ZERO,
+            ambient: 0.0,
+            ..directional()
+        },
+        points: &points,
+    };
+    let material = Material {
+        base_color: Vec4::ONE,
+        specular: 0.3,
+        shininess: 16.0,
+    };
+    let (worst, n) = compare(&gpu, material, lights);
+    assert!(n > 60 && worst <= 2, "{worst} levels off over {n} pixels");
+    let img = render(&gpu, material, lights);
+    let pipe = pipeline();
+    for (k, &(x, z)) in spots.iter().enumerate() {
+        let px = pipe.project(Vec3::new(x, 0.0, z)).unwrap().pixel;
+        let got = img.get_pixel(px.x as u32, px.y as u32).0;
+        let mine = colors[k];
+        // the channel this light alone is strong in is the brightest there
+        let strongest = (0..3).max_by_key(|&c| got[c]).unwrap();
+        assert!(
+            mine[strongest] > 0.5 && got[strongest] > 100,
+            "light {k}: pixel {got:?} under a light of colour {mine}"
+        );
+    }
+}
+
+/// The falloff law between two distances: the pixel under one white point light at heights
+/// 0.5 m and 1 m is the formula's at both (inverse square times the window w(r)²), and the
+/// formula's ratio is the law's: (w(1)²/1²)/(w(0.5)²/0.5²) for diffuse light straight down.
+#[test]
+fn the_falloff_follows_its_law() {
+    let Some(gpu) = gpu_or_skip("the_falloff_follows_its_law") else {
+        return;
+    };
+    let material = Material {
+        base_color: Vec4::new(0.5, 0.5, 0.5, 1.0),
+        specular: 0.0,
+        shininess: 1.0,
+    };
+    let mut linear = Vec::new();
+    for height in [0.5f32, 1.0] {
+        let light = [PointLight {
+            position: Vec3::new(0.0, height, 0.0),
+            color: Vec3::ONE,
+            intensity: 0.12,
+            range: 2.0,
+        }];
+        let lights = Lights {
+            directional: DirectionalLight {
+                color: Vec3::ZERO,
+                ambient: 0.0,
+                ..directional()
+            },
+            points: &light,
+        };
+        let img = render(&gpu, material, lights);
+        let px = pipeline().project(Vec3::ZERO).unwrap().pixel;
+        let (x, y) = (px.x as u32, px.y as u32);
+        let want = expected(&material, &lights, x, y);
+        let got = img.get_pixel(x, y).0;
+        for c in 0..3 {
+            assert!(
+                got[c].abs_diff(want.srgb8[c]) <= 2,
+                "h = {height}: {got:?} vs {:?}",
+                want.srgb8
+            );
+        }
+        linear.push(want.linear.x);
+    }
+    let w = |r: f32| (1.0 - (r / 2.0).powi(4)).clamp(0.0, 1.0);
+    let law = (w(1.0).powi(2) / 1.0) / (w(0.5).powi(2) / 0.25);
+    // the sampled pixel is not exactly under the light: a few per cent of slant
+    assert!(
+        (linear[1] / linear[0] - law).abs() < 0.03 * law,
+        "{} vs {law}",
+        linear[1] / linear[0]
+    );
+}
+
+/// The CPU model by hand, no GPU: head-on light and eye give n·l = n·h = 1; a light from
+/// behind gives no diffuse and no specular; one point light 2 m straight above with range 4:
+/// w = 1 − (2/4)⁴ = 15/16, attenuation w²/4.
+#[test]
+fn terms_by_hand() {
+    let point = SurfacePoint {
+        position: Vec3::ZERO,
+        normal: Vec3::Y * 3.0,
+        base: Vec3::new(0.5, 0.25, 1.0),
+    };
+    let eye = Vec3::new(0.0, 4.0, 0.0);
+    let material = Material {
+        specular: 0.5,
+        shininess: 10.0,
+        ..Material::default()
+    };
+    let light = DirectionalLight {
+        direction: Vec3::NEG_Y,
+        color: Vec3::ONE,
+        ambient: 0.2,
+    };
+    let s = shade(&point, eye, &material, &Lights::directional(light));
+    assert_eq!((s.n_dot_l, s.n_dot_h), (1.0, 1.0));
+    assert!((s.linear - (point.base + Vec3::splat(0.5))).length() < 1e-6);
+    let behind = DirectionalLight {
+        direction: Vec3::Y,
+        ..light
+    };
+    let s = shade(&point, eye, &material, &Lights::directional(behind));
+    assert_eq!((s.diffuse, s.specular), (Vec3::ZERO, Vec3::ZERO));
+    assert!((s.linear - point.base * 0.2).length() < 1e-6);
+    let above = [PointLight {
+        position: Vec3::new(0.0, 2.0, 0.0),
+        color: Vec3::ONE,
+        intensity: 1.0,
+        range: 4.0,
+    }];
+    let s = shade(
+        &point,
+        eye,
+        &material,
+        &Lights {
+            directional: DirectionalLight {
+                color: Vec3::ZERO,
+                ..light
+            },
+            points: &above,
+        },
+    );
+    let att = (15.0f32 / 16.0).powi(2) / 4.0;
+    assert!((s.points[0].attenuation - att).abs() < 1e-6);
+    assert!((s.points[0].diffuse - point.base * att).length() < 1e-6);
+    assert!((s.points[0].specular - Vec3::splat(0.5 * att)).length() < 1e-6);
+    // 8-bit sRGB of the sum: 0.5·att + 0.5·att per channel…
+    let enc = |x: f32| (crate::color::srgb_from_linear(x) * 255.0).round() as u8;
+    assert_eq!(s.srgb8[0], enc(point.base.x * att + 0.5 * att));
+}
