@@ -793,6 +793,66 @@ mod tests {
         assert!(h.query_by_label(&want).is_some(), "no {want:?}");
     }
 
+    /// The lighting probe is the pixel the GPU drew: a click on the sphere, for each shading
+    /// model, puts the CPU's Blinn-Phong value on the panel, and the window's pixel under the
+    /// pointer is that value within 2 levels (the rendered image against `cgar_render::shading`,
+    /// through the whole app).
+    #[test]
+    fn the_lighting_probe_reads_what_the_gpu_drew() {
+        use cgar_render::shading::ShadingModel;
+        if gpu_or_skip("the_lighting_probe_reads_what_the_gpu_drew").is_none() {
+            return;
+        }
+        for model in ShadingModel::ALL {
+            let mut h = harness("lighting");
+            h.run_steps(3);
+            h.get_by_label(model.name()).click();
+            h.run_steps(2);
+            let mut checked = 0;
+            for (dx, dy) in [(0.0, 0.0), (-40.0, -30.0), (35.0, 20.0), (10.0, 45.0)] {
+                let pos = egui::pos2(570.5 + dx, 330.5 + dy);
+                for pressed in [true, false] {
+                    h.input_mut().events.push(egui::Event::PointerMoved(pos));
+                    h.input_mut().events.push(egui::Event::PointerButton {
+                        pos,
+                        button: egui::PointerButton::Primary,
+                        pressed,
+                        modifiers: egui::Modifiers::NONE,
+                    });
+                    h.run_steps(1);
+                }
+                h.run_steps(2);
+                let probe = h
+                    .state()
+                    .scene_as::<LightingScene>()
+                    .and_then(|s| s.probe.clone())
+                    .expect("a click sets the probe");
+                let Some(shading) = probe.shading else {
+                    continue; // not on the sphere
+                };
+                let [r, g, b] = shading.srgb8;
+                let label = format!("pixel sRGB = ({r}, {g}, {b})");
+                assert!(h.query_by_label(&label).is_some(), "no {label:?}");
+                // the pointer is drawn: move it off the view before reading the pixel
+                h.input_mut()
+                    .events
+                    .push(egui::Event::PointerMoved(egui::pos2(5.0, 700.0)));
+                h.run_steps(2);
+                let img = h.render().unwrap();
+                let got = img.get_pixel(pos.x as u32, pos.y as u32).0;
+                for (c, want) in [r, g, b].into_iter().enumerate() {
+                    assert!(
+                        got[c].abs_diff(want) <= 2,
+                        "{model:?} at {pos:?}: drawn {got:?}, probe {:?}",
+                        shading.srgb8
+                    );
+                }
+                checked += 1;
+            }
+            assert!(checked >= 3, "{model:?}: only {checked} clicks hit the sphere");
+        }
+    }
+
     /// The live AR scene draws its cube where the synthetic camera's *true* pose puts it
     /// (the oracle: [`assert_cube_at`]).
     #[test]

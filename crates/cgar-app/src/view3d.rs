@@ -4,6 +4,7 @@
 
 use crate::error::AppError;
 use cgar_math::camera::{GpuCamera, GpuPipeline};
+use cgar_render::shading::ShadingModel;
 use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, Lights, Overlay};
 use cgar_render::wgpu;
 use glam::{Vec2, Vec3, Vec4};
@@ -262,6 +263,8 @@ pub struct Frame3d<'a> {
     pub items: &'a [DrawItem<'a>],
     /// Lines and billboards.
     pub overlay: Overlay<'a>,
+    /// Per pixel, Gouraud or flat.
+    pub shading: ShadingModel,
 }
 
 impl<'a> Frame3d<'a> {
@@ -273,6 +276,7 @@ impl<'a> Frame3d<'a> {
             background: self.background,
             items: self.items,
             overlay: self.overlay,
+            shading: self.shading,
         })
     }
 }
@@ -378,6 +382,8 @@ pub struct Content<'a> {
     /// The view's size in points, the hint's line included; `None` (the default) fills the
     /// space left in the `Ui`.
     pub size: Option<egui::Vec2>,
+    /// Per pixel (the default), Gouraud or flat.
+    pub shading: ShadingModel,
 }
 
 impl<'a> Content<'a> {
@@ -389,7 +395,14 @@ impl<'a> Content<'a> {
             overlay: Overlay::default(),
             orbit: Orbit::Follow,
             size: None,
+            shading: ShadingModel::PerPixel,
         }
+    }
+
+    /// Shaded per pixel, per vertex or per face.
+    pub fn with_shading(mut self, shading: ShadingModel) -> Self {
+        self.shading = shading;
+        self
     }
 
     /// At this size (points) instead of the space left.
@@ -464,6 +477,7 @@ impl Viewport3d {
                 background: BACKGROUND,
                 items: content.items,
                 overlay: content.overlay,
+                shading: content.shading,
             },
         );
         if content.orbit == Orbit::Follow {
@@ -546,6 +560,7 @@ mod tests {
                                 background: BACKGROUND,
                                 items: &[],
                                 overlay: Overlay::default(),
+                                shading: ShadingModel::PerPixel,
                             },
                         );
                         self.drawn = Some(shown.pipeline.is_some());
@@ -615,6 +630,7 @@ mod tests {
                             background: BACKGROUND,
                             items: &items,
                             overlay: Overlay::default(),
+                            shading: ShadingModel::PerPixel,
                         },
                     );
                 });

@@ -30,6 +30,138 @@
 use glam::Vec3;
 
 use crate::color::srgb_from_linear;
+
+/// Where the lit shader evaluates the lighting (a frame's [`crate::renderer::Frame::shading`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+pub enum ShadingModel {
+    /// Per pixel, with the interpolated normal (Phong shading). The default.
+    #[default]
+    PerPixel,
+    /// Per vertex, the colours interpolated across the triangle (Gouraud shading); a texture
+    /// multiplies the interpolated colour.
+    Gouraud,
+    /// Per pixel with the triangle's own normal (flat shading).
+    Flat,
+}
+
+impl ShadingModel {
+    /// All three, for UIs.
+    pub const ALL: [ShadingModel; 3] = [
+        ShadingModel::PerPixel,
+        ShadingModel::Gouraud,
+        ShadingModel::Flat,
+    ];
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ShadingModel::PerPixel => "per pixel (Phong)",
+            ShadingModel::Gouraud => "per vertex (Gouraud)",
+            ShadingModel::Flat => "flat",
+        }
+    }
+
+    /// The shader's code for it (the frame uniform's `point_count.y`).
+    pub(crate) fn code(self) -> u32 {
+        match self {
+            ShadingModel::PerPixel => 0,
+            ShadingModel::Gouraud => 1,
+            ShadingModel::Flat => 2,
+        }
+    }
+}
+
+/// A triangle corner: world position and normal.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Corner {
+    /// World position, m.
+    pub position: Vec3,
+    /// World normal (any length).
+    pub normal: Vec3,
+}
+
+/// The pixel at barycentric weights `weights` (of corners 0, 1, 2; they sum to 1) of a
+/// triangle, as `model` shades it: per pixel with the interpolated normal, flat with the
+/// triangle's normal (turned to the side of the interpolated one), or Gouraud — every term
+/// shaded at the corners with the material's base colour and blended with the weights, then
+/// multiplied by `texel`. `base` is the material's linear RGB base colour, `texel` the
+/// texture's (white when untextured).
+#[allow(clippy::too_many_arguments)]
+pub fn shade_triangle(
+    model: ShadingModel,
+    corners: &[Corner; 3],
+    weights: Vec3,
+    base: Vec3,
+    texel: Vec3,
+    eye: Vec3,
+    material: &Material,
+    lights: &Lights,
+) -> Shading {
+    let w = weights.to_array();
+    let position: Vec3 = (0..3).map(|i| corners[i].position * w[i]).sum();
+    let smooth: Vec3 = (0..3).map(|i| corners[i].normal * w[i]).sum();
+    match model {
+        ShadingModel::PerPixel | ShadingModel::Flat => {
+            let normal = if model == ShadingModel::Flat {
+                let [a, b, c] = corners.map(|k| k.position);
+                let face = (b - a).cross(c - a);
+                if face.dot(smooth) < 0.0 { -face } else { face }
+            } else {
+                smooth
+            };
+            let point = SurfacePoint {
+                position,
+                normal,
+                base: base * texel,
+            };
+            shade(&point, eye, material, lights)
+        }
+        ShadingModel::Gouraud => {
+            let at: Vec<Shading> = corners
+                .iter()
+                .map(|k| {
+                    let point = SurfacePoint {
+                        position: k.position,
+                        normal: k.normal,
+                        base,
+                    };
+                    shade(&point, eye, material, lights)
+                })
+                .collect();
+            let blend3 = |f: &dyn Fn(&Shading) -> Vec3| -> Vec3 {
+                (0..3).map(|i| f(&at[i]) * w[i]).sum::<Vec3>() * texel
+            };
+            let blend1 =
+                |f: &dyn Fn(&Shading) -> f32| -> f32 { (0..3).map(|i| f(&at[i]) * w[i]).sum() };
+            let points = (0..at[0].points.len())
+                .map(|j| PointShare {
+                    distance: blend1(&|s| s.points[j].distance),
+                    attenuation: blend1(&|s| s.points[j].attenuation),
+                    n_dot_l: blend1(&|s| s.points[j].n_dot_l),
+                    diffuse: blend3(&|s| s.points[j].diffuse),
+                    specular: blend3(&|s| s.points[j].specular),
+                })
+                .collect();
+            let linear = blend3(&|s| s.linear);
+            Shading {
+                n_dot_l: blend1(&|s| s.n_dot_l),
+                n_dot_h: blend1(&|s| s.n_dot_h),
+                ambient: blend3(&|s| s.ambient),
+                diffuse: blend3(&|s| s.diffuse),
+                specular: blend3(&|s| s.specular),
+                points,
+                linear,
+                srgb8: srgb8(linear),
+            }
+        }
+    }
+}
+
+/// Linear RGB to 8-bit sRGB, clamped, rounded.
+fn srgb8(linear: Vec3) -> [u8; 3] {
+    let encode = |x: f32| (srgb_from_linear(x.clamp(0.0, 1.0)) * 255.0).round() as u8;
+    [encode(linear.x), encode(linear.y), encode(linear.z)]
+}
 use crate::renderer::{Lights, MAX_POINT_LIGHTS, Material, PointLight};
 
 /// A point of a surface as the fragment shader sees it.
@@ -108,7 +240,6 @@ pub fn shade(point: &SurfacePoint, eye: Vec3, material: &Material, lights: &Ligh
         .collect();
     let linear =
         ambient + diffuse + specular + points.iter().map(|p| p.diffuse + p.specular).sum::<Vec3>();
-    let encode = |x: f32| (srgb_from_linear(x.clamp(0.0, 1.0)) * 255.0).round() as u8;
     Shading {
         n_dot_l,
         n_dot_h,
@@ -117,7 +248,7 @@ pub fn shade(point: &SurfacePoint, eye: Vec3, material: &Material, lights: &Ligh
         specular,
         points,
         linear,
-        srgb8: [encode(linear.x), encode(linear.y), encode(linear.z)],
+        srgb8: srgb8(linear),
     }
 }
 

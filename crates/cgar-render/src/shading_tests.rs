@@ -331,3 +331,118 @@ fn terms_by_hand() {
     let enc = |x: f32| (crate::color::srgb_from_linear(x) * 255.0).round() as u8;
     assert_eq!(s.srgb8[0], enc(point.base.x * att + 0.5 * att));
 }
+
+/// Per pixel, Gouraud and flat shading of a sphere, each against [`shade_triangle`] at the
+/// triangle and barycentric weights the pixel's ray hits (the rasteriser interpolates
+/// perspective-correctly, which is what weights in world space are): every sampled pixel within
+/// 2 levels; and the three differ from each other, so each comparison sees its own model.
+#[test]
+fn the_three_shading_models_are_their_formulas() {
+    use cgar_math::geometry::intersect_ray_triangle;
+    let Some(gpu) = gpu_or_skip("the_three_shading_models_are_their_formulas") else {
+        return;
+    };
+    let mesh = Mesh::uv_sphere(1.0, 12, 16).unwrap();
+    let renderer = Renderer::new(&gpu).unwrap();
+    let sphere = GpuMesh::upload(&gpu, &mesh).unwrap();
+    let camera = GpuCamera {
+        eye: Vec3::new(0.5, 1.0, 3.2),
+        target: Vec3::ZERO,
+        fovy: 45f32.to_radians(),
+        ..Default::default()
+    };
+    let pipe = GpuPipeline::new(&camera, SIZE, SIZE).unwrap();
+    let material = Material {
+        base_color: Vec4::new(0.6, 0.5, 0.9, 1.0),
+        specular: 0.5,
+        shininess: 24.0,
+    };
+    let point = [PointLight {
+        position: Vec3::new(-1.5, 1.0, 1.5),
+        color: Vec3::new(1.0, 0.6, 0.3),
+        intensity: 1.5,
+        range: 6.0,
+    }];
+    let lights = Lights {
+        directional: directional(),
+        points: &point,
+    };
+    let items = [DrawItem {
+        mesh: &sphere,
+        world_from_object: Mat4::IDENTITY,
+        material,
+        texture: None,
+    }];
+    let mut images = Vec::new();
+    for model in ShadingModel::ALL {
+        let img = renderer
+            .render(
+                &gpu,
+                &Frame::new(pipe)
+                    .with_lights(lights)
+                    .with_shading(model)
+                    .with_items(&items),
+            )
+            .unwrap();
+        let (mut worst, mut n) = (0u8, 0usize);
+        for y in (2..SIZE).step_by(5) {
+            for x in (2..SIZE).step_by(5) {
+                let ray = pipe
+                    .pixel_ray(Vec2::new(x as f32 + 0.5, y as f32 + 0.5))
+                    .unwrap();
+                let hit = mesh
+                    .indices
+                    .chunks(3)
+                    .filter_map(|t| {
+                        let c = [0, 1, 2].map(|k| t[k] as usize);
+                        let [a, b, cc] = c.map(|i| mesh.positions[i]);
+                        intersect_ray_triangle(&ray, a, b, cc).map(|h| (h, c))
+                    })
+                    .min_by(|p, q| p.0.t.total_cmp(&q.0.t));
+                let Some((h, idx)) = hit else { continue };
+                // skip pixels near a triangle's edge: coverage there can go either way
+                if h.u < 0.02 || h.v < 0.02 || 1.0 - h.u - h.v < 0.02 {
+                    continue;
+                }
+                let corners = idx.map(|i| Corner {
+                    position: mesh.positions[i],
+                    normal: mesh.normals[i],
+                });
+                let weights = Vec3::new(1.0 - h.u - h.v, h.u, h.v);
+                let want = shade_triangle(
+                    model,
+                    &corners,
+                    weights,
+                    material.base_color.truncate(),
+                    Vec3::ONE,
+                    pipe.eye_in_world(),
+                    &material,
+                    &lights,
+                )
+                .srgb8;
+                let got = img.get_pixel(x, y).0;
+                for c in 0..3 {
+                    worst = worst.max(got[c].abs_diff(want[c]));
+                }
+                n += 1;
+            }
+        }
+        assert!(n > 60, "{model:?}: only {n} pixels sampled");
+        assert!(worst <= 2, "{model:?}: {worst} levels off over {n} pixels");
+        images.push(img);
+    }
+    let differ = |a: &image::RgbaImage, b: &image::RgbaImage| {
+        a.pixels()
+            .zip(b.pixels())
+            .filter(|(p, q)| (0..3).any(|c| p.0[c].abs_diff(q.0[c]) > 8))
+            .count()
+    };
+    assert!(
+        differ(&images[0], &images[1]) > 50,
+        "Gouraud looks like per pixel"
+    );
+    assert!(
+        differ(&images[0], &images[2]) > 50,
+        "flat looks like per pixel"
+    );
+}

@@ -650,6 +650,7 @@ impl super::Scene for CameraScene {
                                     lines: overlay_lines,
                                     ..Default::default()
                                 },
+                                shading: Default::default(),
                             },
                         );
                         if shown.response.clicked()

@@ -1,14 +1,18 @@
-//! Scene 5: lighting and textures (Skript 5) — per-pixel Blinn-Phong with sliders, the light
-//! direction, texture filtering (nearest / bilinear / trilinear with generated mipmaps) on a
-//! receding checkerboard, and any OBJ/glTF model opened with File → Open or dropped on the
-//! window.
+//! Scene 5: lighting and textures (Skript 5) — Blinn-Phong with sliders, per pixel, per vertex
+//! (Gouraud) or flat, the light direction, texture filtering (nearest / bilinear / trilinear
+//! with generated mipmaps) on a receding checkerboard, and any OBJ/glTF model opened with
+//! File → Open or dropped on the window. A click on the sphere probes that pixel: its
+//! Blinn-Phong terms computed on the CPU ([`cgar_render::shading`]), the same numbers the GPU
+//! wrote there (a test compares them with the rendered pixel).
 
 use crate::error::AppError;
 use cgar_render::loaders::{LoadedMesh, bounds};
 use cgar_render::mesh::Mesh;
-use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Material};
+use cgar_render::picking::PickScene;
+use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Lights, Material};
+use cgar_render::shading::{Corner, Shading, ShadingModel, shade, shade_triangle};
 use cgar_render::texture::{Filter, GpuTexture, mip_chain};
-use glam::{Mat4, Vec3, Vec4};
+use glam::{Mat4, Vec2, Vec3, Vec4};
 
 use super::Lazy;
 use super::SceneInfo;
@@ -31,6 +35,8 @@ pub struct LightingSettings {
     pub filter: Filter,
     /// Texture the floor.
     pub textured: bool,
+    /// Per pixel, Gouraud or flat.
+    pub shading: ShadingModel,
 }
 
 impl Default for LightingSettings {
@@ -46,6 +52,7 @@ impl Default for LightingSettings {
             light_elevation: 50.0,
             filter: Filter::Trilinear,
             textured: true,
+            shading: ShadingModel::PerPixel,
         }
     }
 }
@@ -119,6 +126,9 @@ pub struct LightingResources {
     floor: GpuMesh,
     checker: GpuTexture,
     mip_levels: usize,
+    /// The sphere on the CPU and a picking structure over it, for the probe.
+    sphere_mesh: Mesh,
+    pick: PickScene,
 }
 
 impl LightingResources {
@@ -138,13 +148,58 @@ impl LightingResources {
             .iter_mut()
             .for_each(|p| *p += Vec3::new(0.0, 0.6, 0.0));
         Ok(Self {
+            pick: PickScene::build(&[(&sphere, Mat4::IDENTITY)]).map_err(err)?,
             sphere: GpuMesh::upload(&gfx.gpu, &sphere).map_err(err)?,
             floor: GpuMesh::upload(&gfx.gpu, &Mesh::plane(40.0, 1, 40.0).map_err(err)?)
                 .map_err(err)?,
             mip_levels: mip_chain(&checker).len(),
             checker: GpuTexture::upload(&gfx.gpu, &checker).map_err(err)?,
+            sphere_mesh: sphere,
         })
     }
+}
+
+/// A probed pixel of the view.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Probe {
+    /// The pixel (top-left origin) of the view.
+    pub pixel: Vec2,
+    /// What the sphere shows there; none when the pixel is not on the sphere.
+    pub shading: Option<Shading>,
+}
+
+/// The panel's rows for a probe.
+pub fn probe_checks(p: &Probe) -> Vec<super::Check> {
+    let mut rows = vec![super::Check::new(
+        "probed pixel",
+        format!("({:.0}, {:.0})", p.pixel.x.floor(), p.pixel.y.floor()),
+    )];
+    let Some(s) = &p.shading else {
+        rows.push(super::Check::new(
+            "surface",
+            "not the sphere (the probe reads the untextured sphere)",
+        ));
+        return rows;
+    };
+    let f = |v: Vec3| super::fmt3(v);
+    rows.extend([
+        super::Check::new("n·l, n·h", format!("{:.4}, {:.4}", s.n_dot_l, s.n_dot_h)),
+        super::Check::new("ambient c·a·L", f(s.ambient)),
+        super::Check::new("diffuse c·(1 − a)·(n·l)·L", f(s.diffuse)),
+        super::Check::new("specular k_s·(n·h)^s·L", f(s.specular)),
+    ]);
+    for (i, share) in s.points.iter().enumerate() {
+        rows.push(super::Check::new(
+            "point light",
+            format!("{i}: {}", f(share.diffuse + share.specular)),
+        ));
+    }
+    let [r, g, b] = s.srgb8;
+    rows.extend([
+        super::Check::new("sum (linear)", f(s.linear)),
+        super::Check::new("pixel sRGB", format!("({r}, {g}, {b})")),
+    ]);
+    rows
 }
 
 /// Scene 5: lighting and textures (Skript 5).
@@ -155,6 +210,8 @@ pub struct LightingScene {
     /// The opened model, drawn instead of the sphere.
     pub model: Option<LoadedModel>,
     viewport: Viewport3d,
+    /// The last probed pixel, shaded again every frame (the camera may move).
+    pub probe: Option<Probe>,
 }
 
 impl Default for LightingScene {
@@ -164,6 +221,7 @@ impl Default for LightingScene {
             resources: Lazy::Untried,
             model: None,
             viewport: Viewport3d::new(OrbitCamera::new(Vec3::new(0.0, 0.6, 0.0), 4.5, 0.6, 0.35)),
+            probe: None,
         }
     }
 }
@@ -194,13 +252,65 @@ impl super::SceneData for LightingScene {
         });
     #[cfg(test)]
     fn shows(preset: &str) -> Option<Vec<String>> {
+        // the presets' camera elevations, 0.35 rad = 20.05° and 0.06 rad = 3.44°; the sphere's
+        // top (n = +y) under the light at 50° elevation: n·l = sin 50° = 0.766, and with
+        // c = (0.8, 0.35, 0.2), a = 0.2: c·(0.2 + 0.8·0.766)
+        let k = 0.2 + 0.8 * 50f64.to_radians().sin();
         Some(match preset {
-            "anisotropic" => vec![],
-            "lecture" => vec![],
-            "grazing" => vec![],
+            "lecture" => vec![
+                "camera elevation = 20.05°".into(),
+                "floor filter = trilinear".into(),
+                format!(
+                    "top of the sphere (n = +y): n·l, c·(a + (1 − a)·n·l) = 0.766, ({:.3}, {:.3}, \
+                     {:.3})",
+                    0.8 * k,
+                    0.35 * k,
+                    0.2 * k
+                ),
+            ],
+            "grazing" => vec![
+                "camera elevation = 3.44°".into(),
+                "floor filter = trilinear".into(),
+            ],
+            "anisotropic" => vec![
+                "camera elevation = 3.44°".into(),
+                "floor filter = anisotropic 16×".into(),
+            ],
             _ => return None,
         })
     }
+}
+
+/// The sphere's pixel `px` as the renderer shades it: the pixel's ray, the triangle it hits and
+/// the barycentric weights there (what the rasteriser interpolates), then
+/// [`shade_triangle`].
+fn probe_sphere(
+    res: &LightingResources,
+    pipe: &cgar_math::camera::GpuPipeline,
+    px: Vec2,
+    s: &LightingSettings,
+) -> Option<Shading> {
+    let hit = res.pick.pick(pipe, px).ok()??;
+    let m = &res.sphere_mesh;
+    let tri = m.indices.get(hit.triangle * 3..hit.triangle * 3 + 3)?;
+    let corners = [0, 1, 2].map(|k| {
+        let i = tri[k] as usize;
+        Corner {
+            position: m.positions[i],
+            normal: m.normals[i],
+        }
+    });
+    let (u, v) = (hit.barycentric.x, hit.barycentric.y);
+    Some(shade_triangle(
+        s.shading,
+        &corners,
+        Vec3::new(1.0 - u - v, u, v),
+        s.material.base_color.truncate(),
+        Vec3::ONE,
+        pipe.eye_in_world(),
+        &s.material,
+        &Lights::directional(s.light()),
+    ))
 }
 
 impl LightingScene {
@@ -246,6 +356,49 @@ impl super::Scene for LightingScene {
         ui.add(egui::Slider::new(&mut s.ambient, 0.0..=1.0).text("ambient"));
         ui.add(egui::Slider::new(&mut s.light_azimuth, -180.0..=180.0).text("light azimuth °"));
         ui.add(egui::Slider::new(&mut s.light_elevation, -10.0..=90.0).text("light elevation °"));
+        ui.horizontal(|ui| {
+            for m in ShadingModel::ALL {
+                ui.selectable_value(&mut s.shading, m, m.name());
+            }
+        });
+        // the sphere's top by hand: n = +y, so n·l is the light's elevation's sine
+        let top = shade(
+            &cgar_render::shading::SurfacePoint {
+                position: Vec3::new(0.0, 1.2, 0.0),
+                normal: Vec3::Y,
+                base: s.material.base_color.truncate(),
+            },
+            Vec3::new(0.0, 1.2, 0.0) + Vec3::Y,
+            &Material {
+                specular: 0.0,
+                ..s.material
+            },
+            &Lights::directional(s.light()),
+        );
+        let camera = &self.viewport.camera;
+        super::checks_ui(
+            ui,
+            "Computed by cgar-render",
+            &[
+                super::Check::new(
+                    "camera elevation",
+                    format!("{:.2}°", camera.pitch.to_degrees()),
+                ),
+                super::Check::new("floor filter", s.filter.name()),
+                super::Check::new(
+                    "top of the sphere (n = +y): n·l, c·(a + (1 − a)·n·l)",
+                    format!("{:.3}, {}", top.n_dot_l, super::fmt3(top.linear)),
+                ),
+            ],
+        );
+        ui.label("Click the sphere to probe a pixel.");
+        if let Some(p) = &self.probe {
+            super::checks_ui(
+                ui,
+                "The probed pixel (CPU, as the GPU shades it)",
+                &probe_checks(p),
+            );
+        }
         ui.separator();
         ui.heading("Texture");
         ui.checkbox(&mut s.textured, "checkerboard floor");
@@ -318,8 +471,29 @@ impl super::Scene for LightingScene {
                 texture: None,
             }),
         }
-        self.viewport
-            .show(ui, gfx, Content::new(&items).with_light(s.light()));
+        let shown = self.viewport.show(
+            ui,
+            gfx,
+            Content::new(&items)
+                .with_light(s.light())
+                .with_shading(s.shading),
+        );
+        if shown.response.clicked()
+            && let Some(px) = shown.hover_pixel()
+        {
+            self.probe = Some(Probe {
+                pixel: px,
+                shading: None,
+            });
+        }
+        // shaded again each frame: the sliders or the camera may have changed since the click
+        if let (Some(probe), Some(pipe)) = (&mut self.probe, shown.pipeline) {
+            probe.shading = if self.model.is_none() {
+                probe_sphere(res, &pipe, probe.pixel, s)
+            } else {
+                None
+            };
+        }
     }
 
     fn open_model(

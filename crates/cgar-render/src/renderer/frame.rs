@@ -5,6 +5,7 @@
 //! through the same pass.
 
 use super::*;
+use crate::shading::ShadingModel;
 
 /// The lights of a frame: one directional light (with the ambient term) and up to
 /// [`MAX_POINT_LIGHTS`] point lights.
@@ -51,6 +52,8 @@ pub struct Frame<'a> {
     pub items: &'a [DrawItem<'a>],
     /// Lines and billboards drawn after the meshes, depth-tested against them. Default none.
     pub overlay: Overlay<'a>,
+    /// Where the lighting is evaluated. Default [`ShadingModel::PerPixel`].
+    pub shading: ShadingModel,
 }
 
 impl<'a> Frame<'a> {
@@ -62,7 +65,14 @@ impl<'a> Frame<'a> {
             background: Vec4::new(0.0, 0.0, 0.0, 1.0),
             items: &[],
             overlay: Overlay::default(),
+            shading: ShadingModel::PerPixel,
         }
+    }
+
+    /// The frame shaded per pixel, per vertex or per face.
+    pub fn with_shading(mut self, shading: ShadingModel) -> Self {
+        self.shading = shading;
+        self
     }
 
     /// The frame with these meshes.
@@ -225,6 +235,7 @@ impl Renderer {
             background,
             items,
             overlay,
+            shading,
         } = *frame;
         let eye = camera.eye_in_world();
         if lights.points.len() > MAX_POINT_LIGHTS {
@@ -273,7 +284,7 @@ impl Renderer {
             light_color: light.color.extend(light.ambient.clamp(0.0, 1.0)).to_array(),
             point_position,
             point_color,
-            point_count: [lights.points.len() as u32, 0, 0, 0],
+            point_count: [lights.points.len() as u32, shading.code(), 0, 0],
         };
         let frame_group = uniform_group(
             device,

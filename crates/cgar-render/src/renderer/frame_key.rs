@@ -30,6 +30,7 @@ impl Frame<'_> {
             background,
             items,
             overlay,
+            shading,
         } = self;
         let Overlay {
             lines,
@@ -49,6 +50,7 @@ impl Frame<'_> {
         floats(&mut h, &camera_from_world.to_cols_array());
         floats(&mut h, &clip_from_camera.to_cols_array());
         (width, height).hash(&mut h);
+        shading.hash(&mut h);
         let Lights {
             directional,
             points: point_lights,

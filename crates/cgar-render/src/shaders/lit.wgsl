@@ -1,5 +1,5 @@
-// Lit triangles: per-pixel Blinn-Phong with one directional light and up to four point
-// lights (cgar-render).
+// Lit triangles: Blinn-Phong with one directional light and up to four point lights
+// (cgar-render), per pixel, per vertex (Gouraud) or per face (flat).
 // Conventions: column vectors, clip_from_world = projection · view (cgar-math's GPU pipeline,
 // WebGPU depth 0..1).
 
@@ -14,7 +14,7 @@ struct Frame {
     point_position: array<vec4<f32>, 4>,
     // rgb colour × intensity
     point_color: array<vec4<f32>, 4>,
-    // x = number of point lights
+    // x = number of point lights, y = shading model (0 per pixel, 1 Gouraud, 2 flat)
     point_count: vec4<u32>,
 };
 
@@ -44,34 +44,24 @@ struct VertexOut {
     @location(0) world_position: vec3<f32>,
     @location(1) world_normal: vec3<f32>,
     @location(2) uv: vec2<f32>,
+    // Gouraud: the vertex's lit colour (base colour without the texel)
+    @location(3) gouraud: vec3<f32>,
 };
 
-@vertex
-fn vs_main(v: VertexIn) -> VertexOut {
-    var out: VertexOut;
-    let world = object.world_from_object * vec4<f32>(v.position, 1.0);
-    out.clip = frame.clip_from_world * world;
-    out.world_position = world.xyz;
-    out.world_normal = (object.normal_from_object * vec4<f32>(v.normal, 0.0)).xyz;
-    out.uv = v.uv;
-    return out;
-}
-
-@fragment
-fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
-    let n = normalize(in.world_normal);
+// Blinn-Phong at world point p with unit normal n and base colour base: the directional
+// light's ambient, diffuse and specular parts and each point light's (cgar_render::shading
+// computes the same on the CPU).
+fn light_at(n: vec3<f32>, p: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
     let l = normalize(-frame.light_direction.xyz);
-    let v = normalize(frame.eye_in_world.xyz - in.world_position);
+    let v = normalize(frame.eye_in_world.xyz - p);
     let h = normalize(l + v);
     let diffuse = max(dot(n, l), 0.0);
     let spec = select(0.0, pow(max(dot(n, h), 0.0), object.specular.y), diffuse > 0.0);
-    let texel = textureSample(base_texture, base_sampler, in.uv);
-    let base = object.base_color.rgb * texel.rgb;
     let ambient = frame.light_color.a;
     var rgb = base * (ambient + (1.0 - ambient) * diffuse) * frame.light_color.rgb
         + object.specular.x * spec * frame.light_color.rgb;
     for (var i = 0u; i < min(frame.point_count.x, 4u); i = i + 1u) {
-        let d = frame.point_position[i].xyz - in.world_position;
+        let d = frame.point_position[i].xyz - p;
         let dist2 = max(dot(d, d), 1e-4);
         let lp = d * inverseSqrt(dist2);
         let range = frame.point_position[i].w;
@@ -83,6 +73,40 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         let hp = normalize(lp + v);
         let sp = select(0.0, pow(max(dot(n, hp), 0.0), object.specular.y), ndl > 0.0);
         rgb = rgb + (base * ndl + object.specular.x * sp) * frame.point_color[i].rgb * att;
+    }
+    return rgb;
+}
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    var out: VertexOut;
+    let world = object.world_from_object * vec4<f32>(v.position, 1.0);
+    out.clip = frame.clip_from_world * world;
+    out.world_position = world.xyz;
+    out.world_normal = (object.normal_from_object * vec4<f32>(v.normal, 0.0)).xyz;
+    out.uv = v.uv;
+    out.gouraud = vec3<f32>(0.0);
+    if frame.point_count.y == 1u {
+        out.gouraud = light_at(normalize(out.world_normal), out.world_position, object.base_color.rgb);
+    }
+    return out;
+}
+
+@fragment
+fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
+    let texel = textureSample(base_texture, base_sampler, in.uv);
+    let smooth_n = normalize(in.world_normal);
+    // flat: the triangle's own normal from the screen-space derivatives of the position,
+    // turned to the side the vertex normals face (derivatives before any branch)
+    var face_n = normalize(cross(dpdx(in.world_position), dpdy(in.world_position)));
+    face_n = select(face_n, -face_n, dot(face_n, smooth_n) < 0.0);
+    let model = frame.point_count.y;
+    var rgb: vec3<f32>;
+    if model == 1u {
+        rgb = in.gouraud * texel.rgb;
+    } else {
+        let n = select(smooth_n, face_n, model == 2u);
+        rgb = light_at(n, in.world_position, object.base_color.rgb * texel.rgb);
     }
     return encode_output(vec4<f32>(rgb, object.base_color.a * texel.a));
 }

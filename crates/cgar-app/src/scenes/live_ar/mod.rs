@@ -840,6 +840,7 @@ impl LiveArScene {
                         lines: &lines,
                         ..Overlay::default()
                     },
+                    shading: Default::default(),
                 },
             )
             .map(|(id, _)| id)
