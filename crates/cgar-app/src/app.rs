@@ -849,7 +849,10 @@ mod tests {
                 }
                 checked += 1;
             }
-            assert!(checked >= 3, "{model:?}: only {checked} clicks hit the sphere");
+            assert!(
+                checked >= 3,
+                "{model:?}: only {checked} clicks hit the sphere"
+            );
         }
     }
 

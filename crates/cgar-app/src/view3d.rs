@@ -4,8 +4,8 @@
 
 use crate::error::AppError;
 use cgar_math::camera::{GpuCamera, GpuPipeline};
-use cgar_render::shading::ShadingModel;
 use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, Lights, Overlay};
+use cgar_render::shading::ShadingModel;
 use cgar_render::wgpu;
 use glam::{Vec2, Vec3, Vec4};
 

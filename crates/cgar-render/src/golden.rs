@@ -29,7 +29,10 @@ pub struct Tolerance {
     /// swapped blend mode changes far more.
     pub max_fraction: f64,
     /// Largest mean difference (0–255) over the foreground: the pixels where the golden or the
-    /// image is not the background (the golden's top-left colour). Default 1.5.
+    /// image is not the background (the golden's top-left colour). Default 1.2: ±1 level of
+    /// noise on every channel averages 0.96 (the largest of three differences in {−1, 0, 1});
+    /// a uniform +2-level shift averages 2 and `point-lights` turned by 1° averages 1.44, and
+    /// neither moves a single pixel past the threshold — only this limit sees them.
     pub max_mean: f64,
 }
 
@@ -38,7 +41,7 @@ impl Default for Tolerance {
         Self {
             threshold: 24,
             max_fraction: 1.0 / 2000.0,
-            max_mean: 1.5,
+            max_mean: 1.2,
         }
     }
 }
@@ -214,6 +217,11 @@ mod tests {
         out
     }
 
+    /// Pixels past the threshold.
+    fn counted(a: &RgbaImage, b: &RgbaImage) -> usize {
+        compare(a, b, &Tolerance::default()).map_or(usize::MAX, |(c, _)| c.differing)
+    }
+
     fn passes(a: &RgbaImage, b: &RgbaImage) -> bool {
         let tol = Tolerance::default();
         compare(a, b, &tol).is_some_and(|(c, _)| c.within(&tol, (a.width() * a.height()) as usize))
@@ -256,9 +264,59 @@ mod tests {
         out
     }
 
+    /// The golden with every foreground pixel (not the background colour) `k` levels brighter:
+    /// a uniform shift no pixel count sees.
+    fn brighter(img: &RgbaImage, k: u8) -> RgbaImage {
+        let bg = img.get_pixel(0, 0).0;
+        let mut out = img.clone();
+        for p in out.pixels_mut() {
+            if (0..3).any(|c| p.0[c].abs_diff(bg[c]) > 2) {
+                for c in 0..3 {
+                    p.0[c] = p.0[c].saturating_add(k);
+                }
+            }
+        }
+        out
+    }
+
+    /// The golden turned by `degrees` about its centre (bilinear resampling; the background
+    /// colour outside).
+    fn rotated(img: &RgbaImage, degrees: f32) -> RgbaImage {
+        let bg = *img.get_pixel(0, 0);
+        let (w, h) = (img.width() as f32, img.height() as f32);
+        let (s, c) = degrees.to_radians().sin_cos();
+        RgbaImage::from_fn(img.width(), img.height(), |x, y| {
+            let (dx, dy) = (x as f32 + 0.5 - w / 2.0, y as f32 + 0.5 - h / 2.0);
+            // the source of this pixel: turned back by the angle
+            let (sx, sy) = (
+                c * dx + s * dy + w / 2.0 - 0.5,
+                -s * dx + c * dy + h / 2.0 - 0.5,
+            );
+            if sx < 0.0 || sy < 0.0 || sx > w - 1.0 || sy > h - 1.0 {
+                return bg;
+            }
+            let (x0, y0) = (sx.floor() as u32, sy.floor() as u32);
+            let (fx, fy) = (sx - x0 as f32, sy - y0 as f32);
+            let at = |x: u32, y: u32| {
+                img.get_pixel(x.min(img.width() - 1), y.min(img.height() - 1))
+                    .0
+            };
+            let mut out = [0u8; 4];
+            for (k, o) in out.iter_mut().enumerate() {
+                let v = at(x0, y0)[k] as f32 * (1.0 - fx) * (1.0 - fy)
+                    + at(x0 + 1, y0)[k] as f32 * fx * (1.0 - fy)
+                    + at(x0, y0 + 1)[k] as f32 * (1.0 - fx) * fy
+                    + at(x0 + 1, y0 + 1)[k] as f32 * fx * fy;
+                *o = v.round() as u8;
+            }
+            Rgba(out)
+        })
+    }
+
     /// The oracle sees a wrong picture: for every committed golden, the golden itself and a
-    /// copy with ±1 grey level of noise pass; an object erased and a 2-pixel shift are
-    /// rejected; so are the pairs that differ by one setting (alpha vs additive blending,
+    /// copy with ±1 grey level of noise pass; an object erased, a 2-pixel shift and a uniform
+    /// +2-level shift are rejected (the last by the mean alone), as is `point-lights` turned by
+    /// 1° (by the mean alone); so are the pairs that differ by one setting (alpha vs additive blending,
     /// trilinear vs anisotropic filtering).
     #[test]
     fn every_golden_rejects_a_wrong_picture() {
@@ -277,7 +335,27 @@ mod tests {
             assert!(passes(&noisy, g), "{name}: ±1 level of noise must pass");
             assert!(!passes(&shifted(g, 2), g), "{name}: a 2-pixel shift passes");
             assert!(!passes(&erased(g), g), "{name}: an erased object passes");
+            // a uniform +2 levels: no pixel differs past the threshold, the mean sees it
+            let bright = brighter(g, 2);
+            assert_eq!(
+                counted(&bright, g),
+                0,
+                "{name}: +2 levels moved a pixel count"
+            );
+            assert!(
+                !passes(&bright, g),
+                "{name}: a uniform +2-level shift passes"
+            );
         }
+        // turned by 1°: the point lights' soft picture moves no pixel past the threshold
+        // either (measured: 0 of 9 allowed, mean 1.44); the mean limit rejects it
+        let lights = &goldens.iter().find(|(n, _)| n == "point-lights").unwrap().1;
+        let turned = rotated(lights, 1.0);
+        assert!(
+            counted(&turned, lights) <= Tolerance::default().max_pixels(160 * 120),
+            "the rotation is visible to the pixel count alone"
+        );
+        assert!(!passes(&turned, lights), "point-lights turned by 1° passes");
         let get = |n: &str| &goldens.iter().find(|(name, _)| name == n).unwrap().1;
         for (a, b) in [
             ("points-alpha", "points-additive"),
