@@ -142,7 +142,11 @@ for (const backend of ["gl", "webgpu"]) {
       const frame_ms = await frameMedian(page);
       const adapter = await page.evaluate(() => document.body.dataset.cgarAdapter || "");
       Object.assign(check, { first_frame_ms: Math.round(ms), spread: +s.toFixed(1), frame_ms: +frame_ms.toFixed(1), adapter, errors });
-      check.ok = errors.length === 0 && s > 8;
+      // the adapter is the one asked for: a WebGPU pass that fell back to WebGL2 would only
+      // run the WebGL2 checks twice (wgpu's Backend names: BrowserWebGpu, Gl)
+      const wanted = backend === "gl" ? "Gl:" : "BrowserWebGpu:";
+      check.adapter_ok = adapter.startsWith(wanted);
+      check.ok = errors.length === 0 && s > 8 && check.adapter_ok;
       await page.close();
     } catch (e) {
       Object.assign(check, { ok: false, error: String(e) });
