@@ -642,6 +642,47 @@ pub mod fire {
 #[cfg(test)]
 mod tests {
 
+    /// Wind, drag and a mass of 1 g through the system's own force pass, RK4 and Verlet,
+    /// against the closed form of `accuracy::DragParticle` (k = c/m = 2/s, a₀ = g + F_wind/m):
+    /// after 1 s of Δt = 1/60 s, RK4 within 2e-5 m (f32 rounding; its own error is ~1e-7) and
+    /// velocity Verlet within 2e-3 m (second order), each below the one before.
+    #[test]
+    fn wind_drag_and_mass_follow_the_closed_form() {
+        use crate::accuracy::DragParticle;
+        let forces = Forces {
+            gravity: Vec3::new(0.0, -9.81, 0.0),
+            wind: Vec3::new(0.003, 0.0, -0.001),
+            drag: 0.002,
+            buoyancy: Vec3::ZERO,
+        };
+        let (x0, v0, mass) = (Vec3::new(0.1, 0.2, 0.0), Vec3::new(0.5, 4.0, 0.3), 0.001);
+        let exact = DragParticle::from_forces(&forces, mass as f64)
+            .unwrap()
+            .exact(1.0, x0.as_dvec3(), v0.as_dvec3())
+            .0;
+        let error = |integrator| {
+            let mut sys = ParticleSystem::new(ParticleParams {
+                forces,
+                integrator,
+                ..ParticleParams::default()
+            })
+            .unwrap();
+            sys.particles.push(x0, v0, mass, 10.0).unwrap();
+            for _ in 0..60 {
+                sys.step(1.0 / 60.0).unwrap();
+            }
+            (sys.particles.positions[0].as_dvec3() - exact).length()
+        };
+        let (rk4, verlet, euler) = (
+            error(Integrator::Rk4),
+            error(Integrator::VelocityVerlet),
+            error(Integrator::ExplicitEuler),
+        );
+        assert!(rk4 < 2e-5, "RK4 off by {rk4} m");
+        assert!(verlet < 2e-3 && verlet > rk4, "Verlet off by {verlet} m");
+        assert!(euler > verlet, "explicit Euler off by {euler} m");
+    }
+
     /// Emitter sampling against its distributions: 20 000 particles from a tilted disc of
     /// radius 0.5 (emitted after the step's move, so the first step shows them as sampled):
     /// every start point on the disc (in the plane ⟂ the axis, within the radius), uniform

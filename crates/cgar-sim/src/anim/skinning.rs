@@ -680,6 +680,22 @@ mod tests {
         for ring in 0..=40 {
             assert!((ring_radius(&dqs, ring) - 0.2).abs() < 1e-3);
         }
+        // by hand at the middle ring (weights ½/½): the half-turn's rotor is (cos π/2; x̂ sin π/2)
+        // and f32's cos(π/2) is −4.4e-8, so its dot product with the identity (1; 0) is
+        // negative and the blend takes the other sign, (4.4e-8; −x̂): the blend (½; −½x̂)/|…|
+        // is a quarter turn about −x through the joint (1, 0, 0) — every vertex of the ring
+        // goes from (1, y, z) to (1, z, −y)
+        for (rest, p) in verts[middle * 16..(middle + 1) * 16]
+            .iter()
+            .zip(&dqs[middle * 16..(middle + 1) * 16])
+        {
+            assert!(core::f32::consts::FRAC_PI_2.cos() < 0.0);
+            let turned = Vec3::new(rest.x, rest.z, -rest.y);
+            assert!(
+                (*p - turned).length() < 1e-4,
+                "{rest} went to {p}, not {turned}"
+            );
+        }
     }
 
     #[test]

@@ -515,3 +515,72 @@ fn an_unconverged_implicit_solve_is_reported() {
         (0, true, 0.0)
     );
 }
+
+/// One backward Euler step against the linear system solved by hand: a 2×2 cloth with three
+/// corners pinned leaves particle 3 free, joined to 1 and 2 by structural springs (k = 1000)
+/// and to 0 by a shear spring (k = 500). For each spring from 3 to q, with d = x₃ − x_q,
+/// n = d/|d|: f = −k (|d| − l₀) n and K = k [max(0, 1 − l₀/|d|)(I − nnᵀ) + nnᵀ]; then
+/// (m I + h² ΣK) Δv = h (Σf + m g − h ΣK v₀), v₁ = v₀ + Δv, x₁ = x₀ + h v₁ (Baraff & Witkin
+/// with the pinned neighbours at rest; no damping). Solved here with glam's 3×3 inverse; the
+/// cloth's conjugate gradients must agree to 1e-9.
+#[test]
+fn one_backward_euler_step_by_hand() {
+    use glam::{DMat3, DVec3};
+    let mut c = Cloth::<f64>::grid(2, 2)
+        .spacing(0.1)
+        .particle_mass(0.05)
+        .plane(GridPlane::Vertical)
+        .pin(0, 0)
+        .pin(1, 0)
+        .pin(0, 1)
+        .stiffness(1000.0, 500.0, 0.0)
+        .build()
+        .unwrap();
+    c.params.integrator = ClothIntegrator::Implicit;
+    c.params.spring_damping = 0.0;
+    c.params.cg_tolerance = 1e-15;
+    let x0 = DVec3::new(0.13, -0.12, 0.02);
+    let v0 = DVec3::new(0.1, -0.2, 0.05);
+    c.set_position(3, x0.to_array()).unwrap();
+    for (k, v) in v0.to_array().into_iter().enumerate() {
+        c.v[k][3] = v;
+    }
+    let h = 0.01;
+    let m = 0.05;
+    let g = DVec3::new(0.0, -9.81, 0.0);
+    let pos = |c: &Cloth<f64>, p: usize| DVec3::new(c.x[0][p], c.x[1][p], c.x[2][p]);
+    // (neighbour, k, rest length) of particle 3
+    let springs = [
+        (pos(&c, 1), 1000.0, 0.1),
+        (pos(&c, 2), 1000.0, 0.1),
+        (pos(&c, 0), 500.0, 0.02f64.sqrt()),
+    ];
+    let (mut force, mut stiffness) = (m * g, DMat3::ZERO);
+    for (q, k, rest) in springs {
+        let d = x0 - q;
+        let l = d.length();
+        let n = d / l;
+        force -= k * (l - rest) * n;
+        let nn = DMat3::from_cols(n * n.x, n * n.y, n * n.z);
+        let s = (1.0 - rest / l).max(0.0);
+        stiffness += k * (s * (DMat3::IDENTITY - nn) + nn);
+    }
+    let a = DMat3::IDENTITY * m + stiffness * (h * h);
+    let dv = a.inverse() * (h * (force - h * (stiffness * v0)));
+    let (v1, x1) = (v0 + dv, x0 + h * (v0 + dv));
+    let report = c.step(h).unwrap();
+    assert!(report.cg_converged, "{report:?}");
+    let got_v = DVec3::new(c.v[0][3], c.v[1][3], c.v[2][3]);
+    let got_x = DVec3::new(c.x[0][3], c.x[1][3], c.x[2][3]);
+    assert!((got_v - v1).length() < 1e-9, "v {got_v} vs {v1}");
+    assert!((got_x - x1).length() < 1e-9, "x {got_x} vs {x1}");
+    // the pinned corners did not move
+    assert_eq!(
+        (pos(&c, 0), pos(&c, 1), pos(&c, 2)),
+        (
+            DVec3::ZERO,
+            DVec3::new(0.1, 0.0, 0.0),
+            DVec3::new(0.0, -0.1, 0.0)
+        )
+    );
+}

@@ -516,6 +516,73 @@ mod tests {
         }
     }
 
+    /// Coulomb friction at its threshold μ = tan θ: on a slope of θ = 0.3 rad (tan θ = 0.3093)
+    /// a box with μ = 0.32 (3 % above) stays put and with μ = 0.30 (3 % below) slides; well
+    /// below, at μ = 0.1, it slides with a = g (sin θ − μ cos θ) = 1.962 m/s², ½ a t² = 0.98 m
+    /// in 1 s. (Right at the threshold a is tiny and any solver error a large part of it, so
+    /// the closed form is checked away from it.)
+    #[test]
+    fn friction_at_its_threshold_by_hand() {
+        let theta = 0.3f64;
+        let slide = |mu: f64, seconds: f64| {
+            let mut w = World2d::new(WorldParams::default());
+            let mut g = ground();
+            g.position = DVec2::ZERO;
+            g.angle = theta;
+            g.friction = mu;
+            w.add(g);
+            let up = DVec2::from_angle(theta).rotate(DVec2::Y);
+            let mut b = boxy(0.0, 0.0);
+            b.position = up * 1.0;
+            b.angle = theta;
+            b.friction = mu;
+            let i = w.add(b);
+            for _ in 0..(seconds * 60.0) as usize {
+                w.step(1.0 / 60.0).unwrap();
+            }
+            (w.bodies[i].position - up).length()
+        };
+        // (settling onto the slope and the solver's creep: 2.3 cm here)
+        let held = slide(0.32, 3.0);
+        assert!(held < 0.04, "μ above tan θ: moved {held} m");
+        let slid = slide(0.30, 3.0);
+        assert!(slid > 0.2, "μ below tan θ: moved only {slid} m");
+        let a = 9.81 * (theta.sin() - 0.1 * theta.cos());
+        let want = 0.5 * a;
+        let moved = slide(0.1, 1.0);
+        assert!(
+            (moved - want).abs() < 0.05 * want,
+            "μ = 0.1: moved {moved} m, ½at² = {want}"
+        );
+    }
+
+    /// Restitution at its threshold (1 m/s): a box meeting the ground at 0.8 m/s does not bounce,
+    /// one at 1.3 m/s leaves it at e·v = 0.5·1.3 m/s (dropped from h = v²/2g).
+    #[test]
+    fn restitution_at_its_threshold_by_hand() {
+        let rebound = |v: f64| {
+            let mut w = World2d::new(WorldParams::default());
+            w.add(ground());
+            let h = v * v / (2.0 * 9.81);
+            let mut b = boxy(0.0, 0.5 + h);
+            b.restitution = 0.5;
+            let i = w.add(b);
+            let mut up: f64 = 0.0;
+            for _ in 0..240 {
+                w.step(1.0 / 480.0).unwrap();
+                up = up.max(w.bodies[i].velocity.y);
+            }
+            up
+        };
+        let slow = rebound(0.8);
+        assert!(slow < 0.05, "0.8 m/s bounced at {slow} m/s");
+        let fast = rebound(1.3);
+        assert!(
+            (fast - 0.65).abs() < 0.07,
+            "1.3 m/s bounced at {fast} m/s, e·v = 0.65"
+        );
+    }
+
     #[test]
     fn deterministic_and_rejects_bad_steps() {
         let run = || {
