@@ -1103,8 +1103,78 @@ mod tests {
             let mut h = harness(scene);
             h.run_steps(4);
             let img = h.render().unwrap_or_else(|e| panic!("{e}"));
-            check(&format!("app-{scene}"), &img, Tolerance::default())
-                .unwrap_or_else(|e| panic!("{e}"));
+            check(&format!("app-{scene}"), &img, PANEL_EXACT).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+
+    /// The side panel of a 1280×720 window (right of x = 950, below the menu bar): its numbers
+    /// are text, where one wrong digit is a few dozen pixels — below the whole image's limit
+    /// of 460, so no pixel there may differ.
+    const PANEL_EXACT: Tolerance = Tolerance {
+        threshold: 24,
+        max_fraction: 1.0 / 2000.0,
+        max_mean: 1.2,
+        exact_region: Some([950, 24, 330, 696]),
+    };
+
+    /// The proof, on every golden compared here: one character of the panel replaced by the one
+    /// beside it (the densest 8×14 cell of the panel, a glyph of its monospace numbers, overwritten
+    /// by the cell one character to the right where the two differ) — a changed digit, a few
+    /// dozen pixels. The whole-image limits alone pass that picture; the exact panel rejects it.
+    #[test]
+    fn a_changed_digit_on_the_panel_fails_the_golden() {
+        let [px, py, pw, ph] = PANEL_EXACT.exact_region.unwrap();
+        let (cw, chh) = (8u32, 14u32);
+        for scene in ["vectors", "coordinates", "curves", "camera"] {
+            let golden =
+                image::open(cgar_render::golden::golden_dir().join(format!("app-{scene}.png")))
+                    .unwrap()
+                    .to_rgba8();
+            let bg = *golden.get_pixel(px + pw - 2, py + ph - 2);
+            let ink = |x: u32, y: u32| {
+                let p = golden.get_pixel(x, y);
+                (0..3).any(|c| p.0[c].abs_diff(bg.0[c]) > 60)
+            };
+            let cell = |x0: u32, y0: u32| {
+                (y0..y0 + chh)
+                    .flat_map(|y| (x0..x0 + cw).map(move |x| (x, y)))
+                    .filter(|&(x, y)| ink(x, y))
+                    .count()
+            };
+            let differ = |x0: u32, y0: u32| {
+                (y0..y0 + chh)
+                    .flat_map(|y| (x0..x0 + cw).map(move |x| (x, y)))
+                    .filter(|&(x, y)| ink(x, y) != ink(x + cw, y))
+                    .count()
+            };
+            let mut best = (0, 0, 0);
+            for y0 in (py..py + ph - chh).step_by(2) {
+                for x0 in px..px + pw - 2 * cw {
+                    let n = cell(x0, y0);
+                    if n > best.0 && differ(x0, y0) > 10 {
+                        best = (n, x0, y0);
+                    }
+                }
+            }
+            let (_, x0, y0) = best;
+            let mut changed = golden.clone();
+            for y in y0..y0 + chh {
+                for x in x0..x0 + cw {
+                    changed.put_pixel(x, y, *golden.get_pixel(x + cw, y));
+                }
+            }
+            let pixels = (golden.width() * golden.height()) as usize;
+            let loose = Tolerance::default();
+            let (c, _) = cgar_render::golden::compare(&changed, &golden, &loose).unwrap();
+            assert!(
+                c.differing > 10 && c.within(&loose, pixels),
+                "{scene}: the whole-image limits alone already see it ({c:?})"
+            );
+            let (c, _) = cgar_render::golden::compare(&changed, &golden, &PANEL_EXACT).unwrap();
+            assert!(
+                !c.within(&PANEL_EXACT, pixels),
+                "{scene}: the exact panel passes a changed character at ({x0}, {y0}): {c:?}"
+            );
         }
     }
 

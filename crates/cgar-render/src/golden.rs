@@ -34,6 +34,10 @@ pub struct Tolerance {
     /// a uniform +2-level shift averages 2 and `point-lights` turned by 1° averages 1.44, and
     /// neither moves a single pixel past the threshold — only this limit sees them.
     pub max_mean: f64,
+    /// A region `[x, y, width, height]` where no pixel may differ past the threshold: where an
+    /// image holds text (an app's panel of numbers) one wrong digit is a few dozen pixels, far
+    /// below `max_fraction` of the whole. Default none.
+    pub exact_region: Option<[u32; 4]>,
 }
 
 impl Default for Tolerance {
@@ -42,6 +46,7 @@ impl Default for Tolerance {
             threshold: 24,
             max_fraction: 1.0 / 2000.0,
             max_mean: 1.2,
+            exact_region: None,
         }
     }
 }
@@ -64,12 +69,16 @@ pub struct Comparison {
     pub mean_foreground: f64,
     /// Largest difference.
     pub max: u8,
+    /// Pixels past the threshold inside the tolerance's exact region (0 without one).
+    pub differing_in_region: usize,
 }
 
 impl Comparison {
     /// Whether the comparison is within `tol` for an image of `pixels` pixels.
     pub fn within(&self, tol: &Tolerance, pixels: usize) -> bool {
-        self.differing <= tol.max_pixels(pixels) && self.mean_foreground <= tol.max_mean
+        self.differing <= tol.max_pixels(pixels)
+            && self.mean_foreground <= tol.max_mean
+            && self.differing_in_region == 0
     }
 }
 
@@ -88,7 +97,16 @@ pub fn compare(
     let is_background = |p: &Rgba<u8>| (0..3).all(|c| p.0[c].abs_diff(background[c]) <= 2);
     let mut img = RgbaImage::new(actual.width(), actual.height());
     let (mut differing, mut foreground, mut sum, mut max) = (0usize, 0usize, 0.0f64, 0u8);
-    for ((a, e), d) in actual.pixels().zip(expected.pixels()).zip(img.pixels_mut()) {
+    let mut differing_in_region = 0;
+    let inside = |x: u32, y: u32| {
+        tol.exact_region
+            .is_some_and(|[rx, ry, w, h]| x >= rx && x < rx + w && y >= ry && y < ry + h)
+    };
+    for (((x, y, a), e), d) in actual
+        .enumerate_pixels()
+        .zip(expected.pixels())
+        .zip(img.pixels_mut())
+    {
         let m = (0..4).map(|c| a.0[c].abs_diff(e.0[c])).max().unwrap_or(0);
         max = max.max(m);
         if !(is_background(a) && is_background(e)) {
@@ -97,6 +115,7 @@ pub fn compare(
         }
         *d = if m > tol.threshold {
             differing += 1;
+            differing_in_region += usize::from(inside(x, y));
             Rgba([255, 0, 0, 255])
         } else {
             let g = m.saturating_mul(4);
@@ -114,6 +133,7 @@ pub fn compare(
             foreground,
             mean_foreground,
             max,
+            differing_in_region,
         },
         img,
     ))
@@ -132,6 +152,7 @@ pub fn check(name: &str, actual: &RgbaImage, tol: Tolerance) -> Result<Compariso
             foreground: 0,
             mean_foreground: 0.0,
             max: 0,
+            differing_in_region: 0,
         });
     }
     let expected = image::open(&golden)
@@ -158,11 +179,13 @@ pub fn check(name: &str, actual: &RgbaImage, tol: Tolerance) -> Result<Compariso
             let _ = actual.save(&actual_path);
             let _ = diff.save(&diff_path);
             Err(format!(
-                "{name}: {} pixels differ by more than {} (limit {}), mean over the {} foreground \
-                 pixels {:.3} (limit {}), max {}; see {} and {}",
+                "{name}: {} pixels differ by more than {} (limit {}; {} of them in the exact \
+                 region, limit 0), mean over the {} foreground pixels {:.3} (limit {}), max {}; \
+                 see {} and {}",
                 c.differing,
                 tol.threshold,
                 tol.max_pixels(pixels),
+                c.differing_in_region,
                 c.foreground,
                 c.mean_foreground,
                 tol.max_mean,
@@ -191,6 +214,19 @@ mod tests {
         assert_eq!((c.max, c.differing, c.foreground), (100, 1, 2));
         assert!((c.mean_foreground - 60.0).abs() < 1e-12);
         assert!(compare(&a, &RgbaImage::new(3, 3), &tol).is_none());
+        // the same difference inside an exact region fails, outside it does not count
+        // (a mean limit that does not decide here: the two pixels average 60)
+        let boxed = |region| Tolerance {
+            exact_region: Some(region),
+            max_mean: 100.0,
+            ..tol
+        };
+        let (c, _) = compare(&a, &b, &boxed([0, 1, 1, 1])).unwrap();
+        assert_eq!(c.differing_in_region, 1);
+        assert!(!c.within(&boxed([0, 1, 1, 1]), 400));
+        let (c, _) = compare(&a, &b, &boxed([1, 0, 19, 20])).unwrap();
+        assert_eq!(c.differing_in_region, 0);
+        assert!(c.within(&boxed([1, 0, 19, 20]), 400));
         assert_eq!(tol.max_pixels(1280 * 720), 460);
         assert_eq!(tol.max_pixels(100), 8);
     }
