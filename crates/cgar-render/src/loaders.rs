@@ -436,6 +436,8 @@ mod tests {
         let renderer = Renderer::new(&gpu).unwrap();
         for (rel, golden) in [
             ("spot/spot_triangulated.obj", "spot-obj"),
+            // the same cow through map_Kd: the texture and its flipped v on the GPU
+            ("spot/spot_textured.obj", "spot-textured-obj"),
             ("Box/Box.gltf", "box-gltf"),
             ("BoxTextured/BoxTextured.gltf", "box-textured-gltf"),
         ] {
@@ -477,6 +479,25 @@ mod tests {
                 .unwrap();
             check(golden, &img, Tolerance::default()).unwrap_or_else(|e| panic!("{e}"));
         }
+    }
+
+    /// OBJ's v runs up from the image's bottom, the GPU's down from its top: a one-triangle
+    /// file with `vt 0.25 0.1` loads with uv (0.25, 0.9) at that corner (the others likewise),
+    /// positions and the face's order kept.
+    #[test]
+    fn obj_texture_coordinates_flip_v() {
+        let obj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0.25 0.1\nvt 1 0\nvt 0 0.75\nf 1/1 2/2 3/3\n";
+        let m = load_model_bytes("one.obj", obj.as_bytes()).unwrap();
+        let mesh = &m[0].mesh;
+        assert_eq!(mesh.triangle_count(), 1);
+        let corner = |p: glam::Vec3| {
+            let i = mesh.positions.iter().position(|q| *q == p).unwrap();
+            mesh.uvs[i]
+        };
+        let close = |a: glam::Vec2, b: glam::Vec2| (a - b).length() < 1e-6;
+        assert!(close(corner(glam::Vec3::ZERO), glam::Vec2::new(0.25, 0.9)));
+        assert!(close(corner(glam::Vec3::X), glam::Vec2::new(1.0, 1.0)));
+        assert!(close(corner(glam::Vec3::Y), glam::Vec2::new(0.0, 0.25)));
     }
 
     /// `map_Kd` becomes the texture: spot's MTL names its 1024² PNG, and the texture is that
