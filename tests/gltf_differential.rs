@@ -91,3 +91,74 @@ fn cgar_agrees_with_the_khronos_validator() {
         "{valid} valid, {rejected} rejected"
     );
 }
+
+/// What a file holds, as cgar loads it: every mesh's geometry, placement and material, and
+/// every skinned mesh's vertices, joints and weights (names, extras, unused nodes and node
+/// indices left out: the mutations that keep a file valid change only those).
+type Content = (
+    Vec<(
+        cgar::render::mesh::Mesh,
+        glam::Mat4,
+        cgar::render::renderer::Material,
+    )>,
+    Vec<(
+        Vec<glam::Vec3>,
+        Vec<u32>,
+        Vec<usize>,
+        cgar::sim::anim::skinning::SkinWeights,
+    )>,
+);
+
+fn content(bytes: &[u8], name: &str) -> Result<Content, String> {
+    let doc = cgar::gltf::GltfDocument::from_slice(bytes, name).map_err(|e| e.to_string())?;
+    let meshes = cgar::render::loaders::load_gltf_document(&doc, name)
+        .map_err(|e| e.to_string())?
+        .into_iter()
+        .map(|m| (m.mesh, m.world_from_object, m.material))
+        .collect();
+    let skins = if doc.skins.is_empty() {
+        Vec::new()
+    } else {
+        cgar::sim::anim::gltf::GltfSkins::from_document(&doc, name)
+            .map_err(|e| e.to_string())?
+            .meshes
+            .into_iter()
+            .map(|m| (m.positions, m.indices, m.joints, m.weights))
+            .collect()
+    };
+    Ok((meshes, skins))
+}
+
+/// Every file the validator accepts holds its original's content, but for the field its
+/// mutation changed: the valid mutations add names, extras, a copyright or an unused node
+/// (nothing to load changes), set a valid material (the material may change, nothing else), or
+/// add an animation channel or interpolation cgar does not play (meshes and skins unchanged);
+/// the GLB is the box's own content.
+#[test]
+fn valid_mutations_keep_the_original_content() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/gltf-corpus");
+    let verdicts = verdicts(&dir).unwrap();
+    let read = |f: &str| std::fs::read(dir.join(f)).unwrap();
+    let mut compared = 0;
+    for v in verdicts.iter().filter(|v| v.errors.is_empty()) {
+        // NNN-<model>-<mutation>: the model's unchanged file is the original
+        let base = v.file.split('-').nth(1).unwrap_or("box");
+        let original = verdicts
+            .iter()
+            .find(|o| o.file.ends_with(&format!("-{base}-unchanged.gltf")))
+            .unwrap_or_else(|| panic!("{}: no unchanged {base}", v.file));
+        let (want_meshes, want_skins) = content(&read(&original.file), &original.file).unwrap();
+        let (got_meshes, got_skins) = content(&read(&v.file), &v.file).unwrap();
+        assert_eq!(got_meshes.len(), want_meshes.len(), "{}", v.file);
+        for (g, w) in got_meshes.iter().zip(&want_meshes) {
+            assert_eq!(g.0, w.0, "{}: geometry", v.file);
+            assert_eq!(g.1, w.1, "{}: placement", v.file);
+            if !v.file.contains("material-valid") {
+                assert_eq!(g.2, w.2, "{}: material", v.file);
+            }
+        }
+        assert_eq!(got_skins, want_skins, "{}: skins", v.file);
+        compared += 1;
+    }
+    assert!(compared >= 15, "{compared} valid files compared");
+}
