@@ -1,6 +1,7 @@
 //! The invariants every model the loaders accept must keep — finite positions, whole triangles
 //! with indices in range, one unit normal per vertex, finite transforms and colours; skins
-//! with one inverse bind per joint and joints that are nodes. Shared by the stable fuzzer
+//! with one inverse bind per joint and joints that are nodes, and per vertex a weight row of
+//! influences on the skin's joints, non-negative and summing to 1. Shared by the stable fuzzer
 //! (`tests/fuzz_loaders.rs`) and the cargo-fuzz targets (`fuzz/`), so both judge alike.
 //!
 //! Nothing here catches a panic: a panic below a loader is a crash for the fuzzers.
@@ -67,6 +68,31 @@ pub fn check_skins(path: &Path, skins: &GltfSkins) -> Result<(), String> {
                 "skinned mesh {k} of {} breaks an invariant",
                 path.display()
             ));
+        }
+        // per vertex: one weight row, at least one influence, each on one of the skin's joints
+        // with a finite non-negative weight, the row summing to 1
+        if m.weights.len() != m.positions.len() {
+            return Err(format!(
+                "skinned mesh {k} of {}: {} weight rows for {} vertices",
+                path.display(),
+                m.weights.len(),
+                m.positions.len()
+            ));
+        }
+        for v in 0..m.positions.len() {
+            let row: Vec<(usize, f32)> = m.weights.influences(v).collect();
+            let sum: f32 = row.iter().map(|x| x.1).sum();
+            let fine = !row.is_empty()
+                && row
+                    .iter()
+                    .all(|&(j, w)| j < m.joints.len() && w.is_finite() && w >= 0.0)
+                && (sum - 1.0).abs() < 1e-3;
+            if !fine {
+                return Err(format!(
+                    "skinned mesh {k} of {}: vertex {v} has the influences {row:?}",
+                    path.display()
+                ));
+            }
         }
     }
     Ok(())
