@@ -213,6 +213,12 @@ mod tests {
         // two foreground pixels (where b is not the background), one above the threshold
         assert_eq!((c.max, c.differing, c.foreground), (100, 1, 2));
         assert!((c.mean_foreground - 60.0).abs() < 1e-12);
+        // a difference of exactly the threshold does not count, one more does
+        let mut at = a.clone();
+        at.put_pixel(7, 7, Rgba([10 + tol.threshold, 10, 10, 255]));
+        assert_eq!(compare(&at, &a, &tol).unwrap().0.differing, 0);
+        at.put_pixel(7, 7, Rgba([11 + tol.threshold, 10, 10, 255]));
+        assert_eq!(compare(&at, &a, &tol).unwrap().0.differing, 1);
         assert!(compare(&a, &RgbaImage::new(3, 3), &tol).is_none());
         // the same difference inside an exact region fails, outside it does not count
         // (a mean limit that does not decide here: the two pixels average 60)
