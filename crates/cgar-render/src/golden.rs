@@ -139,12 +139,17 @@ pub fn compare(
     ))
 }
 
+/// Whether `UPDATE_GOLDEN`'s value asks for the goldens to be rewritten: exactly `1`.
+fn update_requested(value: Option<&str>) -> bool {
+    value == Some("1")
+}
+
 /// Compares `actual` with the golden `name`; see the module docs. Returns the statistics, or
 /// a message saying what failed and where the actual and diff images are.
 pub fn check(name: &str, actual: &RgbaImage, tol: Tolerance) -> Result<Comparison, String> {
     let dir = golden_dir();
     let golden = dir.join(format!("{name}.png"));
-    if std::env::var("UPDATE_GOLDEN").is_ok_and(|v| v == "1") {
+    if update_requested(std::env::var("UPDATE_GOLDEN").ok().as_deref()) {
         std::fs::create_dir_all(&dir).map_err(|e| e.to_string())?;
         actual.save(&golden).map_err(|e| e.to_string())?;
         return Ok(Comparison {
@@ -235,6 +240,51 @@ mod tests {
         assert!(c.within(&boxed([1, 0, 19, 20]), 400));
         assert_eq!(tol.max_pixels(1280 * 720), 460);
         assert_eq!(tol.max_pixels(100), 8);
+    }
+
+    /// `check` through a golden file of its own (named like a leftover, so that the golden
+    /// listing below skips it): an image with 100 pixels off in 1280×720 passes (limit 460),
+    /// one with 600 fails with a message naming it and leaves its actual and diff images; only
+    /// `UPDATE_GOLDEN=1` asks for a rewrite.
+    #[test]
+    fn check_passes_and_fails_through_the_golden_file() {
+        let name = format!("selftest-{}-actual", std::process::id());
+        let dir = golden_dir();
+        // a picture: a large foreground rectangle on the background, so that a few pixels off
+        // leave the mean small
+        let golden = RgbaImage::from_fn(1280, 720, |x, y| {
+            if (100..1100).contains(&x) && (50..650).contains(&y) {
+                Rgba([200, 120, 60, 255])
+            } else {
+                Rgba([20, 20, 20, 255])
+            }
+        });
+        golden.save(dir.join(format!("{name}.png"))).unwrap();
+        let off = |n: u32| {
+            let mut img = golden.clone();
+            for k in 0..n {
+                img.put_pixel(200 + k % 800, 100 + k / 800, Rgba([240, 120, 60, 255]));
+            }
+            img
+        };
+        let result = (
+            check(&name, &off(100), Tolerance::default()),
+            check(&name, &off(600), Tolerance::default()),
+        );
+        let leftovers = [
+            dir.join(format!("{name}-actual.png")),
+            dir.join(format!("{name}-diff.png")),
+        ];
+        let left = leftovers.iter().all(|p| p.exists());
+        for p in leftovers.iter().chain([&dir.join(format!("{name}.png"))]) {
+            let _ = std::fs::remove_file(p);
+        }
+        assert_eq!(result.0.unwrap().differing, 100);
+        let e = result.1.unwrap_err();
+        assert!(e.contains(&name) && e.contains("600 pixels differ"), "{e}");
+        assert!(left, "no actual and diff images after a failure");
+        assert!(update_requested(Some("1")));
+        assert!(!update_requested(Some("0")) && !update_requested(None));
     }
 
     /// The goldens of the repository, without the failure leftovers.
