@@ -38,7 +38,7 @@ struct Cli {
     screenshot: Option<String>,
     /// Draw N frames (at least 2) as fast as possible, then print frame-time statistics as
     /// JSON on stdout and exit.
-    #[arg(long, value_name = "N")]
+    #[arg(long, value_name = "N", conflicts_with_all = ["screenshot", "frames"])]
     bench_frames: Option<u64>,
     /// Write a printable sheet of marker ID (a 300 dpi PNG, the dictionary, id and side written
     /// under it) to --out and exit.
@@ -434,5 +434,24 @@ mod tests {
         }
         // the help lists each scene's presets
         assert!(scene_help().contains("matrices") && scene_help().contains("2.4"));
+    }
+
+    /// A timing run takes no screenshot and no frame count of its own: asking for both is an
+    /// error that names them (it used to drop --screenshot silently).
+    #[test]
+    fn bench_frames_conflicts_with_screenshot_and_frames() {
+        for other in [["--screenshot", "out.png"], ["--frames", "5"]] {
+            let e = <Cli as clap::Parser>::try_parse_from(
+                ["cgar-app", "--bench-frames", "10"]
+                    .into_iter()
+                    .chain(other),
+            )
+            .unwrap_err();
+            assert_eq!(e.kind(), clap::error::ErrorKind::ArgumentConflict);
+            assert!(e.to_string().contains(other[0]), "{e}");
+        }
+        assert!(
+            <Cli as clap::Parser>::try_parse_from(["cgar-app", "--bench-frames", "10"]).is_ok()
+        );
     }
 }

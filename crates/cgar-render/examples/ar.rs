@@ -80,7 +80,11 @@ fn run(cli: &Cli) -> Result<(), Box<dyn Error>> {
     let (mut found, mut corner_sq) = (0usize, 0.0);
     let (mut rot, mut trans, mut reproj) = (Vec::new(), Vec::new(), Vec::new());
     let mut last = None;
-    for _ in 0..views {
+    // progress on stderr (stdout holds the one JSON line): a line rewritten in a terminal, a
+    // line per tenth of the views in a log
+    let terminal = std::io::IsTerminal::is_terminal(&std::io::stderr());
+    let every = (views / 10).max(1);
+    for k in 0..views {
         let truth = scene.random_view(&mut rng, (0.3, 2.0), 60f64.to_radians())?;
         let frame = scene.render_camera_frame(&gpu, &renderer, &truth)?;
         if let Ok(t) = scene.track(&frame) {
@@ -91,6 +95,15 @@ fn run(cli: &Cli) -> Result<(), Box<dyn Error>> {
             trans.push(r.translation_error * 1e3);
             reproj.push(r.reprojection_rms);
             last = Some((frame, t.poses.best.pose));
+        }
+        let done = k + 1;
+        if terminal {
+            eprint!("\rview {done}/{views}, {found} detected");
+            if done == views {
+                eprintln!();
+            }
+        } else if done % every == 0 || done == views {
+            eprintln!("view {done}/{views}, {found} detected");
         }
     }
     println!(

@@ -266,6 +266,9 @@ pub fn skin_arm(
 /// an installed app needs no asset folder.
 const CESIUM_MAN: &[u8] = include_bytes!("../../assets/CesiumMan.gltf");
 
+/// The credit CC BY 4.0 asks for, shown wherever CesiumMan is drawn.
+pub const CESIUM_CREDIT: &str = "CesiumMan © Cesium, CC BY 4.0 (creativecommons.org/licenses/by/4.0), from Khronos' glTF samples";
+
 /// CesiumMan's skins: from `$CGAR_ASSETS/CesiumMan/CesiumMan.gltf` when `CGAR_ASSETS` is set,
 /// else the copy built into the app.
 fn cesium_skins() -> Result<GltfSkins, AppError> {
@@ -578,6 +581,7 @@ impl super::Scene for SkinningScene {
             ui.radio_value(&mut s.cesium_man, true, "CesiumMan (glTF)");
         });
         if s.cesium_man {
+            ui.small(CESIUM_CREDIT);
             ui.checkbox(&mut s.playing, "play");
             ui.add(egui::Slider::new(&mut self.time, 0.0..=2.0).text("time s"));
         } else {

@@ -902,7 +902,11 @@ impl super::SceneData for LiveArScene {
                 "~lag added".into(),
             ],
             // CesiumMan on the marker: twice the 0.05 m side tall
-            "cesium-man" => vec!["~CesiumMan: 0.100 m tall".into(), "markers = 1".into()],
+            "cesium-man" => vec![
+                "~CesiumMan: 0.100 m tall".into(),
+                "markers = 1".into(),
+                super::skinning::CESIUM_CREDIT.into(),
+            ],
             // calibration mode: K starts from fovx = 60°, f = 320 / tan 30° = 554.26 px, and
             // the board's views are being counted
             "calibrate" => vec![
@@ -1136,6 +1140,7 @@ impl super::Scene for LiveArScene {
                 self.cesium_time,
                 clip
             ));
+            ui.small(super::skinning::CESIUM_CREDIT);
         }
         ui.checkbox(&mut s.smoothing, "1€ filter");
         if s.smoothing {
