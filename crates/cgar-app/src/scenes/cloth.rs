@@ -274,9 +274,10 @@ impl ClothState {
     }
 
     /// One frame on the worker: collects a finished job (applying the edits made meanwhile)
-    /// and hands the cloth over for the next frame's steps.
+    /// and, when `send` (the scene is not paused), hands the cloth over for the next frame's
+    /// steps.
     #[cfg(not(target_arch = "wasm32"))]
-    pub fn step_on_worker(&mut self, s: &ClothSettings) {
+    pub fn step_on_worker(&mut self, s: &ClothSettings, send: bool) {
         if self.cloth.is_none() {
             let Some(w) = &self.worker else {
                 return;
@@ -312,7 +313,7 @@ impl ClothState {
                 }
             }
         }
-        if self.blew_up.is_some() {
+        if self.blew_up.is_some() || !send {
             return;
         }
         if self.worker.is_none() {
@@ -411,6 +412,8 @@ pub struct ClothScene {
     /// The cloth.
     pub state: Lazy<ClothState>,
     viewport: Viewport3d,
+    /// Pause and single step.
+    pub clock: super::Clock,
 }
 
 impl Default for ClothScene {
@@ -419,6 +422,7 @@ impl Default for ClothScene {
             settings: ClothSettings::default(),
             state: Lazy::Untried,
             viewport: Viewport3d::new(OrbitCamera::new(Vec3::new(3.2, -3.0, 1.5), 14.0, 0.5, 0.25)),
+            clock: super::Clock::default(),
         }
     }
 }
@@ -473,10 +477,11 @@ impl super::SceneData for ClothScene {
 
 impl super::Scene for ClothScene {
     fn animated(&self) -> bool {
-        true
+        self.clock.running()
     }
 
     fn update(&mut self, gfx: Option<&Gfx>, _dt: f32) {
+        let run = self.clock.tick();
         if self.state.get().is_some_and(|st| st.n != self.settings.n) {
             self.state = Lazy::Untried;
         }
@@ -484,9 +489,12 @@ impl super::Scene for ClothScene {
         if let Ok(st) = self.state.get_or_init(|| ClothState::new(s)) {
             // the browser has no threads: the frame's steps run here
             #[cfg(target_arch = "wasm32")]
-            st.step(s);
+            if run {
+                st.step(s);
+            }
+            // paused, a job under way still comes back, and no new one goes out
             #[cfg(not(target_arch = "wasm32"))]
-            st.step_on_worker(s);
+            st.step_on_worker(s, run);
             if let Some(gfx) = gfx {
                 st.upload(gfx);
             }
@@ -524,6 +532,7 @@ impl super::Scene for ClothScene {
                 .text("dt s"),
         );
         ui.add(egui::Slider::new(&mut s.substeps, 1..=32).text("steps / frame"));
+        self.clock.ui(ui);
         if ui.button("Reset cloth").clicked() {
             self.state = Lazy::Untried;
         }
@@ -751,12 +760,12 @@ mod tests {
         };
         let mut st = ClothState::new(&s).unwrap();
         let q = [0.35, -0.1, 0.4];
-        st.step_on_worker(&s);
+        st.step_on_worker(&s, true);
         st.drag_to(20, q);
         let mut arrived = 0;
         for _ in 0..5000 {
             let t = st.time;
-            st.step_on_worker(&s);
+            st.step_on_worker(&s, true);
             if st.time > t {
                 arrived += 1;
                 assert_eq!(st.positions[20], q, "after worker frame {arrived}");
@@ -771,7 +780,7 @@ mod tests {
         st.pending_drag = None;
         for _ in 0..5000 {
             let t = st.time;
-            st.step_on_worker(&s);
+            st.step_on_worker(&s, true);
             if st.time > t {
                 break;
             }
@@ -822,12 +831,12 @@ mod tests {
         };
         let mut st = ClothState::new(&s).unwrap();
         let t0 = st.time;
-        st.step_on_worker(&s);
+        st.step_on_worker(&s, true);
         assert!(st.cloth.is_none(), "the cloth went to the worker");
         // an edit while the worker runs is applied to its result
         st.set_corners_pinned(false).unwrap();
         for _ in 0..500 {
-            st.step_on_worker(&s);
+            st.step_on_worker(&s, true);
             if st.time > t0 {
                 break;
             }
@@ -841,7 +850,7 @@ mod tests {
         let mut frames = 0;
         for _ in 0..5000 {
             let before = st.time;
-            st.step_on_worker(&s);
+            st.step_on_worker(&s, true);
             if st.time > before {
                 frames += 1;
                 if frames == 10 {

@@ -39,8 +39,8 @@ pub struct DeformablesSettings {
     pub inspect: usize,
     /// x scale of the body when it is built (1 = at rest; the stretch preset's 1.1).
     pub stretch: f32,
-    /// Time stands still (the Step button advances one frame).
-    pub paused: bool,
+    /// Pause and single step.
+    pub clock: super::Clock,
 }
 
 /// The block's edge in m and its lowest point when it is built.
@@ -76,7 +76,7 @@ impl DeformablesSettings {
             // the middle of the bottom front row: it carries the weight above it
             inspect: 3 * 36 + 5,
             stretch: 1.0,
-            paused: false,
+            clock: super::Clock::default(),
         }
     }
 
@@ -86,7 +86,7 @@ impl DeformablesSettings {
         let mut s = Self::lecture();
         s.phyxel.gravity = Vec3::ZERO;
         s.stretch = 1.1;
-        s.paused = true;
+        s.clock.paused = true;
         s
     }
 
@@ -231,8 +231,6 @@ pub struct DeformablesScene {
     pub settings: DeformablesSettings,
     /// The body.
     pub state: Lazy<DeformablesState>,
-    /// One frame to take while paused.
-    step_once: bool,
 }
 
 impl super::SceneData for DeformablesScene {
@@ -293,10 +291,11 @@ impl super::SceneData for DeformablesScene {
 
 impl super::Scene for DeformablesScene {
     fn animated(&self) -> bool {
-        true
+        self.settings.clock.running()
     }
 
     fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, dt: f32) {
+        let run = self.settings.clock.tick();
         let s = &self.settings;
         if self
             .state
@@ -305,7 +304,6 @@ impl super::Scene for DeformablesScene {
         {
             self.state = Lazy::Untried;
         }
-        let run = !s.paused || std::mem::take(&mut self.step_once);
         if let Ok(st) = self.state.get_or_init(|| DeformablesState::new(s))
             && run
         {
@@ -359,15 +357,10 @@ impl super::Scene for DeformablesScene {
         }
         ui.add(egui::Slider::new(&mut s.poke, 0.0..=15.0).text("poke speed m/s"));
         ui.add(egui::Slider::new(&mut s.n, 2..=12).text("particles per side"));
-        ui.horizontal(|ui| {
-            ui.checkbox(&mut s.paused, "pause");
-            if ui.button("Step").clicked() {
-                self.step_once = true;
-            }
-            if ui.button("Reset").clicked() {
-                self.state = Lazy::Untried;
-            }
-        });
+        s.clock.ui(ui);
+        if ui.button("Reset").clicked() {
+            self.state = Lazy::Untried;
+        }
         ui.label("Click in the view to poke the body.");
         if let Some(e) = self.state.error() {
             super::error_label(ui, e);

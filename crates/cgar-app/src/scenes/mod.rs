@@ -552,6 +552,47 @@ pub fn dvec2_row(ui: &mut egui::Ui, label: &str, v: &mut glam::DVec2) {
     values_row(ui, label, [&mut v.x, &mut v.y], 0.05);
 }
 
+/// Pause and single step for a simulated scene: `pause` stops time, `Step` advances one frame.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Clock {
+    /// Time stands still.
+    pub paused: bool,
+    /// One frame to take while paused (the Step button).
+    step_once: bool,
+}
+
+impl Clock {
+    /// The pause checkbox and the Step button.
+    pub fn ui(&mut self, ui: &mut egui::Ui) {
+        ui.horizontal(|ui| {
+            ui.checkbox(&mut self.paused, "pause");
+            if ui
+                .add_enabled(self.paused, egui::Button::new("Step"))
+                .on_hover_text("advance one frame while paused")
+                .clicked()
+            {
+                self.step_once = true;
+            }
+        });
+    }
+
+    /// Whether this frame advances the simulation (taking a pending step).
+    pub fn tick(&mut self) -> bool {
+        !self.paused || std::mem::take(&mut self.step_once)
+    }
+
+    /// Whether frames must keep coming: running, or a step pending.
+    pub fn running(&self) -> bool {
+        !self.paused || self.step_once
+    }
+
+    /// What the Step button does, for tests without a UI.
+    #[cfg(test)]
+    pub fn step_for_test(&mut self) {
+        self.step_once = true;
+    }
+}
+
 /// A labelled row of drag values, moving `speed` per point dragged, shown to 3 decimals.
 pub fn values_row<'a, T: egui::emath::Numeric>(
     ui: &mut egui::Ui,

@@ -28,8 +28,8 @@ pub struct ParticlesSettings {
     pub emitter: Emitter,
     /// How the billboards blend (premultiplied by default: dense fire keeps its colour).
     pub blend: PointBlend,
-    /// Pause the simulation.
-    pub paused: bool,
+    /// Pause and single step.
+    pub clock: super::Clock,
     /// The time step Δt in s (one step per frame). Default 1/60.
     pub dt: f32,
 }
@@ -50,7 +50,7 @@ impl Default for ParticlesSettings {
                 ..fire::emitter(Vec3::ZERO)
             },
             blend: PointBlend::Premultiplied,
-            paused: false,
+            clock: super::Clock::default(),
             dt: super::FRAME_DT,
         }
     }
@@ -367,13 +367,14 @@ impl super::SceneData for ParticlesScene {
 
 impl super::Scene for ParticlesScene {
     fn animated(&self) -> bool {
-        !self.settings.paused
+        self.settings.clock.running()
     }
 
     fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, _dt: f32) {
+        let run = self.settings.clock.tick();
         let s = &self.settings;
         if let Ok(st) = self.state.get_or_init(|| ParticlesState::new(s)) {
-            if !s.paused {
+            if run {
                 // the scene's Δt, not the frame's: the integrator is what is being studied
                 st.step(s, s.dt);
             }
@@ -437,7 +438,7 @@ impl super::Scene for ParticlesScene {
             "Additive sprites add up to white where they are dense; premultiplied ones converge \
              to their own colour, so the core stays yellow and the tips red and smoky.",
         );
-        ui.checkbox(&mut s.paused, "pause");
+        s.clock.ui(ui);
         if ui.button("Reset particles").clicked() {
             self.state = Lazy::Untried;
         }

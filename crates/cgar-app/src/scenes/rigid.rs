@@ -93,6 +93,8 @@ pub struct RigidScene {
     /// The lecture's single body.
     pub single: SingleBody,
     built_from: RigidSettings,
+    /// Pause and single step of the box stack (the single body has its own run and step).
+    pub clock: super::Clock,
 }
 
 impl Default for RigidScene {
@@ -106,6 +108,7 @@ impl Default for RigidScene {
             error: None,
             mode: RigidMode::Contacts,
             single: SingleBody::default(),
+            clock: super::Clock::default(),
         }
     }
 }
@@ -191,7 +194,10 @@ impl super::SceneData for RigidScene {
 
 impl super::Scene for RigidScene {
     fn animated(&self) -> bool {
-        true
+        match self.mode {
+            RigidMode::SingleBody => self.single.running,
+            RigidMode::Contacts => self.clock.running(),
+        }
     }
 
     fn update(&mut self, _gfx: Option<&crate::gfx::Gfx>, dt: f32) {
@@ -202,7 +208,8 @@ impl super::Scene for RigidScene {
         if self.settings != self.built_from {
             self.reset();
         }
-        if self.error.is_none()
+        if self.clock.tick()
+            && self.error.is_none()
             && let Err(e) = self.world.step(dt as f64)
         {
             self.error = Some(e.into());
@@ -225,6 +232,7 @@ impl super::Scene for RigidScene {
         }
         let s = &mut self.settings;
         ui.label("Click a body to push it sideways at that point.");
+        self.clock.ui(ui);
         ui.add(egui::Slider::new(&mut s.boxes, 1..=12).text("boxes"));
         ui.add(egui::Slider::new(&mut s.restitution, 0.0..=1.0).text("restitution"));
         ui.add(egui::Slider::new(&mut s.friction, 0.0..=1.5).text("friction"));
@@ -299,6 +307,43 @@ impl super::Scene for RigidScene {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Paused, the stack stands still frame after frame; Step advances it by exactly one
+    /// frame (the state equals one unpaused frame's, bit for bit), then it stands still again.
+    #[test]
+    fn pause_and_step_hold_and_advance_time() {
+        use crate::scenes::Scene;
+        let bits = |s: &RigidScene| {
+            s.world
+                .bodies
+                .iter()
+                .flat_map(|b| [b.position.x, b.position.y, b.angle, b.velocity.y])
+                .map(f64::to_bits)
+                .collect::<Vec<_>>()
+        };
+        let mut running = RigidScene::default();
+        let mut paused = RigidScene::default();
+        paused.clock.paused = true;
+        let start = bits(&paused);
+        for _ in 0..5 {
+            paused.update(None, 1.0 / 60.0);
+        }
+        assert_eq!(bits(&paused), start, "time passed while paused");
+        assert!(!paused.animated());
+        running.update(None, 1.0 / 60.0);
+        paused.clock = crate::scenes::Clock {
+            paused: true,
+            ..Default::default()
+        };
+        // the Step button's effect, without a UI
+        paused.clock.step_for_test();
+        assert!(paused.animated(), "a pending step asks for a frame");
+        paused.update(None, 1.0 / 60.0);
+        assert_eq!(bits(&paused), bits(&running), "one step is one frame");
+        assert_ne!(bits(&paused), start);
+        paused.update(None, 1.0 / 60.0);
+        assert_eq!(bits(&paused), bits(&running), "and then it holds again");
+    }
 
     #[test]
     fn the_stack_settles_and_a_push_moves_a_box() {
