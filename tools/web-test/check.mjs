@@ -383,7 +383,9 @@ function pngDpi(bytes) {
  * from the top. */
 function findRail(png) {
   const { width: w, height: h, data } = png;
-  const x0 = Math.round(w * 0.78);
+  // from left of the panel's usual edge (a panel widened by its content starts further left);
+  // the 3D view's long flat runs are rejected below (no panel colour above and below them)
+  const x0 = Math.round(w * 0.62);
   for (let y = 40; y < h - 10; y++) {
     let run = 0, start = 0;
     for (let x = x0; x < w - 4; x++) {

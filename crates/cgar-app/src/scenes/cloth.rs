@@ -565,8 +565,9 @@ impl super::Scene for ClothScene {
             super::error_label(ui, format!("blew up: {e}"));
             ui.label("Lower dt or the stiffness, or pick the implicit integrator, then reset.");
         }
+        // (a horizontal row does not wrap: the label on a line of its own keeps the panel narrow)
+        ui.label("The spring from the last particle grabbed:");
         ui.horizontal(|ui| {
-            ui.label("spring from the last particle grabbed:");
             for (f, name) in [
                 (SpringFamily::Structural, "structural"),
                 (SpringFamily::Shear, "shear"),
