@@ -238,6 +238,21 @@ mod tests {
         let (c, _) = compare(&a, &b, &boxed([1, 0, 19, 20])).unwrap();
         assert_eq!(c.differing_in_region, 0);
         assert!(c.within(&boxed([1, 0, 19, 20]), 400));
+        // the region's edges: a pixel off at (7, 7) is in [7, 7, 1, 1] and [5, 5, 3, 3], not in
+        // [5, 5, 2, 2] (it ends before column and row 7) nor in [8, 8, 2, 2]
+        let mut one = a.clone();
+        one.put_pixel(7, 7, Rgba([60, 10, 10, 255]));
+        for (region, want) in [
+            ([7, 7, 1, 1], 1),
+            ([5, 5, 3, 3], 1),
+            ([5, 5, 2, 2], 0),
+            ([5, 7, 2, 1], 0),
+            ([8, 8, 2, 2], 0),
+            ([7, 8, 1, 2], 0),
+        ] {
+            let (c, _) = compare(&one, &a, &boxed(region)).unwrap();
+            assert_eq!(c.differing_in_region, want, "{region:?}");
+        }
         assert_eq!(tol.max_pixels(1280 * 720), 460);
         assert_eq!(tol.max_pixels(100), 8);
     }
