@@ -459,6 +459,20 @@ mod tests {
         (h, device)
     }
 
+    /// A primary click at `pos`: the pointer moves there, presses and releases, a frame each.
+    fn click_at(h: &mut Harness<'static, CgarApp>, pos: egui::Pos2) {
+        for pressed in [true, false] {
+            h.input_mut().events.push(egui::Event::PointerMoved(pos));
+            h.input_mut().events.push(egui::Event::PointerButton {
+                pos,
+                button: egui::PointerButton::Primary,
+                pressed,
+                modifiers: egui::Modifiers::NONE,
+            });
+            h.run_steps(1);
+        }
+    }
+
     fn harness(scene: &'static str) -> Harness<'static, CgarApp> {
         harness_with_device(scene).0
     }
@@ -741,16 +755,7 @@ mod tests {
         let mut picked = None;
         for dy in (0..120).step_by(8) {
             let pos = egui::pos2(570.0, 360.0 + dy as f32);
-            for pressed in [true, false] {
-                h.input_mut().events.push(egui::Event::PointerMoved(pos));
-                h.input_mut().events.push(egui::Event::PointerButton {
-                    pos,
-                    button: egui::PointerButton::Primary,
-                    pressed,
-                    modifiers: egui::Modifiers::NONE,
-                });
-                h.run_steps(1);
-            }
+            click_at(&mut h, pos);
             h.run_steps(1);
             let v = h
                 .state()
@@ -811,16 +816,7 @@ mod tests {
             let mut checked = 0;
             for (dx, dy) in [(0.0, 0.0), (-40.0, -30.0), (35.0, 20.0), (10.0, 45.0)] {
                 let pos = egui::pos2(570.5 + dx, 330.5 + dy);
-                for pressed in [true, false] {
-                    h.input_mut().events.push(egui::Event::PointerMoved(pos));
-                    h.input_mut().events.push(egui::Event::PointerButton {
-                        pos,
-                        button: egui::PointerButton::Primary,
-                        pressed,
-                        modifiers: egui::Modifiers::NONE,
-                    });
-                    h.run_steps(1);
-                }
+                click_at(&mut h, pos);
                 h.run_steps(2);
                 let probe = h
                     .state()

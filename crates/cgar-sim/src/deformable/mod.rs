@@ -18,6 +18,34 @@ pub mod shape_matching;
 pub use phyxel::{PhyxelBody, PhyxelParams, PhyxelSample, Plasticity};
 pub use shape_matching::{DeformableBody, ShapeMatchingParams, extract_rotation};
 
+/// The checks both bodies make of their particles: one positive, finite mass per rest
+/// position (`what` names the masses in the error), every rest position finite.
+pub(crate) fn check_particles(
+    rest: &[Vec3],
+    masses: &[f32],
+    what: &'static str,
+) -> crate::error::Result<()> {
+    use crate::error::SimError;
+    if masses.len() != rest.len() {
+        return Err(SimError::DimensionMismatch {
+            what,
+            expected: rest.len(),
+            found: masses.len(),
+        });
+    }
+    for m in masses {
+        crate::error::positive("mass", *m as f64)?;
+    }
+    if rest.iter().any(|p| !p.is_finite()) {
+        return Err(SimError::InvalidParameter {
+            name: "rest positions",
+            value: f64::NAN,
+            reason: "must be finite",
+        });
+    }
+    Ok(())
+}
+
 /// The outer product a bᵀ.
 pub(crate) fn outer(a: Vec3, b: Vec3) -> Mat3 {
     Mat3::from_cols(a * b.x, a * b.y, a * b.z)

@@ -218,23 +218,7 @@ impl PhyxelBody {
     pub fn new(rest: Vec<Vec3>, masses: Vec<f32>, h: f32, params: PhyxelParams) -> Result<Self> {
         params.validate()?;
         positive("support radius", h as f64)?;
-        if masses.len() != rest.len() {
-            return Err(SimError::DimensionMismatch {
-                what: "phyxel masses",
-                expected: rest.len(),
-                found: masses.len(),
-            });
-        }
-        for m in &masses {
-            positive("mass", *m as f64)?;
-        }
-        if rest.iter().any(|p| !p.is_finite()) {
-            return Err(SimError::InvalidParameter {
-                name: "rest positions",
-                value: f64::NAN,
-                reason: "must be finite",
-            });
-        }
+        super::check_particles(&rest, &masses, "phyxel masses")?;
         let n = rest.len();
         // the neighbourhoods, by brute force once (the rest shape never changes)
         let mut within: Vec<Vec<(usize, f32)>> = vec![Vec::new(); n];

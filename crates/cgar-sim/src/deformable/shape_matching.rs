@@ -126,23 +126,7 @@ impl DeformableBody {
                 reason: "shape matching in 3D needs at least 4 particles",
             });
         }
-        if masses.len() != rest.len() {
-            return Err(SimError::DimensionMismatch {
-                what: "deformable masses",
-                expected: rest.len(),
-                found: masses.len(),
-            });
-        }
-        for m in &masses {
-            positive("mass", *m as f64)?;
-        }
-        if rest.iter().any(|p| !p.is_finite()) {
-            return Err(SimError::InvalidParameter {
-                name: "rest positions",
-                value: f64::NAN,
-                reason: "must be finite",
-            });
-        }
+        super::check_particles(&rest, &masses, "deformable masses")?;
         let total: f32 = masses.iter().sum();
         let cm = rest.iter().zip(&masses).map(|(p, m)| *p * *m).sum::<Vec3>() / total;
         let rest_offsets: Vec<Vec3> = rest.iter().map(|p| *p - cm).collect();
