@@ -46,6 +46,19 @@ pub(crate) fn check_particles(
     Ok(())
 }
 
+/// The points (i, j, k)·`step` of a `counts[0]`×`counts[1]`×`counts[2]` lattice, k fastest.
+pub(crate) fn lattice(counts: [usize; 3], step: f32) -> Vec<Vec3> {
+    let mut out = Vec::with_capacity(counts.iter().product());
+    for i in 0..counts[0] {
+        for j in 0..counts[1] {
+            for k in 0..counts[2] {
+                out.push(Vec3::new(i as f32, j as f32, k as f32) * step);
+            }
+        }
+    }
+    out
+}
+
 /// The outer product a bᵀ.
 pub(crate) fn outer(a: Vec3, b: Vec3) -> Mat3 {
     Mat3::from_cols(a * b.x, a * b.y, a * b.z)

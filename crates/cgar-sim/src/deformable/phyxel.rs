@@ -303,14 +303,10 @@ impl PhyxelBody {
         }
         positive("spacing", spacing as f64)?;
         positive("density", density as f64)?;
-        let mut rest = Vec::with_capacity(counts.iter().product());
-        for i in 0..counts[0] {
-            for j in 0..counts[1] {
-                for k in 0..counts[2] {
-                    rest.push(min_corner + Vec3::new(i as f32, j as f32, k as f32) * spacing);
-                }
-            }
-        }
+        let rest: Vec<Vec3> = super::lattice(counts, spacing)
+            .into_iter()
+            .map(|p| min_corner + p)
+            .collect();
         let mass = density * spacing.powi(3);
         let count = rest.len();
         Self::new(rest, vec![mass; count], 2.0 * spacing, params)

@@ -171,18 +171,10 @@ impl DeformableBody {
         positive("size", size as f64)?;
         positive("mass", mass as f64)?;
         let step = size / (n - 1) as f32;
-        let mut pts = Vec::with_capacity(n * n * n);
-        for i in 0..n {
-            for j in 0..n {
-                for k in 0..n {
-                    pts.push(
-                        center
-                            + (Vec3::new(i as f32, j as f32, k as f32) * step
-                                - Vec3::splat(size * 0.5)),
-                    );
-                }
-            }
-        }
+        let pts: Vec<Vec3> = super::lattice([n; 3], step)
+            .into_iter()
+            .map(|p| center + (p - Vec3::splat(size * 0.5)))
+            .collect();
         let m = mass / pts.len() as f32;
         let count = pts.len();
         Self::new(pts, vec![m; count], params)

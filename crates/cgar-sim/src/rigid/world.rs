@@ -486,32 +486,32 @@ mod tests {
         assert!((max_up - 3.5).abs() < 0.6, "rebound speed {max_up}");
     }
 
+    /// How far a unit box slides in `seconds` on a long slope of `theta` rad, both surfaces with
+    /// friction `mu`, released touching it (at 60 steps/s).
+    fn slide_on_slope(theta: f64, mu: f64, seconds: f64) -> f64 {
+        let mut w = World2d::new(WorldParams::default());
+        let mut g = ground();
+        g.position = DVec2::ZERO;
+        g.angle = theta;
+        g.friction = mu;
+        w.add(g);
+        let up = DVec2::from_angle(theta).rotate(DVec2::Y);
+        let mut b = boxy(0.0, 0.0);
+        b.position = up * 1.0;
+        b.angle = theta;
+        b.friction = mu;
+        let i = w.add(b);
+        for _ in 0..(seconds * 60.0) as usize {
+            w.step(1.0 / 60.0).unwrap();
+        }
+        (w.bodies[i].position - up).length()
+    }
+
     #[test]
     fn friction_holds_a_box_on_a_gentle_slope_and_not_on_ice() {
+        // tan 0.2 ≈ 0.2 < 0.6
         for (mu, should_slide) in [(0.6, false), (0.0, true)] {
-            let mut w = World2d::new(WorldParams::default());
-            let slope = 0.2f64; // rad, tan 0.2 ≈ 0.2 < 0.6
-            let mut g = RigidBody2d::fixed(
-                Shape::Rectangle {
-                    width: 40.0,
-                    height: 1.0,
-                },
-                DVec2::ZERO,
-            )
-            .unwrap();
-            g.angle = slope;
-            g.friction = mu;
-            w.add(g);
-            let up = DVec2::from_angle(slope).rotate(DVec2::Y);
-            let mut b = boxy(0.0, 0.0);
-            b.position = up * 1.0;
-            b.angle = slope;
-            b.friction = mu;
-            let i = w.add(b);
-            for _ in 0..120 {
-                w.step(1.0 / 60.0).unwrap();
-            }
-            let moved = (w.bodies[i].position - up).length();
+            let moved = slide_on_slope(0.2, mu, 2.0);
             assert_eq!(moved > 0.5, should_slide, "mu {mu}: moved {moved}");
         }
     }
@@ -524,32 +524,14 @@ mod tests {
     #[test]
     fn friction_at_its_threshold_by_hand() {
         let theta = 0.3f64;
-        let slide = |mu: f64, seconds: f64| {
-            let mut w = World2d::new(WorldParams::default());
-            let mut g = ground();
-            g.position = DVec2::ZERO;
-            g.angle = theta;
-            g.friction = mu;
-            w.add(g);
-            let up = DVec2::from_angle(theta).rotate(DVec2::Y);
-            let mut b = boxy(0.0, 0.0);
-            b.position = up * 1.0;
-            b.angle = theta;
-            b.friction = mu;
-            let i = w.add(b);
-            for _ in 0..(seconds * 60.0) as usize {
-                w.step(1.0 / 60.0).unwrap();
-            }
-            (w.bodies[i].position - up).length()
-        };
         // (settling onto the slope and the solver's creep: 2.3 cm here)
-        let held = slide(0.32, 3.0);
+        let held = slide_on_slope(theta, 0.32, 3.0);
         assert!(held < 0.04, "μ above tan θ: moved {held} m");
-        let slid = slide(0.30, 3.0);
+        let slid = slide_on_slope(theta, 0.30, 3.0);
         assert!(slid > 0.2, "μ below tan θ: moved only {slid} m");
         let a = 9.81 * (theta.sin() - 0.1 * theta.cos());
         let want = 0.5 * a;
-        let moved = slide(0.1, 1.0);
+        let moved = slide_on_slope(theta, 0.1, 1.0);
         assert!(
             (moved - want).abs() < 0.05 * want,
             "μ = 0.1: moved {moved} m, ½at² = {want}"
