@@ -151,7 +151,7 @@ impl DeformablesState {
     }
 
     /// Takes the settings' parameters and advances by `dt`: shape matching in four sub-steps,
-    /// phyxels in as many as the stability bound asks (at most [`MAX_SUBSTEPS`]).
+    /// phyxels in as many as the stability bound asks (at most `MAX_SUBSTEPS`).
     pub fn step(&mut self, s: &DeformablesSettings, dt: f32) {
         let result = match &mut self.body {
             Body::Phyxels(b) => {
