@@ -16,16 +16,20 @@
 //!   Blinn-Phong meshes, textures, lines and billboards, a scene graph, OBJ/glTF loaders, BVH
 //!   picking, the AR loop — on a GPU or, headless, on Mesa's lavapipe. It brings wgpu, and with
 //!   it most of the dependency tree.
-//! - [`gltf`] (`cgar-gltf`, with either): one checked glTF 2.0 reader — a `.gltf`/`.glb` file
+//! - [`gltf`] (`cgar-gltf`, feature **`gltf`**, on by default and always with `render`): one
+//!   checked glTF 2.0 reader — a `.gltf`/`.glb` file
 //!   into plain data (nodes, meshes, materials, images, skins, clips), every index and byte
 //!   range checked before the gltf crate reads, so malformed files are errors, never panics.
 //! - [`glam`]: the vector library all three speak, at the version they use.
 //!
-//! For the mathematics alone (a few crates instead of the renderer's hundred):
+//! For the mathematics alone (nine crates, cgar's own included, instead of the renderer's
+//! hundred), or with the simulation but neither glTF nor threads:
 //!
 //! ```toml
 //! cgar = { version = "0.1", default-features = false }
+//! cgar = { version = "0.1", default-features = false, features = ["sim"] }
 //! ```
+//!
 //!
 //! ```
 //! use cgar::glam::{DMat4, DVec3};
@@ -41,7 +45,9 @@
 //! `examples/first_program.rs` (`cargo run --release --example first_program`) uses all three:
 //! it traces the lecture camera, renders and picks a textured model headless, drops a cloth,
 //! solves IK, runs a fire and estimates a pose by PnP.
-
+//!
+//! ## Features
+#![doc = document_features::document_features!()]
 #![warn(missing_docs)]
 
 #[cfg(feature = "gltf")]
@@ -54,11 +60,11 @@ pub use cgar_render as render;
 pub use cgar_sim as sim;
 
 /// The READMEs' examples (the crate's and the repository's), run as doc tests so that they
-/// stay true.
-#[cfg(doctest)]
+/// stay true (they use every part, so only with the default features).
+#[cfg(all(doctest, feature = "sim", feature = "render"))]
 #[doc = include_str!("../crates/README-cgar.md")]
 struct ReadmeDoctests;
 
-#[cfg(doctest)]
+#[cfg(all(doctest, feature = "sim", feature = "render"))]
 #[doc = include_str!("../README.md")]
 struct RepositoryReadmeDoctests;

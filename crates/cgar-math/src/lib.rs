@@ -1,10 +1,13 @@
-//! # cgar-math — the mathematics of *Computergrafik für Augmented Reality*
+// The README is the front page (on docs.rs too); its example runs as a doc test.
+#![doc = include_str!("../README.md")]
+//!
+//! ## The crate in detail
 //!
 //! Vectors, matrices, homogeneous transforms, coordinate systems, the camera pipeline,
 //! geometry, curves and tracking, built on [glam] and following the lecture notes
 //! (`Skript` sections are cited on every formula).
 //!
-//! ## Conventions (stated once, tested in `conventions` below)
+//! ### Conventions (stated once, tested in `conventions` below)
 //!
 //! - **Right-handed world**: x × y = z.
 //! - **Column vectors**: a matrix acts as `M * v`; a chain `A * B * v` applies B first.
@@ -38,7 +41,7 @@
 //!   behind the camera, parallel lines and NaN/∞ inputs give a [`MathError`]. No function
 //!   returns NaN silently.
 //!
-//! ## Where the library goes beyond the lecture
+//! ### Where the library goes beyond the lecture
 //!
 //! The lecture's formulas are reproduced exactly (with the decisions of [`lecture_notes`]); in
 //! addition the crate offers the GPU camera pipeline, general n×n inverses by Gauss–Jordan,
@@ -106,8 +109,3 @@ mod conventions {
         assert_eq!(homogeneous.z_axis, glam::Vec3::Z);
     }
 }
-
-/// The README's examples, run as doc tests so that they stay true.
-#[cfg(doctest)]
-#[doc = include_str!("../README.md")]
-struct ReadmeDoctests;

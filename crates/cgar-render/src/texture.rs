@@ -10,6 +10,14 @@ use crate::error::{RenderError, Result};
 use crate::gpu::Gpu;
 
 /// A texture filter mode.
+///
+/// What each one does to a 64×64 checker (8-texel squares) on a plane that runs to the
+/// horizon, 192×128 pixels on lavapipe — the renderer's golden images, embedded here
+/// byte for byte (a test keeps them equal to `assets/golden/plane-*.png`): nearest and
+/// bilinear alias into moiré where a pixel covers many texels, trilinear averages the distance
+/// to grey, anisotropic keeps the squares further out.
+///
+#[doc = include_str!("texture_filters.md")]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
 pub enum Filter {
     /// The nearest texel of the base level.
@@ -202,6 +210,72 @@ impl GpuTexture {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Standard base64 (RFC 4648, with padding) for the data URIs of the filter docs.
+    fn base64(bytes: &[u8]) -> String {
+        const ABC: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+        let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+        for chunk in bytes.chunks(3) {
+            let b = [
+                chunk[0],
+                *chunk.get(1).unwrap_or(&0),
+                *chunk.get(2).unwrap_or(&0),
+            ];
+            let n = u32::from(b[0]) << 16 | u32::from(b[1]) << 8 | u32::from(b[2]);
+            for i in 0..4 {
+                if i <= chunk.len() {
+                    out.push(ABC[(n >> (18 - 6 * i) & 63) as usize] as char);
+                } else {
+                    out.push('=');
+                }
+            }
+        }
+        out
+    }
+
+    #[test]
+    fn base64_matches_rfc_4648_test_vectors() {
+        // RFC 4648, section 10
+        for (plain, coded) in [
+            ("", ""),
+            ("f", "Zg=="),
+            ("fo", "Zm8="),
+            ("foo", "Zm9v"),
+            ("foob", "Zm9vYg=="),
+            ("fooba", "Zm9vYmE="),
+            ("foobar", "Zm9vYmFy"),
+        ] {
+            assert_eq!(base64(plain.as_bytes()), coded);
+        }
+    }
+
+    /// The filter docs embed the four golden images; regenerated with `UPDATE_GOLDEN=1` like
+    /// the goldens themselves.
+    #[test]
+    fn filter_docs_embed_the_current_golden_images() {
+        let mut md =
+            String::from("| nearest | bilinear | trilinear | anisotropic |\n|---|---|---|---|\n|");
+        for name in [
+            "plane-nearest",
+            "plane-bilinear",
+            "plane-trilinear",
+            "plane-anisotropic",
+        ] {
+            let png = std::fs::read(crate::golden::golden_dir().join(format!("{name}.png")))
+                .unwrap_or_else(|e| panic!("{name}: {e}"));
+            md += &format!(" ![{name}](data:image/png;base64,{}) |", base64(&png));
+        }
+        md.push('\n');
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("src/texture_filters.md");
+        if std::env::var_os("UPDATE_GOLDEN").is_some() {
+            std::fs::write(&path, &md).unwrap();
+        }
+        let on_disk = std::fs::read_to_string(&path).unwrap_or_default();
+        assert!(
+            on_disk == md,
+            "src/texture_filters.md is not the current goldens: rerun with UPDATE_GOLDEN=1"
+        );
+    }
 
     #[test]
     fn mip_chain_halves_to_one_texel_and_averages() {

@@ -38,6 +38,7 @@ pub enum SimError {
     },
     /// A glTF file that could not be read, breaks the specification, or lacks what skinning
     /// needs; the loader's own error is the [`source`](std::error::Error::source).
+    #[cfg(feature = "gltf")]
     #[error("reading glTF: {0}")]
     Gltf(#[from] cgar_gltf::GltfError),
     /// A mathematical error from `cgar-math`.

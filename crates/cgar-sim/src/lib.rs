@@ -1,4 +1,7 @@
-//! # cgar-sim — simulation and animation for cgar (Skript ch. 8)
+// The README is the front page (on docs.rs too); its example runs as a doc test.
+#![doc = include_str!("../README.md")]
+//!
+//! ## The crate in detail (Skript ch. 6 and 8)
 //!
 //! - [`integrator`]: explicit Euler exactly in the lecture's order, symplectic Euler, velocity
 //!   Verlet and RK4 over one [`integrator::SecondOrderSystem`] trait (8.1.2, 8.1.3);
@@ -19,7 +22,7 @@
 //! State is plain data (slices of positions and velocities) that the renderer reads; the crate
 //! knows nothing of GPUs. Every simulation is deterministic for equal inputs.
 //!
-//! ## Precision (the one rule)
+//! ### Precision (the one rule)
 //!
 //! - **`f32` where the result is drawn every frame and errors do not accumulate past a
 //!   frame's use**: particles and fire, deformables (phyxels and shape matching), skeletons,
@@ -50,8 +53,3 @@ pub mod rigid;
 
 pub use cgar_math as math;
 pub use error::{Result, SimError};
-
-/// The README's examples, run as doc tests so that they stay true.
-#[cfg(doctest)]
-#[doc = include_str!("../README.md")]
-struct ReadmeDoctests;

@@ -3,6 +3,7 @@
 //! kinematics by the lecture's gradient descent, CCD, FABRIK and damped least squares
 //! ([`ik`]).
 
+#[cfg(feature = "gltf")]
 pub mod gltf;
 pub mod ik;
 pub mod skeleton;
