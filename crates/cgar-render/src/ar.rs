@@ -30,6 +30,8 @@ use crate::texture::{Filter, GpuTexture};
 
 /// The synthetic AR set-up.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ArParams {
     /// Frame width in pixels. Default 640.
     pub width: u32,

@@ -33,6 +33,7 @@ use crate::color::srgb_from_linear;
 
 /// Where the lit shader evaluates the lighting (a frame's [`crate::renderer::Frame::shading`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ShadingModel {
     /// Per pixel, with the interpolated normal (Phong shading). The default.
     #[default]

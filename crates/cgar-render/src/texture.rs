@@ -19,6 +19,7 @@ use crate::gpu::Gpu;
 ///
 #[doc = include_str!("texture_filters.md")]
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Filter {
     /// The nearest texel of the base level.
     Nearest,

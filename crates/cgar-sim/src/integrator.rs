@@ -29,6 +29,7 @@ pub trait SecondOrderSystem<S: Real> {
 
 /// The explicit integration schemes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Integrator {
     /// The lecture's explicit Euler (position with the old velocity first).
     ExplicitEuler,

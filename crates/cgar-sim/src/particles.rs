@@ -34,6 +34,8 @@ use crate::integrator::{self, Integrator, Scratch, SecondOrderSystem};
 
 /// External forces on every particle (Skript 8.1.1).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Forces {
     /// Gravitational acceleration g in m/s²; the force is m·g. Default (0, −9.81, 0).
     pub gravity: Vec3,
@@ -78,6 +80,8 @@ impl Forces {
 
 /// Where and how particles are born.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Emitter {
     /// Particles per second. Default 100.
     pub rate: f32,
@@ -152,6 +156,8 @@ impl Emitter {
 
 /// Parameters of a particle system.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ParticleParams {
     /// Forces. Default [`Forces::default`].
     pub forces: Forces,

@@ -21,6 +21,8 @@ use crate::matrix::CheckedInverse;
 
 /// Camera parameters in the GPU convention.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct GpuCamera {
     /// Eye position in world coordinates. Default (0, 0, 3).
     pub eye: Vec3,

@@ -7,6 +7,8 @@ use crate::error::{MathError, Result};
 /// K = ((f, 0, 0, w/2), (0, f, 0, h/2)) maps an image-plane point (x', y', z₀ = 1, 1) to
 /// pixels with the origin at the lower left (Skript 3.2.4). Square pixels: f = f_x = f_y.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Intrinsics {
     /// Width w in pixels.
     pub width: u32,

@@ -15,6 +15,8 @@ use crate::error::{MathError, Result};
 
 /// Parameters of [`detect_markers`].
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct DetectorParams {
     /// Half-widths of the adaptive-threshold windows, pixels; each is one detection pass.
     /// Default `[6, 16, 48]`.

@@ -32,6 +32,8 @@ pub const LECTURE_FROM_VISION: DMat3 = DMat3::from_cols(
 /// Pinhole intrinsics K = ((f_x, 0, c_x), (0, f_y, c_y), (0, 0, 1)) in pixels, no skew, no
 /// distortion.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Pinhole {
     /// Focal length along x, pixels (> 0).
     pub fx: f64,

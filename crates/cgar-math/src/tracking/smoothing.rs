@@ -18,6 +18,8 @@ use crate::error::{MathError, Result};
 
 /// Parameters of the 1€ filter.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct OneEuroParams {
     /// Cutoff frequency at rest, Hz: lower smooths more and lags more. Default 1.0.
     pub min_cutoff: f64,

@@ -85,6 +85,8 @@ pub const MAX_POINT_LIGHTS: usize = 4;
 /// (1 − (d/r)⁴)² window of physically based renderers), Blinn-Phong like the directional
 /// light — beyond the lecture's single light.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct PointLight {
     /// World position, m.
     pub position: Vec3,
@@ -123,6 +125,8 @@ const _: () = assert!(core::mem::size_of::<ObjectUniform>() == 160);
 
 /// A directional light.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct DirectionalLight {
     /// The direction the light travels, world space. Default (−0.4, −1, −0.6).
     pub direction: Vec3,
@@ -144,6 +148,8 @@ impl Default for DirectionalLight {
 
 /// Blinn-Phong material parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Material {
     /// Linear RGBA base colour. Default light grey.
     pub base_color: Vec4,

@@ -61,6 +61,7 @@ pub(crate) const OFFSETS: [(usize, isize, SpringFamily); 6] = [
 
 /// Which scheme advances the cloth.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ClothIntegrator {
     /// The lecture's explicit Euler: positions with the old velocities.
     ExplicitEuler,
@@ -74,6 +75,8 @@ pub enum ClothIntegrator {
 
 /// A sphere obstacle.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Sphere<S> {
     /// Centre in m.
     pub center: [S; 3],
@@ -83,6 +86,8 @@ pub struct Sphere<S> {
 
 /// Cloth parameters; all may change between steps (the app's sliders).
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ClothParams<S> {
     /// Structural stiffness k in N/m. Default 1000.
     pub k_structural: S,

@@ -35,6 +35,8 @@ use crate::error::{Result, SimError, non_negative, positive};
 /// Plastic flow of [MKN⁺04] §5: where the elastic strain's Frobenius norm exceeds
 /// `yield_strain`, the plastic strain creeps towards it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Plasticity {
     /// c_yield: the elastic strain (Frobenius norm, dimensionless) above which the body flows.
     /// Default 0.05.
@@ -58,6 +60,8 @@ impl Default for Plasticity {
 
 /// Parameters of a [`PhyxelBody`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct PhyxelParams {
     /// Young's modulus E in Pa. Default 50 000 (a soft rubber).
     pub young_modulus: f32,

@@ -19,6 +19,8 @@ use crate::error::{Result, SimError, non_negative, positive};
 
 /// Shape-matching parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct ShapeMatchingParams {
     /// Stiffness α ∈ [0, 1]: the fraction of the way to the goal per step. Default 0.5.
     pub stiffness: f32,

@@ -19,6 +19,8 @@ use crate::error::{Result, SimError, non_negative, positive};
 
 /// Solver parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct WorldParams {
     /// Gravitational acceleration in m/s². Default (0, −9.81).
     pub gravity: DVec2,

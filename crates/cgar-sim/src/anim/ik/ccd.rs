@@ -7,6 +7,8 @@ use crate::error::{Result, SimError};
 
 /// Parameters of [`ccd`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct CcdParams {
     /// Largest turn of one joint in one sweep, in rad (three.js' `CCDIKSolver` calls it
     /// `maxAngle`). Default 0.5. The paper turns each joint fully (`f64::INFINITY`): from a

@@ -7,6 +7,8 @@ use crate::error::Result;
 
 /// Parameters of [`damped_least_squares`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct DampedLeastSquaresParams {
     /// The starting damping λ in m (the units of the end-effector error; positive). Default
     /// 0.05, which suits chains of about 1 m reach (the benches', the app's and the peers'

@@ -33,6 +33,8 @@ fn two_link_fixed_point(p: &mut [DVec3], d: &[f64], target: DVec3) -> bool {
 
 /// Parameters of [`fabrik`].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct FabrikParams {
     /// Plain passes or Anderson-accelerated ones. Default [`Acceleration::Anderson`].
     pub acceleration: Acceleration,

@@ -7,6 +7,7 @@ use crate::error::Result;
 
 /// How the step size s of δ ← δ − s ∇ε is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StepRule {
     /// The lecture's constant s (with the halving safeguard of
     /// [`GradientDescentParams::halve_on_increase`]). The default.
@@ -23,6 +24,8 @@ pub enum StepRule {
 
 /// Parameters of the lecture's gradient descent.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct GradientDescentParams {
     /// Step size s. Default 0.1.
     pub step: f64,

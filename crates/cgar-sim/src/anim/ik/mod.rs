@@ -251,6 +251,7 @@ impl Chain {
 
 /// How the fixed-point solvers ([`ccd`], [`fabrik`]) iterate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Acceleration {
     /// The published iteration: one sweep (CCD) or backward + forward pass (FABRIK) after
     /// the other.
@@ -373,6 +374,8 @@ impl Dot for DVec3 {
 
 /// The stopping rule every solver's parameters carry in `stop`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct IkStop {
     /// The target counts as reached within this distance in m. Default 1e-6.
     pub tolerance: f64,
