@@ -44,6 +44,42 @@ fn world_polygon(b: &RigidBody2d) -> Option<WorldPolygon> {
     })
 }
 
+/// The broad phase: every pair (i < j) of bodies whose axis-aligned boxes (around the same
+/// world vertices [`collide`] uses, grown by 1 nm against rounding) overlap, with not both
+/// static, sorted as a double loop over (i, j) would visit them — so a step sees the same
+/// pairs in the same order as the O(n²) loop, only without the pairs that cannot touch
+/// (sort and sweep along x, then the y test).
+pub(crate) fn candidate_pairs(bodies: &[RigidBody2d]) -> Vec<(usize, usize)> {
+    const GROW: f64 = 1e-9;
+    let mut boxes: Vec<(usize, DVec2, DVec2)> = bodies
+        .iter()
+        .enumerate()
+        .filter_map(|(i, b)| {
+            let p = world_polygon(b)?;
+            let (lo, hi) = p.vertices.iter().fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(lo, hi), v| (lo.min(*v), hi.max(*v)),
+            );
+            Some((i, lo - GROW, hi + GROW))
+        })
+        .collect();
+    boxes.sort_by(|a, b| a.1.x.total_cmp(&b.1.x).then(a.0.cmp(&b.0)));
+    let mut pairs = Vec::new();
+    for (k, (i, lo, hi)) in boxes.iter().enumerate() {
+        for (j, lo2, hi2) in &boxes[k + 1..] {
+            if lo2.x > hi.x {
+                break;
+            }
+            if lo2.y <= hi.y && lo.y <= hi2.y && !(bodies[*i].is_static() && bodies[*j].is_static())
+            {
+                pairs.push(((*i).min(*j), (*i).max(*j)));
+            }
+        }
+    }
+    pairs.sort_unstable();
+    pairs
+}
+
 /// The edge of `a` along which `b` is separated most, and that separation.
 fn max_separation(a: &WorldPolygon, b: &WorldPolygon) -> (usize, f64) {
     let mut best = (0, f64::NEG_INFINITY);
@@ -142,6 +178,59 @@ pub fn collide(a: &RigidBody2d, b: &RigidBody2d) -> Option<Manifold> {
 mod tests {
     use super::*;
     use crate::rigid::Shape;
+
+    /// The broad phase against the brute force it replaces: on random piles of boxes (some
+    /// touching, some overlapping, some apart, a static floor), every pair `collide` finds is
+    /// a candidate, and the candidates come in the double loop's order.
+    #[test]
+    fn broad_phase_keeps_every_colliding_pair_in_loop_order() {
+        let mut rng = cgar_math::random::SplitMix64::new(11);
+        for _ in 0..40 {
+            let mut bodies = vec![
+                RigidBody2d::fixed(
+                    Shape::Rectangle {
+                        width: 8.0,
+                        height: 0.2,
+                    },
+                    DVec2::ZERO,
+                )
+                .unwrap(),
+            ];
+            for _ in 0..30 {
+                let (w, h) = (rng.range_f64(0.2, 1.0), rng.range_f64(0.2, 1.0));
+                let at = DVec2::new(rng.range_f64(-3.0, 3.0), rng.range_f64(0.0, 3.0));
+                bodies.push(
+                    RigidBody2d::new(
+                        Shape::Rectangle {
+                            width: w,
+                            height: h,
+                        },
+                        1.0,
+                    )
+                    .unwrap()
+                    .at(at, rng.range_f64(-3.2, 3.2)),
+                );
+            }
+            let pairs = candidate_pairs(&bodies);
+            let mut sorted = pairs.clone();
+            sorted.sort_unstable();
+            sorted.dedup();
+            assert_eq!(pairs, sorted, "sorted, no pair twice");
+            let mut colliding = 0;
+            for i in 0..bodies.len() {
+                for j in i + 1..bodies.len() {
+                    if collide(&bodies[i], &bodies[j]).is_some() {
+                        colliding += 1;
+                        assert!(
+                            pairs.contains(&(i, j)),
+                            "({i}, {j}) collides but is no candidate"
+                        );
+                    }
+                }
+            }
+            assert!(colliding > 0 && pairs.len() < bodies.len() * (bodies.len() - 1) / 2);
+        }
+    }
 
     fn square(at: DVec2, angle: f64) -> RigidBody2d {
         RigidBody2d::new(

@@ -14,7 +14,7 @@ use std::collections::BTreeMap;
 use glam::DVec2;
 
 use super::RigidBody2d;
-use super::collision::{Manifold, collide};
+use super::collision::{Manifold, candidate_pairs, collide};
 use crate::error::{Result, SimError, non_negative, positive};
 
 /// Solver parameters.
@@ -225,9 +225,9 @@ impl World2d {
         }
         // 2. contacts, keeping accumulated impulses of persisting features
         let mut arbiters = BTreeMap::new();
-        let n = self.bodies.len();
-        for i in 0..n {
-            for j in i + 1..n {
+        // the pairs whose bounding boxes touch, in the (i, j) order of a double loop
+        for (i, j) in candidate_pairs(&self.bodies) {
+            {
                 let (a, b) = (&self.bodies[i], &self.bodies[j]);
                 if a.is_static() && b.is_static() {
                     continue;
