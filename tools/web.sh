@@ -2,8 +2,12 @@
 # The app as a web page (wasm32, WebGPU with a WebGL2 fallback), with no tool that downloads
 # binaries from outside the package registries:
 #
-#   tools/web.sh build          cargo build --release --target wasm32-unknown-unknown -p cgar-app,
-#                               then wasm-bindgen --target web into target/web/ with index.html
+#   tools/web.sh build          cargo build --profile web --target wasm32-unknown-unknown -p
+#                               cgar-app, wasm-bindgen --target web into target/web/ with
+#                               index.html, wasm-opt (binaryen from npm, tools/wasm-opt) on the
+#                               one .wasm the page loads, and the size budgets: raw ≤ 7 MB,
+#                               gzipped ≤ 2.5 MB (CGAR_WASM_OPT="-O2 …" other flags; a failed
+#                               budget fails the build)
 #   tools/web.sh serve [PORT]   serves target/web/ on http://127.0.0.1:PORT/ (default 8765)
 #   tools/web.sh test [OUT]     the browser checks (tools/web-test/check.mjs) in Debian's headless
 #                               Chromium against a private server; screenshots into OUT
@@ -44,14 +48,36 @@ case "${1:-build}" in
   build)
     ensure_wasm_target
     ensure_wasm_bindgen
-    cargo build --release --target wasm32-unknown-unknown -p cgar-app
+    cargo build --profile web --target wasm32-unknown-unknown -p cgar-app
     rm -rf "$OUT" && mkdir -p "$OUT"
     wasm-bindgen --target web --no-typescript --out-dir "$OUT" --out-name cgar-app \
-      target/wasm32-unknown-unknown/release/cgar-app.wasm
+      target/wasm32-unknown-unknown/web/cgar-app.wasm
     cp tools/web/index.html "$OUT/"
-    raw=$(stat -c %s "$OUT/cgar-app_bg.wasm")
-    gz=$(gzip -9 -c "$OUT/cgar-app_bg.wasm" | wc -c)
-    echo "== $OUT: cgar-app_bg.wasm $((raw / 1024)) KiB, $((gz / 1024)) KiB gzipped"
+    # fetched by the page when a scene first shows him (not built into the wasm)
+    cp assets/models/CesiumMan/CesiumMan.gltf "$OUT/"
+    wasm="$OUT/cgar-app_bg.wasm"
+    before=$(stat -c %s "$wasm")
+    (cd tools/wasm-opt && npm ci --no-audit --no-fund --loglevel=error)
+    # the features rustc's wasm32 target emits; -Os: chosen by size and frame time (README)
+    # shellcheck disable=SC2086
+    node tools/wasm-opt/node_modules/binaryen/bin/wasm-opt ${CGAR_WASM_OPT:--Os} \
+      --enable-bulk-memory --enable-sign-ext --enable-mutable-globals \
+      --enable-nontrapping-float-to-int --enable-reference-types --enable-multivalue \
+      "$wasm" -o "$wasm.opt"
+    mv "$wasm.opt" "$wasm"
+    raw=$(stat -c %s "$wasm")
+    gz=$(gzip -9 -c "$wasm" | wc -c)
+    echo "== $OUT: cgar-app_bg.wasm $((raw / 1024)) KiB ($((before / 1024)) KiB before wasm-opt), $((gz / 1024)) KiB gzipped"
+    if [ "$(find "$OUT" -name '*.wasm' | wc -l)" -ne 1 ]; then
+      echo "target/web must hold one .wasm, the one the page loads" >&2
+      exit 1
+    fi
+    raw_budget=${CGAR_WASM_RAW_BUDGET:-7000000}
+    gz_budget=${CGAR_WASM_GZ_BUDGET:-2500000}
+    if [ "$raw" -gt "$raw_budget" ] || [ "$gz" -gt "$gz_budget" ]; then
+      echo "over the size budget: raw $raw B (≤ $raw_budget), gzipped $gz B (≤ $gz_budget)" >&2
+      exit 1
+    fi
     ;;
   serve)
     port="${2:-8765}"

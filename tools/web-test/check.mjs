@@ -188,6 +188,18 @@ try {
   const number = changed(before, after, rail.x1, rail.y - 9, Math.min(VIEWPORT.width, rail.x1 + 80), rail.y + 9);
   report({ check: "move a cloth slider", rail, number_pixels_changed: number, view_pixels_changed: view, errors,
     ok: number > 20 && view > 200 && errors.length === 0 });
+  // the settings persist (local storage, saved within a second) and the URL names the scene:
+  // a reload finds the cloth scene with the slider where it was moved
+  await page.waitForTimeout(1500);
+  const url = page.url();
+  await page.reload();
+  await page.waitForFunction((t) => document.title === t, "cgar — cloth", { timeout: READY_MS });
+  await page.waitForTimeout(300);
+  const reloaded = await shot(page, path.join(outDir, "slider-reloaded.png"));
+  const region = (a, b) => changed(a, b, rail.x0, rail.y - 9, Math.min(VIEWPORT.width, rail.x1 + 80), rail.y + 9);
+  const kept = region(after, reloaded), reset = region(before, reloaded);
+  report({ check: "reload keeps the scene and the slider", url, rail_pixels_vs_moved: kept,
+    rail_pixels_vs_default: reset, errors, ok: url.includes("scene=cloth") && kept < 20 && reset > 20 && errors.length === 0 });
   await page.close();
 } catch (e) { report({ check: "move a cloth slider", ok: false, error: String(e) }); }
 
@@ -223,6 +235,42 @@ try {
     ok: panel > 200 && errors.length === 0 });
   await page.close();
 } catch (e) { report({ check: "open a scene with ?preset=2.1", ok: false, error: String(e) }); }
+
+// The page says what it loads (bytes of the wasm), then the first frame replaces the line;
+// the URL takes the scene shown (history.replaceState) with the other parameters kept.
+try {
+  const page = await browser.newPage({ viewport: VIEWPORT });
+  const lines = [];
+  page.on("console", (m) => { if (m.type() === "error") lines.push(m.text()); });
+  await page.goto(base + "/?backend=gl&lang=x");
+  await page.waitForFunction(() => document.title.startsWith("cgar — "), null, { timeout: READY_MS });
+  const seen = await page.evaluate(() => ({
+    bytes: Number(document.body.dataset.cgarWasmBytes || 0),
+    first_frame_ms: Number(document.body.dataset.cgarFirstFrameMs || 0),
+    loading_gone: document.getElementById("cgar-loading") === null,
+    graphics: document.body.dataset.cgarGraphics,
+  }));
+  await page.waitForTimeout(500);
+  const url = page.url();
+  report({ check: "loading line, first frame, URL", ...seen, url, errors: lines,
+    ok: seen.bytes > 1e6 && seen.first_frame_ms > 0 && seen.loading_gone && url.includes("scene=vectors") &&
+      url.includes("backend=gl") && url.includes("lang=x") && lines.length === 0 });
+  await page.close();
+} catch (e) { report({ check: "loading line, first frame, URL", ok: false, error: String(e) }); }
+
+// A browser with neither WebGPU nor WebGL2 (Chromium's --disable-3d-apis): a sentence saying
+// so, and no wasm fetched.
+try {
+  const bare = await launch(["--disable-3d-apis"]);
+  const page = await bare.newPage({ viewport: VIEWPORT });
+  await page.goto(base + "/?scene=vectors");
+  await page.waitForFunction(() => (document.getElementById("cgar-error")?.textContent || "").length > 0,
+    null, { timeout: READY_MS });
+  const message = await page.evaluate(() => document.getElementById("cgar-error").textContent);
+  const bytes = await page.evaluate(() => document.body.dataset.cgarWasmBytes || "");
+  report({ check: "no WebGPU, no WebGL2", message, ok: message.includes("neither WebGPU nor WebGL2") && bytes === "" });
+  await bare.close();
+} catch (e) { report({ check: "no WebGPU, no WebGL2", ok: false, error: String(e) }); }
 
 /** Opens `query`, which the page must refuse: `ok(message)` judges the error it shows. */
 async function refused(check, query, ok) {

@@ -20,6 +20,47 @@ use crate::scenes::{FRAME_DT, Opens, Scene, registry};
 /// The receiving end of a model load running on a worker thread.
 type LoadJob = mpsc::Receiver<Result<Vec<LoadedMesh>, AppError>>;
 
+/// What the File menu's path window is for (the desktop's: the browser uses its file picker
+/// and downloads).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FileAction {
+    /// Open an .obj, .gltf or .glb model.
+    OpenModel,
+    /// Write every scene's settings as JSON.
+    SaveSettings,
+    /// Read settings written by Save settings.
+    LoadSettings,
+    /// Write the window as a PNG.
+    SaveScreenshot,
+}
+
+impl FileAction {
+    /// The window's title and the prompt above its path field.
+    fn prompt(self) -> (&'static str, &'static str) {
+        match self {
+            Self::OpenModel => (
+                "Open model",
+                "Path of an .obj, .gltf or .glb file (or drop one on the window):",
+            ),
+            Self::SaveSettings => ("Save settings", "Write every scene's settings (JSON) to:"),
+            Self::LoadSettings => (
+                "Load settings",
+                "Read settings (JSON, from Save settings) from:",
+            ),
+            Self::SaveScreenshot => ("Save screenshot", "Write the window (PNG) to:"),
+        }
+    }
+
+    /// The button that does it.
+    fn verb(self) -> &'static str {
+        match self {
+            Self::OpenModel => "Open",
+            Self::SaveSettings | Self::SaveScreenshot => "Save",
+            Self::LoadSettings => "Load",
+        }
+    }
+}
+
 /// The app's state: the scenes, the current one, the GPU and the shell.
 pub struct CgarApp {
     scenes: Vec<Box<dyn Scene>>,
@@ -28,7 +69,11 @@ pub struct CgarApp {
     /// The run mode and its bookkeeping (frames drawn, frame times, a screenshot in flight).
     script: Script,
     open_path: String,
-    open_window: bool,
+    /// The path window, while open.
+    file_window: Option<FileAction>,
+    /// A screenshot asked for by File → Save screenshot and where it goes (a path; the
+    /// browser downloads it).
+    screenshot: Option<(mpsc::Receiver<Arc<egui::ColorImage>>, String)>,
     loading: Option<(String, LoadJob)>,
     /// The last message of the model loader.
     pub load_message: Option<String>,
@@ -36,6 +81,9 @@ pub struct CgarApp {
     window_clears_to_panel: bool,
     /// The exercises: attempts and progress.
     pub exercises: ExerciseMode,
+    /// The preset last loaded and the scene it belongs to (the browser's URL names it while
+    /// that scene is shown).
+    preset: Option<(usize, &'static str)>,
 }
 
 impl CgarApp {
@@ -63,24 +111,52 @@ impl CgarApp {
             gfx,
             script: Script::new(mode, status),
             open_path: String::new(),
-            open_window: false,
+            file_window: None,
+            screenshot: None,
             loading: None,
             load_message: None,
             window_clears_to_panel: false,
             exercises: ExerciseMode::default(),
+            preset: None,
         }
     }
 
     /// Takes back what [`eframe::App::save`] stored (the solved exercises), in an interactive
     /// run only: scripted runs neither read nor write stored state.
-    pub fn with_storage(mut self, storage: Option<&dyn eframe::Storage>) -> Self {
-        if self.script.interactive()
-            && let Some(stored) =
-                storage.and_then(|s| s.get_string(crate::exercise_mode::STORAGE_KEY))
+    /// What an interactive run keeps between runs: exercise progress, every scene's settings
+    /// and, when `restore_scene` (no scene was asked for), the scene last shown. Stored
+    /// settings this build cannot read are left alone (and said on the menu bar).
+    pub fn with_storage(
+        mut self,
+        storage: Option<&dyn eframe::Storage>,
+        restore_scene: bool,
+    ) -> Self {
+        if !self.script.interactive() {
+            return self;
+        }
+        if let Some(stored) = storage.and_then(|s| s.get_string(crate::exercise_mode::STORAGE_KEY))
         {
             self.exercises.restore(&stored);
         }
+        if let Some(stored) = storage.and_then(|s| s.get_string(crate::settings::STORAGE_KEY)) {
+            let current = self.current;
+            match crate::settings::load(&mut self.scenes, &stored) {
+                Ok(shown) => self.current = if restore_scene { shown } else { current },
+                Err(e) => self.load_message = Some(format!("stored settings not restored: {e}")),
+            }
+        }
         self
+    }
+
+    /// Every scene's settings and the scene shown, as File → Save settings writes them.
+    pub fn settings_json(&mut self) -> String {
+        crate::settings::save(&mut self.scenes, self.current)
+    }
+
+    /// Reads settings (File → Load settings): all or nothing, the scene they show opened.
+    pub fn load_settings(&mut self, text: &str) -> Result<(), crate::settings::SettingsError> {
+        self.current = crate::settings::load(&mut self.scenes, text)?;
+        Ok(())
     }
 
     /// For eframe's native window, which clears to [`eframe::App::clear_color`]: the central
@@ -140,7 +216,19 @@ impl CgarApp {
 
     /// Loads preset `id` into the current scene; false when the scene has none of that id.
     pub fn load_preset(&mut self, id: &str) -> bool {
-        self.scenes[self.current].load_preset(id)
+        let scene = &mut self.scenes[self.current];
+        let Some(id) = scene.presets().into_iter().map(|p| p.id).find(|p| *p == id) else {
+            return false;
+        };
+        self.preset = Some((self.current, id));
+        scene.load_preset(id)
+    }
+
+    /// The preset the current scene last loaded, if any (a scene left and reopened keeps it).
+    pub fn current_preset(&self) -> Option<&'static str> {
+        self.preset
+            .filter(|(scene, _)| *scene == self.current)
+            .map(|(_, id)| id)
     }
 
     /// The shared GPU, if there is one.
@@ -250,9 +338,7 @@ impl CgarApp {
                     #[cfg(target_arch = "wasm32")]
                     crate::page::pick_file();
                     #[cfg(not(target_arch = "wasm32"))]
-                    {
-                        self.open_window = true;
-                    }
+                    self.open_file_window(FileAction::OpenModel);
                     ui.close();
                 }
                 if ui.button("Close model").clicked() {
@@ -261,6 +347,51 @@ impl CgarApp {
                     }
                     ui.close();
                 }
+                ui.separator();
+                if ui
+                    .button("Save settings…")
+                    .on_hover_text("every scene's settings as a JSON file")
+                    .clicked()
+                {
+                    #[cfg(target_arch = "wasm32")]
+                    {
+                        let json = self.settings_json();
+                        crate::page::download(
+                            "cgar-settings.json",
+                            json.as_bytes(),
+                            "application/json",
+                        );
+                    }
+                    #[cfg(not(target_arch = "wasm32"))]
+                    self.open_file_window(FileAction::SaveSettings);
+                    ui.close();
+                }
+                if ui
+                    .button("Load settings…")
+                    .on_hover_text("settings saved by Save settings; a bad file changes nothing")
+                    .clicked()
+                {
+                    #[cfg(target_arch = "wasm32")]
+                    crate::page::pick_file();
+                    #[cfg(not(target_arch = "wasm32"))]
+                    self.open_file_window(FileAction::LoadSettings);
+                    ui.close();
+                }
+                if ui
+                    .button("Save screenshot…")
+                    .on_hover_text("the window as a PNG")
+                    .clicked()
+                {
+                    #[cfg(target_arch = "wasm32")]
+                    self.request_screenshot(
+                        ui.ctx(),
+                        format!("cgar-{}.png", self.scene().info().name),
+                    );
+                    #[cfg(not(target_arch = "wasm32"))]
+                    self.open_file_window(FileAction::SaveScreenshot);
+                    ui.close();
+                }
+                ui.separator();
                 if ui.button("Quit").clicked() {
                     ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
                 }
@@ -274,26 +405,105 @@ impl CgarApp {
         });
     }
 
-    fn open_dialog(&mut self, ctx: &egui::Context) {
-        if !self.open_window {
-            return;
+    /// Opens the path window for `action`, with a name to start from for a file to write.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn open_file_window(&mut self, action: FileAction) {
+        match action {
+            FileAction::SaveSettings | FileAction::LoadSettings => {
+                self.open_path = "cgar-settings.json".into();
+            }
+            FileAction::SaveScreenshot => {
+                self.open_path = format!("cgar-{}.png", self.scene().info().name);
+            }
+            FileAction::OpenModel => {}
         }
+        self.file_window = Some(action);
+    }
+
+    /// Asks egui for the next frame's pixels, to be written to (desktop) or downloaded as
+    /// (browser) `target`.
+    fn request_screenshot(&mut self, ctx: &egui::Context, target: String) {
+        let (tx, rx) = mpsc::channel();
+        let c = ctx.clone();
+        ctx.request_screenshot(move |img| {
+            let _ = tx.send(img);
+            c.request_repaint();
+        });
+        self.screenshot = Some((rx, target));
+    }
+
+    /// Writes a screenshot that has arrived.
+    fn poll_screenshot(&mut self) {
+        let Some((rx, target)) = &self.screenshot else {
+            return;
+        };
+        let Ok(img) = rx.try_recv() else { return };
+        let target = target.clone();
+        self.screenshot = None;
+        let written = crate::run_mode::png_bytes(&img).and_then(|png| {
+            #[cfg(target_arch = "wasm32")]
+            {
+                crate::page::download(&target, &png, "image/png");
+                Ok(())
+            }
+            #[cfg(not(target_arch = "wasm32"))]
+            std::fs::write(&target, png).map_err(|e| AppError::Write {
+                what: target.clone(),
+                source: Arc::new(e),
+            })
+        });
+        self.load_message = Some(match written {
+            Ok(()) => format!("screenshot {target} ({}×{})", img.size[0], img.size[1]),
+            Err(e) => format!("screenshot not saved: {e}"),
+        });
+    }
+
+    /// The outcome of a settings file read from disk or a browser's file picker.
+    fn settings_loaded(&mut self, name: &str, text: Result<String, String>) {
+        let result = text.and_then(|t| self.load_settings(&t).map_err(|e| e.to_string()));
+        self.load_message = Some(match result {
+            Ok(()) => format!("settings loaded from {name}"),
+            Err(e) => format!("settings not loaded from {name}: {e}"),
+        });
+    }
+
+    fn open_dialog(&mut self, ctx: &egui::Context) {
+        let Some(action) = self.file_window else {
+            return;
+        };
         let mut open = true;
         let mut chosen = None;
-        egui::Window::new("Open model")
-            .open(&mut open)
-            .show(ctx, |ui| {
-                ui.label("Path of an .obj, .gltf or .glb file (or drop one on the window):");
-                ui.text_edit_singleline(&mut self.open_path);
-                if ui.button("Open").clicked() {
-                    chosen = Some(PathBuf::from(self.open_path.trim()));
-                }
-            });
-        if let Some(p) = chosen {
-            self.open_model(p);
+        let (title, prompt) = action.prompt();
+        egui::Window::new(title).open(&mut open).show(ctx, |ui| {
+            ui.label(prompt);
+            let field = ui.text_edit_singleline(&mut self.open_path);
+            let enter = field.lost_focus() && ui.input(|i| i.key_pressed(egui::Key::Enter));
+            if ui.button(action.verb()).clicked() || enter {
+                chosen = Some(PathBuf::from(self.open_path.trim()));
+            }
+        });
+        if let Some(path) = chosen {
             open = false;
+            let name = path.display().to_string();
+            match action {
+                FileAction::OpenModel => self.open_model(path),
+                FileAction::SaveSettings => {
+                    let json = self.settings_json();
+                    self.load_message = Some(match std::fs::write(&path, json) {
+                        Ok(()) => format!("settings saved to {name}"),
+                        Err(e) => format!("settings not saved to {name}: {e}"),
+                    });
+                }
+                FileAction::LoadSettings => {
+                    let text = std::fs::read_to_string(&path).map_err(|e| e.to_string());
+                    self.settings_loaded(&name, text);
+                }
+                FileAction::SaveScreenshot => self.request_screenshot(ctx, name),
+            }
         }
-        self.open_window = open;
+        if !open {
+            self.file_window = None;
+        }
     }
 
     /// One frame of the scripted run: counts it and, when the run mode says so, takes the
@@ -302,7 +512,7 @@ impl CgarApp {
         let readbacks = self.readbacks();
         let frame = self.script.next_frame();
         #[cfg(target_arch = "wasm32")]
-        crate::page::frame_done(frame, self.scene().info().name);
+        crate::page::frame_done(frame, self.scene().info().name, self.current_preset());
         #[cfg(not(target_arch = "wasm32"))]
         let _ = frame;
         self.script
@@ -324,9 +534,15 @@ impl CgarApp {
         if let Some(file) = dropped {
             self.open_dropped(file);
         }
+        self.poll_screenshot();
         #[cfg(target_arch = "wasm32")]
         for (name, bytes) in crate::page::take_opened_files() {
-            self.open_model_bytes(&name, &bytes);
+            if name.to_lowercase().ends_with(".json") {
+                let text = String::from_utf8(bytes).map_err(|_| "not UTF-8 text".to_string());
+                self.settings_loaded(&name, text);
+            } else {
+                self.open_model_bytes(&name, &bytes);
+            }
         }
         if self.loading.is_some() {
             ctx.request_repaint();
@@ -354,7 +570,9 @@ impl CgarApp {
             .default_size(330.0)
             .show(ui, |ui| {
                 egui::ScrollArea::vertical().show(ui, |ui| {
-                    crate::scenes::preset_bar(ui, scene.as_mut());
+                    if let Some(id) = crate::scenes::preset_bar(ui, scene.as_mut()) {
+                        self.preset = Some((self.current, id));
+                    }
                     self.exercises.ui(ui, scene.info().exercises);
                     scene.panel(ui);
                 });
@@ -414,6 +632,17 @@ impl eframe::App for CgarApp {
                 crate::exercise_mode::STORAGE_KEY,
                 self.exercises.to_stored(),
             );
+            storage.set_string(crate::settings::STORAGE_KEY, self.settings_json());
+        }
+    }
+
+    /// The browser saves only at this interval (eframe's save-on-close listens to an event
+    /// name that never fires), so a reload a moment after a change must still find it.
+    fn auto_save_interval(&self) -> std::time::Duration {
+        if cfg!(target_arch = "wasm32") {
+            std::time::Duration::from_secs(1)
+        } else {
+            std::time::Duration::from_secs(30)
         }
     }
 
@@ -500,7 +729,7 @@ mod tests {
         }
         let app = |mode| CgarApp::new(None, "vectors", mode, Arc::new(AtomicI32::new(0)));
         let mut stored = Memory::default();
-        let mut first = app(RunMode::Interactive).with_storage(Some(&stored));
+        let mut first = app(RunMode::Interactive).with_storage(Some(&stored), true);
         assert!(first.exercises.check("1.4", "0").unwrap().correct);
         first.save(&mut stored);
         assert_eq!(
@@ -509,17 +738,180 @@ mod tests {
                 .as_deref(),
             Some("1.4")
         );
-        let again = app(RunMode::Interactive).with_storage(Some(&stored));
+        let again = app(RunMode::Interactive).with_storage(Some(&stored), true);
         assert_eq!(again.exercises.solved().collect::<Vec<_>>(), ["1.4"]);
         assert!(again.persist_egui_memory());
         // scripted: nothing read, nothing written
-        let mut scripted = app(RunMode::Frames { frames: 1 }).with_storage(Some(&stored));
+        let mut scripted = app(RunMode::Frames { frames: 1 }).with_storage(Some(&stored), true);
         assert_eq!(scripted.exercises.solved().count(), 0);
         assert!(scripted.exercises.check("1.7", "2 1").unwrap().correct);
         let mut untouched = Memory::default();
         scripted.save(&mut untouched);
         assert!(untouched.0.is_empty());
         assert!(!scripted.persist_egui_memory());
+    }
+
+    /// An eframe storage in memory.
+    #[derive(Default)]
+    struct MemoryStorage(std::collections::BTreeMap<String, String>);
+    impl eframe::Storage for MemoryStorage {
+        fn get_string(&self, key: &str) -> Option<String> {
+            self.0.get(key).cloned()
+        }
+        fn set_string(&mut self, key: &str, value: String) {
+            self.0.insert(key.into(), value);
+        }
+        fn remove_string(&mut self, key: &str) {
+            self.0.remove(key);
+        }
+        fn flush(&mut self) {}
+    }
+
+    /// `text` with `scenes.cloth.n` set to `n` and the scene shown set to `scene`.
+    fn edited(text: &str, scene: &str, n: u64) -> String {
+        let mut v: serde_json::Value = serde_json::from_str(text).unwrap();
+        v["scene"] = scene.into();
+        v["scenes"]["cloth"]["n"] = n.into();
+        serde_json::to_string(&v).unwrap()
+    }
+
+    /// Every scene's settings through the file and back unchanged; a changed value and the
+    /// scene shown survive a restart through eframe's storage (interactive runs only); an
+    /// asked-for scene wins over the stored one.
+    #[test]
+    fn settings_round_trip_and_persist_between_interactive_runs() {
+        use crate::scenes::cloth::ClothScene;
+        use eframe::App as _;
+        let app = |mode| CgarApp::new(None, "vectors", mode, Arc::new(AtomicI32::new(0)));
+        let mut first = app(RunMode::Interactive);
+        let text = first.settings_json();
+        first.load_settings(&text).unwrap();
+        assert_eq!(
+            first.settings_json(),
+            text,
+            "every scene's settings round-trip"
+        );
+        first.load_settings(&edited(&text, "cloth", 24)).unwrap();
+        assert_eq!(first.scene().info().name, "cloth");
+        let mut stored = MemoryStorage::default();
+        first.save(&mut stored);
+        let again = app(RunMode::Interactive).with_storage(Some(&stored), true);
+        assert_eq!(again.scene().info().name, "cloth");
+        assert_eq!(again.scene_as::<ClothScene>().unwrap().settings.n, 24);
+        // `--scene vectors` given: the stored scene does not replace it, its settings still load
+        let asked = app(RunMode::Interactive).with_storage(Some(&stored), false);
+        assert_eq!(asked.scene().info().name, "vectors");
+        // scripted runs neither read nor write
+        let mut scripted = app(RunMode::Frames { frames: 1 }).with_storage(Some(&stored), true);
+        assert_eq!(scripted.scene().info().name, "vectors");
+        let mut untouched = MemoryStorage::default();
+        scripted.save(&mut untouched);
+        assert!(untouched.0.is_empty());
+    }
+
+    /// A bad or old file is refused with the field named, and nothing changes.
+    #[test]
+    fn a_bad_settings_file_names_its_field_and_changes_nothing() {
+        let mut app = CgarApp::new(None, "vectors", RunMode::Interactive, Arc::default());
+        let text = app.settings_json();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v["scene"] = "cloth".into();
+        let cases = [
+            ("scenes.cloth.n", {
+                let mut b = v.clone();
+                b["scenes"]["cloth"]["n"] = "many".into();
+                b
+            }),
+            ("scenes.cloth.params.k_shear: missing field `k_shear`", {
+                let mut b = v.clone();
+                b["scenes"]["cloth"]["params"]
+                    .as_object_mut()
+                    .unwrap()
+                    .remove("k_shear");
+                b
+            }),
+            ("scenes.cloth.params.stiffness", {
+                let mut b = v.clone();
+                b["scenes"]["cloth"]["params"]["stiffness"] = 1.0.into();
+                b
+            }),
+            ("version: the file is version 0", {
+                let mut b = v.clone();
+                b["version"] = 0.into();
+                b
+            }),
+            ("scenes.teapot", {
+                let mut b = v.clone();
+                b["scenes"]["teapot"] = serde_json::json!({});
+                b
+            }),
+            ("format", {
+                let mut b = v.clone();
+                b["format"] = "something-else".into();
+                b
+            }),
+        ];
+        for (field, bad) in cases {
+            let e = app.load_settings(&bad.to_string()).unwrap_err().to_string();
+            assert!(e.contains(field), "{field}: {e}");
+            assert_eq!(app.settings_json(), text, "{field}: nothing changes");
+            assert_eq!(app.scene().info().name, "vectors");
+        }
+        let e = app.load_settings("{ not json").unwrap_err().to_string();
+        assert!(e.starts_with("not a cgar settings file"), "{e}");
+    }
+
+    /// A settings file written by this version (`tests/fixtures/settings-v1.json`: the cloth
+    /// at 24 particles a side, the cloth scene shown) loads through File → Load settings…;
+    /// with `UPDATE_GOLDEN=1` it is written anew (a change of the settings' shape must bump
+    /// `settings::VERSION`, and this file fails until then).
+    #[test]
+    fn a_saved_settings_file_loads_through_the_file_menu() {
+        use crate::scenes::cloth::ClothScene;
+        let fixture = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/fixtures/settings-v1.json");
+        if std::env::var_os("UPDATE_GOLDEN").is_some() {
+            let mut app = CgarApp::new(None, "vectors", RunMode::Interactive, Arc::default());
+            let text = edited(&app.settings_json(), "cloth", 24);
+            app.load_settings(&text).unwrap();
+            std::fs::write(&fixture, app.settings_json() + "\n").unwrap();
+        }
+        if gpu_or_skip("a_saved_settings_file_loads_through_the_file_menu").is_none() {
+            return;
+        }
+        let mut h = harness("vectors");
+        h.run_steps(2);
+        h.get_by_label("File").click();
+        h.run_steps(3);
+        if h.query_by_label("Load settings…").is_none() {
+            // the menu opens on the pointer's press and release
+            let file = h.get_by_label("File").rect().center();
+            click_at(&mut h, file);
+            h.run_steps(2);
+        }
+        h.get_by_label("Load settings…").click();
+        h.run_steps(2);
+        let path = fixture.display().to_string();
+        assert_eq!(
+            h.state().open_path,
+            "cgar-settings.json",
+            "the window suggests a name"
+        );
+        h.state_mut().open_path.clear();
+        h.run_steps(1);
+        let field = h.get_by_role(egui::accesskit::Role::TextInput);
+        field.focus();
+        field.type_text(&path);
+        h.run_steps(1);
+        h.get_by_label("Load").click();
+        h.run_steps(3);
+        let app = h.state();
+        assert_eq!(
+            app.load_message.as_deref(),
+            Some(format!("settings loaded from {path}").as_str())
+        );
+        assert_eq!(app.scene().info().name, "cloth");
+        assert_eq!(app.scene_as::<ClothScene>().unwrap().settings.n, 24);
     }
 
     /// `?exercise=ID` opens one of the current scene's exercises; another scene's is an error

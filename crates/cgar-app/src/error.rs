@@ -28,6 +28,8 @@ pub enum AppError {
     /// The platform lacks what the app needs (a page without a document, a worker thread that
     /// could not start or stopped).
     Platform(String),
+    /// Not yet: a file the browser is still fetching (shown, and tried again next frame).
+    Pending(String),
     /// An error in a named part of a scene or of its input ("K2", "?scene=live-ar", a file):
     /// the part is said first, the error itself is the source.
     In {
@@ -52,7 +54,9 @@ impl fmt::Display for AppError {
             Self::Sim(e) => e.fmt(f),
             Self::Render(e) => e.fmt(f),
             Self::Video(e) => e.fmt(f),
-            Self::Setting(m) | Self::Gpu(m) | Self::Platform(m) => f.write_str(m),
+            Self::Setting(m) | Self::Gpu(m) | Self::Platform(m) | Self::Pending(m) => {
+                f.write_str(m)
+            }
             Self::In { part, source } => write!(f, "{part}: {source}"),
             Self::Write { what, source } => write!(f, "{what}: {source}"),
         }
@@ -68,7 +72,7 @@ impl std::error::Error for AppError {
             Self::Video(e) => Some(&**e),
             Self::In { source, .. } => Some(&**source),
             Self::Write { source, .. } => Some(&**source),
-            Self::Setting(_) | Self::Gpu(_) | Self::Platform(_) => None,
+            Self::Setting(_) | Self::Gpu(_) | Self::Platform(_) | Self::Pending(_) => None,
         }
     }
 }

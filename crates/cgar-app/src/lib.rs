@@ -34,6 +34,7 @@ pub mod native;
 pub mod page;
 pub mod run_mode;
 pub mod scenes;
+pub mod settings;
 pub mod view3d;
 #[cfg(target_arch = "wasm32")]
 pub mod web;

@@ -19,9 +19,9 @@ struct Cli {
     /// Print the scene names, one per line, and exit.
     #[arg(long)]
     list_scenes: bool,
-    /// The scene to open.
-    #[arg(long, value_name = "NAME", default_value = scene_names()[0], value_parser = clap::builder::PossibleValuesParser::new(scene_names()))]
-    scene: String,
+    /// The scene to open [default: the last one of an interactive run, at first vectors].
+    #[arg(long, value_name = "NAME", value_parser = clap::builder::PossibleValuesParser::new(scene_names()))]
+    scene: Option<String>,
     /// Open the scene with a preset loaded: `lecture` (every scene: the lecture's own example)
     /// or another of its presets (listed below, many named by their Übung).
     #[arg(long, value_name = "ID")]
@@ -147,9 +147,17 @@ fn check_exercise(scene: &str, id: &str) -> Result<(), AppError> {
     s.info().exercise(id).map(|_| ())
 }
 
+impl Cli {
+    /// `--scene`, or the first scene when it is not given (what `--preset` is checked against).
+    fn scene_or_first(&self) -> &str {
+        self.scene.as_deref().unwrap_or(scene_names()[0])
+    }
+}
+
 /// What the window opens on.
 struct Start {
-    scene: String,
+    /// None: the stored last scene (interactive runs), else the first.
+    scene: Option<String>,
     video: Option<VideoInput>,
     preset: Option<String>,
     exercise: Option<String>,
@@ -243,14 +251,14 @@ fn parse_args() -> Option<Start> {
         None => {}
     }
     if let Some(id) = &cli.preset
-        && let Err(message) = check_preset(&cli.scene, id)
+        && let Err(message) = check_preset(cli.scene_or_first(), id)
     {
         <Cli as clap::CommandFactory>::command()
             .error(clap::error::ErrorKind::InvalidValue, message)
             .exit();
     }
     if let Some(id) = &cli.exercise
-        && let Err(message) = check_exercise(&cli.scene, id)
+        && let Err(message) = check_exercise(cli.scene_or_first(), id)
     {
         <Cli as clap::CommandFactory>::command()
             .error(clap::error::ErrorKind::InvalidValue, message)
@@ -296,7 +304,7 @@ fn parse_args() -> Option<Start> {
             .exit();
     }
     let scene = if video.is_some() {
-        "live-ar".to_string()
+        Some("live-ar".to_string())
     } else {
         cli.scene
     };
@@ -357,8 +365,11 @@ pub fn main() -> std::process::ExitCode {
         options,
         Box::new(move |cc| {
             crate::app::install_fonts(&cc.egui_ctx);
-            let mut app = CgarApp::new(cc.wgpu_render_state.as_ref(), &scene, mode, app_status)
-                .with_storage(cc.storage);
+            // a preset or an exercise belongs to the scene named (or the first)
+            let requested = scene.is_some() || preset.is_some() || exercise.is_some();
+            let first = scene.as_deref().unwrap_or(scene_names()[0]);
+            let mut app = CgarApp::new(cc.wgpu_render_state.as_ref(), first, mode, app_status)
+                .with_storage(cc.storage, !requested);
             if let Some(id) = &preset {
                 // checked against the scene's presets above
                 app.load_preset(id);

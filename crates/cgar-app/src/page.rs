@@ -75,8 +75,9 @@ pub fn pick_file() {
 }
 
 /// Called every frame: once the scene's first frame has been painted (the second `ui` call
-/// begins after it), the title says so.
-pub fn frame_done(frame: u64, scene: &str) {
+/// begins after it), the title says so; the URL follows the scene and its preset.
+pub fn frame_done(frame: u64, scene: &str, preset: Option<&str>) {
+    follow_url(scene, preset);
     thread_local! {
         static SHOWN: RefCell<String> = const { RefCell::new(String::new()) };
     }
@@ -91,6 +92,82 @@ pub fn frame_done(frame: u64, scene: &str) {
     {
         d.set_title(&format!("cgar — {scene}"));
     }
+}
+
+/// Keeps `?scene=` and `&preset=` equal to what is shown (`history.replaceState`, every other
+/// parameter kept), so a copied link reopens the same view; writes only on a change.
+fn follow_url(scene: &str, preset: Option<&str>) {
+    thread_local! {
+        static WRITTEN: RefCell<(String, Option<String>)> = const { RefCell::new((String::new(), None)) };
+    }
+    let state = (scene.to_string(), preset.map(str::to_string));
+    if WRITTEN.with(|w| *w.borrow() == state) {
+        return;
+    }
+    let Some(window) = web_sys::window() else {
+        return;
+    };
+    let Ok(url) = web_sys::Url::new(&window.location().href().unwrap_or_default()) else {
+        return;
+    };
+    let params = url.search_params();
+    params.set("scene", scene);
+    match preset {
+        Some(id) => params.set("preset", id),
+        None => params.delete("preset"),
+    }
+    url.set_search(&String::from(params.to_string()));
+    if let Ok(history) = window.history()
+        && history
+            .replace_state_with_url(&JsValue::NULL, "", Some(&url.href()))
+            .is_ok()
+    {
+        WRITTEN.with(|w| *w.borrow_mut() = state);
+    }
+}
+
+/// A file beside the page: fetched on the first call (its bytes come back on a later call:
+/// [`AppError::Pending`] until then, the next frame asked for when it arrives); a failed fetch
+/// is an error naming the file.
+pub fn fetched(name: &str) -> Result<Vec<u8>, crate::error::AppError> {
+    use crate::error::AppError;
+    thread_local! {
+        static FETCHES: RefCell<std::collections::BTreeMap<String, Option<Result<Vec<u8>, String>>>> =
+            const { RefCell::new(std::collections::BTreeMap::new()) };
+    }
+    let state = FETCHES.with(|f| f.borrow().get(name).cloned());
+    match state {
+        Some(Some(Ok(bytes))) => return Ok(bytes),
+        Some(Some(Err(e))) => return Err(AppError::Platform(format!("{name}: {e}"))),
+        Some(None) => {}
+        None => {
+            FETCHES.with(|f| f.borrow_mut().insert(name.to_string(), None));
+            let key = name.to_string();
+            wasm_bindgen_futures::spawn_local(async move {
+                let result = fetch_bytes(&key).await.map_err(|e| format!("{e:?}"));
+                FETCHES.with(|f| f.borrow_mut().insert(key, Some(result)));
+                CONTEXT.with(|c| {
+                    if let Some(ctx) = c.borrow().as_ref() {
+                        ctx.request_repaint();
+                    }
+                });
+            });
+        }
+    }
+    Err(AppError::Pending(format!("loading {name}…")))
+}
+
+async fn fetch_bytes(name: &str) -> Result<Vec<u8>, JsValue> {
+    let window = web_sys::window().ok_or("no window")?;
+    let response: web_sys::Response =
+        wasm_bindgen_futures::JsFuture::from(window.fetch_with_str(name))
+            .await?
+            .dyn_into()?;
+    if !response.ok() {
+        return Err(format!("HTTP {}", response.status()).into());
+    }
+    let buffer = wasm_bindgen_futures::JsFuture::from(response.array_buffer()?).await?;
+    Ok(js_sys::Uint8Array::new(&buffer).to_vec())
 }
 
 /// After a model load: `<body data-cgar-model="opened NAME">` or `"could not open NAME: …"`.

@@ -202,6 +202,22 @@ fn round2(x: f64) -> f64 {
 
 /// Saves egui's screenshot as a PNG; a view that drew nothing (or only its panels) is a
 /// failure.
+/// A screenshot encoded as PNG.
+pub fn png_bytes(img: &egui::ColorImage) -> Result<Vec<u8>, AppError> {
+    let [w, h] = img.size;
+    let bytes: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
+    let i = image::RgbaImage::from_raw(w as u32, h as u32, bytes).ok_or(AppError::Platform(
+        "the screenshot's buffer has the wrong size".into(),
+    ))?;
+    let mut png = Vec::new();
+    i.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
+        .map_err(|e| AppError::Write {
+            what: "the screenshot (PNG)".into(),
+            source: Arc::new(e),
+        })?;
+    Ok(png)
+}
+
 fn save_screenshot(img: &egui::ColorImage, out: &str) -> Result<(), AppError> {
     let [w, h] = img.size;
     let bytes: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();

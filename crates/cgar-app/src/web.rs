@@ -27,8 +27,13 @@ fn url_parameter(key: &str) -> Option<String> {
 /// Shows a start-up failure on the page (and in the console).
 fn fail(message: &str) {
     log::error!("{message}");
-    if let Some(e) = document().and_then(|d| d.get_element_by_id("cgar-error")) {
+    let Some(d) = document() else { return };
+    if let Some(e) = d.get_element_by_id("cgar-error") {
         e.set_text_content(Some(message));
+    }
+    // the page's loading line would cover the message
+    if let Some(e) = d.get_element_by_id("cgar-loading") {
+        e.remove();
     }
 }
 
@@ -38,6 +43,10 @@ pub fn start() {
     let names: Vec<&str> = scenes::registry().iter().map(|s| s.info().name).collect();
     // the registry's names for the page's tests (tools/web-test/check.mjs opens every one)
     set_body_data("cgarScenes", &names.join(" "));
+    // a preset or an exercise belongs to the scene named (or the first)
+    let requested = ["scene", "preset", "exercise"]
+        .iter()
+        .any(|k| url_parameter(k).is_some());
     let scene = match url_parameter("scene") {
         None => names[0].to_string(),
         Some(s) if names.contains(&s.as_str()) => s,
@@ -103,7 +112,7 @@ pub fn start() {
                         RunMode::Interactive,
                         status,
                     )
-                    .with_storage(cc.storage);
+                    .with_storage(cc.storage, !requested);
                     if let Some(id) = &preset {
                         app.load_preset(id);
                     }

@@ -1,6 +1,6 @@
 //! Every serde parameter struct of cgar-math survives JSON and back (feature `serde`).
 #![cfg(feature = "serde")]
-#![allow(clippy::unwrap_used)]
+#![allow(clippy::unwrap_used, clippy::panic)]
 
 use cgar_math::camera::{GpuCamera, Intrinsics};
 use cgar_math::tracking::smoothing::OneEuroParams;

@@ -34,6 +34,7 @@ const _: () = assert!(core::mem::size_of::<Billboard>() == 32);
 
 /// How billboards combine with what is behind them.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum PointBlend {
     /// Standard "over" alpha blending.
     #[default]

@@ -1,6 +1,6 @@
 //! Every serde parameter struct of cgar-render survives JSON and back (feature `serde`).
 #![cfg(feature = "serde")]
-#![allow(clippy::unwrap_used)]
+#![allow(clippy::unwrap_used, clippy::panic)]
 
 use cgar_render::ar::ArParams;
 use cgar_render::renderer::{DirectionalLight, Material, PointLight};

@@ -1,6 +1,6 @@
 //! Every serde parameter struct of cgar-sim survives JSON and back (feature `serde`).
 #![cfg(feature = "serde")]
-#![allow(clippy::unwrap_used)]
+#![allow(clippy::unwrap_used, clippy::panic)]
 
 use cgar_sim::anim::ik::{
     CcdParams, DampedLeastSquaresParams, FabrikParams, GradientDescentParams,

@@ -21,7 +21,8 @@ use crate::gfx::Gfx;
 use crate::view3d::{BACKGROUND, Content, Frame3d, OrbitCamera, View3d, Viewport3d, default_light};
 
 /// Settings of the camera-pipeline scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CameraSettings {
     /// Eye position.
     pub eye: Vec3,
@@ -51,7 +52,7 @@ pub struct CameraSettings {
 }
 
 /// Which field of view the slider sets (the lecture gives fovx, Skript 3.2.4).
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum FovAxis {
     /// Horizontal: f = w / (2 tan(fovx / 2)).
     Horizontal,
@@ -409,6 +410,7 @@ impl Default for CameraScene {
 }
 
 impl super::SceneData for CameraScene {
+    super::settings_field!(CameraSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("camera", "3.2 Camera pipeline")
         .section("Skript 3.2.1–3.2.4, the running example (Abbildung 3.8), Übung 3.6")
         .gpu()

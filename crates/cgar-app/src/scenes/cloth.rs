@@ -23,7 +23,8 @@ use crate::gfx::Gfx;
 use crate::view3d::{Content, Orbit, OrbitCamera, Viewport3d};
 
 /// Settings of the cloth scene: the library's parameters and the scene's own.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ClothSettings {
     /// Particles per side (a change rebuilds the cloth).
     pub n: usize,
@@ -428,6 +429,7 @@ impl Default for ClothScene {
 }
 
 impl super::SceneData for ClothScene {
+    super::settings_field!(ClothSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("cloth", "8.1.4 Cloth")
         .section("Skript 8.1.4 (mass–spring cloth after [TPBF87]; implicit steps after [BW98])")
         .gpu();

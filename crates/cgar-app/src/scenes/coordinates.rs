@@ -12,7 +12,8 @@ use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt_rows, fmt2};
 
 /// One 2D frame: origin and basis vectors, in Cartesian coordinates.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Frame2 {
     /// Origin in Cartesian (world) coordinates.
     pub origin: DVec2,
@@ -44,7 +45,8 @@ impl Frame2 {
 }
 
 /// Settings of the coordinate-systems scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CoordinatesSettings {
     /// Frame K1.
     pub k1: Frame2,
@@ -264,6 +266,7 @@ pub struct CoordinatesScene {
 }
 
 impl super::SceneData for CoordinatesScene {
+    super::settings_field!(CoordinatesSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("coordinates", "3.1 Coordinate systems")
         .section("Skript 3.1.2–3.1.5, Beispiel 1, Übungen 3.2–3.5")
         .exercises(&["3.2", "B3.1", "3.3", "3.4", "3.5"]);

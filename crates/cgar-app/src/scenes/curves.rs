@@ -13,7 +13,7 @@ use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt2};
 
 /// Which curve.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum CurveKind {
     /// The lecture's linear basis b₀ = 1 − λ, b₁ = λ between the first two points.
     Linear,
@@ -42,7 +42,8 @@ impl CurveKind {
 }
 
 /// Settings of the curves scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CurvesSettings {
     /// Control points (drag them).
     pub points: Vec<Vec2>,
@@ -192,6 +193,7 @@ pub struct CurvesScene {
 }
 
 impl super::SceneData for CurvesScene {
+    super::settings_field!(CurvesSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("curves", "4 Curves")
         .section("Skript 4.1, Übung 4.1")
         .exercises(&["4.1"]);

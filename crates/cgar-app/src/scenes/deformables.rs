@@ -14,7 +14,7 @@ use super::SceneInfo;
 use super::{Canvas, Check, Lazy, Preset, fmt_rows, fmt3};
 
 /// Which model moves the body.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Method {
     /// [MKN⁺04]'s phyxels, the lecture's (8.3).
     Phyxels,
@@ -23,7 +23,8 @@ pub enum Method {
 }
 
 /// Settings of the deformables scene: the library's parameters and the scene's own.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct DeformablesSettings {
     /// The model.
     pub method: Method,
@@ -234,6 +235,7 @@ pub struct DeformablesScene {
 }
 
 impl super::SceneData for DeformablesScene {
+    super::settings_field!(DeformablesSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("deformables", "8.3 Deformables").section(
         "Skript 8.3 (phyxels after [MKN+04]; shape matching, Müller et al. 2005, beside it)",
     );

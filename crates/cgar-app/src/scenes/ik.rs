@@ -15,7 +15,8 @@ use super::SceneInfo;
 
 /// Settings of the IK scene: the chain, the target, and cgar-sim's solver value (the method
 /// with its parameters and stopping rule), which the controls edit in place.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct IkSettings {
     /// Number of links.
     pub links: usize,
@@ -310,6 +311,7 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
 }
 
 impl super::SceneData for IkScene {
+    super::settings_field!(IkSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("ik", "6.3 Inverse kinematics").section(
         "Skript 6.3–6.3.1 (the two-bone chain, ε(α, β), gradient descent, difference quotient)",
     );

@@ -20,7 +20,8 @@ use crate::gfx::Gfx;
 use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
 /// Settings of the lighting scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LightingSettings {
     /// The sphere's material (linear RGB base colour, k_s, shininess n); k_s and n also apply
     /// to an opened model.
@@ -227,6 +228,7 @@ impl Default for LightingScene {
 }
 
 impl super::SceneData for LightingScene {
+    super::settings_field!(LightingSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("lighting", "5 Lighting and textures")
         .section(
             "Skript 5 (a heading in the text; Phong/Blinn-Phong and filtering as the field has them, decision 10)",

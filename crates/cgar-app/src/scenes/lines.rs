@@ -19,7 +19,7 @@ use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt2, fmt3};
 
 /// What the scene intersects.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum LinesMode {
     /// g₁ and g₂ (Übung 7.1).
     TwoLines,
@@ -30,7 +30,8 @@ pub enum LinesMode {
 }
 
 /// The 3D part: a plane through a, b, c and a ray (Skript 7.1.2).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SpaceSettings {
     /// The three points.
     pub a: Vec3,
@@ -96,7 +97,8 @@ impl SpaceSettings {
 }
 
 /// Settings of the lines-and-planes scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LinesSettings {
     /// What is intersected.
     pub mode: LinesMode,
@@ -294,6 +296,7 @@ impl Default for LinesScene {
 }
 
 impl super::SceneData for LinesScene {
+    super::settings_field!(LinesSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("lines-planes", "7.1 Lines and planes")
         .section("Skript 7.1.1–7.1.2, Übungen 7.1–7.2")
         .exercises(&["7.1", "7.2"]);

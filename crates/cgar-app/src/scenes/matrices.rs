@@ -12,7 +12,7 @@ use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt_rows, fmt_vector};
 
 /// The size of the matrices.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum MatrixSize {
     /// 2×2: a linear map of the plane.
     Two,
@@ -43,7 +43,8 @@ impl MatrixSize {
 
 /// Settings of the matrices scene: A, B and v, of which the top-left part is used (A rows ×
 /// cols, B cols × cols, v cols long).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct MatricesSettings {
     /// 2×2 or 3×3.
     pub size: MatrixSize,
@@ -193,6 +194,7 @@ const ID2: [[f64; 2]; 2] = [[1.0, 0.0], [0.0, 1.0]];
 const C45: f64 = std::f64::consts::FRAC_1_SQRT_2;
 
 impl super::SceneData for MatricesScene {
+    super::settings_field!(MatricesSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("matrices", "2 Matrices")
         .section("Skript 2.1 (2.1.1–2.1.5), Übungen 2.1–2.4, 3.1")
         .exercises(&["2.0", "2.1", "2.2", "2.3", "2.4", "3.1"]);

@@ -7,6 +7,7 @@
 //! declares its module and adds it to [`registry`].
 
 use crate::error::AppError;
+use serde::Deserialize as _;
 use std::any::Any;
 
 use cgar_render::loaders::LoadedMesh;
@@ -149,9 +150,30 @@ pub trait SceneData: Sized + 'static {
     #[cfg(test)]
     fn shows(preset: &str) -> Option<Vec<String>>;
     /// Brings the state in line with the settings a preset wrote (a simulation rebuilt,
-    /// histories cleared); runs after every preset. Default: nothing.
+    /// histories cleared); runs after every preset and after settings are loaded. Default:
+    /// nothing.
     fn after_preset(&mut self) {}
+    /// The scene's settings: what File → Save settings writes, and what the app keeps
+    /// between runs (its state — a simulation, a camera stream — is rebuilt from them).
+    type Settings: serde::Serialize + serde::de::DeserializeOwned;
+    /// The settings, to read and to replace ([`settings_field!`] for a `settings` field).
+    fn settings(&mut self) -> &mut Self::Settings;
 }
+
+/// [`SceneData`]'s settings of a scene that keeps them in its `settings` field.
+macro_rules! settings_field {
+    ($t:ty) => {
+        type Settings = $t;
+        fn settings(&mut self) -> &mut $t {
+            &mut self.settings
+        }
+    };
+}
+pub(crate) use settings_field;
+
+/// Why a scene's settings were not taken (serde's sentence; [`crate::settings`] finds the
+/// field it is about).
+pub type SettingsFieldError = serde_json::Error;
 
 /// [`SceneData`] as the app calls it on a `dyn Scene` (given to every scene by it).
 pub trait SceneMeta {
@@ -162,6 +184,13 @@ pub trait SceneMeta {
     /// Sets the scene up as preset `id` says; false (and nothing changed) when the scene has
     /// no such preset.
     fn load_preset(&mut self, id: &str) -> bool;
+    /// The settings as JSON.
+    fn settings_json(&mut self) -> serde_json::Value;
+    /// Whether `value` would be taken by [`Self::restore_settings`] (nothing changes).
+    fn check_settings(&self, value: &serde_json::Value) -> Result<(), SettingsFieldError>;
+    /// Takes the settings in `value` and rebuilds the state from them; on an error nothing
+    /// changes.
+    fn restore_settings(&mut self, value: &serde_json::Value) -> Result<(), SettingsFieldError>;
 }
 
 impl<S: SceneData> SceneMeta for S {
@@ -171,6 +200,22 @@ impl<S: SceneData> SceneMeta for S {
 
     fn presets(&self) -> Vec<Preset> {
         S::PRESETS.iter().map(|(p, _)| *p).collect()
+    }
+
+    fn settings_json(&mut self) -> serde_json::Value {
+        // plain data (numbers, strings, enums): serde_json's to_value cannot fail on it
+        serde_json::to_value(&*self.settings()).unwrap_or(serde_json::Value::Null)
+    }
+
+    fn check_settings(&self, value: &serde_json::Value) -> Result<(), SettingsFieldError> {
+        S::Settings::deserialize(value).map(drop)
+    }
+
+    fn restore_settings(&mut self, value: &serde_json::Value) -> Result<(), SettingsFieldError> {
+        let settings = S::Settings::deserialize(value)?;
+        *self.settings() = settings;
+        self.after_preset();
+        Ok(())
     }
 
     fn load_preset(&mut self, id: &str) -> bool {
@@ -387,7 +432,7 @@ pub enum Lazy<T> {
 }
 
 impl<T> Lazy<T> {
-    /// Makes the value on first call.
+    /// Makes the value on first call ([`AppError::Pending`]: not yet, tried again next call).
     pub fn get_or_init(
         &mut self,
         f: impl FnOnce() -> Result<T, AppError>,
@@ -395,6 +440,7 @@ impl<T> Lazy<T> {
         if matches!(self, Lazy::Untried) {
             *self = match f() {
                 Ok(v) => Lazy::Ready(v),
+                Err(e @ AppError::Pending(_)) => return Err(e),
                 Err(e) => Lazy::Failed(e),
             };
         }
@@ -437,13 +483,13 @@ pub fn error_label(ui: &mut egui::Ui, e: impl std::fmt::Display) {
 
 /// The lecture's section and the preset buttons, above every panel; true when a preset was
 /// loaded.
-pub fn preset_bar(ui: &mut egui::Ui, scene: &mut dyn Scene) -> bool {
+pub fn preset_bar(ui: &mut egui::Ui, scene: &mut dyn Scene) -> Option<&'static str> {
     ui.label(egui::RichText::new(scene.info().section).weak());
-    let mut loaded = false;
+    let mut loaded = None;
     ui.horizontal_wrapped(|ui| {
         for p in scene.presets() {
-            if ui.button(p.label).clicked() {
-                loaded |= scene.load_preset(p.id);
+            if ui.button(p.label).clicked() && scene.load_preset(p.id) {
+                loaded = Some(p.id);
             }
         }
     });
@@ -553,7 +599,8 @@ pub fn dvec2_row(ui: &mut egui::Ui, label: &str, v: &mut glam::DVec2) {
 }
 
 /// Pause and single step for a simulated scene: `pause` stops time, `Step` advances one frame.
-#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Clock {
     /// Time stands still.
     pub paused: bool,

@@ -20,7 +20,8 @@ use super::{Lazy, Preset};
 use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
 /// Settings of the particle scene: the library's parameters and emitter, and the scene's own.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ParticlesSettings {
     /// Forces, integrator and the particle limit (the fire preset's forces by default).
     pub params: ParticleParams,
@@ -321,6 +322,7 @@ impl Accuracy {
 }
 
 impl super::SceneData for ParticlesScene {
+    super::settings_field!(ParticlesSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("particles", "8.1 Particles and fire")
         .section("Skript 8.1.1–8.1.3 (fire, integration, the particle system)")
         .gpu();

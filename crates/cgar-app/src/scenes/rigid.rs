@@ -20,7 +20,8 @@ pub enum RigidMode {
 }
 
 /// Settings of the rigid-body scene (plain data; the world lives in [`RigidScene`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RigidSettings {
     /// Boxes in the stack.
     pub boxes: usize,
@@ -140,6 +141,7 @@ impl RigidScene {
 }
 
 impl super::SceneData for RigidScene {
+    super::settings_field!(RigidSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("rigid-bodies", "8.2 Rigid bodies 2D")
         .section("Skript 8.2 (state x = (p, v, φ, ω), τ = r_x F_y − r_y F_x)");
     const PRESETS: &'static [(Preset, super::PresetFn<Self>)] = &[

@@ -11,7 +11,8 @@ use glam::DVec2;
 use super::{Canvas, Check, fmt2};
 
 /// The body and its load (plain data).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SingleBodySettings {
     /// Mass m in kg. Default 1.
     pub mass: f64,

@@ -4,6 +4,7 @@
 //! linear blend skinning) with its clip playing, paused or scrubbed.
 
 use crate::error::AppError;
+#[cfg(not(target_arch = "wasm32"))]
 use std::path::PathBuf;
 
 use cgar_render::mesh::Mesh;
@@ -23,7 +24,7 @@ use crate::gfx::Gfx;
 use crate::view3d::{Content, OrbitCamera, Viewport3d};
 
 /// How the arm is skinned.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum SkinMode {
     /// Each vertex follows its nearest bone (Skript 6.2.1).
     Nearest,
@@ -34,7 +35,7 @@ pub enum SkinMode {
 }
 
 /// What the second joint does.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum JointKind {
     /// Bend about z.
     Bend,
@@ -43,7 +44,8 @@ pub enum JointKind {
 }
 
 /// Settings of the skinning scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct SkinningSettings {
     /// Show CesiumMan instead of the arm.
     pub cesium_man: bool,
@@ -262,8 +264,10 @@ pub fn skin_arm(
     Ok((out, weights, sk, mesh))
 }
 
-/// CesiumMan (CC-BY 4.0, © Cesium; `crates/cgar-app/assets/CREDITS.md`), built into the binary so that
-/// an installed app needs no asset folder.
+/// CesiumMan (CC-BY 4.0, © Cesium; `crates/cgar-app/assets/CREDITS.md`), built into the
+/// desktop binary so that an installed app needs no asset folder. (The page fetches it beside
+/// the wasm when a scene first needs him: 690 kB less to load before the first frame.)
+#[cfg(not(target_arch = "wasm32"))]
 const CESIUM_MAN: &[u8] = include_bytes!("../../assets/CesiumMan.gltf");
 
 /// The credit CC BY 4.0 asks for, shown wherever CesiumMan is drawn.
@@ -271,12 +275,21 @@ pub const CESIUM_CREDIT: &str = "CesiumMan © Cesium, CC BY 4.0 (creativecommons
 
 /// CesiumMan's skins: from `$CGAR_ASSETS/CesiumMan/CesiumMan.gltf` when `CGAR_ASSETS` is set,
 /// else the copy built into the app.
+#[cfg(not(target_arch = "wasm32"))]
 fn cesium_skins() -> Result<GltfSkins, AppError> {
     match std::env::var_os("CGAR_ASSETS") {
         Some(dir) => GltfSkins::load(PathBuf::from(dir).join("CesiumMan/CesiumMan.gltf")),
         None => GltfSkins::from_slice(CESIUM_MAN, "CesiumMan.gltf (built in)"),
     }
     .map_err(AppError::from)
+}
+
+/// CesiumMan's skins in the browser: `CesiumMan.gltf` beside the page, fetched on first use
+/// ([`AppError::Pending`] until it has arrived).
+#[cfg(target_arch = "wasm32")]
+fn cesium_skins() -> Result<GltfSkins, AppError> {
+    let bytes = crate::page::fetched("CesiumMan.gltf")?;
+    GltfSkins::from_slice(&bytes, "CesiumMan.gltf").map_err(AppError::from)
 }
 
 /// CesiumMan's skins and its meshes on the GPU (with their CPU copies for updates).
@@ -469,6 +482,7 @@ impl SkinningScene {
 }
 
 impl super::SceneData for SkinningScene {
+    super::settings_field!(SkinningSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("skinning", "6.2 Skinning")
         .section("Skript 6.2.1–6.2.3 (nearest bone, distance to a segment, Gaussian weights)")
         .gpu();

@@ -16,7 +16,7 @@ use crate::gfx::Gfx;
 use crate::view3d::show_image;
 
 /// Which optimiser the "Solve" button runs.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum Optimiser {
     /// The lecture's gradient descent.
     GradientDescent,
@@ -25,7 +25,8 @@ pub enum Optimiser {
 }
 
 /// Settings of the tracking scene (the pose being fitted lives in [`TrackingScene`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TrackingSettings {
     /// Marker corners c₁, c₂ (world).
     pub corners: [DVec2; 2],
@@ -321,6 +322,7 @@ impl TrackingScene {
 }
 
 impl super::SceneData for TrackingScene {
+    super::settings_field!(TrackingSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("tracking", "3.3 Tracking and AR")
         .section("Skript 3.3, the marker exercise (Abbildung 3.15)")
         .exercises(&["T3.3"]);

@@ -9,7 +9,8 @@ use super::SceneInfo;
 use super::{Canvas, Check, Preset, fmt2, fmt3};
 
 /// Settings and state of the vectors scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct VectorsSettings {
     /// The vector v (drag its tip).
     pub v: Vec2,
@@ -129,6 +130,7 @@ pub struct VectorsScene {
 }
 
 impl super::SceneData for VectorsScene {
+    super::settings_field!(VectorsSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("vectors", "1 Vectors")
         .section("Skript 1.1.2–1.1.6, Übungen 1.1–1.9")
         .exercises(&[

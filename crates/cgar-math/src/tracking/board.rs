@@ -17,9 +17,12 @@ use crate::error::{MathError, Result};
 
 /// The layout of a [`MarkerBoard`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct MarkerBoardParams {
     /// The markers' dictionary (one of [`MarkerDictionary::NAMES`]). Default `aruco-4x4-50`.
-    pub dictionary: &'static str,
+    #[cfg_attr(feature = "serde", serde(deserialize_with = "dictionary_name"))]
+    pub dictionary: DictionaryName,
     /// Markers per row. Default 5.
     pub columns: u32,
     /// Rows of markers. Default 4.
@@ -225,6 +228,28 @@ impl MarkerBoard {
         }
         GrayImage::new(w, h, data)
     }
+}
+
+/// A dictionary's name. (An alias: serde's derive would borrow a field written `&str` from
+/// the input, which a name read from a file cannot be.)
+pub type DictionaryName = &'static str;
+
+/// A dictionary's name read from a file, as the `&'static str` of the dictionary it names
+/// ([`MarkerDictionary::NAMES`]); another name is an error that lists them.
+#[cfg(feature = "serde")]
+pub fn dictionary_name<'de, D: serde::Deserializer<'de>>(d: D) -> Result<&'static str, D::Error> {
+    use serde::Deserialize;
+    let name = String::deserialize(d)?;
+    MarkerDictionary::NAMES
+        .iter()
+        .copied()
+        .find(|n| *n == name)
+        .ok_or_else(|| {
+            serde::de::Error::custom(format!(
+                "unknown dictionary {name:?}; the dictionaries are {}",
+                MarkerDictionary::NAMES.join(", ")
+            ))
+        })
 }
 
 #[cfg(test)]

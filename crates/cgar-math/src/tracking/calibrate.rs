@@ -32,6 +32,8 @@ pub struct CalibrationView {
 
 /// Parameters of [`calibrate`].
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct CalibrationParams {
     /// Estimate the radial distortion k₁, k₂ (else both stay 0). Default true.
     pub radial_distortion: bool,

@@ -132,6 +132,8 @@ impl MarkerCamera2d {
 
 /// Parameters of the 2D marker trackers.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
+#[cfg_attr(feature = "serde", serde(deny_unknown_fields))]
 pub struct Tracking2dParams {
     /// Gradient descent step size s in δ ← δ − s ∇ε (px⁻² · unit²). Default 1e-5.
     pub step_size: f64,

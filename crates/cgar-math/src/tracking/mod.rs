@@ -33,7 +33,9 @@ pub mod smoothing;
 #[cfg(test)]
 mod tests;
 
-pub use board::{MarkerBoard, MarkerBoardParams};
+#[cfg(feature = "serde")]
+pub use board::dictionary_name;
+pub use board::{DictionaryName, MarkerBoard, MarkerBoardParams};
 pub use calibrate::{
     Calibration, CalibrationParams, CalibrationView, calibrate, project_distorted,
 };

@@ -13,7 +13,8 @@ use cgar_math::tracking::{
 pub const MIN_VIEWS: usize = 6;
 
 /// Settings of the calibration mode.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CalibrationSettings {
     /// The printed board (its dictionary follows the scene's). Default 5 × 4 markers of
     /// 3 cm, 1 cm apart.

@@ -69,7 +69,7 @@ fn save_or_download(name: &str, png: &[u8]) -> String {
 pub const STALE_AFTER_S: f64 = 0.2;
 
 /// What stands on each marker.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 pub enum VirtualObject {
     /// A cube of the marker's side on it (the lecture's first AR object).
     Cube,
@@ -79,7 +79,7 @@ pub enum VirtualObject {
 }
 
 /// How the intrinsics are given.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum IntrinsicsInput {
     /// From the horizontal field of view: f = w / (2 tan(fovx/2)) (Skript 3.2.4), square
     /// pixels, the principal point in the middle ((w − 1)/2, (h − 1)/2).
@@ -92,10 +92,12 @@ pub enum IntrinsicsInput {
 }
 
 /// Settings of the live AR scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LiveArSettings {
     /// The marker dictionary (one of [`MarkerDictionary::NAMES`]).
-    pub dictionary: &'static str,
+    #[serde(deserialize_with = "cgar_math::tracking::dictionary_name")]
+    pub dictionary: cgar_math::tracking::DictionaryName,
     /// Side of the printed black square, metres. Default 0.05.
     pub marker_side: f64,
     /// The camera's intrinsics. Default: fovx = 2·atan(320/800) (f = 800 px at 640 wide).
@@ -848,6 +850,7 @@ impl LiveArScene {
 }
 
 impl super::SceneData for LiveArScene {
+    super::settings_field!(LiveArSettings);
     const INFO: &'static SceneInfo = &SceneInfo::new("live-ar", "3.3 Live AR")
         .section("Skript 3.3 + 3.2.2 (the view matrix from tracking)")
         .opens(&[super::Opens::Video])

@@ -27,6 +27,7 @@ use crate::error::Result;
 
 /// An IK method with its parameters (each with its stopping rule in `stop`).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Solver {
     /// The lecture's gradient descent on ε = ‖a − f(δ)‖² (Skript 6.3.1).
     GradientDescent(GradientDescentParams),
