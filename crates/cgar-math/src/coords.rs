@@ -208,6 +208,36 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
+    /// Skript 3.1.2's squeezed basis b₀ = (1, 0), b₁ = (0, 0.5): T has them as columns, and
+    /// the Cartesian (1, 1) has coordinates (1, 2) in it, by hand.
+    #[test]
+    fn basis_matrix_and_coordinates_by_hand() {
+        let b = Basis2::new(DVec2::X, DVec2::new(0.0, 0.5)).unwrap();
+        assert_eq!(
+            b.cartesian_from_basis(),
+            DMat2::from_cols(DVec2::X, DVec2::new(0.0, 0.5))
+        );
+        assert_eq!(b.to_basis(DVec2::new(1.0, 1.0)), DVec2::new(1.0, 2.0));
+        assert_eq!(b.to_cartesian(DVec2::new(1.0, 2.0)), DVec2::new(1.0, 1.0));
+    }
+
+    /// A 2D camera at (1, 1) looking along +x: x_c = (0, −1); the camera point (0.5, 2) is
+    /// eye + 0.5·x_c + 2·y_c = (3, 0.5), by hand; a non-finite eye is named as such.
+    #[test]
+    fn camera_2d_to_world_by_hand() {
+        let cam = Camera2d::look_at(DVec2::new(1.0, 1.0), DVec2::new(4.0, 1.0)).unwrap();
+        assert!((cam.to_world(DVec2::new(0.5, 2.0)) - DVec2::new(3.0, 0.5)).length() < 1e-12);
+        for (eye, reference) in [
+            (DVec2::NAN, DVec2::X),
+            (DVec2::ZERO, DVec2::new(f64::INFINITY, 0.0)),
+        ] {
+            assert!(matches!(
+                Camera2d::look_at(eye, reference),
+                Err(MathError::NonFinite { .. })
+            ));
+        }
+    }
+
     /// 3D bases by hand: K₁ = columns (1,0,0), (1,1,0), (0,0,2); K₂ = 2·I. The point with
     /// K₁ coordinates (1, 2, 3) is (1 + 2, 2, 6) = (3, 2, 6) in Cartesian, (1.5, 1, 3) in K₂;
     /// to_basis inverts to_cartesian; dependent vectors are an error.

@@ -260,6 +260,92 @@ mod tests {
     use crate::matrix::CheckedInverse;
     use proptest::prelude::*;
 
+    fn running_example() -> LecturePipeline {
+        let cam = LectureCamera::look_at(
+            DVec3::new(2.0, 3.0, 0.0),
+            DVec3::new(5.0, 2.0, 0.0),
+            DVec3::Z,
+        )
+        .unwrap();
+        LecturePipeline::new(
+            cam,
+            1.0,
+            Intrinsics::from_fovx(1024, 768, 60f64.to_radians()).unwrap(),
+        )
+        .unwrap()
+    }
+
+    /// The behind-the-eye threshold scales with the point: w = 1e-8 next to x = 1e6 is at
+    /// the eye (64 ε · 1e6 = 1.4e-8), w = 1e-7 is in front.
+    #[test]
+    fn the_division_threshold_scales_with_the_point() {
+        assert!(matches!(
+            perspective_divide(DVec4::new(1e6, 0.0, 0.0, 1e-8)),
+            Err(MathError::BehindCamera { .. })
+        ));
+        let p = perspective_divide(DVec4::new(1e6, 0.0, 0.0, 1e-7)).unwrap();
+        assert!((p.x - 1e13).abs() < 1e-3);
+    }
+
+    #[test]
+    fn unit_cube_depth_refuses_each_non_finite_input() {
+        for (z, near, far) in [
+            (f64::NAN, 1.0, 5.0),
+            (2.0, f64::NAN, 5.0),
+            (2.0, 1.0, f64::INFINITY),
+        ] {
+            assert!(matches!(
+                unit_cube_depth(z, near, far),
+                Err(MathError::NonFinite { what: "depth" })
+            ));
+        }
+    }
+
+    /// The pixel stage on its own agrees with the full trace; the image's other origins are
+    /// the pixel mirrored by hand: (x, h − y) top-left, (w − x, h − y) the GPU's.
+    #[test]
+    fn pixel_stage_and_the_other_origins_by_hand() {
+        let pipe = running_example();
+        let t = pipe
+            .trace(DMat4::IDENTITY, DVec3::new(5.0, 1.5, 0.75))
+            .unwrap();
+        assert!((pipe.pixel_from_camera(t.camera).unwrap() - t.pixel).length() < 1e-9);
+        assert!(
+            t.pixel.x != 512.0 && t.pixel.y != 384.0,
+            "off-centre: {:?}",
+            t.pixel
+        );
+        assert!(
+            (t.lecture_pixel_top_left - DVec2::new(t.pixel.x, 768.0 - t.pixel.y)).length() < 1e-12
+        );
+        assert!((t.gpu_pixel - DVec2::new(1024.0 - t.pixel.x, 768.0 - t.pixel.y)).length() < 1e-12);
+        assert_eq!(
+            flip_pixel_origin(DVec2::new(3.0, 10.0), 100),
+            DVec2::new(3.0, 90.0)
+        );
+        assert_eq!(
+            flip_pixel_origin(flip_pixel_origin(t.pixel, 768), 768),
+            t.pixel
+        );
+    }
+
+    /// A non-finite point is named as the traced point (not found later as a bad image point).
+    #[test]
+    fn a_non_finite_traced_point_is_named() {
+        let pipe = running_example();
+        for (m, p) in [
+            (DMat4::IDENTITY, DVec3::new(f64::NAN, 0.0, 0.0)),
+            (DMat4::from_scale(DVec3::splat(f64::INFINITY)), DVec3::X),
+        ] {
+            assert!(matches!(
+                pipe.trace(m, p),
+                Err(MathError::NonFinite {
+                    what: "traced point or model matrix"
+                })
+            ));
+        }
+    }
+
     #[test]
     fn view_matrix_is_the_inverse_of_the_frame() {
         let cam = LectureCamera::look_at(

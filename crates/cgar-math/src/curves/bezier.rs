@@ -112,6 +112,13 @@ mod tests {
     use proptest::prelude::*;
 
     #[test]
+    fn control_points_are_kept_as_given() {
+        let pts = vec![DVec2::ZERO, DVec2::new(1.0, 2.0), DVec2::new(3.0, 0.0)];
+        let b = Bezier::new(pts.clone()).unwrap();
+        assert_eq!(b.control_points(), pts.as_slice());
+    }
+
+    #[test]
     fn endpoints_and_partition_of_unity() {
         let b = Bezier::new(vec![
             DVec2::ZERO,
