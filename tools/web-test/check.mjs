@@ -196,10 +196,11 @@ try {
   await page.waitForFunction((t) => document.title === t, "cgar — cloth", { timeout: READY_MS });
   await page.waitForTimeout(300);
   const reloaded = await shot(page, path.join(outDir, "slider-reloaded.png"));
-  const region = (a, b) => changed(a, b, rail.x0, rail.y - 9, Math.min(VIEWPORT.width, rail.x1 + 80), rail.y + 9);
+  // the slider's number (the rail itself is drawn hovered in `after`: the pointer is on it)
+  const region = (a, b) => changed(a, b, rail.x1, rail.y - 9, Math.min(VIEWPORT.width, rail.x1 + 80), rail.y + 9);
   const kept = region(after, reloaded), reset = region(before, reloaded);
-  report({ check: "reload keeps the scene and the slider", url, rail_pixels_vs_moved: kept,
-    rail_pixels_vs_default: reset, errors, ok: url.includes("scene=cloth") && kept < 20 && reset > 20 && errors.length === 0 });
+  report({ check: "reload keeps the scene and the slider", url, number_pixels_vs_moved: kept,
+    number_pixels_vs_default: reset, errors, ok: url.includes("scene=cloth") && kept < 10 && reset > 20 && errors.length === 0 });
   await page.close();
 } catch (e) { report({ check: "move a cloth slider", ok: false, error: String(e) }); }
 
@@ -261,7 +262,9 @@ try {
 // A browser with neither WebGPU nor WebGL2 (Chromium's --disable-3d-apis): a sentence saying
 // so, and no wasm fetched.
 try {
-  const bare = await launch(["--disable-3d-apis"]);
+  // without the switches that give the other checks SwiftShader's WebGPU adapter
+  const bare = await chromium.launch({ executablePath: "/usr/bin/chromium", headless: true,
+    args: ["--no-sandbox", "--disable-3d-apis", "--disable-background-networking", "--no-first-run"] });
   const page = await bare.newPage({ viewport: VIEWPORT });
   await page.goto(base + "/?scene=vectors");
   await page.waitForFunction(() => (document.getElementById("cgar-error")?.textContent || "").length > 0,
