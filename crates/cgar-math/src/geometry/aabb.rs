@@ -114,6 +114,13 @@ mod tests {
     use super::*;
     use glam::Vec2;
 
+    #[test]
+    fn centre_and_extent_by_hand() {
+        let b = Aabb::new(Vec2::new(1.0, 2.0), Vec2::new(4.0, 6.0)).unwrap();
+        assert_eq!(b.extent(), Vec2::new(3.0, 4.0));
+        assert_eq!(b.center(), Vec2::new(2.5, 4.0));
+    }
+
     /// Bad input is an error, never a box: NaN or infinite corners and points, an empty
     /// point set, min above max; a ray with a NaN origin misses rather than hitting.
     #[test]

@@ -172,6 +172,25 @@ mod tests {
     use super::*;
     use glam::{DVec2, Vec3};
 
+    /// A segment away from the origin, from (1, 1) to (4, 5) (a 3-4-5 triangle): length 5;
+    /// (1, 1) + λ(3, 4) is closest to x = (5, 0) at λ = ((4, −1)·(3, 4))/25 = 8/25, the point
+    /// (1.96, 2.28), at distance |(3.04, −2.28)| = 3.8; beyond the end λ clamps to 1. (A
+    /// zero-length segment's λ is 0 either way: `>` against `>=` there is no difference, as
+    /// NaN.max(0) is 0.)
+    #[test]
+    fn segment_length_and_closest_point_by_hand() {
+        let s = Segment::new(DVec2::new(1.0, 1.0), DVec2::new(4.0, 5.0));
+        assert!((s.length() - 5.0).abs() < 1e-12);
+        let c = s.closest(DVec2::new(5.0, 0.0));
+        assert!((c.lambda - 0.32).abs() < 1e-12);
+        assert!((c.point - DVec2::new(1.96, 2.28)).length() < 1e-12);
+        assert!((c.distance - 3.8).abs() < 1e-12);
+        assert!((c.arc_length - 1.6).abs() < 1e-12);
+        let end = s.closest(DVec2::new(10.0, 13.0));
+        assert_eq!(end.lambda, 1.0);
+        assert!((end.point - DVec2::new(4.0, 5.0)).length() < 1e-12);
+    }
+
     #[test]
     fn lecture_exercise_1_6() {
         let (p, q, v) = (
