@@ -440,13 +440,11 @@ impl CgarApp {
         let Ok(img) = rx.try_recv() else { return };
         let target = target.clone();
         self.screenshot = None;
+        #[cfg(target_arch = "wasm32")]
+        let written = crate::run_mode::png_bytes(&img)
+            .map(|png| crate::page::download(&target, &png, "image/png"));
+        #[cfg(not(target_arch = "wasm32"))]
         let written = crate::run_mode::png_bytes(&img).and_then(|png| {
-            #[cfg(target_arch = "wasm32")]
-            {
-                crate::page::download(&target, &png, "image/png");
-                Ok(())
-            }
-            #[cfg(not(target_arch = "wasm32"))]
             std::fs::write(&target, png).map_err(|e| AppError::Write {
                 what: target.clone(),
                 source: Arc::new(e),

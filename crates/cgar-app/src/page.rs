@@ -131,9 +131,10 @@ fn follow_url(scene: &str, preset: Option<&str>) {
 /// is an error naming the file.
 pub fn fetched(name: &str) -> Result<Vec<u8>, crate::error::AppError> {
     use crate::error::AppError;
+    /// Per file: `None` while in flight, then its bytes or the failure.
+    type Fetches = std::collections::BTreeMap<String, Option<Result<Vec<u8>, String>>>;
     thread_local! {
-        static FETCHES: RefCell<std::collections::BTreeMap<String, Option<Result<Vec<u8>, String>>>> =
-            const { RefCell::new(std::collections::BTreeMap::new()) };
+        static FETCHES: RefCell<Fetches> = const { RefCell::new(std::collections::BTreeMap::new()) };
     }
     let state = FETCHES.with(|f| f.borrow().get(name).cloned());
     match state {

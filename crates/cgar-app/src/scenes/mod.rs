@@ -156,7 +156,7 @@ pub trait SceneData: Sized + 'static {
     /// The scene's settings: what File → Save settings writes, and what the app keeps
     /// between runs (its state — a simulation, a camera stream — is rebuilt from them).
     type Settings: serde::Serialize + serde::de::DeserializeOwned;
-    /// The settings, to read and to replace ([`settings_field!`] for a `settings` field).
+    /// The settings, to read and to replace (`settings_field!` for a `settings` field).
     fn settings(&mut self) -> &mut Self::Settings;
 }
 
