@@ -711,22 +711,8 @@ mod tests {
     #[test]
     fn solved_exercises_are_stored_by_interactive_runs_only() {
         use eframe::{App as _, Storage as _};
-        #[derive(Default)]
-        struct Memory(std::collections::BTreeMap<String, String>);
-        impl eframe::Storage for Memory {
-            fn get_string(&self, key: &str) -> Option<String> {
-                self.0.get(key).cloned()
-            }
-            fn set_string(&mut self, key: &str, value: String) {
-                self.0.insert(key.into(), value);
-            }
-            fn remove_string(&mut self, key: &str) {
-                self.0.remove(key);
-            }
-            fn flush(&mut self) {}
-        }
         let app = |mode| CgarApp::new(None, "vectors", mode, Arc::new(AtomicI32::new(0)));
-        let mut stored = Memory::default();
+        let mut stored = MemoryStorage::default();
         let mut first = app(RunMode::Interactive).with_storage(Some(&stored), true);
         assert!(first.exercises.check("1.4", "0").unwrap().correct);
         first.save(&mut stored);
@@ -743,7 +729,7 @@ mod tests {
         let mut scripted = app(RunMode::Frames { frames: 1 }).with_storage(Some(&stored), true);
         assert_eq!(scripted.exercises.solved().count(), 0);
         assert!(scripted.exercises.check("1.7", "2 1").unwrap().correct);
-        let mut untouched = Memory::default();
+        let mut untouched = MemoryStorage::default();
         scripted.save(&mut untouched);
         assert!(untouched.0.is_empty());
         assert!(!scripted.persist_egui_memory());

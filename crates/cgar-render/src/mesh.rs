@@ -285,7 +285,7 @@ pub fn vertex_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
     /// The smallest sphere is 2 rings × 3 segments; one fewer of either, or a radius that is
@@ -502,8 +502,9 @@ mod tests {
         }
     }
 
-    /// Standard base64 (RFC 4648, padded), for the data URI of a test's glTF buffer.
-    fn base64(bytes: &[u8]) -> String {
+    /// Standard base64 (RFC 4648, padded), for the data URI of a test's glTF buffer (and of
+    /// the filter docs' images).
+    pub(crate) fn base64(bytes: &[u8]) -> String {
         const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
         let mut out = String::new();
         for c in bytes.chunks(3) {

@@ -1,16 +1,23 @@
-//! Every serde parameter struct of cgar-sim survives JSON and back (feature `serde`).
-#![cfg(feature = "serde")]
+//! Every serde parameter struct of cgar-math, cgar-sim and cgar-render survives JSON and back
+//! (feature `serde`: `cargo test -p cgar --features serde --test serde_round_trip`).
 #![allow(clippy::unwrap_used, clippy::panic)]
 
-use cgar_sim::anim::ik::{
+use cgar::glam::{DVec2, Vec3};
+use cgar::math::camera::{GpuCamera, Intrinsics};
+use cgar::math::tracking::smoothing::OneEuroParams;
+use cgar::math::tracking::{DetectorParams, Pinhole};
+use cgar::render::ar::ArParams;
+use cgar::render::renderer::{DirectionalLight, Material, PointLight};
+use cgar::render::shading::ShadingModel;
+use cgar::render::texture::Filter;
+use cgar::sim::anim::ik::{
     CcdParams, DampedLeastSquaresParams, FabrikParams, GradientDescentParams,
 };
-use cgar_sim::cloth::{ClothIntegrator, ClothParams, Sphere};
-use cgar_sim::deformable::{PhyxelParams, Plasticity, ShapeMatchingParams};
-use cgar_sim::integrator::Integrator;
-use cgar_sim::particles::{Emitter, Forces, ParticleParams};
-use cgar_sim::rigid::WorldParams;
-use glam::{DVec2, Vec3};
+use cgar::sim::cloth::{ClothIntegrator, ClothParams, Sphere};
+use cgar::sim::deformable::{PhyxelParams, Plasticity, ShapeMatchingParams};
+use cgar::sim::integrator::Integrator;
+use cgar::sim::particles::{Emitter, Forces, ParticleParams};
+use cgar::sim::rigid::WorldParams;
 
 /// JSON → struct → JSON: the value read back equals the value written, and writing it again
 /// gives the same JSON; a field the struct does not have, and a field the file lacks, are
@@ -38,7 +45,28 @@ where
 }
 
 #[test]
-fn parameter_structs_round_trip() {
+fn math_parameter_structs_round_trip() {
+    round_trip("GpuCamera", &GpuCamera::default());
+    let camera = GpuCamera {
+        fovy: 0.7,
+        near: 0.05,
+        ..GpuCamera::default()
+    };
+    round_trip("GpuCamera (changed)", &camera);
+    round_trip(
+        "Intrinsics",
+        &Intrinsics::from_fovx(1024, 768, 1.0).unwrap(),
+    );
+    round_trip(
+        "Pinhole",
+        &Pinhole::new(800.0, 810.0, 320.0, 240.0).unwrap(),
+    );
+    round_trip("OneEuroParams", &OneEuroParams::default());
+    round_trip("DetectorParams", &DetectorParams::default());
+}
+
+#[test]
+fn sim_parameter_structs_round_trip() {
     round_trip("Emitter", &Emitter::default());
     round_trip(
         "Forces",
@@ -82,4 +110,28 @@ fn parameter_structs_round_trip() {
         &DampedLeastSquaresParams::default(),
     );
     round_trip("FabrikParams", &FabrikParams::default());
+}
+
+#[test]
+fn render_parameter_structs_round_trip() {
+    round_trip("Material", &Material::default());
+    round_trip("PointLight", &PointLight::default());
+    let lamp = PointLight {
+        color: Vec3::new(1.0, 0.5, 0.2),
+        range: 3.0,
+        ..PointLight::default()
+    };
+    round_trip("PointLight (coloured)", &lamp);
+    round_trip("DirectionalLight", &DirectionalLight::default());
+    round_trip("ArParams", &ArParams::default());
+    for filter in Filter::ALL {
+        round_trip("Filter", &filter);
+    }
+    for model in [
+        ShadingModel::PerPixel,
+        ShadingModel::Gouraud,
+        ShadingModel::Flat,
+    ] {
+        round_trip("ShadingModel", &model);
+    }
 }
