@@ -285,8 +285,9 @@ pub fn vertex_normals(positions: &[Vec3], indices: &[u32]) -> Vec<Vec3> {
 }
 
 #[cfg(test)]
-pub(crate) mod tests {
+mod tests {
     use super::*;
+    use crate::golden::base64;
 
     /// The smallest sphere is 2 rings × 3 segments; one fewer of either, or a radius that is
     /// not positive and finite, is refused on its own. Its vertices lie on the sphere.
@@ -500,26 +501,6 @@ pub(crate) mod tests {
             );
             assert!((b - a).cross(d - a).y > 0.0, "plane faces +y");
         }
-    }
-
-    /// Standard base64 (RFC 4648, padded), for the data URI of a test's glTF buffer (and of
-    /// the filter docs' images).
-    pub(crate) fn base64(bytes: &[u8]) -> String {
-        const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-        let mut out = String::new();
-        for c in bytes.chunks(3) {
-            let n = (c[0] as u32) << 16
-                | (*c.get(1).unwrap_or(&0) as u32) << 8
-                | *c.get(2).unwrap_or(&0) as u32;
-            for k in 0..4 {
-                if k <= c.len() {
-                    out.push(A[(n >> (18 - 6 * k) & 63) as usize] as char);
-                } else {
-                    out.push('=');
-                }
-            }
-        }
-        out
     }
 
     /// A mesh as a glTF 2.0 file written by hand from the specification (one buffer: positions,

@@ -211,7 +211,7 @@ impl GpuTexture {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::mesh::tests::base64;
+    use crate::golden::base64;
 
     /// The filter docs embed the four golden images; regenerated with `UPDATE_GOLDEN=1` like
     /// the goldens themselves.
