@@ -221,6 +221,16 @@ try {
   await page.close();
 } catch (e) { report({ check: "open a model file", ok: false, error: String(e) }); }
 
+// A settings file through the page's file picker (File → Load settings…): the app opens the
+// scene it names (the cloth), so the URL follows.
+try {
+  const { page, errors } = await open("vectors", "gl");
+  await page.setInputFiles("#cgar-file", "crates/cgar-app/tests/fixtures/settings-v1.json");
+  await page.waitForFunction(() => location.search.includes("scene=cloth"), null, { timeout: 60000 });
+  report({ check: "load a settings file", url: page.url(), errors, ok: errors.length === 0 });
+  await page.close();
+} catch (e) { report({ check: "load a settings file", ok: false, error: String(e) }); }
+
 // ?preset=ID loads a preset: Übung 2.1's matrices change the panel's numbers against the
 // scene's default (the lecture's Lotta system), and an unknown preset is refused on the page.
 try {

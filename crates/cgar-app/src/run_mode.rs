@@ -202,13 +202,18 @@ fn round2(x: f64) -> f64 {
 
 /// Saves egui's screenshot as a PNG; a view that drew nothing (or only its panels) is a
 /// failure.
-/// A screenshot encoded as PNG.
-pub fn png_bytes(img: &egui::ColorImage) -> Result<Vec<u8>, AppError> {
+/// A screenshot as an image.
+fn rgba_image(img: &egui::ColorImage) -> Result<image::RgbaImage, AppError> {
     let [w, h] = img.size;
     let bytes: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
-    let i = image::RgbaImage::from_raw(w as u32, h as u32, bytes).ok_or(AppError::Platform(
+    image::RgbaImage::from_raw(w as u32, h as u32, bytes).ok_or(AppError::Platform(
         "the screenshot's buffer has the wrong size".into(),
-    ))?;
+    ))
+}
+
+/// A screenshot encoded as PNG.
+pub fn png_bytes(img: &egui::ColorImage) -> Result<Vec<u8>, AppError> {
+    let i = rgba_image(img)?;
     let mut png = Vec::new();
     i.write_to(&mut std::io::Cursor::new(&mut png), image::ImageFormat::Png)
         .map_err(|e| AppError::Write {
@@ -219,11 +224,7 @@ pub fn png_bytes(img: &egui::ColorImage) -> Result<Vec<u8>, AppError> {
 }
 
 fn save_screenshot(img: &egui::ColorImage, out: &str) -> Result<(), AppError> {
-    let [w, h] = img.size;
-    let bytes: Vec<u8> = img.pixels.iter().flat_map(|c| c.to_array()).collect();
-    let i = image::RgbaImage::from_raw(w as u32, h as u32, bytes).ok_or(AppError::Platform(
-        "the screenshot's buffer has the wrong size".into(),
-    ))?;
+    let i = rgba_image(img)?;
     i.save(out).map_err(|e| AppError::Write {
         what: out.to_string(),
         source: Arc::new(e),
@@ -266,6 +267,19 @@ fn rss_mb() -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// File → Save screenshot's bytes are a PNG of the window's size and pixels.
+    #[test]
+    fn a_screenshot_encodes_as_the_same_png() {
+        let mut img = egui::ColorImage::new([3, 2], vec![egui::Color32::BLACK; 6]);
+        img.pixels[4] = egui::Color32::from_rgb(200, 10, 30);
+        let back = image::load_from_memory(&png_bytes(&img).unwrap())
+            .unwrap()
+            .to_rgba8();
+        assert_eq!(back.dimensions(), (3, 2));
+        assert_eq!(back.get_pixel(1, 1).0, [200, 10, 30, 255]);
+        assert_eq!(back.get_pixel(0, 0).0, [0, 0, 0, 255]);
+    }
 
     /// The report's statistics by hand: 10 warm-up frames are skipped, then frame times
     /// 1, 2, …, 20 ms: mean 10.5, median (nearest rank of 19·0.5 = 9.5 → index 10) 11,
