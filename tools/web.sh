@@ -6,7 +6,7 @@
 #                               cgar-app, wasm-bindgen --target web into target/web/ with
 #                               index.html, wasm-opt (binaryen from npm, tools/wasm-opt) on the
 #                               one .wasm the page loads, and the size budgets: raw ≤ 7 MB,
-#                               gzipped ≤ 2.75 MB (CGAR_WASM_OPT="-O2 …" other flags; a failed
+#                               gzipped ≤ 2.5 MB (CGAR_WASM_OPT="-O2 …" other flags; a failed
 #                               budget fails the build)
 #   tools/web.sh serve [PORT]   serves target/web/ on http://127.0.0.1:PORT/ (default 8765)
 #   tools/web.sh test [OUT]     the browser checks (tools/web-test/check.mjs) in Debian's headless
@@ -72,10 +72,10 @@ case "${1:-build}" in
       echo "target/web must hold one .wasm, the one the page loads" >&2
       exit 1
     fi
-    # raw: the goal (7 MB); gzipped: a ratchet at today's 2.66 MB — the goal is 2.5 MB (what is
-    # left: egui's text stack, naga and wgpu-core; see the README's "In the browser")
+    # the goals (bytes, 1 MB = 10^6): raw 7 MB, gzipped 2.5 MB; measured 5.90 / 2.40 MB with the
+    # cut fonts (src/fonts.rs) and without egui's RON memory in the browser
     raw_budget=${CGAR_WASM_RAW_BUDGET:-7000000}
-    gz_budget=${CGAR_WASM_GZ_BUDGET:-2750000}
+    gz_budget=${CGAR_WASM_GZ_BUDGET:-2500000}
     if [ "$raw" -gt "$raw_budget" ] || [ "$gz" -gt "$gz_budget" ]; then
       echo "over the size budget: raw $raw B (≤ $raw_budget), gzipped $gz B (≤ $gz_budget)" >&2
       exit 1

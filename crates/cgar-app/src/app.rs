@@ -594,25 +594,6 @@ impl CgarApp {
     }
 }
 
-/// egui's default fonts with Hack (its monospace font) as a fallback for the proportional text
-/// too: Ubuntu-Light has no ⁻, ″, ∇ or →, which the lecture's formulas use (T₂⁻¹, y″), and
-/// egui panics on a glyph no font of the family has.
-pub fn install_fonts(ctx: &egui::Context) {
-    let mut fonts = egui::FontDefinitions::default();
-    let hack = fonts
-        .families
-        .get(&egui::FontFamily::Monospace)
-        .and_then(|m| m.first().cloned());
-    if let (Some(hack), Some(prop)) = (
-        hack,
-        fonts.families.get_mut(&egui::FontFamily::Proportional),
-    ) {
-        // after Ubuntu-Light, so only its missing glyphs come from Hack
-        prop.insert(1.min(prop.len()), hack);
-    }
-    ctx.set_fonts(fonts);
-}
-
 impl eframe::App for CgarApp {
     fn clear_color(&self, visuals: &egui::Visuals) -> [f32; 4] {
         visuals.panel_fill.to_normalized_gamma_f32()
@@ -672,7 +653,7 @@ mod tests {
             .with_pixels_per_point(1.0)
             .wgpu()
             .build_eframe(move |cc| {
-                install_fonts(&cc.egui_ctx);
+                crate::fonts::install(&cc.egui_ctx);
                 if let (Some(rs), Ok(mut d)) = (cc.wgpu_render_state.as_ref(), seen.lock()) {
                     *d = Some(rs.device.clone());
                 }

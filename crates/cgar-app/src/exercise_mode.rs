@@ -215,7 +215,7 @@ mod tests {
     #[test]
     fn every_exercise_text_has_its_glyphs() {
         let ctx = egui::Context::default();
-        crate::app::install_fonts(&ctx);
+        crate::fonts::install(&ctx);
         ctx.run_ui(egui::RawInput::default(), |_| {})
             .textures_delta
             .clear();

@@ -9,7 +9,7 @@
 //! - [`app`]: the shell (scene list, panel, view, File menu, model loading);
 //!   [`run_mode`]: the scripted runs (`--frames`, `--screenshot`, `--bench-frames`).
 //! - [`gfx`] and [`view3d`]: the 3D views on eframe's own wgpu device.
-//! - [`error`]: [`error::AppError`], what went wrong by cause.
+//! - [`error`]: [`error::AppError`], what went wrong by cause; [`fonts`]: the cut UI fonts.
 //! - `native` (desktop: the command line) and `page` + `web` (browser: the page's hooks and
 //!   the start).
 //!
@@ -27,6 +27,7 @@
 pub mod app;
 pub mod error;
 pub mod exercise_mode;
+pub mod fonts;
 pub mod gfx;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod native;

@@ -364,7 +364,7 @@ pub fn main() -> std::process::ExitCode {
         "cgar",
         options,
         Box::new(move |cc| {
-            crate::app::install_fonts(&cc.egui_ctx);
+            crate::fonts::install(&cc.egui_ctx);
             // a preset or an exercise belongs to the scene named (or the first)
             let requested = scene.is_some() || preset.is_some() || exercise.is_some();
             let first = scene.as_deref().unwrap_or(scene_names()[0]);

@@ -571,14 +571,17 @@ mod tests {
         let mut h = egui_kittest::Harness::builder()
             .with_size(egui::vec2(400.0, 300.0))
             .wgpu()
-            .build_eframe(|cc| Probe {
-                gfx: cc
-                    .wgpu_render_state
-                    .as_ref()
-                    .and_then(|rs| Gfx::new(rs).ok()),
-                view: View3d::default(),
-                size: egui::vec2(100_000.0, 50.0),
-                drawn: None,
+            .build_eframe(|cc| {
+                crate::fonts::install(&cc.egui_ctx);
+                Probe {
+                    gfx: cc
+                        .wgpu_render_state
+                        .as_ref()
+                        .and_then(|rs| Gfx::new(rs).ok()),
+                    view: View3d::default(),
+                    size: egui::vec2(100_000.0, 50.0),
+                    drawn: None,
+                }
             });
         h.run_steps(2);
         assert_eq!(h.state().drawn, Some(false));

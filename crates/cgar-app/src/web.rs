@@ -100,7 +100,7 @@ pub fn start() {
                 options,
                 Box::new(move |cc| {
                     set_context(cc.egui_ctx.clone());
-                    crate::app::install_fonts(&cc.egui_ctx);
+                    crate::fonts::install(&cc.egui_ctx);
                     if let Some(rs) = cc.wgpu_render_state.as_ref() {
                         let info = rs.adapter.get_info();
                         set_body_data("cgarAdapter", &format!("{:?}: {}", info.backend, info.name));
