@@ -288,6 +288,65 @@ mod tests {
         );
     }
 
+    /// A force that grows with time, a(t) = t, one step from t₀ = 1 (so a wrong time argument
+    /// shows): Euler's two schemes take a(t₀) for the whole step; velocity Verlet's trapezoid
+    /// over a(t₀) and a(t₀ + Δt) gives the exact velocity v₀ + t₀Δt + Δt²/2; RK4 is exact for
+    /// this cubic x(t) (q₀ + v₀Δt + t₀Δt²/2 + Δt³/6), its stages at t₀, t₀ + Δt/2 and t₀ + Δt.
+    #[test]
+    fn each_scheme_reads_the_force_at_its_own_times() {
+        struct Ramp;
+        impl SecondOrderSystem<f64> for Ramp {
+            fn dof(&self) -> usize {
+                1
+            }
+            fn acceleration(&self, t: f64, _q: &[f64], _v: &[f64], a: &mut [f64]) {
+                a[0] = t;
+            }
+        }
+        let (t0, dt, q0, v0) = (1.0, 0.1, 0.5, -0.25);
+        let exact_v = v0 + t0 * dt + dt * dt / 2.0;
+        let exact_q = q0 + v0 * dt + t0 * dt * dt / 2.0 + dt * dt * dt / 6.0;
+        let euler_v = v0 + dt * t0;
+        for (int, want_q, want_v) in [
+            (Integrator::ExplicitEuler, q0 + dt * v0, euler_v),
+            (Integrator::SymplecticEuler, q0 + dt * euler_v, euler_v),
+            (
+                Integrator::VelocityVerlet,
+                q0 + dt * v0 + dt * dt * t0 / 2.0,
+                exact_v,
+            ),
+            (Integrator::Rk4, exact_q, exact_v),
+        ] {
+            let (mut q, mut v) = (vec![q0], vec![v0]);
+            step(int, &Ramp, t0, dt, &mut q, &mut v, &mut Scratch::default()).unwrap();
+            assert!(
+                (q[0] - want_q).abs() < 1e-14,
+                "{int:?}: q {} vs {want_q}",
+                q[0]
+            );
+            assert!(
+                (v[0] - want_v).abs() < 1e-14,
+                "{int:?}: v {} vs {want_v}",
+                v[0]
+            );
+        }
+    }
+
+    /// The names the app's menus show, one per scheme.
+    #[test]
+    fn every_scheme_has_its_name() {
+        let names = Integrator::ALL.map(Integrator::name);
+        assert_eq!(
+            names,
+            [
+                "explicit Euler",
+                "symplectic Euler",
+                "velocity Verlet",
+                "RK4"
+            ]
+        );
+    }
+
     fn run(
         int: Integrator,
         sys: &impl SecondOrderSystem<f64>,
