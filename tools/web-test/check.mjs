@@ -221,6 +221,29 @@ try {
   await page.close();
 } catch (e) { report({ check: "open a model file", ok: false, error: String(e) }); }
 
+// Several files at once, as the picker allows: spot's OBJ with its MTL but not the PNG the
+// MTL names is an error naming the PNG (so the MTL was read); with the PNG spot opens.
+try {
+  const { page, errors } = await open("lighting", "gl");
+  await page.waitForTimeout(300);
+  const spot = (f) => path.join("assets/models/spot", f);
+  const before = await shot(page, path.join(outDir, "files-before.png"));
+  await page.setInputFiles("#cgar-file", [spot("spot_textured.obj"), spot("spot.mtl")]);
+  await page.waitForFunction(() => (document.body.dataset.cgarModel || "").length > 0, null, { timeout: 60000 });
+  const partial = await page.evaluate(() => document.body.dataset.cgarModel);
+  await page.setInputFiles("#cgar-file", [spot("spot_textured.obj"), spot("spot.mtl"), spot("spot_texture.png")]);
+  await page.waitForFunction(() => (document.body.dataset.cgarModel || "").startsWith("opened"), null, { timeout: 60000 });
+  const message = await page.evaluate(() => document.body.dataset.cgarModel);
+  await page.waitForTimeout(800);
+  const after = await shot(page, path.join(outDir, "files-after.png"));
+  const view = changed(before, after, Math.round(VIEWPORT.width * 0.2), Math.round(VIEWPORT.height * 0.125),
+    Math.round(VIEWPORT.width * 0.75), Math.round(VIEWPORT.height * 0.875));
+  report({ check: "open a model with its MTL and texture", partial, message, view_pixels_changed: view, errors,
+    ok: partial.includes("could not open spot_textured.obj") && partial.includes("spot_texture.png")
+      && message === "opened spot_textured.obj" && view > 200 && errors.length === 0 });
+  await page.close();
+} catch (e) { report({ check: "open a model with its MTL and texture", ok: false, error: String(e) }); }
+
 // A settings file through the page's file picker (File → Load settings…): the app opens the
 // scene it names (the cloth), so the URL follows.
 try {

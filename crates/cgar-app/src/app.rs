@@ -36,7 +36,7 @@ pub enum FileAction {
 
 impl FileAction {
     /// The window's title and the prompt above its path field.
-    fn prompt(self) -> (&'static str, &'static str) {
+    pub fn prompt(self) -> (&'static str, &'static str) {
         match self {
             Self::OpenModel => (
                 "Open model",
@@ -49,6 +49,20 @@ impl FileAction {
             ),
             Self::SaveScreenshot => ("Save screenshot", "Write the window (PNG) to:"),
         }
+    }
+
+    /// The kind of file and its extensions, for a file dialog's filter.
+    pub fn filter(self) -> (&'static str, &'static [&'static str]) {
+        match self {
+            Self::OpenModel => ("Model", &["obj", "gltf", "glb"]),
+            Self::SaveSettings | Self::LoadSettings => ("cgar settings (JSON)", &["json"]),
+            Self::SaveScreenshot => ("PNG image", &["png"]),
+        }
+    }
+
+    /// Whether the action writes a file (a save dialog) rather than reads one.
+    pub fn writes(self) -> bool {
+        matches!(self, Self::SaveSettings | Self::SaveScreenshot)
     }
 
     /// The button that does it.
@@ -71,6 +85,13 @@ pub struct CgarApp {
     open_path: String,
     /// The path window, while open.
     file_window: Option<FileAction>,
+    /// Whether the File menu uses the desktop's own dialogs (an interactive desktop run where
+    /// one can open) instead of the path window.
+    #[cfg(not(target_arch = "wasm32"))]
+    native_dialogs: bool,
+    /// The desktop dialog open on its thread, if any.
+    #[cfg(not(target_arch = "wasm32"))]
+    dialog: Option<crate::file_dialog::OpenDialog>,
     /// A screenshot asked for by File → Save screenshot and where it goes (a path; the
     /// browser downloads it).
     screenshot: Option<(mpsc::Receiver<Arc<egui::ColorImage>>, String)>,
@@ -112,6 +133,10 @@ impl CgarApp {
             script: Script::new(mode, status),
             open_path: String::new(),
             file_window: None,
+            #[cfg(not(target_arch = "wasm32"))]
+            native_dialogs: false,
+            #[cfg(not(target_arch = "wasm32"))]
+            dialog: None,
             screenshot: None,
             loading: None,
             load_message: None,
@@ -145,6 +170,14 @@ impl CgarApp {
                 Err(e) => self.load_message = Some(format!("stored settings not restored: {e}")),
             }
         }
+        self
+    }
+
+    /// The File menu with the desktop's own file dialogs when `on` (see
+    /// [`crate::file_dialog`]); off, the typed-path window (scripted runs and tests).
+    #[cfg(not(target_arch = "wasm32"))]
+    pub fn with_native_dialogs(mut self, on: bool) -> Self {
+        self.native_dialogs = on;
         self
     }
 
@@ -248,34 +281,49 @@ impl CgarApp {
         self.loading = Some((name, rx));
     }
 
-    /// Loads a model from bytes (a browser's file picker or drop: no file system, no
-    /// threads): parsed on this thread, then handed to the scenes as a file would be.
+    /// Loads the model among files held in memory, its MTL, textures or buffers from the
+    /// others (a browser's multi-file picker or drop: no file system, no threads): parsed on
+    /// this thread, then handed to the scenes as a file would be.
     #[cfg(any(test, target_arch = "wasm32"))]
-    pub fn open_model_bytes(&mut self, name: &str, bytes: &[u8]) {
+    pub fn open_model_files(&mut self, files: &cgar_render::loaders::FileSet) {
         let (tx, rx) = mpsc::channel();
-        let _ =
-            tx.send(cgar_render::loaders::load_model_bytes(name, bytes).map_err(AppError::from));
-        self.loading = Some((name.to_string(), rx));
+        let _ = tx.send(cgar_render::loaders::load_model_files(files).map_err(AppError::from));
+        self.loading = Some((model_name(files.names()), rx));
     }
 
-    /// A file dropped on the window: read from its path on the desktop, from the browser's
-    /// file object (asynchronously) on the web.
-    fn open_dropped(&mut self, file: egui::DroppedFileHandle) {
+    /// Files dropped on the window together: on the desktop the model among them is opened
+    /// from its path (its folder has the rest); in the browser every file is read
+    /// (asynchronously) and the model loads with the others beside it.
+    fn open_dropped(&mut self, files: Vec<egui::DroppedFileHandle>) {
         #[cfg(not(target_arch = "wasm32"))]
-        self.open_model(file.path().to_path_buf());
+        {
+            let paths: Vec<PathBuf> = files.iter().map(|f| f.path().to_path_buf()).collect();
+            let model = paths
+                .iter()
+                .find(|p| is_model_name(&p.to_string_lossy()))
+                .or(paths.first());
+            if let Some(path) = model {
+                self.open_model(path.clone());
+            }
+        }
         #[cfg(target_arch = "wasm32")]
         {
             let (tx, rx) = mpsc::channel();
-            let name = file.path().display().to_string();
-            let key = name.clone();
+            let name = model_name(files.iter().map(|f| f.path().to_str().unwrap_or_default()));
             wasm_bindgen_futures::spawn_local(async move {
-                let r = match file.bytes_async().await {
-                    Ok(bytes) => {
-                        cgar_render::loaders::load_model_bytes(&key, &bytes).map_err(AppError::from)
+                let mut set = cgar_render::loaders::FileSet::new();
+                for file in &files {
+                    let key = file.path().display().to_string();
+                    match file.bytes_async().await {
+                        Ok(bytes) => set.insert(key, bytes),
+                        Err(e) => {
+                            let _ = tx.send(Err(AppError::Platform(format!("{key}: {e}"))));
+                            return;
+                        }
                     }
-                    Err(e) => Err(AppError::Platform(format!("{key}: {e}"))),
-                };
-                let _ = tx.send(r);
+                }
+                let _ =
+                    tx.send(cgar_render::loaders::load_model_files(&set).map_err(AppError::from));
             });
             self.loading = Some((name, rx));
         }
@@ -405,7 +453,8 @@ impl CgarApp {
         });
     }
 
-    /// Opens the path window for `action`, with a name to start from for a file to write.
+    /// Opens the desktop's dialog (when the app uses them) or the path window for `action`,
+    /// with a name to start from for a file to write.
     #[cfg(not(target_arch = "wasm32"))]
     fn open_file_window(&mut self, action: FileAction) {
         match action {
@@ -417,7 +466,34 @@ impl CgarApp {
             }
             FileAction::OpenModel => {}
         }
-        self.file_window = Some(action);
+        if self.native_dialogs {
+            if self.dialog.is_none() {
+                self.dialog = Some(crate::file_dialog::OpenDialog::spawn(
+                    action,
+                    &self.open_path,
+                ));
+            }
+        } else {
+            self.file_window = Some(action);
+        }
+    }
+
+    /// The path a desktop dialog returned, once it has.
+    #[cfg(not(target_arch = "wasm32"))]
+    fn poll_native_dialog(&mut self, ctx: &egui::Context) {
+        let Some(dialog) = &self.dialog else {
+            return;
+        };
+        match dialog.poll() {
+            None => ctx.request_repaint_after(std::time::Duration::from_millis(100)),
+            Some(chosen) => {
+                let action = dialog.action;
+                self.dialog = None;
+                if let Some(path) = chosen {
+                    self.file_chosen(ctx, action, path);
+                }
+            }
+        }
     }
 
     /// Asks egui for the next frame's pixels, to be written to (desktop) or downloaded as
@@ -482,25 +558,30 @@ impl CgarApp {
         });
         if let Some(path) = chosen {
             open = false;
-            let name = path.display().to_string();
-            match action {
-                FileAction::OpenModel => self.open_model(path),
-                FileAction::SaveSettings => {
-                    let json = self.settings_json();
-                    self.load_message = Some(match std::fs::write(&path, json) {
-                        Ok(()) => format!("settings saved to {name}"),
-                        Err(e) => format!("settings not saved to {name}: {e}"),
-                    });
-                }
-                FileAction::LoadSettings => {
-                    let text = std::fs::read_to_string(&path).map_err(|e| e.to_string());
-                    self.settings_loaded(&name, text);
-                }
-                FileAction::SaveScreenshot => self.request_screenshot(ctx, name),
-            }
+            self.file_chosen(ctx, action, path);
         }
         if !open {
             self.file_window = None;
+        }
+    }
+
+    /// Does what the File menu's `action` was for with the path typed or chosen.
+    fn file_chosen(&mut self, ctx: &egui::Context, action: FileAction, path: PathBuf) {
+        let name = path.display().to_string();
+        match action {
+            FileAction::OpenModel => self.open_model(path),
+            FileAction::SaveSettings => {
+                let json = self.settings_json();
+                self.load_message = Some(match std::fs::write(&path, json) {
+                    Ok(()) => format!("settings saved to {name}"),
+                    Err(e) => format!("settings not saved to {name}: {e}"),
+                });
+            }
+            FileAction::LoadSettings => {
+                let text = std::fs::read_to_string(&path).map_err(|e| e.to_string());
+                self.settings_loaded(&name, text);
+            }
+            FileAction::SaveScreenshot => self.request_screenshot(ctx, name),
         }
     }
 
@@ -528,18 +609,24 @@ impl CgarApp {
         let ctx = ui.ctx().clone();
         self.scripted(&ctx);
         self.poll_loading();
-        let dropped = ctx.input(|i| i.raw.dropped_files.first().cloned());
-        if let Some(file) = dropped {
-            self.open_dropped(file);
+        let dropped = ctx.input(|i| i.raw.dropped_files.clone());
+        if !dropped.is_empty() {
+            self.open_dropped(dropped);
         }
         self.poll_screenshot();
         #[cfg(target_arch = "wasm32")]
-        for (name, bytes) in crate::page::take_opened_files() {
-            if name.to_lowercase().ends_with(".json") {
+        for mut picked in crate::page::take_opened_files() {
+            // a settings file goes to File → Load settings; everything else is one model
+            if let Some(at) = picked
+                .iter()
+                .position(|(n, _)| n.to_lowercase().ends_with(".json"))
+            {
+                let (name, bytes) = picked.swap_remove(at);
                 let text = String::from_utf8(bytes).map_err(|_| "not UTF-8 text".to_string());
                 self.settings_loaded(&name, text);
-            } else {
-                self.open_model_bytes(&name, &bytes);
+            }
+            if !picked.is_empty() {
+                self.open_model_files(&picked.into_iter().collect());
             }
         }
         if self.loading.is_some() {
@@ -553,6 +640,8 @@ impl CgarApp {
         }
         egui::Panel::top("menu").show(ui, |ui| self.menu(ui));
         self.open_dialog(&ctx);
+        #[cfg(not(target_arch = "wasm32"))]
+        self.poll_native_dialog(&ctx);
         egui::Panel::left("scenes")
             .default_size(190.0)
             .show(ui, |ui| {
@@ -591,6 +680,22 @@ impl CgarApp {
             }
             _ => scene.view(ui, gfx.ok()),
         });
+    }
+}
+
+/// Whether a file name is a model's (`.obj`, `.gltf`, `.glb`, any case).
+fn is_model_name(name: &str) -> bool {
+    let lower = name.to_ascii_lowercase();
+    [".obj", ".gltf", ".glb"].iter().any(|e| lower.ends_with(e))
+}
+
+/// The name a load of several files goes by: the model's, else all of them.
+#[cfg(any(test, target_arch = "wasm32"))]
+fn model_name<'a>(names: impl Iterator<Item = &'a str>) -> String {
+    let names: Vec<&str> = names.collect();
+    match names.iter().find(|n| is_model_name(n)) {
+        Some(model) => (*model).to_string(),
+        None => names.join(", "),
     }
 }
 
@@ -1575,6 +1680,90 @@ mod tests {
         assert!(takers >= 1, "no scene opens models");
     }
 
+    /// A desktop dialog filters by the extensions of the files each action reads or writes:
+    /// the names the path window suggests pass their own action's filter, and only the two
+    /// actions that write open a save dialog.
+    #[test]
+    fn each_file_action_filters_for_its_own_files() {
+        let mut app = CgarApp::new(
+            None,
+            "vectors",
+            RunMode::Frames { frames: 1 },
+            Arc::new(AtomicI32::new(0)),
+        );
+        for action in [
+            FileAction::OpenModel,
+            FileAction::SaveSettings,
+            FileAction::LoadSettings,
+            FileAction::SaveScreenshot,
+        ] {
+            app.open_file_window(action);
+            assert_eq!(app.file_window, Some(action), "no native dialog in a test");
+            let (_, extensions) = action.filter();
+            let suggested = app.open_path.clone();
+            if action != FileAction::OpenModel {
+                let ext = suggested.rsplit('.').next().unwrap();
+                assert!(extensions.contains(&ext), "{action:?}: {suggested}");
+            }
+            assert_eq!(
+                action.writes(),
+                matches!(
+                    action,
+                    FileAction::SaveSettings | FileAction::SaveScreenshot
+                )
+            );
+        }
+        assert_eq!(FileAction::OpenModel.filter().1, ["obj", "gltf", "glb"]);
+        for name in ["a.obj", "b.GLTF", "c.glb"] {
+            assert!(is_model_name(name), "{name}");
+        }
+        assert!(!is_model_name("a.mtl"));
+    }
+
+    fn one_file(name: &str, bytes: &[u8]) -> cgar_render::loaders::FileSet {
+        [(name, bytes.to_vec())].into_iter().collect()
+    }
+
+    /// spot as the browser's multi-file picker hands it over: the OBJ with its MTL opens as an
+    /// error naming the missing texture; with the PNG too the lighting scene shows spot
+    /// textured.
+    #[test]
+    fn several_files_open_as_one_model_with_its_material_and_texture() {
+        if gpu_or_skip("several_files_open_as_one_model_with_its_material_and_texture").is_none() {
+            return;
+        }
+        let models = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/models");
+        let read = |rel: &str| std::fs::read(models.join(rel)).unwrap();
+        let mut files: cgar_render::loaders::FileSet = [
+            ("spot_textured.obj", read("spot/spot_textured.obj")),
+            ("spot.mtl", read("spot/spot.mtl")),
+        ]
+        .into_iter()
+        .collect();
+        let mut h = harness("vectors");
+        h.run_steps(2);
+        h.state_mut().open_model_files(&files);
+        h.run_steps(2);
+        let msg = h.state().load_message.clone().unwrap_or_default();
+        assert!(
+            msg.contains("could not open spot_textured.obj") && msg.contains("spot_texture.png"),
+            "{msg}"
+        );
+        files.insert("spot_texture.png", read("spot/spot_texture.png"));
+        h.state_mut().open_model_files(&files);
+        h.run_steps(2);
+        let msg = h.state().load_message.clone().unwrap_or_default();
+        assert_eq!(msg, "opened spot_textured.obj");
+        let model = h
+            .state()
+            .scene_as::<LightingScene>()
+            .and_then(|s| s.model.as_ref());
+        assert_eq!(
+            model.map(|m| (m.name.as_str(), m.textured_meshes())),
+            Some(("spot_textured.obj", 1))
+        );
+    }
+
     #[test]
     fn model_bytes_open_as_the_browser_hands_them_over() {
         if gpu_or_skip("model_bytes_open_as_the_browser_hands_them_over").is_none() {
@@ -1583,13 +1772,14 @@ mod tests {
         let mut h = harness("vectors");
         h.run_steps(2);
         h.state_mut()
-            .open_model_bytes("broken.obj", b"v 0 0 0\nf 1 2 3\n");
+            .open_model_files(&one_file("broken.obj", b"v 0 0 0\nf 1 2 3\n"));
         h.run_steps(2);
         let msg = h.state().load_message.clone().unwrap_or_default();
         assert!(msg.contains("could not open broken.obj"), "{msg}");
         assert_eq!(h.state().scene().info().name, "vectors");
         let cube = cgar_render::mesh::Mesh::cube(0.5).to_obj("cube");
-        h.state_mut().open_model_bytes("cube.obj", cube.as_bytes());
+        h.state_mut()
+            .open_model_files(&one_file("cube.obj", cube.as_bytes()));
         h.run_steps(2);
         assert_eq!(h.state().scene().info().name, "lighting");
         assert!(

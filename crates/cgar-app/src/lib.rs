@@ -27,6 +27,8 @@
 pub mod app;
 pub mod error;
 pub mod exercise_mode;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod file_dialog;
 pub mod fonts;
 pub mod gfx;
 #[cfg(not(target_arch = "wasm32"))]

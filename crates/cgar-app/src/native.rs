@@ -368,8 +368,10 @@ pub fn main() -> std::process::ExitCode {
             // a preset or an exercise belongs to the scene named (or the first)
             let requested = scene.is_some() || preset.is_some() || exercise.is_some();
             let first = scene.as_deref().unwrap_or(scene_names()[0]);
+            let interactive = matches!(mode, RunMode::Interactive);
             let mut app = CgarApp::new(cc.wgpu_render_state.as_ref(), first, mode, app_status)
-                .with_storage(cc.storage, !requested);
+                .with_storage(cc.storage, !requested)
+                .with_native_dialogs(interactive && crate::file_dialog::available());
             if let Some(id) = &preset {
                 // checked against the scene's presets above
                 app.load_preset(id);

@@ -14,9 +14,13 @@ use std::cell::RefCell;
 use wasm_bindgen::JsCast;
 use wasm_bindgen::prelude::*;
 
+/// One choice of the file input: each file's name and bytes.
+pub type Picked = Vec<(String, Vec<u8>)>;
+
 thread_local! {
-    /// Files the page's file input read, waiting for the next frame.
-    static OPENED: RefCell<Vec<(String, Vec<u8>)>> = const { RefCell::new(Vec::new()) };
+    /// What the page's file input read, one group per choice (a model with its MTL,
+    /// textures or buffers), waiting for the next frame.
+    static OPENED: RefCell<Vec<Picked>> = const { RefCell::new(Vec::new()) };
     /// egui's context, to ask for that frame (a still scene draws none of its own).
     static CONTEXT: RefCell<Option<egui::Context>> = const { RefCell::new(None) };
 }
@@ -26,7 +30,8 @@ pub fn document() -> Option<web_sys::Document> {
     web_sys::window()?.document()
 }
 
-/// Reads whatever the page's `<input type="file" id="cgar-file">` is given into [`OPENED`].
+/// Reads whatever the page's `<input type="file" id="cgar-file" multiple>` is given into
+/// [`OPENED`], the files of one choice together.
 pub fn watch_file_input() {
     let Some(input) = document()
         .and_then(|d| d.get_element_by_id("cgar-file"))
@@ -36,31 +41,40 @@ pub fn watch_file_input() {
     };
     let reader = input.clone();
     let on_change = Closure::<dyn FnMut()>::new(move || {
-        let Some(file) = reader.files().and_then(|f| f.get(0)) else {
+        let Some(list) = reader.files() else {
             return;
         };
+        let files: Vec<web_sys::File> = (0..list.length()).filter_map(|i| list.get(i)).collect();
+        if files.is_empty() {
+            return;
+        }
+        reader.set_value(""); // so that choosing the same files again is a change too
         wasm_bindgen_futures::spawn_local(async move {
-            let name = file.name();
-            match wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await {
-                Ok(buffer) => {
-                    let bytes = js_sys::Uint8Array::new(&buffer).to_vec();
-                    OPENED.with(|o| o.borrow_mut().push((name, bytes)));
-                    CONTEXT.with(|c| {
-                        if let Some(ctx) = c.borrow().as_ref() {
-                            ctx.request_repaint();
-                        }
-                    });
+            let mut group = Vec::new();
+            for file in files {
+                let name = file.name();
+                match wasm_bindgen_futures::JsFuture::from(file.array_buffer()).await {
+                    Ok(buffer) => group.push((name, js_sys::Uint8Array::new(&buffer).to_vec())),
+                    Err(e) => {
+                        log::error!("cannot read {name}: {e:?}");
+                        return;
+                    }
                 }
-                Err(e) => log::error!("cannot read {name}: {e:?}"),
             }
+            OPENED.with(|o| o.borrow_mut().push(group));
+            CONTEXT.with(|c| {
+                if let Some(ctx) = c.borrow().as_ref() {
+                    ctx.request_repaint();
+                }
+            });
         });
     });
     input.set_onchange(Some(on_change.as_ref().unchecked_ref()));
     on_change.forget(); // lives as long as the page
 }
 
-/// The files read since the last call.
-pub fn take_opened_files() -> Vec<(String, Vec<u8>)> {
+/// The groups of files read since the last call.
+pub fn take_opened_files() -> Vec<Picked> {
     OPENED.with(|o| std::mem::take(&mut *o.borrow_mut()))
 }
 

@@ -39,6 +39,7 @@
 
 mod check;
 pub mod error;
+mod files;
 mod read;
 #[cfg(any(test, feature = "test-support"))]
 pub mod test_support;
@@ -48,6 +49,7 @@ use std::path::Path;
 use glam::{Mat4, Quat, Vec2, Vec3, Vec4};
 
 pub use error::{GltfError, Result};
+pub use files::FileSet;
 
 /// A node of the scene hierarchy with its rest transform.
 #[derive(Debug, Clone, PartialEq)]
@@ -253,7 +255,10 @@ impl GltfDocument {
             file: file.clone(),
             message: e.to_string(),
         })?;
-        read::document(&bytes, &file, path.parent(), options)
+        let beside = path
+            .parent()
+            .map_or(read::Beside::Nothing, read::Beside::Folder);
+        read::document(&bytes, &file, beside, options)
     }
 
     /// Reads a `.gltf` or `.glb` file held in memory (an embedded asset, bytes from a browser's
@@ -266,7 +271,43 @@ impl GltfDocument {
 
     /// [`GltfDocument::from_slice`] with [`ReadParams`].
     pub fn from_slice_with(bytes: &[u8], name: &str, options: ReadParams) -> Result<Self> {
-        read::document(bytes, name, None, options)
+        read::document(bytes, name, read::Beside::Nothing, options)
+    }
+
+    /// Reads the `.gltf` or `.glb` file `name` of `files`, its external buffers and images
+    /// from the other files (a browser's multi-file picker: `scene.gltf` with `scene.bin` and
+    /// its textures). A file it names that is not among them is an error naming both.
+    ///
+    /// ```
+    /// use cgar_gltf::{FileSet, GltfDocument};
+    /// // one triangle whose buffer is a separate file
+    /// let gltf = r#"{"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0]}],
+    ///   "nodes": [{"mesh": 0}], "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    ///   "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+    ///                  "min": [0, 0, 0], "max": [1, 1, 0]}],
+    ///   "bufferViews": [{"buffer": 0, "byteLength": 36}],
+    ///   "buffers": [{"byteLength": 36, "uri": "tri.bin"}]}"#;
+    /// let bin: Vec<u8> = [0.0f32, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+    ///     .iter().flat_map(|x| x.to_le_bytes()).collect();
+    /// let mut files = FileSet::new();
+    /// files.insert("tri.gltf", gltf.as_bytes().to_vec());
+    /// assert!(GltfDocument::from_files(&files, "tri.gltf").is_err()); // no tri.bin yet
+    /// files.insert("tri.bin", bin);
+    /// let doc = GltfDocument::from_files(&files, "tri.gltf")?;
+    /// assert_eq!(doc.meshes[0].primitives[0].positions.len(), 3);
+    /// # Ok::<(), cgar_gltf::GltfError>(())
+    /// ```
+    pub fn from_files(files: &FileSet, name: &str) -> Result<Self> {
+        Self::from_files_with(files, name, ReadParams::default())
+    }
+
+    /// [`GltfDocument::from_files`] with [`ReadParams`].
+    pub fn from_files_with(files: &FileSet, name: &str, options: ReadParams) -> Result<Self> {
+        let bytes = files.get(name).ok_or_else(|| GltfError::Io {
+            file: name.to_string(),
+            message: "not among the files given".into(),
+        })?;
+        read::document(bytes, name, read::Beside::Files(files), options)
     }
 
     /// world_from_node of every node at rest: the product of the local matrices from its root

@@ -10,14 +10,23 @@ use gltf::accessor::{DataType as T, Dimensions as D};
 use crate::check::{self, Faults};
 use crate::error::{GltfError, Result};
 use crate::{
-    Animation, Channel, GltfDocument, Image, Interpolation, Material, Mesh, Node, Primitive,
-    Property, ReadParams, Skin, Topology,
+    Animation, Channel, FileSet, GltfDocument, Image, Interpolation, Material, Mesh, Node,
+    Primitive, Property, ReadParams, Skin, Topology,
 };
+
+/// Where a file's external buffers and images are: a folder, the files given with it in
+/// memory, or nowhere (bytes alone: only embedded data).
+#[derive(Clone, Copy)]
+pub(crate) enum Beside<'a> {
+    Folder(&'a Path),
+    Files(&'a FileSet),
+    Nothing,
+}
 
 pub(crate) fn document(
     bytes: &[u8],
     file: &str,
-    base: Option<&Path>,
+    beside: Beside<'_>,
     options: ReadParams,
 ) -> Result<GltfDocument> {
     let f = Faults::new(file);
@@ -36,6 +45,14 @@ pub(crate) fn document(
     check::version(&root, &f)?;
     check::indices(&root, &f)?;
     let mut root = root;
+    let base = match beside {
+        Beside::Folder(folder) => Some(folder),
+        Beside::Files(files) => {
+            inline_files(&mut root, files, file)?;
+            None
+        }
+        Beside::Nothing => None,
+    };
     let skipped = check::extension_channels(&mut root);
     let doc = gltf::Document::from_json(root).map_err(|e| f.invalid(e.to_string()))?;
     check::ranges(&doc, &f)?;
@@ -124,6 +141,46 @@ pub(crate) fn document(
         skins,
         animations,
     })
+}
+
+/// Every external buffer and image URI replaced by a `data:` URI of the file it names among
+/// `files`, so that the readers below take them as embedded; a missing one is an error naming
+/// it and the files there are.
+fn inline_files(root: &mut gltf::json::Root, files: &FileSet, file: &str) -> Result<()> {
+    let external = |uri: &Option<String>| uri.as_ref().filter(|u| !u.starts_with("data:")).cloned();
+    let find = |what: &str, uri: &str| {
+        files.get(uri).ok_or_else(|| GltfError::Io {
+            file: file.to_string(),
+            message: format!(
+                "{what}'s file {uri} is not among the files given ({})",
+                files.names().collect::<Vec<_>>().join(", ")
+            ),
+        })
+    };
+    for (i, b) in root.buffers.iter_mut().enumerate() {
+        if let Some(uri) = external(&b.uri) {
+            let bytes = find(&format!("buffer {i}"), &uri)?;
+            b.uri = Some(format!(
+                "data:application/octet-stream;base64,{}",
+                base64::encode(bytes)
+            ));
+        }
+    }
+    for (i, im) in root.images.iter_mut().enumerate() {
+        if let Some(uri) = external(&im.uri) {
+            let bytes = find(&format!("image {i}"), &uri)?;
+            let lower = uri.to_ascii_lowercase();
+            let mime = if lower.ends_with(".png") {
+                "image/png"
+            } else if lower.ends_with(".jpg") || lower.ends_with(".jpeg") {
+                "image/jpeg"
+            } else {
+                "application/octet-stream" // the decoder guesses from the bytes
+            };
+            im.uri = Some(format!("data:{mime};base64,{}", base64::encode(bytes)));
+        }
+    }
+    Ok(())
 }
 
 fn nodes(doc: &gltf::Document, f: &Faults<'_>) -> Result<Vec<Node>> {

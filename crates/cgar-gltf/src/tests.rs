@@ -608,3 +608,55 @@ fn cubic_spline_channels_read_as_written_and_key_times_are_checked() {
     assert!(e.contains("2 values for 2 key times (3 per key)"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// BoxTextured cut into three files as a multi-file picker would give them — the glTF, its
+/// buffer (`box data.bin`, referenced percent-encoded) and its texture (referenced in a
+/// folder) — reads as the embedded original does: the same meshes, materials and pixels. A
+/// missing file is an error naming the reference and the files there are.
+#[test]
+fn a_file_set_resolves_external_buffers_and_images_like_embedded_ones() {
+    let text = std::fs::read_to_string(asset("BoxTextured/BoxTextured.gltf")).unwrap();
+    let original = GltfDocument::from_slice(text.as_bytes(), "BoxTextured.gltf").unwrap();
+    let mut v: Value = serde_json::from_str(&text).unwrap();
+    let payload = |uri: &Value| {
+        let uri = uri.as_str().unwrap();
+        base64::decode(&uri[uri.find(',').unwrap() + 1..]).unwrap()
+    };
+    let bin = payload(&v["buffers"][0]["uri"]);
+    let png = payload(&v["images"][0]["uri"]);
+    assert!(png.starts_with(b"\x89PNG"));
+    v["buffers"][0]["uri"] = json!("box%20data.bin");
+    v["images"][0] = json!({"uri": "textures/logo.png"});
+    let gltf = v.to_string().into_bytes();
+
+    let mut files = FileSet::new();
+    files.insert("box.gltf", gltf.clone());
+    files.insert("box data.bin", bin);
+    // the buffer is there, the image not yet
+    let e = GltfDocument::from_files(&files, "box.gltf").unwrap_err();
+    assert!(matches!(e, GltfError::Io { .. }), "{e}");
+    let msg = e.to_string();
+    assert!(
+        msg.contains("image 0's file textures/logo.png") && msg.contains("box.gltf, box data.bin"),
+        "{msg}"
+    );
+    files.insert("logo.png", png);
+    let split = GltfDocument::from_files(&files, "box.gltf").unwrap();
+    assert_eq!(split.meshes, original.meshes);
+    assert_eq!(split.materials, original.materials);
+    assert_eq!(split.images, original.images);
+    assert_eq!(split.images[0].width, 256);
+    // without its buffer the error names the buffer; a name not in the set is refused
+    let no_bin: FileSet = [("box.gltf", gltf), ("logo.png", vec![])]
+        .into_iter()
+        .collect();
+    let e = GltfDocument::from_files(&no_bin, "box.gltf").unwrap_err();
+    assert!(
+        e.to_string().contains("buffer 0's file box%20data.bin"),
+        "{e}"
+    );
+    assert!(GltfDocument::from_files(&files, "other.gltf").is_err());
+    // bytes alone still refuse the external image
+    let alone = GltfDocument::from_slice(files.get("box.gltf").unwrap(), "box.gltf");
+    assert!(alone.is_err());
+}

@@ -3,14 +3,17 @@
 //! malformed input.
 //!
 //! One family, by where the model comes from: [`load_model`] (a path, the format by its
-//! extension) and [`load_model_bytes`] (bytes with a name); [`load_obj`], [`load_gltf`] and
-//! [`load_gltf_bytes`] for one format; [`load_gltf_document`] for a document `cgar-gltf`
-//! has read already.
+//! extension), [`load_model_files`] (files in memory: a browser's multi-file picker, the
+//! model with its MTL, textures or buffers) and [`load_model_bytes`] (one file's bytes);
+//! [`load_obj`], [`load_gltf`] and [`load_gltf_bytes`] for one format;
+//! [`load_gltf_document`] for a document `cgar-gltf` has read already.
 
 use std::path::Path;
 
 use cgar_math::geometry::Aabb;
 use glam::{Mat4, Vec3, Vec4};
+
+pub use cgar_gltf::FileSet;
 
 use crate::error::{RenderError, Result};
 use crate::mesh::Mesh;
@@ -48,14 +51,10 @@ fn obj_err(file: &Path, source: tobj::LoadError) -> RenderError {
 /// Loads `.obj`, `.gltf` or `.glb` by extension.
 pub fn load_model(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     let path = path.as_ref();
-    let ext = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase);
-    match ext.as_deref() {
-        Some("obj") => load_obj(path),
-        Some("gltf") | Some("glb") => load_gltf(path),
-        _ => Err(load_err(
+    match model_format(&path.to_string_lossy()) {
+        Some(ModelFormat::Obj) => load_obj(path),
+        Some(ModelFormat::Gltf) => load_gltf(path),
+        None => Err(load_err(
             path,
             "unknown model format (expected .obj, .gltf or .glb)",
         )),
@@ -97,10 +96,10 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
     obj_meshes(path, models, &materials, &textures)
 }
 
-/// [`load_model`] for a file held in memory (bytes from a browser's file picker or a drop):
-/// `.obj` (its MTL and textures cannot be fetched, so the meshes keep the default
-/// material), `.gltf` or `.glb` (buffers and images embedded), chosen by `name`'s extension.
-/// `name` stands for the file in errors.
+/// [`load_model`] for one file held in memory (bytes from a browser's file picker or a
+/// drop): `.obj` (alone it has no MTL or textures, so the meshes keep the default material),
+/// `.gltf` or `.glb` (buffers and images embedded), chosen by `name`'s extension. `name`
+/// stands for the file in errors. With the files beside it: [`load_model_files`].
 ///
 /// ```
 /// use cgar_render::loaders::load_model_bytes;
@@ -112,27 +111,120 @@ pub fn load_obj(path: impl AsRef<Path>) -> Result<Vec<LoadedMesh>> {
 /// # Ok::<(), cgar_render::error::RenderError>(())
 /// ```
 pub fn load_model_bytes(name: &str, bytes: &[u8]) -> Result<Vec<LoadedMesh>> {
+    let mut files = FileSet::new();
+    files.insert(name, bytes.to_vec());
+    load_model_files(&files)
+}
+
+/// The model among files held in memory, with the files it names taken from the others: an
+/// OBJ's MTL and its `map_Kd` textures, a `.gltf`'s buffers and images (a browser's
+/// multi-file picker gives bare names, so references are matched by file name; see
+/// [`FileSet`]). Exactly one of the files must be a model (`.obj`, `.gltf`, `.glb`). As with
+/// [`load_obj`], a missing MTL leaves the default material and a texture the MTL names but
+/// the files lack is an error naming it.
+///
+/// ```
+/// use cgar_render::loaders::{FileSet, load_model_files};
+/// use cgar_render::mesh::Mesh;
+/// let obj = format!("mtllib cube.mtl\nusemtl red\n{}", Mesh::cube(0.5).to_obj("cube"));
+/// let mut files = FileSet::new();
+/// files.insert("cube.obj", obj.into_bytes());
+/// files.insert("cube.mtl", b"newmtl red\nKd 1 0 0\n".to_vec());
+/// let meshes = load_model_files(&files)?;
+/// assert_eq!(meshes[0].material.base_color.to_array(), [1.0, 0.0, 0.0, 1.0]);
+/// # Ok::<(), cgar_render::error::RenderError>(())
+/// ```
+pub fn load_model_files(files: &FileSet) -> Result<Vec<LoadedMesh>> {
+    let models: Vec<(&str, ModelFormat)> = files
+        .names()
+        .filter_map(|n| model_format(n).map(|f| (n, f)))
+        .collect();
+    let (name, format) = match models.as_slice() {
+        [one] => *one,
+        [] => {
+            let names = files.names().collect::<Vec<_>>().join(", ");
+            return Err(load_err(
+                Path::new(if names.is_empty() {
+                    "(no file)"
+                } else {
+                    &names
+                }),
+                "unknown model format (expected .obj, .gltf or .glb)",
+            ));
+        }
+        several => {
+            let names: Vec<&str> = several.iter().map(|(n, _)| *n).collect();
+            return Err(load_err(
+                Path::new(&names.join(", ")),
+                "more than one model among the files: choose one model with its own files",
+            ));
+        }
+    };
     let path = Path::new(name);
-    let ext = path
+    let bytes = files.get(name).unwrap_or_default();
+    match format {
+        ModelFormat::Obj => {
+            let (models, materials) = tobj::load_obj_buf(
+                &mut std::io::Cursor::new(bytes),
+                &tobj::GPU_LOAD_OPTIONS,
+                |mtl| match files.get(&mtl.to_string_lossy()) {
+                    Some(b) => tobj::load_mtl_buf(&mut std::io::Cursor::new(b)),
+                    None => Err(tobj::LoadError::OpenFileFailed),
+                },
+            )
+            .map_err(|e| obj_err(path, e))?;
+            // as from a folder: a missing or broken MTL leaves the default material
+            let materials = materials.unwrap_or_default();
+            let mut textures = Vec::new();
+            for mat in &materials {
+                textures.push(match &mat.diffuse_texture {
+                    Some(statement) => {
+                        let file = texture_file(statement);
+                        let bytes = files.get(file).ok_or_else(|| {
+                            load_err(
+                                path,
+                                format!("texture {file} (map_Kd): not among the files given"),
+                            )
+                        })?;
+                        let img = image::load_from_memory(bytes)
+                            .map_err(|e| load_err(path, format!("texture {file} (map_Kd): {e}")))?;
+                        Some(std::sync::Arc::new(img.to_rgba8()))
+                    }
+                    None => None,
+                });
+            }
+            obj_meshes(path, models, &materials, &textures)
+        }
+        ModelFormat::Gltf => {
+            let doc = cgar_gltf::GltfDocument::from_files(files, name)?;
+            load_gltf_document(&doc, name)
+        }
+    }
+}
+
+/// The model formats, by extension.
+#[derive(Clone, Copy)]
+enum ModelFormat {
+    Obj,
+    Gltf,
+}
+
+fn model_format(name: &str) -> Option<ModelFormat> {
+    let ext = Path::new(name)
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("obj") => {
-            let (models, _) = tobj::load_obj_buf(
-                &mut std::io::Cursor::new(bytes),
-                &tobj::GPU_LOAD_OPTIONS,
-                |_| Err(tobj::LoadError::OpenFileFailed),
-            )
-            .map_err(|e| obj_err(path, e))?;
-            obj_meshes(path, models, &[], &[])
-        }
-        Some("gltf") | Some("glb") => load_gltf_bytes(name, bytes),
-        _ => Err(load_err(
-            path,
-            "unknown model format (expected .obj, .gltf or .glb)",
-        )),
+        Some("obj") => Some(ModelFormat::Obj),
+        Some("gltf") | Some("glb") => Some(ModelFormat::Gltf),
+        _ => None,
     }
+}
+
+/// The file of an MTL `map_Kd` statement, which may carry options before it
+/// (`map_Kd -s 1 1 1 wood.png`): its last word.
+fn texture_file(statement: &str) -> &str {
+    statement.split_whitespace().last().unwrap_or(statement)
 }
 
 /// tobj's models as meshes, with their materials' colours and textures.
@@ -209,15 +301,13 @@ fn obj_meshes(
     Ok(out)
 }
 
-/// Reads an MTL `map_Kd` image. The statement may carry options before the file name
-/// (`map_Kd -s 1 1 1 wood.png`); the file is its last word.
+/// Reads an MTL `map_Kd` image from the OBJ's folder.
 fn obj_texture(
     obj: &Path,
     folder: &Path,
     statement: &str,
 ) -> Result<std::sync::Arc<image::RgbaImage>> {
-    let name = statement.split_whitespace().last().unwrap_or(statement);
-    let file = folder.join(name);
+    let file = folder.join(texture_file(statement));
     let img = image::open(&file)
         .map_err(|e| load_err(obj, format!("texture {} (map_Kd): {e}", file.display())))?;
     Ok(std::sync::Arc::new(img.to_rgba8()))
@@ -542,6 +632,63 @@ mod tests {
         assert_eq!(t.get_pixel(1, 1).0, [10, 20, 30, 255]);
         assert_eq!(m[0].material.base_color, Vec4::new(1.0, 0.0, 0.0, 1.0));
         std::fs::remove_dir_all(&dir).ok();
+    }
+
+    /// spot as a multi-file picker gives it (OBJ, MTL and PNG by bare name, in any order)
+    /// loads as it does from its folder: the same geometry, material and texture pixels. The
+    /// OBJ alone keeps the default material; without the PNG the error names it; two models
+    /// or none among the files are refused, naming them.
+    #[test]
+    fn a_file_set_loads_an_obj_with_its_mtl_and_texture_as_its_folder_does() {
+        let read = |rel: &str| std::fs::read(asset(rel)).unwrap();
+        let from_folder = load_obj(asset("spot/spot_textured.obj")).unwrap();
+        let mut files = FileSet::new();
+        files.insert("spot_texture.png", read("spot/spot_texture.png"));
+        files.insert("spot_textured.obj", read("spot/spot_textured.obj"));
+        files.insert("spot.mtl", read("spot/spot.mtl"));
+        let from_files = load_model_files(&files).unwrap();
+        assert_eq!(from_files, from_folder);
+        assert!(from_files[0].texture.is_some());
+
+        let alone = load_model_bytes("spot_textured.obj", &read("spot/spot_textured.obj")).unwrap();
+        assert_eq!(alone[0].mesh, from_folder[0].mesh);
+        assert_eq!(alone[0].material, Material::default());
+        assert!(alone[0].texture.is_none());
+
+        let no_png: FileSet = [
+            ("spot_textured.obj", read("spot/spot_textured.obj")),
+            ("spot.mtl", read("spot/spot.mtl")),
+        ]
+        .into_iter()
+        .collect();
+        let e = load_model_files(&no_png).unwrap_err().to_string();
+        assert!(
+            e.contains("spot_texture.png") && e.contains("not among the files given"),
+            "{e}"
+        );
+        let mut two = files.clone();
+        two.insert("Box.gltf", read("Box/Box.gltf"));
+        let e = load_model_files(&two).unwrap_err().to_string();
+        assert!(
+            e.contains("spot_textured.obj, Box.gltf") && e.contains("more than one"),
+            "{e}"
+        );
+        let e = load_model_files(&[("spot.mtl", read("spot/spot.mtl"))].into_iter().collect())
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("spot.mtl") && e.contains("unknown model format"),
+            "{e}"
+        );
+        assert!(load_model_files(&FileSet::new()).is_err());
+        // a glTF among its images and buffers goes through cgar-gltf's resolution
+        let gltf: FileSet = [("BoxTextured.gltf", read("BoxTextured/BoxTextured.gltf"))]
+            .into_iter()
+            .collect();
+        assert_eq!(
+            load_model_files(&gltf).unwrap(),
+            load_model(asset("BoxTextured/BoxTextured.gltf")).unwrap()
+        );
     }
 
     #[test]

@@ -87,6 +87,11 @@ pub struct LoadedModel {
 }
 
 impl LoadedModel {
+    /// How many of its meshes carry a texture.
+    pub fn textured_meshes(&self) -> usize {
+        self.meshes.iter().filter(|m| m.3.is_some()).count()
+    }
+
     /// Uploads loaded meshes.
     pub fn upload(gfx: &Gfx, name: String, loaded: &[LoadedMesh]) -> Result<Self, AppError> {
         let b = bounds(loaded).ok_or(AppError::setting("the model has no vertices"))?;
