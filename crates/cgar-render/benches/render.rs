@@ -3,6 +3,10 @@
 //! - `bvh/build_1M_triangles`: the picking BVH over a 1M-triangle sphere;
 //! - `bvh/cast_100k`: 100 000 random (incoherent) rays against a 100k-triangle sphere, both
 //!   cores (throughput in rays/s);
+//! - `bvh/cast_100k_obvhs` and `bvh/cast_100k_obvhs_cwbvh`: the same rays and triangles through
+//!   obvhs' own traversals — its binary tree (the one cgar collapses, same build preset) and
+//!   its 8-wide compressed CWBVH — on rayon's threads as `cast_many` is; they return the
+//!   triangle and distance only (cgar also returns barycentrics);
 //! - `bvh/pick_image_1024x768`: one ray per pixel of a 1024×768 view of the same sphere
 //!   (64.5 % of the pixels hit it), ray generation included, packets of 4×4 pixels;
 //! - `bvh/cast_many_camera_rays`: the same rays precomputed, row-major, through `cast_many`;
@@ -47,6 +51,85 @@ fn bvh(c: &mut Criterion) {
     g.bench_function("cast_100k", |b| {
         b.iter(|| black_box(scene.cast_many(&rays)))
     });
+    {
+        use obvhs::ray::{Ray as ObRay, RayHit};
+        use rayon::prelude::*;
+        let p = &sphere.positions;
+        let tris: Vec<obvhs::triangle::Triangle> = sphere
+            .indices
+            .chunks_exact(3)
+            .map(|t| obvhs::triangle::Triangle {
+                v0: p[t[0] as usize].into(),
+                v1: p[t[1] as usize].into(),
+                v2: p[t[2] as usize].into(),
+            })
+            .collect();
+        let ob_rays: Vec<ObRay> = rays
+            .iter()
+            .map(|r| ObRay::new_inf(r.origin.into(), r.direction.into()))
+            .collect();
+        let mut t = std::time::Duration::ZERO;
+        let params = obvhs::BvhBuildParams::medium_build();
+        let bvh2 = obvhs::bvh2::builder::build_bvh2_from_tris(&tris, params, &mut t);
+        let cwbvh = obvhs::cwbvh::builder::build_cwbvh_from_tris(&tris, params, &mut t);
+        // equal work: on 20 000 of the rays both obvhs traversals find what cgar's cast finds
+        // (the same distance within 1e-4 relative; a different triangle only at a shared edge)
+        let ours = scene.cast_many(&rays[..20_000]);
+        for (i, (r, mine)) in ob_rays.iter().zip(&ours).enumerate() {
+            let mut h2 = RayHit::none();
+            let a = bvh2
+                .ray_traverse(*r, &mut h2, |ray, id| {
+                    tris[bvh2.primitive_indices[id] as usize].intersect(ray)
+                })
+                .then_some(h2.t);
+            let mut h8 = RayHit::none();
+            let b = cwbvh
+                .ray_traverse(*r, &mut h8, |ray, id| {
+                    tris[cwbvh.primitive_indices[id] as usize].intersect(ray)
+                })
+                .then_some(h8.t);
+            let same = |t: Option<f32>| match (t, mine) {
+                (Some(t), Some(m)) => (t - m.distance).abs() <= 1e-4 * m.distance,
+                (None, None) => true,
+                _ => false,
+            };
+            assert!(
+                same(a) && same(b),
+                "ray {i}: obvhs {a:?} / {b:?}, cgar {mine:?}"
+            );
+        }
+        g.bench_function("cast_100k_obvhs", |b| {
+            b.iter(|| {
+                let hits: Vec<Option<(u32, f32)>> = ob_rays
+                    .par_iter()
+                    .map(|r| {
+                        let mut hit = RayHit::none();
+                        bvh2.ray_traverse(*r, &mut hit, |ray, id| {
+                            tris[bvh2.primitive_indices[id] as usize].intersect(ray)
+                        })
+                        .then(|| (bvh2.primitive_indices[hit.primitive_id as usize], hit.t))
+                    })
+                    .collect();
+                black_box(hits)
+            })
+        });
+        g.bench_function("cast_100k_obvhs_cwbvh", |b| {
+            b.iter(|| {
+                let hits: Vec<Option<(u32, f32)>> = ob_rays
+                    .par_iter()
+                    .map(|r| {
+                        let mut hit = RayHit::none();
+                        cwbvh
+                            .ray_traverse(*r, &mut hit, |ray, id| {
+                                tris[cwbvh.primitive_indices[id] as usize].intersect(ray)
+                            })
+                            .then(|| (cwbvh.primitive_indices[hit.primitive_id as usize], hit.t))
+                    })
+                    .collect();
+                black_box(hits)
+            })
+        });
+    }
     for (name, q) in [
         ("cast_100k_fast_bvh", BvhQuality::Fast),
         ("cast_100k_high_bvh", BvhQuality::High),

@@ -491,6 +491,47 @@ mod tests {
         assert!(hits > 500);
     }
 
+    /// The bench's workload in small: 20 000 incoherent rays through `cast_many` (the
+    /// packet path `bvh/cast_100k` measures) against a 6144-triangle sphere each give the
+    /// brute-force answer: hit or miss, the same triangle (another only at a shared edge or
+    /// corner, at the same distance) and the distance within 1e-4 relative.
+    #[test]
+    fn cast_many_agrees_with_brute_force_on_20000_rays() {
+        let sphere = Mesh::uv_sphere(1.0, 48, 64).unwrap();
+        let scene = PickScene::build(&[(&sphere, Mat4::IDENTITY)]).unwrap();
+        let mut s = SplitMix64::new(99);
+        let mut rnd = || s.range_f32(-1.0, 1.0);
+        let rays: Vec<Ray<Vec3>> = (0..20_000)
+            .filter_map(|_| {
+                Ray::through(
+                    Vec3::new(rnd(), rnd(), rnd()).normalize() * 3.0,
+                    Vec3::new(rnd(), rnd(), rnd()) * 0.8,
+                )
+                .ok()
+            })
+            .collect();
+        assert!(rays.len() > 19_900);
+        let (mut hits, mut ties) = (0, 0);
+        for (ray, got) in rays.iter().zip(scene.cast_many(&rays)) {
+            match (got, scene.cast_brute_force(ray)) {
+                (Some(a), Some(b)) => {
+                    hits += 1;
+                    assert!(
+                        (a.distance - b.distance).abs() <= 1e-4 * b.distance,
+                        "{a:?} vs {b:?}"
+                    );
+                    if a.triangle != b.triangle {
+                        assert!((a.distance - b.distance).abs() <= 1e-6, "{a:?} vs {b:?}");
+                        ties += 1;
+                    }
+                }
+                (None, None) => {}
+                other => panic!("cast_many and brute force disagree: {other:?}"),
+            }
+        }
+        assert!(hits > 5000 && ties < 10, "{hits} hits, {ties} ties");
+    }
+
     #[test]
     fn picking_through_a_pixel_finds_the_cube_face() {
         let cube = Mesh::cube(0.5);
