@@ -381,7 +381,11 @@ impl CgarApp {
     fn menu(&mut self, ui: &mut egui::Ui) {
         egui::MenuBar::new().ui(ui, |ui| {
             ui.menu_button("File", |ui| {
-                if ui.button("Open model…").clicked() {
+                if ui
+                    .button("Open model…")
+                    .on_hover_text("an .obj (with its .mtl and textures) or a .gltf/.glb")
+                    .clicked()
+                {
                     // the browser has no paths to type: its file picker instead
                     #[cfg(target_arch = "wasm32")]
                     crate::page::pick_file();
@@ -389,7 +393,11 @@ impl CgarApp {
                     self.open_file_window(FileAction::OpenModel);
                     ui.close();
                 }
-                if ui.button("Close model").clicked() {
+                if ui
+                    .button("Close model")
+                    .on_hover_text("every scene goes back to its own geometry")
+                    .clicked()
+                {
                     for s in &mut self.scenes {
                         s.close_model();
                     }
@@ -440,10 +448,16 @@ impl CgarApp {
                     ui.close();
                 }
                 ui.separator();
-                if ui.button("Quit").clicked() {
+                if ui
+                    .button("Quit")
+                    .on_hover_text("closes the window")
+                    .clicked()
+                {
                     ui.ctx().send_viewport_cmd(egui::ViewportCommand::Close);
                 }
-            });
+            })
+            .response
+            .on_hover_text("models, settings and screenshots");
             if let Some((name, _)) = &self.loading {
                 ui.spinner();
                 ui.label(format!("loading {name}…"));
@@ -649,7 +663,12 @@ impl CgarApp {
                 ui.label("Computer graphics for AR");
                 ui.separator();
                 for (i, s) in self.scenes.iter().enumerate() {
-                    ui.selectable_value(&mut self.current, i, s.info().title);
+                    let info = s.info();
+                    ui.selectable_value(&mut self.current, i, info.title)
+                        .on_hover_text(format!(
+                            "{} (also `--scene {}`, `?scene={}`)",
+                            info.section, info.name, info.name
+                        ));
                 }
             });
         let scene = &mut self.scenes[self.current];
@@ -788,6 +807,84 @@ mod tests {
 
     fn harness(scene: &'static str) -> Harness<'static, CgarApp> {
         harness_with_device(scene).0
+    }
+
+    /// Every control of every scene, in its default state and after each of its presets,
+    /// says what it is when hovered (egui gives the hover text to AccessKit as the node's
+    /// description); a slider's also gives its range. The number field inside a slider is
+    /// the slider's own (named alike) and is not asked again.
+    #[test]
+    fn every_control_says_what_it_is() {
+        use egui::accesskit::Role;
+        use egui_kittest::kittest::NodeT as _;
+        if gpu_or_skip("every_control_says_what_it_is").is_none() {
+            return;
+        }
+        let mut lacking = std::collections::BTreeSet::new();
+        let mut seen = 0;
+        for name in crate::scenes::registry().iter().map(|s| s.info().name) {
+            let presets: Vec<&str> = std::iter::once("")
+                .chain(
+                    crate::scenes::registry()
+                        .iter()
+                        .find(|s| s.info().name == name)
+                        .map_or_else(Vec::new, |s| s.presets().iter().map(|p| p.id).collect()),
+                )
+                .collect();
+            for preset in presets {
+                let mut h = harness(name);
+                if !preset.is_empty() {
+                    h.state_mut().load_preset(preset);
+                }
+                h.run_steps(3);
+                let sliders: Vec<String> = h
+                    .query_all(By::new().role(Role::Slider))
+                    .filter_map(|n| n.accesskit_node().label())
+                    .collect();
+                for n in h.query_all(By::new().predicate(|n| {
+                    matches!(
+                        n.role(),
+                        Role::Slider
+                            | Role::CheckBox
+                            | Role::Button
+                            | Role::ComboBox
+                            | Role::RadioButton
+                            | Role::SpinButton
+                    )
+                })) {
+                    let node = n.accesskit_node();
+                    let label = node.label().unwrap_or_default();
+                    if node.role() == Role::SpinButton && sliders.contains(&label) {
+                        continue;
+                    }
+                    // egui_plot draws its legend's entries as checkboxes of its own, which
+                    // take no hover text: the particle scene's error plot
+                    let legend = ["closed form", "explicit Euler", "symplectic Euler"];
+                    let legend_entry = name == "particles"
+                        && node.role() == Role::CheckBox
+                        && (legend.contains(&label.as_str())
+                            || ["velocity Verlet", "RK4"].contains(&label.as_str()));
+                    if legend_entry {
+                        continue;
+                    }
+                    seen += 1;
+                    let ok = match node.description() {
+                        Some(d) => node.role() != Role::Slider || d.contains("\nrange "),
+                        None => false,
+                    };
+                    if !ok {
+                        lacking.insert(format!("{name}: {:?} {label:?}", node.role()));
+                    }
+                }
+            }
+        }
+        assert!(seen > 300, "{seen} controls seen");
+        assert!(
+            lacking.is_empty(),
+            "{} without a hover text:\n{}",
+            lacking.len(),
+            lacking.into_iter().collect::<Vec<_>>().join("\n")
+        );
     }
 
     use cgar_render::wgpu;

@@ -461,7 +461,11 @@ impl Viewport3d {
     pub fn show(&mut self, ui: &mut egui::Ui, gfx: &Gfx, content: Content<'_>) -> Shown {
         let size = content.size.unwrap_or_else(|| ui.available_size());
         ui.horizontal(|ui| {
-            if ui.small_button("Reset view").clicked() {
+            if ui
+                .small_button("Reset view")
+                .on_hover_text("the orbit camera back to where it started")
+                .clicked()
+            {
                 self.camera.reset();
             }
             ui.small("drag: orbit · right/shift-drag: pan · scroll: zoom");

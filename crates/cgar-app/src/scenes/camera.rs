@@ -509,19 +509,42 @@ impl super::Scene for CameraScene {
         vec3_row(ui, "ref", &mut s.target, 0.05);
         vec3_row(ui, "up", &mut s.up, 0.05);
         ui.horizontal(|ui| {
-            ui.selectable_value(&mut s.fov_axis, FovAxis::Horizontal, "fovx");
-            ui.selectable_value(&mut s.fov_axis, FovAxis::Vertical, "fovy");
+            ui.selectable_value(&mut s.fov_axis, FovAxis::Horizontal, "fovx")
+                .on_hover_text("the field of view slider sets the horizontal angle");
+            ui.selectable_value(&mut s.fov_axis, FovAxis::Vertical, "fovy")
+                .on_hover_text("the field of view slider sets the vertical angle");
         });
-        ui.add(egui::Slider::new(&mut s.fov_deg, 5.0..=150.0).text("fov °"));
-        ui.add(egui::Slider::new(&mut s.near, 0.05..=5.0).text("near"));
-        ui.add(egui::Slider::new(&mut s.far, 1.0..=30.0).text("far"));
-        ui.add(egui::Slider::new(&mut s.width, 16..=1280).text("width px"));
-        ui.add(egui::Slider::new(&mut s.height, 16..=960).text("height px"));
+        ui.add(egui::Slider::new(&mut s.fov_deg, 5.0..=150.0).text("fov °"))
+            .on_hover_text(crate::scenes::range_tip(
+                "field of view of the camera, in degrees (fovx or fovy, as chosen above)",
+                5.0..=150.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.near, 0.05..=5.0).text("near"))
+            .on_hover_text(crate::scenes::range_tip(
+                "distance of the near clipping plane from the eye (world units)",
+                0.05..=5.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.far, 1.0..=30.0).text("far"))
+            .on_hover_text(crate::scenes::range_tip(
+                "distance of the far clipping plane from the eye (world units)",
+                1.0..=30.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.width, 16..=1280).text("width px"))
+            .on_hover_text(crate::scenes::range_tip(
+                "image width in pixels (the viewport of Skript 3.2)",
+                16..=1280,
+            ));
+        ui.add(egui::Slider::new(&mut s.height, 16..=960).text("height px"))
+            .on_hover_text(crate::scenes::range_tip("image height in pixels", 16..=960));
         ui.label(egui::RichText::new("Model matrix M = T · R_z (the cube)").strong());
         vec3_row(ui, "M translation", &mut s.model_translation, 0.05);
         ui.add(
             egui::Slider::new(&mut s.model_rotation_z_deg, -180.0..=180.0).text("M rotation z °"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "the model matrix's rotation about z, in degrees",
+            -180.0..=180.0,
+        ));
         ui.label("The traced point (object coordinates; or click a surface in the camera view):");
         let (obj, p) = &mut s.traced;
         vec3_row(ui, "p object", p, 0.05);
@@ -529,7 +552,11 @@ impl super::Scene for CameraScene {
             "on object {obj} ({})",
             ["cube", "sphere", "floor"].get(*obj).unwrap_or(&"?")
         ));
-        if ui.button("Reset camera").clicked() {
+        if ui
+            .button("Reset camera")
+            .on_hover_text("eye, reference point, up and frustum back to the scene's default")
+            .clicked()
+        {
             *s = CameraSettings::default();
         }
         if let Some(e) = self.resources.error() {

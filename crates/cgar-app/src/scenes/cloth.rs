@@ -506,13 +506,37 @@ impl super::Scene for ClothScene {
     fn panel(&mut self, ui: &mut egui::Ui) {
         let s = &mut self.settings;
         ui.heading("Cloth (Skript 8.1.4)");
-        ui.add(egui::Slider::new(&mut s.n, 4..=128).text("grid n (reset)"));
+        ui.add(egui::Slider::new(&mut s.n, 4..=128).text("grid n (reset)"))
+            .on_hover_text(crate::scenes::range_tip(
+                "particles per side of the square cloth; changing it rebuilds the cloth",
+                4..=128,
+            ));
         let p = &mut s.params;
-        ui.add(egui::Slider::new(&mut p.k_structural, 0.0..=5000.0).text("k structural N/m"));
-        ui.add(egui::Slider::new(&mut p.k_shear, 0.0..=5000.0).text("k shear N/m"));
-        ui.add(egui::Slider::new(&mut p.k_bend, 0.0..=5000.0).text("k bend N/m"));
-        ui.add(egui::Slider::new(&mut p.spring_damping, 0.0..=50.0).text("damping N·s/m"));
-        ui.add(egui::Slider::new(&mut p.wind[2], -0.5..=0.5).text("wind N"));
+        ui.add(egui::Slider::new(&mut p.k_structural, 0.0..=5000.0).text("k structural N/m"))
+            .on_hover_text(crate::scenes::range_tip(
+                "stiffness of the springs between grid neighbours, N/m",
+                0.0..=5000.0,
+            ));
+        ui.add(egui::Slider::new(&mut p.k_shear, 0.0..=5000.0).text("k shear N/m"))
+            .on_hover_text(crate::scenes::range_tip(
+                "stiffness of the diagonal (shear) springs, N/m",
+                0.0..=5000.0,
+            ));
+        ui.add(egui::Slider::new(&mut p.k_bend, 0.0..=5000.0).text("k bend N/m"))
+            .on_hover_text(crate::scenes::range_tip(
+                "stiffness of the springs that skip one particle (bending), N/m",
+                0.0..=5000.0,
+            ));
+        ui.add(egui::Slider::new(&mut p.spring_damping, 0.0..=50.0).text("damping N·s/m"))
+            .on_hover_text(crate::scenes::range_tip(
+                "damping along each spring, N·s/m",
+                0.0..=50.0,
+            ));
+        ui.add(egui::Slider::new(&mut p.wind[2], -0.5..=0.5).text("wind N"))
+            .on_hover_text(crate::scenes::range_tip(
+                "constant wind force on every particle along z, N",
+                -0.5..=0.5,
+            ));
         ui.monospace(format!(
             "model: {:?}, spring damping k_d = {:.3} N·s/m",
             p.integrator, p.spring_damping
@@ -527,15 +551,32 @@ impl super::Scene for ClothScene {
                 ] {
                     ui.selectable_value(&mut p.integrator, i, format!("{i:?}"));
                 }
-            });
+            })
+            .response
+            .on_hover_text(
+                "explicit Euler gains energy, symplectic Euler keeps it bounded, implicit \
+                 Euler [BW98] stays stable with stiff springs and large steps",
+            );
         ui.add(
             egui::Slider::new(&mut s.dt, 1e-4..=2e-2)
                 .logarithmic(true)
                 .text("dt s"),
-        );
-        ui.add(egui::Slider::new(&mut s.substeps, 1..=32).text("steps / frame"));
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "time step of one integration step, seconds",
+            1e-4..=2e-2,
+        ));
+        ui.add(egui::Slider::new(&mut s.substeps, 1..=32).text("steps / frame"))
+            .on_hover_text(crate::scenes::range_tip(
+                "integration steps taken per drawn frame",
+                1..=32,
+            ));
         self.clock.ui(ui);
-        if ui.button("Reset cloth").clicked() {
+        if ui
+            .button("Reset cloth")
+            .on_hover_text("rebuild the cloth flat, at rest")
+            .clicked()
+        {
             self.state = Lazy::Untried;
         }
         if let Some(e) = self.state.error() {
@@ -545,10 +586,18 @@ impl super::Scene for ClothScene {
             return;
         };
         ui.horizontal(|ui| {
-            if ui.button("Pin corners").clicked() {
+            if ui
+                .button("Pin corners")
+                .on_hover_text("hold the two top corners in place")
+                .clicked()
+            {
                 let _ = st.set_corners_pinned(true);
             }
-            if ui.button("Unpin corners").clicked() {
+            if ui
+                .button("Unpin corners")
+                .on_hover_text("let the top corners fall too")
+                .clicked()
+            {
                 let _ = st.set_corners_pinned(false);
             }
         });
@@ -575,7 +624,10 @@ impl super::Scene for ClothScene {
                 (SpringFamily::Shear, "shear"),
                 (SpringFamily::Bend, "bend"),
             ] {
-                ui.selectable_value(&mut st.spring_pick.1, f, name);
+                ui.selectable_value(&mut st.spring_pick.1, f, name)
+                    .on_hover_text(format!(
+                        "pick among the {name} springs (click one in the view)"
+                    ));
             }
         });
         match &st.spring {

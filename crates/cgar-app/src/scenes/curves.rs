@@ -246,16 +246,34 @@ impl super::Scene for CurvesScene {
         ui.heading("Curves (Skript 4.1)");
         ui.label("f(λ) = Σ v_i · b_i(λ). Drag the control points.");
         for (kind, name) in CurveKind::ALL {
-            ui.radio_value(&mut s.kind, kind, name);
+            ui.radio_value(&mut s.kind, kind, name)
+                .on_hover_text(format!("the curve through the control points: {name}"));
         }
-        ui.add(egui::Slider::new(&mut s.lambda, 0.0..=1.0).text("λ (of the range)"));
-        ui.add(egui::Slider::new(&mut s.samples, 2..=500).text("samples"));
+        ui.add(egui::Slider::new(&mut s.lambda, 0.0..=1.0).text("λ (of the range)"))
+            .on_hover_text(crate::scenes::range_tip(
+                "curve parameter as a fraction of its range: where the marked point sits",
+                0.0..=1.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.samples, 2..=500).text("samples"))
+            .on_hover_text(crate::scenes::range_tip(
+                "points the curve is drawn with",
+                2..=500,
+            ));
         ui.horizontal(|ui| {
-            if ui.button("add point").clicked() {
+            if ui
+                .button("add point")
+                .on_hover_text("append a control point after the last one")
+                .clicked()
+            {
                 let last = s.points.last().copied().unwrap_or(Vec2::ZERO);
                 s.points.push(last + Vec2::new(0.7, 0.3));
             }
-            if ui.button("remove point").clicked() && s.points.len() > 2 {
+            if ui
+                .button("remove point")
+                .on_hover_text("drop the last control point")
+                .clicked()
+                && s.points.len() > 2
+            {
                 s.points.pop();
             }
         });

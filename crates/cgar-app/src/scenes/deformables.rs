@@ -317,8 +317,10 @@ impl super::Scene for DeformablesScene {
         let s = &mut self.settings;
         ui.heading("Deformables (Skript 8.3)");
         ui.horizontal(|ui| {
-            ui.selectable_value(&mut s.method, Method::Phyxels, "phyxels [MKN+04]");
-            ui.selectable_value(&mut s.method, Method::ShapeMatching, "shape matching");
+            ui.selectable_value(&mut s.method, Method::Phyxels, "phyxels [MKN+04]")
+.on_hover_text("meshless finite elements (Müller et al. 2004): strain and stress per particle");
+            ui.selectable_value(&mut s.method, Method::ShapeMatching, "shape matching")
+.on_hover_text("meshless shape matching (Müller et al. 2005): particles pulled to a best-fit goal shape");
         });
         match s.method {
             Method::Phyxels => {
@@ -328,16 +330,35 @@ impl super::Scene for DeformablesScene {
                     egui::Slider::new(&mut p.young_modulus, 1.0e4..=1.0e6)
                         .logarithmic(true)
                         .text("Young's modulus E (Pa)"),
-                );
-                ui.add(egui::Slider::new(&mut p.poisson_ratio, 0.0..=0.45).text("Poisson ν"));
+                )
+                .on_hover_text(crate::scenes::range_tip(
+                    "the material's stiffness E, pascals",
+                    1.0e4..=1.0e6,
+                ));
+                ui.add(egui::Slider::new(&mut p.poisson_ratio, 0.0..=0.45).text("Poisson ν"))
+                    .on_hover_text(crate::scenes::range_tip(
+                        "Poisson's ratio ν: how much the block narrows when stretched (no unit)",
+                        0.0..=0.45,
+                    ));
                 ui.add(
                     egui::Slider::new(&mut p.volume_stiffness, 0.0..=5.0e4)
                         .text("volume stiffness k_v (Pa)"),
-                );
-                ui.add(egui::Slider::new(&mut p.damping, 0.0..=10.0).text("damping 1/s"));
+                )
+                .on_hover_text(crate::scenes::range_tip(
+                    "penalty that keeps each phyxel's volume, pascals",
+                    0.0..=5.0e4,
+                ));
+                ui.add(egui::Slider::new(&mut p.damping, 0.0..=10.0).text("damping 1/s"))
+                    .on_hover_text(crate::scenes::range_tip(
+                        "velocity damping rate, 1/s",
+                        0.0..=10.0,
+                    ));
                 let mut plastic = p.plasticity.is_some();
                 if ui
                     .checkbox(&mut plastic, "plasticity (yield 0.05, creep 5/s)")
+                    .on_hover_text(
+                        "strain above 0.05 flows into the rest shape at 5/s, so a poke leaves a dent",
+                    )
                     .changed()
                 {
                     p.plasticity = plastic.then(Plasticity::default);
@@ -352,15 +373,36 @@ impl super::Scene for DeformablesScene {
             Method::ShapeMatching => {
                 ui.label("model: shape matching (Müller et al. 2005), not the lecture's");
                 let p = &mut s.params;
-                ui.add(egui::Slider::new(&mut p.stiffness, 0.0..=1.0).text("stiffness α"));
-                ui.add(egui::Slider::new(&mut p.linear_blend, 0.0..=1.0).text("linear blend β"));
-                ui.add(egui::Slider::new(&mut p.damping, 0.0..=0.5).text("damping"));
+                ui.add(egui::Slider::new(&mut p.stiffness, 0.0..=1.0).text("stiffness α"))
+.on_hover_text(crate::scenes::range_tip("shape matching's α: the fraction of the way to the goal shape per step (no unit)", 0.0..=1.0));
+                ui.add(egui::Slider::new(&mut p.linear_blend, 0.0..=1.0).text("linear blend β"))
+                    .on_hover_text(crate::scenes::range_tip(
+                        "shape matching's β: blend of the rigid (0) and linear (1) goal shapes",
+                        0.0..=1.0,
+                    ));
+                ui.add(egui::Slider::new(&mut p.damping, 0.0..=0.5).text("damping"))
+                    .on_hover_text(crate::scenes::range_tip(
+                        "velocity damping per step (no unit)",
+                        0.0..=0.5,
+                    ));
             }
         }
-        ui.add(egui::Slider::new(&mut s.poke, 0.0..=15.0).text("poke speed m/s"));
-        ui.add(egui::Slider::new(&mut s.n, 2..=12).text("particles per side"));
+        ui.add(egui::Slider::new(&mut s.poke, 0.0..=15.0).text("poke speed m/s"))
+            .on_hover_text(crate::scenes::range_tip(
+                "speed given to the poked particles, m/s",
+                0.0..=15.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.n, 2..=12).text("particles per side"))
+            .on_hover_text(crate::scenes::range_tip(
+                "particles per edge of the block; changing it rebuilds the block",
+                2..=12,
+            ));
         s.clock.ui(ui);
-        if ui.button("Reset").clicked() {
+        if ui
+            .button("Reset")
+            .on_hover_text("start the simulation again from its initial state")
+            .clicked()
+        {
             self.state = Lazy::Untried;
         }
         ui.label("Click in the view to poke the body.");
@@ -390,7 +432,11 @@ impl super::Scene for DeformablesScene {
                 }
                 let last = b.positions.len() - 1;
                 s.inspect = s.inspect.min(last);
-                ui.add(egui::Slider::new(&mut s.inspect, 0..=last).text("inspect phyxel"));
+                ui.add(egui::Slider::new(&mut s.inspect, 0..=last).text("inspect phyxel"))
+                    .on_hover_text(crate::scenes::range_tip(
+                        "which phyxel's strain and stress the table shows (its index)",
+                        0..=last,
+                    ));
                 match b.sample(s.inspect) {
                     Ok(x) => super::checks_ui(
                         ui,

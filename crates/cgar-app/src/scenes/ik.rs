@@ -208,11 +208,24 @@ impl IkScene {}
 fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
     let stop = *solver.stop();
     let pick = |ui: &mut egui::Ui, solver: &mut Solver, choice: Solver, label: &str| {
+        let tip = match choice {
+            Solver::GradientDescent(_) => "Skript 6.3: steps along −∇ε with a fixed step size s",
+            Solver::Ccd(_) => {
+                "cyclic coordinate descent: turns one joint at a time toward the target"
+            }
+            Solver::DampedLeastSquares(_) => {
+                "Levenberg–Marquardt on the Jacobian: Δθ = Jᵀ(JJᵀ + λ²I)⁻¹ e"
+            }
+            Solver::Fabrik(_) => {
+                "forward and backward reaching: moves joint positions, then reads the angles"
+            }
+        };
         if ui
             .radio(
                 std::mem::discriminant(solver) == std::mem::discriminant(&choice),
                 label,
             )
+            .on_hover_text(tip)
             .clicked()
             && std::mem::discriminant(solver) != std::mem::discriminant(&choice)
         {
@@ -231,6 +244,7 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
         let mut on = *a == Acceleration::Anderson;
         if ui
             .checkbox(&mut on, "Anderson acceleration (beyond the papers)")
+            .on_hover_text("extrapolates from the last sweeps' angles to converge in fewer sweeps")
             .changed()
         {
             *a = if on {
@@ -246,20 +260,30 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
                 egui::Slider::new(&mut p.step, 0.001..=0.5)
                     .logarithmic(true)
                     .text("step s"),
-            );
+            )
+            .on_hover_text(crate::scenes::range_tip(
+                "gradient descent's step size along −∇ (rad per unit of gradient)",
+                0.001..=0.5,
+            ));
             ui.add(
                 egui::Slider::new(&mut p.h, 1e-9..=1e-1)
                     .logarithmic(true)
                     .text("difference h rad"),
-            );
+            )
+            .on_hover_text(crate::scenes::range_tip(
+                "angle step of the finite-difference gradient, radians",
+                1e-9..=1e-1,
+            ));
             ui.checkbox(
                 &mut p.halve_on_increase,
                 "safeguard: undo a step that raises ε and halve s (beyond the lecture)",
-            );
+            )
+            .on_hover_text("a step that makes the error grow is taken back and s halved");
             if let Some(chain) = chain {
                 let stable = GradientDescentParams::stable_step(chain);
                 if ui
                     .button(format!("s = 1/Σ R² = {stable:.4} (stable everywhere)"))
+                    .on_hover_text("the largest fixed step that cannot overshoot for this chain")
                     .clicked()
                 {
                     p.step = stable;
@@ -268,6 +292,7 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
             let mut bb = p.step_rule == StepRule::BarzilaiBorwein;
             if ui
                 .checkbox(&mut bb, "Barzilai–Borwein steps (beyond the lecture)")
+                .on_hover_text("step size from the last two gradients instead of a fixed s")
                 .changed()
             {
                 p.step_rule = if bb {
@@ -280,7 +305,10 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
         Solver::Ccd(params) => {
             anderson(ui, &mut params.acceleration);
             let mut full = params.max_turn.is_infinite();
-            ui.checkbox(&mut full, "full turns (the paper)");
+            ui.checkbox(&mut full, "full turns (the paper)")
+                .on_hover_text(
+                    "each joint turns all the way to the target, as in the original CCD",
+                );
             if full {
                 params.max_turn = f64::INFINITY;
             } else {
@@ -291,7 +319,11 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
                     egui::Slider::new(&mut params.max_turn, 0.05..=3.0)
                         .logarithmic(true)
                         .text("max turn per sweep (rad)"),
-                );
+                )
+                .on_hover_text(crate::scenes::range_tip(
+                    "CCD's largest turn of one joint in one sweep, radians",
+                    0.05..=3.0,
+                ));
             }
         }
         Solver::DampedLeastSquares(params) => {
@@ -299,7 +331,11 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
                 egui::Slider::new(&mut params.damping, 0.001..=1.0)
                     .logarithmic(true)
                     .text("starting damping λ"),
-            );
+            )
+            .on_hover_text(crate::scenes::range_tip(
+                "damped least squares' starting λ (adapted while it solves; no unit)",
+                0.001..=1.0,
+            ));
         }
         Solver::Fabrik(params) => anderson(ui, &mut params.acceleration),
     }
@@ -307,7 +343,11 @@ fn solver_ui(ui: &mut egui::Ui, solver: &mut Solver, chain: Option<&Chain>) {
         egui::Slider::new(&mut solver.stop_mut().max_iterations, 1..=5000)
             .logarithmic(true)
             .text("iterations"),
-    );
+    )
+    .on_hover_text(crate::scenes::range_tip(
+        "most iterations the solver may take",
+        1..=5000,
+    ));
 }
 
 impl super::SceneData for IkScene {
@@ -366,12 +406,25 @@ impl super::Scene for IkScene {
         ui.checkbox(
             &mut s.lecture_chain,
             "the lecture's chain: B₁ about y, B₂ about z",
-        );
+        )
+        .on_hover_text("the two-joint chain of Skript 6.3 instead of a generated planar one");
         if s.lecture_chain {
-            ui.add(egui::Slider::new(&mut s.target_z, -2.0..=2.0).text("target z"));
+            ui.add(egui::Slider::new(&mut s.target_z, -2.0..=2.0).text("target z"))
+                .on_hover_text(crate::scenes::range_tip(
+                    "target's z coordinate (world units)",
+                    -2.0..=2.0,
+                ));
         } else {
-            ui.add(egui::Slider::new(&mut s.links, 1..=20).text("links"));
-            ui.add(egui::Slider::new(&mut s.reach, 1.0..=6.0).text("reach"));
+            ui.add(egui::Slider::new(&mut s.links, 1..=20).text("links"))
+                .on_hover_text(crate::scenes::range_tip(
+                    "links of the generated chain",
+                    1..=20,
+                ));
+            ui.add(egui::Slider::new(&mut s.reach, 1.0..=6.0).text("reach"))
+                .on_hover_text(crate::scenes::range_tip(
+                    "total length of the generated chain (world units)",
+                    1.0..=6.0,
+                ));
         }
         let chain = s.chain().ok();
         solver_ui(ui, &mut s.solver, chain.as_ref());

@@ -354,18 +354,45 @@ impl super::Scene for LightingScene {
                 *c = Vec4::new(rgb[0], rgb[1], rgb[2], c.w);
             }
         });
-        ui.add(egui::Slider::new(&mut s.material.specular, 0.0..=2.0).text("specular k_s"));
+        ui.add(egui::Slider::new(&mut s.material.specular, 0.0..=2.0).text("specular k_s"))
+            .on_hover_text(crate::scenes::range_tip(
+                "specular reflection coefficient k_s of Blinn-Phong (no unit)",
+                0.0..=2.0,
+            ));
         ui.add(
             egui::Slider::new(&mut s.material.shininess, 1.0..=256.0)
                 .logarithmic(true)
                 .text("shininess n"),
-        );
-        ui.add(egui::Slider::new(&mut s.ambient, 0.0..=1.0).text("ambient"));
-        ui.add(egui::Slider::new(&mut s.light_azimuth, -180.0..=180.0).text("light azimuth °"));
-        ui.add(egui::Slider::new(&mut s.light_elevation, -10.0..=90.0).text("light elevation °"));
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "Blinn-Phong exponent n: larger is a smaller, sharper highlight",
+            1.0..=256.0,
+        ));
+        ui.add(egui::Slider::new(&mut s.ambient, 0.0..=1.0).text("ambient"))
+            .on_hover_text(crate::scenes::range_tip(
+                "ambient light level (fraction of the base colour)",
+                0.0..=1.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.light_azimuth, -180.0..=180.0).text("light azimuth °"))
+            .on_hover_text(crate::scenes::range_tip(
+                "direction of the light around the vertical axis, degrees",
+                -180.0..=180.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.light_elevation, -10.0..=90.0).text("light elevation °"))
+            .on_hover_text(crate::scenes::range_tip(
+                "height of the light above the horizon, degrees",
+                -10.0..=90.0,
+            ));
         ui.horizontal(|ui| {
             for m in ShadingModel::ALL {
-                ui.selectable_value(&mut s.shading, m, m.name());
+                ui.selectable_value(&mut s.shading, m, m.name())
+                    .on_hover_text(match m {
+                        ShadingModel::PerPixel => "Blinn-Phong evaluated at every pixel",
+                        ShadingModel::Gouraud => {
+                            "Blinn-Phong at the vertices, colours interpolated"
+                        }
+                        ShadingModel::Flat => "one normal per triangle",
+                    });
             }
         });
         // the sphere's top by hand: n = +y, so n·l is the light's elevation's sine
@@ -408,14 +435,17 @@ impl super::Scene for LightingScene {
         }
         ui.separator();
         ui.heading("Texture");
-        ui.checkbox(&mut s.textured, "checkerboard floor");
+        ui.checkbox(&mut s.textured, "checkerboard floor")
+            .on_hover_text("a textured floor below the model, to see the texture filter");
         egui::ComboBox::from_label("filter")
             .selected_text(s.filter.name())
             .show_ui(ui, |ui| {
                 for f in Filter::ALL {
                     ui.selectable_value(&mut s.filter, f, f.name());
                 }
-            });
+            })
+            .response
+            .on_hover_text("how the floor's texture is sampled: nearest, bilinear, trilinear (mipmaps) or anisotropic");
         ui.small(
             "At grazing angles a pixel covers a long thin patch of the texture: trilinear \
              filtering averages it as a square (the distant checker turns grey or shows moiré), \

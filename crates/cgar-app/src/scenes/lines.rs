@@ -387,9 +387,12 @@ impl super::Scene for LinesScene {
         let s = &mut self.settings;
         ui.heading("Lines and planes (Skript 7.1)");
         ui.horizontal(|ui| {
-            ui.selectable_value(&mut s.mode, LinesMode::TwoLines, "two lines");
-            ui.selectable_value(&mut s.mode, LinesMode::LinePlane, "line and plane");
-            ui.selectable_value(&mut s.mode, LinesMode::Space, "3D: plane and ray");
+            ui.selectable_value(&mut s.mode, LinesMode::TwoLines, "two lines")
+                .on_hover_text("the intersection of two 2D lines (Skript 7.1)");
+            ui.selectable_value(&mut s.mode, LinesMode::LinePlane, "line and plane")
+                .on_hover_text("a 2D line against a plane's trace");
+            ui.selectable_value(&mut s.mode, LinesMode::Space, "3D: plane and ray")
+                .on_hover_text("Übung 7.2 in 3D: a plane through three points and a ray");
         });
         if s.mode == LinesMode::Space {
             let sp = &mut s.space;
@@ -410,12 +413,14 @@ impl super::Scene for LinesScene {
         ui.label("Drag the points (circles) and the direction tips (arrows).");
         super::dvec2_row(ui, "p₁", &mut s.p1);
         super::dvec2_row(ui, "v₁", &mut s.v1);
-        ui.checkbox(&mut s.ray1, "g₁ is a ray (s ≥ 0)");
+        ui.checkbox(&mut s.ray1, "g₁ is a ray (s ≥ 0)")
+            .on_hover_text("g₁ only forward of p₁: a hit at s < 0 does not count");
         match s.mode {
             LinesMode::TwoLines | LinesMode::Space => {
                 super::dvec2_row(ui, "p₂", &mut s.p2);
                 super::dvec2_row(ui, "v₂", &mut s.v2);
-                ui.checkbox(&mut s.ray2, "g₂ is a ray (t ≥ 0)");
+                ui.checkbox(&mut s.ray2, "g₂ is a ray (t ≥ 0)")
+                    .on_hover_text("g₂ only forward of p₂: a hit at t < 0 does not count");
             }
             LinesMode::LinePlane => {
                 super::dvec2_row(ui, "n", &mut s.n);

@@ -174,7 +174,10 @@ fn grid_ui(ui: &mut egui::Ui, name: &str, m: &mut [[f64; 3]; 3], rows: usize, co
             let l = ui.label(format!("{name} row {i}")).id;
             for x in row.iter_mut().take(cols) {
                 ui.add(egui::DragValue::new(x).speed(0.05).max_decimals(3))
-                    .labelled_by(l);
+                    .labelled_by(l)
+                    .on_hover_text(format!(
+                        "an entry of {name}: drag sideways or click to type"
+                    ));
             }
             ui.end_row();
         }
@@ -271,9 +274,12 @@ impl super::Scene for MatricesScene {
         let s = &mut self.settings;
         ui.heading("Matrices (Skript 2.1)");
         ui.horizontal(|ui| {
-            ui.selectable_value(&mut s.size, MatrixSize::Two, "2×2");
-            ui.selectable_value(&mut s.size, MatrixSize::Three, "3×3 (homogeneous 2D)");
-            ui.selectable_value(&mut s.size, MatrixSize::TwoByThree, "2×3 (affine 2D)");
+            ui.selectable_value(&mut s.size, MatrixSize::Two, "2×2")
+                .on_hover_text("2×2 matrices (linear maps of the plane)");
+            ui.selectable_value(&mut s.size, MatrixSize::Three, "3×3 (homogeneous 2D)")
+                .on_hover_text("3×3 matrices acting on homogeneous 2D points");
+            ui.selectable_value(&mut s.size, MatrixSize::TwoByThree, "2×3 (affine 2D)")
+                .on_hover_text("2×3 matrices: a linear map and a translation");
         });
         let (rows, cols) = (s.size.rows(), s.size.cols());
         grid_ui(ui, "A", &mut s.a, rows, cols);

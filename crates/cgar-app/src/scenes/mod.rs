@@ -488,7 +488,11 @@ pub fn preset_bar(ui: &mut egui::Ui, scene: &mut dyn Scene) -> Option<&'static s
     let mut loaded = None;
     ui.horizontal_wrapped(|ui| {
         for p in scene.presets() {
-            if ui.button(p.label).clicked() && scene.load_preset(p.id) {
+            let tip = format!(
+                "loads this example's values into the scene (also `--preset {id}`, `&preset={id}`)",
+                id = p.id
+            );
+            if ui.button(p.label).on_hover_text(tip).clicked() && scene.load_preset(p.id) {
                 loaded = Some(p.id);
             }
         }
@@ -612,7 +616,8 @@ impl Clock {
     /// The pause checkbox and the Step button.
     pub fn ui(&mut self, ui: &mut egui::Ui) {
         ui.horizontal(|ui| {
-            ui.checkbox(&mut self.paused, "pause");
+            ui.checkbox(&mut self.paused, "pause")
+                .on_hover_text("stops the simulation's time; Step then advances one frame");
             if ui
                 .add_enabled(self.paused, egui::Button::new("Step"))
                 .on_hover_text("advance one frame while paused")
@@ -640,6 +645,22 @@ impl Clock {
     }
 }
 
+/// What each time integrator is, for its radio button's hover text (Skript 8.1.2).
+pub fn integrator_tip(i: cgar_sim::integrator::Integrator) -> &'static str {
+    use cgar_sim::integrator::Integrator as I;
+    match i {
+        I::ExplicitEuler => "x and v advanced from the old values: 1st order, gains energy",
+        I::SymplecticEuler => "v first, then x with the new v: 1st order, energy stays bounded",
+        I::VelocityVerlet => "velocity Verlet: 2nd order and symplectic",
+        I::Rk4 => "classical Runge–Kutta: 4th order (global error ∝ Δt⁴)",
+    }
+}
+
+/// A slider's hover text: what it sets (with its unit), then its range.
+pub fn range_tip<N: std::fmt::Display>(what: &str, range: std::ops::RangeInclusive<N>) -> String {
+    format!("{what}\nrange {} to {}", range.start(), range.end())
+}
+
 /// A labelled row of drag values, moving `speed` per point dragged, shown to 3 decimals.
 pub fn values_row<'a, T: egui::emath::Numeric>(
     ui: &mut egui::Ui,
@@ -651,7 +672,8 @@ pub fn values_row<'a, T: egui::emath::Numeric>(
         let l = ui.label(label).id;
         for c in values {
             ui.add(egui::DragValue::new(c).speed(speed).max_decimals(3))
-                .labelled_by(l);
+                .labelled_by(l)
+                .on_hover_text(format!("{label}: drag sideways or click to type"));
         }
     });
 }
@@ -665,6 +687,7 @@ pub fn vec3_row(ui: &mut egui::Ui, label: &str, v: &mut glam::Vec3, speed: f32) 
             changed |= ui
                 .add(egui::DragValue::new(c).speed(speed).max_decimals(3))
                 .labelled_by(l)
+                .on_hover_text(format!("{label} (x, y, z): drag sideways or click to type"))
                 .changed();
         }
         changed

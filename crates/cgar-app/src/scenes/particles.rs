@@ -396,52 +396,100 @@ impl super::Scene for ParticlesScene {
             egui::Slider::new(&mut s.emitter.rate, 0.0..=200_000.0)
                 .logarithmic(true)
                 .text("rate /s"),
-        );
-        ui.add(egui::Slider::new(&mut s.emitter.lifetime, 0.1..=5.0).text("lifetime s"));
-        ui.add(egui::Slider::new(&mut s.emitter.speed, 0.0..=10.0).text("start speed |v(t₀)| m/s"));
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "particles emitted per second",
+            0.0..=200_000.0,
+        ));
+        ui.add(egui::Slider::new(&mut s.emitter.lifetime, 0.1..=5.0).text("lifetime s"))
+            .on_hover_text(crate::scenes::range_tip(
+                "how long a particle lives, seconds",
+                0.1..=5.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.emitter.speed, 0.0..=10.0).text("start speed |v(t₀)| m/s"))
+            .on_hover_text(crate::scenes::range_tip(
+                "speed of a particle when it is emitted, m/s",
+                0.0..=10.0,
+            ));
         ui.add(
             egui::Slider::new(&mut s.emitter.mass, 1e-4..=0.1)
                 .logarithmic(true)
                 .text("mass m kg"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "mass of each particle, kg (forces are divided by it)",
+            1e-4..=0.1,
+        ));
         ui.add(
             egui::Slider::new(&mut s.dt, 1e-3..=0.1)
                 .logarithmic(true)
                 .text("Δt s"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "time step of one integration step, seconds",
+            1e-3..=0.1,
+        ));
         ui.horizontal_wrapped(|ui| {
             for i in Integrator::ALL {
-                ui.radio_value(&mut s.params.integrator, i, i.name());
+                ui.radio_value(&mut s.params.integrator, i, i.name())
+                    .on_hover_text(super::integrator_tip(i));
             }
         });
-        ui.add(egui::Slider::new(&mut s.params.forces.wind.x, -0.02..=0.02).text("wind N"));
+        ui.add(egui::Slider::new(&mut s.params.forces.wind.x, -0.02..=0.02).text("wind N"))
+            .on_hover_text(crate::scenes::range_tip(
+                "constant wind force along x on every particle, N",
+                -0.02..=0.02,
+            ));
         ui.add(
             egui::Slider::new(&mut s.params.forces.gravity.y, -20.0..=0.0).text("gravity y m/s²"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "gravity's acceleration along y, m/s²",
+            -20.0..=0.0,
+        ));
         ui.add(
             egui::Slider::new(&mut s.params.forces.buoyancy.y, 0.0..=20.0).text("buoyancy m/s²"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "upward acceleration of hot particles, m/s²",
+            0.0..=20.0,
+        ));
         ui.add(
             egui::Slider::new(&mut s.params.forces.drag, 0.0..=0.01)
                 .text("drag c N·s/m")
                 .max_decimals(4),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "linear drag coefficient c (force −c·v), N·s/m",
+            0.0..=0.01,
+        ));
         ui.add(
             egui::Slider::new(&mut s.params.max_particles, 1000..=1_000_000)
                 .logarithmic(true)
                 .text("max particles"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "most particles alive at once (the oldest make room)",
+            1000..=1_000_000,
+        ));
         ui.horizontal(|ui| {
-            ui.radio_value(&mut s.blend, PointBlend::Premultiplied, "premultiplied");
-            ui.radio_value(&mut s.blend, PointBlend::Additive, "additive");
-            ui.radio_value(&mut s.blend, PointBlend::Alpha, "alpha");
+            ui.radio_value(&mut s.blend, PointBlend::Premultiplied, "premultiplied")
+                .on_hover_text("premultiplied alpha: glowing cores with smoke-like edges");
+            ui.radio_value(&mut s.blend, PointBlend::Additive, "additive")
+                .on_hover_text("colours add up: bright where particles overlap (fire)");
+            ui.radio_value(&mut s.blend, PointBlend::Alpha, "alpha")
+                .on_hover_text("ordinary alpha blending, drawn back to front");
         });
         ui.small(
             "Additive sprites add up to white where they are dense; premultiplied ones converge \
              to their own colour, so the core stays yellow and the tips red and smoky.",
         );
         s.clock.ui(ui);
-        if ui.button("Reset particles").clicked() {
+        if ui
+            .button("Reset particles")
+            .on_hover_text("remove every particle and start emitting again")
+            .clicked()
+        {
             self.state = Lazy::Untried;
         }
         if let Some(e) = self.state.error() {

@@ -225,8 +225,10 @@ impl super::Scene for RigidScene {
                 &mut self.mode,
                 RigidMode::SingleBody,
                 "single body (lecture)",
-            );
-            ui.selectable_value(&mut self.mode, RigidMode::Contacts, "box stack");
+            )
+            .on_hover_text("one rigid body under a force at a point (Skript 8.2)");
+            ui.selectable_value(&mut self.mode, RigidMode::Contacts, "box stack")
+                .on_hover_text("boxes stacked under gravity with contacts and friction");
         });
         if self.mode == RigidMode::SingleBody {
             self.single.panel(ui);
@@ -235,14 +237,38 @@ impl super::Scene for RigidScene {
         let s = &mut self.settings;
         ui.label("Click a body to push it sideways at that point.");
         self.clock.ui(ui);
-        ui.add(egui::Slider::new(&mut s.boxes, 1..=12).text("boxes"));
-        ui.add(egui::Slider::new(&mut s.restitution, 0.0..=1.0).text("restitution"));
-        ui.add(egui::Slider::new(&mut s.friction, 0.0..=1.5).text("friction"));
-        ui.add(egui::Slider::new(&mut s.push, 0.5..=10.0).text("push impulse N·s"));
+        ui.add(egui::Slider::new(&mut s.boxes, 1..=12).text("boxes"))
+            .on_hover_text(crate::scenes::range_tip(
+                "boxes in the stack; changing it resets the stack",
+                1..=12,
+            ));
+        ui.add(egui::Slider::new(&mut s.restitution, 0.0..=1.0).text("restitution"))
+            .on_hover_text(crate::scenes::range_tip(
+                "coefficient of restitution e: 0 no bounce, 1 elastic",
+                0.0..=1.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.friction, 0.0..=1.5).text("friction"))
+            .on_hover_text(crate::scenes::range_tip(
+                "Coulomb friction coefficient μ (no unit)",
+                0.0..=1.5,
+            ));
+        ui.add(egui::Slider::new(&mut s.push, 0.5..=10.0).text("push impulse N·s"))
+            .on_hover_text(crate::scenes::range_tip(
+                "impulse a click gives the box under the pointer, N·s",
+                0.5..=10.0,
+            ));
         ui.add(
             egui::Slider::new(&mut s.world.velocity_iterations, 1..=50).text("solver iterations"),
-        );
-        if ui.button("reset").clicked() {
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "velocity iterations of the contact solver per step",
+            1..=50,
+        ));
+        if ui
+            .button("reset")
+            .on_hover_text("rebuild the stack at rest")
+            .clicked()
+        {
             self.reset();
         }
         ui.separator();

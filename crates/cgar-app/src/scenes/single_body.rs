@@ -211,38 +211,68 @@ impl SingleBody {
     pub fn panel(&mut self, ui: &mut egui::Ui) {
         let s = &mut self.settings;
         ui.label("A rectangle under a force F at a point r fixed in the body (Skript 8.2).");
-        ui.add(egui::Slider::new(&mut s.mass, 0.1..=10.0).text("mass m kg"));
-        ui.add(egui::Slider::new(&mut s.width, 0.1..=3.0).text("width b m"));
-        ui.add(egui::Slider::new(&mut s.height, 0.1..=3.0).text("height h m"));
+        ui.add(egui::Slider::new(&mut s.mass, 0.1..=10.0).text("mass m kg"))
+            .on_hover_text(crate::scenes::range_tip("the body's mass, kg", 0.1..=10.0));
+        ui.add(egui::Slider::new(&mut s.width, 0.1..=3.0).text("width b m"))
+            .on_hover_text(crate::scenes::range_tip(
+                "the box's width b, metres",
+                0.1..=3.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.height, 0.1..=3.0).text("height h m"))
+            .on_hover_text(crate::scenes::range_tip(
+                "the box's height h, metres",
+                0.1..=3.0,
+            ));
         for (label, v) in [("F N", &mut s.force), ("r in body m", &mut s.point_in_body)] {
             ui.horizontal(|ui| {
                 let l = ui.label(label).id;
+                let tip = if label == "F N" {
+                    "the force on the body (x, y), newtons"
+                } else {
+                    "where the force acts, in body coordinates (x, y), metres"
+                };
                 ui.add(egui::DragValue::new(&mut v.x).speed(0.05))
-                    .labelled_by(l);
+                    .labelled_by(l)
+                    .on_hover_text(tip);
                 ui.add(egui::DragValue::new(&mut v.y).speed(0.05))
-                    .labelled_by(l);
+                    .labelled_by(l)
+                    .on_hover_text(tip);
             });
         }
         ui.add(
             egui::Slider::new(&mut s.dt, 0.001..=0.1)
                 .logarithmic(true)
                 .text("Δt s"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "time step of one integration step, seconds",
+            0.001..=0.1,
+        ));
         ui.horizontal(|ui| {
             for i in [
                 Integrator::ExplicitEuler,
                 Integrator::SymplecticEuler,
                 Integrator::Rk4,
             ] {
-                ui.radio_value(&mut s.integrator, i, i.name());
+                ui.radio_value(&mut s.integrator, i, i.name())
+                    .on_hover_text(super::integrator_tip(i));
             }
         });
         ui.horizontal(|ui| {
-            ui.checkbox(&mut self.running, "run");
-            if ui.button("step").clicked() {
+            ui.checkbox(&mut self.running, "run")
+                .on_hover_text("keep stepping every frame");
+            if ui
+                .button("step")
+                .on_hover_text("advance one time step")
+                .clicked()
+            {
                 self.error = self.step().err();
             }
-            if ui.button("restart").clicked() {
+            if ui
+                .button("restart")
+                .on_hover_text("put the body back at its start")
+                .clicked()
+            {
                 *self = Self::new(self.settings.clone());
             }
         });
@@ -252,12 +282,20 @@ impl SingleBody {
         super::checks_ui(ui, "State x = (p, v, φ, ω)", &self.checks());
         ui.separator();
         let s = &mut self.settings;
-        ui.add(egui::Slider::new(&mut s.points_per_side, 1..=16).text("point masses per side"));
+        ui.add(egui::Slider::new(&mut s.points_per_side, 1..=16).text("point masses per side"))
+            .on_hover_text(crate::scenes::range_tip(
+                "point masses per side of the body's grid (Skript 8.2's sums)",
+                1..=16,
+            ));
         ui.add(
             egui::Slider::new(&mut s.left_density, 0.25..=4.0)
                 .logarithmic(true)
                 .text("left half's density ×"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "how many times denser the left half is than the right",
+            0.25..=4.0,
+        ));
         ui.label(
             egui::RichText::new(
                 "(the motion above stays the uniform rectangle's: I = m(b² + h²)/12 about its \

@@ -591,37 +591,74 @@ impl super::Scene for SkinningScene {
         let s = &mut self.settings;
         ui.heading("Skinning (Skript 6.2)");
         ui.horizontal(|ui| {
-            ui.radio_value(&mut s.cesium_man, false, "generated arm");
-            ui.radio_value(&mut s.cesium_man, true, "CesiumMan (glTF)");
+            ui.radio_value(&mut s.cesium_man, false, "generated arm")
+                .on_hover_text("a two-bone cylinder made for the lecture's example");
+            ui.radio_value(&mut s.cesium_man, true, "CesiumMan (glTF)")
+                .on_hover_text("the walking CesiumMan from the glTF sample models");
         });
         if s.cesium_man {
             ui.small(CESIUM_CREDIT);
             ui.checkbox(&mut s.playing, "play");
-            ui.add(egui::Slider::new(&mut self.time, 0.0..=2.0).text("time s"));
+            ui.add(egui::Slider::new(&mut self.time, 0.0..=2.0).text("time s"))
+                .on_hover_text(crate::scenes::range_tip(
+                    "time in CesiumMan's walk cycle, seconds",
+                    0.0..=2.0,
+                ));
         } else {
             ui.horizontal(|ui| {
-                ui.radio_value(&mut s.mode, SkinMode::Nearest, "nearest");
-                ui.radio_value(&mut s.mode, SkinMode::Gaussian, "Gaussian LBS");
-                ui.radio_value(&mut s.mode, SkinMode::DualQuaternion, "dual quat");
+                ui.radio_value(&mut s.mode, SkinMode::Nearest, "nearest")
+                    .on_hover_text("every vertex follows its nearest bone only (Skript 6.2.1)");
+                ui.radio_value(&mut s.mode, SkinMode::Gaussian, "Gaussian LBS")
+                    .on_hover_text("linear blend skinning with Gaussian distance weights");
+                ui.radio_value(&mut s.mode, SkinMode::DualQuaternion, "dual quat")
+                    .on_hover_text(
+                        "dual quaternion skinning: no candy-wrapper collapse under a twist",
+                    );
             });
             ui.horizontal(|ui| {
-                ui.radio_value(&mut s.joint, JointKind::Bend, "bend");
-                ui.radio_value(&mut s.joint, JointKind::Twist, "twist");
+                ui.radio_value(&mut s.joint, JointKind::Bend, "bend")
+                    .on_hover_text("bend the second joint sideways (the lecture's example)");
+                ui.radio_value(&mut s.joint, JointKind::Twist, "twist")
+                    .on_hover_text("turn the second bone about its own axis");
             });
-            ui.add(egui::Slider::new(&mut s.angle0_deg, -90.0..=90.0).text("joint 1 °"));
-            ui.add(egui::Slider::new(&mut s.angle1_deg, -180.0..=180.0).text("joint 2 °"));
-            ui.checkbox(&mut s.estimate_sigma, "estimate σ from the mesh (6.2.3)");
+            ui.add(egui::Slider::new(&mut s.angle0_deg, -90.0..=90.0).text("joint 1 °"))
+                .on_hover_text(crate::scenes::range_tip(
+                    "angle of the first joint, degrees",
+                    -90.0..=90.0,
+                ));
+            ui.add(egui::Slider::new(&mut s.angle1_deg, -180.0..=180.0).text("joint 2 °"))
+                .on_hover_text(crate::scenes::range_tip(
+                    "angle of the second joint, degrees",
+                    -180.0..=180.0,
+                ));
+            ui.checkbox(&mut s.estimate_sigma, "estimate σ from the mesh (6.2.3)")
+                .on_hover_text(
+                    "σ from the mean vertex distance to the bones, as Skript 6.2.3 suggests",
+                );
             ui.add_enabled(
                 !s.estimate_sigma,
                 egui::Slider::new(&mut s.sigma, 0.02..=1.0).text("σ (Gaussian)"),
-            );
-            ui.add(egui::Slider::new(&mut s.nearest_n, 0..=2).text("nearest n bones (0 = all)"));
-            ui.checkbox(&mut s.show_weights, "weights as colours (red = bone 2)");
+            )
+            .on_hover_text(crate::scenes::range_tip(
+                "width σ of the Gaussian weights by distance to a bone (world units)",
+                0.02..=1.0,
+            ));
+            ui.add(egui::Slider::new(&mut s.nearest_n, 0..=2).text("nearest n bones (0 = all)"))
+                .on_hover_text(crate::scenes::range_tip(
+                    "keep each vertex's n strongest bones (0 keeps all)",
+                    0..=2,
+                ));
+            ui.checkbox(&mut s.show_weights, "weights as colours (red = bone 2)")
+                .on_hover_text("colour each vertex by its weight of the second bone");
             ui.label("Click the arm to pick a vertex (yellow), or type its index:");
             ui.horizontal(|ui| {
                 let l = ui.label("vertex").id;
                 ui.add(egui::DragValue::new(&mut s.picked_vertex).range(0..=40 * 25))
-                    .labelled_by(l);
+                    .labelled_by(l)
+                    .on_hover_text(crate::scenes::range_tip(
+                        "the arm vertex whose weights and skinned position the table shows (or click one)",
+                        0..=40 * 25,
+                    ));
             });
             match arm_vertex(s, s.picked_vertex) {
                 Ok(x) => super::checks_ui(ui, "The vertex, bone by bone", &vertex_checks(&x)),

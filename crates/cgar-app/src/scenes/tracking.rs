@@ -403,13 +403,25 @@ impl super::Scene for TrackingScene {
         let mut deg = self.angle.to_degrees();
         if ui
             .add(egui::Slider::new(&mut deg, -180.0..=180.0).text("view angle °"))
+            .on_hover_text(crate::scenes::range_tip(
+                "the camera's viewing direction, degrees",
+                -180.0..=180.0,
+            ))
             .changed()
         {
             self.angle = deg.to_radians();
         }
         let s = &mut self.settings;
-        ui.add(egui::Slider::new(&mut s.observed[0], 0.0..=256.0).text("x₁ observed px"));
-        ui.add(egui::Slider::new(&mut s.observed[1], 0.0..=256.0).text("x₂ observed px"));
+        ui.add(egui::Slider::new(&mut s.observed[0], 0.0..=256.0).text("x₁ observed px"))
+            .on_hover_text(crate::scenes::range_tip(
+                "where the camera sees the first landmark, pixels",
+                0.0..=256.0,
+            ));
+        ui.add(egui::Slider::new(&mut s.observed[1], 0.0..=256.0).text("x₂ observed px"))
+            .on_hover_text(crate::scenes::range_tip(
+                "where the camera sees the second landmark, pixels",
+                0.0..=256.0,
+            ));
         ui.horizontal(|ui| {
             let l = ui.label("K = (f c; 0 1)").id;
             ui.add(
@@ -417,17 +429,25 @@ impl super::Scene for TrackingScene {
                     .speed(1.0)
                     .range(1.0..=4096.0),
             )
-            .labelled_by(l);
+            .labelled_by(l)
+            .on_hover_text(crate::scenes::range_tip(
+                "focal length f, pixels",
+                1.0..=4096.0,
+            ));
             ui.add(egui::DragValue::new(&mut s.center).speed(1.0))
-                .labelled_by(l);
+                .labelled_by(l)
+                .on_hover_text("principal point c, pixels");
         });
         for (i, c) in s.corners.iter_mut().enumerate() {
             ui.horizontal(|ui| {
                 let l = ui.label(format!("c{} world", i + 1)).id;
+                let tip = format!("landmark c{} in world coordinates (x, y)", i + 1);
                 ui.add(egui::DragValue::new(&mut c.x).speed(0.05))
-                    .labelled_by(l);
+                    .labelled_by(l)
+                    .on_hover_text(&tip);
                 ui.add(egui::DragValue::new(&mut c.y).speed(0.05))
-                    .labelled_by(l);
+                    .labelled_by(l)
+                    .on_hover_text(&tip);
             });
         }
         super::checks_ui(
@@ -441,24 +461,42 @@ impl super::Scene for TrackingScene {
                 &mut s.optimiser,
                 Optimiser::GradientDescent,
                 "gradient descent",
-            );
-            ui.radio_value(&mut s.optimiser, Optimiser::GaussNewton, "Gauss–Newton");
+            )
+            .on_hover_text("Skript 3.3.4's gradient descent on the reprojection error");
+            ui.radio_value(&mut s.optimiser, Optimiser::GaussNewton, "Gauss–Newton")
+                .on_hover_text("Gauss–Newton on the reprojection error (beyond the lecture)");
         });
         ui.add(
             egui::Slider::new(&mut s.params.step_size, 1e-7..=1e-3)
                 .logarithmic(true)
                 .text("GD step size"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "gradient descent's step size (Skript 3.3.4)",
+            1e-7..=1e-3,
+        ));
         ui.add(
             egui::Slider::new(&mut s.params.h, 1e-9..=1e-2)
                 .logarithmic(true)
                 .text("GD difference h"),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "finite-difference step of the numerical gradient",
+            1e-9..=1e-2,
+        ));
         ui.horizontal(|ui| {
-            if ui.button("Solve").clicked() {
+            if ui
+                .button("Solve")
+                .on_hover_text("run the chosen solver from the current guess")
+                .clicked()
+            {
                 self.solve_requested = true;
             }
-            if ui.button("Reset").clicked() {
+            if ui
+                .button("Reset")
+                .on_hover_text("the scene's default eye, landmarks and camera again")
+                .clicked()
+            {
                 let ar = std::mem::take(&mut self.ar);
                 *self = Self {
                     ar,
@@ -486,7 +524,11 @@ impl super::Scene for TrackingScene {
         }
         ui.separator();
         ui.heading("AR loop");
-        ui.add(egui::Slider::new(&mut self.settings.ar_noise, 0.0..=8.0).text("image noise σ"));
+        ui.add(egui::Slider::new(&mut self.settings.ar_noise, 0.0..=8.0).text("image noise σ"))
+            .on_hover_text(crate::scenes::range_tip(
+                "standard deviation of the noise added to the rendered image, grey levels",
+                0.0..=8.0,
+            ));
     }
 
     /// The 2D exercise canvas and, below it, the AR loop's augmented frame.
@@ -538,7 +580,11 @@ impl super::Scene for TrackingScene {
             self.history.clear();
         }
         ui.horizontal(|ui| {
-            if ui.button("New AR view").clicked() {
+            if ui
+                .button("New AR view")
+                .on_hover_text("render the marker scene from a new random camera pose")
+                .clicked()
+            {
                 self.ar_requested = true;
             }
             ui.label(&self.ar.report);

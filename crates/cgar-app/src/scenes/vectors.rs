@@ -223,9 +223,15 @@ impl super::Scene for VectorsScene {
         ui.label("Drag the tips of v (orange) and w (blue).");
         super::values_row(ui, "v", [&mut s.v.x, &mut s.v.y], 0.05);
         super::values_row(ui, "w", [&mut s.w.x, &mut s.w.y], 0.05);
-        ui.add(egui::Slider::new(&mut s.scale, -3.0..=3.0).text("λ (scales v)"));
-        ui.checkbox(&mut s.show_projection, "projection of v onto w");
-        ui.checkbox(&mut s.show_orthogonal, "orthogonal to v");
+        ui.add(egui::Slider::new(&mut s.scale, -3.0..=3.0).text("λ (scales v)"))
+            .on_hover_text(crate::scenes::range_tip(
+                "the scalar λ that multiplies v",
+                -3.0..=3.0,
+            ));
+        ui.checkbox(&mut s.show_projection, "projection of v onto w")
+            .on_hover_text("draw v's projection onto w");
+        ui.checkbox(&mut s.show_orthogonal, "orthogonal to v")
+            .on_hover_text("draw a vector orthogonal to v");
         ui.separator();
         super::checks_ui(ui, "Computed by cgar-math", &checks(&s.facts()));
     }

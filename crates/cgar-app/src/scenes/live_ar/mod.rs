@@ -530,7 +530,8 @@ impl LiveArScene {
 
     /// The calibration controls: the mode, the board, the views, the result and its use.
     fn calibration_panel(&mut self, ui: &mut egui::Ui) {
-        ui.checkbox(&mut self.calibrating, "calibration mode (Skript 3.3's K)");
+        ui.checkbox(&mut self.calibrating, "calibration mode (Skript 3.3's K)")
+            .on_hover_text("estimate the camera matrix K from views of a marker board");
         if !self.calibrating {
             return;
         }
@@ -542,24 +543,38 @@ impl LiveArScene {
                 egui::DragValue::new(&mut b.columns)
                     .range(1..=10)
                     .suffix(" ×"),
-            );
-            ui.add(egui::DragValue::new(&mut b.rows).range(1..=10));
+            )
+            .on_hover_text(crate::scenes::range_tip(
+                "markers per row of the board",
+                1..=10,
+            ));
+            ui.add(egui::DragValue::new(&mut b.rows).range(1..=10))
+                .on_hover_text(crate::scenes::range_tip(
+                    "rows of markers on the board",
+                    1..=10,
+                ));
             ui.add(
                 egui::DragValue::new(&mut b.marker_side)
                     .range(0.005..=0.2)
                     .speed(0.001)
                     .suffix(" m"),
-            );
+            )
+            .on_hover_text(crate::scenes::range_tip(
+                "side of one printed marker of the board, metres",
+                0.005..=0.2,
+            ));
         });
         let board = c.board(self.settings.dictionary);
         ui.horizontal(|ui| {
-            ui.checkbox(&mut c.settings.auto_collect, "collect every ½ s");
+            ui.checkbox(&mut c.settings.auto_collect, "collect every ½ s")
+                .on_hover_text("keep a view automatically twice a second");
             let in_sight = board.as_ref().map_or(0, |b| b.markers_in(&self.detections));
             if ui
                 .add_enabled(
                     in_sight >= c.settings.min_markers,
                     egui::Button::new("Add this view"),
                 )
+                .on_hover_text("keep the board corners of the current frame for calibration")
                 .clicked()
                 && let Ok(b) = &board
             {
@@ -576,9 +591,16 @@ impl LiveArScene {
         ui.horizontal(|ui| {
             run = ui
                 .add_enabled(c.views.len() >= MIN_VIEWS, egui::Button::new("Calibrate"))
+                .on_hover_text("estimate K (fx, fy, cx, cy) and distortion from the kept views")
                 .clicked();
-            clear = ui.button("Clear views").clicked();
-            print = ui.button("Print the board").clicked();
+            clear = ui
+                .button("Clear views")
+                .on_hover_text("forget the kept views")
+                .clicked();
+            print = ui
+                .button("Print the board")
+                .on_hover_text("save the calibration board as a PNG to print")
+                .clicked();
         });
         if run {
             self.calibration_message = c.run().err();
@@ -1067,28 +1089,43 @@ impl super::Scene for LiveArScene {
             Ok(Source::Video { path, .. }) => format!("source: {path}"),
             Err(e) => format!("source: none ({e})"),
         });
-        ui.checkbox(&mut s.paused, "pause");
+        ui.checkbox(&mut s.paused, "pause")
+            .on_hover_text("stops the simulation's time; Step then advances one frame");
         egui::ComboBox::from_label("dictionary")
             .selected_text(s.dictionary)
             .show_ui(ui, |ui| {
                 for name in MarkerDictionary::NAMES {
                     ui.selectable_value(&mut s.dictionary, name, name);
                 }
-            });
+            })
+            .response
+            .on_hover_text(
+                "the ArUco dictionary the printed markers come from (OpenCV's bit patterns)",
+            );
         ui.add(
             egui::Slider::new(&mut s.marker_side, 0.01..=0.3)
                 .text("marker side m")
                 .max_decimals(3),
-        );
+        )
+        .on_hover_text(crate::scenes::range_tip(
+            "printed marker's side length, metres (scales the pose's translation)",
+            0.01..=0.3,
+        ));
         let mut typed = matches!(s.intrinsics, IntrinsicsInput::Typed(_));
         ui.horizontal(|ui| {
-            ui.radio_value(&mut typed, false, "from fovx");
-            ui.radio_value(&mut typed, true, "fx fy cx cy");
+            ui.radio_value(&mut typed, false, "from fovx")
+                .on_hover_text("camera intrinsics from the field of view and the image size");
+            ui.radio_value(&mut typed, true, "fx fy cx cy")
+                .on_hover_text("camera intrinsics typed in, pixels");
         });
         let (w, h) = (self.gray.width.max(1), self.gray.height.max(1));
         match (&mut s.intrinsics, typed) {
             (IntrinsicsInput::FieldOfView { fovx_deg }, false) => {
-                ui.add(egui::Slider::new(fovx_deg, 10.0..=120.0).text("fovx °"));
+                ui.add(egui::Slider::new(fovx_deg, 10.0..=120.0).text("fovx °"))
+                    .on_hover_text(crate::scenes::range_tip(
+                        "camera's horizontal field of view, degrees (gives fx and fy)",
+                        10.0..=120.0,
+                    ));
             }
             (IntrinsicsInput::Typed(k), true) => {
                 ui.horizontal(|ui| {
@@ -1099,7 +1136,8 @@ impl super::Scene for LiveArScene {
                         (&mut k.cy, "cy"),
                     ] {
                         ui.label(name);
-                        ui.add(egui::DragValue::new(v).speed(0.5));
+                        ui.add(egui::DragValue::new(v).speed(0.5))
+                            .on_hover_text(format!("{name} of the camera matrix K, pixels"));
                     }
                 });
             }
@@ -1128,8 +1166,10 @@ impl super::Scene for LiveArScene {
         }
         ui.horizontal(|ui| {
             ui.label("on the marker:");
-            ui.radio_value(&mut s.object, VirtualObject::Cube, "cube");
-            ui.radio_value(&mut s.object, VirtualObject::CesiumMan, "CesiumMan");
+            ui.radio_value(&mut s.object, VirtualObject::Cube, "cube")
+                .on_hover_text("draw a cube on the marker");
+            ui.radio_value(&mut s.object, VirtualObject::CesiumMan, "CesiumMan")
+                .on_hover_text("draw CesiumMan standing on the marker");
         });
         if s.object == VirtualObject::CesiumMan {
             let clip = self
@@ -1145,19 +1185,28 @@ impl super::Scene for LiveArScene {
             ));
             ui.small(super::skinning::CESIUM_CREDIT);
         }
-        ui.checkbox(&mut s.smoothing, "1€ filter");
+        ui.checkbox(&mut s.smoothing, "1€ filter")
+            .on_hover_text("smooth the marker pose with the 1€ filter (Casiez et al. 2012)");
         if s.smoothing {
             let before = s.filter;
             ui.add(
                 egui::Slider::new(&mut s.filter.min_cutoff, 0.05..=10.0)
                     .text("min cutoff Hz")
                     .logarithmic(true),
-            );
+            )
+            .on_hover_text(crate::scenes::range_tip(
+                "1€ filter's cutoff at rest, hertz: lower is smoother and lags more",
+                0.05..=10.0,
+            ));
             ui.add(
                 egui::Slider::new(&mut s.filter.beta, 0.0..=20.0)
                     .text("β")
                     .logarithmic(true),
-            );
+            )
+            .on_hover_text(crate::scenes::range_tip(
+                "1€ filter's speed coefficient: higher follows fast motion with less lag",
+                0.0..=20.0,
+            ));
             if s.filter != before {
                 // new parameters: the filters start again from the next pose
                 for t in &mut self.tracks {
@@ -1173,7 +1222,11 @@ impl super::Scene for LiveArScene {
         ui.separator();
         let n = MarkerDictionary::by_name(s.dictionary).map_or(1, |d| d.len());
         ui.horizontal(|ui| {
-            ui.add(egui::DragValue::new(&mut self.print_id).range(0..=n - 1).prefix("id "));
+            ui.add(egui::DragValue::new(&mut self.print_id).range(0..=n - 1).prefix("id "))
+                .on_hover_text(crate::scenes::range_tip(
+                    "which marker of the dictionary Print a marker prints",
+                    0..=n - 1,
+                ));
             if ui
                 .button("Print a marker")
                 .on_hover_text("a 300 dpi PNG of this marker at the side set above, id and side written under it")
