@@ -87,3 +87,98 @@ impl<S: Real> Cloth<S> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::{Cloth, ClothParams, Sphere};
+
+    /// A 2×2 cloth whose four particles are placed and moving by hand, with a sphere of
+    /// radius 1 about (1, 2, 3) (off the origin, so a sign slip in the offset shows) or a
+    /// ground plane at y = 0.5.
+    fn cloth(params: ClothParams<f64>, x: [[f64; 3]; 4], v: [[f64; 3]; 4]) -> Cloth<f64> {
+        let mut c = Cloth::<f64>::grid(2, 2).params(params).build().unwrap();
+        for p in 0..4 {
+            for k in 0..3 {
+                c.x[k][p] = x[p][k];
+                c.v[k][p] = v[p][k];
+            }
+        }
+        c
+    }
+
+    fn state(c: &Cloth<f64>, p: usize) -> ([f64; 3], [f64; 3]) {
+        (
+            [c.x[0][p], c.x[1][p], c.x[2][p]],
+            [c.v[0][p], c.v[1][p], c.v[2][p]],
+        )
+    }
+
+    /// By hand: a particle 0.5 inside along +x moves out to the surface point (2, 2, 3) and
+    /// loses its inward normal speed (−1), keeping the tangential 0.5; one inside moving
+    /// outwards is moved and keeps its velocity; one exactly on the surface moving inwards
+    /// and one at the very centre (no direction to push) stay as they are.
+    #[test]
+    fn the_sphere_pushes_inside_particles_to_its_surface() {
+        let params = ClothParams {
+            sphere: Some(Sphere {
+                center: [1.0, 2.0, 3.0],
+                radius: 1.0,
+            }),
+            ..ClothParams::default()
+        };
+        let mut c = cloth(
+            params,
+            [
+                [1.5, 2.0, 3.0],
+                [1.0, 2.0, 2.4],
+                [2.0, 2.0, 3.0],
+                [1.0, 2.0, 3.0],
+            ],
+            [
+                [-1.0, 0.5, 0.0],
+                [0.0, 0.0, -2.0],
+                [-1.0, 0.0, 0.0],
+                [3.0, 0.0, 0.0],
+            ],
+        );
+        c.apply_constraints(0.01);
+        assert_eq!(state(&c, 0), ([2.0, 2.0, 3.0], [0.0, 0.5, 0.0]));
+        assert_eq!(state(&c, 1), ([1.0, 2.0, 2.0], [0.0, 0.0, -2.0]));
+        assert_eq!(state(&c, 2), ([2.0, 2.0, 3.0], [-1.0, 0.0, 0.0]));
+        assert_eq!(state(&c, 3), ([1.0, 2.0, 3.0], [3.0, 0.0, 0.0]));
+    }
+
+    /// A particle below the ground is lifted onto it and stops falling, one rising keeps its
+    /// speed, one exactly on the ground or above it is left alone, a pinned one too.
+    #[test]
+    fn the_ground_lifts_particles_below_it() {
+        let params = ClothParams {
+            ground: Some(0.5),
+            ..ClothParams::default()
+        };
+        let mut c = cloth(
+            params,
+            [
+                [0.0, 0.2, 0.0],
+                [1.0, 0.3, 0.0],
+                [0.0, 0.5, 1.0],
+                [1.0, 0.9, 1.0],
+            ],
+            [
+                [0.1, -2.0, 0.0],
+                [0.0, 1.5, 0.0],
+                [0.0, -1.0, 0.0],
+                [0.0, -1.0, 0.0],
+            ],
+        );
+        c.apply_constraints(0.01);
+        assert_eq!(state(&c, 0), ([0.0, 0.5, 0.0], [0.1, 0.0, 0.0]));
+        assert_eq!(state(&c, 1), ([1.0, 0.5, 0.0], [0.0, 1.5, 0.0]));
+        assert_eq!(state(&c, 2), ([0.0, 0.5, 1.0], [0.0, -1.0, 0.0]));
+        assert_eq!(state(&c, 3), ([1.0, 0.9, 1.0], [0.0, -1.0, 0.0]));
+        c.pinned[0] = true;
+        c.x[1][0] = 0.1;
+        c.apply_constraints(0.01);
+        assert_eq!(state(&c, 0).0, [0.0, 0.1, 0.0]);
+    }
+}
