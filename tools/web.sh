@@ -72,7 +72,7 @@ case "${1:-build}" in
       echo "target/web must hold one .wasm, the one the page loads" >&2
       exit 1
     fi
-    # the goals (bytes, 1 MB = 10^6): raw 7 MB, gzipped 2.5 MB; measured 5.90 / 2.40 MB with the
+    # the goals (bytes, 1 MB = 10^6): raw 7 MB, gzipped 2.5 MB; measured 5.94 / 2.42 MB with the
     # cut fonts (src/fonts.rs) and without egui's RON memory in the browser
     raw_budget=${CGAR_WASM_RAW_BUDGET:-7000000}
     gz_budget=${CGAR_WASM_GZ_BUDGET:-2500000}
