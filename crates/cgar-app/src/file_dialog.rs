@@ -8,7 +8,7 @@
 use std::path::PathBuf;
 use std::sync::mpsc;
 
-use crate::app::FileAction;
+use crate::file_action::FileAction;
 
 /// Whether the desktop's dialogs can be used: on Linux the portal needs the session bus
 /// (`DBUS_SESSION_BUS_ADDRESS`, or the bus socket in `XDG_RUNTIME_DIR`); elsewhere the

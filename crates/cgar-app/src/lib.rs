@@ -27,6 +27,7 @@
 pub mod app;
 pub mod error;
 pub mod exercise_mode;
+pub mod file_action;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod file_dialog;
 pub mod fonts;
