@@ -81,7 +81,7 @@ impl<S: Real> Cloth<S> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::cloth::GridPlane;
+    use crate::cloth::{ClothParams, GridPlane};
 
     /// A 3×3 cloth, spacing 0.1 m, k = 1000 N/m: particle 1 pulled from x = 0.1 to 0.15 stretches
     /// the structural spring 0–1 to 0.15 m, so F = 1000·0.05 = 50 N, pulling 0 towards +x; the
@@ -125,5 +125,53 @@ mod tests {
         let m = 0.1; // the builder's default particle mass, kg
         assert!((v[0][0] - dt * 50.0 / m).abs() < 1e-9, "v = {}", v[0][0]);
         assert!(cloth.spring(0, 99).is_err());
+    }
+
+    /// One structural spring read by hand: ends at (1, 2, 3) and (3, 5, 9) (d = (2, 3, 6), so
+    /// l = 7 and every component counts), velocities (1, 0, 0) and (0, 2, 1) (relative velocity
+    /// along d̂ = (−2 + 6 + 6)/7 = 10/7), k = 100 N/m, k_d = 2 N·s/m, l₀ = 0.5 m from the build:
+    /// elastic 100·6.5 = 650 N, damping 20/7 N, the force on a along d̂. Two ends at one point
+    /// read a zero, finite force.
+    #[test]
+    fn a_spring_reads_its_length_and_forces_by_hand() {
+        let params = ClothParams {
+            k_structural: 100.0,
+            spring_damping: 2.0,
+            ..ClothParams::default()
+        };
+        let mut c = Cloth::<f64>::grid(2, 2)
+            .spacing(0.5)
+            .params(params)
+            .build()
+            .unwrap();
+        for (k, (xa, xb, va, vb)) in [
+            (1.0, 3.0, 1.0, 0.0),
+            (2.0, 5.0, 0.0, 2.0),
+            (3.0, 9.0, 0.0, 1.0),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            c.x[k][0] = xa;
+            c.x[k][1] = xb;
+            c.v[k][0] = va;
+            c.v[k][1] = vb;
+        }
+        let r = c.spring(1, 0).unwrap();
+        assert_eq!(r.ends, (0, 1));
+        assert_eq!((r.stiffness, r.rest_length), (100.0, 0.5));
+        assert!((r.length - 7.0).abs() < 1e-12, "{r:?}");
+        assert!((r.elastic - 650.0).abs() < 1e-9, "{r:?}");
+        assert!((r.damping - 20.0 / 7.0).abs() < 1e-12, "{r:?}");
+        let f = 650.0 + 20.0 / 7.0;
+        for (got, dk) in r.force_on_a.iter().zip([2.0, 3.0, 6.0]) {
+            assert!((got - f * dk / 7.0).abs() < 1e-9, "{r:?}");
+        }
+        for k in 0..3 {
+            c.x[k][1] = c.x[k][0];
+        }
+        let r = c.spring(0, 1).unwrap();
+        assert_eq!((r.length, r.damping), (0.0, 0.0));
+        assert!(r.force_on_a.iter().all(|x| *x == 0.0), "{r:?}");
     }
 }
