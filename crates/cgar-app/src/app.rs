@@ -769,16 +769,10 @@ mod tests {
         }
         let mut lacking = std::collections::BTreeSet::new();
         let mut seen = 0;
-        for name in crate::scenes::registry().iter().map(|s| s.info().name) {
-            let presets: Vec<&str> = std::iter::once("")
-                .chain(
-                    crate::scenes::registry()
-                        .iter()
-                        .find(|s| s.info().name == name)
-                        .map_or_else(Vec::new, |s| s.presets().iter().map(|p| p.id).collect()),
-                )
-                .collect();
-            for preset in presets {
+        for scene in crate::scenes::registry() {
+            let name = scene.info().name;
+            let presets = scene.presets();
+            for preset in std::iter::once("").chain(presets.iter().map(|p| p.id)) {
                 let mut h = harness(name);
                 if !preset.is_empty() {
                     h.state_mut().load_preset(preset);
@@ -806,11 +800,12 @@ mod tests {
                     }
                     // egui_plot draws its legend's entries as checkboxes of its own, which
                     // take no hover text: the particle scene's error plot
-                    let legend = ["closed form", "explicit Euler", "symplectic Euler"];
                     let legend_entry = name == "particles"
                         && node.role() == Role::CheckBox
-                        && (legend.contains(&label.as_str())
-                            || ["velocity Verlet", "RK4"].contains(&label.as_str()));
+                        && (label == "closed form"
+                            || cgar_sim::integrator::Integrator::ALL
+                                .iter()
+                                .any(|i| i.name() == label));
                     if legend_entry {
                         continue;
                     }
