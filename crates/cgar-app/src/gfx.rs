@@ -4,6 +4,7 @@
 use crate::error::AppError;
 use std::sync::Arc;
 
+use cgar_render::blit::TextureBlit;
 use cgar_render::gpu::Gpu;
 use cgar_render::renderer::Renderer;
 use eframe::{egui_wgpu, wgpu};
@@ -19,6 +20,9 @@ pub struct Gfx {
     pub srgb_views: bool,
     /// egui's renderer: the 3D views register their textures with it.
     pub(crate) egui: Arc<egui::mutex::RwLock<egui_wgpu::Renderer>>,
+    /// Copies an opaque view's texture into egui's pass 1:1 (eframe's pass: the window's
+    /// format, one sample, no depth — the defaults the app keeps).
+    pub(crate) blit: TextureBlit,
 }
 
 impl Gfx {
@@ -41,11 +45,13 @@ impl Gfx {
         } else {
             Renderer::with_format(&gpu, wgpu::TextureFormat::Rgba8Unorm, 1)
         }?;
+        let blit = TextureBlit::new(&gpu.device, state.target_format)?;
         Ok(Self {
             gpu,
             renderer,
             srgb_views,
             egui: state.renderer.clone(),
+            blit,
         })
     }
 

@@ -4,6 +4,7 @@
 
 use crate::error::AppError;
 use cgar_math::camera::{GpuCamera, GpuPipeline};
+use cgar_render::blit::{BlitSource, TextureBlit};
 use cgar_render::renderer::{DirectionalLight, DrawItem, Frame, Lights, Overlay};
 use cgar_render::shading::ShadingModel;
 use cgar_render::wgpu;
@@ -97,6 +98,8 @@ impl OrbitCamera {
 struct Target {
     _texture: wgpu::Texture,
     srgb_view: wgpu::TextureView,
+    /// The plain view bound for [`TextureBlit`]'s copy into egui's pass.
+    blit: BlitSource,
     id: egui::TextureId,
     size: (u32, u32),
     egui: std::sync::Arc<egui::mutex::RwLock<eframe::egui_wgpu::Renderer>>,
@@ -149,6 +152,7 @@ impl Target {
         Self {
             _texture: texture,
             srgb_view,
+            blit: gfx.blit.source(&gfx.gpu.device, &plain_view, size),
             id,
             size,
             egui: gfx.egui.clone(),
@@ -164,6 +168,7 @@ impl Target {
             wgpu::FilterMode::Nearest,
             self.id,
         );
+        self.blit = gfx.blit.source(&gfx.gpu.device, &plain_view, size);
         (self._texture, self.srgb_view, self.size) = (texture, srgb_view, size);
     }
 }
@@ -182,10 +187,42 @@ impl Drop for Target {
 pub struct View3d {
     target: Option<Target>,
     last_key: Option<u64>,
+    /// How the texture reaches the window.
+    pub composite: Composite,
     /// Milliseconds the last drawn frame took to record and submit.
     pub last_ms: f32,
     /// Frames drawn into the texture so far (skipped frames not counted).
     pub draws: u64,
+}
+
+/// How [`View3d::show`] puts the view's texture on screen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Composite {
+    /// An opaque view is copied into egui's pass texel for texel ([`TextureBlit`]): lavapipe
+    /// spent more compositing the view as an egui image (sampled and blended over every pixel
+    /// of it) than drawing the scene, 15–20 ms of a 55 ms cloth frame at 720p. The default; a
+    /// view with a translucent background is shown as an image all the same.
+    #[default]
+    Copy,
+    /// As an egui image: what the copy must look like (a test compares the two).
+    Image,
+}
+
+/// egui's paint callback of a [`Composite::Copy`] view: the copy, in egui's own pass.
+struct PaintView {
+    blit: TextureBlit,
+    source: BlitSource,
+}
+
+impl eframe::egui_wgpu::CallbackTrait for PaintView {
+    fn paint(
+        &self,
+        _info: egui::PaintCallbackInfo,
+        render_pass: &mut wgpu::RenderPass<'static>,
+        _resources: &eframe::egui_wgpu::CallbackResources,
+    ) {
+        self.blit.draw(render_pass, &self.source);
+    }
 }
 
 /// What [`View3d::show`] hands back: the response (for clicks and drags) and the pipeline it
@@ -295,12 +332,34 @@ impl View3d {
         let ppp = ui.pixels_per_point();
         let w = ((size.x * ppp) as u32).max(1);
         let h = ((size.y * ppp) as u32).max(1);
+        // whole pixels: the texture covers its rect texel for pixel, never resampled
+        let size = egui::vec2(w as f32, h as f32) / ppp;
+        let opaque = frame.background.w >= 1.0;
         match self.draw(gfx, (w, h), frame) {
             Ok((id, pipe)) => {
-                let response = ui.add(
-                    egui::Image::from_texture(egui::load::SizedTexture::new(id, size))
-                        .sense(egui::Sense::click_and_drag()),
-                );
+                let response = match (&self.target, opaque && self.composite == Composite::Copy) {
+                    (Some(target), true) => {
+                        let (rect, response) =
+                            ui.allocate_exact_size(size, egui::Sense::click_and_drag());
+                        let origin = (rect.min.to_vec2() * ppp).round();
+                        target
+                            .blit
+                            .place(&gfx.gpu.queue, [origin.x as i32, origin.y as i32]);
+                        ui.painter()
+                            .add(eframe::egui_wgpu::Callback::new_paint_callback(
+                                rect,
+                                PaintView {
+                                    blit: gfx.blit.clone(),
+                                    source: target.blit.clone(),
+                                },
+                            ));
+                        response
+                    }
+                    _ => ui.add(
+                        egui::Image::from_texture(egui::load::SizedTexture::new(id, size))
+                            .sense(egui::Sense::click_and_drag()),
+                    ),
+                };
                 Shown {
                     response,
                     pipeline: Some(pipe),
@@ -677,6 +736,100 @@ mod tests {
         }
         h.run_steps(3);
         assert_eq!(h.state().view.draws, 3);
+    }
+
+    /// The copy into egui's pass puts the same pixels on screen as egui's image of the
+    /// texture (the oracle: egui's own textured quad) — below a label, so the view does not
+    /// start at the window's corner, at 1 and 2 pixels per point; and the cube is there.
+    #[test]
+    fn the_copied_view_looks_like_egui_s_image_of_it() {
+        if cgar_render::gpu::gpu_or_skip("the_copied_view_looks_like_egui_s_image_of_it").is_none()
+        {
+            return;
+        }
+        struct Probe {
+            gfx: Option<Gfx>,
+            cube: Option<cgar_render::renderer::GpuMesh>,
+            view: View3d,
+        }
+        impl eframe::App for Probe {
+            fn ui(&mut self, ui: &mut egui::Ui, _frame: &mut eframe::Frame) {
+                egui::CentralPanel::default().show(ui, |ui| {
+                    ui.label("a line above the view");
+                    let (Some(gfx), Some(cube)) = (&self.gfx, &self.cube) else {
+                        return;
+                    };
+                    let items = [DrawItem {
+                        mesh: cube,
+                        world_from_object: glam::Mat4::from_rotation_y(0.4),
+                        material: Default::default(),
+                        texture: None,
+                    }];
+                    self.view.show(
+                        ui,
+                        gfx,
+                        egui::vec2(150.5, 90.25),
+                        Frame3d {
+                            camera: OrbitCamera::new(Vec3::ZERO, 2.5, 0.3, 0.2)
+                                .gpu_camera()
+                                .into(),
+                            lights: Lights::directional(default_light()),
+                            background: BACKGROUND,
+                            items: &items,
+                            overlay: Overlay::default(),
+                            shading: ShadingModel::PerPixel,
+                        },
+                    );
+                });
+            }
+        }
+        for ppp in [1.0, 2.0] {
+            let shot = |composite| {
+                let mut h = egui_kittest::Harness::builder()
+                    .with_size(egui::vec2(220.0, 150.0))
+                    .with_pixels_per_point(ppp)
+                    .wgpu()
+                    .build_eframe(|cc| {
+                        crate::fonts::install(&cc.egui_ctx);
+                        let gfx = cc
+                            .wgpu_render_state
+                            .as_ref()
+                            .and_then(|rs| Gfx::new(rs).ok());
+                        let cube = gfx.as_ref().and_then(|g| {
+                            cgar_render::renderer::GpuMesh::upload(
+                                &g.gpu,
+                                &cgar_render::mesh::Mesh::cube(0.6),
+                            )
+                            .ok()
+                        });
+                        Probe {
+                            gfx,
+                            cube,
+                            view: View3d {
+                                composite,
+                                ..View3d::default()
+                            },
+                        }
+                    });
+                h.run_steps(3);
+                h.render().unwrap_or_else(|e| panic!("{e}"))
+            };
+            let (copied, image) = (shot(Composite::Copy), shot(Composite::Image));
+            assert_eq!(copied.dimensions(), image.dimensions());
+            let differ = copied
+                .pixels()
+                .zip(image.pixels())
+                .filter(|(a, b)| a != b)
+                .count();
+            assert_eq!(differ, 0, "{differ} pixels differ at {ppp} px/pt");
+            // the lit cube: pixels far from the background's colour
+            let bg = cgar_render::color::srgb8_from_linear(BACKGROUND);
+            let lit = copied
+                .pixels()
+                .filter(|p| (0..3).any(|c| p.0[c].abs_diff(bg[c]) > 60))
+                .count();
+            assert!(lit > 500, "only {lit} lit pixels at {ppp} px/pt");
+        }
     }
 
     #[test]

@@ -8,7 +8,8 @@
 //! picking ([`picking`]) and the AR loop closed on rendered frames ([`ar`]); golden-image
 //! comparison for tests (`golden`) comes with the `test-support` feature. A frame goes to an image read back from the GPU
 //! ([`renderer::Renderer::render`]) or into any texture view — a window's surface, a
-//! texture an egui app shows — with nothing read back ([`renderer::Renderer::render_into`]).
+//! texture an egui app shows — with nothing read back ([`renderer::Renderer::render_into`]);
+//! [`blit`] copies such a texture 1:1 into another render pass (an app's own).
 //! Cameras are cgar-math's GPU pipeline (right-handed, WebGPU depth 0..1). Every WGSL file is
 //! validated by naga on the CPU ([`shaders`]).
 //!
@@ -41,6 +42,7 @@
 #![warn(missing_docs)]
 
 pub mod ar;
+pub mod blit;
 pub mod color;
 pub mod error;
 #[cfg(any(test, feature = "test-support"))]

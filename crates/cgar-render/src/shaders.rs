@@ -24,8 +24,12 @@ pub const POINTS: &str = concat!(
     include_str!("shaders/points.wgsl")
 );
 
+/// A texture copied 1:1 into part of a render target ([`crate::blit::TextureBlit`]).
+pub const BLIT: &str = include_str!("shaders/blit.wgsl");
+
 /// Every shader of the crate, by file name.
 pub const ALL: &[(&str, &str)] = &[
+    ("blit.wgsl", BLIT),
     ("encode.wgsl", ENCODE),
     ("lit.wgsl", LIT),
     ("lines.wgsl", LINES),

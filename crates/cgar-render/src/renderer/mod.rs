@@ -702,7 +702,7 @@ fn start_read_back(
 
 /// [`start_read_back`], waited for.
 #[cfg(test)]
-fn read_back(
+pub(crate) fn read_back(
     gpu: &Gpu,
     encoder: wgpu::CommandEncoder,
     texture: &wgpu::Texture,
