@@ -1421,6 +1421,59 @@ mod tests {
     /// than 80 % of them; hidden ones and the outline's need not); the table beside the marker
     /// stays grey. Proven by perturbation: with the pose turned by 6° about the camera's y axis
     /// fewer than half do.
+    /// CesiumMan skinned in the vertex shader and by cgar-sim's `skin_lbs`, paused at the same
+    /// clip time: the same picture within the renderer's golden tolerance (1/2000 of the view's
+    /// pixels), and the status line's upload a frame — 96 bytes a joint on the GPU, 32 bytes a
+    /// vertex more on the CPU.
+    #[test]
+    fn cesium_man_looks_the_same_skinned_on_the_gpu_or_the_cpu() {
+        if gpu_or_skip("cesium_man_looks_the_same_skinned_on_the_gpu_or_the_cpu").is_none() {
+            return;
+        }
+        let mut h = harness("skinning");
+        h.run_steps(2);
+        h.get_by_label("CesiumMan (glTF)").click();
+        h.run_steps(3);
+        h.get_by_label("play").click();
+        h.run_steps(3);
+        let skins = cgar_sim::anim::gltf::GltfSkins::load(
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("assets/CesiumMan.gltf"),
+        )
+        .unwrap();
+        let joints: usize = skins.meshes.iter().map(|m| m.joints.len()).sum();
+        let vertices: usize = skins.meshes.iter().map(|m| m.positions.len()).sum();
+        let status = |h: &Harness<'static, CgarApp>| {
+            h.state()
+                .scene_as::<SkinningScene>()
+                .unwrap()
+                .status
+                .clone()
+        };
+        let kb = |bytes: usize| format!("{:.1} kB uploaded a frame", bytes as f32 / 1000.0);
+        let on_gpu = h.render().unwrap();
+        let s = status(&h);
+        assert!(
+            s.contains("skinned on the GPU") && s.contains(&kb(96 * joints)),
+            "{s}"
+        );
+        h.get_by_label("CPU").click();
+        h.run_steps(3);
+        let on_cpu = h.render().unwrap();
+        let s = status(&h);
+        assert!(
+            s.contains("skinned on the CPU") && s.contains(&kb(96 * joints + 32 * vertices)),
+            "{s}"
+        );
+        let (w, hgt) = on_gpu.dimensions();
+        let view = (w * 740 / 1280) * (hgt * 660 / 720);
+        let differ = view_pixels_changed(&on_gpu, &on_cpu);
+        assert!(differ <= view as usize / 2000, "{differ} pixels differ");
+        // and the view shows him: back at rest (the arm scene's default) it changes
+        h.get_by_label("generated arm").click();
+        h.run_steps(3);
+        assert!(view_pixels_changed(&on_cpu, &h.render().unwrap()) > 1000);
+    }
+
     #[test]
     fn cesium_man_stands_on_the_marker_where_the_true_pose_puts_it() {
         use crate::scenes::live_ar::Source;

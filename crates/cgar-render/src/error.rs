@@ -109,6 +109,11 @@ pub enum RenderError {
         #[source]
         source: png::EncodingError,
     },
+    /// A skinned mesh or pose that cannot be drawn: influences of the wrong count, a weight
+    /// that is negative or not finite, a joint index beyond the skin, a pose of the wrong
+    /// length or not finite, a mesh without a skin, more joints than a uniform palette holds.
+    #[error("skinning: {0}")]
+    Skin(String),
     /// A mathematical error from `cgar-math` (degenerate camera …).
     #[error(transparent)]
     Math(#[from] cgar_math::MathError),

@@ -24,6 +24,22 @@ pub const POINTS: &str = concat!(
     include_str!("shaders/points.wgsl")
 );
 
+/// Lit triangles skinned in the vertex shader, the joint palette in a storage buffer.
+pub const LIT_SKINNED_STORAGE: &str = concat!(
+    include_str!("shaders/encode.wgsl"),
+    include_str!("shaders/lit.wgsl"),
+    include_str!("shaders/skin.wgsl"),
+    include_str!("shaders/skin_storage.wgsl")
+);
+
+/// Lit triangles skinned in the vertex shader, the joint palette in a uniform array (WebGL2).
+pub const LIT_SKINNED_UNIFORM: &str = concat!(
+    include_str!("shaders/encode.wgsl"),
+    include_str!("shaders/lit.wgsl"),
+    include_str!("shaders/skin.wgsl"),
+    include_str!("shaders/skin_uniform.wgsl")
+);
+
 /// A texture copied 1:1 into part of a render target ([`crate::blit::TextureBlit`]).
 pub const BLIT: &str = include_str!("shaders/blit.wgsl");
 
@@ -32,6 +48,14 @@ pub const ALL: &[(&str, &str)] = &[
     ("blit.wgsl", BLIT),
     ("encode.wgsl", ENCODE),
     ("lit.wgsl", LIT),
+    (
+        "lit.wgsl + skin.wgsl + skin_storage.wgsl",
+        LIT_SKINNED_STORAGE,
+    ),
+    (
+        "lit.wgsl + skin.wgsl + skin_uniform.wgsl",
+        LIT_SKINNED_UNIFORM,
+    ),
     ("lines.wgsl", LINES),
     ("points.wgsl", POINTS),
 ];

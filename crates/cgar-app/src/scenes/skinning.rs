@@ -9,12 +9,12 @@ use std::path::PathBuf;
 
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{Billboard, LineVertex, PointBlend};
-use cgar_render::renderer::{DrawItem, GpuMesh, Material, Overlay};
+use cgar_render::renderer::{DrawItem, GpuMesh, Material, Overlay, SkinInfluence, SkinPose};
 use cgar_sim::anim::gltf::GltfSkins;
 use cgar_sim::anim::skeleton::Skeleton;
 use cgar_sim::anim::skinning::{
-    SkinWeights, bone_matrices, bone_segments, gaussian, gaussian_weights, nearest_bone_weights,
-    skin_dqs, skin_lbs,
+    Influences4, SkinWeights, bone_matrices, bone_segments, gaussian, gaussian_weights,
+    nearest_bone_weights, skin_dqs, skin_lbs,
 };
 use glam::{Mat4, Vec3, Vec4};
 
@@ -70,6 +70,13 @@ pub struct SkinningSettings {
     pub show_weights: bool,
     /// Play CesiumMan's clip.
     pub playing: bool,
+    /// Where CesiumMan is skinned (settings saved before it existed: the GPU).
+    #[serde(default = "gpu")]
+    pub cesium_on: SkinOn,
+}
+
+fn gpu() -> SkinOn {
+    SkinOn::Gpu
 }
 
 impl Default for SkinningSettings {
@@ -86,6 +93,7 @@ impl Default for SkinningSettings {
             picked_vertex: 0,
             show_weights: false,
             playing: true,
+            cesium_on: SkinOn::Gpu,
         }
     }
 }
@@ -292,38 +300,110 @@ fn cesium_skins() -> Result<GltfSkins, AppError> {
     GltfSkins::from_slice(&bytes, "CesiumMan.gltf").map_err(AppError::from)
 }
 
-/// CesiumMan's skins and its meshes on the GPU (with their CPU copies for updates).
-pub(crate) type Cesium = (GltfSkins, Vec<(GpuMesh, Mesh)>);
-
-/// CesiumMan's skins, and its meshes uploaded (the skinning scene, the live AR scene).
-pub(crate) fn load_cesium(gfx: &Gfx) -> Result<Cesium, AppError> {
-    let skins = cesium_skins()?;
-    let mut meshes = Vec::new();
-    for m in &skins.meshes {
-        let mesh = Mesh::new(m.positions.clone(), m.normals.clone(), m.indices.clone())?;
-        meshes.push((GpuMesh::upload(&gfx.gpu, &mesh)?, mesh));
-    }
-    Ok((skins, meshes))
+/// Where CesiumMan's vertices are skinned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+pub enum SkinOn {
+    /// In the vertex shader: a frame uploads the joints' matrices (96 bytes a joint).
+    Gpu,
+    /// By cgar-sim's `skin_lbs` (the reference): a frame uploads every vertex (32 bytes each).
+    Cpu,
 }
 
-/// CesiumMan's meshes skinned (linear blend) at time `t` of its first clip and uploaded.
+/// One of CesiumMan's meshes: on the GPU with its skin, its bind pose, and its last
+/// CPU-skinned copy.
+pub(crate) struct CesiumPart {
+    /// The skinned mesh on the GPU.
+    pub(crate) gpu: GpuMesh,
+    bind: Mesh,
+    /// The positions and normals of the last CPU skinning (the bind pose before any).
+    pub(crate) cpu: Mesh,
+    /// Whether the GPU's vertices hold CPU-skinned positions (else the bind pose).
+    vertices_skinned: bool,
+}
+
+/// CesiumMan's skins and his meshes.
+pub(crate) type Cesium = (GltfSkins, Vec<CesiumPart>);
+
+/// A vertex's four strongest influences for the vertex shader (renormalised), from the skin's
+/// weights.
+pub(crate) fn gpu_influences(weights: &SkinWeights) -> Result<Vec<SkinInfluence>, AppError> {
+    let four = Influences4::from_weights(weights)?;
+    Ok(four
+        .joints
+        .iter()
+        .zip(&four.weights)
+        .map(|(joints, weights)| SkinInfluence {
+            joints: *joints,
+            weights: *weights,
+        })
+        .collect())
+}
+
+/// CesiumMan's skins, and his meshes uploaded with their skins (the skinning scene, the live
+/// AR scene).
+pub(crate) fn load_cesium(gfx: &Gfx) -> Result<Cesium, AppError> {
+    let skins = cesium_skins()?;
+    let mut parts = Vec::new();
+    for m in &skins.meshes {
+        let bind = Mesh::new(m.positions.clone(), m.normals.clone(), m.indices.clone())?;
+        let gpu = GpuMesh::upload_skinned(
+            &gfx.gpu,
+            &bind,
+            &gpu_influences(&m.weights)?,
+            m.joints.len(),
+        )?;
+        parts.push(CesiumPart {
+            gpu,
+            cpu: bind.clone(),
+            bind,
+            vertices_skinned: false,
+        });
+    }
+    Ok((skins, parts))
+}
+
+/// CesiumMan's meshes posed (linear blend) at time `t` of his first clip, skinned `on` the
+/// GPU or the CPU; returns the bytes uploaded.
 pub(crate) fn pose_cesium(
     skins: &GltfSkins,
-    meshes: &mut [(GpuMesh, Mesh)],
+    parts: &mut [CesiumPart],
     gfx: &Gfx,
     t: f32,
-) -> Result<(), AppError> {
-    for (m, (g, cpu)) in meshes.iter_mut().enumerate() {
-        let (pos, nrm) = skins.skin(m, Some(0), t)?;
-        cpu.positions = pos;
-        cpu.normals = if nrm.len() == cpu.positions.len() {
-            nrm
-        } else {
-            Vec::new()
-        };
-        g.update(&gfx.gpu, cpu)?;
+    on: SkinOn,
+) -> Result<usize, AppError> {
+    let globals = skins.global_transforms(&skins.local_transforms(Some(0), t)?);
+    let mut bytes = 0;
+    for (m, part) in parts.iter_mut().enumerate() {
+        let joints = skins.joint_matrices(m, &globals)?;
+        match on {
+            SkinOn::Gpu => {
+                if part.vertices_skinned {
+                    part.gpu.update(&gfx.gpu, &part.bind)?;
+                    part.vertices_skinned = false;
+                }
+                part.gpu.pose(&gfx.gpu, SkinPose::Linear(&joints))?;
+                bytes += 96 * joints.len();
+            }
+            SkinOn::Cpu => {
+                let (pos, nrm) = skins.skin(m, Some(0), t)?;
+                part.cpu.positions = pos;
+                part.cpu.normals = if nrm.len() == part.cpu.positions.len() {
+                    nrm
+                } else {
+                    Vec::new()
+                };
+                part.gpu.update(&gfx.gpu, &part.cpu)?;
+                part.vertices_skinned = true;
+                // the vertices hold the skinned pose: the shader's joints stay at rest
+                part.gpu.pose(
+                    &gfx.gpu,
+                    SkinPose::Linear(&vec![Mat4::IDENTITY; joints.len()]),
+                )?;
+                bytes += 32 * part.cpu.positions.len() + 96 * joints.len();
+            }
+        }
     }
-    Ok(())
+    Ok(bytes)
 }
 
 /// Scene 6.2: skeletons and skinning (Skript 6.2).
@@ -383,8 +463,15 @@ impl SkinningScene {
                 .map_or(1.0, |a| a.duration.max(1e-3));
             self.time = (self.time + dt) % d;
         }
-        self.status = match pose_cesium(skins, meshes, gfx, self.time) {
-            Ok(()) => format!("t = {:.2} s, {} meshes", self.time, meshes.len()),
+        let on = self.settings.cesium_on;
+        self.status = match pose_cesium(skins, meshes, gfx, self.time, on) {
+            Ok(bytes) => format!(
+                "t = {:.2} s, {} meshes, skinned on the {}: {:.1} kB uploaded a frame",
+                self.time,
+                meshes.len(),
+                if on == SkinOn::Gpu { "GPU" } else { "CPU" },
+                bytes as f32 / 1000.0
+            ),
             Err(e) => e.to_string(),
         };
     }
@@ -599,6 +686,15 @@ impl super::Scene for SkinningScene {
         if s.cesium_man {
             ui.small(CESIUM_CREDIT);
             ui.checkbox(&mut s.playing, "play");
+            ui.horizontal(|ui| {
+                ui.label("skin on the");
+                ui.radio_value(&mut s.cesium_on, SkinOn::Gpu, "GPU")
+                    .on_hover_text("in the vertex shader: each frame uploads the joints only");
+                ui.radio_value(&mut s.cesium_on, SkinOn::Cpu, "CPU")
+                    .on_hover_text(
+                        "cgar-sim's skin_lbs, the reference: each frame uploads every vertex",
+                    );
+            });
             ui.add(egui::Slider::new(&mut self.time, 0.0..=2.0).text("time s"))
                 .on_hover_text(crate::scenes::range_tip(
                     "time in CesiumMan's walk cycle, seconds",
@@ -673,7 +769,7 @@ impl super::Scene for SkinningScene {
         let items: Vec<DrawItem<'_>> = if self.settings.cesium_man {
             self.cesium
                 .get()
-                .map(|(_, meshes)| meshes.iter().map(|(g, _)| g).collect::<Vec<_>>())
+                .map(|(_, parts)| parts.iter().map(|p| &p.gpu).collect::<Vec<_>>())
                 .unwrap_or_default()
         } else {
             self.arm.iter().map(|(g, _, _)| g).collect()

@@ -210,7 +210,7 @@ impl Renderer {
         Ok((depth, msaa))
     }
 
-    fn check_size(&self, gpu: &Gpu, width: u32, height: u32) -> Result<()> {
+    pub(super) fn check_size(&self, gpu: &Gpu, width: u32, height: u32) -> Result<()> {
         let limit = gpu.device.limits().max_texture_dimension_2d;
         if width == 0 || height == 0 || width > limit || height > limit {
             return Err(RenderError::TargetSize {
@@ -330,6 +330,20 @@ impl Renderer {
             }));
         }
 
+        // skinned meshes: the skinned pipeline and each one's joint palette
+        let skinned = if items.iter().any(|i| i.mesh.skin.is_some()) {
+            Some(self.skin_pipelines(gpu)?)
+        } else {
+            None
+        };
+        let mut palettes = Vec::with_capacity(items.len());
+        for item in items {
+            palettes.push(match (&item.mesh.skin, skinned) {
+                (Some(skin), Some(pipelines)) => Some(self.palette_group(gpu, pipelines, skin)?),
+                _ => None,
+            });
+        }
+
         // the billboards' uniform: the projection's x and y scale
         let p = camera.clip_from_camera;
         let mut points_uniform = [0f32; 40];
@@ -394,9 +408,18 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            pass.set_pipeline(&self.pipeline);
-            pass.set_bind_group(0, &frame_group, &[]);
-            for (item, group) in items.iter().zip(&object_groups) {
+            for ((item, group), palette) in items.iter().zip(&object_groups).zip(&palettes) {
+                match (palette, skinned) {
+                    (Some(palette), Some(skinned)) => {
+                        pass.set_pipeline(&skinned.lit);
+                        pass.set_bind_group(2, palette, &[]);
+                        if let Some(skin) = &item.mesh.skin {
+                            pass.set_vertex_buffer(1, skin.influences.slice(..));
+                        }
+                    }
+                    _ => pass.set_pipeline(&self.pipeline),
+                }
+                pass.set_bind_group(0, &frame_group, &[]);
                 pass.set_bind_group(1, group, &[]);
                 pass.set_vertex_buffer(0, item.mesh.vertices.slice(..));
                 pass.set_index_buffer(item.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);

@@ -28,9 +28,11 @@ pub struct GpuMesh {
     pub(super) vertices: wgpu::Buffer,
     pub(super) indices: wgpu::Buffer,
     pub(super) index_count: u32,
-    vertex_count: usize,
+    pub(super) vertex_count: usize,
     id: u64,
     revision: std::sync::atomic::AtomicU64,
+    /// Joint influences and palette of a mesh skinned on the GPU.
+    pub(super) skin: Option<super::skin::GpuSkin>,
 }
 
 /// The GPU vertices of `mesh`, after the checks both upload and update need: triangles whose
@@ -101,6 +103,7 @@ impl GpuMesh {
             vertex_count: verts.len(),
             id: crate::gpu::next_resource_id(),
             revision: std::sync::atomic::AtomicU64::new(0),
+            skin: None,
         })
     }
 
@@ -119,9 +122,14 @@ impl GpuMesh {
         let verts = vertices(mesh)?;
         gpu.queue
             .write_buffer(&self.vertices, 0, bytemuck::cast_slice(&verts));
+        self.touch();
+        Ok(())
+    }
+
+    /// Counts a change of what the mesh shows (its content key changes).
+    pub(super) fn touch(&self) {
         self.revision
             .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
-        Ok(())
     }
 
     /// What this mesh holds now, as a value: its identity (unique among every mesh uploaded in

@@ -221,6 +221,10 @@ pub struct Renderer {
     readbacks: std::sync::atomic::AtomicUsize,
     /// Depth and MSAA attachments of recent frame sizes: (size, depth, msaa).
     attachments: std::sync::Mutex<AttachmentCache>,
+    /// Where the skinned pipeline reads the joints.
+    skin_palette: SkinPalette,
+    /// The skinned pipelines, made when the first skinned mesh is drawn.
+    skin: std::sync::OnceLock<skin::SkinPipelines>,
 }
 
 type AttachmentCache = Vec<((u32, u32), wgpu::TextureView, Option<wgpu::TextureView>)>;
@@ -242,7 +246,9 @@ struct PipelineSpec<'a> {
     label: &'a str,
     layout: &'a wgpu::PipelineLayout,
     module: &'a wgpu::ShaderModule,
-    buffer: wgpu::VertexBufferLayout<'a>,
+    /// The vertex entry point.
+    vertex: &'a str,
+    buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
     primitive: wgpu::PrimitiveState,
     blend: Option<wgpu::BlendState>,
     depth_write: bool,
@@ -261,9 +267,9 @@ fn build_pipeline(
         layout: Some(spec.layout),
         vertex: wgpu::VertexState {
             module: spec.module,
-            entry_point: Some("vs_main"),
+            entry_point: Some(spec.vertex),
             compilation_options: Default::default(),
-            buffers: &[Some(spec.buffer)],
+            buffers: spec.buffers,
         },
         primitive: spec.primitive,
         depth_stencil: Some(wgpu::DepthStencilState {
@@ -405,11 +411,8 @@ impl Renderer {
                 label: "cgar lit",
                 layout: &layout,
                 module: &module,
-                buffer: wgpu::VertexBufferLayout {
-                    array_stride: core::mem::size_of::<Vertex>() as u64,
-                    step_mode: wgpu::VertexStepMode::Vertex,
-                    attributes: &wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2],
-                },
+                vertex: "vs_main",
+                buffers: &[Some(lit_vertex_layout())],
                 primitive: wgpu::PrimitiveState {
                     cull_mode: Some(wgpu::Face::Back),
                     ..Default::default()
@@ -451,7 +454,8 @@ impl Renderer {
                 label: "cgar lines",
                 layout: &lines_layout,
                 module: &lines_module,
-                buffer: line_buffer,
+                vertex: "vs_main",
+                buffers: &[Some(line_buffer)],
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::LineList,
                     ..Default::default()
@@ -483,7 +487,8 @@ impl Renderer {
                     label,
                     layout: &points_layout,
                     module: &points_module,
-                    buffer: point_buffer(),
+                    vertex: "vs_main",
+                    buffers: &[Some(point_buffer())],
                     primitive: wgpu::PrimitiveState {
                         topology: wgpu::PrimitiveTopology::TriangleList,
                         ..Default::default()
@@ -531,6 +536,8 @@ impl Renderer {
             )),
             readbacks: std::sync::atomic::AtomicUsize::new(0),
             attachments: std::sync::Mutex::new(Vec::new()),
+            skin_palette: SkinPalette::best(gpu),
+            skin: std::sync::OnceLock::new(),
         })
     }
 
@@ -555,6 +562,17 @@ fn uniform_group(
     label: &str,
     bytes: &[u8],
 ) -> wgpu::BindGroup {
+    uniform_group_at(device, layout, 0, label, bytes)
+}
+
+/// [`uniform_group`] at another binding.
+fn uniform_group_at(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    binding: u32,
+    label: &str,
+    bytes: &[u8],
+) -> wgpu::BindGroup {
     let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
         label: Some(label),
         contents: bytes,
@@ -564,10 +582,21 @@ fn uniform_group(
         label: Some(label),
         layout,
         entries: &[wgpu::BindGroupEntry {
-            binding: 0,
+            binding,
             resource: buffer.as_entire_binding(),
         }],
     })
+}
+
+/// The lit pipeline's vertex buffer: position, normal, uv.
+fn lit_vertex_layout() -> wgpu::VertexBufferLayout<'static> {
+    const ATTRIBUTES: [wgpu::VertexAttribute; 3] =
+        wgpu::vertex_attr_array![0 => Float32x3, 1 => Float32x3, 2 => Float32x2];
+    wgpu::VertexBufferLayout {
+        array_stride: core::mem::size_of::<Vertex>() as u64,
+        step_mode: wgpu::VertexStepMode::Vertex,
+        attributes: &ATTRIBUTES,
+    }
 }
 
 /// A frame drawn and on its way back from the GPU ([`Renderer::render_pending`]): the copy is
@@ -715,9 +744,11 @@ pub(crate) fn read_back(
 mod frame;
 mod frame_key;
 mod gpu_mesh;
+mod skin;
 #[cfg(test)]
 mod tests;
 
 pub use frame::{Frame, Lights};
 pub use frame_key::MAX_KEYED_BILLBOARDS;
 pub use gpu_mesh::GpuMesh;
+pub use skin::{SkinInfluence, SkinPalette, SkinPose};

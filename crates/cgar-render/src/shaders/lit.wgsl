@@ -77,19 +77,24 @@ fn light_at(n: vec3<f32>, p: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
     return rgb;
 }
 
-@vertex
-fn vs_main(v: VertexIn) -> VertexOut {
+// A vertex in object space to clip space and world space (shared with skin.wgsl's entry).
+fn lit_vertex(position: vec3<f32>, normal: vec3<f32>, uv: vec2<f32>) -> VertexOut {
     var out: VertexOut;
-    let world = object.world_from_object * vec4<f32>(v.position, 1.0);
+    let world = object.world_from_object * vec4<f32>(position, 1.0);
     out.clip = frame.clip_from_world * world;
     out.world_position = world.xyz;
-    out.world_normal = (object.normal_from_object * vec4<f32>(v.normal, 0.0)).xyz;
-    out.uv = v.uv;
+    out.world_normal = (object.normal_from_object * vec4<f32>(normal, 0.0)).xyz;
+    out.uv = uv;
     out.gouraud = vec3<f32>(0.0);
     if frame.point_count.y == 1u {
         out.gouraud = light_at(normalize(out.world_normal), out.world_position, object.base_color.rgb);
     }
     return out;
+}
+
+@vertex
+fn vs_main(v: VertexIn) -> VertexOut {
+    return lit_vertex(v.position, v.normal, v.uv);
 }
 
 @fragment

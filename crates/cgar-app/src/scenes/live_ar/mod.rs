@@ -30,7 +30,7 @@ use cgar_video::{FrameSource, SyntheticCamera, SyntheticParams, TrackedMarker};
 use super::SceneInfo;
 #[cfg(not(target_arch = "wasm32"))]
 use super::VideoInput;
-use super::skinning::{Cesium, SKIN_MATERIAL, load_cesium, pose_cesium};
+use super::skinning::{Cesium, SKIN_MATERIAL, SkinOn, load_cesium, pose_cesium};
 use super::{LECTURE, Lazy, Preset, error_label, matrix_ui};
 use crate::gfx::Gfx;
 use crate::view3d::{Frame3d, View3d, ViewCamera};
@@ -481,14 +481,15 @@ impl LiveArScene {
     /// drawn on each marker; empty before he is first posed (for the tests' oracle).
     #[cfg(test)]
     pub fn man_in_marker(&self) -> Vec<DVec3> {
-        let (Some((_, meshes)), Some(fit)) = (self.cesium.get(), self.cesium_fit) else {
+        let (Some((skins, parts)), Some(fit)) = (self.cesium.get(), self.cesium_fit) else {
             return Vec::new();
         };
         let m = Mat4::from_scale(Vec3::splat(2.0 * self.settings.marker_side as f32)) * fit;
-        meshes
-            .iter()
-            .flat_map(|(_, cpu)| cpu.positions.iter())
-            .map(|p| m.transform_point3(*p).as_dvec3())
+        // the vertex shader skins him; the CPU's skin_lbs of the same clip time is the oracle
+        (0..parts.len())
+            .filter_map(|i| skins.skin(i, Some(0), self.cesium_time).ok())
+            .flat_map(|(positions, _)| positions)
+            .map(|p| m.transform_point3(p).as_dvec3())
             .collect()
     }
 
@@ -500,10 +501,11 @@ impl LiveArScene {
             .first()
             .map_or(1.0, |a| a.duration.max(1e-3));
         if self.cesium_fit.is_none() {
-            pose_cesium(skins, meshes, gfx, 0.0)?;
+            // his size from the CPU's skinning of the clip's first frame
+            pose_cesium(skins, meshes, gfx, 0.0, SkinOn::Cpu)?;
             let (mut lo, mut hi) = (Vec3::splat(f32::INFINITY), Vec3::splat(f32::NEG_INFINITY));
-            for (_, cpu) in meshes.iter() {
-                for p in &cpu.positions {
+            for part in meshes.iter() {
+                for p in &part.cpu.positions {
                     lo = lo.min(*p);
                     hi = hi.max(*p);
                 }
@@ -525,7 +527,7 @@ impl LiveArScene {
             );
         }
         self.cesium_time = (self.cesium_time + dt) % duration;
-        pose_cesium(skins, meshes, gfx, self.cesium_time)
+        pose_cesium(skins, meshes, gfx, self.cesium_time, SkinOn::Gpu).map(|_| ())
     }
 
     /// The calibration controls: the mode, the board, the views, the result and its use.
@@ -804,9 +806,9 @@ impl LiveArScene {
             let world_from_marker = (v_inv * t.pose.camera_from_object()).as_mat4();
             match man {
                 Some((meshes, fit)) => {
-                    for (g, _) in meshes.iter() {
+                    for part in meshes.iter() {
                         items.push(DrawItem {
-                            mesh: g,
+                            mesh: &part.gpu,
                             world_from_object: world_from_marker
                                 * Mat4::from_scale(Vec3::splat(2.0 * s))
                                 * fit,
