@@ -415,6 +415,9 @@ pub struct SkinningScene {
     /// The arm on the GPU, with its rest mesh and the settings it was skinned with.
     arm: Option<(GpuMesh, Mesh, SkinningSettings)>,
     cesium: Lazy<Cesium>,
+    /// The clip time and skinning device CesiumMan was last posed at: a paused clip is not
+    /// posed (nor drawn) again.
+    posed: Option<(f32, SkinOn)>,
     lines: Vec<LineVertex>,
     points: Vec<Billboard>,
     /// The status line.
@@ -429,6 +432,7 @@ impl Default for SkinningScene {
             time: 0.0,
             arm: None,
             cesium: Lazy::Untried,
+            posed: None,
             lines: Vec::new(),
             points: Vec::new(),
             status: String::new(),
@@ -464,6 +468,10 @@ impl SkinningScene {
             self.time = (self.time + dt) % d;
         }
         let on = self.settings.cesium_on;
+        if self.posed == Some((self.time, on)) {
+            return;
+        }
+        self.posed = Some((self.time, on));
         self.status = match pose_cesium(skins, meshes, gfx, self.time, on) {
             Ok(bytes) => format!(
                 "t = {:.2} s, {} meshes, skinned on the {}: {:.1} kB uploaded a frame",
