@@ -62,6 +62,19 @@ fn bench(c: &mut Criterion) {
             black_box(&mut out);
         })
     });
+    // The same bytes through ordinary stores, each point times a factor the compiler cannot see
+    // is 1 (so no memcpy): the cost of writing with a read-for-ownership per line, which memcpy's
+    // string copies avoid — the store-bound ceiling a projection loop can reach without
+    // non-temporal stores (unsafe, which the workspace forbids).
+    let one = black_box(1.0f32);
+    g.bench_function("scale_same_bytes", |b| {
+        b.iter(|| {
+            for (o, p) in out.iter_mut().zip(black_box(&pts)) {
+                *o = *p * one;
+            }
+            black_box(&mut out);
+        })
+    });
     g.bench_function("project_gpu", |b| {
         b.iter(|| black_box(gpu_proj.project_slice(black_box(&pts), &mut out)))
     });
