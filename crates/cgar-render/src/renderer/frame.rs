@@ -135,7 +135,7 @@ impl Renderer {
             view_formats: &[],
         });
         let view = color.create_view(&Default::default());
-        let encoder = self.encode(gpu, &view, frame)?;
+        let (encoder, _uniforms) = self.encode(gpu, &view, frame)?;
         self.readbacks
             .fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         let mut pending = start_read_back(gpu, encoder, &color, width, height);
@@ -156,7 +156,7 @@ impl Renderer {
         frame: &Frame<'_>,
     ) -> Result<()> {
         self.check_size(gpu, frame.pipeline.width, frame.pipeline.height)?;
-        let encoder = self.encode(gpu, target, frame)?;
+        let (encoder, _uniforms) = self.encode(gpu, target, frame)?;
         gpu.queue.submit([encoder.finish()]);
         Ok(())
     }
@@ -222,13 +222,22 @@ impl Renderer {
         Ok(())
     }
 
-    /// Records the whole frame into a command encoder targeting `color_view`.
+    /// Records the whole frame into a command encoder targeting `color_view`. The uniform
+    /// buffers it wrote stay locked until the returned guard drops: submit before that, so
+    /// that another thread's frame cannot rewrite them first.
     fn encode(
         &self,
         gpu: &Gpu,
         color_view: &wgpu::TextureView,
         frame: &Frame<'_>,
-    ) -> Result<wgpu::CommandEncoder> {
+    ) -> Result<(
+        wgpu::CommandEncoder,
+        std::sync::MutexGuard<'_, Vec<ObjectSlot>>,
+    )> {
+        let mut slots = self
+            .objects
+            .lock()
+            .map_err(|_| RenderError::Readback("uniform slots poisoned".into()))?;
         let Frame {
             pipeline: ref camera,
             ref lights,
@@ -286,14 +295,13 @@ impl Renderer {
             point_color,
             point_count: [lights.points.len() as u32, shading.code(), 0, 0],
         };
-        let frame_group = uniform_group(
-            device,
-            &self.frame_layout,
-            "cgar frame",
-            bytemuck::bytes_of(&frame_uniform),
-        );
-        let mut object_groups = Vec::with_capacity(items.len());
-        for item in items {
+        gpu.queue
+            .write_buffer(&self.frame_uniform.0, 0, bytemuck::bytes_of(&frame_uniform));
+        let frame_group = &self.frame_uniform.1;
+        // Each item's uniform buffer and bind group are kept from frame to frame (slot i for
+        // item i) and rewritten: made anew every frame, lavapipe leaked ~0.3 MB a frame of
+        // a lit draw (its JIT compiled code for every new descriptor set).
+        for (i, item) in items.iter().enumerate() {
             let linear = glam::Mat3::from_mat4(item.world_from_object);
             let normal = linear.checked_inverse()?.transpose();
             let u = ObjectUniform {
@@ -302,33 +310,54 @@ impl Renderer {
                 base_color: item.material.base_color.to_array(),
                 specular: [item.material.specular, item.material.shininess, 0.0, 0.0],
             };
-            let buffer = device.create_buffer_init(&wgpu::util::BufferInitDescriptor {
-                label: Some("cgar object"),
-                contents: bytemuck::bytes_of(&u),
-                usage: wgpu::BufferUsages::UNIFORM,
-            });
             let (texture, filter) = item.texture.unwrap_or((&self.white, Filter::Nearest));
-            let sampler =
-                &self.samplers[Filter::ALL.iter().position(|f| *f == filter).unwrap_or(0)];
-            object_groups.push(device.create_bind_group(&wgpu::BindGroupDescriptor {
-                label: Some("cgar object"),
-                layout: &self.object_layout,
-                entries: &[
-                    wgpu::BindGroupEntry {
-                        binding: 0,
-                        resource: buffer.as_entire_binding(),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 1,
-                        resource: wgpu::BindingResource::TextureView(&texture.view),
-                    },
-                    wgpu::BindGroupEntry {
-                        binding: 2,
-                        resource: wgpu::BindingResource::Sampler(sampler),
-                    },
-                ],
-            }));
+            let binds = (texture.content_key(), filter);
+            if slots.get(i).is_none_or(|s| s.binds != binds) {
+                let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+                    label: Some("cgar object"),
+                    size: core::mem::size_of::<ObjectUniform>() as u64,
+                    usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+                    mapped_at_creation: false,
+                });
+                let sampler =
+                    &self.samplers[Filter::ALL.iter().position(|f| *f == filter).unwrap_or(0)];
+                let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+                    label: Some("cgar object"),
+                    layout: &self.object_layout,
+                    entries: &[
+                        wgpu::BindGroupEntry {
+                            binding: 0,
+                            resource: buffer.as_entire_binding(),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 1,
+                            resource: wgpu::BindingResource::TextureView(&texture.view),
+                        },
+                        wgpu::BindGroupEntry {
+                            binding: 2,
+                            resource: wgpu::BindingResource::Sampler(sampler),
+                        },
+                    ],
+                });
+                let slot = ObjectSlot {
+                    buffer,
+                    group,
+                    binds,
+                };
+                if i < slots.len() {
+                    slots[i] = slot;
+                } else {
+                    slots.push(slot);
+                }
+            }
+            gpu.queue
+                .write_buffer(&slots[i].buffer, 0, bytemuck::bytes_of(&u));
         }
+        let object_groups: Vec<wgpu::BindGroup> = slots
+            .iter()
+            .take(items.len())
+            .map(|s| s.group.clone())
+            .collect();
 
         // skinned meshes: the skinned pipeline and each one's joint palette
         let skinned = if items.iter().any(|i| i.mesh.skin.is_some()) {
@@ -349,12 +378,12 @@ impl Renderer {
         let mut points_uniform = [0f32; 40];
         points_uniform[0] = p.x_axis.x;
         points_uniform[1] = p.y_axis.y;
-        let points_group = uniform_group(
-            device,
-            &self.points_uniform_layout,
-            "cgar points",
+        gpu.queue.write_buffer(
+            &self.points_uniform.0,
+            0,
             bytemuck::cast_slice(&points_uniform),
         );
+        let points_group = &self.points_uniform.1;
         let mut buffers = self
             .buffers
             .lock()
@@ -419,7 +448,7 @@ impl Renderer {
                     }
                     _ => pass.set_pipeline(&self.pipeline),
                 }
-                pass.set_bind_group(0, &frame_group, &[]);
+                pass.set_bind_group(0, frame_group, &[]);
                 pass.set_bind_group(1, group, &[]);
                 pass.set_vertex_buffer(0, item.mesh.vertices.slice(..));
                 pass.set_index_buffer(item.mesh.indices.slice(..), wgpu::IndexFormat::Uint32);
@@ -427,7 +456,7 @@ impl Renderer {
             }
             if let Some(slice) = line_buf.slice() {
                 pass.set_pipeline(&self.lines_pipeline);
-                pass.set_bind_group(0, &frame_group, &[]);
+                pass.set_bind_group(0, frame_group, &[]);
                 pass.set_vertex_buffer(0, slice);
                 pass.draw(0..(overlay.lines.len() as u32 / 2) * 2, 0..1);
             }
@@ -437,13 +466,13 @@ impl Renderer {
                     PointBlend::Additive => &self.points_additive,
                     PointBlend::Premultiplied => &self.points_premultiplied,
                 });
-                pass.set_bind_group(0, &frame_group, &[]);
-                pass.set_bind_group(1, &points_group, &[]);
+                pass.set_bind_group(0, frame_group, &[]);
+                pass.set_bind_group(1, points_group, &[]);
                 pass.set_vertex_buffer(0, slice);
                 pass.draw(0..6, 0..overlay.points.len() as u32);
             }
         }
         drop(buffers);
-        Ok(encoder)
+        Ok((encoder, slots))
     }
 }

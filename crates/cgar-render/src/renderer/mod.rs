@@ -213,7 +213,6 @@ pub struct Renderer {
     points_additive: wgpu::RenderPipeline,
     points_premultiplied: wgpu::RenderPipeline,
     buffers: std::sync::Mutex<(DynamicBuffer, DynamicBuffer)>,
-    points_uniform_layout: wgpu::BindGroupLayout,
     samples: u32,
     format: wgpu::TextureFormat,
     white: GpuTexture,
@@ -221,6 +220,12 @@ pub struct Renderer {
     readbacks: std::sync::atomic::AtomicUsize,
     /// Depth and MSAA attachments of recent frame sizes: (size, depth, msaa).
     attachments: std::sync::Mutex<AttachmentCache>,
+    /// The frame's and the billboards' uniform buffers and bind groups, rewritten each frame
+    /// (under the lock of `objects`, held from the first write to the submit).
+    frame_uniform: (wgpu::Buffer, wgpu::BindGroup),
+    points_uniform: (wgpu::Buffer, wgpu::BindGroup),
+    /// Each drawn item's uniform buffer and bind group, kept across frames (slot i: item i).
+    objects: std::sync::Mutex<Vec<ObjectSlot>>,
     /// Where the skinned pipeline reads the joints.
     skin_palette: SkinPalette,
     /// The skinned pipelines, made when the first skinned mesh is drawn.
@@ -228,6 +233,15 @@ pub struct Renderer {
 }
 
 type AttachmentCache = Vec<((u32, u32), wgpu::TextureView, Option<wgpu::TextureView>)>;
+
+/// An item's uniform buffer and its bind group with the texture and filter it binds.
+#[derive(Debug)]
+struct ObjectSlot {
+    buffer: wgpu::Buffer,
+    group: wgpu::BindGroup,
+    /// The texture's content key and the filter.
+    binds: (u64, Filter),
+}
 
 /// Lines and billboards of a [`Frame`], drawn after its meshes.
 #[derive(Debug, Clone, Copy, Default)]
@@ -514,6 +528,14 @@ impl Renderer {
             wgpu::BlendState::PREMULTIPLIED_ALPHA_BLENDING,
             "fs_premultiplied",
         );
+        let frame_uniform = uniform_slot(
+            device,
+            &frame_layout,
+            "cgar frame",
+            core::mem::size_of::<FrameUniform>(),
+        );
+        // the billboards' uniform: 40 floats (the projection's scale and padding)
+        let points_uniform = uniform_slot(device, &points_uniform_layout, "cgar points", 160);
         Ok(Self {
             pipeline,
             points_premultiplied,
@@ -527,7 +549,6 @@ impl Renderer {
                 &image::RgbaImage::from_pixel(1, 1, image::Rgba([255; 4])),
             )?,
             samplers: Filter::ALL.map(|f| f.sampler(device)),
-            points_uniform_layout,
             samples,
             format,
             buffers: std::sync::Mutex::new((
@@ -536,6 +557,9 @@ impl Renderer {
             )),
             readbacks: std::sync::atomic::AtomicUsize::new(0),
             attachments: std::sync::Mutex::new(Vec::new()),
+            frame_uniform,
+            points_uniform,
+            objects: std::sync::Mutex::new(Vec::new()),
             skin_palette: SkinPalette::best(gpu),
             skin: std::sync::OnceLock::new(),
         })
@@ -555,17 +579,7 @@ impl Renderer {
     }
 }
 
-/// A uniform buffer holding `bytes` and its one-entry bind group.
-fn uniform_group(
-    device: &wgpu::Device,
-    layout: &wgpu::BindGroupLayout,
-    label: &str,
-    bytes: &[u8],
-) -> wgpu::BindGroup {
-    uniform_group_at(device, layout, 0, label, bytes)
-}
-
-/// [`uniform_group`] at another binding.
+/// A uniform buffer holding `bytes` and its one-entry bind group at `binding`.
 fn uniform_group_at(
     device: &wgpu::Device,
     layout: &wgpu::BindGroupLayout,
@@ -586,6 +600,30 @@ fn uniform_group_at(
             resource: buffer.as_entire_binding(),
         }],
     })
+}
+
+/// A uniform buffer of `size` bytes, written before each use, and its one-entry bind group.
+fn uniform_slot(
+    device: &wgpu::Device,
+    layout: &wgpu::BindGroupLayout,
+    label: &str,
+    size: usize,
+) -> (wgpu::Buffer, wgpu::BindGroup) {
+    let buffer = device.create_buffer(&wgpu::BufferDescriptor {
+        label: Some(label),
+        size: size as u64,
+        usage: wgpu::BufferUsages::UNIFORM | wgpu::BufferUsages::COPY_DST,
+        mapped_at_creation: false,
+    });
+    let group = device.create_bind_group(&wgpu::BindGroupDescriptor {
+        label: Some(label),
+        layout,
+        entries: &[wgpu::BindGroupEntry {
+            binding: 0,
+            resource: buffer.as_entire_binding(),
+        }],
+    });
+    (buffer, group)
 }
 
 /// The lit pipeline's vertex buffer: position, normal, uv.

@@ -730,3 +730,68 @@ fn a_frame_fits_webgl2_limits() {
         assert!(a[0] != a[1], "the two blends differ");
     }
 }
+
+/// One renderer, frames that change what each item binds and holds (the uniform slots are kept
+/// across frames and rewritten): a frame drawn again after others is the same image byte for
+/// byte as a fresh renderer draws it; a changed colour, a texture, one item more or fewer show.
+#[test]
+fn frames_after_other_frames_draw_as_a_fresh_renderer_does() {
+    let Some(gpu) = gpu_or_skip("frames_after_other_frames_draw_as_a_fresh_renderer_does") else {
+        return;
+    };
+    let cube = GpuMesh::upload(&gpu, &Mesh::cube(0.5)).unwrap();
+    let checker = RgbaImage::from_fn(8, 8, |x, y| {
+        image::Rgba(if (x + y) % 2 == 0 {
+            [250, 250, 250, 255]
+        } else {
+            [20, 60, 200, 255]
+        })
+    });
+    let texture = GpuTexture::upload(&gpu, &checker).unwrap();
+    let camera = GpuCamera {
+        eye: Vec3::new(1.6, 1.2, 2.2),
+        ..Default::default()
+    };
+    let pipe = GpuPipeline::new(&camera, 96, 72).unwrap();
+    let item = |x: f32, color: Vec4, textured: bool| DrawItem {
+        mesh: &cube,
+        world_from_object: Mat4::from_translation(Vec3::new(x, 0.0, 0.0)),
+        material: Material {
+            base_color: color,
+            ..Material::default()
+        },
+        texture: textured.then_some((&texture, Filter::Nearest)),
+    };
+    let red = Vec4::new(0.9, 0.2, 0.1, 1.0);
+    let blue = Vec4::new(0.1, 0.3, 0.9, 1.0);
+    let frames: [Vec<DrawItem<'_>>; 4] = [
+        vec![item(-0.4, red, false), item(0.5, blue, true)],
+        vec![item(-0.4, blue, true)],
+        vec![
+            item(-0.4, red, true),
+            item(0.5, blue, false),
+            item(0.0, red, false),
+        ],
+        vec![],
+    ];
+    let draw = |r: &Renderer, items: &[DrawItem<'_>]| {
+        r.render(&gpu, &Frame::new(pipe).with_items(items)).unwrap()
+    };
+    let fresh: Vec<RgbaImage> = frames
+        .iter()
+        .map(|f| draw(&Renderer::new(&gpu).unwrap(), f))
+        .collect();
+    let shared = Renderer::new(&gpu).unwrap();
+    for round in 0..2 {
+        for (i, f) in frames.iter().enumerate() {
+            assert!(draw(&shared, f) == fresh[i], "frame {i}, round {round}");
+        }
+    }
+    for i in 1..fresh.len() {
+        assert!(
+            fresh[i] != fresh[i - 1],
+            "frames {} and {i} look alike",
+            i - 1
+        );
+    }
+}
