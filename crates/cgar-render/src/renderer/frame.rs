@@ -359,16 +359,20 @@ impl Renderer {
             .map(|s| s.group.clone())
             .collect();
 
-        // skinned meshes: the skinned pipeline and each one's joint palette
+        // skinned meshes: the skinned pipeline, each one's joint palette and influences
         let skinned = if items.iter().any(|i| i.mesh.skin.is_some()) {
             Some(self.skin_pipelines(gpu)?)
         } else {
             None
         };
-        let mut palettes = Vec::with_capacity(items.len());
+        let mut skin_draws = Vec::with_capacity(items.len());
         for item in items {
-            palettes.push(match (&item.mesh.skin, skinned) {
-                (Some(skin), Some(pipelines)) => Some(self.palette_group(gpu, pipelines, skin)?),
+            skin_draws.push(match (&item.mesh.skin, skinned) {
+                (Some(skin), Some(pipelines)) => Some((
+                    &pipelines.lit,
+                    self.palette_group(gpu, pipelines, skin)?,
+                    &skin.influences,
+                )),
                 _ => None,
             });
         }
@@ -437,16 +441,14 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
-            for ((item, group), palette) in items.iter().zip(&object_groups).zip(&palettes) {
-                match (palette, skinned) {
-                    (Some(palette), Some(skinned)) => {
-                        pass.set_pipeline(&skinned.lit);
+            for ((item, group), skin) in items.iter().zip(&object_groups).zip(&skin_draws) {
+                match skin {
+                    Some((pipeline, palette, influences)) => {
+                        pass.set_pipeline(pipeline);
                         pass.set_bind_group(2, palette, &[]);
-                        if let Some(skin) = &item.mesh.skin {
-                            pass.set_vertex_buffer(1, skin.influences.slice(..));
-                        }
+                        pass.set_vertex_buffer(1, influences.slice(..));
                     }
-                    _ => pass.set_pipeline(&self.pipeline),
+                    None => pass.set_pipeline(&self.pipeline),
                 }
                 pass.set_bind_group(0, frame_group, &[]);
                 pass.set_bind_group(1, group, &[]);

@@ -271,6 +271,34 @@ struct PipelineSpec<'a> {
     fragment: &'a str,
 }
 
+impl<'a> PipelineSpec<'a> {
+    /// Opaque, back-face culled, depth-tested triangles shaded by `fs_main`: the lit pipeline
+    /// and its skinned variant differ only in their vertex stage.
+    fn lit(
+        label: &'a str,
+        layout: &'a wgpu::PipelineLayout,
+        module: &'a wgpu::ShaderModule,
+        vertex: &'a str,
+        buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
+    ) -> Self {
+        Self {
+            label,
+            layout,
+            module,
+            vertex,
+            buffers,
+            primitive: wgpu::PrimitiveState {
+                cull_mode: Some(wgpu::Face::Back),
+                ..Default::default()
+            },
+            blend: None,
+            depth_write: true,
+            depth_compare: wgpu::CompareFunction::Less,
+            fragment: "fs_main",
+        }
+    }
+}
+
 fn build_pipeline(
     device: &wgpu::Device,
     spec: PipelineSpec<'_>,
@@ -421,21 +449,13 @@ impl Renderer {
         });
         let pipeline = build_pipeline(
             device,
-            PipelineSpec {
-                label: "cgar lit",
-                layout: &layout,
-                module: &module,
-                vertex: "vs_main",
-                buffers: &[Some(lit_vertex_layout())],
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: Some(wgpu::Face::Back),
-                    ..Default::default()
-                },
-                blend: None,
-                depth_write: true,
-                depth_compare: wgpu::CompareFunction::Less,
-                fragment: "fs_main",
-            },
+            PipelineSpec::lit(
+                "cgar lit",
+                &layout,
+                &module,
+                "vs_main",
+                &[Some(lit_vertex_layout())],
+            ),
             (samples, format),
         );
         let lines_module = shader_module(device, "lines.wgsl", crate::shaders::LINES)?;

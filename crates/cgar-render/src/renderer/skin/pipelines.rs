@@ -5,7 +5,6 @@ use super::*;
 /// The skinned pipelines of a renderer, made on first use.
 #[derive(Debug)]
 pub(in crate::renderer) struct SkinPipelines {
-    pub(in crate::renderer) palette: SkinPalette,
     pub(in crate::renderer) layout: wgpu::BindGroupLayout,
     pub(in crate::renderer) module: wgpu::ShaderModule,
     pub(in crate::renderer) lit: wgpu::RenderPipeline,
@@ -76,25 +75,16 @@ impl Renderer {
         });
         let lit = build_pipeline(
             device,
-            PipelineSpec {
-                label: "cgar lit skinned",
-                layout: &pipeline_layout,
-                module: &module,
-                vertex: "vs_skinned",
-                buffers: &[Some(lit_vertex_layout()), Some(influence_layout())],
-                primitive: wgpu::PrimitiveState {
-                    cull_mode: Some(wgpu::Face::Back),
-                    ..Default::default()
-                },
-                blend: None,
-                depth_write: true,
-                depth_compare: wgpu::CompareFunction::Less,
-                fragment: "fs_main",
-            },
+            PipelineSpec::lit(
+                "cgar lit skinned",
+                &pipeline_layout,
+                &module,
+                "vs_skinned",
+                &[Some(lit_vertex_layout()), Some(influence_layout())],
+            ),
             (self.samples, self.format),
         );
         let _ = self.skin.set(SkinPipelines {
-            palette: self.skin_palette,
             layout,
             module,
             lit,
@@ -112,7 +102,8 @@ impl Renderer {
         pipelines: &SkinPipelines,
         skin: &GpuSkin,
     ) -> Result<wgpu::BindGroup> {
-        let resource = match pipelines.palette {
+        // the pipelines were built for this palette (with_skin_palette drops them)
+        let resource = match self.skin_palette {
             SkinPalette::Storage => skin.palette.as_entire_binding(),
             SkinPalette::Uniform => {
                 if skin.joint_count > SkinPalette::UNIFORM_JOINTS {
