@@ -360,6 +360,7 @@ impl Renderer {
             .collect();
 
         // skinned meshes: the skinned pipeline, each one's joint palette and influences
+        let gouraud = usize::from(shading == ShadingModel::Gouraud);
         let skinned = if items.iter().any(|i| i.mesh.skin.is_some()) {
             Some(self.skin_pipelines(gpu)?)
         } else {
@@ -369,7 +370,7 @@ impl Renderer {
         for item in items {
             skin_draws.push(match (&item.mesh.skin, skinned) {
                 (Some(skin), Some(pipelines)) => Some((
-                    &pipelines.lit,
+                    &pipelines.lit[gouraud],
                     self.palette_group(gpu, pipelines, skin)?,
                     &skin.influences,
                 )),
@@ -448,7 +449,7 @@ impl Renderer {
                         pass.set_bind_group(2, palette, &[]);
                         pass.set_vertex_buffer(1, influences.slice(..));
                     }
-                    None => pass.set_pipeline(&self.pipeline),
+                    None => pass.set_pipeline(&self.lit[gouraud]),
                 }
                 pass.set_bind_group(0, frame_group, &[]);
                 pass.set_bind_group(1, group, &[]);

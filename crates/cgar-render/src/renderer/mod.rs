@@ -205,7 +205,8 @@ pub struct DrawItem<'a> {
 /// The pipelines (lit triangles, lines, billboards) and their layouts.
 #[derive(Debug)]
 pub struct Renderer {
-    pipeline: wgpu::RenderPipeline,
+    /// The lit pipeline, by `usize::from(gouraud)` (see [`lit_pipelines`]).
+    lit: [wgpu::RenderPipeline; 2],
     frame_layout: wgpu::BindGroupLayout,
     object_layout: wgpu::BindGroupLayout,
     lines_pipeline: wgpu::RenderPipeline,
@@ -256,12 +257,15 @@ pub struct Overlay<'a> {
 
 /// What distinguishes the crate's render pipelines; the rest (entry points, formats, one
 /// colour target, the depth format) is shared.
+#[derive(Clone, Copy)]
 struct PipelineSpec<'a> {
     label: &'a str,
     layout: &'a wgpu::PipelineLayout,
     module: &'a wgpu::ShaderModule,
     /// The vertex entry point.
     vertex: &'a str,
+    /// The vertex stage's pipeline constants.
+    vertex_constants: &'a [(&'a str, f64)],
     buffers: &'a [Option<wgpu::VertexBufferLayout<'a>>],
     primitive: wgpu::PrimitiveState,
     blend: Option<wgpu::BlendState>,
@@ -286,6 +290,7 @@ impl<'a> PipelineSpec<'a> {
             layout,
             module,
             vertex,
+            vertex_constants: &[],
             buffers,
             primitive: wgpu::PrimitiveState {
                 cull_mode: Some(wgpu::Face::Back),
@@ -299,6 +304,27 @@ impl<'a> PipelineSpec<'a> {
     }
 }
 
+/// A lit pipeline's two vertex stages, indexed by `usize::from(gouraud)`: lighting left to
+/// the fragments (per pixel, flat) or done per vertex (Gouraud), chosen by lit.wgsl's
+/// `GOURAUD` constant (lit.wgsl says why not by a uniform).
+fn lit_pipelines(
+    device: &wgpu::Device,
+    spec: PipelineSpec<'_>,
+    target: (u32, wgpu::TextureFormat),
+) -> [wgpu::RenderPipeline; 2] {
+    [false, true].map(|gouraud| {
+        let constants = [("GOURAUD", f64::from(u8::from(gouraud)))];
+        build_pipeline(
+            device,
+            PipelineSpec {
+                vertex_constants: &constants,
+                ..spec
+            },
+            target,
+        )
+    })
+}
+
 fn build_pipeline(
     device: &wgpu::Device,
     spec: PipelineSpec<'_>,
@@ -310,7 +336,10 @@ fn build_pipeline(
         vertex: wgpu::VertexState {
             module: spec.module,
             entry_point: Some(spec.vertex),
-            compilation_options: Default::default(),
+            compilation_options: wgpu::PipelineCompilationOptions {
+                constants: spec.vertex_constants,
+                ..Default::default()
+            },
             buffers: spec.buffers,
         },
         primitive: spec.primitive,
@@ -447,7 +476,7 @@ impl Renderer {
             bind_group_layouts: &[Some(&frame_layout), Some(&object_layout)],
             immediate_size: 0,
         });
-        let pipeline = build_pipeline(
+        let lit = lit_pipelines(
             device,
             PipelineSpec::lit(
                 "cgar lit",
@@ -489,6 +518,7 @@ impl Renderer {
                 layout: &lines_layout,
                 module: &lines_module,
                 vertex: "vs_main",
+                vertex_constants: &[],
                 buffers: &[Some(line_buffer)],
                 primitive: wgpu::PrimitiveState {
                     topology: wgpu::PrimitiveTopology::LineList,
@@ -522,6 +552,7 @@ impl Renderer {
                     layout: &points_layout,
                     module: &points_module,
                     vertex: "vs_main",
+                    vertex_constants: &[],
                     buffers: &[Some(point_buffer())],
                     primitive: wgpu::PrimitiveState {
                         topology: wgpu::PrimitiveTopology::TriangleList,
@@ -557,7 +588,7 @@ impl Renderer {
         // the billboards' uniform: 40 floats (the projection's scale and padding)
         let points_uniform = uniform_slot(device, &points_uniform_layout, "cgar points", 160);
         Ok(Self {
-            pipeline,
+            lit,
             points_premultiplied,
             frame_layout,
             object_layout,

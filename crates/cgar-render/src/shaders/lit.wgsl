@@ -27,6 +27,11 @@ struct Object {
     specular: vec4<f32>,
 };
 
+// Gouraud (the vertex stage lights the vertices) or not: a pipeline constant, one pipeline
+// each, because lavapipe (Mesa 22.3) compiled a vertex shader whose control flow read a
+// uniform again at every draw — 0.8 ms a draw, and memory it never gave back.
+override GOURAUD: bool = false;
+
 @group(0) @binding(0) var<uniform> frame: Frame;
 @group(1) @binding(0) var<uniform> object: Object;
 // base-colour texture (a 1×1 white one when the material has none) and its filter
@@ -50,8 +55,9 @@ struct VertexOut {
 
 // Blinn-Phong at world point p with unit normal n and base colour base: the directional
 // light's ambient, diffuse and specular parts and each point light's (cgar_render::shading
-// computes the same on the CPU).
-fn light_at(n: vec3<f32>, p: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
+// computes the same on the CPU). The point lights' loop runs to `bound`; lights from
+// frame.point_count.x on add nothing, so the vertex stage can loop to a constant.
+fn light_at(n: vec3<f32>, p: vec3<f32>, base: vec3<f32>, bound: u32) -> vec3<f32> {
     let l = normalize(-frame.light_direction.xyz);
     let v = normalize(frame.eye_in_world.xyz - p);
     let h = normalize(l + v);
@@ -60,7 +66,8 @@ fn light_at(n: vec3<f32>, p: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
     let ambient = frame.light_color.a;
     var rgb = base * (ambient + (1.0 - ambient) * diffuse) * frame.light_color.rgb
         + object.specular.x * spec * frame.light_color.rgb;
-    for (var i = 0u; i < min(frame.point_count.x, 4u); i = i + 1u) {
+    for (var i = 0u; i < bound; i = i + 1u) {
+        let on = select(0.0, 1.0, i < frame.point_count.x);
         let d = frame.point_position[i].xyz - p;
         let dist2 = max(dot(d, d), 1e-4);
         let lp = d * inverseSqrt(dist2);
@@ -72,7 +79,7 @@ fn light_at(n: vec3<f32>, p: vec3<f32>, base: vec3<f32>) -> vec3<f32> {
         let ndl = max(dot(n, lp), 0.0);
         let hp = normalize(lp + v);
         let sp = select(0.0, pow(max(dot(n, hp), 0.0), object.specular.y), ndl > 0.0);
-        rgb = rgb + (base * ndl + object.specular.x * sp) * frame.point_color[i].rgb * att;
+        rgb = rgb + (base * ndl + object.specular.x * sp) * frame.point_color[i].rgb * (att * on);
     }
     return rgb;
 }
@@ -86,8 +93,9 @@ fn lit_vertex(position: vec3<f32>, normal: vec3<f32>, uv: vec2<f32>) -> VertexOu
     out.world_normal = (object.normal_from_object * vec4<f32>(normal, 0.0)).xyz;
     out.uv = uv;
     out.gouraud = vec3<f32>(0.0);
-    if frame.point_count.y == 1u {
-        out.gouraud = light_at(normalize(out.world_normal), out.world_position, object.base_color.rgb);
+    if GOURAUD {
+        let n = normalize(out.world_normal);
+        out.gouraud = light_at(n, out.world_position, object.base_color.rgb, 4u);
     }
     return out;
 }
@@ -111,7 +119,8 @@ fn fs_main(in: VertexOut) -> @location(0) vec4<f32> {
         rgb = in.gouraud * texel.rgb;
     } else {
         let n = select(smooth_n, face_n, model == 2u);
-        rgb = light_at(n, in.world_position, object.base_color.rgb * texel.rgb);
+        let base = object.base_color.rgb * texel.rgb;
+        rgb = light_at(n, in.world_position, base, min(frame.point_count.x, 4u));
     }
     return encode_output(vec4<f32>(rgb, object.base_color.a * texel.a));
 }

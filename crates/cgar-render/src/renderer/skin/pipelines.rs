@@ -7,7 +7,8 @@ use super::*;
 pub(in crate::renderer) struct SkinPipelines {
     pub(in crate::renderer) layout: wgpu::BindGroupLayout,
     pub(in crate::renderer) module: wgpu::ShaderModule,
-    pub(in crate::renderer) lit: wgpu::RenderPipeline,
+    /// By `usize::from(gouraud)`, as the renderer's own.
+    pub(in crate::renderer) lit: [wgpu::RenderPipeline; 2],
 }
 
 impl Renderer {
@@ -73,17 +74,15 @@ impl Renderer {
             ],
             immediate_size: 0,
         });
-        let lit = build_pipeline(
-            device,
-            PipelineSpec::lit(
-                "cgar lit skinned",
-                &pipeline_layout,
-                &module,
-                "vs_skinned",
-                &[Some(lit_vertex_layout()), Some(influence_layout())],
-            ),
-            (self.samples, self.format),
+        let buffers = [Some(lit_vertex_layout()), Some(influence_layout())];
+        let spec = PipelineSpec::lit(
+            "cgar lit skinned",
+            &pipeline_layout,
+            &module,
+            "vs_skinned",
+            &buffers,
         );
+        let lit = lit_pipelines(device, spec, (self.samples, self.format));
         let _ = self.skin.set(SkinPipelines {
             layout,
             module,
