@@ -472,7 +472,7 @@ impl Renderer {
                 pass.set_bind_group(0, frame_group, &[]);
                 pass.set_bind_group(1, points_group, &[]);
                 pass.set_vertex_buffer(0, slice);
-                pass.draw(0..6, 0..overlay.points.len() as u32);
+                pass.draw(0..3, 0..overlay.points.len() as u32);
             }
         }
         drop(buffers);

@@ -1,6 +1,10 @@
 // Camera-facing billboards with per-particle colour and size (fire, particles) — cgar-render.
-// Each instance is one particle; six vertices make its quad. The quad is expanded in clip space
-// by the projection's scale, so `size` is a world-space diameter at the particle's depth.
+// Each instance is one particle, drawn as one triangle around its disc (the equilateral one
+// whose incircle is the disc): lavapipe rasterises a sprite of a few pixels in whole 4×4
+// blocks, so a quad's two triangles shaded the same blocks twice (20 000 sprites in the app's
+// fire: 72 → 61 ms a frame). The corners are expanded in clip space by the projection's
+// scale, so `size` is a world-space diameter at the particle's depth; uv is the same affine
+// function of the pixel as with a quad, so every pixel inside the disc gets the same colour.
 
 struct Frame {
     clip_from_world: mat4x4<f32>,
@@ -31,9 +35,8 @@ struct VertexOut {
 
 @vertex
 fn vs_main(@builtin(vertex_index) index: u32, p: Instance) -> VertexOut {
-    var corners = array<vec2<f32>, 6>(
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, -1.0), vec2<f32>(1.0, 1.0),
-        vec2<f32>(-1.0, -1.0), vec2<f32>(1.0, 1.0), vec2<f32>(-1.0, 1.0),
+    var corners = array<vec2<f32>, 3>(
+        vec2<f32>(-1.7320508, -1.0), vec2<f32>(1.7320508, -1.0), vec2<f32>(0.0, 2.0),
     );
     let corner = corners[index];
     var out: VertexOut;
