@@ -225,6 +225,99 @@ mod tests {
     }
 
     #[test]
+    fn bones_are_kept_in_order_with_their_lengths_and_indices() {
+        // anchored off the origin, a 3-4-12 bone (length 13 by hand) under a bone of length 2
+        // whose rest rotation is given unnormalised (2·q: the same rotation)
+        let mut s = Skeleton::new(Mat4::from_translation(Vec3::new(1.0, 2.0, 3.0)));
+        let quarter_z = Quat::from_rotation_z(std::f32::consts::FRAC_PI_2);
+        let first = Bone {
+            name: "upper".into(),
+            parent: None,
+            offset: Vec3::new(2.0, 0.0, 0.0),
+            rest_rotation: quarter_z * 2.0,
+            axes: vec![Vec3::new(0.0, 0.0, 5.0), Vec3::X, Vec3::Y],
+        };
+        assert_eq!(s.add_bone(first).unwrap(), 0, "three axes are allowed");
+        let second = Bone {
+            name: "lower".into(),
+            parent: Some(0),
+            offset: Vec3::new(3.0, 4.0, 12.0),
+            rest_rotation: Quat::IDENTITY,
+            axes: vec![Vec3::Z],
+        };
+        assert_eq!(s.add_bone(second).unwrap(), 1);
+        let names: Vec<&str> = s.bones().iter().map(|b| b.name.as_str()).collect();
+        assert_eq!(names, ["upper", "lower"]);
+        assert!((s.bones()[1].length() - 13.0).abs() < 1e-6);
+        assert!((s.bones()[0].length() - 2.0).abs() < 1e-6);
+        // the axis was normalised: a turn of 90° about z₁ = (0, 0, 5)/5, the others 0
+        assert_eq!(s.bones()[0].axes[0], Vec3::Z);
+        assert_eq!(s.dof(), 4);
+        // rest pose by hand: the first bone turned 90° about z runs from the anchor (1, 2, 3)
+        // along +y to (1, 4, 3); the second, in that frame, adds R_z(90°)·(3, 4, 12) = (−4, 3, 12)
+        let joints = s.joint_positions(&s.rest_pose()).unwrap();
+        let close = |a: Vec3, b: Vec3| (a - b).length() < 1e-5;
+        assert!(close(joints[0].0, Vec3::new(1.0, 2.0, 3.0)), "{joints:?}");
+        assert!(close(joints[0].1, Vec3::new(1.0, 4.0, 3.0)), "{joints:?}");
+        assert!(close(joints[1].0, Vec3::new(1.0, 4.0, 3.0)), "{joints:?}");
+        assert!(close(joints[1].1, Vec3::new(-3.0, 7.0, 15.0)), "{joints:?}");
+        // a parent equal to the bone count is refused, one just added is accepted
+        let child = |parent| Bone {
+            name: "c".into(),
+            parent: Some(parent),
+            offset: Vec3::X,
+            rest_rotation: Quat::IDENTITY,
+            axes: vec![],
+        };
+        assert!(s.add_bone(child(2)).is_err());
+        assert_eq!(s.add_bone(child(1)).unwrap(), 2);
+    }
+
+    #[test]
+    fn a_non_finite_offset_or_rest_rotation_alone_is_refused() {
+        let bone = Bone {
+            name: "b".into(),
+            parent: None,
+            offset: Vec3::X,
+            rest_rotation: Quat::IDENTITY,
+            axes: vec![],
+        };
+        let mut s = Skeleton::new(Mat4::IDENTITY);
+        let bad_offset = Bone {
+            offset: Vec3::new(f32::NAN, 0.0, 0.0),
+            ..bone.clone()
+        };
+        assert!(s.add_bone(bad_offset).is_err());
+        let bad_rotation = Bone {
+            rest_rotation: Quat::from_xyzw(0.0, 0.0, f32::INFINITY, 1.0),
+            ..bone
+        };
+        assert!(s.add_bone(bad_rotation).is_err());
+        assert!(s.bones().is_empty());
+    }
+
+    #[test]
+    fn a_pose_of_the_wrong_length_or_not_finite_is_refused() {
+        let s = Skeleton::chain(&[(1.0, Vec3::Z), (1.0, Vec3::Z)]).unwrap();
+        let short = Pose {
+            rotations: vec![Quat::IDENTITY],
+        };
+        assert!(matches!(
+            s.bone_frames(&short),
+            Err(SimError::DimensionMismatch {
+                expected: 2,
+                found: 1,
+                ..
+            })
+        ));
+        let nan = Pose {
+            rotations: vec![Quat::IDENTITY, Quat::from_xyzw(f32::NAN, 0.0, 0.0, 1.0)],
+        };
+        assert!(s.joint_positions(&nan).is_err());
+        assert!(s.end_effector(&nan).is_err());
+    }
+
+    #[test]
     fn bad_skeletons() {
         let mut s = Skeleton::new(Mat4::IDENTITY);
         let bone = Bone {
