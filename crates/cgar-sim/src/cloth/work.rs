@@ -107,3 +107,43 @@ impl<S: Real> ImplicitWork<S> {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn threads_from_a_64_by_64_grid_on_unless_told_otherwise() {
+        let mut w = Work::<f64>::new(4);
+        // the documented threshold, 64 × 64 = 4096 particles
+        assert!(!w.parallel(4095));
+        assert_eq!(w.parallel(4096), cfg!(feature = "parallel"));
+        assert_eq!(w.parallel(10_000), cfg!(feature = "parallel"));
+        w.sequential = true;
+        assert!(!w.parallel(4096));
+        assert!(!w.parallel(10_000));
+    }
+
+    #[test]
+    fn the_implicit_buffers_follow_the_particle_count() {
+        let mut w = ImplicitWork::<f32>::default();
+        let lengths = |w: &ImplicitWork<f32>| {
+            let mut l: Vec<usize> = [&w.rhs, &w.dv, &w.r, &w.z, &w.p, &w.ap, &w.diag]
+                .iter()
+                .flat_map(|v| v.iter().map(Vec::len))
+                .collect();
+            l.extend(w.blocks.iter().flat_map(|b| b.iter().map(Vec::len)));
+            l
+        };
+        w.ensure(5);
+        assert_eq!(w.blocks.len(), 6);
+        assert_eq!(lengths(&w), vec![5; 7 * 3 + 6 * 5]);
+        // the same count keeps what the buffers hold; another count makes them anew
+        w.dv[0][2] = 1.5;
+        w.ensure(5);
+        assert_eq!(w.dv[0][2], 1.5);
+        w.ensure(7);
+        assert_eq!(lengths(&w), vec![7; 7 * 3 + 6 * 5]);
+        assert!(w.dv[0].iter().all(|&x| x == 0.0));
+    }
+}
