@@ -50,7 +50,7 @@ fn target(gpu: &Gpu, format: wgpu::TextureFormat) -> wgpu::TextureView {
 /// Every lit draw the renderer has — each shading model, four point lights, a skinned mesh
 /// posed anew every frame by linear blending and by dual quaternions, through each joint
 /// palette the device offers — 300 frames after a warm-up: the process may grow by less than
-/// 12 MB. With the uniform branches back in the vertex shaders it grew by ~100 MB here.
+/// 12 MB. With the Gouraud switch back as a uniform branch it grew by 290 MB here.
 #[test]
 fn three_hundred_lit_frames_hold_memory_steady() {
     let Some(gpu) = gpu_or_skip("three_hundred_lit_frames_hold_memory_steady") else {
