@@ -653,3 +653,35 @@ fn the_difference_quotient_is_the_gradient() {
     assert!(difference_quotient(&chain, DVec3::NAN, &start, 1e-7).is_err());
     assert!(difference_quotient(&chain, target, &start[..2], 1e-7).is_err());
 }
+
+/// A target on a joint's own axis (here (0, 0, 0.5), on the base joint's z axis): no turn of
+/// that joint moves the end point towards it, so CCD leaves it; the elbow folds the chain as
+/// close as the plane allows — the end at 1 − 0.8 = 0.2 from the axis, √(0.2² + 0.5²) from
+/// the target — and nothing turns NaN: a NaN end point inside the sweep would never meet
+/// the stopping rule and run the sweeps to the limit.
+#[test]
+fn ccd_leaves_a_joint_whose_axis_passes_through_the_target() {
+    let chain = planar_two_bone();
+    let target = DVec3::new(0.0, 0.0, 0.5);
+    let start = [0.3, 0.1];
+    let r = ccd(&chain, target, &start, &ccd_p(IkStop::default())).unwrap();
+    assert!(r.end.is_finite(), "{:?}", r.end);
+    let limit = IkStop::default().max_iterations;
+    assert!(
+        r.iterations < limit / 2,
+        "{} sweeps of {limit}",
+        r.iterations
+    );
+    assert!((angles(&r)[0] - 0.3).abs() < 1e-12, "{:?}", angles(&r));
+    let folded = (0.2f64 * 0.2 + 0.5 * 0.5).sqrt();
+    assert!(
+        (r.residual - folded).abs() < 1e-6,
+        "{} vs {folded}",
+        r.residual
+    );
+    assert!(
+        (r.end.truncate().length() - 0.2).abs() < 1e-6,
+        "{:?}",
+        r.end
+    );
+}
