@@ -685,3 +685,42 @@ fn ccd_leaves_a_joint_whose_axis_passes_through_the_target() {
         r.end
     );
 }
+
+/// Anderson's mix waits while the sweeps turn a joint by the full cap: a target behind the
+/// straight planar chain with a cap of 0.1 rad takes many capped sweeps, and through them
+/// the accelerated solve is the plain one, bit for bit.
+#[test]
+fn ccd_mixes_no_sweeps_while_they_are_capped() {
+    let chain = planar_two_bone();
+    let target = DVec3::new(-1.2, 0.3, 0.0);
+    let solve = |acceleration, sweeps| {
+        let cp = CcdParams {
+            max_turn: 0.1,
+            acceleration,
+            stop: IkStop {
+                max_iterations: sweeps,
+                ..IkStop::default()
+            },
+        };
+        angles(&ccd(&chain, target, &[0.0, 0.0], &cp).unwrap()).to_vec()
+    };
+    let mut before = vec![0.0, 0.0];
+    let mut capped_sweeps = 0;
+    for sweeps in 1..=12 {
+        let plain = solve(Acceleration::Plain, sweeps);
+        let capped = plain
+            .iter()
+            .zip(&before)
+            .any(|(a, b)| (a - b).abs() > 0.1 - 1e-12);
+        if !capped {
+            break;
+        }
+        capped_sweeps += 1;
+        let mixed = solve(Acceleration::Anderson, sweeps + 1);
+        let plain_next = solve(Acceleration::Plain, sweeps + 1);
+        let bits = |v: &[f64]| v.iter().map(|a| a.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&mixed), bits(&plain_next), "after sweep {sweeps}");
+        before = plain;
+    }
+    assert!(capped_sweeps >= 5, "only {capped_sweeps} capped sweeps");
+}
