@@ -724,3 +724,30 @@ fn ccd_mixes_no_sweeps_while_they_are_capped() {
     }
     assert!(capped_sweeps >= 5, "only {capped_sweeps} capped sweeps");
 }
+
+/// One plain sweep of the planar two-bone chain by hand, in the plane with atan2: the elbow
+/// at (1, 0) turns towards the target (−0.5, 1) by atan2(1, −1.5) = 2.55 rad, capped at 2;
+/// the end it carries to (1, 0) + 0.8·(cos 2, sin 2) is what the base then turns, uncapped,
+/// onto the target's direction: atan2(1, −0.5) − atan2(end).
+#[test]
+fn one_capped_ccd_sweep_by_hand() {
+    let chain = planar_two_bone();
+    let target = DVec3::new(-0.5, 1.0, 0.0);
+    let cp = CcdParams {
+        max_turn: 2.0,
+        acceleration: Acceleration::Plain,
+        stop: IkStop {
+            max_iterations: 1,
+            ..IkStop::default()
+        },
+    };
+    let r = ccd(&chain, target, &[0.0, 0.0], &cp).unwrap();
+    let elbow = 1.0f64.atan2(-0.5 - 1.0).min(2.0);
+    assert!((elbow - 2.0).abs() < 1e-15, "the elbow's turn is capped");
+    let (ex, ey) = (1.0 + 0.8 * elbow.cos(), 0.8 * elbow.sin());
+    let base = 1.0f64.atan2(-0.5) - ey.atan2(ex);
+    assert!(base.abs() < 2.0, "the base's turn is not");
+    let got = angles(&r);
+    assert!((got[1] - elbow).abs() < 1e-12, "{got:?}");
+    assert!((got[0] - base).abs() < 1e-12, "{got:?} vs {base}");
+}
