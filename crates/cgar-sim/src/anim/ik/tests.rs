@@ -751,3 +751,36 @@ fn one_capped_ccd_sweep_by_hand() {
     assert!((got[1] - elbow).abs() < 1e-12, "{got:?}");
     assert!((got[0] - base).abs() < 1e-12, "{got:?} vs {base}");
 }
+
+/// DLS counts its iterations exactly: an unreachable target (3 m from a 1.8 m chain) takes
+/// every one allowed and no more, and a target the start already reaches exactly, even with a
+/// tolerance of 0, none.
+#[test]
+fn dls_iterates_up_to_the_limit_and_not_at_all_when_there() {
+    let chain = planar_two_bone();
+    for limit in [1, 3] {
+        let stop = IkStop {
+            max_iterations: limit,
+            ..IkStop::default()
+        };
+        let far = damped_least_squares(
+            &chain,
+            DVec3::new(0.0, 3.0, 0.0),
+            &[0.1, 0.2],
+            &dls_p(0.05, stop),
+        );
+        assert_eq!(far.unwrap().iterations, limit);
+    }
+    let exact = IkStop {
+        tolerance: 0.0,
+        ..IkStop::default()
+    };
+    let r = damped_least_squares(
+        &chain,
+        DVec3::new(1.8, 0.0, 0.0),
+        &[0.0, 0.0],
+        &dls_p(0.05, exact),
+    )
+    .unwrap();
+    assert_eq!((r.iterations, r.residual), (0, 0.0));
+}
