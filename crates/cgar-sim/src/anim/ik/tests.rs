@@ -784,3 +784,97 @@ fn dls_iterates_up_to_the_limit_and_not_at_all_when_there() {
     .unwrap();
     assert_eq!((r.iterations, r.residual), (0, 0.0));
 }
+
+/// One DLS step of the planar two-bone chain by hand. In the plane the Jacobian's columns
+/// are z × (f − pₖ), and Jᵀ(JJᵀ + λ²I)⁻¹ r = (JᵀJ + λ²I)⁻¹ Jᵀ r (push-through): a 2×2 solve
+/// by Cramer's rule instead of the solver's 3×3 inverse.
+#[test]
+fn one_dls_step_by_hand() {
+    let chain = planar_two_bone();
+    let (a0, a1, lambda) = (0.3f64, 0.4f64, 0.05f64);
+    // a small move from where the start reaches, so the linear step improves
+    let target = chain.forward(&[a0, a1]).unwrap().end() + DVec3::new(-0.05, 0.08, 0.0);
+    let stop = IkStop {
+        max_iterations: 1,
+        ..IkStop::default()
+    };
+    let r = damped_least_squares(&chain, target, &[a0, a1], &dls_p(lambda, stop)).unwrap();
+    let p1 = (a0.cos(), a0.sin());
+    let f = (p1.0 + 0.8 * (a0 + a1).cos(), p1.1 + 0.8 * (a0 + a1).sin());
+    let cols = [(-f.1, f.0), (-(f.1 - p1.1), f.0 - p1.0)];
+    let res = (target.x - f.0, target.y - f.1);
+    let dot = |u: (f64, f64), v: (f64, f64)| u.0 * v.0 + u.1 * v.1;
+    let l2 = lambda * lambda;
+    let (m00, m01, m11) = (
+        dot(cols[0], cols[0]) + l2,
+        dot(cols[0], cols[1]),
+        dot(cols[1], cols[1]) + l2,
+    );
+    let (b0, b1) = (dot(cols[0], res), dot(cols[1], res));
+    let det = m00 * m11 - m01 * m01;
+    let step = ((b0 * m11 - m01 * b1) / det, (m00 * b1 - m01 * b0) / det);
+    let before = dot(res, res).sqrt();
+    assert!(
+        r.residual < before,
+        "the step improves: {} vs {before}",
+        r.residual
+    );
+    let got = angles(&r);
+    assert!(
+        (got[0] - (a0 + step.0)).abs() < 1e-12,
+        "{got:?} vs {step:?}"
+    );
+    assert!(
+        (got[1] - (a1 + step.1)).abs() < 1e-12,
+        "{got:?} vs {step:?}"
+    );
+}
+
+/// DLS's stall rule: it stops after an improving step that gained less than `stall` (m²).
+/// With `stall` just above what the first step gains it stops there; just below, it goes on.
+#[test]
+fn dls_stops_when_a_step_gains_less_than_stall() {
+    let chain = planar_two_bone();
+    let start = [0.3, 0.4];
+    // far enough that the first step leaves a good part of the error: e₁ > e₀ / 100
+    let target = chain.forward(&start).unwrap().end() + DVec3::new(-0.3, 0.35, 0.0);
+    let run = |max_iterations, stall| {
+        let stop = IkStop {
+            max_iterations,
+            stall,
+            ..IkStop::default()
+        };
+        damped_least_squares(&chain, target, &start, &dls_p(0.05, stop)).unwrap()
+    };
+    let e0 = (target - chain.forward(&start).unwrap().end()).length_squared();
+    let e1 = run(1, 0.0).residual.powi(2);
+    let gain = e0 - e1;
+    assert!(gain > 0.0 && e1 > e0 / 100.0, "e0 {e0}, e1 {e1}");
+    assert_eq!(run(100, gain * 1.01).iterations, 1);
+    assert!(run(100, gain * 0.99).iterations >= 2);
+}
+
+/// Where no step improves (a target 3 m from a 1.8 m chain), DLS raises λ fourfold after each
+/// failed step and gives up beyond 10⁶: from the stretched chain's λ that is a few dozen
+/// iterations, far below the limit, even with the stall rule off.
+#[test]
+fn dls_gives_up_where_no_step_improves() {
+    let chain = planar_two_bone();
+    let stop = IkStop {
+        stall: 0.0,
+        ..IkStop::default()
+    };
+    let r = damped_least_squares(
+        &chain,
+        DVec3::new(0.0, 3.0, 0.0),
+        &[0.1, 0.2],
+        &dls_p(0.05, stop),
+    )
+    .unwrap();
+    assert!(
+        (r.residual - 1.2).abs() < 1e-6,
+        "stretched towards it: {}",
+        r.residual
+    );
+    assert!(r.iterations < 200, "{} iterations", r.iterations);
+}
