@@ -3,7 +3,7 @@
 //! tests when there is no camera and no video (the GPU's synthetic frames are
 //! `cgar-render`'s `ar` module; these need no GPU and no readback).
 
-use cgar_math::glam::{DMat3, DVec2, DVec3};
+use cgar_math::glam::{DMat3, DVec3};
 use cgar_math::tracking::{MarkerBoard, MarkerBoardParams, MarkerDictionary, Pinhole, Pose};
 
 use crate::FrameSource;
@@ -143,35 +143,101 @@ impl SyntheticCamera {
         &self.params
     }
 
-    fn render(&mut self, pose: &Pose) {
-        let p = &self.params;
-        let k = p.intrinsics;
-        let (w, h) = (p.width as usize, p.height as usize);
-        // pixel → marker plane: invert K [r1 r2 t]
-        let hm = k.matrix()
+    /// The marker-plane homography's inverse for `pose`: image pixel (x, y, 1) → plane point
+    /// (homogeneous), inverting K [r1 r2 t].
+    fn plane_from_pixel(&self, pose: &Pose) -> DMat3 {
+        let hm = self.params.intrinsics.matrix()
             * DMat3::from_cols(pose.rotation.x_axis, pose.rotation.y_axis, pose.translation);
-        let inv = hm.inverse();
+        hm.inverse()
+    }
+
+    /// The printed plane's grey at homogeneous plane point `q` (210 on a white cell, 20 on a
+    /// black one), or `None` off it (the table, or behind the camera).
+    fn printed_at(&self, q: DVec3) -> Option<f64> {
         let (cells_w, cells_h) = (self.cells_w as f64, self.cells_h as f64);
-        let cell = self.cell;
-        let (half_w, half_h) = (0.5 * cell * cells_w, 0.5 * cell * cells_h);
+        let (m_x, m_y) = (q.x / q.z, q.y / q.z);
+        // plane coordinates: (−half_w, half_h) is the top-left of the quiet zone
+        let u = (m_x + 0.5 * self.cell * cells_w) / self.cell;
+        let v = (0.5 * self.cell * cells_h - m_y) / self.cell;
+        let on = q.z > 0.0 && u >= 0.0 && v >= 0.0 && u < cells_w && v < cells_h;
+        on.then(|| {
+            let c = self.cells[v as usize * self.cells_w as usize + u as usize];
+            if c > 127 { 210.0 } else { 20.0 }
+        })
+    }
+
+    /// The table's grey at homogeneous plane point `q`: soft wood-like stripes in the plane,
+    /// 90 ± 40 with a period of 2π/37 m ≈ 17 cm across. In f32: glibc's f64 sine took twice
+    /// as long, and the grey moves by under 10⁻⁴ levels.
+    fn table_at(q: DVec3) -> f64 {
+        let (m_x, m_y) = ((q.x / q.z) as f32, (q.y / q.z) as f32);
+        let s = (m_x * 37.0 + (m_y * 5.0).sin()).sin() * 0.5 + 0.5;
+        f64::from(90.0 + 40.0 * s)
+    }
+
+    /// The image box (x0, y0, x1, y1), pixels, that holds every pixel of which a sample can
+    /// fall on the printed plane, or `None` when the plane reaches behind the camera (then
+    /// every pixel is tested).
+    fn printed_box(&self, pose: &Pose) -> Option<(f64, f64, f64, f64)> {
+        let (half_w, half_h) = (
+            0.5 * self.cell * self.cells_w as f64,
+            0.5 * self.cell * self.cells_h as f64,
+        );
+        let mut b = (
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        );
+        for (x, y) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+            let p = pose.transform_point(DVec3::new(x * half_w, y * half_h, 0.0));
+            let px = self.params.intrinsics.project(p).ok()?;
+            b = (b.0.min(px.x), b.1.min(px.y), b.2.max(px.x), b.3.max(px.y));
+        }
+        // a sample lies ¼ px from its pixel's centre; one pixel of margin besides
+        Some((b.0 - 1.0, b.1 - 1.0, b.2 + 1.0, b.3 + 1.0))
+    }
+
+    /// Each pixel is the mean of four samples at (±¼, ±¼) px (2×2 supersampling, for the
+    /// marker's edges), except a pixel whose four samples all miss the printed plane: the
+    /// stripes change by under 10⁻³ grey levels across a pixel at the sway's distances, so
+    /// one sample at its centre gives the same byte almost everywhere (the tests bound it)
+    /// at a quarter of the sines (most of this camera's cost). Pixels outside the printed
+    /// plane's image box are not tested against it at all.
+    fn render(&mut self, pose: &Pose) {
+        let (w, h) = (self.params.width as usize, self.params.height as usize);
+        let inv = self.plane_from_pixel(pose);
+        let (step_x, step_y) = (0.25 * inv.x_axis, 0.25 * inv.y_axis);
+        let printed_box = self.printed_box(pose);
         for y in 0..h {
             for x in 0..w {
-                let mut sum = 0.0;
-                for (dx, dy) in [(-0.25, -0.25), (0.25, -0.25), (-0.25, 0.25), (0.25, 0.25)] {
-                    let q = inv * DVec3::new(x as f64 + dx, y as f64 + dy, 1.0);
-                    let m = DVec2::new(q.x / q.z, q.y / q.z);
-                    // plane coordinates: (−half_w, half_h) is the top-left of the quiet zone
-                    let (u, v) = ((m.x + half_w) / cell, (half_h - m.y) / cell);
-                    sum += if q.z > 0.0 && u >= 0.0 && v >= 0.0 && u < cells_w && v < cells_h {
-                        let c = self.cells[v as usize * self.cells_w as usize + u as usize];
-                        if c > 127 { 210.0 } else { 20.0 }
-                    } else {
-                        // the table: soft wood-like stripes in the plane
-                        let s = (m.x * 37.0 + (m.y * 5.0).sin()).sin() * 0.5 + 0.5;
-                        90.0 + 40.0 * s
-                    };
-                }
-                self.buffer[y * w + x] = (sum / 4.0).round() as u8;
+                let (xf, yf) = (x as f64, y as f64);
+                let centre = inv * DVec3::new(xf, yf, 1.0);
+                let near_print = printed_box
+                    .is_none_or(|(x0, y0, x1, y1)| xf >= x0 && xf <= x1 && yf >= y0 && yf <= y1);
+                let samples = [
+                    centre - step_x - step_y,
+                    centre + step_x - step_y,
+                    centre - step_x + step_y,
+                    centre + step_x + step_y,
+                ];
+                let printed = if near_print {
+                    samples.map(|q| self.printed_at(q))
+                } else {
+                    [None; 4]
+                };
+                let grey = if printed.iter().all(Option::is_none) {
+                    Self::table_at(centre)
+                } else {
+                    let sum: f64 = printed
+                        .iter()
+                        .zip(samples)
+                        .map(|(p, q)| p.unwrap_or_else(|| Self::table_at(q)))
+                        .sum();
+                    sum / 4.0
+                };
+                // grey ≥ 20: adding ½ and truncating rounds it (libm's round is a call)
+                self.buffer[y * w + x] = (grey + 0.5) as u8;
             }
         }
     }
@@ -198,6 +264,7 @@ impl FrameSource for SyntheticCamera {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use cgar_math::glam::DVec2;
     use cgar_math::tracking::{DetectorParams, GrayImage, detect_markers, solve_square_marker};
 
     /// The detector finds the marker in every synthetic frame, and the pose solved from its
@@ -264,6 +331,67 @@ mod tests {
                     // 2×2 supersampling of 3 cm markers at 0.45 m (≈ 50 px): a few tenths
                     assert!((*c - want).length() < 0.5, "id {}: {c} vs {want}", d.id);
                 }
+            }
+        }
+    }
+
+    /// The picture by brute force: every pixel the mean of its four samples, each sample
+    /// mapped through K [r1 r2 t]⁻¹ on its own and looked up in the marker's own rendering.
+    fn brute_force(cam: &SyntheticCamera, pose: &Pose) -> Vec<u8> {
+        let p = &cam.params;
+        let hm = p.intrinsics.matrix()
+            * DMat3::from_cols(pose.rotation.x_axis, pose.rotation.y_axis, pose.translation);
+        let inv = hm.inverse();
+        let (n_w, n_h) = (cam.cells_w as f64, cam.cells_h as f64);
+        let mut out = Vec::new();
+        for y in 0..p.height {
+            for x in 0..p.width {
+                let mut sum = 0.0;
+                for (dx, dy) in [(-0.25, -0.25), (0.25, -0.25), (-0.25, 0.25), (0.25, 0.25)] {
+                    let q = inv * DVec3::new(x as f64 + dx, y as f64 + dy, 1.0);
+                    let m = DVec2::new(q.x / q.z, q.y / q.z);
+                    let u = m.x / cam.cell + 0.5 * n_w;
+                    let v = 0.5 * n_h - m.y / cam.cell;
+                    sum += if q.z > 0.0 && (0.0..n_w).contains(&u) && (0.0..n_h).contains(&v) {
+                        let c = cam.cells[v as usize * cam.cells_w as usize + u as usize];
+                        if c > 127 { 210.0 } else { 20.0 }
+                    } else {
+                        90.0 + 20.0 * ((m.x * 37.0 + (m.y * 5.0).sin()).sin() + 1.0)
+                    };
+                }
+                out.push((sum / 4.0).round() as u8);
+            }
+        }
+        out
+    }
+
+    /// The frames against the brute-force picture: no byte off by more than one level, and
+    /// under 0.1 % of them off at all (28–71 of 307 200 here: the table's one centre sample
+    /// against four).
+    #[test]
+    fn synthetic_frames_match_the_brute_force_picture() {
+        for board in [None, Some(MarkerBoardParams::default())] {
+            let params = SyntheticParams {
+                board,
+                ..SyntheticParams::default()
+            };
+            let mut cam = SyntheticCamera::new(params).unwrap();
+            for index in 0..90 {
+                let f = cam.next_frame().unwrap().unwrap();
+                if index % 30 != 0 {
+                    continue;
+                }
+                let got = f.data.to_vec();
+                let want = brute_force(&cam, &cam.truth());
+                let worst = got.iter().zip(&want).map(|(a, b)| a.abs_diff(*b)).max();
+                let off = got.iter().zip(&want).filter(|(a, b)| a != b).count();
+                assert_eq!(worst, Some(if off == 0 { 0 } else { 1 }), "frame {index}");
+                assert!(off * 1000 < got.len(), "frame {index}: {off} bytes differ");
+                // the picture holds the marker's black, its white and the table
+                for level in [20, 210] {
+                    assert!(got.contains(&level), "frame {index}: no {level}");
+                }
+                assert!(got.iter().any(|&g| (90..=130).contains(&g) && g != 110));
             }
         }
     }
