@@ -40,11 +40,18 @@ pub const LIT_SKINNED_UNIFORM: &str = concat!(
     include_str!("shaders/skin_uniform.wgsl")
 );
 
+/// A camera image behind the scene ([`crate::renderer::Backdrop`]).
+pub const BACKDROP: &str = concat!(
+    include_str!("shaders/encode.wgsl"),
+    include_str!("shaders/backdrop.wgsl")
+);
+
 /// A texture copied 1:1 into part of a render target ([`crate::blit::TextureBlit`]).
 pub const BLIT: &str = include_str!("shaders/blit.wgsl");
 
 /// Every shader of the crate, by file name.
 pub const ALL: &[(&str, &str)] = &[
+    ("backdrop.wgsl", BACKDROP),
     ("blit.wgsl", BLIT),
     ("encode.wgsl", ENCODE),
     ("lit.wgsl", LIT),

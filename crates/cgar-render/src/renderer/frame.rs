@@ -54,6 +54,10 @@ pub struct Frame<'a> {
     pub overlay: Overlay<'a>,
     /// Where the lighting is evaluated. Default [`ShadingModel::PerPixel`].
     pub shading: ShadingModel,
+    /// A camera image drawn over the whole target before the meshes, in place of the
+    /// background (which still fills a target the backdrop leaves, such as a failed draw).
+    /// Default none.
+    pub backdrop: Option<&'a Backdrop>,
 }
 
 impl<'a> Frame<'a> {
@@ -66,7 +70,14 @@ impl<'a> Frame<'a> {
             items: &[],
             overlay: Overlay::default(),
             shading: ShadingModel::PerPixel,
+            backdrop: None,
         }
+    }
+
+    /// The frame drawn over this camera image.
+    pub fn with_backdrop(mut self, backdrop: &'a Backdrop) -> Self {
+        self.backdrop = Some(backdrop);
+        self
     }
 
     /// The frame shaded per pixel, per vertex or per face.
@@ -245,7 +256,12 @@ impl Renderer {
             items,
             overlay,
             shading,
+            backdrop,
         } = *frame;
+        let backdrop = match backdrop {
+            Some(b) => Some((self.backdrop_pipeline(b)?, b)),
+            None => None,
+        };
         let eye = camera.eye_in_world();
         if lights.points.len() > MAX_POINT_LIGHTS {
             return Err(RenderError::TooManyLights {
@@ -442,6 +458,9 @@ impl Renderer {
                 occlusion_query_set: None,
                 multiview_mask: None,
             });
+            if let Some((pipeline, b)) = backdrop {
+                Self::draw_backdrop(&mut pass, pipeline, b);
+            }
             for ((item, group), skin) in items.iter().zip(&object_groups).zip(&skin_draws) {
                 match skin {
                     Some((pipeline, palette, influences)) => {

@@ -19,7 +19,8 @@ fn floats(h: &mut DefaultHasher, v: &[f32]) {
 
 impl Frame<'_> {
     /// A hash of everything this frame draws — the pipeline (matrices and size), the lights,
-    /// the background, each mesh's contents, placement, material and texture, the overlay —
+    /// the background, the backdrop (by its writes), each mesh's contents, placement,
+    /// material and texture, the overlay —
     /// equal for two frames exactly when they draw the same picture (up to hash collisions;
     /// floats by their bits, so −0 and 0 differ and a NaN equals itself). `None` when the
     /// overlay has more than [`MAX_KEYED_BILLBOARDS`] billboards.
@@ -31,6 +32,7 @@ impl Frame<'_> {
             items,
             overlay,
             shading,
+            backdrop,
         } = self;
         let Overlay {
             lines,
@@ -76,6 +78,7 @@ impl Frame<'_> {
             floats(&mut h, &[*intensity, *range]);
         }
         floats(&mut h, &background.to_array());
+        backdrop.map(Backdrop::content_key).hash(&mut h);
         items.len().hash(&mut h);
         for DrawItem {
             mesh,

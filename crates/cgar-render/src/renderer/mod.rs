@@ -231,6 +231,8 @@ pub struct Renderer {
     skin_palette: SkinPalette,
     /// The skinned pipelines, made when the first skinned mesh is drawn.
     skin: std::sync::OnceLock<skin::SkinPipelines>,
+    /// The backdrop pipelines, made with the first backdrop.
+    backdrop: std::sync::OnceLock<backdrop::BackdropPipelines>,
 }
 
 type AttachmentCache = Vec<((u32, u32), wgpu::TextureView, Option<wgpu::TextureView>)>;
@@ -613,6 +615,7 @@ impl Renderer {
             objects: std::sync::Mutex::new(Vec::new()),
             skin_palette: SkinPalette::best(gpu),
             skin: std::sync::OnceLock::new(),
+            backdrop: std::sync::OnceLock::new(),
         })
     }
 
@@ -830,6 +833,7 @@ pub(crate) fn read_back(
     start_read_back(gpu, encoder, texture, width, height).wait(gpu)
 }
 
+mod backdrop;
 mod frame;
 mod frame_key;
 mod gpu_mesh;
@@ -837,6 +841,7 @@ mod skin;
 #[cfg(test)]
 mod tests;
 
+pub use backdrop::{Backdrop, BackdropPixels};
 pub use frame::{Frame, Lights};
 pub use frame_key::MAX_KEYED_BILLBOARDS;
 pub use gpu_mesh::GpuMesh;
