@@ -1373,6 +1373,36 @@ mod tests {
         assert_cube_at(&img, scene, &cam.truth());
     }
 
+    /// A paused live AR view is not drawn again (its backdrop is not rewritten, so the frame's
+    /// content key stays); playing, every frame is a new camera image and is drawn.
+    #[test]
+    fn a_paused_live_ar_view_is_not_drawn_again() {
+        if gpu_or_skip("a_paused_live_ar_view_is_not_drawn_again").is_none() {
+            return;
+        }
+        let mut h = harness("live-ar");
+        h.run_steps(4);
+        h.get_by_label("pause").click();
+        h.run_steps(2);
+        let draws = |h: &Harness<'static, CgarApp>| {
+            h.state()
+                .scene_as::<LiveArScene>()
+                .expect("live-ar")
+                .view_draws()
+        };
+        let paused = draws(&h);
+        assert!(paused >= 4, "{paused} draws");
+        h.run_steps(5);
+        assert_eq!(draws(&h), paused, "paused, yet drawn again");
+        h.get_by_label("pause").click();
+        h.run_steps(5);
+        assert!(
+            draws(&h) >= paused + 4,
+            "{} draws playing",
+            draws(&h) - paused
+        );
+    }
+
     /// The same oracle on the file source (`--video FILE.y4m`): frames of the synthetic camera
     /// written to a `.y4m` (grey luma, as a camera's video would be), played back by the
     /// scene, and the cube drawn where the pose of the frame on screen puts it.
@@ -1558,9 +1588,10 @@ mod tests {
     /// The oracle of the two tests above: points of the cube's top face ((0,0,s) and four points
     /// around it at ±0.4s, marker frame), projected by hand through K and the true
     /// camera_from_marker, are the cube's orange on screen; points of the table well beside it
-    /// ((±1.5s, ±1.5s, 0)) are not. Proven by perturbation: with the pose turned 6° about the
-    /// camera's y axis (the picture moved by ~5 cm at 0.45 m) the same sampling no longer finds
-    /// the cube everywhere it should.
+    /// ((±1.5s, ±1.5s, 0)) are not, and show the camera frame's own grey there (within 6
+    /// levels: the backdrop, not a blank view). Proven by perturbation: with the pose turned 6°
+    /// about the camera's y axis (the picture moved by ~5 cm at 0.45 m) the same sampling no
+    /// longer finds the cube everywhere it should.
     fn assert_cube_at(
         img: &image::RgbaImage,
         scene: &LiveArScene,
@@ -1592,6 +1623,19 @@ mod tests {
         }
         for p in &table {
             assert!(!orange(truth, *p), "cube colour on the table at {p}");
+        }
+        // behind the cube, the camera frame itself: the table's grey of the frame on screen
+        // (bilinearly magnified; the stripes change by about a level a pixel)
+        let k = scene.settings.pinhole(640, 480).expect("K");
+        for p in &table {
+            let px = k.project(truth.transform_point(*p)).expect("in front");
+            let (u, v) = (px.x.round() as usize, px.y.round() as usize);
+            let want = scene.gray.data[v * scene.gray.width as usize + u];
+            let got = screen_pixel(img, scene, truth, *p);
+            assert!(
+                want > 60 && got[..3].iter().all(|c| c.abs_diff(want) <= 6),
+                "the frame at {p}: {got:?} on screen, {want} in the frame"
+            );
         }
         let turned = turned_6deg(truth);
         assert!(

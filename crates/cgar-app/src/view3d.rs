@@ -302,6 +302,8 @@ pub struct Frame3d<'a> {
     pub overlay: Overlay<'a>,
     /// Per pixel, Gouraud or flat.
     pub shading: ShadingModel,
+    /// A camera image behind the meshes (see cgar-render's `Backdrop`).
+    pub backdrop: Option<&'a cgar_render::renderer::Backdrop>,
 }
 
 impl<'a> Frame3d<'a> {
@@ -314,6 +316,7 @@ impl<'a> Frame3d<'a> {
             items: self.items,
             overlay: self.overlay,
             shading: self.shading,
+            backdrop: self.backdrop,
         })
     }
 }
@@ -541,6 +544,7 @@ impl Viewport3d {
                 items: content.items,
                 overlay: content.overlay,
                 shading: content.shading,
+                backdrop: None,
             },
         );
         if content.orbit == Orbit::Follow {
@@ -624,6 +628,7 @@ mod tests {
                                 items: &[],
                                 overlay: Overlay::default(),
                                 shading: ShadingModel::PerPixel,
+                                backdrop: None,
                             },
                         );
                         self.drawn = Some(shown.pipeline.is_some());
@@ -697,6 +702,7 @@ mod tests {
                             items: &items,
                             overlay: Overlay::default(),
                             shading: ShadingModel::PerPixel,
+                            backdrop: None,
                         },
                     );
                 });
@@ -778,6 +784,7 @@ mod tests {
                             items: &items,
                             overlay: Overlay::default(),
                             shading: ShadingModel::PerPixel,
+                            backdrop: None,
                         },
                     );
                 });

@@ -680,6 +680,7 @@ impl super::Scene for CameraScene {
                                     ..Default::default()
                                 },
                                 shading: Default::default(),
+                                backdrop: None,
                             },
                         );
                         if shown.response.clicked()

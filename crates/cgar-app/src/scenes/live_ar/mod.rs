@@ -5,8 +5,8 @@
 //! they are; every
 //! marker found is outlined with its id, its pose is solved (IPPE + Levenberg–Marquardt) and
 //! a cube with the marker's axes is drawn over the frame with **V = the tracked pose**.
-//! Nothing is read back: the frame is uploaded as a texture, the virtual layer is drawn on
-//! eframe's device and laid over it.
+//! Nothing is read back: the frame is uploaded as the 3D view's backdrop and the virtual
+//! layer drawn over it on eframe's device, in one pass.
 
 use crate::error::AppError;
 use cgar_math::glam::{DMat4, DVec2, DVec3, Mat4, Vec3, Vec4};
@@ -17,7 +17,9 @@ use cgar_math::tracking::{
 };
 use cgar_render::mesh::Mesh;
 use cgar_render::overlay::{LineVertex, axes_lines};
-use cgar_render::renderer::{DirectionalLight, DrawItem, GpuMesh, Lights, Material, Overlay};
+use cgar_render::renderer::{
+    Backdrop, BackdropPixels, DirectionalLight, DrawItem, GpuMesh, Lights, Material, Overlay,
+};
 /// The camera this build can open: the page's in the browser, nokhwa's with `camera`.
 #[cfg(target_arch = "wasm32")]
 type Camera = cgar_video::BrowserCamera;
@@ -234,7 +236,13 @@ pub struct LiveArScene {
     /// Where the frame was last shown (points): frame pixel (u, v) is at
     /// `min + (u + ½, v + ½) · width / frame width`.
     pub frame_rect: Option<egui::Rect>,
+    /// The egui texture is older than the frame.
     frame_dirty: bool,
+    /// The backdrop is older than the frame.
+    backdrop_dirty: bool,
+    /// The frame on the GPU, the 3D view's backdrop.
+    backdrop: Option<Backdrop>,
+    /// The frame as an egui texture, where there is no GPU.
     texture: Option<egui::TextureHandle>,
     cube: Lazy<GpuMesh>,
     cesium: Lazy<Cesium>,
@@ -279,6 +287,8 @@ impl Default for LiveArScene {
             last_update: None,
             frame_rect: None,
             frame_dirty: false,
+            backdrop_dirty: false,
+            backdrop: None,
             texture: None,
             cube: Lazy::default(),
             cesium: Lazy::default(),
@@ -389,6 +399,7 @@ impl LiveArScene {
             }
         }
         self.frame_dirty = true;
+        self.backdrop_dirty = true;
         self.frames += 1;
         self.time += frame_dt;
         let dict = MarkerDictionary::by_name(self.settings.dictionary)?;
@@ -699,6 +710,12 @@ impl LiveArScene {
         self.tracks.iter().filter(|t| t.last_seen == self.time)
     }
 
+    /// Frames drawn into the 3D view so far (a frame equal to the last is not drawn again).
+    #[cfg(test)]
+    pub(crate) fn view_draws(&self) -> u64 {
+        self.view.draws
+    }
+
     /// V of the primary marker (camera_from_marker) in the lecture's and the GPU's
     /// conventions: the same matrix with the camera axes flipped (x, y for the lecture's camera
     /// looking along +z with y up; y, z for the GPU's looking down −z).
@@ -715,53 +732,34 @@ impl LiveArScene {
             ui.label("no frame yet");
             return;
         }
-        if self.frame_dirty || self.texture.is_none() {
-            let image = egui::ColorImage::from_gray([w as usize, h as usize], &self.gray.data);
-            match &mut self.texture {
-                Some(t) => t.set(image, egui::TextureOptions::LINEAR),
-                None => {
-                    self.texture = Some(ui.ctx().load_texture(
-                        "live-ar frame",
-                        image,
-                        egui::TextureOptions::LINEAR,
-                    ))
-                }
-            }
-            self.frame_dirty = false;
-        }
         let avail = ui.available_size();
         let scale = (avail.x / w as f32).min(avail.y / h as f32).max(0.05);
-        let (rect, _) = ui.allocate_exact_size(
-            egui::vec2(w as f32 * scale, h as f32 * scale),
-            egui::Sense::hover(),
-        );
-        self.frame_rect = Some(rect);
-        let painter = ui.painter_at(rect);
-        let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
-        if let Some(t) = &self.texture {
-            painter.image(t.id(), rect, uv, egui::Color32::WHITE);
-        }
-        // the virtual layer, drawn with V = the primary marker's pose
-        if let (Some(gfx), Some(first)) = (gfx, self.tracks.first()) {
-            match self.virtual_layer(gfx, rect, ui.pixels_per_point(), first.pose) {
-                Ok(id) => {
-                    painter.image(id, rect, uv, egui::Color32::WHITE);
-                }
-                Err(e) => {
-                    painter.text(
-                        rect.left_top(),
-                        egui::Align2::LEFT_TOP,
-                        e,
-                        egui::FontId::proportional(14.0),
-                        egui::Color32::LIGHT_RED,
-                    );
-                }
+        let size = egui::vec2(w as f32 * scale, h as f32 * scale);
+        // no virtual layer (no GPU, or intrinsics it cannot draw with): the frame alone,
+        // the reason written over it
+        let rect = match gfx.map(|gfx| self.draw_layers(ui, gfx, size)) {
+            Some(Ok(rect)) => rect,
+            Some(Err(e)) => {
+                let rect = self.draw_image(ui, size);
+                ui.painter_at(rect).text(
+                    rect.left_top(),
+                    egui::Align2::LEFT_TOP,
+                    e,
+                    egui::FontId::proportional(14.0),
+                    egui::Color32::LIGHT_RED,
+                );
+                rect
             }
-        }
+            None => self.draw_image(ui, size),
+        };
+        self.frame_rect = Some(rect);
+        // whole pixels: the drawn frame may be a fraction of a point smaller than asked
+        let scale = rect.width() / w as f32;
         // outlines and ids; pixel (u, v) has its centre at (u + ½, v + ½) of the image rect
         let to_screen = |p: DVec2| {
             rect.min + egui::vec2((p.x as f32 + 0.5) * scale, (p.y as f32 + 0.5) * scale)
         };
+        let painter = ui.painter_at(rect);
         for t in self.visible() {
             let pts: Vec<egui::Pos2> = t.corners.iter().map(|c| to_screen(*c)).collect();
             painter.add(egui::Shape::closed_line(
@@ -779,21 +777,68 @@ impl LiveArScene {
         }
     }
 
-    fn virtual_layer(
+    /// The frame alone, as an egui texture (without a GPU).
+    fn draw_image(&mut self, ui: &mut egui::Ui, size: egui::Vec2) -> egui::Rect {
+        let (w, h) = (self.gray.width as usize, self.gray.height as usize);
+        if self.frame_dirty || self.texture.is_none() {
+            let image = egui::ColorImage::from_gray([w, h], &self.gray.data);
+            match &mut self.texture {
+                Some(t) => t.set(image, egui::TextureOptions::LINEAR),
+                None => {
+                    self.texture = Some(ui.ctx().load_texture(
+                        "live-ar frame",
+                        image,
+                        egui::TextureOptions::LINEAR,
+                    ))
+                }
+            }
+            self.frame_dirty = false;
+        }
+        let (rect, _) = ui.allocate_exact_size(size, egui::Sense::hover());
+        if let Some(t) = &self.texture {
+            let uv = egui::Rect::from_min_max(egui::pos2(0.0, 0.0), egui::pos2(1.0, 1.0));
+            ui.painter_at(rect)
+                .image(t.id(), rect, uv, egui::Color32::WHITE);
+        }
+        rect
+    }
+
+    /// The frame as the backdrop of the 3D view and the virtual layer drawn over it with
+    /// V = the primary marker's pose, in one pass: the view is opaque, so it is copied into
+    /// egui's pass instead of two full-view images blended there (at 1280×720 on lavapipe
+    /// 86–91 ms a frame against 37–39 with the backdrop and the copy, README).
+    fn draw_layers(
         &mut self,
+        ui: &mut egui::Ui,
         gfx: &Gfx,
-        rect: egui::Rect,
-        ppp: f32,
-        primary: Pose,
-    ) -> Result<egui::TextureId, AppError> {
+        size: egui::Vec2,
+    ) -> Result<egui::Rect, AppError> {
         let (w, h) = (self.gray.width, self.gray.height);
         let k = self.settings.pinhole(w, h)?;
+        let backdrop = match &mut self.backdrop {
+            Some(b) if b.size() == (w, h) => b,
+            slot => {
+                self.backdrop_dirty = true;
+                slot.insert(
+                    gfx.renderer
+                        .backdrop(&gfx.gpu, BackdropPixels::Grey, w, h)?,
+                )
+            }
+        };
+        if self.backdrop_dirty {
+            backdrop.write(&gfx.gpu, &self.gray.data)?;
+            self.backdrop_dirty = false;
+        }
         let cube = self
             .cube
             .get_or_init(|| GpuMesh::upload(&gfx.gpu, &Mesh::cube(0.5)).map_err(AppError::from))?;
         let s = self.settings.marker_side as f32;
         // world = the primary marker's frame; the others placed by V⁻¹ · camera_from_marker
-        let v = primary.camera_from_object();
+        // (no marker: nothing but the frame, seen from the camera itself)
+        let v = self
+            .tracks
+            .first()
+            .map_or(DMat4::IDENTITY, |t| t.pose.camera_from_object());
         let v_inv = v.inverse();
         let mut items = Vec::new();
         let mut lines: Vec<LineVertex> = Vec::new();
@@ -845,31 +890,28 @@ impl LiveArScene {
         let light_dir = (v_inv.transform_vector3(DVec3::new(0.3, 0.6, 1.0)))
             .normalize()
             .as_vec3();
-        let size = (
-            ((rect.width() * ppp) as u32).max(1),
-            ((rect.height() * ppp) as u32).max(1),
-        );
-        self.view
-            .draw(
-                gfx,
-                size,
-                Frame3d {
-                    camera,
-                    lights: Lights::directional(DirectionalLight {
-                        direction: -light_dir,
-                        ambient: 0.45,
-                        ..Default::default()
-                    }),
-                    background: Vec4::ZERO,
-                    items: &items,
-                    overlay: Overlay {
-                        lines: &lines,
-                        ..Overlay::default()
-                    },
-                    shading: Default::default(),
+        let shown = self.view.show(
+            ui,
+            gfx,
+            size,
+            Frame3d {
+                camera,
+                lights: Lights::directional(DirectionalLight {
+                    direction: -light_dir,
+                    ambient: 0.45,
+                    ..Default::default()
+                }),
+                background: Vec4::new(0.0, 0.0, 0.0, 1.0),
+                items: &items,
+                overlay: Overlay {
+                    lines: &lines,
+                    ..Overlay::default()
                 },
-            )
-            .map(|(id, _)| id)
+                shading: Default::default(),
+                backdrop: Some(backdrop),
+            },
+        );
+        Ok(shown.response.rect)
     }
 }
 
