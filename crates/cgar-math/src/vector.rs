@@ -347,6 +347,130 @@ mod tests {
         ));
     }
 
+    /// Every small formula by hand, with inputs whose components all differ so that a swapped
+    /// index or sign shows.
+    #[test]
+    fn small_formulas_by_hand() {
+        // (3, 4) turned 90° counter-clockwise is (−4, 3); the turn is positive (cross_2d > 0)
+        assert_eq!(orthogonal_2d(Vec2::new(3.0, 4.0)), Vec2::new(-4.0, 3.0));
+        assert_eq!(
+            orthogonal_2d_f64(DVec2::new(3.0, 4.0)),
+            DVec2::new(-4.0, 3.0)
+        );
+        assert!(cross_2d(Vec2::new(3.0, 4.0), orthogonal_2d(Vec2::new(3.0, 4.0))) > 0.0);
+        // (1, 2, 3) × (4, 5, 6) = (2·6 − 3·5, 3·4 − 1·6, 1·5 − 2·4) = (−3, 6, −3)
+        let (v, w) = (Vec3::new(1.0, 2.0, 3.0), Vec3::new(4.0, 5.0, 6.0));
+        assert_eq!(cross(v, w), Vec3::new(-3.0, 6.0, -3.0));
+        assert_eq!(
+            cross_f64(v.as_dvec3(), w.as_dvec3()),
+            DVec3::new(-3.0, 6.0, -3.0)
+        );
+        // ‖(−3, 6, −3)‖ = √54; the triangle is half of it
+        assert!((parallelogram_area(v, w) - 54f32.sqrt()).abs() < 1e-6);
+        assert!((triangle_area(v, w) - 0.5 * 54f32.sqrt()).abs() < 1e-6);
+        // a right triangle with legs 2 and 3 away from the origin: area 3
+        let a = Vec3::new(1.0, 1.0, 1.0);
+        assert_eq!(
+            triangle_area_of_points(
+                a,
+                a + Vec3::new(2.0, 0.0, 0.0),
+                a + Vec3::new(0.0, 3.0, 0.0)
+            ),
+            3.0
+        );
+        // 2·3 − 1·1 = 5, and the sign flips with the order
+        assert_eq!(cross_2d(Vec2::new(2.0, 1.0), Vec2::new(1.0, 3.0)), 5.0);
+        assert_eq!(cross_2d(Vec2::new(1.0, 3.0), Vec2::new(2.0, 1.0)), -5.0);
+        assert_eq!(point_h_2d(Vec2::new(2.0, 3.0)), Vec3::new(2.0, 3.0, 1.0));
+        assert_eq!(
+            direction_h_2d(Vec2::new(2.0, 3.0)),
+            Vec3::new(2.0, 3.0, 0.0)
+        );
+        assert_eq!(scale(Vec2::new(2.0, -3.0), 1.5), Vec2::new(3.0, -4.5));
+        assert_eq!(
+            dot(Vec3::new(1.0, 2.0, 3.0), Vec3::new(4.0, -5.0, 6.0)),
+            12.0
+        );
+        assert_eq!(length(DVec3::new(2.0, 3.0, 6.0)), 7.0);
+        assert_eq!(checked_length(DVec2::new(-5.0, 12.0), "v").unwrap(), 13.0);
+    }
+
+    /// The zero-length threshold is 64 ε inclusive (f32: 7.63e-6): a vector of exactly that
+    /// length fails, one twice as long passes, and the error carries the length.
+    #[test]
+    fn zero_length_threshold_by_its_value() {
+        let tol = f32::TOLERANCE;
+        match checked_length(Vec2::new(tol, 0.0), "tiny") {
+            Err(MathError::ZeroLength { what, length }) => {
+                assert_eq!(what, "tiny");
+                assert_eq!(length, f64::from(tol));
+            }
+            other => panic!("expected ZeroLength, got {other:?}"),
+        }
+        assert_eq!(
+            checked_length(Vec2::new(2.0 * tol, 0.0), "v").unwrap(),
+            2.0 * tol
+        );
+        assert!(matches!(
+            checked_length(Vec3::new(0.0, f32::INFINITY, 0.0), "inf"),
+            Err(MathError::NonFinite { what: "inf" })
+        ));
+    }
+
+    /// w is compared with the tolerance times the largest other component (at least 1): with
+    /// x = 1000 the limit is 7.63e-3, so w = 5e-3 is at infinity and w = 1e-2 is a point
+    /// (x/w = 1e5); with x ≤ 1 the limit is the tolerance itself. The same for 2D and f64.
+    #[test]
+    fn from_homogeneous_scales_its_threshold() {
+        assert!(matches!(
+            from_homogeneous(Vec4::new(1000.0, 0.0, 0.0, 5e-3)),
+            Err(MathError::PointAtInfinity { w }) if w == f64::from(5e-3f32)
+        ));
+        let p = from_homogeneous(Vec4::new(1000.0, 0.0, 0.0, 1e-2)).unwrap();
+        assert!((p.x - 1e5).abs() < 1.0 && p.y == 0.0 && p.z == 0.0);
+        assert!(from_homogeneous(Vec4::new(0.5, 0.0, 0.0, 2.0 * f32::TOLERANCE)).is_ok());
+        assert!(from_homogeneous(Vec4::new(0.5, 0.0, 0.0, f32::TOLERANCE)).is_err());
+        assert!(from_homogeneous(Vec4::new(0.0, f32::NAN, 0.0, 1.0)).is_err());
+
+        assert_eq!(
+            from_homogeneous_2d(Vec3::new(6.0, -3.0, 3.0)).unwrap(),
+            Vec2::new(2.0, -1.0)
+        );
+        assert!(matches!(
+            from_homogeneous_2d(Vec3::new(0.0, 1000.0, 5e-3)),
+            Err(MathError::PointAtInfinity { .. })
+        ));
+        assert!(from_homogeneous_2d(Vec3::new(0.0, 1000.0, 1e-2)).is_ok());
+        assert!(from_homogeneous_2d(Vec3::new(0.5, 0.0, f32::TOLERANCE)).is_err());
+        assert!(from_homogeneous_2d(Vec3::new(f32::INFINITY, 0.0, 1.0)).is_err());
+
+        assert_eq!(
+            from_homogeneous_f64(DVec4::new(2.0, 4.0, -6.0, 2.0)).unwrap(),
+            DVec3::new(1.0, 2.0, -3.0)
+        );
+        // f64: 64 ε · 1000 = 1.42e-11
+        assert!(matches!(
+            from_homogeneous_f64(DVec4::new(0.0, 0.0, 1000.0, 1e-11)),
+            Err(MathError::PointAtInfinity { w }) if w == 1e-11
+        ));
+        assert!(from_homogeneous_f64(DVec4::new(0.0, 0.0, 1000.0, 2e-11)).is_ok());
+        assert!(from_homogeneous_f64(DVec4::new(0.5, 0.0, 0.0, f64::TOLERANCE)).is_err());
+        assert!(from_homogeneous_f64(DVec4::new(0.0, 0.0, f64::NAN, 1.0)).is_err());
+    }
+
+    /// The projection of (2, 3, 6) onto (0, 0, 5) is its z part: length 6, vector (0, 0, 6);
+    /// a non-finite input is an error, not NaN.
+    #[test]
+    fn projection_by_hand_in_3d() {
+        let p = project(Vec3::new(2.0, 3.0, 6.0), Vec3::new(0.0, 0.0, 5.0)).unwrap();
+        assert_eq!(p.length, 6.0);
+        assert_eq!(p.vector, Vec3::new(0.0, 0.0, 6.0));
+        assert!(matches!(
+            project(Vec3::new(f32::NAN, 0.0, 0.0), Vec3::Z),
+            Err(MathError::NonFinite { .. })
+        ));
+    }
+
     proptest! {
         #[test]
         fn orthogonal_2d_is_orthogonal(x in -1e3f32..1e3, y in -1e3f32..1e3) {

@@ -109,4 +109,91 @@ mod tests {
         }
         assert!(UniformBSpline::new(vec![DVec2::ZERO; 3]).is_err());
     }
+
+    fn close(a: f64, b: f64) -> bool {
+        (a - b).abs() < 1e-12
+    }
+
+    /// The weights by hand: t = 0 gives (1, 4, 1, 0)/6, t = 1 gives (0, 1, 4, 1)/6, t = ½
+    /// gives (1, 23, 23, 1)/48 (e.g. (3/8 − 3/2 + 4)/6 = 23/48); their derivatives
+    /// (−½, 0, ½, 0), (0, −½, 0, ½) and (−1, −5, 5, 1)/8.
+    #[test]
+    fn basis_and_its_derivative_by_hand() {
+        type S = UniformBSpline<DVec2>;
+        for (t, want, dwant) in [
+            (
+                0.0,
+                [1.0, 4.0, 1.0, 0.0].map(|w| w / 6.0),
+                [-0.5, 0.0, 0.5, 0.0],
+            ),
+            (
+                1.0,
+                [0.0, 1.0, 4.0, 1.0].map(|w| w / 6.0),
+                [0.0, -0.5, 0.0, 0.5],
+            ),
+            (
+                0.5,
+                [1.0, 23.0, 23.0, 1.0].map(|w| w / 48.0),
+                [-1.0, -5.0, 5.0, 1.0].map(|w| w / 8.0),
+            ),
+        ] {
+            let (got, dgot) = (S::basis(t), S::basis_derivative(t));
+            for k in 0..4 {
+                assert!(close(got[k], want[k]), "t = {t}: w{k} = {}", got[k]);
+                assert!(close(dgot[k], dwant[k]), "t = {t}: w{k}' = {}", dgot[k]);
+            }
+        }
+    }
+
+    /// A uniform cubic B-spline reproduces straight lines and turns x² into x² + ⅓: with
+    /// Pᵢ = (i, i²) the point at u is (u + 1, (u + 1)² + ⅓) and dP/du = (1, 2(u + 1)), e.g.
+    /// at a joint ((x − 1)² + 4x² + (x + 1)²)/6 = x² + ⅓. Outside [0, n − 3] u is clamped.
+    #[test]
+    fn lines_and_parabolas_by_hand_with_clamping() {
+        let pts: Vec<DVec2> = (0..7)
+            .map(|i| DVec2::new(i as f64, (i * i) as f64))
+            .collect();
+        let s = UniformBSpline::new(pts).unwrap();
+        assert_eq!(s.max_parameter(), 4.0);
+        for u in [0.0, 0.3, 1.0, 1.75, 2.5, 3.999, 4.0] {
+            let x = u + 1.0;
+            let p = s.eval(u).unwrap();
+            assert!(
+                close(p.x, x) && (p.y - (x * x + 1.0 / 3.0)).abs() < 1e-9,
+                "{u}: {p}"
+            );
+            let d = s.derivative(u).unwrap();
+            assert!(close(d.x, 1.0) && (d.y - 2.0 * x).abs() < 1e-9, "{u}: {d}");
+        }
+        for (outside, inside) in [(-2.0, 0.0), (9.5, 4.0)] {
+            assert_eq!(s.eval(outside).unwrap(), s.eval(inside).unwrap());
+            assert_eq!(
+                s.derivative(outside).unwrap(),
+                s.derivative(inside).unwrap()
+            );
+        }
+        assert!(s.eval(f64::NAN).is_err() && s.derivative(f64::INFINITY).is_err());
+        // polynomials are the same on every segment: a bump on the last point shows which
+        // segment is used, (1, 23, 23, 1)/48 at u = 3.5 and (1, 4, 1)/6 at u = 4
+        let mut bump: Vec<DVec2> = (0..7).map(|i| DVec2::new(i as f64, 0.0)).collect();
+        bump[6].y = 6.0;
+        let s = UniformBSpline::new(bump).unwrap();
+        assert!(close(s.eval(3.5).unwrap().y, 6.0 / 48.0));
+        assert!(close(s.eval(4.0).unwrap().y, 1.0));
+    }
+
+    #[test]
+    fn bad_control_points_are_refused() {
+        assert!(matches!(
+            UniformBSpline::new(vec![DVec2::ZERO; 3]),
+            Err(MathError::DimensionMismatch { .. })
+        ));
+        let mut pts = vec![DVec2::ONE; 4];
+        assert!(UniformBSpline::new(pts.clone()).is_ok());
+        pts[2].y = f64::NAN;
+        assert!(matches!(
+            UniformBSpline::new(pts),
+            Err(MathError::NonFinite { .. })
+        ));
+    }
 }

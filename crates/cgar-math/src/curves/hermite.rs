@@ -190,4 +190,76 @@ mod tests {
         assert!((left - right).length() < 1e-2);
         assert!(CatmullRom::new(vec![Vec2::ZERO]).is_err());
     }
+
+    /// The basis and its derivative by hand: at λ = ½, h = (½, ⅛, ½, −⅛) (e.g. h₁₀ = ⅛ − ½ + ½)
+    /// and h' = (−3/2, −¼, 3/2, −¼) (h₁₀' = ¾ − 2 + 1); at λ = 0 and 1 the derivatives pick m₀
+    /// and m₁ alone. Four functions, none beyond.
+    #[test]
+    fn hermite_basis_and_derivatives_by_hand() {
+        let basis = HermiteBasis::values(0.5f64);
+        for (got, want) in basis.iter().zip([0.5, 0.125, 0.5, -0.125]) {
+            assert!((got - want).abs() < 1e-15, "{basis:?}");
+        }
+        for (l, want) in [
+            (0.5, [-1.5, -0.25, 1.5, -0.25]),
+            (0.0, [0.0, 1.0, 0.0, 0.0]),
+            (1.0, [0.0, 0.0, 0.0, 1.0]),
+        ] {
+            let d = HermiteBasis::derivatives(l);
+            for (got, want) in d.iter().zip(want) {
+                assert!((got - want).abs() < 1e-15, "λ = {l}: {d:?}");
+            }
+        }
+        assert_eq!(BasisFunctions::<f64>::count(&HermiteBasis), 4);
+        assert_eq!(HermiteBasis.eval(3, 0.5f64), Some(-0.125));
+        assert_eq!(HermiteBasis.eval(4, 0.5f64), None);
+    }
+
+    /// One segment by hand at λ = ½ with p₀ = 0, m₀ = (1, 2), p₁ = (3, 1), m₁ = (−1, 3):
+    /// ½p₀ + ⅛m₀ + ½p₁ − ⅛m₁ = (1.75, 0.375) and −3/2 p₀ − ¼m₀ + 3/2 p₁ − ¼m₁ = (4.5, 0.25).
+    #[test]
+    fn a_hermite_segment_by_hand() {
+        use glam::DVec2;
+        let h = CubicHermite {
+            p0: DVec2::ZERO,
+            m0: DVec2::new(1.0, 2.0),
+            p1: DVec2::new(3.0, 1.0),
+            m1: DVec2::new(-1.0, 3.0),
+        };
+        assert!((h.eval(0.5).unwrap() - DVec2::new(1.75, 0.375)).length() < 1e-15);
+        assert!((h.derivative(0.5).unwrap() - DVec2::new(4.5, 0.25)).length() < 1e-15);
+        assert!(h.eval(f64::NAN).is_err() && h.derivative(f64::NAN).is_err());
+    }
+
+    /// The tangents by hand: one-sided at the ends (P₁ − P₀, Pₙ₋₁ − Pₙ₋₂), central inside
+    /// ((Pᵢ₊₁ − Pᵢ₋₁)/2); each is dP/du at its point. u runs over [0, n − 1], clamped.
+    #[test]
+    fn catmull_rom_tangents_and_range_by_hand() {
+        use glam::DVec2;
+        // away from the origin, so that no tangent is a sum in disguise
+        let pts = vec![
+            DVec2::new(1.0, 1.0),
+            DVec2::new(2.0, 3.0),
+            DVec2::new(4.0, 4.0),
+            DVec2::new(5.0, 2.0),
+            DVec2::new(7.0, 1.0),
+        ];
+        let c = CatmullRom::new(pts.clone()).unwrap();
+        assert_eq!(c.points(), &pts[..]);
+        assert_eq!(c.max_parameter(), 4.0);
+        for (u, want) in [
+            (0.0, DVec2::new(1.0, 2.0)),
+            (1.0, DVec2::new(1.5, 1.5)),
+            (2.0, DVec2::new(1.5, -0.5)),
+            (3.0, DVec2::new(1.5, -1.5)),
+            (4.0, DVec2::new(2.0, -1.0)),
+        ] {
+            let got = c.derivative(u).unwrap();
+            assert!((got - want).length() < 1e-12, "u = {u}: {got}");
+            assert!((c.eval(u).unwrap() - pts[u as usize]).length() < 1e-12);
+        }
+        assert_eq!(c.eval(-3.0).unwrap(), pts[0]);
+        assert_eq!(c.eval(7.5).unwrap(), pts[4]);
+        assert_eq!(c.derivative(7.5).unwrap(), DVec2::new(2.0, -1.0));
+    }
 }

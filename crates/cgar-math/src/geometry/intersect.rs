@@ -260,6 +260,116 @@ mod tests {
             }
         }
     }
+
+    /// Cramer's rule by hand with a determinant that is not ±1: x-axis line p = 0, v⃗₁ = (2, 0)
+    /// and the vertical line through (1, 1), v⃗₂ = (0, −4) meet at (1, 0) with s = ½ and t = ¼
+    /// (den = 2·(−4) = −8, s = −4/−8, t = −2/−8).
+    #[test]
+    fn lines_meet_by_cramers_rule_by_hand() {
+        let g1 = Line::new(Vec2::ZERO, Vec2::new(2.0, 0.0)).unwrap();
+        let g2 = Line::new(Vec2::new(1.0, 1.0), Vec2::new(0.0, -4.0)).unwrap();
+        let hit = intersect_lines_2d(&g1, &g2).unwrap();
+        assert_eq!((hit.s, hit.t), (0.5, 0.25));
+        assert_eq!(hit.point, Vec2::new(1.0, 0.0));
+    }
+
+    /// The tolerances are relative: directions 1000 long at 5·10⁻⁷ rad are parallel as unit
+    /// ones would be, lines 5·10⁻⁷ apart along a 1000-long direction are one line, and 10⁻³
+    /// apart they are two.
+    #[test]
+    fn near_parallel_lines_are_judged_by_angle_and_distance_not_length() {
+        use glam::DVec2;
+        let line = |p: DVec2, v: DVec2| Line {
+            point: p,
+            direction: v,
+        };
+        let long = DVec2::new(1000.0, 0.0);
+        let tilted = DVec2::new(1000.0, 5e-4);
+        let far = line(DVec2::new(0.0, 1.0), tilted);
+        assert!(matches!(
+            intersect_lines_2d(&line(DVec2::ZERO, long), &far),
+            Err(MathError::Parallel(_))
+        ));
+        let near = line(DVec2::new(3.0, 5e-7), long);
+        assert!(matches!(
+            intersect_lines_2d(&line(DVec2::ZERO, long), &near),
+            Err(MathError::Coincident(_))
+        ));
+        let apart = line(DVec2::new(3.0, 1e-3), long);
+        assert!(matches!(
+            intersect_lines_2d(&line(DVec2::ZERO, long), &apart),
+            Err(MathError::Parallel(_))
+        ));
+        // 2·10⁻⁶ rad is no longer parallel, whatever the lengths
+        let crossing = line(DVec2::new(0.0, 1.0), DVec2::new(1000.0, 2e-3));
+        assert!(intersect_lines_2d(&line(DVec2::ZERO, long), &crossing).is_ok());
+    }
+
+    /// The line–plane tolerances are relative too: a 1000-long direction 5·10⁻⁷ rad off the
+    /// plane z = 0 is parallel; parallel lines 0.5 from it are not in it; a line 10⁻⁴ off the
+    /// plane z = 1000 is in it (10⁻⁶ of the plane's distance), 0.5 off it is not.
+    #[test]
+    fn near_parallel_line_and_plane_by_relative_tolerance() {
+        use glam::DVec3;
+        let line = |p: DVec3, v: DVec3| Line {
+            point: p,
+            direction: v,
+        };
+        let ground = Plane::new(DVec3::Z, 0.0).unwrap();
+        let skim = line(DVec3::new(0.0, 0.0, 5.0), DVec3::new(1000.0, 0.0, 5e-4));
+        assert!(matches!(
+            intersect_line_plane(&skim, &ground),
+            Err(MathError::Parallel(_))
+        ));
+        let above = line(DVec3::new(0.0, 0.0, 0.5), DVec3::X);
+        assert!(matches!(
+            intersect_line_plane(&above, &ground),
+            Err(MathError::Parallel(_))
+        ));
+        let high = Plane::new(DVec3::Z, 1000.0).unwrap();
+        let on = line(DVec3::new(0.0, 0.0, 1000.0001), DVec3::X);
+        assert!(matches!(
+            intersect_line_plane(&on, &high),
+            Err(MathError::Coincident(_))
+        ));
+        let off = line(DVec3::new(0.0, 0.0, 1000.5), DVec3::X);
+        assert!(matches!(
+            intersect_line_plane(&off, &high),
+            Err(MathError::Parallel(_))
+        ));
+    }
+
+    /// Inside both edges but beyond the third (u = v = 0.8, u + v = 1.6): a miss.
+    #[test]
+    fn a_ray_beyond_the_hypotenuse_misses() {
+        let ray = Ray::new(Vec3::new(0.8, 0.8, 1.0), Vec3::NEG_Z).unwrap();
+        let (a, b, c) = (Vec3::ZERO, Vec3::X, Vec3::Y);
+        assert!(intersect_ray_triangle(&ray, a, b, c).is_none());
+        let inside = Ray::new(Vec3::new(0.3, 0.4, 1.0), Vec3::NEG_Z).unwrap();
+        let hit = intersect_ray_triangle(&inside, a, b, c).unwrap();
+        assert!((hit.u - 0.3).abs() < 1e-6 && (hit.v - 0.4).abs() < 1e-6);
+        // beside the edge ac (v < 0) a miss; on the edges (v = 0, u + v = 1: exact in f32
+        // here) a hit, the triangle being closed
+        let down = |x: f32, y: f32| Ray::new(Vec3::new(x, y, 1.0), Vec3::NEG_Z).unwrap();
+        assert!(intersect_ray_triangle(&down(0.3, -0.2), a, b, c).is_none());
+        let edge = intersect_ray_triangle(&down(0.5, 0.0), a, b, c).unwrap();
+        assert_eq!((edge.u, edge.v), (0.5, 0.0));
+        let edge = intersect_ray_triangle(&down(0.5, 0.5), a, b, c).unwrap();
+        assert_eq!((edge.u, edge.v), (0.5, 0.5));
+    }
+
+    /// The degeneracy test is relative to the edges: a triangle 10⁻⁵ across and one 10⁵
+    /// across are hit head-on like the unit one (|det| = |e⃗₁ × e⃗₂|, far above 10⁻⁹ |e⃗₁||e⃗₂|).
+    #[test]
+    fn tiny_and_huge_triangles_are_hit() {
+        for k in [1e-5f32, 1e5] {
+            let ray = Ray::new(Vec3::new(0.25 * k, 0.25 * k, 1.0), Vec3::NEG_Z).unwrap();
+            let hit = intersect_ray_triangle(&ray, Vec3::ZERO, k * Vec3::X, k * Vec3::Y)
+                .unwrap_or_else(|| panic!("edges {k}: no hit"));
+            assert!((hit.u - 0.25).abs() < 1e-5 && (hit.v - 0.25).abs() < 1e-5);
+            assert!((hit.t - 1.0).abs() < 1e-5);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -168,4 +168,104 @@ mod tests {
         let h = p.to_hesse().unwrap();
         assert!((h.normal - e.normal).length() < 1e-6);
     }
+
+    /// Three points by hand: a = (1, 2, 3), u⃗ = b − a = (1, 0, 1), v⃗ = c − a = (0, 1, 2),
+    /// u⃗ × v⃗ = (−1, −2, 1), so n̂ = (−1, −2, 1)/√6 and d = n̂·a = −2/√6, in f32 and f64; the
+    /// foot of (1, 2, 10) on z = 3 is (1, 2, 3).
+    #[test]
+    fn a_plane_through_three_points_by_hand() {
+        let s6 = 6f64.sqrt();
+        let want_n = DVec3::new(-1.0, -2.0, 1.0) / s6;
+        let (a, b, c) = (
+            DVec3::new(1.0, 2.0, 3.0),
+            DVec3::new(2.0, 2.0, 4.0),
+            DVec3::new(1.0, 3.0, 5.0),
+        );
+        let p = Plane::from_points_f64(a, b, c).unwrap();
+        assert!((p.normal - want_n).length() < 1e-15 && (p.d + 2.0 / s6).abs() < 1e-15);
+        let q = Plane::from_points(a.as_vec3(), b.as_vec3(), c.as_vec3()).unwrap();
+        assert!((q.normal.as_dvec3() - want_n).length() < 1e-6);
+        assert!((f64::from(q.d) + 2.0 / s6).abs() < 1e-6);
+        let floor = Plane::new(Vec3::Z, 3.0).unwrap();
+        assert_eq!(
+            floor.project(Vec3::new(1.0, 2.0, 10.0)),
+            Vec3::new(1.0, 2.0, 3.0)
+        );
+    }
+
+    /// Collinear, coincident and nearly collinear points (relative to the edges' lengths:
+    /// 1000 and 2000 long, 10⁻⁴ off the line) span no plane, in f32 and f64 alike.
+    #[test]
+    fn collinear_points_span_no_plane() {
+        let degenerate = |a: DVec3, b: DVec3, c: DVec3| {
+            let f32s = Plane::from_points(a.as_vec3(), b.as_vec3(), c.as_vec3());
+            matches!(
+                Plane::from_points_f64(a, b, c),
+                Err(MathError::Degenerate(_))
+            ) && matches!(f32s, Err(MathError::Degenerate(_)))
+        };
+        let (a, b) = (DVec3::new(1.0, 2.0, 3.0), DVec3::new(2.0, 4.0, 7.0));
+        assert!(degenerate(a, b, a + 2.0 * (b - a)));
+        assert!(degenerate(a, a, a));
+        assert!(degenerate(
+            DVec3::ZERO,
+            DVec3::new(1000.0, 0.0, 0.0),
+            DVec3::new(2000.0, 1e-10, 0.0)
+        ));
+        assert!(matches!(
+            Plane::from_points(
+                Vec3::ZERO,
+                Vec3::new(1000.0, 0.0, 0.0),
+                Vec3::new(2000.0, 1e-4, 0.0)
+            ),
+            Err(MathError::Degenerate(_))
+        ));
+        // a triangle 1 wide and 1 high is a plane, also where b = −a or c = −a (the edge
+        // lengths are of b − a and c − a, never of b + a)
+        let plane = |a: DVec3, b: DVec3, c: DVec3| {
+            Plane::from_points_f64(a, b, c).is_ok()
+                && Plane::from_points(a.as_vec3(), b.as_vec3(), c.as_vec3()).is_ok()
+        };
+        assert!(plane(DVec3::ZERO, DVec3::X, DVec3::Y));
+        let half = DVec3::new(0.5, 0.0, 0.0);
+        assert!(plane(-half, half, DVec3::new(-0.5, 1.0, 0.0)));
+        let half = DVec3::new(0.0, 0.5, 0.0);
+        assert!(plane(-half, DVec3::new(1.0, -0.5, 0.0), half));
+    }
+
+    /// The normal equations by hand: u⃗ = (2, 0, 0), v⃗ = (1, 3, 0), x = ½u⃗ + 2v⃗ = (3, 6, 0):
+    /// uu = 4, uv = 2, vv = 10, det = 36, (s, t) = ((6·10 − 21·2)/36, (21·4 − 6·2)/36) = (½, 2),
+    /// also for x lifted off the plane. Small and nearly parallel edge vectors still span a
+    /// plane (the test is relative to |u⃗|²|v⃗|²); a zero edge does not.
+    #[test]
+    fn plane_parameters_by_hand() {
+        let p = ParametricPlane {
+            a: Vec3::ZERO,
+            u: Vec3::new(2.0, 0.0, 0.0),
+            v: Vec3::new(1.0, 3.0, 0.0),
+        };
+        assert_eq!(p.parameters(Vec3::new(3.0, 6.0, 0.0)).unwrap(), (0.5, 2.0));
+        assert_eq!(p.parameters(Vec3::new(3.0, 6.0, 5.0)).unwrap(), (0.5, 2.0));
+        let small = ParametricPlane {
+            a: Vec3::ZERO,
+            u: Vec3::new(0.1, 0.0, 0.0),
+            v: Vec3::new(0.0, 0.1, 0.0),
+        };
+        let (s, t) = small.parameters(Vec3::new(0.05, 0.02, 0.0)).unwrap();
+        assert!((s - 0.5).abs() < 1e-5 && (t - 0.2).abs() < 1e-5);
+        // 5·10⁻³ rad apart, 1 cm long: det ≈ 2.5·10⁻¹³, far above 10⁻¹² |u⃗|²|v⃗|²
+        let thin = ParametricPlane {
+            a: Vec3::ZERO,
+            u: Vec3::new(0.01, 0.0, 0.0),
+            v: Vec3::new(0.01, 5e-5, 0.0),
+        };
+        let (s, t) = thin.parameters(Vec3::new(0.02, 5e-5, 0.0)).unwrap();
+        assert!((s - 1.0).abs() < 0.02 && (t - 1.0).abs() < 0.02, "{s} {t}");
+        let flat = ParametricPlane {
+            a: Vec3::ZERO,
+            u: Vec3::ZERO,
+            v: Vec3::Y,
+        };
+        assert!(flat.parameters(Vec3::Y).is_err());
+    }
 }
