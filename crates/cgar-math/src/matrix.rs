@@ -537,7 +537,67 @@ mod tests {
         }
     }
 
+    /// The shape and entries of a 2×3 matrix, and the edges where `get` stops.
+    #[test]
+    fn shape_and_entries_by_hand() {
+        let a = Matrix::from_rows(&[&[1.0, 2.0, 3.0], &[4.0, 5.0, 6.0]]).unwrap();
+        assert_eq!((a.rows(), a.cols()), (2, 3));
+        assert_eq!((a.transpose().rows(), a.transpose().cols()), (3, 2));
+        assert_eq!(a.get(0, 1), Some(2.0));
+        assert_eq!(a.get(1, 2), Some(6.0));
+        // one past the last row, one past the last column, both
+        assert_eq!(a.get(2, 0), None);
+        assert_eq!(a.get(0, 3), None);
+        assert_eq!(a.get(1, 3), None);
+        assert_eq!(a.get(2, 3), None);
+        // a row of no columns is refused by from_rows itself, naming it
+        for empty in [&[][..], &[&[][..]][..]] {
+            match Matrix::from_rows(empty) {
+                Err(MathError::DimensionMismatch { operation, .. }) => {
+                    assert_eq!(operation, "Matrix::from_rows")
+                }
+                other => panic!("expected DimensionMismatch, got {other:?}"),
+            }
+        }
+    }
+
+    /// Determinants by Sarrus' rule and by permutation parity (Skript 2.1.3), on matrices
+    /// whose largest entry of a column is off the diagonal, so every row swap, its sign and
+    /// each elimination factor count.
+    #[test]
+    fn determinants_by_hand() {
+        // a11a22a33 + a12a23a31 + a13a21a32 − a13a22a31 − a11a23a32 − a12a21a33
+        // = 2·3·(−2) + (−1)·4·5 + 0 − 0 − 2·4·0 − (−1)·1·(−2) = −12 − 20 − 2 = −34
+        let a =
+            Matrix::from_rows(&[&[2.0, -1.0, 0.0], &[1.0, 3.0, 4.0], &[5.0, 0.0, -2.0]]).unwrap();
+        assert!((a.determinant().unwrap() + 34.0).abs() < 1e-12);
+        // D·P with the 3-cycle (0 → 1 → 2 → 0): an even permutation, det = 2·3·5
+        let cycle =
+            Matrix::from_rows(&[&[0.0, 2.0, 0.0], &[0.0, 0.0, 3.0], &[5.0, 0.0, 0.0]]).unwrap();
+        assert!((cycle.determinant().unwrap() - 30.0).abs() < 1e-12);
+        // one transposition (rows 1 and 3 of a 4×4): det = −1·2·3·4
+        let swap = Matrix::from_rows(&[
+            &[1.0, 0.0, 0.0, 0.0],
+            &[0.0, 0.0, 0.0, 2.0],
+            &[0.0, 0.0, 3.0, 0.0],
+            &[0.0, 4.0, 0.0, 0.0],
+        ])
+        .unwrap();
+        assert!((swap.determinant().unwrap() + 24.0).abs() < 1e-12);
+        // a zero column: 0 exactly, without dividing by it
+        let z = Matrix::from_rows(&[&[1.0, 0.0, 2.0], &[3.0, 0.0, 4.0], &[5.0, 0.0, 6.0]]).unwrap();
+        assert_eq!(z.determinant().unwrap(), 0.0);
+    }
+
     proptest! {
+        /// glam's cofactor expansion is an independent oracle for the LU determinant.
+        #[test]
+        fn determinant_matches_glam(e in prop::collection::vec(-4.0f64..4.0, 16)) {
+            let lu = Matrix::new(4, 4, e.clone()).unwrap().determinant().unwrap();
+            let cofactor = DMat4::from_cols_array(&<[f64; 16]>::try_from(e).unwrap()).determinant();
+            prop_assert!((lu - cofactor).abs() <= 1e-10 * cofactor.abs().max(1.0), "{lu} vs {cofactor}");
+        }
+
         /// A generalised permutation matrix (one non-zero per row and column) has exactly one
         /// usable pivot in each column at each step: any other choice is a zero pivot, and a
         /// wrong row swap scrambles the answer. Its inverse is known in closed form:
