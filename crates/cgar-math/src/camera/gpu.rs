@@ -352,6 +352,49 @@ mod tests {
         }
     }
 
+    /// Each bound of the projection's parameters at its value: fovy = π, far = near, an
+    /// infinite far plane and an aspect of 0, −1, ∞ or NaN are refused, by name.
+    #[test]
+    fn projection_parameters_at_their_bounds() {
+        let base = GpuCamera::default();
+        let refused = |c: GpuCamera, aspect: f32| match c.clip_from_camera(aspect) {
+            Err(MathError::InvalidParameter { name, .. }) => name,
+            other => panic!("{c:?} at aspect {aspect}: {other:?}"),
+        };
+        let pi = core::f32::consts::PI;
+        assert_eq!(refused(GpuCamera { fovy: pi, ..base }, 1.0), "fovy");
+        assert_eq!(
+            refused(
+                GpuCamera {
+                    far: base.near,
+                    ..base
+                },
+                1.0
+            ),
+            "far"
+        );
+        assert_eq!(
+            refused(
+                GpuCamera {
+                    far: f32::INFINITY,
+                    ..base
+                },
+                1.0
+            ),
+            "far"
+        );
+        for aspect in [0.0, -1.0, f32::INFINITY, f32::NAN] {
+            assert_eq!(refused(base, aspect), "aspect");
+        }
+        // just inside every bound
+        let edge = GpuCamera {
+            fovy: 3.1,
+            far: 0.1001,
+            ..base
+        };
+        assert!(edge.clip_from_camera(1e-3).is_ok());
+    }
+
     proptest! {
         #[test]
         fn pixel_ray_passes_through_the_projected_point(p in prop::array::uniform3(-2f32..2.0)) {

@@ -117,4 +117,46 @@ mod tests {
         assert!(Intrinsics::from_fovy(10, 10, 4.0).is_err());
         assert!(Intrinsics::from_focal(10, 10, -1.0).is_err());
     }
+
+    /// The derived quantities worked by hand, and each bound at its value.
+    #[test]
+    fn k_aspect_and_fields_of_view_by_hand() {
+        use core::f64::consts::{FRAC_PI_2, PI};
+        let k = Intrinsics::from_focal(640, 480, 240.0).unwrap();
+        assert_eq!(k.aspect(), 640.0 / 480.0);
+        // h / (2f) = 1: fovy = 2·atan 1 = π/2; w / (2f) = 4/3
+        assert!((k.fovy() - FRAC_PI_2).abs() < 1e-12);
+        assert!((k.fovx() - 2.0 * (4.0f64 / 3.0).atan()).abs() < 1e-12);
+        assert_eq!(
+            k.k_matrix(),
+            [[240.0, 0.0, 0.0, 320.0], [0.0, 240.0, 0.0, 240.0]]
+        );
+        // tan(π/4) = 1, so a right angle gives f = h/2 (fovy) and f = w/2 (fovx)
+        let k = Intrinsics::from_fovy(640, 480, FRAC_PI_2).unwrap();
+        assert!((k.focal - 240.0).abs() < 1e-9);
+        let k = Intrinsics::from_fovx(640, 480, FRAC_PI_2).unwrap();
+        assert!((k.focal - 320.0).abs() < 1e-9);
+        for (w, h) in [(0, 10), (10, 0)] {
+            assert!(matches!(
+                Intrinsics::from_focal(w, h, 1.0),
+                Err(MathError::DegenerateCamera(_))
+            ));
+        }
+        for fov in [PI, 0.0, -0.1, f64::INFINITY, f64::NAN] {
+            assert!(matches!(
+                Intrinsics::from_fovy(10, 10, fov),
+                Err(MathError::InvalidParameter { name: "fovy", .. })
+            ));
+            assert!(matches!(
+                Intrinsics::from_fovx(10, 10, fov),
+                Err(MathError::InvalidParameter { name: "fovx", .. })
+            ));
+        }
+        for f in [0.0, -1.0, f64::INFINITY, f64::NAN] {
+            assert!(matches!(
+                Intrinsics::from_focal(10, 10, f),
+                Err(MathError::InvalidParameter { name: "focal", .. })
+            ));
+        }
+    }
 }

@@ -194,4 +194,29 @@ mod tests {
         assert!(k.clip_from_camera_gpu(0, 1, 0.1, 1.0).is_err());
         assert!(k.clip_from_camera_gpu(1, 1, 1.0, 0.1).is_err());
     }
+
+    /// The clipping planes at their bounds: near = 0 and far = near are refused, just inside
+    /// is accepted.
+    #[test]
+    fn clipping_planes_at_their_bounds() {
+        let k = Pinhole::new(500.0, 500.0, 320.0, 240.0).unwrap();
+        for (near, far) in [
+            (0.0, 1.0),
+            (0.5, 0.5),
+            (0.1, f64::INFINITY),
+            (f64::NAN, 1.0),
+        ] {
+            assert!(
+                matches!(
+                    k.clip_from_camera_gpu(640, 480, near, far),
+                    Err(MathError::InvalidParameter {
+                        name: "near/far",
+                        ..
+                    })
+                ),
+                "near {near}, far {far}"
+            );
+        }
+        assert!(k.clip_from_camera_gpu(640, 480, 1e-6, 1e-6 * 1.001).is_ok());
+    }
 }
