@@ -395,4 +395,154 @@ mod tests {
                 .is_err()
         );
     }
+
+    /// The exercise's start pose worked by hand (Skript 3.3): eye (1, 4), y_c = (1, −1)/√2,
+    /// so x_c = (−1, −1)/√2; corner (3, 1) is d = (2, −3) from the eye, x = 1/√2, z = 5/√2,
+    /// u = 128·(1/5) + 128 = 153.6; corner (4, 2): d = (3, −2), x = −1/√2, z = 5/√2,
+    /// u = 102.4; ε = 3.6² + 2.4² = 18.72.
+    #[test]
+    fn the_exercise_start_by_hand() {
+        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
+        assert_eq!((k.focal, k.center), (128.0, 128.0));
+        let cam = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(3.0, -3.0)).unwrap();
+        let r = core::f64::consts::FRAC_1_SQRT_2;
+        assert!((cam.y_c - DVec2::new(r, -r)).length() < 1e-15);
+        assert!((cam.x_c - DVec2::new(-r, -r)).length() < 1e-15);
+        let c = cam.to_camera(DVec2::new(3.0, 1.0));
+        assert!((c - DVec2::new(r, 5.0 * r)).length() < 1e-14, "{c}");
+        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+        let px = cam.project(&k, &corners).unwrap();
+        assert!(
+            (px[0] - 153.6).abs() < 1e-12 && (px[1] - 102.4).abs() < 1e-12,
+            "{px:?}"
+        );
+        let e = cam
+            .reprojection_error(&k, &corners, &[150.0, 100.0])
+            .unwrap();
+        assert!((e - 18.72).abs() < 1e-10, "{e}");
+        // the pose parameters: φ = atan2(−1, 1) = −π/4, and back
+        let p = cam.parameters();
+        assert_eq!(p[..2], [1.0, 4.0]);
+        assert!((p[2] + core::f64::consts::FRAC_PI_4).abs() < 1e-15);
+        let back = MarkerCamera2d::from_parameters(p).unwrap();
+        assert!((back.y_c - cam.y_c).length() < 1e-15 && back.eye == cam.eye);
+        // u = (f x + c z) / z at one point by hand: (128·1 + 128·2) / 2 = 192
+        assert_eq!(k.project(DVec2::new(1.0, 2.0)).unwrap(), 192.0);
+    }
+
+    /// Every refusal of the 2D model, each alone.
+    #[test]
+    fn bad_intrinsics_points_and_parameters_are_refused() {
+        let nf = |r: Result<Intrinsics1d>| matches!(r, Err(MathError::NonFinite { .. }));
+        let dg = |r: Result<Intrinsics1d>| matches!(r, Err(MathError::DegenerateCamera(_)));
+        assert!(nf(Intrinsics1d::from_rows([[f64::NAN, 1.0], [0.0, 1.0]])));
+        assert!(nf(Intrinsics1d::from_rows([
+            [1.0, 1.0],
+            [0.0, f64::INFINITY]
+        ])));
+        assert!(dg(Intrinsics1d::from_rows([[0.0, 1.0], [0.0, 1.0]])));
+        assert!(dg(Intrinsics1d::from_rows([[-2.0, 1.0], [0.0, 1.0]])));
+        assert!(dg(Intrinsics1d::from_rows([[1.0, 1.0], [0.0, 2.0]])));
+        let k = Intrinsics1d::from_rows([[100.0, 50.0], [0.0, 1.0]]).unwrap();
+        for p in [DVec2::new(f64::NAN, 1.0), DVec2::new(0.0, f64::INFINITY)] {
+            assert!(
+                matches!(k.project(p), Err(MathError::NonFinite { .. })),
+                "{p}"
+            );
+        }
+        for z in [0.0, 1e-12, -1.0] {
+            assert!(matches!(
+                k.project(DVec2::new(0.0, z)),
+                Err(MathError::BehindCamera { .. })
+            ));
+        }
+        assert!(k.project(DVec2::new(0.0, 2e-12)).is_ok());
+        for (eye, dir) in [
+            (DVec2::new(f64::NAN, 0.0), DVec2::X),
+            (DVec2::ZERO, DVec2::new(0.0, f64::INFINITY)),
+        ] {
+            assert!(matches!(
+                MarkerCamera2d::new(eye, dir),
+                Err(MathError::NonFinite { .. })
+            ));
+        }
+        assert!(MarkerCamera2d::new(DVec2::ZERO, DVec2::new(1e-12, 0.0)).is_err());
+        assert!(MarkerCamera2d::new(DVec2::ZERO, DVec2::new(2e-12, 0.0)).is_ok());
+        let cam = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
+        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+        for bad in [
+            Tracking2dParams {
+                step_size: 0.0,
+                ..Default::default()
+            },
+            Tracking2dParams {
+                h: 0.0,
+                ..Default::default()
+            },
+            Tracking2dParams {
+                h: f64::NAN,
+                ..Default::default()
+            },
+        ] {
+            assert!(matches!(
+                cam.track_gradient_descent(&k, &corners, &[150.0, 100.0], &bad),
+                Err(MathError::InvalidParameter { .. })
+            ));
+        }
+        let inf_corner = [DVec2::new(3.0, 1.0), DVec2::new(f64::INFINITY, 2.0)];
+        assert!(matches!(
+            cam.track_gauss_newton(&k, &inf_corner, &[150.0, 100.0], &Default::default()),
+            Err(MathError::NonFinite { .. })
+        ));
+    }
+
+    /// The stopping rules by their values: no iteration at max_iterations = 0 or when the
+    /// start is already within tolerance, one when any improvement is below min_change.
+    #[test]
+    fn stopping_rules_by_their_values() {
+        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
+        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+        let observed = [150.0, 100.0];
+        let start = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
+        type Track = fn(
+            &MarkerCamera2d,
+            &Intrinsics1d,
+            &[DVec2],
+            &[f64],
+            &Tracking2dParams,
+        ) -> Result<Tracking2dResult>;
+        let trackers: [(&str, Track); 2] = [
+            ("gradient descent", MarkerCamera2d::track_gradient_descent),
+            ("Gauss-Newton", MarkerCamera2d::track_gauss_newton),
+        ];
+        for (name, track) in trackers {
+            let run = |p: Tracking2dParams| track(&start, &k, &corners, &observed, &p).unwrap();
+            let none = run(Tracking2dParams {
+                max_iterations: 0,
+                ..Default::default()
+            });
+            assert_eq!((none.iterations, none.history.len()), (0, 1), "{name}");
+            assert!((none.error - 18.72).abs() < 1e-10, "{name}");
+            // gradient descent rebuilds the camera from (eye, φ): the same pose to rounding
+            assert_eq!(none.camera.eye, start.eye, "{name}");
+            assert!((none.camera.y_c - start.y_c).length() < 1e-15, "{name}");
+            // ε = 18.72 at the start: a tolerance just above it is met at once
+            let met = run(Tracking2dParams {
+                tolerance: 18.72 + 1e-9,
+                ..Default::default()
+            });
+            assert_eq!(met.iterations, 0, "{name}");
+            let one = run(Tracking2dParams {
+                min_change: 1e9,
+                ..Default::default()
+            });
+            assert_eq!((one.iterations, one.history.len()), (1, 2), "{name}");
+            assert!(one.error < 18.72, "{name}");
+            let capped = run(Tracking2dParams {
+                max_iterations: 3,
+                ..Default::default()
+            });
+            assert_eq!(capped.iterations, 3, "{name}");
+        }
+    }
 }
