@@ -227,4 +227,48 @@ mod tests {
         assert!(g.add_child(NodeId(99), "x", Mat4::IDENTITY).is_err());
         assert!(g.world_from_node(NodeId(7)).is_err());
     }
+
+    /// A forest of two roots: traversal is depth-first, roots and children in the order they
+    /// were added, each with the product of its path; len, is_empty and path by hand.
+    #[test]
+    fn traversal_order_and_paths_in_a_forest() {
+        let mut g = SceneGraph::<DMat3>::new();
+        assert!(g.is_empty());
+        assert_eq!(g.len(), 0);
+        let t = |x: f64, y: f64| crate::transform::f64::translation_2d(glam::DVec2::new(x, y));
+        let a = g.add_root("a", t(1.0, 0.0));
+        let b = g.add_child(a, "b", t(0.0, 1.0)).unwrap();
+        let c = g.add_child(a, "c", t(0.0, 2.0)).unwrap();
+        let d = g.add_root("d", t(10.0, 0.0));
+        let e = g.add_child(b, "e", t(0.0, 4.0)).unwrap();
+        assert_eq!(
+            (a, b, c, d, e),
+            (NodeId(0), NodeId(1), NodeId(2), NodeId(3), NodeId(4))
+        );
+        assert!(!g.is_empty() && g.len() == 5);
+        assert_eq!(g.path(e).unwrap(), vec![a, b, e]);
+        assert_eq!(g.path(d).unwrap(), vec![d]);
+        assert_eq!(g.node(e).unwrap().name, "e");
+        assert_eq!(g.node(e).unwrap().parent, Some(b));
+        let mut seen = Vec::new();
+        g.traverse(|id, n, m| seen.push((id, n.name.clone(), m.z_axis.truncate())));
+        let origin = |x: f64, y: f64| glam::DVec2::new(x, y);
+        assert_eq!(
+            seen,
+            vec![
+                (a, "a".to_string(), origin(1.0, 0.0)),
+                (b, "b".to_string(), origin(1.0, 1.0)),
+                (e, "e".to_string(), origin(1.0, 5.0)),
+                (c, "c".to_string(), origin(1.0, 2.0)),
+                (d, "d".to_string(), origin(10.0, 0.0)),
+            ]
+        );
+        assert_eq!(
+            g.world_from_node(e).unwrap().z_axis.truncate(),
+            origin(1.0, 5.0)
+        );
+        // a non-finite child is refused and not added
+        assert!(g.add_child(a, "nan", t(f64::NAN, 0.0)).is_err());
+        assert_eq!(g.len(), 5);
+    }
 }
