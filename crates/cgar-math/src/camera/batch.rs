@@ -304,6 +304,26 @@ mod tests {
         ] {
             assert_eq!(proj.project(p), None, "{p}");
         }
+        // the same two through the slice: the eye plane (w = 0) is behind, w = +∞ is not
+        // finite, and the good point beside them is a pixel
+        let edge = [
+            Vec3::new(0.3, 0.0, 4.0),
+            Vec3::new(0.0, 0.0, f32::NEG_INFINITY),
+            Vec3::new(0.1, 0.2, 0.0),
+        ];
+        let mut o = [Vec3::ZERO; 3];
+        assert_eq!(
+            proj.project_slice_sequential(&edge, &mut o).unwrap(),
+            BatchReport {
+                projected: 3,
+                behind_camera: 1,
+                non_finite: 1,
+            }
+        );
+        assert!(
+            o[0].is_nan() && !o[1].is_finite() && o[2].is_finite(),
+            "{o:?}"
+        );
         // the good point by hand: f = 120/tan(fovy/2), x = 160 + f·0.1/4, y = 120 − f·0.2/4
         let f = 120.0 / (cam.fovy * 0.5).tan();
         let p = a[3];

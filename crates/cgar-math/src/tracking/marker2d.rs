@@ -527,6 +527,12 @@ mod tests {
             assert_eq!(none.camera.eye, start.eye, "{name}");
             assert!((none.camera.y_c - start.y_c).length() < 1e-15, "{name}");
             // ε = 18.72 at the start: a tolerance just above it is met at once
+            // and exactly at the start's own ε (the loop runs while ε > tolerance)
+            let at = run(Tracking2dParams {
+                tolerance: none.error,
+                ..Default::default()
+            });
+            assert_eq!(at.iterations, 0, "{name}");
             let met = run(Tracking2dParams {
                 tolerance: 18.72 + 1e-9,
                 ..Default::default()
