@@ -584,3 +584,178 @@ fn one_backward_euler_step_by_hand() {
         )
     );
 }
+
+#[test]
+fn coincident_particles_exert_no_force_rather_than_nan() {
+    // a 2×2 sheet of spacing 1; particle 1 = (1, 0) moved onto particle 0 = (0, 0): the
+    // spring between them has no direction, and particle 0's other springs (down to (0, −1),
+    // the diagonal to (1, −1)) are at their rest lengths 1 and √2, so its force is exactly 0
+    let mut c = Cloth::<f64>::grid(2, 2).spacing(1.0).build().unwrap();
+    c.params.spring_damping = 0.0;
+    c.x[0][1] = 0.0;
+    c.spring_forces();
+    for k in 0..3 {
+        assert!(c.work.f[k].iter().all(|f| f.is_finite()), "{:?}", c.work.f);
+        assert!(c.work.f[k][0].abs() < 1e-12, "{:?}", c.work.f);
+    }
+}
+
+/// The spring forces of a grid big enough to be split into two bands of rows, against a
+/// brute-force sum over the springs enumerated here by hand (right, down, both diagonals,
+/// two right and two down), Hooke + damping on a random disturbance.
+#[test]
+fn banded_spring_forces_equal_a_brute_force_sum() {
+    let (nx, ny, s) = (64usize, 65usize, 0.1f64);
+    assert!(nx * ny >= super::work::PARALLEL_MIN_PARTICLES);
+    let mut c = Cloth::<f64>::grid(nx, ny)
+        .spacing(s)
+        .stiffness(700.0, 300.0, 50.0)
+        .build()
+        .unwrap();
+    c.params.spring_damping = 2.0;
+    // a fixed pseudo-random disturbance (64-bit LCG, Knuth's MMIX constants)
+    let mut state = 0x2545_f491_4f6c_dd1du64;
+    let mut rnd = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+    };
+    for k in 0..3 {
+        for p in 0..nx * ny {
+            c.x[k][p] += 0.02 * rnd();
+            c.v[k][p] = rnd();
+        }
+    }
+    c.spring_forces();
+    let pos = |p: usize| [c.x[0][p], c.x[1][p], c.x[2][p]];
+    let vel = |p: usize| [c.v[0][p], c.v[1][p], c.v[2][p]];
+    let mut want = vec![[0.0f64; 3]; nx * ny];
+    let neighbours: [(isize, usize, f64, f64); 6] = [
+        (1, 0, s, 700.0),
+        (0, 1, s, 700.0),
+        (1, 1, s * 2f64.sqrt(), 300.0),
+        (-1, 1, s * 2f64.sqrt(), 300.0),
+        (2, 0, 2.0 * s, 50.0),
+        (0, 2, 2.0 * s, 50.0),
+    ];
+    for j in 0..ny {
+        for i in 0..nx {
+            for &(di, dj, rest, k) in &neighbours {
+                let (i2, j2) = (i as isize + di, j + dj);
+                if i2 < 0 || i2 >= nx as isize || j2 >= ny {
+                    continue;
+                }
+                let (a, b) = (j * nx + i, j2 * nx + i2 as usize);
+                let d: Vec<f64> = (0..3).map(|q| pos(b)[q] - pos(a)[q]).collect();
+                let l = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+                let n: Vec<f64> = d.iter().map(|x| x / l).collect();
+                let dv: f64 = (0..3).map(|q| (vel(b)[q] - vel(a)[q]) * n[q]).sum();
+                let mag = k * (l - rest) + 2.0 * dv;
+                for q in 0..3 {
+                    want[a][q] += mag * n[q];
+                    want[b][q] -= mag * n[q];
+                }
+            }
+        }
+    }
+    for (p, w) in want.iter().enumerate() {
+        for q in 0..3 {
+            let got = c.work.f[q][p];
+            assert!(
+                (got - w[q]).abs() < 1e-9,
+                "particle {p}[{q}]: {got} vs {}",
+                w[q]
+            );
+        }
+    }
+}
+
+/// One explicit and one symplectic Euler step of a free sheet at its rest lengths moving
+/// uniformly (so the springs exert nothing), with gravity, wind, drag and a mass of 20 g:
+/// a = (w − c v₀)/m + g; explicit x₁ = x₀ + h v₀, symplectic x₁ = x₀ + h v₁, v₁ = v₀ + h a.
+#[test]
+fn one_euler_step_with_wind_drag_and_mass_by_hand() {
+    let (m, h, drag) = (0.02, 1e-3, 0.05);
+    let (g, wind, v0) = ([0.0, -9.81, 0.0], [0.01, 0.02, -0.03], [0.3, -0.2, 0.1]);
+    for integrator in [
+        ClothIntegrator::ExplicitEuler,
+        ClothIntegrator::SymplecticEuler,
+    ] {
+        let mut c = Cloth::<f64>::grid(3, 3)
+            .spacing(0.1)
+            .particle_mass(m)
+            .build()
+            .unwrap();
+        c.params.integrator = integrator;
+        c.params.gravity = g;
+        c.params.wind = wind;
+        c.params.drag = drag;
+        for k in 0..3 {
+            c.v[k].fill(v0[k]);
+        }
+        let x0 = c.x.clone();
+        c.step(h).unwrap();
+        for k in 0..3 {
+            let a = (wind[k] - drag * v0[k]) / m + g[k];
+            let v1 = v0[k] + h * a;
+            let dx = match integrator {
+                ClothIntegrator::ExplicitEuler => h * v0[k],
+                _ => h * v1,
+            };
+            for p in 0..9 {
+                let (x, v) = (c.x[k][p], c.v[k][p]);
+                assert!(
+                    (v - v1).abs() < 1e-12,
+                    "{integrator:?} v[{k}][{p}] {v} vs {v1}"
+                );
+                assert!(
+                    (x - x0[k][p] - dx).abs() < 1e-12,
+                    "{integrator:?} x[{k}][{p}] moved {} vs {dx}",
+                    x - x0[k][p]
+                );
+            }
+        }
+    }
+}
+
+/// Under every integrator a pinned particle keeps its position's bits and a zero velocity,
+/// and nothing else turns NaN, while the rest of the sheet falls.
+#[test]
+fn pinned_particles_stay_under_every_integrator() {
+    for integrator in [
+        ClothIntegrator::ExplicitEuler,
+        ClothIntegrator::SymplecticEuler,
+        ClothIntegrator::Implicit,
+    ] {
+        let mut c = Cloth::<f64>::grid(4, 4)
+            .spacing(0.1)
+            .particle_mass(0.1)
+            .pin_top_corners()
+            .build()
+            .unwrap();
+        c.params.integrator = integrator;
+        c.params.spring_damping = 0.1;
+        let held = [c.position(0, 0), c.position(3, 0)];
+        let y0 = c.position(1, 3)[1];
+        for _ in 0..20 {
+            c.step(1e-3).unwrap();
+        }
+        let (x, v) = (c.positions(), c.velocities());
+        for (p, corner) in [(0usize, held[0]), (3, held[1])] {
+            for k in 0..3 {
+                assert_eq!(x[k][p].to_bits(), corner[k].to_bits(), "{integrator:?} {p}");
+                assert_eq!(v[k][p], 0.0, "{integrator:?} {p}");
+            }
+        }
+        assert!(
+            x.iter()
+                .chain(v.iter())
+                .all(|s| s.iter().all(|q| q.is_finite()))
+        );
+        assert!(
+            c.position(1, 3)[1] < y0 - 1e-3,
+            "{integrator:?}: the sheet falls"
+        );
+    }
+}
