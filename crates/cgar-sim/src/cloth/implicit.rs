@@ -241,3 +241,51 @@ pub(crate) struct CgSolve {
     pub(crate) converged: bool,
     pub(crate) relative_residual: f64,
 }
+
+#[cfg(test)]
+mod tests {
+    use super::super::ClothIntegrator;
+    use super::*;
+
+    /// The Jacobi preconditioner is the diagonal of the system matrix: the matrix-free product
+    /// applied to each unit vector e_u, read at u, equals `diag[u]` — on a disturbed 4×3 sheet
+    /// with damping and drag, so every term of the diagonal (mass, h·drag, each spring's
+    /// α + β n_c²) is exercised. (A wrong preconditioner still converges, only more slowly,
+    /// so the step's result alone cannot tell.)
+    #[test]
+    fn the_preconditioner_is_the_diagonal_of_the_system() {
+        let mut c = Cloth::<f64>::grid(4, 3)
+            .spacing(0.1)
+            .particle_mass(0.03)
+            .stiffness(800.0, 300.0, 60.0)
+            .pin(0, 0)
+            .build()
+            .unwrap();
+        c.params.integrator = ClothIntegrator::Implicit;
+        c.params.spring_damping = 0.4;
+        c.params.drag = 0.7;
+        let mut rng = cgar_math::random::SplitMix64::new(9);
+        for k in 0..3 {
+            for p in 0..c.len() {
+                c.x[k][p] += rng.range_f64(-0.03, 0.03);
+            }
+        }
+        let h = 0.02;
+        c.implicit_step(h).unwrap();
+        let n = c.len();
+        for p in 1..n {
+            for k in 0..3 {
+                for q in 0..3 {
+                    c.work.implicit.p[q].fill(0.0);
+                }
+                c.work.implicit.p[k][p] = 1.0;
+                c.apply_system(h);
+                let (got, want) = (c.work.implicit.diag[k][p], c.work.implicit.ap[k][p]);
+                assert!(
+                    (got - want).abs() < 1e-12 * want.abs(),
+                    "diag[{k}][{p}] {got} vs (A e)[{k}][{p}] {want}"
+                );
+            }
+        }
+    }
+}

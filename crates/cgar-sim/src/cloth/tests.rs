@@ -759,3 +759,259 @@ fn pinned_particles_stay_under_every_integrator() {
         );
     }
 }
+
+/// Solves the dense system a·x = b by Gaussian elimination with partial pivoting.
+fn solve_dense(mut a: Vec<Vec<f64>>, mut b: Vec<f64>) -> Vec<f64> {
+    let n = b.len();
+    for col in 0..n {
+        let piv = (col..n)
+            .max_by(|&i, &j| a[i][col].abs().total_cmp(&a[j][col].abs()))
+            .unwrap();
+        a.swap(col, piv);
+        b.swap(col, piv);
+        for row in col + 1..n {
+            let f = a[row][col] / a[col][col];
+            for k in col..n {
+                a[row][k] -= f * a[col][k];
+            }
+            b[row] -= f * b[col];
+        }
+    }
+    let mut x = vec![0.0; n];
+    for row in (0..n).rev() {
+        let s: f64 = (row + 1..n).map(|k| a[row][k] * x[k]).sum();
+        x[row] = (b[row] - s) / a[row][row];
+    }
+    x
+}
+
+/// One backward Euler step of a whole 3×3 sheet against the dense system assembled here
+/// from Baraff & Witkin's formulas (the implicit rule x_{n+1} = x_n + Δt·x'_{n+1} of
+/// Skript 8.1.2 applied to the cloth of 8.1.4, linearised once): every spring in a random stretched and compressed state, random
+/// velocities in all three components, spring damping, drag, wind and gravity, one corner
+/// pinned. With f the spring, damping and external forces, K = k [s (I − nnᵀ) + nnᵀ],
+/// s = max(0, 1 − l₀/l), D = k_d nnᵀ:
+/// (M + h c I + h D_L + h² K_L) Δv = h f − h² K_L v₀ over the free particles, where X_L is the
+/// graph Laplacian of the per-spring blocks X. Solved by Gaussian elimination; the cloth's
+/// conjugate gradients must agree to 1e-9.
+#[test]
+fn implicit_step_matches_a_dense_solve_of_the_whole_sheet() {
+    let (nx, ny, s) = (3usize, 3usize, 0.1f64);
+    let n = nx * ny;
+    let (m, h, kd, drag) = (0.03, 0.02, 0.4, 0.07);
+    let (g, wind) = ([0.0, -9.81, 0.0], [0.02, -0.01, 0.05]);
+    let ks = [800.0, 300.0, 60.0];
+    let mut c = Cloth::<f64>::grid(nx, ny)
+        .spacing(s)
+        .particle_mass(m)
+        .stiffness(ks[0], ks[1], ks[2])
+        .pin(0, 0)
+        .build()
+        .unwrap();
+    c.params.integrator = ClothIntegrator::Implicit;
+    c.params.spring_damping = kd;
+    c.params.drag = drag;
+    c.params.gravity = g;
+    c.params.wind = wind;
+    c.params.cg_tolerance = 1e-14;
+    c.params.cg_max_iterations = 1000;
+    let mut rng = cgar_math::random::SplitMix64::new(5);
+    for p in 1..n {
+        for k in 0..3 {
+            c.x[k][p] += rng.range_f64(-0.03, 0.03);
+            c.v[k][p] = rng.range_f64(-0.5, 0.5);
+        }
+    }
+    let x0 = c.x.clone();
+    let v0 = c.v.clone();
+    let xv = |p: usize| glam::DVec3::new(x0[0][p], x0[1][p], x0[2][p]);
+    let vv = |p: usize| glam::DVec3::new(v0[0][p], v0[1][p], v0[2][p]);
+    let mut springs = Vec::new();
+    let neighbours: [(isize, usize, f64, f64); 6] = [
+        (1, 0, s, ks[0]),
+        (0, 1, s, ks[0]),
+        (1, 1, s * 2f64.sqrt(), ks[1]),
+        (-1, 1, s * 2f64.sqrt(), ks[1]),
+        (2, 0, 2.0 * s, ks[2]),
+        (0, 2, 2.0 * s, ks[2]),
+    ];
+    for j in 0..ny {
+        for i in 0..nx {
+            for &(di, dj, rest, k) in &neighbours {
+                let (i2, j2) = (i as isize + di, j + dj);
+                if i2 >= 0 && i2 < nx as isize && j2 < ny {
+                    springs.push((j * nx + i, j2 * nx + i2 as usize, rest, k));
+                }
+            }
+        }
+    }
+    assert_eq!(springs.len(), 12 + 8 + 6);
+    let mut a = vec![vec![0.0; 3 * n]; 3 * n];
+    let mut b = vec![0.0; 3 * n];
+    for p in 0..n {
+        for k in 0..3 {
+            a[3 * p + k][3 * p + k] += m + h * drag;
+            b[3 * p + k] += h * (m * g[k] + wind[k] - drag * v0[k][p]);
+        }
+    }
+    for &(pa, pb, rest, k) in &springs {
+        let d = xv(pb) - xv(pa);
+        let l = d.length();
+        let nn = d / l;
+        let f = nn * (k * (l - rest) + kd * nn.dot(vv(pb) - vv(pa)));
+        let sc = (1.0 - rest / l).max(0.0);
+        let nv = nn.to_array();
+        // the block J = h D + h² K of this spring, and K alone
+        let kblock = |r: usize, q: usize| {
+            let outer = nv[r] * nv[q];
+            k * (sc * (f64::from(u8::from(r == q)) - outer) + outer)
+        };
+        let jblock = |r: usize, q: usize| h * kd * nv[r] * nv[q] + h * h * kblock(r, q);
+        let dv = vv(pa) - vv(pb);
+        for r in 0..3 {
+            b[3 * pa + r] += h * f[r];
+            b[3 * pb + r] -= h * f[r];
+            for q in 0..3 {
+                let (jv, kv) = (jblock(r, q), kblock(r, q) * dv[q]);
+                a[3 * pa + r][3 * pa + q] += jv;
+                a[3 * pb + r][3 * pb + q] += jv;
+                a[3 * pa + r][3 * pb + q] -= jv;
+                a[3 * pb + r][3 * pa + q] -= jv;
+                b[3 * pa + r] -= h * h * kv;
+                b[3 * pb + r] += h * h * kv;
+            }
+        }
+    }
+    // the pinned particle 0: its Δv is zero, so drop its rows and columns
+    let free: Vec<usize> = (3..3 * n).collect();
+    let a_free: Vec<Vec<f64>> = free
+        .iter()
+        .map(|&r| free.iter().map(|&q| a[r][q]).collect())
+        .collect();
+    let b_free: Vec<f64> = free.iter().map(|&r| b[r]).collect();
+    let dv = solve_dense(a_free.clone(), b_free.clone());
+    // two iterations only: the report's residual is |b − A Δv| / |b| of the partial Δv
+    let mut cut = c.clone();
+    cut.params.cg_max_iterations = 2;
+    let cut_report = cut.step(h).unwrap();
+    let partial: Vec<f64> = free
+        .iter()
+        .map(|&u| cut.v[u % 3][u / 3] - v0[u % 3][u / 3])
+        .collect();
+    let norm = |r: &[f64]| r.iter().map(|x| x * x).sum::<f64>().sqrt();
+    let residual: Vec<f64> = (0..free.len())
+        .map(|r| {
+            b_free[r]
+                - (0..free.len())
+                    .map(|q| a_free[r][q] * partial[q])
+                    .sum::<f64>()
+        })
+        .collect();
+    let want = norm(&residual) / norm(&b_free);
+    assert!(!cut_report.cg_converged && want > 1e-6, "{cut_report:?}");
+    assert!(
+        (cut_report.cg_relative_residual - want).abs() < 1e-6 * want,
+        "{} vs {want}",
+        cut_report.cg_relative_residual
+    );
+    // conjugate gradients end in at most as many iterations as there are unknowns (in exact
+    // arithmetic; 1e-8 leaves room for rounding): a solver that has lost conjugacy (a wrong
+    // search direction or preconditioner) still converges, but takes longer
+    let mut loose = c.clone();
+    loose.params.cg_tolerance = 1e-8;
+    let loose_report = loose.step(h).unwrap();
+    assert!(
+        loose_report.cg_converged && loose_report.cg_iterations <= free.len(),
+        "{loose_report:?}"
+    );
+    let report = c.step(h).unwrap();
+    assert!(report.cg_converged, "{report:?}");
+    for (row, &u) in free.iter().enumerate() {
+        let (p, k) = (u / 3, u % 3);
+        let v1 = v0[k][p] + dv[row];
+        let x1 = x0[k][p] + h * v1;
+        assert!(
+            (c.v[k][p] - v1).abs() < 1e-9,
+            "v[{k}][{p}] {} vs {v1}",
+            c.v[k][p]
+        );
+        assert!(
+            (c.x[k][p] - x1).abs() < 1e-9,
+            "x[{k}][{p}] {} vs {x1}",
+            c.x[k][p]
+        );
+    }
+    for k in 0..3 {
+        assert_eq!((c.x[k][0], c.v[k][0]), (x0[k][0], 0.0));
+    }
+}
+
+/// The implicit step of a sheet with two coincident particles (a spring of length zero) stays
+/// finite: the spring has no direction, so it contributes no force and an isotropic block.
+#[test]
+fn an_implicit_step_survives_a_zero_length_spring() {
+    let mut c = Cloth::<f64>::grid(2, 2).spacing(1.0).build().unwrap();
+    c.params.integrator = ClothIntegrator::Implicit;
+    c.x[0][1] = 0.0;
+    c.step(1e-2).unwrap();
+    let (x, v) = (c.positions(), c.velocities());
+    assert!(
+        x.iter()
+            .chain(v.iter())
+            .all(|s| s.iter().all(|q| q.is_finite()))
+    );
+}
+
+/// A state so far apart that a spring's length overflows to infinity makes the implicit
+/// system NaN: conjugate gradients refuse it at the first product (rather than iterating
+/// on NaN to the limit), and the state is kept.
+#[test]
+fn a_nan_implicit_system_is_refused_by_the_solver() {
+    let mut c = Cloth::<f64>::grid(2, 2).spacing(0.1).build().unwrap();
+    c.params.integrator = ClothIntegrator::Implicit;
+    c.set_position(3, [1e200, 0.0, 0.0]).unwrap();
+    let before = (c.x.clone(), c.v.clone());
+    match c.step(1e-3) {
+        Err(SimError::Unstable { reason, .. }) => {
+            assert!(reason.contains("positive definiteness"), "{reason}");
+        }
+        other => panic!("{other:?}"),
+    }
+    assert_eq!((c.x.clone(), c.v.clone()), before);
+}
+
+/// A vertical sheet at rest pushed perpendicular to its plane: every spring lies in the
+/// plane and is at its rest length, so the z rows of the system decouple into (m + h c) I,
+/// the Jacobi preconditioner inverts them exactly, and conjugate gradients end after exactly
+/// one iteration with Δv_z = h (m g_z + w_z) / (m + h c) on every free particle.
+#[test]
+fn a_decoupled_implicit_system_is_solved_in_one_iteration() {
+    let (m, h, drag) = (0.05, 0.01, 0.3);
+    let mut c = Cloth::<f64>::grid(3, 3)
+        .spacing(0.1)
+        .particle_mass(m)
+        .plane(GridPlane::Vertical)
+        .pin_top_corners()
+        .build()
+        .unwrap();
+    c.params.integrator = ClothIntegrator::Implicit;
+    c.params.gravity = [0.0, 0.0, -9.81];
+    c.params.wind = [0.0, 0.0, 0.02];
+    c.params.drag = drag;
+    let report = c.step(h).unwrap();
+    assert_eq!(
+        (report.cg_iterations, report.cg_converged),
+        (1, true),
+        "{report:?}"
+    );
+    let want = h * (m * -9.81 + 0.02) / (m + h * drag);
+    for p in 0..9 {
+        let expected = if c.is_pinned(p) { 0.0 } else { want };
+        assert!(
+            (c.v[2][p] - expected).abs() < 1e-12,
+            "{p}: {} vs {expected}",
+            c.v[2][p]
+        );
+        assert!(c.v[0][p].abs() < 1e-12 && c.v[1][p].abs() < 1e-12);
+    }
+}
