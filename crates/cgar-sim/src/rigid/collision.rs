@@ -216,6 +216,36 @@ mod tests {
             sorted.sort_unstable();
             sorted.dedup();
             assert_eq!(pairs, sorted, "sorted, no pair twice");
+            // exactly the pairs whose boxes (around the world vertices, grown by 1 nm)
+            // overlap, not both static, by brute force over every pair
+            let boxes: Vec<(DVec2, DVec2)> = bodies
+                .iter()
+                .map(|b| {
+                    let rot = DVec2::from_angle(b.angle);
+                    let world: Vec<DVec2> = b
+                        .shape
+                        .polygon()
+                        .unwrap()
+                        .vertices()
+                        .iter()
+                        .map(|v| b.position + rot.rotate(*v))
+                        .collect();
+                    let lo = world.iter().copied().reduce(DVec2::min).unwrap();
+                    let hi = world.iter().copied().reduce(DVec2::max).unwrap();
+                    (lo - 1e-9, hi + 1e-9)
+                })
+                .collect();
+            let mut brute = Vec::new();
+            for i in 0..bodies.len() {
+                for j in i + 1..bodies.len() {
+                    let ((lo, hi), (lo2, hi2)) = (boxes[i], boxes[j]);
+                    let overlap = lo.x <= hi2.x && lo2.x <= hi.x && lo.y <= hi2.y && lo2.y <= hi.y;
+                    if overlap && !(bodies[i].is_static() && bodies[j].is_static()) {
+                        brute.push((i, j));
+                    }
+                }
+            }
+            assert_eq!(pairs, brute);
             let mut colliding = 0;
             for i in 0..bodies.len() {
                 for j in i + 1..bodies.len() {
@@ -283,5 +313,158 @@ mod tests {
         assert_eq!(m.contacts.len(), 1);
         assert!((m.contacts[0].separation + 0.02).abs() < 1e-9);
         assert!(m.contacts[0].point.x.abs() < 1e-9);
+        // reversed: the flat square's face is still the reference (its separation, −0.02,
+        // is far better than any face of the tilted one), so the normal is −y, from the
+        // tilted square (now the first body) down to the flat one
+        let r = collide(&tilted, &square(DVec2::ZERO, 0.0)).unwrap();
+        assert!((r.normal + DVec2::Y).length() < 1e-12, "{r:?}");
+        assert_eq!(r.contacts.len(), 1);
+        assert!((r.contacts[0].separation + 0.02).abs() < 1e-9);
+        assert!(r.contacts[0].point.x.abs() < 1e-9);
+        assert_ne!(
+            r.contacts[0].feature, m.contacts[0].feature,
+            "flipped pair, other id"
+        );
+    }
+
+    /// The broad phase's 1 nm margin: two unit squares side by side are candidates up to a
+    /// gap of 2 nm (each box grown by 1 nm) and not beyond; exactly touching grown boxes
+    /// (closed intervals) are candidates; two static bodies never are.
+    #[test]
+    fn broad_phase_margin_and_static_pairs() {
+        let pair = |gap: f64| {
+            candidate_pairs(&[
+                square(DVec2::ZERO, 0.0),
+                square(DVec2::new(1.0 + gap, 0.0), 0.0),
+            ])
+        };
+        assert_eq!(pair(0.0), vec![(0, 1)]);
+        assert_eq!(pair(1.5e-9), vec![(0, 1)]);
+        assert_eq!(pair(2.5e-9), vec![]);
+        assert_eq!(pair(-0.1), vec![(0, 1)]);
+        // the grown boxes meeting in exactly one x value: find the position where the
+        // second box's grown left edge equals the first's grown right edge bit for bit
+        let hi = 0.5 + 1e-9;
+        let mut x: f64 = 1.0 + 2e-9 - 1e-15;
+        while (x + -0.5) - 1e-9 < hi {
+            x = x.next_up();
+        }
+        assert_eq!((x + -0.5) - 1e-9, hi, "an exact meeting point exists");
+        let bodies = [square(DVec2::ZERO, 0.0), square(DVec2::new(x, 0.0), 0.0)];
+        assert_eq!(candidate_pairs(&bodies), vec![(0, 1)]);
+        // the same overlap, both static: no pair; one static: a pair
+        let wall = |at: DVec2| {
+            RigidBody2d::fixed(
+                Shape::Rectangle {
+                    width: 1.0,
+                    height: 1.0,
+                },
+                at,
+            )
+            .unwrap()
+        };
+        let overlapping = DVec2::new(0.5, 0.0);
+        assert_eq!(
+            candidate_pairs(&[wall(DVec2::ZERO), wall(overlapping)]),
+            vec![]
+        );
+        assert_eq!(
+            candidate_pairs(&[wall(DVec2::ZERO), square(overlapping, 0.0)]),
+            vec![(0, 1)]
+        );
+        // boxes that overlap in x but not in y, and in y but not in x
+        let far = |at: DVec2| candidate_pairs(&[square(DVec2::ZERO, 0.0), square(at, 0.0)]);
+        assert_eq!(far(DVec2::new(0.2, 3.0)), vec![]);
+        assert_eq!(far(DVec2::new(0.2, -3.0)), vec![]);
+        assert_eq!(far(DVec2::new(3.0, 0.2)), vec![]);
+    }
+
+    /// Exactly touching squares (separation 0) are in contact, not apart; a square on top
+    /// and one at the side touch different faces, so no feature id is shared.
+    #[test]
+    fn touching_squares_are_in_contact() {
+        let mut ids = Vec::new();
+        for at in [DVec2::new(0.0, 1.0), DVec2::new(1.0, 0.0)] {
+            let m = collide(&square(DVec2::ZERO, 0.0), &square(at, 0.0)).unwrap();
+            assert!((m.normal - at).length() < 1e-12, "{m:?}");
+            assert_eq!(m.contacts.len(), 2);
+            assert!(m.contacts.iter().all(|c| c.separation == 0.0), "{m:?}");
+            ids.push(m.contacts.iter().map(|c| c.feature).collect::<Vec<_>>());
+        }
+        assert!(ids[0].iter().all(|id| !ids[1].contains(id)), "{ids:?}");
+    }
+
+    /// A unit square resting 0.05 deep on a 2 m wide box and overhanging its right end: the
+    /// incident edge (y = 0.45, x from 0.3 to 1.3) is clipped to the reference face's end at
+    /// x = 1, so the contacts are (0.3, 0.475) and (1, 0.475), both 0.05 deep, each named
+    /// by its own feature; the clipped point's feature differs from the one it had resting
+    /// fully on the box. Mirrored, the left end clips alike.
+    #[test]
+    fn an_overhanging_edge_is_clipped_to_the_reference_face() {
+        let slab = RigidBody2d::new(
+            Shape::Rectangle {
+                width: 2.0,
+                height: 1.0,
+            },
+            1.0,
+        )
+        .unwrap();
+        for side in [1.0, -1.0] {
+            let inside = collide(&slab, &square(DVec2::new(0.2 * side, 0.95), 0.0)).unwrap();
+            let over = collide(&slab, &square(DVec2::new(0.8 * side, 0.95), 0.0)).unwrap();
+            assert!((over.normal - DVec2::Y).length() < 1e-12);
+            let mut xs: Vec<f64> = over.contacts.iter().map(|c| c.point.x * side).collect();
+            xs.sort_by(f64::total_cmp);
+            assert_eq!(xs.len(), 2);
+            assert!(
+                (xs[0] - 0.3).abs() < 1e-12 && (xs[1] - 1.0).abs() < 1e-12,
+                "{xs:?}"
+            );
+            for c in &over.contacts {
+                assert!((c.point.y - 0.475).abs() < 1e-12 && (c.separation + 0.05).abs() < 1e-12);
+            }
+            let clipped = over
+                .contacts
+                .iter()
+                .find(|c| (c.point.x * side - 1.0).abs() < 1e-12)
+                .unwrap();
+            let kept = over
+                .contacts
+                .iter()
+                .find(|c| (c.point.x * side - 0.3).abs() < 1e-12)
+                .unwrap();
+            assert_ne!(clipped.feature, kept.feature);
+            let ids: Vec<u32> = inside.contacts.iter().map(|c| c.feature).collect();
+            assert!(ids.contains(&kept.feature), "{ids:?} {kept:?}");
+            assert!(!ids.contains(&clipped.feature), "{ids:?} {clipped:?}");
+        }
+    }
+
+    /// Feature ids name the pair of features: turning either square by a quarter turn puts
+    /// another of its edges into the contact, so over the 16 combinations of turns, each with
+    /// the upper square overhanging the right and then the left end (one contact point
+    /// clipped, one kept), all 64 contact ids are distinct.
+    #[test]
+    fn every_pair_of_features_has_its_own_id() {
+        let mut ids = Vec::new();
+        for qa in 0..4 {
+            for qb in 0..4 {
+                let turn = |q: i32| f64::from(q) * core::f64::consts::FRAC_PI_2;
+                for side in [0.8, -0.8] {
+                    let m = collide(
+                        &square(DVec2::ZERO, turn(qa)),
+                        &square(DVec2::new(side, 0.95), turn(qb)),
+                    )
+                    .unwrap();
+                    assert!((m.normal - DVec2::Y).length() < 1e-9, "{qa} {qb} {m:?}");
+                    assert_eq!(m.contacts.len(), 2, "{qa} {qb} {m:?}");
+                    ids.extend(m.contacts.iter().map(|c| c.feature));
+                }
+            }
+        }
+        let mut unique = ids.clone();
+        unique.sort_unstable();
+        unique.dedup();
+        assert_eq!(unique.len(), 64, "{ids:x?}");
     }
 }
