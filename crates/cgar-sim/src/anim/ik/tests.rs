@@ -110,7 +110,10 @@ fn a_thousand_reachable_targets_on_a_six_link_chain() {
 
 #[test]
 fn two_link_fabrik_closed_form_is_the_iterations_limit() {
-    let chain = Chain::new(&[(1.0, DVec3::Z), (0.7, DVec3::Y)]).unwrap();
+    // a base away from the origin and a first link of length ≠ 1, so that neither b nor d₀²
+    // can drop out of the closed form unseen
+    let mut chain = Chain::new(&[(1.3, DVec3::Z), (0.7, DVec3::Y)]).unwrap();
+    chain.base = DVec3::new(0.5, -1.0, 2.0);
     let start = [0.4, -0.6];
     let mut rng = SplitMix64::new(12345);
     let mut next = || rng.range_f64(-1.0, 1.0);
@@ -119,7 +122,7 @@ fn two_link_fabrik_closed_form_is_the_iterations_limit() {
         let target = chain.forward(&[next() * 2.0, next() * 1.5]).unwrap().end();
         let fast = fabrik(&chain, target, &start, &fabrik_p(IkStop::default())).unwrap();
         // the plain iteration from the same start, run to a tight tolerance
-        let d = [1.0, 0.7];
+        let d = [1.3, 0.7];
         let mut p = chain.forward(&start).unwrap().joints;
         for _ in 0..200_000 {
             p[2] = target;
@@ -877,4 +880,91 @@ fn dls_gives_up_where_no_step_improves() {
         r.residual
     );
     assert!(r.iterations < 200, "{} iterations", r.iterations);
+}
+
+/// A target inside the two-link chain's inner radius |d₀ − d₁| = 0.6 (here 0.3 from the
+/// base) cannot be reached: the closed form does not apply, the iteration keeps both link
+/// lengths, and the end stays at least 0.6 − 0.3 = 0.3 from the target.
+#[test]
+fn two_link_fabrik_inside_the_inner_radius_keeps_the_links() {
+    let mut chain = Chain::new(&[(1.3, DVec3::Z), (0.7, DVec3::Y)]).unwrap();
+    chain.base = DVec3::new(0.5, -1.0, 2.0);
+    let target = chain.base + DVec3::new(0.3, 0.0, 0.0);
+    let f = fabrik(&chain, target, &[0.4, -0.6], &fabrik_p(IkStop::default())).unwrap();
+    let j = &f.joints;
+    assert!(((j[1] - j[0]).length() - 1.3).abs() < 1e-9, "{j:?}");
+    assert!(((j[2] - j[1]).length() - 0.7).abs() < 1e-9, "{j:?}");
+    assert!((j[0] - chain.base).length() < 1e-12);
+    assert!(!f.reached && f.residual >= 0.3 - 1e-9, "{f:?}");
+    assert!(f.iterations > 0, "{f:?}");
+}
+
+/// Out of reach from a base away from the origin, FABRIK stretches the chain along the line
+/// from the base to the target: joints b + 1.3 û and b + 2.0 û, the residual |t − b| − 2.
+#[test]
+fn fabrik_stretches_towards_an_unreachable_target_from_an_offset_base() {
+    let mut chain = Chain::new(&[(1.3, DVec3::Z), (0.7, DVec3::Y)]).unwrap();
+    chain.base = DVec3::new(0.5, -1.0, 2.0);
+    let offset = DVec3::new(2.0, 1.0, -2.0); // length 3
+    let target = chain.base + offset;
+    let f = fabrik(&chain, target, &[0.4, -0.6], &fabrik_p(IkStop::default())).unwrap();
+    let u = offset / 3.0;
+    let want = [chain.base, chain.base + 1.3 * u, chain.base + 2.0 * u];
+    for (got, want) in f.joints.iter().zip(want) {
+        assert!((*got - want).length() < 1e-12, "{:?}", f.joints);
+    }
+    assert!(!f.reached && (f.residual - 1.0).abs() < 1e-12, "{f:?}");
+}
+
+/// FABRIK's stopping rules on a three-link chain, against passes done here by hand (end to
+/// the target, then base back in place): with tolerance and stall 0 it makes exactly
+/// `max_iterations` passes; with a stall threshold between the first pass's change of the
+/// error, |e₀ − e₁|, and both e₀ + e₁ and e₀ / e₁, it stops after exactly one.
+#[test]
+fn fabrik_stops_by_its_iteration_limit_and_by_the_stall_rule() {
+    let chain = Chain::new(&[(1.0, DVec3::Z), (0.8, DVec3::Z), (0.6, DVec3::Z)]).unwrap();
+    let (start, target) = ([0.3, 0.3, 0.3], DVec3::new(1.2, 0.9, 0.0));
+    let d = [1.0, 0.8, 0.6];
+    let pass = |p: &mut Vec<DVec3>| {
+        p[3] = target;
+        for i in (0..3).rev() {
+            p[i] = p[i + 1] + (p[i] - p[i + 1]).normalize() * d[i];
+        }
+        p[0] = chain.base;
+        for i in 0..3 {
+            p[i + 1] = p[i] + (p[i + 1] - p[i]).normalize() * d[i];
+        }
+    };
+    let params = |stop| FabrikParams {
+        acceleration: Acceleration::Plain,
+        stop,
+    };
+    let mut p = chain.forward(&start).unwrap().joints;
+    let e0 = (p[3] - target).length();
+    pass(&mut p);
+    let e1 = (p[3] - target).length();
+    pass(&mut p);
+    pass(&mut p);
+    let stop = IkStop {
+        tolerance: 0.0,
+        max_iterations: 3,
+        stall: 0.0,
+    };
+    let f = fabrik(&chain, target, &start, &params(stop)).unwrap();
+    assert_eq!(f.iterations, 3);
+    for (got, want) in f.joints.iter().zip(&p) {
+        assert!((*got - *want).length() < 1e-12, "{:?} vs {p:?}", f.joints);
+    }
+    let (change, bound) = ((e0 - e1).abs(), (e0 + e1).min(e0 / e1));
+    assert!(
+        change < bound,
+        "a case that tells the rules apart: {change} {bound}"
+    );
+    let stop = IkStop {
+        tolerance: 0.0,
+        max_iterations: 50,
+        stall: 0.5 * (change + bound),
+    };
+    let f = fabrik(&chain, target, &start, &params(stop)).unwrap();
+    assert_eq!(f.iterations, 1, "{f:?}");
 }
