@@ -877,4 +877,110 @@ mod tests {
             }
         }
     }
+
+    /// Rows, a zero weight beside a positive one (kept), a negative one (refused), and the
+    /// four strongest of five influences renormalised by their sum 0.9, by hand.
+    #[test]
+    fn weight_rows_and_the_four_strongest_by_hand() {
+        let empty = SkinWeights::default();
+        assert!(empty.is_empty());
+        assert_eq!(empty.len(), 0);
+        let w = SkinWeights::from_lists(&[vec![(0, 2.0), (1, 0.0)], vec![(1, 1.0)]]).unwrap();
+        assert!(!w.is_empty() && w.len() == 2);
+        assert_eq!(
+            w.influences(0).collect::<Vec<_>>(),
+            vec![(0, 1.0), (1, 0.0)]
+        );
+        assert!(SkinWeights::from_lists(&[vec![(0, 1.0), (1, -0.5)]]).is_err());
+        let five =
+            SkinWeights::from_lists(&[vec![(4, 0.10), (0, 0.30), (3, 0.15), (1, 0.25), (2, 0.20)]])
+                .unwrap();
+        let four = Influences4::from_weights(&five).unwrap();
+        assert_eq!(four.joints, vec![[0, 1, 2, 3]]);
+        let want = [0.30 / 0.9, 0.25 / 0.9, 0.20 / 0.9, 0.15 / 0.9];
+        for (got, want) in four.weights[0].iter().zip(want) {
+            assert!((got - want).abs() < 1e-6, "{:?}", four.weights);
+        }
+    }
+
+    /// ω(d) = exp(−d²/2σ²)/√(2πσ²) at two distances and two σ, computed here in f64.
+    #[test]
+    fn the_normal_distribution_by_hand() {
+        for (d, sigma) in [(0.3f64, 0.2f64), (0.0, 0.5), (1.0, 0.7)] {
+            let want = (-(d * d) / (2.0 * sigma * sigma)).exp()
+                / (2.0 * std::f64::consts::PI * sigma * sigma).sqrt();
+            let got = f64::from(gaussian(d as f32, sigma as f32));
+            assert!(
+                (got - want).abs() < 1e-6 * want,
+                "ω({d}, {sigma}) {got} vs {want}"
+            );
+        }
+    }
+
+    /// Normals under a blend of unequal weights, a zero normal, and the collapse threshold
+    /// |c| > 10⁻⁶ · scale² · |n| on both sides, by hand. Identity (¼) and a quarter turn about
+    /// z (¾) blend the xy plane into a scaled rotation by atan2(¾, ¼), so X turns to
+    /// (1, 3)/√10. Identity and the half turn diag(−1, −1, 1), weighted ½ ± ε and both
+    /// scaled by S, blend into diag(2εS, 2εS, S): the cofactor takes n = 2X to
+    /// c = (4εS², 0, 0) against the threshold 10⁻⁶ · S² · 2.
+    #[test]
+    fn normal_blends_and_the_collapse_threshold_by_hand() {
+        let mut out = [Vec3::ONE];
+        let uneven = SkinWeights::from_lists(&[vec![(0, 0.25), (1, 0.75)]]).unwrap();
+        let quarter = [
+            Mat4::IDENTITY,
+            Mat4::from_rotation_z(core::f32::consts::FRAC_PI_2),
+        ];
+        skin_normals_lbs(&[Vec3::X], &uneven, &quarter, &mut out).unwrap();
+        let want = Vec3::new(1.0, 3.0, 0.0) / 10f32.sqrt();
+        assert!((out[0] - want).length() < 1e-6, "{}", out[0]);
+        skin_normals_lbs(&[Vec3::ZERO], &uneven, &quarter, &mut out).unwrap();
+        assert_eq!(out[0], Vec3::ZERO, "a zero normal stays zero, not NaN");
+        let half = Mat4::from_diagonal(glam::Vec4::new(-1.0, -1.0, 1.0, 1.0));
+        for scale in [1.0f32, 10.0] {
+            let mats = [
+                Mat4::from_scale(Vec3::splat(scale)),
+                Mat4::from_scale(Vec3::splat(scale)) * half,
+            ];
+            // 4εS² against 2·10⁻⁶ S²: ε = 2e-6 keeps the normal, 2.5e-7 (and 1e-7) zero it
+            for (eps, kept) in [(2e-6f32, true), (2.5e-7, false), (1e-7, false)] {
+                let w = SkinWeights::from_lists(&[vec![(0, 0.5 + eps), (1, 0.5 - eps)]]).unwrap();
+                skin_normals_lbs(&[2.0 * Vec3::X], &w, &mats, &mut out).unwrap();
+                let want = if kept { Vec3::X } else { Vec3::ZERO };
+                assert!(
+                    (out[0] - want).length() < 1e-3,
+                    "S {scale} ε {eps}: {}",
+                    out[0]
+                );
+            }
+        }
+    }
+
+    /// A vertex so far from every bone that each ω underflows to 0 follows its nearest bone.
+    #[test]
+    fn a_vertex_beyond_every_weight_follows_its_nearest_bone() {
+        let s = two_bones();
+        let segs = bone_segments(&s, &s.rest_pose()).unwrap();
+        assert_eq!(gaussian(1000.0, 0.01), 0.0);
+        let (w, _) =
+            gaussian_weights(&[Vec3::new(1000.0, 0.0, 0.0)], &segs, Some(0.01), None).unwrap();
+        assert_eq!(w.influences(0).collect::<Vec<_>>(), vec![(1, 1.0)]);
+    }
+
+    /// DQS of a vertex weighted ½/½ between an upper arm at rest and a forearm bent 90° about
+    /// z at the elbow (1, 0, 0): both motions turn about the same axis, so the blend is the
+    /// half turn, 45° about that axis — off the origin, so the blend's translation counts.
+    /// (0.5, 0.2) from the elbow goes to ((0.5 − 0.2)/√2, (0.5 + 0.2)/√2).
+    #[test]
+    fn dual_quaternion_blend_about_an_elbow_by_hand() {
+        let arm = two_bones();
+        let bent = arm.pose_from_angles(&[0.0, 90f32.to_radians()]).unwrap();
+        let m = bone_matrices(&arm, &bent).unwrap();
+        let w = SkinWeights::from_lists(&[vec![(0, 0.5), (1, 0.5)]]).unwrap();
+        let mut out = [Vec3::ZERO];
+        skin_dqs(&[Vec3::new(1.5, 0.2, 0.0)], &w, &m, &mut out).unwrap();
+        let h = core::f32::consts::FRAC_1_SQRT_2;
+        let want = Vec3::new(1.0 + 0.3 * h, 0.7 * h, 0.0);
+        assert!((out[0] - want).length() < 1e-5, "{} vs {want}", out[0]);
+    }
 }
