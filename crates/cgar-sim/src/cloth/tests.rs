@@ -600,6 +600,32 @@ fn coincident_particles_exert_no_force_rather_than_nan() {
     }
 }
 
+/// The springs of an nx × ny grid of spacing s, enumerated by hand as (a, b, rest length, k):
+/// to the right and down (structural, s), both diagonals down (shear, s√2), two right and two
+/// down (bend, 2s), with ks = [structural, shear, bend].
+fn hand_springs(nx: usize, ny: usize, s: f64, ks: [f64; 3]) -> Vec<(usize, usize, f64, f64)> {
+    let neighbours: [(isize, usize, f64, f64); 6] = [
+        (1, 0, s, ks[0]),
+        (0, 1, s, ks[0]),
+        (1, 1, s * 2f64.sqrt(), ks[1]),
+        (-1, 1, s * 2f64.sqrt(), ks[1]),
+        (2, 0, 2.0 * s, ks[2]),
+        (0, 2, 2.0 * s, ks[2]),
+    ];
+    let mut springs = Vec::new();
+    for j in 0..ny {
+        for i in 0..nx {
+            for &(di, dj, rest, k) in &neighbours {
+                let (i2, j2) = (i as isize + di, j + dj);
+                if i2 >= 0 && i2 < nx as isize && j2 < ny {
+                    springs.push((j * nx + i, j2 * nx + i2 as usize, rest, k));
+                }
+            }
+        }
+    }
+    springs
+}
+
 /// The spring forces of a grid big enough to be split into two bands of rows, against a
 /// brute-force sum over the springs enumerated here by hand (right, down, both diagonals,
 /// two right and two down), Hooke + damping on a random disturbance.
@@ -613,14 +639,8 @@ fn banded_spring_forces_equal_a_brute_force_sum() {
         .build()
         .unwrap();
     c.params.spring_damping = 2.0;
-    // a fixed pseudo-random disturbance (64-bit LCG, Knuth's MMIX constants)
-    let mut state = 0x2545_f491_4f6c_dd1du64;
-    let mut rnd = move || {
-        state = state
-            .wrapping_mul(6_364_136_223_846_793_005)
-            .wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rng = cgar_math::random::SplitMix64::new(3);
+    let mut rnd = move || rng.range_f64(-0.5, 0.5);
     for k in 0..3 {
         for p in 0..nx * ny {
             c.x[k][p] += 0.02 * rnd();
@@ -631,32 +651,15 @@ fn banded_spring_forces_equal_a_brute_force_sum() {
     let pos = |p: usize| [c.x[0][p], c.x[1][p], c.x[2][p]];
     let vel = |p: usize| [c.v[0][p], c.v[1][p], c.v[2][p]];
     let mut want = vec![[0.0f64; 3]; nx * ny];
-    let neighbours: [(isize, usize, f64, f64); 6] = [
-        (1, 0, s, 700.0),
-        (0, 1, s, 700.0),
-        (1, 1, s * 2f64.sqrt(), 300.0),
-        (-1, 1, s * 2f64.sqrt(), 300.0),
-        (2, 0, 2.0 * s, 50.0),
-        (0, 2, 2.0 * s, 50.0),
-    ];
-    for j in 0..ny {
-        for i in 0..nx {
-            for &(di, dj, rest, k) in &neighbours {
-                let (i2, j2) = (i as isize + di, j + dj);
-                if i2 < 0 || i2 >= nx as isize || j2 >= ny {
-                    continue;
-                }
-                let (a, b) = (j * nx + i, j2 * nx + i2 as usize);
-                let d: Vec<f64> = (0..3).map(|q| pos(b)[q] - pos(a)[q]).collect();
-                let l = d.iter().map(|x| x * x).sum::<f64>().sqrt();
-                let n: Vec<f64> = d.iter().map(|x| x / l).collect();
-                let dv: f64 = (0..3).map(|q| (vel(b)[q] - vel(a)[q]) * n[q]).sum();
-                let mag = k * (l - rest) + 2.0 * dv;
-                for q in 0..3 {
-                    want[a][q] += mag * n[q];
-                    want[b][q] -= mag * n[q];
-                }
-            }
+    for (a, b, rest, k) in hand_springs(nx, ny, s, [700.0, 300.0, 50.0]) {
+        let d: Vec<f64> = (0..3).map(|q| pos(b)[q] - pos(a)[q]).collect();
+        let l = d.iter().map(|x| x * x).sum::<f64>().sqrt();
+        let n: Vec<f64> = d.iter().map(|x| x / l).collect();
+        let dv: f64 = (0..3).map(|q| (vel(b)[q] - vel(a)[q]) * n[q]).sum();
+        let mag = k * (l - rest) + 2.0 * dv;
+        for q in 0..3 {
+            want[a][q] += mag * n[q];
+            want[b][q] -= mag * n[q];
         }
     }
     for (p, w) in want.iter().enumerate() {
@@ -826,25 +829,7 @@ fn implicit_step_matches_a_dense_solve_of_the_whole_sheet() {
     let v0 = c.v.clone();
     let xv = |p: usize| glam::DVec3::new(x0[0][p], x0[1][p], x0[2][p]);
     let vv = |p: usize| glam::DVec3::new(v0[0][p], v0[1][p], v0[2][p]);
-    let mut springs = Vec::new();
-    let neighbours: [(isize, usize, f64, f64); 6] = [
-        (1, 0, s, ks[0]),
-        (0, 1, s, ks[0]),
-        (1, 1, s * 2f64.sqrt(), ks[1]),
-        (-1, 1, s * 2f64.sqrt(), ks[1]),
-        (2, 0, 2.0 * s, ks[2]),
-        (0, 2, 2.0 * s, ks[2]),
-    ];
-    for j in 0..ny {
-        for i in 0..nx {
-            for &(di, dj, rest, k) in &neighbours {
-                let (i2, j2) = (i as isize + di, j + dj);
-                if i2 >= 0 && i2 < nx as isize && j2 < ny {
-                    springs.push((j * nx + i, j2 * nx + i2 as usize, rest, k));
-                }
-            }
-        }
-    }
+    let springs = hand_springs(nx, ny, s, ks);
     assert_eq!(springs.len(), 12 + 8 + 6);
     let mut a = vec![vec![0.0; 3 * n]; 3 * n];
     let mut b = vec![0.0; 3 * n];
