@@ -326,10 +326,10 @@ impl ParticleSystem {
     /// The fire preset ready to step: [`fire::forces`] and one [`fire::emitter`] at
     /// `position`, integrated by the lecture's explicit Euler.
     pub fn fire(position: Vec3) -> Result<Self> {
-        if !position.is_finite() {
+        if let Some(bad) = position.to_array().into_iter().find(|c| !c.is_finite()) {
             return Err(SimError::InvalidParameter {
                 name: "fire position",
-                value: f64::from(position.x + position.y + position.z),
+                value: f64::from(bad),
                 reason: "must be finite",
             });
         }
@@ -465,7 +465,8 @@ impl ParticleSystem {
 /// One explicit or symplectic Euler step of a slice of particles. Works on the flat `f32`
 /// view of the `Vec3` arrays, four particles (twelve floats) at a time, so the compiler can
 /// vectorise it; returns 0 when every new value is finite and NaN otherwise (x·0 is NaN
-/// exactly for non-finite x, and the sum propagates it without a branch).
+/// exactly for non-finite x, and the sum propagates it without a branch; each value is
+/// multiplied by 0 before the sum, since v + p can overflow where v and p are finite).
 fn euler_chunk(
     pos: &mut [Vec3],
     vel: &mut [Vec3],
@@ -506,7 +507,7 @@ fn euler_chunk(
             let p_new = Vec4::from_slice(ps) + if symplectic { v_new } else { v_old } * dt;
             v_new.write_to_slice(vs);
             p_new.write_to_slice(ps);
-            lanes[k] += (v_new + p_new) * 0.0;
+            lanes[k] += v_new * 0.0 + p_new * 0.0;
         }
     }
     let mut poison = (lanes[0] + lanes[1] + lanes[2]).element_sum();
@@ -524,7 +525,7 @@ fn euler_chunk(
             let p_new = p3[k] + dt * if symplectic { v_new } else { v_old };
             v3[k] = v_new;
             p3[k] = p_new;
-            poison += (v_new + p_new) * 0.0;
+            poison += v_new * 0.0 + p_new * 0.0;
         }
     }
     poison
@@ -742,6 +743,31 @@ mod tests {
             assert_eq!(p.masses[i], 0.01);
         }
         let nf = n as f64;
+        // centred: the mean offset on the disc and the mean sideways part of the direction
+        // vanish (each coordinate has σ ≤ R/2 = 0.25 and ≤ sin 0.3; 4 standard errors)
+        let mean_d = p
+            .positions
+            .iter()
+            .map(|x| (*x - e.position).as_dvec3())
+            .sum::<glam::DVec3>()
+            / nf;
+        assert!(
+            mean_d.length() < 4.0 * 0.25 / nf.sqrt() * 3f64.sqrt(),
+            "disc off centre: {mean_d}"
+        );
+        let side = p
+            .velocities
+            .iter()
+            .map(|v| {
+                let u = v.normalize();
+                (u - axis * u.dot(axis)).as_dvec3()
+            })
+            .sum::<glam::DVec3>()
+            / nf;
+        assert!(
+            side.length() < 4.0 * 0.3f64.sin() / nf.sqrt() * 3f64.sqrt(),
+            "cone off axis: {side}"
+        );
         // 4 standard errors: uniform r² on [0, R²] has σ = R²/√12
         assert!((r2 / nf - 0.125).abs() < 4.0 * 0.25 / 12f64.sqrt() / nf.sqrt());
         let want_cos = (1.0 + 0.3f64.cos()) / 2.0;
@@ -778,6 +804,101 @@ mod tests {
         }
         assert_eq!(a.particles, b.particles);
         assert!(ParticleSystem::fire(Vec3::new(f32::NAN, 0.0, 0.0)).is_err());
+        // the error names the offending coordinate
+        match ParticleSystem::fire(Vec3::new(1.0, f32::NEG_INFINITY, 2.0)) {
+            Err(SimError::InvalidParameter { name, value, .. }) => {
+                assert_eq!((name, value), ("fire position", f64::NEG_INFINITY));
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    /// F/m = g + b + (F_wind − c·v)/m by hand, each term distinct: g = (0, −9.81, 0),
+    /// b = (0.5, 10.6, 0), F_wind = (0.003, 0, −0.001) N, c = 0.002 N·s/m, v = (1, 2, −3) m/s,
+    /// m = 0.001 kg: (0.5 + 3 − 2, −9.81 + 10.6 − 4, −1 + 6) = (1.5, −3.21, 5).
+    #[test]
+    fn acceleration_by_hand() {
+        let f = Forces {
+            gravity: Vec3::new(0.0, -9.81, 0.0),
+            wind: Vec3::new(0.003, 0.0, -0.001),
+            drag: 0.002,
+            buoyancy: Vec3::new(0.5, 10.6, 0.0),
+        };
+        let a = f.acceleration(Vec3::new(1.0, 2.0, -3.0), 0.001);
+        assert!((a - Vec3::new(1.5, -3.21, 5.0)).length() < 1e-5, "{a}");
+        // the same force through RK4's path (Dynamics), one particle at rest for one tiny step
+        let mut s = ParticleSystem::new(ParticleParams {
+            forces: f,
+            integrator: Integrator::Rk4,
+            ..Default::default()
+        })
+        .unwrap();
+        s.particles
+            .push(Vec3::ZERO, Vec3::new(1.0, 2.0, -3.0), 0.001, 1.0)
+            .unwrap();
+        s.integrate(1e-4).unwrap();
+        let dv = (s.particles.velocities[0] - Vec3::new(1.0, 2.0, -3.0)) / 1e-4;
+        assert!((dv - Vec3::new(1.5, -3.21, 5.0)).length() < 0.05, "{dv}");
+    }
+
+    /// Each of gravity, wind and buoyancy alone non-finite is refused.
+    #[test]
+    fn every_non_finite_force_is_refused() {
+        for k in 0..3 {
+            let mut f = Forces::default();
+            let bad = Vec3::new(f32::INFINITY, 0.0, 0.0);
+            match k {
+                0 => f.gravity = bad,
+                1 => f.wind = bad,
+                _ => f.buoyancy = bad,
+            }
+            let err = ParticleSystem::new(ParticleParams {
+                forces: f,
+                ..Default::default()
+            });
+            assert!(matches!(err, Err(SimError::InvalidParameter { .. })), "{k}");
+        }
+    }
+
+    /// len/is_empty, the emitters handed back, the clock and life fractions age/lifetime
+    /// clamped to [0, 1] (0.5 s of 2 s is 0.25; past its lifetime a particle reads 1).
+    #[test]
+    fn accessors_report_the_state() {
+        let mut s = ParticleSystem::new(ParticleParams::default()).unwrap();
+        assert!(s.particles.is_empty());
+        let e = Emitter {
+            rate: 10.0,
+            seed: 3,
+            ..Default::default()
+        };
+        s.add_emitter(e.clone()).unwrap();
+        assert_eq!(s.emitters().cloned().collect::<Vec<_>>(), vec![e]);
+        for _ in 0..3 {
+            s.step(0.25).unwrap();
+        }
+        assert_eq!(s.time(), 0.75);
+        assert!(!s.particles.is_empty());
+        let mut p = Particles::default();
+        for (age, life) in [(0.0, 2.0), (0.5, 2.0), (3.0, 2.0)] {
+            p.push(Vec3::ZERO, Vec3::ZERO, 1.0, life).unwrap();
+            *p.ages.last_mut().unwrap() = age;
+        }
+        assert_eq!(p.life_fractions().collect::<Vec<_>>(), vec![0.0, 0.25, 1.0]);
+    }
+
+    /// A particle dies on the step whose age reaches its lifetime up to a relative 1e-6 of
+    /// rounding: short by 5e-7 it dies, short by 3e-6 it lives one more step.
+    #[test]
+    fn death_at_the_lifetime_tolerates_rounding_only() {
+        let dt = 0.125f32; // exact in binary: the age after one step is exactly dt
+        for (short, dies) in [(5e-7f32, true), (3e-6, false)] {
+            let mut s = ParticleSystem::new(ParticleParams::default()).unwrap();
+            s.particles
+                .push(Vec3::ZERO, Vec3::ZERO, 1.0, dt * (1.0 + short))
+                .unwrap();
+            let r = s.step(dt).unwrap();
+            assert_eq!(r.died == 1, dies, "short by {short}");
+        }
     }
 
     /// Emission and time follow the steps actually taken: 0.5 s at 10 ms then 0.5 s at
@@ -899,7 +1020,7 @@ mod tests {
             .unwrap();
         }
         let mut seq = big.clone();
-        euler(&mut big, fire::forces(), 0.01, false);
+        assert!(euler(&mut big, fire::forces(), 0.01, false));
         euler_chunk(
             &mut seq.positions,
             &mut seq.velocities,
@@ -1008,6 +1129,119 @@ mod tests {
         assert_eq!(s.particles.remove_non_finite(), 1);
         assert_eq!(s.particles.len(), 1);
         assert!(s.integrate(0.01).is_ok());
+    }
+
+    /// A blow-up is found in the four-particle kernel, in its remainder and on the parallel
+    /// path (100 000 particles): one particle overflowing among many makes the step fail. A
+    /// state near the largest f32 (2e38, where p + v would overflow) that stays finite is no
+    /// blow-up.
+    #[test]
+    fn blow_ups_are_found_on_every_path_and_large_finite_states_are_not() {
+        let f = Forces::default();
+        for (n, bad) in [(8, 5), (7, 6), (100_000, 77_777)] {
+            let mut p = Particles::default();
+            for i in 0..n {
+                let v = if i == bad { 3e38 } else { 1.0 };
+                p.push(Vec3::ZERO, Vec3::new(v, 0.0, 0.0), 1.0, 1.0)
+                    .unwrap();
+            }
+            let mut fine = p.clone();
+            fine.velocities[bad] = Vec3::X;
+            assert!(euler(&mut fine, f, 0.01, false), "{n} finite particles");
+            assert!(
+                !euler(&mut p, f, 10.0, false),
+                "{n} particles, #{bad} overflows"
+            );
+        }
+        for symplectic in [false, true] {
+            let mut p = Particles::default();
+            for _ in 0..7 {
+                p.push(Vec3::splat(2e38), Vec3::splat(2e38), 1.0, 1.0)
+                    .unwrap();
+                p.push(Vec3::splat(2e38), Vec3::splat(-2e38), 1.0, 1.0)
+                    .unwrap();
+            }
+            assert!(
+                euler(&mut p, f, 1e-3, symplectic),
+                "symplectic {symplectic}"
+            );
+            assert!(p.positions.iter().all(|x| x.is_finite()));
+        }
+    }
+
+    /// The fire preset's numbers as its docs give them: 1000 particles/s (after 1 s at
+    /// 60 steps/s, 1000 of them), lifetimes 2 ± 0.3 s, speeds 1.5 ± 0.5 m/s within a 0.35 rad
+    /// cone about +y, from a 5 cm disc; under its forces a particle at rest accelerates by
+    /// g + b + F_wind/m = (0.002/0.001, −9.81 + 10.6, 0) = (2, 0.79, 0) m/s².
+    #[test]
+    fn fire_preset_by_its_numbers() {
+        let a = fire::forces().acceleration(Vec3::ZERO, fire::emitter(Vec3::ZERO).mass);
+        assert!((a - Vec3::new(2.0, 0.79, 0.0)).length() < 1e-5, "{a}");
+        let mut s = ParticleSystem::fire(Vec3::new(0.0, 1.0, 0.0)).unwrap();
+        // no forces, so every particle keeps its launch velocity
+        s.params.forces = Forces {
+            gravity: Vec3::ZERO,
+            ..Forces::default()
+        };
+        for _ in 0..60 {
+            s.step(1.0 / 60.0).unwrap();
+        }
+        let p = &s.particles;
+        assert_eq!(p.len(), 1000);
+        assert!(
+            p.lifetimes
+                .iter()
+                .all(|l| (1.7 - 1e-6..=2.3 + 1e-6).contains(l))
+        );
+        assert!(p.lifetimes.iter().any(|l| *l < 1.8) && p.lifetimes.iter().any(|l| *l > 2.2));
+        for (x, v) in p.positions.iter().zip(&p.velocities) {
+            // the newest particles have not moved: they sit on the disc, radius 5 cm, at y = 1
+            let speed = v.length();
+            assert!((1.0 - 1e-4..=2.0 + 1e-4).contains(&speed), "{speed}");
+            assert!(v.y / speed >= 0.35f32.cos() - 1e-4, "outside the cone: {v}");
+            assert!(x.y >= 1.0 - 1e-6);
+        }
+        let newest = p.positions.iter().filter(|x| (x.y - 1.0).abs() < 1e-6);
+        assert!(newest.clone().count() > 0);
+        assert!(newest.clone().all(|x| x.x.hypot(x.z) <= 0.05 + 1e-6));
+        assert!(newest.clone().any(|x| x.x.hypot(x.z) > 0.04));
+    }
+
+    /// The fire's keys interpolated by hand: halfway between the first two keys (t = 0.075)
+    /// the straight colour is (1, 0.65, 0.255) at opacity 0.6, premultiplied (0.6, 0.39,
+    /// 0.153, 0.6); a quarter into the last span (t = 0.85) it is (0.065, 0.06125, 0.0575)
+    /// at 0.165. Below 0 and above 1 t is clamped. The size 0.04 + 0.32 t (1 − t)(1 − t/2) m:
+    /// 0.04 at birth and death, 0.1 at t = ½, 0.0925 at t = ¼.
+    #[test]
+    fn fire_colour_and_size_by_hand() {
+        let close = |a: Vec4, b: Vec4| (a - b).abs().max_element() < 1e-6;
+        let c = fire::colour(0.075);
+        assert!(close(c, Vec4::new(0.6, 0.39, 0.153, 0.6)), "{c}");
+        let c = fire::colour(0.85);
+        let w = 0.165;
+        assert!(
+            close(c, Vec4::new(0.065 * w, 0.06125 * w, 0.0575 * w, w)),
+            "{c}"
+        );
+        assert!(close(fire::colour(-1.0), fire::colour(0.0)));
+        assert!(close(
+            fire::colour(0.0),
+            Vec4::new(0.65, 0.5525, 0.2925, 0.65)
+        ));
+        assert!(close(fire::colour(2.0), Vec4::ZERO));
+        for (t, want) in [
+            (0.0, 0.04),
+            (1.0, 0.04),
+            (0.5, 0.1),
+            (0.25, 0.0925),
+            (-3.0, 0.04),
+        ] {
+            assert!(
+                (fire::size(t) - want).abs() < 1e-6,
+                "size({t}) = {}",
+                fire::size(t)
+            );
+        }
     }
 
     #[test]
