@@ -30,7 +30,7 @@ pub struct WorldParams {
     pub baumgarte: f64,
     /// Penetration allowed without correction, in m. Default 0.005.
     pub slop: f64,
-    /// Approach speeds below this (m/s) do not bounce. Default 1.
+    /// Approach speeds up to this (m/s) do not bounce. Default 1.
     pub restitution_threshold: f64,
     /// Reuse last step's impulses as the starting guess. Default true.
     pub warm_starting: bool,
@@ -739,6 +739,207 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A box resting on the ground (1 mm deep) and one far away: the clock counts the steps
+    /// taken, the only manifold is ground → resting box with normal +y and its two bottom
+    /// corners, and the solver holds those two contacts.
+    #[test]
+    fn time_contacts_and_manifolds_report_the_state() {
+        let mut w = World2d::new(WorldParams::default());
+        w.add(ground());
+        w.add(boxy(0.0, 0.499));
+        w.add(boxy(10.0, 3.0));
+        let m = w.manifolds();
+        assert_eq!(m.len(), 1, "{m:?}");
+        let (i, j, man) = &m[0];
+        assert_eq!((*i, *j), (0, 1));
+        assert!((man.normal - DVec2::Y).length() < 1e-12, "{:?}", man.normal);
+        let mut xs: Vec<f64> = man.contacts.iter().map(|c| c.point.x).collect();
+        xs.sort_by(f64::total_cmp);
+        assert_eq!(xs.len(), 2);
+        assert!(
+            (xs[0] + 0.5).abs() < 1e-9 && (xs[1] - 0.5).abs() < 1e-9,
+            "{xs:?}"
+        );
+        assert_eq!(w.contact_count(), 0, "no step taken yet");
+        for _ in 0..3 {
+            w.step(0.01).unwrap();
+        }
+        assert_eq!(w.contact_count(), 2);
+        assert!((w.time() - 0.03).abs() < 1e-15, "{}", w.time());
+    }
+
+    /// One body's relative velocity at `p` against another's, from their states `(x, v, ω)`
+    /// before the step (x) and after it (v, ω): v_b + ω_b × r_b − v_a − ω_a × r_a.
+    fn relative_at(p: DVec2, a: (DVec2, DVec2, f64), b: (DVec2, DVec2, f64)) -> DVec2 {
+        let at = |(x, v, w): (DVec2, DVec2, f64)| v + DVec2::new(-w * (p - x).y, w * (p - x).x);
+        at(b) - at(a)
+    }
+
+    /// One iteration of sequential impulses solves a lone contact's rows exactly. A box
+    /// (1 kg, I = 1/6 kg·m², tilted 0.3 rad) falls at 2 m/s onto a free flat box (2 kg,
+    /// I = 1/3) rising at 0.5 m/s, meeting it with one corner, restitution ½, no friction,
+    /// no gravity: the approach is 2.5 m/s, the impulse j = (2.5 + ½·2.5)/k with
+    /// k = 1/2 + 1/1 + 3 r_a,x² + 6 r_b,x² (the normal is +y), and the contact separates at
+    /// e·2.5 = 1.25 m/s. Then the tangent row: a box meeting a 0.2 rad slope
+    /// with one corner while sliding along it at 0.3 m/s (μ = 1, no bounce) stops sliding at
+    /// that point after one iteration, which needs the tangent's own effective mass.
+    #[test]
+    fn one_iteration_solves_a_lone_contact_exactly() {
+        let params = WorldParams {
+            gravity: DVec2::ZERO,
+            velocity_iterations: 1,
+            ..Default::default()
+        };
+        let corner = |angle: f64| DVec2::from_angle(angle).rotate(DVec2::new(-0.5, -0.5));
+        // normal row, two free bodies
+        let mut w = World2d::new(params);
+        let mut a = RigidBody2d::new(
+            Shape::Rectangle {
+                width: 1.0,
+                height: 1.0,
+            },
+            2.0,
+        )
+        .unwrap();
+        a.friction = 0.0;
+        a.velocity = DVec2::new(0.0, 0.5);
+        w.add(a);
+        let mut b = boxy(0.2, 0.5 - corner(0.3).y - 1e-4);
+        b.angle = 0.3;
+        b.velocity = DVec2::new(0.0, -2.0);
+        b.restitution = 0.5;
+        b.friction = 0.0;
+        w.add(b);
+        let m = w.manifolds();
+        assert_eq!(m.len(), 1);
+        assert_eq!(m[0].2.contacts.len(), 1, "{m:?}");
+        assert!((m[0].2.normal - DVec2::Y).length() < 1e-12);
+        let p = m[0].2.contacts[0].point;
+        assert!(
+            (p.x - (0.2 + corner(0.3).x)).abs() < 1e-9,
+            "the corner: {p}"
+        );
+        let (xa, xb) = (w.bodies[0].position, w.bodies[1].position);
+        let (rax, rbx) = ((p - xa).x, (p - xb).x);
+        let k = 0.5 + 1.0 + 3.0 * rax * rax + 6.0 * rbx * rbx;
+        let j = 3.75 / k;
+        w.step(0.01).unwrap();
+        let (ba, bb) = (&w.bodies[0], &w.bodies[1]);
+        assert!(
+            (ba.velocity - DVec2::new(0.0, 0.5 - j / 2.0)).length() < 1e-12,
+            "{:?}",
+            ba.velocity
+        );
+        assert!(
+            (bb.velocity - DVec2::new(0.0, -2.0 + j)).length() < 1e-12,
+            "{:?}",
+            bb.velocity
+        );
+        assert!((ba.angular_velocity + 3.0 * rax * j).abs() < 1e-12);
+        assert!((bb.angular_velocity - 6.0 * rbx * j).abs() < 1e-12);
+        let rel = relative_at(
+            p,
+            (xa, ba.velocity, ba.angular_velocity),
+            (xb, bb.velocity, bb.angular_velocity),
+        );
+        assert!((rel.y - 1.25).abs() < 1e-12, "separates at {}", rel.y);
+
+        // tangent row, on a slope
+        let theta = 0.2;
+        let mut w = World2d::new(params);
+        let mut slope = ground();
+        slope.position = DVec2::ZERO;
+        slope.angle = theta;
+        slope.friction = 1.0;
+        w.add(slope);
+        let (n, t) = (
+            DVec2::from_angle(theta).rotate(DVec2::Y),
+            DVec2::from_angle(theta).rotate(DVec2::X),
+        );
+        let mut b = boxy(0.0, 0.0);
+        b.angle = theta + 0.35;
+        b.position = n * (0.5 - corner(0.35).y - 1e-4);
+        b.velocity = -2.0 * n + 0.3 * t;
+        b.friction = 1.0;
+        w.add(b);
+        let m = w.manifolds();
+        assert_eq!(m[0].2.contacts.len(), 1);
+        assert!((m[0].2.normal - n).length() < 1e-12);
+        let p = m[0].2.contacts[0].point;
+        let before = (w.bodies[0].position, w.bodies[1].position);
+        w.step(0.01).unwrap();
+        let bb = &w.bodies[1];
+        let rel = relative_at(
+            p,
+            (before.0, DVec2::ZERO, 0.0),
+            (before.1, bb.velocity, bb.angular_velocity),
+        );
+        assert!(rel.dot(t).abs() < 1e-12, "still slides at {}", rel.dot(t));
+        assert!(rel.dot(n) > -2.0, "the normal row acted: {}", rel.dot(n));
+    }
+
+    /// An approach at exactly the restitution threshold (1 m/s, exact in binary) does not
+    /// bounce; one just faster does, at e·v. A tilted box meets the ground with one corner, so
+    /// one iteration gives the contact point's separation speed exactly.
+    #[test]
+    fn restitution_threshold_is_inclusive() {
+        let low = DVec2::from_angle(0.3).rotate(DVec2::new(-0.5, -0.5)).y;
+        for (v, want) in [(1.0, 0.0), (1.0 + 1e-9, 0.5 * (1.0 + 1e-9))] {
+            let mut w = World2d::new(WorldParams {
+                gravity: DVec2::ZERO,
+                velocity_iterations: 1,
+                ..Default::default()
+            });
+            w.add(ground());
+            let mut b = boxy(0.0, -low - 1e-4);
+            b.angle = 0.3;
+            b.velocity = DVec2::new(0.0, -v);
+            b.restitution = 0.5;
+            b.friction = 0.0; // a friction row after the normal one would disturb it
+            w.add(b);
+            let p = w.manifolds()[0].2.contacts[0].point;
+            let x = w.bodies[1].position;
+            w.step(0.01).unwrap();
+            let b = &w.bodies[1];
+            let rel = relative_at(
+                p,
+                (DVec2::ZERO, DVec2::ZERO, 0.0),
+                (x, b.velocity, b.angular_velocity),
+            );
+            assert!((rel.y - want).abs() < 1e-12, "{v} m/s: {}", rel.y);
+        }
+    }
+
+    /// A torque that overflows the angular velocity alone (position and velocity stay finite)
+    /// is a blow-up: the step fails, and neither the bodies nor the clock move.
+    #[test]
+    fn an_angular_blow_up_is_refused_and_moves_nothing() {
+        let mut w = World2d::new(WorldParams {
+            gravity: DVec2::ZERO,
+            ..Default::default()
+        });
+        w.add(boxy(0.0, 0.0));
+        w.step(0.5).unwrap();
+        // τ = 0.5 m · 1e308 N, ω += τ·Δt/I with I = 1/6 kg·m²: 3e308 rad/s, past f64::MAX
+        w.bodies[0]
+            .apply_force_at(DVec2::new(0.0, 1e308), DVec2::new(0.5, 0.0))
+            .unwrap();
+        let before = state_bits(&w);
+        assert!(matches!(w.step(1.0), Err(SimError::Unstable { .. })));
+        assert_eq!(state_bits(&w), before);
+        assert_eq!(w.time(), 0.5);
+        // and the position alone: 1e308 m/s for 2 s, while velocity and spin stay finite
+        let mut w = World2d::new(WorldParams {
+            gravity: DVec2::ZERO,
+            ..Default::default()
+        });
+        w.add(boxy(0.0, 0.0));
+        w.bodies[0].velocity = DVec2::new(0.0, 1e308);
+        let before = state_bits(&w);
+        assert!(matches!(w.step(2.0), Err(SimError::Unstable { .. })));
+        assert_eq!(state_bits(&w), before);
     }
 
     /// NaN or an infinity in a parameter, a body's state, material, shape or position, or the
