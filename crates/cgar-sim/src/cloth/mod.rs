@@ -651,21 +651,23 @@ impl<S: Real> Cloth<S> {
         let [x0, x1, x2] = &self.x;
         let [v0, v1, v2] = &self.v;
         let (x0, x1, x2, v0, v1, v2) = (&x0[..n], &x1[..n], &x2[..n], &v0[..n], &v1[..n], &v2[..n]);
+        let z = S::ZERO;
         let mut p = 0;
         while p + L <= n {
             for l in 0..L {
                 let q = p + l;
                 let s = v0[q] * v0[q] + v1[q] * v1[q] + v2[q] * v2[q];
                 max_l[l] = if s > max_l[l] { s } else { max_l[l] };
-                // x·0 is NaN exactly when x is not finite
-                poison_l[l] = poison_l[l] + (x0[q] + x1[q] + x2[q] + s) * S::ZERO;
+                // x·0 is NaN exactly when x is not finite (each on its own: a sum of finite
+                // values may overflow)
+                poison_l[l] = poison_l[l] + (x0[q] * z + x1[q] * z) + (x2[q] * z + s * z);
             }
             p += L;
         }
         for q in p..n {
             let s = v0[q] * v0[q] + v1[q] * v1[q] + v2[q] * v2[q];
             max_l[0] = if s > max_l[0] { s } else { max_l[0] };
-            poison_l[0] = poison_l[0] + (x0[q] + x1[q] + x2[q] + s) * S::ZERO;
+            poison_l[0] = poison_l[0] + (x0[q] * z + x1[q] * z) + (x2[q] * z + s * z);
         }
         let poison = poison_l.iter().fold(S::ZERO, |a, b| a + *b);
         let max_v2 = max_l.iter().fold(S::ZERO, |a, b| a.max(*b));

@@ -1000,3 +1000,127 @@ fn a_decoupled_implicit_system_is_solved_in_one_iteration() {
         assert!(c.v[0][p].abs() < 1e-12 && c.v[1][p].abs() < 1e-12);
     }
 }
+
+/// The energies of a 2×2 sheet by hand: unit square in the x–z plane, masses 1, 2, 3, 4 kg,
+/// k = 100 N/m structural and 50 N/m shear. Lifting particle 3 to y = 0.5 stretches its two
+/// structural springs to √1.25 and the shear spring 0–3 from √2 to 1.5, so the springs hold
+/// 2·½·100·(√1.25 − 1)² + ½·50·(1.5 − √2)² J and gravity −m g·p = 4·9.81·0.5 J; nothing
+/// moves yet. After one step the kinetic energy is Σ ½ m |v|² over the velocities read back.
+#[test]
+fn energies_by_hand() {
+    let x = [
+        vec![0.0, 1.0, 0.0, 1.0],
+        vec![0.0; 4],
+        vec![0.0, 0.0, 1.0, 1.0],
+    ];
+    let params = ClothParams {
+        k_structural: 100.0,
+        k_shear: 50.0,
+        k_bend: 10.0,
+        ..ClothParams::default()
+    };
+    let mut c =
+        Cloth::<f64>::from_grid(2, 2, x, vec![1.0, 2.0, 3.0, 4.0], vec![false; 4], params).unwrap();
+    assert!(!c.is_empty());
+    c.set_position(3, [1.0, 0.5, 1.0]).unwrap();
+    let e = c.energy();
+    let spring = 100.0 * (1.25f64.sqrt() - 1.0).powi(2) + 25.0 * (1.5 - 2f64.sqrt()).powi(2);
+    let gravity = 4.0 * 9.81 * 0.5;
+    assert!((e.spring - spring).abs() < 1e-12, "{e:?}");
+    assert!((e.gravity - gravity).abs() < 1e-12, "{e:?}");
+    assert_eq!(e.kinetic, 0.0);
+    assert!((e.total() - (spring + gravity)).abs() < 1e-12);
+    c.step(1e-3).unwrap();
+    let v = c.velocities();
+    let kinetic: f64 = (0..4)
+        .map(|p| {
+            0.5 * [1.0, 2.0, 3.0, 4.0][p] * (v[0][p].powi(2) + v[1][p].powi(2) + v[2][p].powi(2))
+        })
+        .sum();
+    let e = c.energy();
+    assert!(
+        kinetic > 0.0 && (e.kinetic - kinetic).abs() < 1e-12 * kinetic,
+        "{e:?}"
+    );
+    assert!((e.total() - (e.kinetic + e.spring + e.gravity)).abs() < 1e-12);
+}
+
+/// Pinning and then freeing a particle leaves it as if it had never been pinned (its
+/// inverse mass 1/m restored, here m = 0.1 kg under a stretched spring), bit for bit, for
+/// every integrator; while pinned it keeps its place and has zero velocity.
+#[test]
+fn a_freed_pin_is_as_if_never_pinned() {
+    for integrator in [
+        ClothIntegrator::ExplicitEuler,
+        ClothIntegrator::SymplecticEuler,
+        ClothIntegrator::Implicit,
+    ] {
+        let build = || {
+            let mut c = Cloth::<f32>::grid(3, 3)
+                .spacing(0.1)
+                .particle_mass(0.1)
+                .build()
+                .unwrap();
+            c.params.integrator = integrator;
+            c.set_position(4, [0.12, 0.03, 0.1]).unwrap();
+            c
+        };
+        let (mut never, mut freed) = (build(), build());
+        never.step(1e-3).unwrap();
+        freed.step(1e-3).unwrap();
+        freed.set_pinned(4, true).unwrap();
+        assert!(freed.is_pinned(4));
+        let held = freed.position(1, 1);
+        freed.step(1e-3).unwrap();
+        assert_eq!(freed.position(1, 1), held, "{integrator:?}");
+        assert!((0..3).all(|k| freed.velocities()[k][4] == 0.0));
+        // start both again from the same state, one of them just freed
+        let mut freed = never.clone();
+        freed.set_pinned(4, true).unwrap();
+        freed.set_pinned(4, false).unwrap();
+        let mut never = never.clone();
+        for k in 0..3 {
+            never.v[k][4] = 0.0; // pinning zeroed it
+        }
+        for _ in 0..3 {
+            never.step(1e-3).unwrap();
+            freed.step(1e-3).unwrap();
+        }
+        assert_eq!(bits(&freed), bits(&never), "{integrator:?}");
+    }
+}
+
+/// The blow-up check on a 3×3 sheet, whose last particle (8) falls outside the eight-wide
+/// loop: a speed of 1100 m/s along x, y or z alone (above max_speed = 1000 m/s, though
+/// twice it is not above 1000²) fails the step in either part, exactly 1000 m/s does not;
+/// a particle far out at (2e38, 2e38, 0), finite though the sum of its coordinates is not,
+/// is no blow-up.
+#[test]
+fn the_speed_limit_holds_in_every_lane_and_far_finite_states_pass() {
+    for p in [3, 8] {
+        for axis in 0..3 {
+            let mut c = Cloth::<f32>::grid(3, 3).build().unwrap();
+            c.v[axis][p] = 1100.0;
+            match c.step(1e-6) {
+                Err(SimError::Unstable { reason, .. }) => {
+                    assert!(reason.contains("above max_speed"), "{reason}")
+                }
+                other => panic!("particle {p}, axis {axis}: {other:?}"),
+            }
+            c.v[axis][p] = 999.0;
+            assert!(
+                c.step(1e-6).is_ok(),
+                "particle {p}, axis {axis} under the limit"
+            );
+        }
+        let mut c = Cloth::<f32>::grid(3, 3).build().unwrap();
+        c.x[0][p] = 2e38;
+        c.x[1][p] = 2e38;
+        assert!(c.check_state().is_ok(), "particle {p} far out");
+        // exactly max_speed is not faster than it
+        c.v[2][p] = 1000.0;
+        assert!(c.check_state().is_ok(), "particle {p} at max_speed");
+        c.v[2][p] = 1000.001;
+        assert!(c.check_state().is_err(), "particle {p} above max_speed");
+    }
+}
