@@ -968,3 +968,210 @@ fn fabrik_stops_by_its_iteration_limit_and_by_the_stall_rule() {
     let f = fabrik(&chain, target, &start, &params(stop)).unwrap();
     assert_eq!(f.iterations, 1, "{f:?}");
 }
+
+/// Depth-1 Anderson mixing by hand. On the scalar map G(x) = 0.8 x + 1 (fixed point 5) it
+/// is the secant method, exact after one mix: from x₀ = 0.5 the first output G = 1.4 is taken
+/// as it is (no history), then G(1.4) = 2.12 with residuals 0.9 and 0.72 gives
+/// θ = −(0.72·0.18)/0.18² = −4 and the input 2.12 + (1.4 − 2.12)·θ = 5. A restart takes G as
+/// it is; a move bound of 1.44 (half the mix's 0.72·4) halves θ: 2.12 + 0.72·2 = 3.56; a
+/// projection is applied to what is taken; a growing residual (the map 3x + 1) is not mixed;
+/// `Plain` never mixes. On vectors θ = −Σ g·Δg / Σ Δg·Δg: for G₀(x) = x/2 + (1, 0, 0) and
+/// G₁(x) = 0.8 x + (0, 1, 0) from zero, θ = −(0.25 + 0.16)/(0.25 + 0.04).
+#[test]
+fn anderson_mixing_by_hand() {
+    let run = |acc, g: fn(f64) -> f64, restart: bool, max_move: f64, cap: f64| {
+        let mut a = Anderson::new(&[0.5], acc).with_max_move(max_move);
+        let project = |v: &mut [f64]| v[0] = v[0].min(cap);
+        let mut v = [g(0.5)];
+        a.mix(&mut v, false, project);
+        let first = v[0];
+        v = [g(a.x[0])];
+        a.mix(&mut v, restart, project);
+        assert_eq!(a.x[0], v[0], "the input taken is remembered");
+        (first, v[0])
+    };
+    let check = |(first, second): (f64, f64), want: (f64, f64)| {
+        assert!(
+            (first - want.0).abs() < 1e-12 && (second - want.1).abs() < 1e-12,
+            "{first}, {second}: want {want:?}"
+        );
+    };
+    let map = |x: f64| 0.8 * x + 1.0;
+    let inf = f64::INFINITY;
+    check(
+        run(Acceleration::Anderson, map, false, inf, inf),
+        (1.4, 5.0),
+    );
+    check(
+        run(Acceleration::Anderson, map, true, inf, inf),
+        (1.4, 2.12),
+    );
+    check(
+        run(Acceleration::Anderson, map, false, 1.44, inf),
+        (1.4, 3.56),
+    );
+    check(
+        run(Acceleration::Anderson, map, false, inf, 3.0),
+        (1.4, 3.0),
+    );
+    check(run(Acceleration::Plain, map, false, inf, inf), (1.4, 2.12));
+    check(
+        run(Acceleration::Anderson, |x| 3.0 * x + 1.0, false, inf, inf),
+        (2.5, 8.5),
+    );
+
+    let g = |x: [DVec3; 2]| [0.5 * x[0] + DVec3::X, 0.8 * x[1] + DVec3::Y];
+    let mut a = Anderson::new(&[DVec3::ZERO; 2], Acceleration::Anderson);
+    let mut v = g([DVec3::ZERO; 2]);
+    a.mix(&mut v, false, |_| {});
+    let mut v = g([a.x[0], a.x[1]]);
+    a.mix(&mut v, false, |_| {});
+    let theta = -(0.25 + 0.16) / (0.25 + 0.04);
+    let want = [
+        DVec3::new(1.5 + (1.0 - 1.5) * theta, 0.0, 0.0),
+        DVec3::new(0.0, 1.8 + (1.0 - 1.8) * theta, 0.0),
+    ];
+    for k in 0..2 {
+        assert!((v[k] - want[k]).length() < 1e-12, "{:?} vs {want:?}", v);
+    }
+}
+
+/// A link needs one to three axes with one limit pair each: none, four (with four limits),
+/// or two axes with one limit are refused by name; three axes with three limits are fine.
+/// Limits with min > max are refused with min − max as the value.
+#[test]
+fn a_link_has_one_to_three_axes_each_with_limits() {
+    let free = (f64::NEG_INFINITY, f64::INFINITY);
+    let chain = |axes: Vec<DVec3>, limits: usize| Chain {
+        base: DVec3::ZERO,
+        links: vec![
+            Link {
+                axes: vec![DVec3::Z],
+                limits: vec![free],
+                offset: DVec3::X,
+            },
+            Link {
+                axes,
+                limits: vec![free; limits],
+                offset: DVec3::X,
+            },
+        ],
+    };
+    let (x, y, z) = (DVec3::X, DVec3::Y, DVec3::Z);
+    for (axes, limits) in [(vec![], 0), (vec![z, y, x, z], 4), (vec![z, y], 1)] {
+        let c = chain(axes, limits);
+        match c.forward(&vec![0.0; c.dof()]) {
+            Err(SimError::InvalidParameter { name, .. }) => assert_eq!(name, "link"),
+            other => panic!("{} axes, {limits} limits: {other:?}", c.links[1].axes.len()),
+        }
+    }
+    let c = chain(vec![z, y, x], 3);
+    let end = c.forward(&[0.0; 4]).unwrap().end();
+    assert!((end - DVec3::new(2.0, 0.0, 0.0)).length() < 1e-12);
+    // reversed limits name by how much: min − max = 1 − (−1.5)
+    let mut c = chain(vec![z], 1);
+    c.links[1].limits[0] = (1.0, -1.5);
+    match c.forward(&[0.0; 2]) {
+        Err(SimError::InvalidParameter { name, value, .. }) => {
+            assert_eq!((name, value), ("joint limits", 2.5));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// Link rotations from joint positions need one more position than the chain has links;
+/// otherwise the error names the count it wanted (4 for three links) and the count found.
+#[test]
+fn link_rotations_want_one_joint_more_than_links() {
+    let chain = Chain::uniform(3, ChainAxes::Planar).unwrap();
+    let positions = IkSolution {
+        angles: None,
+        joints: vec![DVec3::ZERO; 3],
+        end: DVec3::ZERO,
+        residual: 0.0,
+        iterations: 0,
+        reached: false,
+    };
+    match positions.link_rotations(&chain) {
+        Err(SimError::DimensionMismatch {
+            expected, found, ..
+        }) => {
+            assert_eq!((expected, found), (4, 3));
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// The lecture's gradient descent by hand on one link of 1 m about z, aimed at (0, 1, 0):
+/// ε(δ) = |(cos δ, sin δ) − (0, 1)|² = 2 − 2 sin δ, and the forward difference with step h
+/// is g(δ) = (ε(δ + h) − ε(δ))/h. From δ = 0 one step of s = 0.1 lands on −0.1·g(0) =
+/// 0.2 sin h / h. With s = 2 the first trial (≈ 4 rad) raises ε, so it is undone and s
+/// halved: the second iteration takes −1·g(0) (with the safeguard off, the first trial is
+/// kept). Barzilai–Borwein from δ₀ = 1.2: the first step is the fixed one, δ₁ = δ₀ − 0.1 g(δ₀),
+/// the second uses s = (δ₁ − δ₀)/(g(δ₁) − g(δ₀)).
+#[test]
+fn gradient_descent_steps_by_hand() {
+    let chain = Chain::new(&[(1.0, DVec3::Z)]).unwrap();
+    let h = 1e-3;
+    let g = |d: f64| ((2.0 - 2.0 * (d + h).sin()) - (2.0 - 2.0 * d.sin())) / h;
+    let run = |start: f64, step: f64, iterations: usize, halve: bool, rule: StepRule| {
+        let p = GradientDescentParams {
+            step,
+            h,
+            stop: IkStop {
+                max_iterations: iterations,
+                ..IkStop::default()
+            },
+            halve_on_increase: halve,
+            step_rule: rule,
+        };
+        let r = gradient_descent(&chain, DVec3::Y, &[start], &p).unwrap();
+        (angles(&r)[0], r.iterations)
+    };
+    let close = |(a, it): (f64, usize), (b, want_it): (f64, usize)| {
+        assert!(
+            (a - b).abs() < 1e-9 && it == want_it,
+            "{a} after {it}, want {b} after {want_it}"
+        );
+    };
+    close(run(0.0, 0.1, 1, true, StepRule::Fixed), (-0.1 * g(0.0), 1));
+    close(run(0.0, 2.0, 2, true, StepRule::Fixed), (-g(0.0), 2));
+    close(run(0.0, 2.0, 1, false, StepRule::Fixed), (-2.0 * g(0.0), 1));
+    let d1 = 1.2 - 0.1 * g(1.2);
+    let s = (d1 - 1.2) / (g(d1) - g(1.2));
+    close(run(1.2, 0.1, 1, true, StepRule::BarzilaiBorwein), (d1, 1));
+    close(
+        run(1.2, 0.1, 2, true, StepRule::BarzilaiBorwein),
+        (d1 - s * g(d1), 2),
+    );
+}
+
+/// The stable step 1 / Σₖ Rₖ² by hand: links of 1.3 m (two axes) and 0.7 m (one axis) give
+/// R = 2, 2, 0.7 and s = 1/(4 + 4 + 0.49); a chain without links gets s = 1.
+#[test]
+fn the_stable_step_by_hand() {
+    let free = (f64::NEG_INFINITY, f64::INFINITY);
+    let chain = Chain {
+        base: DVec3::ZERO,
+        links: vec![
+            Link {
+                axes: vec![DVec3::Z, DVec3::Y],
+                limits: vec![free, free],
+                offset: DVec3::new(1.3, 0.0, 0.0),
+            },
+            Link {
+                axes: vec![DVec3::Z],
+                limits: vec![free],
+                offset: DVec3::new(0.0, 0.7, 0.0),
+            },
+        ],
+    };
+    let s = GradientDescentParams::stable_step(&chain);
+    assert!((s - 1.0 / 8.49).abs() < 1e-15, "{s}");
+    // no links, no bound: the step stays 1
+    let empty = Chain {
+        base: DVec3::ZERO,
+        links: Vec::new(),
+    };
+    assert_eq!(GradientDescentParams::stable_step(&empty), 1.0);
+}
