@@ -78,3 +78,83 @@ pub(crate) fn collide_with_ground(positions: &mut [Vec3], velocities: &mut [Vec3
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::error::SimError;
+
+    #[test]
+    fn the_lattice_runs_k_fastest() {
+        let pts = lattice([2, 1, 3], 0.5);
+        let want = [
+            [0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.5],
+            [0.0, 0.0, 1.0],
+            [0.5, 0.0, 0.0],
+            [0.5, 0.0, 0.5],
+            [0.5, 0.0, 1.0],
+        ];
+        assert_eq!(pts.len(), want.len());
+        for (p, w) in pts.iter().zip(want) {
+            assert_eq!(p.to_array(), w);
+        }
+        assert!(lattice([0, 4, 4], 1.0).is_empty());
+    }
+
+    #[test]
+    fn outer_product_by_hand() {
+        // (a bᵀ)ᵢⱼ = aᵢ bⱼ: column j is a·bⱼ
+        let m = outer(Vec3::new(1.0, 2.0, 3.0), Vec3::new(4.0, 5.0, 6.0));
+        assert_eq!(m.x_axis.to_array(), [4.0, 8.0, 12.0]);
+        assert_eq!(m.y_axis.to_array(), [5.0, 10.0, 15.0]);
+        assert_eq!(m.z_axis.to_array(), [6.0, 12.0, 18.0]);
+    }
+
+    #[test]
+    fn ground_contact_by_hand() {
+        let mut x = vec![
+            Vec3::new(0.0, -0.5, 0.0), // below, falling
+            Vec3::new(0.0, -0.5, 0.0), // below, already rising
+            Vec3::new(0.0, 0.0, 0.0),  // on the plane: not below
+            Vec3::new(0.0, 1.0, 0.0),  // above
+        ];
+        let v0 = Vec3::new(1.0, -2.0, 3.0);
+        let mut v = vec![v0, Vec3::new(1.0, 2.0, 3.0), v0, v0];
+        collide_with_ground(&mut x, &mut v, 0.0);
+        assert_eq!(x[0].to_array(), [0.0, 0.0, 0.0]);
+        assert_eq!(v[0].to_array(), [0.9, 0.0, 3.0 * 0.9]);
+        assert_eq!(x[1].y, 0.0);
+        assert_eq!(v[1].to_array(), [0.9, 2.0, 3.0 * 0.9]);
+        assert_eq!((x[2].y, v[2]), (0.0, v0));
+        assert_eq!((x[3].y, v[3]), (1.0, v0));
+    }
+
+    #[test]
+    fn particle_checks_name_what_is_wrong() {
+        let rest = [Vec3::ZERO, Vec3::X];
+        assert!(check_particles(&rest, &[1.0, 2.0], "masses").is_ok());
+        assert!(matches!(
+            check_particles(&rest, &[1.0], "masses"),
+            Err(SimError::DimensionMismatch {
+                what: "masses",
+                expected: 2,
+                found: 1
+            })
+        ));
+        for bad in [0.0, -1.0, f32::NAN, f32::INFINITY] {
+            assert!(
+                check_particles(&rest, &[1.0, bad], "masses").is_err(),
+                "{bad}"
+            );
+        }
+        let far = [Vec3::ZERO, Vec3::new(0.0, f32::INFINITY, 0.0)];
+        assert!(matches!(
+            check_particles(&far, &[1.0, 1.0], "masses"),
+            Err(SimError::InvalidParameter {
+                name: "rest positions",
+                ..
+            })
+        ));
+    }
+}

@@ -155,7 +155,9 @@ impl DeformableBody {
         })
     }
 
-    /// A box-shaped blob of n×n×n particles of total mass `mass`, centred at `center`.
+    /// A box-shaped blob of n×n×n particles of total mass `mass` (kg, shared equally), centred
+    /// at `center`: particle (i, j, k) sits at `center − size/2 + (i, j, k) · size/(n − 1)`,
+    /// at index (i·n + j)·n + k (z fastest, the corner `center − size/2` first).
     pub fn cube(
         n: usize,
         size: f32,
@@ -191,6 +193,16 @@ impl DeformableBody {
             .map(|(p, m)| *p * *m)
             .sum::<Vec3>()
             / total
+    }
+
+    /// The particles' masses in kg.
+    pub fn masses(&self) -> &[f32] {
+        &self.masses
+    }
+
+    /// Simulated time in s.
+    pub fn time(&self) -> f64 {
+        self.time
     }
 
     /// The rotation of the last rigid fit.
@@ -521,5 +533,183 @@ mod tests {
                 })
             ));
         }
+    }
+
+    /// α, β and k may each be exactly 1 (the closed interval [0, 1]); just above 1 is refused,
+    /// and the error names the field.
+    #[test]
+    fn fractions_may_be_one_but_not_more() {
+        let one = ShapeMatchingParams {
+            stiffness: 1.0,
+            linear_blend: 1.0,
+            damping: 1.0,
+            ..zero_g()
+        };
+        let mut b = DeformableBody::cube(2, 1.0, 1.0, Vec3::ZERO, one).unwrap();
+        b.step(0.01).unwrap();
+        let above = 1.0 + f32::EPSILON;
+        for (name, params) in [
+            (
+                "stiffness",
+                ShapeMatchingParams {
+                    stiffness: above,
+                    ..one
+                },
+            ),
+            (
+                "linear_blend",
+                ShapeMatchingParams {
+                    linear_blend: above,
+                    ..one
+                },
+            ),
+            (
+                "damping",
+                ShapeMatchingParams {
+                    damping: above,
+                    ..one
+                },
+            ),
+        ] {
+            let e = DeformableBody::cube(2, 1.0, 1.0, Vec3::ZERO, params).unwrap_err();
+            assert!(
+                matches!(e, SimError::InvalidParameter { name: n, .. } if n == name),
+                "{name}: {e}"
+            );
+        }
+    }
+
+    /// The cube's layout by hand: n = 3, size 2 about (1, 2, 3) puts particle (i, j, k) at
+    /// (i, 1 + j, 2 + k) with index 9i + 3j + k, each of mass 2.7 / 27 = 0.1 kg.
+    #[test]
+    fn the_cube_by_hand() {
+        let b = DeformableBody::cube(3, 2.0, 2.7, Vec3::new(1.0, 2.0, 3.0), zero_g()).unwrap();
+        assert_eq!(b.positions.len(), 27);
+        for i in 0..3 {
+            for j in 0..3 {
+                for k in 0..3 {
+                    let want = Vec3::new(i as f32, 1.0 + j as f32, 2.0 + k as f32);
+                    assert_eq!(b.positions[9 * i + 3 * j + k], want);
+                }
+            }
+        }
+        assert!(b.masses().iter().all(|m| (m - 0.1).abs() < 1e-7));
+        let total: f32 = b.masses().iter().sum();
+        assert!((total - 2.7).abs() < 1e-5, "{total}");
+    }
+
+    /// An affine map is fitted exactly whatever the masses: with unequal masses the rest
+    /// offsets qᵢ are taken from the weighted centre, and positions F·qᵢ + c (det F = 1) still
+    /// give the linear goals F·qᵢ + c (β = 1); a rotation R₀·qᵢ + c gives the rigid fit R₀.
+    #[test]
+    fn unequal_masses_fit_an_affine_map_exactly() {
+        let rest: Vec<Vec3> = super::super::lattice([2, 3, 2], 0.5);
+        let masses: Vec<f32> = (0..rest.len()).map(|i| 0.5 + 0.25 * i as f32).collect();
+        let total: f32 = masses.iter().sum();
+        let cm = rest.iter().zip(&masses).map(|(p, m)| *p * *m).sum::<Vec3>() / total;
+        let params = ShapeMatchingParams {
+            rotation_iterations: 200,
+            linear_blend: 1.0,
+            ..zero_g()
+        };
+        let mut b = DeformableBody::new(rest.clone(), masses, params).unwrap();
+        let r0 = Mat3::from_axis_angle(Vec3::new(-1.0, 2.0, 0.5).normalize(), 1.1);
+        let f = r0 * Mat3::from_diagonal(Vec3::new(1.5, 0.8, 1.0 / 1.2));
+        let c = Vec3::new(-0.4, 1.0, 0.7);
+        b.positions = rest.iter().map(|p| f * (*p - cm) + c).collect();
+        for (g, p) in b.goals().iter().zip(&rest) {
+            let want = f * (*p - cm) + c;
+            assert!((*g - want).length() < 1e-4, "{g} vs {want}");
+        }
+        // the rigid fit is the rotation of A_pq = F A_qq, R₀ itself when F = R₀ (A_qq is
+        // symmetric positive definite)
+        b.positions = rest.iter().map(|p| r0 * (*p - cm) + c).collect();
+        b.goals();
+        let angle = b.rotation().angle_between(Quat::from_mat3(&r0));
+        assert!(angle < 1e-4, "rigid fit off by {angle} rad");
+    }
+
+    /// Σ mᵢ vᵢ and Σ mᵢ (xᵢ − c) × vᵢ.
+    fn momenta(b: &DeformableBody) -> (Vec3, Vec3) {
+        let c = b.center_of_mass();
+        let mut p = Vec3::ZERO;
+        let mut l = Vec3::ZERO;
+        for ((x, v), m) in b.positions.iter().zip(&b.velocities).zip(b.masses()) {
+            p += *v * *m;
+            l += (*x - c).cross(*v * *m);
+        }
+        (p, l)
+    }
+
+    /// The damping removes only what is not rigid motion: a translation plus a rotation about
+    /// the centre of mass is left as it is, any velocities keep their momentum and angular
+    /// momentum, and with k = 1 what is left is rigid (damping it again changes nothing).
+    #[test]
+    fn damping_keeps_rigid_motion_and_both_momenta() {
+        let params = ShapeMatchingParams {
+            damping: 0.4,
+            ..zero_g()
+        };
+        let mut b = DeformableBody::cube(3, 1.0, 2.7, Vec3::new(0.2, 1.0, -0.3), params).unwrap();
+        // a sheared, unequally weighted body, so that the inertia tensor is not a multiple of I
+        let rest = b.positions.clone();
+        let masses: Vec<f32> = (0..rest.len()).map(|i| 0.1 + 0.01 * i as f32).collect();
+        b = DeformableBody::new(rest.clone(), masses, params).unwrap();
+        b.positions = rest.iter().map(|x| *x + Vec3::X * (0.3 * x.y)).collect();
+        let c = b.center_of_mass();
+        let (v0, w0) = (Vec3::new(1.0, 2.0, -0.5), Vec3::new(0.3, -0.2, 0.5));
+        let rigid: Vec<Vec3> = b.positions.iter().map(|x| v0 + w0.cross(*x - c)).collect();
+        b.velocities = rigid.clone();
+        b.damp_velocities();
+        for (v, want) in b.velocities.iter().zip(&rigid) {
+            assert!((*v - *want).length() < 1e-5, "{v} vs {want}");
+        }
+        let mut rng = cgar_math::random::SplitMix64::new(3);
+        b.velocities = (0..rest.len())
+            .map(|_| {
+                Vec3::new(
+                    rng.range_f64(-1.0, 1.0) as f32,
+                    rng.range_f64(-1.0, 1.0) as f32,
+                    rng.range_f64(-1.0, 1.0) as f32,
+                )
+            })
+            .collect();
+        let (p0, l0) = momenta(&b);
+        b.damp_velocities();
+        let (p1, l1) = momenta(&b);
+        assert!(
+            (p1 - p0).length() < 1e-5 && (l1 - l0).length() < 1e-5,
+            "{p0} {p1} {l0} {l1}"
+        );
+        let before = b.velocities.clone();
+        b.params.damping = 1.0;
+        b.damp_velocities();
+        let once = b.velocities.clone();
+        b.damp_velocities();
+        for (v, w) in b.velocities.iter().zip(&once) {
+            assert!((*v - *w).length() < 1e-5, "{v} vs {w}");
+        }
+        // and there was a non-rigid part to remove
+        assert!(
+            once.iter()
+                .zip(&before)
+                .any(|(a, b)| (*a - *b).length() > 0.1)
+        );
+    }
+
+    /// Each successful step adds its dt to the clock (kept in f64), which a blow-up reports.
+    #[test]
+    fn the_clock_counts_the_steps() {
+        let mut b = DeformableBody::cube(2, 1.0, 1.0, Vec3::ZERO, zero_g()).unwrap();
+        for _ in 0..3 {
+            b.step(0.25).unwrap();
+        }
+        assert_eq!(b.time(), 0.75);
+        b.positions[0] = Vec3::NAN;
+        match b.step(0.25) {
+            Err(SimError::Unstable { time, .. }) => assert_eq!(time, 0.75),
+            other => panic!("{other:?}"),
+        }
+        assert_eq!(b.time(), 0.75);
     }
 }

@@ -11,8 +11,8 @@ use glam::{DMat3, DVec3};
 
 use super::Chain;
 
-/// A joint axis or link offset, classified once.
-#[derive(Debug, Clone, Copy)]
+/// A link offset, classified once: along a principal axis (any length) or not.
+#[derive(Debug, Clone, Copy, PartialEq)]
 enum Along {
     X(f64),
     Y(f64),
@@ -21,16 +21,6 @@ enum Along {
 }
 
 impl Along {
-    /// A unit joint axis: principal only when exactly ±1 along it.
-    fn axis(v: DVec3) -> Self {
-        match Self::new(v) {
-            Self::X(x) if x.abs() == 1.0 => Self::X(x),
-            Self::Y(y) if y.abs() == 1.0 => Self::Y(y),
-            Self::Z(z) if z.abs() == 1.0 => Self::Z(z),
-            _ => Self::Other(v),
-        }
-    }
-
     fn new(v: DVec3) -> Self {
         if v.y == 0.0 && v.z == 0.0 {
             Self::X(v.x)
@@ -55,11 +45,54 @@ impl Along {
     }
 }
 
+/// A unit joint axis, classified once: exactly ±x, ±y or ±z (`true` for the negative
+/// direction), or any other direction. Only an exact principal axis takes the fast turn: an
+/// axis that is unit within [`Chain::check`]'s 1e-9 but not exactly ±1 goes the general way.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Axis {
+    X(bool),
+    Y(bool),
+    Z(bool),
+    Other(DVec3),
+}
+
+impl Axis {
+    fn new(v: DVec3) -> Self {
+        // float patterns compare by value, so a `-0.0` component counts as zero
+        match (v.x, v.y, v.z) {
+            (1.0, 0.0, 0.0) => Self::X(false),
+            (-1.0, 0.0, 0.0) => Self::X(true),
+            (0.0, 1.0, 0.0) => Self::Y(false),
+            (0.0, -1.0, 0.0) => Self::Y(true),
+            (0.0, 0.0, 1.0) => Self::Z(false),
+            (0.0, 0.0, -1.0) => Self::Z(true),
+            _ => Self::Other(v),
+        }
+    }
+
+    /// `r · a` for the rotation with columns `r`.
+    #[inline(always)]
+    fn rotate(self, r: &[DVec3; 3]) -> DVec3 {
+        match self {
+            Self::X(neg) => flip(r[0], neg),
+            Self::Y(neg) => flip(r[1], neg),
+            Self::Z(neg) => flip(r[2], neg),
+            Self::Other(v) => r[0] * v.x + r[1] * v.y + r[2] * v.z,
+        }
+    }
+}
+
+/// `-x` when `neg`, else `x`.
+#[inline(always)]
+fn flip<T: std::ops::Neg<Output = T>>(x: T, neg: bool) -> T {
+    if neg { -x } else { x }
+}
+
 /// One degree of freedom: its axis (in its link's frame), its limits, and the offset to the
 /// next joint when it is the last axis of its link.
 #[derive(Debug, Clone, Copy)]
 struct Dof {
-    axis: Along,
+    axis: Axis,
     lo: f64,
     hi: f64,
     offset: Option<Along>,
@@ -82,7 +115,7 @@ impl Flat {
             let last = l.axes.len().saturating_sub(1);
             for (i, (a, &(lo, hi))) in l.axes.iter().zip(&l.limits).enumerate() {
                 dofs.push(Dof {
-                    axis: Along::axis(*a),
+                    axis: Axis::new(*a),
                     lo,
                     hi,
                     offset: (i == last).then(|| Along::new(l.offset)),
@@ -182,24 +215,100 @@ fn turn(r: &mut [DVec3; 3], d: &Dof, s: f64, c: f64, angle: f64) {
     let [c0, c1, c2] = *r;
     // a negative principal axis turns the other way
     match d.axis {
-        Along::X(x) => {
-            let s = s * x;
+        Axis::X(neg) => {
+            let s = flip(s, neg);
             r[1] = c1 * c + c2 * s;
             r[2] = c2 * c - c1 * s;
         }
-        Along::Y(y) => {
-            let s = s * y;
+        Axis::Y(neg) => {
+            let s = flip(s, neg);
             r[0] = c0 * c - c2 * s;
             r[2] = c0 * s + c2 * c;
         }
-        Along::Z(z) => {
-            let s = s * z;
+        Axis::Z(neg) => {
+            let s = flip(s, neg);
             r[0] = c0 * c + c1 * s;
             r[1] = c1 * c - c0 * s;
         }
-        Along::Other(a) => {
+        Axis::Other(a) => {
             let m = DMat3::from_cols(c0, c1, c2) * DMat3::from_axis_angle(a, angle);
             *r = [m.x_axis, m.y_axis, m.z_axis];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn only_exact_principal_axes_take_the_fast_turn() {
+        let cases = [
+            (DVec3::X, Axis::X(false)),
+            (DVec3::NEG_X, Axis::X(true)),
+            (DVec3::Y, Axis::Y(false)),
+            (DVec3::NEG_Y, Axis::Y(true)),
+            (DVec3::Z, Axis::Z(false)),
+            (DVec3::NEG_Z, Axis::Z(true)),
+            // −0 is zero
+            (DVec3::new(-0.0, 1.0, -0.0), Axis::Y(false)),
+        ];
+        for (v, want) in cases {
+            assert_eq!(Axis::new(v), want, "{v}");
+        }
+        // unit within Chain::check's 1e-9, but not exactly ±1: the general way
+        for v in [
+            DVec3::new(1.0 - 1e-12, 0.0, 0.0),
+            DVec3::new(0.0, -1.0 - 1e-12, 0.0),
+            DVec3::new(0.0, 0.0, 1.0 + 1e-12),
+            DVec3::new(1e-12, 1.0, 0.0),
+        ] {
+            assert_eq!(Axis::new(v), Axis::Other(v), "{v}");
+        }
+    }
+
+    #[test]
+    fn offsets_are_principal_at_any_length() {
+        assert_eq!(Along::new(DVec3::new(2.5, 0.0, 0.0)), Along::X(2.5));
+        assert_eq!(Along::new(DVec3::new(0.0, -0.5, 0.0)), Along::Y(-0.5));
+        assert_eq!(Along::new(DVec3::new(0.0, 0.0, 3.0)), Along::Z(3.0));
+        let v = DVec3::new(0.0, 1.0, 1.0);
+        assert_eq!(Along::new(v), Along::Other(v));
+    }
+
+    /// The fast turn about ±x, ±y, ±z equals the general Rodrigues rotation, and so does the
+    /// world axis it reports.
+    #[test]
+    fn fast_turns_equal_the_general_rotation() {
+        let start = DMat3::from_axis_angle(DVec3::new(1.0, 2.0, 3.0).normalize(), 0.7);
+        for v in [
+            DVec3::X,
+            DVec3::NEG_X,
+            DVec3::Y,
+            DVec3::NEG_Y,
+            DVec3::Z,
+            DVec3::NEG_Z,
+        ] {
+            let fast = Dof {
+                axis: Axis::new(v),
+                lo: f64::NEG_INFINITY,
+                hi: f64::INFINITY,
+                offset: None,
+            };
+            let general = Dof {
+                axis: Axis::Other(v),
+                ..fast
+            };
+            let r0 = [start.x_axis, start.y_axis, start.z_axis];
+            assert!((fast.axis.rotate(&r0) - general.axis.rotate(&r0)).length() < 1e-15);
+            let angle = 0.4_f64;
+            let (s, c) = angle.sin_cos();
+            let (mut a, mut b) = (r0, r0);
+            turn(&mut a, &fast, s, c, angle);
+            turn(&mut b, &general, s, c, angle);
+            for k in 0..3 {
+                assert!((a[k] - b[k]).length() < 1e-14, "{v}: {:?} vs {:?}", a, b);
+            }
         }
     }
 }

@@ -174,8 +174,10 @@ pub fn gradient_descent(
                 g2 += g * g;
                 grad[k] = g;
             }
-            // a non-positive curvature estimate says nothing: keep the last step
-            if bb && it > 0 && dg > 0.0 && dd > 0.0 {
+            // a non-positive curvature estimate says nothing: keep the last step. (dg > 0
+            // needs a step taken, some Δδₖ ≠ 0, so dd > 0 too; before the first step
+            // Δδ = 0 and dg = 0.)
+            if bb && dg > 0.0 {
                 s = dd / dg;
             }
         }

@@ -1175,3 +1175,165 @@ fn the_stable_step_by_hand() {
     };
     assert_eq!(GradientDescentParams::stable_step(&empty), 1.0);
 }
+
+/// With a wide probe h the third term of Rodrigues' formula, a (a·v)(1 − cos h), is large on a
+/// spatial chain (axes not perpendicular to the tail): one fixed step must still be exactly
+/// δ − s ∇ε with ∇ε the lecture's difference quotient, each probe a fresh forward pass.
+#[test]
+fn one_gradient_step_on_a_spatial_chain_is_the_difference_quotients() {
+    let chain = Chain::uniform(4, ChainAxes::Spatial).unwrap();
+    let mut rng = SplitMix64::new(17);
+    for _ in 0..20 {
+        let start: Vec<f64> = (0..chain.dof()).map(|_| rng.range_f64(-1.0, 1.0)).collect();
+        let target = DVec3::new(
+            rng.range_f64(-1.0, 1.0),
+            rng.range_f64(-1.0, 1.0),
+            rng.range_f64(-1.0, 1.0),
+        );
+        let h = 0.4;
+        let s = 0.05;
+        let p = GradientDescentParams {
+            step: s,
+            h,
+            stop: IkStop {
+                max_iterations: 1,
+                ..IkStop::default()
+            },
+            halve_on_increase: false,
+            step_rule: StepRule::Fixed,
+        };
+        let r = gradient_descent(&chain, target, &start, &p).unwrap();
+        let g = difference_quotient(&chain, target, &start, h).unwrap();
+        for ((got, d), gk) in angles(&r).iter().zip(&start).zip(&g) {
+            let want = d - s * gk;
+            assert!((got - want).abs() < 1e-12, "{got} vs {want}");
+        }
+    }
+}
+
+/// ε exactly at the tolerance counts as reached: no iteration is taken. One link of 1 m about
+/// z at δ = 0 ends at (1, 0, 0); the target (1, 0.5, 0) is 0.5 away, and 0.5² = 0.25 exactly.
+#[test]
+fn a_start_exactly_at_the_tolerance_takes_no_step() {
+    let chain = Chain::new(&[(1.0, DVec3::Z)]).unwrap();
+    let stop = IkStop {
+        tolerance: 0.5,
+        ..IkStop::default()
+    };
+    for rule in [StepRule::Fixed, StepRule::BarzilaiBorwein] {
+        let p = GradientDescentParams {
+            stop,
+            step_rule: rule,
+            ..GradientDescentParams::default()
+        };
+        let r = gradient_descent(&chain, DVec3::new(1.0, 0.5, 0.0), &[0.0], &p).unwrap();
+        assert_eq!((r.iterations, r.reached, angles(&r)[0]), (0, true, 0.0));
+    }
+}
+
+/// Raydan's acceptance by hand on one link of L m about z aimed at (0, L, 0),
+/// ε(δ) = L² (2 − 2 sin δ): from δ₀ = 1 a first step (the fixed s) to just short of the mirror
+/// point π − δ₀ lowers ε, but by less than the Armijo margin 10⁻⁴ s |∇ε|², so
+/// Barzilai–Borwein rejects it (δ stays δ₀ after the one iteration), while the lecture's
+/// rule, which only asks for no increase, keeps it. Two cases, each lowering ε by more than a
+/// misplaced margin would ask: L = 3 (|∇ε|² ≈ 94) against 10⁻⁴ s / |∇ε|², L = 0.5 (s ≈ 4)
+/// against 10⁻⁴ |∇ε|² / s.
+#[test]
+fn a_step_that_lowers_epsilon_too_little_is_rejected_by_the_armijo_margin() {
+    let h = 1e-3;
+    let d0 = 1.0_f64;
+    type Margin = fn(f64, f64) -> f64;
+    let cases: [(f64, f64, Margin); 2] = [
+        (3.0, 1e-5, |s, g2| 1e-4 * s / g2),
+        (0.5, 2e-5, |s, g2| 1e-4 / s * g2),
+    ];
+    for (l, eta, wrong_margin) in cases {
+        let chain = Chain::new(&[(l, DVec3::Z)]).unwrap();
+        let eps = |d: f64| l * l * (2.0 - 2.0 * d.sin());
+        let g0 = (eps(d0 + h) - eps(d0)) / h;
+        let d1 = std::f64::consts::PI - d0 - eta;
+        let s = (d0 - d1) / g0;
+        // the construction: lower, but by less than half the margin, and by more than twice
+        // the misplaced one
+        let decrease = eps(d0) - eps(d1);
+        assert!(decrease > 0.0 && decrease < 0.5 * 1e-4 * s * g0 * g0, "{l}");
+        assert!(decrease > 2.0 * wrong_margin(s, g0 * g0), "{l}");
+        let run = |rule| {
+            let p = GradientDescentParams {
+                step: s,
+                h,
+                stop: IkStop {
+                    max_iterations: 1,
+                    ..IkStop::default()
+                },
+                halve_on_increase: true,
+                step_rule: rule,
+            };
+            let r = gradient_descent(&chain, l * DVec3::Y, &[d0], &p).unwrap();
+            (angles(&r)[0], r.iterations)
+        };
+        assert_eq!(run(StepRule::BarzilaiBorwein), (d0, 1), "{l}");
+        let (fixed, it) = run(StepRule::Fixed);
+        assert!((fixed - d1).abs() < 1e-9 && it == 1, "{l}: {fixed}");
+    }
+}
+
+/// A link about its own direction (x) cannot move its end: the forward difference is exactly
+/// 0 (Rodrigues' v cos h + a (a·v)(1 − cos h) is v again, as c + (1 − c) = 1 exactly), every
+/// step leaves ε as it is. Such a step is accepted (it is no increase), and the solve stalls
+/// after it, under either step rule; with `stall` 0 it runs to its iteration limit.
+#[test]
+fn a_step_that_leaves_epsilon_unchanged_is_accepted_and_stalls() {
+    let chain = Chain::new(&[(1.0, DVec3::X)]).unwrap();
+    for rule in [StepRule::Fixed, StepRule::BarzilaiBorwein] {
+        for (stall, want) in [(IkStop::default().stall, 1), (0.0, 5)] {
+            let p = GradientDescentParams {
+                stop: IkStop {
+                    max_iterations: 5,
+                    stall,
+                    ..IkStop::default()
+                },
+                step_rule: rule,
+                ..GradientDescentParams::default()
+            };
+            let r = gradient_descent(&chain, DVec3::Y, &[0.0], &p).unwrap();
+            assert_eq!(
+                (r.iterations, r.reached),
+                (want, false),
+                "{rule:?}, stall {stall}"
+            );
+        }
+    }
+}
+
+/// One link of 1 m about z and the unreachable target (0, 2, 0): ε(δ) = 5 − 4 sin δ, least at
+/// π/2. Just below it, at δ₀ = π/2 − 0.1, a forward difference over a wide h = 0.5 rises
+/// (ε'(δ₀) < 0, yet ε(δ₀ + h) > ε(δ₀)), so every step δ₀ − s g climbs: each trial is undone
+/// and s halved, until s < 10⁻¹² ends the solve. Starting from s = 10⁻¹² · 2³⁷, the 37th halving
+/// gives exactly 10⁻¹² (not below), the 38th ends it: 38 iterations, δ unchanged.
+#[test]
+fn a_wrong_way_difference_halves_the_step_until_it_is_below_1e_12() {
+    let chain = Chain::new(&[(1.0, DVec3::Z)]).unwrap();
+    let (h, d0) = (0.5, std::f64::consts::FRAC_PI_2 - 0.1);
+    let eps = |d: f64| 5.0 - 4.0 * d.sin();
+    let g = (eps(d0 + h) - eps(d0)) / h;
+    let s0 = 1e-12 * 2f64.powi(37);
+    // the construction: g > 0 and every trial down to s = 1e-12 raises ε
+    assert!(g > 0.0);
+    for k in 0..=37 {
+        let s = s0 / 2f64.powi(k);
+        assert!(eps(d0 - s * g) > eps(d0) + 1e-14, "{k}");
+    }
+    let p = GradientDescentParams {
+        step: s0,
+        h,
+        stop: IkStop {
+            max_iterations: 1000,
+            ..IkStop::default()
+        },
+        halve_on_increase: true,
+        step_rule: StepRule::Fixed,
+    };
+    let r = gradient_descent(&chain, 2.0 * DVec3::Y, &[d0], &p).unwrap();
+    assert_eq!((r.iterations, angles(&r)[0]), (38, d0));
+}
