@@ -166,4 +166,91 @@ mod tests {
         assert!((p.rotation_angle_to(&Pose::IDENTITY) - 0.5).abs() < 1e-12);
         assert!((skew(x) * DVec3::Y - x.cross(DVec3::Y)).length() < 1e-15);
     }
+
+    /// Looking along world +y from (0, −2, 0): the vision frame's z is world +y, its y (down)
+    /// world −z and its x = y × z world +x, so camera_from_world has the rows (1, 0, 0),
+    /// (0, 0, −1), (0, 1, 0) and the translation −R·eye = (0, 0, 2).
+    #[test]
+    fn look_at_by_hand() {
+        let pose = Pose::look_at(DVec3::new(0.0, -2.0, 0.0), DVec3::ZERO, 0.0).unwrap();
+        let rows = DMat3::from_cols(DVec3::X, -DVec3::Z, DVec3::Y).transpose();
+        assert!(pose.rotation.abs_diff_eq(rows, 1e-12), "{}", pose.rotation);
+        assert!(
+            pose.translation
+                .abs_diff_eq(DVec3::new(0.0, 0.0, 2.0), 1e-12)
+        );
+        // a view straight down −z keeps world +y up in the image (vision −y) and world +x
+        // to the right
+        let down = Pose::look_at(DVec3::new(0.0, 0.0, 3.0), DVec3::ZERO, 0.0).unwrap();
+        assert!((down.rotation * DVec3::Y).abs_diff_eq(-DVec3::Y, 1e-12));
+        assert!((down.rotation * DVec3::X).abs_diff_eq(DVec3::X, 1e-12));
+        assert!(
+            down.transform_point(DVec3::ZERO)
+                .abs_diff_eq(3.0 * DVec3::Z, 1e-12)
+        );
+        // off the z axis, roll 0 keeps world +z up in the image (vision −y, no x); here the
+        // eye and target sum to a vector along z, their difference does not
+        let tilted = Pose::look_at(DVec3::X, DVec3::new(-1.0, 0.0, 5.0), 0.0).unwrap();
+        let up = tilted.rotation * DVec3::Z;
+        assert!(up.x.abs() < 1e-12 && up.y < -0.1, "{up}");
+        assert!(
+            tilted
+                .rotation_vector()
+                .abs_diff_eq(rotation_vector(tilted.rotation), 0.0)
+                && tilted.rotation_vector().length() > 0.1
+        );
+        assert!(Pose::look_at(DVec3::ZERO, DVec3::X, f64::NAN).is_err());
+        assert!(Pose::look_at(DVec3::ONE, DVec3::ONE, 0.0).is_err());
+    }
+
+    /// For any eye and target: the eye is the camera's origin, the target lies on its +z axis
+    /// at their distance, R is a rotation, and turning the camera by θ about its optical axis
+    /// turns every point's camera coordinates by −θ about z.
+    #[test]
+    fn look_at_frames_the_target_and_rolls_about_the_optical_axis() {
+        let mut rng = crate::random::SplitMix64::new(9);
+        let mut v = || {
+            DVec3::new(
+                rng.range_f64(-3.0, 3.0),
+                rng.range_f64(-3.0, 3.0),
+                rng.range_f64(-3.0, 3.0),
+            )
+        };
+        for _ in 0..50 {
+            let (eye, target, p) = (v(), v(), v());
+            let pose = Pose::look_at(eye, target, 0.0).unwrap();
+            let r = pose.rotation;
+            assert!((r * r.transpose()).abs_diff_eq(DMat3::IDENTITY, 1e-12));
+            assert!((r.determinant() - 1.0).abs() < 1e-12);
+            assert!(pose.transform_point(eye).length() < 1e-12);
+            let ahead = pose.transform_point(target);
+            let d = (target - eye).length();
+            assert!(
+                ahead.abs_diff_eq(DVec3::new(0.0, 0.0, d), 1e-9 * d.max(1.0)),
+                "{ahead}"
+            );
+            let m = pose.camera_from_object();
+            assert!(
+                m.transform_point3(p)
+                    .abs_diff_eq(pose.transform_point(p), 1e-12)
+            );
+            for theta in [0.3, -1.2, 2.5] {
+                let rolled = Pose::look_at(eye, target, theta).unwrap();
+                let want = DMat3::from_rotation_z(-theta) * pose.transform_point(p);
+                assert!(rolled.transform_point(p).abs_diff_eq(want, 1e-9), "{theta}");
+            }
+        }
+    }
+
+    /// skew(w)·v = w × v, and below 1e-12 rad the exponential is I + skew(w): a turn of
+    /// 1e-13 rad about x moves y towards +z (right-handed).
+    #[test]
+    fn skew_is_the_cross_product_and_tiny_turns_are_first_order() {
+        let (w, v) = (DVec3::new(0.3, -1.2, 2.0), DVec3::new(-0.7, 0.4, 1.1));
+        assert!((skew(w) * v).abs_diff_eq(w.cross(v), 1e-15));
+        let r = rotation_from_vector(DVec3::new(1e-13, 0.0, 0.0)).unwrap();
+        let y = r * DVec3::Y;
+        assert_eq!(y.y, 1.0);
+        assert!((y.z - 1e-13).abs() < 1e-20, "{y}");
+    }
 }

@@ -378,3 +378,176 @@ fn steps_past_the_bound_blow_up() {
         "at 3× the bound it stayed within {past} m"
     );
 }
+
+/// A 2×2×2 block by hand: spacing s = 0.1 m from the corner (1, 2, 3), z fastest; each phyxel
+/// weighs 1000 · s³ = 1 kg; with h = 2s every phyxel sees the other seven, at s (three), s√2
+/// (three) and s√3 (one), so ρ = m (w(0) + 3 w(s) + 3 w(s√2) + w(s√3)) for all, and the
+/// stable step is 0.4 s / √((λ + 2μ + k_v) / ρ) (the kernel and the Lamé constants written out
+/// here in f64 from their formulas).
+#[test]
+fn a_small_block_and_its_stable_step_by_hand() {
+    let params = PhyxelParams {
+        young_modulus: 2.0e4,
+        poisson_ratio: 0.25,
+        volume_stiffness: 3.0e3,
+        ..still()
+    };
+    let corner = Vec3::new(1.0, 2.0, 3.0);
+    let body = PhyxelBody::block([2, 2, 2], 0.1, 1000.0, corner, params).unwrap();
+    for (i, p) in body.rest_positions().iter().enumerate() {
+        let want = corner + Vec3::new((i / 4) as f32, ((i / 2) % 2) as f32, (i % 2) as f32) * 0.1;
+        assert!((*p - want).length() < 1e-6, "{i}: {p} vs {want}");
+    }
+    assert!(body.masses().iter().all(|m| (m - 1.0).abs() < 1e-5));
+    let (s, h) = (0.1_f64, 0.2_f64);
+    let w = |r: f64| 315.0 / (64.0 * std::f64::consts::PI * h.powi(9)) * (h * h - r * r).powi(3);
+    let rho = w(0.0) + 3.0 * w(s) + 3.0 * w(s * 2f64.sqrt()) + w(s * 3f64.sqrt());
+    let (e, nu, kv) = (2.0e4, 0.25, 3.0e3);
+    let lambda = e * nu / ((1.0 + nu) * (1.0 - 2.0 * nu));
+    let mu = e / (2.0 * (1.0 + nu));
+    let want = 0.4 * s / ((lambda + 2.0 * mu + kv) / rho).sqrt();
+    let got = body.stable_dt() as f64;
+    assert!((got - want).abs() < 1e-5 * want, "{got} vs {want}");
+    // each phyxel's rest volume is m / ρ
+    let v = body.sample(3).unwrap().volume as f64;
+    assert!((v - 1.0 / rho).abs() < 1e-5 / rho, "{v}");
+    // the step may exceed the bound by its rounding slack of 1e-6, not by one f32 more
+    let longest = body.stable_dt() * (1.0 + 1e-6);
+    assert!(body.clone().step(longest).is_ok());
+    assert!(matches!(
+        body.clone().step(longest.next_up()),
+        Err(SimError::InvalidParameter { name: "dt", .. })
+    ));
+}
+
+/// Each successful step adds its dt to the clock (kept in f64), which a blow-up reports; a
+/// failed step leaves it.
+#[test]
+fn the_clock_counts_the_steps() {
+    let mut body = block(2, still());
+    let dt = body.stable_dt();
+    for _ in 0..3 {
+        body.step(dt).unwrap();
+    }
+    let want = 3.0 * dt as f64;
+    assert!((body.time() - want).abs() < 1e-15, "{}", body.time());
+    body.positions[0] = Vec3::NAN;
+    match body.step(dt) {
+        Err(SimError::Unstable { time, .. }) => assert!((time - want).abs() < 1e-15),
+        other => panic!("{other:?}"),
+    }
+    assert!((body.time() - want).abs() < 1e-15);
+}
+
+/// The energy is Σᵢ vᵢ (½ (ε − ε_p) : σ + ½ k_v (det F − 1)²) summed here from each phyxel's
+/// sample (its strain, plastic strain, stress, volume ratio and volume), also after plastic
+/// flow has set in; the volume ratios are the samples' too, and a uniform stretch of 1.2
+/// along x (which MLS reproduces exactly) gives det F = 1.2 everywhere.
+#[test]
+fn energy_and_volume_ratios_agree_with_the_samples() {
+    let params = PhyxelParams {
+        // a fast creep, so that ε_p is a sizeable part of ε within the 30 steps
+        plasticity: Some(Plasticity {
+            creep: 100.0,
+            ..Plasticity::default()
+        }),
+        ..still()
+    };
+    let mut b = block(3, params);
+    b.positions = b
+        .rest_positions()
+        .iter()
+        .map(|p| Vec3::new(p.x * 1.2, p.y, p.z))
+        .collect();
+    assert!(b.volume_ratios().iter().all(|d| (d - 1.2).abs() < 1e-4));
+    let by_samples = |b: &PhyxelBody| -> f64 {
+        (0..b.positions.len())
+            .map(|i| {
+                let s = b.sample(i).unwrap();
+                let e = s.strain - s.plastic_strain;
+                let contraction: f32 = (0..3).map(|c| e.col(c).dot(s.stress.col(c))).sum();
+                let volume = b.params.volume_stiffness * (s.volume_ratio - 1.0).powi(2);
+                s.volume as f64 * 0.5 * (contraction as f64 + volume as f64)
+            })
+            .sum()
+    };
+    let dt = b.stable_dt();
+    for step in 0..30 {
+        let (got, want) = (b.energy(), by_samples(&b));
+        assert!(
+            (got - want).abs() <= 1e-6 * want.abs(),
+            "{step}: {got} vs {want}"
+        );
+        let ratios = b.volume_ratios();
+        assert_eq!(ratios.len(), b.positions.len());
+        for (i, d) in ratios.iter().enumerate() {
+            assert_eq!(*d, b.sample(i).unwrap().volume_ratio);
+        }
+        b.step(dt).unwrap();
+    }
+    // plastic flow did set in, so the first assertion saw ε_p ≠ 0
+    let s = b.sample(13).unwrap();
+    assert!(
+        s.plastic_strain.x_axis.x.abs() > 0.1 * s.strain.x_axis.x.abs(),
+        "{s:?}"
+    );
+}
+
+/// [MKN⁺04] §5 by hand on a uniform stretch of 1.2 along x (ε ≈ diag(0.22, 0, 0) at every
+/// phyxel): one flow of Δt = 0.01 s at c_creep = 5/s moves ε_p by Δt c_creep (ε − ε_p) = 0.05 ε,
+/// a second by 0.05 (ε − ε_p); a plastic strain above c_max is scaled back to norm c_max; and
+/// nothing flows while ‖ε − ε_p‖ (Frobenius) is at most c_yield, the boundary included.
+#[test]
+fn plastic_flow_by_hand() {
+    let mut b = block(3, still());
+    b.positions = b
+        .rest_positions()
+        .iter()
+        .map(|p| Vec3::new(p.x * 1.2, p.y, p.z))
+        .collect();
+    let eps: Vec<Mat3> = (0..b.positions.len())
+        .map(|i| b.sample(i).unwrap().strain)
+        .collect();
+    assert!((eps[13].x_axis.x - 0.22).abs() < 1e-5 && eps[13].y_axis.y.abs() < 1e-5);
+    let norm = |m: &Mat3| m.to_cols_array().iter().map(|x| x * x).sum::<f32>().sqrt();
+    let flow = |b: &mut PhyxelBody, yield_strain: f32, max_strain: f32| {
+        let p = Plasticity {
+            yield_strain,
+            creep: 5.0,
+            max_strain,
+        };
+        b.flow(p, 0.01);
+    };
+    let plastic = |b: &PhyxelBody, i: usize| b.sample(i).unwrap().plastic_strain;
+    let near = |a: Mat3, w: Mat3| close(&a, &w, 1e-6);
+    // two flows: 0.05 ε, then 0.05 ε + 0.05 (ε − 0.05 ε)
+    let mut two = b.clone();
+    flow(&mut two, 0.05, 0.5);
+    for (i, e) in eps.iter().enumerate() {
+        assert!(near(plastic(&two, i), *e * 0.05), "{i}");
+    }
+    flow(&mut two, 0.05, 0.5);
+    for (i, e) in eps.iter().enumerate() {
+        assert!(near(plastic(&two, i), *e * (0.05 + 0.05 * 0.95)), "{i}");
+    }
+    // clamped to the largest plastic strain: 0.05 ε has norm 0.011 > 0.005
+    let mut capped = b.clone();
+    flow(&mut capped, 0.05, 0.005);
+    for (i, e) in eps.iter().enumerate() {
+        let want = *e * 0.05 * (0.005 / norm(&(*e * 0.05)));
+        assert!(near(plastic(&capped, i), want), "{i}");
+        assert!((norm(&plastic(&capped, i)) - 0.005).abs() < 1e-7);
+    }
+    // below the yield (0.3 > 0.22) and exactly at it: no flow
+    let mut below = b.clone();
+    flow(&mut below, 0.3, 0.5);
+    assert!((0..eps.len()).all(|i| plastic(&below, i) == Mat3::ZERO));
+    let mut at = b.clone();
+    let p = Plasticity {
+        yield_strain: norm(&eps[13]),
+        creep: 5.0,
+        max_strain: 0.5,
+    };
+    at.flow(p, 0.01);
+    assert_eq!(plastic(&at, 13), Mat3::ZERO);
+}
