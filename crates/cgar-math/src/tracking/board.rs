@@ -289,6 +289,140 @@ mod tests {
         assert_eq!(board.markers_in(&found), 20);
     }
 
+    /// A 3 × 2 board of 4 cm markers (4×4 bits: a cell is 4 cm / 6), one cell apart, ids
+    /// from 10, by hand: 12 cm + 2 cells wide and 8 cm + 1 cell high; id 14 is the middle
+    /// marker of the lower row, its top-left corner one pitch (4 cm + 1 cell) right of the left
+    /// edge, −W/2 + pitch = −2 cm, and one pitch below the top, H/2 − pitch = −cell/2.
+    #[test]
+    fn a_small_board_by_hand() {
+        let params = MarkerBoardParams {
+            dictionary: "aruco-4x4-50",
+            columns: 3,
+            rows: 2,
+            marker_side: 0.04,
+            gap_cells: 1,
+            first_id: 10,
+        };
+        let board = MarkerBoard::new(params).unwrap();
+        assert_eq!(*board.params(), params);
+        let cell = 0.04 / 6.0;
+        assert!((board.cell() - cell).abs() < 1e-15);
+        let size = board.size();
+        assert!((size.x - (0.12 + 2.0 * cell)).abs() < 1e-15, "{size}");
+        assert!((size.y - (0.08 + cell)).abs() < 1e-15, "{size}");
+        assert_eq!(board.ids(), 10..16);
+        let tl = DVec2::new(-0.02, -cell / 2.0);
+        let want = [
+            tl,
+            tl + DVec2::new(0.04, 0.0),
+            tl + DVec2::new(0.04, -0.04),
+            tl + DVec2::new(0.0, -0.04),
+        ];
+        let got = board.marker_corners(14).unwrap();
+        for (g, w) in got.iter().zip(want) {
+            assert!((*g - w).length() < 1e-15, "{g} vs {w}");
+        }
+        // the first id is the top-left marker, the last the bottom-right one
+        assert!(
+            (board.marker_corners(10).unwrap()[0] - DVec2::new(-size.x, size.y) / 2.0).length()
+                < 1e-15
+        );
+        assert!(
+            (board.marker_corners(15).unwrap()[2] - DVec2::new(size.x, -size.y) / 2.0).length()
+                < 1e-15
+        );
+        assert!(board.marker_corners(9).is_none() && board.marker_corners(16).is_none());
+        // printed at 4 px per cell with a one-cell margin: (3·6 + 2 + 2) × (2·6 + 1 + 2) cells
+        let img = board.render(4).unwrap();
+        assert_eq!((img.width, img.height), (22 * 4, 15 * 4));
+        // id 14's black square starts one margin + one pitch (7 cells) in, one row down
+        assert_eq!(
+            img.data[(4 + 6 * 4 + 4 + 1) * img.width as usize + 4 + 7 * 4 + 1],
+            0
+        );
+        assert_eq!(img.data[33 * img.width as usize + 31], 255);
+        // 32 markers in a row, one cell apart: 32·6 + 31 + 2 = 225 cells, 16 425 px at 73 px
+        // per cell (over the 16 384 limit), 16 200 at 72; the same standing up; no pixels at 0
+        let long = |columns, rows| {
+            MarkerBoard::new(MarkerBoardParams {
+                columns,
+                rows,
+                gap_cells: 1,
+                ..Default::default()
+            })
+            .unwrap()
+        };
+        for b in [long(32, 1), long(1, 32)] {
+            assert!(matches!(
+                b.render(73),
+                Err(MathError::InvalidParameter {
+                    name: "cell_pixels",
+                    ..
+                })
+            ));
+            assert!(b.render(0).is_err());
+        }
+        let wide = long(32, 1).render(72).unwrap();
+        assert_eq!((wide.width, wide.height), (16200, 8 * 72));
+        assert_eq!(img.data[2 * img.width as usize + 2], 255);
+    }
+
+    /// A view takes each board id once, with its four board points in detection order, and
+    /// ignores ids that are not on the board.
+    #[test]
+    fn views_take_each_board_marker_once() {
+        let board = MarkerBoard::new(MarkerBoardParams {
+            first_id: 10,
+            ..Default::default()
+        })
+        .unwrap();
+        let det = |id: usize, x: f64| Detection {
+            id,
+            corners: [
+                DVec2::new(x, 0.0),
+                DVec2::new(x + 1.0, 0.0),
+                DVec2::new(x + 1.0, 1.0),
+                DVec2::new(x, 1.0),
+            ],
+            bit_errors: 0,
+        };
+        let found = [
+            det(12, 0.0),
+            det(3, 5.0),
+            det(12, 9.0),
+            det(29, 20.0),
+            det(30, 30.0),
+        ];
+        let view = board.view(&found);
+        assert_eq!(board.markers_in(&found), 2);
+        assert_eq!(view.object.len(), 8);
+        assert_eq!(&view.object[..4], &board.marker_corners(12).unwrap());
+        assert_eq!(&view.object[4..], &board.marker_corners(29).unwrap());
+        assert_eq!(view.image[0], DVec2::new(0.0, 0.0));
+        assert_eq!(view.image[4], DVec2::new(20.0, 0.0));
+    }
+
+    /// With serde, a board reads back from JSON, and an unknown dictionary is an error that
+    /// lists the known ones.
+    #[cfg(feature = "serde")]
+    #[test]
+    fn board_params_read_back_from_json() {
+        let params = MarkerBoardParams {
+            dictionary: "aruco-5x5-100",
+            columns: 3,
+            ..Default::default()
+        };
+        let json = serde_json::to_string(&params).unwrap();
+        let back: MarkerBoardParams = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, params);
+        let bad = json.replace("aruco-5x5-100", "aruco-9x9-1");
+        let err = serde_json::from_str::<MarkerBoardParams>(&bad)
+            .unwrap_err()
+            .to_string();
+        assert!(err.contains("unknown dictionary \"aruco-9x9-1\""), "{err}");
+        assert!(err.contains("aruco-4x4-50"), "{err}");
+    }
+
     #[test]
     fn bad_boards_are_refused() {
         let bad = |f: fn(&mut MarkerBoardParams)| {

@@ -105,12 +105,9 @@ pub fn solve_pnp_dlt(k: &Pinhole, object: &[DVec3], image: &[DVec2]) -> Result<P
         DVec3::new(p[2], p[6], p[10]),
     );
     let mut p4 = DVec3::new(p[3], p[7], p[11]);
-    // sign: the points must lie in front (positive depth) on average
-    let depth_sum: f64 = object
-        .iter()
-        .map(|x| m.row(2).dot((*x - c) / s) + p4.z)
-        .sum();
-    if depth_sum < 0.0 {
+    // sign: the points must lie in front on average; their mean depth, that of the centroid
+    // (the normalised origin, as Σ(X − c) = 0), is p4.z
+    if p4.z < 0.0 {
         m = -m;
         p4 = -p4;
     }

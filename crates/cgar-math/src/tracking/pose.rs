@@ -242,6 +242,25 @@ mod tests {
         }
     }
 
+    /// Turns of 3 rad (beyond 90°, where a matrix's quaternion may come out with w < 0)
+    /// about an axis in each octant: the rotation vector is the short way, |w| = 3 ≤ π, not
+    /// the 2π − 3 = 3.28 rad turn the other way round.
+    #[test]
+    fn large_turns_come_back_the_short_way() {
+        for sx in [-1.0, 1.0] {
+            for sy in [-1.0, 1.0] {
+                for sz in [-1.0, 1.0] {
+                    for axis in [DVec3::new(0.3, 0.5, 0.8), DVec3::new(0.9, 0.2, 0.1)] {
+                        let w = (axis * DVec3::new(sx, sy, sz)).normalize() * 3.0;
+                        let r = rotation_from_vector(w).unwrap();
+                        let back = rotation_vector(r);
+                        assert!(back.abs_diff_eq(w, 1e-9), "{w} -> {back}");
+                    }
+                }
+            }
+        }
+    }
+
     /// skew(w)·v = w × v, and below 1e-12 rad the exponential is I + skew(w): a turn of
     /// 1e-13 rad about x moves y towards +z (right-handed).
     #[test]

@@ -189,6 +189,37 @@ fn check_pose(pose: &Pose) -> Result<()> {
     Ok(())
 }
 
+/// One point's pixel residual (u, v) = π(K, R p + t) − px and its derivatives by the pose
+/// increment (ω, δt), where R ← exp(\[ω\]×) R and t ← t + δt: ∂pc/∂ω = −\[R p\]×, ∂pc/∂δt = I,
+/// and ∂u/∂pc = (f_x/z, 0, −f_x x/z²) (likewise v).
+#[inline]
+fn residual_and_jacobian(
+    k: &Pinhole,
+    r: &DMat3,
+    t: DVec3,
+    p: DVec3,
+    px: DVec2,
+) -> ([f64; 2], [[f64; 6]; 2]) {
+    let rp = *r * p;
+    let pc = rp + t;
+    let iz = 1.0 / pc.z;
+    let (x, y) = (pc.x * iz, pc.y * iz);
+    let ru = k.fx * x + k.cx - px.x;
+    let rv = k.fy * y + k.cy - px.y;
+    let du = DVec3::new(k.fx * iz, 0.0, -k.fx * x * iz);
+    let dv = DVec3::new(0.0, k.fy * iz, -k.fy * y * iz);
+    let s = skew(rp);
+    let ju_w = -(s.transpose() * du);
+    let jv_w = -(s.transpose() * dv);
+    (
+        [ru, rv],
+        [
+            [ju_w.x, ju_w.y, ju_w.z, du.x, du.y, du.z],
+            [jv_w.x, jv_w.y, jv_w.z, dv.x, dv.y, dv.z],
+        ],
+    )
+}
+
 /// Levenberg–Marquardt refinement of `initial` on the reprojection error (analytic Jacobian;
 /// the rotation is updated multiplicatively, R ← exp(\[ω\]×) R).
 pub fn refine_lm(
@@ -203,27 +234,15 @@ pub fn refine_lm(
     check_in_front(&initial, object)?;
     let (mut r, mut t) = (initial.rotation, initial.translation);
     let mut e = cost(k, &r, t, object, image).ok_or(MathError::BehindCamera { depth: 0.0 })?;
-    let mut lambda = -1.0;
+    // the initial poses (DLT, IPPE) are close: start near Gauss–Newton
+    let mut lambda = 1e-6;
     let mut iterations = 0;
     while iterations < params.max_iterations && e > 0.0 {
         iterations += 1;
         let mut jtj = [[0.0; 6]; 6];
         let mut jtr = [0.0; 6];
         for (p, px) in object.iter().zip(image) {
-            let rp = r * *p;
-            let pc = rp + t;
-            let iz = 1.0 / pc.z;
-            let (x, y) = (pc.x * iz, pc.y * iz);
-            let ru = k.fx * x + k.cx - px.x;
-            let rv = k.fy * y + k.cy - px.y;
-            let du = DVec3::new(k.fx * iz, 0.0, -k.fx * x * iz);
-            let dv = DVec3::new(0.0, k.fy * iz, -k.fy * y * iz);
-            // ∂pc/∂ω = −[R p]×, ∂pc/∂t = I
-            let s = skew(rp);
-            let ju_w = -(s.transpose() * du);
-            let jv_w = -(s.transpose() * dv);
-            let ju = [ju_w.x, ju_w.y, ju_w.z, du.x, du.y, du.z];
-            let jv = [jv_w.x, jv_w.y, jv_w.z, dv.x, dv.y, dv.z];
+            let ([ru, rv], [ju, jv]) = residual_and_jacobian(k, &r, t, *p, *px);
             for i in 0..6 {
                 jtr[i] += ju[i] * ru + jv[i] * rv;
                 for j in i..6 {
@@ -235,10 +254,6 @@ pub fn refine_lm(
             for j in 0..i {
                 jtj[i][j] = jtj[j][i];
             }
-        }
-        if lambda < 0.0 {
-            // the initial poses (DLT, IPPE) are close: start near Gauss–Newton
-            lambda = 1e-6;
         }
         let mut accepted = false;
         let mut converged = false;
@@ -291,4 +306,252 @@ pub fn refine_lm(
         reprojection_rms: reprojection_rms(k, &pose, object, image)?,
         iterations,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn k() -> Pinhole {
+        Pinhole::new(800.0, 700.0, 320.0, 240.0).unwrap()
+    }
+
+    /// The exact pixels of `object` seen from `pose`.
+    fn seen(pose: &Pose, object: &[DVec3]) -> Vec<DVec2> {
+        object
+            .iter()
+            .map(|p| k().project(pose.transform_point(*p)).unwrap())
+            .collect()
+    }
+
+    /// The analytic Jacobian against central difference quotients of the residual (h = 1e-6,
+    /// the rotation increment applied on the left as the solver does), for points at
+    /// several depths and off-axis positions.
+    #[test]
+    fn the_jacobian_is_the_difference_quotient() {
+        let r = exp_so3(DVec3::new(0.3, -0.5, 0.2));
+        let t = DVec3::new(0.1, -0.05, 1.2);
+        let px = DVec2::new(300.0, 250.0);
+        for p in [
+            DVec3::new(0.1, 0.2, 0.0),
+            DVec3::new(-0.3, 0.1, 0.4),
+            DVec3::new(0.2, -0.25, -0.3),
+        ] {
+            let (res, jac) = residual_and_jacobian(&k(), &r, t, p, px);
+            let pc = r * p + t;
+            let want = k().project(pc).unwrap() - px;
+            assert!((res[0] - want.x).abs() < 1e-9 && (res[1] - want.y).abs() < 1e-9);
+            let h = 1e-6;
+            for j in 0..6 {
+                let mut d = [0.0; 6];
+                d[j] = h;
+                let at = |sign: f64| {
+                    let w = DVec3::new(d[0], d[1], d[2]) * sign;
+                    let dt = DVec3::new(d[3], d[4], d[5]) * sign;
+                    k().project(exp_so3(w) * r * p + t + dt).unwrap()
+                };
+                let dq = (at(1.0) - at(-1.0)) / (2.0 * h);
+                for (row, want) in [dq.x, dq.y].into_iter().enumerate() {
+                    let got = jac[row][j];
+                    assert!(
+                        (got - want).abs() < 1e-5 * want.abs().max(1.0),
+                        "{p}: ∂{row}/∂{j} {got} vs {want}"
+                    );
+                }
+            }
+        }
+    }
+
+    /// Gauss–Newton converges quadratically near the optimum: from a pose 0.01 rad and 1 cm
+    /// off, on exact pixels, a handful of steps reach the truth to 1e-10 (a wrong Jacobian
+    /// converges linearly at best and needs many more).
+    #[test]
+    fn a_close_start_converges_in_a_few_steps() {
+        let truth = Pose {
+            rotation: exp_so3(DVec3::new(0.2, 0.4, -0.1)),
+            translation: DVec3::new(0.05, 0.02, 1.0),
+        };
+        let object: Vec<DVec3> = (0..9)
+            .map(|i| {
+                DVec3::new(
+                    (i % 3) as f64 - 1.0,
+                    (i / 3) as f64 - 1.0,
+                    0.3 * (i % 2) as f64,
+                ) * 0.1
+            })
+            .collect();
+        let image = seen(&truth, &object);
+        let start = Pose {
+            rotation: exp_so3(DVec3::new(0.01, 0.0, -0.005)) * truth.rotation,
+            translation: truth.translation + DVec3::new(0.01, -0.005, 0.01),
+        };
+        let sol = refine_lm(&k(), &object, &image, start, &LmParams::default()).unwrap();
+        assert!(sol.pose.rotation_angle_to(&truth) < 1e-10, "{sol:?}");
+        assert!((sol.pose.translation - truth.translation).length() < 1e-10);
+        assert!(sol.iterations <= 6, "{} iterations", sol.iterations);
+        assert!(sol.reprojection_rms < 1e-7);
+        // the iteration limit holds, and a start at the truth takes no step
+        let two = LmParams {
+            max_iterations: 2,
+            ..Default::default()
+        };
+        let cut = refine_lm(&k(), &object, &image, start, &two).unwrap();
+        assert_eq!(cut.iterations, 2);
+        let exact = refine_lm(&k(), &object, &image, truth, &LmParams::default()).unwrap();
+        assert_eq!(exact.iterations, 0);
+    }
+
+    /// The shape is judged relative to the largest spread (eigenvalues of the covariance,
+    /// ascending): a middle one at most 1e-10 of the largest is a line, a smallest one at most
+    /// 1e-10 a plane; at two scales, so that neither the threshold nor its scale can be
+    /// absolute.
+    #[test]
+    fn shapes_relative_to_the_largest_spread() {
+        for big in [1e-2, 1e2] {
+            assert_eq!(shape([0.0, 5e-11 * big, big]), Shape::Collinear);
+            assert_eq!(shape([0.0, 2e-10 * big, big]), Shape::Coplanar);
+            assert_eq!(shape([5e-11 * big, 1e-3 * big, big]), Shape::Coplanar);
+            assert_eq!(shape([2e-10 * big, 1e-3 * big, big]), Shape::General);
+        }
+        // the covariance of (±1, 0, 0) and (0, ±2, 0): diag(1/2, 2, 0), so eigenvalues 0, ½, 2
+        let pts = [DVec3::X, -DVec3::X, DVec3::Y * 2.0, -DVec3::Y * 2.0]
+            .map(|p| p + DVec3::new(3.0, -1.0, 5.0));
+        let (c, w, _) = spread(&pts);
+        assert!((c - DVec3::new(3.0, -1.0, 5.0)).length() < 1e-15);
+        for (got, want) in w.iter().zip([0.0, 0.5, 2.0]) {
+            assert!((got - want).abs() < 1e-12, "{w:?}");
+        }
+        // image points on one line are refused, a triangle is not
+        let line = [
+            DVec2::new(0.0, 1.0),
+            DVec2::new(2.0, 2.0),
+            DVec2::new(4.0, 3.0),
+        ];
+        assert!(matches!(
+            check_image_spread(&line),
+            Err(MathError::Degenerate(msg)) if msg.contains("image points are collinear")
+        ));
+        assert!(check_image_spread(&[DVec2::ZERO, DVec2::X, DVec2::Y]).is_ok());
+    }
+
+    /// From far off (a 1.35 rad turn and 0.6 m), far outside the quadratic region, the
+    /// refinement still reaches the truth, in more than the close start's few steps.
+    #[test]
+    fn a_far_start_still_reaches_the_truth() {
+        let truth = Pose {
+            rotation: exp_so3(DVec3::new(-0.3, 0.2, 0.1)),
+            translation: DVec3::new(-0.04, 0.03, 0.8),
+        };
+        let object: Vec<DVec3> = (0..12)
+            .map(|i| {
+                let a = i as f64 * 0.52;
+                DVec3::new(a.cos(), a.sin(), 0.2 * (i % 3) as f64 - 0.2) * 0.12
+            })
+            .collect();
+        let image = seen(&truth, &object);
+        let start = Pose {
+            rotation: exp_so3(DVec3::new(0.9, -0.8, 0.6)) * truth.rotation,
+            translation: truth.translation + DVec3::new(0.3, -0.2, 0.5),
+        };
+        let before = reprojection_rms(&k(), &start, &object, &image).unwrap();
+        let sol = refine_lm(&k(), &object, &image, start, &LmParams::default()).unwrap();
+        assert!(
+            sol.pose.rotation_angle_to(&truth) < 1e-9,
+            "{sol:?} from {before} px"
+        );
+        assert!((sol.pose.translation - truth.translation).length() < 1e-9);
+        assert!(
+            sol.iterations > 3 && sol.iterations < 50,
+            "{}",
+            sol.iterations
+        );
+    }
+
+    /// The RMS by hand: two points, one exact and one 3 px right and 4 px down (5 px), give
+    /// √(25/2); a point behind the camera is an error.
+    #[test]
+    fn reprojection_rms_by_hand() {
+        let pose = Pose::IDENTITY;
+        let object = [DVec3::new(0.0, 0.0, 2.0), DVec3::new(0.1, 0.1, 1.0)];
+        let mut image = [DVec2::new(320.0, 240.0), DVec2::new(400.0, 310.0)];
+        image[1] += DVec2::new(3.0, 4.0);
+        let rms = reprojection_rms(&k(), &pose, &object, &image).unwrap();
+        assert!((rms - (12.5f64).sqrt()).abs() < 1e-12, "{rms}");
+        let behind = [DVec3::new(0.0, 0.0, -1.0), object[1]];
+        assert!(reprojection_rms(&k(), &pose, &behind, &image).is_err());
+        // the solver's cost is the sum of squares, 0 + 3² + 4²
+        let e = cost(&k(), &DMat3::IDENTITY, DVec3::ZERO, &object, &image).unwrap();
+        assert!((e - 25.0).abs() < 1e-9, "{e}");
+    }
+
+    /// Every point must be in front of the camera, strictly: a point at depth exactly 0 or
+    /// behind is refused, by the check and by the solver's start.
+    #[test]
+    fn points_at_or_behind_the_camera_are_refused() {
+        let pose = Pose {
+            rotation: DMat3::IDENTITY,
+            translation: DVec3::new(0.0, 0.0, 1.0),
+        };
+        let mut object = vec![
+            DVec3::new(0.0, 0.0, 0.0),
+            DVec3::new(0.1, 0.0, 0.0),
+            DVec3::new(0.0, 0.1, 0.0),
+            DVec3::new(0.1, 0.1, 0.0),
+        ];
+        let image = seen(&pose, &object);
+        assert!(check_in_front(&pose, &object).is_ok());
+        object[3].z = -1.0;
+        assert!(matches!(
+            check_in_front(&pose, &object),
+            Err(MathError::BehindCamera { depth }) if depth == 0.0
+        ));
+        assert!(matches!(
+            refine_lm(&k(), &object, &image, pose, &LmParams::default()),
+            Err(MathError::BehindCamera { .. })
+        ));
+        object[3].z = -1.5;
+        assert!(matches!(
+            check_in_front(&pose, &object),
+            Err(MathError::BehindCamera { depth }) if depth == -0.5
+        ));
+    }
+
+    /// An initial rotation must be one: RᵀR = I within 1e-6 and det +1. A reflection, a
+    /// matrix scaled by 1 + 1e-5 and a NaN are refused; one scaled by 1 + 1e-7 is taken.
+    #[test]
+    fn initial_poses_must_be_rotations() {
+        let object: Vec<DVec3> = (0..4)
+            .map(|i| DVec3::new((i % 2) as f64, (i / 2) as f64, 0.0) * 0.1)
+            .collect();
+        let truth = Pose {
+            rotation: DMat3::IDENTITY,
+            translation: DVec3::new(0.0, 0.0, 1.0),
+        };
+        let image = seen(&truth, &object);
+        let with = |rotation: DMat3| {
+            refine_lm(
+                &k(),
+                &object,
+                &image,
+                Pose {
+                    rotation,
+                    translation: truth.translation,
+                },
+                &LmParams::default(),
+            )
+        };
+        let reflect = DMat3::from_diagonal(DVec3::new(1.0, 1.0, -1.0));
+        assert!(matches!(
+            with(reflect * DMat3::from_rotation_z(0.1)),
+            Err(MathError::InvalidParameter { .. })
+        ));
+        assert!(matches!(
+            with(DMat3::IDENTITY * (1.0 + 1e-5)),
+            Err(MathError::InvalidParameter { .. })
+        ));
+        assert!(with(DMat3::IDENTITY * (1.0 + 1e-7)).is_ok());
+        let mut nan = DMat3::IDENTITY;
+        nan.x_axis.y = f64::NAN;
+        assert!(matches!(with(nan), Err(MathError::NonFinite { .. })));
+    }
 }

@@ -188,7 +188,7 @@ impl PoseFilter {
         })
     }
 
-    /// The largest lag of the translation filters, seconds.
+    /// The largest lag of its seven filters (translation and rotation), seconds.
     pub fn lag(&self) -> f64 {
         self.translation
             .iter()
@@ -237,6 +237,41 @@ mod tests {
         );
     }
 
+    /// Three samples by hand (min_cutoff 1 Hz, β = 0.5, derivative cutoff 1 Hz, Tₑ = 0.1 s):
+    /// 0 passes through; at 1 the raw speed is 10/s, α_d = 1/(1 + 1/(0.2π)) = 0.385869, the
+    /// speed estimate 3.85869/s, f_c = 1 + 0.5·3.85869 = 2.929348 Hz, α = 1/(1 + 1/(0.2π·f_c))
+    /// = 0.647957 and the output 0.647957; at 1 again the raw speed (against the raw 1, not
+    /// the output) is 0, the estimate 3.85869·(1 − α_d) = 2.369742, f_c = 2.184871 and the
+    /// output 0.647957 + α(2.184871)·0.352043.
+    #[test]
+    fn three_samples_by_hand() {
+        let mut f = OneEuroFilter::new(OneEuroParams::default()).unwrap();
+        let dt = 0.1;
+        let a = |fc: f64| 1.0 / (1.0 + 1.0 / (std::f64::consts::TAU * fc * dt));
+        assert_eq!(f.filter(0.0, dt).unwrap(), 0.0);
+        let ad = a(1.0);
+        assert!((ad - 0.385869).abs() < 1e-6);
+        let s1 = ad * 10.0;
+        let fc1 = 1.0 + 0.5 * s1;
+        let y1 = a(fc1);
+        assert!((y1 - 0.647957).abs() < 1e-6, "{y1}");
+        assert!((f.filter(1.0, dt).unwrap() - y1).abs() < 1e-12);
+        assert!((f.lag() - 1.0 / (std::f64::consts::TAU * fc1)).abs() < 1e-12);
+        let s2 = s1 * (1.0 - ad);
+        let fc2 = 1.0 + 0.5 * s2;
+        assert!((s2 - 2.369742).abs() < 1e-6 && (fc2 - 2.184871).abs() < 1e-6);
+        let y2 = y1 + a(fc2) * (1.0 - y1);
+        assert!((f.filter(1.0, dt).unwrap() - y2).abs() < 1e-12);
+        // falling: the speed's magnitude raises the cutoff as a rise does
+        let mut g = OneEuroFilter::new(OneEuroParams::default()).unwrap();
+        g.filter(0.0, dt).unwrap();
+        assert!((g.filter(-1.0, dt).unwrap() + y1).abs() < 1e-12);
+        // reset: the next sample passes through and the lag is back at 1/(2π·1 Hz)
+        f.reset();
+        assert_eq!(f.filter(7.0, dt).unwrap(), 7.0);
+        assert!((f.lag() - 1.0 / std::f64::consts::TAU).abs() < 1e-15);
+    }
+
     /// A constant passes unchanged; the first sample passes through; noise on a still signal
     /// is reduced (σ of the output well below the input's).
     #[test]
@@ -279,6 +314,64 @@ mod tests {
         let r = out.rotation;
         assert!((r.transpose() * r - glam::DMat3::IDENTITY).abs_diff_eq(glam::DMat3::ZERO, 1e-12));
         assert!(f.lag() > 0.0);
+        // reset: the next pose passes through, however far it is from the last
+        f.reset();
+        let back = f.filter(&a, 0.02).unwrap();
+        assert_eq!(back.translation, a.translation);
+        assert!(back.rotation_angle_to(&a) < 1e-12);
+        // and every filter is back at the resting cutoff: τ = 1/(2π · 1 Hz)
+        assert!((f.lag() - 1.0 / std::f64::consts::TAU).abs() < 1e-15);
+    }
+
+    /// A turn about y growing from 4.4 to 5.0 rad: where cos θ turns positive (θ > 3π/2 = 4.71)
+    /// glam's `from_mat3` moves from its y-dominant to its w-dominant case and the quaternion
+    /// comes back with w > 0, in the other hemisphere from the last one (q and −q are one
+    /// rotation); averaged as they are the components would cancel. Kept in one hemisphere,
+    /// each output lies between the inputs.
+    #[test]
+    fn turns_past_three_halves_pi_stay_in_one_hemisphere() {
+        let mut f = PoseFilter::new(OneEuroParams::default()).unwrap();
+        let pose = |angle: f64| Pose {
+            rotation: glam::DMat3::from_rotation_y(angle),
+            translation: DVec3::new(0.0, 0.0, 1.0),
+        };
+        let mut last = pose(4.4);
+        f.filter(&last, 1.0 / 30.0).unwrap();
+        let mut flipped = false;
+        for angle in [4.5, 4.6, 4.7, 4.8, 4.9, 5.0] {
+            let (a, b) = (
+                glam::DQuat::from_mat3(&pose(angle - 0.1).rotation),
+                glam::DQuat::from_mat3(&pose(angle).rotation),
+            );
+            flipped |= a.dot(b) < 0.0;
+            let now = pose(angle);
+            let out = f.filter(&now, 1.0 / 30.0).unwrap();
+            let (to_last, to_now) = (out.rotation_angle_to(&last), out.rotation_angle_to(&now));
+            // on the arc from the last output's side to the new input: no farther than 0.3 rad
+            // from either, the turn's axis still y
+            assert!(to_now < 0.3 && to_last < 0.3, "{angle}: {to_last} {to_now}");
+            assert!((out.rotation * DVec3::Y - DVec3::Y).length() < 1e-12);
+            last = out;
+        }
+        assert!(flipped, "the sweep must cross glam's change of hemisphere");
+    }
+
+    /// A pose with a NaN in its translation or rotation is refused as a pose.
+    #[test]
+    fn non_finite_poses_are_refused() {
+        let mut f = PoseFilter::new(OneEuroParams::default()).unwrap();
+        let mut bad = Pose::IDENTITY;
+        bad.translation.y = f64::NAN;
+        let mut turned = Pose::IDENTITY;
+        turned.rotation.y_axis.z = f64::INFINITY;
+        for p in [bad, turned] {
+            assert!(matches!(
+                f.filter(&p, 0.1),
+                Err(MathError::NonFinite {
+                    what: "filtered pose"
+                })
+            ));
+        }
     }
 
     #[test]
@@ -294,6 +387,14 @@ mod tests {
             },
             OneEuroParams {
                 derivative_cutoff: f64::INFINITY,
+                ..Default::default()
+            },
+            OneEuroParams {
+                beta: -0.1,
+                ..Default::default()
+            },
+            OneEuroParams {
+                beta: f64::INFINITY,
                 ..Default::default()
             },
         ] {

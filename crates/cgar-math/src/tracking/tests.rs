@@ -120,6 +120,92 @@ fn exact_data_gives_the_exact_pose() {
     }
 }
 
+/// The DLT works on points centred and scaled to unit spread; its translation must undo that
+/// (t = s·p₄/λ − R·c). Shifting a cloud by o and the truth's translation by −R·o leaves every
+/// pixel unchanged, so the pose of the shifted cloud is known by hand, whatever o is.
+#[test]
+fn dlt_undoes_its_normalisation_for_a_cloud_off_the_object_origin() {
+    let mut rng = SplitMix64::new(11);
+    for case in 0..30 {
+        let (obj, img, truth) = cloud_case(&mut rng, 0.0);
+        let o = DVec3::new(
+            rng.range_f64(-3.0, 3.0),
+            rng.range_f64(-3.0, 3.0),
+            rng.range_f64(-3.0, 3.0),
+        );
+        let shifted: Vec<DVec3> = obj.iter().map(|p| *p + o).collect();
+        let want = truth.translation - truth.rotation * o;
+        let dlt = solve_pnp_dlt(&k(), &shifted, &img).unwrap();
+        assert!(dlt.rotation_angle_to(&truth) < 1e-8, "case {case}");
+        let err = (dlt.translation - want).length();
+        assert!(err < 1e-8 * want.length(), "case {case}: {err}");
+        // the same cloud far off the optical axis, down and to the left (out of the image,
+        // which the DLT does not mind): the null vector's sign, fixed by the eigen solver,
+        // now puts the centroid behind the camera, and the DLT must flip it
+        let aside = Pose {
+            rotation: truth.rotation,
+            translation: truth.translation + DVec3::new(-3.0, -3.0, 0.0) * truth.translation.z,
+        };
+        let seen: Vec<DVec2> = obj
+            .iter()
+            .map(|p| k().project(aside.transform_point(*p)).unwrap())
+            .collect();
+        let dlt = solve_pnp_dlt(&k(), &obj, &seen).unwrap();
+        assert!(dlt.rotation_angle_to(&aside) < 1e-8, "case {case}");
+        let err = (dlt.translation - aside.translation).length();
+        assert!(
+            err < 1e-8 * aside.translation.length(),
+            "case {case}: {err}"
+        );
+    }
+}
+
+/// Coincidence is relative to the cloud's spread s (1e-9·s): on a 400 m cloud (a building
+/// façade seen from 1.5 km) five points 1e-8 m apart are one point, and the DLT says so;
+/// 2e-9·s apart they are five.
+#[test]
+fn dlt_coincidence_is_relative_to_the_spread() {
+    let mut rng = SplitMix64::new(5);
+    let (cloud, _, truth) = cloud_case(&mut rng, 0.0);
+    let big = |p: DVec3| p * 1000.0;
+    let mut cloud: Vec<DVec3> = cloud[..8].iter().map(|p| big(*p)).collect();
+    for i in 1..5 {
+        cloud[i] = cloud[0] + DVec3::new(1e-8 * i as f64, 0.0, 0.0);
+    }
+    let far = Pose {
+        rotation: truth.rotation,
+        translation: truth.translation * 1000.0,
+    };
+    let seen: Vec<DVec2> = cloud
+        .iter()
+        .map(|p| k().project(far.transform_point(*p)).unwrap())
+        .collect();
+    match solve_pnp_dlt(&k(), &cloud, &seen) {
+        Err(MathError::Degenerate(msg)) => assert!(msg.contains("coincide"), "{msg}"),
+        other => panic!("{other:?}"),
+    }
+    // s is the RMS spread per axis, √(Σ|X − c|²/3n): points 2e-9·s from the first, along ±x
+    // and ±y (2e-9·s and more apart from each other too), count as distinct
+    let n = cloud.len() as f64;
+    let c = cloud.iter().copied().sum::<DVec3>() / n;
+    let s = (cloud.iter().map(|p| (*p - c).length_squared()).sum::<f64>() / (3.0 * n)).sqrt();
+    let d = 2e-9 * s;
+    for (i, dir) in [DVec3::X, -DVec3::X, DVec3::Y, -DVec3::Y]
+        .into_iter()
+        .enumerate()
+    {
+        cloud[i + 1] = cloud[0] + dir * d;
+    }
+    let seen: Vec<DVec2> = cloud
+        .iter()
+        .map(|p| k().project(far.transform_point(*p)).unwrap())
+        .collect();
+    assert!(!matches!(
+        solve_pnp_dlt(&k(), &cloud, &seen),
+        Err(MathError::Degenerate(msg)) if msg.contains("coincide")
+    ));
+}
+
 #[test]
 fn planar_ambiguity_gives_both_poses_ranked() {
     // a small, tilted, distant marker: the flip about the line of sight fits almost as well
