@@ -335,14 +335,14 @@ mod tests {
         // printed at 4 px per cell with a one-cell margin: (3·6 + 2 + 2) × (2·6 + 1 + 2) cells
         let img = board.render(4).unwrap();
         assert_eq!((img.width, img.height), (22 * 4, 15 * 4));
-        // id 14's black square starts one margin + one pitch (7 cells) in, one row down
-        assert_eq!(
-            img.data[(4 + 6 * 4 + 4 + 1) * img.width as usize + 4 + 7 * 4 + 1],
-            0
-        );
-        assert_eq!(img.data[33 * img.width as usize + 31], 255);
+        // id 14 (row 1, column 1) starts one margin + one pitch = 1 + 7 cells in, at pixel 32
+        // both ways: pixel (33, 33) is its black border, (31, 33) the gap before it, (2, 2) the
+        // margin
+        let at = |x: usize, y: usize| img.data[y * img.width as usize + x];
+        assert_eq!((at(33, 33), at(31, 33), at(2, 2)), (0, 255, 255));
         // 32 markers in a row, one cell apart: 32·6 + 31 + 2 = 225 cells, 16 425 px at 73 px
-        // per cell (over the 16 384 limit), 16 200 at 72; the same standing up; no pixels at 0
+        // per cell (over the 16 384 limit), 16 200 at 72; the same standing up; and 0 px per
+        // cell is refused
         let long = |columns, rows| {
             MarkerBoard::new(MarkerBoardParams {
                 columns,
@@ -364,7 +364,6 @@ mod tests {
         }
         let wide = long(32, 1).render(72).unwrap();
         assert_eq!((wide.width, wide.height), (16200, 8 * 72));
-        assert_eq!(img.data[2 * img.width as usize + 2], 255);
     }
 
     /// A view takes each board id once, with its four board points in detection order, and
