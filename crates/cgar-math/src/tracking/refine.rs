@@ -17,10 +17,11 @@ use crate::error::{MathError, Result};
 pub struct LmParams {
     /// Most iterations (Jacobian evaluations). Default 50.
     pub max_iterations: usize,
-    /// Stop when a step changes the parameters by less than this (radians / object units).
-    /// Default 1e-10.
+    /// Stop when an accepted step is shorter than this times (1 + |t|): its length is
+    /// √(|ω|² + |δt|²), the turn in radians and the shift in object units. Default 1e-10.
     pub step_tolerance: f64,
-    /// Stop when the squared error falls by less than this fraction. Default 1e-12.
+    /// Stop when an accepted step lowers the squared error by at most this fraction of its
+    /// value before the step. Default 1e-12.
     pub cost_tolerance: f64,
 }
 
@@ -220,6 +221,33 @@ fn residual_and_jacobian(
     )
 }
 
+/// The Gauss–Newton normal equations at (R, t): JᵀJ and Jᵀr over all points.
+fn normal_equations(
+    k: &Pinhole,
+    r: &DMat3,
+    t: DVec3,
+    object: &[DVec3],
+    image: &[DVec2],
+) -> ([[f64; 6]; 6], [f64; 6]) {
+    let mut jtj = [[0.0; 6]; 6];
+    let mut jtr = [0.0; 6];
+    for (p, px) in object.iter().zip(image) {
+        let ([ru, rv], [ju, jv]) = residual_and_jacobian(k, r, t, *p, *px);
+        for i in 0..6 {
+            jtr[i] += ju[i] * ru + jv[i] * rv;
+            for j in i..6 {
+                jtj[i][j] += ju[i] * ju[j] + jv[i] * jv[j];
+            }
+        }
+    }
+    for i in 0..6 {
+        for j in 0..i {
+            jtj[i][j] = jtj[j][i];
+        }
+    }
+    (jtj, jtr)
+}
+
 /// Levenberg–Marquardt refinement of `initial` on the reprojection error (analytic Jacobian;
 /// the rotation is updated multiplicatively, R ← exp(\[ω\]×) R).
 pub fn refine_lm(
@@ -239,22 +267,7 @@ pub fn refine_lm(
     let mut iterations = 0;
     while iterations < params.max_iterations && e > 0.0 {
         iterations += 1;
-        let mut jtj = [[0.0; 6]; 6];
-        let mut jtr = [0.0; 6];
-        for (p, px) in object.iter().zip(image) {
-            let ([ru, rv], [ju, jv]) = residual_and_jacobian(k, &r, t, *p, *px);
-            for i in 0..6 {
-                jtr[i] += ju[i] * ru + jv[i] * rv;
-                for j in i..6 {
-                    jtj[i][j] += ju[i] * ju[j] + jv[i] * jv[j];
-                }
-            }
-        }
-        for i in 0..6 {
-            for j in 0..i {
-                jtj[i][j] = jtj[j][i];
-            }
-        }
+        let (jtj, jtr) = normal_equations(k, &r, t, object, image);
         let mut accepted = false;
         let mut converged = false;
         for _ in 0..30 {
@@ -283,13 +296,9 @@ pub fn refine_lm(
                         || gain <= params.cost_tolerance * (e + gain);
                     break;
                 }
-                _ => {
-                    lambda *= 10.0;
-                    if step < params.step_tolerance * (1.0 + t.length()) {
-                        converged = true;
-                        break;
-                    }
-                }
+                // a rise (or a point pushed behind the camera): damp harder, towards a short
+                // gradient step, and try again
+                _ => lambda *= 10.0,
             }
         }
         if !accepted || converged {
@@ -553,5 +562,139 @@ mod tests {
         let mut nan = DMat3::IDENTITY;
         nan.x_axis.y = f64::NAN;
         assert!(matches!(with(nan), Err(MathError::NonFinite { .. })));
+    }
+
+    /// A wide object (radius 0.5 at 0.8 m) and starts whose plain Gauss–Newton step raises
+    /// the error. Levenberg–Marquardt must refuse that step, damp and retry, never let the
+    /// error rise from one iteration to the next, and still reach the truth.
+    #[test]
+    fn a_step_that_raises_the_error_is_damped_and_retried() {
+        let truth = Pose {
+            rotation: exp_so3(DVec3::new(-0.3, 0.2, 0.1)),
+            translation: DVec3::new(-0.04, 0.03, 0.8),
+        };
+        let object: Vec<DVec3> = (0..12)
+            .map(|i| {
+                let a = i as f64 * 0.52;
+                DVec3::new(a.cos(), a.sin(), 0.2 * (i % 3) as f64 - 0.2) * 0.5
+            })
+            .collect();
+        let image = seen(&truth, &object);
+        for (w, dt) in [
+            (DVec3::new(0.06, 0.24, 0.01), DVec3::new(0.05, -0.13, 0.37)),
+            (
+                DVec3::new(-0.19, -0.29, -0.18),
+                DVec3::new(-0.14, 0.07, 0.57),
+            ),
+        ] {
+            let start = Pose {
+                rotation: exp_so3(w) * truth.rotation,
+                translation: truth.translation + dt,
+            };
+            let (r, t) = (start.rotation, start.translation);
+            let e0 = cost(&k(), &r, t, &object, &image).unwrap();
+            let (jtj, jtr) = normal_equations(&k(), &r, t, &object, &image);
+            let d = solve(jtj, jtr.map(|v| -v)).unwrap();
+            let r_gn = exp_so3(DVec3::new(d[0], d[1], d[2])) * r;
+            let t_gn = t + DVec3::new(d[3], d[4], d[5]);
+            let e_gn = cost(&k(), &r_gn, t_gn, &object, &image).unwrap();
+            assert!(
+                e_gn > 1.05 * e0,
+                "the plain step must overshoot: {e0} → {e_gn}"
+            );
+
+            let sol = refine_lm(&k(), &object, &image, start, &LmParams::default()).unwrap();
+            assert!(sol.pose.rotation_angle_to(&truth) < 1e-9, "{sol:?}");
+            assert!((sol.pose.translation - truth.translation).length() < 1e-9);
+            let mut last = e0;
+            for n in 1..=sol.iterations {
+                let cut = LmParams {
+                    max_iterations: n,
+                    ..Default::default()
+                };
+                let p = refine_lm(&k(), &object, &image, start, &cut).unwrap().pose;
+                let e = cost(&k(), &p.rotation, p.translation, &object, &image).unwrap();
+                assert!(e <= last * (1.0 + 1e-12), "iteration {n}: {last} → {e}");
+                last = e;
+            }
+        }
+    }
+
+    /// Each stopping rule alone ends the iteration at the first step its doc names, found
+    /// here from the trajectory itself (the poses after 1, 2, … iterations): on pixels with
+    /// up to 0.6 px of fixed noise, from far off, the step rule with 0.01 (its length against
+    /// 0.01·(1 + |t|)) and the cost rule with 10⁻³ (the fall against 10⁻³ of the error before
+    /// the step).
+    #[test]
+    fn each_stopping_rule_ends_where_its_doc_says() {
+        let truth = Pose {
+            rotation: exp_so3(DVec3::new(-0.3, 0.2, 0.1)),
+            translation: DVec3::new(-0.04, 0.03, 0.8),
+        };
+        let object: Vec<DVec3> = (0..12)
+            .map(|i| {
+                let a = i as f64 * 0.52;
+                DVec3::new(a.cos(), a.sin(), 0.2 * (i % 3) as f64 - 0.2) * 0.12
+            })
+            .collect();
+        let image: Vec<DVec2> = seen(&truth, &object)
+            .iter()
+            .enumerate()
+            .map(|(i, p)| {
+                let noise = DVec2::new(((i * 7) % 5) as f64 * 0.3, ((i * 3) % 4) as f64 * 0.4);
+                *p + noise - 0.6
+            })
+            .collect();
+        let start = Pose {
+            rotation: exp_so3(DVec3::new(0.9, -0.8, 0.6)) * truth.rotation,
+            translation: truth.translation + DVec3::new(0.3, -0.2, 0.5),
+        };
+        let after = |n: usize| {
+            let cut = LmParams {
+                max_iterations: n,
+                step_tolerance: 0.0,
+                cost_tolerance: 0.0,
+            };
+            let p = refine_lm(&k(), &object, &image, start, &cut).unwrap().pose;
+            let e = cost(&k(), &p.rotation, p.translation, &object, &image).unwrap();
+            (p, e)
+        };
+        let path: Vec<(Pose, f64)> = (0..12).map(after).collect();
+        /// The first iteration after which `rule(before, after)` holds.
+        fn first(path: &[(Pose, f64)], rule: impl Fn(&(Pose, f64), &(Pose, f64)) -> bool) -> usize {
+            (1..path.len())
+                .find(|&n| rule(&path[n - 1], &path[n]))
+                .unwrap()
+        }
+        let by_step = first(&path, |(a, _), (b, _)| {
+            let step = (a.rotation_angle_to(b).powi(2)
+                + (b.translation - a.translation).length_squared())
+            .sqrt();
+            step < 0.01 * (1.0 + b.translation.length())
+        });
+        let by_cost = first(&path, |(_, ea), (_, eb)| ea - eb <= 1e-3 * ea);
+        // both rules must stop well before the error stops changing
+        assert!(by_step >= 3 && by_cost >= 3 && by_step.max(by_cost) < 8);
+        for (params, want) in [
+            (
+                LmParams {
+                    step_tolerance: 0.01,
+                    cost_tolerance: 0.0,
+                    ..Default::default()
+                },
+                by_step,
+            ),
+            (
+                LmParams {
+                    step_tolerance: 0.0,
+                    cost_tolerance: 1e-3,
+                    ..Default::default()
+                },
+                by_cost,
+            ),
+        ] {
+            let sol = refine_lm(&k(), &object, &image, start, &params).unwrap();
+            assert_eq!(sol.iterations, want, "{params:?}");
+        }
     }
 }
