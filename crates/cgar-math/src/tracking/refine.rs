@@ -622,9 +622,9 @@ mod tests {
 
     /// Each stopping rule alone ends the iteration at the first step its doc names, found
     /// here from the trajectory itself (the poses after 1, 2, … iterations): on pixels with
-    /// up to 0.6 px of fixed noise, from far off, the step rule with 0.01 (its length against
-    /// 0.01·(1 + |t|)) and the cost rule with 10⁻³ (the fall against 10⁻³ of the error before
-    /// the step).
+    /// up to 0.6 px of fixed noise, from far off, the step rule (the step's length against
+    /// tol·(1 + |t|)) and the cost rule (the fall against tol times the error before the
+    /// step), each at two tolerances.
     #[test]
     fn each_stopping_rule_ends_where_its_doc_says() {
         let truth = Pose {
@@ -666,33 +666,30 @@ mod tests {
                 .find(|&n| rule(&path[n - 1], &path[n]))
                 .unwrap()
         }
-        let by_step = first(&path, |(a, _), (b, _)| {
-            let step = (a.rotation_angle_to(b).powi(2)
-                + (b.translation - a.translation).length_squared())
-            .sqrt();
-            step < 0.01 * (1.0 + b.translation.length())
-        });
-        let by_cost = first(&path, |(_, ea), (_, eb)| ea - eb <= 1e-3 * ea);
-        // both rules must stop well before the error stops changing
-        assert!(by_step >= 3 && by_cost >= 3 && by_step.max(by_cost) < 8);
-        for (params, want) in [
-            (
-                LmParams {
-                    step_tolerance: 0.01,
-                    cost_tolerance: 0.0,
-                    ..Default::default()
-                },
-                by_step,
-            ),
-            (
-                LmParams {
-                    step_tolerance: 0.0,
-                    cost_tolerance: 1e-3,
-                    ..Default::default()
-                },
-                by_cost,
-            ),
+        let by_step = |tol: f64| {
+            first(&path, |(a, _), (b, _)| {
+                let step = (a.rotation_angle_to(b).powi(2)
+                    + (b.translation - a.translation).length_squared())
+                .sqrt();
+                step < tol * (1.0 + b.translation.length())
+            })
+        };
+        let by_cost = |tol: f64| first(&path, |(_, ea), (_, eb)| ea - eb <= tol * ea);
+        // 0.07 falls between √(|ω|² − |δt|²) and √(|ω|² + |δt|²) of the third step, and 0.7
+        // between the fall of the fourth step relative to the error before and after it
+        for (step_tolerance, cost_tolerance, want) in [
+            (0.01, 0.0, by_step(0.01)),
+            (0.07, 0.0, by_step(0.07)),
+            (0.0, 1e-3, by_cost(1e-3)),
+            (0.0, 0.7, by_cost(0.7)),
         ] {
+            // every rule must stop well before the error stops changing
+            assert!((3..8).contains(&want), "{want}");
+            let params = LmParams {
+                step_tolerance,
+                cost_tolerance,
+                ..Default::default()
+            };
             let sol = refine_lm(&k(), &object, &image, start, &params).unwrap();
             assert_eq!(sol.iterations, want, "{params:?}");
         }
