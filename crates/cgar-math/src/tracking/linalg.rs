@@ -83,10 +83,21 @@ pub(crate) fn sym_eigen<const N: usize>(mut a: [[f64; N]; N]) -> ([f64; N], [[f6
 }
 
 /// The unit eigenvector of the smallest eigenvalue of a symmetric positive semi-definite
-/// matrix by inverse iteration on its LU factors (tiny pivots are clamped, so an exactly
-/// singular matrix gives its null vector at once); falls back to [`sym_eigen`] when the
-/// iteration does not settle. For DLT's 12×12 normal matrix this costs a tenth of Jacobi.
+/// matrix: by [`inverse_iteration`], or by [`sym_eigen`] when that does not settle. For DLT's
+/// 12×12 normal matrix this costs a tenth of Jacobi.
 pub(crate) fn smallest_eigenvector<const N: usize>(a: [[f64; N]; N]) -> [f64; N] {
+    inverse_iteration(a).unwrap_or_else(|| {
+        let (_, v) = sym_eigen(a);
+        core::array::from_fn(|i| v[i][0])
+    })
+}
+
+/// Inverse iteration on the LU factors of a symmetric positive semi-definite matrix: the unit
+/// eigenvector of its smallest eigenvalue, once 30 steps from (1, …, 1)/√N change no entry by
+/// 10⁻¹³ or more, else `None` (the two smallest eigenvalues too close). Pivots below 10⁻¹⁵ of
+/// the largest diagonal entry are clamped to that size, so an exactly singular matrix gives
+/// its null vector at once.
+fn inverse_iteration<const N: usize>(a: [[f64; N]; N]) -> Option<[f64; N]> {
     let scale = (0..N)
         .map(|i| a[i][i].abs())
         .fold(0.0f64, f64::max)
@@ -138,7 +149,7 @@ pub(crate) fn smallest_eigenvector<const N: usize>(a: [[f64; N]; N]) -> [f64; N]
         let y = lu_solve(&x);
         let n = norm(&y);
         if !(n > 0.0) || !n.is_finite() {
-            break;
+            return None;
         }
         let mut y = y.map(|v| v / n);
         let dot: f64 = y.iter().zip(&x).map(|(a, b)| a * b).sum();
@@ -152,11 +163,10 @@ pub(crate) fn smallest_eigenvector<const N: usize>(a: [[f64; N]; N]) -> [f64; N]
             .fold(0.0, f64::max);
         x = y;
         if change < 1e-13 {
-            return x;
+            return Some(x);
         }
     }
-    let (_, v) = sym_eigen(a);
-    core::array::from_fn(|i| v[i][0])
+    None
 }
 
 /// Solves A x = b by Gaussian elimination with partial pivoting; a pivot below `1e-14` times
@@ -265,6 +275,68 @@ mod tests {
         }
     }
 
+    /// Against closed forms: a 2×2 matrix [[a, b], [b, c]] has the eigenvalues
+    /// (a + c)/2 ∓ √(((a − c)/2)² + b²); a 4×4 built as Q·diag(w)·Qᵀ from an orthonormal Q
+    /// (a rotation in two planes) has w and Q's columns. Each at scales 10⁻²⁰, 1 and 10²⁰,
+    /// so that the stopping test cannot be absolute, and with nearly equal diagonal entries
+    /// (the rotation angle θ ≈ 0, where a wrong tangent formula turns by ~90° and stalls).
+    #[test]
+    fn jacobi_against_closed_forms() {
+        for scale in [1e-20, 1.0, 1e20] {
+            for (a, b, c) in [
+                (2.0, 1.0, 5.0),
+                (1.0, 1.0, 1.0 + 1e-8),
+                (3.0, -0.5, 3.0),
+                (-4.0, 2.0, 1.0),
+            ] {
+                let (a, b, c) = (a * scale, b * scale, c * scale);
+                let (w, v) = sym_eigen([[a, b], [b, c]]);
+                let m = 0.5 * (a + c);
+                let r = (0.25 * (a - c) * (a - c) + b * b).sqrt();
+                for (got, want) in w.iter().zip([m - r, m + r]) {
+                    assert!(
+                        (got - want).abs() <= 1e-14 * r,
+                        "{a} {b} {c}: {w:?} vs {want}"
+                    );
+                }
+                // A v = λ v for each column
+                for k in 0..2 {
+                    let (x, y) = (v[0][k], v[1][k]);
+                    assert!((x * x + y * y - 1.0).abs() < 1e-14);
+                    assert!((a * x + b * y - w[k] * x).abs() <= 1e-13 * r, "{w:?} {v:?}");
+                    assert!((b * x + c * y - w[k] * y).abs() <= 1e-13 * r, "{w:?} {v:?}");
+                }
+            }
+            let (c1, s1, c2, s2) = (0.6, 0.8, 0.28, -0.96);
+            let q = [
+                [c1, -s1, 0.0, 0.0],
+                [s1, c1, 0.0, 0.0],
+                [0.0, 0.0, c2, -s2],
+                [0.0, 0.0, s2, c2],
+            ];
+            // and a turn mixing the two planes: rows 1 and 2 by 45°
+            let h = std::f64::consts::FRAC_1_SQRT_2;
+            let mut q2 = q;
+            for col in 0..4 {
+                q2[1][col] = h * (q[1][col] - q[2][col]);
+                q2[2][col] = h * (q[1][col] + q[2][col]);
+            }
+            let want = [-3.0, 0.5, 2.0, 7.0].map(|x| x * scale);
+            let mut a = [[0.0; 4]; 4];
+            for i in 0..4 {
+                for j in 0..4 {
+                    a[i][j] = (0..4).map(|k| q2[i][k] * want[k] * q2[j][k]).sum();
+                }
+            }
+            let (w, v) = sym_eigen(a);
+            for k in 0..4 {
+                assert!((w[k] - want[k]).abs() <= 1e-13 * 7.0 * scale, "{w:?}");
+                let dot: f64 = (0..4).map(|i| v[i][k] * q2[i][k]).sum();
+                assert!((dot.abs() - 1.0).abs() < 1e-12, "column {k}: {dot}");
+            }
+        }
+    }
+
     #[test]
     fn inverse_iteration_finds_the_smallest_eigenvector() {
         let a = [
@@ -281,6 +353,56 @@ mod tests {
         let s = [[1.0, 1.0], [1.0, 1.0]];
         let x = smallest_eigenvector(s);
         assert!((x[0] + x[1]).abs() < 1e-12);
+    }
+
+    /// Inverse iteration on its own (without the Jacobi fallback): a 4×4 Q·diag(w)·Qᵀ with
+    /// w = (10⁻³, ½, 2, 7) gives Q's first column, and with w = (2, ½, 10⁻³, 7) its third; singular matrices their null vectors, one
+    /// of them only found with a row exchange and one with a zero first row; two smallest
+    /// eigenvalues 10⁻⁹ apart do not settle in 30 steps (the Jacobi fallback answers); a NaN
+    /// gives `None`.
+    #[test]
+    fn inverse_iteration_by_hand() {
+        let parallel = |x: &[f64], want: &[f64]| {
+            let dot: f64 = x.iter().zip(want).map(|(a, b)| a * b).sum();
+            (dot.abs() - 1.0).abs() < 1e-12
+        };
+        let h = std::f64::consts::FRAC_1_SQRT_2;
+        // orthonormal: the reflection I − 2uuᵀ, u = (1, 2, 3, 4)/√30; no column is orthogonal
+        // to the start (1, 1, 1, 1)/2 (their dot products are 1/2 − (k + 1)/3)
+        let q: [[f64; 4]; 4] = core::array::from_fn(|i| {
+            core::array::from_fn(|j| {
+                f64::from(u8::from(i == j)) - 2.0 * ((i + 1) * (j + 1)) as f64 / 30.0
+            })
+        });
+        let build = |w: [f64; 4]| {
+            let mut a = [[0.0; 4]; 4];
+            for i in 0..4 {
+                for j in 0..4 {
+                    a[i][j] = (0..4).map(|k| q[i][k] * w[k] * q[j][k]).sum();
+                }
+            }
+            a
+        };
+        let col = |k: usize| [q[0][k], q[1][k], q[2][k], q[3][k]];
+        let x = inverse_iteration(build([1e-3, 0.5, 2.0, 7.0])).unwrap();
+        assert!(parallel(&x, &col(0)), "{x:?}");
+        let x = inverse_iteration(build([2.0, 0.5, 1e-3, 7.0])).unwrap();
+        assert!(parallel(&x, &col(2)), "{x:?}");
+        let x = inverse_iteration([[1.0, 1.0], [1.0, 1.0]]).unwrap();
+        assert!(parallel(&x, &[h, -h]), "{x:?}");
+        let s5 = 5f64.sqrt();
+        let x = inverse_iteration([[1.0, 2.0, 0.0], [2.0, 4.0, 0.0], [0.0, 0.0, 3.0]]).unwrap();
+        assert!(parallel(&x, &[2.0 / s5, -1.0 / s5, 0.0]), "{x:?}");
+        let x = inverse_iteration([[0.0, 0.0, 0.0], [0.0, 2.0, 1.0], [0.0, 1.0, 2.0]]).unwrap();
+        assert!(parallel(&x, &[1.0, 0.0, 0.0]), "{x:?}");
+        let close = build([1.0, 1.0 + 1e-9, 3.0, 4.0]);
+        assert_eq!(inverse_iteration(close), None);
+        let x = smallest_eigenvector(close);
+        let (_, v) = sym_eigen(close);
+        assert!(parallel(&x, &[v[0][0], v[1][0], v[2][0], v[3][0]]));
+        let mut nan = build([1e-3, 0.5, 2.0, 7.0]);
+        nan[2][1] = f64::NAN;
+        assert_eq!(inverse_iteration(nan), None);
     }
 
     #[test]
