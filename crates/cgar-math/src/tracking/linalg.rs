@@ -433,4 +433,92 @@ mod tests {
         let dir = DVec3::new(0.3, -0.4, 1.0).normalize();
         assert!((rotation_z_to(dir) * DVec3::Z - dir).length() < 1e-14);
     }
+
+    /// Elimination by hand: a 3×3 whose first pivot is 0 (a row exchange is needed), the same
+    /// system scaled by 10⁻²⁰⁰ and 10²⁰⁰ (the singularity test is relative), pivots of
+    /// 2.5·10⁻¹⁵ (refused) and 2.5·10⁻¹³ (taken) of the largest entry, and a NaN.
+    #[test]
+    fn solve_by_hand() {
+        // x = (1, −2, 3): [0 2 1; 1 1 1; 2 1 3]·x = (−1, 2, 9)
+        let a = [[0.0, 2.0, 1.0], [1.0, 1.0, 1.0], [2.0, 1.0, 3.0]];
+        let b = [-1.0, 2.0, 9.0];
+        for scale in [1.0, 1e-200, 1e200] {
+            let x = solve(a.map(|r| r.map(|v| v * scale)), b.map(|v| v * scale)).unwrap();
+            for (got, want) in x.iter().zip([1.0, -2.0, 3.0]) {
+                assert!((got - want).abs() < 1e-14, "{scale}: {x:?}");
+            }
+        }
+        let nearly = [[1.0, 2.0], [2.0, 4.0 + 1e-14]];
+        assert!(matches!(
+            solve(nearly, [1.0, 1.0]),
+            Err(MathError::Singular { .. })
+        ));
+        let barely = [[1.0, 2.0], [2.0, 4.0 + 1e-12]];
+        assert!(solve(barely, [1.0, 1.0]).is_ok());
+        let mut nan = a;
+        nan[1][1] = f64::NAN;
+        assert!(matches!(solve(nan, b), Err(MathError::Singular { .. })));
+        let inf = [[f64::INFINITY, 0.0], [0.0, 1.0]];
+        assert!(solve(inf, [1.0, 1.0]).is_err());
+    }
+
+    /// The nearest rotation against Newton's polar iteration Xₖ₊₁ = (Xₖ + Xₖ⁻ᵀ)/2 (Higham),
+    /// which converges to the orthogonal polar factor of a matrix with det > 0; on matrices
+    /// far from any rotation (shears, anisotropic scales). A NaN gives the identity; a
+    /// reflection's nearest proper rotation is still one (det +1).
+    #[test]
+    fn nearest_rotation_is_the_polar_factor() {
+        let polar = |m: DMat3| {
+            let mut x = m;
+            for _ in 0..100 {
+                x = (x + x.inverse().transpose()) * 0.5;
+            }
+            x
+        };
+        for m in [
+            DMat3::from_cols_array(&[2.0, 0.3, -0.1, 0.5, 1.0, 0.2, -0.4, 0.6, 3.0]),
+            DMat3::from_cols_array(&[0.1, 2.0, 0.0, -3.0, 0.2, 0.5, 0.3, -0.2, 1.5]),
+            DMat3::from_diagonal(DVec3::new(5.0, 0.2, 1.0)) * DMat3::from_rotation_y(2.0),
+        ] {
+            assert!(m.determinant() > 0.0);
+            let want = polar(m);
+            let got = nearest_rotation(m);
+            let diff = (got - want)
+                .to_cols_array()
+                .iter()
+                .fold(0.0f64, |d, v| d.max(v.abs()));
+            assert!(diff < 1e-12, "{m}: {got} vs {want}");
+        }
+        let mut nan = DMat3::IDENTITY;
+        nan.y_axis.x = f64::NAN;
+        assert_eq!(nearest_rotation(nan), DMat3::IDENTITY);
+        let reflected = nearest_rotation(DMat3::from_diagonal(DVec3::new(1.0, 2.0, -3.0)));
+        assert!((reflected.determinant() - 1.0).abs() < 1e-12);
+        let ortho = reflected.transpose() * reflected - DMat3::IDENTITY;
+        assert!(ortho.to_cols_array().iter().all(|v| v.abs() < 1e-12));
+    }
+
+    /// The shortest-arc turn of z onto a direction: z itself gives the identity, −z the half
+    /// turn about x, a direction within 10⁻¹⁷ of −z that half turn too, a general one turns
+    /// about z × d.
+    #[test]
+    fn rotation_z_to_by_hand() {
+        assert_eq!(rotation_z_to(DVec3::Z), DMat3::IDENTITY);
+        let half = DMat3::from_diagonal(DVec3::new(1.0, -1.0, -1.0));
+        assert_eq!(rotation_z_to(-DVec3::Z), half);
+        assert_eq!(rotation_z_to(DVec3::new(1e-17, 0.0, -1.0)), half);
+        // z onto x: a quarter turn about +y
+        let r = rotation_z_to(DVec3::X);
+        assert!(
+            (r - DMat3::from_rotation_y(std::f64::consts::FRAC_PI_2))
+                .abs_diff_eq(DMat3::ZERO, 1e-15)
+        );
+        let d = DVec3::new(0.0, 0.6, 0.8);
+        let r = rotation_z_to(d);
+        assert!((r * DVec3::Z - d).length() < 1e-15);
+        assert!(
+            (r * DVec3::X - DVec3::X).length() < 1e-15,
+            "the axis is z × d = x"
+        );
+    }
 }

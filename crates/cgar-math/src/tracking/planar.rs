@@ -110,7 +110,9 @@ pub fn homography(from: &[DVec2], to: &[DVec2]) -> Result<DMat3> {
     );
     let h = t_to_inv * hn * t_from;
     let w = h.z_axis.z;
-    if !(w.abs() > 1e-300) || !h.is_finite() {
+    // relative: a w that is rounding noise beside the other entries is a 0
+    let biggest = h.to_cols_array().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !(w.abs() > 1e-12 * biggest) || !h.is_finite() {
         return Err(MathError::Degenerate(
             "the homography maps the plane origin to infinity",
         ));
@@ -249,4 +251,160 @@ pub fn solve_planar(
         best,
         alternative: it.next(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn k() -> Pinhole {
+        Pinhole::new(800.0, 700.0, 320.0, 240.0).unwrap()
+    }
+
+    fn max_abs(m: DMat3) -> f64 {
+        m.to_cols_array().iter().fold(0.0f64, |d, v| d.max(v.abs()))
+    }
+
+    /// A known H (H₃₃ = 1) applied to pixel-sized points is recovered to 10⁻¹⁰ (relative), from
+    /// exactly four pairs and from nine (least squares), whatever scale H is given at;
+    /// collinear points and an H that sends the plane origin to infinity (H₃₃ = 0, found as
+    /// rounding noise beside the other entries) are refused.
+    #[test]
+    fn homography_recovers_a_known_one() {
+        let h = DMat3::from_cols(
+            DVec3::new(1.2, 0.1, 2e-4),
+            DVec3::new(-0.3, 0.9, -1e-4),
+            DVec3::new(350.0, 220.0, 1.0),
+        );
+        let apply = |h: DMat3, p: DVec2| {
+            let q = h * p.extend(1.0);
+            q.truncate() / q.z
+        };
+        let grid: Vec<DVec2> = (0..9)
+            .map(|i| DVec2::new((i % 3) as f64 * 150.0 - 40.0, (i / 3) as f64 * 90.0 + 10.0))
+            .collect();
+        let corners = [grid[0], grid[2], grid[8], grid[6]];
+        for from in [&corners[..], &grid[..]] {
+            let to: Vec<DVec2> = from.iter().map(|p| apply(h * 3.5, *p)).collect();
+            let got = homography(from, &to).unwrap();
+            let rel = (got - h)
+                .to_cols_array()
+                .iter()
+                .zip(h.to_cols_array())
+                .fold(0.0f64, |d, (e, v)| d.max(e.abs() / v.abs().max(1e-3)));
+            assert!(rel < 1e-10, "{got} vs {h}");
+        }
+        let line: Vec<DVec2> = (0..4)
+            .map(|i| DVec2::new(i as f64, 2.0 * i as f64))
+            .collect();
+        assert!(matches!(
+            homography(&line, &corners),
+            Err(MathError::Degenerate(_))
+        ));
+        // (x, y) ↦ ((x + 1)/(x + y), y/(x + y)): the origin goes to infinity
+        let to_inf = DMat3::from_cols(
+            DVec3::new(1.0, 0.0, 1.0),
+            DVec3::new(0.0, 1.0, 1.0),
+            DVec3::new(1.0, 0.0, 0.0),
+        );
+        let from = [
+            DVec2::new(1.0, 0.0),
+            DVec2::new(0.0, 1.0),
+            DVec2::new(2.0, 3.0),
+            DVec2::new(3.0, 1.0),
+        ];
+        let to: Vec<DVec2> = from.iter().map(|p| apply(to_inf, *p)).collect();
+        assert!(matches!(
+            homography(&from, &to),
+            Err(MathError::Degenerate(msg)) if msg.contains("infinity")
+        ));
+    }
+
+    /// IPPE on the exact homography H = [r₁ r₂ t]/t_z of a plane seen by (R, t): one of its two
+    /// rotations is R; the other has the in-plane axes reflected through the plane normal to
+    /// the line of sight v = t/|t| (I − 2vvᵀ applied to r₁ and r₂, so the plane's normal is
+    /// mirrored about v: the planar ambiguity in closed form).
+    #[test]
+    fn ippe_gives_the_pose_and_its_mirror_about_the_line_of_sight() {
+        for (w, t) in [
+            (DVec3::new(0.5, 0.0, 0.0), DVec3::new(0.02, 0.01, 1.5)),
+            (DVec3::new(2.8, 0.4, -0.3), DVec3::new(-0.2, 0.15, 0.9)),
+            (DVec3::new(0.1, -0.6, 1.9), DVec3::new(0.3, -0.1, 2.0)),
+        ] {
+            let r = super::super::pose::exp_so3(w);
+            let h = DMat3::from_cols(r.x_axis, r.y_axis, t) * (1.0 / t.z);
+            let [a, b] = ippe_rotations(&h).unwrap();
+            let v = t.normalize();
+            let mirror = DMat3::IDENTITY - 2.0 * DMat3::from_cols(v * v.x, v * v.y, v * v.z);
+            let (m1, m2) = (mirror * r.x_axis, mirror * r.y_axis);
+            let other = DMat3::from_cols(m1, m2, m1.cross(m2));
+            let (same, alt) = if max_abs(a - r) < max_abs(b - r) {
+                (a, b)
+            } else {
+                (b, a)
+            };
+            assert!(max_abs(same - r) < 1e-12, "{same} vs {r}");
+            assert!(max_abs(alt - other) < 1e-12, "{alt} vs {other}");
+            // and the least-squares translation for the true rotation is t
+            let plane: Vec<DVec2> = (0..5)
+                .map(|i| DVec2::new((i % 3) as f64 * 0.04 - 0.03, (i / 2) as f64 * 0.05 - 0.02))
+                .collect();
+            let normalized: Vec<DVec2> = plane
+                .iter()
+                .map(|p| {
+                    let c = r * p.extend(0.0) + t;
+                    c.truncate() / c.z
+                })
+                .collect();
+            let got = translation_for(&r, &plane, &normalized).unwrap();
+            assert!((got - t).length() < 1e-12, "{got} vs {t}");
+        }
+        // a NaN, and no scale
+        let mut nan = DMat3::IDENTITY;
+        nan.z_axis.x = f64::NAN;
+        assert!(ippe_rotations(&nan).is_err());
+        assert!(matches!(
+            ippe_rotations(&DMat3::from_cols(DVec3::ZERO, DVec3::ZERO, DVec3::Z)),
+            Err(MathError::Degenerate(msg)) if msg.contains("scale")
+        ));
+    }
+
+    /// Without refinement (no iteration) IPPE and the least-squares translation already give
+    /// the exact pose of exact pixels: for a square marker in z = 0 and for points on a plane
+    /// that is neither z = 0 nor through the origin (the plane frame from the spread).
+    #[test]
+    fn the_closed_form_alone_is_exact_on_exact_pixels() {
+        let truth = Pose {
+            rotation: super::super::pose::exp_so3(DVec3::new(2.9, 0.3, 0.2)),
+            translation: DVec3::new(0.05, -0.03, 0.7),
+        };
+        let tilted = DMat3::from_rotation_y(0.4) * DMat3::from_rotation_x(-0.3);
+        let scattered: Vec<DVec3> = [
+            (0.0, 0.0),
+            (0.1, 0.02),
+            (0.03, 0.09),
+            (-0.05, 0.04),
+            (0.06, -0.07),
+        ]
+        .iter()
+        .map(|&(x, y)| tilted * DVec3::new(x, y, 0.0) + DVec3::new(0.3, -0.1, 0.2))
+        .collect();
+        let none = LmParams {
+            max_iterations: 0,
+            ..Default::default()
+        };
+        for object in [square_marker_points(0.1).to_vec(), scattered] {
+            let image: Vec<DVec2> = object
+                .iter()
+                .map(|p| k().project(truth.transform_point(*p)).unwrap())
+                .collect();
+            let both = solve_planar(&k(), &object, &image, &none).unwrap();
+            assert_eq!(both.best.iterations, 0);
+            assert!(both.best.pose.rotation_angle_to(&truth) < 1e-9, "{both:?}");
+            assert!((both.best.pose.translation - truth.translation).length() < 1e-9);
+            assert!(both.best.reprojection_rms < 1e-7);
+            let alt = both.alternative.expect("both poses are in front");
+            assert!(alt.reprojection_rms > both.best.reprojection_rms);
+        }
+    }
 }
