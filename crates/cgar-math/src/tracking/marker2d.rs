@@ -256,6 +256,54 @@ impl MarkerCamera2d {
         })
     }
 
+    /// One corner's pixel residual u(c) − x_obs and its derivatives by (eye.x, eye.y, φ):
+    /// ∂x/∂eye = −x_c, ∂z/∂eye = −y_c, ∂x/∂φ = z, ∂z/∂φ = −x (turning y_c by dφ turns x_c
+    /// along with it), and ∂u/∂x = f/z, ∂u/∂z = −f x/z².
+    fn residual_and_jacobian(
+        &self,
+        k: &Intrinsics1d,
+        corner: DVec2,
+        x_obs: f64,
+    ) -> Result<(f64, [f64; 3])> {
+        let d = corner - self.eye;
+        let (x, z) = (d.dot(self.x_c), d.dot(self.y_c));
+        let r = k.project(DVec2::new(x, z))? - x_obs;
+        let (du_dx, du_dz) = (k.focal / z, -k.focal * x / (z * z));
+        let j = [
+            -du_dx * self.x_c.x - du_dz * self.y_c.x,
+            -du_dx * self.x_c.y - du_dz * self.y_c.y,
+            du_dx * z - du_dz * x,
+        ];
+        Ok((r, j))
+    }
+
+    /// The full Gauss–Newton step (JᵀJ + μI) δ = −Jᵀr in (eye.x, eye.y, φ), with μ = 10⁻⁹ of
+    /// JᵀJ's trace: two corners give only two residuals for three parameters, and μ picks the
+    /// step of least length among the exact ones.
+    fn gauss_newton_step(
+        &self,
+        k: &Intrinsics1d,
+        corners: &[DVec2],
+        observed: &[f64],
+    ) -> Result<[f64; 3]> {
+        let mut jtj = [[0.0; 3]; 3];
+        let mut jtr = [0.0; 3];
+        for (c, x_obs) in corners.iter().zip(observed) {
+            let (r, j) = self.residual_and_jacobian(k, *c, *x_obs)?;
+            for a in 0..3 {
+                jtr[a] += j[a] * r;
+                for b in 0..3 {
+                    jtj[a][b] += j[a] * j[b];
+                }
+            }
+        }
+        let mu = 1e-9 * (jtj[0][0] + jtj[1][1] + jtj[2][2]).max(1e-300);
+        for (a, row) in jtj.iter_mut().enumerate() {
+            row[a] += mu;
+        }
+        super::linalg::solve(jtj, jtr.map(|v| -v))
+    }
+
     /// Gauss–Newton on the corner residuals with the analytic Jacobian (beyond the lecture).
     /// With two corners and three pose parameters the normal equations are rank-deficient, so
     /// a tiny Levenberg damping picks the minimum-norm step; a step that raises ε is halved.
@@ -272,32 +320,7 @@ impl MarkerCamera2d {
         let mut iterations = 0;
         while iterations < params.max_iterations.min(200) && e > params.tolerance {
             iterations += 1;
-            let mut jtj = [[0.0; 3]; 3];
-            let mut jtr = [0.0; 3];
-            for (c, x_obs) in corners.iter().zip(observed) {
-                let d = *c - cam.eye;
-                let (x, z) = (d.dot(cam.x_c), d.dot(cam.y_c));
-                let u = k.project(DVec2::new(x, z))?;
-                let r = u - x_obs;
-                let (du_dx, du_dz) = (k.focal / z, -k.focal * x / (z * z));
-                // ∂x/∂eye = −x_c, ∂z/∂eye = −y_c, ∂x/∂φ = z, ∂z/∂φ = −x
-                let j = [
-                    -du_dx * cam.x_c.x - du_dz * cam.y_c.x,
-                    -du_dx * cam.x_c.y - du_dz * cam.y_c.y,
-                    du_dx * z - du_dz * x,
-                ];
-                for a in 0..3 {
-                    jtr[a] += j[a] * r;
-                    for b in 0..3 {
-                        jtj[a][b] += j[a] * j[b];
-                    }
-                }
-            }
-            let mu = 1e-9 * (jtj[0][0] + jtj[1][1] + jtj[2][2]).max(1e-300);
-            for (a, row) in jtj.iter_mut().enumerate() {
-                row[a] += mu;
-            }
-            let step = super::linalg::solve(jtj, jtr.map(|v| -v))?;
+            let step = cam.gauss_newton_step(k, corners, observed)?;
             let p = cam.parameters();
             let mut scale = 1.0;
             let mut next = None;
@@ -549,6 +572,108 @@ mod tests {
                 ..Default::default()
             });
             assert_eq!(capped.iterations, 3, "{name}");
+        }
+    }
+
+    /// The analytic Jacobian against central difference quotients of the pixel by
+    /// (eye.x, eye.y, φ), through [`MarkerCamera2d::from_parameters`] (h = 10⁻⁶), at three
+    /// cameras and both corners; the residual against the projection.
+    #[test]
+    fn the_corner_jacobian_is_the_difference_quotient() {
+        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
+        for p in [[1.0, 4.0, -0.785], [0.0, 8.0, -0.9], [2.5, 5.0, -1.6]] {
+            let cam = MarkerCamera2d::from_parameters(p).unwrap();
+            for c in [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)] {
+                let (r, j) = cam.residual_and_jacobian(&k, c, 120.0).unwrap();
+                let u = cam.project(&k, &[c]).unwrap()[0];
+                assert!((r - (u - 120.0)).abs() < 1e-12);
+                for i in 0..3 {
+                    let at = |s: f64| {
+                        let mut q = p;
+                        q[i] += s * 1e-6;
+                        MarkerCamera2d::from_parameters(q)
+                            .unwrap()
+                            .project(&k, &[c])
+                            .unwrap()[0]
+                    };
+                    let want = (at(1.0) - at(-1.0)) / 2e-6;
+                    assert!(
+                        (j[i] - want).abs() < 1e-6 * want.abs().max(1.0),
+                        "{p:?} {c}: ∂u/∂p{i} {} vs {want}",
+                        j[i]
+                    );
+                }
+            }
+        }
+    }
+
+    /// With two corners J is 2×3 and (JᵀJ + μI)⁻¹Jᵀ = Jᵀ(JJᵀ + μI)⁻¹, so the damped step is
+    /// δ = −Jᵀ(JJᵀ + μI)⁻¹r with a 2×2 inverted by hand; at μ = 0 that is the exact step of
+    /// least length, which the damped one stays within 10⁻⁴ of. (The 3×3 solve is accurate to
+    /// 10⁻⁷ here, its matrix being singular but for μ; the damping moves the step by ~10⁻⁵.)
+    #[test]
+    fn the_step_is_the_least_length_exact_one() {
+        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
+        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+        let observed = [150.0, 100.0];
+        for p in [[1.0, 4.0, -0.785], [0.0, 8.0, -0.9]] {
+            let cam = MarkerCamera2d::from_parameters(p).unwrap();
+            let (r0, j0) = cam
+                .residual_and_jacobian(&k, corners[0], observed[0])
+                .unwrap();
+            let (r1, j1) = cam
+                .residual_and_jacobian(&k, corners[1], observed[1])
+                .unwrap();
+            let dot = |a: &[f64; 3], b: &[f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+            let (a, b, d) = (dot(&j0, &j0), dot(&j0, &j1), dot(&j1, &j1));
+            // y = (JJᵀ + μI)⁻¹ r, δ = −Jᵀ y, with μ = 10⁻⁹ tr(JᵀJ) = 10⁻⁹ (a + d)
+            let step = |mu: f64| -> [f64; 3] {
+                let (a, d) = (a + mu, d + mu);
+                let det = a * d - b * b;
+                let y = [(d * r0 - b * r1) / det, (a * r1 - b * r0) / det];
+                core::array::from_fn(|i| -(j0[i] * y[0] + j1[i] * y[1]))
+            };
+            let damped = step(1e-9 * (a + d));
+            let exact = step(0.0);
+            let got = cam.gauss_newton_step(&k, &corners, &observed).unwrap();
+            let size = dot(&exact, &exact).sqrt();
+            for i in 0..3 {
+                assert!(
+                    (got[i] - damped[i]).abs() < 1e-7 * size,
+                    "{got:?} vs {damped:?}"
+                );
+                assert!(
+                    (got[i] - exact[i]).abs() < 1e-4 * size,
+                    "{got:?} vs {exact:?}"
+                );
+            }
+        }
+    }
+
+    /// Starts whose full Gauss–Newton step raises ε 900-fold or puts a corner behind the
+    /// camera: the step is halved until ε falls, ε falls at every iteration, and the fit is
+    /// reached all the same.
+    #[test]
+    fn a_step_that_overshoots_is_halved() {
+        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
+        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+        let observed = [150.0, 100.0];
+        for p in [[0.0, 8.0, -0.9], [-1.0, 8.0, -0.6]] {
+            let cam = MarkerCamera2d::from_parameters(p).unwrap();
+            let e0 = cam.reprojection_error(&k, &corners, &observed).unwrap();
+            let d = cam.gauss_newton_step(&k, &corners, &observed).unwrap();
+            let full = MarkerCamera2d::from_parameters([p[0] + d[0], p[1] + d[1], p[2] + d[2]])
+                .unwrap()
+                .reprojection_error(&k, &corners, &observed);
+            assert!(
+                full.as_ref().map_or(true, |e| *e > 100.0 * e0),
+                "{full:?} from {e0}"
+            );
+            let r = cam
+                .track_gauss_newton(&k, &corners, &observed, &Default::default())
+                .unwrap();
+            assert!(r.history.windows(2).all(|w| w[1] < w[0]), "{:?}", r.history);
+            assert!(r.error < 1e-9, "{r:?}");
         }
     }
 }
