@@ -230,12 +230,12 @@ pub(crate) fn nearest_rotation(m: DMat3) -> DMat3 {
         [m10 - m01, m02 + m20, m12 + m21, -m00 - m11 + m22],
     ];
     let (_, v) = sym_eigen(k);
+    // a column of Jacobi's orthonormal eigenvectors: a unit quaternion unless m had a NaN
     let q = DQuat::from_xyzw(v[1][3], v[2][3], v[3][3], v[0][3]);
-    let n = q.length();
-    if !(n > 0.0) || !n.is_finite() {
+    if !q.is_finite() {
         return DMat3::IDENTITY;
     }
-    DMat3::from_quat(q / n)
+    DMat3::from_quat(q.normalize())
 }
 
 /// The rotation that turns the z axis onto the unit vector `dir` along the shortest arc.
