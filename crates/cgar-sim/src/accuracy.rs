@@ -251,4 +251,89 @@ mod tests {
         assert!(DragParticle::from_forces(&crate::particles::Forces::default(), 0.0).is_err());
         assert_eq!(observed_order(&[(0.1, 0.0), (0.05, 0.0)]), None);
     }
+
+    /// The particle of a force set by hand: mass 2 kg, so a₀ = g + b + F_wind/2 and k = c/2.
+    #[test]
+    fn from_forces_by_hand() {
+        let forces = crate::particles::Forces {
+            gravity: glam::Vec3::new(0.0, -9.75, 0.0),
+            wind: glam::Vec3::new(3.0, 0.0, -1.0),
+            drag: 0.5,
+            buoyancy: glam::Vec3::new(0.0, 1.25, 0.5),
+        };
+        let p = DragParticle::from_forces(&forces, 2.0).unwrap();
+        assert_eq!(p.acceleration, DVec3::new(1.5, -8.5, 0.0));
+        assert_eq!(p.drag_rate, 0.25);
+    }
+
+    /// Below kt = 0.1 the closed form is summed as a series; there it must equal the direct
+    /// formulas φ₁ = (1 − e^(−z))/z and φ₂ = (z − 1 + e^(−z))/z² (accurate to ~10⁻¹³ at these
+    /// z), and the position and velocity built from them; also at z = 0 (the parabola) and at
+    /// t = 0 (the start itself).
+    #[test]
+    fn the_series_is_the_closed_form() {
+        let x0 = DVec3::new(0.5, -1.0, 2.0);
+        for (k, t) in [(0.02, 1.0), (0.1, 0.5), (0.5, 0.1998), (1.0, 0.0999)] {
+            let p = falling(k);
+            let z: f64 = k * t;
+            let gone = -(-z).exp_m1();
+            let (phi1, phi2) = (gone / z, (z - gone) / (z * z));
+            let want_x = x0 + V0 * (t * phi1) + p.acceleration * (t * t * phi2);
+            let want_v = V0 * (-z).exp() + p.acceleration * (t * phi1);
+            let (x, v) = p.exact(t, x0, V0);
+            assert!((x - want_x).length() < 1e-12, "z = {z}: {x} vs {want_x}");
+            assert!((v - want_v).length() < 1e-12, "z = {z}: {v} vs {want_v}");
+        }
+        let (x, v) = falling(0.0).exact(1.5, x0, V0);
+        let a = falling(0.0).acceleration;
+        assert!((x - (x0 + V0 * 1.5 + a * (0.5 * 1.5 * 1.5))).length() < 1e-14);
+        assert!((v - (V0 + a * 1.5)).length() < 1e-14);
+        assert_eq!(falling(0.7).exact(0.0, x0, V0), (x0, V0));
+    }
+
+    /// The slope by hand: errors 3·Δt^2.5 give 2.5; points with a zero error or Δt are left
+    /// out; one point, or points all at one Δt, give none.
+    #[test]
+    fn observed_order_by_hand() {
+        let mut pts: Vec<(f64, f64)> = [0.1, 0.05, 0.02, 0.01]
+            .iter()
+            .map(|&dt: &f64| (dt, 3.0 * dt.powf(2.5)))
+            .collect();
+        pts.push((0.3, 0.0));
+        pts.push((0.0, 1.0));
+        pts.push((-0.1, 2.0));
+        let slope = observed_order(&pts).unwrap();
+        assert!((slope - 2.5).abs() < 1e-12, "{slope}");
+        assert_eq!(observed_order(&pts[..1]), None);
+        assert_eq!(observed_order(&[(0.1, 1.0), (0.1, 2.0)]), None);
+    }
+
+    /// Two explicit Euler steps by hand (a = a₀ − k v): the trace holds x₀ and both positions;
+    /// `convergence` halves Δt from T/2 with the errors of `error_at`.
+    #[test]
+    fn trace_and_convergence_by_hand() {
+        let p = falling(0.5);
+        let (x0, dt) = (DVec3::new(1.0, 0.0, 0.0), 0.1);
+        let got = trace(Integrator::ExplicitEuler, &p, x0, V0, dt, 2).unwrap();
+        let a0 = p.acceleration - V0 * 0.5;
+        let x1 = x0 + V0 * dt;
+        let v1 = V0 + a0 * dt;
+        let x2 = x1 + v1 * dt;
+        assert_eq!(got.len(), 3);
+        assert_eq!(got[0], x0);
+        assert!((got[1] - x1).length() < 1e-15 && (got[2] - x2).length() < 1e-15);
+        let pts = convergence(Integrator::Rk4, &p, x0, V0, 2.0, 3).unwrap();
+        assert_eq!(pts.len(), 3);
+        for (i, (dt, e)) in pts.iter().enumerate() {
+            let steps = 2usize << i;
+            assert_eq!(*dt, 2.0 / steps as f64);
+            assert_eq!(
+                *e,
+                error_at(Integrator::Rk4, &p, x0, V0, 2.0, steps).unwrap()
+            );
+        }
+        // the number of halvings is capped at 20 (a million steps)
+        let capped = convergence(Integrator::ExplicitEuler, &p, x0, V0, 1e-3, 25).unwrap();
+        assert_eq!(capped.len(), 20);
+    }
 }
