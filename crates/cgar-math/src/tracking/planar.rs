@@ -407,4 +407,53 @@ mod tests {
             assert!(alt.reprojection_rms > both.best.reprojection_rms);
         }
     }
+
+    /// Hartley's normalisation is what keeps the DLT solvable for pixel coordinates far from
+    /// the origin: nine points 400 px apart around (10⁴, 5·10³) map back to their images
+    /// within 10⁻⁹ px (without centring, or with the scale inverted, the 8×8 system is
+    /// singular to rounding there). A square marker needs a positive side: 0 is refused
+    /// as a parameter, before any geometry.
+    #[test]
+    fn homography_far_from_the_origin_and_the_marker_side() {
+        let h = DMat3::from_cols(
+            DVec3::new(1.2, 0.1, 2e-6),
+            DVec3::new(-0.3, 0.9, -1e-6),
+            DVec3::new(350.0, 220.0, 1.0),
+        );
+        let apply = |h: DMat3, p: DVec2| {
+            let q = h * p.extend(1.0);
+            q.truncate() / q.z
+        };
+        let from: Vec<DVec2> = (0..9)
+            .map(|i| {
+                let grid = DVec2::new(
+                    (i % 3) as f64 * 1.5,
+                    (i / 3) as f64 * 0.9 + 0.1 * (i % 2) as f64,
+                );
+                DVec2::new(1e4, 5e3) + grid * 400.0
+            })
+            .collect();
+        let to: Vec<DVec2> = from.iter().map(|p| apply(h, *p)).collect();
+        let got = homography(&from, &to).unwrap();
+        for (f, t) in from.iter().zip(&to) {
+            assert!(
+                (apply(got, *f) - *t).length() < 1e-9,
+                "{f}: {}",
+                apply(got, *f)
+            );
+        }
+        let corners = [
+            DVec2::new(300.0, 200.0),
+            DVec2::new(340.0, 200.0),
+            DVec2::new(340.0, 240.0),
+            DVec2::new(300.0, 240.0),
+        ];
+        for side in [0.0, -0.1, f64::NAN] {
+            assert!(matches!(
+                solve_square_marker(&k(), side, &corners),
+                Err(MathError::InvalidParameter { name: "side", .. })
+            ));
+        }
+        assert!(solve_square_marker(&k(), 0.1, &corners).is_ok());
+    }
 }
