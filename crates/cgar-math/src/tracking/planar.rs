@@ -313,11 +313,17 @@ mod tests {
             DVec2::new(2.0, 3.0),
             DVec2::new(3.0, 1.0),
         ];
-        let to: Vec<DVec2> = from.iter().map(|p| apply(to_inf, *p)).collect();
-        assert!(matches!(
-            homography(&from, &to),
-            Err(MathError::Degenerate(msg)) if msg.contains("infinity")
-        ));
+        // at four scales of the image, so that the threshold cannot be absolute
+        for scale in [1e-3, 1.0, 1e3, 1e6] {
+            let to: Vec<DVec2> = from.iter().map(|p| apply(to_inf, *p) * scale).collect();
+            assert!(
+                matches!(
+                    homography(&from, &to),
+                    Err(MathError::Degenerate(msg)) if msg.contains("infinity")
+                ),
+                "{scale}"
+            );
+        }
     }
 
     /// IPPE on the exact homography H = [r₁ r₂ t]/t_z of a plane seen by (R, t): one of its two
