@@ -88,10 +88,11 @@ impl SampleChannel for Channel {
         if t >= self.times[n - 1] {
             return normalise(self, value(n - 1));
         }
+        // times[0] < t < times[n − 1] here, so times[k] ≤ t < times[k + 1]: dt > 0
         let k = self.times.partition_point(|&x| x <= t) - 1;
         let (t0, t1) = (self.times[k], self.times[k + 1]);
         let dt = t1 - t0;
-        let s = if dt > 0.0 { (t - t0) / dt } else { 0.0 };
+        let s = (t - t0) / dt;
         let v = match self.interpolation {
             Interpolation::Step => value(k),
             Interpolation::Linear => {
@@ -345,6 +346,71 @@ impl GltfSkins {
 
 #[cfg(test)]
 mod tests {
+    use super::*;
+
+    // shipped models: `$CGAR_ASSETS/rel`, else the repository's `assets/models/rel`
+    use cgar_gltf::test_support::model_path as asset;
+
+    /// LINEAR by hand: translations lerp (keys 0, 2, 6 at times 0, 1, 3: 4 at t = 2, ½ at
+    /// t = ¼, and a repeated key time switches at once); rotations slerp between keys that
+    /// are normalised first (a key stored at twice unit length), so a quarter of the way
+    /// from the identity to 90° about z is 22.5° about z. No keys give zero, one key that
+    /// key, and a rotation of zero length the identity.
+    #[test]
+    fn linear_sampling_by_hand() {
+        let v = |x: f32| Vec4::new(x, 0.0, 0.0, 0.0);
+        let lin = Channel {
+            node: 0,
+            property: Property::Translation,
+            interpolation: Interpolation::Linear,
+            times: vec![0.0, 1.0, 3.0],
+            values: vec![v(0.0), v(2.0), v(6.0)],
+        };
+        assert!((lin.sample(2.0).x - 4.0).abs() < 1e-6);
+        assert!((lin.sample(0.25).x - 0.5).abs() < 1e-6);
+        assert_eq!(lin.sample(1.0), v(2.0));
+        let jump = Channel {
+            times: vec![0.0, 1.0, 1.0, 2.0],
+            values: vec![v(0.0), v(1.0), v(5.0), v(7.0)],
+            ..lin.clone()
+        };
+        assert!((jump.sample(0.5).x - 0.5).abs() < 1e-6);
+        assert_eq!(jump.sample(1.0), v(5.0));
+        assert!((jump.sample(1.5).x - 6.0).abs() < 1e-6);
+        let (s45, c45) = (45f32.to_radians().sin(), 45f32.to_radians().cos());
+        let rot = Channel {
+            property: Property::Rotation,
+            times: vec![0.0, 2.0],
+            values: vec![Vec4::new(0.0, 0.0, 0.0, 2.0), Vec4::new(0.0, 0.0, s45, c45)],
+            ..lin.clone()
+        };
+        let half = 11.25f32.to_radians();
+        let want = Vec4::new(0.0, 0.0, half.sin(), half.cos());
+        assert!(
+            (rot.sample(0.5) - want).length() < 1e-6,
+            "{}",
+            rot.sample(0.5)
+        );
+        let none = Channel {
+            times: vec![],
+            values: vec![],
+            ..lin.clone()
+        };
+        assert_eq!(none.sample(1.0), Vec4::ZERO);
+        let one = Channel {
+            times: vec![2.0],
+            values: vec![v(3.0)],
+            ..lin
+        };
+        assert_eq!(one.sample(0.0), v(3.0));
+        assert_eq!(one.sample(5.0), v(3.0));
+        let zero = Channel {
+            times: vec![0.0],
+            values: vec![Vec4::ZERO],
+            ..rot
+        };
+        assert_eq!(zero.sample(0.0), Vec4::W);
+    }
 
     /// STEP holds the previous key; CUBICSPLINE is the Hermite segment of glTF's appendix
     /// (values stored as in-tangent, value, out-tangent; tangents scaled by the key interval);
@@ -409,10 +475,6 @@ mod tests {
         };
         assert!((rot.sample(0.5).length() - 1.0).abs() < 1e-6);
     }
-    use super::*;
-
-    /// A shipped model: `$CGAR_ASSETS/rel`, else the repository's `assets/models/rel`. A
-    use cgar_gltf::test_support::model_path as asset;
 
     const MODELS: [&str; 4] = [
         "SimpleSkin/SimpleSkin.gltf",
