@@ -135,11 +135,10 @@ fn ippe_rotations(h: &DMat3) -> Result<[DMat3; 2]> {
     let b01 = g(0, 1) - p * g(2, 1);
     let b10 = g(1, 0) - q * g(2, 0);
     let b11 = g(1, 1) - q * g(2, 1);
-    let det = b00 * b11 - b01 * b10;
-    if !(det.abs() > 1e-300) {
-        return Err(MathError::Degenerate("IPPE: the plane is seen edge-on"));
-    }
-    let (i00, i01, i10, i11) = (b11 / det, -b01 / det, -b10 / det, b00 / det);
+    // A = B⁻¹ J up to a positive factor, which the division by γ below removes: B⁻¹ is
+    // adj(B) / det B, and det B = (p, q, 1)·(rv z) = √(1 + p² + q²) > 0 (Cauchy–Binet over
+    // B = [I | −(p, q)] · rv's first two columns), so B is never singular
+    let (i00, i01, i10, i11) = (b11, -b01, -b10, b00);
     let a00 = i00 * j00 + i01 * j10;
     let a01 = i00 * j01 + i01 * j11;
     let a10 = i10 * j00 + i11 * j10;
