@@ -676,4 +676,86 @@ mod tests {
             assert!(r.error < 1e-9, "{r:?}");
         }
     }
+
+    /// Gradient descent with a step size 1000 times the default: its first step from the
+    /// exercise's start raises ε (checked with the same forward differences), so it is halved
+    /// until ε falls; ε falls at every iteration and the fit is reached.
+    #[test]
+    fn gradient_descent_halves_a_step_that_overshoots() {
+        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
+        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+        let observed = [150.0, 100.0];
+        let start = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
+        let params = Tracking2dParams {
+            step_size: 1e-2,
+            ..Default::default()
+        };
+        let eps = |p: [f64; 3]| {
+            MarkerCamera2d::from_parameters(p)
+                .and_then(|c| c.reprojection_error(&k, &corners, &observed))
+        };
+        let p = start.parameters();
+        let e0 = eps(p).unwrap();
+        let g: [f64; 3] = core::array::from_fn(|i| {
+            let mut q = p;
+            q[i] += params.h;
+            (eps(q).unwrap() - e0) / params.h
+        });
+        let first = eps(core::array::from_fn(|i| p[i] - params.step_size * g[i]));
+        assert!(
+            first.as_ref().map_or(true, |e| *e > e0),
+            "{first:?} from {e0}"
+        );
+        let r = start
+            .track_gradient_descent(&k, &corners, &observed, &params)
+            .unwrap();
+        assert!(
+            r.history.windows(2).all(|w| w[1] < w[0]),
+            "{:?}",
+            &r.history[..5]
+        );
+        assert!(r.error < 1e-6, "{}", r.error);
+    }
+
+    /// min_change stops both trackers after the first iteration whose fall is below it, found
+    /// here from the history of a run without that rule, at two values each.
+    #[test]
+    fn min_change_stops_where_the_history_says() {
+        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
+        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
+        let observed = [150.0, 100.0];
+        let start = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
+        type Track = fn(
+            &MarkerCamera2d,
+            &Intrinsics1d,
+            &[DVec2],
+            &[f64],
+            &Tracking2dParams,
+        ) -> Result<Tracking2dResult>;
+        let trackers: [(Track, [f64; 2]); 2] = [
+            (MarkerCamera2d::track_gradient_descent, [1e-2, 1e-6]),
+            (MarkerCamera2d::track_gauss_newton, [1.0, 1e-3]),
+        ];
+        for (track, values) in trackers {
+            let run = |min_change: f64| {
+                let p = Tracking2dParams {
+                    min_change,
+                    max_iterations: 5000,
+                    tolerance: 0.0,
+                    ..Default::default()
+                };
+                track(&start, &k, &corners, &observed, &p).unwrap()
+            };
+            let full = run(0.0);
+            for m in values {
+                let want = (1..full.history.len())
+                    .find(|&i| full.history[i - 1] - full.history[i] < m)
+                    .unwrap();
+                assert!(want >= 2, "{m}: the rule must not stop the first step");
+                let got = run(m);
+                assert_eq!(got.iterations, want, "min_change {m}");
+                assert_eq!(got.history[..], full.history[..=want]);
+            }
+        }
+    }
 }
