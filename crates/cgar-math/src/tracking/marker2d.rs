@@ -361,6 +361,37 @@ impl MarkerCamera2d {
 mod tests {
     use super::*;
 
+    /// The exercise of Skript 3.3: K = ((128, 128), (0, 1)), corners (3, 1) and (4, 2) seen at
+    /// pixels 150 and 100, the start eye = (1, 4) looking along (1, −1).
+    struct Exercise {
+        k: Intrinsics1d,
+        corners: [DVec2; 2],
+        observed: [f64; 2],
+        start: MarkerCamera2d,
+    }
+
+    fn exercise() -> Exercise {
+        Exercise {
+            k: Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap(),
+            corners: [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)],
+            observed: [150.0, 100.0],
+            start: MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap(),
+        }
+    }
+
+    type Track = fn(
+        &MarkerCamera2d,
+        &Intrinsics1d,
+        &[DVec2],
+        &[f64],
+        &Tracking2dParams,
+    ) -> Result<Tracking2dResult>;
+
+    const TRACKERS: [(&str, Track); 2] = [
+        ("gradient descent", MarkerCamera2d::track_gradient_descent),
+        ("Gauss-Newton", MarkerCamera2d::track_gauss_newton),
+    ];
+
     #[test]
     fn true_pose_has_zero_error_and_behind_is_reported() {
         let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
@@ -380,11 +411,12 @@ mod tests {
 
     #[test]
     fn both_trackers_fit_the_exercise_observations() {
-        // Skript 3.3: corners (3,1), (4,2) seen at 150 and 100, start eye = (1,4), y_c ∥ (1,−1)
-        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
-        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
-        let observed = [150.0, 100.0];
-        let start = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
+        let Exercise {
+            k,
+            corners,
+            observed,
+            start,
+        } = exercise();
         let e0 = start.reprojection_error(&k, &corners, &observed).unwrap();
         let p = Tracking2dParams::default();
         let gd = start
@@ -523,22 +555,13 @@ mod tests {
     /// start is already within tolerance, one when any improvement is below min_change.
     #[test]
     fn stopping_rules_by_their_values() {
-        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
-        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
-        let observed = [150.0, 100.0];
-        let start = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
-        type Track = fn(
-            &MarkerCamera2d,
-            &Intrinsics1d,
-            &[DVec2],
-            &[f64],
-            &Tracking2dParams,
-        ) -> Result<Tracking2dResult>;
-        let trackers: [(&str, Track); 2] = [
-            ("gradient descent", MarkerCamera2d::track_gradient_descent),
-            ("Gauss-Newton", MarkerCamera2d::track_gauss_newton),
-        ];
-        for (name, track) in trackers {
+        let Exercise {
+            k,
+            corners,
+            observed,
+            start,
+        } = exercise();
+        for (name, track) in TRACKERS {
             let run = |p: Tracking2dParams| track(&start, &k, &corners, &observed, &p).unwrap();
             let none = run(Tracking2dParams {
                 max_iterations: 0,
@@ -613,9 +636,12 @@ mod tests {
     /// 10⁻⁷ here, its matrix being singular but for μ; the damping moves the step by ~10⁻⁵.)
     #[test]
     fn the_step_is_the_least_length_exact_one() {
-        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
-        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
-        let observed = [150.0, 100.0];
+        let Exercise {
+            k,
+            corners,
+            observed,
+            ..
+        } = exercise();
         for p in [[1.0, 4.0, -0.785], [0.0, 8.0, -0.9]] {
             let cam = MarkerCamera2d::from_parameters(p).unwrap();
             let (r0, j0) = cam
@@ -655,9 +681,12 @@ mod tests {
     /// reached all the same.
     #[test]
     fn a_step_that_overshoots_is_halved() {
-        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
-        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
-        let observed = [150.0, 100.0];
+        let Exercise {
+            k,
+            corners,
+            observed,
+            ..
+        } = exercise();
         for p in [[0.0, 8.0, -0.9], [-1.0, 8.0, -0.6]] {
             let cam = MarkerCamera2d::from_parameters(p).unwrap();
             let e0 = cam.reprojection_error(&k, &corners, &observed).unwrap();
@@ -682,10 +711,12 @@ mod tests {
     /// until ε falls; ε falls at every iteration and the fit is reached.
     #[test]
     fn gradient_descent_halves_a_step_that_overshoots() {
-        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
-        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
-        let observed = [150.0, 100.0];
-        let start = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
+        let Exercise {
+            k,
+            corners,
+            observed,
+            start,
+        } = exercise();
         let params = Tracking2dParams {
             step_size: 1e-2,
             ..Default::default()
@@ -721,22 +752,15 @@ mod tests {
     /// here from the history of a run without that rule, at two values each.
     #[test]
     fn min_change_stops_where_the_history_says() {
-        let k = Intrinsics1d::from_rows([[128.0, 128.0], [0.0, 1.0]]).unwrap();
-        let corners = [DVec2::new(3.0, 1.0), DVec2::new(4.0, 2.0)];
-        let observed = [150.0, 100.0];
-        let start = MarkerCamera2d::new(DVec2::new(1.0, 4.0), DVec2::new(1.0, -1.0)).unwrap();
-        type Track = fn(
-            &MarkerCamera2d,
-            &Intrinsics1d,
-            &[DVec2],
-            &[f64],
-            &Tracking2dParams,
-        ) -> Result<Tracking2dResult>;
-        let trackers: [(Track, [f64; 2]); 2] = [
-            (MarkerCamera2d::track_gradient_descent, [1e-2, 1e-6]),
-            (MarkerCamera2d::track_gauss_newton, [1.0, 1e-3]),
-        ];
-        for (track, values) in trackers {
+        let Exercise {
+            k,
+            corners,
+            observed,
+            start,
+        } = exercise();
+        // the values of min_change each tracker is checked at
+        let values = [[1e-2, 1e-6], [1.0, 1e-3]];
+        for ((_, track), values) in TRACKERS.into_iter().zip(values) {
             let run = |min_change: f64| {
                 let p = Tracking2dParams {
                     min_change,

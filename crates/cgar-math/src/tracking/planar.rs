@@ -260,6 +260,12 @@ mod tests {
         Pinhole::new(800.0, 700.0, 320.0, 240.0).unwrap()
     }
 
+    /// The point `h` maps `p` to.
+    fn apply(h: DMat3, p: DVec2) -> DVec2 {
+        let q = h * p.extend(1.0);
+        q.truncate() / q.z
+    }
+
     fn max_abs(m: DMat3) -> f64 {
         m.to_cols_array().iter().fold(0.0f64, |d, v| d.max(v.abs()))
     }
@@ -275,10 +281,6 @@ mod tests {
             DVec3::new(-0.3, 0.9, -1e-4),
             DVec3::new(350.0, 220.0, 1.0),
         );
-        let apply = |h: DMat3, p: DVec2| {
-            let q = h * p.extend(1.0);
-            q.truncate() / q.z
-        };
         let grid: Vec<DVec2> = (0..9)
             .map(|i| DVec2::new((i % 3) as f64 * 150.0 - 40.0, (i / 3) as f64 * 90.0 + 10.0))
             .collect();
@@ -425,10 +427,6 @@ mod tests {
             DVec3::new(-0.3, 0.9, -1e-6),
             DVec3::new(350.0, 220.0, 1.0),
         );
-        let apply = |h: DMat3, p: DVec2| {
-            let q = h * p.extend(1.0);
-            q.truncate() / q.z
-        };
         let from: Vec<DVec2> = (0..9)
             .map(|i| {
                 let grid = DVec2::new(

@@ -325,6 +325,22 @@ mod tests {
         Pinhole::new(800.0, 700.0, 320.0, 240.0).unwrap()
     }
 
+    /// Twelve points on a ring of `radius` at three depths (±0.2·radius) and the pose that sees
+    /// them at 0.8 m, turned 0.37 rad.
+    fn ring(radius: f64) -> (Pose, Vec<DVec3>) {
+        let truth = Pose {
+            rotation: exp_so3(DVec3::new(-0.3, 0.2, 0.1)),
+            translation: DVec3::new(-0.04, 0.03, 0.8),
+        };
+        let object = (0..12)
+            .map(|i| {
+                let a = i as f64 * 0.52;
+                DVec3::new(a.cos(), a.sin(), 0.2 * (i % 3) as f64 - 0.2) * radius
+            })
+            .collect();
+        (truth, object)
+    }
+
     /// The exact pixels of `object` seen from `pose`.
     fn seen(pose: &Pose, object: &[DVec3]) -> Vec<DVec2> {
         object
@@ -447,16 +463,7 @@ mod tests {
     /// refinement still reaches the truth, in more than the close start's few steps.
     #[test]
     fn a_far_start_still_reaches_the_truth() {
-        let truth = Pose {
-            rotation: exp_so3(DVec3::new(-0.3, 0.2, 0.1)),
-            translation: DVec3::new(-0.04, 0.03, 0.8),
-        };
-        let object: Vec<DVec3> = (0..12)
-            .map(|i| {
-                let a = i as f64 * 0.52;
-                DVec3::new(a.cos(), a.sin(), 0.2 * (i % 3) as f64 - 0.2) * 0.12
-            })
-            .collect();
+        let (truth, object) = ring(0.12);
         let image = seen(&truth, &object);
         let start = Pose {
             rotation: exp_so3(DVec3::new(0.9, -0.8, 0.6)) * truth.rotation,
@@ -569,16 +576,7 @@ mod tests {
     /// error rise from one iteration to the next, and still reach the truth.
     #[test]
     fn a_step_that_raises_the_error_is_damped_and_retried() {
-        let truth = Pose {
-            rotation: exp_so3(DVec3::new(-0.3, 0.2, 0.1)),
-            translation: DVec3::new(-0.04, 0.03, 0.8),
-        };
-        let object: Vec<DVec3> = (0..12)
-            .map(|i| {
-                let a = i as f64 * 0.52;
-                DVec3::new(a.cos(), a.sin(), 0.2 * (i % 3) as f64 - 0.2) * 0.5
-            })
-            .collect();
+        let (truth, object) = ring(0.5);
         let image = seen(&truth, &object);
         for (w, dt) in [
             (DVec3::new(0.06, 0.24, 0.01), DVec3::new(0.05, -0.13, 0.37)),
@@ -627,16 +625,7 @@ mod tests {
     /// step), each at two tolerances.
     #[test]
     fn each_stopping_rule_ends_where_its_doc_says() {
-        let truth = Pose {
-            rotation: exp_so3(DVec3::new(-0.3, 0.2, 0.1)),
-            translation: DVec3::new(-0.04, 0.03, 0.8),
-        };
-        let object: Vec<DVec3> = (0..12)
-            .map(|i| {
-                let a = i as f64 * 0.52;
-                DVec3::new(a.cos(), a.sin(), 0.2 * (i % 3) as f64 - 0.2) * 0.12
-            })
-            .collect();
+        let (truth, object) = ring(0.12);
         let image: Vec<DVec2> = seen(&truth, &object)
             .iter()
             .enumerate()

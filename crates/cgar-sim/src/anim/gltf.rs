@@ -351,6 +351,21 @@ mod tests {
     // shipped models: `$CGAR_ASSETS/rel`, else the repository's `assets/models/rel`
     use cgar_gltf::test_support::model_path as asset;
 
+    fn v(x: f32) -> Vec4 {
+        Vec4::new(x, 0.0, 0.0, 0.0)
+    }
+
+    /// A translation channel of node 0 with the keys 0, 2, 6 (in x) at times 0, 1, 3.
+    fn keys_0_2_6(interpolation: Interpolation) -> Channel {
+        Channel {
+            node: 0,
+            property: Property::Translation,
+            interpolation,
+            times: vec![0.0, 1.0, 3.0],
+            values: vec![v(0.0), v(2.0), v(6.0)],
+        }
+    }
+
     /// LINEAR by hand: translations lerp (keys 0, 2, 6 at times 0, 1, 3: 4 at t = 2, ½ at
     /// t = ¼, and a repeated key time switches at once); rotations slerp between keys that
     /// are normalised first (a key stored at twice unit length), so a quarter of the way
@@ -358,14 +373,7 @@ mod tests {
     /// key, and a rotation of zero length the identity.
     #[test]
     fn linear_sampling_by_hand() {
-        let v = |x: f32| Vec4::new(x, 0.0, 0.0, 0.0);
-        let lin = Channel {
-            node: 0,
-            property: Property::Translation,
-            interpolation: Interpolation::Linear,
-            times: vec![0.0, 1.0, 3.0],
-            values: vec![v(0.0), v(2.0), v(6.0)],
-        };
+        let lin = keys_0_2_6(Interpolation::Linear);
         assert!((lin.sample(2.0).x - 4.0).abs() < 1e-6);
         assert!((lin.sample(0.25).x - 0.5).abs() < 1e-6);
         assert_eq!(lin.sample(1.0), v(2.0));
@@ -418,14 +426,7 @@ mod tests {
     /// h₀₀ = h₀₁ = ½, h₁₀ = ⅛, h₁₁ = −⅛, so p = ½·2 + ⅛·2·1 + ½·6 − ⅛·2·3 = 3.5.
     #[test]
     fn step_and_cubic_spline_sampling_by_hand() {
-        let v = |x: f32| Vec4::new(x, 0.0, 0.0, 0.0);
-        let step = Channel {
-            node: 0,
-            property: Property::Translation,
-            interpolation: Interpolation::Step,
-            times: vec![0.0, 1.0, 3.0],
-            values: vec![v(0.0), v(2.0), v(6.0)],
-        };
+        let step = keys_0_2_6(Interpolation::Step);
         assert_eq!(step.sample(0.5), v(0.0));
         assert_eq!(step.sample(1.0), v(2.0));
         assert_eq!(step.sample(2.9), v(2.0));
