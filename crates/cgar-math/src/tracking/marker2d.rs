@@ -633,7 +633,8 @@ mod tests {
     /// With two corners J is 2×3 and (JᵀJ + μI)⁻¹Jᵀ = Jᵀ(JJᵀ + μI)⁻¹, so the damped step is
     /// δ = −Jᵀ(JJᵀ + μI)⁻¹r with a 2×2 inverted by hand; at μ = 0 that is the exact step of
     /// least length, which the damped one stays within 10⁻⁴ of. (The 3×3 solve is accurate to
-    /// 10⁻⁷ here, its matrix being singular but for μ; the damping moves the step by ~10⁻⁵.)
+    /// 2·10⁻⁹ here, its matrix being singular but for μ, and is checked to 10⁻⁸; the damping
+    /// moves the step by ~10⁻⁵, and μ taken from a wrong trace by ~10⁻⁸ already.)
     #[test]
     fn the_step_is_the_least_length_exact_one() {
         let Exercise {
@@ -665,7 +666,7 @@ mod tests {
             let size = dot(&exact, &exact).sqrt();
             for i in 0..3 {
                 assert!(
-                    (got[i] - damped[i]).abs() < 1e-7 * size,
+                    (got[i] - damped[i]).abs() < 1e-8 * size,
                     "{got:?} vs {damped:?}"
                 );
                 assert!(
