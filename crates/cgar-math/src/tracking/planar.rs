@@ -418,8 +418,8 @@ mod tests {
     /// Hartley's normalisation is what keeps the DLT solvable for pixel coordinates far from
     /// the origin: nine points 400 px apart around (10⁴, 5·10³) map back to their images
     /// within 10⁻⁹ px (without centring, or with the scale inverted, the 8×8 system is
-    /// singular to rounding there). A square marker needs a positive side: 0 is refused
-    /// as a parameter, before any geometry.
+    /// singular to rounding there). A square marker's corners by hand; it needs a positive
+    /// side: 0 is refused as a parameter, before any geometry.
     #[test]
     fn homography_far_from_the_origin_and_the_marker_side() {
         let h = DMat3::from_cols(
@@ -451,6 +451,11 @@ mod tests {
             DVec2::new(340.0, 240.0),
             DVec2::new(300.0, 240.0),
         ];
+        // the corners by hand, in OpenCV's IPPE_SQUARE order
+        let want = [(-0.1, 0.1), (0.1, 0.1), (0.1, -0.1), (-0.1, -0.1)];
+        for (got, (x, y)) in square_marker_points(0.2).iter().zip(want) {
+            assert_eq!(*got, DVec3::new(x, y, 0.0));
+        }
         for side in [0.0, -0.1, f64::NAN] {
             assert!(matches!(
                 solve_square_marker(&k(), side, &corners),
