@@ -753,15 +753,23 @@ mod tests {
     /// here from the history of a run without that rule, at two values each.
     #[test]
     fn min_change_stops_where_the_history_says() {
-        let Exercise {
-            k,
-            corners,
-            observed,
-            start,
-        } = exercise();
-        // the values of min_change each tracker is checked at
-        let values = [[1e-2, 1e-6], [1.0, 1e-3]];
-        for ((_, track), values) in TRACKERS.into_iter().zip(values) {
+        let Exercise { k, start, .. } = exercise();
+        // four corners seen 3–6 px off where the start sees them: three pose parameters cannot
+        // fit them all (ε stays above 0), so the fall e − e' and e + e' differ even where
+        // Gauss–Newton converges quadratically
+        let corners = [
+            DVec2::new(3.0, 1.0),
+            DVec2::new(4.0, 2.0),
+            DVec2::new(5.0, 1.5),
+            DVec2::new(2.0, 0.0),
+        ];
+        let seen = start.project(&k, &corners).unwrap();
+        let observed: Vec<f64> = seen
+            .iter()
+            .zip([5.0, -3.0, 4.0, -6.0])
+            .map(|(u, d)| u + d)
+            .collect();
+        for (_, track) in TRACKERS {
             let run = |min_change: f64| {
                 let p = Tracking2dParams {
                     min_change,
@@ -772,7 +780,7 @@ mod tests {
                 track(&start, &k, &corners, &observed, &p).unwrap()
             };
             let full = run(0.0);
-            for m in values {
+            for m in [1e-2, 1e-6] {
                 let want = (1..full.history.len())
                     .find(|&i| full.history[i - 1] - full.history[i] < m)
                     .unwrap();

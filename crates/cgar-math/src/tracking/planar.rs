@@ -416,9 +416,9 @@ mod tests {
     }
 
     /// Hartley's normalisation is what keeps the DLT solvable for pixel coordinates far from
-    /// the origin: nine points 400 px apart around (10⁴, 5·10³) map back to their images
-    /// within 10⁻⁹ px (without centring, or with the scale inverted, the 8×8 system is
-    /// singular to rounding there). A square marker's corners by hand; it needs a positive
+    /// the origin: nine points around (10⁴, 5·10³), 400 px and 1.5 px apart, map back to their
+    /// images within 10⁻⁹ of their spacing (with the scale inverted, or without centring, the
+    /// 8×8 system is singular to rounding there). A square marker's corners by hand; it needs a positive
     /// side: 0 is refused as a parameter, before any geometry.
     #[test]
     fn homography_far_from_the_origin_and_the_marker_side() {
@@ -427,23 +427,23 @@ mod tests {
             DVec3::new(-0.3, 0.9, -1e-6),
             DVec3::new(350.0, 220.0, 1.0),
         );
-        let from: Vec<DVec2> = (0..9)
-            .map(|i| {
-                let grid = DVec2::new(
-                    (i % 3) as f64 * 1.5,
-                    (i / 3) as f64 * 0.9 + 0.1 * (i % 2) as f64,
-                );
-                DVec2::new(1e4, 5e3) + grid * 400.0
-            })
-            .collect();
-        let to: Vec<DVec2> = from.iter().map(|p| apply(h, *p)).collect();
-        let got = homography(&from, &to).unwrap();
-        for (f, t) in from.iter().zip(&to) {
-            assert!(
-                (apply(got, *f) - *t).length() < 1e-9,
-                "{f}: {}",
-                apply(got, *f)
-            );
+        // 400 px apart (a wrong scale shows) and 1.5 px apart (a wrong centre shows)
+        for spread in [400.0, 1.5] {
+            let from: Vec<DVec2> = (0..9)
+                .map(|i| {
+                    let grid = DVec2::new(
+                        (i % 3) as f64 * 1.5,
+                        (i / 3) as f64 * 0.9 + 0.1 * (i % 2) as f64,
+                    );
+                    DVec2::new(1e4, 5e3) + grid * spread
+                })
+                .collect();
+            let to: Vec<DVec2> = from.iter().map(|p| apply(h, *p)).collect();
+            let got = homography(&from, &to).unwrap();
+            for (f, t) in from.iter().zip(&to) {
+                let err = (apply(got, *f) - *t).length();
+                assert!(err < 1e-9 * spread.max(1.0), "{spread}: {f} off by {err}");
+            }
         }
         let corners = [
             DVec2::new(300.0, 200.0),
