@@ -388,8 +388,11 @@ mod tests {
         assert!(parallel(&x, &col(0)), "{x:?}");
         let x = inverse_iteration(build([2.0, 0.5, 1e-3, 7.0])).unwrap();
         assert!(parallel(&x, &col(2)), "{x:?}");
-        let x = inverse_iteration([[1.0, 1.0], [1.0, 1.0]]).unwrap();
-        assert!(parallel(&x, &[h, -h]), "{x:?}");
+        // singular at three scales: the clamped pivot is relative to the matrix
+        for scale in [1e-20, 1.0, 1e20] {
+            let x = inverse_iteration([[scale, scale], [scale, scale]]).unwrap();
+            assert!(parallel(&x, &[h, -h]), "{scale}: {x:?}");
+        }
         let s5 = 5f64.sqrt();
         let x = inverse_iteration([[1.0, 2.0, 0.0], [2.0, 4.0, 0.0], [0.0, 0.0, 3.0]]).unwrap();
         assert!(parallel(&x, &[2.0 / s5, -1.0 / s5, 0.0]), "{x:?}");
