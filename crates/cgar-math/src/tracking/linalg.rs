@@ -94,7 +94,8 @@ pub(crate) fn smallest_eigenvector<const N: usize>(a: [[f64; N]; N]) -> [f64; N]
 
 /// Inverse iteration on the LU factors of a symmetric positive semi-definite matrix: the unit
 /// eigenvector of its smallest eigenvalue, once 30 steps from (1, …, 1)/√N change no entry by
-/// 10⁻¹³ or more, else `None` (the two smallest eigenvalues too close). Pivots below 10⁻¹⁵ of
+/// 10⁻¹³ or more, else `None` (the two smallest eigenvalues too close, or a NaN or overflow
+/// in an iterate). Pivots below 10⁻¹⁵ of
 /// the largest diagonal entry are clamped to that size, so an exactly singular matrix gives
 /// its null vector at once.
 fn inverse_iteration<const N: usize>(a: [[f64; N]; N]) -> Option<[f64; N]> {
