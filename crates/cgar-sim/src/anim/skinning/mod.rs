@@ -32,10 +32,16 @@
 
 use cgar_math::geometry::Segment;
 use cgar_math::matrix::CheckedInverse;
-use glam::{Mat3, Mat4, Quat, Vec3};
+use glam::{Mat3, Mat4, Vec3};
 
 use super::skeleton::{Pose, Skeleton};
 use crate::error::{Result, SimError};
+
+mod dual_quat;
+mod four;
+
+pub use dual_quat::{DualQuat, skin_dqs};
+pub use four::{Influences4, skin_lbs4};
 
 /// Per-vertex bone weights in compressed rows: vertex v's influences are
 /// `bones[offsets[v]..offsets[v + 1]]` with `weights[…]`, which sum to 1.
@@ -93,93 +99,6 @@ impl SkinWeights {
         }
         Ok(w)
     }
-}
-
-/// Exactly four influences per vertex, glTF's JOINTS_0/WEIGHTS_0 layout: the fast path of
-/// [`skin_lbs4`].
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Influences4 {
-    /// Four bone indices per vertex.
-    pub joints: Vec<[u16; 4]>,
-    /// Four weights per vertex, summing to 1.
-    pub weights: Vec<[f32; 4]>,
-}
-
-impl Influences4 {
-    /// The four strongest influences of each vertex of `w`, renormalised (vertices with fewer
-    /// are padded with zero weights). Fails for bone indices beyond u16.
-    pub fn from_weights(w: &SkinWeights) -> Result<Self> {
-        let mut out = Influences4::default();
-        for v in 0..w.len() {
-            let mut inf: Vec<(usize, f32)> = w.influences(v).collect();
-            inf.sort_by(|a, b| b.1.total_cmp(&a.1).then(a.0.cmp(&b.0)));
-            inf.truncate(4);
-            let sum: f32 = inf.iter().map(|x| x.1).sum();
-            let (mut j, mut wt) = ([0u16; 4], [0f32; 4]);
-            for (k, (b, x)) in inf.into_iter().enumerate() {
-                j[k] = u16::try_from(b).map_err(|_| SimError::InvalidParameter {
-                    name: "bone index",
-                    value: b as f64,
-                    reason: "four-influence skinning indexes bones with u16",
-                })?;
-                wt[k] = x / sum;
-            }
-            out.joints.push(j);
-            out.weights.push(wt);
-        }
-        Ok(out)
-    }
-}
-
-/// Linear blend skinning with four influences per vertex: the four bone matrices are blended
-/// first (glam's SIMD Mat4 arithmetic) and the vertex transformed once; large meshes are split
-/// across rayon's threads with the `parallel` feature (same bits either way).
-pub fn skin_lbs4(
-    rest: &[Vec3],
-    inf: &Influences4,
-    matrices: &[Mat4],
-    out: &mut [Vec3],
-) -> Result<()> {
-    check_lengths("skin joints", rest.len(), inf.joints.len())?;
-    check_lengths("skin weights", rest.len(), inf.weights.len())?;
-    check_lengths("skinned output", rest.len(), out.len())?;
-    check_matrices(matrices)?;
-    if let Some(j) = inf
-        .joints
-        .iter()
-        .flatten()
-        .find(|j| **j as usize >= matrices.len())
-    {
-        return Err(SimError::InvalidParameter {
-            name: "bone index",
-            value: *j as f64,
-            reason: "a weight refers to a bone that has no matrix",
-        });
-    }
-    let kernel = |rest: &[Vec3], joints: &[[u16; 4]], weights: &[[f32; 4]], out: &mut [Vec3]| {
-        for (((p, j), w), o) in rest.iter().zip(joints).zip(weights).zip(out.iter_mut()) {
-            let m = matrices[j[0] as usize] * w[0]
-                + matrices[j[1] as usize] * w[1]
-                + matrices[j[2] as usize] * w[2]
-                + matrices[j[3] as usize] * w[3];
-            *o = m.transform_point3(*p);
-        }
-    };
-    #[cfg(feature = "parallel")]
-    {
-        use rayon::prelude::*;
-        const CHUNK: usize = 8192;
-        if rest.len() > 2 * CHUNK {
-            rest.par_chunks(CHUNK)
-                .zip(inf.joints.par_chunks(CHUNK))
-                .zip(inf.weights.par_chunks(CHUNK))
-                .zip(out.par_chunks_mut(CHUNK))
-                .for_each(|(((r, j), w), o)| kernel(r, j, w, o));
-            return Ok(());
-        }
-    }
-    kernel(rest, &inf.joints, &inf.weights, out);
-    Ok(())
 }
 
 /// The rest-pose bone segments (start joint → end joint).
@@ -435,92 +354,10 @@ pub fn skin_normals_lbs(
     Ok(())
 }
 
-/// A unit dual quaternion q_r + ε q_d for a rigid motion.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct DualQuat {
-    /// Rotation part.
-    pub real: Quat,
-    /// Translation part, ½ t q_r.
-    pub dual: Quat,
-}
-
-impl DualQuat {
-    /// From a rigid transform; fails when the matrix scales or shears (more than 1e-3 away
-    /// from a rotation).
-    pub fn from_rigid(m: &Mat4) -> Result<Self> {
-        let (s, r, t) = m.to_scale_rotation_translation();
-        if (s - Vec3::ONE).abs().max_element() > 1e-3 || !m.is_finite() {
-            return Err(SimError::InvalidParameter {
-                name: "bone matrix",
-                value: s.max_element() as f64,
-                reason: "dual quaternion skinning needs rigid bone transforms",
-            });
-        }
-        let tq = Quat::from_xyzw(t.x, t.y, t.z, 0.0);
-        Ok(Self {
-            real: r,
-            dual: tq * r * 0.5,
-        })
-    }
-
-    /// Applies the (normalised) motion to a point: R p + t.
-    pub fn transform_point(&self, p: Vec3) -> Vec3 {
-        let t = (self.dual * 2.0) * self.real.conjugate();
-        self.real * p + Vec3::new(t.x, t.y, t.z)
-    }
-}
-
-/// Dual quaternion skinning (Kavan et al. 2007): the bones' motions are blended as dual
-/// quaternions (antipodal signs aligned with the first influence) and normalised, so the
-/// blend is always a rigid motion.
-pub fn skin_dqs(
-    rest: &[Vec3],
-    weights: &SkinWeights,
-    matrices: &[Mat4],
-    out: &mut [Vec3],
-) -> Result<()> {
-    check_skin(rest.len(), weights, matrices, out.len())?;
-    let dqs: Vec<DualQuat> = matrices
-        .iter()
-        .map(DualQuat::from_rigid)
-        .collect::<Result<_>>()?;
-    for (v, (p, o)) in rest.iter().zip(out.iter_mut()).enumerate() {
-        let mut real = Quat::from_xyzw(0.0, 0.0, 0.0, 0.0);
-        let mut dual = real;
-        let mut pivot: Option<Quat> = None;
-        for (b, w) in weights.influences(v) {
-            let dq = dqs[b];
-            let sign = match pivot {
-                Some(q0) if q0.dot(dq.real) < 0.0 => -1.0,
-                Some(_) => 1.0,
-                None => {
-                    pivot = Some(dq.real);
-                    1.0
-                }
-            };
-            real += dq.real * (w * sign);
-            dual += dq.dual * (w * sign);
-        }
-        let len = real.length();
-        if len <= 1e-12 {
-            return Err(SimError::InvalidParameter {
-                name: "dual quaternion blend",
-                value: v as f64,
-                reason: "the blended rotation vanished",
-            });
-        }
-        let blended = DualQuat {
-            real: real * (1.0 / len),
-            dual: dual * (1.0 / len),
-        };
-        *o = blended.transform_point(*p);
-    }
-    Ok(())
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use glam::Quat;
 
     /// Normals by hand: a 90° turn about z takes x to y; a stretch diag(2, 1, 1) takes the
     /// normal (1, 1, 0)/√2 of the plane x + y = 0 to S⁻ᵀn ∝ (1, 2, 0) (perpendicular to the
@@ -567,7 +404,7 @@ mod tests {
         assert!(skin_normals_lbs(&[Vec3::X, Vec3::Y], &one, &[turn], &mut out).is_err());
     }
 
-    fn two_bones() -> Skeleton {
+    pub(super) fn two_bones() -> Skeleton {
         Skeleton::chain(&[(1.0, Vec3::Z), (1.0, Vec3::Z)]).unwrap()
     }
 
@@ -632,7 +469,7 @@ mod tests {
         assert!(estimate_sigma(&[Vec3::ZERO], &segs).is_err()); // on the bone: σ = 0
     }
 
-    fn cylinder(n_rings: usize, n_around: usize) -> Vec<Vec3> {
+    pub(super) fn cylinder(n_rings: usize, n_around: usize) -> Vec<Vec3> {
         let mut v = Vec::new();
         for i in 0..=n_rings {
             let x = 2.0 * i as f32 / n_rings as f32;
@@ -642,86 +479,6 @@ mod tests {
             }
         }
         v
-    }
-
-    /// Kavan et al.'s candy-wrapper: twisting the second bone by 180° collapses linear blend
-    /// skinning to the axis where the weights are ½ / ½; dual quaternions keep the radius.
-    #[test]
-    fn dual_quaternions_keep_volume_where_lbs_collapses() {
-        let mut s = Skeleton::chain(&[(1.0, Vec3::X), (1.0, Vec3::X)]).unwrap();
-        s.anchor = Mat4::IDENTITY;
-        let verts = cylinder(40, 16);
-        let segs = bone_segments(&s, &s.rest_pose()).unwrap();
-        let (w, _) = gaussian_weights(&verts, &segs, Some(0.15), None).unwrap();
-        let pose = s.pose_from_angles(&[0.0, core::f32::consts::PI]).unwrap();
-        let m = bone_matrices(&s, &pose).unwrap();
-        let (mut lbs, mut dqs) = (vec![Vec3::ZERO; verts.len()], vec![Vec3::ZERO; verts.len()]);
-        skin_lbs(&verts, &w, &m, &mut lbs).unwrap();
-        skin_dqs(&verts, &w, &m, &mut dqs).unwrap();
-        let ring_radius = |pts: &[Vec3], ring: usize| -> f32 {
-            pts[ring * 16..(ring + 1) * 16]
-                .iter()
-                .map(|p| (p.y * p.y + p.z * p.z).sqrt())
-                .sum::<f32>()
-                / 16.0
-        };
-        let middle = 20; // x = 1
-        assert!(
-            ring_radius(&lbs, middle) < 0.01,
-            "LBS radius {}",
-            ring_radius(&lbs, middle)
-        );
-        assert!(
-            (ring_radius(&dqs, middle) - 0.2).abs() < 1e-3,
-            "DQS radius {}",
-            ring_radius(&dqs, middle)
-        );
-        // everywhere DQS keeps the radius (a rigid motion per vertex)
-        for ring in 0..=40 {
-            assert!((ring_radius(&dqs, ring) - 0.2).abs() < 1e-3);
-        }
-        // by hand at the middle ring (weights ½/½): the half-turn's rotor is (cos π/2; x̂ sin π/2)
-        // and f32's cos(π/2) is −4.4e-8, so its dot product with the identity (1; 0) is
-        // negative and the blend takes the other sign, (4.4e-8; −x̂): the blend (½; −½x̂)/|…|
-        // is a quarter turn about −x through the joint (1, 0, 0) — every vertex of the ring
-        // goes from (1, y, z) to (1, z, −y)
-        for (rest, p) in verts[middle * 16..(middle + 1) * 16]
-            .iter()
-            .zip(&dqs[middle * 16..(middle + 1) * 16])
-        {
-            assert!(core::f32::consts::FRAC_PI_2.cos() < 0.0);
-            let turned = Vec3::new(rest.x, rest.z, -rest.y);
-            assert!(
-                (*p - turned).length() < 1e-4,
-                "{rest} went to {p}, not {turned}"
-            );
-        }
-    }
-
-    #[test]
-    fn four_influence_path_matches_the_general_one() {
-        let s = Skeleton::chain(&[
-            (0.5, Vec3::Z),
-            (0.5, Vec3::Y),
-            (0.5, Vec3::Z),
-            (0.5, Vec3::X),
-            (0.5, Vec3::Z),
-        ])
-        .unwrap();
-        let segs = bone_segments(&s, &s.rest_pose()).unwrap();
-        let verts = cylinder(2000, 16);
-        let (w, _) = gaussian_weights(&verts, &segs, Some(0.2), Some(4)).unwrap();
-        let inf = Influences4::from_weights(&w).unwrap();
-        let m = bone_matrices(
-            &s,
-            &s.pose_from_angles(&[0.3, -0.5, 0.8, 1.0, -0.2]).unwrap(),
-        )
-        .unwrap();
-        let (mut a, mut b) = (vec![Vec3::ZERO; verts.len()], vec![Vec3::ZERO; verts.len()]);
-        skin_lbs(&verts, &w, &m, &mut a).unwrap();
-        skin_lbs4(&verts, &inf, &m, &mut b).unwrap();
-        assert!(a.iter().zip(&b).all(|(x, y)| (*x - *y).length() < 1e-5));
-        assert!(skin_lbs4(&verts, &inf, &m[..2], &mut b).is_err());
     }
 
     #[test]
@@ -965,22 +722,5 @@ mod tests {
         let (w, _) =
             gaussian_weights(&[Vec3::new(1000.0, 0.0, 0.0)], &segs, Some(0.01), None).unwrap();
         assert_eq!(w.influences(0).collect::<Vec<_>>(), vec![(1, 1.0)]);
-    }
-
-    /// DQS of a vertex weighted ½/½ between an upper arm at rest and a forearm bent 90° about
-    /// z at the elbow (1, 0, 0): both motions turn about the same axis, so the blend is the
-    /// half turn, 45° about that axis — off the origin, so the blend's translation counts.
-    /// (0.5, 0.2) from the elbow goes to ((0.5 − 0.2)/√2, (0.5 + 0.2)/√2).
-    #[test]
-    fn dual_quaternion_blend_about_an_elbow_by_hand() {
-        let arm = two_bones();
-        let bent = arm.pose_from_angles(&[0.0, 90f32.to_radians()]).unwrap();
-        let m = bone_matrices(&arm, &bent).unwrap();
-        let w = SkinWeights::from_lists(&[vec![(0, 0.5), (1, 0.5)]]).unwrap();
-        let mut out = [Vec3::ZERO];
-        skin_dqs(&[Vec3::new(1.5, 0.2, 0.0)], &w, &m, &mut out).unwrap();
-        let h = core::f32::consts::FRAC_1_SQRT_2;
-        let want = Vec3::new(1.0 + 0.3 * h, 0.7 * h, 0.0);
-        assert!((out[0] - want).length() < 1e-5, "{} vs {want}", out[0]);
     }
 }
