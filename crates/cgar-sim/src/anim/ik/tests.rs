@@ -1337,3 +1337,109 @@ fn a_wrong_way_difference_halves_the_step_until_it_is_below_1e_12() {
     let r = gradient_descent(&chain, 2.0 * DVec3::Y, &[d0], &p).unwrap();
     assert_eq!((r.iterations, angles(&r)[0]), (38, d0));
 }
+
+/// Anderson mixing restarts after a CCD sweep that raised the error: the next input is then
+/// that sweep's output, unmixed. Traced by solving with 1, 2, … sweeps (the solver is
+/// deterministic, so the first m sweeps of a longer run are those of a run of m); uncapped
+/// turns, so only the error's rule can restart.
+#[test]
+fn anderson_ccd_restarts_after_a_sweep_that_raised_the_error() {
+    let n = 6;
+    let chain = Chain::uniform(n, ChainAxes::Spatial).unwrap();
+    let mut rng = SplitMix64::new(11);
+    let zero = vec![0.0; n];
+    let run = |acceleration, start: &[f64], t, max_iterations| {
+        let stop = IkStop {
+            tolerance: 0.0,
+            stall: 0.0,
+            max_iterations,
+        };
+        let p = CcdParams {
+            acceleration,
+            max_turn: f64::INFINITY,
+            stop,
+        };
+        ccd(&chain, t, start, &p).unwrap()
+    };
+    let (mut grew, mut mixed) = (0, 0);
+    for _ in 0..16 {
+        let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
+        let t = chain.forward(&a).unwrap().end();
+        let (mut x_prev, mut e_prev) = (zero.clone(), f64::INFINITY);
+        for m in 1..=40 {
+            // one plain sweep from the last input: its output and error
+            let swept = run(Acceleration::Plain, &x_prev, t, 1);
+            let x = angles(&run(Acceleration::Anderson, &zero, t, m)).to_vec();
+            let e = swept.residual;
+            // the solver measures the error along its sweep, the plain answer by forward
+            // kinematics: they agree to ~1e-16 m, so only clear changes are judged
+            if e_prev > 1e-8 && e > e_prev * (1.0 + 1e-6) {
+                grew += 1;
+                assert_eq!(x, angles(&swept), "target {t}, sweep {m}");
+            } else if e_prev > 1e-8 && e < e_prev * (1.0 - 1e-6) && x != angles(&swept) {
+                mixed += 1;
+            }
+            (x_prev, e_prev) = (x, e);
+        }
+    }
+    assert!(grew >= 3 && mixed > grew, "{grew} grew, {mixed} mixed");
+}
+
+/// One FABRIK pass (Aristidou & Lasenby 2011): the end onto the target, back to the base,
+/// the base back in place and out again, each link keeping its length.
+fn fabrik_pass(p: &[DVec3], lengths: &[f64], base: DVec3, target: DVec3) -> Vec<DVec3> {
+    let n = lengths.len();
+    let mut q = p.to_vec();
+    q[n] = target;
+    for i in (0..n).rev() {
+        q[i] = q[i + 1] + (q[i] - q[i + 1]).normalize_or(DVec3::X) * lengths[i];
+    }
+    q[0] = base;
+    for i in 0..n {
+        q[i + 1] = q[i] + (q[i + 1] - q[i]).normalize_or(DVec3::X) * lengths[i];
+    }
+    q
+}
+
+/// Anderson mixing restarts after a FABRIK pass that raised the error: the next pass then
+/// starts from that pass's output, unmixed (traced as in the CCD test above).
+#[test]
+fn anderson_fabrik_restarts_after_a_pass_that_raised_the_error() {
+    let n = 6;
+    let chain = Chain::uniform(n, ChainAxes::Spatial).unwrap();
+    let lengths: Vec<f64> = chain.links.iter().map(|l| l.offset.length()).collect();
+    let mut rng = SplitMix64::new(13);
+    let zero = vec![0.0; n];
+    let run = |t, max_iterations| {
+        let stop = IkStop {
+            tolerance: 0.0,
+            stall: 0.0,
+            max_iterations,
+        };
+        let p = FabrikParams {
+            acceleration: Acceleration::Anderson,
+            stop,
+        };
+        fabrik(&chain, t, &zero, &p).unwrap().joints
+    };
+    let close = |a: &[DVec3], b: &[DVec3]| a.iter().zip(b).all(|(p, q)| (*p - *q).length() < 1e-12);
+    let (mut grew, mut mixed) = (0, 0);
+    for _ in 0..16 {
+        let a: Vec<f64> = (0..n).map(|_| rng.range_f64(-1.0, 1.0)).collect();
+        let t = chain.forward(&a).unwrap().end();
+        let err = |p: &[DVec3]| (p[n] - t).length();
+        let mut y = vec![chain.forward(&zero).unwrap().joints, run(t, 1)];
+        for m in 2..=40 {
+            y.push(run(t, m));
+            let (before, last, now) = (&y[m - 2], &y[m - 1], &y[m]);
+            let plain = fabrik_pass(last, &lengths, chain.base, t);
+            if err(last) > err(before) {
+                grew += 1;
+                assert!(close(now, &plain), "target {t}, pass {m}");
+            } else if !close(now, &plain) {
+                mixed += 1;
+            }
+        }
+    }
+    assert!(grew >= 3 && mixed > grew, "{grew} grew, {mixed} mixed");
+}
