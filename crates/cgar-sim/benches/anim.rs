@@ -2,7 +2,9 @@
 //!
 //! - `lbs_100k`: linear blend skinning of a generated 100 000-vertex cylinder with four
 //!   influences per vertex, next to a copy of the same vertex bytes (positions, joints,
-//!   weights: the bandwidth limit);
+//!   weights: the bandwidth limit); `skin_lbs4` in the mesh's order (rings of 16 vertices
+//!   that share their bones, so groups of four go through the SIMD lanes together),
+//!   `skin_lbs4_unshared` in a shuffled order (nearly every vertex alone);
 //! - `ik/<solver>/<n>`: one solve on the peers' 3D chains (the ikpy workload: n links
 //!   of length 1/n, axes z, y, x in turn, targets = forward kinematics of random angles in
 //!   [−1, 1], tolerance 1e-6 m), cycling through 64 targets; `ccd` and `fabrik_ball_joints`
@@ -74,6 +76,21 @@ fn lbs(c: &mut Criterion) {
     });
     g.bench_function("skin_lbs4", |b| {
         b.iter(|| skin_lbs4(black_box(&verts), &inf, &m, &mut out).expect("skinning"))
+    });
+    // the same vertices in a shuffled order: neighbours rarely share their bones, so nearly
+    // every vertex takes the one-at-a-time path
+    let mut order: Vec<usize> = (0..verts.len()).collect();
+    let mut rng = SplitMix64::new(5);
+    for i in (1..order.len()).rev() {
+        order.swap(i, rng.below(i + 1));
+    }
+    let shuffled: Vec<Vec3> = order.iter().map(|&i| verts[i]).collect();
+    let shuffled_inf = Influences4 {
+        joints: order.iter().map(|&i| inf.joints[i]).collect(),
+        weights: order.iter().map(|&i| inf.weights[i]).collect(),
+    };
+    g.bench_function("skin_lbs4_unshared", |b| {
+        b.iter(|| skin_lbs4(black_box(&shuffled), &shuffled_inf, &m, &mut out).expect("skinning"))
     });
     g.finish();
 }
