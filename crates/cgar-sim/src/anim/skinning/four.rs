@@ -51,8 +51,8 @@ impl Influences4 {
 /// A vertex on its own goes through glam's SIMD `Vec4`: each bone moves it as one column sum,
 /// Mᵢ(x, y, z, 1) = c₀x + c₁y + c₂z + c₃, and the four results are blended — 16 products, where
 /// blending the 4×4 matrices first takes 19. Four consecutive vertices that name the same four
-/// bones in the same order (neighbours on a mesh mostly do: a ring of a limb, the corners of a
-/// triangle) go through the four lanes together, one vertex a lane, with each bone's twelve
+/// bones in the same order (neighbours on a mesh often do: the vertices of one ring of a limb)
+/// go through the four lanes together, one vertex a lane, with each bone's twelve
 /// affine entries splatted once a call: no lane is spent on the homogeneous row, 12 products a
 /// vertex. Both evaluate each coordinate with the same operations in the same order, so a
 /// vertex gets the same bits either way; large meshes are split across rayon's threads with
@@ -60,6 +60,26 @@ impl Influences4 {
 ///
 /// Errors: lengths that differ, a bone matrix that is not finite, a joint index without a
 /// matrix; `out` is written only when the input passes.
+///
+/// The arm of the [module example](super), bent 90° at the elbow, in glTF's layout:
+///
+/// ```
+/// use cgar_sim::anim::skeleton::Skeleton;
+/// use cgar_sim::anim::skinning::{Influences4, bone_matrices, bone_segments};
+/// use cgar_sim::anim::skinning::{nearest_bone_weights, skin_lbs4};
+/// use glam::Vec3;
+/// let arm = Skeleton::chain(&[(1.0, Vec3::Z), (1.0, Vec3::Z)])?;
+/// let mesh = [Vec3::new(0.5, 0.2, 0.0), Vec3::new(1.9, 0.2, 0.0)];
+/// let weights = nearest_bone_weights(&mesh, &bone_segments(&arm, &arm.rest_pose())?)?;
+/// let four = Influences4::from_weights(&weights)?; // one bone each, three weights of 0
+/// assert_eq!(four.joints[1][0], 1);
+/// let bent = arm.pose_from_angles(&[0.0, 90f32.to_radians()])?;
+/// let mut skinned = [Vec3::ZERO; 2];
+/// skin_lbs4(&mesh, &four, &bone_matrices(&arm, &bent)?, &mut skinned)?;
+/// assert!((skinned[0] - mesh[0]).length() < 1e-6);
+/// assert!((skinned[1] - Vec3::new(0.8, 0.9, 0.0)).length() < 1e-5);
+/// # Ok::<(), cgar_sim::SimError>(())
+/// ```
 pub fn skin_lbs4(
     rest: &[Vec3],
     inf: &Influences4,
