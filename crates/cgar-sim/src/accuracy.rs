@@ -157,11 +157,10 @@ pub fn observed_order(points: &[(f64, f64)]) -> Option<f64> {
         return None;
     }
     let n = logs.len() as f64;
-    let (mx, my) = logs
-        .iter()
-        .fold((0.0, 0.0), |(a, b), (x, y)| (a + x / n, b + y / n));
-    let sxy: f64 = logs.iter().map(|(x, y)| (x - mx) * (y - my)).sum();
-    let sxx: f64 = logs.iter().map(|(x, _)| (x - mx) * (x - mx)).sum();
+    let mx = logs.iter().map(|(x, _)| x / n).sum::<f64>();
+    // Σ (x − x̄)(y − ȳ) = Σ (x − x̄) y and Σ (x − x̄)² = Σ (x − x̄) x, since Σ (x − x̄) = 0
+    let sxy: f64 = logs.iter().map(|(x, y)| (x - mx) * y).sum();
+    let sxx: f64 = logs.iter().map(|(x, _)| (x - mx) * x).sum();
     (sxx > 0.0).then(|| sxy / sxx)
 }
 
@@ -292,7 +291,7 @@ mod tests {
     }
 
     /// The slope by hand: errors 3·Δt^2.5 give 2.5; points with a zero error or Δt are left
-    /// out; one point, or points all at one Δt, give none.
+    /// out; one point, or points all at one Δt, give none; two give the line through them.
     #[test]
     fn observed_order_by_hand() {
         let mut pts: Vec<(f64, f64)> = [0.1, 0.05, 0.02, 0.01]
@@ -306,6 +305,9 @@ mod tests {
         assert!((slope - 2.5).abs() < 1e-12, "{slope}");
         assert_eq!(observed_order(&pts[..1]), None);
         assert_eq!(observed_order(&[(0.1, 1.0), (0.1, 2.0)]), None);
+        // two points are enough: ln(0.04 / 0.01) / ln(0.2 / 0.1) = 2
+        let two = observed_order(&[(0.1, 0.01), (0.2, 0.04)]).unwrap();
+        assert!((two - 2.0).abs() < 1e-12, "{two}");
     }
 
     /// Two explicit Euler steps by hand (a = a₀ − k v): the trace holds x₀ and both positions;
