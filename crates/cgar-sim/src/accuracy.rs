@@ -245,7 +245,30 @@ mod tests {
         let p = falling(1.0);
         assert!(error_at(Integrator::Rk4, &p, DVec3::ZERO, V0, 0.0, 10).is_err());
         assert!(error_at(Integrator::Rk4, &p, DVec3::ZERO, V0, 1.0, 0).is_err());
-        assert!(error_at(Integrator::Rk4, &p, DVec3::NAN, V0, 1.0, 10).is_err());
+        // each of acceleration, start and velocity alone, refused by the particle check
+        let name = |r: Result<f64>| match r {
+            Err(SimError::InvalidParameter { name, .. }) => name,
+            other => panic!("{other:?}"),
+        };
+        let thrown = DragParticle {
+            acceleration: DVec3::new(0.0, f64::INFINITY, 0.0),
+            drag_rate: 1.0,
+        };
+        let v_nan = DVec3::new(0.0, f64::NAN, 1.0);
+        for (q, x0, v0) in [
+            (&thrown, DVec3::ZERO, V0),
+            (&p, DVec3::NAN, V0),
+            (&p, DVec3::ZERO, v_nan),
+        ] {
+            assert_eq!(
+                name(error_at(Integrator::Rk4, q, x0, v0, 1.0, 10)),
+                "particle"
+            );
+            assert_eq!(
+                name(trace(Integrator::Rk4, q, x0, v0, 0.1, 3).map(|_| 0.0)),
+                "particle"
+            );
+        }
         assert!(error_at(Integrator::Rk4, &falling(-1.0), DVec3::ZERO, V0, 1.0, 10).is_err());
         assert!(DragParticle::from_forces(&crate::particles::Forces::default(), 0.0).is_err());
         assert_eq!(observed_order(&[(0.1, 0.0), (0.05, 0.0)]), None);
