@@ -423,7 +423,10 @@ mod tests {
     /// STEP holds the previous key; CUBICSPLINE is the Hermite segment of glTF's appendix
     /// (values stored as in-tangent, value, out-tangent; tangents scaled by the key interval);
     /// both clamp outside the keys. By hand at s = ½ of the second interval (Δt = 2):
-    /// h₀₀ = h₀₁ = ½, h₁₀ = ⅛, h₁₁ = −⅛, so p = ½·2 + ⅛·2·1 + ½·6 − ⅛·2·3 = 3.5.
+    /// h₀₀ = h₀₁ = ½, h₁₀ = ⅛, h₁₁ = −⅛, so p = ½·2 + ⅛·2·2 + ½·6 − ⅛·2·3 = 3.75; at s = ¼,
+    /// h = (27/32, 9/64, 5/32, −3/64) and p = 2.90625. (The tangents give the segment a cubic
+    /// term, 2·2 + 2·2 − 2·6 + 2·3 = 2: with out-tangent 1 it was a parabola, and an s³ taken
+    /// wrong went unseen.)
     #[test]
     fn step_and_cubic_spline_sampling_by_hand() {
         let step = keys_0_2_6(Interpolation::Step);
@@ -441,18 +444,17 @@ mod tests {
                 v(0.0),
                 v(5.0),
                 v(2.0),
-                v(1.0),
+                v(2.0),
                 v(3.0),
                 v(6.0),
                 v(0.0),
             ],
             ..step.clone()
         };
-        assert!(
-            (cubic.sample(2.0).x - 3.5).abs() < 1e-6,
-            "{}",
-            cubic.sample(2.0)
-        );
+        for (t, want) in [(2.0, 3.75), (1.5, 2.90625)] {
+            let got = cubic.sample(t);
+            assert!((got - v(want)).length() < 1e-6, "{t}: {got}");
+        }
         assert_eq!(cubic.sample(1.0), v(2.0), "keys are hit exactly");
         assert_eq!(cubic.sample(5.0), v(6.0));
         // a cubic rotation comes out unit length
