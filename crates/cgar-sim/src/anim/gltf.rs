@@ -750,4 +750,50 @@ mod tests {
         );
         assert!(GltfSkins::load(dir.join("does-not-exist.gltf")).is_err());
     }
+
+    /// What skinning needs beyond the reader's checks, on SimpleSkin edited in memory: a
+    /// skinned primitive missing either JOINTS_0 or WEIGHTS_0 is refused; a zero weight may
+    /// name any joint (glTF pads with zeros) and adds no influence, a positive one must name a
+    /// joint of the skin.
+    #[test]
+    fn skinned_primitives_need_joints_and_weights_for_their_skin() {
+        let path = asset("SimpleSkin/SimpleSkin.gltf");
+        let doc = GltfDocument::load_with(&path, ReadParams { images: false }).unwrap();
+        let mesh = doc
+            .nodes
+            .iter()
+            .find(|n| n.skin.is_some())
+            .and_then(|n| n.mesh)
+            .expect("SimpleSkin has a skinned node");
+        let edited = |edit: &dyn Fn(&mut cgar_gltf::Primitive)| {
+            let mut d = doc.clone();
+            edit(&mut d.meshes[mesh].primitives[0]);
+            GltfSkins::from_document(&d, "edited.gltf")
+        };
+        for e in [
+            edited(&|p| p.weights.clear()).unwrap_err(),
+            edited(&|p| p.joints.clear()).unwrap_err(),
+        ] {
+            assert!(
+                e.to_string().contains("has no JOINTS_0 or WEIGHTS_0"),
+                "{e}"
+            );
+        }
+        let original = GltfSkins::from_document(&doc, "SimpleSkin.gltf").unwrap();
+        let count = |s: &GltfSkins| s.meshes[0].weights.influences(0).count();
+        // vertex 0 with a zero weight on joint 99 in its last slot
+        let padded = edited(&|p| {
+            p.joints[0][3] = 99;
+            p.weights[0][3] = 0.0;
+        })
+        .unwrap();
+        assert!(count(&original) <= 3, "slot 3 of vertex 0 was free");
+        assert_eq!(count(&padded), count(&original));
+        let e = edited(&|p| {
+            p.joints[0][3] = 99;
+            p.weights[0][3] = 0.25;
+        })
+        .unwrap_err();
+        assert!(e.to_string().contains("vertex 0 uses joint 99"), "{e}");
+    }
 }
