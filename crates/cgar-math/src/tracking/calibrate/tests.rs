@@ -177,3 +177,79 @@ fn bad_calibration_input_is_refused() {
         .collect();
     assert!(calibrate(&same, &CalibrationParams::default()).is_err());
 }
+
+/// Zhang's closed form recovers α, β, u₀, v₀ of a camera with skew too (Zhang 2000, appendix
+/// B: u₀ = γv₀/β − B₁₃α²/λ); only the skew γ itself is dropped. With γ = 0 every term of B₁₂
+/// vanishes, so views from a skewed camera are what check those terms.
+#[test]
+fn closed_form_of_a_skewed_camera_keeps_its_focal_lengths_and_principal_point() {
+    let (alpha, beta, gamma, u0, v0) = (812.0, 798.0, 24.0, 327.5, 236.25);
+    let plain = Pinhole::new(alpha, beta, u0, v0).unwrap();
+    let (vs, poses) = views(&plain, [0.0; 2], 5, 0.0, 11);
+    let skewed: Vec<CalibrationView> = vs
+        .iter()
+        .zip(&poses)
+        .map(|(v, pose)| CalibrationView {
+            object: v.object.clone(),
+            image: v
+                .object
+                .iter()
+                .map(|o| {
+                    let p = pose.transform_point(o.extend(0.0));
+                    let (x, y) = (p.x / p.z, p.y / p.z);
+                    DVec2::new(alpha * x + gamma * y + u0, beta * y + v0)
+                })
+                .collect(),
+        })
+        .collect();
+    let params = CalibrationParams {
+        radial_distortion: false,
+        ..Default::default()
+    };
+    let cal = calibrate(&skewed, &params).unwrap();
+    let k = cal.closed_form;
+    for (got, want) in [(k.fx, alpha), (k.fy, beta), (k.cx, u0), (k.cy, v0)] {
+        assert!((got - want).abs() < 1e-6, "{got} vs {want}");
+    }
+    // the skew-free model cannot fit these views exactly
+    assert!(cal.rms_px > 1e-3, "{}", cal.rms_px);
+}
+
+/// The pose from H = μ·K[r₁ r₂ t] for any scale μ, negative included (a homography is
+/// known only up to scale; the sign puts the target in front of the camera).
+#[test]
+fn pose_from_homography_undoes_any_scale() {
+    let k = Pinhole::new(700.0, 690.0, 310.0, 250.0).unwrap();
+    let truth = Pose {
+        rotation: DMat3::from_rotation_x(0.4) * DMat3::from_rotation_y(-0.3),
+        translation: DVec3::new(-0.05, 0.03, 0.6),
+    };
+    let r = truth.rotation;
+    let h = k.matrix() * DMat3::from_cols(r.col(0), r.col(1), truth.translation);
+    for mu in [1.0, 2.5e-3, -3.7] {
+        let pose = pose_from_homography(&k, &(h * mu)).unwrap();
+        assert!(pose.rotation_angle_to(&truth) < 1e-12, "μ = {mu}");
+        assert!(
+            (pose.translation - truth.translation).length() < 1e-12,
+            "μ = {mu}: {:?}",
+            pose.translation
+        );
+    }
+}
+
+/// Three views are the fewest that determine K, and enough.
+#[test]
+fn three_views_are_enough() {
+    let truth = Pinhole::new(800.0, 790.0, 322.0, 241.0).unwrap();
+    let (vs, _) = views(&truth, [0.0; 2], 3, 0.0, 5);
+    let params = CalibrationParams {
+        radial_distortion: false,
+        ..Default::default()
+    };
+    let cal = calibrate(&vs, &params).unwrap();
+    assert!(
+        (cal.intrinsics.fx - 800.0).abs() < 1e-6,
+        "{:?}",
+        cal.intrinsics
+    );
+}
