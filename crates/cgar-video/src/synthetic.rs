@@ -203,42 +203,63 @@ impl SyntheticCamera {
     /// stripes change by under 10⁻³ grey levels across a pixel at the sway's distances, so
     /// one sample at its centre gives the same byte almost everywhere (the tests bound it)
     /// at a quarter of the sines (most of this camera's cost). Pixels outside the printed
-    /// plane's image box are not tested against it at all.
+    /// plane's image box are not tested against it at all. Rows are independent: with the
+    /// `parallel` feature they are split across rayon's threads (the same bytes either way).
     fn render(&mut self, pose: &Pose) {
-        let (w, h) = (self.params.width as usize, self.params.height as usize);
+        let w = self.params.width as usize;
         let inv = self.plane_from_pixel(pose);
-        let (step_x, step_y) = (0.25 * inv.x_axis, 0.25 * inv.y_axis);
         let printed_box = self.printed_box(pose);
-        for y in 0..h {
-            for x in 0..w {
-                let (xf, yf) = (x as f64, y as f64);
-                let centre = inv * DVec3::new(xf, yf, 1.0);
-                let near_print = printed_box
-                    .is_none_or(|(x0, y0, x1, y1)| xf >= x0 && xf <= x1 && yf >= y0 && yf <= y1);
-                let samples = [
-                    centre - step_x - step_y,
-                    centre + step_x - step_y,
-                    centre - step_x + step_y,
-                    centre + step_x + step_y,
-                ];
-                let printed = if near_print {
-                    samples.map(|q| self.printed_at(q))
-                } else {
-                    [None; 4]
-                };
-                let grey = if printed.iter().all(Option::is_none) {
-                    Self::table_at(centre)
-                } else {
-                    let sum: f64 = printed
-                        .iter()
-                        .zip(samples)
-                        .map(|(p, q)| p.unwrap_or_else(|| Self::table_at(q)))
-                        .sum();
-                    sum / 4.0
-                };
-                // grey ≥ 20: adding ½ and truncating rounds it (libm's round is a call)
-                self.buffer[y * w + x] = (grey + 0.5) as u8;
-            }
+        let mut buffer = std::mem::take(&mut self.buffer);
+        let this = &*self;
+        let row = |(y, out): (usize, &mut [u8])| this.render_row(y, out, &inv, printed_box);
+        #[cfg(feature = "parallel")]
+        {
+            use rayon::prelude::*;
+            buffer.par_chunks_mut(w).enumerate().for_each(row);
+        }
+        #[cfg(not(feature = "parallel"))]
+        buffer.chunks_mut(w).enumerate().for_each(row);
+        self.buffer = buffer;
+    }
+
+    /// Row `y` of the frame into `out` (see [`Self::render`]).
+    fn render_row(
+        &self,
+        y: usize,
+        out: &mut [u8],
+        inv: &DMat3,
+        printed_box: Option<(f64, f64, f64, f64)>,
+    ) {
+        let (step_x, step_y) = (0.25 * inv.x_axis, 0.25 * inv.y_axis);
+        let yf = y as f64;
+        for (x, byte) in out.iter_mut().enumerate() {
+            let xf = x as f64;
+            let centre = *inv * DVec3::new(xf, yf, 1.0);
+            let near_print = printed_box
+                .is_none_or(|(x0, y0, x1, y1)| xf >= x0 && xf <= x1 && yf >= y0 && yf <= y1);
+            let samples = [
+                centre - step_x - step_y,
+                centre + step_x - step_y,
+                centre - step_x + step_y,
+                centre + step_x + step_y,
+            ];
+            let printed = if near_print {
+                samples.map(|q| self.printed_at(q))
+            } else {
+                [None; 4]
+            };
+            let grey = if printed.iter().all(Option::is_none) {
+                Self::table_at(centre)
+            } else {
+                let sum: f64 = printed
+                    .iter()
+                    .zip(samples)
+                    .map(|(p, q)| p.unwrap_or_else(|| Self::table_at(q)))
+                    .sum();
+                sum / 4.0
+            };
+            // grey ≥ 20: adding ½ and truncating rounds it (libm's round is a call)
+            *byte = (grey + 0.5) as u8;
         }
     }
 }
@@ -266,6 +287,33 @@ mod tests {
     use super::*;
     use cgar_math::glam::DVec2;
     use cgar_math::tracking::{DetectorParams, GrayImage, detect_markers, solve_square_marker};
+
+    /// The rows rendered one after the other on this thread give the frame's bytes (however
+    /// `render` split them across threads), for the marker and for a board.
+    #[test]
+    fn rows_one_by_one_give_the_frame() {
+        for board in [None, Some(MarkerBoardParams::default())] {
+            let mut cam = SyntheticCamera::new(SyntheticParams {
+                board,
+                ..SyntheticParams::default()
+            })
+            .unwrap();
+            for index in [0, 17, 95] {
+                let pose = SyntheticCamera::pose_at(&cam.params, index);
+                cam.render(&pose);
+                let (w, h) = (cam.params.width as usize, cam.params.height as usize);
+                let inv = cam.plane_from_pixel(&pose);
+                let printed_box = cam.printed_box(&pose);
+                let mut rows = vec![0u8; w * h];
+                for (y, out) in rows.chunks_mut(w).enumerate() {
+                    cam.render_row(y, out, &inv, printed_box);
+                }
+                assert!(rows == cam.buffer, "frame {index}");
+                // the frame is not blank: the print and the table are both in it
+                assert!(rows.contains(&20) && rows.iter().any(|&g| g > 50 && g < 130));
+            }
+        }
+    }
 
     /// The detector finds the marker in every synthetic frame, and the pose solved from its
     /// corners is the true one (within what a 2×2-supersampled picture allows).
