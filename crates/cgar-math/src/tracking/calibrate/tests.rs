@@ -253,3 +253,41 @@ fn three_views_are_enough() {
         cal.intrinsics
     );
 }
+
+/// The refinement's two stopping rules by their definitions: it stops after the first accepted
+/// step that lowers the squared error by less than `cost_tolerance` (a fraction of it), and it
+/// never runs more than `max_iterations` steps — none at all leaves Zhang's closed form. Each
+/// run with a cap of m steps and no tolerance retraces the first m steps of any other.
+#[test]
+fn refinement_stops_by_its_tolerance_and_its_cap() {
+    let truth = Pinhole::new(800.0, 800.0, 319.5, 239.5).unwrap();
+    let (vs, _) = views(&truth, [-0.12, 0.05], 15, 0.2, 7);
+    let run = |max_iterations, cost_tolerance| {
+        calibrate(
+            &vs,
+            &CalibrationParams {
+                max_iterations,
+                cost_tolerance,
+                ..Default::default()
+            },
+        )
+        .unwrap()
+    };
+    let tol = 1e-2;
+    let stopped = run(100, tol);
+    let n = stopped.iterations;
+    assert!((2..100).contains(&n), "{n} iterations");
+    // the squared error after m steps (rms² times the fixed point count)
+    let cost = |m: usize| run(m, 0.0).rms_px.powi(2);
+    let gain = |m: usize| (cost(m - 1) - cost(m)) / cost(m - 1);
+    assert!(gain(n) < tol, "step {n} gained {}", gain(n));
+    assert!(gain(n - 1) >= tol, "step {} gained {}", n - 1, gain(n - 1));
+    assert_eq!(run(n, 0.0).rms_px.to_bits(), stopped.rms_px.to_bits());
+    // without a tolerance it runs on, to the cap
+    assert!(run(100, 0.0).iterations > n);
+    assert_eq!(run(3, 0.0).iterations, 3);
+    let none = run(0, tol);
+    assert_eq!(none.iterations, 0);
+    assert_eq!(none.intrinsics, none.closed_form);
+    assert_eq!(none.distortion, [0.0; 2]);
+}
