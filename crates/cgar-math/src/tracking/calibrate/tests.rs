@@ -226,7 +226,7 @@ fn pose_from_homography_undoes_any_scale() {
     };
     let r = truth.rotation;
     let h = k.matrix() * DMat3::from_cols(r.col(0), r.col(1), truth.translation);
-    for mu in [1.0, 2.5e-3, -3.7] {
+    for mu in [1.0, 2.5e-3, -3.7, -2.5e-3] {
         let pose = pose_from_homography(&k, &(h * mu)).unwrap();
         assert!(pose.rotation_angle_to(&truth) < 1e-12, "μ = {mu}");
         assert!(
@@ -287,7 +287,60 @@ fn refinement_stops_by_its_tolerance_and_its_cap() {
     assert!(run(100, 0.0).iterations > n);
     assert_eq!(run(3, 0.0).iterations, 3);
     let none = run(0, tol);
+    // the first step already improves on the closed form (which has no distortion)
+    assert!(run(1, 0.0).rms_px < 0.5 * none.rms_px);
     assert_eq!(none.iterations, 0);
     assert_eq!(none.intrinsics, none.closed_form);
     assert_eq!(none.distortion, [0.0; 2]);
+}
+
+/// Levenberg–Marquardt from a start far from the optimum (focal lengths 30 % and 20 % off,
+/// the principal point 50 px off, every pose turned by 0.1 rad and pushed 3 cm away): each
+/// accepted step lowers the squared error, and it ends where the solve from Zhang's closed
+/// form does.
+#[test]
+fn refinement_from_a_poor_start_descends_to_the_same_optimum() {
+    let truth = Pinhole::new(800.0, 800.0, 319.5, 239.5).unwrap();
+    let (vs, _) = views(&truth, [-0.12, 0.05], 15, 0.2, 7);
+    let best = calibrate(&vs, &CalibrationParams::default()).unwrap();
+    let k0 = Pinhole::new(1040.0, 640.0, 359.5, 209.5).unwrap();
+    let poses0: Vec<Pose> = best
+        .poses
+        .iter()
+        .map(|p| Pose {
+            rotation: exp_so3(DVec3::new(0.06, -0.08, 0.0)) * p.rotation,
+            translation: p.translation + DVec3::new(0.0, 0.0, 0.03),
+        })
+        .collect();
+    let from_start = |max_iterations| {
+        let (mut k, mut dist, mut poses) = (k0, [0.0; 2], poses0.clone());
+        let params = CalibrationParams {
+            max_iterations,
+            cost_tolerance: 0.0,
+            ..Default::default()
+        };
+        let n = refine(&vs, &mut k, &mut dist, &mut poses, &params).unwrap();
+        (n, k, squared_error(&vs, &k, dist, &poses).0)
+    };
+    let mut last = squared_error(&vs, &k0, [0.0; 2], &poses0).0;
+    for m in 1..=10 {
+        let (_, _, cost) = from_start(m);
+        assert!(cost <= last, "step {m}: {last} → {cost}");
+        last = cost;
+    }
+    let (n, k, cost) = from_start(100);
+    assert!(n < 100, "{n} iterations");
+    let (best_cost, _) = squared_error(&vs, &best.intrinsics, best.distortion, &best.poses);
+    assert!(
+        (cost / best_cost - 1.0).abs() < 1e-9,
+        "{cost} vs {best_cost}"
+    );
+    for (got, want) in [
+        (k.fx, best.intrinsics.fx),
+        (k.fy, best.intrinsics.fy),
+        (k.cx, best.intrinsics.cx),
+        (k.cy, best.intrinsics.cy),
+    ] {
+        assert!((got / want - 1.0).abs() < 1e-6, "{got} vs {want}");
+    }
 }
