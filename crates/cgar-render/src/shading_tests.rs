@@ -446,3 +446,132 @@ fn the_three_shading_models_are_their_formulas() {
         "flat looks like per pixel"
     );
 }
+
+/// One triangle in z = 0 with +z corner normals, lit by the standard light and one point
+/// light, shaded at the weights (0.2, 0.3, 0.5) — for the CPU-only checks below.
+fn flat_case(model: ShadingModel, corners: [Vec3; 3], weights: Vec3, texel: Vec3) -> Shading {
+    let material = Material {
+        base_color: Vec4::new(0.6, 0.5, 0.9, 1.0),
+        specular: 0.5,
+        shininess: 24.0,
+    };
+    let point = [PointLight {
+        position: Vec3::new(-0.5, 0.8, 1.2),
+        color: Vec3::new(1.0, 0.6, 0.3),
+        intensity: 1.5,
+        range: 6.0,
+    }];
+    let lights = Lights {
+        directional: directional(),
+        points: &point,
+    };
+    let corners = corners.map(|position| Corner {
+        position,
+        normal: Vec3::Z,
+    });
+    shade_triangle(
+        model,
+        &corners,
+        weights,
+        material.base_color.truncate(),
+        texel,
+        Vec3::new(0.3, 0.4, 2.5),
+        &material,
+        &lights,
+    )
+}
+
+/// Flat shading turns the face normal to the side of the corner normals: a triangle wound
+/// either way shades as the plane with normal +z does (here per pixel, whose interpolated
+/// normal is +z too), and not as its back side would.
+#[test]
+fn flat_shading_faces_the_corner_normals_for_either_winding() {
+    let (a, b, c) = (
+        Vec3::new(-0.5, -0.4, 0.0),
+        Vec3::new(0.6, -0.3, 0.0),
+        Vec3::new(0.1, 0.7, 0.0),
+    );
+    let w = Vec3::new(0.2, 0.3, 0.5);
+    let plane = flat_case(ShadingModel::PerPixel, [a, b, c], w, Vec3::ONE);
+    assert!(plane.n_dot_l > 0.1, "the light must reach the front side");
+    for (corners, weights) in [([a, b, c], w), ([a, c, b], Vec3::new(0.2, 0.5, 0.3))] {
+        let flat = flat_case(ShadingModel::Flat, corners, weights, Vec3::ONE);
+        assert!(
+            (flat.linear - plane.linear).abs().max_element() < 1e-6,
+            "{corners:?}: {} vs {}",
+            flat.linear,
+            plane.linear
+        );
+        assert_eq!(flat.srgb8, plane.srgb8);
+    }
+}
+
+/// The texel multiplies the base colour per pixel (and flat), and the blended Gouraud terms:
+/// each model's result with a texel t is its result for base·t (per pixel, flat) or its
+/// untextured terms times t (Gouraud).
+#[test]
+fn the_texel_scales_what_its_model_says() {
+    let corners = [
+        Vec3::new(-0.5, -0.4, 0.0),
+        Vec3::new(0.6, -0.3, 0.0),
+        Vec3::new(0.1, 0.7, 0.0),
+    ];
+    let w = Vec3::new(0.2, 0.3, 0.5);
+    let t = Vec3::new(0.5, 1.0, 0.25);
+    let close = |p: Vec3, q: Vec3| (p - q).abs().max_element() < 1e-6;
+    for model in [ShadingModel::PerPixel, ShadingModel::Flat] {
+        let textured = flat_case(model, corners, w, t);
+        let material = Material {
+            base_color: Vec4::new(0.6 * 0.5, 0.5, 0.9 * 0.25, 1.0),
+            specular: 0.5,
+            shininess: 24.0,
+        };
+        let point = [PointLight {
+            position: Vec3::new(-0.5, 0.8, 1.2),
+            color: Vec3::new(1.0, 0.6, 0.3),
+            intensity: 1.5,
+            range: 6.0,
+        }];
+        let lights = Lights {
+            directional: directional(),
+            points: &point,
+        };
+        let by_base = shade_triangle(
+            model,
+            &corners.map(|position| Corner {
+                position,
+                normal: Vec3::Z,
+            }),
+            w,
+            material.base_color.truncate(),
+            Vec3::ONE,
+            Vec3::new(0.3, 0.4, 2.5),
+            &material,
+            &lights,
+        );
+        assert!(close(textured.linear, by_base.linear), "{model:?}");
+    }
+    let plain = flat_case(ShadingModel::Gouraud, corners, w, Vec3::ONE);
+    let textured = flat_case(ShadingModel::Gouraud, corners, w, t);
+    for (p, q) in [
+        (textured.linear, plain.linear),
+        (textured.ambient, plain.ambient),
+        (textured.diffuse, plain.diffuse),
+        (textured.specular, plain.specular),
+        (textured.points[0].diffuse, plain.points[0].diffuse),
+    ] {
+        assert!(close(p, q * t), "{p} vs {q} · {t}");
+    }
+    assert!(plain.linear.min_element() > 0.05);
+}
+
+/// Each model's name is its own (the app's radio buttons show them).
+#[test]
+fn shading_model_names_differ() {
+    let names = ShadingModel::ALL.map(ShadingModel::name);
+    for (i, a) in names.iter().enumerate() {
+        assert!(!a.is_empty());
+        assert!(names[i + 1..].iter().all(|b| b != a), "{names:?}");
+    }
+    assert!(names[0].contains("Phong") && names[1].contains("Gouraud"));
+}
