@@ -563,6 +563,14 @@ fn the_texel_scales_what_its_model_says() {
         assert!(close(p, q * t), "{p} vs {q} · {t}");
     }
     assert!(plain.linear.min_element() > 0.05);
+    // Gouraud's scalars are the corners' blended by the weights: n̂·l̂ of the directional
+    // light is one value on the plane, the distance to the point light is Σ wᵢ·|pᵢ − light|
+    let per_pixel = flat_case(ShadingModel::PerPixel, corners, w, Vec3::ONE);
+    assert!((plain.n_dot_l - per_pixel.n_dot_l).abs() < 1e-6);
+    let light = Vec3::new(-0.5, 0.8, 1.2);
+    let blended: f32 = (0..3).map(|i| w[i] * corners[i].distance(light)).sum();
+    assert!((plain.points[0].distance - blended).abs() < 1e-5);
+    assert!((per_pixel.points[0].distance - blended).abs() > 1e-3);
 }
 
 /// Each model's name is its own (the app's radio buttons show them).
