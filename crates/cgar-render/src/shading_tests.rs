@@ -447,11 +447,21 @@ fn the_three_shading_models_are_their_formulas() {
     );
 }
 
-/// One triangle in z = 0 with +z corner normals, lit by the standard light and one point
-/// light, shaded at the weights (0.2, 0.3, 0.5) — for the CPU-only checks below.
-fn flat_case(model: ShadingModel, corners: [Vec3; 3], weights: Vec3, texel: Vec3) -> Shading {
+/// The base colour of [`flat_case`]'s material.
+const FLAT_BASE: Vec3 = Vec3::new(0.6, 0.5, 0.9);
+
+/// A triangle in z = 0 with +z corner normals, lit by the standard light and one point light,
+/// shaded at `weights` with `base` (e.g. [`FLAT_BASE`]) and `texel` — for the CPU-only checks
+/// below.
+fn flat_case(
+    model: ShadingModel,
+    corners: [Vec3; 3],
+    weights: Vec3,
+    base: Vec3,
+    texel: Vec3,
+) -> Shading {
     let material = Material {
-        base_color: Vec4::new(0.6, 0.5, 0.9, 1.0),
+        base_color: base.extend(1.0),
         specular: 0.5,
         shininess: 24.0,
     };
@@ -473,7 +483,7 @@ fn flat_case(model: ShadingModel, corners: [Vec3; 3], weights: Vec3, texel: Vec3
         model,
         &corners,
         weights,
-        material.base_color.truncate(),
+        base,
         texel,
         Vec3::new(0.3, 0.4, 2.5),
         &material,
@@ -492,10 +502,10 @@ fn flat_shading_faces_the_corner_normals_for_either_winding() {
         Vec3::new(0.1, 0.7, 0.0),
     );
     let w = Vec3::new(0.2, 0.3, 0.5);
-    let plane = flat_case(ShadingModel::PerPixel, [a, b, c], w, Vec3::ONE);
+    let plane = flat_case(ShadingModel::PerPixel, [a, b, c], w, FLAT_BASE, Vec3::ONE);
     assert!(plane.n_dot_l > 0.1, "the light must reach the front side");
     for (corners, weights) in [([a, b, c], w), ([a, c, b], Vec3::new(0.2, 0.5, 0.3))] {
-        let flat = flat_case(ShadingModel::Flat, corners, weights, Vec3::ONE);
+        let flat = flat_case(ShadingModel::Flat, corners, weights, FLAT_BASE, Vec3::ONE);
         assert!(
             (flat.linear - plane.linear).abs().max_element() < 1e-6,
             "{corners:?}: {} vs {}",
@@ -520,39 +530,12 @@ fn the_texel_scales_what_its_model_says() {
     let t = Vec3::new(0.5, 1.0, 0.25);
     let close = |p: Vec3, q: Vec3| (p - q).abs().max_element() < 1e-6;
     for model in [ShadingModel::PerPixel, ShadingModel::Flat] {
-        let textured = flat_case(model, corners, w, t);
-        let material = Material {
-            base_color: Vec4::new(0.6 * 0.5, 0.5, 0.9 * 0.25, 1.0),
-            specular: 0.5,
-            shininess: 24.0,
-        };
-        let point = [PointLight {
-            position: Vec3::new(-0.5, 0.8, 1.2),
-            color: Vec3::new(1.0, 0.6, 0.3),
-            intensity: 1.5,
-            range: 6.0,
-        }];
-        let lights = Lights {
-            directional: directional(),
-            points: &point,
-        };
-        let by_base = shade_triangle(
-            model,
-            &corners.map(|position| Corner {
-                position,
-                normal: Vec3::Z,
-            }),
-            w,
-            material.base_color.truncate(),
-            Vec3::ONE,
-            Vec3::new(0.3, 0.4, 2.5),
-            &material,
-            &lights,
-        );
+        let textured = flat_case(model, corners, w, FLAT_BASE, t);
+        let by_base = flat_case(model, corners, w, FLAT_BASE * t, Vec3::ONE);
         assert!(close(textured.linear, by_base.linear), "{model:?}");
     }
-    let plain = flat_case(ShadingModel::Gouraud, corners, w, Vec3::ONE);
-    let textured = flat_case(ShadingModel::Gouraud, corners, w, t);
+    let plain = flat_case(ShadingModel::Gouraud, corners, w, FLAT_BASE, Vec3::ONE);
+    let textured = flat_case(ShadingModel::Gouraud, corners, w, FLAT_BASE, t);
     for (p, q) in [
         (textured.linear, plain.linear),
         (textured.ambient, plain.ambient),
@@ -565,7 +548,7 @@ fn the_texel_scales_what_its_model_says() {
     assert!(plain.linear.min_element() > 0.05);
     // Gouraud's scalars are the corners' blended by the weights: n̂·l̂ of the directional
     // light is one value on the plane, the distance to the point light is Σ wᵢ·|pᵢ − light|
-    let per_pixel = flat_case(ShadingModel::PerPixel, corners, w, Vec3::ONE);
+    let per_pixel = flat_case(ShadingModel::PerPixel, corners, w, FLAT_BASE, Vec3::ONE);
     assert!((plain.n_dot_l - per_pixel.n_dot_l).abs() < 1e-6);
     let light = Vec3::new(-0.5, 0.8, 1.2);
     let blended: f32 = (0..3).map(|i| w[i] * corners[i].distance(light)).sum();
