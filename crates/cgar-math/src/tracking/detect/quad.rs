@@ -1,0 +1,94 @@
+//! The marker candidate's quadrilateral: the convex hull of a dark component and the four
+//! hull points that span it, accepted only when the hull hugs that quad.
+
+use glam::DVec2;
+
+fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {
+    (a - o).perp_dot(b - o)
+}
+
+/// The convex quadrilateral of a component given by its rows' extents (y, leftmost x,
+/// rightmost x) in increasing y, clockwise on screen, when its hull is one.
+pub(super) fn quad_of_rows(rows: &[(u32, u32, u32)], min_side: f64) -> Option<[DVec2; 4]> {
+    let mut pts: Vec<DVec2> = Vec::with_capacity(2 * rows.len());
+    for &(y, x0, x1) in rows {
+        let y = y as f64;
+        pts.push(DVec2::new(x0 as f64, y));
+        if x1 != x0 {
+            pts.push(DVec2::new(x1 as f64, y));
+        }
+    }
+    // monotone chain hull
+    pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+    let mut hull: Vec<DVec2> = Vec::with_capacity(pts.len() + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let iter: Box<dyn Iterator<Item = &DVec2>> = if pass == 0 {
+            Box::new(pts.iter())
+        } else {
+            Box::new(pts.iter().rev())
+        };
+        for &p in iter {
+            while hull.len() >= start + 2
+                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(p);
+        }
+        hull.pop();
+    }
+    if hull.len() < 4 {
+        return None;
+    }
+    // diagonal: the farthest pair; the other corners: farthest from it on each side
+    let (mut ia, mut ic, mut best) = (0, 0, -1.0);
+    for i in 0..hull.len() {
+        for j in i + 1..hull.len() {
+            let d = (hull[i] - hull[j]).length_squared();
+            if d > best {
+                (ia, ic, best) = (i, j, d);
+            }
+        }
+    }
+    let (a, c) = (hull[ia], hull[ic]);
+    let (mut b, mut d) = (None::<(f64, DVec2)>, None::<(f64, DVec2)>);
+    for &p in &hull {
+        let s = cross(a, c, p);
+        if s > 0.0 && b.is_none_or(|v| s > v.0) {
+            b = Some((s, p));
+        }
+        if s < 0.0 && d.is_none_or(|v| s < v.0) {
+            d = Some((s, p));
+        }
+    }
+    let (b, d) = (b?.1, d?.1);
+    let mut quad = [a, b, c, d];
+    let area: f64 = (0..4).map(|i| quad[i].perp_dot(quad[(i + 1) % 4])).sum();
+    if area < 0.0 {
+        quad.swap(1, 3);
+    }
+    // every side long enough, convex, and the hull hugging the quad
+    let sides: Vec<f64> = (0..4)
+        .map(|i| (quad[(i + 1) % 4] - quad[i]).length())
+        .collect();
+    if sides.iter().any(|s| *s < min_side - 2.0) {
+        return None;
+    }
+    if (0..4).any(|i| cross(quad[i], quad[(i + 1) % 4], quad[(i + 2) % 4]) <= 0.0) {
+        return None;
+    }
+    let tol = (0.06 * sides.iter().sum::<f64>() / 4.0).max(1.5);
+    for p in &hull {
+        let dist = (0..4)
+            .map(|i| {
+                let (p0, p1) = (quad[i], quad[(i + 1) % 4]);
+                (p1 - p0).perp_dot(*p - p0).abs() / (p1 - p0).length()
+            })
+            .fold(f64::INFINITY, f64::min);
+        if dist > tol {
+            return None;
+        }
+    }
+    Some(quad)
+}
