@@ -411,7 +411,9 @@ fn refined_corners_come_from_the_edges() {
         let encoded = draw_quad(truth, 90, 90, 2.2);
         let e_matched = max_corner_error(refine(&encoded, &lut(2.2), rough).unwrap(), truth);
         let e_linear = max_corner_error(refine(&encoded, &lut(1.0), rough).unwrap(), truth);
-        eprintln!("half side {half}: linear {e} px, gamma 2.2 {e_matched} px, through a linear table {e_linear} px");
+        eprintln!(
+            "half side {half}: linear {e} px, gamma 2.2 {e_matched} px, through a linear table {e_linear} px"
+        );
         assert!(e_matched < 0.05, "{e_matched}");
         assert!(e_linear > 0.1, "{e_linear}");
     }

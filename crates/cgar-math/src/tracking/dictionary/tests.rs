@@ -158,3 +158,87 @@ fn render_lays_out_the_cells() {
         }
     }
 }
+
+/// The distance over every pair of codes under every rotation and every code against its own
+/// turns, counted here pair by pair.
+fn distance_by_brute_force(codes: &[u64], n: u32) -> u32 {
+    let turns = |c: u64| {
+        let mut out = [c; 4];
+        for t in 1..4 {
+            out[t] = rotate_code(out[t - 1], n);
+        }
+        out
+    };
+    let mut best = u32::MAX;
+    for (i, &a) in codes.iter().enumerate() {
+        for (t, ta) in turns(a).into_iter().enumerate() {
+            for (j, &b) in codes.iter().enumerate() {
+                if i != j || t != 0 {
+                    best = best.min((ta ^ b).count_ones());
+                }
+            }
+        }
+    }
+    best
+}
+
+#[test]
+fn the_distance_is_the_least_over_all_pairs_and_turns() {
+    let d = MarkerDictionary::standard();
+    let codes: Vec<u64> = (0..d.len()).map(|i| d.code(i).unwrap()).collect();
+    let rebuilt = MarkerDictionary::new("again", 4, &codes).unwrap();
+    assert_eq!(rebuilt.min_distance(), distance_by_brute_force(&codes, 4));
+    // random dictionaries of 3×3 to 8×8 codes, where a close pair can be anywhere
+    let mut rng = SplitMix64::new(9);
+    for n in 3..=8u32 {
+        for _ in 0..5 {
+            let mask = if n == 8 { u64::MAX } else { (1 << (n * n)) - 1 };
+            let codes: Vec<u64> = (0..2 + rng.below(6))
+                .map(|_| rng.next_u64() & mask)
+                .collect();
+            let want = distance_by_brute_force(&codes, n);
+            match MarkerDictionary::new("random", n, &codes) {
+                Ok(d) => assert_eq!(d.min_distance(), want, "{n}: {codes:x?}"),
+                Err(e) => assert_eq!(want, 0, "{e}"),
+            }
+        }
+    }
+}
+
+/// Of two codes within the bound, the nearer one is the match; of two as near, the first.
+#[test]
+fn identify_takes_the_nearest_code() {
+    // 4×4: A = the top row (bits 0..=3), B = cells (2, 0..=2) (bits 8, 9, 10). The top row's
+    // first two cells (bits 0, 1) are 2 bits from A, 5 from B and 3 from B turned once (cells
+    // (0..=2, 1): bits 1, 5, 9)
+    let (a, b) = (0b1111u64, 0b0111u64 << 8);
+    let obs = 0b0011;
+    let d = MarkerDictionary::new("x", 4, &[a, b]).unwrap();
+    assert_eq!(d.identify(obs, 2), Some((0, 0, 2)));
+    assert_eq!(d.identify(obs, 1), None);
+    // listed the other way round, B (5 and 3) is met first and A still wins
+    let d = MarkerDictionary::new("x", 4, &[b, a]).unwrap();
+    assert_eq!(d.identify(obs, 6), Some((1, 0, 2)));
+    assert_eq!(d.identify(obs, 3), Some((1, 0, 2)));
+    // a tie: C = bits 4, 5 and D = bits 9, 10 are both 2 bits from bits 4, 9 (so is D turned
+    // once, bits 5, 9): the first one met, C as printed, is the match
+    let (c, dd) = (0b11u64 << 4, 0b11u64 << 9);
+    let d = MarkerDictionary::new("x", 4, &[c, dd]).unwrap();
+    assert_eq!(d.identify(1 << 4 | 1 << 9, 2), Some((0, 0, 2)));
+}
+
+#[test]
+fn codes_fill_n_squared_bits() {
+    // 8×8 codes use all 64 bits; 7×7 codes 49
+    assert!(MarkerDictionary::new("x", 8, &[1 << 63 | 1 << 1]).is_ok());
+    assert!(MarkerDictionary::new("x", 7, &[1 << 48 | 1 << 1]).is_ok());
+    assert!(matches!(
+        MarkerDictionary::new("x", 7, &[1 << 49 | 1 << 1]),
+        Err(MathError::InvalidParameter { .. })
+    ));
+    let d = MarkerDictionary::by_name("aruco-4x4-50").unwrap();
+    assert!(d.render(0, 512).is_ok());
+    assert!(d.render(0, 513).is_err());
+    assert!(d.render(50, 4).is_err());
+    assert!(d.render(49, 4).is_ok());
+}
