@@ -83,9 +83,10 @@ pub struct Corner {
 
 /// The pixel at barycentric weights `weights` (of corners 0, 1, 2; they sum to 1) of a
 /// triangle, as `model` shades it: per pixel with the interpolated normal, flat with the
-/// triangle's normal (turned to the side of the interpolated one), or Gouraud — every term
-/// shaded at the corners with the material's base colour and blended with the weights, then
-/// multiplied by `texel`. `base` is the material's linear RGB base colour, `texel` the
+/// triangle's normal (turned to the side of the interpolated one; where that lies in the
+/// face's plane, the normal the winding gives, counter-clockwise about it), or Gouraud —
+/// every term shaded at the corners with the material's base colour and blended with the
+/// weights, then multiplied by `texel`. `base` is the material's linear RGB base colour, `texel` the
 /// texture's (white when untextured).
 #[allow(clippy::too_many_arguments)]
 pub fn shade_triangle(

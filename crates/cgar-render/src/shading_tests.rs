@@ -460,6 +460,18 @@ fn flat_case(
     base: Vec3,
     texel: Vec3,
 ) -> Shading {
+    flat_case_normals(model, corners, Vec3::Z, weights, base, texel)
+}
+
+/// [`flat_case`] with every corner normal `normal`.
+fn flat_case_normals(
+    model: ShadingModel,
+    corners: [Vec3; 3],
+    normal: Vec3,
+    weights: Vec3,
+    base: Vec3,
+    texel: Vec3,
+) -> Shading {
     let material = Material {
         base_color: base.extend(1.0),
         specular: 0.5,
@@ -475,10 +487,7 @@ fn flat_case(
         directional: directional(),
         points: &point,
     };
-    let corners = corners.map(|position| Corner {
-        position,
-        normal: Vec3::Z,
-    });
+    let corners = corners.map(|position| Corner { position, normal });
     shade_triangle(
         model,
         &corners,
@@ -513,6 +522,37 @@ fn flat_shading_faces_the_corner_normals_for_either_winding() {
             plane.linear
         );
         assert_eq!(flat.srgb8, plane.srgb8);
+    }
+}
+
+/// Where the corner normals lie in the face's plane they pick no side, and the winding's normal
+/// stands (as in the shader's `select(…, dot < 0)`): a triangle wound counter-clockwise about
+/// +z shades as the plane facing +z, wound the other way as the plane facing −z. The light
+/// reaches only the +z side, so the two differ.
+#[test]
+fn flat_shading_keeps_the_winding_when_the_corner_normals_pick_no_side() {
+    let (a, b, c) = (
+        Vec3::new(-0.5, -0.4, 0.0),
+        Vec3::new(0.6, -0.3, 0.0),
+        Vec3::new(0.1, 0.7, 0.0),
+    );
+    let w = Vec3::new(0.2, 0.3, 0.5);
+    let shade =
+        |model, corners, normal| flat_case_normals(model, corners, normal, w, FLAT_BASE, Vec3::ONE);
+    let front = shade(ShadingModel::PerPixel, [a, b, c], Vec3::Z);
+    let back = shade(ShadingModel::PerPixel, [a, b, c], -Vec3::Z);
+    assert!(
+        front.n_dot_l > 0.1 && back.n_dot_l == 0.0,
+        "{front:?} / {back:?}"
+    );
+    for (corners, want) in [([a, b, c], front), ([a, c, b], back)] {
+        let flat = shade(ShadingModel::Flat, corners, Vec3::X);
+        assert!(
+            (flat.linear - want.linear).abs().max_element() < 1e-6,
+            "{corners:?}: {} vs {}",
+            flat.linear,
+            want.linear
+        );
     }
 }
 
