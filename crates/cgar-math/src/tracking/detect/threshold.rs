@@ -64,9 +64,9 @@ pub(super) fn dark_runs(
             let limit = floor_i64(offset * area as f64);
             (sum - row[x] as i64 * area > limit) as u8
         };
-        // the windows that lie wholly inside the row's span share one area: a loop the
-        // compiler vectorises
-        let (lo, hi) = (r.min(w), w.saturating_sub(r + 1).max(r.min(w)));
+        // the windows that lie wholly inside the row's span (r ≤ x and x + r + 1 ≤ w) share
+        // one area: a loop the compiler vectorises
+        let (lo, hi) = (r.min(w), w.saturating_sub(r).max(r.min(w)));
         for x in 0..lo {
             mask[x] = dark_at(x);
         }
