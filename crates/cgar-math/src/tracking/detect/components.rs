@@ -36,12 +36,9 @@ fn find(runs: &mut [Run], mut i: usize) -> usize {
 
 fn union(runs: &mut [Run], a: usize, b: usize) {
     let (ra, rb) = (find(runs, a), find(runs, b));
-    // the smaller index is the root: a component's root is its first run in scan order
-    if ra < rb {
-        runs[rb].parent = ra;
-    } else if rb < ra {
-        runs[ra].parent = rb;
-    }
+    // the smaller index is the root: a component's root is its first run in scan order (for
+    // runs already joined both are the same root, and this sets its parent to itself)
+    runs[ra.max(rb)].parent = ra.min(rb);
 }
 
 /// Joins every run to the runs of the row above that it overlaps (shares a column with):

@@ -208,6 +208,39 @@ fn flood_labels(mask: &[bool], w: usize, h: usize) -> Vec<Option<usize>> {
     label
 }
 
+/// Connects the runs of `mask` and checks the components against a flood fill: every run
+/// once, grouped by root, the groups numbered as the flood fill numbers them. Returns how
+/// many components there are.
+fn check_components(mask: &[bool], w: usize, h: usize, what: &str) -> usize {
+    let (mut runs, row_start) = runs_of(mask, w, h);
+    connect_runs(&mut runs, &row_start);
+    let order = runs_by_component(&mut runs);
+    let labels = flood_labels(mask, w, h);
+    let label_of = |r: &Run| labels[r.y as usize * w + r.x0 as usize].unwrap();
+    assert_eq!(order.len(), runs.len());
+    let mut seen = vec![false; runs.len()];
+    for (g, group) in order.chunk_by(|a, b| a.0 == b.0).enumerate() {
+        let root = group[0].0;
+        assert_eq!(group[0].1, root, "a component's root is its first run");
+        for pair in group.windows(2) {
+            assert!(pair[0].1 < pair[1].1, "runs of a component in scan order");
+        }
+        for &(r, i) in group {
+            assert_eq!(r, root);
+            assert!(!seen[i]);
+            seen[i] = true;
+            assert_eq!(label_of(&runs[i]), g, "{what}: run {i} in group {g}");
+        }
+    }
+    let components = labels.iter().flatten().max().map_or(0, |m| m + 1);
+    assert_eq!(
+        order.chunk_by(|a, b| a.0 == b.0).count(),
+        components,
+        "{what}"
+    );
+    components
+}
+
 #[test]
 fn components_are_those_of_a_flood_fill_in_scan_order() {
     let mut rng = SplitMix64::new(4);
@@ -215,29 +248,29 @@ fn components_are_those_of_a_flood_fill_in_scan_order() {
         let (w, h) = (1 + rng.below(30), 1 + rng.below(20));
         let density = [0.2, 0.45, 0.6, 0.9][trial % 4];
         let mask: Vec<bool> = (0..w * h).map(|_| rng.next_f64() < density).collect();
-        let (mut runs, row_start) = runs_of(&mask, w, h);
-        connect_runs(&mut runs, &row_start);
-        let order = runs_by_component(&mut runs);
-        let labels = flood_labels(&mask, w, h);
-        let label_of = |r: &Run| labels[r.y as usize * w + r.x0 as usize].unwrap();
-        // every run once, grouped by root; groups numbered as the flood fill numbers them
-        assert_eq!(order.len(), runs.len());
-        let mut seen = vec![false; runs.len()];
-        for (g, group) in order.chunk_by(|a, b| a.0 == b.0).enumerate() {
-            let root = group[0].0;
-            assert_eq!(group[0].1, root, "a component's root is its first run");
-            for pair in group.windows(2) {
-                assert!(pair[0].1 < pair[1].1, "runs of a component in scan order");
-            }
-            for &(r, i) in group {
-                assert_eq!(r, root);
-                assert!(!seen[i]);
-                seen[i] = true;
-                assert_eq!(label_of(&runs[i]), g, "trial {trial}: run {i} in group {g}");
-            }
-        }
-        let components = labels.iter().flatten().max().map_or(0, |m| m + 1);
-        assert_eq!(order.chunk_by(|a, b| a.0 == b.0).count(), components);
+        check_components(&mask, w, h, &format!("trial {trial}"));
+    }
+    // by hand: runs that share exactly one column with the run above join (a staircase either
+    // way is one component), runs that touch only at a corner do not (4-connectivity)
+    for (rows, want) in [
+        (&["####....", "...####.", "......##"][..], 1),
+        (&["......##", "...####.", "####...."][..], 1),
+        (&["##......", "..##....", "....##.."][..], 3),
+        (&["....##..", "..##....", "##......"][..], 3),
+        (&["#.#.#.#.", "########", ".#.#.#.#"][..], 1),
+        (&["#..#", "####", "#..#", "#..#"][..], 1),
+        (&["#.#", ".#.", "#.#"][..], 5),
+    ] {
+        let (w, h) = (rows[0].len(), rows.len());
+        let mask: Vec<bool> = rows
+            .iter()
+            .flat_map(|r| r.bytes().map(|b| b == b'#'))
+            .collect();
+        assert_eq!(
+            check_components(&mask, w, h, &format!("{rows:?}")),
+            want,
+            "{rows:?}"
+        );
     }
 }
 
