@@ -7,6 +7,21 @@ fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {
     (a - o).perp_dot(b - o)
 }
 
+/// One half of the monotone chain hull: appends the points of `chain` (sorted, or sorted and
+/// reversed) that make strict turns one way — collinear points dropped — and removes the last,
+/// where the other half starts.
+fn half_hull<'a>(hull: &mut Vec<DVec2>, chain: impl Iterator<Item = &'a DVec2>) {
+    let start = hull.len();
+    for &p in chain {
+        while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
+        {
+            hull.pop();
+        }
+        hull.push(p);
+    }
+    hull.pop();
+}
+
 /// The convex quadrilateral of a component given by its rows' extents (y, leftmost x,
 /// rightmost x) in increasing y, clockwise on screen, when its hull is one.
 pub(super) fn quad_of_rows(rows: &[(u32, u32, u32)], min_side: f64) -> Option<[DVec2; 4]> {
@@ -18,26 +33,11 @@ pub(super) fn quad_of_rows(rows: &[(u32, u32, u32)], min_side: f64) -> Option<[D
             pts.push(DVec2::new(x1 as f64, y));
         }
     }
-    // monotone chain hull
+    // Andrew's monotone chain: one half left to right, the other back
     pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
     let mut hull: Vec<DVec2> = Vec::with_capacity(pts.len() + 1);
-    for pass in 0..2 {
-        let start = hull.len();
-        let iter: Box<dyn Iterator<Item = &DVec2>> = if pass == 0 {
-            Box::new(pts.iter())
-        } else {
-            Box::new(pts.iter().rev())
-        };
-        for &p in iter {
-            while hull.len() >= start + 2
-                && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
-            {
-                hull.pop();
-            }
-            hull.push(p);
-        }
-        hull.pop();
-    }
+    half_hull(&mut hull, pts.iter());
+    half_hull(&mut hull, pts.iter().rev());
     if hull.len() < 4 {
         return None;
     }
