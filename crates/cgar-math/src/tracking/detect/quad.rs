@@ -7,10 +7,11 @@ fn cross(o: DVec2, a: DVec2, b: DVec2) -> f64 {
     (a - o).perp_dot(b - o)
 }
 
-/// One half of the monotone chain hull: appends the points of `chain` (sorted, or sorted and
-/// reversed) that make strict turns one way — collinear points dropped — and removes the last,
-/// where the other half starts.
-fn half_hull<'a>(hull: &mut Vec<DVec2>, chain: impl Iterator<Item = &'a DVec2>) {
+/// One half of the monotone chain hull: appends the points of `chain` (sorted by x, then y;
+/// or that reversed) that turn left (counter-clockwise with y up: positive [`cross`]) — collinear
+/// points dropped — and removes the last, where the other half starts. Both halves give the
+/// hull from the least point, counter-clockwise with y up.
+pub(super) fn half_hull<'a>(hull: &mut Vec<DVec2>, chain: impl Iterator<Item = &'a DVec2>) {
     let start = hull.len();
     for &p in chain {
         while hull.len() >= start + 2 && cross(hull[hull.len() - 2], hull[hull.len() - 1], p) <= 0.0
@@ -41,16 +42,12 @@ pub(super) fn quad_of_rows(rows: &[(u32, u32, u32)], min_side: f64) -> Option<[D
     if hull.len() < 4 {
         return None;
     }
-    // diagonal: the farthest pair; the other corners: farthest from it on each side
-    let (mut ia, mut ic, mut best) = (0, 0, -1.0);
-    for i in 0..hull.len() {
-        for j in i + 1..hull.len() {
-            let d = (hull[i] - hull[j]).length_squared();
-            if d > best {
-                (ia, ic, best) = (i, j, d);
-            }
-        }
-    }
+    // diagonal: the farthest pair (where two are equally far, as a square's diagonals, either
+    // serves); the other corners: farthest from it on each side
+    let dist2 = |(i, j): (usize, usize)| (hull[i] - hull[j]).length_squared();
+    let (ia, ic) = (0..hull.len())
+        .flat_map(|i| (0..i).map(move |j| (j, i)))
+        .max_by(|&p, &q| dist2(p).total_cmp(&dist2(q)))?;
     let (a, c) = (hull[ia], hull[ic]);
     let (mut b, mut d) = (None::<(f64, DVec2)>, None::<(f64, DVec2)>);
     for &p in &hull {

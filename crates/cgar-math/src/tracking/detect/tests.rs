@@ -7,7 +7,7 @@ use glam::{DMat2, DVec2};
 use super::components::{Run, connect_runs, runs_by_component};
 use super::decode::{border_is_dark, decode};
 use super::edges::refine;
-use super::quad::quad_of_rows;
+use super::quad::{half_hull, quad_of_rows};
 use super::threshold::{dark_runs, integral_image, next_byte};
 use super::*;
 use crate::random::SplitMix64;
@@ -271,6 +271,52 @@ fn components_are_those_of_a_flood_fill_in_scan_order() {
             want,
             "{rows:?}"
         );
+    }
+}
+
+/// The monotone chain against the definition of a convex hull: from the least point (by x,
+/// then y) every turn is strictly to the left, and every input point lies inside or on it,
+/// on random integer clouds (many collinear and repeated points) and on a square's grid.
+#[test]
+fn the_hull_turns_left_around_every_point() {
+    let turn = |o: DVec2, a: DVec2, b: DVec2| (a - o).perp_dot(b - o);
+    let mut rng = SplitMix64::new(9);
+    let mut clouds: Vec<Vec<DVec2>> = (0..200)
+        .map(|trial| {
+            let (n, span) = (3 + trial % 40, 2 + trial % 9);
+            (0..n)
+                .map(|_| dv(rng.below(span) as f64, rng.below(span) as f64))
+                .collect()
+        })
+        .collect();
+    clouds.push(
+        (0..25)
+            .map(|i| dv((i % 5) as f64, (i / 5) as f64))
+            .collect(),
+    );
+    for mut pts in clouds {
+        pts.sort_by(|a, b| a.x.total_cmp(&b.x).then(a.y.total_cmp(&b.y)));
+        let mut hull = Vec::new();
+        half_hull(&mut hull, pts.iter());
+        half_hull(&mut hull, pts.iter().rev());
+        let distinct = pts.windows(2).filter(|p| p[0] != p[1]).count() + 1;
+        let collinear = pts
+            .iter()
+            .all(|p| turn(pts[0], pts[pts.len() - 1], *p) == 0.0);
+        if collinear {
+            // the hull of points on a line is its two ends (one where all coincide)
+            assert_eq!(hull.len(), distinct.min(2), "{pts:?}: {hull:?}");
+            continue;
+        }
+        assert_eq!(hull[0], pts[0], "{pts:?}: {hull:?}");
+        let n = hull.len();
+        for i in 0..n {
+            let (o, a) = (hull[i], hull[(i + 1) % n]);
+            assert!(turn(o, a, hull[(i + 2) % n]) > 0.0, "{pts:?}: {hull:?}");
+            for p in &pts {
+                assert!(turn(o, a, *p) >= 0.0, "{p} outside {hull:?}");
+            }
+        }
     }
 }
 
