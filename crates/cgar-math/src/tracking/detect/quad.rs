@@ -49,17 +49,11 @@ pub(super) fn quad_of_rows(rows: &[(u32, u32, u32)], min_side: f64) -> Option<[D
         .flat_map(|i| (0..i).map(move |j| (j, i)))
         .max_by(|&p, &q| dist2(p).total_cmp(&dist2(q)))?;
     let (a, c) = (hull[ia], hull[ic]);
-    let (mut b, mut d) = (None::<(f64, DVec2)>, None::<(f64, DVec2)>);
-    for &p in &hull {
-        let s = cross(a, c, p);
-        if s > 0.0 && b.is_none_or(|v| s > v.0) {
-            b = Some((s, p));
-        }
-        if s < 0.0 && d.is_none_or(|v| s < v.0) {
-            d = Some((s, p));
-        }
-    }
-    let (b, d) = (b?.1, d?.1);
+    // (a side with no hull point gives a corner on the diagonal, which the convexity test
+    // below refuses)
+    let side = |p: &&DVec2| cross(a, c, **p);
+    let b = *hull.iter().max_by(|p, q| side(p).total_cmp(&side(q)))?;
+    let d = *hull.iter().min_by(|p, q| side(p).total_cmp(&side(q)))?;
     let mut quad = [a, b, c, d];
     let area: f64 = (0..4).map(|i| quad[i].perp_dot(quad[(i + 1) % 4])).sum();
     if area < 0.0 {
