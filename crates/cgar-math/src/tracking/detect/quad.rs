@@ -54,11 +54,9 @@ pub(super) fn quad_of_rows(rows: &[(u32, u32, u32)], min_side: f64) -> Option<[D
     let side = |p: &&DVec2| cross(a, c, **p);
     let b = *hull.iter().max_by(|p, q| side(p).total_cmp(&side(q)))?;
     let d = *hull.iter().min_by(|p, q| side(p).total_cmp(&side(q)))?;
-    let mut quad = [a, b, c, d];
-    let area: f64 = (0..4).map(|i| quad[i].perp_dot(quad[(i + 1) % 4])).sum();
-    if area < 0.0 {
-        quad.swap(1, 3);
-    }
+    // clockwise on screen (positive shoelace area with y down): twice the area of a, d, c, b
+    // is (c − a) × (b − d) = side(b) − side(d), positive for corners on opposite sides
+    let quad = [a, d, c, b];
     // every side long enough, convex, and the hull hugging the quad
     let sides: Vec<f64> = (0..4)
         .map(|i| (quad[(i + 1) % 4] - quad[i]).length())
