@@ -606,3 +606,45 @@ fn shading_model_names_differ() {
     }
     assert!(names[0].contains("Phong") && names[1].contains("Gouraud"));
 }
+
+/// No highlight without light on the front: where the light grazes the surface (n̂·l̂ = 0
+/// exactly) the specular term is zero for the directional and a point light, though the half
+/// vector leans 45° toward the normal; tilted a hair toward the front, both highlights appear.
+#[test]
+fn a_grazing_light_makes_no_highlight() {
+    let material = Material {
+        base_color: Vec4::ONE,
+        specular: 1.0,
+        shininess: 1.0,
+    };
+    let shade_with = |from: Vec3| {
+        let point = [PointLight {
+            position: from * 2.0,
+            color: Vec3::ONE,
+            intensity: 2.0,
+            range: 10.0,
+        }];
+        let lights = Lights {
+            directional: DirectionalLight {
+                direction: -from,
+                color: Vec3::ONE,
+                ambient: 0.1,
+            },
+            points: &point,
+        };
+        let surface = SurfacePoint {
+            position: Vec3::ZERO,
+            normal: Vec3::Z,
+            base: Vec3::splat(0.5),
+        };
+        shade(&surface, Vec3::new(0.0, 0.0, 3.0), &material, &lights)
+    };
+    let grazing = shade_with(Vec3::Y);
+    assert_eq!((grazing.n_dot_l, grazing.points[0].n_dot_l), (0.0, 0.0));
+    assert!(grazing.n_dot_h > 0.7, "{grazing:?}");
+    assert_eq!(grazing.specular, Vec3::ZERO);
+    assert_eq!(grazing.points[0].specular, Vec3::ZERO);
+    let lit = shade_with(Vec3::new(0.0, 1.0, 0.01).normalize());
+    assert!(lit.specular.min_element() > 0.5, "{lit:?}");
+    assert!(lit.points[0].specular.min_element() > 0.05, "{lit:?}");
+}

@@ -410,8 +410,8 @@ fn shapes_that_are_not_quads_are_refused() {
 
 /// The hull may stray from the quad by 6 % of the mean side (at least 1.5 px): a square of
 /// side 60 with its top-left corner cut by c pixels has a hull point c·(60 − c)/60 off the
-/// quad's slanted side, 1.93 px for c = 2 (kept: under 3.6, over 1.5) and 4.58 px for c = 5
-/// (refused).
+/// quad's slanted side, 1.93 px for c = 2 (kept: under 3.6, over 1.5), 2.85 px for c = 3
+/// (kept: a tolerance of a third less would refuse it) and 4.58 px for c = 5 (refused).
 #[test]
 fn the_hull_may_stray_from_the_quad_by_a_fraction_of_its_side() {
     let cut = |c: u32| -> Vec<(u32, u32, u32)> {
@@ -421,6 +421,7 @@ fn the_hull_may_stray_from_the_quad_by_a_fraction_of_its_side() {
     };
     assert!(quad_of_rows(&cut(0), 16.0).is_some());
     assert!(quad_of_rows(&cut(2), 16.0).is_some());
+    assert!(quad_of_rows(&cut(3), 16.0).is_some());
     assert_eq!(quad_of_rows(&cut(5), 16.0), None);
 }
 
