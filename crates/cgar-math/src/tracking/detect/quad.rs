@@ -42,17 +42,22 @@ pub(super) fn quad_of_rows(rows: &[(u32, u32, u32)], min_side: f64) -> Option<[D
     if hull.len() < 4 {
         return None;
     }
-    // diagonal: the farthest pair (where two are equally far, as a square's diagonals, either
-    // serves); the other corners: farthest from it on each side
+    // diagonal: the farthest pair; the other corners: farthest from it on each side (of equally
+    // far candidates, as a square's two diagonals, the first in hull order: `max_by` keeps the
+    // last maximum, so it walks the candidates backwards)
     let dist2 = |(i, j): (usize, usize)| (hull[i] - hull[j]).length_squared();
     let (ia, ic) = (0..hull.len())
-        .flat_map(|i| (0..i).map(move |j| (j, i)))
+        .flat_map(|i| (i + 1..hull.len()).map(move |j| (i, j)))
+        .rev()
         .max_by(|&p, &q| dist2(p).total_cmp(&dist2(q)))?;
     let (a, c) = (hull[ia], hull[ic]);
     // (a side with no hull point gives a corner on the diagonal, which the convexity test
     // below refuses)
     let side = |p: &&DVec2| cross(a, c, **p);
-    let b = *hull.iter().max_by(|p, q| side(p).total_cmp(&side(q)))?;
+    let b = *hull
+        .iter()
+        .rev()
+        .max_by(|p, q| side(p).total_cmp(&side(q)))?;
     let d = *hull.iter().min_by(|p, q| side(p).total_cmp(&side(q)))?;
     // clockwise on screen (positive shoelace area with y down): twice the area of a, d, c, b
     // is (c − a) × (b − d) = side(b) − side(d), positive for corners on opposite sides
