@@ -68,8 +68,8 @@ pub(super) fn decode(
     let h = homography(&square, &quad).ok()?;
     // at most 10 × 10 cells (N ≤ 8)
     let mut values = [[0.0f64; 10]; 10];
-    for (cy, row) in values.iter_mut().enumerate().take(n + 2) {
-        for (cx, v) in row.iter_mut().enumerate().take(n + 2) {
+    for (cy, row) in values[..n + 2].iter_mut().enumerate() {
+        for (cx, v) in row[..n + 2].iter_mut().enumerate() {
             let mut sum = 0.0;
             for sy in [-0.2, 0.0, 0.2] {
                 for sx in [-0.2, 0.0, 0.2] {

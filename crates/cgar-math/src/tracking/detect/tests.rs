@@ -632,6 +632,42 @@ fn decoding_reads_the_id_and_where_its_top_left_went() {
     }
 }
 
+/// A cell's value is the mean of nine samples at −0.2, 0 and +0.2 of a cell around its centre
+/// in each direction. Black bit cells whose last four pixel rows (or columns) of ten are white
+/// still read black, six samples of nine being black (85 against a threshold of 127.5); with
+/// the samples at +0.2, 0, +0.2 they would read white.
+#[test]
+fn each_cell_is_the_mean_of_nine_samples_around_its_centre() {
+    let dict = MarkerDictionary::standard();
+    let n = dict.bits() as usize;
+    let id = 5;
+    let cells = marker_cells(dict, id, 0, 255);
+    for along_rows in [true, false] {
+        let (mut img, quad) = cell_page(n + 2, |r, c| cells[r][c]);
+        let side = img.width as usize;
+        for (r, c) in (1..=n).flat_map(|r| (1..=n).map(move |c| (r, c))) {
+            if cells[r][c] != 0 {
+                continue;
+            }
+            for (k, j) in (6..10).flat_map(|k| (0..10).map(move |j| (k, j))) {
+                let (y, x) = if along_rows { (k, j) } else { (j, k) };
+                img.data[(20 + 10 * r + y) * side + 20 + 10 * c + x] = 255;
+            }
+        }
+        let det = decode(&img, dict, quad, 0);
+        assert_eq!(
+            det.map(|d| (d.id, d.bit_errors)),
+            Some((id, 0)),
+            "white {} of the black cells",
+            if along_rows {
+                "bottom rows"
+            } else {
+                "right columns"
+            }
+        );
+    }
+}
+
 #[test]
 fn decoding_needs_contrast_a_black_border_and_few_bit_errors() {
     let dict = MarkerDictionary::by_name("apriltag-36h11").unwrap();
