@@ -692,6 +692,22 @@ fn decoding_needs_contrast_a_black_border_and_few_bit_errors() {
             "{k} bright cells"
         );
     }
+    // every cell of the ring counts: each one bright beside two others is three too many
+    let last = m - 1;
+    let ring: Vec<(usize, usize)> = (0..m)
+        .flat_map(|r| (0..m).map(move |c| (r, c)))
+        .filter(|&(r, c)| r == 0 || c == 0 || r == last || c == last)
+        .collect();
+    assert_eq!(ring.len(), 4 * (m - 1));
+    for &q in &ring {
+        let mut cells = marker_cells(dict, 7, 0, 255);
+        for &(r, c) in [(0, 1), (0, 2), (0, 3)].iter().filter(|&&p| p != q).take(2) {
+            cells[r][c] = 255;
+        }
+        cells[q.0][q.1] = 255;
+        let (img, quad) = cell_page(m, |r, c| cells[r][c]);
+        assert_eq!(decode(&img, dict, quad, 0), None, "bright {q:?}");
+    }
     // flipped bits: corrected up to the bound given, reported as errors
     let mut cells = marker_cells(dict, 7, 0, 255);
     for (r, c) in [(1, 1), (3, 4), (6, 2)] {
