@@ -438,29 +438,34 @@ fn quads_below_the_minimum_side_are_refused() {
     assert_eq!(quad_of_rows(&rows, 23.0), None);
 }
 
+/// An image `w` × `h` whose pixel is the mean of `linear` over n × n points spread evenly over
+/// its square, encoded with `gamma` (1: linear).
+fn supersampled(w: u32, h: u32, n: u32, gamma: f64, linear: impl Fn(DVec2) -> f64) -> GrayImage {
+    let mut data = Vec::with_capacity((w * h) as usize);
+    for y in 0..h {
+        for x in 0..w {
+            let mut sum = 0.0;
+            for sy in 0..n {
+                for sx in 0..n {
+                    sum += linear(dv(
+                        x as f64 - 0.5 + (sx as f64 + 0.5) / n as f64,
+                        y as f64 - 0.5 + (sy as f64 + 0.5) / n as f64,
+                    ));
+                }
+            }
+            let mean = sum / (n * n) as f64;
+            data.push((255.0 * (mean / 255.0).powf(1.0 / gamma)).round() as u8);
+        }
+    }
+    GrayImage::new(w, h, data).unwrap()
+}
+
 /// A dark (20) convex quad on a light (230) page, each pixel the mean of 16 × 16 samples of
 /// its square, then encoded with `gamma` (1: linear).
 fn draw_quad(quad: [DVec2; 4], w: u32, h: u32, gamma: f64) -> GrayImage {
     let inside =
         |p: DVec2| (0..4).all(|i| (quad[(i + 1) % 4] - quad[i]).perp_dot(p - quad[i]) >= 0.0);
-    let mut data = Vec::with_capacity((w * h) as usize);
-    for y in 0..h {
-        for x in 0..w {
-            let mut dark = 0;
-            for sy in 0..16 {
-                for sx in 0..16 {
-                    let p = dv(
-                        x as f64 - 0.5 + (sx as f64 + 0.5) / 16.0,
-                        y as f64 - 0.5 + (sy as f64 + 0.5) / 16.0,
-                    );
-                    dark += inside(p) as u32;
-                }
-            }
-            let linear = 230.0 - 210.0 * dark as f64 / 256.0;
-            data.push((255.0 * (linear / 255.0).powf(1.0 / gamma)).round() as u8);
-        }
-    }
-    GrayImage::new(w, h, data).unwrap()
+    supersampled(w, h, 16, gamma, |p| if inside(p) { 20.0 } else { 230.0 })
 }
 
 fn lut(gamma: f64) -> [f64; 256] {
@@ -886,32 +891,17 @@ fn drawn_marker(
     let cells = printed.width as f64;
     let turn = DMat2::from_angle(angle_deg.to_radians()) * cell_px;
     let back = turn.inverse();
-    let (w, h) = (200u32, 200u32);
-    let mut data = Vec::with_capacity((w * h) as usize);
-    for y in 0..h {
-        for x in 0..w {
-            let mut acc = 0.0;
-            for sy in 0..8 {
-                for sx in 0..8 {
-                    let p = dv(
-                        x as f64 - 0.5 + (sx as f64 + 0.5) / 8.0,
-                        y as f64 - 0.5 + (sy as f64 + 0.5) / 8.0,
-                    );
-                    let q = back * (p - origin);
-                    acc += if q.x >= 0.0 && q.y >= 0.0 && q.x < cells && q.y < cells {
-                        printed.data[q.y as usize * printed.width as usize + q.x as usize] as f64
-                    } else {
-                        255.0
-                    };
-                }
-            }
-            let linear = acc / 64.0;
-            data.push((255.0 * (linear / 255.0).powf(1.0 / gamma)).round() as u8);
+    let img = supersampled(200, 200, 8, gamma, |p| {
+        let q = back * (p - origin);
+        if q.x >= 0.0 && q.y >= 0.0 && q.x < cells && q.y < cells {
+            printed.data[q.y as usize * printed.width as usize + q.x as usize] as f64
+        } else {
+            255.0
         }
-    }
+    });
     let (a, b) = (1.0, cells - 1.0);
     let corners = [dv(a, a), dv(b, a), dv(b, b), dv(a, b)].map(|c| origin + turn * c);
-    (GrayImage::new(w, h, data).unwrap(), corners)
+    (img, corners)
 }
 
 #[test]
